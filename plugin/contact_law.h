@@ -1,0 +1,107 @@
+/* The grain contact law of Levanon & Rapaport (2001) as a pure function: LJ repulsion cut at
+   2^(1/6) sigma_ij, normal viscous damping, Coulomb-capped viscous tangential force with rotation.
+   Shared by the pair style's inner loop and its single(); see MODEL.md for every sign. */
+
+#ifndef SAWTOOTH_CONTACT_LAW_H
+#define SAWTOOTH_CONTACT_LAW_H
+
+#include <cmath>
+
+namespace Sawtooth {
+
+// 2^(1/3): the squared cutoff is 2^(1/3) sigma_ij^2.
+constexpr double CUTOFF_SQ_FACTOR = 1.2599210498948732;
+
+struct ContactCoeffs {
+  double eps;        // LJ energy
+  double gamma_n;    // normal damping, absolute (force per unit normal speed)
+  double gamma_s;    // tangential damping, absolute
+  double mu;         // Coulomb cap on |f_s| / |f_normal|
+};
+
+// Relative geometry and kinematics of one pair, i minus j, in the xy plane.
+struct ContactState {
+  double dx, dy, rsq;        // r_ij = r_i - r_j and its square
+  double dvx, dvy;           // v_ij = v_i - v_j
+  double omega_i, omega_j;   // angular velocities about z, counter-clockwise positive
+  double radius_i, radius_j; // sigma_i/2, sigma_j/2
+};
+
+struct ContactForce {
+  double fx, fy;           // force on i (on j: the opposite)
+  double torque_i;         // z torque on i
+  double torque_j;         // z torque on j
+  double f_normal;         // f_r + f_n along n, positive = repulsive
+  double f_tangential;     // F along s = z x n
+  double slip;             // v_s
+};
+
+// LJ repulsion magnitude along n: (48 eps / r) [(sigma/r)^12 - (sigma/r)^6 / 2].
+inline double lj_force(double eps, double sigma_sq, double rsq, double rinv)
+{
+  const double sr6 = sigma_sq * sigma_sq * sigma_sq / (rsq * rsq * rsq);
+  return 24.0 * eps * sr6 * (2.0 * sr6 - 1.0) * rinv;
+}
+
+// LJ energy shifted to zero at the cutoff: 4 eps [(sigma/r)^12 - (sigma/r)^6] + eps.
+inline double lj_energy(double eps, double sigma_sq, double rsq)
+{
+  const double sr6 = sigma_sq * sigma_sq * sigma_sq / (rsq * rsq * rsq);
+  return 4.0 * eps * sr6 * (sr6 - 1.0) + eps;
+}
+
+// Tangential force F along s for slip v_s: -sign(v_s) min(mu |f_normal|, gamma_s |v_s|).
+inline double capped_tangential(double slip, double f_normal, double gamma_s, double mu)
+{
+  const double viscous = gamma_s * std::fabs(slip);
+  const double coulomb = mu * std::fabs(f_normal);
+  const double magnitude = viscous < coulomb ? viscous : coulomb;
+  if (slip > 0.0) return -magnitude;
+  if (slip < 0.0) return magnitude;
+  return 0.0;
+}
+
+// The full contact. Caller guarantees rsq < CUTOFF_SQ_FACTOR sigma_ij^2.
+// DAMPING: gamma_n term present. TANGENTIAL: friction and torques present.
+// CONTACT_ARMS: arms a_i = r sigma_i/(sigma_i+sigma_j) (exact angular momentum); otherwise the
+// radii, as in Rapaport's program.
+template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+inline ContactForce contact_force(const ContactState &s, const ContactCoeffs &c)
+{
+  ContactForce out{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const double sigma = s.radius_i + s.radius_j;
+  const double r = std::sqrt(s.rsq);
+  const double rinv = 1.0 / r;
+  const double nx = s.dx * rinv, ny = s.dy * rinv;
+
+  double f_normal = lj_force(c.eps, sigma * sigma, s.rsq, rinv);
+  if (DAMPING) f_normal -= c.gamma_n * (s.dvx * nx + s.dvy * ny);
+  out.f_normal = f_normal;
+  out.fx = f_normal * nx;
+  out.fy = f_normal * ny;
+
+  if (TANGENTIAL) {
+    double arm_i, arm_j;
+    if (CONTACT_ARMS) {
+      arm_i = r * s.radius_i / sigma;
+      arm_j = r - arm_i;
+    } else {
+      arm_i = s.radius_i;
+      arm_j = s.radius_j;
+    }
+    // s = z x n = (-ny, nx); the physical slip has a minus before the rotation (MODEL.md).
+    const double slip = -s.dvx * ny + s.dvy * nx - (arm_i * s.omega_i + arm_j * s.omega_j);
+    const double ft = capped_tangential(slip, f_normal, c.gamma_s, c.mu);
+    out.slip = slip;
+    out.f_tangential = ft;
+    out.fx -= ft * ny;
+    out.fy += ft * nx;
+    out.torque_i = -arm_i * ft;
+    out.torque_j = -arm_j * ft;
+  }
+  return out;
+}
+
+}    // namespace Sawtooth
+
+#endif

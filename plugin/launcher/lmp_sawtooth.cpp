@@ -1,0 +1,104 @@
+/* lmp_sawtooth: LAMMPS from the system library with the sawtooth styles built in, plus a 'plugin'
+   command (load, list) for LAMMPS builds without the PLUGIN package, so that decks written for
+   'plugin load' run unchanged. Same command line as lmp; works under mpirun and -partition. */
+
+#include "command.h"
+#include "error.h"
+#include "force.h"
+#include "input.h"
+#include "lammps.h"
+#include "lammpsplugin.h"
+#include "lmppython.h"
+#include "modify.h"
+#include "utils.h"
+
+#include <dlfcn.h>
+#include <mpi.h>
+#include <string>
+#include <vector>
+
+using namespace LAMMPS_NS;
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc);
+
+namespace {
+
+std::vector<std::string> registered;    // "style name (origin)", for 'plugin list'
+std::string loading_from = "built in";
+
+void register_style(lammpsplugin_t *p, void *ptr)
+{
+  auto lmp = (LAMMPS *) ptr;
+  const std::string style = p->style;
+  if (style == "pair")
+    (*lmp->force->pair_map)[p->name] = (Force::PairCreator) p->creator.v1;
+  else if (style == "fix")
+    (*lmp->modify->fix_map)[p->name] = (Modify::FixCreator) p->creator.v2;
+  else if (style == "compute")
+    (*lmp->modify->compute_map)[p->name] = (Modify::ComputeCreator) p->creator.v2;
+  else if (style == "command")
+    (*lmp->input->command_map)[p->name] = (Input::CommandCreator) p->creator.v1;
+  else
+    lmp->error->all(FLERR, "lmp_sawtooth: cannot register {} style {}: only pair, fix, compute "
+                    "and command styles are supported", style, p->name);
+  registered.push_back(style + " " + p->name + " (" + loading_from + ")");
+}
+
+class PluginCommand : public Command {
+ public:
+  PluginCommand(LAMMPS *lmp) : Command(lmp) {}
+
+  void command(int narg, char **arg) override
+  {
+    const std::string usage = "lmp_sawtooth supports 'plugin load FILE [FILE ...]' and 'plugin list'";
+    if (narg < 1) error->all(FLERR, "Illegal plugin command: {}", usage);
+    const std::string action = arg[0];
+    if (action == "load") {
+      if (narg < 2) error->all(FLERR, "Illegal plugin load command: no file given; {}", usage);
+      for (int i = 1; i < narg; i++) load(arg[i]);
+    } else if (action == "list") {
+      utils::logmesg(lmp, "Currently registered sawtooth styles:\n");
+      for (const auto &r : registered) utils::logmesg(lmp, "  {}\n", r);
+    } else {
+      error->all(FLERR, "Illegal plugin command '{}': {}", action, usage);
+    }
+  }
+
+ private:
+  void load(const char *file)
+  {
+    // never dlclose: LAMMPS deletes the style instances only at the end
+    void *handle = dlopen(file, RTLD_NOW | RTLD_GLOBAL);
+    if (!handle) error->all(FLERR, "plugin load: cannot open {}: {}", file, dlerror());
+    void *init = dlsym(handle, "lammpsplugin_init");
+    if (!init) error->all(FLERR, "plugin load: {} has no lammpsplugin_init(): not a LAMMPS plugin", file);
+    loading_from = file;
+    ((lammpsplugin_initfunc) init)(lmp, handle, (void *) &register_style);
+    loading_from = "built in";
+    utils::logmesg(lmp, "Loaded plugin {}\n", file);
+  }
+};
+
+Command *plugin_command_creator(LAMMPS *lmp)
+{
+  return new PluginCommand(lmp);
+}
+
+}    // namespace
+
+int main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  LAMMPS *lammps = new LAMMPS(argc, argv, MPI_COMM_WORLD);
+  lammpsplugin_init(lammps, nullptr, (void *) &register_style);
+  (*lammps->input->command_map)["plugin"] = &plugin_command_creator;
+  utils::logmesg(lammps, "lmp_sawtooth: styles built in:");
+  for (const auto &r : registered) utils::logmesg(lammps, " {}", r.substr(0, r.find(" (")));
+  utils::logmesg(lammps, "\n");
+  lammps->input->file();
+  delete lammps;
+  Python::finalize();
+  MPI_Barrier(MPI_COMM_WORLD);
+  MPI_Finalize();
+  return 0;
+}

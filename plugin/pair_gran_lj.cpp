@@ -1,0 +1,430 @@
+/* pair_style gran/lj: inner loop, coefficients, init checks, restart and data output.
+   The contact itself lives in contact_law.h; this file only feeds it and tallies. */
+
+#include "pair_gran_lj.h"
+
+#include "contact_law.h"
+#include "style_args.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using Sawtooth::ContactCoeffs;
+using Sawtooth::ContactForce;
+using Sawtooth::ContactState;
+using Sawtooth::CUTOFF_SQ_FACTOR;
+
+static const char *const STYLE = "Pair gran/lj";
+static const char *const COEFF = "pair_coeff gran/lj";
+static const double DEFAULT_OVERLAP_LIMIT = 0.7;
+
+PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp)
+{
+  single_enable = 1;
+  single_extra = 4;    // f_normal, f_tangential, slip, torque on i
+  svector = new double[single_extra];
+  restartinfo = 1;
+  writedata = 1;
+  finitecutflag = 1;
+  contact_arms = 1;
+  overlap_limit = DEFAULT_OVERLAP_LIMIT;
+  eps = gamma_n = gamma_s = mu = cut_user = nullptr;
+  maxrad_type = nullptr;
+  active = {true, true, true};
+  select_kernels<true, true, true>();
+}
+
+PairGranLJ::~PairGranLJ()
+{
+  delete[] svector;
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(eps);
+    memory->destroy(gamma_n);
+    memory->destroy(gamma_s);
+    memory->destroy(mu);
+    memory->destroy(cut_user);
+    delete[] maxrad_type;
+  }
+}
+
+void PairGranLJ::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(eps, n + 1, n + 1, "pair:eps");
+  memory->create(gamma_n, n + 1, n + 1, "pair:gamma_n");
+  memory->create(gamma_s, n + 1, n + 1, "pair:gamma_s");
+  memory->create(mu, n + 1, n + 1, "pair:mu");
+  memory->create(cut_user, n + 1, n + 1, "pair:cut_user");
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) {
+      setflag[i][j] = 0;
+      cut_user[i][j] = -1.0;
+    }
+  maxrad_type = new double[n + 1];
+  for (int i = 0; i <= n; i++) maxrad_type[i] = 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranLJ::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  (this->*kernel[evflag ? 1 : 0][force->newton_pair ? 1 : 0])();
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+void PairGranLJ::eval()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const double overlap_sq = overlap_limit * overlap_limit;
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const double xi = x[i][0], yi = x[i][1], radi = radius[i];
+    const double vxi = v[i][0], vyi = v[i][1];
+    const double omegai = TANGENTIAL ? omega[i][2] : 0.0;
+    double fxi = 0.0, fyi = 0.0, tzi = 0.0;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = xi - x[j][0];
+      const double dy = yi - x[j][1];
+      const double rsq = dx * dx + dy * dy;
+      const double sigma = radi + radius[j];
+      const double sigma_sq = sigma * sigma;
+      if (rsq >= CUTOFF_SQ_FACTOR * sigma_sq) continue;
+      if (!(rsq >= overlap_sq * sigma_sq)) overlap_error(i, j, std::sqrt(rsq), sigma);
+
+      const int jtype = type[j];
+      const ContactState state{dx, dy, rsq, vxi - v[j][0], vyi - v[j][1],
+                               omegai, TANGENTIAL ? omega[j][2] : 0.0, radi, radius[j]};
+      const ContactCoeffs coeffs{eps[itype][jtype], gamma_n[itype][jtype],
+                                 gamma_s[itype][jtype], mu[itype][jtype]};
+      const ContactForce c =
+          Sawtooth::contact_force<DAMPING, TANGENTIAL, CONTACT_ARMS>(state, coeffs);
+
+      fxi += c.fx;
+      fyi += c.fy;
+      if (TANGENTIAL) tzi += c.torque_i;
+      if (NEWTON || j < nlocal) {
+        f[j][0] -= c.fx;
+        f[j][1] -= c.fy;
+        if (TANGENTIAL) torque[j][2] += c.torque_j;
+      }
+      if (EVFLAG) {
+        const double evdwl = eflag_either ? Sawtooth::lj_energy(coeffs.eps, sigma_sq, rsq) : 0.0;
+        ev_tally_xyz(i, j, nlocal, NEWTON, evdwl, 0.0, c.fx, c.fy, 0.0, dx, dy, 0.0);
+      }
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    if (TANGENTIAL) torque[i][2] += tzi;
+  }
+}
+
+template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void PairGranLJ::select_kernels()
+{
+  kernel[0][0] = &PairGranLJ::eval<0, 0, DAMPING, TANGENTIAL, CONTACT_ARMS>;
+  kernel[0][1] = &PairGranLJ::eval<0, 1, DAMPING, TANGENTIAL, CONTACT_ARMS>;
+  kernel[1][0] = &PairGranLJ::eval<1, 0, DAMPING, TANGENTIAL, CONTACT_ARMS>;
+  kernel[1][1] = &PairGranLJ::eval<1, 1, DAMPING, TANGENTIAL, CONTACT_ARMS>;
+}
+
+void PairGranLJ::overlap_error(int i, int j, double r, double sigma)
+{
+  error->one(FLERR,
+             "{}: atoms {} and {} at distance {:.6g} = {:.4g} sigma_ij (sigma_ij = {:.6g}) on step "
+             "{}: closer than overlap_limit {} sigma_ij; the time step is too large for this "
+             "impact, or the state is corrupt (NaN)",
+             STYLE, atom->tag[i], atom->tag[j], r, r / sigma, sigma, update->ntimestep, overlap_limit);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranLJ::settings(int narg, char **arg)
+{
+  contact_arms = 1;
+  overlap_limit = DEFAULT_OVERLAP_LIMIT;
+  int iarg = 0;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "{}: keyword {} needs a value (pair_style gran/lj [arms contact|radius] "
+                 "[overlap_limit x])", STYLE, key);
+    const std::string value = arg[iarg + 1];
+    if (key == "arms") {
+      if (value == "contact")
+        contact_arms = 1;
+      else if (value == "radius")
+        contact_arms = 0;
+      else
+        error->all(FLERR, "{}: arms = {} is not allowed; it must be contact or radius", STYLE,
+                   value);
+    } else if (key == "overlap_limit") {
+      overlap_limit = Sawtooth::real_arg(error, STYLE, "overlap_limit", arg[iarg + 1],
+                                         {0.0, 1.0, false, true});
+    } else {
+      error->all(FLERR, "{}: unknown keyword {}; allowed: arms, overlap_limit", STYLE, key);
+    }
+    iarg += 2;
+  }
+}
+
+void PairGranLJ::coeff(int narg, char **arg)
+{
+  if (narg != 6 && narg != 7)
+    error->all(FLERR, "{}: expected 'pair_coeff I J eps gamma_n gamma_s mu [cutoff]' (6 or 7 "
+               "arguments), got {}", COEFF, narg);
+  if (!allocated) allocate();
+
+  const int ntypes = atom->ntypes;
+  int ilo, ihi, jlo, jhi;
+  const char *names[2] = {"I", "J"};
+  for (int k = 0; k < 2; k++)
+    if (!strchr(arg[k], '*'))
+      Sawtooth::integer_arg(error, COEFF, std::string("atom type ") + names[k], arg[k], 1, ntypes);
+  utils::bounds(FLERR, arg[0], 1, ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, ntypes, jlo, jhi, error);
+
+  const double eps_one = Sawtooth::real_arg(error, COEFF, "eps", arg[2], Sawtooth::positive());
+  const double gn_one = Sawtooth::real_arg(error, COEFF, "gamma_n", arg[3], Sawtooth::non_negative());
+  const double gs_one = Sawtooth::real_arg(error, COEFF, "gamma_s", arg[4], Sawtooth::non_negative());
+  const double mu_one = Sawtooth::real_arg(error, COEFF, "mu", arg[5], Sawtooth::non_negative());
+  const double cut_one =
+      narg == 7 ? Sawtooth::real_arg(error, COEFF, "cutoff", arg[6], Sawtooth::positive()) : -1.0;
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = (jlo > i ? jlo : i); j <= jhi; j++) {
+      eps[i][j] = eps_one;
+      gamma_n[i][j] = gn_one;
+      gamma_s[i][j] = gs_one;
+      mu[i][j] = mu_one;
+      cut_user[i][j] = cut_one;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0) error->all(FLERR, "{}: types {} {} select no type pair", COEFF, arg[0], arg[1]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranLJ::init_style()
+{
+  if (domain->dimension != 2)
+    error->all(FLERR, "{} is for 2D granular layers: use 'dimension 2' (and fix enforce2d)", STYLE);
+  if (!atom->sphere_flag && !(atom->radius_flag && atom->rmass_flag && atom->omega_flag &&
+                              atom->torque_flag))
+    error->all(FLERR, "{} needs per-atom radius, rmass, omega and torque: use 'atom_style sphere'",
+               STYLE);
+  if (comm->ghost_velocity == 0)
+    error->all(FLERR, "{} needs ghost velocities for damping and friction: add 'comm_modify vel "
+               "yes'", STYLE);
+
+  // largest radius per type over all ranks: it sets the neighbor cutoff in init_one
+  const int ntypes = atom->ntypes;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  double *local = new double[ntypes + 1];
+  for (int t = 0; t <= ntypes; t++) local[t] = 0.0;
+  int bad_local = 0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(radius[i] > 0.0)) bad_local++;
+    if (radius[i] > local[type[i]]) local[type[i]] = radius[i];
+  }
+  int bad = 0;
+  MPI_Allreduce(&bad_local, &bad, 1, MPI_INT, MPI_SUM, world);
+  if (bad)
+    error->all(FLERR, "{}: {} atoms have a diameter <= 0 (or NaN); every grain and base disk "
+               "needs a positive diameter", STYLE, bad);
+  MPI_Allreduce(local, maxrad_type, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+  delete[] local;
+
+  // the kernel carries only the terms some type pair needs
+  bool damping = false, tangential = false;
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) {
+      if (!setflag[i][j] && !(setflag[i][i] && setflag[j][j])) continue;
+      const double gn = setflag[i][j] ? gamma_n[i][j] : std::sqrt(gamma_n[i][i] * gamma_n[j][j]);
+      const double gs = setflag[i][j] ? gamma_s[i][j] : std::sqrt(gamma_s[i][i] * gamma_s[j][j]);
+      const double m = setflag[i][j] ? mu[i][j] : std::sqrt(mu[i][i] * mu[j][j]);
+      if (gn > 0.0) damping = true;
+      if (gs > 0.0 && m > 0.0) tangential = true;
+    }
+  active = {damping, tangential, contact_arms == 1};
+  if (damping && tangential && contact_arms) select_kernels<true, true, true>();
+  else if (damping && tangential) select_kernels<true, true, false>();
+  else if (damping) select_kernels<true, false, true>();
+  else if (tangential && contact_arms) select_kernels<false, true, true>();
+  else if (tangential) select_kernels<false, true, false>();
+  else select_kernels<false, false, true>();
+
+  if (comm->me == 0)
+    utils::logmesg(lmp, "{} kernel: LJ repulsion{}{}{}\n", STYLE,
+                   damping ? " + normal damping" : " (no normal damping)",
+                   tangential ? " + tangential friction and torque" : " (no tangential force, no torque)",
+                   tangential ? (contact_arms ? ", contact-point arms" : ", radius arms") : "");
+
+  neighbor->request(this, instance_me);
+}
+
+double PairGranLJ::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) {
+    // mixed pair: geometric means of the I I and J J coefficients
+    eps[i][j] = std::sqrt(eps[i][i] * eps[j][j]);
+    gamma_n[i][j] = std::sqrt(gamma_n[i][i] * gamma_n[j][j]);
+    gamma_s[i][j] = std::sqrt(gamma_s[i][i] * gamma_s[j][j]);
+    mu[i][j] = std::sqrt(mu[i][i] * mu[j][j]);
+    cut_user[i][j] = -1.0;
+  }
+  const double cut_auto = std::sqrt(CUTOFF_SQ_FACTOR) * (maxrad_type[i] + maxrad_type[j]);
+  double cut = cut_auto;
+  if (cut_user[i][j] > 0.0) {
+    if (cut_user[i][j] < cut_auto)
+      error->all(FLERR, "{}: cutoff {} for types {} {} is smaller than 2^(1/6)(r_max,{} + r_max,{}) "
+                 "= {:.8g} for the atoms present; pairs would be missed", COEFF, cut_user[i][j], i, j,
+                 i, j, cut_auto);
+    cut = cut_user[i][j];
+  }
+
+  eps[j][i] = eps[i][j];
+  gamma_n[j][i] = gamma_n[i][j];
+  gamma_s[j][i] = gamma_s[i][j];
+  mu[j][i] = mu[i][j];
+  cut_user[j][i] = cut_user[i][j];
+  return cut;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairGranLJ::single(int i, int j, int itype, int jtype, double rsq, double /*factor_coul*/,
+                          double /*factor_lj*/, double &fforce)
+{
+  const double *radius = atom->radius;
+  const double sigma = radius[i] + radius[j];
+  for (int k = 0; k < single_extra; k++) svector[k] = 0.0;
+  fforce = 0.0;
+  if (rsq >= CUTOFF_SQ_FACTOR * sigma * sigma) return 0.0;
+
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  const ContactState state{x[i][0] - x[j][0], x[i][1] - x[j][1], rsq,
+                           v[i][0] - v[j][0], v[i][1] - v[j][1],
+                           omega[i][2], omega[j][2], radius[i], radius[j]};
+  const ContactCoeffs coeffs{eps[itype][jtype], gamma_n[itype][jtype], gamma_s[itype][jtype],
+                             mu[itype][jtype]};
+  // the general kernel: single() is for analysis, not speed
+  const ContactForce c = contact_arms
+      ? Sawtooth::contact_force<true, true, true>(state, coeffs)
+      : Sawtooth::contact_force<true, true, false>(state, coeffs);
+  fforce = c.f_normal / std::sqrt(rsq);
+  svector[0] = c.f_normal;
+  svector[1] = c.f_tangential;
+  svector[2] = c.slip;
+  svector[3] = c.torque_i;
+  return Sawtooth::lj_energy(coeffs.eps, sigma * sigma, rsq);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranLJ::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) {
+        const double c[5] = {eps[i][j], gamma_n[i][j], gamma_s[i][j], mu[i][j], cut_user[i][j]};
+        fwrite(c, sizeof(double), 5, fp);
+      }
+    }
+}
+
+void PairGranLJ::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (setflag[i][j]) {
+        double c[5];
+        if (me == 0) utils::sfread(FLERR, c, sizeof(double), 5, fp, nullptr, error);
+        MPI_Bcast(c, 5, MPI_DOUBLE, 0, world);
+        eps[i][j] = c[0];
+        gamma_n[i][j] = c[1];
+        gamma_s[i][j] = c[2];
+        mu[i][j] = c[3];
+        cut_user[i][j] = c[4];
+      }
+    }
+}
+
+void PairGranLJ::write_restart_settings(FILE *fp)
+{
+  fwrite(&contact_arms, sizeof(int), 1, fp);
+  fwrite(&overlap_limit, sizeof(double), 1, fp);
+}
+
+void PairGranLJ::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &contact_arms, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &overlap_limit, sizeof(double), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(&contact_arms, 1, MPI_INT, 0, world);
+  MPI_Bcast(&overlap_limit, 1, MPI_DOUBLE, 0, world);
+}
+
+void PairGranLJ::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    fprintf(fp, "%d %.17g %.17g %.17g %.17g\n", i, eps[i][i], gamma_n[i][i], gamma_s[i][i],
+            mu[i][i]);
+}
+
+void PairGranLJ::write_data_all(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fprintf(fp, "%d %d %.17g %.17g %.17g %.17g", i, j, eps[i][j], gamma_n[i][j], gamma_s[i][j],
+              mu[i][j]);
+      if (cut_user[i][j] > 0.0) fprintf(fp, " %.17g", cut_user[i][j]);
+      fputc('\n', fp);
+    }
+}

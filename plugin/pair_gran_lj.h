@@ -1,0 +1,59 @@
+/* pair_style gran/lj: the Levanon-Rapaport grain contact (LJ repulsion with per-atom diameters,
+   normal damping, Coulomb-capped tangential damping with rotation) for 2D granular layers. */
+
+#ifndef SAWTOOTH_PAIR_GRAN_LJ_H
+#define SAWTOOTH_PAIR_GRAN_LJ_H
+
+#include "pair.h"
+
+namespace LAMMPS_NS {
+
+class PairGranLJ : public Pair {
+ public:
+  PairGranLJ(class LAMMPS *);
+  ~PairGranLJ() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void write_data(FILE *) override;
+  void write_data_all(FILE *) override;
+
+  // Which terms the kernel carries; chosen once per run from the coefficients.
+  struct Variant {
+    bool damping;
+    bool tangential;
+    bool contact_arms;
+  };
+  Variant variant() const { return active; }
+
+ private:
+  double **eps, **gamma_n, **gamma_s, **mu;
+  double **cut_user;        // explicit cutoff from pair_coeff, or -1 (automatic)
+  double *maxrad_type;      // largest radius per type over all ranks, set in init_style
+  int contact_arms;         // 1: arms a_i = r sigma_i/(sigma_i+sigma_j); 0: the radii (Rapaport)
+  double overlap_limit;     // error when r < overlap_limit * sigma_ij (0 = no check)
+  Variant active;
+
+  using Kernel = void (PairGranLJ::*)();
+  Kernel kernel[2][2];    // [evflag][newton_pair]
+
+  template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+  void eval();
+  template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void select_kernels();
+
+  void allocate();
+  void overlap_error(int i, int j, double r, double sigma);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

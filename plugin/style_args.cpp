@@ -1,0 +1,62 @@
+/* Argument checking for the sawtooth styles (see style_args.h). */
+
+#include "style_args.h"
+
+#include "error.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+using namespace LAMMPS_NS;
+
+namespace Sawtooth {
+
+static std::string bound(double x)
+{
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[32];
+  snprintf(buf, sizeof(buf), "%.10g", x);
+  return buf;
+}
+
+std::string Range::str() const
+{
+  return std::string(lo_open ? "(" : "[") + bound(lo) + ", " + bound(hi) + (hi_open ? ")" : "]");
+}
+
+bool Range::contains(double x) const
+{
+  if (lo_open ? !(x > lo) : !(x >= lo)) return false;
+  if (hi_open ? !(x < hi) : !(x <= hi)) return false;
+  return true;
+}
+
+double real_arg(Error *error, const std::string &command, const std::string &name,
+                const char *text, const Range &range)
+{
+  char *end = nullptr;
+  errno = 0;
+  const double x = text ? std::strtod(text, &end) : 0.0;
+  const bool parsed = text && *text && end && *end == '\0' && errno == 0;
+  if (!parsed || !std::isfinite(x) || !range.contains(x))
+    error->all(FLERR, command + ": " + name + " = " + (text ? text : "(missing)") +
+                   " is not allowed; it must be a finite number in " + range.str());
+  return x;
+}
+
+long integer_arg(Error *error, const std::string &command, const std::string &name,
+                 const char *text, long lo, long hi)
+{
+  char *end = nullptr;
+  errno = 0;
+  const long n = text ? std::strtol(text, &end, 10) : 0;
+  const bool parsed = text && *text && end && *end == '\0' && errno == 0;
+  if (!parsed || n < lo || n > hi)
+    error->all(FLERR, command + ": " + name + " = " + (text ? text : "(missing)") +
+                   " is not allowed; it must be an integer in [" + std::to_string(lo) + ", " +
+                   std::to_string(hi) + "]");
+  return n;
+}
+
+}    // namespace Sawtooth
