@@ -123,6 +123,7 @@ preinstall/fast:
 
 # clear depends
 depend:
+	cd /work/main/build && $(CMAKE_COMMAND) -P /work/main/build/CMakeFiles/VerifyGlobs.cmake
 	cd /work/main/build && $(CMAKE_COMMAND) -S$(CMAKE_SOURCE_DIR) -B$(CMAKE_BINARY_DIR) --check-build-system CMakeFiles/Makefile.cmake 1
 .PHONY : depend
 
@@ -146,6 +147,7 @@ help:
 # No rule that depends on this can have commands that come from listfiles
 # because they might be regenerated.
 cmake_check_build_system:
+	cd /work/main/build && $(CMAKE_COMMAND) -P /work/main/build/CMakeFiles/VerifyGlobs.cmake
 	cd /work/main/build && $(CMAKE_COMMAND) -S$(CMAKE_SOURCE_DIR) -B$(CMAKE_BINARY_DIR) --check-build-system CMakeFiles/Makefile.cmake 0
 .PHONY : cmake_check_build_system
 
