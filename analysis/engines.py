@@ -68,7 +68,7 @@ def lammps_command(mode: str = "launcher", np: int = 1, extra_mpi=()) -> list:
 
 def run_lammps(deck, cwd, variables=None, mode="launcher", np=1, timeout=600, args=()) -> Result:
     """Runs a deck (a path, or the text of one) in cwd. Variables become -var NAME VALUE."""
-    cwd = Path(cwd)
+    cwd = Path(cwd).resolve()
     cwd.mkdir(parents=True, exist_ok=True)
     if isinstance(deck, Path) or (isinstance(deck, str) and "\n" not in deck and Path(deck).exists()):
         deck_path = Path(deck).resolve()

@@ -37,9 +37,10 @@ struct ContactForce {
 };
 
 // LJ repulsion magnitude along n: (48 eps / r) [(sigma/r)^12 - (sigma/r)^6 / 2].
-inline double lj_force(double eps, double sigma_sq, double rsq, double rinv)
+inline double lj_force(double eps, double sigma_sq, double rinv)
 {
-  const double sr6 = sigma_sq * sigma_sq * sigma_sq / (rsq * rsq * rsq);
+  const double sr2 = sigma_sq * rinv * rinv;
+  const double sr6 = sr2 * sr2 * sr2;
   return 24.0 * eps * sr6 * (2.0 * sr6 - 1.0) * rinv;
 }
 
@@ -74,7 +75,7 @@ inline ContactForce contact_force(const ContactState &s, const ContactCoeffs &c)
   const double rinv = 1.0 / r;
   const double nx = s.dx * rinv, ny = s.dy * rinv;
 
-  double f_normal = lj_force(c.eps, sigma * sigma, s.rsq, rinv);
+  double f_normal = lj_force(c.eps, sigma * sigma, rinv);
   if (DAMPING) f_normal -= c.gamma_n * (s.dvx * nx + s.dvy * ny);
   out.f_normal = f_normal;
   out.fx = f_normal * nx;

@@ -93,11 +93,13 @@ void PairGranLJ::compute(int eflag, int vflag)
 template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
 void PairGranLJ::eval()
 {
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
+  // per-atom arrays are contiguous: index them as flat triples, saving a pointer load per use
+  using Triple = double[3];
+  const Triple *x = (const Triple *) atom->x[0];
+  const Triple *v = (const Triple *) atom->v[0];
+  const Triple *omega = (const Triple *) atom->omega[0];
+  Triple *f = (Triple *) atom->f[0];
+  Triple *torque = (Triple *) atom->torque[0];
   const double *radius = atom->radius;
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
@@ -110,7 +112,7 @@ void PairGranLJ::eval()
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const int itype = type[i];
+    const ContactCoeffs *coeffs_i = &table[type[i] * (atom->ntypes + 1)];
     const double xi = x[i][0], yi = x[i][1], radi = radius[i];
     const double vxi = v[i][0], vyi = v[i][1];
     const double omegai = TANGENTIAL ? omega[i][2] : 0.0;
@@ -128,11 +130,9 @@ void PairGranLJ::eval()
       if (rsq >= CUTOFF_SQ_FACTOR * sigma_sq) continue;
       if (!(rsq >= overlap_sq * sigma_sq)) overlap_error(i, j, std::sqrt(rsq), sigma);
 
-      const int jtype = type[j];
       const ContactState state{dx, dy, rsq, vxi - v[j][0], vyi - v[j][1],
                                omegai, TANGENTIAL ? omega[j][2] : 0.0, radi, radius[j]};
-      const ContactCoeffs coeffs{eps[itype][jtype], gamma_n[itype][jtype],
-                                 gamma_s[itype][jtype], mu[itype][jtype]};
+      const ContactCoeffs &coeffs = coeffs_i[type[j]];
       const ContactForce c =
           Sawtooth::contact_force<DAMPING, TANGENTIAL, CONTACT_ARMS>(state, coeffs);
 
@@ -320,6 +320,11 @@ double PairGranLJ::init_one(int i, int j)
                  i, j, cut_auto);
     cut = cut_user[i][j];
   }
+
+  const int stride = atom->ntypes + 1;
+  if (table.size() != (size_t) (stride * stride)) table.assign(stride * stride, ContactCoeffs{});
+  table[i * stride + j] = table[j * stride + i] =
+      ContactCoeffs{eps[i][j], gamma_n[i][j], gamma_s[i][j], mu[i][j]};
 
   eps[j][i] = eps[i][j];
   gamma_n[j][i] = gamma_n[i][j];

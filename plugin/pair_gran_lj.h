@@ -6,6 +6,10 @@
 
 #include "pair.h"
 
+#include "contact_law.h"
+
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class PairGranLJ : public Pair {
@@ -39,6 +43,7 @@ class PairGranLJ : public Pair {
   double **eps, **gamma_n, **gamma_s, **mu;
   double **cut_user;        // explicit cutoff from pair_coeff, or -1 (automatic)
   double *maxrad_type;      // largest radius per type over all ranks, set in init_style
+  std::vector<Sawtooth::ContactCoeffs> table;    // (ntypes+1)^2 packed copy for the kernel
   int contact_arms;         // 1: arms a_i = r sigma_i/(sigma_i+sigma_j); 0: the radii (Rapaport)
   double overlap_limit;     // error when r < overlap_limit * sigma_ij (0 = no check)
   Variant active;
