@@ -36,7 +36,8 @@ set(SAWTOOTH_PLUGIN_HOST "" CACHE PATH "Install prefix of a PLUGIN-enabled LAMMP
 
 enable_testing()
 add_subdirectory(plugin)
-if(EXISTS ${CMAKE_SOURCE_DIR}/reference/CMakeLists.txt)
+option(SAWTOOTH_REFERENCE "Build the independent reference kernel (reference/)" ON)
+if(SAWTOOTH_REFERENCE)
   add_subdirectory(reference)
 endif()
 add_subdirectory(tests)
