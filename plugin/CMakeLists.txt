@@ -2,6 +2,8 @@
 # lmp_sawtooth launcher on the system liblammps.
 add_library(sawtooth_styles OBJECT
   pair_gran_lj.cpp
+  fix_flow_strata.cpp
+  command_check_variable.cpp
   style_args.cpp
   sawtoothplugin.cpp)
 target_link_libraries(sawtooth_styles PUBLIC lammps_headers)

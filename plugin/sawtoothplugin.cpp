@@ -4,6 +4,8 @@
 #include "lammpsplugin.h"
 #include "version.h"
 
+#include "command_check_variable.h"
+#include "fix_flow_strata.h"
 #include "pair_gran_lj.h"
 
 using namespace LAMMPS_NS;
@@ -11,6 +13,16 @@ using namespace LAMMPS_NS;
 static Pair *gran_lj_creator(LAMMPS *lmp)
 {
   return new PairGranLJ(lmp);
+}
+
+static Fix *flow_strata_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixFlowStrata(lmp, argc, argv);
+}
+
+static Command *check_variable_creator(LAMMPS *lmp)
+{
+  return new CheckVariable(lmp);
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -25,5 +37,17 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "gran/lj";
   plugin.info = "Levanon-Rapaport grain contact: LJ repulsion, normal damping, capped friction";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &gran_lj_creator;
+  (*register_style)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "flow/strata";
+  plugin.info = "Stratified horizontal flow of a vibrated granular layer, in blocks";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &flow_strata_creator;
+  (*register_style)(&plugin, lmp);
+
+  plugin.style = "command";
+  plugin.name = "check_variable";
+  plugin.info = "Range check of deck variables with a named error";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &check_variable_creator;
   (*register_style)(&plugin, lmp);
 }

@@ -1,0 +1,72 @@
+/* fix flow/strata: the stratified horizontal flow of a vibrated granular layer. Grains are
+   assigned to levels of thickness dz at each base minimum and keep them for the cycle; vx and
+   counts are accumulated per level over every step, after the equilibration cycles, in blocks. */
+
+#ifndef SAWTOOTH_FIX_FLOW_STRATA_H
+#define SAWTOOTH_FIX_FLOW_STRATA_H
+
+#include "fix.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixFlowStrata : public Fix {
+ public:
+  FixFlowStrata(class LAMMPS *, int, char **);
+  ~FixFlowStrata() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void end_of_step() override;
+
+  double compute_vector(int) override;
+  double compute_array(int, int) override;
+
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override { return 2; }
+  int maxsize_restart() override { return 2; }
+  double memory_usage() override;
+
+ private:
+  // parameters
+  bigint steps_per_cycle, origin;
+  double y0, dz;
+  int nlevels, equilibrate, cycles, blocks, block_cycles;
+  bool strata;
+  std::string block_file, summary_file;
+  std::vector<std::pair<std::string, std::string>> meta;
+
+  // per-atom level of the current cycle (as double so it travels in exchange buffers)
+  double *level;
+
+  // local accumulators of the current block: per level sum vx, count; then above and total
+  std::vector<double> acc;
+  // finished blocks (identical on all ranks)
+  std::vector<std::vector<double>> block_v, block_ncount;
+  std::vector<double> block_overall;
+  double finished_sum, finished_count, finished_above;    // totals of the finished blocks
+  double running_flow;    // mean vx over the measured steps up to the last cycle end
+  bigint ngrains;
+
+  void assign_levels();
+  template <bool STRATA> void accumulate();
+  void finish_block();
+  void write_block_file() const;
+  void write_summary() const;
+  int acc_size() const { return strata ? 2 * nlevels + 3 : 2; }
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
