@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""Benchmark of the full vibrated-sawtooth scene (s = 20, f = 0.5; h = 4 and h = 10) in launcher
+mode: gran/lj + fix flow/strata against the same scene on stock styles (hybrid/overlay lj/cut +
+gran/hooke for the contacts, compute chunk/atom + fix ave/chunk for the strata), and the cost of
+the strata fix itself (the same gran/lj scene with and without it). All variants run the same
+steps in one program run, interleaved over rounds; the best round of each is reported."""
+
+import argparse
+import re
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis import engines  # noqa: E402
+
+INPUTS = engines.REPO / "inputs"
+
+HEAD = f"""variable inputs index {INPUTS}
+include ${{inputs}}/styles.lmp
+dimension 2
+units lj
+atom_style sphere
+atom_modify map array
+boundary p f p
+comm_modify vel yes
+include ${{inputs}}/parameters.lmp
+include ${{inputs}}/scene.lmp
+"""
+
+# stock contact styles of the same class: LJ with type-averaged sigma plus Hookean friction
+STOCK_PAIR = """pair_style hybrid/overlay lj/cut 1.0664 gran/hooke 2000 NULL 50 NULL 0.5 1
+pair_coeff 1 1 lj/cut 1 0.95
+pair_coeff 1 2 lj/cut 1 0.6400
+pair_coeff 2 2 lj/cut 1 0.33
+pair_coeff * * gran/hooke
+"""
+
+FLOW_FIX = ("fix strata grains flow/strata ${steps_per_cycle} 0.0 ${dz} ${nlevels} origin 0 "
+            "equilibrate 0 cycles ${cycles} blocks 1 file strata.dat summary summary.json\n")
+STOCK_STRATA = ("compute lay grains chunk/atom bin/1d y 0.0 ${dz} units box ids nfreq discard yes\n"
+                "fix prof grains ave/chunk 1 ${steps_per_cycle} ${steps_per_cycle} lay vx "
+                "ave one file prof.dat\n")
+TAIL = "thermo ${nsteps}\nrun ${nsteps}\n"
+
+VARIANTS = {
+    "gran/lj + flow/strata": HEAD + "include ${inputs}/dynamics.lmp\n" + FLOW_FIX + TAIL,
+    "gran/lj, no strata fix": HEAD + "include ${inputs}/dynamics.lmp\n" + TAIL,
+    "stock: hybrid/overlay + chunk/atom": HEAD + STOCK_PAIR + "include ${inputs}/dynamics.lmp\n"
+                                          + STOCK_STRATA + TAIL,
+}
+
+
+def loop_time(log):
+    return float(re.search(r"Loop time of ([0-9.eE+-]+) on", log).group(1))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--cycles", type=int, default=20)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--h", type=int, nargs="+", default=[4, 10])
+    a = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        for h in a.h:
+            best = {}
+            for r in range(a.rounds):
+                for k, (name, deck) in enumerate(VARIANTS.items()):
+                    res = engines.run_lammps(deck, Path(tmp) / f"h{h}-r{r}-{k}",
+                                             variables=dict(h=h, s=20, f=0.5, cycles=a.cycles,
+                                                            equilibrate=0, blocks=1)).check()
+                    t = loop_time(res.stdout)
+                    best[name] = min(best.get(name, t), t)
+            steps = a.cycles * 400
+            ref = best["gran/lj + flow/strata"]
+            print(f"h = {h}, s = 20, f = 0.5: {90 * h} grains, {steps} steps, best of {a.rounds}")
+            for name, t in best.items():
+                print(f"  {name:38s} {steps / t:9.0f} steps/s   time ratio to gran/lj + strata "
+                      f"{t / ref:5.2f}")
+            cost = (ref - best["gran/lj, no strata fix"]) / ref
+            print(f"  strata fix cost: {100 * cost:+.1f} % of a step")
+
+
+if __name__ == "__main__":
+    main()
