@@ -175,6 +175,10 @@ template <bool STRATA> void FixFlowStrata::accumulate()
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double vx = v[i][0];
+    if (!std::isfinite(vx))
+      error->one(FLERR, "{}: atom {} has velocity vx = {} on step {}: the run is unstable (time "
+                 "step too large for these coefficients?)", CMD, atom->tag[i], vx,
+                 update->ntimestep);
     total_sum += vx;
     total_count += 1.0;
     if (STRATA) {
