@@ -82,3 +82,20 @@ def run_lammps(deck, cwd, variables=None, mode="launcher", np=1, timeout=600, ar
     proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout,
                           env=mpi_env(), stdin=subprocess.DEVNULL)
     return Result(proc.returncode, proc.stdout, proc.stderr, cwd)
+
+
+def reference_command() -> list:
+    exe = paths().get("reference") or ""
+    if not exe or not Path(exe).exists():
+        raise RuntimeError("the reference kernel is not built (reference/; see README)")
+    return [exe]
+
+
+def run_reference(params: dict, out, timeout=24 * 3600, args=()) -> Result:
+    """Runs sawtooth-ref with --NAME=VALUE for every parameter, writing into out."""
+    out = Path(out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    cmd = reference_command() + [f"--{k}={v}" for k, v in params.items()] + [f"--out={out}"]
+    proc = subprocess.run(cmd + list(args), cwd=out, capture_output=True, text=True,
+                          timeout=timeout, stdin=subprocess.DEVNULL)
+    return Result(proc.returncode, proc.stdout, proc.stderr, out)

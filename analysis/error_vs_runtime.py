@@ -1,0 +1,149 @@
+"""python3 -m analysis error_vs_runtime: how the measured flow converges with time step and run
+length, against wall time, for each engine.
+
+For each engine and dt one run of equilibrate + max(lengths) cycles is made with 5-cycle blocks.
+A run of L measured cycles is its first L cycles (the same seed gives exactly that run): its flow
+is the mean of the first L/5 block values, its error the standard error of 10 equal groups of
+them (MODEL.md's 10 blocks), and its wall time the measured one scaled by (equilibrate + L) /
+(equilibrate + max L). The 'difference' is |flow - flow(finest dt, longest run)|, whose own error
+is the combination of both block errors. Output: error_vs_runtime.csv and .png in --out."""
+
+import csv
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from analysis import engines
+from analysis.scene import run_scene
+
+SMALL_BLOCK = 5    # cycles
+GROUPS = 10        # blocks of the error estimate
+
+
+def prefix_stats(block_values, length):
+    """Flow and block error of the first `length` measured cycles (5-cycle block values)."""
+    n = length // SMALL_BLOCK
+    if n < GROUPS or n % GROUPS:
+        raise ValueError(f"length {length} must be a multiple of {SMALL_BLOCK * GROUPS} cycles")
+    groups = np.asarray(block_values[:n]).reshape(GROUPS, -1).mean(axis=1)
+    return groups.mean(), groups.std(ddof=1) / np.sqrt(GROUPS)
+
+
+def run_one(engine, scene, dt, cycles, equilibrate, out):
+    params = dict(scene, dt=dt, cycles=equilibrate + cycles, equilibrate=equilibrate,
+                  blocks=cycles // SMALL_BLOCK, strata="no")
+    start = time.time()
+    if engine == "reference":
+        res = engines.run_reference(params, out)
+    else:
+        res = run_scene(params, out, engine=engine)
+    wall = time.time() - start
+    summary = out / "summary.json"
+    if res.returncode != 0 or not summary.exists():
+        tail = " | ".join(l for l in res.output.splitlines()[-3:] if l.strip())
+        return None, wall, tail
+    data = json.loads(summary.read_text())
+    return data["overall"]["block_values"], wall, ""
+
+
+def add_parser(sub):
+    p = sub.add_parser("error_vs_runtime", help="flow error against run time, per dt and engine")
+    p.add_argument("--f", type=float, default=0.5)
+    p.add_argument("--s", type=int, default=10)
+    p.add_argument("--h", type=int, default=4)
+    p.add_argument("--engines", nargs="+", default=["launcher", "reference"],
+                   choices=["launcher", "plugin", "reference"])
+    p.add_argument("--dts", type=float, nargs="+", default=[0.01, 0.005, 0.0025, 0.00125])
+    p.add_argument("--lengths", type=int, nargs="+", default=[50, 100, 200, 500, 1000])
+    p.add_argument("--equilibrate", type=int, default=100)
+    p.add_argument("--out", default="runs/error_vs_runtime")
+    p.set_defaults(run=run)
+
+
+def run(args):
+    for length in args.lengths:
+        if length <= 0 or length % (SMALL_BLOCK * GROUPS):
+            print(f"error_vs_runtime: --lengths {length}: each length must be a positive multiple "
+                  f"of {SMALL_BLOCK * GROUPS} cycles", file=sys.stderr)
+            return 2
+    if any(dt <= 0 for dt in args.dts):
+        print("error_vs_runtime: --dts must be positive", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    scene = dict(f=args.f, s=args.s, h=args.h)
+    longest = max(args.lengths)
+    rows = []
+    for engine in args.engines:
+        runs = {}
+        for dt in sorted(args.dts):
+            print(f"{engine}: dt = {dt}, {args.equilibrate} + {longest} cycles ...", flush=True)
+            values, wall, failure = run_one(engine, scene, dt, longest, args.equilibrate,
+                                            out / f"{engine}_dt{dt}")
+            runs[dt] = (values, wall, failure)
+        finest = min(dt for dt in runs if runs[dt][0] is not None) if any(
+            r[0] is not None for r in runs.values()) else None
+        best = prefix_stats(runs[finest][0], longest) if finest else (np.nan, np.nan)
+        for dt, (values, wall, failure) in runs.items():
+            for length in sorted(args.lengths):
+                row = dict(engine=engine, dt=dt, cycles=length, status="ok" if values else "failed",
+                           message=failure)
+                if values:
+                    v, e = prefix_stats(values, length)
+                    row.update(flow=v, err=e, difference=abs(v - best[0]),
+                               difference_err=float(np.hypot(e, best[1])),
+                               wall_time=wall * (args.equilibrate + length) /
+                               (args.equilibrate + longest))
+                rows.append(row)
+    fields = ["engine", "dt", "cycles", "status", "flow", "err", "difference", "difference_err",
+              "wall_time", "message"]
+    with open(out / "error_vs_runtime.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=fields)
+        w.writeheader()
+        w.writerows(rows)
+    plot(rows, out / "error_vs_runtime.png", scene)
+    print_table(rows)
+    print(f"\nwrote {out / 'error_vs_runtime.csv'} and {out / 'error_vs_runtime.png'}")
+    return 0
+
+
+def print_table(rows):
+    print(f"\n{'engine':9s} {'dt':>8s} {'cycles':>6s} {'flow':>9s} {'err':>8s} {'|diff|':>8s} "
+          f"{'wall s':>7s}")
+    for r in rows:
+        if r["status"] != "ok":
+            print(f"{r['engine']:9s} {r['dt']:8g} {r['cycles']:6d}   failed: {r['message']}")
+            continue
+        print(f"{r['engine']:9s} {r['dt']:8g} {r['cycles']:6d} {r['flow']:+9.5f} {r['err']:8.5f} "
+              f"{r['difference']:8.5f} {r['wall_time']:7.1f}")
+
+
+def plot(rows, path, scene):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    markers = {"launcher": "o", "plugin": "s", "reference": "^"}
+    for engine in sorted({r["engine"] for r in rows}):
+        for dt in sorted({r["dt"] for r in rows}):
+            sel = [r for r in rows if r["engine"] == engine and r["dt"] == dt and r["status"] == "ok"]
+            if not sel:
+                continue
+            t = [r["wall_time"] for r in sel]
+            line, = ax.loglog(t, [r["err"] for r in sel], marker=markers.get(engine, "o"),
+                              label=f"{engine}, dt={dt:g}: block error")
+            ax.loglog(t, [max(r["difference"], 1e-5) for r in sel], ls=":",
+                      marker=markers.get(engine, "o"), mfc="none", color=line.get_color())
+    ax.axhline(0.013, color="k", lw=0.8, ls="--")
+    ax.text(ax.get_xlim()[0] * 1.1, 0.0137, "paper's contour interval 0.013", fontsize=7)
+    ax.set_xlabel("wall time (s, one core)")
+    ax.set_ylabel("error of the overall flow")
+    ax.set_title(f"f = {scene['f']}, s = {scene['s']}, h = {scene['h']}: solid = block error, "
+                 f"dotted = |difference from finest dt, longest run|", fontsize=8)
+    ax.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)

@@ -1,0 +1,89 @@
+"""The paper's figures drawn from sweep tables: contour maps of the overall flow (Figs. 2-4),
+velocity profiles (Figs. 5, 6; see plots.profile_plot) and the figures beyond the paper (flow
+against Gamma, control bases). Each function takes rows (dicts with float values) and a path."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+CONTOUR_INTERVAL = 0.013    # the paper's
+
+
+def grid(rows, x, y, value="flow"):
+    """Rows on a rectangular (x, y) grid -> sorted axes and the value matrix (NaN if missing)."""
+    xs = sorted({float(r[x]) for r in rows})
+    ys = sorted({float(r[y]) for r in rows})
+    z = np.full((len(ys), len(xs)), np.nan)
+    for r in rows:
+        z[ys.index(float(r[y])), xs.index(float(r[x]))] = float(r[value])
+    return np.array(xs), np.array(ys), z
+
+
+def contour_levels(z, interval=CONTOUR_INTERVAL):
+    lo = np.floor(np.nanmin(z) / interval)
+    hi = np.ceil(np.nanmax(z) / interval)
+    return np.arange(lo, hi + 1) * interval
+
+
+def contour_figure(rows, x, y, path, title, interval=CONTOUR_INTERVAL, xlabel=None, ylabel=None):
+    """Contours of the overall flow every `interval`: positive solid, negative dashed, the zero
+    line thick; the sampled points are marked."""
+    xs, ys, z = grid(rows, x, y)
+    levels = contour_levels(z, interval)
+    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    if len(xs) > 1 and len(ys) > 1:
+        ax.contourf(xs, ys, z, levels=levels, cmap="RdBu_r", alpha=0.35,
+                    vmin=-np.nanmax(np.abs(z)), vmax=np.nanmax(np.abs(z)))
+        pos = [l for l in levels if l > 1e-12]
+        neg = [l for l in levels if l < -1e-12]
+        if pos:
+            ax.contour(xs, ys, z, levels=pos, colors="k", linestyles="solid", linewidths=0.8)
+        if neg:
+            ax.contour(xs, ys, z, levels=neg, colors="k", linestyles="dashed", linewidths=0.8)
+        if np.nanmin(z) < 0 < np.nanmax(z):
+            ax.contour(xs, ys, z, levels=[0.0], colors="k", linewidths=2.4)
+    X, Y = np.meshgrid(xs, ys)
+    ax.plot(X.ravel(), Y.ravel(), ".", color="0.4", ms=2)
+    ax.set_xlabel(xlabel or x)
+    ax.set_ylabel(ylabel or y)
+    ax.set_title(f"{title}\ncontour interval {interval:g}; solid > 0, dashed < 0, thick = 0",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return xs, ys, z
+
+
+def flow_vs_gamma_figure(series, path, g=5.0, amplitude=1.0):
+    """series: {label: rows with f, flow, err}; the flow against Gamma = A (2 pi f)^2 / g."""
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for label, rows in series.items():
+        rows = sorted(rows, key=lambda r: float(r["f"]))
+        f = np.array([float(r["f"]) for r in rows])
+        gamma = amplitude * (2 * np.pi * f) ** 2 / g
+        ax.errorbar(gamma, [float(r["flow"]) for r in rows], [float(r["err"]) for r in rows],
+                    marker="o", ms=3, capsize=2, label=label)
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.axvline(1.0, color="0.5", lw=0.6, ls=":")
+    ax.set_xlabel("Gamma = A (2 pi f)^2 / g")
+    ax.set_ylabel("overall flow")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+
+
+def controls_figure(rows, path, title):
+    """rows: dicts with label, flow, err: a bar per base variant."""
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    labels = [r["label"] for r in rows]
+    ax.bar(labels, [float(r["flow"]) for r in rows], yerr=[float(r["err"]) for r in rows],
+           capsize=4, color=["tab:orange", "tab:purple", "tab:gray", "tab:green"][:len(rows)])
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_ylabel("overall flow")
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)

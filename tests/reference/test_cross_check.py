@@ -1,0 +1,118 @@
+"""The independent kernel (reference/) against the LAMMPS plugin: identical forces on an
+identical state, trajectories that agree until chaos separates them (the divergence and its
+growth rate are printed), and the same statistics on several scene points."""
+
+import json
+
+import numpy as np
+import pytest
+
+from analysis import engines
+from analysis.scene import Summary, run_scene
+from tests.reference.crosscheck import (FORCES_FROM_STATE, MAKE_STATE, TRAJECTORY_FROM_STATE,
+                                        read_dump, read_lammps_trajectory, read_table,
+                                        run_reference)
+
+SCENE = dict(f=0.5, s=10, h=4, warm_cycles=2)
+
+
+@pytest.fixture(scope="module")
+def state(tmp_path_factory):
+    cwd = tmp_path_factory.mktemp("state")
+    engines.run_lammps(MAKE_STATE, cwd, variables=SCENE).check()
+    return cwd
+
+
+@pytest.mark.parametrize("variant", [{}, {"gamma_s": 0.0}, {"arms": "radius"}])
+def test_identical_state_gives_identical_forces(state, variant):
+    params = {k: v for k, v in SCENE.items() if k != "warm_cycles"} | variant
+    name = "_".join(variant) or "paper"
+    if variant:    # the LAMMPS forces of this variant, on the same state
+        engines.run_lammps(FORCES_FROM_STATE, state / f"lmp_{name}",
+                           variables=params | {"data": state / "state.data"}).check()
+        lmp = read_dump(state / f"lmp_{name}" / "forces.dump")
+    else:
+        lmp = read_dump(state / "forces.dump")
+    run_reference(state, params, f"--from_data={state / 'state.data'}", "--steps=0",
+                  f"--dump_forces=ref_{name}.txt")
+    header, rows = read_table(state / f"ref_{name}.txt")
+    ref = {k: rows[np.argsort(rows[:, header.index("id")]), i] for i, k in enumerate(header)}
+    assert np.array_equal(ref["id"], lmp["id"])
+    in_contact = np.abs(lmp["tqz"]) > 0
+    assert (in_contact.sum() > 100) == (variant.get("gamma_s", 5.0) > 0)
+    for a, b in (("fx", "fx"), ("fy", "fy"), ("tqz", "tz")):
+        scale = np.abs(lmp[a]).max() + 1e-300
+        err = np.abs(lmp[a] - ref[b]).max() / scale
+        print(f"{variant or 'paper'} {a}: max |LAMMPS - kernel| / max |LAMMPS| = {err:.2e}")
+        assert err <= 1e-10
+
+
+def test_trajectories_agree_then_diverge_exponentially(state):
+    steps = 400
+    params = {k: v for k, v in SCENE.items() if k != "warm_cycles"}
+    engines.run_lammps(TRAJECTORY_FROM_STATE, state / "lmp_traj",
+                       variables=params | {"data": state / "state.data", "nsteps_cc": steps}).check()
+    run_reference(state, params, f"--from_data={state / 'state.data'}", f"--steps={steps}",
+                  "--trajectory=ref_traj.txt", "--every=1")
+    lmp = read_lammps_trajectory(state / "lmp_traj" / "traj.dump")
+    header, rows = read_table(state / "ref_traj.txt")
+    col = {k: i for i, k in enumerate(header)}
+    width = 90.0
+    divergence = []
+    for step in range(1, steps + 1):
+        r = rows[rows[:, col["step"]] == step]
+        r = r[np.argsort(r[:, col["id"]])]
+        frame = lmp[step]
+        assert np.array_equal(frame["id"], r[:, col["id"]])
+        dx = frame["x"] - r[:, col["x"]]
+        dx -= width * np.round(dx / width)
+        dy = frame["y"] - r[:, col["y"]]
+        divergence.append(np.hypot(dx, dy).max())
+    divergence = np.array(divergence)
+    t = np.arange(1, steps + 1) * 0.005
+    grow = divergence > 1e-13
+    rate = np.polyfit(t[grow], np.log(divergence[grow]), 1)[0] if grow.sum() > 10 else 0.0
+    for k in (10, 50, 100, 200, 300, 400):
+        print(f"step {k:4d}: max position difference {divergence[k - 1]:.3e}")
+    print(f"exponential growth rate of the difference: {rate:.2f} per tau "
+          f"(doubling time {np.log(2) / rate if rate > 0 else np.inf:.3f} tau)")
+    assert divergence[:100].max() < 1e-8, "the engines disagree within the first 100 steps"
+
+
+POINTS = [dict(f=0.5, s=10, h=4), dict(f=0.4, s=20, h=4), dict(f=0.6, s=5, h=2)]
+
+
+def compare_statistics(tmp_path, point, cycles, equilibrate):
+    protocol = dict(cycles=cycles, equilibrate=equilibrate, blocks=10)
+    lmp_dir, ref_dir = tmp_path / "lammps", tmp_path / "reference"
+    run_scene(point | protocol, lmp_dir).check()
+    run_reference(tmp_path, point | protocol | {"out": ref_dir, "seed": 777})
+    lmp = Summary.load(lmp_dir / "summary.json")
+    ref = Summary.load(ref_dir / "summary.json")
+    (v1, e1), (v2, e2) = lmp.flow, ref.flow
+    combined = np.hypot(e1, e2)
+    print(f"{point}: LAMMPS {v1:+.4f} +- {e1:.4f}, kernel {v2:+.4f} +- {e2:.4f}, "
+          f"difference {(v1 - v2) / combined:+.2f} sigma")
+    deviations = []
+    ref_levels = {round(l["z"], 6): l for l in ref.data["levels"]}
+    for l in lmp.data["levels"]:
+        other = ref_levels.get(round(l["z"], 6))
+        if other and l["count"] > 5 and other["count"] > 5 and l["err"] and other["err"]:
+            deviations.append((l["v"] - other["v"]) / np.hypot(l["err"], other["err"]))
+    print(f"  levels: deviations in sigma {np.round(deviations, 2).tolist()}")
+    return (v1 - v2) / combined, np.array(deviations)
+
+
+@pytest.mark.parametrize("point", POINTS[:1], ids=["f0.5_s10_h4"])
+def test_statistics_agree(tmp_path, point):
+    overall, levels = compare_statistics(tmp_path, point, cycles=200, equilibrate=20)
+    assert abs(overall) < 3.5
+    assert len(levels) >= 4 and np.mean(np.abs(levels) < 3.5) >= 0.85
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("point", POINTS, ids=["f0.5_s10_h4", "f0.4_s20_h4", "f0.6_s5_h2"])
+def test_statistics_agree_long(tmp_path, point):
+    overall, levels = compare_statistics(tmp_path, point, cycles=1000, equilibrate=100)
+    assert abs(overall) < 3.0
+    assert len(levels) >= 3 and np.mean(np.abs(levels) < 3.0) >= 0.9
