@@ -4,9 +4,9 @@ Each command lives in its own module with add_parser(subparsers) and run(args)."
 import argparse
 import sys
 
-from analysis import demo
+from analysis import demo, error_vs_runtime, reproduce, stability, sweep
 
-COMMANDS = [demo]
+COMMANDS = [demo, sweep, reproduce, stability, error_vs_runtime]
 
 
 def main(argv=None):

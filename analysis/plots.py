@@ -11,12 +11,15 @@ from matplotlib.patches import Circle  # noqa: E402
 
 from analysis.lammps_files import read_dump  # noqa: E402
 
+SNAPSHOT_MIN_COUNT = 0.5    # levels with fewer grains on average get no arrow
 
-def profile_plot(curves, path, title=""):
-    """curves: list of (label, Summary). One v(z) curve each, with block standard errors."""
+
+def profile_plot(curves, path, title="", min_count=0.5):
+    """curves: list of (label, Summary). One v(z) curve each, with block standard errors, over
+    the levels holding at least min_count grains on average."""
     fig, ax = plt.subplots(figsize=(5, 4))
     for label, summary in curves:
-        levels = summary.levels(min_count=0.5)
+        levels = summary.levels(min_count=min_count)
         if not levels:
             continue
         z, v, err = (np.array(c) for c in list(zip(*levels))[:3])
@@ -42,7 +45,7 @@ def snapshot_plot(dump_path, summary, path, x_range=(0.0, 30.0), arrow_scale=20.
         m = sel & (d["type"] == typ)
         patches = [Circle((x, y), r) for x, y, r in zip(d["x"][m], d["y"][m], d["radius"][m])]
         ax.add_collection(PatchCollection(patches, facecolor=face, edgecolor="k", lw=0.2))
-    levels = summary.levels(min_count=0.5)
+    levels = summary.levels(min_count=SNAPSHOT_MIN_COUNT)
     reach = arrow_scale * max([abs(l[1]) for l in levels] + [0.05])
     x_arrow = hi + 1.0 + reach
     for z, v, err, count, _ in levels:

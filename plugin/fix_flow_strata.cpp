@@ -147,6 +147,14 @@ void FixFlowStrata::end_of_step()
   if (since <= 0) return;
   const bigint cycle = (since - 1) / steps_per_cycle;
   const bool cycle_end = since % steps_per_cycle == 0;
+  if (cycle_end) {
+    // LAMMPS notices lost atoms only at thermo output: never let a block be recorded without them
+    const bigint n = group->count(igroup);
+    if (n != ngrains)
+      error->all(FLERR, "{}: {} of the {} grains of group {} were lost by step {} (they left the "
+                 "box: the run is unstable or the box too low)", CMD, ngrains - n, ngrains,
+                 group->names[igroup], update->ntimestep);
+  }
   if (cycle >= equilibrate && cycle < cycles) {
     if (strata)
       accumulate<true>();
@@ -176,9 +184,9 @@ template <bool STRATA> void FixFlowStrata::accumulate()
     if (!(mask[i] & groupbit)) continue;
     const double vx = v[i][0];
     if (!std::isfinite(vx))
-      error->one(FLERR, "{}: atom {} has velocity vx = {} on step {}: the run is unstable (time "
-                 "step too large for these coefficients?)", CMD, atom->tag[i], vx,
-                 update->ntimestep);
+      Sawtooth::stop_one(error, FLERR, fmt::format(
+          "{}: atom {} has velocity vx = {} on step {}: the run is unstable (time step too "
+          "large for these coefficients?)", CMD, atom->tag[i], vx, update->ntimestep));
     total_sum += vx;
     total_count += 1.0;
     if (STRATA) {
@@ -202,6 +210,9 @@ void FixFlowStrata::finish_block()
   MPI_Allreduce(acc.data(), g.data(), (int) acc.size(), MPI_DOUBLE, MPI_SUM, world);
   const double steps = (double) block_cycles * steps_per_cycle;
   const double total_sum = g[acc_size() - 2], total_count = g[acc_size() - 1];
+  if (!std::isfinite(total_sum / total_count))
+    error->all(FLERR, "{}: the flow of block {} is {}: the run is unstable", CMD,
+               block_overall.size() + 1, total_sum / total_count);
   block_overall.push_back(total_sum / total_count);
   finished_sum += total_sum;
   finished_count += total_count;
@@ -378,9 +389,10 @@ void FixFlowStrata::write_restart(FILE *fp)
       list.insert(list.end(), block_ncount[b].begin(), block_ncount[b].end());
     }
   }
-  const int n = (int) list.size();
-  fwrite(&n, sizeof(int), 1, fp);
-  fwrite(list.data(), sizeof(double), n, fp);
+  // LAMMPS reads the size in bytes
+  const int size = (int) (list.size() * sizeof(double));
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list.data(), sizeof(double), list.size(), fp);
 }
 
 void FixFlowStrata::restart(char *buf)

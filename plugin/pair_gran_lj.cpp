@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 using namespace LAMMPS_NS;
 using Sawtooth::ContactCoeffs;
@@ -29,6 +30,9 @@ using Sawtooth::CUTOFF_SQ_FACTOR;
 static const char *const STYLE = "Pair gran/lj";
 static const char *const COEFF = "pair_coeff gran/lj";
 static const double DEFAULT_OVERLAP_LIMIT = 0.7;
+// 0.15 sigma_ij per step: grain-base impacts up to v = 20 at dt = 0.005; beyond, the contact is
+// crossed in a few steps and restitution comes out wrong (even above 1)
+static const double DEFAULT_STEP_LIMIT = 0.15;
 
 PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp)
 {
@@ -40,6 +44,7 @@ PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp)
   finitecutflag = 1;
   contact_arms = 1;
   overlap_limit = DEFAULT_OVERLAP_LIMIT;
+  step_limit = DEFAULT_STEP_LIMIT;
   eps = gamma_n = gamma_s = mu = cut_user = nullptr;
   maxrad_type = nullptr;
   active = {true, true, true};
@@ -104,6 +109,9 @@ void PairGranLJ::eval()
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
   const double overlap_sq = overlap_limit * overlap_limit;
+  // |v_n| dt > step_limit sigma  <=>  (v_ij . r_ij)^2 > step_limit^2 sigma^2 r^2 / dt^2
+  const double step_sq = step_limit > 0.0 ? step_limit * step_limit / (update->dt * update->dt)
+                                          : std::numeric_limits<double>::infinity();
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -129,8 +137,11 @@ void PairGranLJ::eval()
       const double sigma_sq = sigma * sigma;
       if (rsq >= CUTOFF_SQ_FACTOR * sigma_sq) continue;
       if (!(rsq >= overlap_sq * sigma_sq)) overlap_error(i, j, std::sqrt(rsq), sigma);
+      const double dvx = vxi - v[j][0], dvy = vyi - v[j][1];
+      const double vdot = dvx * dx + dvy * dy;
+      if (vdot * vdot > step_sq * sigma_sq * rsq) step_error(i, j, vdot / std::sqrt(rsq), sigma);
 
-      const ContactState state{dx, dy, rsq, vxi - v[j][0], vyi - v[j][1],
+      const ContactState state{dx, dy, rsq, dvx, dvy,
                                omegai, TANGENTIAL ? omega[j][2] : 0.0, radi, radius[j]};
       const ContactCoeffs &coeffs = coeffs_i[type[j]];
       const ContactForce c =
@@ -165,11 +176,21 @@ template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void PairGranLJ::sel
 
 void PairGranLJ::overlap_error(int i, int j, double r, double sigma)
 {
-  error->one(FLERR,
-             "{}: atoms {} and {} at distance {:.6g} = {:.4g} sigma_ij (sigma_ij = {:.6g}) on step "
-             "{}: closer than overlap_limit {} sigma_ij; the time step is too large for this "
-             "impact, or the state is corrupt (NaN)",
-             STYLE, atom->tag[i], atom->tag[j], r, r / sigma, sigma, update->ntimestep, overlap_limit);
+  Sawtooth::stop_one(error, FLERR, fmt::format(
+      "{}: atoms {} and {} at distance {:.6g} = {:.4g} sigma_ij (sigma_ij = {:.6g}) on step {}: "
+      "closer than overlap_limit {} sigma_ij; the time step is too large for this impact, or "
+      "the state is corrupt (NaN)", STYLE, atom->tag[i], atom->tag[j], r, r / sigma, sigma,
+      update->ntimestep, overlap_limit));
+}
+
+void PairGranLJ::step_error(int i, int j, double vn, double sigma)
+{
+  Sawtooth::stop_one(error, FLERR, fmt::format(
+      "{}: atoms {} and {} approach or separate at normal speed {:.6g} on step {}: one step "
+      "(dt = {}) moves them by {:.3g} sigma_ij, more than step_limit {}; the contact is not "
+      "resolved and its restitution would be wrong: reduce dt", STYLE, atom->tag[i],
+      atom->tag[j], std::fabs(vn), update->ntimestep, update->dt,
+      std::fabs(vn) * update->dt / sigma, step_limit));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -178,12 +199,13 @@ void PairGranLJ::settings(int narg, char **arg)
 {
   contact_arms = 1;
   overlap_limit = DEFAULT_OVERLAP_LIMIT;
+  step_limit = DEFAULT_STEP_LIMIT;
   int iarg = 0;
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg)
       error->all(FLERR, "{}: keyword {} needs a value (pair_style gran/lj [arms contact|radius] "
-                 "[overlap_limit x])", STYLE, key);
+                 "[overlap_limit x] [step_limit x])", STYLE, key);
     const std::string value = arg[iarg + 1];
     if (key == "arms") {
       if (value == "contact")
@@ -196,8 +218,12 @@ void PairGranLJ::settings(int narg, char **arg)
     } else if (key == "overlap_limit") {
       overlap_limit = Sawtooth::real_arg(error, STYLE, "overlap_limit", arg[iarg + 1],
                                          {0.0, 1.0, false, true});
+    } else if (key == "step_limit") {
+      step_limit = Sawtooth::real_arg(error, STYLE, "step_limit", arg[iarg + 1],
+                                      {0.0, 1.0, false, true});
     } else {
-      error->all(FLERR, "{}: unknown keyword {}; allowed: arms, overlap_limit", STYLE, key);
+      error->all(FLERR, "{}: unknown keyword {}; allowed: arms, overlap_limit, step_limit", STYLE,
+                 key);
     }
     iarg += 2;
   }
@@ -404,6 +430,7 @@ void PairGranLJ::write_restart_settings(FILE *fp)
 {
   fwrite(&contact_arms, sizeof(int), 1, fp);
   fwrite(&overlap_limit, sizeof(double), 1, fp);
+  fwrite(&step_limit, sizeof(double), 1, fp);
 }
 
 void PairGranLJ::read_restart_settings(FILE *fp)
@@ -411,9 +438,11 @@ void PairGranLJ::read_restart_settings(FILE *fp)
   if (comm->me == 0) {
     utils::sfread(FLERR, &contact_arms, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &overlap_limit, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &step_limit, sizeof(double), 1, fp, nullptr, error);
   }
   MPI_Bcast(&contact_arms, 1, MPI_INT, 0, world);
   MPI_Bcast(&overlap_limit, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&step_limit, 1, MPI_DOUBLE, 0, world);
 }
 
 void PairGranLJ::write_data(FILE *fp)

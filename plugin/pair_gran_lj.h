@@ -46,6 +46,7 @@ class PairGranLJ : public Pair {
   std::vector<Sawtooth::ContactCoeffs> table;    // (ntypes+1)^2 packed copy for the kernel
   int contact_arms;         // 1: arms a_i = r sigma_i/(sigma_i+sigma_j); 0: the radii (Rapaport)
   double overlap_limit;     // error when r < overlap_limit * sigma_ij (0 = no check)
+  double step_limit;        // error when a step moves a pair by more than step_limit sigma_ij
   Variant active;
 
   using Kernel = void (PairGranLJ::*)();
@@ -56,7 +57,8 @@ class PairGranLJ : public Pair {
   template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void select_kernels();
 
   void allocate();
-  void overlap_error(int i, int j, double r, double sigma);
+  [[noreturn]] void overlap_error(int i, int j, double r, double sigma);
+  [[noreturn]] void step_error(int i, int j, double vn, double sigma);
 };
 
 }    // namespace LAMMPS_NS

@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 using namespace LAMMPS_NS;
@@ -43,6 +44,13 @@ double real_arg(Error *error, const std::string &command, const std::string &nam
     error->all(FLERR, command + ": " + name + " = " + (text ? text : "(missing)") +
                    " is not allowed; it must be a finite number in " + range.str());
   return x;
+}
+
+void stop_one(Error *error, const std::string &file, int line, const std::string &message)
+{
+  fprintf(stderr, "ERROR: %s\n", message.c_str());
+  fflush(stderr);
+  error->one(file, line, message);
 }
 
 long integer_arg(Error *error, const std::string &command, const std::string &name,

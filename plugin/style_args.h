@@ -28,6 +28,11 @@ inline Range positive() { return {0.0, INF, true, true}; }
 double real_arg(LAMMPS_NS::Error *error, const std::string &command, const std::string &name,
                 const char *text, const Range &range);
 
+// error->one, after writing the message to this rank's stderr: error->one alone writes only on
+// rank 0 and, in a LAMMPS built with exceptions, leaves it in a buffer that MPI_Abort discards.
+[[noreturn]] void stop_one(LAMMPS_NS::Error *error, const std::string &file, int line,
+                           const std::string &message);
+
 // An integer in [lo, hi], or error->all naming it.
 long integer_arg(LAMMPS_NS::Error *error, const std::string &command, const std::string &name,
                  const char *text, long lo, long hi);

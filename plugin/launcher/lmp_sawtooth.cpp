@@ -1,6 +1,8 @@
 /* lmp_sawtooth: LAMMPS from the system library with the sawtooth styles built in, plus a 'plugin'
    command (load, list) for LAMMPS builds without the PLUGIN package, so that decks written for
-   'plugin load' run unchanged. Same command line as lmp; works under mpirun and -partition. */
+   'plugin load' run unchanged. Same command line as lmp; works under mpirun and -partition.
+   'clear' rebuilds LAMMPS's style tables without our styles: 'plugin load builtin' (which
+   inputs/styles.lmp issues) registers them again. */
 
 #include "command.h"
 #include "error.h"
@@ -12,6 +14,7 @@
 #include "modify.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <dlfcn.h>
 #include <mpi.h>
 #include <string>
@@ -41,7 +44,9 @@ void register_style(lammpsplugin_t *p, void *ptr)
   else
     lmp->error->all(FLERR, "lmp_sawtooth: cannot register {} style {}: only pair, fix, compute "
                     "and command styles are supported", style, p->name);
-  registered.push_back(style + " " + p->name + " (" + loading_from + ")");
+  const std::string entry = style + " " + p->name + " (" + loading_from + ")";
+  if (std::find(registered.begin(), registered.end(), entry) == registered.end())
+    registered.push_back(entry);
 }
 
 class PluginCommand : public Command {
@@ -50,12 +55,18 @@ class PluginCommand : public Command {
 
   void command(int narg, char **arg) override
   {
-    const std::string usage = "lmp_sawtooth supports 'plugin load FILE [FILE ...]' and 'plugin list'";
+    const std::string usage = "lmp_sawtooth supports 'plugin load FILE [FILE ...]', 'plugin load "
+                              "builtin' (the built-in styles again, after 'clear') and 'plugin list'";
     if (narg < 1) error->all(FLERR, "Illegal plugin command: {}", usage);
     const std::string action = arg[0];
     if (action == "load") {
       if (narg < 2) error->all(FLERR, "Illegal plugin load command: no file given; {}", usage);
-      for (int i = 1; i < narg; i++) load(arg[i]);
+      for (int i = 1; i < narg; i++) {
+        if (std::string(arg[i]) == "builtin")
+          lammpsplugin_init(lmp, nullptr, (void *) &register_style);
+        else
+          load(arg[i]);
+      }
     } else if (action == "list") {
       utils::logmesg(lmp, "Currently registered sawtooth styles:\n");
       for (const auto &r : registered) utils::logmesg(lmp, "  {}\n", r);

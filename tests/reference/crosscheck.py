@@ -37,7 +37,7 @@ write_dump all custom forces.dump id fx fy tqz x y modify format float %.17g sor
 FROM_STATE = LAMMPS_HEAD + """read_data ${data}
 group grains type 1
 group base type 2
-pair_style gran/lj arms ${arms} overlap_limit ${overlap_limit}
+pair_style gran/lj arms ${arms} overlap_limit ${overlap_limit} step_limit ${step_limit}
 pair_coeff * * ${eps} ${gamma_n} ${gamma_s} ${mu}
 timestep ${dt_used}
 include ${inputs}/dynamics.lmp

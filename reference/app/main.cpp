@@ -1,0 +1,31 @@
+// sawtooth-ref: command-line driver of the reference kernel (see reference/README.md).
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "sawtooth_ref/integrator.h"
+#include "sawtooth_ref/params.h"
+#include "sawtooth_ref/run.h"
+
+int main(int argc, char **argv)
+{
+  using namespace sawtooth_ref;
+  try {
+    const Params params = parseCommandLine(std::vector<std::string>(argv + 1, argv + argc));
+    if (params.help) {
+      std::cout << usageText();
+      return 0;
+    }
+    return runSimulation(params);
+  } catch (const UsageError &e) {
+    std::cerr << "sawtooth-ref: " << e.what() << "\n";
+    return 2;
+  } catch (const InstabilityError &e) {
+    std::cerr << "sawtooth-ref: UNSTABLE, run aborted: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception &e) {
+    std::cerr << "sawtooth-ref: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,127 @@
+// Velocity-Verlet integration of grains over the moving base, step for step as LAMMPS does it.
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sawtooth_ref/cell_list.h"
+#include "sawtooth_ref/contact.h"
+#include "sawtooth_ref/sawtooth_base.h"
+#include "sawtooth_ref/scene.h"
+
+namespace sawtooth_ref {
+
+// The run has left the physics: NaN, grains passing through each other, grains lost.
+class InstabilityError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ForceField {
+  ContactLaw law;
+  ArmRule arms = ArmRule::Contact;
+  double gravity = 5.0;
+};
+
+struct IntegratorSettings {
+  double dt = 0.005;
+  double skin = 0.3;
+  double overlapLimit = 0.7; // r < overlapLimit sigma_ij is an error
+};
+
+class Simulation {
+public:
+  Simulation(Scene scene, const ForceField &forceField, const BaseMotion &motion,
+             const IntegratorSettings &settings);
+
+  // Forces from the initial state, base at t = 0 (offset 0, velocity 0).
+  void setup();
+  // One step n -> n+1: half kick, drift, base to t_{n+1}, forces, half kick.
+  void step();
+
+  long stepIndex() const { return step_; }
+  double time() const { return static_cast<double>(step_) * settings_.dt; }
+  const Grains &grains() const { return grains_; }
+  const BaseDisks &base() const { return base_; }
+  const Box &box() const { return box_; }
+  double valleyY() const { return valleyY_; }
+  double baseOffset() const { return baseOffset_; }
+  double baseVelocity() const { return baseVelocity_; }
+  Eigen::Vector2d basePosition(std::size_t b) const;
+
+  // Total force (pair + gravity) and torque on grains from the latest force evaluation; on
+  // base disks the pair reactions only.
+  const std::vector<Eigen::Vector2d> &grainForces() const { return force_; }
+  const std::vector<double> &grainTorques() const { return torque_; }
+  const std::vector<Eigen::Vector2d> &baseForces() const { return baseForce_; }
+  const std::vector<double> &baseTorques() const { return baseTorque_; }
+
+  // Which compile-time variant runs, e.g. "friction (contact arms) + normal damping".
+  std::string variantName() const { return variantName_; }
+  bool rotates() const { return rotates_; }
+
+  // Diagnostics (not used while stepping).
+  double kineticEnergy() const;   // translational + rotational, grains only
+  double potentialEnergy() const; // pair energies + m g y
+  Eigen::Vector2d momentum() const;
+  long grainListBuilds() const { return grainListBuilds_; }
+  long baseListBuilds() const { return baseListBuilds_; }
+
+private:
+  template <class V> void useVariant();
+  template <class V> void stepWith();
+  template <class V> void computeForces();
+  template <class V> void evaluateContacts(std::size_t count);
+  void moveBaseTo(long step);
+  void updateListsIfNeeded();
+  void buildGrainList();
+  void buildBaseList();
+  void reserveContacts(const NeighbourList &list);
+  [[noreturn]] void reportOverlap() const;
+  [[noreturn]] void reportLost(std::size_t i) const;
+  [[noreturn]] void reportNonFinite(std::size_t i) const;
+
+  Grains grains_;
+  BaseDisks base_;
+  Box box_;
+  double valleyY_;
+  ForceField forceField_;
+  BaseMotion motion_;
+  IntegratorSettings settings_;
+
+  long step_ = 0;
+  double baseOffset_ = 0.0;
+  double baseVelocity_ = 0.0;
+
+  std::vector<double> halfDtOverMass_;
+  std::vector<double> halfDtOverInertia_;
+  std::vector<Eigen::Vector2d> force_;
+  std::vector<double> torque_;
+  std::vector<Eigen::Vector2d> baseForce_;
+  std::vector<double> baseTorque_;
+
+  CellGrid grainGrid_;
+  CellGrid baseGrid_;
+  NeighbourList grainPairs_;
+  NeighbourList basePairs_;
+  std::vector<Eigen::Vector2d> xAtGrainBuild_;
+  std::vector<Eigen::Vector2d> xAtBaseBuild_;
+  double offsetAtBaseBuild_ = 0.0;
+  // Scratch for the pairs in contact during one force evaluation, one array per quantity.
+  struct ContactBuffer {
+    std::vector<PairIndex> pair;
+    std::vector<double> rx, ry, vx, vy, wi, wj, di, dj; // inputs
+    std::vector<double> fx, fy, ti, tj;                 // force on i, torques on i and j
+  } contacts_;
+  long grainListBuilds_ = 0;
+  long baseListBuilds_ = 0;
+
+  bool rotates_ = true;
+  std::string variantName_;
+  void (Simulation::*stepFunction_)() = nullptr;
+  void (Simulation::*forceFunction_)() = nullptr;
+};
+
+} // namespace sawtooth_ref

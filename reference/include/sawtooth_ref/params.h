@@ -1,0 +1,91 @@
+// Run parameters of the reference kernel (names follow MODEL.md) and their command-line parsing.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sawtooth_ref {
+
+enum class BaseShape { Sawtooth, Flat, Symmetric };
+enum class ArmRule { Contact, Radius };
+
+struct Params {
+  // Base geometry and motion.
+  double frequency = 0.5; // f, cycles per time unit
+  int teeth = 20;         // s
+  int layers = 4;         // h, rows of the initial grid
+  double amplitude = 1.0; // A
+  double toothHeight = 2.0;
+  double gentle = 0.99; // projected fraction of the tooth taken by the gentle edge
+  double width = 90.0;  // L, periodic in x
+  double baseDiameter = 0.33;
+  double baseSpacing = 0.165;
+  BaseShape base = BaseShape::Sawtooth;
+  bool mirror = false;
+
+  // Grains and contact law.
+  double dmin = 0.9;
+  double dmax = 1.0;
+  double gravity = 5.0;
+  double eps = 1.0;
+  double gammaN = 5.0;
+  double gammaS = 5.0;
+  double mu = 0.5;
+  ArmRule arms = ArmRule::Contact;
+
+  // Integration and safety nets.
+  double dt = 0.005;
+  double skin = 0.3; // neighbour-list skin: speed only (results agree to round-off)
+  double overlapLimit = 0.7;
+  std::optional<double> yTop; // grains above are lost: error
+
+  // Protocol and measurement.
+  long cycles = 1000;
+  long equilibrate = 100;
+  long blocks = 10;
+  bool cyclesGiven = false;
+  std::optional<long> steps;
+  double levelThickness = 1.2; // dz
+  std::optional<int> nlevels;
+  std::uint64_t seed = 12345;
+  bool strata = true;
+
+  // Files.
+  std::string out = ".";
+  std::string fromData;
+  std::string writeData;
+  std::string dumpForces;
+  std::string trajectory;
+  long every = 1;
+
+  bool help = false;
+
+  // N = round(1/(f dt)): the base is at its lowest exactly every N steps.
+  long stepsPerCycle() const;
+  // dt actually integrated with, 1/(f N).
+  double dtUsed() const;
+  // nlevels, or ceil((tooth_height + 3 h + 10)/dz) when not given.
+  int levelCount() const;
+  // --steps alone is a plain run for cross-checks; with --cycles as well it is measured.
+  bool measuring() const { return !steps || cyclesGiven; }
+  long totalSteps() const;
+  long blockCycles() const { return (cycles - equilibrate) / blocks; }
+  // Top of the box for the built scene: valley + tooth_height + 2A + 10 h + 50.
+  double defaultTop() const;
+};
+
+// A bad command line; the message names the option, the value and the allowed range.
+class UsageError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+Params parseCommandLine(const std::vector<std::string> &args);
+std::string usageText();
+// Every command-line parameter with its effective value, as one JSON object.
+std::string parametersJson(const Params &params);
+
+} // namespace sawtooth_ref

@@ -1,0 +1,11 @@
+// The whole protocol of one command-line run: scene, setup, cycles, blocks, files.
+#pragma once
+
+#include "sawtooth_ref/params.h"
+
+namespace sawtooth_ref {
+
+// Returns the process exit code; throws InstabilityError, UsageError or std::runtime_error.
+int runSimulation(const Params &params);
+
+} // namespace sawtooth_ref

@@ -1,0 +1,93 @@
+// Flow measurement: per-cycle level assignment, per-block averages, block statistics (MODEL.md).
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+namespace sawtooth_ref {
+
+// Level of a grain at height y: floor((y - y0)/dz) clamped to >= 0; levels >= nlevels all map to
+// nlevels, the "above" tally.
+inline int levelIndex(double y, double y0, double dz, int nlevels)
+{
+  const double level = std::floor((y - y0) / dz);
+  if (level < 0.0) return 0;
+  if (level >= nlevels) return nlevels;
+  return static_cast<int>(level);
+}
+
+struct MeanError {
+  double mean = 0.0;
+  double err = 0.0; // sample standard deviation (ddof = 1) / sqrt(n); 0 when n < 2
+  int n = 0;
+};
+MeanError meanAndStandardError(const std::vector<double> &values);
+
+// One finished block.
+struct BlockRecord {
+  long endStep = 0;
+  long steps = 0;            // steps in the block
+  double overall = 0.0;      // sum vx / count over all grains
+  std::vector<double> sumVx; // per level
+  std::vector<long long> count;
+  long long aboveCount = 0; // grain-steps with level >= nlevels
+  long long totalCount = 0; // all grain-steps
+  double width = 0.0;
+  double dz = 0.0;
+
+  int levels() const { return static_cast<int>(count.size()); }
+  double ncount(int l) const { return static_cast<double>(count[l]) / static_cast<double>(steps); }
+  double density(int l) const { return ncount(l) / (width * dz); }
+  std::optional<double> velocity(int l) const;
+};
+
+// Accumulates vx of every grain each step; with levels, also per level, the level being fixed
+// at the latest assignment (made at the base minimum that opens each cycle).
+class FlowRecorder {
+public:
+  FlowRecorder(int nlevels, double y0, double dz, double width, bool stratified);
+
+  void assignLevels(const std::vector<Eigen::Vector2d> &x);
+  void accumulate(const std::vector<Eigen::Vector2d> &v);
+  BlockRecord closeBlock(long endStep);
+
+private:
+  int nlevels_;
+  double y0_, dz_, width_;
+  bool stratified_;
+  std::vector<int> level_; // per grain; nlevels_ = above
+  std::vector<double> sumVx_;
+  std::vector<long long> count_;
+  double totalSumVx_ = 0.0;
+  long long totalCount_ = 0;
+  long steps_ = 0;
+};
+
+struct LevelSummary {
+  int level = 0;
+  double z = 0.0;               // (level + 0.5) dz above the valley line
+  double count = 0.0;           // mean over blocks of Ncount
+  double density = 0.0;         // mean over blocks
+  std::optional<double> v, err; // over blocks in which the level was occupied
+  int blocksUsed = 0;
+};
+
+// All finished blocks of a run and the statistics reported from them.
+class BlockSeries {
+public:
+  void add(BlockRecord block) { blocks_.push_back(std::move(block)); }
+  int blocksDone() const { return static_cast<int>(blocks_.size()); }
+
+  std::vector<double> overallValues() const;
+  MeanError overall() const { return meanAndStandardError(overallValues()); }
+  std::vector<LevelSummary> levels() const;
+  int levelsUsed() const;
+  double aboveFraction() const;
+
+private:
+  std::vector<BlockRecord> blocks_;
+};
+
+} // namespace sawtooth_ref

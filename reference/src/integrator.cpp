@@ -1,0 +1,448 @@
+// Velocity Verlet over the moving base, with the force law specialised once per run.
+#include "sawtooth_ref/integrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace sawtooth_ref {
+
+namespace {
+
+std::string describeVariant(bool friction, bool damping, ArmRule arms)
+{
+  std::string name = friction
+                         ? std::string("friction (") +
+                               (arms == ArmRule::Contact ? "contact-point" : "radius") +
+                               " arms, rotation integrated)"
+                         : std::string("no tangential force (gamma_s or mu is 0: no rotation)");
+  name += damping ? " + normal damping" : " + no normal damping";
+  return name;
+}
+
+double largest(const std::vector<double> &values)
+{
+  double m = 0.0;
+  for (const double v : values)
+    m = std::max(m, v);
+  return m;
+}
+
+} // namespace
+
+Simulation::Simulation(Scene scene, const ForceField &forceField, const BaseMotion &motion,
+                       const IntegratorSettings &settings)
+    : grains_(std::move(scene.grains)), base_(std::move(scene.base)), box_(scene.box),
+      valleyY_(scene.valleyY), forceField_(forceField), motion_(motion), settings_(settings)
+{
+  const std::size_t n = grains_.size();
+  halfDtOverMass_.resize(n);
+  halfDtOverInertia_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = grains_.mass[i];
+    const double d = grains_.diameter[i];
+    halfDtOverMass_[i] = 0.5 * settings_.dt / m;
+    halfDtOverInertia_[i] = 0.5 * settings_.dt / (m * d * d / 8.0); // uniform disk
+  }
+  force_.assign(n, Eigen::Vector2d::Zero());
+  torque_.assign(n, 0.0);
+  baseForce_.assign(base_.size(), Eigen::Vector2d::Zero());
+  baseTorque_.assign(base_.size(), 0.0);
+
+  const ContactLaw &law = forceField_.law;
+  const bool friction = law.gammaS > 0.0 && law.mu > 0.0;
+  const bool damping = law.gammaN > 0.0;
+  const bool contactArms = forceField_.arms == ArmRule::Contact;
+  if (friction && damping && contactArms) useVariant<Variant<true, true, ArmRule::Contact>>();
+  if (friction && damping && !contactArms) useVariant<Variant<true, true, ArmRule::Radius>>();
+  if (friction && !damping && contactArms) useVariant<Variant<true, false, ArmRule::Contact>>();
+  if (friction && !damping && !contactArms) useVariant<Variant<true, false, ArmRule::Radius>>();
+  if (!friction && damping) useVariant<Variant<false, true, ArmRule::Contact>>();
+  if (!friction && !damping) useVariant<Variant<false, false, ArmRule::Contact>>();
+  rotates_ = friction;
+  variantName_ = describeVariant(friction, damping, forceField_.arms);
+
+  if (base_.size() > 0) {
+    double ylo = base_.rest[0].y(), yhi = ylo;
+    for (const Eigen::Vector2d &r : base_.rest) {
+      ylo = std::min(ylo, r.y());
+      yhi = std::max(yhi, r.y());
+    }
+    const double range =
+        cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter)) +
+        settings_.skin;
+    baseGrid_.build(base_.rest, 0.0, box_.xlo, box_.length, ylo, yhi, range);
+  }
+}
+
+template <class V> void Simulation::useVariant()
+{
+  stepFunction_ = &Simulation::stepWith<V>;
+  forceFunction_ = &Simulation::computeForces<V>;
+}
+
+Eigen::Vector2d Simulation::basePosition(std::size_t b) const
+{
+  return base_.rest[b] + Eigen::Vector2d(0.0, baseOffset_);
+}
+
+void Simulation::moveBaseTo(long step)
+{
+  baseOffset_ = motion_.offset(step);
+  baseVelocity_ = motion_.velocity(step);
+}
+
+void Simulation::setup()
+{
+  moveBaseTo(step_);
+  buildGrainList();
+  buildBaseList();
+  (this->*forceFunction_)();
+}
+
+void Simulation::step()
+{
+  (this->*stepFunction_)();
+}
+
+template <class V> void Simulation::stepWith()
+{
+  const std::size_t n = grains_.size();
+  const double dt = settings_.dt;
+  const double xlo = box_.xlo, xhi = box_.xlo + box_.length;
+  // Raw pointers, for the same aliasing reason as in computeForces.
+  Eigen::Vector2d *x = grains_.x.data();
+  Eigen::Vector2d *v = grains_.v.data();
+  double *omega = grains_.omega.data();
+  int *image = grains_.image.data();
+  const Eigen::Vector2d *force = force_.data();
+  const double *torque = torque_.data();
+  const double *kick = halfDtOverMass_.data();
+  const double *spin = halfDtOverInertia_.data();
+
+  for (std::size_t i = 0; i < n; ++i) {
+    v[i] += kick[i] * force[i];
+    if constexpr (V::friction) omega[i] += spin[i] * torque[i];
+    x[i] += dt * v[i];
+    if (!(x[i].x() >= xlo && x[i].x() < xhi) && std::isfinite(x[i].x())) {
+      // any number of box lengths: an unstable step can carry a grain further than one
+      const double shift = std::floor((x[i].x() - xlo) / box_.length);
+      x[i].x() -= shift * box_.length;
+      if (x[i].x() >= xhi) x[i].x() -= box_.length;    // round-off at the upper edge
+      image[i] += static_cast<int>(shift);
+    }
+    if (!(x[i].y() >= box_.yLow && x[i].y() <= box_.yHigh) || !std::isfinite(x[i].x()))
+      reportLost(i);
+  }
+
+  ++step_;
+  moveBaseTo(step_);
+  updateListsIfNeeded();
+  computeForces<V>();
+
+  for (std::size_t i = 0; i < n; ++i) {
+    v[i] += kick[i] * force[i];
+    if constexpr (V::friction) omega[i] += spin[i] * torque[i];
+    if (!std::isfinite(v[i].x() + v[i].y() + omega[i])) reportNonFinite(i);
+  }
+}
+
+// Forces in four passes over flat arrays, because the contact arithmetic is what costs:
+//  1. select: the listed pairs inside their cutoff, branch-free (the test is unpredictable);
+//  2. gather: their relative position and velocity, spins and diameters, side by side;
+//  3. evaluate: the pair law on those arrays, a loop without branches that vectorises;
+//  4. scatter: forces and torques back onto the grains (and the base disks' reactions).
+template <class V> void Simulation::computeForces()
+{
+  const double length = box_.length;
+  const double overlapSq = settings_.overlapLimit * settings_.overlapLimit;
+  // Raw pointers in locals: Eigen's vector stores may alias anything, so through the
+  // std::vector members every store would force a reload of every data pointer and bound.
+  const Eigen::Vector2d *x = grains_.x.data();
+  const Eigen::Vector2d *v = grains_.v.data();
+  const double *omega = grains_.omega.data();
+  const double *d = grains_.diameter.data();
+  const Eigen::Vector2d *baseRest = base_.rest.data();
+  const double *baseD = base_.diameter.data();
+  const double baseShift = baseOffset_;
+  const double baseVy = baseVelocity_;
+  Eigen::Vector2d *force = force_.data();
+  double *torque = torque_.data();
+  Eigen::Vector2d *baseForce = baseForce_.data();
+  double *baseTorque = baseTorque_.data();
+  ContactBuffer &cb = contacts_;
+
+  std::fill(force_.begin(), force_.end(), Eigen::Vector2d::Zero());
+  std::fill(baseForce_.begin(), baseForce_.end(), Eigen::Vector2d::Zero());
+  if constexpr (V::friction) {
+    std::fill(torque_.begin(), torque_.end(), 0.0);
+    std::fill(baseTorque_.begin(), baseTorque_.end(), 0.0);
+  }
+  bool tooClose = false;
+
+  // Grain-grain pairs.
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < grainPairs_.count; ++k) {
+    const PairIndex p = grainPairs_.pairs[k];
+    const double dx = minimumImage(x[p.i].x() - x[p.j].x(), length);
+    const double dy = x[p.i].y() - x[p.j].y();
+    const double sigma = 0.5 * (d[p.i] + d[p.j]);
+    cb.pair[m] = p;
+    m += dx * dx + dy * dy < cutoffFactorSq * sigma * sigma;
+  }
+  for (std::size_t c = 0; c < m; ++c) {
+    const int i = cb.pair[c].i, j = cb.pair[c].j;
+    cb.rx[c] = minimumImage(x[i].x() - x[j].x(), length);
+    cb.ry[c] = x[i].y() - x[j].y();
+    cb.vx[c] = v[i].x() - v[j].x();
+    cb.vy[c] = v[i].y() - v[j].y();
+    cb.wi[c] = omega[i];
+    cb.wj[c] = omega[j];
+    cb.di[c] = d[i];
+    cb.dj[c] = d[j];
+    const double sigma = 0.5 * (d[i] + d[j]);
+    tooClose |= cb.rx[c] * cb.rx[c] + cb.ry[c] * cb.ry[c] < overlapSq * sigma * sigma;
+  }
+  evaluateContacts<V>(m);
+  for (std::size_t c = 0; c < m; ++c) {
+    const int i = cb.pair[c].i, j = cb.pair[c].j;
+    const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
+    force[i] += f;
+    force[j] -= f;
+    if constexpr (V::friction) {
+      torque[i] += cb.ti[c];
+      torque[j] += cb.tj[c];
+    }
+  }
+
+  // Grain-base pairs: the partner is a base disk at rest + (0, offset), moving with (0, v_base).
+  m = 0;
+  for (std::size_t k = 0; k < basePairs_.count; ++k) {
+    const PairIndex p = basePairs_.pairs[k];
+    const double dx = minimumImage(x[p.i].x() - baseRest[p.j].x(), length);
+    const double dy = x[p.i].y() - (baseRest[p.j].y() + baseShift);
+    const double sigma = 0.5 * (d[p.i] + baseD[p.j]);
+    cb.pair[m] = p;
+    m += dx * dx + dy * dy < cutoffFactorSq * sigma * sigma;
+  }
+  for (std::size_t c = 0; c < m; ++c) {
+    const int i = cb.pair[c].i, b = cb.pair[c].j;
+    cb.rx[c] = minimumImage(x[i].x() - baseRest[b].x(), length);
+    cb.ry[c] = x[i].y() - (baseRest[b].y() + baseShift);
+    cb.vx[c] = v[i].x();
+    cb.vy[c] = v[i].y() - baseVy;
+    cb.wi[c] = omega[i];
+    cb.wj[c] = 0.0;
+    cb.di[c] = d[i];
+    cb.dj[c] = baseD[b];
+    const double sigma = 0.5 * (d[i] + baseD[b]);
+    tooClose |= cb.rx[c] * cb.rx[c] + cb.ry[c] * cb.ry[c] < overlapSq * sigma * sigma;
+  }
+  evaluateContacts<V>(m);
+  for (std::size_t c = 0; c < m; ++c) {
+    const int i = cb.pair[c].i, b = cb.pair[c].j;
+    const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
+    force[i] += f;
+    baseForce[b] -= f;
+    if constexpr (V::friction) {
+      torque[i] += cb.ti[c];
+      baseTorque[b] += cb.tj[c];
+    }
+  }
+
+  // Gravity after the pair forces, as LAMMPS adds it (fix gravity, post_force).
+  const double g = forceField_.gravity;
+  for (std::size_t i = 0; i < grains_.size(); ++i)
+    force[i].y() -= grains_.mass[i] * g;
+
+  if (tooClose) reportOverlap();
+}
+
+template <class V> void Simulation::evaluateContacts(std::size_t count)
+{
+  const ContactLaw law = forceField_.law;
+  ContactBuffer &cb = contacts_;
+  const double *rx = cb.rx.data(), *ry = cb.ry.data(), *vx = cb.vx.data(), *vy = cb.vy.data();
+  const double *wi = cb.wi.data(), *wj = cb.wj.data(), *di = cb.di.data(), *dj = cb.dj.data();
+  double *fx = cb.fx.data(), *fy = cb.fy.data(), *ti = cb.ti.data(), *tj = cb.tj.data();
+  // The twelve arrays are distinct; saying so lets GCC vectorise (too many to check at run time).
+#pragma GCC ivdep
+  for (std::size_t c = 0; c < count; ++c)
+    contactForce<V>(law, rx[c], ry[c], vx[c], vy[c], wi[c], wj[c], di[c], dj[c], fx[c], fy[c],
+                    ti[c], tj[c]);
+}
+
+void Simulation::updateListsIfNeeded()
+{
+  // A grain-grain pair can close by the sum of both displacements (<= skin when each is <=
+  // skin/2); a grain-base pair only by the grain's displacement relative to the rigid base.
+  const double halfSkinSq = 0.25 * settings_.skin * settings_.skin;
+  const double skinSq = settings_.skin * settings_.skin;
+  const std::size_t n = grains_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = minimumImage(grains_.x[i].x() - xAtGrainBuild_[i].x(), box_.length);
+    const double dy = grains_.x[i].y() - xAtGrainBuild_[i].y();
+    if (dx * dx + dy * dy > halfSkinSq) {
+      buildGrainList();
+      break;
+    }
+  }
+  if (base_.size() == 0) return;
+  const double baseMove = baseOffset_ - offsetAtBaseBuild_;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = minimumImage(grains_.x[i].x() - xAtBaseBuild_[i].x(), box_.length);
+    const double dy = grains_.x[i].y() - xAtBaseBuild_[i].y() - baseMove;
+    if (dx * dx + dy * dy > skinSq) {
+      buildBaseList();
+      return;
+    }
+  }
+}
+
+void Simulation::buildGrainList()
+{
+  const std::size_t n = grains_.size();
+  if (n > 0) {
+    double ylo = grains_.x[0].y(), yhi = ylo;
+    for (const Eigen::Vector2d &r : grains_.x) {
+      ylo = std::min(ylo, r.y());
+      yhi = std::max(yhi, r.y());
+    }
+    const double range = cutoffFactor() * largest(grains_.diameter) + settings_.skin;
+    grainGrid_.build(grains_.x, 0.0, box_.xlo, box_.length, ylo, yhi, range);
+  }
+  buildGrainPairs(grainGrid_, grains_.x, grains_.diameter, box_.length, settings_.skin,
+                  grainPairs_);
+  xAtGrainBuild_ = grains_.x;
+  ++grainListBuilds_;
+  reserveContacts(grainPairs_);
+}
+
+void Simulation::buildBaseList()
+{
+  if (base_.size() > 0) {
+    buildGrainBasePairs(baseGrid_, grains_.x, grains_.diameter, baseOffset_, base_.rest,
+                        base_.diameter, box_.length, settings_.skin, basePairs_);
+  } else {
+    basePairs_.count = 0;
+  }
+  xAtBaseBuild_ = grains_.x;
+  offsetAtBaseBuild_ = baseOffset_;
+  ++baseListBuilds_;
+  reserveContacts(basePairs_);
+}
+
+void Simulation::reserveContacts(const NeighbourList &list)
+{
+  ContactBuffer &cb = contacts_;
+  if (cb.pair.size() >= list.count) return;
+  cb.pair.resize(list.count);
+  for (std::vector<double> *a : {&cb.rx, &cb.ry, &cb.vx, &cb.vy, &cb.wi, &cb.wj, &cb.di, &cb.dj,
+                                 &cb.fx, &cb.fy, &cb.ti, &cb.tj})
+    a->resize(list.count);
+}
+
+double Simulation::kineticEnergy() const
+{
+  double e = 0.0;
+  for (std::size_t i = 0; i < grains_.size(); ++i) {
+    const double m = grains_.mass[i];
+    const double d = grains_.diameter[i];
+    e += 0.5 * m * grains_.v[i].squaredNorm();
+    e += 0.5 * (m * d * d / 8.0) * grains_.omega[i] * grains_.omega[i];
+  }
+  return e;
+}
+
+double Simulation::potentialEnergy() const
+{
+  const double eps = forceField_.law.eps;
+  double e = 0.0;
+  for (std::size_t k = 0; k < grainPairs_.count; ++k) {
+    const PairIndex p = grainPairs_.pairs[k];
+    Eigen::Vector2d rij = grains_.x[p.i] - grains_.x[p.j];
+    rij.x() = minimumImage(rij.x(), box_.length);
+    e += ljEnergy(rij.norm(), 0.5 * (grains_.diameter[p.i] + grains_.diameter[p.j]), eps);
+  }
+  for (std::size_t k = 0; k < basePairs_.count; ++k) {
+    const PairIndex p = basePairs_.pairs[k];
+    Eigen::Vector2d rib = grains_.x[p.i] - basePosition(p.j);
+    rib.x() = minimumImage(rib.x(), box_.length);
+    e += ljEnergy(rib.norm(), 0.5 * (grains_.diameter[p.i] + base_.diameter[p.j]), eps);
+  }
+  for (std::size_t i = 0; i < grains_.size(); ++i)
+    e += grains_.mass[i] * forceField_.gravity * grains_.x[i].y();
+  return e;
+}
+
+Eigen::Vector2d Simulation::momentum() const
+{
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < grains_.size(); ++i)
+    p += grains_.mass[i] * grains_.v[i];
+  return p;
+}
+
+void Simulation::reportOverlap() const
+{
+  // Rare path: find the closest pair relative to its sigma_ij and describe it.
+  double worst = 1e300, r = 0.0, sigma = 0.0;
+  std::size_t gi = 0;
+  long partner = 0;
+  bool withBase = false;
+  const auto consider = [&](std::size_t i, long id, bool base, const Eigen::Vector2d &other,
+                            double dOther) {
+    Eigen::Vector2d rij = grains_.x[i] - other;
+    rij.x() = minimumImage(rij.x(), box_.length);
+    const double s = 0.5 * (grains_.diameter[i] + dOther);
+    if (rij.norm() / s < worst) {
+      worst = rij.norm() / s;
+      r = rij.norm();
+      sigma = s;
+      gi = i;
+      partner = id;
+      withBase = base;
+    }
+  };
+  for (std::size_t k = 0; k < grainPairs_.count; ++k) {
+    const PairIndex p = grainPairs_.pairs[k];
+    consider(p.i, grains_.id[p.j], false, grains_.x[p.j], grains_.diameter[p.j]);
+  }
+  for (std::size_t k = 0; k < basePairs_.count; ++k) {
+    const PairIndex p = basePairs_.pairs[k];
+    consider(p.i, base_.id[p.j], true, basePosition(p.j), base_.diameter[p.j]);
+  }
+  std::ostringstream msg;
+  msg.precision(10);
+  msg << "step " << step_ << ": grain " << grains_.id[gi] << " and "
+      << (withBase ? "base disk " : "grain ") << partner << " at r = " << r
+      << " < overlap_limit * sigma_ij = " << settings_.overlapLimit << " * " << sigma
+      << " (grain at x = " << grains_.x[gi].x() << ", y = " << grains_.x[gi].y()
+      << ", v = " << grains_.v[gi].x() << ", " << grains_.v[gi].y()
+      << "): the time step no longer resolves the contact";
+  throw InstabilityError(msg.str());
+}
+
+void Simulation::reportLost(std::size_t i) const
+{
+  std::ostringstream msg;
+  msg.precision(10);
+  msg << "step " << step_ + 1 << ": grain " << grains_.id[i]
+      << " left the box: x = " << grains_.x[i].x() << ", y = " << grains_.x[i].y() << " (allowed "
+      << box_.yLow << " <= y <= " << box_.yHigh << "), v = " << grains_.v[i].x() << ", "
+      << grains_.v[i].y();
+  throw InstabilityError(msg.str());
+}
+
+void Simulation::reportNonFinite(std::size_t i) const
+{
+  std::ostringstream msg;
+  msg.precision(10);
+  msg << "step " << step_ << ": grain " << grains_.id[i]
+      << " has a non-finite state: x = " << grains_.x[i].x() << ", y = " << grains_.x[i].y()
+      << ", v = " << grains_.v[i].x() << ", " << grains_.v[i].y()
+      << ", omega = " << grains_.omega[i] << ", f = " << force_[i].x() << ", " << force_[i].y();
+  throw InstabilityError(msg.str());
+}
+
+} // namespace sawtooth_ref

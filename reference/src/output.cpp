@@ -1,0 +1,194 @@
+// The run's files, in layouts the LAMMPS side also writes, so one analysis reads both.
+#include "sawtooth_ref/output.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <tuple>
+#include <vector>
+
+#include "sawtooth_ref/json.h"
+
+namespace sawtooth_ref {
+
+namespace {
+
+[[noreturn]] void ioFailure(const std::string &what, const std::string &path)
+{
+  throw std::runtime_error("cannot " + what + " '" + path + "': " + std::strerror(errno));
+}
+
+std::FILE *openFile(const std::string &path, const char *mode)
+{
+  std::FILE *file = std::fopen(path.c_str(), mode);
+  if (!file) ioFailure("open", path);
+  return file;
+}
+
+void writeAndFlush(std::FILE *file, const std::string &text, const std::string &path)
+{
+  if (std::fwrite(text.data(), 1, text.size(), file) != text.size() || std::fflush(file) != 0)
+    ioFailure("write", path);
+}
+
+std::string format(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string format(const char *fmt, ...)
+{
+  char buffer[512];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buffer, sizeof buffer, fmt, args);
+  va_end(args);
+  return buffer;
+}
+
+std::string numberList(const std::vector<double> &values)
+{
+  std::string out = "[";
+  for (std::size_t k = 0; k < values.size(); ++k)
+    out += (k ? ", " : "") + jsonNumber(values[k]);
+  return out + "]";
+}
+
+} // namespace
+
+void writeFileAtomically(const std::string &path, const std::string &content)
+{
+  const std::string temporary = path + ".tmp";
+  std::FILE *file = openFile(temporary, "w");
+  const bool written = std::fwrite(content.data(), 1, content.size(), file) == content.size();
+  if (std::fclose(file) != 0 || !written) ioFailure("write", temporary);
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) ioFailure("rename to", path);
+}
+
+StrataFile::StrataFile(const std::string &path) : file_(openFile(path, "w")), path_(path)
+{
+  writeAndFlush(file_,
+                "# Chunk-averaged data for fix strata and group grains\n"
+                "# Timestep Number-of-chunks Total-count\n"
+                "# Chunk Coord1 Ncount vx density\n",
+                path_);
+}
+
+StrataFile::~StrataFile()
+{
+  std::fclose(file_);
+}
+
+void StrataFile::write(const BlockRecord &block)
+{
+  double total = 0.0;
+  for (int l = 0; l < block.levels(); ++l)
+    total += block.ncount(l);
+  std::string text = format("%ld %d %.12g\n", block.endStep, block.levels(), total);
+  for (int l = 0; l < block.levels(); ++l)
+    text += format("%d %.12g %.12g %.12g %.12g\n", l + 1, (l + 0.5) * block.dz, block.ncount(l),
+                   block.velocity(l).value_or(0.0), block.density(l));
+  writeAndFlush(file_, text, path_);
+}
+
+void writeSummary(const std::string &path, const RunInfo &info, const BlockSeries &series)
+{
+  const Params &p = *info.params;
+  const MeanError overall = series.overall();
+  std::string levels = "[";
+  for (const LevelSummary &s : series.levels()) {
+    levels += std::string(levels.size() > 1 ? ",\n    " : "\n    ") +
+              "{\"level\": " + std::to_string(s.level) + ", \"z\": " + jsonNumber(s.z) +
+              ", \"count\": " + jsonNumber(s.count) + ", \"density\": " + jsonNumber(s.density) +
+              ", \"v\": " + jsonNumber(s.v) + ", \"err\": " + jsonNumber(s.err) +
+              ", \"blocks_used\": " + std::to_string(s.blocksUsed) + "}";
+  }
+  levels += levels.size() > 1 ? "\n  ]" : "]";
+  const double stepRate = info.wallTime > 0.0 ? info.stepsDone / info.wallTime : 0.0;
+
+  std::string json = "{\n";
+  json += "  \"engine\": \"reference\",\n";
+  json += "  \"parameters\": " + parametersJson(p) + ",\n";
+  json += "  \"variant\": " + jsonString(info.variant) + ",\n";
+  json += "  \"steps_per_cycle\": " + std::to_string(info.stepsPerCycle) + ",\n";
+  json += "  \"dt_used\": " + jsonNumber(info.dtUsed) + ",\n";
+  json += "  \"grains\": " + std::to_string(info.grains) + ",\n";
+  json += "  \"base_disks\": " + std::to_string(info.baseDisks) + ",\n";
+  json += "  \"box\": {\"xlo\": " + jsonNumber(info.box.xlo) +
+          ", \"xhi\": " + jsonNumber(info.box.xlo + info.box.length) +
+          ", \"ylo\": " + jsonNumber(info.box.yLow) + ", \"yhi\": " + jsonNumber(info.box.yHigh) +
+          "},\n";
+  json += "  \"valley_y\": " + jsonNumber(info.valleyY) + ",\n";
+  json += "  \"blocks_done\": " + std::to_string(series.blocksDone()) + ",\n";
+  json += "  \"blocks\": " + std::to_string(p.blocks) + ",\n";
+  json += "  \"block_cycles\": " + std::to_string(p.blockCycles()) + ",\n";
+  json += "  \"overall\": {\"v\": " + jsonNumber(overall.mean) +
+          ", \"err\": " + jsonNumber(overall.err) +
+          ", \"block_values\": " + numberList(series.overallValues()) + "},\n";
+  json += "  \"levels\": " + levels + ",\n";
+  json += "  \"levels_used\": " + std::to_string(series.levelsUsed()) + ",\n";
+  json += "  \"above_fraction\": " + jsonNumber(series.aboveFraction()) + ",\n";
+  json += "  \"steps_done\": " + std::to_string(info.stepsDone) + ",\n";
+  json += "  \"finished\": " + std::string(info.finished ? "true" : "false") + ",\n";
+  json += "  \"wall_time\": " + jsonNumber(info.wallTime) + ",\n";
+  json += "  \"steps_per_second\": " + jsonNumber(stepRate) + ",\n";
+  json += "  \"grain_steps_per_second\": " + jsonNumber(stepRate * info.grains) + "\n";
+  json += "}\n";
+  writeFileAtomically(path, json);
+}
+
+void writeForceDump(const std::string &path, const Simulation &sim)
+{
+  const Grains &grains = sim.grains();
+  const BaseDisks &base = sim.base();
+  std::vector<std::tuple<long, bool, std::size_t>> order;
+  for (std::size_t i = 0; i < grains.size(); ++i)
+    order.emplace_back(grains.id[i], false, i);
+  for (std::size_t b = 0; b < base.size(); ++b)
+    order.emplace_back(base.id[b], true, b);
+  std::sort(order.begin(), order.end());
+
+  std::string text =
+      format("# id fx fy tz x y vx vy omega  (step %ld, time %.17g; grains: pair + gravity, "
+             "base disks: pair reaction only)\n",
+             sim.stepIndex(), sim.time());
+  for (const auto &[id, isBase, k] : order) {
+    if (isBase) {
+      const Eigen::Vector2d x = sim.basePosition(k);
+      text += format("%ld %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", id,
+                     sim.baseForces()[k].x(), sim.baseForces()[k].y(), sim.baseTorques()[k], x.x(),
+                     x.y(), 0.0, sim.baseVelocity(), 0.0);
+    } else {
+      text += format("%ld %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", id,
+                     sim.grainForces()[k].x(), sim.grainForces()[k].y(), sim.grainTorques()[k],
+                     grains.x[k].x(), grains.x[k].y(), grains.v[k].x(), grains.v[k].y(),
+                     grains.omega[k]);
+    }
+  }
+  writeFileAtomically(path, text);
+}
+
+TrajectoryFile::TrajectoryFile(const std::string &path) : file_(openFile(path, "w")), path_(path)
+{
+  writeAndFlush(
+      file_,
+      "# step id x y vx vy omega  (x wrapped into the box, as LAMMPS' x; compare modulo L)\n",
+      path_);
+}
+
+TrajectoryFile::~TrajectoryFile()
+{
+  std::fclose(file_);
+}
+
+void TrajectoryFile::write(const Simulation &sim)
+{
+  const Grains &grains = sim.grains();
+  std::string text;
+  for (std::size_t i = 0; i < grains.size(); ++i)
+    text +=
+        format("%ld %ld %.17g %.17g %.17g %.17g %.17g\n", sim.stepIndex(), grains.id[i],
+               grains.x[i].x(), grains.x[i].y(), grains.v[i].x(), grains.v[i].y(), grains.omega[i]);
+  writeAndFlush(file_, text, path_);
+}
+
+} // namespace sawtooth_ref

@@ -1,0 +1,69 @@
+// The base profile as a list of disk centres, and the base's prescribed motion.
+#include "sawtooth_ref/sawtooth_base.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace sawtooth_ref {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+// Points from 'from' (included) towards 'to' (excluded), round(|to - from|/spacing) equal steps.
+void appendEdge(const Eigen::Vector2d &from, const Eigen::Vector2d &to, double spacing,
+                std::vector<Eigen::Vector2d> &centres)
+{
+  const long intervals = std::lround((to - from).norm() / spacing);
+  if (intervals < 1)
+    throw std::invalid_argument("base edge shorter than half the disk spacing: no disk fits");
+  for (long k = 0; k < intervals; ++k)
+    centres.push_back(from +
+                      (to - from) * (static_cast<double>(k) / static_cast<double>(intervals)));
+}
+
+} // namespace
+
+std::vector<Eigen::Vector2d> sawtoothCentres(const ToothProfile &profile)
+{
+  std::vector<Eigen::Vector2d> centres;
+  const double w = profile.width / profile.teeth;
+  for (int k = 0; k < profile.teeth; ++k) {
+    const Eigen::Vector2d valley(k * w, 0.0);
+    const Eigen::Vector2d peak(k * w + profile.gentle * w, profile.height);
+    const Eigen::Vector2d nextValley((k + 1) * w, 0.0);
+    appendEdge(valley, peak, profile.spacing, centres);
+    appendEdge(peak, nextValley, profile.spacing, centres);
+  }
+  return centres;
+}
+
+std::vector<Eigen::Vector2d> flatCentres(double width, double spacing)
+{
+  std::vector<Eigen::Vector2d> centres;
+  appendEdge(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(width, 0.0), spacing, centres);
+  return centres;
+}
+
+std::vector<Eigen::Vector2d> mirrored(std::vector<Eigen::Vector2d> centres, double width)
+{
+  for (Eigen::Vector2d &c : centres) {
+    c.x() = width - c.x();
+    if (c.x() >= width) c.x() -= width;
+  }
+  return centres;
+}
+
+double BaseMotion::offset(long step) const
+{
+  const double phase = 2.0 * pi * static_cast<double>(step % stepsPerCycle) / stepsPerCycle;
+  return amplitude * (1.0 - std::cos(phase));
+}
+
+double BaseMotion::velocity(long step) const
+{
+  const double phase = 2.0 * pi * static_cast<double>(step % stepsPerCycle) / stepsPerCycle;
+  return 2.0 * pi * frequency * amplitude * std::sin(phase);
+}
+
+} // namespace sawtooth_ref

@@ -1,0 +1,97 @@
+// Building the paper's initial state: base disks on the profile, grains on a grid above it.
+#include "sawtooth_ref/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "sawtooth_ref/sawtooth_base.h"
+
+namespace sawtooth_ref {
+
+namespace {
+constexpr double pi = 3.14159265358979323846;
+}
+
+void Grains::add(long atomId, const Eigen::Vector2d &position, const Eigen::Vector2d &velocity,
+                 double angularVelocity, double d, double m, int ix)
+{
+  id.push_back(atomId);
+  x.push_back(position);
+  v.push_back(velocity);
+  omega.push_back(angularVelocity);
+  diameter.push_back(d);
+  mass.push_back(m);
+  image.push_back(ix);
+}
+
+double unitUniform(std::uint64_t bits)
+{
+  return static_cast<double>(bits >> 11) * 0x1.0p-53;
+}
+
+Scene buildScene(const Params &p)
+{
+  Scene scene;
+  std::vector<Eigen::Vector2d> centres;
+  try {
+    if (p.base == BaseShape::Flat) {
+      centres = flatCentres(p.width, p.baseSpacing);
+    } else {
+      ToothProfile profile;
+      profile.width = p.width;
+      profile.teeth = p.teeth;
+      profile.gentle = p.base == BaseShape::Symmetric ? 0.5 : p.gentle;
+      profile.height = p.toothHeight;
+      profile.spacing = p.baseSpacing;
+      centres = sawtoothCentres(profile);
+    }
+  } catch (const std::invalid_argument &e) {
+    throw UsageError("option --base_spacing: value '" + std::to_string(p.baseSpacing) +
+                     "' is too coarse for the profile (" + e.what() + ")");
+  }
+  if (p.mirror) centres = mirrored(std::move(centres), p.width);
+
+  const long columns = static_cast<long>(std::floor(p.width + 1e-9));
+  const long grainCount = columns * p.layers;
+  if (columns < 1)
+    throw UsageError("option --width: value '" + std::to_string(p.width) +
+                     "' leaves no room for a grain column; allowed: width >= 1");
+
+  double baseTop = 0.0;
+  for (const Eigen::Vector2d &c : centres)
+    baseTop = std::max(baseTop, c.y());
+
+  // Grains first (ids 1..n, row by row, x increasing), then base disks.
+  std::mt19937_64 rng(p.seed);
+  const double yRow0 = baseTop + 0.5 * p.baseDiameter + 0.5 * p.dmax + 0.01;
+  for (long row = 0; row < p.layers; ++row) {
+    for (long column = 0; column < columns; ++column) {
+      const double d = p.dmin + (p.dmax - p.dmin) * unitUniform(rng());
+      const double angle = 2.0 * pi * unitUniform(rng());
+      const long id = row * columns + column + 1;
+      scene.grains.add(id, Eigen::Vector2d(0.5 + column, yRow0 + row),
+                       Eigen::Vector2d(std::cos(angle), std::sin(angle)), 0.0, d, d * d);
+    }
+  }
+  for (std::size_t b = 0; b < centres.size(); ++b) {
+    scene.base.id.push_back(grainCount + 1 + static_cast<long>(b));
+    scene.base.rest.push_back(centres[b]);
+    scene.base.diameter.push_back(p.baseDiameter);
+    scene.base.mass.push_back(p.baseDiameter * p.baseDiameter);
+  }
+
+  scene.box.xlo = 0.0;
+  scene.box.length = p.width;
+  scene.valleyY = 0.0;
+  scene.box.yLow = scene.valleyY - 5.0;
+  scene.box.yHigh = p.yTop ? *p.yTop : p.defaultTop();
+  if (scene.box.yHigh <= yRow0 + p.layers)
+    throw UsageError("option --y_top: value '" + std::to_string(scene.box.yHigh) +
+                     "' is out of range; allowed: above the initial grains' top row + 1 = " +
+                     std::to_string(yRow0 + p.layers));
+  return scene;
+}
+
+} // namespace sawtooth_ref

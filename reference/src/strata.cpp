@@ -1,0 +1,134 @@
+// Level bookkeeping and block statistics, line by line as MODEL.md defines them.
+#include "sawtooth_ref/strata.h"
+
+#include <algorithm>
+
+namespace sawtooth_ref {
+
+MeanError meanAndStandardError(const std::vector<double> &values)
+{
+  MeanError out;
+  out.n = static_cast<int>(values.size());
+  if (out.n == 0) return out;
+  double sum = 0.0;
+  for (const double x : values)
+    sum += x;
+  out.mean = sum / out.n;
+  if (out.n < 2) return out;
+  double squares = 0.0;
+  for (const double x : values)
+    squares += (x - out.mean) * (x - out.mean);
+  out.err = std::sqrt(squares / (out.n - 1)) / std::sqrt(static_cast<double>(out.n));
+  return out;
+}
+
+std::optional<double> BlockRecord::velocity(int l) const
+{
+  if (count[l] == 0) return std::nullopt;
+  return sumVx[l] / static_cast<double>(count[l]);
+}
+
+FlowRecorder::FlowRecorder(int nlevels, double y0, double dz, double width, bool stratified)
+    : nlevels_(stratified ? nlevels : 0), y0_(y0), dz_(dz), width_(width), stratified_(stratified),
+      sumVx_(nlevels_ + 1, 0.0), count_(nlevels_ + 1, 0)
+{
+}
+
+void FlowRecorder::assignLevels(const std::vector<Eigen::Vector2d> &x)
+{
+  if (!stratified_) return;
+  level_.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    level_[i] = levelIndex(x[i].y(), y0_, dz_, nlevels_);
+}
+
+void FlowRecorder::accumulate(const std::vector<Eigen::Vector2d> &v)
+{
+  for (std::size_t i = 0; i < v.size(); ++i)
+    totalSumVx_ += v[i].x();
+  totalCount_ += static_cast<long long>(v.size());
+  ++steps_;
+  if (!stratified_) return;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    sumVx_[level_[i]] += v[i].x();
+    ++count_[level_[i]];
+  }
+}
+
+BlockRecord FlowRecorder::closeBlock(long endStep)
+{
+  BlockRecord block;
+  block.endStep = endStep;
+  block.steps = steps_;
+  block.overall = totalCount_ > 0 ? totalSumVx_ / static_cast<double>(totalCount_) : 0.0;
+  block.sumVx.assign(sumVx_.begin(), sumVx_.begin() + nlevels_);
+  block.count.assign(count_.begin(), count_.begin() + nlevels_);
+  block.aboveCount = count_[nlevels_];
+  block.totalCount = totalCount_;
+  block.width = width_;
+  block.dz = dz_;
+
+  std::fill(sumVx_.begin(), sumVx_.end(), 0.0);
+  std::fill(count_.begin(), count_.end(), 0);
+  totalSumVx_ = 0.0;
+  totalCount_ = 0;
+  steps_ = 0;
+  return block;
+}
+
+std::vector<double> BlockSeries::overallValues() const
+{
+  std::vector<double> values;
+  for (const BlockRecord &b : blocks_)
+    values.push_back(b.overall);
+  return values;
+}
+
+std::vector<LevelSummary> BlockSeries::levels() const
+{
+  std::vector<LevelSummary> out;
+  if (blocks_.empty()) return out;
+  const int nlevels = blocks_.front().levels();
+  const double dz = blocks_.front().dz;
+  for (int l = 0; l < nlevels; ++l) {
+    LevelSummary s;
+    s.level = l;
+    s.z = (l + 0.5) * dz;
+    std::vector<double> velocities;
+    for (const BlockRecord &b : blocks_) {
+      s.count += b.ncount(l);
+      s.density += b.density(l);
+      if (const auto v = b.velocity(l)) velocities.push_back(*v);
+    }
+    s.count /= blocksDone();
+    s.density /= blocksDone();
+    s.blocksUsed = static_cast<int>(velocities.size());
+    if (s.blocksUsed > 0) {
+      const MeanError me = meanAndStandardError(velocities);
+      s.v = me.mean;
+      s.err = me.err;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+int BlockSeries::levelsUsed() const
+{
+  int used = 0;
+  for (const LevelSummary &s : levels())
+    if (s.blocksUsed > 0) ++used;
+  return used;
+}
+
+double BlockSeries::aboveFraction() const
+{
+  long long above = 0, total = 0;
+  for (const BlockRecord &b : blocks_) {
+    above += b.aboveCount;
+    total += b.totalCount;
+  }
+  return total > 0 ? static_cast<double>(above) / static_cast<double>(total) : 0.0;
+}
+
+} // namespace sawtooth_ref

@@ -1,0 +1,125 @@
+// Command-line parsing: defaults, spellings, and messages that name option, value and range.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sawtooth_ref/params.h"
+
+using namespace sawtooth_ref;
+
+namespace {
+
+Params parse(std::vector<std::string> args)
+{
+  return parseCommandLine(args);
+}
+
+// The message of the UsageError a command line raises ("" if it parses).
+std::string failure(std::vector<std::string> args)
+{
+  try {
+    parseCommandLine(args);
+  } catch (const UsageError &e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool mentions(const std::string &text, const std::string &part)
+{
+  return text.find(part) != std::string::npos;
+}
+
+} // namespace
+
+TEST(CommandLine, DefaultsArePaperValues)
+{
+  const Params p = parse({});
+  EXPECT_EQ(p.frequency, 0.5);
+  EXPECT_EQ(p.teeth, 20);
+  EXPECT_EQ(p.layers, 4);
+  EXPECT_EQ(p.width, 90.0);
+  EXPECT_EQ(p.gammaN, 5.0);
+  EXPECT_EQ(p.mu, 0.5);
+  EXPECT_EQ(p.stepsPerCycle(), 400);
+  EXPECT_EQ(p.levelCount(), 20) << "ceil((2 + 3*4 + 10)/1.2) = ceil(20) = 20";
+  EXPECT_TRUE(p.measuring());
+  EXPECT_EQ(p.totalSteps(), 400000);
+}
+
+TEST(CommandLine, BothSpellingsAndBothSeparators)
+{
+  const Params p =
+      parse({"--tooth-height", "3", "--gamma_n=2.5", "--base=flat", "--mirror", "yes"});
+  EXPECT_EQ(p.toothHeight, 3.0);
+  EXPECT_EQ(p.gammaN, 2.5);
+  EXPECT_EQ(p.base, BaseShape::Flat);
+  EXPECT_TRUE(p.mirror);
+  EXPECT_EQ(parse({"--tooth_height=4"}).toothHeight, 4.0);
+}
+
+TEST(CommandLine, StepsPerCycleIsRoundedAndDtAdjusted)
+{
+  const Params p = parse({"--f", "0.3"});
+  EXPECT_EQ(p.stepsPerCycle(), 667); // 1/(0.3 * 0.005) = 666.67
+  EXPECT_NEAR(p.dtUsed(), 1.0 / (0.3 * 667), 1e-18);
+  EXPECT_NEAR(p.stepsPerCycle() * p.dtUsed() * 0.3, 1.0, 1e-15);
+}
+
+TEST(CommandLine, StepsAloneDoNotMeasure)
+{
+  const Params plain = parse({"--steps", "100"});
+  EXPECT_FALSE(plain.measuring());
+  EXPECT_EQ(plain.totalSteps(), 100);
+  const Params measured = parse({"--steps", "100", "--cycles", "30", "--equilibrate", "10"});
+  EXPECT_TRUE(measured.measuring());
+  EXPECT_EQ(measured.totalSteps(), 100);
+}
+
+TEST(CommandLine, BadValuesNameOptionValueAndRange)
+{
+  std::string m = failure({"--gentle", "1.5"});
+  EXPECT_TRUE(mentions(m, "--gentle") && mentions(m, "1.5") && mentions(m, "0 <= gentle <= 1"))
+      << m;
+  m = failure({"--s", "20.5"});
+  EXPECT_TRUE(mentions(m, "--s") && mentions(m, "20.5") && mentions(m, "integer")) << m;
+  m = failure({"--h", "0"});
+  EXPECT_TRUE(mentions(m, "--h") && mentions(m, "positive")) << m;
+  m = failure({"--f", "fast"});
+  EXPECT_TRUE(mentions(m, "--f") && mentions(m, "fast") && mentions(m, "f > 0")) << m;
+  m = failure({"--dt", "-0.1"});
+  EXPECT_TRUE(mentions(m, "--dt") && mentions(m, "dt > 0")) << m;
+  m = failure({"--arms", "sideways"});
+  EXPECT_TRUE(mentions(m, "--arms") && mentions(m, "contact | radius")) << m;
+  m = failure({"--dz", "0"});
+  EXPECT_TRUE(mentions(m, "--dz")) << m;
+  m = failure({"--blocks", "0"});
+  EXPECT_TRUE(mentions(m, "--blocks")) << m;
+}
+
+TEST(CommandLine, InconsistentCombinationsAreRejected)
+{
+  std::string m = failure({"--cycles", "60", "--equilibrate", "10", "--blocks", "7"});
+  EXPECT_TRUE(mentions(m, "--blocks") && mentions(m, "50")) << m;
+  m = failure({"--dmin", "1.1"});
+  EXPECT_TRUE(mentions(m, "dmin") && mentions(m, "dmax")) << m;
+  m = failure({"--cycles", "10", "--equilibrate", "10"});
+  EXPECT_TRUE(mentions(m, "--equilibrate")) << m;
+  EXPECT_EQ(failure({"--cycles", "60", "--equilibrate", "10", "--blocks", "5"}), "");
+}
+
+TEST(CommandLine, UnknownOrIncompleteOptions)
+{
+  EXPECT_TRUE(mentions(failure({"--frequency", "1"}), "unknown option --frequency"));
+  EXPECT_TRUE(mentions(failure({"--f"}), "needs a value"));
+  EXPECT_TRUE(mentions(failure({"stray"}), "stray"));
+}
+
+TEST(CommandLine, ParametersJsonListsEveryOption)
+{
+  const std::string json = parametersJson(parse({"--s", "9", "--base", "symmetric"}));
+  for (const char *key : {"\"f\": 0.5", "\"s\": 9", "\"h\": 4", "\"gentle\": 0.5",
+                          "\"nlevels\": 20", "\"strata\": \"yes\"", "\"arms\": \"contact\"",
+                          "\"base\": \"symmetric\"", "\"steps\": null", "\"seed\": 12345"})
+    EXPECT_TRUE(mentions(json, key)) << key << " missing in " << json;
+}

@@ -1,0 +1,67 @@
+"""Failing points: a LAMMPS error (dt = 0.5 passes the command-line checks, then the first impact
+breaks overlap_limit) and a timeout are recorded with their log tails, the other points finish,
+the report lists the failures and the exit status is 1. Failed points are kept on a rerun and
+redone with --retry-failed."""
+
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
+from test_sweep import point_dirs, processes_in, read_csv, run_sweep  # noqa: E402
+
+SET = ["--set", "f=1.0", "width=20", "h=2", "equilibrate=2", "blocks=2"]
+
+
+def test_lammps_error_is_recorded_and_others_finish(tmp_path):
+    out = tmp_path / "sweep"
+    args = ["--grid", "dt=0.005,0.5", "s=5,10", *SET, "cycles=4", "--workers", "2",
+            "--out", out, "--quiet"]
+    proc = run_sweep(*args, check=1)
+    rows = {r["dir"]: r for r in read_csv(out / "results.csv")}
+    assert len(rows) == 4
+    for name, r in rows.items():
+        d = out / "points" / name
+        if r["dt"] == "0.5":
+            assert r["status"] == "failed"
+            assert "exit status 1" in r["error"] and "overlap_limit" in r["error"]
+            assert r["flow"] == ""
+            rec = json.loads((d / "failed.json").read_text())
+            assert rec["status"] == "failed" and rec["returncode"] == 1
+            assert rec["params"] == {"dt": "0.5", "s": r["s"], "f": "1", "width": "20", "h": "2",
+                                     "equilibrate": "2", "blocks": "2", "cycles": "4"}
+            assert any(l.startswith("ERROR") and "overlap_limit" in l for l in rec["log_tail"])
+            assert not (d / "done.json").exists()
+            assert name in proc.stdout          # the final report lists it
+        else:
+            assert r["status"] == "ok" and float(r["flow"]) == float(r["flow"])
+            assert (d / "done.json").exists() and not (d / "failed.json").exists()
+    assert "2 ok, 2 failed, 0 pending" in proc.stdout
+    assert "failed points:" in proc.stdout
+
+    # a rerun keeps the failures (not run again) and still exits 1 ...
+    stamps = {d.name: (d / "failed.json").stat().st_mtime_ns for d in point_dirs(out)
+              if (d / "failed.json").exists()}
+    run_sweep(*args, check=1)
+    assert stamps == {d.name: (d / "failed.json").stat().st_mtime_ns for d in point_dirs(out)
+                      if (d / "failed.json").exists()}
+    # ... and --retry-failed runs them again (and they fail again)
+    proc = run_sweep(*args, "--retry-failed", check=1)
+    for name, stamp in stamps.items():
+        assert (out / "points" / name / "failed.json").stat().st_mtime_ns != stamp
+    assert "2 ok, 2 failed" in proc.stdout
+
+
+def test_timeout_is_a_failure(tmp_path):
+    out = tmp_path / "sweep"
+    # cycles=3000 takes far longer than the 6 s allowed; cycles=4 well under
+    proc = run_sweep("--grid", "cycles=4,3000", *SET, "--timeout", "6", "--workers", "2",
+                     "--out", out, "--quiet", check=1)
+    rows = {r["cycles"]: r for r in read_csv(out / "results.csv")}
+    assert rows["4"]["status"] == "ok"
+    assert rows["3000"]["status"] == "failed" and "timeout after 6 s" in rows["3000"]["error"]
+    assert 6 <= float(rows["3000"]["wall_time"]) < 40
+    rec = json.loads((out / "points" / rows["3000"]["dir"] / "failed.json").read_text())
+    assert rec["log_tail"], "the log tail of the stopped run is kept"
+    assert "timeout" in proc.stdout
+    assert processes_in(out) == []

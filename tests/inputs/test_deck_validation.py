@@ -1,0 +1,122 @@
+"""-var overrides of the deck take effect; every invalid deck value stops LAMMPS with an ERROR
+naming the value, a non-zero exit, and no summary.json."""
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+from analysis.lammps_files import read_dump
+from tests.inputs import scene
+from tests.inputs.scene import Profile
+
+SMALL = dict(s=10, h=1, width=30, cycles=4, equilibrate=2, blocks=2)
+
+
+def test_overrides_take_effect(tmp_path):
+    v = dict(h=3, width=30.5, s=5, f=0.25, cycles=2, equilibrate=1, blocks=1, dz=0.8, seed=7,
+             gamma_n=4.0, dump_every=100, image="yes")
+    res = scene.run_scene(tmp_path, **v).check()
+    summ = scene.summary(tmp_path)
+    assert summ["grains"] == 3 * 30
+    assert summ["steps_per_cycle"] == 800 == scene.steps_per_cycle(0.25)
+    assert summ["dt_used"] == pytest.approx(0.005, rel=1e-12)
+    assert summ["cycles"] == 2 and summ["equilibrate"] == 1 and summ["blocks"] == 1
+    # nlevels auto = ceil((H + 3 h + 10)/dz) = ceil(21/0.8) = 27
+    assert summ["parameters"]["nlevels"] == 27 and len(summ["levels"]) == 27
+    assert summ["levels"][3]["z"] == pytest.approx(3.5 * 0.8)
+    for k in ("h", "width", "s", "f", "dz", "seed", "gamma_n"):
+        assert summ["parameters"][k] == pytest.approx(v[k]), k
+    m = re.search(r"base disks = (\d+)", res.stdout)
+    assert int(m.group(1)) == Profile(30.5, 5).total
+    # a restart file at the end of the one block (cycles 1..2), trajectory every 100 steps,
+    # final snapshot
+    assert "restart.1600" in {p.name for p in tmp_path.glob("restart.*")}
+    steps, _ = scene.read_frames(tmp_path / "trajectory.dump")
+    assert np.array_equal(steps, np.arange(0, 1601, 100))
+    snap = read_dump(tmp_path / "snapshot.dump")
+    assert set(snap) == {"id", "type", "x", "y", "radius", "vx", "vy", "omegaz"}
+    assert (snap["type"] == 1).sum() == 90
+    assert "Gamma = A (2 pi f)^2 / g = %.4f" % ((2 * math.pi * 0.25) ** 2 / 5) in res.stdout
+
+
+def test_dt_override_adjusts_to_whole_cycles(tmp_path):
+    """dt 0.004, f 0.3: 1/(f dt) = 833.33 -> 833 steps, dt_used = 1/(0.3 * 833)."""
+    scene.run_scene(tmp_path, **dict(SMALL, dt=0.004, f=0.3, cycles=1, equilibrate=0,
+                                     blocks=1)).check()
+    summ = scene.summary(tmp_path)
+    assert summ["steps_per_cycle"] == 833
+    assert summ["dt_used"] == pytest.approx(1 / (0.3 * 833), rel=1e-11)
+
+
+def test_nlevels_override(tmp_path):
+    res = scene.run_scene(tmp_path, **dict(SMALL, nlevels=12))
+    assert res.returncode == 0, "-var nlevels 12 fails:\n" + res.output[-800:]
+    summ = scene.summary(tmp_path)
+    assert summ["parameters"]["nlevels"] == 12 and len(summ["levels"]) == 12
+
+
+def test_restart_every_and_thermo_cycles_overrides(tmp_path):
+    """restart_every 1: a restart file at the end of every measured cycle (at least), evenly
+    spaced, the last at the end of the run; thermo_cycles 1: a progress line every cycle."""
+    scene.run_scene(tmp_path, **dict(SMALL, cycles=6, restart_every=1, thermo_cycles=1)).check()
+    steps = sorted(int(p.suffix[1:]) for p in tmp_path.glob("restart.*"))
+    assert {1200, 1600, 2000, 2400} <= set(steps) and steps[-1] == 2400
+    assert np.all(np.diff(steps) == 400)
+    names, rows = scene.log_thermo((tmp_path / "log.lammps").read_text())[-1]
+    assert list(rows[:, 0]) == [0, 400, 800, 1200, 1600, 2000, 2400]
+
+
+# (variable, value, text the ERROR must contain)
+BAD = [
+    ("s", "0", "s = 0"), ("s", "-3", "s = -3"), ("s", "2.5", "s = 2.5"),
+    ("s", "abc", "s = abc"), ("h", "0", "h = 0"), ("h", "1.5", "h = 1.5"),
+    ("f", "0", "f = 0"), ("f", "-0.5", "f = -0.5"), ("f", "abc", "f = abc"),
+    ("dt", "0", "dt = 0"), ("dt", "-0.005", "dt = -0.005"),
+    ("blocks", "0", "blocks = 0"), ("blocks", "1.5", "blocks = 1.5"),
+    ("blocks", "3", "blocks = 3"),              # does not divide cycles - equilibrate = 2
+    ("dz", "0", "dz = 0"), ("dz", "-1.2", "dz = -1.2"),
+    ("cycles", "0", "cycles = 0"), ("equilibrate", "4", "equilibrate = 4"),
+    ("equilibrate", "-1", "equilibrate = -1"),
+    ("strata", "maybe", "strata = maybe"), ("base", "zigzag", "base = zigzag"),
+    ("mirror", "maybe", "mirror = maybe"), ("arms", "sideways", "arms = sideways"),
+    ("image", "maybe", "image = maybe"), ("resume", "maybe", "resume = maybe"),
+    ("gentle", "1.5", "gentle = 1.5"), ("width", "0", "width = 0"),
+    ("width", "0.5", "width = 0.5"),             # no grain column fits
+    ("base_d", "0", "base_d = 0"), ("dmin", "0", "dmin = 0"),
+    ("dmin", "1.1", "dmin = 1.1"),               # above the length unit (the largest grain)
+    ("dmax", "0.85", "dmax_minus_dmin"),         # dmax below dmin = 0.9
+    ("A", "-1", "A = -1"), ("g", "-5", "g = -5"), ("mu", "-0.5", "mu = -0.5"),
+    ("gamma_n", "nan", "gamma_n = nan"), ("eps", "0", "eps = 0"),
+    ("seed", "0", "seed = 0"), ("dump_every", "-1", "dump_every = -1"),
+    ("overlap_limit", "1", "overlap_limit = 1"), ("skin", "0", "skin = 0"),
+    ("nlevels", "0", "nlevels = 0"), ("nlevels", "abc", "nlevels = abc"),
+    ("f", "150", "steps_per_cycle"),             # f dt so large that a cycle is < 2 steps
+]
+
+
+@pytest.mark.parametrize("name,value,message", BAD, ids=[f"{b[0]}={b[1]}" for b in BAD])
+def test_invalid_value_stops_with_named_error(tmp_path, name, value, message):
+    res = scene.run_scene(tmp_path, **{**SMALL, name: value})
+    assert res.returncode != 0, f"-var {name} {value}: exit code 0"
+    assert "ERROR" in res.output, res.output[-1500:]
+    assert message in res.output, res.output[-1500:]
+    assert not (tmp_path / "summary.json").exists()
+
+
+def test_resume_without_restart_file_stops(tmp_path):
+    res = scene.run_scene(tmp_path, **dict(SMALL, resume="yes"))
+    assert res.returncode != 0 and "ERROR" in res.output
+    assert "restart file none" in res.output
+    assert not (tmp_path / "summary.json").exists()
+
+
+def test_resume_with_other_protocol_stops(tmp_path):
+    """A continued run must keep the measurement protocol (the fix checks its restart state)."""
+    first = tmp_path / "first"
+    scene.run_scene(first, **SMALL).check()
+    res = scene.run_scene(tmp_path / "second", **dict(SMALL, cycles=6, resume="yes",
+                                                      restart_file=str(first / "restart.1200")))
+    assert res.returncode != 0, "resumed with cycles 6 from a cycles-4 restart: exit code 0"
+    assert "restart file was written with cycles = 4" in res.output, res.output[-1500:]
