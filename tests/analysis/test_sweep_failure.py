@@ -1,6 +1,6 @@
 """Failing points: a LAMMPS error (dt = 0.5 passes the command-line checks, then the first impact
-breaks overlap_limit) and a timeout are recorded with their log tails, the other points finish,
-the report lists the failures and the exit status is 1. Failed points are kept on a rerun and
+breaks the pair style's step_limit or overlap_limit check) and a timeout are recorded with their
+log tails, the other points finish, the report lists the failures and the exit status is 1. Failed points are kept on a rerun and
 redone with --retry-failed."""
 
 import json
@@ -24,13 +24,13 @@ def test_lammps_error_is_recorded_and_others_finish(tmp_path):
         d = out / "points" / name
         if r["dt"] == "0.5":
             assert r["status"] == "failed"
-            assert "exit status 1" in r["error"] and "overlap_limit" in r["error"]
+            assert "exit status 1" in r["error"] and "Pair gran/lj" in r["error"]
             assert r["flow"] == ""
             rec = json.loads((d / "failed.json").read_text())
             assert rec["status"] == "failed" and rec["returncode"] == 1
             assert rec["params"] == {"dt": "0.5", "s": r["s"], "f": "1", "width": "20", "h": "2",
                                      "equilibrate": "2", "blocks": "2", "cycles": "4"}
-            assert any(l.startswith("ERROR") and "overlap_limit" in l for l in rec["log_tail"])
+            assert any(l.startswith("ERROR") and "Pair gran/lj" in l for l in rec["log_tail"])
             assert not (d / "done.json").exists()
             assert name in proc.stdout          # the final report lists it
         else:

@@ -101,5 +101,5 @@ def test_failure_and_timeout_in_partitions(tmp_path):
         r = rows[key]
         assert r["status"] == "failed" and "LAMMPS error" in r["error"]
         rec = json.loads((out / "points" / r["dir"] / "failed.json").read_text())
-        assert any(l.startswith("ERROR") and "overlap_limit" in l for l in rec["log_tail"])
+        assert any(l.startswith("ERROR") and "Pair gran/lj" in l for l in rec["log_tail"])
     assert "1 ok, 3 failed, 0 pending" in proc.stdout
