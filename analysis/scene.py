@@ -9,6 +9,10 @@ from analysis import engines
 
 DECK = engines.REPO / "inputs" / "in.sawtooth"
 
+# The start of a deck built from the scene's pieces (inputs/*.lmp): styles, settings, parameters.
+DECK_HEAD = (f"variable inputs index {DECK.parent}\n"
+             "include ${inputs}/setup.lmp\ninclude ${inputs}/parameters.lmp\n")
+
 
 @dataclass
 class Summary:

@@ -693,14 +693,7 @@ def trajectory_difference(frames, ref_frames, k, width=WIDTH):
 ENERGY_DECK = """\
 # sawtooth stability suite: the scene's base and grains with their own dynamics, 17-digit dumps
 variable inputs index inputs
-include ${inputs}/styles.lmp
-dimension 2
-units lj
-atom_style sphere
-atom_modify map array
-boundary p f p
-comm_modify vel yes
-newton on
+include ${inputs}/setup.lmp
 include ${inputs}/parameters.lmp
 include ${inputs}/scene.lmp
 include ${inputs}/dynamics.lmp

@@ -13,20 +13,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis import engines  # noqa: E402
+from analysis.scene import DECK_HEAD  # noqa: E402
 
-INPUTS = engines.REPO / "inputs"
-
-HEAD = f"""variable inputs index {INPUTS}
-include ${{inputs}}/styles.lmp
-dimension 2
-units lj
-atom_style sphere
-atom_modify map array
-boundary p f p
-comm_modify vel yes
-include ${{inputs}}/parameters.lmp
-include ${{inputs}}/scene.lmp
-"""
+HEAD = DECK_HEAD + "include ${inputs}/scene.lmp\n"
 
 # stock contact styles of the same class: LJ with type-averaged sigma plus Hookean friction
 STOCK_PAIR = """pair_style hybrid/overlay lj/cut 1.0664 gran/hooke 2000 NULL 50 NULL 0.5 1

@@ -9,19 +9,9 @@ import pytest
 
 from analysis import engines
 from analysis.lammps_files import read_dump
+from analysis.scene import DECK_HEAD
 
-INPUTS = engines.REPO / "inputs"
-
-LAMMPS_HEAD = f"""variable inputs index {INPUTS}
-include ${{inputs}}/styles.lmp
-dimension 2
-units lj
-atom_style sphere
-atom_modify map array
-boundary p f p
-comm_modify vel yes
-include ${{inputs}}/parameters.lmp
-"""
+LAMMPS_HEAD = DECK_HEAD
 
 # builds the scene, runs it for whole cycles (base back at rest, grains in contact and moving),
 # writes its state and the forces of that state (run 0: full-step velocities)
@@ -46,6 +36,12 @@ include ${inputs}/dynamics.lmp
 # its forces (possibly with other coefficients than the run that made the state)
 FORCES_FROM_STATE = FROM_STATE + """run 0
 write_dump all custom forces.dump id fx fy tqz modify format float %.17g sort id
+"""
+
+# the measured protocol (fix flow/strata, outputs into ${out}) from the data file
+PROTOCOL_FROM_STATE = FROM_STATE + """include ${inputs}/measure.lmp
+include ${inputs}/output.lmp
+run ${nsteps}
 """
 
 # its trajectory, a frame every step
@@ -89,5 +85,5 @@ def read_lammps_trajectory(path):
     return frames
 
 
-__all__ = ["MAKE_STATE", "FORCES_FROM_STATE", "TRAJECTORY_FROM_STATE", "read_dump", "run_reference", "read_table",
+__all__ = ["MAKE_STATE", "FORCES_FROM_STATE", "TRAJECTORY_FROM_STATE", "PROTOCOL_FROM_STATE", "read_dump", "run_reference", "read_table",
            "read_lammps_trajectory", "reference_exe"]

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from analysis import engines
-from analysis.scene import Summary, run_scene
-from tests.reference.crosscheck import (FORCES_FROM_STATE, MAKE_STATE, TRAJECTORY_FROM_STATE,
-                                        read_dump, read_lammps_trajectory, read_table,
-                                        run_reference)
+from analysis.scene import Summary
+from tests.reference.crosscheck import (FORCES_FROM_STATE, MAKE_STATE, PROTOCOL_FROM_STATE,
+                                        TRAJECTORY_FROM_STATE, read_dump, read_lammps_trajectory,
+                                        read_table, run_reference)
 
 SCENE = dict(f=0.5, s=10, h=4, warm_cycles=2)
 
@@ -79,14 +79,23 @@ def test_trajectories_agree_then_diverge_exponentially(state):
     assert divergence[:100].max() < 1e-8, "the engines disagree within the first 100 steps"
 
 
-POINTS = [dict(f=0.5, s=10, h=4), dict(f=0.4, s=20, h=4), dict(f=0.6, s=5, h=2)]
+# Fluidised points (Gamma = 2-4). Just above take-off (f = 0.4, Gamma = 1.26) the layer creeps:
+# two runs of one engine from one state differ by 4 block errors at some levels (block errors
+# there underestimate the true error), so such points do not test the engines.
+POINTS = [dict(f=0.5, s=10, h=4), dict(f=0.7, s=20, h=4), dict(f=0.6, s=5, h=2)]
 
 
 def compare_statistics(tmp_path, point, cycles, equilibrate):
+    """Both engines measure the protocol from the same initial state (a LAMMPS data file): near
+    the take-off threshold the layer keeps a memory of its initial packing far longer than a
+    block, so different initial states differ by more than their block errors."""
     protocol = dict(cycles=cycles, equilibrate=equilibrate, blocks=10)
     lmp_dir, ref_dir = tmp_path / "lammps", tmp_path / "reference"
-    run_scene(point | protocol, lmp_dir).check()
-    run_reference(tmp_path, point | protocol | {"out": ref_dir, "seed": 777})
+    engines.run_lammps(MAKE_STATE, tmp_path / "state", variables=point | {"warm_cycles": 0}).check()
+    data = tmp_path / "state" / "state.data"
+    engines.run_lammps(PROTOCOL_FROM_STATE, lmp_dir,
+                       variables=point | protocol | {"data": data, "out": lmp_dir}).check()
+    run_reference(tmp_path, point | protocol | {"out": ref_dir}, f"--from_data={data}")
     lmp = Summary.load(lmp_dir / "summary.json")
     ref = Summary.load(ref_dir / "summary.json")
     (v1, e1), (v2, e2) = lmp.flow, ref.flow
@@ -111,7 +120,7 @@ def test_statistics_agree(tmp_path, point):
 
 
 @pytest.mark.long
-@pytest.mark.parametrize("point", POINTS, ids=["f0.5_s10_h4", "f0.4_s20_h4", "f0.6_s5_h2"])
+@pytest.mark.parametrize("point", POINTS, ids=["f0.5_s10_h4", "f0.7_s20_h4", "f0.6_s5_h2"])
 def test_statistics_agree_long(tmp_path, point):
     overall, levels = compare_statistics(tmp_path, point, cycles=1000, equilibrate=100)
     assert abs(overall) < 3.0
