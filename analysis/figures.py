@@ -9,6 +9,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 CONTOUR_INTERVAL = 0.013    # the paper's
+STILL = 1e-9                # |flow| below this is no flow at all (round-off of zero)
 
 
 def grid(rows, x, y, value="flow"):
@@ -31,21 +32,27 @@ def contour_figure(rows, x, y, path, title, interval=CONTOUR_INTERVAL, xlabel=No
     """Contours of the overall flow every `interval`: positive solid, negative dashed, the zero
     line thick; the sampled points are marked."""
     xs, ys, z = grid(rows, x, y)
+    # below take-off the flow is zero to round-off (1e-15): contours there would trace noise
+    still = np.abs(z) < STILL
+    z_plot = np.where(still, np.nan, z)
     levels = contour_levels(z, interval)
     fig, ax = plt.subplots(figsize=(5.5, 4.5))
-    if len(xs) > 1 and len(ys) > 1:
-        ax.contourf(xs, ys, z, levels=levels, cmap="RdBu_r", alpha=0.35,
-                    vmin=-np.nanmax(np.abs(z)), vmax=np.nanmax(np.abs(z)))
+    if len(xs) > 1 and len(ys) > 1 and np.isfinite(z_plot).sum() >= 4:
+        top = np.nanmax(np.abs(z_plot))
+        ax.contourf(xs, ys, z_plot, levels=levels, cmap="RdBu_r", alpha=0.35, vmin=-top, vmax=top)
         pos = [l for l in levels if l > 1e-12]
         neg = [l for l in levels if l < -1e-12]
         if pos:
-            ax.contour(xs, ys, z, levels=pos, colors="k", linestyles="solid", linewidths=0.8)
+            ax.contour(xs, ys, z_plot, levels=pos, colors="k", linestyles="solid", linewidths=0.8)
         if neg:
-            ax.contour(xs, ys, z, levels=neg, colors="k", linestyles="dashed", linewidths=0.8)
-        if np.nanmin(z) < 0 < np.nanmax(z):
-            ax.contour(xs, ys, z, levels=[0.0], colors="k", linewidths=2.4)
+            ax.contour(xs, ys, z_plot, levels=neg, colors="k", linestyles="dashed", linewidths=0.8)
+        if np.nanmin(z_plot) < 0 < np.nanmax(z_plot):
+            ax.contour(xs, ys, z_plot, levels=[0.0], colors="k", linewidths=2.4)
     X, Y = np.meshgrid(xs, ys)
-    ax.plot(X.ravel(), Y.ravel(), ".", color="0.4", ms=2)
+    ax.plot(X[~still], Y[~still], ".", color="0.4", ms=2)
+    if still.any():
+        ax.plot(X[still], Y[still], "x", color="0.3", ms=4, label="no flow: the layer stays on the base")
+        ax.legend(fontsize=7, loc="lower left")
     ax.set_xlabel(xlabel or x)
     ax.set_ylabel(ylabel or y)
     ax.set_title(f"{title}\ncontour interval {interval:g}; solid > 0, dashed < 0, thick = 0",
