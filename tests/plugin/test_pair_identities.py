@@ -101,3 +101,48 @@ def test_contacts_dissipate_and_conserve_angular_momentum(lammps, tmp_path, arms
         L = cross(rij, fi) + got["tqz"][i] + got["tqz"][j]
         if arms == "contact":
             assert abs(L) <= 1e-12 * scale, f"pair {k}: dL/dt = {L}"
+
+
+def test_single_and_energy_tally_match_the_model(lammps, tmp_path):
+    """single() (through compute pair/local) and the energy tally (thermo pe) of every pair
+    against the independent model."""
+    configs = pair_configurations(seed=11)
+    atoms, pairs = place(configs)
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    write_sphere_data(run_dir / "pairs.data", (0.0, BOX, 0.0, BOX), atoms, ntypes=3)
+    extra = ("compute pl all pair/local dist eng force p1 p2 p3 p4\n"
+             "compute pp all property/local patom1 patom2\n"
+             "dump loc all local 1 pairs.local c_pp[1] c_pp[2] c_pl[*]\n"
+             "dump_modify loc format float %.17g\nthermo_style custom step pe\n"
+             "thermo_modify norm no format float %.17g\n")
+    res = lammps(deck("contact").replace("run 0\n", extra + "run 0\n"),
+                 variables={"newton": "on"}).check()
+    pe = float([l.split() for l in res.stdout.splitlines() if l.split()[:1] == ["0"]][0][1])
+    rows = np.array([[float(x) for x in l.split()] for l in
+                     (run_dir / "pairs.local").read_text().split("ITEM: ENTRIES")[1].splitlines()[1:]
+                     if l.strip()])
+    by_atoms = {(int(r[0]), int(r[1])): r[2:] for r in rows}
+    total = 0.0
+    for k, (c, (xi, xj)) in enumerate(zip(configs, pairs)):
+        eps, gn, gs, mu = COEFFS[tuple(sorted(c["types"]))]
+        r = np.linalg.norm(xi - xj)
+        e = contact_model.energy(r, *c["d"], eps)
+        total += e
+        i, j = 2 * k + 1, 2 * k + 2
+        if e == 0.0:
+            continue
+        flip = (i, j) not in by_atoms
+        dist, eng, force, fn, ft, slip, ti = by_atoms[(j, i) if flip else (i, j)]
+        a, b = (xj, xi) if flip else (xi, xj)
+        va, vb = (c["v"][1], c["v"][0]) if flip else c["v"]
+        wa, wb = (c["w"][1], c["w"][0]) if flip else c["w"]
+        da, db = (c["d"][1], c["d"][0]) if flip else c["d"]
+        f, t_a, _ = contact_model.contact(a, b, va, vb, wa, wb, da, db, eps, gn, gs, mu)
+        n = (a - b) / r
+        assert dist == pytest.approx(r, rel=1e-12)
+        assert eng == pytest.approx(e, rel=1e-9, abs=1e-14)
+        assert fn == pytest.approx(f.dot(n), rel=1e-9, abs=1e-12) and force == pytest.approx(fn)
+        assert ft == pytest.approx(f.dot([-n[1], n[0]]), rel=1e-9, abs=1e-12)
+        assert ti == pytest.approx(t_a, rel=1e-9, abs=1e-12)
+    assert pe == pytest.approx(total, rel=1e-12)
