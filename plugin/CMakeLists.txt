@@ -7,7 +7,8 @@ add_library(sawtooth_styles OBJECT
   style_args.cpp
   sawtoothplugin.cpp)
 target_link_libraries(sawtooth_styles PUBLIC lammps_headers)
-target_compile_options(sawtooth_styles PRIVATE -Wall -Wextra)
+# no errno from sqrt: lets it inline in the pair kernel (3 % faster); nothing reads errno
+target_compile_options(sawtooth_styles PRIVATE -Wall -Wextra -fno-math-errno)
 
 # Plugin: resolved against the host process at load time, so not linked to liblammps.
 add_library(sawtoothplugin MODULE $<TARGET_OBJECTS:sawtooth_styles>)
