@@ -245,13 +245,7 @@ void writeDataFile(const std::string &path, const Simulation &sim)
   const BaseDisks &base = sim.base();
   const Box &box = sim.box();
 
-  // (id, is base, index) in id order.
-  std::vector<std::tuple<long, bool, std::size_t>> order;
-  for (std::size_t i = 0; i < grains.size(); ++i)
-    order.emplace_back(grains.id[i], false, i);
-  for (std::size_t b = 0; b < base.size(); ++b)
-    order.emplace_back(base.id[b], true, b);
-  std::sort(order.begin(), order.end());
+  const std::vector<AtomRef> order = atomsInIdOrder(sim);
 
   std::ostringstream out;
   out.precision(17);

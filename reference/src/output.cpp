@@ -136,16 +136,21 @@ void writeSummary(const std::string &path, const RunInfo &info, const BlockSerie
   writeFileAtomically(path, json);
 }
 
+std::vector<AtomRef> atomsInIdOrder(const Simulation &sim)
+{
+  std::vector<AtomRef> order;
+  for (std::size_t i = 0; i < sim.grains().size(); ++i)
+    order.push_back({sim.grains().id[i], false, i});
+  for (std::size_t b = 0; b < sim.base().size(); ++b)
+    order.push_back({sim.base().id[b], true, b});
+  std::sort(order.begin(), order.end());
+  return order;
+}
+
 void writeForceDump(const std::string &path, const Simulation &sim)
 {
   const Grains &grains = sim.grains();
-  const BaseDisks &base = sim.base();
-  std::vector<std::tuple<long, bool, std::size_t>> order;
-  for (std::size_t i = 0; i < grains.size(); ++i)
-    order.emplace_back(grains.id[i], false, i);
-  for (std::size_t b = 0; b < base.size(); ++b)
-    order.emplace_back(base.id[b], true, b);
-  std::sort(order.begin(), order.end());
+  const std::vector<AtomRef> order = atomsInIdOrder(sim);
 
   std::string text =
       format("# id fx fy tz x y vx vy omega  (step %ld, time %.17g; grains: pair + gravity, "

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "sawtooth_ref/integrator.h"
 #include "sawtooth_ref/params.h"
@@ -12,6 +13,16 @@ namespace sawtooth_ref {
 
 // Writes content to path + ".tmp" and renames it over path, so readers never see half a file.
 void writeFileAtomically(const std::string &path, const std::string &content);
+
+// Every atom as (id, is a base disk, index in its array), sorted by id: the order of the
+// LAMMPS-style outputs.
+struct AtomRef {
+  long id;
+  bool isBase;
+  std::size_t index;
+  bool operator<(const AtomRef &o) const { return id < o.id; }
+};
+std::vector<AtomRef> atomsInIdOrder(const Simulation &sim);
 
 // One "fix ave/chunk" record per finished block, flushed at once.
 class StrataFile {
