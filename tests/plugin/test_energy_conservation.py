@@ -12,6 +12,7 @@ import pytest
 
 from analysis import engines
 from analysis.lammps_files import read_dump, write_sphere_data
+from tests.plugin.decks import header
 
 MODE = "launcher"
 N_GRAINS = 100
@@ -47,14 +48,7 @@ def gas(packing, seed=SEED):
     return (0.0, L, 0.0, L), atoms, L
 
 
-HEAD = """\
-if "$(is_defined(variable,plugin))" then "plugin load ${plugin}"
-dimension 2
-units lj
-atom_style sphere
-boundary p p p
-comm_modify vel yes
-newton on
+HEAD = header(newton="on") + """\
 read_data gas.data
 group grains type 1
 pair_style gran/lj

@@ -25,6 +25,7 @@ import pytest
 from analysis import engines
 from analysis.lammps_files import read_dump, write_sphere_data
 from tests.plugin import normal_ode
+from tests.plugin.decks import header
 
 MODE = "launcher"
 SPEEDS = (0.1, 0.2, 0.5, 1.0, 2.0, 4.0, 8.0)
@@ -50,14 +51,7 @@ CASES = {
     "base": (0.5 * (D1 + D_BASE), D1 ** 2),
 }
 
-DECK = """\
-if "$(is_defined(variable,plugin))" then "plugin load ${plugin}"
-dimension 2
-units lj
-atom_style sphere
-boundary p p p
-comm_modify vel yes
-newton on
+DECK = header(newton="on") + """\
 read_data collide.data
 group grains type 1
 pair_style gran/lj

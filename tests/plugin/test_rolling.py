@@ -23,6 +23,7 @@ from scipy.optimize import brentq
 
 from analysis import engines
 from analysis.lammps_files import read_dump, write_sphere_data
+from tests.plugin.decks import header
 
 MODE = "launcher"
 CUT = 2.0 ** (1.0 / 6.0)
@@ -37,14 +38,7 @@ ROLL_STEPS = 300             # 1.5 tau: rolling sets in after < 0.3 tau
 SLIP_FRACTION = 0.01         # onset: |u + omega rho| < 1 % of v0
 V0S = (1.0, 2.0)
 
-DECK = """\
-if "$(is_defined(variable,plugin))" then "plugin load ${plugin}"
-dimension 2
-units lj
-atom_style sphere
-boundary p f p
-comm_modify vel yes
-newton on
+DECK = header(boundary="p f p", newton="on") + """\
 read_data roll.data
 group grain type 1
 pair_style gran/lj
