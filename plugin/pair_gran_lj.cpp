@@ -19,7 +19,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <algorithm>
 #include <limits>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using Sawtooth::ContactCoeffs;
@@ -299,6 +301,8 @@ void PairGranLJ::init_style()
   MPI_Allreduce(local, maxrad_type, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
   delete[] local;
 
+  damping_stability_warnings();
+
   // the kernel carries only the terms some type pair needs
   bool damping = false, tangential = false;
   for (int i = 1; i <= ntypes; i++)
@@ -325,6 +329,37 @@ void PairGranLJ::init_style()
                    tangential ? (contact_arms ? ", contact-point arms" : ", radius arms") : "");
 
   neighbor->request(this, instance_me);
+}
+
+// Explicit normal damping of a pair of free atoms is unstable for gamma_n dt / m_eff >= 2 (and
+// dense contact networks at about half that). Only a warning: a base disk moved by fix move has
+// infinite effective mass whatever its rmass.
+void PairGranLJ::damping_stability_warnings()
+{
+  const int ntypes = atom->ntypes;
+  std::vector<double> local(ntypes + 1, std::numeric_limits<double>::infinity());
+  std::vector<double> mmin(ntypes + 1);
+  for (int i = 0; i < atom->nlocal; i++)
+    local[atom->type[i]] = std::min(local[atom->type[i]], atom->rmass[i]);
+  MPI_Allreduce(local.data(), mmin.data(), ntypes + 1, MPI_DOUBLE, MPI_MIN, world);
+  if (comm->me != 0) return;
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) {
+      if (!setflag[i][j] || !std::isfinite(mmin[i]) || !std::isfinite(mmin[j])) continue;
+      bool excluded = false;    // neigh_modify exclude type I J: these pairs never interact
+      for (int k = 0; k < neighbor->nex_type; k++)
+        if ((neighbor->ex1_type[k] == i && neighbor->ex2_type[k] == j) ||
+            (neighbor->ex1_type[k] == j && neighbor->ex2_type[k] == i))
+          excluded = true;
+      if (excluded) continue;
+      const double m_eff = mmin[i] * mmin[j] / (mmin[i] + mmin[j]);
+      const double ratio = gamma_n[i][j] * update->dt / m_eff;
+      if (ratio >= 1.0)
+        error->warning(FLERR, "{}: gamma_n dt / m_eff = {:.3g} for the lightest atoms of types "
+                       "{} {}: explicit normal damping of two free atoms is unstable from 2 on, "
+                       "dense contacts from about 1 (dt < {:.3g} is safe if both are "
+                       "integrated)", STYLE, ratio, i, j, 0.5 * m_eff / gamma_n[i][j]);
+    }
 }
 
 double PairGranLJ::init_one(int i, int j)

@@ -57,6 +57,7 @@ class PairGranLJ : public Pair {
   template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void select_kernels();
 
   void allocate();
+  void damping_stability_warnings();
   [[noreturn]] void overlap_error(int i, int j, double r, double sigma);
   [[noreturn]] void step_error(int i, int j, double vn, double sigma);
 };

@@ -75,3 +75,15 @@ def test_good_deck_runs(lammps):
 def test_bad_input_in_plugin_mode(lammps, name, change, message):
     res = lammps(deck(**change), name=name, mode="plugin")
     assert res.returncode != 0 and message in res.output
+
+
+def test_unstable_damping_is_warned(lammps):
+    """gamma_n dt / m_eff = 500 x 0.005 / 0.5 = 5 for two free unit grains: past the explicit
+    damping limit 2; the paper's gamma_n = 5 (ratio 0.05) gives no warning."""
+    density = "set type 1 density/disc 1.2732395447\n"
+    bad = lammps(deck(pair_coeff="pair_coeff * * 1 500 5 0.5",
+                      diameter="set type 1 diameter 1.0\n" + density), name="bad")
+    good = lammps(deck(diameter="set type 1 diameter 1.0\n" + density), name="good")
+    assert "WARNING: Pair gran/lj: gamma_n dt / m_eff = 5 for the lightest atoms of types 1 1" \
+        in bad.output, bad.output[-1500:]
+    assert good.returncode == 0 and "gamma_n dt / m_eff" not in good.output
