@@ -13,6 +13,16 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis import engines  # noqa: E402
 
+# the same integration for settling and for every measured style
+DYNAMICS = """neighbor 0.3 bin
+neigh_modify delay 0 every 1 check yes exclude type 2 2
+fix nve grains nve/sphere disc
+fix g grains gravity 5 vector 0 -1 0
+fix e2 all enforce2d
+fix wall grains wall/reflect yhi EDGE
+timestep 0.005
+"""
+
 PREPARE = """dimension 2
 units lj
 atom_style sphere
@@ -35,14 +45,7 @@ set type * density/disc 1.2732395447
 velocity grains create 0.5 4711 loop geom
 pair_style gran/lj
 pair_coeff * * 1 5 5 0.5
-neighbor 0.3 bin
-neigh_modify delay 0 every 1 check yes exclude type 2 2
-fix nve grains nve/sphere disc
-fix g grains gravity 5 vector 0 -1 0
-fix e2 all enforce2d
-fix wall grains wall/reflect yhi EDGE
-timestep 0.005
-run 6000
+""" + DYNAMICS + """run 6000
 write_data packed.data nocoeff
 """
 
@@ -65,14 +68,7 @@ comm_modify vel yes
 read_data {data}
 group base type 2
 group grains type 1
-{style}neighbor 0.3 bin
-neigh_modify delay 0 every 1 check yes exclude type 2 2
-fix nve grains nve/sphere disc
-fix g grains gravity 5 vector 0 -1 0
-fix e2 all enforce2d
-fix wall grains wall/reflect yhi EDGE
-timestep 0.005
-thermo 1000
+{style}{dynamics}thermo 1000
 run {steps}
 """
 
@@ -96,7 +92,8 @@ def main():
         best = {}
         for r in range(a.rounds):
             for name, style in STYLES.items():
-                res = engines.run_lammps(RUN.format(data=data, style=style, steps=a.steps),
+                deck = RUN.format(data=data, style=style, dynamics=DYNAMICS, steps=a.steps)
+                res = engines.run_lammps(deck,
                                          tmp / f"r{r}-{len(best)}").check()
                 loop, pair, atoms = timing(res.stdout)
                 if name not in best or loop < best[name][0]:
