@@ -98,6 +98,7 @@ import argparse
 import csv
 import ctypes
 import fcntl
+import functools
 import io
 import itertools
 import json
@@ -113,7 +114,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from analysis import engines
+from analysis import cost, engines
 from analysis.progress import Progress
 
 INPUTS = engines.REPO / "inputs"
@@ -192,6 +193,7 @@ def _parse_bound(text):
     return float(t)
 
 
+@functools.lru_cache(maxsize=None)
 def deck_variables(path=PARAMETERS) -> dict:
     """NAME -> VarSpec for every `variable NAME index VALUE` of parameters.lmp, with the rules of
     its check_variable commands (also those inside `if` commands). When the default itself does
@@ -354,6 +356,26 @@ class Sweep:
     def point_dir(self, p: Point) -> Path:
         return self.out / "points" / p.name
 
+    def values(self, p: Point) -> dict:
+        """Every deck variable of the point: its parameters over the deck's defaults."""
+        return {**{n: v.default for n, v in deck_variables().items()}, **p.params}
+
+    def estimate(self, p: Point, rate=None) -> float:
+        """Estimated wall time of the point in seconds (analysis/cost.py)."""
+        return cost.seconds(self.values(p), self.engine, self.np, rate)
+
+    def longest_first(self, points, rate=None) -> list:
+        """The points by estimated cost, longest first (grid order among equal costs): the
+        longest ones no longer start last, when the others are done and cores sit idle."""
+        return sorted(points, key=lambda p: -self.estimate(p, rate))
+
+    def measured_rate(self, records) -> float:
+        """Grain-steps per second per rank measured on this sweep's finished points, or None."""
+        pts = {p.index: p for p in self.points}
+        return cost.measured_rate([(self.values(pts[i]), self.np, r.get("wall_time"))
+                                   for i, r in records.items()
+                                   if r["status"] == "ok" and i in pts])
+
 
 def build_sweep(args) -> Sweep:
     """Validates the command line into a Sweep (UsageError on any problem; creates nothing)."""
@@ -365,6 +387,11 @@ def build_sweep(args) -> Sweep:
         raise UsageError("--workers must be at least 1")
     if args.timeout is not None and not args.timeout > 0:
         raise UsageError("--timeout must be positive (seconds)")
+    modes = [m for m, on in (("--slurm", args.slurm or args.submit), ("--status", args.status),
+                             ("--resubmit", args.resubmit), ("--partitions", args.partitions),
+                             ("--collect", args.collect)) if on]
+    if len(modes) > 1:
+        raise UsageError(f"{' and '.join(modes)} exclude each other")
     if args.partitions is not None and args.partitions < 1:
         raise UsageError("--partitions must be at least 1")
     if args.print_cluster_command and args.partitions is None:
@@ -564,9 +591,14 @@ def _fmt(x):
 class Table:
     """The records of all points; results.csv and profiles.csv rewritten atomically from them."""
 
-    def __init__(self, sweep: Sweep):
+    def __init__(self, sweep: Sweep, tables=True, stamp=None):
+        """tables=False: markers only (a Slurm array task: other tasks write markers at the same
+        time, the tables are rebuilt from all markers by --collect / --status); stamp: fields
+        added to every record written (which Slurm task ran the point)."""
         self.sweep = sweep
         self.records = {}
+        self.tables = tables
+        self.stamp = stamp or {}
 
     def counts(self):
         ok = sum(1 for r in self.records.values() if r["status"] == "ok")
@@ -574,12 +606,15 @@ class Table:
 
     def record(self, point: Point, rec: dict, write_marker=True):
         pdir = self.sweep.point_dir(point)
+        rec = {**rec, **self.stamp}
         if write_marker:
             atomic_json(pdir / ("done.json" if rec["status"] == "ok" else "failed.json"), rec)
         self.records[point.index] = rec
         self.write()
 
     def write(self):
+        if not self.tables:
+            return
         names = self.sweep.param_names
         res, prof = io.StringIO(), io.StringIO()
         rw, pw = csv.writer(res, lineterminator="\n"), csv.writer(prof, lineterminator="\n")
@@ -702,8 +737,9 @@ class Signals:
         return False
 
 
-def prepare_point(sweep: Sweep, point: Point, command=None) -> Path:
-    """Wipes the point's directory and writes point.json and point.lmp (before the run)."""
+def prepare_point(sweep: Sweep, point: Point, command=None, info=None) -> Path:
+    """Wipes the point's directory and writes point.json (with the fields of info, if any) and
+    point.lmp (before the run)."""
     pdir = sweep.point_dir(point)
     if pdir.exists():
         shutil.rmtree(pdir)
@@ -715,17 +751,23 @@ def prepare_point(sweep: Sweep, point: Point, command=None) -> Path:
     atomic_json(pdir / "point.json", {"point": point.index, "dir": point.name,
                                       "params": point.params, "engine": sweep.engine,
                                       "np": sweep.np, "command": command,
-                                      "started": time.strftime("%Y-%m-%dT%H:%M:%S")})
+                                      "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
+                                      **(info or {})})
     return pdir
 
 
-def point_command(sweep: Sweep, point: Point, pdir: Path) -> list:
+def point_command(sweep: Sweep, point: Point, pdir: Path, mpi=None) -> list:
+    """The engine command of one point. mpi: the launcher of R > 1 ranks in place of the
+    build's mpirun (srun inside a Slurm allocation), given as the words before the program."""
     if sweep.engine == "reference":
         cmd = [engines.paths()["reference"]]
         for k, v in point.params.items():
             cmd += [f"--{k}", v]
         return cmd + ["--out", str(pdir)]
-    cmd = engines.lammps_command(sweep.engine, sweep.np)
+    if mpi is not None and sweep.np > 1:
+        cmd = [*mpi, *engines.lammps_command(sweep.engine, 1)]
+    else:
+        cmd = engines.lammps_command(sweep.engine, sweep.np)
     cmd += ["-in", str(DECK), "-log", "log.lammps", "-screen", "none", "-nocite",
             "-var", "inputs", str(INPUTS), "-var", "out", str(pdir)]
     for k, v in point.params.items():
@@ -733,8 +775,11 @@ def point_command(sweep: Sweep, point: Point, pdir: Path) -> list:
     return cmd
 
 
-def run_local(sweep, pending, table, workers, timeout, progress, signals):
-    """Runs the pending points, up to `workers` at a time, each as its own engine process."""
+def run_local(sweep, pending, table, workers, timeout, progress, signals, commands=None,
+              point_info=None):
+    """Runs the pending points in their order, up to `workers` at a time, each as its own engine
+    process. timeout: seconds per point, None, or {point index: seconds or None}; commands:
+    {point index: command} in place of point_command; point_info: extra fields of point.json."""
     queue = list(pending)
     running = {}     # index -> (point, proc, start)
     try:
@@ -743,8 +788,8 @@ def run_local(sweep, pending, table, workers, timeout, progress, signals):
             while queue and len(running) < workers:
                 p = queue.pop(0)
                 pdir = sweep.point_dir(p)
-                cmd = point_command(sweep, p, pdir)
-                prepare_point(sweep, p, cmd)
+                cmd = commands[p.index] if commands else point_command(sweep, p, pdir)
+                prepare_point(sweep, p, cmd, point_info)
                 running[p.index] = (p, start_process(cmd, pdir, pdir / "output.txt"), time.time())
             progress.update(*table.counts(), running=len(running))
             time.sleep(0.05)
@@ -753,15 +798,17 @@ def run_local(sweep, pending, table, workers, timeout, progress, signals):
                 pdir = sweep.point_dir(p)
                 rc = proc.poll()
                 wall = time.time() - t0
+                limit = timeout.get(idx) if isinstance(timeout, dict) else timeout
                 if rc is None:
-                    if timeout is not None and wall > timeout:
+                    if limit is not None and wall > limit:
                         stop_process(proc)
                         del running[idx]
-                        rec = failed_record(p, pdir, f"timeout after {timeout:g} s",
+                        rec = failed_record(p, pdir, f"timeout after {limit:g} s",
                                             proc.returncode, wall, find_error=False)
                         table.record(p, rec)
                         progress.message(f"failed: {p.name}: {rec['reason']}")
                     continue
+                signals.check()       # an engine killed by our own stop signal did not fail
                 del running[idx]
                 if rc != 0:
                     rec = failed_record(p, pdir, f"exit status {rc}", rc, wall)
@@ -904,6 +951,33 @@ def add_parser(sub):
     d.add_argument("--collect", action="store_true",
                    help="gather finished points into the tables; run nothing")
     d.add_argument("--quiet", action="store_true", help="no progress bar")
+    c = d.add_argument_group("Slurm (see 'Slurm array jobs' above)")
+    c.add_argument("--slurm", action="store_true",
+                   help="write a Slurm array job for the points not yet run (DIR/slurm/jobN)")
+    c.add_argument("--submit", action="store_true", help="with --slurm: sbatch it as well")
+    c.add_argument("--status", action="store_true",
+                   help="done/failed/running/pending/missing points and the jobs' tasks")
+    c.add_argument("--resubmit", action="store_true",
+                   help="submit a new array job for the failed and missing points only")
+    c.add_argument("--task-work", type=float, default=1800.0, metavar="SECONDS",
+                   help="estimated work per array task: points are batched to about this "
+                        "(default 1800)")
+    c.add_argument("--max-running", type=int, default=None, metavar="M",
+                   help="at most M array tasks at once (--array=0-N%%M)")
+    c.add_argument("--time-limit", default=None, metavar="TIME",
+                   help="per-task time limit (default: from the estimated cost)")
+    c.add_argument("--partition", default=None, help="sbatch --partition")
+    c.add_argument("--account", default=None, help="sbatch --account")
+    c.add_argument("--qos", default=None, help="sbatch --qos")
+    c.add_argument("--sbatch", action="append", default=[], metavar="OPTION",
+                   help="a further sbatch option for the job script, e.g. --sbatch=--mem=2G "
+                        "(repeatable)")
+    c.add_argument("--setup", action="append", default=[], metavar="LINE",
+                   help="a shell line the job runs first, e.g. --setup 'module load openmpi' "
+                        "(repeatable)")
+    c.add_argument("--srun", default="srun", metavar="COMMAND",
+                   help="launcher of --np R > 1 ranks inside a task (default srun; e.g. "
+                        "'srun --mpi=pmix')")
     d.set_defaults(run=run)
 
 
@@ -971,6 +1045,20 @@ def run(args):
 
     if args.collect:
         return report(sweep, table)
+    if args.slurm or args.submit or args.status or args.resubmit:
+        from analysis import slurm
+        return slurm.command(args, sweep, table, pending)
+    try:
+        from analysis import slurm
+        live = slurm.live_jobs(out)
+    except slurm.SlurmError:
+        live = []
+    if live:
+        print(f"sweep: error: Slurm job(s) {', '.join(live)} of this sweep are still queued or "
+              "running: wait for them (--status) or scancel them before running it here",
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    pending = sweep.longest_first(pending, sweep.measured_rate(table.records))
     if args.print_cluster_command:
         if not pending:
             print("nothing to run: every point is finished", file=sys.stderr)
