@@ -356,8 +356,8 @@ def command(args, sweep, table, pending) -> int:
         if submit_now:
             print(f"submitted: job {submit(jobdir)}")
         else:
-            print(f"submit it with: sbatch --parsable {jobdir / 'job.sh'}   (or rerun with "
-                  "--submit)")
+            print("submit it with --submit (the job id goes to job_id, for --status), or by "
+                  f"hand: cd {shlex.quote(str(jobdir))} && sbatch --parsable job.sh > job_id")
         return 0
     except SlurmError as e:
         print(f"sweep: error: {e}", file=sys.stderr)

@@ -15,7 +15,7 @@ sudo_cmd=()
 
 packages=(lammps liblammps-dev python3-lammps libopenmpi-dev openmpi-bin libeigen3-dev cmake g++
           make libgtest-dev python3-numpy python3-scipy python3-pytest python3-matplotlib
-          python3-mpi4py dpkg-dev pkg-config)
+          python3-mpi4py dpkg-dev pkg-config slurm-wlm munge)
 
 missing=()
 for p in "${packages[@]}"; do
