@@ -19,7 +19,7 @@ def grains(values: dict) -> int:
 def steps(values: dict) -> int:
     """Time steps of the run: cycles, each a whole number of steps round(1 / (f dt))
     (inputs/parameters.lmp)."""
-    return int(values["cycles"]) * max(2, round(1.0 / (float(values["f"]) * float(values["dt"]))))
+    return int(values["cycles"]) * round(1.0 / (float(values["f"]) * float(values["dt"])))
 
 
 def grain_steps(values: dict) -> float:

@@ -59,11 +59,12 @@ class Options:
 
 def make_batches(estimates: dict, target: float) -> list:
     """{point: seconds} -> lists of points with about `target` seconds of work each: as many
-    batches as the total work needs, filled longest point first into the lightest batch (so
-    their loads differ by at most one point). Each batch lists its points longest first, and
-    batch 0 holds the longest point."""
+    batches as the work needs (a point longer than the target counts as one batch of its own),
+    filled longest point first into the lightest batch, so that their loads differ by at most
+    one point. Each batch lists its points longest first; batch 0 holds the longest point."""
     order = sorted(estimates, key=lambda i: -estimates[i])
-    n = max(1, min(len(order), math.ceil(sum(estimates.values()) / target)))
+    work = sum(min(e, target) for e in estimates.values())
+    n = max(1, min(len(order), math.ceil(work / target - 1e-9)))
     loads, batches = [0.0] * n, [[] for _ in range(n)]
     for i in order:
         k = min(range(n), key=lambda j: (loads[j], j))

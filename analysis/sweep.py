@@ -6,6 +6,9 @@ Synopsis
         [--engine launcher|plugin|reference] [--np R] [--workers N] [--timeout SECONDS]
         [--retry-failed] [--quiet] --out DIR
         [--partitions P [--print-cluster-command]] [--collect]
+        [--slurm [--submit] | --status | --resubmit] [--task-work SECONDS] [--max-running M]
+        [--time-limit TIME] [--partition P] [--account A] [--qos Q] [--sbatch OPTION ...]
+        [--setup LINE ...] [--srun COMMAND]
 
     python3 -m analysis sweep --grid f=0.3:0.7:0.1 s=5,10,20,40 \\
         --set h=4 cycles=200 equilibrate=20 blocks=10 --workers 2 --out runs/fs-h4
@@ -63,6 +66,12 @@ log and output) and in results.csv (status failed, error = the ERROR line); the 
 on. Failed points are not retried on a rerun unless --retry-failed is given. The final report
 lists the failures; the exit status is 1 if any point failed (or is left unfinished), else 0.
 
+Order. Points run longest first, in every mode (local, multi-partition, Slurm), by the estimate
+of analysis/cost.py: grains (h x width) times steps (cycles x round(1/(f dt))) at the engine's
+grain-steps per second (measured on this sweep's finished points once any took over 5 s): the
+points of a grid differ in cost more than 16 times, and a long point started last leaves the
+other cores idle at the end.
+
 Progress. A bar on stderr shows points finished, failures, running points, elapsed time and the
 estimated time remaining (from the points finished so far in this run); without a terminal one
 line is printed per finished point. --quiet turns it off.
@@ -89,8 +98,43 @@ the same summary.json, byte for byte, as the normal path (the tests check it).
         command and --collect (or just rerun it: finished points are collected, the rest run).
     --collect  only gathers: turns finished partition runs into markers, writes the tables and
         the report, starts nothing.
+A LAMMPS ERROR cannot be survived by the other partitions: Error::all, with more than one
+partition, aborts the universe (MPI_Abort, or in an exceptions build an abort exception that the
+lmp executable turns into MPI_Abort), and Error::one MPI_Aborts its partition, which Open MPI
+turns into the end of the whole job. What the tool does instead: the point with the ERROR gets
+failed.json, points finished before the abort keep their markers, and only the points without a
+marker run again, in a new job.
 Do not run a local sweep into DIR while a cluster job is still writing into it: the local run
-would wipe that job's unfinished points. (uloop's counter lives in tmp.lammps.variable in the
+would wipe that job's unfinished points (a local run refuses to start while a Slurm job of the
+sweep is queued or running).
+
+Slurm array jobs (analysis/slurm.py; job script analysis/slurm_array.sh.in).
+
+    --slurm  writes DIR/slurm/jobN/job.sh, one array job for the points that are neither done nor
+        queued: the points are packed into batches of about --task-work seconds of estimated work
+        (default 1800: sites discourage array tasks of seconds), longest first into the lightest
+        batch; array task K runs batch K, point after point, each exactly as the local path runs
+        it (same engine command; --np R ranks through srun), in its own directory, with its own
+        timeout (--timeout, else 3 x its estimate + 60 s) and its own done.json or failed.json, so
+        a failing point does not stop its batch-mates. The task's --time is the sum of its
+        points' timeouts + 300 s (or --time-limit); --max-running M gives --array=0-N%M;
+        --partition, --account, --qos and --sbatch OPTION become #SBATCH lines, --setup LINE
+        shell lines before the run (module load ...); the SAWTOOTH_* variables of the
+        environment (build directory, install prefix) are exported in the script. Logs:
+        DIR/slurm/jobN/logs/task-K.out. batches.json lists every task's points and commands.
+    --submit  with --slurm: submits it (sbatch --parsable; the id goes to jobN/job_id).
+    --status  per point done / failed / running / pending / missing, from the markers and the
+        scheduler (squeue; then sacct where accounting is enabled, else scontrol); exit status 0
+        when every point is done, 1 when some failed or are missing, 3 while the rest is queued.
+        Also rewrites the tables.
+    --collect  the tables from the markers, exactly as for a local run.
+    --resubmit  a new array job for the failed and the missing points only (missing: never
+        submitted, or their task was cancelled, timed out or lost with its node); points still
+        queued or running in a live task are left to it.
+A cancelled task (scancel, the time limit) stops its running point, which gets no marker (it is
+missing, not failed) and leaves its finished points alone; a lock per point (DIR/slurm/locks)
+keeps two tasks from running one point at once, and a task skips points that already have a
+marker, so a requeued or resubmitted task duplicates nothing. (uloop's counter lives in tmp.lammps.variable in the
 job's directory: the job must start without a stale one, which job.sh removes.)
 """
 
@@ -399,6 +443,9 @@ def build_sweep(args) -> Sweep:
     if args.partitions is not None and args.engine == "reference":
         raise UsageError("--partitions runs LAMMPS's multi-partition mode: engine launcher or "
                          "plugin")
+    if args.slurm or args.submit or args.status or args.resubmit:
+        from analysis import slurm
+        slurm.options_from(args)
     if args.engine == "reference" and args.np != 1:
         raise UsageError("--np applies to the LAMMPS engines only")
     out_text = str(args.out)
