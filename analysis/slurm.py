@@ -8,7 +8,6 @@ points, their estimated seconds, timeouts and engine commands), job_id once subm
 logs/task-K.out. Locks in DIR/slurm/locks/ keep two tasks from running one point at once."""
 
 import fcntl
-import json
 import math
 import os
 import re

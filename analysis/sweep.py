@@ -76,7 +76,7 @@ Progress. A bar on stderr shows points finished, failures, running points, elaps
 estimated time remaining (from the points finished so far in this run); without a terminal one
 line is printed per finished point. --quiet turns it off.
 
-Multi-partition mode (one MPI job; the cluster path). --partitions P runs the pending points as
+Multi-partition mode (one MPI job; analysis/partitions.py). --partitions P runs the pending points as
 one job of LAMMPS's multi-partition mode,
 
     mpirun -np P*R lmp_sawtooth -partition PxR -in inputs/in.partitions -var tasks ... -var ntasks N
@@ -103,7 +103,8 @@ partition, aborts the universe (MPI_Abort, or in an exceptions build an abort ex
 lmp executable turns into MPI_Abort), and Error::one MPI_Aborts its partition, which Open MPI
 turns into the end of the whole job. What the tool does instead: the point with the ERROR gets
 failed.json, points finished before the abort keep their markers, and only the points without a
-marker run again, in a new job.
+marker run again, in a new job. When no point's log shows the ERROR (an exceptions build aborts
+before flushing it), each point that was in flight runs again alone, in a job of its own.
 Do not run a local sweep into DIR while a cluster job is still writing into it: the local run
 would wipe that job's unfinished points (a local run refuses to start while a Slurm job of the
 sweep is queued or running).
@@ -874,105 +875,15 @@ def run_local(sweep, pending, table, workers, timeout, progress, signals, comman
 
 
 # ---------------------------------------------------------------------------------------------
-# Multi-partition mode
-
-def deck_variable_names() -> list:
-    """Every variable the scene decks define (to delete between points: clear keeps them)."""
-    names = set()
-    for f in sorted(INPUTS.glob("*.lmp")) + [DECK]:
-        names.update(re.findall(r"\bvariable\s+([A-Za-z_]\w*)\s+\w+", f.read_text()))
-    return sorted(names - {"inputs", "plugin", "task", "ntasks", "tasks", "point_timeout"})
-
+# Jobs (multi-partition: analysis/partitions.py; Slurm: analysis/slurm.py)
 
 def next_job_dir(base: Path) -> Path:
+    """base/jobN for the first N not taken (each job keeps its files, later jobs add to them)."""
     base.mkdir(parents=True, exist_ok=True)
     n = 1
     while (base / f"job{n}").exists():
         n += 1
     return base / f"job{n}"
-
-
-def prepare_job(sweep: Sweep, points, partitions, jobdir: Path, timeout=None):
-    """Point directories, task list and the mpirun command of one multi-partition job."""
-    tasks = jobdir / "tasks"
-    (jobdir / "logs").mkdir(parents=True)
-    tasks.mkdir()
-    for i, p in enumerate(points, 1):
-        pdir = prepare_point(sweep, p, command=f"multi-partition job {jobdir.name}, task {i}")
-        atomic_write(tasks / f"task{i}.lmp", f"variable pointdir string {pdir}\n"
-                                             f"include {pdir}/point.lmp\n")
-    atomic_write(tasks / "reset.lmp", "".join(f"variable {n} delete\n"
-                                              for n in deck_variable_names()))
-    p = engines.paths()
-    nparts = min(partitions, len(points))
-    lmp = engines.lammps_command(sweep.engine, 1)
-    if sweep.engine == "launcher":
-        lmp += ["-var", "plugin", p["plugin"]]
-    cmd = [p.get("mpirun") or "mpirun", "-np", str(nparts * sweep.np), *lmp,
-           "-partition", f"{nparts}x{sweep.np}", "-in", str(PARTITION_DECK), "-nocite",
-           "-log", str(jobdir / "logs" / "log.lammps"), "-plog", str(jobdir / "logs" / "log"),
-           "-pscreen", str(jobdir / "logs" / "screen"),
-           "-var", "tasks", str(tasks), "-var", "ntasks", str(len(points)),
-           "-var", "inputs", str(INPUTS)]
-    if timeout is not None:
-        cmd += ["-var", "point_timeout", str(max(1, int(math.ceil(timeout))))]
-    atomic_write(jobdir / "job.sh", "#!/bin/sh\n# multi-partition sweep job (python3 -m analysis "
-                 "sweep); uloop keeps its counter in this directory\ncd " + shlex.quote(str(jobdir))
-                 + " && rm -f tmp.lammps.variable tmp.lammps.variable.lock && \\\n  "
-                 + shlex.join(cmd) + "\n")
-    os.chmod(jobdir / "job.sh", 0o755)
-    return cmd, nparts
-
-
-def run_partitions(sweep, pending, table, partitions, timeout, progress, signals):
-    """Runs the pending points as multi-partition jobs until each is done or failed."""
-    while pending:
-        jobdir = next_job_dir(sweep.out / "partitions")
-        cmd, nparts = prepare_job(sweep, pending, partitions, jobdir, timeout)
-        progress.message(f"multi-partition job {jobdir.name}: {len(pending)} points on {nparts} "
-                         "partitions")
-        proc = start_process(cmd, jobdir, jobdir / "output.txt")
-        left = {p.index: p for p in pending}
-
-        def collect():
-            for idx in list(left):
-                p = left[idx]
-                rec = harvest(p, sweep.point_dir(p))
-                if rec is not None:
-                    del left[idx]
-                    table.record(p, rec)
-                    if rec["status"] != "ok":
-                        progress.message(f"failed: {p.name}: {rec['reason']}")
-            started = sum(1 for p in left.values()
-                          if (sweep.point_dir(p) / "lammps.started").exists())
-            progress.update(*table.counts(), running=started)
-
-        try:
-            while proc.poll() is None:
-                signals.check()
-                collect()
-                time.sleep(0.1)
-        finally:
-            stop_process(proc)
-        collect()
-        if proc.returncode != 0:
-            # MPI_Abort: the point whose log has the ERROR failed; the others ran on and are redone.
-            for idx in list(left):
-                p = left[idx]
-                pdir = sweep.point_dir(p)
-                if (pdir / "lammps.started").exists() and any(
-                        l.startswith("ERROR") for l in tail(pdir / "log.lammps", 400)):
-                    del left[idx]
-                    rec = failed_record(p, pdir, f"LAMMPS error in multi-partition job "
-                                        f"{jobdir.name} (exit status {proc.returncode})",
-                                        proc.returncode)
-                    table.record(p, rec)
-                    progress.message(f"failed: {p.name}: {rec['error']}")
-        if len(left) == len(pending):
-            out = "\n".join(tail(jobdir / "output.txt", 20))
-            raise RuntimeError(f"multi-partition job {jobdir} finished no point (exit status "
-                               f"{proc.returncode}):\n{out}")
-        pending = [p for p in pending if p.index in left]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1045,6 +956,7 @@ def report(sweep: Sweep, table: Table, stream=sys.stdout) -> int:
 
 
 def run(args):
+    from analysis import partitions
     try:
         sweep = build_sweep(args)
         check_existing(sweep)
@@ -1111,7 +1023,8 @@ def run(args):
             print("nothing to run: every point is finished", file=sys.stderr)
             return report(sweep, table)
         jobdir = next_job_dir(out / "cluster")
-        cmd, nparts = prepare_job(sweep, pending, args.partitions, jobdir, args.timeout)
+        cmd, nparts = partitions.prepare_job(sweep, pending, args.partitions, jobdir,
+                                             args.timeout)
         print(f"# {len(pending)} points on {nparts} partitions of {sweep.np} rank(s); "
               f"task list in {jobdir / 'tasks'}; the same in {jobdir / 'job.sh'}")
         print(f"cd {shlex.quote(str(jobdir))} && "
@@ -1126,8 +1039,8 @@ def run(args):
     with Signals() as signals:
         try:
             if args.partitions is not None:
-                run_partitions(sweep, pending, table, args.partitions, args.timeout, progress,
-                               signals)
+                partitions.run_partitions(sweep, pending, table, args.partitions, args.timeout,
+                                          progress, signals)
             else:
                 run_local(sweep, pending, table, args.workers, args.timeout, progress, signals)
         except Interrupted as e:

@@ -103,3 +103,45 @@ def test_failure_and_timeout_in_partitions(tmp_path):
         rec = json.loads((out / "points" / r["dir"] / "failed.json").read_text())
         assert any(l.startswith("ERROR") and "Pair gran/lj" in l for l in rec["log_tail"])
     assert "1 ok, 3 failed, 0 pending" in proc.stdout
+
+
+@pytest.mark.parametrize("engine", ["launcher", "plugin"])
+def test_error_ends_the_job_and_only_lost_points_run_again(tmp_path, engine):
+    """LAMMPS cannot survive an ERROR in one partition (it aborts the whole MPI job, README:
+    Cluster), neither Debian's library nor the PLUGIN host built with C++ exceptions: the point
+    in flight on the other partition is lost and runs again in a new job, alone; the point
+    finished before the abort keeps its marker, the failed one is recorded with its ERROR. The
+    exceptions build aborts before the failing point's log gets its ERROR line: then each point
+    in flight runs alone, which tells the failing one."""
+    if engine == "plugin" and not engines.paths().get("plugin_host"):
+        pytest.skip("no PLUGIN host configured (SAWTOOTH_PLUGIN_HOST)")
+    out = tmp_path / "sweep"
+    set_ = [t for t in TINY if not t.startswith("cycles=")] + ["h=2", "cycles=200"]
+    # longest first: dt = 0.0005 (10 times the steps of dt = 0.005) on one partition; on the
+    # other dt = 0.005, then dt = 0.5, which stops at its first impact while the long one runs
+    proc = run_sweep("--grid", "dt=0.005,0.5,0.0005", "--set", *set_, "--partitions", "2",
+                     "--engine", engine, "--out", out, "--quiet", check=1)
+    assert "2 ok, 1 failed, 0 pending" in proc.stdout
+    rows = {r["dt"]: r for r in read_csv(out / "results.csv")}
+    assert [rows[dt]["status"] for dt in ("0.0005", "0.005", "0.5")] == ["ok", "ok", "failed"]
+    jobs = out / "partitions"
+    assert "MPI_ABORT" in (jobs / "job1" / "output.txt").read_text()
+
+    def points_of(job):
+        tasks = sorted(p.name for p in (jobs / job / "tasks").iterdir() if p.name != "reset.lmp")
+        return [dt for t in tasks for dt in rows
+                if rows[dt]["dir"] in (jobs / job / "tasks" / t).read_text()]
+
+    assert points_of("job1") == ["0.0005", "0.005", "0.5"]
+    assert points_of("job2") == ["0.0005"], "only the lost point runs again"
+    blamed_in = "job1" if engine == "launcher" else "job3"
+    assert sorted(p.name for p in jobs.iterdir()) == sorted({"job1", "job2", blamed_in})
+    if engine == "plugin":
+        assert points_of("job3") == ["0.5"]
+    made_by = {dt: json.loads((out / "points" / rows[dt]["dir"] / "point.json").read_text())
+               ["command"] for dt in rows}
+    assert made_by["0.0005"].startswith("multi-partition job job2")
+    assert made_by["0.005"].startswith("multi-partition job job1")
+    rec = json.loads((out / "points" / rows["0.5"]["dir"] / "failed.json").read_text())
+    assert f"LAMMPS error in multi-partition job {blamed_in}" in rec["reason"]
+    assert "ERROR" in rec["error"] and "Pair gran/lj" in rec["error"]
