@@ -76,8 +76,8 @@ Progress. A bar on stderr shows points finished, failures, running points, elaps
 estimated time remaining (from the points finished so far in this run); without a terminal one
 line is printed per finished point. --quiet turns it off.
 
-Multi-partition mode (one MPI job; analysis/partitions.py). --partitions P runs the pending points as
-one job of LAMMPS's multi-partition mode,
+Multi-partition mode (one MPI job; analysis/partitions.py). --partitions P runs the pending
+points as one job of LAMMPS's multi-partition mode,
 
     mpirun -np P*R lmp_sawtooth -partition PxR -in inputs/in.partitions -var tasks ... -var ntasks N
 
@@ -86,9 +86,8 @@ partition asks first, i.e. whichever is free), reads DIR/points/.../point.lmp (t
 values as index variables, which win over the defaults of parameters.lmp), runs the deck
 inputs/in.sawtooth into the point's own directory, deletes the deck variables, `clear`s and
 loops. A point whose run finished all its blocks gets lammps.done (the tool turns it into
-done.json after reading its summary); --timeout becomes LAMMPS's `timer timeout` per point. A
-LAMMPS ERROR ends the whole job (MPI_Abort), so locally the tool records that point as failed and
-starts a new job for the points left (each job in DIR/partitions/jobN/). Per-point logs are
+done.json after reading its summary); --timeout becomes LAMMPS's `timer timeout` per point.
+Each job lives in DIR/partitions/jobN/ (see below for what happens on an ERROR). Per-point logs are
 DIR/points/.../log.lammps, partition logs DIR/partitions/jobN/logs/. Serial points (R = 1) give
 the same summary.json, byte for byte, as the normal path (the tests check it).
 
