@@ -195,8 +195,8 @@ def test_array_sweep_isolates_a_failure_and_resubmits_it(cluster, tmp_path):
 
 
 def test_cancelled_task_loses_and_duplicates_nothing(cluster, tmp_path):
-    # four points of about 2-4 s each in one task, run one after the other
-    grid = ["--grid", "s=5,10,20,40", "--set", "f=1.0", "h=4", "width=90", "cycles=300",
+    # four points of a few seconds each in one task, run one after the other
+    grid = ["--grid", "s=5,10,20,40", "--set", "f=1.0", "h=4", "width=90", "cycles=500",
             "equilibrate=100", "blocks=2"]
     out = tmp_path / "slurm"
     run_sweep(*KERNEL, *grid, "--out", out, "--slurm", "--submit", "--task-work", "1e6", check=0)
