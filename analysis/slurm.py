@@ -149,6 +149,7 @@ def write_job(sweep, points, opts: Options, timeout=None, retry_failed=False, ra
 
 
 def _slurm(cmd, what):
+    """Runs a Slurm client command (SlurmError if it is not installed)."""
     if shutil.which(cmd[0]) is None:
         raise SlurmError(f"{what}: {cmd[0]} not found (no Slurm client on this machine; set "
                          "SLURM_CONF if the cluster's configuration is elsewhere)")
@@ -226,8 +227,7 @@ def scheduler_states(job_ids) -> dict:
                     states.setdefault((m.group(1), int(m.group(2))), _state_word(m.group(3)))
             return states
     for jid in ids:
-        show = subprocess.run(["scontrol", "show", "job", "-o", jid], capture_output=True,
-                              text=True, stdin=subprocess.DEVNULL, timeout=120)
+        show = _slurm(["scontrol", "show", "job", "-o", jid], "status")
         for line in show.stdout.splitlines():
             f = dict(w.split("=", 1) for w in line.split() if "=" in w)
             if f.get("ArrayJobId") == jid and f.get("ArrayTaskId", "").isdigit():

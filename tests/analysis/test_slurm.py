@@ -58,6 +58,7 @@ def cluster(tmp_path_factory):
                 break
             time.sleep(1)
         subprocess.run(["bash", str(SCRIPT), "stop", str(d)], capture_output=True, timeout=120)
+        shutil.rmtree(d, ignore_errors=True)
         if old is None:
             os.environ.pop("SLURM_CONF", None)
         else:
