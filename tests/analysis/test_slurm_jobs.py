@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from analysis import cost, engines, slurm
+from analysis import sweep as sw
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
 from test_sweep import TINY, run_sweep  # noqa: E402
@@ -149,3 +150,40 @@ def test_local_sweep_runs_longest_first(tmp_path):
     # cost h x cycles: 48, 32, 24, 16, 12, 8 (grid order would start with cycles4_h2)
     assert order == ["cycles16_h3", "cycles16_h2", "cycles8_h3", "cycles8_h2", "cycles4_h3",
                      "cycles4_h2"]
+
+
+@pytest.mark.skipif(not kernel_built(), reason="the reference kernel is not built")
+def test_point_states_from_markers_and_scheduler(tmp_path):
+    """--status classification, with the scheduler's answers given: a marker decides unless a
+    live task will still run the point; no marker and no live task is missing."""
+    out = tmp_path / "sweep"
+    args = [*KERNEL, "--grid", "s=5,10,20,40,45", "--set", *TINY, "--out", out]
+    run_sweep(*args, "--slurm", "--task-work", "1e-3", check=0)       # one point per task
+    (out / "slurm" / "job1" / "job_id").write_text("41\n")
+    s = slurm.load_sweep(out)
+    job = slurm.jobs_of(out)[0]
+    task = job.task_of()
+    pts = {p.name.split("_")[1]: p for p in s.points}
+    recs = {pts["s5"].index: {"status": "ok"}, pts["s10"].index: {"status": "failed"}}
+    # the task of s20 runs it (its point.json carries the task's tag), s40 waits, s45's task
+    # was cancelled before it got there
+    sw.prepare_point(s, pts["s20"], [], {"slurm_job": f"41_{task[pts['s20'].index]}"})
+    states = {("41", task[pts["s5"].index]): "COMPLETED",
+              ("41", task[pts["s10"].index]): "FAILED",
+              ("41", task[pts["s20"].index]): "RUNNING",
+              ("41", task[pts["s40"].index]): "PENDING",
+              ("41", task[pts["s45"].index]): "CANCELLED"}
+    got = {name: slurm.point_states(s, recs, [job], states)[p.index][0]
+           for name, p in pts.items()}
+    assert got == {"s5": "done", "s10": "failed", "s20": "running", "s40": "pending",
+                   "s45": "missing"}
+    # a retry job queued for the failed point: pending until its task has run it
+    retry = slurm.Job(out / "slurm" / "job2", "42", True, [[{"point": pts["s10"].index}]])
+    assert slurm.point_states(s, recs, [job, retry], {**states, ("42", 0): "PENDING"})[
+        pts["s10"].index][0] == "pending"
+    recs[pts["s10"].index] = {"status": "failed", "slurm_job": "42_0"}
+    assert slurm.point_states(s, recs, [job, retry], {**states, ("42", 0): "RUNNING"})[
+        pts["s10"].index][0] == "failed"
+    # nothing known to the scheduler any more (purged): markers decide, the rest is missing
+    assert sorted(v[0] for v in slurm.point_states(s, recs, [job], {}).values()) == \
+        ["done", "failed", "missing", "missing", "missing"]
