@@ -326,7 +326,7 @@ def print_status(sweep, jobs, states, points, stream=sys.stdout) -> int:
     return 0 if counts["done"] == len(sweep.points) else 3
 
 
-def command(args, sweep, table, pending) -> int:
+def command(args, sweep, table) -> int:
     """--slurm [--submit] | --status | --resubmit (the table of markers is already loaded)."""
     try:
         opts = options_from(args)

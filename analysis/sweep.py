@@ -1005,7 +1005,7 @@ def run(args):
         return report(sweep, table)
     if args.slurm or args.submit or args.status or args.resubmit:
         from analysis import slurm
-        return slurm.command(args, sweep, table, pending)
+        return slurm.command(args, sweep, table)
     try:
         from analysis import slurm
         live = slurm.live_jobs(out)

@@ -211,6 +211,9 @@ def test_cancelled_task_loses_and_duplicates_nothing(cluster, tmp_path):
         time.sleep(0.2)
     running = run_sweep(*KERNEL, *grid, "--out", out, "--status", check=3)
     assert "1 running" in running.stdout
+    # a local run would wipe the point the task is running: refused
+    refused = run_sweep(*KERNEL, *grid, "--out", out, check=2)
+    assert f"Slurm job(s) {jid} of this sweep are still queued or running" in refused.stderr
     subprocess.run(["scancel", jid], check=True, timeout=60)
     wait_gone(jid)
     assert task_states(jid) == {0: "CANCELLED"}
