@@ -4,9 +4,9 @@ Each command lives in its own module with add_parser(subparsers) and run(args)."
 import argparse
 import sys
 
-from analysis import demo, error_vs_runtime, reproduce, stability, sweep
+from analysis import demo, error_vs_runtime, movie, reproduce, stability, sweep
 
-COMMANDS = [demo, sweep, reproduce, stability, error_vs_runtime]
+COMMANDS = [demo, sweep, reproduce, stability, error_vs_runtime, movie]
 
 
 def main(argv=None):

@@ -4,14 +4,37 @@ import numpy as np
 from pathlib import Path
 
 
+def iter_dump_frames(path):
+    """Every snapshot of a text 'dump custom' / write_dump file in order: dicts of column arrays
+    sorted by id, with the snapshot's timestep under 'step'."""
+    with open(path) as fh:
+        lines = iter(fh)
+        for line in lines:
+            if not line.startswith("ITEM: TIMESTEP"):
+                continue
+            step = int(next(lines))
+            next(lines)                                 # ITEM: NUMBER OF ATOMS
+            natoms = int(next(lines))
+            header = next(lines)
+            while not header.startswith("ITEM: ATOMS"):  # the box bounds
+                header = next(lines)
+            names = header.split()[2:]
+            rows = np.loadtxt([next(lines) for _ in range(natoms)], ndmin=2)
+            if "id" in names:
+                rows = rows[np.argsort(rows[:, names.index("id")])]
+            frame = {n: rows[:, k] for k, n in enumerate(names)}
+            frame["step"] = step
+            yield frame
+
+
 def read_dump(path) -> dict:
     """Last snapshot of a text 'dump custom' / write_dump file, as column arrays sorted by id."""
-    lines = Path(path).read_text().splitlines()
-    start = max(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
-    names = lines[start].split()[2:]
-    rows = np.array([[float(x) for x in l.split()] for l in lines[start + 1:] if l.strip()])
-    rows = rows[np.argsort(rows[:, names.index("id")])] if "id" in names else rows
-    return {n: rows[:, k] for k, n in enumerate(names)}
+    frame = None
+    for frame in iter_dump_frames(path):
+        pass
+    if frame is None:
+        raise ValueError(f"{path} holds no snapshot")
+    return frame
 
 
 def write_sphere_data(path, box, atoms, ntypes=2):

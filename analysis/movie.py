@@ -1,0 +1,206 @@
+"""python3 -m analysis movie: a few base cycles of a scene as an animation (MP4 through ffmpeg,
+GIF where ffmpeg is missing): base disks, grains coloured by the level they hold for the cycle,
+the measured level flows as arrows, and the phase of the base."""
+
+import math
+import shutil
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib import animation  # noqa: E402
+from matplotlib.collections import PatchCollection  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+from analysis.lammps_files import iter_dump_frames  # noqa: E402
+from analysis.scene import Summary, run_scene  # noqa: E402
+from analysis.sweep import deck_variables  # noqa: E402
+
+GRAIN_TYPE, BASE_TYPE = 1, 2
+ARROW_REACH = 0.25          # the longest arrow spans this fraction of the window shown
+MIN_COUNT = 2.0             # levels holding fewer grains on average get no arrow (as in Figs. 5, 6)
+
+
+def levels_at_minimum(y, y0, dz):
+    """The level each grain holds for a cycle: floor((y - y0)/dz) at the base minimum, clamped
+    below at 0 (the rule of fix flow/strata and MODEL.md)."""
+    return np.maximum(np.floor((np.asarray(y) - y0) / dz), 0).astype(int)
+
+
+def base_phase(step, steps_per_cycle):
+    """Phase of the base in cycles, in [0, 1): 0 at the base minimum."""
+    return (step % steps_per_cycle) / steps_per_cycle
+
+
+def base_height(phase, amplitude):
+    """y_base = A (1 - cos 2 pi phase) (MODEL.md)."""
+    return amplitude * (1.0 - math.cos(2.0 * math.pi * phase))
+
+
+def frame_interval(steps_per_cycle, frames_per_cycle):
+    """Steps between frames: the largest divisor of a cycle giving at least frames_per_cycle
+    frames, so that every base minimum is a frame (levels are assigned there)."""
+    if frames_per_cycle < 1:
+        raise ValueError(f"frames per cycle must be >= 1, got {frames_per_cycle}")
+    best = 1
+    for d in range(1, steps_per_cycle + 1):
+        if steps_per_cycle % d == 0 and steps_per_cycle // d >= frames_per_cycle:
+            best = d
+    return best
+
+
+def assign_levels(frames, steps_per_cycle, y0, dz):
+    """Per frame, the level of every grain (by id): reassigned at each frame on a base minimum,
+    kept until the next. Frames before the first minimum get the levels of that minimum."""
+    current = None
+    out = []
+    pending = []
+    for fr in frames:
+        grains = fr["type"] == GRAIN_TYPE
+        if fr["step"] % steps_per_cycle == 0:
+            current = dict(zip(fr["id"][grains].astype(int),
+                               levels_at_minimum(fr["y"][grains], y0, dz)))
+            for p in pending:
+                out[p] = current
+            pending = []
+        if current is None:
+            pending.append(len(out))
+        out.append(current)
+    if pending:
+        raise ValueError("the dump holds no frame at a base minimum: levels cannot be assigned")
+    return out
+
+
+def render(frames, levels, summary, path, steps_per_cycle, amplitude, x_range, fps=20, dpi=100):
+    """Draws the frames into path (.mp4 through ffmpeg, .gif through Pillow)."""
+    lo, hi = x_range
+    nlev = max(max(lv.values(), default=0) for lv in levels) + 1
+    cmap = plt.get_cmap("viridis", max(nlev, 2))
+    flows = [(z, v) for z, v, _, count, _ in summary.levels(min_count=MIN_COUNT)]
+    reach = ARROW_REACH * (hi - lo)
+    scale = reach / max([abs(v) for _, v in flows] + [1e-3])
+    x_arrow = hi + 1.0 + reach
+    ymax = max(float(fr["y"][fr["type"] == GRAIN_TYPE].max()) for fr in frames) + 1.0
+    span = x_arrow + reach + 0.5 - lo
+    fig, ax = plt.subplots(figsize=(10, 10 * (ymax + 0.5) / span + 0.5))
+
+    def draw(k):
+        ax.clear()
+        fr, lv = frames[k], levels[k]
+        sel = (fr["x"] >= lo - 1) & (fr["x"] <= hi + 1)
+        base = sel & (fr["type"] == BASE_TYPE)
+        grains = sel & (fr["type"] == GRAIN_TYPE)
+        ax.add_collection(PatchCollection(
+            [Circle((x, y), r) for x, y, r in zip(fr["x"][base], fr["y"][base], fr["radius"][base])],
+            facecolor="#555555", edgecolor="none"))
+        colours = [cmap(lv.get(int(i), 0)) for i in fr["id"][grains]]
+        ax.add_collection(PatchCollection(
+            [Circle((x, y), r) for x, y, r in zip(fr["x"][grains], fr["y"][grains],
+                                                   fr["radius"][grains])],
+            facecolor=colours, edgecolor="k", lw=0.2))
+        phase = base_phase(fr["step"], steps_per_cycle)
+        y_base = base_height(phase, amplitude)
+        for z, v in flows:
+            # arrows at the level centres, carried with the base (levels are measured from it)
+            ax.annotate("", xy=(x_arrow + scale * v, z + y_base), xytext=(x_arrow, z + y_base),
+                        arrowprops=dict(arrowstyle="->", color="tab:blue" if v > 0 else "tab:red",
+                                        lw=1.5))
+        ax.axvline(hi + 0.5, color="0.7", lw=0.5)
+        ax.set_xlim(lo, x_arrow + reach + 0.5)
+        ax.set_ylim(-0.5, ymax)
+        ax.set_aspect("equal")
+        ax.set_xticks([])
+        ax.set_yticks([])
+        cycle = fr["step"] // steps_per_cycle
+        ax.set_title(f"cycle {cycle}, base phase {phase:.2f} (y_base = {y_base:.2f}); colour = "
+                     f"level held this cycle; arrows = level flow x{scale:.3g}", fontsize=8)
+
+    fig.subplots_adjust(left=0.01, right=0.99, bottom=0.01, top=0.92)
+    anim = animation.FuncAnimation(fig, draw, frames=len(frames))
+    path = Path(path)
+    if path.suffix == ".mp4":
+        anim.save(path, writer=animation.FFMpegWriter(fps=fps, bitrate=1800), dpi=dpi)
+    else:
+        anim.save(path, writer=animation.PillowWriter(fps=fps), dpi=dpi)
+    plt.close(fig)
+    return path
+
+
+def add_parser(sub):
+    p = sub.add_parser("movie", help="animate a few base cycles of a scene (MP4, or GIF)")
+    p.add_argument("--f", type=float, default=0.5)
+    p.add_argument("--s", type=int, default=40)
+    p.add_argument("--h", type=int, default=8)
+    p.add_argument("--width", type=float, default=90.0, help="system width L")
+    p.add_argument("--window", type=float, default=30.0,
+                   help="width of the part shown, from x = 0 (the whole system if larger)")
+    p.add_argument("--equilibrate", type=int, default=40, help="cycles discarded")
+    p.add_argument("--measure", type=int, default=40,
+                   help="cycles measured for the level-flow arrows; the movie shows the last ones")
+    p.add_argument("--shown", type=int, default=4, help="base cycles in the movie")
+    p.add_argument("--frames-per-cycle", type=int, default=25)
+    p.add_argument("--engine", choices=["launcher", "plugin"], default="launcher")
+    p.add_argument("--format", choices=["auto", "mp4", "gif"], default="auto",
+                   help="auto: MP4 where ffmpeg is installed, GIF otherwise")
+    p.add_argument("--dpi", type=int, default=100, help="pixels per inch (the frame is 10 in wide)")
+    p.add_argument("--out", default="runs/movie")
+    p.set_defaults(run=run)
+
+
+def movie_format(requested):
+    if requested == "auto":
+        return "mp4" if shutil.which("ffmpeg") else "gif"
+    if requested == "mp4" and not shutil.which("ffmpeg"):
+        raise ValueError("--format mp4 needs ffmpeg (apt-get install ffmpeg); use --format gif")
+    return requested
+
+
+def run(args):
+    for name, value, low in (("--shown", args.shown, 1), ("--equilibrate", args.equilibrate, 0),
+                             ("--measure", args.measure, 1), ("--dpi", args.dpi, 10),
+                             ("--frames-per-cycle", args.frames_per_cycle, 1)):
+        if value < low:
+            print(f"movie: {name} must be an integer >= {low}, got {value}", file=sys.stderr)
+            return 2
+    if args.shown > args.measure:
+        print(f"movie: --shown ({args.shown}) must not exceed --measure ({args.measure})",
+              file=sys.stderr)
+        return 2
+    if not args.window > 0:
+        print(f"movie: --window must be > 0, got {args.window}", file=sys.stderr)
+        return 2
+    try:
+        fmt = movie_format(args.format)
+    except ValueError as e:
+        print(f"movie: {e}", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    cycles = args.equilibrate + args.measure
+    dt = float(deck_variables()["dt"].default)
+    steps_per_cycle = round(1.0 / (args.f * dt))
+    every = frame_interval(steps_per_cycle, args.frames_per_cycle)
+    params = dict(f=args.f, s=args.s, h=args.h, width=args.width, cycles=cycles,
+                  equilibrate=args.equilibrate, blocks=1, dump_every=every,
+                  dump_start=cycles - args.shown)
+    print(f"running {params} ({args.engine}) into {out} ...", flush=True)
+    res = run_scene(params, out, engine=args.engine)
+    if res.returncode != 0:
+        print("\n".join(res.output.splitlines()[-20:]), file=sys.stderr)
+        return 1
+    summary = Summary.load(out / "summary.json")
+    if summary.data.get("steps_per_cycle") != steps_per_cycle:
+        print(f"movie: the run used {summary.data.get('steps_per_cycle')} steps per cycle, "
+              f"expected {steps_per_cycle}", file=sys.stderr)
+        return 1
+    frames = list(iter_dump_frames(out / "trajectory.dump"))
+    p = summary.data["parameters"]
+    levels = assign_levels(frames, steps_per_cycle, y0=0.0, dz=float(p["dz"]))
+    path = render(frames, levels, summary, out / f"movie.{fmt}", steps_per_cycle,
+                  amplitude=float(p["A"]), x_range=(0.0, min(args.window, args.width)),
+                  dpi=args.dpi)
+    print(f"wrote {path} ({len(frames)} frames, {args.shown} cycles)")
+    return 0
