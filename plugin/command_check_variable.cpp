@@ -1,23 +1,51 @@
-/* check_variable NAME int|real RANGE [NAME ...]  or  check_variable NAME choice a,b,c [NAME ...]
-   RANGE is an interval such as [1,1000], (0,inf) or [0,1); every bound may be inf or -inf. */
+/* check_variable NAME KIND [RULE] [NAME KIND [RULE] ...]
+     int|real RANGE   a number (an integer) in RANGE, an interval such as [1,1000], (0,inf), [0,1)
+     choice a,b,c     one of the words
+     path             a path LAMMPS can take as one word (no spaces, quotes, $, &, #, braces)
+     file             a path to a readable file
+     directory        a path to a directory for outputs: created with its parents if missing
+   A rule may be followed by 'because TEXT' (the reason, quoted, shown in the message); with a
+   leading 'warn' every failed int, real or choice rule is a warning instead of an error.
+   check_variable command_line [NAME ...]
+     every variable set with -var on the command line must have been checked before (in this
+     process) or be one of the NAMEs; a name given twice is warned about. */
 
 #include "command_check_variable.h"
 
 #include "style_args.h"
 
+#include "comm.h"
 #include "error.h"
+#include "fmt/format.h"
 #include "input.h"
 #include "variable.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
-#include <string>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <system_error>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
 static const char *const USAGE =
-    "check_variable NAME int|real|choice RANGE|LIST ..., e.g. check_variable s int [1,1000] "
-    "strata choice yes,no";
+    "check_variable NAME int|real RANGE | NAME choice LIST | NAME path|file|directory ..., e.g. "
+    "check_variable s int [1,1000] strata choice yes,no out directory; or check_variable "
+    "command_line [NAME ...]";
+
+// The variables checked so far in this process: the deck's own, for 'command_line'.
+static std::set<std::string> &checked_names()
+{
+  static std::set<std::string> names;
+  return names;
+}
 
 // Parses "[lo,hi]" with ( ) for open ends; false when malformed.
 static bool parse_range(const std::string &text, Sawtooth::Range &r)
@@ -47,28 +75,148 @@ static bool parse_range(const std::string &text, Sawtooth::Range &r)
 
 void CheckVariable::command(int narg, char **arg)
 {
-  if (narg == 0 || narg % 3) error->all(FLERR, "Illegal check_variable command: {}", USAGE);
-  for (int k = 0; k < narg; k += 3) {
+  if (narg == 0) error->all(FLERR, "Illegal check_variable command: {}", USAGE);
+  if (strcmp(arg[0], "command_line") == 0) return check_command_line(narg - 1, arg + 1);
+  const bool warn = strcmp(arg[0], "warn") == 0;
+  int k = warn ? 1 : 0;
+  while (k < narg) {
+    if (k + 1 >= narg) error->all(FLERR, "Illegal check_variable command: {}", USAGE);
     const std::string name = arg[k], kind = arg[k + 1];
     const char *value = input->variable->retrieve(name.c_str());
     if (!value) error->all(FLERR, "check_variable: deck variable {} is not defined", name);
+    // derived quantities (equal-style) are checked too, but -var cannot set them
+    if (!input->variable->equalstyle(input->variable->find(name.c_str())))
+      checked_names().insert(name);
+    if (kind == "path" || kind == "file" || kind == "directory") {
+      check_path(name, value);
+      if (kind == "file") check_file(name, value);
+      if (kind == "directory") check_directory(name, value);
+      k += 2;
+      continue;
+    }
+    if (k + 2 >= narg) error->all(FLERR, "Illegal check_variable command: {}", USAGE);
+    const std::string rule = arg[k + 2];
+    k += 3;
+    std::string reason;
+    if (k + 1 < narg && strcmp(arg[k], "because") == 0) {
+      reason = std::string(" (") + arg[k + 1] + ")";
+      k += 2;
+    }
+    const auto fail = [&](const std::string &must) {
+      const std::string message =
+          fmt::format("Deck variable: {} = {} is not allowed{}; it must be {}", name, value,
+                      reason, must);
+      if (!warn) error->all(FLERR, message);
+      error->warning(FLERR, message.substr(0, message.find(" is not allowed")) +
+                                " is doubtful" + reason + "; it should be " + must);
+    };
     if (kind == "choice") {
-      const std::string list = std::string(",") + arg[k + 2] + ",";
-      if (list.find(std::string(",") + value + ",") == std::string::npos)
-        error->all(FLERR, "Deck variable: {} = {} is not allowed; it must be one of {}", name,
-                   value, arg[k + 2]);
+      if (("," + rule + ",").find("," + std::string(value) + ",") == std::string::npos)
+        fail("one of " + rule);
       continue;
     }
     Sawtooth::Range range;
     if (kind != "int" && kind != "real")
-      error->all(FLERR, "check_variable: kind {} for {} must be int, real or choice", kind, name);
-    if (!parse_range(arg[k + 2], range))
+      error->all(FLERR, "check_variable: kind {} for {} must be int, real, choice, path, file or "
+                 "directory", kind, name);
+    if (!parse_range(rule, range))
       error->all(FLERR, "check_variable: range {} for {} is not an interval like [1,10] or (0,inf)",
-                 arg[k + 2], name);
-    const std::string what = "Deck variable";
-    const double x = Sawtooth::real_arg(error, what, name, value, range);
-    if (kind == "int" && x != std::floor(x))
-      error->all(FLERR, "Deck variable: {} = {} is not allowed; it must be an integer in {}", name,
-                 value, range.str());
+                 rule, name);
+    char *end = nullptr;
+    const double x = strtod(value, &end);
+    const bool number = *value && *end == '\0' && std::isfinite(x);
+    if (!number || !range.contains(x) || (kind == "int" && x != std::floor(x)))
+      fail((kind == "int" ? "an integer in " : "a finite number in ") + range.str());
+  }
+}
+
+// LAMMPS splits a command at spaces and substitutes $ before it sees a file name.
+void CheckVariable::check_path(const std::string &name, const std::string &value)
+{
+  const bool bad = value.empty() || value.find_first_of(" \t\n\r\"'$&#{}") != std::string::npos;
+  if (bad)
+    error->all(FLERR, "Deck variable: {} = '{}' is not allowed; it must be a path without spaces, "
+               "quotes, '$', '&', '#' or braces (LAMMPS splits and substitutes command words)",
+               name, value);
+}
+
+void CheckVariable::check_file(const std::string &name, const std::string &value)
+{
+  int ok = 1;
+  std::string why;
+  if (comm->me == 0) {
+    FILE *fp = fopen(value.c_str(), "rb");
+    if (fp) fclose(fp);
+    else why = strerror(errno);
+    ok = fp != nullptr;
+  }
+  MPI_Bcast(&ok, 1, MPI_INT, 0, world);
+  if (!ok)
+    error->all(FLERR, "Deck variable: {} = {} is not allowed; it must name a readable file{}", name,
+               value, why.empty() ? "" : " (" + why + ")");
+}
+
+void CheckVariable::check_directory(const std::string &name, const std::string &value)
+{
+  int ok = 1;
+  std::string why;
+  if (comm->me == 0) {
+    std::error_code ec;
+    std::filesystem::create_directories(value, ec);
+    if (!ec && !std::filesystem::is_directory(value, ec)) why = "exists and is not a directory";
+    else if (ec) why = ec.message();
+    ok = why.empty();
+  }
+  MPI_Bcast(&ok, 1, MPI_INT, 0, world);
+  if (!ok)
+    error->all(FLERR, "Deck variable: {} = {} is not allowed; it must be a directory for the "
+               "outputs (created with its parents if missing){}", name, value,
+               why.empty() ? "" : ": " + why);
+}
+
+// The names after -var / -v on this process's command line, in order (Linux: /proc/self/cmdline;
+// LAMMPS keeps no copy of its arguments). Empty when unreadable.
+static std::vector<std::string> command_line_variables(bool &readable)
+{
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  readable = (bool) in;
+  std::vector<std::string> args, names;
+  std::string a;
+  while (std::getline(in, a, '\0')) args.push_back(a);
+  for (size_t k = 0; k + 1 < args.size(); k++)
+    if (args[k] == "-var" || args[k] == "-v") names.push_back(args[k + 1]);
+  return names;
+}
+
+void CheckVariable::check_command_line(int narg, char **arg)
+{
+  std::set<std::string> known = checked_names();
+  for (int k = 0; k < narg; k++) known.insert(arg[k]);
+  bool readable = false;
+  const std::vector<std::string> given = command_line_variables(readable);
+  if (!readable) {
+    error->warning(FLERR, "check_variable: cannot read this process's command line: -var names "
+                   "are not checked");
+    return;
+  }
+  std::vector<std::string> unknown;
+  for (const std::string &name : given)
+    if (!known.count(name) && std::find(unknown.begin(), unknown.end(), name) == unknown.end())
+      unknown.push_back(name);
+  if (!unknown.empty()) {
+    std::string list, known_list;
+    for (const std::string &n : unknown) list += (list.empty() ? "" : ", ") + n;
+    for (const std::string &n : known) known_list += (known_list.empty() ? "" : " ") + n;
+    error->all(FLERR, "Deck variable: -var {} is not a variable of this deck (misspelt?); the "
+               "deck's variables are: {}", list, known_list);
+  }
+  std::set<std::string> warned;
+  for (const std::string &name : given) {
+    const long times = std::count(given.begin(), given.end(), name);
+    if (times > 1 && warned.insert(name).second) {
+      const char *value = input->variable->retrieve(name.c_str());
+      error->warning(FLERR, "-var {} is given {} times: LAMMPS keeps the first value ({}) and "
+                     "ignores the others", name, times, value ? value : "?");
+    }
   }
 }

@@ -1,10 +1,14 @@
-/* check_variable: stops a deck with a LAMMPS ERROR when an input variable is not a number of
-   the required kind in the required range, naming the variable, its value and the range. */
+/* check_variable: stops a deck with a LAMMPS ERROR when an input variable is not of the required
+   kind (a number in a range, a choice, a path LAMMPS can take, a readable file, a usable output
+   directory), naming the variable, its value and the rule; and stops it when the command line
+   sets a variable (-var) that the deck does not know. */
 
 #ifndef SAWTOOTH_COMMAND_CHECK_VARIABLE_H
 #define SAWTOOTH_COMMAND_CHECK_VARIABLE_H
 
 #include "command.h"
+
+#include <string>
 
 namespace LAMMPS_NS {
 
@@ -12,6 +16,12 @@ class CheckVariable : public Command {
  public:
   CheckVariable(class LAMMPS *lmp) : Command(lmp) {}
   void command(int, char **) override;
+
+ private:
+  void check_path(const std::string &name, const std::string &value);
+  void check_file(const std::string &name, const std::string &value);
+  void check_directory(const std::string &name, const std::string &value);
+  void check_command_line(int narg, char **arg);
 };
 
 }    // namespace LAMMPS_NS

@@ -1,5 +1,6 @@
 /* fix flow/strata: level assignment at base minima, per-level accumulation, block statistics,
-   output (global vector/array, ave/chunk-layout block file, JSON summary) and restart state. */
+   output (global vector/array, ave/chunk-layout block file, JSON summary with the run's status)
+   and restart state (with the run's parameters, checked when it continues). */
 
 #include "fix_flow_strata.h"
 
@@ -21,6 +22,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <random>
+#include <unistd.h>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -33,7 +37,8 @@ static const char *const USAGE =
 FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), origin(0), equilibrate(100), cycles(1000), blocks(10), strata(true),
     level(nullptr), finished_sum(0.0), finished_count(0.0), finished_above(0.0),
-    running_flow(0.0), ngrains(0)
+    running_flow(0.0), ngrains(0), first_step(0), status(Status::RUNNING),
+    summary_started(false)
 {
   if (narg < 7) error->all(FLERR, "Illegal {} command: expected {}", CMD, USAGE);
   using Sawtooth::integer_arg;
@@ -104,13 +109,50 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nlocal; i++) level[i] = -1.0;
+
+  // A run id that no other run shares (time, process, random bits), the same on every rank.
+  char text[40] = {0};
+  if (comm->me == 0) {
+    std::random_device random;
+    snprintf(text, sizeof(text), "%lx-%x-%08x", (unsigned long) time(nullptr),
+             (unsigned) getpid(), (unsigned) random());
+  }
+  MPI_Bcast(text, sizeof(text), MPI_CHAR, 0, world);
+  run_id = text;
+  first_step = update->ntimestep;
+  Sawtooth::add_stop_listener(&FixFlowStrata::on_stop, this);
 }
 
 FixFlowStrata::~FixFlowStrata()
 {
+  Sawtooth::remove_stop_listener(this);
+  // the deck ended (or the fix was deleted) before the last block: say so in the summary
+  if (summary_started && status == Status::RUNNING) {
+    status = Status::STOPPED;
+    stop_tag = "incomplete";
+    stop_message = fmt::format("the run ended on step {} after {} of {} blocks", update->ntimestep,
+                               block_overall.size(), blocks);
+    if (comm->me == 0 && !summary_file.empty()) write_summary();
+  }
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(level);
+}
+
+void FixFlowStrata::on_stop(void *self, const std::string &message)
+{
+  static_cast<FixFlowStrata *>(self)->stopped(message);
+}
+
+// Called on the rank that stops the run (every rank for a collective stop): the finished blocks
+// are the same on every rank, so any of them can write the summary.
+void FixFlowStrata::stopped(const std::string &message)
+{
+  if (status != Status::RUNNING) return;
+  status = Status::STOPPED;
+  stop_tag = Sawtooth::stop_tag(message);
+  stop_message = message;
+  if (!summary_file.empty() && summary_started) write_summary();
 }
 
 int FixFlowStrata::setmask()
@@ -130,6 +172,11 @@ void FixFlowStrata::setup(int)
 {
   const bigint since = update->ntimestep - origin;
   if (since >= 0 && since % steps_per_cycle == 0) assign_levels();
+  // a run continued from the restart of its last block is finished without a step
+  if ((int) block_overall.size() == blocks) status = Status::FINISHED;
+  // replaces at once any earlier run's summary in this place
+  summary_started = true;
+  if (comm->me == 0 && !summary_file.empty()) write_summary();
 }
 
 void FixFlowStrata::assign_levels()
@@ -151,9 +198,10 @@ void FixFlowStrata::end_of_step()
     // LAMMPS notices lost atoms only at thermo output: never let a block be recorded without them
     const bigint n = group->count(igroup);
     if (n != ngrains)
-      error->all(FLERR, "{}: {} of the {} grains of group {} were lost by step {} (they left the "
-                 "box: the run is unstable or the box too low)", CMD, ngrains - n, ngrains,
-                 group->names[igroup], update->ntimestep);
+      Sawtooth::stop_all(error, FLERR, fmt::format(
+          "[lost_grains] {}: {} of the {} grains of group {} were lost by step {} (they left the "
+          "box: the run is unstable or the box too low)", CMD, ngrains - n, ngrains,
+          group->names[igroup], update->ntimestep));
   }
   if (cycle >= equilibrate && cycle < cycles) {
     if (strata)
@@ -185,7 +233,8 @@ template <bool STRATA> void FixFlowStrata::accumulate()
     const double vx = v[i][0];
     if (!std::isfinite(vx))
       Sawtooth::stop_one(error, FLERR, fmt::format(
-          "{}: atom {} has velocity vx = {} on step {}: the run is unstable (time step too "
+          "[non_finite] {}: atom {} has velocity vx = {} on step {}: the run is unstable (time "
+          "step too "
           "large for these coefficients?)", CMD, atom->tag[i], vx, update->ntimestep));
     total_sum += vx;
     total_count += 1.0;
@@ -211,8 +260,9 @@ void FixFlowStrata::finish_block()
   const double steps = (double) block_cycles * steps_per_cycle;
   const double total_sum = g[acc_size() - 2], total_count = g[acc_size() - 1];
   if (!std::isfinite(total_sum / total_count))
-    error->all(FLERR, "{}: the flow of block {} is {}: the run is unstable", CMD,
-               block_overall.size() + 1, total_sum / total_count);
+    Sawtooth::stop_all(error, FLERR, fmt::format(
+        "[non_finite] {}: the flow of block {} is {}: the run is unstable", CMD,
+        block_overall.size() + 1, total_sum / total_count));
   block_overall.push_back(total_sum / total_count);
   finished_sum += total_sum;
   finished_count += total_count;
@@ -228,6 +278,7 @@ void FixFlowStrata::finish_block()
     block_ncount.push_back(ncount);
     if (comm->me == 0 && !block_file.empty()) write_block_file();
   }
+  if ((int) block_overall.size() == blocks) status = Status::FINISHED;
   if (comm->me == 0 && !summary_file.empty()) write_summary();
   std::fill(acc.begin(), acc.end(), 0.0);
 }
@@ -274,10 +325,11 @@ double FixFlowStrata::compute_array(int l, int j)
 /* ---------------------------------------------------------------------- */
 
 // Written whole to a temporary file, then renamed: a reader (or a resumed run) never sees a
-// half-written file, and a run resumed from an older restart rewrites the blocks it redoes.
+// half-written file, and a run resumed from an older restart rewrites the blocks it redoes. The
+// temporary name is the process's own: a stopping rank may write while rank 0 does.
 static bool write_atomically(const std::string &path, const std::string &text)
 {
-  const std::string tmp = path + ".tmp";
+  const std::string tmp = path + ".tmp" + std::to_string(getpid());
   FILE *fp = fopen(tmp.c_str(), "w");
   if (!fp) return false;
   const bool written = fputs(text.c_str(), fp) >= 0;
@@ -303,36 +355,111 @@ void FixFlowStrata::write_block_file() const
     error->one(FLERR, "{}: cannot write block file {}: {}", CMD, block_file, strerror(errno));
 }
 
+// The shortest of %.15g, %.16g, %.17g that reads back as the same double; null if not finite.
 static std::string json_number(double x)
 {
   if (!std::isfinite(x)) return "null";
   char buf[40];
-  snprintf(buf, sizeof(buf), "%.12g", x);
+  for (int digits = 15; digits <= 17; digits++) {
+    snprintf(buf, sizeof(buf), "%.*g", digits, x);
+    if (strtod(buf, nullptr) == x) break;
+  }
   return buf;
 }
 
+// One UTF-8 sequence at s[k]: its code point and length, or length 0 if the bytes are not UTF-8.
+static int utf8_code_point(const std::string &s, size_t k, unsigned &cp)
+{
+  const auto byte = [&](size_t i) { return (unsigned char) s[i]; };
+  const unsigned c = byte(k);
+  const int n = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 ? 2 : 0;
+  if (c < 0xC2 || c > 0xF4 || k + n > s.size()) return 0;
+  cp = c & (0x3F >> (n - 1));
+  for (int i = 1; i < n; i++) {
+    if ((byte(k + i) & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (byte(k + i) & 0x3F);
+  }
+  const unsigned least[5] = {0, 0, 0x80, 0x800, 0x10000};
+  if (cp < least[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
+  return n;
+}
+
+// A JSON string of pure ASCII: quotes, backslashes and control characters escaped, every other
+// character as \uXXXX (UTF-16 pairs above U+FFFF); bytes that are not UTF-8 become U+FFFD.
 static std::string json_string(const std::string &s)
 {
   std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+  const auto escape = [&out](unsigned u) { out += fmt::format("\\u{:04x}", u); };
+  for (size_t k = 0; k < s.size();) {
+    const unsigned char c = s[k];
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += (char) c;
+    } else if (c >= 0x20 && c < 0x7F) {
+      out += (char) c;
+    } else if (c < 0x80) {
+      escape(c);
+    } else {
+      unsigned cp = 0;
+      const int n = utf8_code_point(s, k, cp);
+      if (n == 0) {
+        escape(0xFFFD);
+      } else if (cp > 0xFFFF) {
+        escape(0xD800 + ((cp - 0x10000) >> 10));
+        escape(0xDC00 + ((cp - 0x10000) & 0x3FF));
+      } else {
+        escape(cp);
+      }
+      k += n ? n : 1;
+      continue;
+    }
+    k++;
   }
   return out + "\"";
 }
 
-// A meta value is a JSON number when it reads as one, else a string.
+// True when s is a JSON number literal (-?(0|[1-9][0-9]*)(.[0-9]+)?([eE][+-]?[0-9]+)?).
+static bool is_json_number(const std::string &s)
+{
+  size_t k = 0;
+  const auto digits = [&]() {
+    const size_t start = k;
+    while (k < s.size() && s[k] >= '0' && s[k] <= '9') k++;
+    return k > start;
+  };
+  if (k < s.size() && s[k] == '-') k++;
+  if (k < s.size() && s[k] == '0') k++;
+  else if (!digits()) return false;
+  if (k < s.size() && s[k] == '.' && (++k, !digits())) return false;
+  if (k < s.size() && (s[k] == 'e' || s[k] == 'E')) {
+    k++;
+    if (k < s.size() && (s[k] == '+' || s[k] == '-')) k++;
+    if (!digits()) return false;
+  }
+  return k == s.size();
+}
+
+// A meta value is written as the JSON number it spells (verbatim, so it reads back exactly) when
+// it spells a finite one, else as a string.
 static std::string json_value(const std::string &s)
 {
-  char *end = nullptr;
-  const double x = strtod(s.c_str(), &end);
-  if (!s.empty() && end && *end == '\0' && std::isfinite(x)) return json_number(x);
+  if (is_json_number(s) && std::isfinite(strtod(s.c_str(), nullptr))) return s;
   return json_string(s);
 }
 
 void FixFlowStrata::write_summary() const
 {
-  std::string j = "{\n  \"engine\": \"lammps\",\n  \"parameters\": {";
+  static const char *const STATUS[] = {"running", "finished", "stopped"};
+  std::string j = "{\n  \"engine\": \"lammps\",\n  \"status\": \"" + std::string(STATUS[(int) status]) +
+                  "\",\n  \"finished\": " + (status == Status::FINISHED ? "true" : "false") +
+                  ",\n  \"stop\": " +
+                  (status == Status::STOPPED ? "{\"tag\": " + json_string(stop_tag) +
+                                                   ", \"message\": " + json_string(stop_message) + "}"
+                                             : std::string("null")) +
+                  ",\n  \"run_id\": " + json_string(run_id) + ",\n  \"resumed_from_run\": " +
+                  (resumed_from.empty() ? std::string("null") : json_string(resumed_from)) +
+                  ",\n  \"first_step\": " + std::to_string(first_step) +
+                  ",\n  \"step\": " + std::to_string(update->ntimestep) + ",\n  \"parameters\": {";
   for (size_t k = 0; k < meta.size(); k++)
     j += (k ? ", " : "") + json_string(meta[k].first) + ": " + json_value(meta[k].second);
   const Sawtooth::BlockStat overall = Sawtooth::block_stat(block_overall);
@@ -369,18 +496,22 @@ void FixFlowStrata::write_summary() const
 }
 
 /* ----------------------------------------------------------------------
-   restart: parameters (checked on reading), finished blocks and the partial block's sums
+   restart: protocol and parameters (checked on reading), the run id, finished blocks and the
+   partial block's sums. Layout: a format mark, the numbers, the byte length of a text of
+   NUL-separated words (run id, then meta key and value pairs), the text.
 ------------------------------------------------------------------------- */
+
+static constexpr double RESTART_FORMAT = -2.0;    // older files start with N >= 1
 
 void FixFlowStrata::write_restart(FILE *fp)
 {
   std::vector<double> g(acc.size());
   MPI_Allreduce(acc.data(), g.data(), (int) acc.size(), MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
-  std::vector<double> list = {(double) steps_per_cycle, (double) origin, (double) nlevels,
-                              strata ? 1.0 : 0.0, (double) equilibrate, (double) cycles,
-                              (double) blocks, (double) block_overall.size(), finished_sum,
-                              finished_count, finished_above, running_flow};
+  std::vector<double> list = {RESTART_FORMAT, (double) steps_per_cycle, (double) origin,
+                              (double) nlevels, strata ? 1.0 : 0.0, (double) equilibrate,
+                              (double) cycles, (double) blocks, (double) block_overall.size(),
+                              finished_sum, finished_count, finished_above, running_flow};
   list.insert(list.end(), g.begin(), g.end());
   for (size_t b = 0; b < block_overall.size(); b++) {
     list.push_back(block_overall[b]);
@@ -389,15 +520,24 @@ void FixFlowStrata::write_restart(FILE *fp)
       list.insert(list.end(), block_ncount[b].begin(), block_ncount[b].end());
     }
   }
+  std::string text = run_id + '\0';
+  for (const auto &m : meta) text += m.first + '\0' + m.second + '\0';
+  list.push_back((double) text.size());
   // LAMMPS reads the size in bytes
-  const int size = (int) (list.size() * sizeof(double));
+  const int size = (int) (list.size() * sizeof(double) + text.size());
   fwrite(&size, sizeof(int), 1, fp);
   fwrite(list.data(), sizeof(double), list.size(), fp);
+  fwrite(text.data(), 1, text.size(), fp);
 }
 
 void FixFlowStrata::restart(char *buf)
 {
   const double *list = (const double *) buf;
+  if (list[0] != RESTART_FORMAT)
+    error->all(FLERR, "{}: the restart file was written by an older fix flow/strata that does not "
+               "record the run's parameters: a continued run cannot be checked; start a new run",
+               CMD);
+  list++;
   const double now[7] = {(double) steps_per_cycle, (double) origin, (double) nlevels,
                          strata ? 1.0 : 0.0, (double) equilibrate, (double) cycles,
                          (double) blocks};
@@ -408,11 +548,16 @@ void FixFlowStrata::restart(char *buf)
                  "a continued run must keep the measurement protocol", CMD, names[k], list[k],
                  now[k]);
   const int done = (int) list[7];
+  int m = 12 + acc_size();
+  for (int b = 0; b < done; b++) m += 1 + (strata ? 2 * nlevels : 0);
+  const size_t text_size = (size_t) list[m];
+  check_restart_meta(std::string((const char *) (list + m + 1), text_size));
+
   finished_sum = list[8];
   finished_count = list[9];
   finished_above = list[10];
   running_flow = list[11];
-  int m = 12;
+  m = 12;
   for (int k = 0; k < acc_size(); k++) acc[k] = comm->me == 0 ? list[m + k] : 0.0;
   m += acc_size();
   block_overall.clear();
@@ -427,6 +572,52 @@ void FixFlowStrata::restart(char *buf)
       m += nlevels;
     }
   }
+}
+
+// Two meta values agree when they are the same text or the same number (0.5 and 0.50).
+static bool same_value(const std::string &a, const std::string &b)
+{
+  if (a == b) return true;
+  char *ea = nullptr, *eb = nullptr;
+  const double x = strtod(a.c_str(), &ea), y = strtod(b.c_str(), &eb);
+  return !a.empty() && !b.empty() && *ea == '\0' && *eb == '\0' && x == y;
+}
+
+// Every recorded parameter must have its recorded value: a continued run with other physics
+// would carry the restart's atoms and pair coefficients under the new labels.
+void FixFlowStrata::check_restart_meta(const std::string &blob)
+{
+  std::vector<std::string> words;
+  for (size_t start = 0; start < blob.size();) {
+    const size_t end = blob.find('\0', start);
+    words.emplace_back(blob.substr(start, end - start));
+    start = end == std::string::npos ? blob.size() : end + 1;
+  }
+  if (words.empty()) return;
+  resumed_from = words[0];
+  std::vector<std::pair<std::string, std::string>> recorded;
+  for (size_t k = 1; k + 1 < words.size(); k += 2) recorded.emplace_back(words[k], words[k + 1]);
+  std::string diffs;
+  const auto value_in = [](const std::vector<std::pair<std::string, std::string>> &list,
+                           const std::string &key) -> const std::string * {
+    for (const auto &kv : list)
+      if (kv.first == key) return &kv.second;
+    return nullptr;
+  };
+  for (const auto &kv : recorded) {
+    const std::string *mine = value_in(meta, kv.first);
+    if (!mine)
+      diffs += fmt::format("; {} = {} in the restart, not given now", kv.first, kv.second);
+    else if (!same_value(*mine, kv.second))
+      diffs += fmt::format("; {} = {} in the restart, {} now", kv.first, kv.second, *mine);
+  }
+  for (const auto &kv : meta)
+    if (!value_in(recorded, kv.first))
+      diffs += fmt::format("; {} = {} now, not recorded in the restart", kv.first, kv.second);
+  if (!diffs.empty())
+    error->all(FLERR, "{}: a continued run must be the same physics and scene as the run that "
+               "wrote the restart file, but it differs{}. Continue with the values of the "
+               "restart (see its summary.json), or start a new run", CMD, diffs);
 }
 
 /* ----------------------------------------------------------------------

@@ -59,11 +59,21 @@ class FixFlowStrata : public Fix {
   double running_flow;    // mean vx over the measured steps up to the last cycle end
   bigint ngrains;
 
+  // the run's identity and how it ends (written into the summary)
+  std::string run_id, resumed_from;    // resumed_from: run_id of the run that wrote the restart
+  bigint first_step;                   // step at which this process's run started
+  enum class Status { RUNNING, FINISHED, STOPPED } status;
+  std::string stop_tag, stop_message;
+  bool summary_started;                // setup() has written the first summary
+
   void assign_levels();
   template <bool STRATA> void accumulate();
   void finish_block();
   void write_block_file() const;
   void write_summary() const;
+  void stopped(const std::string &message);
+  static void on_stop(void *self, const std::string &message);
+  void check_restart_meta(const std::string &blob);
   int acc_size() const { return strata ? 2 * nlevels + 3 : 2; }
 };
 

@@ -179,7 +179,7 @@ template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void PairGranLJ::sel
 void PairGranLJ::overlap_error(int i, int j, double r, double sigma)
 {
   Sawtooth::stop_one(error, FLERR, fmt::format(
-      "{}: atoms {} and {} at distance {:.6g} = {:.4g} sigma_ij (sigma_ij = {:.6g}) on step {}: "
+      "[overlap_limit] {}: atoms {} and {} at distance {:.6g} = {:.4g} sigma_ij (sigma_ij = {:.6g}) on step {}: "
       "closer than overlap_limit {} sigma_ij; the time step is too large for this impact, or "
       "the state is corrupt (NaN)", STYLE, atom->tag[i], atom->tag[j], r, r / sigma, sigma,
       update->ntimestep, overlap_limit));
@@ -188,7 +188,7 @@ void PairGranLJ::overlap_error(int i, int j, double r, double sigma)
 void PairGranLJ::step_error(int i, int j, double vn, double sigma)
 {
   Sawtooth::stop_one(error, FLERR, fmt::format(
-      "{}: atoms {} and {} approach or separate at normal speed {:.6g} on step {}: one step "
+      "[step_limit] {}: atoms {} and {} approach or separate at normal speed {:.6g} on step {}: one step "
       "(dt = {}) moves them by {:.3g} sigma_ij, more than step_limit {}; the contact is not "
       "resolved and its restitution would be wrong: reduce dt", STYLE, atom->tag[i],
       atom->tag[j], std::fabs(vn), update->ntimestep, update->dt,

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
@@ -46,11 +48,50 @@ double real_arg(Error *error, const std::string &command, const std::string &nam
   return x;
 }
 
+std::string stop_tag(const std::string &message)
+{
+  const size_t close = message.find(']');
+  if (message.empty() || message[0] != '[' || close == std::string::npos) return "error";
+  return message.substr(1, close - 1);
+}
+
+// Few listeners (one per fix flow/strata), added and removed outside the time steps.
+static std::vector<std::pair<StopListener, void *>> &listeners()
+{
+  static std::vector<std::pair<StopListener, void *>> list;
+  return list;
+}
+
+void add_stop_listener(StopListener listener, void *owner)
+{
+  listeners().emplace_back(listener, owner);
+}
+
+void remove_stop_listener(void *owner)
+{
+  auto &list = listeners();
+  for (size_t k = list.size(); k-- > 0;)
+    if (list[k].second == owner) list.erase(list.begin() + (long) k);
+}
+
+static void tell_listeners(const std::string &message)
+{
+  const auto list = listeners();    // a listener may remove itself
+  for (const auto &l : list) l.first(l.second, message);
+}
+
 void stop_one(Error *error, const std::string &file, int line, const std::string &message)
 {
+  tell_listeners(message);
   fprintf(stderr, "ERROR: %s\n", message.c_str());
   fflush(stderr);
   error->one(file, line, message);
+}
+
+void stop_all(Error *error, const std::string &file, int line, const std::string &message)
+{
+  tell_listeners(message);
+  error->all(file, line, message);
 }
 
 long integer_arg(Error *error, const std::string &command, const std::string &name,

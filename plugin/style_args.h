@@ -28,9 +28,26 @@ inline Range positive() { return {0.0, INF, true, true}; }
 double real_arg(LAMMPS_NS::Error *error, const std::string &command, const std::string &name,
                 const char *text, const Range &range);
 
-// error->one, after writing the message to this rank's stderr: error->one alone writes only on
-// rank 0 and, in a LAMMPS built with exceptions, leaves it in a buffer that MPI_Abort discards.
+// A run stops on a physics fault with a message that starts with a machine-readable tag in
+// brackets, e.g. "[step_limit] pair gran/lj: ...", so that a harness can classify the stop from
+// the ERROR line or the summary without guessing from the wording. The tags both engines use:
+//   step_limit, overlap_limit, non_finite, lost_grains.
+// "error" is the tag of a message that carries none.
+std::string stop_tag(const std::string &message);
+
+// Called with the message just before a run is stopped (e.g. fix flow/strata marks its summary
+// as stopped); remove_stop_listener drops every listener of that owner.
+using StopListener = void (*)(void *owner, const std::string &message);
+void add_stop_listener(StopListener listener, void *owner);
+void remove_stop_listener(void *owner);
+
+// error->one, after telling the stop listeners and writing the message to this rank's stderr:
+// error->one alone writes only on rank 0 and, in a LAMMPS built with exceptions, leaves it in a
+// buffer that MPI_Abort discards.
 [[noreturn]] void stop_one(LAMMPS_NS::Error *error, const std::string &file, int line,
+                           const std::string &message);
+// error->all (every rank calls it), after telling the stop listeners.
+[[noreturn]] void stop_all(LAMMPS_NS::Error *error, const std::string &file, int line,
                            const std::string &message);
 
 // An integer in [lo, hi], or error->all naming it.
