@@ -22,7 +22,9 @@ int main(int argc, char **argv)
     std::cerr << "sawtooth-ref: " << e.what() << "\n";
     return 2;
   } catch (const InstabilityError &e) {
-    std::cerr << "sawtooth-ref: UNSTABLE, run aborted: " << e.what() << "\n";
+    // the tag in brackets, as LAMMPS's styles print it, for harnesses
+    std::cerr << "ERROR: [" << e.tag() << "] sawtooth-ref: UNSTABLE, run aborted: " << e.what()
+              << "\n";
     return 3;
   } catch (const std::exception &e) {
     std::cerr << "sawtooth-ref: error: " << e.what() << "\n";

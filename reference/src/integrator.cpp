@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace sawtooth_ref {
@@ -156,6 +157,10 @@ template <class V> void Simulation::computeForces()
 {
   const double length = box_.length;
   const double overlapSq = settings_.overlapLimit * settings_.overlapLimit;
+  // |v_n| dt > stepLimit sigma  <=>  (v_ij . r_ij)^2 > (stepLimit/dt)^2 sigma^2 r^2
+  const double stepSq = settings_.stepLimit > 0.0
+                            ? std::pow(settings_.stepLimit / settings_.dt, 2)
+                            : std::numeric_limits<double>::infinity();
   // Raw pointers in locals: Eigen's vector stores may alias anything, so through the
   // std::vector members every store would force a reload of every data pointer and bound.
   const Eigen::Vector2d *x = grains_.x.data();
@@ -178,7 +183,7 @@ template <class V> void Simulation::computeForces()
     std::fill(torque_.begin(), torque_.end(), 0.0);
     std::fill(baseTorque_.begin(), baseTorque_.end(), 0.0);
   }
-  bool tooClose = false;
+  bool tooClose = false, tooFast = false;
 
   // Grain-grain pairs.
   std::size_t m = 0;
@@ -201,7 +206,10 @@ template <class V> void Simulation::computeForces()
     cb.di[c] = d[i];
     cb.dj[c] = d[j];
     const double sigma = 0.5 * (d[i] + d[j]);
-    tooClose |= cb.rx[c] * cb.rx[c] + cb.ry[c] * cb.ry[c] < overlapSq * sigma * sigma;
+    const double rsq = cb.rx[c] * cb.rx[c] + cb.ry[c] * cb.ry[c];
+    const double vdot = cb.vx[c] * cb.rx[c] + cb.vy[c] * cb.ry[c];
+    tooClose |= rsq < overlapSq * sigma * sigma;
+    tooFast |= vdot * vdot > stepSq * sigma * sigma * rsq;
   }
   evaluateContacts<V>(m);
   for (std::size_t c = 0; c < m; ++c) {
@@ -236,7 +244,10 @@ template <class V> void Simulation::computeForces()
     cb.di[c] = d[i];
     cb.dj[c] = baseD[b];
     const double sigma = 0.5 * (d[i] + baseD[b]);
-    tooClose |= cb.rx[c] * cb.rx[c] + cb.ry[c] * cb.ry[c] < overlapSq * sigma * sigma;
+    const double rsq = cb.rx[c] * cb.rx[c] + cb.ry[c] * cb.ry[c];
+    const double vdot = cb.vx[c] * cb.rx[c] + cb.vy[c] * cb.ry[c];
+    tooClose |= rsq < overlapSq * sigma * sigma;
+    tooFast |= vdot * vdot > stepSq * sigma * sigma * rsq;
   }
   evaluateContacts<V>(m);
   for (std::size_t c = 0; c < m; ++c) {
@@ -256,6 +267,7 @@ template <class V> void Simulation::computeForces()
     force[i].y() -= grains_.mass[i] * g;
 
   if (tooClose) reportOverlap();
+  if (tooFast) reportStepLimit();
 }
 
 template <class V> void Simulation::evaluateContacts(std::size_t count)
@@ -420,7 +432,47 @@ void Simulation::reportOverlap() const
       << " (grain at x = " << grains_.x[gi].x() << ", y = " << grains_.x[gi].y()
       << ", v = " << grains_.v[gi].x() << ", " << grains_.v[gi].y()
       << "): the time step no longer resolves the contact";
-  throw InstabilityError(msg.str());
+  throw InstabilityError("overlap_limit", msg.str());
+}
+
+void Simulation::reportStepLimit() const
+{
+  // Rare path: the pair in contact that one step moves furthest along its normal, in sigma_ij.
+  double worst = -1.0, speed = 0.0;
+  long a = 0, b = 0;
+  bool withBase = false;
+  const auto consider = [&](std::size_t i, long id, bool base, const Eigen::Vector2d &other,
+                            const Eigen::Vector2d &vOther, double dOther) {
+    Eigen::Vector2d rij = grains_.x[i] - other;
+    rij.x() = minimumImage(rij.x(), box_.length);
+    const double sigma = 0.5 * (grains_.diameter[i] + dOther);
+    if (rij.squaredNorm() >= cutoffFactorSq * sigma * sigma) return;
+    const double vn = (grains_.v[i] - vOther).dot(rij) / rij.norm();
+    if (std::fabs(vn) * settings_.dt / sigma > worst) {
+      worst = std::fabs(vn) * settings_.dt / sigma;
+      speed = std::fabs(vn);
+      a = grains_.id[i];
+      b = id;
+      withBase = base;
+    }
+  };
+  for (std::size_t k = 0; k < grainPairs_.count; ++k) {
+    const PairIndex p = grainPairs_.pairs[k];
+    consider(p.i, grains_.id[p.j], false, grains_.x[p.j], grains_.v[p.j], grains_.diameter[p.j]);
+  }
+  for (std::size_t k = 0; k < basePairs_.count; ++k) {
+    const PairIndex p = basePairs_.pairs[k];
+    consider(p.i, base_.id[p.j], true, basePosition(p.j), Eigen::Vector2d(0.0, baseVelocity_),
+             base_.diameter[p.j]);
+  }
+  std::ostringstream msg;
+  msg.precision(6);
+  msg << "step " << step_ << ": grain " << a << " and " << (withBase ? "base disk " : "grain ")
+      << b << " approach or separate at normal speed " << speed << ": one step (dt = "
+      << settings_.dt << ") moves them by " << worst << " sigma_ij, more than step_limit "
+      << settings_.stepLimit << "; the contact is not resolved and its restitution would be "
+      << "wrong: reduce dt";
+  throw InstabilityError("step_limit", msg.str());
 }
 
 void Simulation::reportLost(std::size_t i) const
@@ -431,7 +483,7 @@ void Simulation::reportLost(std::size_t i) const
       << " left the box: x = " << grains_.x[i].x() << ", y = " << grains_.x[i].y() << " (allowed "
       << box_.yLow << " <= y <= " << box_.yHigh << "), v = " << grains_.v[i].x() << ", "
       << grains_.v[i].y();
-  throw InstabilityError(msg.str());
+  throw InstabilityError("lost_grains", msg.str());
 }
 
 void Simulation::reportNonFinite(std::size_t i) const
@@ -442,7 +494,7 @@ void Simulation::reportNonFinite(std::size_t i) const
       << " has a non-finite state: x = " << grains_.x[i].x() << ", y = " << grains_.x[i].y()
       << ", v = " << grains_.v[i].x() << ", " << grains_.v[i].y()
       << ", omega = " << grains_.omega[i] << ", f = " << force_[i].x() << ", " << force_[i].y();
-  throw InstabilityError(msg.str());
+  throw InstabilityError("non_finite", msg.str());
 }
 
 } // namespace sawtooth_ref

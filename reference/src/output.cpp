@@ -107,6 +107,14 @@ void writeSummary(const std::string &path, const RunInfo &info, const BlockSerie
 
   std::string json = "{\n";
   json += "  \"engine\": \"reference\",\n";
+  json += "  \"status\": " + jsonString(info.status) + ",\n";
+  json += "  \"finished\": " + std::string(info.status == "finished" ? "true" : "false") + ",\n";
+  json += "  \"stop\": " +
+          (info.status == "stopped" ? "{\"tag\": " + jsonString(info.stopTag) +
+                                          ", \"message\": " + jsonString(info.stopMessage) + "}"
+                                    : std::string("null")) +
+          ",\n";
+  json += "  \"run_id\": " + jsonString(info.runId) + ",\n";
   json += "  \"parameters\": " + parametersJson(p) + ",\n";
   json += "  \"variant\": " + jsonString(info.variant) + ",\n";
   json += "  \"steps_per_cycle\": " + std::to_string(info.stepsPerCycle) + ",\n";
@@ -121,6 +129,8 @@ void writeSummary(const std::string &path, const RunInfo &info, const BlockSerie
   json += "  \"blocks_done\": " + std::to_string(series.blocksDone()) + ",\n";
   json += "  \"blocks\": " + std::to_string(p.blocks) + ",\n";
   json += "  \"block_cycles\": " + std::to_string(p.blockCycles()) + ",\n";
+  json += "  \"equilibrate\": " + std::to_string(p.equilibrate) + ",\n";
+  json += "  \"cycles\": " + std::to_string(p.cycles) + ",\n";
   json += "  \"overall\": {\"v\": " + jsonNumber(overall.mean) +
           ", \"err\": " + jsonNumber(overall.err) +
           ", \"block_values\": " + numberList(series.overallValues()) + "},\n";
@@ -128,7 +138,6 @@ void writeSummary(const std::string &path, const RunInfo &info, const BlockSerie
   json += "  \"levels_used\": " + std::to_string(series.levelsUsed()) + ",\n";
   json += "  \"above_fraction\": " + jsonNumber(series.aboveFraction()) + ",\n";
   json += "  \"steps_done\": " + std::to_string(info.stepsDone) + ",\n";
-  json += "  \"finished\": " + std::string(info.finished ? "true" : "false") + ",\n";
   json += "  \"wall_time\": " + jsonNumber(info.wallTime) + ",\n";
   json += "  \"steps_per_second\": " + jsonNumber(stepRate) + ",\n";
   json += "  \"grain_steps_per_second\": " + jsonNumber(stepRate * info.grains) + "\n";
@@ -145,6 +154,29 @@ std::vector<AtomRef> atomsInIdOrder(const Simulation &sim)
     order.push_back({sim.base().id[b], true, b});
   std::sort(order.begin(), order.end());
   return order;
+}
+
+void writeSnapshot(const std::string &path, const Simulation &sim)
+{
+  const std::vector<AtomRef> order = atomsInIdOrder(sim);
+  const Box &box = sim.box();
+  std::string text = format("ITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ATOMS\n%zu\n"
+                            "ITEM: BOX BOUNDS pp ff pp\n%.17g %.17g\n%.17g %.17g\n-0.5 0.5\n"
+                            "ITEM: ATOMS id type x y radius vx vy omegaz\n",
+                            sim.stepIndex(), order.size(), box.xlo, box.xlo + box.length,
+                            box.yLow, box.yHigh);
+  const Grains &g = sim.grains();
+  for (const auto &[id, isBase, k] : order) {
+    if (isBase) {
+      const Eigen::Vector2d x = sim.basePosition(k);
+      text += format("%ld 2 %.17g %.17g %.17g 0 %.17g 0\n", id, x.x(), x.y(),
+                     0.5 * sim.base().diameter[k], sim.baseVelocity());
+    } else {
+      text += format("%ld 1 %.17g %.17g %.17g %.17g %.17g %.17g\n", id, g.x[k].x(), g.x[k].y(),
+                     0.5 * g.diameter[k], g.v[k].x(), g.v[k].y(), g.omega[k]);
+    }
+  }
+  writeFileAtomically(path, text);
 }
 
 void writeForceDump(const std::string &path, const Simulation &sim)

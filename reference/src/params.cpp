@@ -217,6 +217,10 @@ std::vector<Option> optionTable(Params &p)
       real(
           "overlap_limit", p.overlapLimit, [](double x) { return x >= 0.0 && x < 1.0; },
           "0 <= overlap_limit < 1 (0 disables the check)"),
+      real(
+          "step_limit", p.stepLimit, [](double x) { return x >= 0.0 && x < 1.0; },
+          "0 <= step_limit < 1: stop when one step moves a pair in contact by more than "
+          "step_limit sigma_ij along its normal (0 disables the check)"),
       choice<BaseShape>("base", p.base,
                         {{"sawtooth", BaseShape::Sawtooth},
                          {"flat", BaseShape::Flat},
@@ -231,6 +235,7 @@ std::vector<Option> optionTable(Params &p)
       text("dump_forces", p.dumpForces, "a file name"),
       text("trajectory", p.trajectory, "a file name"),
       integer("every", p.every, 1, "a positive integer number of steps"),
+      choice<bool>("image", p.image, {{"no", false}, {"yes", true}}),
   };
   return table;
 }

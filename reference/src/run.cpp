@@ -3,8 +3,12 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <memory>
+#include <random>
+#include <string>
+#include <unistd.h>
 
 #include "sawtooth_ref/data_file.h"
 #include "sawtooth_ref/integrator.h"
@@ -23,6 +27,16 @@ double secondsSince(Clock::time_point start)
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// A run id that no other run shares: time, process, random bits.
+std::string newRunId()
+{
+  std::random_device random;
+  char text[40];
+  std::snprintf(text, sizeof text, "%lx-%x-%08x", static_cast<unsigned long>(std::time(nullptr)),
+                static_cast<unsigned>(getpid()), static_cast<unsigned>(random()));
+  return text;
+}
+
 Scene initialScene(const Params &p)
 {
   if (p.fromData.empty()) return buildScene(p);
@@ -36,6 +50,10 @@ Scene initialScene(const Params &p)
 int runSimulation(const Params &p)
 {
   const Clock::time_point start = Clock::now();
+  const std::string summaryPath = (std::filesystem::path(p.out) / "summary.json").string();
+  // an earlier run's summary in this place must not pass for this run's, even if this one
+  // fails before it writes its own
+  if (p.measuring()) std::filesystem::remove(summaryPath);
   const long N = p.stepsPerCycle();
   const double dt = p.dtUsed();
 
@@ -44,7 +62,7 @@ int runSimulation(const Params &p)
   forceField.arms = p.arms;
   forceField.gravity = p.gravity;
   BaseMotion motion{p.amplitude, p.frequency, N};
-  IntegratorSettings settings{dt, p.skin, p.overlapLimit};
+  IntegratorSettings settings{dt, p.skin, p.overlapLimit, p.stepLimit};
   Simulation sim(initialScene(p), forceField, motion, settings);
 
   std::printf("sawtooth-ref: %zu grains, %zu base disks, box x [%g, %g) y [%g, %g]%s\n",
@@ -83,7 +101,7 @@ int runSimulation(const Params &p)
   info.baseDisks = sim.base().size();
   info.box = sim.box();
   info.valleyY = sim.valleyY();
-  const std::string summaryPath = (std::filesystem::path(p.out) / "summary.json").string();
+  info.runId = newRunId();
   if (measuring) {
     std::filesystem::create_directories(p.out);
     if (p.strata)
@@ -102,6 +120,15 @@ int runSimulation(const Params &p)
 
   const long totalSteps = p.totalSteps();
   const Clock::time_point stepping = Clock::now();
+  // a stopped run says so in its summary, with the tag of the stop
+  const auto stopped = [&](const std::string &tag, const std::string &message) {
+    info.status = "stopped";
+    info.stopTag = tag;
+    info.stopMessage = message;
+    info.wallTime = secondsSince(stepping);
+    if (measuring) writeSummary(summaryPath, info, series);
+  };
+  try {
   for (long s = 1; s <= totalSteps; ++s) {
     const bool inMeasurement = measuring && s > firstMeasured && s <= lastMeasured;
     // Levels are assigned at the base minimum that opens each cycle, before its first step.
@@ -125,9 +152,17 @@ int runSimulation(const Params &p)
     }
     if (trajectory && s % p.every == 0) trajectory->write(sim);
   }
+  } catch (const InstabilityError &e) {
+    stopped(e.tag(), e.what());
+    throw;
+  } catch (const std::exception &e) {
+    stopped("error", e.what());
+    throw;
+  }
   info.stepsDone = totalSteps;
   info.wallTime = secondsSince(stepping);
-  info.finished = true;
+  info.status = "finished";
+  if (p.image) writeSnapshot((std::filesystem::path(p.out) / "snapshot.dump").string(), sim);
 
   if (!p.dumpForces.empty() && p.steps) writeForceDump(p.dumpForces, sim);
   if (!p.writeData.empty()) writeDataFile(p.writeData, sim);

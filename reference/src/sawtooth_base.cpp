@@ -1,8 +1,9 @@
 // The base profile as a list of disk centres, and the base's prescribed motion.
 #include "sawtooth_ref/sawtooth_base.h"
 
+#include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <utility>
 
 namespace sawtooth_ref {
 
@@ -10,19 +11,37 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
-// Points from 'from' (included) towards 'to' (excluded), round(|to - from|/spacing) equal steps.
+// Points from 'from' (included) towards 'to' (excluded), edgeIntervals equal steps.
 void appendEdge(const Eigen::Vector2d &from, const Eigen::Vector2d &to, double spacing,
                 std::vector<Eigen::Vector2d> &centres)
 {
-  const long intervals = std::lround((to - from).norm() / spacing);
-  if (intervals < 1)
-    throw std::invalid_argument("base edge shorter than half the disk spacing: no disk fits");
+  const long intervals = edgeIntervals((to - from).norm(), spacing);
   for (long k = 0; k < intervals; ++k)
     centres.push_back(from +
                       (to - from) * (static_cast<double>(k) / static_cast<double>(intervals)));
 }
 
+// The gentle and the steep edge of one tooth, as vectors.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> toothEdges(const ToothProfile &profile)
+{
+  const double w = profile.width / profile.teeth;
+  return {Eigen::Vector2d(profile.gentle * w, profile.height),
+          Eigen::Vector2d((1.0 - profile.gentle) * w, -profile.height)};
+}
+
 } // namespace
+
+long edgeIntervals(double length, double spacing)
+{
+  return std::max(1L, std::lround(length / spacing));
+}
+
+double largestDiskSpacing(const ToothProfile &profile)
+{
+  const auto [gentle, steep] = toothEdges(profile);
+  return std::max(gentle.norm() / edgeIntervals(gentle.norm(), profile.spacing),
+                  steep.norm() / edgeIntervals(steep.norm(), profile.spacing));
+}
 
 std::vector<Eigen::Vector2d> sawtoothCentres(const ToothProfile &profile)
 {

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 #include "sawtooth_ref/sawtooth_base.h"
@@ -31,26 +33,55 @@ double unitUniform(std::uint64_t bits)
   return static_cast<double>(bits >> 11) * 0x1.0p-53;
 }
 
+namespace {
+
+ToothProfile toothProfile(const Params &p)
+{
+  ToothProfile profile;
+  profile.width = p.width;
+  profile.teeth = p.teeth;
+  profile.gentle = p.base == BaseShape::Symmetric ? 0.5 : p.gentle;
+  profile.height = p.toothHeight;
+  profile.spacing = p.baseSpacing;
+  return profile;
+}
+
+// Degenerate bases: refused when they are no sawtooth of disks, warned about when the grains
+// cannot follow the teeth (the same rules as inputs/parameters.lmp).
+void checkBase(const Params &p)
+{
+  const double w = p.width / p.teeth;
+  const double spacing = p.base == BaseShape::Flat
+                             ? p.width / edgeIntervals(p.width, p.baseSpacing)
+                             : largestDiskSpacing(toothProfile(p));
+  std::ostringstream msg;
+  if (p.base != BaseShape::Flat && w < p.baseDiameter) {
+    msg << "options --width " << p.width << " and --s " << p.teeth << ": the tooth width width/s = "
+        << w << " is narrower than a base disk (base_d = " << p.baseDiameter
+        << "): no tooth; allowed: width/s >= base_d";
+    throw UsageError(msg.str());
+  }
+  if (spacing - p.baseDiameter >= p.dmin) {
+    msg << "option --base_spacing " << p.baseSpacing << ": neighbouring base disks are "
+        << spacing - p.baseDiameter << " apart (spacing - base_d), so grains of diameter dmin = "
+        << p.dmin << " fall between them; allowed: spacing - base_d < dmin";
+    throw UsageError(msg.str());
+  }
+  if (p.base != BaseShape::Flat && w < p.dmax)
+    std::fprintf(stderr, "sawtooth-ref: warning: the tooth width width/s = %g is below the largest "
+                 "grain (dmax = %g): grains cannot enter the valleys, the base acts as a rough "
+                 "flat one\n", w, p.dmax);
+}
+
+} // namespace
+
 Scene buildScene(const Params &p)
 {
+  checkBase(p);
   Scene scene;
-  std::vector<Eigen::Vector2d> centres;
-  try {
-    if (p.base == BaseShape::Flat) {
-      centres = flatCentres(p.width, p.baseSpacing);
-    } else {
-      ToothProfile profile;
-      profile.width = p.width;
-      profile.teeth = p.teeth;
-      profile.gentle = p.base == BaseShape::Symmetric ? 0.5 : p.gentle;
-      profile.height = p.toothHeight;
-      profile.spacing = p.baseSpacing;
-      centres = sawtoothCentres(profile);
-    }
-  } catch (const std::invalid_argument &e) {
-    throw UsageError("option --base_spacing: value '" + std::to_string(p.baseSpacing) +
-                     "' is too coarse for the profile (" + e.what() + ")");
-  }
+  std::vector<Eigen::Vector2d> centres = p.base == BaseShape::Flat
+                                             ? flatCentres(p.width, p.baseSpacing)
+                                             : sawtoothCentres(toothProfile(p));
   if (p.mirror) centres = mirrored(std::move(centres), p.width);
 
   const long columns = static_cast<long>(std::floor(p.width + 1e-9));

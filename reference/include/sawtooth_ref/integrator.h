@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sawtooth_ref/cell_list.h"
@@ -13,10 +14,19 @@
 
 namespace sawtooth_ref {
 
-// The run has left the physics: NaN, grains passing through each other, grains lost.
+// The run has left the physics: NaN, grains passing through each other, an unresolved contact,
+// grains lost. The tag says which, in the words LAMMPS's styles use: non_finite, overlap_limit,
+// step_limit, lost_grains.
 class InstabilityError : public std::runtime_error {
 public:
-  using std::runtime_error::runtime_error;
+  InstabilityError(std::string tag, const std::string &message)
+      : std::runtime_error(message), tag_(std::move(tag))
+  {
+  }
+  const std::string &tag() const { return tag_; }
+
+private:
+  std::string tag_;
 };
 
 struct ForceField {
@@ -29,6 +39,7 @@ struct IntegratorSettings {
   double dt = 0.005;
   double skin = 0.3;
   double overlapLimit = 0.7; // r < overlapLimit sigma_ij is an error
+  double stepLimit = 0.15;   // |v_n| dt > stepLimit sigma_ij for a pair in contact is an error
 };
 
 class Simulation {
@@ -80,6 +91,7 @@ private:
   void buildBaseList();
   void reserveContacts(const NeighbourList &list);
   [[noreturn]] void reportOverlap() const;
+  [[noreturn]] void reportStepLimit() const;
   [[noreturn]] void reportLost(std::size_t i) const;
   [[noreturn]] void reportNonFinite(std::size_t i) const;
 

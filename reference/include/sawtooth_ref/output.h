@@ -49,11 +49,18 @@ struct RunInfo {
   double valleyY = 0.0; // z = 0 of the levels
   long stepsDone = 0;
   double wallTime = 0.0;
-  bool finished = false;
+  std::string runId;            // no other run shares it
+  std::string status = "running"; // running | finished | stopped
+  std::string stopTag;          // when stopped: step_limit, overlap_limit, non_finite, ... or error
+  std::string stopMessage;
 };
 
 // summary.json, replaced atomically (temporary file + rename).
 void writeSummary(const std::string &path, const RunInfo &info, const BlockSeries &series);
+
+// Every atom at the current step in LAMMPS's dump layout (id type x y radius vx vy omegaz), as
+// the scene deck's snapshot.dump.
+void writeSnapshot(const std::string &path, const Simulation &sim);
 
 // "id fx fy tz x y vx vy omega" for every atom, sorted by id, %.17g.
 void writeForceDump(const std::string &path, const Simulation &sim);

@@ -40,6 +40,7 @@ struct Params {
   double dt = 0.005;
   double skin = 0.3; // neighbour-list skin: speed only (results agree to round-off)
   double overlapLimit = 0.7;
+  double stepLimit = 0.15;
   std::optional<double> yTop; // grains above are lost: error
 
   // Protocol and measurement.
@@ -60,6 +61,7 @@ struct Params {
   std::string dumpForces;
   std::string trajectory;
   long every = 1;
+  bool image = false; // snapshot.dump of every atom at the end (the Fig. 1 picture)
 
   bool help = false;
 

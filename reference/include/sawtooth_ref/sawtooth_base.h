@@ -16,11 +16,19 @@ struct ToothProfile {
 
 // Disk centres on the sawtooth polyline, tooth by tooth from x = 0: per tooth the valley, the
 // interior points of the gentle edge, the peak, the interior points of the steep edge.  Each
-// edge is cut into round(length/spacing) equal intervals, so valleys and peaks carry a disk.
+// edge is cut into edgeIntervals(length, spacing) equal intervals, so valleys and peaks carry a
+// disk.
 std::vector<Eigen::Vector2d> sawtoothCentres(const ToothProfile &profile);
 
-// A flat row at y = 0 with round(width/spacing) equal intervals.
+// A flat row at y = 0 with edgeIntervals(width, spacing) equal intervals.
 std::vector<Eigen::Vector2d> flatCentres(double width, double spacing);
+
+// round(length/spacing), at least one: an edge of zero length still has its end points.
+long edgeIntervals(double length, double spacing);
+
+// The largest distance between neighbouring disk centres on the profile (on the edge whose
+// rounding stretches the spacing most).
+double largestDiskSpacing(const ToothProfile &profile);
 
 // x -> L - x, folded back into [0, L): steep edges on the left.
 std::vector<Eigen::Vector2d> mirrored(std::vector<Eigen::Vector2d> centres, double width);
