@@ -15,7 +15,7 @@ def add_parser(sub):
     d.add_argument("--cycles", type=int, default=1000)
     d.add_argument("--equilibrate", type=int, default=100)
     d.add_argument("--blocks", type=int, default=10)
-    d.add_argument("--engine", choices=["launcher", "plugin"], default="launcher")
+    d.add_argument("--engine", choices=["launcher", "plugin", "reference"], default="launcher")
     d.add_argument("--np", type=int, default=1)
     d.add_argument("--out", default="runs/demo")
     d.set_defaults(run=run)

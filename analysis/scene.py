@@ -46,11 +46,18 @@ class Summary:
 
 
 def run_scene(params: dict, out, engine="launcher", np=1, timeout=24 * 3600, extra=None):
-    """Runs inputs/in.sawtooth with the given deck variables into directory out."""
+    """Runs the scene with the given deck variables into directory out: inputs/in.sawtooth on a
+    LAMMPS engine (launcher, plugin), or the reference kernel with the same names as options."""
     out = Path(out).resolve()
     out.mkdir(parents=True, exist_ok=True)
-    variables = {"inputs": str(DECK.parent), "out": str(out), **params, **(extra or {})}
     start = time.time()
-    res = engines.run_lammps(DECK, out, variables=variables, mode=engine, np=np, timeout=timeout)
+    if engine == "reference":
+        if np != 1:
+            raise ValueError("the reference kernel runs on one core (np = 1)")
+        res = engines.run_reference({**params, **(extra or {})}, out, timeout=timeout)
+    else:
+        variables = {"inputs": str(DECK.parent), "out": str(out), **params, **(extra or {})}
+        res = engines.run_lammps(DECK, out, variables=variables, mode=engine, np=np,
+                                 timeout=timeout)
     res.wall_time = time.time() - start
     return res

@@ -394,7 +394,22 @@ def build_sweep(args) -> Sweep:
     check_engine(args.engine, args.partitions is not None, names)
     sweep = Sweep(Path(args.out).resolve(), args.engine, args.np, grid, fixed)
     sweep.make_points()
+    for point in sweep.points:
+        check_protocol(point.params, specs)
     return sweep
+
+
+def check_protocol(params, specs):
+    """UsageError unless equilibrate < cycles and blocks divides cycles - equilibrate (the
+    engines would refuse every such point)."""
+    value = {k: int(params.get(k, specs[k].default)) for k in ("cycles", "equilibrate", "blocks")}
+    cycles, equilibrate, blocks = value["cycles"], value["equilibrate"], value["blocks"]
+    if equilibrate >= cycles:
+        raise UsageError(f"equilibrate = {equilibrate} must be smaller than cycles = {cycles}")
+    if (cycles - equilibrate) % blocks:
+        raise UsageError(f"blocks = {blocks} does not divide cycles - equilibrate = {cycles} - "
+                         f"{equilibrate} = {cycles - equilibrate}: choose blocks among its "
+                         "divisors")
 
 
 def check_engine(engine, partitions=False, names=()):

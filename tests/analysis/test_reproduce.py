@@ -1,5 +1,5 @@
-"""The figure commands on tiny sweeps: every figure is drawn, and the numbers it plots (the CSV
-written beside each picture) are those of the sweep tables and point summaries."""
+"""The figure commands on tiny sweeps: every figure is drawn on every engine, and the numbers it
+plots (the CSV written beside each picture) are those of the sweep tables and point summaries."""
 
 import csv
 import json
@@ -9,6 +9,9 @@ from pathlib import Path
 
 import pytest
 
+from analysis import engines
+from analysis.reproduce import FIGURES
+
 REPO = Path(__file__).resolve().parents[2]
 
 
@@ -17,14 +20,55 @@ def rows(path):
         return list(csv.DictReader(fh))
 
 
-@pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    out = tmp_path_factory.mktemp("reproduce")
-    proc = subprocess.run([sys.executable, "-m", "analysis", "figure", "fig2", "fig5", "controls",
-                           "gamma", "--tiny", "--out", str(out)], cwd=REPO, capture_output=True,
+ENGINES = ("launcher", "plugin", "reference")
+
+
+def reproduce_tiny(engine, out):
+    """Every figure at the smallest fidelity on one engine; the tiny output directory."""
+    if engine == "plugin" and not engines.paths().get("plugin_host"):
+        pytest.skip("no PLUGIN host configured (SAWTOOTH_PLUGIN_HOST)")
+    proc = subprocess.run([sys.executable, "-m", "analysis", "reproduce", "--tiny", "--engine",
+                           engine, "--out", str(out)], cwd=REPO, capture_output=True,
                           text=True, timeout=900)
-    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return out / "tiny"
+
+
+@pytest.fixture(scope="module")
+def reproduced(tmp_path_factory):
+    """engine -> its tiny output directory, each engine run once per module."""
+    done = {}
+
+    def get(engine):
+        if engine not in done:
+            done[engine] = reproduce_tiny(engine, tmp_path_factory.mktemp(f"reproduce-{engine}"))
+        return done[engine]
+    return get
+
+
+@pytest.fixture(scope="module", params=ENGINES)
+def every_figure(request, reproduced):
+    return request.param, reproduced(request.param)
+
+
+@pytest.fixture(scope="module")
+def tiny(reproduced):
+    return reproduced("launcher")
+
+
+@pytest.mark.parametrize("name", sorted(FIGURES))
+def test_every_figure_on_every_engine(every_figure, name):
+    engine, tiny_dir = every_figure
+    png = tiny_dir / "figures" / f"{name}.png"
+    assert png.stat().st_size > 10000, f"{name} on {engine}"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    plotted = rows(tiny_dir / "figures" / f"{name}.csv")
+    assert plotted, f"{name} on {engine} plotted no numbers"
+    for r in rows(tiny_dir / "sweeps" / name / "results.csv"):
+        summary = json.loads((tiny_dir / "sweeps" / name / "points" / r["dir"] /
+                              "summary.json").read_text())
+        assert summary["engine"] == ("reference" if engine == "reference" else "lammps")
+        assert summary["status"] == "finished" and summary["finished"] is True
 
 
 @pytest.mark.parametrize("name", ["fig2", "fig5", "controls", "gamma"])
