@@ -4,7 +4,7 @@
      path             a path LAMMPS can take as one word (no spaces, quotes, $, &, #, braces)
      file             a path to a readable file
      directory        a path to a directory for outputs: created with its parents if missing
-   A rule may be followed by 'because TEXT' (the reason, quoted, shown in the message); with a
+   A kind may be followed by 'because TEXT' (the reason, quoted, shown in the message); with a
    leading 'warn' every failed int, real or choice rule is a warning instead of an error.
    check_variable command_line [NAME ...]
      every variable set with -var on the command line must have been checked before (in this
@@ -87,20 +87,20 @@ void CheckVariable::command(int narg, char **arg)
     // derived quantities (equal-style) are checked too, but -var cannot set them
     if (!input->variable->equalstyle(input->variable->find(name.c_str())))
       checked_names().insert(name);
-    if (kind == "path" || kind == "file" || kind == "directory") {
-      check_path(name, value);
-      if (kind == "file") check_file(name, value);
-      if (kind == "directory") check_directory(name, value);
-      k += 2;
-      continue;
-    }
-    if (k + 2 >= narg) error->all(FLERR, "Illegal check_variable command: {}", USAGE);
-    const std::string rule = arg[k + 2];
-    k += 3;
+    const bool is_path = kind == "path" || kind == "file" || kind == "directory";
+    if (!is_path && k + 2 >= narg) error->all(FLERR, "Illegal check_variable command: {}", USAGE);
+    const std::string rule = is_path ? "" : arg[k + 2];
+    k += is_path ? 2 : 3;
     std::string reason;
     if (k + 1 < narg && strcmp(arg[k], "because") == 0) {
       reason = std::string(" (") + arg[k + 1] + ")";
       k += 2;
+    }
+    if (is_path) {
+      check_path(name, value, reason);
+      if (kind == "file") check_file(name, value, reason);
+      if (kind == "directory") check_directory(name, value, reason);
+      continue;
     }
     const auto fail = [&](const std::string &must) {
       const std::string message =
@@ -131,16 +131,18 @@ void CheckVariable::command(int narg, char **arg)
 }
 
 // LAMMPS splits a command at spaces and substitutes $ before it sees a file name.
-void CheckVariable::check_path(const std::string &name, const std::string &value)
+void CheckVariable::check_path(const std::string &name, const std::string &value,
+                               const std::string &reason)
 {
   const bool bad = value.empty() || value.find_first_of(" \t\n\r\"'$&#{}") != std::string::npos;
   if (bad)
-    error->all(FLERR, "Deck variable: {} = '{}' is not allowed; it must be a path without spaces, "
-               "quotes, '$', '&', '#' or braces (LAMMPS splits and substitutes command words)",
-               name, value);
+    error->all(FLERR, "Deck variable: {} = '{}' is not allowed{}; it must be a path without "
+               "spaces, quotes, '$', '&', '#' or braces (LAMMPS splits and substitutes command "
+               "words)", name, value, reason);
 }
 
-void CheckVariable::check_file(const std::string &name, const std::string &value)
+void CheckVariable::check_file(const std::string &name, const std::string &value,
+                               const std::string &reason)
 {
   int ok = 1;
   std::string why;
@@ -152,11 +154,12 @@ void CheckVariable::check_file(const std::string &name, const std::string &value
   }
   MPI_Bcast(&ok, 1, MPI_INT, 0, world);
   if (!ok)
-    error->all(FLERR, "Deck variable: {} = {} is not allowed; it must name a readable file{}", name,
-               value, why.empty() ? "" : " (" + why + ")");
+    error->all(FLERR, "Deck variable: {} = {} is not allowed{}; it must name a readable file{}",
+               name, value, reason, why.empty() ? "" : ": " + why);
 }
 
-void CheckVariable::check_directory(const std::string &name, const std::string &value)
+void CheckVariable::check_directory(const std::string &name, const std::string &value,
+                                    const std::string &reason)
 {
   int ok = 1;
   std::string why;
@@ -169,8 +172,8 @@ void CheckVariable::check_directory(const std::string &name, const std::string &
   }
   MPI_Bcast(&ok, 1, MPI_INT, 0, world);
   if (!ok)
-    error->all(FLERR, "Deck variable: {} = {} is not allowed; it must be a directory for the "
-               "outputs (created with its parents if missing){}", name, value,
+    error->all(FLERR, "Deck variable: {} = {} is not allowed{}; it must be a directory for the "
+               "outputs (created with its parents if missing){}", name, value, reason,
                why.empty() ? "" : ": " + why);
 }
 

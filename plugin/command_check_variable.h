@@ -18,9 +18,11 @@ class CheckVariable : public Command {
   void command(int, char **) override;
 
  private:
-  void check_path(const std::string &name, const std::string &value);
-  void check_file(const std::string &name, const std::string &value);
-  void check_directory(const std::string &name, const std::string &value);
+  // reason: " (why the rule holds)" or empty, for the message
+  void check_path(const std::string &name, const std::string &value, const std::string &reason);
+  void check_file(const std::string &name, const std::string &value, const std::string &reason);
+  void check_directory(const std::string &name, const std::string &value,
+                       const std::string &reason);
   void check_command_line(int narg, char **arg);
 };
 

@@ -108,7 +108,8 @@ def test_invalid_value_stops_with_named_error(tmp_path, name, value, message):
 def test_resume_without_restart_file_stops(tmp_path):
     res = scene.run_scene(tmp_path, **dict(SMALL, resume="yes"))
     assert res.returncode != 0 and "ERROR" in res.output
-    assert "restart file none" in res.output
+    assert "restart_file = none is not allowed (resume yes continues the run" in res.output
+    assert not (tmp_path / "summary.json").exists()
     assert not (tmp_path / "summary.json").exists()
 
 
