@@ -126,17 +126,21 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
 FixFlowStrata::~FixFlowStrata()
 {
   Sawtooth::remove_stop_listener(this);
-  // the deck ended (or the fix was deleted) before the last block: say so in the summary
-  if (summary_started && status == Status::RUNNING) {
-    status = Status::STOPPED;
-    stop_tag = "incomplete";
-    stop_message = fmt::format("the run ended on step {} after {} of {} blocks", update->ntimestep,
-                               block_overall.size(), blocks);
-    if (comm->me == 0 && !summary_file.empty()) write_summary();
-  }
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(level);
+}
+
+// A run command that ends before the last block leaves a summary that says so; a later run
+// command of the same deck continues (setup makes it running again).
+void FixFlowStrata::post_run()
+{
+  if (!summary_started || status != Status::RUNNING) return;
+  status = Status::STOPPED;
+  stop_tag = "incomplete";
+  stop_message = fmt::format("the run command ended on step {} after {} of {} blocks",
+                             update->ntimestep, block_overall.size(), blocks);
+  if (comm->me == 0 && !summary_file.empty()) write_summary();
 }
 
 void FixFlowStrata::on_stop(void *self, const std::string &message)
@@ -172,6 +176,11 @@ void FixFlowStrata::setup(int)
 {
   const bigint since = update->ntimestep - origin;
   if (since >= 0 && since % steps_per_cycle == 0) assign_levels();
+  if (status == Status::STOPPED && stop_tag == "incomplete") {
+    status = Status::RUNNING;
+    stop_tag.clear();
+    stop_message.clear();
+  }
   // a run continued from the restart of its last block is finished without a step
   if ((int) block_overall.size() == blocks) status = Status::FINISHED;
   // replaces at once any earlier run's summary in this place
@@ -538,6 +547,14 @@ void FixFlowStrata::restart(char *buf)
                "record the run's parameters: a continued run cannot be checked; start a new run",
                CMD);
   list++;
+  // the parameters first (they name what changed, e.g. f rather than N); the text lies after
+  // the blocks, whose size the recorded protocol gives
+  const int done = (int) list[7], nlevels_then = (int) list[2];
+  const bool strata_then = list[3] != 0.0;
+  size_t m = 12 + (strata_then ? 2 * nlevels_then + 3 : 2);
+  m += (size_t) done * (1 + (strata_then ? 2 * nlevels_then : 0));
+  check_restart_meta(std::string((const char *) (list + m + 1), (size_t) list[m]));
+
   const double now[7] = {(double) steps_per_cycle, (double) origin, (double) nlevels,
                          strata ? 1.0 : 0.0, (double) equilibrate, (double) cycles,
                          (double) blocks};
@@ -547,12 +564,6 @@ void FixFlowStrata::restart(char *buf)
       error->all(FLERR, "{}: the restart file was written with {} = {}, but the fix now has {}; "
                  "a continued run must keep the measurement protocol", CMD, names[k], list[k],
                  now[k]);
-  const int done = (int) list[7];
-  int m = 12 + acc_size();
-  for (int b = 0; b < done; b++) m += 1 + (strata ? 2 * nlevels : 0);
-  const size_t text_size = (size_t) list[m];
-  check_restart_meta(std::string((const char *) (list + m + 1), text_size));
-
   finished_sum = list[8];
   finished_count = list[9];
   finished_above = list[10];

@@ -21,6 +21,7 @@ class FixFlowStrata : public Fix {
   void init() override;
   void setup(int) override;
   void end_of_step() override;
+  void post_run() override;
 
   double compute_vector(int) override;
   double compute_array(int, int) override;

@@ -327,3 +327,27 @@ TEST(Integrator, BaseDisksFollowThePrescribedMotion)
   }
   EXPECT_EQ(sim.basePosition(5).y(), rest.y()) << "back at its lowest point after a whole cycle";
 }
+
+// Two grains approaching head-on at relative speed v in contact (r = sigma): one step moves the
+// pair by v dt / sigma. The stop comes exactly above step_limit, with its tag; 0 disables it.
+TEST(Integrator, StepLimitStopsAnUnresolvedContact)
+{
+  const auto approach = [](double v, double stepLimit) {
+    Scene scene = freeScene(20.0);
+    scene.grains.add(1, Vector2d(5.0, 5.0), Vector2d(0.5 * v, 0.0), 0.0, 1.0, 1.0);
+    scene.grains.add(2, Vector2d(6.0, 5.0), Vector2d(-0.5 * v, 0.0), 0.0, 1.0, 1.0);
+    IntegratorSettings settings{0.005, 0.3, 0.7, stepLimit};
+    Simulation sim(scene, noForceField(0.0), stillBase, settings);
+    sim.setup();
+  };
+  // 0.15 sigma per step at dt = 0.005 is v = 30
+  EXPECT_NO_THROW(approach(29.9, 0.15));
+  try {
+    approach(30.1, 0.15);
+    FAIL() << "v dt = 0.1505 sigma must exceed step_limit 0.15";
+  } catch (const InstabilityError &e) {
+    EXPECT_EQ(e.tag(), "step_limit");
+    EXPECT_NE(std::string(e.what()).find("grain 1 and grain 2"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(approach(100.0, 0.0));
+}

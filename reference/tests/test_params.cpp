@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 
+#include "sawtooth_ref/json.h"
 #include "sawtooth_ref/params.h"
 
 using namespace sawtooth_ref;
@@ -122,4 +124,24 @@ TEST(CommandLine, ParametersJsonListsEveryOption)
                           "\"nlevels\": 20", "\"strata\": \"yes\"", "\"arms\": \"contact\"",
                           "\"base\": \"symmetric\"", "\"steps\": null", "\"seed\": 12345"})
     EXPECT_TRUE(mentions(json, key)) << key << " missing in " << json;
+}
+
+// Any text makes valid JSON: quotes, backslashes and control characters escaped, everything
+// beyond ASCII as \u escapes (pairs above U+FFFF), bytes that are not UTF-8 as U+FFFD.
+TEST(Json, StringsAreValidForAnyBytes)
+{
+  EXPECT_EQ(jsonString("a\"b\\c"), "\"a\\\"b\\\\c\"");
+  EXPECT_EQ(jsonString("tab\there\nline\x01"), "\"tab\\u0009here\\u000aline\\u0001\"");
+  EXPECT_EQ(jsonString("caf\xc3\xa9"), "\"caf\\u00e9\"");
+  EXPECT_EQ(jsonString("\xf0\x9f\x98\x80"), "\"\\ud83d\\ude00\"");    // U+1F600
+  EXPECT_EQ(jsonString("bad\xff\xc3"), "\"bad\\ufffd\\ufffd\"");
+  EXPECT_EQ(jsonString("\xc0\xaf"), "\"\\ufffd\\ufffd\"");               // overlong '/'
+}
+
+TEST(Json, NumbersReadBackExactly)
+{
+  for (const double x : {0.1, 1.0 / 3.0, 1.0 / (0.3 * 667), 6.02214076e23, -5e-324, 0.0})
+    EXPECT_EQ(std::strtod(jsonNumber(x).c_str(), nullptr), x) << jsonNumber(x);
+  EXPECT_EQ(jsonNumber(std::nan("")), "null");
+  EXPECT_EQ(jsonNumber(1.0 / 0.0), "null");
 }
