@@ -267,7 +267,17 @@ def stop_message(text):
     return ""
 
 
+# the machine-readable tags both engines put first in their stop messages ("[step_limit] ...")
+STOP_TAGS = {"step_limit": "step", "overlap_limit": "overlap", "non_finite": "nan",
+             "lost_grains": "lost"}
+_TAG = re.compile(r"\[(\w+)\]")
+
+
 def stop_reason(message, exit_code, engine):
+    tag = _TAG.search(message)
+    if tag and tag.group(1) in STOP_TAGS:
+        return STOP_TAGS[tag.group(1)]
+    # LAMMPS's own errors carry no tag
     m = message.lower()
     if "step_limit" in m or "not resolved" in m:
         return "step"
