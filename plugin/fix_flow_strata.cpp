@@ -170,6 +170,13 @@ void FixFlowStrata::init()
   if (ngrains == 0)
     error->all(FLERR, "{}: group {} has no atoms: the fix needs the grains", CMD,
                group->names[igroup]);
+  // the first summary replaces at once any earlier run's in this place, before the set-up
+  // forces (where a stop can come already)
+  if (!summary_started) {
+    if ((int) block_overall.size() == blocks) status = Status::FINISHED;
+    summary_started = true;
+    if (comm->me == 0 && !summary_file.empty()) write_summary();
+  }
 }
 
 void FixFlowStrata::setup(int)
@@ -183,8 +190,6 @@ void FixFlowStrata::setup(int)
   }
   // a run continued from the restart of its last block is finished without a step
   if ((int) block_overall.size() == blocks) status = Status::FINISHED;
-  // replaces at once any earlier run's summary in this place
-  summary_started = true;
   if (comm->me == 0 && !summary_file.empty()) write_summary();
 }
 
@@ -243,8 +248,7 @@ template <bool STRATA> void FixFlowStrata::accumulate()
     if (!std::isfinite(vx))
       Sawtooth::stop_one(error, FLERR, fmt::format(
           "[non_finite] {}: atom {} has velocity vx = {} on step {}: the run is unstable (time "
-          "step too "
-          "large for these coefficients?)", CMD, atom->tag[i], vx, update->ntimestep));
+          "step too large for these coefficients?)", CMD, atom->tag[i], vx, update->ntimestep));
     total_sum += vx;
     total_count += 1.0;
     if (STRATA) {
