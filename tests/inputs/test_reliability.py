@@ -161,9 +161,16 @@ def test_summary_numbers_read_back_exactly(engine, tmp_path):
 
 
 def test_kernel_summary_is_valid_for_any_path(tmp_path):
-    out = tmp_path / "caf\u00e9 \t\U0001F600"
-    run("reference", out, **dict(TINY, cycles=2, equilibrate=0, blocks=1)).check()
-    assert load(out / "summary.json")["parameters"]["out"] == str(out.resolve())
+    # a TAB, non-ASCII characters and a byte that is not UTF-8 (0xff) in the directory name
+    out = tmp_path / "caf\u00e9 \t\U0001F600\udcff"
+    options = [f"--{k}={v}" for k, v in dict(TINY, cycles=2, equilibrate=0, blocks=1).items()]
+    # the kernel prints the path too: its output is read as bytes
+    proc = subprocess.run(engines.reference_command() + options + [f"--out={out}"],
+                          capture_output=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-1000:]
+    text = (out / "summary.json").read_bytes().decode("ascii")
+    shown = str(out.resolve()).encode("utf-8", "surrogateescape").decode("utf-8", "replace")
+    assert json.loads(text)["parameters"]["out"] == shown
 
 
 # ---------------------------------------------------------------------------------------------
@@ -227,7 +234,9 @@ def test_unstable_run_stops_with_a_tag_and_says_so(engine, tmp_path):
 @pytest.mark.parametrize("engine", ENGINES)
 def test_step_limit_zero_disables_the_stop(engine, tmp_path):
     res = run(engine, tmp_path, **dict(UNSTABLE, cycles=6, blocks=4, step_limit=0))
-    assert "[step_limit]" not in res.output
+    s = load(tmp_path / "summary.json")
+    assert s["status"] != "running" and "[step_limit]" not in res.output
+    assert s["stop"] is None or s["stop"]["tag"] != "step_limit", s["stop"]
 
 
 @pytest.mark.parametrize("engine", ENGINES)
