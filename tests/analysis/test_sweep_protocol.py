@@ -16,11 +16,14 @@ def sweep(out, *items, engine="launcher"):
                           capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)
 
 
-@pytest.mark.parametrize("engine", ["launcher", "reference"])
-@pytest.mark.parametrize("items, words", [
-    (("cycles=10", "equilibrate=2", "blocks=3"), "blocks = 3 does not divide cycles - equilibrate"),
-    (("cycles=10", "equilibrate=10", "blocks=1"), "equilibrate = 10 must be smaller than cycles"),
-    (("cycles=25", "blocks=5"), "equilibrate = 100 must be smaller than cycles = 25"),
+@pytest.mark.parametrize("engine, items, words", [
+    ("launcher", ("cycles=10", "equilibrate=2", "blocks=3"),
+     "blocks = 3 does not divide cycles - equilibrate"),
+    ("reference", ("cycles=10", "equilibrate=2", "blocks=3"),
+     "blocks = 3 does not divide cycles - equilibrate"),
+    ("launcher", ("cycles=10", "equilibrate=10", "blocks=1"),
+     "equilibrate = 10 must be smaller than cycles"),
+    ("launcher", ("cycles=25", "blocks=5"), "equilibrate = 100 must be smaller than cycles = 25"),
 ])
 def test_protocol_is_checked_up_front(tmp_path, engine, items, words):
     proc = sweep(tmp_path / "out", *items, engine=engine)

@@ -114,10 +114,12 @@ def test_resume_without_restart_file_stops(tmp_path):
 
 
 def test_resume_with_other_protocol_stops(tmp_path):
-    """A continued run must keep the measurement protocol (the fix checks its restart state)."""
+    """A continued run must keep the measurement protocol (the fix checks the parameters recorded
+    in its restart state, the deck's protocol among them)."""
     first = tmp_path / "first"
     scene.run_scene(first, **SMALL).check()
     res = scene.run_scene(tmp_path / "second", **dict(SMALL, cycles=6, resume="yes",
                                                       restart_file=str(first / "restart.1200")))
     assert res.returncode != 0, "resumed with cycles 6 from a cycles-4 restart: exit code 0"
-    assert "restart file was written with cycles = 4" in res.output, res.output[-1500:]
+    assert "cycles = 4 in the restart, 6 now" in res.output, res.output[-1500:]
+    assert not (tmp_path / "second" / "summary.json").exists()
