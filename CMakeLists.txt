@@ -1,7 +1,8 @@
 # sawtooth: LAMMPS styles for vibrated granular ratchets (Levanon & Rapaport 2001), their tests,
 # an independent reference kernel and benchmarks. Out-of-source builds only.
 cmake_minimum_required(VERSION 3.16)
-project(sawtooth VERSION 0.1 LANGUAGES CXX)
+include(cmake/Version.cmake)
+project(sawtooth VERSION ${SAWTOOTH_VERSION} LANGUAGES CXX)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
   message(FATAL_ERROR "In-source builds are not supported: use 'cmake -B build -S .'")
@@ -14,7 +15,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Installed layout (relocatable): bin/ lmp_sawtooth and sawtooth-ref, lib/sawtooth/ the plugin,
+# share/sawtooth/ decks and harness. They link only system libraries (liblammps, libmpi) and
+# nothing of ours, so no RUNPATH is needed and the prefix can be moved.
+include(GNUInstallDirs)
 
+set(MPI_CXX_SKIP_MPICXX ON)    # LAMMPS builds without the MPI C++ bindings: so do we
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(LAMMPS REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -31,9 +37,6 @@ endif()
 
 include(cmake/LammpsSource.cmake)
 
-# PLUGIN-enabled LAMMPS built from the same source, used to test plugin mode for real.
-set(SAWTOOTH_PLUGIN_HOST "" CACHE PATH "Install prefix of a PLUGIN-enabled LAMMPS of the same version")
-
 enable_testing()
 add_subdirectory(plugin)
 option(SAWTOOTH_REFERENCE "Build the independent reference kernel (reference/)" ON)
@@ -41,3 +44,24 @@ if(SAWTOOTH_REFERENCE)
   add_subdirectory(reference)
 endif()
 add_subdirectory(tests)
+
+# The harness and a paths file relative to the prefix, so that an installed harness finds the
+# installed engines wherever the prefix is moved (analysis/engines.py).
+install(DIRECTORY analysis DESTINATION ${CMAKE_INSTALL_DATADIR}/sawtooth
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+if(SAWTOOTH_REFERENCE)
+  set(installed_reference "${CMAKE_INSTALL_BINDIR}/sawtooth-ref")
+endif()
+file(RELATIVE_PATH prefix_from_data /${CMAKE_INSTALL_DATADIR}/sawtooth /)
+file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/installed_paths.json CONTENT "{
+  \"relative_to\": \"prefix\",
+  \"prefix\": \"${prefix_from_data}\",
+  \"launcher\": \"${CMAKE_INSTALL_BINDIR}/lmp_sawtooth\",
+  \"plugin\": \"${CMAKE_INSTALL_LIBDIR}/sawtooth/sawtoothplugin.so\",
+  \"reference\": \"${installed_reference}\",
+  \"mpirun\": \"${MPIEXEC_EXECUTABLE}\",
+  \"version\": \"${PROJECT_VERSION}\"
+}
+")
+install(FILES ${CMAKE_BINARY_DIR}/installed_paths.json DESTINATION ${CMAKE_INSTALL_DATADIR}/sawtooth
+        RENAME sawtooth_paths.json)

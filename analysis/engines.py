@@ -1,5 +1,9 @@
 """Runs the simulation engines in subprocesses (Debian's LAMMPS exits the process on ERROR) and
-locates them through the paths file CMake writes into the build directory."""
+locates them: in a build directory (the paths file CMake writes there), or in an install prefix
+(share/sawtooth/sawtooth_paths.json, relative to the prefix). Where to look, first match wins:
+SAWTOOTH_BUILD=DIR; SAWTOOTH_PREFIX=DIR (or `python3 -m analysis --prefix DIR`); the prefix this
+harness is installed in; the repository's build/. Plugin mode in a prefix runs the PLUGIN-enabled
+lmp named by SAWTOOTH_LMP (your own LAMMPS)."""
 
 import json
 import os
@@ -7,20 +11,36 @@ import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parent.parent
-MODES = ("launcher", "plugin")
+REPO = Path(__file__).resolve().parent.parent    # the repository, or PREFIX/share/sawtooth
+MODES = ("launcher", "plugin", "plugin:<year>")
+PATHS_FILE = "sawtooth_paths.json"
 
 
 def build_dir() -> Path:
+    """Where the engines come from: the build directory, or the prefix's share/sawtooth."""
+    if "SAWTOOTH_BUILD" not in os.environ:
+        if os.environ.get("SAWTOOTH_PREFIX"):
+            return Path(os.environ["SAWTOOTH_PREFIX"]).resolve() / "share" / "sawtooth"
+        if (REPO / PATHS_FILE).exists():
+            return REPO
     return Path(os.environ.get("SAWTOOTH_BUILD", REPO / "build")).resolve()
 
 
 def paths() -> dict:
-    """Executables and files of the current build (written by CMake at configure time)."""
-    f = build_dir() / "sawtooth_paths.json"
+    """Executables and files of the current build or install (absolute paths)."""
+    f = build_dir() / PATHS_FILE
     if not f.exists():
-        raise FileNotFoundError(f"{f} is missing: run tools/setup.sh (or set SAWTOOTH_BUILD)")
-    return json.loads(f.read_text())
+        raise FileNotFoundError(f"{f} is missing: run tools/setup.sh (or set SAWTOOTH_BUILD to a "
+                                "build directory, or SAWTOOTH_PREFIX to an install prefix)")
+    p = json.loads(f.read_text())
+    if p.get("relative_to") == "prefix":
+        prefix = (f.parent / p["prefix"]).resolve()
+        p = {k: (str(prefix / v) if v and k in ("launcher", "plugin", "reference") else v)
+             for k, v in p.items()}
+        p["prefix"] = str(prefix)
+        if os.environ.get("SAWTOOTH_LMP"):
+            p["hosts"] = {"user": {"lmp": os.environ["SAWTOOTH_LMP"], "plugin": p["plugin"]}}
+    return p
 
 
 def mpi_env() -> dict:
@@ -55,10 +75,16 @@ def lammps_command(mode: str = "launcher", np: int = 1, extra_mpi=()) -> list:
     p = paths()
     if mode == "launcher":
         cmd = [p["launcher"]]
-    elif mode == "plugin":
-        if not p.get("plugin_host"):
-            raise RuntimeError("no PLUGIN host configured (SAWTOOTH_PLUGIN_HOST)")
-        cmd = [p["plugin_host"], "-var", "plugin", p["plugin"]]
+    elif mode == "plugin" or mode.startswith("plugin:"):
+        hosts = p.get("hosts") or {}
+        if not hosts:
+            raise RuntimeError("no PLUGIN host configured: tools/setup.sh sets SAWTOOTH_LAMMPS_HOSTS "
+                               "in a build; for an install prefix, set SAWTOOTH_LMP to the lmp of a "
+                               "LAMMPS with the PLUGIN package")
+        tag = mode.partition(":")[2] or next(iter(hosts))
+        if tag not in hosts:
+            raise ValueError(f"mode {mode}: no PLUGIN host of {tag}; configured: {', '.join(hosts)}")
+        cmd = [hosts[tag]["lmp"], "-var", "plugin", hosts[tag]["plugin"]]
     else:
         raise ValueError(f"mode must be one of {MODES}, not {mode!r}")
     if np > 1:
@@ -66,8 +92,10 @@ def lammps_command(mode: str = "launcher", np: int = 1, extra_mpi=()) -> list:
     return cmd
 
 
-def run_lammps(deck, cwd, variables=None, mode="launcher", np=1, timeout=600, args=()) -> Result:
-    """Runs a deck (a path, or the text of one) in cwd. Variables become -var NAME VALUE."""
+def run_lammps(deck, cwd, variables=None, mode="launcher", np=1, timeout=600, args=(),
+               cite=False) -> Result:
+    """Runs a deck (a path, or the text of one) in cwd. Variables become -var NAME VALUE.
+    cite=True lets LAMMPS write its citation reminder (log.cite)."""
     cwd = Path(cwd).resolve()
     cwd.mkdir(parents=True, exist_ok=True)
     if isinstance(deck, Path) or (isinstance(deck, str) and "\n" not in deck and Path(deck).exists()):
@@ -75,7 +103,9 @@ def run_lammps(deck, cwd, variables=None, mode="launcher", np=1, timeout=600, ar
     else:
         deck_path = cwd / "in.deck"
         deck_path.write_text(deck)
-    cmd = lammps_command(mode, np) + ["-in", str(deck_path), "-log", "log.lammps", "-nocite"]
+    cmd = lammps_command(mode, np) + ["-in", str(deck_path), "-log", "log.lammps"]
+    if not cite:
+        cmd.append("-nocite")
     for k, v in (variables or {}).items():
         cmd += ["-var", k, str(v)]
     cmd += list(args)

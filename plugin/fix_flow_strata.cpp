@@ -3,10 +3,13 @@
 
 #include "fix_flow_strata.h"
 
+#include "citation.h"
+#include "sawtooth_provenance.h"
 #include "strata_stats.h"
 #include "style_args.h"
 
 #include "atom.h"
+#include "citeme.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -21,6 +24,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <unistd.h>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -35,6 +39,7 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
     level(nullptr), finished_sum(0.0), finished_count(0.0), finished_above(0.0),
     running_flow(0.0), ngrains(0)
 {
+  if (lmp->citeme) lmp->citeme->add(Sawtooth::CITATION);
   if (narg < 7) error->all(FLERR, "Illegal {} command: expected {}", CMD, USAGE);
   using Sawtooth::integer_arg;
   using Sawtooth::real_arg;
@@ -332,7 +337,13 @@ static std::string json_value(const std::string &s)
 
 void FixFlowStrata::write_summary() const
 {
-  std::string j = "{\n  \"engine\": \"lammps\",\n  \"parameters\": {";
+  char host[256] = "";
+  gethostname(host, sizeof host - 1);
+  std::string j = "{\n  \"engine\": \"lammps\",\n  \"provenance\": {\"version\": \"" SAWTOOTH_VERSION
+                  "\", \"commit\": \"" SAWTOOTH_GIT_COMMIT "\", \"dirty\": " +
+                  std::string(SAWTOOTH_GIT_DIRTY ? "true" : "false") + ", \"lammps_version\": " +
+                  json_string(lmp->version) + ", \"host\": " + json_string(host) +
+                  "},\n  \"parameters\": {";
   for (size_t k = 0; k < meta.size(); k++)
     j += (k ? ", " : "") + json_string(meta[k].first) + ": " + json_value(meta[k].second);
   const Sawtooth::BlockStat overall = Sawtooth::block_stat(block_overall);

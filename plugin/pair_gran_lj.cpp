@@ -3,10 +3,12 @@
 
 #include "pair_gran_lj.h"
 
+#include "citation.h"
 #include "contact_law.h"
 #include "style_args.h"
 
 #include "atom.h"
+#include "citeme.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -38,6 +40,7 @@ static const double DEFAULT_STEP_LIMIT = 0.15;
 
 PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp)
 {
+  if (lmp->citeme) lmp->citeme->add(Sawtooth::CITATION);
   single_enable = 1;
   single_extra = 4;    // f_normal, f_tangential, slip, torque on i
   svector = new double[single_extra];
@@ -274,8 +277,8 @@ void PairGranLJ::init_style()
 {
   if (domain->dimension != 2)
     error->all(FLERR, "{} is for 2D granular layers: use 'dimension 2' (and fix enforce2d)", STYLE);
-  if (!atom->sphere_flag && !(atom->radius_flag && atom->rmass_flag && atom->omega_flag &&
-                              atom->torque_flag))
+  // per-atom attributes, not Atom::sphere_flag (gone after 2021): works on every LAMMPS version
+  if (!(atom->radius_flag && atom->rmass_flag && atom->omega_flag && atom->torque_flag))
     error->all(FLERR, "{} needs per-atom radius, rmass, omega and torque: use 'atom_style sphere'",
                STYLE);
   if (comm->ghost_velocity == 0)

@@ -1,5 +1,6 @@
 /* Registers every sawtooth style with LAMMPS: called by 'plugin load' in a PLUGIN-enabled LAMMPS,
-   and directly by the lmp_sawtooth launcher, so both modes register the same list. */
+   and directly by the lmp_sawtooth launcher, so both modes register the same list. Refuses a
+   LAMMPS whose version or integer sizes differ from the headers it was compiled against. */
 
 #include "lammpsplugin.h"
 #include "version.h"
@@ -7,6 +8,12 @@
 #include "command_check_variable.h"
 #include "fix_flow_strata.h"
 #include "pair_gran_lj.h"
+#include "sawtooth_provenance.h"
+
+#include "error.h"
+#include "library.h"
+
+#include <string>
 
 using namespace LAMMPS_NS;
 
@@ -25,8 +32,32 @@ static Command *check_variable_creator(LAMMPS *lmp)
   return new CheckVariable(lmp);
 }
 
+// Only the C library interface and lmp->error (the second member of LAMMPS in every version)
+// are used before the host is known to match: other class layouts differ between versions.
+// Error::all itself resolves, or dlopen would have refused the plugin.
+static void check_host(LAMMPS *lmp)
+{
+  std::string problem;
+  if (lammps_version(lmp) != LAMMPS_VERSION_NUMBER)
+    problem = "it was compiled for LAMMPS " LAMMPS_VERSION " (" +
+              std::to_string(LAMMPS_VERSION_NUMBER) + ") but this LAMMPS is " +
+              std::to_string(lammps_version(lmp));
+  const char *types[] = {"bigint", "tagint", "imageint"};
+  const int sizes[] = {(int) sizeof(bigint), (int) sizeof(tagint), (int) sizeof(imageint)};
+  for (int k = 0; k < 3 && problem.empty(); k++)
+    if (lammps_extract_setting(lmp, types[k]) != sizes[k])
+      problem = "it was compiled with " + std::to_string(sizes[k]) + "-byte " + types[k] +
+                " but this LAMMPS has " + std::to_string(lammps_extract_setting(lmp, types[k])) +
+                " (LAMMPS_SIZES differ)";
+  if (!problem.empty())
+    lmp->error->all(__FILE__, __LINE__, "sawtoothplugin.so cannot be loaded: " + problem +
+                    ". Rebuild it against this LAMMPS: cmake -S plugin -B build-plugin "
+                    "-DLAMMPS_BUILD_DIR=<its build directory>");
+}
+
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
+  check_host((LAMMPS *) lmp);
   auto register_style = (lammpsplugin_regfunc) regfunc;
   lammpsplugin_t plugin;
   plugin.version = LAMMPS_VERSION;
@@ -35,19 +66,21 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 
   plugin.style = "pair";
   plugin.name = "gran/lj";
-  plugin.info = "Levanon-Rapaport grain contact: LJ repulsion, normal damping, capped friction";
+  plugin.info = "Levanon-Rapaport grain contact: LJ repulsion, normal damping, capped friction "
+                "(sawtooth " SAWTOOTH_VERSION ")";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &gran_lj_creator;
   (*register_style)(&plugin, lmp);
 
   plugin.style = "fix";
   plugin.name = "flow/strata";
-  plugin.info = "Stratified horizontal flow of a vibrated granular layer, in blocks";
+  plugin.info = "Stratified horizontal flow of a vibrated granular layer, in blocks "
+                "(sawtooth " SAWTOOTH_VERSION ")";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &flow_strata_creator;
   (*register_style)(&plugin, lmp);
 
   plugin.style = "command";
   plugin.name = "check_variable";
-  plugin.info = "Range check of deck variables with a named error";
+  plugin.info = "Range check of deck variables with a named error (sawtooth " SAWTOOTH_VERSION ")";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &check_variable_creator;
   (*register_style)(&plugin, lmp);
 }

@@ -20,6 +20,11 @@ target_compile_options(sawtooth_ref PRIVATE -Wall -Wextra -Wpedantic -fno-math-e
 add_executable(sawtooth-ref app/main.cpp)
 target_link_libraries(sawtooth-ref PRIVATE sawtooth_ref)
 set_target_properties(sawtooth-ref PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+install(TARGETS sawtooth-ref RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# --version and the provenance keys of summary.json
+include(${CMAKE_SOURCE_DIR}/cmake/Provenance.cmake)
+sawtooth_provenance(sawtooth-ref)
+sawtooth_provenance(sawtooth_ref)
 
 add_executable(reference_unit_tests
   tests/test_contact.cpp
@@ -44,6 +49,9 @@ add_test(NAME reference_strata_readable_by_lammps_python
          COMMAND ${Python3_EXECUTABLE} -c
                  "import json,sys; from lammps.formats import AvgChunkFile; d=sys.argv[1]; a=AvgChunkFile(d+'/strata.dat'); s=json.load(open(d+'/summary.json')); assert len(a.timesteps)==2 and s['blocks_done']==2, (a.timesteps, s['blocks_done'])"
                  ${REFERENCE_SMOKE_DIR})
+add_test(NAME reference_cli_version
+         COMMAND sh -c "\"$0\" --version | grep -q '^sawtooth-ref ${PROJECT_VERSION} (commit '" $<TARGET_FILE:sawtooth-ref>)
+set_tests_properties(reference_cli_version PROPERTIES TIMEOUT 10 LABELS reference)
 add_test(NAME reference_cli_rejects_bad_value
          COMMAND sh -c "\"$0\" --gentle 1.5; test $? -eq 2" $<TARGET_FILE:sawtooth-ref>)
 set_tests_properties(reference_cli_smoke PROPERTIES FIXTURES_SETUP reference_smoke TIMEOUT 120

@@ -1,5 +1,6 @@
-"""pytest set-up shared by every test room: the repository on sys.path, the 'long' marker, and a
-fixture that runs LAMMPS decks in a fresh directory."""
+"""pytest set-up shared by every test room: the repository on sys.path, the 'long' marker and one
+marker per further PLUGIN host (tests/plugin/hosts.py), and a fixture that runs LAMMPS decks in a
+fresh directory."""
 
 import sys
 from pathlib import Path
@@ -13,6 +14,12 @@ from analysis import engines  # noqa: E402
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "long: long physics runs, not part of the default suite")
+    try:
+        tags = list(engines.paths().get("hosts", {}))
+    except FileNotFoundError:
+        tags = []
+    for tag in tags[1:]:
+        config.addinivalue_line("markers", f"lammps{tag}: runs on the PLUGIN host of LAMMPS {tag}")
 
 
 @pytest.fixture

@@ -2,7 +2,9 @@
    command (load, list) for LAMMPS builds without the PLUGIN package, so that decks written for
    'plugin load' run unchanged. Same command line as lmp; works under mpirun and -partition.
    'clear' rebuilds LAMMPS's style tables without our styles: 'plugin load builtin' (which
-   inputs/styles.lmp issues) registers them again. */
+   inputs/styles.lmp issues) registers them again. 'lmp_sawtooth --version' prints the sawtooth
+   version and commit and the LAMMPS version, and exits (LAMMPS itself has no such option, so it
+   is answered before LAMMPS parses the command line). */
 
 #include "command.h"
 #include "error.h"
@@ -13,8 +15,13 @@
 #include "lmppython.h"
 #include "modify.h"
 #include "utils.h"
+#include "version.h"
+
+#include "sawtooth_provenance.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <dlfcn.h>
 #include <mpi.h>
 #include <string>
@@ -95,14 +102,28 @@ Command *plugin_command_creator(LAMMPS *lmp)
   return new PluginCommand(lmp);
 }
 
+std::string version_line()
+{
+  return std::string("sawtooth " SAWTOOTH_VERSION " (commit " SAWTOOTH_GIT_COMMIT) +
+         (SAWTOOTH_GIT_DIRTY ? ", with uncommitted changes" : "") + "), LAMMPS " LAMMPS_VERSION;
+}
+
 }    // namespace
 
 int main(int argc, char **argv)
 {
   MPI_Init(&argc, &argv);
+  if (argc == 2 && strcmp(argv[1], "--version") == 0) {
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    if (rank == 0) printf("lmp_sawtooth %s\n", version_line().c_str());
+    MPI_Finalize();
+    return 0;
+  }
   LAMMPS *lammps = new LAMMPS(argc, argv, MPI_COMM_WORLD);
   lammpsplugin_init(lammps, nullptr, (void *) &register_style);
   (*lammps->input->command_map)["plugin"] = &plugin_command_creator;
+  utils::logmesg(lammps, "lmp_sawtooth: {}\n", version_line());
   utils::logmesg(lammps, "lmp_sawtooth: styles built in:");
   for (const auto &r : registered) utils::logmesg(lammps, " {}", r.substr(0, r.find(" (")));
   utils::logmesg(lammps, "\n");

@@ -7,10 +7,16 @@
 #include "sawtooth_ref/integrator.h"
 #include "sawtooth_ref/params.h"
 #include "sawtooth_ref/run.h"
+#include "sawtooth_provenance.h"
 
 int main(int argc, char **argv)
 {
   using namespace sawtooth_ref;
+  if (argc == 2 && std::string(argv[1]) == "--version") {
+    std::cout << "sawtooth-ref " << SAWTOOTH_VERSION << " (commit " << SAWTOOTH_GIT_COMMIT
+              << (SAWTOOTH_GIT_DIRTY ? ", with uncommitted changes" : "") << ")\n";
+    return 0;
+  }
   try {
     const Params params = parseCommandLine(std::vector<std::string>(argv + 1, argv + argc));
     if (params.help) {

@@ -8,9 +8,11 @@
 #include <cstring>
 #include <stdexcept>
 #include <tuple>
+#include <unistd.h>
 #include <vector>
 
 #include "sawtooth_ref/json.h"
+#include "sawtooth_provenance.h"
 
 namespace sawtooth_ref {
 
@@ -107,6 +109,11 @@ void writeSummary(const std::string &path, const RunInfo &info, const BlockSerie
 
   std::string json = "{\n";
   json += "  \"engine\": \"reference\",\n";
+  char hostName[256] = "";
+  gethostname(hostName, sizeof hostName - 1);
+  json += "  \"provenance\": {\"version\": \"" SAWTOOTH_VERSION "\", \"commit\": \"" SAWTOOTH_GIT_COMMIT
+          "\", \"dirty\": " + std::string(SAWTOOTH_GIT_DIRTY ? "true" : "false") +
+          ", \"lammps_version\": null, \"host\": " + jsonString(hostName) + "},\n";
   json += "  \"parameters\": " + parametersJson(p) + ",\n";
   json += "  \"variant\": " + jsonString(info.variant) + ",\n";
   json += "  \"steps_per_cycle\": " + std::to_string(info.stepsPerCycle) + ",\n";
