@@ -2,6 +2,7 @@
 Each command lives in its own module with add_parser(subparsers) and run(args)."""
 
 import argparse
+import os
 import sys
 
 from analysis import demo, error_vs_runtime, reproduce, stability, sweep
@@ -11,10 +12,14 @@ COMMANDS = [demo, sweep, reproduce, stability, error_vs_runtime]
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python3 -m analysis", description=__doc__)
+    ap.add_argument("--prefix", help="take the engines from this install prefix (as SAWTOOTH_PREFIX)")
     sub = ap.add_subparsers(dest="command", required=True)
     for module in COMMANDS:
         module.add_parser(sub)
     args = ap.parse_args(argv)
+    if args.prefix:    # through the environment, so that worker processes see it too
+        os.environ["SAWTOOTH_PREFIX"] = args.prefix
+        os.environ.pop("SAWTOOTH_BUILD", None)
     return args.run(args)
 
 

@@ -128,7 +128,8 @@ foreach(host_build ${SAWTOOTH_LAMMPS_HOSTS})
     string(APPEND host_json ",")
   endif()
   string(APPEND host_json "\n    \"${tag}\": {\"lmp\": \"${wrapper}\", \"plugin\": "
-         "\"$<TARGET_FILE:sawtoothplugin_${tag}>\", \"lammps_version\": \"${host_date}\"}")
+         "\"$<TARGET_FILE:sawtoothplugin_${tag}>\", \"lammps_version\": \"${host_date}\", "
+         "\"build\": \"${host_build}\"}")
 endforeach()
 set(SAWTOOTH_HOSTS_JSON "{${host_json}\n  }" PARENT_SCOPE)
 set(SAWTOOTH_HOST_TAGS "${host_tags}" PARENT_SCOPE)

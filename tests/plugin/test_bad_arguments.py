@@ -3,6 +3,7 @@ the allowed range), with a non-zero exit."""
 
 import pytest
 
+from tests.plugin import hosts
 from tests.plugin.decks import LOAD_STYLES
 
 GOOD = {
@@ -71,9 +72,10 @@ def test_good_deck_runs(lammps):
     assert lammps(deck()).returncode == 0
 
 
+@pytest.mark.parametrize("mode", hosts.PLUGIN_MODES)
 @pytest.mark.parametrize("name,change,message", [CASES[7], CASES[16]], ids=["eps", "ghost"])
-def test_bad_input_in_plugin_mode(lammps, name, change, message):
-    res = lammps(deck(**change), name=name, mode="plugin")
+def test_bad_input_in_plugin_mode(lammps, name, change, message, mode):
+    res = lammps(deck(**change), name=name, mode=mode)
     assert res.returncode != 0 and message in res.output
 
 

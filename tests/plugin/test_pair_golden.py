@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump, write_sphere_data
-from tests.plugin import contact_model
+from tests.plugin import contact_model, hosts
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
 
 # type pairs carry different coefficients so that the per-pair lookup is exercised
@@ -89,7 +89,7 @@ run 0
 """ + FORCE_DUMP
 
 
-@pytest.mark.parametrize("mode", ["launcher", "plugin"])
+@pytest.mark.parametrize("mode", hosts.MODES)
 @pytest.mark.parametrize("newton", ["on", "off"])
 @pytest.mark.parametrize("arms", ["contact", "radius"])
 def test_forces_and_torques_match_independent_model(lammps, tmp_path, mode, newton, arms):

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump
+from tests.plugin import hosts
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
 from tests.plugin.packing import SETUP, dense_packing
 
@@ -36,8 +37,9 @@ def max_relative(a, b, keys):
     return num / den
 
 
-def test_step0_forces_independent_of_decomposition_and_newton(lammps, tmp_path):
-    res = run_layouts(lammps, tmp_path, 0)
+@pytest.mark.parametrize("mode", hosts.MODES)
+def test_step0_forces_independent_of_decomposition_and_newton(lammps, tmp_path, mode):
+    res = run_layouts(lammps, tmp_path, 0, mode)
     ref = res[LAYOUTS[0]]
     assert len(ref["id"]) > 500 and np.abs(ref["tqz"]).max() > 0
     for layout, got in res.items():
@@ -55,13 +57,15 @@ def test_short_trajectory_independent_of_decomposition(lammps, tmp_path):
         assert err <= 1e-8, f"{layout}: trajectories differ by {err:.2e} after 50 steps"
 
 
+@pytest.mark.parametrize("plugin", hosts.PLUGIN_MODES)
 @pytest.mark.parametrize("np_", [1, 2])
-def test_plugin_mode_matches_launcher_mode(lammps, tmp_path, np_):
+def test_plugin_mode_matches_launcher_mode(lammps, tmp_path, np_, plugin):
+    """Every host, also another LAMMPS version, integrates the same state to the same trajectory."""
     out = {}
-    for mode in ("launcher", "plugin"):
+    for mode in ("launcher", plugin):
         (tmp_path / mode).mkdir()
         dense_packing(tmp_path / mode / "packing.data")
         lammps(deck("2 1 1" if np_ == 2 else "1 1 1", 20), name=mode, mode=mode, np=np_,
                variables={"newton": "on"}).check()
         out[mode] = read_dump(tmp_path / mode / "forces.dump")
-    assert max_relative(out["plugin"], out["launcher"], ["x", "y", "fx", "fy", "tqz"]) <= 1e-13
+    assert max_relative(out[plugin], out["launcher"], ["x", "y", "fx", "fy", "tqz"]) <= 1e-13

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump
+from tests.plugin import hosts
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
 from tests.plugin.packing import SETUP, dense_packing
 
@@ -24,7 +25,7 @@ def first_run(lammps, tmp_path, mode):
     return read_dump(tmp_path / "a" / "forces.dump")
 
 
-@pytest.mark.parametrize("mode", ["launcher", "plugin"])
+@pytest.mark.parametrize("mode", hosts.MODES)
 def test_restart_round_trip_gives_identical_forces(lammps, tmp_path, mode):
     before = first_run(lammps, tmp_path, mode)
     res = lammps(HEADER + "read_restart ../a/state.restart\ncomm_modify vel yes\n"
@@ -35,13 +36,15 @@ def test_restart_round_trip_gives_identical_forces(lammps, tmp_path, mode):
         assert np.array_equal(before[k], after[k]), k
 
 
-def test_data_file_round_trip_gives_identical_forces(lammps, tmp_path):
-    before = first_run(lammps, tmp_path, "launcher")
+@pytest.mark.parametrize("mode", hosts.MODES)
+def test_data_file_round_trip_gives_identical_forces(lammps, tmp_path, mode):
+    before = first_run(lammps, tmp_path, mode)
     text = (tmp_path / "a" / "state.data").read_text()
     assert "PairIJ Coeffs # gran/lj" in text
     res = lammps(HEADER + "pair_style gran/lj arms radius overlap_limit 0.5\n"
                  "read_data ../a/state.data\nneigh_modify delay 0 every 1 check yes exclude type 2 2\n"
-                 "group grains type 1\n" + FIXES + "run 0\n" + FORCE_DUMP, name="b", variables={"newton": "on"}).check()
+                 "group grains type 1\n" + FIXES + "run 0\n" + FORCE_DUMP, name="b", mode=mode,
+                 variables={"newton": "on"}).check()
     after = read_dump(tmp_path / "b" / "forces.dump")
     for k in ("fx", "fy", "tqz"):
         assert np.allclose(before[k], after[k], rtol=0, atol=1e-12 * np.abs(before[k]).max()), k

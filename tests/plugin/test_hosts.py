@@ -1,0 +1,99 @@
+"""The plugin on every configured PLUGIN host (LAMMPS 29 Sep 2021 and 4 Feb 2025): a short scene
+with fix flow/strata runs in plugin mode and records its provenance and citation; another LAMMPS
+version gives the same forces on the same state (1e-12) and scene statistics within the combined
+block errors; a plugin compiled for one LAMMPS version refuses to run in another."""
+
+import json
+import math
+import re
+import socket
+
+import pytest
+
+from analysis import engines
+from analysis.lammps_files import read_dump
+from tests.plugin import hosts
+from tests.plugin.decks import FORCE_DUMP, HEADER_2D
+from tests.plugin.packing import SETUP, dense_packing
+
+DECK = engines.REPO / "inputs" / "in.sawtooth"
+# 10 blocks of 20 cycles on a narrow layer: about 10 s per host, a flow several errors from zero
+SCENE = dict(s=10, h=4, width=30, cycles=220, equilibrate=20, blocks=10)
+FURTHER = hosts.PLUGIN_MODES[1:]
+FIRST = hosts.PLUGIN_MODES[0].values[0]
+
+
+def host_info(mode):
+    return engines.paths()["hosts"][mode.partition(":")[2]]
+
+
+@pytest.fixture(scope="module")
+def scene(tmp_path_factory):
+    """scene(mode) runs the scene once per host and module; returns (Result, summary)."""
+    done = {}
+
+    def run(mode):
+        if mode not in done:
+            out = tmp_path_factory.mktemp(mode.replace(":", ""))
+            res = engines.run_lammps(DECK, out, {**SCENE, "inputs": DECK.parent, "out": out},
+                                     mode=mode, cite=True).check()
+            done[mode] = res, json.loads((out / "summary.json").read_text())
+        return done[mode]
+    return run
+
+
+@pytest.mark.parametrize("mode", hosts.PLUGIN_MODES)
+def test_scene_runs_with_provenance_and_citation(scene, mode):
+    res, summary = scene(mode)
+    assert summary["blocks_done"] == SCENE["blocks"]
+    v, err = summary["overall"]["v"], summary["overall"]["err"]
+    assert math.isfinite(v) and 0 < err < 1, summary["overall"]
+    prov = summary["provenance"]
+    assert prov["version"] == engines.paths()["version"]
+    assert re.fullmatch(r"[0-9a-f]{40}|unknown", prov["commit"]) and isinstance(prov["dirty"], bool)
+    assert prov["lammps_version"] == host_info(mode)["lammps_version"]
+    assert prov["host"] == socket.gethostname()
+    cite = (res.cwd / "log.cite").read_text()
+    assert "Levanon" in cite and "10.1103/PhysRevE.64.011304" in cite
+    assert "sawtooth " + engines.paths()["version"] in res.stdout    # plugin info
+
+
+@pytest.mark.parametrize("mode", FURTHER)
+def test_scene_statistics_agree_with_first_host(scene, mode):
+    """Chaos decorrelates the trajectories within a few cycles: compare the measured flow, overall
+    and per level, within 3 combined block standard errors."""
+    (_, a), (_, b) = scene(FIRST), scene(mode)
+    va, ea = a["overall"]["v"], a["overall"]["err"]
+    vb, eb = b["overall"]["v"], b["overall"]["err"]
+    assert abs(va - vb) <= 3 * math.hypot(ea, eb), f"{FIRST}: {va}+-{ea}, {mode}: {vb}+-{eb}"
+    for la, lb in zip(a["levels"], b["levels"]):
+        if la["blocks_used"] == lb["blocks_used"] == SCENE["blocks"] and min(la["count"], lb["count"]) > 1:
+            assert abs(la["v"] - lb["v"]) <= 3 * math.hypot(la["err"], lb["err"]), (la, lb)
+
+
+@pytest.mark.parametrize("mode", FURTHER)
+def test_step0_forces_agree_with_first_host(lammps, tmp_path, mode):
+    header = HEADER_2D.replace("boundary p p p", "boundary p f p")
+    out = {}
+    for m in (FIRST, mode):
+        name = m.replace(":", "")
+        (tmp_path / name).mkdir()
+        dense_packing(tmp_path / name / "packing.data")
+        lammps(header + SETUP + "run 0\n" + FORCE_DUMP, name=name, mode=m,
+               variables={"newton": "on"}).check()
+        out[m] = read_dump(tmp_path / name / "forces.dump")
+    a, b = out[FIRST], out[mode]
+    assert (a["id"] == b["id"]).all() and abs(a["tqz"]).max() > 0
+    scale = max(abs(a[k]).max() for k in ("fx", "fy", "tqz"))
+    for k in ("fx", "fy", "tqz"):
+        assert abs(a[k] - b[k]).max() <= 1e-12 * scale, k
+
+
+@pytest.mark.parametrize("mode", FURTHER)
+def test_plugin_of_another_version_is_refused(lammps, mode):
+    """The first host's plugin in this host: no style may register, the run must not start."""
+    res = lammps("plugin load ${other}\npair_style gran/lj\n",
+                 variables={"other": host_info(FIRST)["plugin"]}, mode=mode)
+    assert res.returncode != 0
+    assert ("sawtoothplugin.so cannot be loaded: it was compiled for LAMMPS" in res.output
+            or "undefined symbol" in res.output), res.output[-1500:]
