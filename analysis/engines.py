@@ -7,6 +7,8 @@ lmp named by SAWTOOTH_LMP (your own LAMMPS)."""
 
 import json
 import os
+import re
+import socket
 import subprocess
 from dataclasses import dataclass
 from pathlib import Path
@@ -129,3 +131,26 @@ def run_reference(params: dict, out, timeout=24 * 3600, args=()) -> Result:
     proc = subprocess.run(cmd + list(args), cwd=out, capture_output=True, text=True,
                           timeout=timeout, stdin=subprocess.DEVNULL)
     return Result(proc.returncode, proc.stdout, proc.stderr, out)
+
+
+def provenance(engine: str = "launcher") -> dict:
+    """What produced a result: sawtooth version, git commit (and dirty tree) of the engines' build,
+    the LAMMPS version an engine runs on (None for the reference kernel), engine and host name.
+    Asked from the built binaries themselves (--version), so it describes what actually runs."""
+    p = paths()
+    exe = p["reference"] if engine == "reference" else p["launcher"]
+    line = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=60,
+                          env=mpi_env(), stdin=subprocess.DEVNULL).stdout
+    m = re.search(r"sawtooth(?:-ref)? (\S+) \(commit (\w+)(, with uncommitted changes)?\)"
+                  r"(?:, LAMMPS (.+))?", line)
+    if not m:
+        raise RuntimeError(f"{exe} --version printed no version line: {line!r}")
+    lammps_version = m.group(4)
+    if engine.startswith("plugin"):
+        hosts = p.get("hosts") or {}
+        tag = engine.partition(":")[2] or next(iter(hosts), "")
+        lammps_version = hosts.get(tag, {}).get("lammps_version")
+    elif engine == "reference":
+        lammps_version = None
+    return {"version": m.group(1), "commit": m.group(2), "dirty": bool(m.group(3)),
+            "lammps_version": lammps_version, "engine": engine, "host": socket.gethostname()}

@@ -948,7 +948,8 @@ def run(args):
         atomic_json(out / "sweep.json", {"definition": sweep.definition(),
                                          "deck": str(DECK.relative_to(engines.REPO)),
                                          "points": len(sweep.points),
-                                         "created": time.strftime("%Y-%m-%dT%H:%M:%S")})
+                                         "created": time.strftime("%Y-%m-%dT%H:%M:%S"),
+                                         "provenance": engines.provenance(sweep.engine)})
     (out / "points").mkdir(exist_ok=True)
 
     table = Table(sweep)
