@@ -37,13 +37,14 @@ endfunction()
 
 # sawtooth_lammps_build_settings(<build-dir> <prefix>): what a LAMMPS CMake build directory was
 # configured with, from its CMakeCache.txt: <prefix>_SOURCE_DIR, <prefix>_SIZES, <prefix>_MPI
-# (ON/OFF) and <prefix>_LMP (the lmp executable, installed if it was installed, else in the build).
+# (ON/OFF), <prefix>_LMP and <prefix>_LIBDIR (the lmp executable and the directory of its
+# liblammps: installed if it was installed, else in the build).
 function(sawtooth_lammps_build_settings build_dir prefix)
   set(cache "${build_dir}/CMakeCache.txt")
   if(NOT EXISTS "${cache}")
     message(FATAL_ERROR "'${build_dir}' is not a LAMMPS CMake build directory (no CMakeCache.txt)")
   endif()
-  foreach(key CMAKE_HOME_DIRECTORY LAMMPS_SIZES BUILD_MPI CMAKE_INSTALL_PREFIX PKG_PLUGIN)
+  foreach(key CMAKE_HOME_DIRECTORY LAMMPS_SIZES BUILD_MPI CMAKE_INSTALL_PREFIX CMAKE_INSTALL_LIBDIR PKG_PLUGIN)
     file(STRINGS "${cache}" line REGEX "^${key}:[A-Z]+=")
     string(REGEX REPLACE "^${key}:[A-Z]+=" "" value "${line}")
     set(${key} "${value}")
@@ -63,8 +64,10 @@ function(sawtooth_lammps_build_settings build_dir prefix)
   endif()
   if(EXISTS "${CMAKE_INSTALL_PREFIX}/bin/lmp")
     set(${prefix}_LMP "${CMAKE_INSTALL_PREFIX}/bin/lmp" PARENT_SCOPE)
+    set(${prefix}_LIBDIR "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}" PARENT_SCOPE)
   else()
     set(${prefix}_LMP "${build_dir}/lmp" PARENT_SCOPE)
+    set(${prefix}_LIBDIR "${build_dir}" PARENT_SCOPE)
   endif()
 endfunction()
 

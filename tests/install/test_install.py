@@ -78,7 +78,7 @@ def copy_lammps(host_build: Path, dest: Path) -> dict:
     for sub in ("fmt", "STUBS"):
         shutil.copytree(source / "src" / sub, headers / sub)
     shutil.copytree(install / "bin", dest / "lammps" / "bin", symlinks=True)
-    shutil.copytree(install / "lib", dest / "lammps" / "lib", symlinks=True)
+    shutil.copytree(install / cache["CMAKE_INSTALL_LIBDIR:PATH"], dest / "lammps" / "lib", symlinks=True)
     return {"source": headers.parent, "lmp": dest / "lammps" / "bin" / "lmp",
             "lib": dest / "lammps" / "lib", "sizes": cache["LAMMPS_SIZES:STRING"]}
 
