@@ -97,7 +97,7 @@ def lammps_command(mode: str = "launcher", np: int = 1, extra_mpi=()) -> list:
 def run_lammps(deck, cwd, variables=None, mode="launcher", np=1, timeout=600, args=(),
                cite=False) -> Result:
     """Runs a deck (a path, or the text of one) in cwd. Variables become -var NAME VALUE.
-    cite=True lets LAMMPS write its citation reminder (log.cite)."""
+    cite=True has LAMMPS write its citation reminder to log.cite."""
     cwd = Path(cwd).resolve()
     cwd.mkdir(parents=True, exist_ok=True)
     if isinstance(deck, Path) or (isinstance(deck, str) and "\n" not in deck and Path(deck).exists()):
@@ -106,8 +106,7 @@ def run_lammps(deck, cwd, variables=None, mode="launcher", np=1, timeout=600, ar
         deck_path = cwd / "in.deck"
         deck_path.write_text(deck)
     cmd = lammps_command(mode, np) + ["-in", str(deck_path), "-log", "log.lammps"]
-    if not cite:
-        cmd.append("-nocite")
+    cmd += ["-cite", "log.cite"] if cite else ["-nocite"]
     for k, v in (variables or {}).items():
         cmd += ["-var", k, str(v)]
     cmd += list(args)

@@ -9,6 +9,7 @@ import re
 import socket
 
 import pytest
+from scipy.stats import chi2
 
 from analysis import engines
 from analysis.lammps_files import read_dump
@@ -60,15 +61,18 @@ def test_scene_runs_with_provenance_and_citation(scene, mode):
 
 @pytest.mark.parametrize("mode", FURTHER)
 def test_scene_statistics_agree_with_first_host(scene, mode):
-    """Chaos decorrelates the trajectories within a few cycles: compare the measured flow, overall
-    and per level, within 3 combined block standard errors."""
+    """Chaos decorrelates the trajectories within a few cycles: the overall flow must agree within
+    3 combined block standard errors, the level velocities jointly (chi-square over the levels
+    held in every block, at the 99.9 % quantile)."""
     (_, a), (_, b) = scene(FIRST), scene(mode)
     va, ea = a["overall"]["v"], a["overall"]["err"]
     vb, eb = b["overall"]["v"], b["overall"]["err"]
     assert abs(va - vb) <= 3 * math.hypot(ea, eb), f"{FIRST}: {va}+-{ea}, {mode}: {vb}+-{eb}"
-    for la, lb in zip(a["levels"], b["levels"]):
-        if la["blocks_used"] == lb["blocks_used"] == SCENE["blocks"] and min(la["count"], lb["count"]) > 1:
-            assert abs(la["v"] - lb["v"]) <= 3 * math.hypot(la["err"], lb["err"]), (la, lb)
+    z2 = [(la["v"] - lb["v"]) ** 2 / (la["err"] ** 2 + lb["err"] ** 2)
+          for la, lb in zip(a["levels"], b["levels"])
+          if la["blocks_used"] == lb["blocks_used"] == SCENE["blocks"]
+          and min(la["count"], lb["count"]) > 1 and la["err"] + lb["err"] > 0]
+    assert len(z2) >= 4 and sum(z2) <= chi2.ppf(0.999, len(z2)), z2
 
 
 @pytest.mark.parametrize("mode", FURTHER)
