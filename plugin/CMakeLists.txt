@@ -36,7 +36,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
       list(GET pair 0 var)
       list(GET pair 1 option)
       list(GET pair 2 found)
-      if(${var} AND NOT "${${var}}" STREQUAL "${${found}}")
+      if(NOT "${${var}}" STREQUAL "" AND NOT "${${var}}" STREQUAL "${${found}}")
         message(FATAL_ERROR "LAMMPS_${option}=${${var}}, but your LAMMPS in ${LAMMPS_BUILD_DIR} "
                             "was built with ${${found}}: give only LAMMPS_BUILD_DIR")
       endif()

@@ -64,6 +64,40 @@ def test_full_install_is_relocatable_and_runs_from_anywhere(tmp_path):
     assert (elsewhere / "demo" / "summary.json").exists()
 
 
+def configure_plugin_only(tmp_path, *options):
+    proc = subprocess.run(["cmake", "-S", Path(engines.paths()["source_dir"]) / "plugin",
+                           "-B", tmp_path / "build-plugin", *options],
+                          capture_output=True, text=True, timeout=300)
+    return proc.returncode, proc.stdout + proc.stderr
+
+
+def test_plugin_only_build_takes_sizes_and_mpi_from_the_lammps_build(tmp_path):
+    host = list(engines.paths()["hosts"].values())[-1]
+    rc, out = configure_plugin_only(tmp_path, f"-DLAMMPS_BUILD_DIR={host['build']}")
+    assert rc == 0, out
+    assert f"sawtooth styles for LAMMPS {host['lammps_version']}" in out and "sizes smallbig, MPI ON" in out
+
+
+@pytest.mark.parametrize("options,message", [
+    (["-DLAMMPS_SIZES=bigbig"], "LAMMPS_SIZES=bigbig, but your LAMMPS in"),
+    (["-DLAMMPS_SOURCE_DIR=/nonexistent"], "LAMMPS_SOURCE_DIR=/nonexistent, but your LAMMPS in"),
+])
+def test_plugin_only_build_refuses_settings_the_lammps_build_contradicts(tmp_path, options, message):
+    host = list(engines.paths()["hosts"].values())[-1]
+    rc, out = configure_plugin_only(tmp_path, f"-DLAMMPS_BUILD_DIR={host['build']}", *options)
+    assert rc != 0 and message in out, out[-2000:]
+
+
+@pytest.mark.parametrize("options,message", [
+    ([], "Say which LAMMPS to build for"),
+    (["-DLAMMPS_SOURCE_DIR=/tmp"], "'/tmp' is not a LAMMPS source tree"),
+    (["-DLAMMPS_BUILD_DIR=/tmp"], "'/tmp' is not a LAMMPS CMake build directory"),
+])
+def test_plugin_only_build_says_what_is_missing(tmp_path, options, message):
+    rc, out = configure_plugin_only(tmp_path, *options)
+    assert rc != 0 and message in out, out[-2000:]
+
+
 def copy_lammps(host_build: Path, dest: Path) -> dict:
     """What a user with their own LAMMPS has: its source headers, its installed lmp and library,
     and the integer sizes it was built with."""
