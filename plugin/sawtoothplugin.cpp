@@ -32,9 +32,10 @@ static Command *check_variable_creator(LAMMPS *lmp)
   return new CheckVariable(lmp);
 }
 
+// Most mismatches stop dlopen already (undefined symbols: mangled names differ); this catches the
+// silent ones, same symbols but other class layouts or integer sizes, which would corrupt memory.
 // Only the C library interface and lmp->error (the second member of LAMMPS in every version)
-// are used before the host is known to match: other class layouts differ between versions.
-// Error::all itself resolves, or dlopen would have refused the plugin.
+// are used before the host is known to match; Error::all resolved, or dlopen would have failed.
 static void check_host(LAMMPS *lmp)
 {
   std::string problem;
