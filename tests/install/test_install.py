@@ -160,3 +160,22 @@ def test_unprivileged_user_builds_installs_and_runs_plugin(unprivileged_user):
         assert all(p.stat().st_uid == unprivileged_user.pw_uid for p in prefix.rglob("*"))
     finally:
         shutil.rmtree(home, ignore_errors=True)
+
+
+def test_setup_without_apt_names_what_is_missing(tmp_path):
+    """tools/setup.sh --no-apt on a machine lacking a package: no apt, no sudo, a list instead."""
+    fake = tmp_path / "bin"
+    fake.mkdir()
+    (fake / "dpkg-query").write_text('#!/bin/sh\nfor a in "$@"; do [ "$a" = libgtest-dev ] && exit 1; done\n'
+                                     'exec /usr/bin/dpkg-query "$@"\n')
+    (fake / "dpkg-query").chmod(0o755)
+    for tool in ("apt-get", "sudo"):    # would leave a trace if called
+        (fake / tool).write_text(f"#!/bin/sh\ntouch {tmp_path}/{tool}-called\nexit 1\n")
+        (fake / tool).chmod(0o755)
+    env = {**engines.mpi_env(), "PATH": f"{fake}:/usr/bin:/bin", "SAWTOOTH_CACHE": str(tmp_path / "cache"),
+           "SAWTOOTH_BUILD": str(tmp_path / "build")}
+    proc = subprocess.run(["bash", Path(engines.paths()["source_dir"]) / "tools" / "setup.sh", "--no-apt"],
+                          env=env, capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 1
+    assert "these Debian packages are missing: libgtest-dev" in proc.stderr, proc.stderr
+    assert not list(tmp_path.glob("*-called")) and not (tmp_path / "build").exists()
