@@ -82,8 +82,9 @@ install(DIRECTORY ${CMAKE_SOURCE_DIR}/inputs/ DESTINATION ${CMAKE_INSTALL_DATADI
 # PLUGIN hosts for the tests: one plugin per host, compiled against that host's own headers and
 # sizes (a plugin built for one LAMMPS version must not be loaded into another), each with a
 # wrapper bin/lmp_plugin_host_<year> that runs the host on its own liblammps (same soname as the
-# system library, which has no PLUGIN package). The first host also answers to the old names
-# bin/lmp_plugin_host and plugin/sawtoothplugin.so (which is built for the system LAMMPS).
+# system library, which has no PLUGIN package). The first host (tools/setup.sh: the system
+# LAMMPS version) also answers to the old name bin/lmp_plugin_host, the partner of the plugin
+# built for the system LAMMPS, plugin/sawtoothplugin.so.
 set(SAWTOOTH_LAMMPS_HOSTS "" CACHE STRING
     "LAMMPS CMake build directories of PLUGIN-enabled hosts to test the plugin in (a ;-list)")
 set(host_json "")
