@@ -63,7 +63,9 @@ upstream=${upstream#*:}
 # Source packages need deb-src entries; take the archive address from the existing bookworm
 # entry so that it mirrors whatever this machine already uses. The trixie entry is deb-src only:
 # it lists source packages, never binaries, so no trixie binary can be installed through it.
-known_source() { apt-cache showsrc "lammps=$1" 2>/dev/null | grep -q "^Version: $1\$"; }
+# The stanza of source package lammps at one version, from apt's index (empty if unknown).
+source_stanza() { apt-cache showsrc lammps 2>/dev/null | awk -v v="$1" 'BEGIN{RS=""} index($0 "\n", "\nVersion: " v "\n") {print; exit}'; }
+known_source() { [ -n "$(source_stanza "$1")" ]; }
 if [ "$no_apt" != 1 ]; then
   uri=$(awk '/^URIs:/{print $2; exit}' /etc/apt/sources.list.d/debian.sources 2>/dev/null || true)
   [ -n "$uri" ] || uri=$(awk '$1=="deb" && $3 ~ /^bookworm$/ {print $2; exit}' /etc/apt/sources.list 2>/dev/null || true)
@@ -118,8 +120,8 @@ fetch_orig() {    # debian-version -> prints the unpacked source directory
   (cd "$dl" && apt-get source --download-only -qq "lammps=$version" >/dev/null 2>&1) || true
   [ -f "$dl/$orig" ] || need_source "apt-get source --download-only lammps=$version fetched no $orig" $second_suite
   local want
-  want=$(apt-cache showsrc "lammps=$version" | awk -v f="$orig" '/^Checksums-Sha256:/{s=1; next} /^[^ ]/{s=0} s && $3==f {print $1; exit}')
-  [ -n "$want" ] || die "apt-cache showsrc lammps=$version lists no SHA256 for $orig"
+  want=$(source_stanza "$version" | awk -v f="$orig" '/^Checksums-Sha256:/{s=1; next} /^[^ ]/{s=0} s && $3==f {print $1; exit}')
+  [ -n "$want" ] || die "apt-cache showsrc lammps lists no SHA256 for $orig of version $version"
   local got
   got=$(sha256sum "$dl/$orig" | cut -d' ' -f1)
   [ "$got" = "$want" ] || die "$dl/$orig has SHA256 $got, but Debian's index says $want: delete it and rerun"
