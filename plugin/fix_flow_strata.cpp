@@ -4,10 +4,13 @@
 
 #include "fix_flow_strata.h"
 
+#include "citation.h"
+#include "sawtooth_provenance.h"
 #include "strata_stats.h"
 #include "style_args.h"
 
 #include "atom.h"
+#include "citeme.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -40,6 +43,7 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
     running_flow(0.0), ngrains(0), first_step(0), status(Status::RUNNING),
     summary_started(false)
 {
+  if (lmp->citeme) lmp->citeme->add(Sawtooth::CITATION);
   if (narg < 7) error->all(FLERR, "Illegal {} command: expected {}", CMD, USAGE);
   using Sawtooth::integer_arg;
   using Sawtooth::real_arg;
@@ -463,6 +467,8 @@ static std::string json_value(const std::string &s)
 void FixFlowStrata::write_summary() const
 {
   static const char *const STATUS[] = {"running", "finished", "stopped"};
+  char host[256] = "";
+  gethostname(host, sizeof host - 1);
   std::string j = "{\n  \"engine\": \"lammps\",\n  \"status\": \"" + std::string(STATUS[(int) status]) +
                   "\",\n  \"finished\": " + (status == Status::FINISHED ? "true" : "false") +
                   ",\n  \"stop\": " +
@@ -472,7 +478,11 @@ void FixFlowStrata::write_summary() const
                   ",\n  \"run_id\": " + json_string(run_id) + ",\n  \"resumed_from_run\": " +
                   (resumed_from.empty() ? std::string("null") : json_string(resumed_from)) +
                   ",\n  \"first_step\": " + std::to_string(first_step) +
-                  ",\n  \"step\": " + std::to_string(update->ntimestep) + ",\n  \"parameters\": {";
+                  ",\n  \"step\": " + std::to_string(update->ntimestep) +
+                  ",\n  \"provenance\": {\"version\": \"" SAWTOOTH_VERSION "\", \"commit\": \"" SAWTOOTH_GIT_COMMIT
+                  "\", \"dirty\": " + std::string(SAWTOOTH_GIT_DIRTY ? "true" : "false") +
+                  ", \"lammps_version\": " + json_string(lmp->version) +
+                  ", \"host\": " + json_string(host) + "},\n  \"parameters\": {";
   for (size_t k = 0; k < meta.size(); k++)
     j += (k ? ", " : "") + json_string(meta[k].first) + ": " + json_value(meta[k].second);
   const Sawtooth::BlockStat overall = Sawtooth::block_stat(block_overall);
