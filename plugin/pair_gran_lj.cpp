@@ -49,7 +49,6 @@ PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp)
   step_limit = DEFAULT_STEP_LIMIT;
   eps = gamma_n = gamma_s = mu = cut_user = nullptr;
   maxrad_type = nullptr;
-  active = {true, true, true};
   select_kernels<true, true, true>();
 }
 
@@ -307,14 +306,10 @@ void PairGranLJ::init_style()
   bool damping = false, tangential = false;
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
-      if (!setflag[i][j] && !(setflag[i][i] && setflag[j][j])) continue;
-      const double gn = setflag[i][j] ? gamma_n[i][j] : std::sqrt(gamma_n[i][i] * gamma_n[j][j]);
-      const double gs = setflag[i][j] ? gamma_s[i][j] : std::sqrt(gamma_s[i][i] * gamma_s[j][j]);
-      const double m = setflag[i][j] ? mu[i][j] : std::sqrt(mu[i][i] * mu[j][j]);
-      if (gn > 0.0) damping = true;
-      if (gs > 0.0 && m > 0.0) tangential = true;
+      const ContactCoeffs k = pair_coeffs(i, j);
+      if (k.gamma_n > 0.0) damping = true;
+      if (k.gamma_s > 0.0 && k.mu > 0.0) tangential = true;
     }
-  active = {damping, tangential, contact_arms == 1};
   if (damping && tangential && contact_arms) select_kernels<true, true, true>();
   else if (damping && tangential) select_kernels<true, true, false>();
   else if (damping) select_kernels<true, false, true>();
@@ -345,7 +340,7 @@ void PairGranLJ::damping_stability_warnings()
   if (comm->me != 0) return;
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
-      if (!setflag[i][j] || !std::isfinite(mmin[i]) || !std::isfinite(mmin[j])) continue;
+      if (!std::isfinite(mmin[i]) || !std::isfinite(mmin[j])) continue;
       bool excluded = false;    // neigh_modify exclude type I J: these pairs never interact
       for (int k = 0; k < neighbor->nex_type; k++)
         if ((neighbor->ex1_type[k] == i && neighbor->ex2_type[k] == j) ||
@@ -353,25 +348,33 @@ void PairGranLJ::damping_stability_warnings()
           excluded = true;
       if (excluded) continue;
       const double m_eff = mmin[i] * mmin[j] / (mmin[i] + mmin[j]);
-      const double ratio = gamma_n[i][j] * update->dt / m_eff;
+      const double gn = pair_coeffs(i, j).gamma_n;
+      const double ratio = gn * update->dt / m_eff;
       if (ratio >= 1.0)
         error->warning(FLERR, "{}: gamma_n dt / m_eff = {:.3g} for the lightest atoms of types "
                        "{} {}: explicit normal damping of two free atoms is unstable from 2 on, "
                        "dense contacts from about 1 (dt < {:.3g} is safe if both are "
-                       "integrated)", STYLE, ratio, i, j, 0.5 * m_eff / gamma_n[i][j]);
+                       "integrated)", STYLE, ratio, i, j, 0.5 * m_eff / gn);
     }
+}
+
+// Type pair I J as pair_coeff set it, or mixed: geometric means of the I I and J J coefficients
+// (LAMMPS checks that every I I is set before init_style).
+ContactCoeffs PairGranLJ::pair_coeffs(int i, int j) const
+{
+  if (setflag[i][j]) return ContactCoeffs{eps[i][j], gamma_n[i][j], gamma_s[i][j], mu[i][j]};
+  return ContactCoeffs{std::sqrt(eps[i][i] * eps[j][j]), std::sqrt(gamma_n[i][i] * gamma_n[j][j]),
+                       std::sqrt(gamma_s[i][i] * gamma_s[j][j]), std::sqrt(mu[i][i] * mu[j][j])};
 }
 
 double PairGranLJ::init_one(int i, int j)
 {
-  if (setflag[i][j] == 0) {
-    // mixed pair: geometric means of the I I and J J coefficients
-    eps[i][j] = std::sqrt(eps[i][i] * eps[j][j]);
-    gamma_n[i][j] = std::sqrt(gamma_n[i][i] * gamma_n[j][j]);
-    gamma_s[i][j] = std::sqrt(gamma_s[i][i] * gamma_s[j][j]);
-    mu[i][j] = std::sqrt(mu[i][i] * mu[j][j]);
-    cut_user[i][j] = -1.0;
-  }
+  const ContactCoeffs k = pair_coeffs(i, j);
+  eps[i][j] = k.eps;
+  gamma_n[i][j] = k.gamma_n;
+  gamma_s[i][j] = k.gamma_s;
+  mu[i][j] = k.mu;
+  if (setflag[i][j] == 0) cut_user[i][j] = -1.0;
   const double cut_auto = std::sqrt(CUTOFF_SQ_FACTOR) * (maxrad_type[i] + maxrad_type[j]);
   double cut = cut_auto;
   if (cut_user[i][j] > 0.0) {
@@ -384,8 +387,7 @@ double PairGranLJ::init_one(int i, int j)
 
   const int stride = atom->ntypes + 1;
   if (table.size() != (size_t) (stride * stride)) table.assign(stride * stride, ContactCoeffs{});
-  table[i * stride + j] = table[j * stride + i] =
-      ContactCoeffs{eps[i][j], gamma_n[i][j], gamma_s[i][j], mu[i][j]};
+  table[i * stride + j] = table[j * stride + i] = k;
 
   eps[j][i] = eps[i][j];
   gamma_n[j][i] = gamma_n[i][j];
@@ -422,6 +424,18 @@ double PairGranLJ::single(int i, int j, int itype, int jtype, double rsq, double
   svector[2] = c.slip;
   svector[3] = c.torque_i;
   return Sawtooth::lj_energy(coeffs.eps, sigma * sigma, rsq);
+}
+
+// 'neighbor multi' sizes bins and stencils per atom (collection/interval) from these; an explicit
+// pair_coeff cutoff still applies to the type-based lists.
+double PairGranLJ::atom2cut(int i)
+{
+  return std::sqrt(CUTOFF_SQ_FACTOR) * 2.0 * atom->radius[i];
+}
+
+double PairGranLJ::radii2cut(double r1, double r2)
+{
+  return std::sqrt(CUTOFF_SQ_FACTOR) * (r1 + r2);
 }
 
 /* ---------------------------------------------------------------------- */

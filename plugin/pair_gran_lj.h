@@ -23,6 +23,9 @@ class PairGranLJ : public Pair {
   void init_style() override;
   double init_one(int, int) override;
   double single(int, int, int, int, double, double, double, double &) override;
+  // contact range of one atom with its own kind, and of two radii (for 'neighbor multi')
+  double atom2cut(int) override;
+  double radii2cut(double, double) override;
 
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
@@ -31,13 +34,6 @@ class PairGranLJ : public Pair {
   void write_data(FILE *) override;
   void write_data_all(FILE *) override;
 
-  // Which terms the kernel carries; chosen once per run from the coefficients.
-  struct Variant {
-    bool damping;
-    bool tangential;
-    bool contact_arms;
-  };
-  Variant variant() const { return active; }
 
  private:
   double **eps, **gamma_n, **gamma_s, **mu;
@@ -47,7 +43,6 @@ class PairGranLJ : public Pair {
   int contact_arms;         // 1: arms a_i = r sigma_i/(sigma_i+sigma_j); 0: the radii (Rapaport)
   double overlap_limit;     // error when r < overlap_limit * sigma_ij (0 = no check)
   double step_limit;        // error when a step moves a pair by more than step_limit sigma_ij
-  Variant active;
 
   using Kernel = void (PairGranLJ::*)();
   Kernel kernel[2][2];    // [evflag][newton_pair]
@@ -57,6 +52,7 @@ class PairGranLJ : public Pair {
   template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void select_kernels();
 
   void allocate();
+  Sawtooth::ContactCoeffs pair_coeffs(int i, int j) const;
   void damping_stability_warnings();
   [[noreturn]] void overlap_error(int i, int j, double r, double sigma);
   [[noreturn]] void step_error(int i, int j, double vn, double sigma);

@@ -6,6 +6,7 @@
 
 #include "command_check_variable.h"
 #include "fix_flow_strata.h"
+#include "fix_vibrate.h"
 #include "pair_gran_lj.h"
 
 using namespace LAMMPS_NS;
@@ -18,6 +19,11 @@ static Pair *gran_lj_creator(LAMMPS *lmp)
 static Fix *flow_strata_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixFlowStrata(lmp, argc, argv);
+}
+
+static Fix *vibrate_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixVibrate(lmp, argc, argv);
 }
 
 static Command *check_variable_creator(LAMMPS *lmp)
@@ -43,6 +49,12 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "flow/strata";
   plugin.info = "Stratified horizontal flow of a vibrated granular layer, in blocks";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &flow_strata_creator;
+  (*register_style)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "vibrate";
+  plugin.info = "Rigid vibration A(1 - cos 2 pi f t) of a group along one axis, exact velocity";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &vibrate_creator;
   (*register_style)(&plugin, lmp);
 
   plugin.style = "command";

@@ -1,0 +1,40 @@
+/* fix vibrate: rigid sinusoidal translation of a group along one axis, x = x_rest + A(1 - cos
+   2 pi f t) with its exact velocity, computed directly each step (the vibrating base). */
+
+#ifndef SAWTOOTH_FIX_VIBRATE_H
+#define SAWTOOTH_FIX_VIBRATE_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixVibrate : public Fix {
+ public:
+  FixVibrate(class LAMMPS *, int, char **);
+  ~FixVibrate() override;
+  int setmask() override;
+  void init() override;
+  void initial_integrate(int) override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override { return 2; }
+  int maxsize_restart() override { return 2; }
+  double memory_usage() override;
+
+ private:
+  double amplitude, frequency;
+  int axis;         // 0, 1, 2: x, y, z
+  double *rest;     // per-atom coordinate along the axis at phase 0 (the lowest position)
+
+  double time_now() const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
