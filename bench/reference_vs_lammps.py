@@ -1,63 +1,120 @@
 #!/usr/bin/python3
-"""Benchmark: the reference kernel against LAMMPS (plugin host and launcher) on the same scene,
-one core each, in one program run: steps/s, grain-steps/s and the kernel's speed-up, and how the
-cost grows with the number of grains (h = 4, 8, 16, 32 at width 90; width 90, 180, 360 at h = 4,
-teeth 4.5 wide). Each engine runs with its own default neighbor settings; the time is the
-engine's own loop time (LAMMPS 'Loop time', the kernel's summary), best of --rounds."""
+"""Benchmark: the reference kernel against LAMMPS (launcher and plugin host) at steady state, the
+regime a study spends its time in. For each layer thickness h (s = 20, f = 0.5, width 90) one
+LAMMPS run settles the scene for --settle cycles and saves it (restart file and data file); then
+every engine measures --cycles cycles from that same state, one core each, interleaved over
+--rounds rounds (the order reversed every other round), so that the ratios are measured side by
+side on a shared machine. Printed per engine: steps/s, grain-steps/s, the time ratio to the
+kernel (median [min, max] over rounds: the noise), LAMMPS's own section breakdown and its
+neighbour-list build count, the kernel's rebuild counts. Writes a plot of the cost per
+grain-step against the number of grains."""
 
 import argparse
 import json
 import re
+import statistics
 import sys
 import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis import engines  # noqa: E402
-from analysis.scene import run_scene  # noqa: E402
+from analysis.scene import DECK_HEAD  # noqa: E402
+from bench.timing import breakdown, format_breakdown, loop_time, neighbor_builds, spread  # noqa: E402
+
+SCENE = dict(s=20, f=0.5, width=90)
+
+# the deck's own scene and dynamics, settled, then saved at a base minimum (a whole cycle)
+SETTLE = (DECK_HEAD + "include ${inputs}/scene.lmp\ninclude ${inputs}/dynamics.lmp\n"
+          "thermo ${nsteps}\nrun ${nsteps}\nwrite_restart settled.restart\n"
+          "write_data settled.data nocoeff\n")
+# what a user's run does from there: the deck's dynamics and measurement, clock restarted at 0
+MEASURE = (DECK_HEAD + "read_restart ${state}\nreset_timestep 0\n"
+           "include ${inputs}/dynamics.lmp\ninclude ${inputs}/measure.lmp\n"
+           "thermo ${nsteps}\nrun ${nsteps}\n")
 
 
-def lammps_rate(params, cwd, mode):
-    res = run_scene(params, cwd, engine=mode)
-    res.check()
-    loop = float(re.search(r"Loop time of ([0-9.eE+-]+) on", res.stdout).group(1))
-    return loop
+def lammps(mode, h, cycles, state, cwd):
+    res = engines.run_lammps(MEASURE, cwd, mode=mode, variables=dict(
+        SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1, state=state, out=cwd)).check()
+    return dict(time=loop_time(res.stdout), sections=breakdown(res.stdout),
+                builds=neighbor_builds(res.stdout))
 
 
-def reference_rate(params, cwd):
-    engines.run_reference(params, cwd).check()
-    data = json.loads((Path(cwd) / "summary.json").read_text())
-    return data["wall_time"]
+def kernel(h, cycles, data, cwd):
+    res = engines.run_reference(dict(SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1,
+                                     from_data=data), cwd).check()
+    rebuilt = re.search(r"rebuilt (\d+) \(grain-grain\) and (\d+) \(grain-base\)", res.stdout)
+    return dict(time=json.loads((Path(cwd) / "summary.json").read_text())["wall_time"],
+                builds=f"{rebuilt.group(1)} grain-grain, {rebuilt.group(2)} grain-base")
+
+
+def plot(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for engine in ("reference", "launcher", "plugin"):
+        pts = [(n, 1e9 * t / (n * steps)) for n, steps, e, t in rows if e == engine]
+        if pts:
+            ax.plot(*zip(*pts), "o-", label="sawtooth-ref (kernel)" if engine == "reference"
+                    else f"LAMMPS {engine}")
+    ax.set_xlabel("grains N (width 90, h = N / 90)")
+    ax.set_ylabel("ns per grain-step (median over rounds)")
+    ax.set_ylim(bottom=0)
+    ax.set_title("steady state, s = 20, f = 0.5, one core")
+    ax.legend()
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--cycles", type=int, default=5)
-    ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--h", type=int, nargs="+", default=[4, 8, 10, 16, 32])
+    ap.add_argument("--settle", type=int, default=100, help="cycles to reach steady state")
+    ap.add_argument("--cycles", type=int, default=20, help="measured cycles (at least 20)")
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--plot", default="runs/bench/cost_per_grain_step.png")
     a = ap.parse_args()
-    scenes = [(4, 90), (8, 90), (16, 90), (32, 90), (4, 180), (4, 360)]
-    print(f"f = 0.5, teeth 4.5 wide, {a.cycles} cycles ({400 * a.cycles} steps), best of "
-          f"{a.rounds}, one core")
-    print(f"{'h':>3s} {'width':>5s} {'grains':>6s} | {'engine':9s} {'steps/s':>9s} "
-          f"{'grain-steps/s':>14s} {'kernel speed-up':>16s}")
+    if a.cycles < 20:
+        ap.error(f"--cycles {a.cycles}: a steady-state rate needs at least 20 measured cycles")
+    modes = ["launcher"] + (["plugin"] if engines.paths().get("plugin_host") else [])
+    engine_order = ["reference"] + modes
+    steps = 400 * a.cycles
+    print(f"s = 20, f = 0.5, width 90; settled {a.settle} cycles, then {a.cycles} cycles "
+          f"({steps} steps) measured; {a.rounds} interleaved rounds, one core each")
+    if "plugin" not in modes:
+        print("(no PLUGIN host configured: plugin mode left out)")
+    rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for h, width in scenes:
-            params = dict(f=0.5, h=h, width=width, s=int(width / 4.5), cycles=a.cycles,
-                          equilibrate=0, blocks=1)
-            best = {}
+        for h in a.h:
+            base = Path(tmp) / f"h{h}"
+            engines.run_lammps(SETTLE, base / "settle", variables=dict(
+                SCENE, h=h, cycles=a.settle, equilibrate=0, blocks=1, out=base / "settle")).check()
+            state, data = base / "settle" / "settled.restart", base / "settle" / "settled.data"
+            runs = {e: [] for e in engine_order}
             for r in range(a.rounds):
-                for engine in ("reference", "plugin", "launcher"):
-                    cwd = Path(tmp) / f"{h}-{width}-{engine}-{r}"
-                    t = (reference_rate(params, cwd) if engine == "reference"
-                         else lammps_rate(params, cwd, engine))
-                    best[engine] = min(best.get(engine, t), t)
-            steps = 400 * a.cycles
-            grains = h * int(width)
-            for engine, t in best.items():
-                speedup = best["plugin"] / best["reference"] if engine == "reference" else None
-                print(f"{h:3d} {width:5d} {grains:6d} | {engine:9s} {steps / t:9.0f} "
-                      f"{grains * steps / t:14.3g} "
-                      + (f"{speedup:15.2f}x" if speedup else ""))
+                for e in (engine_order if r % 2 == 0 else engine_order[::-1]):
+                    cwd = base / f"{e}-{r}"
+                    runs[e].append(kernel(h, a.cycles, data, cwd) if e == "reference"
+                                   else lammps(e, h, a.cycles, state, cwd))
+            grains = 90 * h
+            ref_times = [x["time"] for x in runs["reference"]]
+            print(f"\nh = {h}: {grains} grains")
+            for e in engine_order:
+                times = [x["time"] for x in runs[e]]
+                t = statistics.median(times)
+                rows.append((grains, steps, e, t))
+                ratio = ("" if e == "reference" else
+                         "time / kernel " + spread([x / y for x, y in zip(times, ref_times)]))
+                last = runs[e][-1]
+                detail = (f"rebuilds {last['builds']}" if e == "reference" else
+                          f"% {format_breakdown(last['sections'])}, builds {last['builds']}")
+                print(f"  {e:9s} {steps / t:8.0f} steps/s {grains * steps / t:9.3g} grain-steps/s"
+                      f"  {ratio:32s} {detail}")
+    plot(rows, a.plot)
+    print(f"\ncost per grain-step against N: {a.plot}")
 
 
 if __name__ == "__main__":

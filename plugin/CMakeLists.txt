@@ -3,6 +3,7 @@
 add_library(sawtooth_styles OBJECT
   pair_gran_lj.cpp
   fix_flow_strata.cpp
+  fix_nve_disc.cpp
   fix_vibrate.cpp
   command_check_variable.cpp
   style_args.cpp

@@ -6,6 +6,7 @@
 
 #include "command_check_variable.h"
 #include "fix_flow_strata.h"
+#include "fix_nve_disc.h"
 #include "fix_vibrate.h"
 #include "pair_gran_lj.h"
 
@@ -24,6 +25,11 @@ static Fix *flow_strata_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *vibrate_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixVibrate(lmp, argc, argv);
+}
+
+static Fix *nve_disc_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixNVEDisc(lmp, argc, argv);
 }
 
 static Command *check_variable_creator(LAMMPS *lmp)
@@ -55,6 +61,12 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "vibrate";
   plugin.info = "Rigid vibration A(1 - cos 2 pi f t) of a group along one axis, exact velocity";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &vibrate_creator;
+  (*register_style)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "nve/disc";
+  plugin.info = "Velocity Verlet for 2D disks with optional gravity, in two passes";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &nve_disc_creator;
   (*register_style)(&plugin, lmp);
 
   plugin.style = "command";

@@ -4,12 +4,13 @@ replaces (same scene, same forces to round-off), across a restart (exact) and a 
 (no jump), and for its argument errors."""
 
 import math
+import shutil
 
 import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump
-from analysis.scene import DECK, DECK_HEAD
+from analysis.scene import DECK, DECK_HEAD, Summary, run_scene
 from tests.inputs.scene import read_frames
 
 # the small scene of the deck (s = 10, h = 2, width 30): base + grains + gran/lj, not yet moving
@@ -115,3 +116,44 @@ def test_bad_arguments(lammps, args, message):
     res = lammps(SCENE + f"fix v base vibrate {args}\n", name="bad", variables=VARS)
     assert res.returncode != 0
     assert message in res.output
+
+
+# inputs/dynamics.lmp before fix vibrate and the neighbour tuning (the deck at commit 6f63693)
+OLD_DYNAMICS = """neighbor ${skin} bin
+neigh_modify delay 0 every 1 check yes exclude type 2 2
+variable zero equal 0.0
+variable base_dy equal ${A}*(1-cos(2*PI*step/${steps_per_cycle}))
+variable base_vy equal ${A}*2*PI*${f}*sin(2*PI*step/${steps_per_cycle})
+fix base_motion base move variable v_zero v_base_dy NULL v_zero v_base_vy NULL
+if "${rotation} == 1" then "fix integrate grains nve/sphere disc" &
+   else "fix integrate grains nve"
+fix gravity grains gravity ${g} vector 0 -1 0
+fix two_d all enforce2d
+"""
+# the f = 0.5 row of Fig. 2 (h = 4, reduced grid and protocol) and the h = 10, s = 40 point
+FLOW_POINTS = [(4, s) for s in (5, 10, 15, 20, 30, 40, 45)] + [(10, 40)]
+
+
+@pytest.mark.long
+def test_flow_agrees_with_the_old_deck(tmp_path):
+    """The deck as it is now against the same deck with its old dynamics (fix move variable and
+    the old neighbour settings): the chaotic trajectories part within a few cycles, so the two
+    runs are independent samples of one physics, and their flows must agree within 3 combined
+    block errors at every point (200 cycles, 40 discarded, 10 blocks)."""
+    old_inputs = tmp_path / "old_inputs"
+    shutil.copytree(DECK.parent, old_inputs)
+    (old_inputs / "dynamics.lmp").write_text(OLD_DYNAMICS)
+    protocol = dict(f=0.5, cycles=200, equilibrate=40, blocks=10, strata="no")
+    rows = []
+    for h, s in FLOW_POINTS:
+        flows = []
+        for name, inputs in (("new", DECK.parent), ("old", old_inputs)):
+            out = tmp_path / f"h{h}-s{s}-{name}"
+            run_scene(dict(protocol, h=h, s=s), out, extra={"inputs": inputs}).check()
+            flows.append(Summary.load(out / "summary.json").flow)
+        (v_new, e_new), (v_old, e_old) = flows
+        rows.append((h, s, v_new, e_new, v_old, e_old, abs(v_new - v_old) / math.hypot(e_new, e_old)))
+    print("\n h  s   new flow        old flow        |diff| / combined error")
+    for h, s, vn, en, vo, eo, z in rows:
+        print(f"{h:2d} {s:2d}  {vn:+.4f} {en:.4f}  {vo:+.4f} {eo:.4f}  {z:.2f}")
+    assert all(z < 3.0 for *_, z in rows), rows

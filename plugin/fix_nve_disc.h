@@ -1,0 +1,28 @@
+/* fix nve/disc: velocity-Verlet integration of 2D disks (x, y, omega_z; inertia m r^2 / 2) with
+   optional uniform gravity along -y, in two passes over the atoms per step. */
+
+#ifndef SAWTOOTH_FIX_NVE_DISC_H
+#define SAWTOOTH_FIX_NVE_DISC_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixNVEDisc : public Fix {
+ public:
+  FixNVEDisc(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void initial_integrate(int) override;
+  void final_integrate() override;
+
+ private:
+  double g;             // gravitational acceleration along -y (0: none)
+  double dtv, dtf;      // dt and dt/2 (force-to-velocity units)
+  void add_gravity();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
