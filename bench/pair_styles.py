@@ -1,24 +1,26 @@
 #!/usr/bin/python3
 """Benchmark: gran/lj against stock LAMMPS styles of the same physics class on one packed 2D
-configuration (~1300 grains of diameter 0.9-1.0 settled under gravity on a row of 0.33 disks).
-All styles run the same steps in the lmp_sawtooth launcher, interleaved over several rounds;
-the best round of each is reported, as steps/s, pair time per atom-step, and ratios."""
+configuration (~1300 grains of diameter 0.9-1.0 settled under gravity on a row of 0.33 disks),
+with the integration the scene uses (fix nve/disc with gravity). All styles run the same steps
+in the lmp_sawtooth launcher, interleaved over rounds (order reversed every other round). Printed:
+steps/s and pair time per atom-step from CPU time (loop time x LAMMPS's 'CPU use': the time the
+run had a core on a shared machine), LAMMPS's section breakdown, and the whole-step time ratio
+of each style to gran/lj, median [min, max] over rounds."""
 
 import argparse
-import re
+import statistics
 import sys
 import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis import engines  # noqa: E402
+from bench.timing import breakdown, cpu_share, format_breakdown, loop_time, spread  # noqa: E402
 
 # the same integration for settling and for every measured style
 DYNAMICS = """neighbor 0.3 bin
 neigh_modify delay 0 every 1 check yes exclude type 2 2
-fix nve grains nve/sphere disc
-fix g grains gravity 5 vector 0 -1 0
-fix e2 all enforce2d
+fix nve grains nve/disc gravity 5
 fix wall grains wall/reflect yhi EDGE
 timestep 0.005
 """
@@ -73,38 +75,38 @@ run {steps}
 """
 
 
-def timing(log: str):
-    loop = float(re.search(r"Loop time of ([0-9.eE+-]+) on", log).group(1))
-    pair = float(re.search(r"^Pair\s*\|\s*([0-9.eE+-]+)", log, re.M).group(1))
-    atoms = int(re.search(r"for \d+ steps with (\d+) atoms", log).group(1))
-    return loop, pair, atoms
+def measure(log: str):
+    cpu = loop_time(log) * cpu_share(log)
+    return dict(cpu=cpu, pair=cpu * breakdown(log)["Pair"] / 100, sections=breakdown(log))
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--steps", type=int, default=4000)
-    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--rounds", type=int, default=4)
     a = ap.parse_args()
+    runs = {name: [] for name in STYLES}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        engines.run_lammps(PREPARE, tmp / "prepare").check()
+        res = engines.run_lammps(PREPARE, tmp / "prepare").check()
         data = tmp / "prepare" / "packed.data"
-        best = {}
+        atoms = int(next(l.split()[0] for l in data.read_text().splitlines() if "atoms" in l))
         for r in range(a.rounds):
-            for name, style in STYLES.items():
-                deck = RUN.format(data=data, style=style, dynamics=DYNAMICS, steps=a.steps)
-                res = engines.run_lammps(deck,
-                                         tmp / f"r{r}-{len(best)}").check()
-                loop, pair, atoms = timing(res.stdout)
-                if name not in best or loop < best[name][0]:
-                    best[name] = (loop, pair, atoms)
-    grains = atoms
-    ref = best["gran/lj"]
-    print(f"{grains} atoms (grains + base disks), {a.steps} steps, best of {a.rounds} rounds, 1 rank")
-    print(f"{'style':38s} {'steps/s':>9s} {'pair us/atom-step':>18s} {'gran/lj speed-up':>17s}")
-    for name, (loop, pair, n) in best.items():
-        print(f"{name:38s} {a.steps / loop:9.1f} {1e6 * pair / (n * a.steps):18.4f} "
-              f"{loop / ref[0]:16.2f}x")
+            for k, name in enumerate(STYLES if r % 2 == 0 else list(STYLES)[::-1]):
+                deck = RUN.format(data=data, style=STYLES[name], dynamics=DYNAMICS, steps=a.steps)
+                res = engines.run_lammps(deck, tmp / f"r{r}-{k}").check()
+                runs[name].append(measure(res.stdout))
+    ref = runs["gran/lj"]
+    print(f"{atoms} atoms (grains + base disks), {a.steps} steps, {a.rounds} interleaved rounds, "
+          f"1 rank; CPU time, medians")
+    print(f"{'style':36s} {'steps/s':>8s} {'pair us/atom-step':>18s}  {'time / gran/lj':24s} "
+          f"section shares (last round, %)")
+    for name, rs in runs.items():
+        cpu = statistics.median(x["cpu"] for x in rs)
+        pair = statistics.median(x["pair"] for x in rs)
+        ratio = spread([x["cpu"] / y["cpu"] for x, y in zip(rs, ref)])
+        print(f"{name:36s} {a.steps / cpu:8.0f} {1e6 * pair / (atoms * a.steps):18.4f}  "
+              f"{ratio:24s} {format_breakdown(rs[-1]['sections'])}")
 
 
 if __name__ == "__main__":

@@ -5,13 +5,15 @@ LAMMPS run settles the scene for --settle cycles and saves it (restart file and 
 every engine measures --cycles cycles from that same state, one core each, interleaved over
 --rounds rounds (the order reversed every other round), so that the ratios are measured side by
 side on a shared machine. Printed per engine: steps/s, grain-steps/s, the time ratio to the
-kernel (median [min, max] over rounds: the noise), LAMMPS's own section breakdown and its
+kernel (median [min, max] over rounds: the noise) in wall time and in CPU time (the time each
+process had a core: steadier on a shared machine), LAMMPS's own section breakdown and its
 neighbour-list build count, the kernel's rebuild counts. Writes a plot of the cost per
 grain-step against the number of grains."""
 
 import argparse
 import json
 import re
+import resource
 import statistics
 import sys
 import tempfile
@@ -20,7 +22,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis import engines  # noqa: E402
 from analysis.scene import DECK_HEAD  # noqa: E402
-from bench.timing import breakdown, format_breakdown, loop_time, neighbor_builds, spread  # noqa: E402
+from bench.timing import (breakdown, cpu_share, format_breakdown, loop_time,  # noqa: E402
+                          neighbor_builds, spread)  # noqa: E402
 
 SCENE = dict(s=20, f=0.5, width=90)
 
@@ -37,15 +40,23 @@ MEASURE = (DECK_HEAD + "read_restart ${state}\nreset_timestep 0\n"
 def lammps(mode, h, cycles, state, cwd):
     res = engines.run_lammps(MEASURE, cwd, mode=mode, variables=dict(
         SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1, state=state, out=cwd)).check()
-    return dict(time=loop_time(res.stdout), sections=breakdown(res.stdout),
+    t = loop_time(res.stdout)
+    return dict(time=t, cpu=t * cpu_share(res.stdout), sections=breakdown(res.stdout),
                 builds=neighbor_builds(res.stdout))
 
 
+def child_cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def kernel(h, cycles, data, cwd):
+    before = child_cpu()
     res = engines.run_reference(dict(SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1,
                                      from_data=data), cwd).check()
+    cpu = child_cpu() - before    # the whole process: reading the state costs milliseconds
     rebuilt = re.search(r"rebuilt (\d+) \(grain-grain\) and (\d+) \(grain-base\)", res.stdout)
-    return dict(time=json.loads((Path(cwd) / "summary.json").read_text())["wall_time"],
+    return dict(time=json.loads((Path(cwd) / "summary.json").read_text())["wall_time"], cpu=cpu,
                 builds=f"{rebuilt.group(1)} grain-grain, {rebuilt.group(2)} grain-base")
 
 
@@ -60,7 +71,7 @@ def plot(rows, path):
             ax.plot(*zip(*pts), "o-", label="sawtooth-ref (kernel)" if engine == "reference"
                     else f"LAMMPS {engine}")
     ax.set_xlabel("grains N (width 90, h = N / 90)")
-    ax.set_ylabel("ns per grain-step (median over rounds)")
+    ax.set_ylabel("ns per grain-step (CPU time, median over rounds)")
     ax.set_ylim(bottom=0)
     ax.set_title("steady state, s = 20, f = 0.5, one core")
     ax.legend()
@@ -100,19 +111,19 @@ def main():
                     runs[e].append(kernel(h, a.cycles, data, cwd) if e == "reference"
                                    else lammps(e, h, a.cycles, state, cwd))
             grains = 90 * h
-            ref_times = [x["time"] for x in runs["reference"]]
+            ref = runs["reference"]
             print(f"\nh = {h}: {grains} grains")
             for e in engine_order:
-                times = [x["time"] for x in runs[e]]
-                t = statistics.median(times)
-                rows.append((grains, steps, e, t))
-                ratio = ("" if e == "reference" else
-                         "time / kernel " + spread([x / y for x, y in zip(times, ref_times)]))
+                cpu = statistics.median(x["cpu"] for x in runs[e])
+                rows.append((grains, steps, e, cpu))
+                ratio = "" if e == "reference" else (
+                    "/ kernel: wall " + spread([x["time"] / y["time"] for x, y in zip(runs[e], ref)])
+                    + ", cpu " + spread([x["cpu"] / y["cpu"] for x, y in zip(runs[e], ref)]))
                 last = runs[e][-1]
                 detail = (f"rebuilds {last['builds']}" if e == "reference" else
                           f"% {format_breakdown(last['sections'])}, builds {last['builds']}")
-                print(f"  {e:9s} {steps / t:8.0f} steps/s {grains * steps / t:9.3g} grain-steps/s"
-                      f"  {ratio:32s} {detail}")
+                print(f"  {e:9s} {steps / cpu:8.0f} steps/s {grains * steps / cpu:9.3g} grain-steps/s"
+                      f" (cpu)  {ratio:58s} {detail}")
     plot(rows, a.plot)
     print(f"\ncost per grain-step against N: {a.plot}")
 

@@ -23,6 +23,12 @@ def breakdown(log: str) -> dict:
     return shares
 
 
+def cpu_share(log: str) -> float:
+    """Fraction of the last loop's wall time the process had a core (LAMMPS's 'CPU use'): on a
+    shared machine loop time x this share is the time the run itself cost."""
+    return float(re.findall(r"([0-9.]+)% CPU use", log)[-1]) / 100.0
+
+
 def neighbor_builds(log: str) -> int:
     return int(re.findall(r"Neighbor list builds = (\d+)", log)[-1])
 

@@ -1,0 +1,48 @@
+"""gran/lj under 'neighbor multi': per-type collections and size intervals (which call the pair
+style's atom2cut/radii2cut) find the same contacts as 'neighbor bin', over a run with rebuilds;
+an interval below an atom's contact range 2^(1/6) d is refused by LAMMPS."""
+
+import numpy as np
+import pytest
+
+from analysis.lammps_files import read_dump
+from tests.plugin.decks import FORCE_DUMP, HEADER_2D
+from tests.plugin.packing import SETUP, dense_packing
+
+HEADER = HEADER_2D.replace("boundary p p p", "boundary p f p")
+INTERVALS = "neighbor 0.3 multi\nneigh_modify collection/interval 2 {base} {grains}\n"
+NEIGHBOR = {
+    "bin": "",
+    "multi by type": "neighbor 0.3 multi\n",
+    # base disks (d = 0.33: contact range 0.370) and grains (d <= 1: 1.1225)
+    "multi by size": INTERVALS.format(base=0.38, grains=1.13),
+}
+
+
+def run(lammps, tmp_path, name, neighbor):
+    (tmp_path / name).mkdir()
+    dense_packing(tmp_path / name / "packing.data")
+    return lammps(HEADER + SETUP + neighbor + "run 200\n" + FORCE_DUMP, name=name,
+                  variables={"newton": "on"})
+
+
+@pytest.mark.parametrize("name", ["multi by type", "multi by size"])
+def test_same_forces_as_bin(lammps, tmp_path, name):
+    """200 steps of a dense, moving packing (several list rebuilds): state and forces agree with
+    'neighbor bin' to round-off (only the order of the sums differs)."""
+    run(lammps, tmp_path, "bin", NEIGHBOR["bin"]).check()
+    res = run(lammps, tmp_path, "multi", NEIGHBOR[name]).check()
+    assert "pair build: half/multi" in res.stdout
+    a = read_dump(tmp_path / "bin" / "forces.dump")
+    b = read_dump(tmp_path / "multi" / "forces.dump")
+    for k in ("x", "y", "vx", "vy", "omegaz", "fx", "fy", "tqz"):
+        scale = max(np.abs(a[k]).max(), 1.0)
+        assert np.abs(a[k] - b[k]).max() <= 1e-10 * scale, k
+
+
+def test_interval_below_the_contact_range_is_refused(lammps, tmp_path):
+    """An interval up to 1.05 would hold every grain by diameter (d <= 1) but not by contact
+    range (2^(1/6) d up to 1.12): LAMMPS must stop, so atom2cut reports the contact range."""
+    res = run(lammps, tmp_path, "short", INTERVALS.format(base=0.38, grains=1.05))
+    assert res.returncode != 0
+    assert "Atom cutoff exceeds interval cutoffs for multi" in res.output
