@@ -3,10 +3,11 @@
 mode: gran/lj + fix flow/strata against the same scene on stock styles (hybrid/overlay lj/cut +
 gran/hooke for the contacts, compute chunk/atom + fix ave/chunk for the strata), and the cost of
 the strata fix itself (the same gran/lj scene with and without it). All variants run the same
-steps in one program run, interleaved over rounds; the best round of each is reported."""
+steps in one program run from the initial grid, interleaved over rounds; the CPU time of each
+(loop time x LAMMPS's CPU share: steadier on a shared machine), median over rounds, is reported."""
 
 import argparse
-import re
+import statistics
 import sys
 import tempfile
 from pathlib import Path
@@ -14,6 +15,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis import engines  # noqa: E402
 from analysis.scene import DECK_HEAD  # noqa: E402
+from bench.timing import cpu_share, loop_time  # noqa: E402
 
 HEAD = DECK_HEAD + "include ${inputs}/scene.lmp\n"
 
@@ -40,10 +42,6 @@ VARIANTS = {
 }
 
 
-def loop_time(log):
-    return float(re.search(r"Loop time of ([0-9.eE+-]+) on", log).group(1))
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--cycles", type=int, default=20)
@@ -52,21 +50,22 @@ def main():
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         for h in a.h:
-            best = {}
+            times = {name: [] for name in VARIANTS}
             for r in range(a.rounds):
                 for k, (name, deck) in enumerate(VARIANTS.items()):
                     res = engines.run_lammps(deck, Path(tmp) / f"h{h}-r{r}-{k}",
                                              variables=dict(h=h, s=20, f=0.5, cycles=a.cycles,
                                                             equilibrate=0, blocks=1)).check()
-                    t = loop_time(res.stdout)
-                    best[name] = min(best.get(name, t), t)
+                    times[name].append(loop_time(res.stdout) * cpu_share(res.stdout))
+            median = {name: statistics.median(t) for name, t in times.items()}
             steps = a.cycles * 400
-            ref = best["gran/lj + flow/strata"]
-            print(f"h = {h}, s = 20, f = 0.5: {90 * h} grains, {steps} steps, best of {a.rounds}")
-            for name, t in best.items():
+            ref = median["gran/lj + flow/strata"]
+            print(f"h = {h}, s = 20, f = 0.5: {90 * h} grains, {steps} steps, median CPU time of "
+                  f"{a.rounds} rounds")
+            for name, t in median.items():
                 print(f"  {name:38s} {steps / t:9.0f} steps/s   time ratio to gran/lj + strata "
                       f"{t / ref:5.2f}")
-            cost = (ref - best["gran/lj, no strata fix"]) / ref
+            cost = (ref - median["gran/lj, no strata fix"]) / ref
             print(f"  strata fix cost: {100 * cost:+.1f} % of a step")
 
 
