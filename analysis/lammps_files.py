@@ -5,8 +5,8 @@ from pathlib import Path
 
 
 def iter_dump_frames(path):
-    """Every snapshot of a text 'dump custom' / write_dump file in order: dicts of column arrays
-    sorted by id, with the snapshot's timestep under 'step'."""
+    """Every snapshot of a text 'dump custom' / write_dump file in order, as (timestep, columns):
+    columns is a dict of column arrays sorted by id."""
     with open(path) as fh:
         lines = iter(fh)
         for line in lines:
@@ -22,15 +22,13 @@ def iter_dump_frames(path):
             rows = np.loadtxt([next(lines) for _ in range(natoms)], ndmin=2)
             if "id" in names:
                 rows = rows[np.argsort(rows[:, names.index("id")])]
-            frame = {n: rows[:, k] for k, n in enumerate(names)}
-            frame["step"] = step
-            yield frame
+            yield step, {n: rows[:, k] for k, n in enumerate(names)}
 
 
 def read_dump(path) -> dict:
     """Last snapshot of a text 'dump custom' / write_dump file, as column arrays sorted by id."""
     frame = None
-    for frame in iter_dump_frames(path):
+    for _, frame in iter_dump_frames(path):
         pass
     if frame is None:
         raise ValueError(f"{path} holds no snapshot")

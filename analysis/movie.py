@@ -196,7 +196,7 @@ def run(args):
         print(f"movie: the run used {summary.data.get('steps_per_cycle')} steps per cycle, "
               f"expected {steps_per_cycle}", file=sys.stderr)
         return 1
-    frames = list(iter_dump_frames(out / "trajectory.dump"))
+    frames = [dict(columns, step=step) for step, columns in iter_dump_frames(out / "trajectory.dump")]
     p = summary.data["parameters"]
     levels = assign_levels(frames, steps_per_cycle, y0=0.0, dz=float(p["dz"]))
     path = render(frames, levels, summary, out / f"movie.{fmt}", steps_per_cycle,

@@ -14,10 +14,7 @@ from analysis.lammps_files import read_dump  # noqa: E402
 SNAPSHOT_MIN_COUNT = 0.5    # levels with fewer grains on average get no arrow
 
 
-def profile_plot(curves, path, title="", min_count=0.5):
-    """curves: list of (label, Summary). One v(z) curve each, with block standard errors, over
-    the levels holding at least min_count grains on average."""
-    fig, ax = plt.subplots(figsize=(5, 4))
+def _profiles(ax, curves, min_count):
     for label, summary in curves:
         levels = summary.levels(min_count=min_count)
         if not levels:
@@ -26,10 +23,27 @@ def profile_plot(curves, path, title="", min_count=0.5):
         ax.errorbar(z, v, yerr=err, marker="o", ms=3, capsize=2, label=label)
     ax.axhline(0.0, color="k", lw=0.6)
     ax.set_xlabel("z")
-    ax.set_ylabel("v")
-    if title:
-        ax.set_title(title)
     ax.legend(fontsize=8)
+
+
+def profile_plot(curves, path, title="", min_count=0.5):
+    """curves: list of (label, Summary). One v(z) curve each, with block standard errors, over
+    the levels holding at least min_count grains on average."""
+    profile_panels([(title, curves)], path, min_count=min_count)
+
+
+def profile_panels(panels, path, title="", min_count=0.5):
+    """panels: list of (panel title, curves) drawn side by side on one v axis (see
+    profile_plot)."""
+    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4), sharey=True,
+                             squeeze=False)
+    for ax, (panel_title, curves) in zip(axes[0], panels):
+        _profiles(ax, curves, min_count)
+        if panel_title:
+            ax.set_title(panel_title)
+    axes[0][0].set_ylabel("v")
+    if title:
+        fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=150)
     plt.close(fig)

@@ -14,7 +14,7 @@ prints the estimated cost of --full from its own measured cost per grain-step. R
     fig2  contours of the overall flow against f and s, h = 4 (interval 0.013)
     fig3  the same for h = 10
     fig4  contours of the flow against s and h at f = 0.5
-    fig5  v(z) profiles at h = 8 for several s (f = 0.5), with block errors
+    fig5  v(z) profiles at h = 8 for several s and f (one panel per f), with block errors
     fig6  the same at h = 12
     no_rotation  fig2 with gamma_s = 0 (no tangential force: the paper's variant)
     controls     mirrored, symmetric and flat bases against the sawtooth (s = 10, h = 4)
@@ -68,8 +68,9 @@ class Figure:
 FS_GRID = {"tiny": {"f": "0.9,1.0", "s": "5,10"},
            "reduced": {"f": "0.3:0.7:0.1", "s": "5,10,15,20,30,40,45"},
            "full": {"f": "0.3:0.7:0.05", "s": "5,10,15,20,25,30,35,40,45"}}
-PROFILE_S = {"tiny": {"s": "10,40"}, "reduced": {"s": "10,20,30,40"},
-             "full": {"s": "10,15,20,25,30,40"}}
+# the paper's Figs. 5 and 6 show "several sets of f and s values"; one panel per f
+PROFILE_FS = {"tiny": {"f": "0.5", "s": "10,40"}, "reduced": {"f": "0.5", "s": "10,20,30,40"},
+              "full": {"f": "0.4,0.5,0.6", "s": "10,15,20,25,30,40"}}
 
 FIGURES = {f.name: f for f in [
     Figure("fig1", "Fig. 1: part of a system with s = 40 (h = 8, f = 0.5), stratified flow",
@@ -84,10 +85,10 @@ FIGURES = {f.name: f for f in [
             "reduced": {"s": "5,10,20,30,40", "h": "1,2,4,6,8,12,16"},
             "full": {"s": "5:45:5", "h": "1:16:1"}},
            dict(f=0.5, strata="no"), "contour", axes=("s", "h")),
-    Figure("fig5", "Fig. 5: stratified flow v(z), h = 8, f = 0.5", PROFILE_S,
-           dict(h=8, f=0.5), "profiles", profile=True),
-    Figure("fig6", "Fig. 6: stratified flow v(z), h = 12, f = 0.5", PROFILE_S,
-           dict(h=12, f=0.5), "profiles", profile=True),
+    Figure("fig5", "Fig. 5: stratified flow v(z), h = 8", PROFILE_FS,
+           dict(h=8), "profiles", profile=True),
+    Figure("fig6", "Fig. 6: stratified flow v(z), h = 12", PROFILE_FS,
+           dict(h=12), "profiles", profile=True),
     Figure("no_rotation", "No rotation (gamma_s = 0): overall flow against f and s, h = 4",
            {"tiny": FS_GRID["tiny"], "reduced": {"f": "0.3:0.7:0.1", "s": "5,10,20,30,40"},
             "full": FS_GRID["full"]},
@@ -147,17 +148,18 @@ def draw(fig: Figure, sweep_dir: Path, fig_dir: Path):
         figures.controls_figure(rows, png, fig.title)
         write_rows(data, rows, ["label", "base", "mirror", "flow", "err"])
         return rows
-    curves, plotted = [], []
+    curves, plotted, panels = [], [], {}
     min_count = PROFILE_MIN_COUNT if fig.kind == "profiles" else plots.SNAPSHOT_MIN_COUNT
     for r in rows:
         summary = Summary.load(sweep_dir / "points" / r["dir"] / "summary.json")
-        label = ", ".join(f"{k} = {r[k]}" for k in fig.grids["reduced"])
+        label = ", ".join(f"{k} = {r[k]}" for k in fig.grids["reduced"] if k != "f")
         curves.append((label, summary))
+        panels.setdefault(f"f = {r['f']}" if "f" in r else "", []).append((label, summary))
         for z, v, err, count, density in summary.levels(min_count=min_count):
             plotted.append({**{k: r[k] for k in fig.grids["reduced"]}, "z": z, "v": v, "err": err,
                             "count": count})
     if fig.kind == "profiles":
-        plots.profile_plot(curves, png, title=fig.title, min_count=min_count)
+        plots.profile_panels(sorted(panels.items()), png, title=fig.title, min_count=min_count)
     else:
         point = sweep_dir / "points" / rows[0]["dir"]
         plots.snapshot_plot(point / "snapshot.dump", curves[0][1], png)

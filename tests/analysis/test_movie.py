@@ -53,7 +53,7 @@ def test_tiny_movie_levels_match_the_fix(tmp_path):
     from PIL import Image
     with Image.open(gif) as im:
         frames_in_movie = im.n_frames
-    frames = list(iter_dump_frames(out / "trajectory.dump"))
+    frames = [dict(columns, step=step) for step, columns in iter_dump_frames(out / "trajectory.dump")]
     steps_per_cycle = Summary.load(out / "summary.json").data["steps_per_cycle"]
     every = movie.frame_interval(steps_per_cycle, 4)
     # frames from the first measured base minimum to the end of the run, both included

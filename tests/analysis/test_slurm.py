@@ -1,7 +1,7 @@
 """The sweep's Slurm path against a real one-node Slurm (Debian's slurmctld, slurmd and munged,
 started by tools/slurm-local.sh in a temporary directory and stopped afterwards): an array sweep
 with one point failing on purpose (dt = 0.5: accepted by the option checks, then the kernel stops
-loudly on its overlap_limit check) finishes the five others with tables identical to the local
+loudly on its step_limit check) finishes the five others with tables identical to the local
 path's and records the failure with its output tail; --resubmit runs only that point; a task
 cancelled (scancel) mid-run loses nothing, and its resubmission duplicates nothing; one LAMMPS
 point on 2 ranks through srun gives the local path's summary.json. If the daemons cannot start
@@ -26,7 +26,7 @@ SCRIPT = engines.REPO / "tools" / "slurm-local.sh"
 WAIT = 900          # seconds a job may take on a loaded machine before the test gives up
 KERNEL = ["--engine", "reference"]
 # six points, the last one unstable; dt sets the cost, so the order of the runs is not the grid's
-GRID = ["--grid", "dt=0.002,0.0025,0.004,0.005,0.01,0.5", "--set", "s=10",
+GRID = ["--grid", "dt=0.002,0.0025,0.003,0.004,0.005,0.5", "--set", "s=10",
         *[t for t in TINY if not t.startswith("dt=")]]
 
 
@@ -111,9 +111,9 @@ def markers(out):
 
 
 def summary(path):
-    """summary.json without what depends on where and how fast it ran."""
+    """summary.json without what depends on where and how fast it ran, and the run's own id."""
     s = json.loads(path.read_text())
-    for k in ("wall_time", "steps_per_second", "grain_steps_per_second"):
+    for k in ("wall_time", "steps_per_second", "grain_steps_per_second", "run_id"):
         s.pop(k, None)
     s.get("parameters", {}).pop("out", None)
     return s
@@ -170,7 +170,7 @@ def test_array_sweep_isolates_a_failure_and_resubmits_it(cluster, tmp_path):
     assert "5 ok, 1 failed, 0 pending" in collected.stdout
     assert_same_tables(out, local)
     rec = json.loads((out / "points" / bad["dir"] / "failed.json").read_text())
-    assert rec["reason"] == "exit status 3" and "overlap_limit" in rec["error"]
+    assert rec["reason"] == "exit status 3" and "[step_limit]" in rec["error"]
     assert any("UNSTABLE" in line for line in rec["output_tail"])
     assert rec["slurm_job"] == f"{jid}_{bad_task}"
     mate = next(e for e in tasks[bad_task] if e is not bad)

@@ -31,9 +31,10 @@ def kernel_built():
     {"h": 1, "width": 33, "f": 0.9, "dt": 0.009, "cycles": 8},      # 123.5 -> 123 steps
 ])
 def test_cost_counts_what_the_engine_runs(tmp_path, values):
-    # overlap_limit 0: the coarse time steps here must not stop the run
+    # overlap_limit and step_limit 0: the coarse time steps here must not stop the run
     res = engines.run_reference({**values, "equilibrate": values["cycles"] // 2, "blocks": 1,
-                                 "overlap_limit": 0}, tmp_path / "run", timeout=120)
+                                 "overlap_limit": 0, "step_limit": 0},
+                                    tmp_path / "run", timeout=120)
     res.check()
     s = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert cost.grains(values) == s["grains"]
