@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 # sawtooth: LAMMPS styles for vibrated granular ratchets (Levanon & Rapaport 2001), their tests,
 # an independent reference kernel and benchmarks. Out-of-source builds only.
 cmake_minimum_required(VERSION 3.16)

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Command line of the sawtooth harness: python3 -m analysis COMMAND ... (see --help).
 Each command lives in its own module with add_parser(subparsers) and run(args)."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Estimated cost of a scene point, grains x steps, and the wall time it implies on each engine:
 the sweep runs the longest points first and sizes its Slurm tasks and time limits from it."""
 

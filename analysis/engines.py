@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Runs the simulation engines in subprocesses (Debian's LAMMPS exits the process on ERROR) and
 locates them: in a build directory (the paths file CMake writes there), or in an install prefix
 (share/sawtooth/sawtooth_paths.json, relative to the prefix). Where to look, first match wins:

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """python3 -m analysis error_vs_runtime: how the measured flow converges with time step and run
 length, against wall time, for each engine.
 

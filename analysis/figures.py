@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The paper's figures drawn from sweep tables: contour maps of the overall flow (Figs. 2-4),
 velocity profiles (Figs. 5, 6; see plots.profile_plot) and the figures beyond the paper (flow
 against Gamma, control bases). Each function takes rows (dicts with float values) and a path."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Readers and writers for LAMMPS text files used by the harness: data files and custom dumps."""
 
 import numpy as np

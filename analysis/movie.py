@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """python3 -m analysis movie: a few base cycles of a scene as an animation (MP4 through ffmpeg,
 GIF where ffmpeg is missing): base disks, grains coloured by the level they hold for the cycle,
 the measured level flows as arrows, and the phase of the base."""

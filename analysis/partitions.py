@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Multi-partition mode of the sweep (`python3 -m analysis sweep ... --partitions P`): the pending
 points as one MPI job of LAMMPS's multi-partition mode running inputs/in.partitions, each
 partition taking the next point from a uloop counter. A LAMMPS ERROR ends the whole job (see

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The paper's kinds of picture: velocity profiles v(z) with block error bars (Figs. 5, 6) and
 a snapshot of grains on the base with arrows for the stratified flow (Fig. 1)."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """A small progress bar for long batches (no third-party packages): points done, failures, running,
 elapsed time and an estimate of the time remaining, on stderr.
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """python3 -m analysis reproduce | figure NAME: the paper's figures (and the ones beyond it) from
 sweeps of the scene deck.
 

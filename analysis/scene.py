@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """One run of the sawtooth scene on a chosen engine, and its results (summary.json)."""
 
 import json

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Slurm backend of the sweep (`python3 -m analysis sweep ... --slurm`): one array job per
 submission whose tasks each run a batch of points, status from the points' markers and the
 scheduler, resubmission of failed and missing points; and the array task itself,

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """python3 -m analysis stability: the largest stable time step per regime, and how the error
 grows on the way there.
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """python3 -m analysis sweep: a grid of scene runs over any deck variables, resumable, on N workers.
 
 Synopsis

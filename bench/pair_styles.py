@@ -1,4 +1,6 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Benchmark: gran/lj against stock LAMMPS styles of the same physics class on one packed 2D
 configuration (~1300 grains of diameter 0.9-1.0 settled under gravity on a row of 0.33 disks),
 with the integration the scene uses (fix nve/disc with gravity). All styles run the same steps

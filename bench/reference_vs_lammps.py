@@ -1,4 +1,6 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Benchmark: the reference kernel against LAMMPS (launcher and plugin host) at steady state, the
 regime a study spends its time in. For each layer thickness h (s = 20, f = 0.5, width 90) one
 LAMMPS run settles the scene for --settle cycles and saves it (restart file and data file); then

@@ -1,4 +1,6 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Benchmark of the full vibrated-sawtooth scene (s = 20, f = 0.5; h = 4 and h = 10) in launcher
 mode: gran/lj + fix flow/strata against the same scene on stock styles (hybrid/overlay lj/cut +
 gran/hooke for the contacts, compute chunk/atom + fix ave/chunk for the strata), and the cost of

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """What the benchmarks read from a LAMMPS log: the loop time, its section breakdown and the
 number of neighbour-list builds (of the last run in the log), and the spread of repeated ratios."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 # How the sawtooth styles are compiled against one LAMMPS: its source headers, its integer sizes,
 # MPI or its serial stubs. Used by the plugin-only build (plugin/ as the top directory) and by the
 # full build (one plugin per configured LAMMPS host), so that both compile the styles the same way.

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 # Full build: locates the LAMMPS source tree whose headers match the installed system liblammps
 # exactly (Debian ships an incomplete header set: no fmt/, exceptions.h, command.h,
 # lammpsplugin.h ...) and defines lammps_system, the interface the launcher compiles against.

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 # sawtooth_provenance(<target>): lets <target> #include "sawtooth_provenance.h" (SAWTOOTH_VERSION,
 # SAWTOOTH_GIT_COMMIT, SAWTOOTH_GIT_DIRTY). The header is refreshed on every build, so that a
 # binary never reports a stale commit; it is rewritten only when the commit or dirty flag changes.

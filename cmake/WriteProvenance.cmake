@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 # Run at build time (cmake -P): writes OUTPUT, a header with the project version, the git commit
 # and whether the work tree had uncommitted changes, rewritten only when one of them changed.
 # safe.directory: a user building from a checkout owned by someone else still gets the commit.

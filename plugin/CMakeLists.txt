@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 # The sawtooth LAMMPS styles. Two ways in:
 #  - plugin-only build, this directory on its own, against any LAMMPS (29 Sep 2021 or later) with
 #    the PLUGIN package: cmake -S plugin -B build-plugin -DLAMMPS_BUILD_DIR=<its build directory>

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* The paper whose model the sawtooth styles implement, for LAMMPS's citation reminder (log.cite):
    one text for every style, so that LAMMPS lists it once. */
 #pragma once

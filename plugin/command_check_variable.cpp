@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* check_variable NAME KIND [RULE] [NAME KIND [RULE] ...]
      int|real RANGE   a number (an integer) in RANGE, an interval such as [1,1000], (0,inf), [0,1)
      choice a,b,c     one of the words

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* check_variable: stops a deck with a LAMMPS ERROR when an input variable is not of the required
    kind (a number in a range, a choice, a path LAMMPS can take, a readable file, a usable output
    directory), naming the variable, its value and the rule; and stops it when the command line

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* The grain contact law of Levanon & Rapaport (2001) as a pure function: LJ repulsion cut at
    2^(1/6) sigma_ij, normal viscous damping, Coulomb-capped viscous tangential force with rotation.
    Shared by the pair style's inner loop and its single(); see MODEL.md for every sign. */

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* fix flow/strata: level assignment at base minima, per-level accumulation, block statistics,
    output (global vector/array, ave/chunk-layout block file, JSON summary with the run's status)
    and restart state (with the run's parameters, checked when it continues). */

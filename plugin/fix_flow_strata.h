@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* fix flow/strata: the stratified horizontal flow of a vibrated granular layer. Grains are
    assigned to levels of thickness dz at each base minimum and keep them for the cycle; vx and
    counts are accumulated per level over every step, after the equilibration cycles, in blocks. */

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* fix nve/disc: the arithmetic of 'fix nve/sphere disc' + 'fix gravity g vector 0 -1 0' +
    'fix enforce2d' for 2D disks, fused: the z components and x/y spins are never touched (they
    stay zero), and gravity is added to the force in final_integrate (and at setup) instead of in a

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* fix nve/disc: velocity-Verlet integration of 2D disks (x, y, omega_z; inertia m r^2 / 2) with
    optional uniform gravity along -y, in two passes over the atoms per step. */
 

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* fix vibrate: prescribed rigid vibration x = x_rest + A(1 - cos 2 pi f t), v = 2 pi f A
    sin 2 pi f t along one non-periodic axis, the other velocity components zero, t = step dt.
    The formula is evaluated directly: no equal-style variables to parse every step. */

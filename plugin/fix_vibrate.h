@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* fix vibrate: rigid sinusoidal translation of a group along one axis, x = x_rest + A(1 - cos
    2 pi f t) with its exact velocity, computed directly each step (the vibrating base). */
 

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* pair_style gran/lj: inner loop, coefficients, init checks, restart and data output.
    The contact itself lives in contact_law.h; this file only feeds it and tallies. */
 

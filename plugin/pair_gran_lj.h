@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* pair_style gran/lj: the Levanon-Rapaport grain contact (LJ repulsion with per-atom diameters,
    normal damping, Coulomb-capped tangential damping with rotation) for 2D granular layers. */
 

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* Registers every sawtooth style with LAMMPS: called by 'plugin load' in a PLUGIN-enabled LAMMPS,
    and directly by the lmp_sawtooth launcher, so both modes register the same list. Refuses a
    LAMMPS whose version or integer sizes differ from the headers it was compiled against. */

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* Argument checking for the sawtooth styles (see style_args.h). */
 
 #include "style_args.h"

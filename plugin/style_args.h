@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* Argument checking shared by the sawtooth styles: every bad value stops LAMMPS with a message
    that names the command, the argument, the value and the allowed range. */
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 # Independent reference kernel of the sawtooth model: library, command-line driver and unit tests.
 # Shares no code with plugin/ on purpose: agreement between the two is evidence, not tautology.
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 # Test registration: one ctest entry per pytest file (so 'ctest -j2' runs them side by side),
 # run through /usr/bin/python3 with the paths of this build, labelled by its room (tests/<room>/),
 # so that 'ctest -L plugin' runs one room. Tests parametrized over the PLUGIN hosts mark every host

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """pytest set-up shared by every test room: the repository on sys.path, the 'long' marker and one
 marker per further PLUGIN host (tests/plugin/hosts.py), and a fixture that runs LAMMPS decks in a
 fresh directory."""

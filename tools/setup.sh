@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 # Idempotent set-up for sawtooth on Debian bookworm: apt packages, the LAMMPS source matching the
 # system liblammps, two PLUGIN-enabled LAMMPS hosts (that version, 29 Sep 2021, and 4 Feb 2025 from
 # Debian trixie's source package) in a cache outside the repository, then configure and build.

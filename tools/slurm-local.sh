@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 # Starts and stops a one-node Slurm cluster (munged, slurmctld, slurmd) on this machine, every
 # file of it (configuration, key, sockets, state, spool, logs, pid files) in one directory, so
 # that the sweep's Slurm path can be tested against the real scheduler.

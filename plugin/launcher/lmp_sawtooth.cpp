@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* lmp_sawtooth: LAMMPS from the system library with the sawtooth styles built in, plus a 'plugin'
    command (load, list) for LAMMPS builds without the PLUGIN package, so that decks written for
    'plugin load' run unchanged. Same command line as lmp; works under mpirun and -partition.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // sawtooth-ref: command-line driver of the reference kernel (see reference/README.md).
 #include <exception>
 #include <iostream>

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Binning by counting sort and neighbour-list construction over the 3 x 3 cell stencil.
 #include "sawtooth_ref/cell_list.h"
 

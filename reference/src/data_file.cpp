@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Reading and writing LAMMPS data files of atom_style sphere (the 2D scene with z = 0).
 #include "sawtooth_ref/data_file.h"
 

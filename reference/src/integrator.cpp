@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Velocity Verlet over the moving base, with the force law specialised once per run.
 #include "sawtooth_ref/integrator.h"
 

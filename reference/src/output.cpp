@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // The run's files, in layouts the LAMMPS side also writes, so one analysis reads both.
 #include "sawtooth_ref/output.h"
 

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Command-line parsing for sawtooth-ref: one table of options drives parsing, help and JSON.
 #include "sawtooth_ref/params.h"
 

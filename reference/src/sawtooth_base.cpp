@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // The base profile as a list of disk centres, and the base's prescribed motion.
 #include "sawtooth_ref/sawtooth_base.h"
 

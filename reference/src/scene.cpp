@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Building the paper's initial state: base disks on the profile, grains on a grid above it.
 #include "sawtooth_ref/scene.h"
 

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // The pair law against hand formulas and the exact properties MODEL.md promises.
 #include <gtest/gtest.h>
 

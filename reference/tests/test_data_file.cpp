@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // LAMMPS data files: a hand-written file is read with LAMMPS' conventions, and writing then
 // reading a state gives it back.
 #include <gtest/gtest.h>

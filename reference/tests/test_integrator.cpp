@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // The integrator against exact solutions and conservation laws, and the neighbour lists against
 // a brute-force pair sum.
 #include <gtest/gtest.h>

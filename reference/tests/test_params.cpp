@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Command-line parsing: defaults, spellings, and messages that name option, value and range.
 #include <gtest/gtest.h>
 

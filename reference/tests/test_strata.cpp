@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Level assignment and block statistics against hand computations.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Provenance: what the harness records in sweep.json (engines.provenance) and what the reference
 kernel records in summary.json name the version, the commit of the source tree the engines were
 built from, the LAMMPS version of each engine and the machine."""

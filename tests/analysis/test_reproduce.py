@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The figure commands on tiny sweeps: every figure is drawn on every engine, and the numbers it
 plots (the CSV written beside each picture) are those of the sweep tables and point summaries."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The sweep's Slurm path against a real one-node Slurm (Debian's slurmctld, slurmd and munged,
 started by tools/slurm-local.sh in a temporary directory and stopped afterwards): an array sweep
 with one point failing on purpose (dt = 0.5: accepted by the option checks, then the kernel stops

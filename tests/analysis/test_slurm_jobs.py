@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The parts of the Slurm path that need no scheduler: the cost model against the grains and
 steps an engine reports, batches of about the target work (longest first), time limits, the job
 script written by --slurm (options passed through, install paths exported), bad Slurm options

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The stability suite (python3 -m analysis stability, analysis/stability.py).
 
 One quick run of the suite through its command line (`--quick`: the paper scene, gamma_n = 500

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """python3 -m analysis sweep: grid syntax, value checks, the progress bar, and bad command lines
 (exit status 2, a message, nothing created). Also the helpers the other sweep tests use.
 

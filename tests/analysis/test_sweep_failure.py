@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Failing points: a LAMMPS error (dt = 0.5 passes the command-line checks, then the first impact
 breaks the pair style's step_limit or overlap_limit check) and a timeout are recorded with their
 log tails, the other points finish, the report lists the failures and the exit status is 1. Failed points are kept on a rerun and

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The multi-partition path (inputs/in.partitions, uloop): a sweep run locally with
 `mpirun -np 2 ... -partition 2x1` and the printed cluster command both give every point a
 summary.json identical, byte for byte, to the normal path's (serial points, same seed; one

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The sweep refuses, before it starts anything (exit status 2), a protocol that every point's
 engine would refuse: blocks must divide cycles - equilibrate, and equilibrate < cycles."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Resuming a sweep killed while it runs (SIGKILL and SIGTERM): no finished point is lost, rerun
 or duplicated, the unfinished point is wiped and redone, no engine outlives the sweep, and the
 final tables equal those of an uninterrupted sweep (same seeds, serial points: identical)."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The tables: results.csv holds each point's parameters and overall results, profiles.csv each
 level with grains, both exactly as in the point's summary.json; the same on the plugin engine,
 on 2 ranks per point, and on the reference kernel (skipped while it is not built)."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Shared runs of the scene tests. `short_run` runs inputs/in.sawtooth once on a small scene
 (L = 30, s = 10, h = 2: 60 grains, 6 cycles of 400 steps) with two full-precision dumps spliced
 in before its run: every grain at every step, and the base every 25 steps; the deck's own

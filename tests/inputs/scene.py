@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Helpers for the scene tests: running inputs/in.sawtooth (as is, or with extra output commands
 spliced in before its final run), reading multi-frame dumps, and an independent model of the
 sawtooth profile of MODEL.md (built from the polyline, not from the deck)."""

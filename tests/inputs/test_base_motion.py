@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The base moves rigidly and vertically: y = y_rest + A (1 - cos 2 pi f t), v_y = 2 pi f A
 sin 2 pi f t, with t = step dt and dt adjusted so that a cycle is N = round(1/(f dt)) whole
 steps; lowest at whole cycles; no horizontal motion, no spin. Rest positions come from the

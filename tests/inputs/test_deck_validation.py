@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """-var overrides of the deck take effect; every invalid deck value stops LAMMPS with an ERROR
 naming the value, a non-zero exit, and no summary.json."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """fix flow/strata as the deck runs it, against an independent post-processing of a per-step,
 full-precision dump of the same run (levels at base minima, per-level means, blocks, standard
 errors); the overall flow against the grains' net unwrapped displacement (exact velocity-Verlet

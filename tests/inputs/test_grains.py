@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The grains as the deck creates them: h rows x floor(L) columns with unit spacing, the first
 row just above the tooth peaks, diameters uniform in [dmin, dmax], unit speeds in uniformly
 random directions, no spin, the same state on 1 and 2 ranks; mass d^2 and moment of inertia

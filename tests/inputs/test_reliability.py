@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Nothing mislabelled, nothing silently ignored (issue 13), on every engine where it applies: a
 resumed run is the same physics or stops; unknown or repeated -var names; valid JSON with exact
 numbers for any input; output paths; a summary that always says how its run ended and whose run

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Physics smoke checks of the whole scene on small, short runs (L = 60, s = 10, h = 2: 120
 grains; a few seconds each). Expectations from MODEL.md: no take-off and so no flow for
 Gamma < 1; no flow on a flat or symmetric base; mirrored teeth reverse the flow."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Installs and runs as a user would, outside the repository: the full build's `cmake --install`
 into a prefix that is then moved (relocatable), its deck, plugin and harness; and, as an
 unprivileged user, a plugin-only build against a copy of a LAMMPS host (source headers, library,

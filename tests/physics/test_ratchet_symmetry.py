@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Symmetry checks of the ratchet with independent expectations: mirroring the teeth reverses
 the flow (x -> -x symmetry of the whole scene), and symmetric teeth or a flat base give no flow
 within the block errors."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """A grain resting on the vibrated base leaves it when the base accelerates downward faster
 than gravity: at phase arccos(-1/Gamma)/(2 pi) of the cycle for a rigid contact, a little later
 for our soft one; for Gamma < 1 it never leaves, hence no flow."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Deck fragments shared by the pair-style tests."""
 
 LOAD_STYLES = 'if "$(is_defined(variable,plugin))" then "plugin load ${plugin}"\n'

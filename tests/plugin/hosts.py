@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The engines the plugin tests run on, as pytest parameters: the launcher and the plugin in every
 configured PLUGIN host ('plugin:<year>'). Every host but the first carries the marker
 lammps<year>, which tests/CMakeLists.txt uses to run each host in its own ctest entry."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Head-on collision of two discs under the normal part of the MODEL.md pair law, solved as an ODE
 to high accuracy with scipy: the expected restitution of the restitution tests.
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Every bad gran/lj argument or set-up stops LAMMPS with an ERROR that names the argument (and
 the allowed range), with a non-zero exit."""
 

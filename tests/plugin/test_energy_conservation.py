@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Conservation laws of gran/lj in a 2D periodic gas of ~100 polydisperse grains (d in [0.9, 1],
 m = d^2), no gravity, no base.
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The plugin on every configured PLUGIN host (LAMMPS 29 Sep 2021 and 4 Feb 2025): a short scene
 with fix flow/strata runs in plugin mode and records its provenance and citation; another LAMMPS
 version gives the same forces on the same state (1e-12) and scene statistics within the combined

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """gran/lj under 'neighbor multi': per-type collections and size intervals (which call the pair
 style's atom2cut/radii2cut) find the same contacts as 'neighbor bin', over a run with rebuilds;
 an interval below an atom's contact range 2^(1/6) d is refused by LAMMPS."""

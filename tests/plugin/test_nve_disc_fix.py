@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """fix nve/disc: the fused 2D disk integrator with gravity gives, from the same scene, the very
 trajectory of the stock styles it replaces (nve/sphere disc or nve, fix gravity, fix enforce2d),
 with and without rotation, on one and two ranks; and it names its bad arguments."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Golden contacts: gran/lj forces and torques after 'run 0' on isolated pairs, against the
 independent numpy implementation of MODEL.md in contact_model.py (relative error <= 1e-10)."""
 

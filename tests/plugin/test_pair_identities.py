@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Identities the contact law must satisfy, checked on gran/lj output alone: the force is minus
 the gradient of the energy, rigid motion feels no friction, every contact dissipates, and pair
 angular momentum is conserved."""

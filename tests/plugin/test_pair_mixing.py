@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """gran/lj type pairs left to mixing: the I J coefficients are the geometric means of I I and
 J J (same forces as writing them out), and the damping-stability warning checks mixed pairs too."""
 

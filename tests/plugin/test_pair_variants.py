@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The kernel carries only the terms the coefficients need: the log names the variant chosen,
 and each specialised kernel still gives the forces of the independent model (no torque at all
 when there is no tangential force)."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Domain decomposition and newton settings must not change the physics: step-0 forces and
 torques by atom id agree to 1e-12 relative for 1 and 2 MPI ranks (split along x and along y),
 newton on and off, and short trajectories agree closely."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Restart and data-file round trips: coefficients and settings survive write_restart /
 read_restart and write_data / read_data, giving identical forces."""
 

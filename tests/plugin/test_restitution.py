@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Head-on restitution of gran/lj against an independent high-accuracy ODE solution of the normal
 law (tests/plugin/normal_ode.py), for (a) two free grains, d = 1.0 and 0.9 with m = d^2, and (b) a
 grain, d = 1, m = 1, on a fixed base disk, d = 0.33, that is not integrated (infinite mass).

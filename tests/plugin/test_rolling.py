@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """A grain (d = 1, m = 1, I = m d^2/8) sliding with omega = 0 on a fixed flat row of base disks
 (d = 0.33, spacing 0.165, periodic in x) under gravity g = 5 ends rolling. Rigid-disk theory:
 the tangential forces act at the contacts, so the angular momentum about the contact line,

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """fix vibrate: the base's prescribed motion x = x_rest + A(1 - cos 2 pi f t) with its exact
 velocity. Checked against the analytic law, against the stock 'fix move variable' path it
 replaces (same scene, same forces to round-off), across a restart (exact) and a mid-run start

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Shared pieces of the kernel-vs-LAMMPS cross-checks: the same scene state handed to both
 engines through a LAMMPS data file, and readers for their force and trajectory outputs."""
 

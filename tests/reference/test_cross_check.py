@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The independent kernel (reference/) against the LAMMPS plugin: identical forces on an
 identical state, trajectories that agree until chaos separates them (the divergence and its
 growth rate are printed), and the same statistics on several scene points."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The reference kernel and the LAMMPS plugin share no code: no file of one includes, or names a
 header of, the other, so that a bug in one shows up as a disagreement."""
 

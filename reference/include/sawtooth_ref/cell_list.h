@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Uniform bins (periodic in x, bounded in y) and the Verlet neighbour lists built from them.
 #pragma once
 

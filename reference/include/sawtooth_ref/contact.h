@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // The pair law of MODEL.md (LJ repulsion, normal damping, capped viscous friction) as pure
 // functions.
 #pragma once

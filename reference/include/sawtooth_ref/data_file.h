@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // LAMMPS data files (atom_style sphere; type 1 grains, type 2 base disks), read and written.
 #pragma once
 

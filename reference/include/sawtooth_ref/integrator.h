@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Velocity-Verlet integration of grains over the moving base, step for step as LAMMPS does it.
 #pragma once
 

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Minimal JSON formatting helpers for the run summary (numbers round-trip exactly).
 #pragma once
 

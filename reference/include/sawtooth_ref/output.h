@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Files a run writes: strata.dat (fix ave/chunk layout), summary.json, force dumps, trajectories.
 #pragma once
 

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // The whole protocol of one command-line run: scene, setup, cycles, blocks, files.
 #pragma once
 

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Geometry of the base (sawtooth, flat row, mirrored teeth) and its prescribed vertical motion.
 #pragma once
 

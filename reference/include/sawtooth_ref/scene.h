@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // The initial state: grains, base disks and box, built from the parameters (or read from a file).
 #pragma once
 

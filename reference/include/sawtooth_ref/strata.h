@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Flow measurement: per-cycle level assignment, per-block averages, block statistics (MODEL.md).
 #pragma once
 
