@@ -129,7 +129,10 @@ def test_error_ends_the_job_and_only_lost_points_run_again(tmp_path, engine):
     rows = {r["dt"]: r for r in read_csv(out / "results.csv")}
     assert [rows[dt]["status"] for dt in ("0.0005", "0.005", "0.5")] == ["ok", "ok", "failed"]
     jobs = out / "partitions"
-    assert "MPI_ABORT" in (jobs / "job1" / "output.txt").read_text()
+    # the whole job ended: Open MPI reports the abort as MPI_ABORT or, when it catches the other
+    # partition mid-message, as an ORTE error
+    job1 = (jobs / "job1" / "output.txt").read_text()
+    assert "MPI_ABORT" in job1 or "ORTE_ERROR_LOG" in job1, job1[-2000:]
 
     def points_of(job):
         tasks = sorted(p.name for p in (jobs / job / "tasks").iterdir() if p.name != "reset.lmp")
