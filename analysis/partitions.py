@@ -59,8 +59,10 @@ def prepare_job(sweep: sw.Sweep, points, partitions, jobdir: Path, timeout=None)
 
 
 def job_error(jobdir: Path) -> str:
-    """The last ERROR line of a job's own output (mpirun's stdout and stderr)."""
-    errs = [l.strip() for l in sw.tail(jobdir / "output.txt", 400) if "ERROR" in l]
+    """The last LAMMPS ERROR line of a job's own output (mpirun's stdout and stderr); Open MPI's
+    own reports (ORTE_ERROR_LOG ...) only where LAMMPS printed none."""
+    lines = [l.strip() for l in sw.tail(jobdir / "output.txt", 400)]
+    errs = [l for l in lines if l.startswith("ERROR")] or [l for l in lines if "ERROR" in l]
     return errs[-1] if errs else ""
 
 
@@ -117,7 +119,7 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
                 rec = sw.failed_record(p, sweep.point_dir(p), f"LAMMPS error in multi-partition "
                                        f"job {jobdir.name} (exit status {proc.returncode})",
                                        proc.returncode)
-                if "ERROR" not in rec["error"]:
+                if not rec["error"].lstrip().startswith("ERROR"):
                     rec["error"] = job_error(jobdir) or rec["error"]
                 table.record(p, rec)
                 progress.message(f"failed: {p.name}: {rec['error']}")

@@ -591,7 +591,8 @@ def error_line(pdir: Path):
     """The ERROR line of a failed LAMMPS run (log or output), else the last non-empty line."""
     for name in ("log.lammps", "output.txt"):
         lines = tail(pdir / name, 400)
-        errs = [l for l in lines if "ERROR" in l or "error:" in l or "UNSTABLE" in l]
+        errs = ([l for l in lines if l.lstrip().startswith("ERROR")] or
+                [l for l in lines if "ERROR" in l or "error:" in l or "UNSTABLE" in l])
         if errs:
             return errs[-1].strip()
     for name in ("output.txt", "log.lammps"):
