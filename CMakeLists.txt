@@ -6,23 +6,11 @@ cmake_minimum_required(VERSION 3.16)
 include(cmake/Version.cmake)
 project(sawtooth VERSION ${SAWTOOTH_VERSION} LANGUAGES CXX)
 
-if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
-  message(FATAL_ERROR "In-source builds are not supported: use 'cmake -B build -S .'")
-endif()
-
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-endif()
+include(cmake/BuildDefaults.cmake)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # Installed layout (relocatable): bin/ lmp_sawtooth and sawtooth-ref, lib/sawtooth/ the plugin,
 # share/sawtooth/ decks and harness. They link only system libraries (liblammps, libmpi) and
 # nothing of ours, so no RUNPATH is needed and the prefix can be moved.
-include(GNUInstallDirs)
-
-set(MPI_CXX_SKIP_MPICXX ON)    # LAMMPS builds without the MPI C++ bindings: so do we
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(LAMMPS REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
