@@ -49,7 +49,7 @@ if [ "$no_apt" = 1 ]; then
   if [ ${#missing[@]} -gt 0 ]; then
     die "without apt (--no-apt) these Debian packages are missing: ${missing[*]}
   Ask an administrator for: apt-get install ${missing[*]}
-  Or build only the plugin against your own LAMMPS (README, 'Use your own LAMMPS'):
+  Or build only the plugin against your own LAMMPS (docs/install.md, 'Use your own LAMMPS'):
   cmake -S plugin -B build-plugin -DLAMMPS_BUILD_DIR=<your LAMMPS build directory>"
   fi
 elif [ ${#missing[@]} -gt 0 ]; then
@@ -94,7 +94,7 @@ need_source() {    # what the user can do when a LAMMPS source cannot be fetched
   die "$1
   apt-get source needs a deb-src entry for $2 (tools/setup.sh adds it when allowed to use apt).
   Without it, unpack the LAMMPS source yourself into $src_root, or build only the plugin
-  against your own LAMMPS (README, 'Use your own LAMMPS')."
+  against your own LAMMPS (docs/install.md, 'Use your own LAMMPS')."
 }
 
 # The exact source of the installed lammps package (headers incl. fmt/, and the first host),
