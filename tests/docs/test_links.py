@@ -2,7 +2,7 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The documentation against the repository: every relative link and image of README.md and
 docs/*.md resolves (file and #anchor), each style's page lists exactly the keywords its C++
-parser accepts, and docs/deck.md lists every deck variable with the default and range of
+parser accepts (and the integer ranges it checks), and docs/deck.md lists every deck variable with the default and range of
 inputs/parameters.lmp."""
 
 import re
@@ -133,6 +133,22 @@ def test_style_page_lists_exactly_the_parsed_keywords(page, cls):
         f"parsed but not documented {sorted(accepted - documented)}")
 
 
+def integer_ranges(source: str) -> dict:
+    """name -> "[lo, hi]" of the integer_arg(error, CMD, "name ...", text, lo, hi) calls with
+    literal bounds."""
+    calls = re.findall(r'integer_arg\(\s*error,\s*\w+,\s*"(\w+)[^"]*",\s*[^,]+,\s*(-?\d+)L?,'
+                       r'\s*(-?\d+)L?\s*\)', source)
+    return {name: f"[{lo}, {hi}]" for name, lo, hi in calls}
+
+
+@pytest.mark.parametrize("page, cls", sorted(STYLE_PAGES.items()))
+def test_style_page_states_the_integer_ranges(page, cls):
+    syntax = (REPO / "docs" / page).read_text().split("## Examples")[0]
+    for name, bounds in integer_ranges(class_source(cls)).items():
+        line = re.search(rf"^\s*\*? ?{name}( value)? = .*$", syntax, flags=re.M)
+        assert line and bounds in line.group(0), f"docs/{page}: {name} must be an integer in {bounds}"
+
+
 # --- deck variables -------------------------------------------------------------------------
 
 def deck_variables(text: str) -> dict:
@@ -202,6 +218,8 @@ def test_checks_catch_broken_links_missing_keywords_and_wrong_defaults(tmp_path)
     page_text = "## Syntax\n\n* keyword = `arms` or `overlap_limit`\n\n## Examples\n"
     assert cpp_keywords(source) == {"arms", "step_limit"}
     assert page_keywords(page_text) == {"arms", "overlap_limit"}
+    assert integer_ranges('integer_arg(error, CMD, "blocks", value, 1, 100000L);') == {
+        "blocks": "[1, 100000]"}
 
     parameters = "variable f index 0.5\nvariable s index 20\ncheck_variable f real (0,inf) &\n" \
                  "  s int [1,100000]\n"
