@@ -2,8 +2,8 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The documentation against the repository: every relative link and image of README.md and
 docs/*.md resolves (file and #anchor), each style's page lists exactly the keywords its C++
-parser accepts (and the integer ranges it checks), and docs/deck.md lists every deck variable with the default and range of
-inputs/parameters.lmp."""
+parser accepts and the integer ranges it checks, and docs/deck.md lists every deck variable
+with the default and range of inputs/parameters.lmp."""
 
 import re
 from pathlib import Path
@@ -103,7 +103,8 @@ def test_every_page_is_on_the_map():
 def cpp_keywords(source: str) -> set:
     """The words a parser compares a keyword argument with: key == "x", kind != "x",
     std::string(arg[k]) != "x", strcmp(arg[k], "x")."""
-    compared = re.findall(r'(?:\bkey|\bkind|std::string\(arg\[[^\]]*\]\))\s*[!=]=\s*"(\w+)"', source)
+    compared = re.findall(r'(?:\bkey|\bkind|std::string\(arg\[[^\]]*\]\))\s*[!=]=\s*"(\w+)"',
+                          source)
     compared += re.findall(r'strcmp\(\s*arg\[[^\]]*\]\s*,\s*"(\w+)"\s*\)', source)
     return set(compared)
 
@@ -146,7 +147,8 @@ def test_style_page_states_the_integer_ranges(page, cls):
     syntax = (REPO / "docs" / page).read_text().split("## Examples")[0]
     for name, bounds in integer_ranges(class_source(cls)).items():
         line = re.search(rf"^\s*\*? ?{name}( value)? = .*$", syntax, flags=re.M)
-        assert line and bounds in line.group(0), f"docs/{page}: {name} must be an integer in {bounds}"
+        assert line and bounds in line.group(0), \
+            f"docs/{page}: {name} must be an integer in {bounds}"
 
 
 # --- deck variables -------------------------------------------------------------------------
