@@ -13,8 +13,13 @@ import pytest
 from analysis import engines
 
 REPO = Path(__file__).resolve().parents[2]
-PAGES = ["pair_gran_lj.md", "fix_flow_strata.md", "fix_vibrate.md", "fix_nve_disc.md",
-         "check_variable.md"]
+PAGES = [
+    "pair_gran_lj.md",
+    "fix_flow_strata.md",
+    "fix_vibrate.md",
+    "fix_nve_disc.md",
+    "check_variable.md",
+]
 
 # Groups and variables the examples name: grains, base, wall; the deck variables check_variable's
 # examples test. Walls keep the grains in the box (it is non-periodic so that 'axis x' is allowed).
@@ -69,8 +74,14 @@ def test_examples_run(page, tmp_path):
     launcher = engines.paths()["launcher"]
     deck = tmp_path / "in.examples"
     deck.write_text(SCENE + examples(page) + "\nrun 1200\n")
-    run = subprocess.run([launcher, "-in", deck.name], cwd=tmp_path, capture_output=True,
-                         text=True, timeout=300, env=engines.mpi_env())
+    run = subprocess.run(
+        [launcher, "-in", deck.name],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=engines.mpi_env(),
+    )
     output = run.stdout + run.stderr
     assert run.returncode == 0 and "ERROR" not in output, output[-3000:]
     assert "Loop time" in output

@@ -15,8 +15,13 @@ PAGES = [REPO / "README.md"] + sorted((REPO / "docs").glob("*.md"))
 
 # Pages that other helpers of this round write (coordinator's INTERFACES.md, section 7); they
 # appear only when their branches are merged. A link to one of them is checked once it exists.
-WRITTEN_ELSEWHERE = {"docs/python_api.md", "docs/glossary.md", "docs/formatting.md",
-                     "docs/stability.md", "docs/performance.md"}
+WRITTEN_ELSEWHERE = {
+    "docs/python_api.md",
+    "docs/glossary.md",
+    "docs/formatting.md",
+    "docs/stability.md",
+    "docs/performance.md",
+}
 
 # doc page -> the C++ class whose argument parsing it documents
 STYLE_PAGES = {
@@ -62,7 +67,7 @@ def broken_links(page: Path, repo: Path = REPO, skip=frozenset()) -> list:
     text = page.read_text()
     bad = []
     for target in links(text):
-        if re.match(r"[a-z][a-z0-9+.-]*:", target):    # http:, https:, mailto:
+        if re.match(r"[a-z][a-z0-9+.-]*:", target):  # http:, https:, mailto:
             continue
         path, _, anchor = target.partition("#")
         dest = (page.parent / path).resolve() if path else page
@@ -100,11 +105,13 @@ def test_every_page_is_on_the_map():
 
 # --- style keywords -------------------------------------------------------------------------
 
+
 def cpp_keywords(source: str) -> set:
     """The words a parser compares a keyword argument with: key == "x", kind != "x",
     std::string(arg[k]) != "x", strcmp(arg[k], "x")."""
-    compared = re.findall(r'(?:\bkey|\bkind|std::string\(arg\[[^\]]*\]\))\s*[!=]=\s*"(\w+)"',
-                          source)
+    compared = re.findall(
+        r'(?:\bkey|\bkind|std::string\(arg\[[^\]]*\]\))\s*[!=]=\s*"(\w+)"', source
+    )
     compared += re.findall(r'strcmp\(\s*arg\[[^\]]*\]\s*,\s*"(\w+)"\s*\)', source)
     return set(compared)
 
@@ -131,14 +138,15 @@ def test_style_page_lists_exactly_the_parsed_keywords(page, cls):
     assert accepted, f"found no keyword comparison in the source of {cls}"
     assert documented == accepted, (
         f"docs/{page}: documented but not parsed {sorted(documented - accepted)}, "
-        f"parsed but not documented {sorted(accepted - documented)}")
+        f"parsed but not documented {sorted(accepted - documented)}"
+    )
 
 
 def integer_ranges(source: str) -> dict:
     """name -> "[lo, hi]" of the integer_arg(error, CMD, "name ...", text, lo, hi) calls with
     literal bounds."""
-    calls = re.findall(r'integer_arg\(\s*error,\s*\w+,\s*"(\w+)[^"]*",\s*[^,]+,\s*(-?\d+)L?,'
-                       r'\s*(-?\d+)L?\s*\)', source)
+    literal = r'integer_arg\(\s*error,\s*\w+,\s*"(\w+)[^"]*",\s*[^,]+,\s*(-?\d+)L?,\s*(-?\d+)L?\s*\)'
+    calls = re.findall(literal, source)
     return {name: f"[{lo}, {hi}]" for name, lo, hi in calls}
 
 
@@ -147,11 +155,12 @@ def test_style_page_states_the_integer_ranges(page, cls):
     syntax = (REPO / "docs" / page).read_text().split("## Examples")[0]
     for name, bounds in integer_ranges(class_source(cls)).items():
         line = re.search(rf"^\s*\*? ?{name}( value)? = .*$", syntax, flags=re.M)
-        assert line and bounds in line.group(0), \
-            f"docs/{page}: {name} must be an integer in {bounds}"
+        message = f"docs/{page}: {name} must be an integer in {bounds}"
+        assert line and bounds in line.group(0), message
 
 
 # --- deck variables -------------------------------------------------------------------------
+
 
 def deck_variables(text: str) -> dict:
     """name -> (default, rule) of the index variables of parameters.lmp and its top-level
@@ -170,7 +179,7 @@ def deck_variables(text: str) -> dict:
             rules.setdefault(name, f"{kind} {words[k + 2]}" if has_rule else kind)
             k += 3 if has_rule else 2
             if k < len(words) and words[k] == "because":
-                break    # a quoted reason follows: the deck checks one variable per such line
+                break  # a quoted reason follows: the deck checks one variable per such line
     return {name: (value, rules.get(name)) for name, value in defaults.items()}
 
 
@@ -206,26 +215,35 @@ def test_deck_page_has_every_variable_with_its_default_and_range():
 
 # --- the checks can fail ----------------------------------------------------------------------
 
+
 def test_checks_catch_broken_links_missing_keywords_and_wrong_defaults(tmp_path):
     (tmp_path / "docs").mkdir()
     (tmp_path / "docs" / "there.md").write_text("# A heading\n")
     page = tmp_path / "README.md"
-    page.write_text("[ok](docs/there.md#a-heading) [gone](docs/gone.md) ![img](docs/x.png)\n"
-                    "[bad anchor](docs/there.md#nowhere) `[in code](docs/nope.md)`\n")
+    page.write_text(
+        "[ok](docs/there.md#a-heading) [gone](docs/gone.md) ![img](docs/x.png)\n"
+        "[bad anchor](docs/there.md#nowhere) `[in code](docs/nope.md)`\n"
+    )
     assert broken_links(page, repo=tmp_path) == [
-        "docs/gone.md (no file docs/gone.md)", "docs/x.png (no file docs/x.png)",
-        "docs/there.md#nowhere (no anchor #nowhere in docs/there.md)"]
+        "docs/gone.md (no file docs/gone.md)",
+        "docs/x.png (no file docs/x.png)",
+        "docs/there.md#nowhere (no anchor #nowhere in docs/there.md)",
+    ]
 
     source = 'if (key == "arms") {} else if (key == "step_limit") {}'
     page_text = "## Syntax\n\n* keyword = `arms` or `overlap_limit`\n\n## Examples\n"
     assert cpp_keywords(source) == {"arms", "step_limit"}
     assert page_keywords(page_text) == {"arms", "overlap_limit"}
     assert integer_ranges('integer_arg(error, CMD, "blocks", value, 1, 100000L);') == {
-        "blocks": "[1, 100000]"}
+        "blocks": "[1, 100000]"
+    }
 
-    parameters = "variable f index 0.5\nvariable s index 20\ncheck_variable f real (0,inf) &\n" \
-                 "  s int [1,100000]\n"
+    parameters = (
+        "variable f index 0.5\nvariable s index 20\ncheck_variable f real (0,inf) &\n"
+        "  s int [1,100000]\n"
+    )
     deck_page = "| f | `f` | 0.5 | real (0,inf) | x |\n| s | `s` | 10 | int [1,100] | y |\n"
     assert deck_table_differences(parameters, deck_page) == [
         "s: default '10', the deck has '20'",
-        "s: allowed 'int [1,100]', the deck checks 'int [1,100000]'"]
+        "s: allowed 'int [1,100]', the deck checks 'int [1,100000]'",
+    ]
