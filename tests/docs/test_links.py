@@ -145,7 +145,8 @@ def test_style_page_lists_exactly_the_parsed_keywords(page, cls):
 def integer_ranges(source: str) -> dict:
     """name -> "[lo, hi]" of the integer_arg(error, CMD, "name ...", text, lo, hi) calls with
     literal bounds."""
-    literal = r'integer_arg\(\s*error,\s*\w+,\s*"(\w+)[^"]*",\s*[^,]+,\s*(-?\d+)L?,\s*(-?\d+)L?\s*\)'
+    call = r'integer_arg\(\s*error,\s*\w+,\s*"(\w+)[^"]*",\s*[^,]+,'
+    literal = call + r"\s*(-?\d+)L?,\s*(-?\d+)L?\s*\)"
     calls = re.findall(literal, source)
     return {name: f"[{lo}, {hi}]" for name, lo, hi in calls}
 
