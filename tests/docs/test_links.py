@@ -214,6 +214,14 @@ def test_deck_page_has_every_variable_with_its_default_and_range():
     assert deck_table_differences(parameters, (REPO / "docs" / "deck.md").read_text()) == []
 
 
+def test_deck_page_lists_every_input_file():
+    listed = set(
+        re.findall(r"^\| `inputs/([^`]+)` \|", (REPO / "docs" / "deck.md").read_text(), re.M)
+    )
+    files = {f.name for f in (REPO / "inputs").iterdir() if f.is_file()}
+    assert sorted(files - listed) == [], "docs/deck.md's Files table misses these inputs/ files"
+
+
 # --- the checks can fail ----------------------------------------------------------------------
 
 
