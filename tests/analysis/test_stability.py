@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""The stability suite (python3 -m analysis stability, analysis/stability.py).
+"""The stability suite (python3 -m analysis stability, analysis/stability/).
 
 One quick run of the suite through its command line (`--quick`: the paper scene, gamma_n = 500
 as a scene and as two isolated contacts, damping off, an impact at v = 10) feeds most checks;
@@ -18,17 +18,24 @@ the expected values come from physics, not from the suite's own output:
 4. bad command-line input exits with status 2 and a message naming the argument.
 """
 
+import csv
 import json
 import math
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from analysis import engines
-from analysis import stability as st
+from analysis.stability import cases as stc
+from analysis.stability.kinds.creep import M_EFF_PAIR, Creep, creep_bodies
+from analysis.stability.kinds.scene import Scene
+from analysis.stability.launch import engine_available
+from analysis.stability.report import CSV_FIELDS, summary_rows
+from analysis.stability.search import run_case
 
 GAMMA_N = 500.0
 
@@ -58,10 +65,11 @@ def test_quick_run_covers_the_cases_and_writes_outputs(quick):
     """Every quick case has its CSV (one row per run plus the scene reference run) and plot,
     and the printed table names each case with its largest stable dt."""
     cases, out, stdout = quick
-    assert set(cases) == set(st.QUICK_CASES)
+    assert set(cases) == set(stc.QUICK_CASES)
     for name, case in cases.items():
-        rows = st.read_case_csv(out / name / f"{name}.csv")
-        assert list(rows[0]) == list(st.CSV_FIELDS)
+        with open(out / name / f"{name}.csv", newline="") as fh:
+            rows = list(csv.DictReader(fh))
+        assert list(rows[0]) == list(CSV_FIELDS)
         n_ref = 1 if case["kind"] == "scene" else 0
         assert len(rows) == len(case["points"]) + n_ref
         png = out / name / f"{name}.png"
@@ -78,7 +86,7 @@ def test_scene_dt_used_is_the_decks(quick):
     for p in cases["paper"]["points"]:
         n = round(1.0 / (0.5 * p["dt"]))
         assert p["dt_used"] == pytest.approx(1.0 / (0.5 * n), rel=1e-12)
-        log = (st.Path(p["run_dir"]) / "log.lammps").read_text()
+        log = (Path(p["run_dir"]) / "log.lammps").read_text()
         printed = float(re.findall(r"dt used = ([0-9.eE+-]+)", log)[-1])
         assert printed == pytest.approx(p["dt_used"], rel=1e-7)
 
@@ -93,7 +101,7 @@ def assert_stopped_loudly(point):
     assert point.message, "no message recorded for a stopped run"
     assert point.stop_reason in ("step", "overlap", "nan", "lost", "unstable"), point.message
     assert not point.summary_claims_success, f"{point.run_dir}/summary.json claims success"
-    summary = st.Path(point.run_dir) / "summary.json"
+    summary = Path(point.run_dir) / "summary.json"
     if summary.exists():
         s = json.loads(summary.read_text())
         assert s.get("finished") is not True and s.get("blocks_done") != s.get("blocks"), s
@@ -103,19 +111,18 @@ def test_huge_damping_stops_with_a_clear_message(tmp_path):
     """gamma_n = 5000 at dt = 0.005: gamma_n dt / m_eff ~ 55 for a grain pair (limit 2). The
     engine must stop within a few steps (non-zero exit, an ERROR line naming the cause) and
     write no successful summary; the suite reports the case unstable at every tried dt."""
-    case = st.Case("gn5000", "scene", "gamma_n = 5000", dict(s=8, gamma_n=5000.0))
-    settings = st.Settings(scene_time=2.0, refine=0)
-    point, frames = st.run_scene_point(case, 0.005, "launcher", tmp_path / "single", settings)
+    case = stc.Case("gn5000", "scene", "gamma_n = 5000", dict(s=8, gamma_n=5000.0))
+    settings = stc.Settings(scene_time=2.0, refine=0)
+    point, frames = Scene(case, "launcher", settings).run(0.005, tmp_path / "single")
     assert frames is None
     assert_stopped_loudly(point)
     assert point.message.startswith("ERROR"), point.message
     print(f"exit {point.exit_code}: {point.message}")
 
-    r = st.CaseRunner(case, "launcher", tmp_path / "suite", settings, dts=(0.005, 0.01),
-                      log=print).run()
+    r = run_case(case, "launcher", tmp_path / "suite", settings, dts=(0.005, 0.01), log=print)
     assert all(p.status == "unstable" for p in r.points)
     assert math.isnan(r.dt_stable)
-    row = st.summary_rows([r])[0]
+    row = summary_rows([r])[0]
     assert row["largest_stable_dt"].startswith("<"), row
 
 
@@ -136,12 +143,11 @@ def test_too_large_dt_is_reported_unstable(quick):
 
 
 def plugin_unstable_run(tmp_path):
-    ok, why = st.engine_available("plugin")
+    ok, why = engine_available("plugin")
     if not ok:
         pytest.skip(why)
-    case = st.Case("gn5000", "scene", "gamma_n = 5000", dict(s=8, gamma_n=5000.0))
-    point, _ = st.run_scene_point(case, 0.005, "plugin", tmp_path / "plugin",
-                                  st.Settings(scene_time=2.0))
+    case = stc.Case("gn5000", "scene", "gamma_n = 5000", dict(s=8, gamma_n=5000.0))
+    point, _ = Scene(case, "plugin", stc.Settings(scene_time=2.0)).run(0.005, tmp_path / "plugin")
     print(point)
     return point
 
@@ -163,10 +169,9 @@ def test_a_contact_blown_apart_is_never_counted_stable(tmp_path):
     """gamma_n dt / m_eff = 11 on an isolated pair: the contact must not come out as a stable
     run, whether the engine stops it (unstable) or finishes with the grains shot through each
     other (diverged: the suite compares with the ODE and refuses it)."""
-    case = st.CASE_BY_NAME["gn500_pair"]
-    _, m_eff, sigma, _ = st.creep_bodies("pair")
-    ode = st.creep_ode(sigma, sigma, m_eff, GAMMA_N, 2.0)
-    point = st.run_creep_point(case, 0.01, "launcher", tmp_path / "pair", st.QUICK, ode)
+    kind = Creep(stc.CASE_BY_NAME["gn500_pair"], "launcher", stc.QUICK)
+    kind.prepare(tmp_path, ())
+    point = kind.run_point(0.01, tmp_path / "pair")
     print(point)
     assert point.status in ("unstable", "diverged")
 
@@ -175,10 +180,9 @@ def test_lost_grains_leave_no_successful_summary(tmp_path):
     """overlap_limit 0 and step_limit 0 (allowed: they disable the checks) at dt = 0.04, one
     cycle: grains are shot out of the box. The run must stop, and its summary must not claim
     success."""
-    case = st.Case("no_overlap_check", "scene", "overlap_limit 0, step_limit 0",
-                   dict(s=8, overlap_limit=0.0, step_limit=0.0))
-    point, _ = st.run_scene_point(case, 0.04, "launcher", tmp_path / "lost",
-                                  st.Settings(scene_time=2.0))
+    case = stc.Case("no_overlap_check", "scene", "overlap_limit 0, step_limit 0",
+                    dict(s=8, overlap_limit=0.0, step_limit=0.0))
+    point, _ = Scene(case, "launcher", stc.Settings(scene_time=2.0)).run(0.04, tmp_path / "lost")
     assert point.exit_code != 0 and point.stop_reason == "lost", point
     assert_stopped_loudly(point)
 
@@ -204,7 +208,7 @@ def test_isolated_contact_limit_is_gamma_dt_over_m_eff_2(quick, name, body):
     be within 10 %."""
     cases, _, _ = quick
     c = cases[name]
-    _, m_eff, sigma, _ = st.creep_bodies(body)
+    _, m_eff, sigma, _ = creep_bodies(body)
     bare = 2.0 * m_eff / GAMMA_N
     a, k = GAMMA_N / m_eff, lj_curvature_at_sigma(sigma) / m_eff
     stiff = (-a + math.sqrt(a * a + 4.0 * k)) / k
@@ -314,7 +318,7 @@ def test_bad_cli_input_exits_2(args, needle):
 
 
 def test_unavailable_reference_engine_is_reported():
-    ok, why = st.engine_available("reference")
+    ok, why = engine_available("reference")
     if ok:
         pytest.skip("the reference kernel is built: nothing to report")
     res = cli("--engine", "reference", "--cases", "gn500_pair", timeout=60)
@@ -327,25 +331,23 @@ def test_unavailable_reference_engine_is_reported():
 
 @pytest.fixture
 def reference():
-    ok, why = st.engine_available("reference")
+    ok, why = engine_available("reference")
     if not ok:
         pytest.skip(why)
     return "reference"
 
 
 def test_reference_stops_an_unstable_scene(reference, tmp_path):
-    case = st.Case("gn5000", "scene", "gamma_n = 5000", dict(s=8, gamma_n=5000.0))
-    point, _ = st.run_scene_point(case, 0.005, reference, tmp_path / "ref",
-                                  st.Settings(scene_time=2.0))
+    case = stc.Case("gn5000", "scene", "gamma_n = 5000", dict(s=8, gamma_n=5000.0))
+    point, _ = Scene(case, reference, stc.Settings(scene_time=2.0)).run(0.005, tmp_path / "ref")
     print(point)
     assert_stopped_loudly(point)
 
 
 def test_reference_two_body_limit(reference, tmp_path):
-    case = st.CASE_BY_NAME["gn500_pair"]
-    r = st.CaseRunner(case, reference, tmp_path, st.QUICK, dts=(0.00125, 0.0025),
-                      log=print).run()
-    predicted = 2.0 * st.M_EFF_PAIR / GAMMA_N
+    r = run_case(stc.CASE_BY_NAME["gn500_pair"], reference, tmp_path, stc.QUICK,
+                 dts=(0.00125, 0.0025), log=print)
+    predicted = 2.0 * M_EFF_PAIR / GAMMA_N
     print(f"reference: stable <= {r.dt_stable}, unstable {r.dt_unstable}, predicted {predicted}")
     assert r.dt_stable <= 1.02 * predicted <= 1.03 * r.dt_unstable
 
@@ -361,9 +363,8 @@ def test_gamma_50_limit_includes_the_stiffness(tmp_path, body):
     b + 2 a < 4 with a = gamma_n dt / m_eff, b = U''(r) dt^2 / m_eff lowers the limit by 8 %
     (pair) and 23 % (base) at the start, r = sigma_ij (U'' = 456 eps / sigma^2), less as the
     contact creeps open. The bracket must lie between the two values."""
-    case = st.CASE_BY_NAME[f"gn50_{body}"]
-    r = st.CaseRunner(case, "launcher", tmp_path, st.FULL, log=print).run()
-    _, m_eff, sigma, _ = st.creep_bodies(body)
+    r = run_case(stc.CASE_BY_NAME[f"gn50_{body}"], "launcher", tmp_path, stc.FULL, log=print)
+    _, m_eff, sigma, _ = creep_bodies(body)
     a, k = 50.0 / m_eff, lj_curvature_at_sigma(sigma) / m_eff
     stiff = (-a + math.sqrt(a * a + 4.0 * k)) / k
     bare = 2.0 * m_eff / 50.0

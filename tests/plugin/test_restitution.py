@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Head-on restitution of gran/lj against an independent high-accuracy ODE solution of the normal
-law (tests/plugin/normal_ode.py), for (a) two free grains, d = 1.0 and 0.9 with m = d^2, and (b) a
+law (analysis/contact_physics.py), for (a) two free grains, d = 1.0 and 0.9 with m = d^2, and (b) a
 grain, d = 1, m = 1, on a fixed base disk, d = 0.33, that is not integrated (infinite mass).
 Paper coefficients eps = 1, gamma_n = 5, gamma_s = 5, mu = 0.5; no gravity.
 
@@ -24,9 +24,8 @@ single pairs about that mean is checked against the crossing bound gamma_n dt / 
 import numpy as np
 import pytest
 
-from analysis import engines
+from analysis import contact_physics, engines
 from analysis.lammps_files import read_dump, write_sphere_data
-from tests.plugin import normal_ode
 from tests.plugin.decks import header
 
 MODE = "launcher"
@@ -83,7 +82,7 @@ def layout(dt):
         for case in CASES:
             sigma, _ = CASES[case]
             for k in range(N_PHASES):
-                r0 = normal_ode.CUT * sigma + gap(v, dt, k)
+                r0 = contact_physics.CUT * sigma + gap(v, dt, k)
                 y = ROW * (row + 0.5)
                 i, j = len(atoms) + 1, len(atoms) + 2
                 if case == "pair":      # free pair in its centre-of-mass frame: relative speed v
@@ -105,8 +104,8 @@ def ode():
     out = {}
     for case, (sigma, m_eff) in CASES.items():
         for v in SPEEDS:
-            e, _ = normal_ode.restitution(v, sigma, m_eff, EPS, GAMMA_N, method="DOP853")
-            e_radau, _ = normal_ode.restitution(v, sigma, m_eff, EPS, GAMMA_N, method="Radau")
+            e, _ = contact_physics.restitution(v, sigma, m_eff, EPS, GAMMA_N, method="DOP853")
+            e_radau, _ = contact_physics.restitution(v, sigma, m_eff, EPS, GAMMA_N, method="Radau")
             assert abs(e - e_radau) < 1e-8, f"ODE solvers disagree: {case} v={v}: {e} vs {e_radau}"
             out[(case, v)] = e
     return out
@@ -132,7 +131,7 @@ def measured(tmp_path_factory):
             sep = d["x"][j] - d["x"][i]
             dvx = d["vx"][i] - d["vx"][j]
             # separated and flying apart, so the final velocities are the outgoing ones
-            assert sep > normal_ode.CUT * sigma and dvx < 0.0, (
+            assert sep > contact_physics.CUT * sigma and dvx < 0.0, (
                 f"dt={dt} {case} v={v} phase {k}: not separated at the end (gap {sep}, dv {dvx})")
             assert d["y"][i] == d["y"][j] and d["vy"][i] == 0.0 and d["omegaz"][i] == 0.0, \
                 f"dt={dt} {case} v={v}: collision did not stay head-on"
@@ -181,7 +180,7 @@ def ode_shifted():
     Velocity Verlet evaluates the damping at v(t + dt/2) = v(t + dt) - (dt/2) a: the damping
     force is -gamma_n v(t + dt) + (gamma_n dt / 2) a, i.e. the inertia gamma_n dt / 2 is taken
     off the mass. This predicts the systematic (phase-mean) bias to first order in dt."""
-    return {dt: {(case, v): normal_ode.restitution(v, sigma, m_eff - 0.5 * GAMMA_N * dt, EPS,
+    return {dt: {(case, v): contact_physics.restitution(v, sigma, m_eff - 0.5 * GAMMA_N * dt, EPS,
                                                    GAMMA_N)[0]
                  for case, (sigma, m_eff) in CASES.items() for v in SPEEDS} for dt in DTS}
 
@@ -244,7 +243,7 @@ def test_lammps_is_velocity_verlet_of_the_normal_law(measured):
         for case, (sigma, m_eff) in CASES.items():
             for v in SPEEDS:
                 for k in range(N_PHASES):
-                    e = normal_ode.verlet_restitution(v, sigma, m_eff, dt, gap(v, dt, k), EPS, GAMMA_N)
+                    e = contact_physics.verlet_restitution(v, sigma, m_eff, dt, gap(v, dt, k), EPS, GAMMA_N)
                     diff = abs(measured[dt][(case, v)][k] - e)
                     worst = max(worst, diff)
                     assert diff < 1e-9, (f"{case} dt={dt} v={v} phase {k}: LAMMPS e = "

@@ -1,0 +1,77 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""Energy cases: the scene with every dissipative term off and the base at rest
+(inputs/stability/energy.lmp, or sawtooth-ref), judged by how well velocity Verlet keeps the
+energy, which it conserves up to O(dt^2) (a shadow Hamiltonian)."""
+
+import numpy as np
+
+from analysis import contact_physics as physics
+from analysis.stability import launch
+from analysis.stability.cases import WIDTH
+from analysis.stability.frames import read_frames, read_reference_frames
+from analysis.stability.kinds.base import Kind
+from analysis.stability.kinds.scene import frequency, scene_dt_used, scene_params
+from analysis.stability.outcome import record_ending
+
+SAMPLE = 0.04                 # tau between energy samples (the largest ladder dt)
+DECK = launch.DECKS / "energy.lmp"
+
+
+class Energy(Kind):
+    name = "energy"
+    tolerance = 1e-3
+    measure = "rms |E(t) - E(0)| / <KE>, damping off"
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.params = scene_params(self.case)
+        self.f = frequency(self.params)
+
+    def dt_used(self, dt):
+        return scene_dt_used(self.f, dt)[0]
+
+    def run_point(self, dt, run_dir):
+        """error: rms_t |E(t) - E(0)| / <KE>_t, fluctuation and drift; error2: the drift alone
+        (slope of a linear fit times the run time) / <KE>."""
+        p = self.params
+        dt_used = self.dt_used(dt)
+        steps = int(round(self.settings.energy_time / dt_used))
+        every = max(1, int(round(SAMPLE / dt_used)))
+        point = self.point(dt, run_dir)
+        run_dir = launch.fresh(run_dir)
+        if self.engine == "reference":
+            res = launch.run_kernel(dict(p, dt=repr(dt), steps=steps, every=every,
+                                         trajectory=str(run_dir / "trajectory.txt"),
+                                         write_data=str(run_dir / "final.data")),
+                                    run_dir, self.settings.timeout)
+        else:
+            res = launch.run_deck(self.engine, DECK, run_dir,
+                                  dict(p, dt=repr(dt), out=str(run_dir.resolve()),
+                                       sample_every=every, run_steps=steps),
+                                  self.settings.timeout)
+        record_ending(point, res, self.engine)
+        if not point.finished:
+            return point
+        try:
+            frames = read_reference_frames(run_dir / "trajectory.txt", run_dir / "final.data") \
+                if self.engine == "reference" else read_frames(run_dir / "energy.dump")
+        except Exception as e:                                  # noqa: BLE001
+            point.diverged(f"no readable trajectory ({e})")
+            return point
+        g = float(p.get("g", 5.0))
+        e, ke = [], []
+        for _, fr in frames:
+            ei, ki = physics.total_energy(fr, WIDTH, g)
+            e.append(ei)
+            ke.append(ki)
+        e, ke = np.array(e), np.array(ke)
+        t = np.array([s for s, _ in frames]) * dt_used
+        if len(frames) < 3 or frames[-1][0] != steps or not np.all(np.isfinite(e)):
+            point.diverged("exit 0 but the energy series is incomplete or not finite")
+            return point
+        point.error = float(np.sqrt(np.mean((e - e[0]) ** 2)) / np.mean(ke))
+        point.error2 = float(np.polyfit(t - t[0], e, 1)[0] * (t[-1] - t[0]) / np.mean(ke))
+        if not point.error < 1.0:
+            point.diverged(f"exit 0 but the energy changed by {point.error:.3g} x <KE>")
+        return point

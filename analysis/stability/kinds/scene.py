@@ -1,0 +1,167 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""Scene cases: the sawtooth scene itself (inputs/in.sawtooth, or sawtooth-ref), judged by how far
+its grains drift from a run at half the smallest dt after one base cycle."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from analysis import contact_physics as physics
+from analysis.stability import launch
+from analysis.stability.cases import WIDTH
+from analysis.stability.frames import read_frames, read_reference_frames
+from analysis.stability.kinds.base import Kind
+from analysis.stability.outcome import record_ending
+
+MAX_SPEED = 1.0e3             # sigma/tau: a "finished" run with a faster grain is garbage
+# Whole cycles are the only instants on a step at every dt; frame 1 is the end of the first
+# cycle, the fall onto the rising base and the first impacts. Later cycles of the chaotic layer
+# saturate the difference (0.2-0.6 sigma after two or three cycles at f = 1 and 1.5).
+COMPARE_FRAME = 1
+# the damping bound 2 m_eff / gamma_n with the issue's round masses: a pair of grains, and a grain
+# on a base disk
+M_EFF_NOMINAL = {"pair": 0.45, "base": 0.8}
+
+
+def scene_dt_used(f, dt):
+    """The deck's (and the reference kernel's) step: a cycle is N = round(1/(f dt)) steps."""
+    n = max(1, int(round(1.0 / (f * dt))))
+    return 1.0 / (f * n), n
+
+
+def scene_params(case):
+    return dict(width=WIDTH, **case.params)
+
+
+def frequency(params):
+    return float(params.get("f", 0.5))
+
+
+class Scene(Kind):
+    name = "scene"
+    tolerance = 0.05
+    measure = "rms grain position difference after one base cycle vs dt_ref = dt_min/2 [sigma]"
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.params = scene_params(self.case)
+        self.f = frequency(self.params)
+        self.ref_frames = None
+
+    def dt_used(self, dt):
+        return scene_dt_used(self.f, dt)[0]
+
+    def prepare(self, case_dir, dts):
+        dt_ref = min(dts) / 2.0
+        point, frames = self.run(dt_ref, Path(case_dir) / "reference")
+        point.role = "reference"
+        self.reference_point = point
+        if not point.stable:
+            self.log(f"  {self.case.name}: reference run at dt {dt_ref:g} did not finish: "
+                     f"{point.message}")
+        self.ref_frames = frames
+
+    def run_point(self, dt, run_dir):
+        point, frames = self.run(dt, run_dir)
+        k = COMPARE_FRAME
+        if point.stable and self.ref_frames is not None and k < len(frames) \
+                and k < len(self.ref_frames):
+            point.error, point.error2 = trajectory_difference(frames, self.ref_frames, k)
+        return point
+
+    def run(self, dt, run_dir):
+        """One scene run: cycles covering settings.scene_time, one block per cycle, positions at
+        every whole cycle. Returns the point and its frames (None unless it is stable)."""
+        _, n = scene_dt_used(self.f, dt)
+        cycles = max(1, int(math.ceil(self.settings.scene_time * self.f - 1e-9)))
+        point = self.point(dt, run_dir)
+        run_dir = launch.fresh(run_dir)
+        common = dict(self.params, dt=repr(dt), cycles=cycles, equilibrate=0, blocks=cycles,
+                      strata="no")
+        if self.engine == "reference":
+            res = launch.run_kernel(dict(common, trajectory=str(run_dir / "trajectory.txt"),
+                                         every=n, write_data=str(run_dir / "final.data")),
+                                    run_dir, self.settings.timeout)
+        else:
+            res = launch.run_deck(self.engine, launch.SCENE_DECK, run_dir,
+                                  dict(common, out=str(run_dir.resolve()), dump_every=n,
+                                       restart_every=1000), self.settings.timeout)
+        record_ending(point, res, self.engine)
+        if not point.finished:
+            return point, None
+        try:
+            frames = self.frames(run_dir)
+        except Exception as e:                                  # noqa: BLE001
+            point.diverged(f"no readable trajectory ({e})")
+            return point, None
+        why = check_finished_scene(frames, run_dir, cycles * n, point.summary_claims_success)
+        if why:
+            point.diverged(why)
+            return point, None
+        return point, frames
+
+    def frames(self, run_dir):
+        if self.engine == "reference":
+            return read_reference_frames(run_dir / "trajectory.txt", run_dir / "final.data")
+        return read_frames(run_dir / "trajectory.dump")
+
+    def predictions(self):
+        gamma_n = float(self.params.get("gamma_n", 5.0))
+        out = {"two_body_pair": 2.0 * M_EFF_NOMINAL["pair"] / gamma_n,
+               "two_body_base": 2.0 * M_EFF_NOMINAL["base"] / gamma_n}
+        if self.ref_frames:
+            limits = []
+            for step, fr in self.ref_frames:
+                lam_d, lam_k = physics.network_rates(fr, WIDTH, gamma_n)
+                limits.append((physics.linear_limit(lam_d, lam_k), step, lam_d, lam_k))
+            best = min(limits)
+            out["network"] = best[0]
+            out["network_step"] = best[1]
+            out["network_lambda_D"] = best[2]
+            out["network_lambda_K"] = best[3]
+            out["network_initial"] = limits[0][0]
+            out["network_max"] = max(limits)[0]
+        return out
+
+
+def check_finished_scene(frames, run_dir, nsteps, claims_success):
+    """Why a run that exited 0 is not a valid result ('' if it is)."""
+    if not claims_success:
+        return "exit 0 but summary.json missing or incomplete"
+    try:
+        s = json.loads((Path(run_dir) / "summary.json").read_text())
+        v = s["overall"]["v"]
+        if v is None or not math.isfinite(v):
+            return f"exit 0 but the summary's overall flow is {v}"
+    except (ValueError, KeyError, OSError) as e:
+        return f"exit 0 but summary.json unreadable ({e})"
+    if not frames or frames[-1][0] != nsteps:
+        return f"exit 0 but the trajectory ends at step {frames[-1][0] if frames else None}"
+    n0 = int(np.sum(frames[0][1]["type"] == 1))
+    for step, fr in frames:
+        g = fr["type"] == 1
+        if int(g.sum()) != n0:
+            return f"exit 0 but {n0 - int(g.sum())} grains missing at step {step}"
+        vals = np.concatenate([fr[k][g] for k in ("x", "y", "vx", "vy")])
+        if not np.all(np.isfinite(vals)):
+            return f"exit 0 but non-finite positions/velocities at step {step}"
+        vmax = float(np.max(np.hypot(fr["vx"][g], fr["vy"][g]))) if g.any() else 0.0
+        if vmax > MAX_SPEED:
+            return f"exit 0 but a grain moves at {vmax:.3g} sigma/tau at step {step}"
+    return ""
+
+
+def trajectory_difference(frames, ref_frames, k, width=WIDTH):
+    """(rms position difference, rms velocity difference) of the grains at frame k."""
+    a, b = frames[k][1], ref_frames[k][1]
+    ga, gb = a["type"] == 1, b["type"] == 1
+    if not np.array_equal(a["id"][ga], b["id"][gb]):
+        raise ValueError("different grains in the two runs")
+    dx = a["x"][ga] - b["x"][gb]
+    dx -= width * np.round(dx / width)
+    dy = a["y"][ga] - b["y"][gb]
+    dv2 = (a["vx"][ga] - b["vx"][gb]) ** 2 + (a["vy"][ga] - b["vy"][gb]) ** 2
+    return float(np.sqrt(np.mean(dx * dx + dy * dy))), float(np.sqrt(np.mean(dv2)))
