@@ -8,6 +8,7 @@ from analysis.lammps_files import write_sphere_data
 from analysis.stability import launch
 from analysis.stability.frames import read_data_atoms, read_frames
 
+D_BASE = 0.33                 # base disk diameter
 ROW = 3.0                     # vertical spacing of the pairs (interaction range is < 1.5)
 BOX_X = 40.0
 DECK = launch.DECKS / "bodies.lmp"

@@ -9,8 +9,7 @@ import numpy as np
 
 from analysis import contact_physics as physics
 from analysis.stability.kinds.base import Kind
-from analysis.stability.kinds.bodies import BOX_X, ROW, run_bodies
-from analysis.stability.kinds.impact import D_BASE
+from analysis.stability.kinds.bodies import BOX_X, D_BASE, ROW, run_bodies
 from analysis.stability.outcome import record_ending
 
 D_PAIR = (1.0, 0.9)

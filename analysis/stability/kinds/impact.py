@@ -11,11 +11,10 @@ import numpy as np
 
 from analysis import contact_physics as physics
 from analysis.stability.kinds.base import Kind
-from analysis.stability.kinds.bodies import BOX_X, ROW, run_bodies
+from analysis.stability.kinds.bodies import BOX_X, D_BASE, ROW, run_bodies
 from analysis.stability.outcome import record_ending
 
 D_GRAIN = 1.0
-D_BASE = 0.33
 COEFFS = (5.0, 5.0, 0.5)      # the paper's gamma_n, gamma_s, mu
 SIGMA = 0.5 * (D_GRAIN + D_BASE)
 
