@@ -6,7 +6,7 @@ the sweep runs the longest points first and sizes its Slurm tasks and time limit
 import math
 import statistics
 
-from analysis.stability import scene_dt_used
+from analysis.parameters import steps_per_cycle
 
 # Grain-steps per second on one core (README, Performance: kernel 1.8e7 to 2.7e7, LAMMPS
 # 4.5e6 to 8.2e6 on this machine), rounded down so that estimates err on the long side.
@@ -22,7 +22,7 @@ def grains(values: dict) -> int:
 
 def steps(values: dict) -> int:
     """Time steps of the run: cycles, each a whole number of steps round(1 / (f dt))."""
-    return int(values["cycles"]) * scene_dt_used(float(values["f"]), float(values["dt"]))[1]
+    return int(values["cycles"]) * steps_per_cycle(values["f"], values["dt"])
 
 
 def grain_steps(values: dict) -> float:

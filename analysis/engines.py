@@ -1,24 +1,40 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Runs the simulation engines in subprocesses (Debian's LAMMPS exits the process on ERROR) and
-locates them: in a build directory (the paths file CMake writes there), or in an install prefix
-(share/sawtooth/sawtooth_paths.json, relative to the prefix). Where to look, first match wins:
-SAWTOOTH_BUILD=DIR; SAWTOOTH_PREFIX=DIR (or `python3 -m analysis --prefix DIR`); the prefix this
-harness is installed in; the repository's build/. Plugin mode in a prefix runs the PLUGIN-enabled
-lmp named by SAWTOOTH_LMP (your own LAMMPS)."""
+"""The one module that runs an engine: the LAMMPS launcher, a LAMMPS PLUGIN host loading the
+plugin, and the reference kernel, each in a subprocess (Debian's LAMMPS exits the process on
+ERROR); and how a run ended, read from the `ERROR: [tag] ...` line both engines print.
 
+Where the engines are, first match wins: SAWTOOTH_BUILD=DIR (a build directory: the paths file
+CMake writes there); SAWTOOTH_PREFIX=DIR (or `python3 -m analysis --prefix DIR`: an install,
+share/sawtooth/sawtooth_paths.json relative to the prefix); the prefix this harness is installed
+in; the repository's build/. Plugin mode in a prefix runs the PLUGIN-enabled lmp named by
+SAWTOOTH_LMP (your own LAMMPS)."""
+
+import ctypes
 import json
 import os
 import re
+import signal as signals
 import socket
 import subprocess
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent    # the repository, or PREFIX/share/sawtooth
-MODES = ("launcher", "plugin", "plugin:<year>")
+INPUTS = REPO / "inputs"
+SCENE_DECK = INPUTS / "in.sawtooth"
 PATHS_FILE = "sawtooth_paths.json"
+NAMES = ("launcher", "plugin", "plugin:<year>", "reference")
 
+# how a run can end; the first four after "finished" are the tags the engines print
+KINDS = ("finished", "overlap_limit", "step_limit", "non_finite", "lost_grains", "error",
+         "killed", "timeout")
+STOP_TAGS = KINDS[1:5]
+
+
+# ---------------------------------------------------------------------------------------------
+# Where the engines are
 
 def build_dir() -> Path:
     """Where the engines come from: the build directory, or the prefix's share/sawtooth."""
@@ -56,102 +72,357 @@ def mpi_env() -> dict:
     return env
 
 
+# ---------------------------------------------------------------------------------------------
+# How a run ended
+
+@dataclass(frozen=True)
+class Ending:
+    """kind: one of KINDS; message: the engine's own words (its ERROR line without the source
+    location), or what the harness saw (a signal, a timeout, the last line of output)."""
+    kind: str
+    message: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.kind == "finished"
+
+
+_ERROR = re.compile(r"^ERROR(?: on proc \d+)?: (?:\[(\w+)\] )?(.*)$")
+_LOCATION = re.compile(r"\s*\((?:/|src/)[^()]*:\d+\)\s*$")
+
+
+def classify(returncode, output, timed_out=False, signal=None) -> Ending:
+    """How a run ended, from its exit status and output: exit status 0 is "finished"; otherwise
+    the tag of its first `ERROR: [tag]` line (any other ERROR line, or none, is "error"); a
+    negative return code or a signal is "killed"; timed_out (the harness stopped it) "timeout"."""
+    if timed_out:
+        return Ending("timeout", "stopped by the harness: it ran longer than its time limit")
+    if signal is None and returncode is not None and returncode < 0:
+        signal = -returncode
+    if signal is not None:
+        return Ending("killed", f"killed by signal {signal}")
+    if returncode == 0:
+        return Ending("finished")
+    lines = output.splitlines()
+    for line in lines:
+        m = _ERROR.match(line.strip())
+        if m:
+            message = _LOCATION.sub("", line.strip())
+            return Ending(m.group(1) if m.group(1) in STOP_TAGS else "error", message)
+    last = [l.strip() for l in lines if l.strip()][-1:] or [""]
+    return Ending("error", f"exit status {returncode} without an ERROR line; last output: "
+                           f"{last[0][:200]}")
+
+
 @dataclass
-class Result:
+class Run:
+    """One finished engine process."""
     returncode: int
     stdout: str
     stderr: str
     cwd: Path
+    wall_time: float = 0.0
+    timed_out: bool = False
 
     @property
     def output(self) -> str:
         return self.stdout + self.stderr
 
-    def check(self) -> "Result":
-        if self.returncode != 0:
+    @property
+    def ending(self) -> Ending:
+        """classify() of this run; LAMMPS's own log is read too when the screen output has no
+        ERROR line (-screen none, or an error written to the log only)."""
+        text = self.output
+        log = Path(self.cwd) / "log.lammps"
+        if self.returncode != 0 and not _has_error(text) and log.exists():
+            text += "\n" + log.read_text(errors="replace")
+        return classify(self.returncode, text, self.timed_out)
+
+    def check(self) -> "Run":
+        """Itself if the run finished; RuntimeError with the tail of its output otherwise."""
+        ending = self.ending
+        if not ending.ok:
             tail = "\n".join(self.output.splitlines()[-30:])
-            raise RuntimeError(f"engine failed with exit code {self.returncode} in {self.cwd}:\n{tail}")
+            raise RuntimeError(f"engine run in {self.cwd} ended {ending.kind} (exit status "
+                               f"{self.returncode}): {ending.message}\n{tail}")
         return self
 
+    def summary(self):
+        """results.Summary of cwd/summary.json, or None when the run left none."""
+        from analysis import results
+        f = Path(self.cwd) / results.FILE
+        return results.Summary.load(f) if f.exists() else None
 
-def lammps_command(mode: str = "launcher", np: int = 1, extra_mpi=()) -> list:
-    """The command line prefix that starts LAMMPS with the sawtooth styles in the given mode."""
-    p = paths()
-    if mode == "launcher":
-        cmd = [p["launcher"]]
-    elif mode == "plugin" or mode.startswith("plugin:"):
-        hosts = p.get("hosts") or {}
+
+# the old name, until analysis/stability.py (helper `stability`) moves to Run
+Result = Run
+
+
+def _has_error(text):
+    return any(_ERROR.match(l.strip()) for l in text.splitlines())
+
+
+# ---------------------------------------------------------------------------------------------
+# Processes
+
+def execute(cmd, cwd, timeout=None, env=None) -> Run:
+    """Runs cmd in cwd, output captured, stdin closed; a run over `timeout` seconds is killed and
+    comes back with timed_out set."""
+    cwd = Path(cwd)
+    start = time.time()
+    try:
+        proc = subprocess.run([str(c) for c in cmd], cwd=cwd, capture_output=True, text=True,
+                              timeout=timeout, env=env or mpi_env(), stdin=subprocess.DEVNULL,
+                              errors="replace")
+        return Run(proc.returncode, proc.stdout, proc.stderr, cwd, time.time() - start)
+    except subprocess.TimeoutExpired as e:
+        out = e.stdout.decode(errors="replace") if isinstance(e.stdout, bytes) else (e.stdout or "")
+        err = e.stderr.decode(errors="replace") if isinstance(e.stderr, bytes) else (e.stderr or "")
+        return Run(-signals.SIGKILL, out, err + f"\ntimeout after {timeout} s", cwd,
+                   time.time() - start, timed_out=True)
+
+
+try:
+    _libc = ctypes.CDLL(None, use_errno=True)
+except OSError:
+    _libc = None
+
+
+def _death_signal(parent):
+    """preexec_fn of background engines: they die with the harness (prctl PR_SET_PDEATHSIG, kept
+    across exec), even when it is SIGKILLed; and at once if it is already gone."""
+    def setup():
+        if _libc is not None:
+            _libc.prctl(1, signals.SIGKILL, 0, 0, 0)
+        if os.getppid() != parent:
+            os._exit(1)
+    return setup
+
+
+def start(cmd, cwd: Path, output: Path) -> subprocess.Popen:
+    """Starts cmd in the background, stdout and stderr into the file output, in its own process
+    group (stop() ends mpirun and its ranks together) that dies with this process."""
+    with open(output, "wb") as out:
+        return subprocess.Popen([str(c) for c in cmd], cwd=cwd, stdout=out,
+                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, env=mpi_env(),
+                                start_new_session=True, preexec_fn=_death_signal(os.getpid()))
+
+
+def stop(proc, grace=5.0):
+    """SIGTERM to a started process group (mpirun forwards it to its ranks), SIGKILL after grace."""
+    if proc.poll() is not None:
+        return
+    for sig, wait in ((signals.SIGTERM, grace), (signals.SIGKILL, 5.0)):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            pass
+        try:
+            proc.wait(timeout=wait)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+# ---------------------------------------------------------------------------------------------
+# The engines
+
+class Engine:
+    """An engine by name; subclasses say how to start it and how to give it the scene."""
+    name: str
+    is_lammps = True
+
+    def missing(self) -> str:
+        """Why this engine cannot run here ('' when it can)."""
+        raise NotImplementedError
+
+    def scene_command(self, params: dict, out, np=1, mpi=None, screen=True) -> list:
+        """The argv of a scene run with the given deck variables into directory out."""
+        raise NotImplementedError
+
+    def run_scene(self, params: dict, out, np=1, timeout=24 * 3600, extra=None,
+                  screen=True) -> Run:
+        """Runs the scene (inputs/in.sawtooth, or the kernel with the same names as options) into
+        directory out; extra: further variables (after params)."""
+        out = Path(out).resolve()
+        out.mkdir(parents=True, exist_ok=True)
+        cmd = self.scene_command({**params, **(extra or {})}, out, np, screen=screen)
+        return execute(cmd, out, timeout)
+
+    def provenance(self) -> dict:
+        """What produces this engine's results: sawtooth version, git commit (and dirty tree) of
+        the build, the LAMMPS version it runs on (None for the kernel), engine and host name.
+        Asked from the built binaries themselves (--version): it describes what actually runs."""
+        p = paths()
+        exe = p["reference"] if not self.is_lammps else p["launcher"]
+        line = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=60,
+                              env=mpi_env(), stdin=subprocess.DEVNULL).stdout
+        m = re.search(r"sawtooth(?:-ref)? (\S+) \(commit (\w+)(, with uncommitted changes)?\)"
+                      r"(?:, LAMMPS (.+))?", line)
+        if not m:
+            raise RuntimeError(f"{exe} --version printed no version line: {line!r}")
+        return {"version": m.group(1), "commit": m.group(2), "dirty": bool(m.group(3)),
+                "lammps_version": self.lammps_version(m.group(4)), "engine": self.name,
+                "host": socket.gethostname()}
+
+    def lammps_version(self, launcher_version):
+        return launcher_version
+
+
+class Lammps(Engine):
+    """A LAMMPS engine: runs any deck, and the scene deck with -var NAME VALUE."""
+
+    def program(self) -> list:
+        """The words that start this LAMMPS with the sawtooth styles (one rank)."""
+        raise NotImplementedError
+
+    def command(self, np=1, mpi=None) -> list:
+        """program(), on np MPI ranks through the build's mpirun, or after the words of mpi (srun
+        inside a Slurm allocation) when given."""
+        if np > 1 and mpi is not None:
+            return [*mpi, *self.program()]
+        if np > 1:
+            return [paths().get("mpirun") or "mpirun", "-np", str(np), *self.program()]
+        return self.program()
+
+    def scene_command(self, params, out, np=1, mpi=None, screen=True):
+        cmd = self.command(np, mpi) + ["-in", str(SCENE_DECK), "-log", "log.lammps"]
+        cmd += [] if screen else ["-screen", "none"]
+        cmd += ["-nocite", "-var", "inputs", str(INPUTS), "-var", "out", str(out)]
+        for k, v in params.items():
+            cmd += ["-var", k, str(v)]
+        return cmd
+
+    def run_deck(self, deck, cwd, variables=None, np=1, timeout=600, args=(),
+                 cite=False) -> Run:
+        """Runs a deck (a path, or the text of one, written to cwd/in.deck) in cwd with -var NAME
+        VALUE for each variable. cite=True has LAMMPS write its citation reminder to log.cite."""
+        cwd = Path(cwd).resolve()
+        cwd.mkdir(parents=True, exist_ok=True)
+        if isinstance(deck, Path) or ("\n" not in deck and Path(deck).exists()):
+            deck_path = Path(deck).resolve()
+        else:
+            deck_path = cwd / "in.deck"
+            deck_path.write_text(deck)
+        cmd = self.command(np) + ["-in", str(deck_path), "-log", "log.lammps"]
+        cmd += ["-cite", "log.cite"] if cite else ["-nocite"]
+        for k, v in (variables or {}).items():
+            cmd += ["-var", k, str(v)]
+        return execute(cmd + list(args), cwd, timeout)
+
+
+class Launcher(Lammps):
+    """lmp_sawtooth: Debian's liblammps with the styles built in."""
+
+    def __init__(self):
+        self.name = "launcher"
+
+    def program(self):
+        return [paths()["launcher"]]
+
+    def missing(self):
+        exe = paths().get("launcher") or ""
+        return "" if exe and Path(exe).is_file() else \
+            f"engine launcher: launcher is not built ({exe!r} in {build_dir()})"
+
+
+class PluginHost(Lammps):
+    """A PLUGIN-enabled LAMMPS that loads sawtoothplugin.so (-var plugin FILE): the build's host of
+    a given LAMMPS year (plugin:2021, plugin:2025), the first one for plain `plugin`, or in an
+    install prefix the lmp named by SAWTOOTH_LMP."""
+
+    def __init__(self, year=None):
+        self.name = f"plugin:{year}" if year else "plugin"
+        self.year = year
+
+    def host(self) -> dict:
+        hosts = paths().get("hosts") or {}
         if not hosts:
             raise RuntimeError("no PLUGIN host configured: tools/setup.sh sets SAWTOOTH_LAMMPS_HOSTS "
                                "in a build; for an install prefix, set SAWTOOTH_LMP to the lmp of a "
                                "LAMMPS with the PLUGIN package")
-        tag = mode.partition(":")[2] or next(iter(hosts))
+        tag = self.year or next(iter(hosts))
         if tag not in hosts:
-            raise ValueError(f"mode {mode}: no PLUGIN host of {tag}; configured: {', '.join(hosts)}")
-        cmd = [hosts[tag]["lmp"], "-var", "plugin", hosts[tag]["plugin"]]
-    else:
-        raise ValueError(f"mode must be one of {MODES}, not {mode!r}")
-    if np > 1:
-        cmd = [p.get("mpirun", "mpirun"), "-np", str(np), *extra_mpi, *cmd]
-    return cmd
+            raise ValueError(f"engine {self.name}: no PLUGIN host of {tag}; configured: "
+                             f"{', '.join(hosts)}")
+        return hosts[tag]
+
+    def program(self):
+        host = self.host()
+        return [host["lmp"], "-var", "plugin", host["plugin"]]
+
+    def missing(self):
+        try:
+            host = self.host()
+        except (RuntimeError, ValueError) as e:
+            return str(e)
+        if not Path(host["lmp"]).is_file():
+            return f"engine {self.name}: the PLUGIN host {host['lmp']!r} is not built"
+        if not Path(host["plugin"]).is_file():
+            return f"engine {self.name}: the plugin {host['plugin']!r} is not built"
+        return ""
+
+    def lammps_version(self, launcher_version):
+        try:
+            return self.host().get("lammps_version")
+        except (RuntimeError, ValueError):
+            return None
 
 
-def run_lammps(deck, cwd, variables=None, mode="launcher", np=1, timeout=600, args=(),
-               cite=False) -> Result:
-    """Runs a deck (a path, or the text of one) in cwd. Variables become -var NAME VALUE.
-    cite=True has LAMMPS write its citation reminder to log.cite."""
-    cwd = Path(cwd).resolve()
-    cwd.mkdir(parents=True, exist_ok=True)
-    if isinstance(deck, Path) or (isinstance(deck, str) and "\n" not in deck and Path(deck).exists()):
-        deck_path = Path(deck).resolve()
-    else:
-        deck_path = cwd / "in.deck"
-        deck_path.write_text(deck)
-    cmd = lammps_command(mode, np) + ["-in", str(deck_path), "-log", "log.lammps"]
-    cmd += ["-cite", "log.cite"] if cite else ["-nocite"]
-    for k, v in (variables or {}).items():
-        cmd += ["-var", k, str(v)]
-    cmd += list(args)
-    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout,
-                          env=mpi_env(), stdin=subprocess.DEVNULL)
-    return Result(proc.returncode, proc.stdout, proc.stderr, cwd)
+class Kernel(Engine):
+    """sawtooth-ref, the independent kernel: the scene's deck variables are its options."""
+    is_lammps = False
+
+    def __init__(self):
+        self.name = "reference"
+
+    def executable(self) -> str:
+        exe = paths().get("reference") or ""
+        if not exe or not Path(exe).is_file():
+            raise RuntimeError(self.missing())
+        return exe
+
+    def missing(self):
+        exe = paths().get("reference") or ""
+        return "" if exe and Path(exe).is_file() else \
+            (f"reference kernel not built (engines.paths()['reference'] is {exe!r} in "
+             f"{build_dir()})")
+
+    def options(self) -> set:
+        """The option names sawtooth-ref --help lists."""
+        usage = subprocess.run([self.executable(), "--help"], capture_output=True, text=True,
+                               timeout=30, stdin=subprocess.DEVNULL).stdout
+        return set(re.findall(r"^\s*--(\w+)", usage, re.M))
+
+    def scene_command(self, params, out, np=1, mpi=None, screen=True):
+        if np != 1:
+            raise ValueError("the reference kernel runs on one core (np = 1)")
+        cmd = [self.executable()]
+        for k, v in params.items():
+            cmd += [f"--{k}", str(v)]
+        return cmd + ["--out", str(out)]
+
+    def run(self, args, cwd, timeout=3600) -> Run:
+        """sawtooth-ref with any options (e.g. --from_data, --dump_forces) in cwd."""
+        return execute([self.executable(), *args], cwd, timeout)
+
+    def lammps_version(self, launcher_version):
+        return None
 
 
-def reference_command() -> list:
-    exe = paths().get("reference") or ""
-    if not exe or not Path(exe).exists():
-        raise RuntimeError("the reference kernel is not built (reference/; see README)")
-    return [exe]
+def get(name: str) -> Engine:
+    """The engine of a name: launcher, plugin (the first PLUGIN host), plugin:YEAR, reference."""
+    if name == "launcher":
+        return Launcher()
+    if name == "reference":
+        return Kernel()
+    if name == "plugin":
+        return PluginHost()
+    if name.startswith("plugin:") and name[len("plugin:"):]:
+        return PluginHost(name[len("plugin:"):])
+    raise ValueError(f"engine must be one of {', '.join(NAMES)}, not {name!r}")
 
 
-def run_reference(params: dict, out, timeout=24 * 3600, args=()) -> Result:
-    """Runs sawtooth-ref with --NAME=VALUE for every parameter, writing into out."""
-    out = Path(out).resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    cmd = reference_command() + [f"--{k}={v}" for k, v in params.items()] + [f"--out={out}"]
-    proc = subprocess.run(cmd + list(args), cwd=out, capture_output=True, text=True,
-                          timeout=timeout, stdin=subprocess.DEVNULL)
-    return Result(proc.returncode, proc.stdout, proc.stderr, out)
-
-
-def provenance(engine: str = "launcher") -> dict:
-    """What produced a result: sawtooth version, git commit (and dirty tree) of the engines' build,
-    the LAMMPS version an engine runs on (None for the reference kernel), engine and host name.
-    Asked from the built binaries themselves (--version), so it describes what actually runs."""
-    p = paths()
-    exe = p["reference"] if engine == "reference" else p["launcher"]
-    line = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=60,
-                          env=mpi_env(), stdin=subprocess.DEVNULL).stdout
-    m = re.search(r"sawtooth(?:-ref)? (\S+) \(commit (\w+)(, with uncommitted changes)?\)"
-                  r"(?:, LAMMPS (.+))?", line)
-    if not m:
-        raise RuntimeError(f"{exe} --version printed no version line: {line!r}")
-    lammps_version = m.group(4)
-    if engine.startswith("plugin"):
-        hosts = p.get("hosts") or {}
-        tag = engine.partition(":")[2] or next(iter(hosts), "")
-        lammps_version = hosts.get(tag, {}).get("lammps_version")
-    elif engine == "reference":
-        lammps_version = None
-    return {"version": m.group(1), "commit": m.group(2), "dirty": bool(m.group(3)),
-            "lammps_version": lammps_version, "engine": engine, "host": socket.gethostname()}
+def run_lammps(deck, cwd, variables=None, mode="launcher", **kw) -> Run:
+    """get(mode).run_deck(...): the short form the deck tests use."""
+    return get(mode).run_deck(deck, cwd, variables, **kw)

@@ -20,7 +20,7 @@ from matplotlib.patches import Circle  # noqa: E402
 
 from analysis.lammps_files import iter_dump_frames  # noqa: E402
 from analysis.scene import Summary, run_scene  # noqa: E402
-from analysis.sweep import deck_variables  # noqa: E402
+from analysis import parameters  # noqa: E402
 
 GRAIN_TYPE, BASE_TYPE = 1, 2
 ARROW_REACH = 0.25          # the longest arrow spans this fraction of the window shown
@@ -182,8 +182,7 @@ def run(args):
         return 2
     out = Path(args.out)
     cycles = args.equilibrate + args.measure
-    dt = float(deck_variables()["dt"].default)
-    steps_per_cycle = round(1.0 / (args.f * dt))
+    steps_per_cycle = parameters.steps_per_cycle(args.f, parameters.defaults()["dt"])
     every = frame_interval(steps_per_cycle, args.frames_per_cycle)
     params = dict(f=args.f, s=args.s, h=args.h, width=args.width, cycles=cycles,
                   equilibrate=args.equilibrate, blocks=1, dump_every=every,

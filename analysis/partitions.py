@@ -16,11 +16,13 @@ from pathlib import Path
 from analysis import engines
 from analysis import sweep as sw
 
+PARTITION_DECK = engines.INPUTS / "in.partitions"
+
 
 def deck_variable_names() -> list:
     """Every variable the scene decks define (to delete between points: clear keeps them)."""
     names = set()
-    for f in sorted(sw.INPUTS.glob("*.lmp")) + [sw.DECK]:
+    for f in sorted(engines.INPUTS.glob("*.lmp")) + [engines.SCENE_DECK]:
         names.update(re.findall(r"\bvariable\s+([A-Za-z_]\w*)\s+\w+", f.read_text()))
     return sorted(names - {"inputs", "plugin", "task", "ntasks", "tasks", "point_timeout"})
 
@@ -38,15 +40,15 @@ def prepare_job(sweep: sw.Sweep, points, partitions, jobdir: Path, timeout=None)
                                                  for n in deck_variable_names()))
     p = engines.paths()
     nparts = min(partitions, len(points))
-    lmp = engines.lammps_command(sweep.engine, 1)
+    lmp = engines.get(sweep.engine).command()
     if sweep.engine == "launcher":
         lmp += ["-var", "plugin", p["plugin"]]
     cmd = [p.get("mpirun") or "mpirun", "-np", str(nparts * sweep.np), *lmp,
-           "-partition", f"{nparts}x{sweep.np}", "-in", str(sw.PARTITION_DECK), "-nocite",
+           "-partition", f"{nparts}x{sweep.np}", "-in", str(PARTITION_DECK), "-nocite",
            "-log", str(jobdir / "logs" / "log.lammps"), "-plog", str(jobdir / "logs" / "log"),
            "-pscreen", str(jobdir / "logs" / "screen"),
            "-var", "tasks", str(tasks), "-var", "ntasks", str(len(points)),
-           "-var", "inputs", str(sw.INPUTS)]
+           "-var", "inputs", str(engines.INPUTS)]
     if timeout is not None:
         cmd += ["-var", "point_timeout", str(max(1, int(math.ceil(timeout))))]
     sw.atomic_write(jobdir / "job.sh", "#!/bin/sh\n# multi-partition sweep job (python3 -m "
@@ -78,7 +80,7 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
         cmd, nparts = prepare_job(sweep, batch, nparts, jobdir, timeout)
         progress.message(f"multi-partition job {jobdir.name}: {len(batch)} points on {nparts} "
                          "partitions")
-        proc = sw.start_process(cmd, jobdir, jobdir / "output.txt")
+        proc = engines.start(cmd, jobdir, jobdir / "output.txt")
         left = {p.index: p for p in batch}
 
         def collect():
@@ -100,7 +102,7 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
                 collect()
                 time.sleep(0.1)
         finally:
-            sw.stop_process(proc)
+            engines.stop(proc)
         collect()
         if proc.returncode != 0:
             # MPI_Abort: the point with the ERROR failed; the others in flight were killed

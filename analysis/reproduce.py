@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis import engines, figures, plots
+from analysis import engines, figures, parameters, plots
 from analysis.scene import Summary
 
 PROTOCOLS = {
@@ -185,7 +185,7 @@ def full_cost_estimate(fig: Figure, per_grain_step):
     """Seconds of one core for the --full sweep of a figure."""
     import itertools
     from analysis import sweep as sweep_module
-    specs = sweep_module.deck_variables()
+    specs = parameters.SPECS
     grid = {k: sweep_module.parse_values(specs[k], v) for k, v in fig.grids["full"].items()}
     total = 0.0
     proto = fig.protocol("full")

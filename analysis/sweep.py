@@ -142,9 +142,7 @@ job's directory: the job must start without a stale one, which job.sh removes.)
 
 import argparse
 import csv
-import ctypes
 import fcntl
-import functools
 import io
 import itertools
 import json
@@ -160,13 +158,9 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from analysis import cost, engines
+from analysis import cost, engines, parameters
 from analysis.progress import Progress
 
-INPUTS = engines.REPO / "inputs"
-DECK = INPUTS / "in.sawtooth"
-PARTITION_DECK = INPUTS / "in.partitions"
-PARAMETERS = INPUTS / "parameters.lmp"
 ENGINES = ("launcher", "plugin", "reference")
 RESERVED = {
     "out": "every point gets its own directory under --out",
@@ -186,91 +180,6 @@ class UsageError(Exception):
 # ---------------------------------------------------------------------------------------------
 # Deck variables and values
 
-@dataclass
-class VarSpec:
-    """A deck variable: default and the check_variable rule of parameters.lmp (if any)."""
-    name: str
-    default: str
-    kind: str = None            # None (unchecked) | "int" | "real" | "choice"
-    lo: float = -math.inf
-    hi: float = math.inf
-    lo_open: bool = False
-    hi_open: bool = False
-    choices: tuple = ()
-
-    def describe(self) -> str:
-        if self.kind == "choice":
-            return "one of " + ", ".join(self.choices)
-        if self.kind in ("int", "real"):
-            lo = "-inf" if self.lo == -math.inf else f"{self.lo:g}"
-            hi = "inf" if self.hi == math.inf else f"{self.hi:g}"
-            word = "an integer" if self.kind == "int" else "a real number"
-            left, right = "(" if self.lo_open else "[", ")" if self.hi_open else "]"
-            return f"{word} in {left}{lo}, {hi}{right}"
-        return "any value"
-
-
-def _deck_commands(text):
-    """The commands of a deck: comments dropped, '&' continuation lines joined."""
-    commands, current = [], ""
-    for raw in text.splitlines():
-        line = raw.split("#", 1)[0].rstrip()
-        if line.endswith("&"):
-            current += line[:-1] + " "
-            continue
-        current += line
-        if current.strip():
-            commands.append(current.strip())
-        current = ""
-    if current.strip():
-        commands.append(current.strip())
-    return commands
-
-
-_RANGE = re.compile(r"^([\[(])\s*([^,]+)\s*,\s*([^\])]+)\s*([\])])$")
-
-
-def _parse_bound(text):
-    t = text.strip().lower()
-    if t in ("inf", "+inf"):
-        return math.inf
-    if t == "-inf":
-        return -math.inf
-    return float(t)
-
-
-@functools.lru_cache(maxsize=None)
-def deck_variables(path=PARAMETERS) -> dict:
-    """NAME -> VarSpec for every `variable NAME index VALUE` of parameters.lmp, with the rules of
-    its check_variable commands (also those inside `if` commands). When the default itself does
-    not satisfy a rule (nlevels: auto or an integer), the default stays allowed."""
-    text = Path(path).read_text()
-    specs = {}
-    commands = _deck_commands(text)
-    for cmd in commands:
-        words = cmd.split()
-        if len(words) >= 4 and words[0] == "variable" and words[2] == "index":
-            specs.setdefault(words[1], VarSpec(words[1], words[3]))
-    for cmd in commands:
-        for m in re.finditer(r"check_variable\s+([^\"]+)", cmd):
-            words = m.group(1).split()
-            for i in range(0, len(words) - 2, 3):
-                name, kind, arg = words[i:i + 3]
-                spec = specs.get(name)
-                if spec is None or spec.kind is not None:
-                    continue
-                if kind == "choice":
-                    spec.kind, spec.choices = "choice", tuple(arg.split(","))
-                elif kind in ("int", "real"):
-                    r = _RANGE.match(arg)
-                    if not r:
-                        continue
-                    spec.kind = kind
-                    spec.lo, spec.hi = _parse_bound(r.group(2)), _parse_bound(r.group(3))
-                    spec.lo_open, spec.hi_open = r.group(1) == "(", r.group(4) == ")"
-    return specs
-
-
 def _number(text):
     try:
         x = float(text)
@@ -279,7 +188,7 @@ def _number(text):
     return x if math.isfinite(x) else None
 
 
-def canonical(spec: VarSpec, raw: str) -> str:
+def canonical(spec: parameters.Spec, raw: str) -> str:
     """The value as it is passed to the engine; UsageError if the deck would reject it."""
     raw = raw.strip()
     if not raw or any(c.isspace() for c in raw) or any(c in raw for c in "\"'$&#{}"):
@@ -292,7 +201,7 @@ def canonical(spec: VarSpec, raw: str) -> str:
         return raw
     x = _number(raw)
     if x is None:
-        if raw == spec.default:          # e.g. nlevels auto
+        if raw == spec.text:             # e.g. nlevels auto
             return raw
         raise UsageError(f"{spec.name} = {raw}: not a number; {spec.name} must be "
                          f"{spec.describe()}")
@@ -302,14 +211,14 @@ def canonical(spec: VarSpec, raw: str) -> str:
         value = str(int(x))
     else:
         value = f"{x:.12g}"
-    below = x < spec.lo or (spec.lo_open and x == spec.lo)
-    above = x > spec.hi or (spec.hi_open and x == spec.hi)
+    below = x < spec.low or (spec.low_open and x == spec.low)
+    above = x > spec.high or (spec.high_open and x == spec.high)
     if below or above:
         raise UsageError(f"{spec.name} = {raw}: must be {spec.describe()}")
     return value
 
 
-def parse_values(spec: VarSpec, text: str) -> list:
+def parse_values(spec: parameters.Spec, text: str) -> list:
     """START:STOP:STEP (inclusive) or a comma list -> canonical values (UsageError if bad)."""
     if ":" in text:
         parts = text.split(":")
@@ -404,7 +313,7 @@ class Sweep:
 
     def values(self, p: Point) -> dict:
         """Every deck variable of the point: its parameters over the deck's defaults."""
-        return {**{n: v.default for n, v in deck_variables().items()}, **p.params}
+        return {**parameters.defaults(), **p.params}
 
     def estimate(self, p: Point, rate=None) -> float:
         """Estimated wall time of the point in seconds (analysis/cost.py)."""
@@ -454,7 +363,7 @@ def build_sweep(args) -> Sweep:
     if any(c.isspace() for c in out_text) or any(c in out_text for c in "\"'$&#{}"):
         raise UsageError(f"--out {out_text!r}: LAMMPS cannot take a path with spaces, quotes, "
                          "'$', '&', '#' or braces")
-    specs = deck_variables()
+    specs = parameters.SPECS
     grid_items = _assignments([x for group in args.grid for x in group], "--grid", specs)
     set_items = _assignments([x for group in args.set for x in group], "--set", specs)
     names = [n for n, _ in grid_items] + [n for n, _ in set_items]
@@ -478,7 +387,7 @@ def build_sweep(args) -> Sweep:
 def check_protocol(params, specs):
     """UsageError unless equilibrate < cycles and blocks divides cycles - equilibrate (the
     engines would refuse every such point)."""
-    value = {k: int(params.get(k, specs[k].default)) for k in ("cycles", "equilibrate", "blocks")}
+    value = {k: int(params.get(k, specs[k].text)) for k in ("cycles", "equilibrate", "blocks")}
     cycles, equilibrate, blocks = value["cycles"], value["equilibrate"], value["blocks"]
     if equilibrate >= cycles:
         raise UsageError(f"equilibrate = {equilibrate} must be smaller than cycles = {cycles}")
@@ -489,33 +398,29 @@ def check_protocol(params, specs):
 
 
 def check_engine(engine, partitions=False, names=()):
+    """UsageError unless the engine is built here (and the kernel has an option for each name)."""
     try:
-        p = engines.paths()
+        eng = engines.get(engine)
+        why = eng.missing()
     except FileNotFoundError as e:
         raise UsageError(str(e))
     if engine == "reference":
-        exe = p.get("reference") or ""
-        if not exe or not Path(exe).is_file():
-            raise UsageError("reference kernel not built (engines.paths()['reference'] is "
-                             f"{exe!r} in {engines.build_dir()}): build sawtooth-ref or choose "
-                             "another --engine")
+        if why:
+            raise UsageError(f"{why}: build sawtooth-ref or choose another --engine")
         try:
-            usage = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=30,
-                                   stdin=subprocess.DEVNULL).stdout
+            options = eng.options()
         except (OSError, subprocess.SubprocessError) as e:
-            raise UsageError(f"reference kernel {exe} does not run: {e}")
-        options = set(re.findall(r"^\s*--(\w+)", usage, re.M))
+            raise UsageError(f"reference kernel {engines.paths()['reference']} does not run: {e}")
         missing = [n for n in names if n not in options and n.replace("_", "-") not in options]
         if options and missing:
             raise UsageError(f"the reference kernel has no option for {', '.join(missing)} "
                              f"(sawtooth-ref --help lists its options)")
         return
-    key = "launcher" if engine == "launcher" else "plugin_host"
-    exe = p.get(key) or ""
-    if not exe or not Path(exe).is_file():
-        raise UsageError(f"engine {engine}: {key} is not built ({exe!r} in {engines.build_dir()})")
-    if (engine == "plugin" or partitions) and not Path(p.get("plugin") or "").is_file():
-        raise UsageError(f"engine {engine}: the plugin {p.get('plugin')!r} is not built")
+    if why:
+        raise UsageError(why)
+    plugin = engines.paths().get("plugin") or ""
+    if partitions and not Path(plugin).is_file():
+        raise UsageError(f"engine {engine}: the plugin {plugin!r} is not built")
 
 
 def check_existing(sweep: Sweep):
@@ -729,49 +634,6 @@ def harvest(point: Point, pdir: Path):
     return None
 
 
-# ---------------------------------------------------------------------------------------------
-# Processes
-
-try:
-    _libc = ctypes.CDLL(None, use_errno=True)
-except OSError:
-    _libc = None
-
-
-def _death_signal(parent):
-    """preexec_fn of the engine processes: they die with the sweep (prctl PR_SET_PDEATHSIG; kept
-    across exec), even when the sweep is SIGKILLed; and at once if it is already gone."""
-    def setup():
-        if _libc is not None:
-            _libc.prctl(1, signal.SIGKILL, 0, 0, 0)
-        if os.getppid() != parent:
-            os._exit(1)
-    return setup
-
-
-def start_process(cmd, cwd: Path, output: Path):
-    with open(output, "wb") as out:
-        return subprocess.Popen(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL, env=engines.mpi_env(),
-                                start_new_session=True, preexec_fn=_death_signal(os.getpid()))
-
-
-def stop_process(proc, grace=5.0):
-    """SIGTERM to the process group (mpirun forwards it to its ranks), SIGKILL after grace."""
-    if proc.poll() is not None:
-        return
-    for sig, wait in ((signal.SIGTERM, grace), (signal.SIGKILL, 5.0)):
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            pass
-        try:
-            proc.wait(timeout=wait)
-            return
-        except subprocess.TimeoutExpired:
-            continue
-
-
 class Interrupted(Exception):
     def __init__(self, signum):
         self.signum = signum
@@ -822,22 +684,11 @@ def prepare_point(sweep: Sweep, point: Point, command=None, info=None) -> Path:
 
 
 def point_command(sweep: Sweep, point: Point, pdir: Path, mpi=None) -> list:
-    """The engine command of one point. mpi: the launcher of R > 1 ranks in place of the
-    build's mpirun (srun inside a Slurm allocation), given as the words before the program."""
-    if sweep.engine == "reference":
-        cmd = [engines.paths()["reference"]]
-        for k, v in point.params.items():
-            cmd += [f"--{k}", v]
-        return cmd + ["--out", str(pdir)]
-    if mpi is not None and sweep.np > 1:
-        cmd = [*mpi, *engines.lammps_command(sweep.engine, 1)]
-    else:
-        cmd = engines.lammps_command(sweep.engine, sweep.np)
-    cmd += ["-in", str(DECK), "-log", "log.lammps", "-screen", "none", "-nocite",
-            "-var", "inputs", str(INPUTS), "-var", "out", str(pdir)]
-    for k, v in point.params.items():
-        cmd += ["-var", k, v]
-    return cmd
+    """The engine command of one point (its screen output off: log.lammps has it). mpi: the
+    launcher of R > 1 ranks in place of the build's mpirun (srun inside a Slurm allocation),
+    given as the words before the program."""
+    return engines.get(sweep.engine).scene_command(point.params, pdir, sweep.np, mpi=mpi,
+                                                   screen=False)
 
 
 def run_local(sweep, pending, table, workers, timeout, progress, signals, commands=None,
@@ -855,7 +706,7 @@ def run_local(sweep, pending, table, workers, timeout, progress, signals, comman
                 pdir = sweep.point_dir(p)
                 cmd = commands[p.index] if commands else point_command(sweep, p, pdir)
                 prepare_point(sweep, p, cmd, point_info)
-                running[p.index] = (p, start_process(cmd, pdir, pdir / "output.txt"), time.time())
+                running[p.index] = (p, engines.start(cmd, pdir, pdir / "output.txt"), time.time())
             progress.update(*table.counts(), running=len(running))
             time.sleep(0.05)
             for idx in list(running):
@@ -866,7 +717,7 @@ def run_local(sweep, pending, table, workers, timeout, progress, signals, comman
                 limit = timeout.get(idx) if isinstance(timeout, dict) else timeout
                 if rc is None:
                     if limit is not None and wall > limit:
-                        stop_process(proc)
+                        engines.stop(proc)
                         del running[idx]
                         rec = failed_record(p, pdir, f"timeout after {limit:g} s",
                                             proc.returncode, wall, find_error=False)
@@ -888,7 +739,7 @@ def run_local(sweep, pending, table, workers, timeout, progress, signals, comman
                 progress.update(*table.counts(), running=len(running))
     finally:
         for p, proc, _ in running.values():
-            stop_process(proc)
+            engines.stop(proc)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -996,10 +847,10 @@ def run(args):
         return EXIT_BAD_INPUT
     if not (out / "sweep.json").exists():
         atomic_json(out / "sweep.json", {"definition": sweep.definition(),
-                                         "deck": str(DECK.relative_to(engines.REPO)),
+                                         "deck": str(engines.SCENE_DECK.relative_to(engines.REPO)),
                                          "points": len(sweep.points),
                                          "created": time.strftime("%Y-%m-%dT%H:%M:%S"),
-                                         "provenance": engines.provenance(sweep.engine)})
+                                         "provenance": engines.get(sweep.engine).provenance()})
     (out / "points").mkdir(exist_ok=True)
 
     table = Table(sweep)

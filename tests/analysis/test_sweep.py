@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis import engines, sweep
+from analysis import engines, parameters, sweep
 from analysis.progress import Progress, format_duration
 
 REPO = engines.REPO
@@ -73,7 +73,7 @@ def processes_in(directory):
 
 @pytest.fixture(scope="module")
 def specs():
-    return sweep.deck_variables()
+    return parameters.SPECS
 
 
 def test_deck_variables_parsed(specs):
@@ -81,11 +81,11 @@ def test_deck_variables_parsed(specs):
     n_index = sum(1 for line in text.splitlines()
                   if line.split()[:1] == ["variable"] and line.split()[2:3] == ["index"])
     assert len(specs) == n_index
-    assert specs["f"].kind == "real" and specs["f"].lo == 0 and specs["f"].lo_open
-    assert specs["s"].kind == "int" and specs["s"].lo == 1 and specs["s"].hi == 100000
+    assert specs["f"].kind == "real" and specs["f"].low == 0 and specs["f"].low_open
+    assert specs["s"].kind == "int" and specs["s"].low == 1 and specs["s"].high == 100000
     assert specs["base"].kind == "choice"
     assert specs["base"].choices == ("sawtooth", "symmetric", "flat")
-    assert specs["overlap_limit"].hi_open and specs["overlap_limit"].hi == 1
+    assert specs["overlap_limit"].high_open and specs["overlap_limit"].high == 1
     assert specs["nlevels"].default == "auto"
 
 

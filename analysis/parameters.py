@@ -1,0 +1,134 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""The deck's variables, read from inputs/parameters.lmp: names, defaults, kinds and ranges (from
+its check_variable lines), and the protocol quantities derived from them as the deck derives
+them. Python never repeats a paper default or N = round(1/(f dt)): it asks this module."""
+
+import functools
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from analysis.engines import REPO
+
+PARAMETERS = REPO / "inputs" / "parameters.lmp"
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A deck variable: its default (typed: int, float or str), the kind and range or choices of
+    its check_variable rule (kind None: unchecked), and the comment of its `variable` line."""
+    name: str
+    default: object
+    kind: str = None            # None | "int" | "real" | "choice"
+    low: float = -math.inf
+    high: float = math.inf
+    choices: tuple = ()
+    doc: str = ""
+    low_open: bool = False
+    high_open: bool = False
+    text: str = ""              # the default exactly as the deck writes it
+
+    def describe(self) -> str:
+        if self.kind == "choice":
+            return "one of " + ", ".join(self.choices)
+        if self.kind in ("int", "real"):
+            lo = "-inf" if self.low == -math.inf else f"{self.low:g}"
+            hi = "inf" if self.high == math.inf else f"{self.high:g}"
+            word = "an integer" if self.kind == "int" else "a real number"
+            left, right = "(" if self.low_open else "[", ")" if self.high_open else "]"
+            return f"{word} in {left}{lo}, {hi}{right}"
+        return "any value"
+
+
+def deck_commands(text):
+    """The commands of a deck: comments dropped, '&' continuation lines joined."""
+    commands, current = [], ""
+    for raw in text.splitlines():
+        line = raw.split("#", 1)[0].rstrip()
+        if line.endswith("&"):
+            current += line[:-1] + " "
+            continue
+        current += line
+        if current.strip():
+            commands.append(current.strip())
+        current = ""
+    if current.strip():
+        commands.append(current.strip())
+    return commands
+
+
+_RANGE = re.compile(r"^([\[(])\s*([^,]+)\s*,\s*([^\])]+)\s*([\])])$")
+_VARIABLE = re.compile(r"^variable\s+(\w+)\s+index\s+(\S+)\s*(?:#\s*(.*))?$")
+
+
+def _bound(text):
+    t = text.strip().lower()
+    if t in ("inf", "+inf"):
+        return math.inf
+    if t == "-inf":
+        return -math.inf
+    return float(t)
+
+
+def _typed(kind, text):
+    """The default as a number where the rule says it is one (nlevels auto stays a string)."""
+    try:
+        if kind == "int":
+            return int(text)
+        if kind == "real":
+            return float(text)
+    except ValueError:
+        pass
+    return text
+
+
+@functools.lru_cache(maxsize=None)
+def read_specs(path=PARAMETERS) -> dict:
+    """NAME -> Spec for every `variable NAME index VALUE` of a parameters deck, with the first
+    check_variable rule naming it (also those inside `if` commands). When the default itself does
+    not satisfy a rule (nlevels: auto or an integer), the default stays allowed."""
+    text = Path(path).read_text()
+    found = {}
+    for line in text.splitlines():
+        m = _VARIABLE.match(line.strip())
+        if m and m.group(1) not in found:
+            found[m.group(1)] = {"name": m.group(1), "text": m.group(2),
+                                 "doc": (m.group(3) or "").strip()}
+    for cmd in deck_commands(text):
+        for m in re.finditer(r"check_variable\s+([^\"]+)", cmd):
+            words = m.group(1).split()
+            for i in range(0, len(words) - 2, 3):
+                name, kind, arg = words[i:i + 3]
+                spec = found.get(name)
+                if spec is None or "kind" in spec:
+                    continue
+                if kind == "choice":
+                    spec.update(kind="choice", choices=tuple(arg.split(",")))
+                elif kind in ("int", "real"):
+                    r = _RANGE.match(arg)
+                    if r:
+                        spec.update(kind=kind, low=_bound(r.group(2)), high=_bound(r.group(3)),
+                                    low_open=r.group(1) == "(", high_open=r.group(4) == ")")
+    return {name: Spec(default=_typed(s.get("kind"), s["text"]), **s)
+            for name, s in found.items()}
+
+
+SPECS = read_specs()
+
+
+def defaults() -> dict:
+    """NAME -> the deck's default value (typed)."""
+    return {name: spec.default for name, spec in SPECS.items()}
+
+
+def steps_per_cycle(f, dt) -> int:
+    """Steps of one base cycle, N = round(1/(f dt)) and at least 1: the deck (and the kernel)
+    adjust the step so that a cycle is whole steps. Halves round up, as LAMMPS's round()."""
+    return max(1, int(math.floor(1.0 / (float(f) * float(dt)) + 0.5)))
+
+
+def dt_used(f, dt) -> float:
+    """The step a run actually takes: 1/(f N)."""
+    return 1.0 / (float(f) * steps_per_cycle(f, dt))

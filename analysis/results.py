@@ -1,0 +1,171 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""The result of one scene run: the summary.json that fix flow/strata and the reference kernel
+both write, read here and nowhere else."""
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+FILE = "summary.json"
+PROTOCOL_KEYS = ("steps_per_cycle", "dt_used", "cycles", "equilibrate", "blocks", "block_cycles")
+
+
+@dataclass(frozen=True)
+class Level:
+    """One height level of the stratified-flow measurement (MODEL.md): its index and centre z,
+    the mean flow v with its block error, the mean grain count and areal density, and the number
+    of blocks in which it held grains."""
+    level: int
+    z: float
+    v: float
+    err: float
+    count: float
+    density: float
+    blocks_used: int
+
+
+@dataclass
+class Summary:
+    """summary.json of one run (data: the file's content)."""
+    data: dict
+    path: Path = None
+
+    @classmethod
+    def load(cls, path) -> "Summary":
+        """The summary in a file, or in a run directory's summary.json; ValueError naming the file
+        when it is missing or is no JSON object."""
+        path = Path(path)
+        if path.is_dir():
+            path = path / FILE
+        try:
+            data = json.loads(path.read_text())
+        except (OSError, ValueError) as e:
+            raise ValueError(f"{path}: no readable summary ({e})") from e
+        if not isinstance(data, dict):
+            raise ValueError(f"{path}: not a summary (a JSON {type(data).__name__})")
+        return cls(data, path)
+
+    def _get(self, key):
+        try:
+            return self.data[key]
+        except KeyError:
+            raise ValueError(f"{self.path or 'summary'} has no {key!r}") from None
+
+    # how the run ended
+    @property
+    def finished(self) -> bool:
+        """Did the run complete every block? ('finished' where the engine writes it.)"""
+        if "finished" in self.data:
+            return bool(self.data["finished"])
+        return self.data.get("blocks_done") is not None and \
+            self.data.get("blocks_done") == self.data.get("blocks")
+
+    @property
+    def status(self) -> str:
+        return self.data.get("status", "finished" if self.finished else "unknown")
+
+    @property
+    def stop(self):
+        """{"tag", "message"} of a stopped run, else None."""
+        return self.data.get("stop")
+
+    @property
+    def blocks_done(self) -> int:
+        return int(self._get("blocks_done"))
+
+    @property
+    def blocks(self) -> int:
+        return int(self._get("blocks"))
+
+    @property
+    def levels_used(self):
+        return self.data.get("levels_used")
+
+    # what it measured
+    @property
+    def flow(self):
+        """The overall flow and its block error, (v, err)."""
+        overall = self._get("overall")
+        return overall["v"], overall["err"]
+
+    @property
+    def block_values(self) -> list:
+        """The overall flow of every finished block, in order."""
+        return list(self._get("overall")["block_values"])
+
+    @property
+    def flow_is_finite(self) -> bool:
+        v = self.flow[0]
+        return isinstance(v, (int, float)) and math.isfinite(v)
+
+    def levels(self, min_count=0.0) -> list:
+        """Levels that held grains (in some block) with a mean count above min_count."""
+        return [lev for lev in self._all_levels() if lev.blocks_used > 0 and lev.count > min_count]
+
+    def _all_levels(self):
+        return [Level(int(l["level"]), l["z"], l["v"], l["err"], l["count"], l["density"],
+                      int(l["blocks_used"])) for l in self._get("levels")]
+
+    # what ran
+    @property
+    def protocol(self) -> dict:
+        """f, dt (requested), dt_used, steps_per_cycle, cycles, equilibrate, blocks, block_cycles."""
+        p = self.parameters
+        return {"f": p.get("f"), "dt": p.get("dt"), **{k: self.data.get(k) for k in PROTOCOL_KEYS}}
+
+    @property
+    def parameters(self) -> dict:
+        return dict(self.data.get("parameters") or {})
+
+    @property
+    def provenance(self) -> dict:
+        return dict(self.data.get("provenance") or {})
+
+    @property
+    def engine(self) -> str:
+        return self.data.get("engine")
+
+    @property
+    def run_id(self) -> str:
+        return self.data.get("run_id")
+
+    @property
+    def grains(self) -> int:
+        return int(self._get("grains"))
+
+    @property
+    def steps_done(self) -> int:
+        """Steps integrated by this run: as the engine counts them, else from its step counter,
+        else (a finished run) cycles x steps_per_cycle."""
+        if self.data.get("steps_done") is not None:
+            return int(self.data["steps_done"])
+        if self.data.get("step") is not None and self.data.get("first_step") is not None:
+            return int(self.data["step"]) - int(self.data["first_step"])
+        return int(self._get("steps_per_cycle")) * int(self._get("cycles"))
+
+    @property
+    def grain_steps(self) -> int:
+        return self.grains * self.steps_done
+
+    @property
+    def cost_per_grain_step(self):
+        """The engine's wall time per grain-step (wall_time / (grains x steps_done)); None when
+        the summary has no wall_time."""
+        wall = self.data.get("wall_time")
+        if wall is None or not self.grain_steps:
+            return None
+        return float(wall) / self.grain_steps
+
+    def table(self) -> str:
+        rows = [f"{'level':>5s} {'z':>6s} {'grains':>8s} {'density':>8s} {'v':>10s} {'error':>9s}"]
+        for l in self._all_levels():
+            if l.blocks_used == 0:
+                continue
+            rows.append(f"{l.level:5d} {l.z:6.2f} {l.count:8.2f} {l.density:8.4f} "
+                        f"{l.v:+10.5f} {l.err:9.5f}")
+        v, e = self.flow
+        rows.append(f"overall flow v = {v:+.5f} +- {e:.5f}  ({self.data['blocks_done']} blocks, "
+                    f"{self.data['grains']} grains)")
+        return "\n".join(rows)

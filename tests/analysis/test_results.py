@@ -1,0 +1,90 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""results.Summary on real summaries of both engines: the overall flow is the mean of its block
+values with the standard error of the mean (MODEL.md), the protocol is the one asked for, levels
+are those that held grains, a stopped run says so, and an unreadable file is named."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from analysis import engines, parameters, results
+
+TINY = dict(s=10, h=2, width=20, cycles=6, equilibrate=2, blocks=4, f=0.3)
+
+
+@pytest.fixture(scope="module", params=["launcher", "reference"])
+def finished(request, tmp_path_factory):
+    eng = engines.get(request.param)
+    if eng.missing():
+        pytest.skip(eng.missing())
+    out = tmp_path_factory.mktemp(request.param)
+    eng.run_scene(TINY, out).check()
+    return results.Summary.load(out)
+
+
+def test_flow_is_the_block_mean_with_its_standard_error(finished):
+    values = np.array(finished.block_values)
+    assert len(values) == TINY["blocks"] == finished.blocks_done == finished.blocks
+    v, err = finished.flow
+    assert v == pytest.approx(values.mean(), rel=1e-12, abs=1e-15)
+    assert err == pytest.approx(values.std(ddof=1) / math.sqrt(len(values)), rel=1e-9)
+
+
+def test_protocol_is_the_one_asked_for(finished):
+    p = finished.protocol
+    # f = 0.3, dt = 0.005: 1/(f dt) = 666.67 steps, rounded to 667; dt_used = 1/(0.3 * 667)
+    assert p["steps_per_cycle"] == 667 and p["dt_used"] == 1.0 / (0.3 * 667)
+    assert (p["f"], p["dt"]) == (0.3, parameters.defaults()["dt"])
+    assert (p["cycles"], p["equilibrate"], p["blocks"]) == (6, 2, 4)
+    assert p["block_cycles"] == (6 - 2) // 4
+    assert finished.steps_done == 6 * 667 and finished.grains == 2 * 20
+    assert finished.grain_steps == 40 * 6 * 667
+    assert finished.finished and finished.stop is None and finished.run_id
+
+
+def test_levels_are_those_that_held_grains(finished):
+    raw = finished.data["levels"]
+    levels = finished.levels()
+    assert [l.level for l in levels] == [l["level"] for l in raw
+                                         if l["blocks_used"] > 0 and l["count"] > 0]
+    # the mean counts of all levels add up to the grains that were below the top level
+    total = sum(l["count"] for l in raw)
+    assert total == pytest.approx(finished.grains * (1 - finished.data["above_fraction"]))
+    for m in sorted({l.count for l in levels}):
+        assert finished.levels(min_count=m) == [l for l in levels if l.count > m]
+    assert finished.levels(min_count=max(l.count for l in levels)) == []
+    assert all(l.z == pytest.approx((l.level + 0.5) * finished.parameters["dz"]) for l in levels)
+
+
+def test_cost_per_grain_step(finished):
+    cost = finished.cost_per_grain_step
+    if "wall_time" not in finished.data:
+        assert cost is None
+    else:
+        assert cost == finished.data["wall_time"] / (40 * 6 * 667) and cost > 0
+    assert finished.table().splitlines()[-1].startswith("overall flow v = ")
+
+
+def test_a_stopped_run(tmp_path):
+    eng = engines.get("launcher")
+    run = eng.run_scene(dict(overlap_limit=0.99, **TINY), tmp_path)
+    s = run.summary()
+    assert not s.finished and s.status == "stopped" and s.stop["tag"] == "overlap_limit"
+    assert s.blocks_done < s.blocks
+
+
+def test_unreadable_summaries_are_named(tmp_path):
+    with pytest.raises(ValueError, match=str(tmp_path / "summary.json")):
+        results.Summary.load(tmp_path)
+    (tmp_path / "summary.json").write_text('{"overall": ')
+    with pytest.raises(ValueError, match="summary.json"):
+        results.Summary.load(tmp_path / "summary.json")
+    (tmp_path / "summary.json").write_text("[1, 2]")
+    with pytest.raises(ValueError, match="not a summary"):
+        results.Summary.load(tmp_path)
+    (tmp_path / "summary.json").write_text(json.dumps({"blocks": 2}))
+    with pytest.raises(ValueError, match="'overall'"):
+        results.Summary.load(tmp_path).flow
