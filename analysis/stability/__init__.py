@@ -17,11 +17,12 @@ import time
 from dataclasses import asdict
 from pathlib import Path
 
+from analysis import engines
 from analysis.stability.cases import CASE_BY_NAME, CASES, FULL, QUICK, QUICK_CASES, Settings
-from analysis.stability.kinds.scene import scene_dt_used  # noqa: F401  (analysis/cost.py)
-from analysis.stability.launch import ENGINES, engine_available
 from analysis.stability.report import fmt, summary_table, write_outputs
 from analysis.stability.search import run_case
+
+ENGINES = ("launcher", "plugin", "reference")
 
 
 def positive_float(text):
@@ -73,8 +74,8 @@ def run(args):
         for c in CASES:
             print(f"{c.name:12s} {c.kind:7s} {c.description}")
         return 0
-    ok, why = engine_available(args.engine)
-    if not ok:
+    why = engines.get(args.engine).missing()
+    if why:
         print(f"stability: engine {args.engine} is unavailable: {why}", file=sys.stderr)
         return 1
     settings = QUICK if args.quick else FULL

@@ -5,9 +5,11 @@ kind of case runs and measures is in kinds/."""
 
 from dataclasses import dataclass, field
 
+from analysis import parameters
+
 LADDER = (0.00125, 0.0025, 0.005, 0.01, 0.02, 0.04)
 FINE_LADDER = (0.0003125, 0.000625) + LADDER       # for the strongly damped cases
-PAPER_WIDTH = 90.0            # L of the paper, over which s counts the teeth
+PAPER_WIDTH = parameters.defaults()["width"]   # L of the paper, over which s counts the teeth
 WIDTH = 36.0                  # scene width here; the tooth width 90/s is kept
 
 

@@ -10,10 +10,11 @@ from pathlib import Path
 
 import numpy as np
 
+from analysis import parameters
 from analysis.stability import kinds
 
 SAFETY = 0.5                  # safe dt <= SAFETY x largest stable dt
-PAPER_DT = 0.005              # the error reported beside the limit is the one at the paper's dt
+PAPER_DT = parameters.defaults()["dt"]   # the error reported beside the limit is at the paper's dt
 
 
 @dataclass

@@ -33,7 +33,6 @@ from analysis import engines
 from analysis.stability import cases as stc
 from analysis.stability.kinds.creep import M_EFF_PAIR, Creep, creep_bodies
 from analysis.stability.kinds.scene import Scene
-from analysis.stability.launch import engine_available
 from analysis.stability.report import CSV_FIELDS, summary_rows
 from analysis.stability.search import run_case
 
@@ -143,8 +142,8 @@ def test_too_large_dt_is_reported_unstable(quick):
 
 
 def plugin_unstable_run(tmp_path):
-    ok, why = engine_available("plugin")
-    if not ok:
+    why = engines.get("plugin").missing()
+    if why:
         pytest.skip(why)
     case = stc.Case("gn5000", "scene", "gamma_n = 5000", dict(s=8, gamma_n=5000.0))
     point, _ = Scene(case, "plugin", stc.Settings(scene_time=2.0)).run(0.005, tmp_path / "plugin")
@@ -318,8 +317,7 @@ def test_bad_cli_input_exits_2(args, needle):
 
 
 def test_unavailable_reference_engine_is_reported():
-    ok, why = engine_available("reference")
-    if ok:
+    if not engines.get("reference").missing():
         pytest.skip("the reference kernel is built: nothing to report")
     res = cli("--engine", "reference", "--cases", "gn500_pair", timeout=60)
     assert res.returncode == 1 and "unavailable" in res.stderr, res.stderr
@@ -331,8 +329,8 @@ def test_unavailable_reference_engine_is_reported():
 
 @pytest.fixture
 def reference():
-    ok, why = engine_available("reference")
-    if not ok:
+    why = engines.get("reference").missing()
+    if why:
         pytest.skip(why)
     return "reference"
 

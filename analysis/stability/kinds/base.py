@@ -3,18 +3,35 @@
 """What every kind of case provides to the dt search: how a requested dt becomes the step that
 runs, the reference its runs are judged against, one run judged, and the predicted limits."""
 
+import shutil
+from pathlib import Path
+
+from analysis import engines
 from analysis.stability.outcome import RunPoint
+
+DECKS = engines.INPUTS / "stability"      # the suite's own decks, beside the scene's
+
+
+def fresh(run_dir):
+    """An empty run directory."""
+    run_dir = Path(run_dir)
+    if run_dir.exists():
+        shutil.rmtree(run_dir)
+    run_dir.mkdir(parents=True)
+    return run_dir
 
 
 class Kind:
-    """One case of one kind on one engine. Subclasses set `name`, `tolerance` (of the error,
-    for the safe dt) and `measure` (what the error is), and implement run_point."""
+    """One case of one kind on one engine (a name of engines.get). Subclasses set `name`,
+    `tolerance` (of the error, for the safe dt) and `measure` (what the error is), and implement
+    run_point."""
     name = ""
     tolerance = float("nan")
     measure = ""
 
     def __init__(self, case, engine, settings, log=print):
-        self.case, self.engine, self.settings, self.log = case, engine, settings, log
+        self.case, self.settings, self.log = case, settings, log
+        self.engine = engines.get(engine)
         self.reference_point = None     # a run of the case's own, reported beside the ladder
 
     def dt_used(self, dt):

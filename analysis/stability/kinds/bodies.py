@@ -4,36 +4,36 @@
 and fixed base disks (type 2), no gravity, no base motion (inputs/stability/bodies.lmp, or
 sawtooth-ref --from_data); each body pair sits on its own row of the box."""
 
+from analysis import engines, parameters
 from analysis.lammps_files import write_sphere_data
-from analysis.stability import launch
 from analysis.stability.frames import read_data_atoms, read_frames
+from analysis.stability.kinds.base import DECKS, fresh
 
-D_BASE = 0.33                 # base disk diameter
+D_BASE = parameters.defaults()["base_d"]
 ROW = 3.0                     # vertical spacing of the pairs (interaction range is < 1.5)
 BOX_X = 40.0
-DECK = launch.DECKS / "bodies.lmp"
+DECK = DECKS / "bodies.lmp"
+KERNEL_STEPS_PER_CYCLE = 1000   # the kernel's f is chosen so that its cycle rounding keeps dt
 
 
 def run_bodies(engine, run_dir, dt, steps, atoms, box, coeffs, timeout):
-    """Runs the bodies for steps at exactly dt with contact coefficients (gamma_n, gamma_s, mu).
-    Returns the engine's result and the final state (a frame, or None)."""
-    run_dir = launch.fresh(run_dir)
+    """Runs the bodies on an engines.Engine for steps at exactly dt with contact coefficients
+    (gamma_n, gamma_s, mu). Returns the engines.Run and the final state (a frame, or None)."""
+    run_dir = fresh(run_dir)
     write_sphere_data(run_dir / "bodies.data", box, atoms)
     gamma_n, gamma_s, mu = coeffs
-    if engine == "reference":
-        # A = 0, g = 0; f so that the kernel's rounding to whole cycles keeps dt exactly
-        res = launch.run_kernel(dict(from_data=str(run_dir / "bodies.data"), steps=steps,
-                                     dt=repr(dt), f=repr(1.0 / (1000.0 * dt)), A=0.0, g=0.0,
-                                     gamma_n=gamma_n, gamma_s=gamma_s, mu=mu,
-                                     write_data=str(run_dir / "final.data")),
-                                run_dir, timeout)
-        final = run_dir / "final.data"
-        state = read_data_atoms(final) if res.returncode == 0 and final.exists() else None
-    else:
-        res = launch.run_deck(engine, DECK, run_dir,
-                              dict(dt=repr(dt), run_steps=steps, gamma_n=gamma_n,
-                                   gamma_s=gamma_s, mu=mu, out=str(run_dir.resolve())),
-                              timeout)
+    contact = dict(dt=repr(dt), gamma_n=gamma_n, gamma_s=gamma_s, mu=mu)
+    if engine.is_lammps:
+        run = engine.run_deck(DECK, run_dir, dict(contact, inputs=engines.INPUTS,
+                                                  out=run_dir.resolve(), run_steps=steps),
+                              timeout=timeout)
         final = run_dir / "final.dump"
-        state = read_frames(final)[-1][1] if res.returncode == 0 and final.exists() else None
-    return res, state
+        state = read_frames(final)[-1][1] if run.returncode == 0 and final.exists() else None
+    else:
+        run = engine.run_scene(dict(
+            contact, from_data=run_dir / "bodies.data", steps=steps, A=0.0, g=0.0,
+            f=repr(1.0 / (KERNEL_STEPS_PER_CYCLE * dt)), write_data=run_dir / "final.data"),
+            run_dir, timeout=timeout)
+        final = run_dir / "final.data"
+        state = read_data_atoms(final) if run.returncode == 0 and final.exists() else None
+    return run, state

@@ -1,20 +1,21 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Creep cases, the two-body damping limit: a free pair (d = 1.0 + 0.9) or a grain (d = 0.9) on a
-fixed base disk, at rest in contact at r = sigma_ij, no gravity, large gamma_n: the contact creeps
+"""Creep cases, the two-body damping limit: a free pair of the extreme diameters (d = 1.0 + 0.9) or
+the smallest grain (d = 0.9) on a fixed base disk, at rest in contact at r = sigma_ij, no gravity, large gamma_n: the contact creeps
 open, overdamped, for tens of tau. Judged against a Radau solution of the same ODE at T; the
 predicted limit is the half-step damping bound gamma_n dt / m_eff < 2, lowered by the stiffness."""
 
 import numpy as np
 
 from analysis import contact_physics as physics
+from analysis import parameters
 from analysis.stability.kinds.base import Kind
 from analysis.stability.kinds.bodies import BOX_X, D_BASE, ROW, run_bodies
 from analysis.stability.outcome import record_ending
 
-D_PAIR = (1.0, 0.9)
+D_PAIR = (parameters.defaults()["dmax"], parameters.defaults()["dmin"])
 M_EFF_PAIR = D_PAIR[0] ** 2 * D_PAIR[1] ** 2 / (D_PAIR[0] ** 2 + D_PAIR[1] ** 2)   # 0.4475
-D_ON_BASE = 0.9
+D_ON_BASE = D_PAIR[1]
 M_EFF_BASE = D_ON_BASE ** 2                                                       # 0.81
 
 
@@ -61,10 +62,10 @@ class Creep(Kind):
     def run_point(self, dt, run_dir):
         """error: |r(T) - r_ode(T)| / sigma_ij; error2: |r'(T) - r'_ode(T)|."""
         point = self.point(dt, run_dir)
-        res, state = run_bodies(self.engine, run_dir, point.dt_used, self.steps(dt),
+        run, state = run_bodies(self.engine, run_dir, point.dt_used, self.steps(dt),
                                 creep_atoms(self.body), (0.0, BOX_X, 0.0, ROW),
                                 (self.gamma_n, 0.0, 0.0), self.settings.timeout)
-        record_ending(point, res, self.engine)
+        record_ending(point, run)
         if not point.finished:
             return point
         if state is None or len(state["x"]) != 2:

@@ -7,15 +7,15 @@ energy, which it conserves up to O(dt^2) (a shadow Hamiltonian)."""
 import numpy as np
 
 from analysis import contact_physics as physics
-from analysis.stability import launch
+from analysis import engines, parameters
 from analysis.stability.cases import WIDTH
 from analysis.stability.frames import read_frames, read_reference_frames
-from analysis.stability.kinds.base import Kind
-from analysis.stability.kinds.scene import frequency, scene_dt_used, scene_params
+from analysis.stability.kinds.base import DECKS, Kind, fresh
+from analysis.stability.kinds.scene import scene_params, value
 from analysis.stability.outcome import record_ending
 
 SAMPLE = 0.04                 # tau between energy samples (the largest ladder dt)
-DECK = launch.DECKS / "energy.lmp"
+DECK = DECKS / "energy.lmp"
 
 
 class Energy(Kind):
@@ -26,10 +26,10 @@ class Energy(Kind):
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
         self.params = scene_params(self.case)
-        self.f = frequency(self.params)
+        self.f = value(self.params, "f")
 
     def dt_used(self, dt):
-        return scene_dt_used(self.f, dt)[0]
+        return parameters.dt_used(self.f, dt)
 
     def run_point(self, dt, run_dir):
         """error: rms_t |E(t) - E(0)| / <KE>_t, fluctuation and drift; error2: the drift alone
@@ -39,27 +39,25 @@ class Energy(Kind):
         steps = int(round(self.settings.energy_time / dt_used))
         every = max(1, int(round(SAMPLE / dt_used)))
         point = self.point(dt, run_dir)
-        run_dir = launch.fresh(run_dir)
-        if self.engine == "reference":
-            res = launch.run_kernel(dict(p, dt=repr(dt), steps=steps, every=every,
-                                         trajectory=str(run_dir / "trajectory.txt"),
-                                         write_data=str(run_dir / "final.data")),
-                                    run_dir, self.settings.timeout)
+        run_dir = fresh(run_dir)
+        if self.engine.is_lammps:
+            run = self.engine.run_deck(DECK, run_dir, dict(
+                p, dt=repr(dt), inputs=engines.INPUTS, out=run_dir.resolve(),
+                sample_every=every, run_steps=steps), timeout=self.settings.timeout)
         else:
-            res = launch.run_deck(self.engine, DECK, run_dir,
-                                  dict(p, dt=repr(dt), out=str(run_dir.resolve()),
-                                       sample_every=every, run_steps=steps),
-                                  self.settings.timeout)
-        record_ending(point, res, self.engine)
+            run = self.engine.run_scene(dict(p, dt=repr(dt)), run_dir, extra=dict(
+                steps=steps, every=every, trajectory=run_dir / "trajectory.txt",
+                write_data=run_dir / "final.data"), timeout=self.settings.timeout)
+        record_ending(point, run)
         if not point.finished:
             return point
         try:
-            frames = read_reference_frames(run_dir / "trajectory.txt", run_dir / "final.data") \
-                if self.engine == "reference" else read_frames(run_dir / "energy.dump")
+            frames = read_frames(run_dir / "energy.dump") if self.engine.is_lammps else \
+                read_reference_frames(run_dir / "trajectory.txt", run_dir / "final.data")
         except Exception as e:                                  # noqa: BLE001
             point.diverged(f"no readable trajectory ({e})")
             return point
-        g = float(p.get("g", 5.0))
+        g = value(p, "g")
         e, ke = [], []
         for _, fr in frames:
             ei, ki = physics.total_energy(fr, WIDTH, g)

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Impact cases: a grain (d = 1, m = 1) hitting a fixed base disk head on at speed v, no gravity,
+"""Impact cases: a grain of the largest diameter (d = 1, m = 1) hitting a fixed base disk head on at speed v, no gravity,
 judged by its restitution against the high-accuracy ODE of the normal law. The entry into the
 cutoff falls at evenly spread phases of a step, one pair per phase, so that the error is the
 step's and not the arbitrary start gap's."""
@@ -10,12 +10,13 @@ import math
 import numpy as np
 
 from analysis import contact_physics as physics
+from analysis import parameters
 from analysis.stability.kinds.base import Kind
 from analysis.stability.kinds.bodies import BOX_X, D_BASE, ROW, run_bodies
 from analysis.stability.outcome import record_ending
 
-D_GRAIN = 1.0
-COEFFS = (5.0, 5.0, 0.5)      # the paper's gamma_n, gamma_s, mu
+D_GRAIN = parameters.defaults()["dmax"]
+COEFFS = tuple(parameters.defaults()[k] for k in ("gamma_n", "gamma_s", "mu"))   # the paper's
 SIGMA = 0.5 * (D_GRAIN + D_BASE)
 
 
@@ -39,9 +40,9 @@ class Impact(Kind):
     measure = "|<e> - e_ode| / e_ode, restitution on a base disk (entry-phase mean)"
 
     def prepare(self, case_dir, dts):
-        v, gamma_n = self.case.params["v"], COEFFS[0]
-        e, t = physics.restitution(v, SIGMA, D_GRAIN ** 2, 1.0, gamma_n)
-        e2, _ = physics.restitution(v, SIGMA, D_GRAIN ** 2, 1.0, gamma_n, method="Radau")
+        v, gamma_n, eps = self.case.params["v"], COEFFS[0], parameters.defaults()["eps"]
+        e, t = physics.restitution(v, SIGMA, D_GRAIN ** 2, eps, gamma_n)
+        e2, _ = physics.restitution(v, SIGMA, D_GRAIN ** 2, eps, gamma_n, method="Radau")
         if abs(e - e2) > 1e-8:
             raise RuntimeError(f"ODE solvers disagree for {self.case.name}: {e} vs {e2}")
         self.e_ode, self.t_contact = e, t
@@ -55,9 +56,9 @@ class Impact(Kind):
         run_time = 2.0 * self.t_contact + 0.1       # approach <= ~1 step, exit well separated
         steps = max(2, int(math.ceil(run_time / dt)))
         point = self.point(dt, run_dir)
-        res, state = run_bodies(self.engine, run_dir, dt, steps, atoms, box, COEFFS,
+        run, state = run_bodies(self.engine, run_dir, dt, steps, atoms, box, COEFFS,
                                 self.settings.timeout)
-        record_ending(point, res, self.engine)
+        record_ending(point, run)
         if not point.finished:
             return point
         if state is None:

@@ -3,17 +3,16 @@
 """Scene cases: the sawtooth scene itself (inputs/in.sawtooth, or sawtooth-ref), judged by how far
 its grains drift from a run at half the smallest dt after one base cycle."""
 
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 
 from analysis import contact_physics as physics
-from analysis.stability import launch
+from analysis import parameters
 from analysis.stability.cases import WIDTH
 from analysis.stability.frames import read_frames, read_reference_frames
-from analysis.stability.kinds.base import Kind
+from analysis.stability.kinds.base import Kind, fresh
 from analysis.stability.outcome import record_ending
 
 MAX_SPEED = 1.0e3             # sigma/tau: a "finished" run with a faster grain is garbage
@@ -26,18 +25,13 @@ COMPARE_FRAME = 1
 M_EFF_NOMINAL = {"pair": 0.45, "base": 0.8}
 
 
-def scene_dt_used(f, dt):
-    """The deck's (and the reference kernel's) step: a cycle is N = round(1/(f dt)) steps."""
-    n = max(1, int(round(1.0 / (f * dt))))
-    return 1.0 / (f * n), n
-
-
 def scene_params(case):
     return dict(width=WIDTH, **case.params)
 
 
-def frequency(params):
-    return float(params.get("f", 0.5))
+def value(params, name):
+    """A scene variable of the case, or the deck's default."""
+    return float(params.get(name, parameters.defaults()[name]))
 
 
 class Scene(Kind):
@@ -48,11 +42,11 @@ class Scene(Kind):
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
         self.params = scene_params(self.case)
-        self.f = frequency(self.params)
+        self.f = value(self.params, "f")
         self.ref_frames = None
 
     def dt_used(self, dt):
-        return scene_dt_used(self.f, dt)[0]
+        return parameters.dt_used(self.f, dt)
 
     def prepare(self, case_dir, dts):
         dt_ref = min(dts) / 2.0
@@ -75,21 +69,19 @@ class Scene(Kind):
     def run(self, dt, run_dir):
         """One scene run: cycles covering settings.scene_time, one block per cycle, positions at
         every whole cycle. Returns the point and its frames (None unless it is stable)."""
-        _, n = scene_dt_used(self.f, dt)
+        n = parameters.steps_per_cycle(self.f, dt)
         cycles = max(1, int(math.ceil(self.settings.scene_time * self.f - 1e-9)))
         point = self.point(dt, run_dir)
-        run_dir = launch.fresh(run_dir)
-        common = dict(self.params, dt=repr(dt), cycles=cycles, equilibrate=0, blocks=cycles,
-                      strata="no")
-        if self.engine == "reference":
-            res = launch.run_kernel(dict(common, trajectory=str(run_dir / "trajectory.txt"),
-                                         every=n, write_data=str(run_dir / "final.data")),
-                                    run_dir, self.settings.timeout)
+        run_dir = fresh(run_dir)
+        scene = dict(self.params, dt=repr(dt), cycles=cycles, equilibrate=0, blocks=cycles,
+                     strata="no")
+        if self.engine.is_lammps:
+            extra = dict(dump_every=n, restart_every=1000)
         else:
-            res = launch.run_deck(self.engine, launch.SCENE_DECK, run_dir,
-                                  dict(common, out=str(run_dir.resolve()), dump_every=n,
-                                       restart_every=1000), self.settings.timeout)
-        record_ending(point, res, self.engine)
+            extra = dict(trajectory=str(run_dir / "trajectory.txt"), every=n,
+                         write_data=str(run_dir / "final.data"))
+        run = self.engine.run_scene(scene, run_dir, timeout=self.settings.timeout, extra=extra)
+        record_ending(point, run)
         if not point.finished:
             return point, None
         try:
@@ -97,19 +89,19 @@ class Scene(Kind):
         except Exception as e:                                  # noqa: BLE001
             point.diverged(f"no readable trajectory ({e})")
             return point, None
-        why = check_finished_scene(frames, run_dir, cycles * n, point.summary_claims_success)
+        why = check_finished_scene(frames, run, cycles * n, point.summary_claims_success)
         if why:
             point.diverged(why)
             return point, None
         return point, frames
 
     def frames(self, run_dir):
-        if self.engine == "reference":
-            return read_reference_frames(run_dir / "trajectory.txt", run_dir / "final.data")
-        return read_frames(run_dir / "trajectory.dump")
+        if self.engine.is_lammps:
+            return read_frames(run_dir / "trajectory.dump")
+        return read_reference_frames(run_dir / "trajectory.txt", run_dir / "final.data")
 
     def predictions(self):
-        gamma_n = float(self.params.get("gamma_n", 5.0))
+        gamma_n = value(self.params, "gamma_n")
         out = {"two_body_pair": 2.0 * M_EFF_NOMINAL["pair"] / gamma_n,
                "two_body_base": 2.0 * M_EFF_NOMINAL["base"] / gamma_n}
         if self.ref_frames:
@@ -127,16 +119,15 @@ class Scene(Kind):
         return out
 
 
-def check_finished_scene(frames, run_dir, nsteps, claims_success):
+def check_finished_scene(frames, run, nsteps, claims_success):
     """Why a run that exited 0 is not a valid result ('' if it is)."""
     if not claims_success:
         return "exit 0 but summary.json missing or incomplete"
     try:
-        s = json.loads((Path(run_dir) / "summary.json").read_text())
-        v = s["overall"]["v"]
+        v, _ = run.summary().flow
         if v is None or not math.isfinite(v):
             return f"exit 0 but the summary's overall flow is {v}"
-    except (ValueError, KeyError, OSError) as e:
+    except (ValueError, KeyError, TypeError) as e:
         return f"exit 0 but summary.json unreadable ({e})"
     if not frames or frames[-1][0] != nsteps:
         return f"exit 0 but the trajectory ends at step {frames[-1][0] if frames else None}"
