@@ -7,29 +7,21 @@ energy, which it conserves up to O(dt^2) (a shadow Hamiltonian)."""
 import numpy as np
 
 from analysis import contact_physics as physics
-from analysis import engines, parameters
+from analysis import engines
 from analysis.stability.cases import WIDTH
 from analysis.stability.frames import read_frames, read_reference_frames
-from analysis.stability.kinds.base import DECKS, Kind, fresh
-from analysis.stability.kinds.scene import scene_params, value
+from analysis.stability.kinds.base import DECKS, fresh
+from analysis.stability.kinds.scene import WholeScene
 from analysis.stability.outcome import record_ending
 
 SAMPLE = 0.04                 # tau between energy samples (the largest ladder dt)
 DECK = DECKS / "energy.lmp"
 
 
-class Energy(Kind):
+class Energy(WholeScene):
     name = "energy"
     tolerance = 1e-3
     measure = "rms |E(t) - E(0)| / <KE>, damping off"
-
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
-        self.params = scene_params(self.case)
-        self.f = value(self.params, "f")
-
-    def dt_used(self, dt):
-        return parameters.dt_used(self.f, dt)
 
     def run_point(self, dt, run_dir):
         """error: rms_t |E(t) - E(0)| / <KE>_t, fluctuation and drift; error2: the drift alone
@@ -57,7 +49,7 @@ class Energy(Kind):
         except Exception as e:                                  # noqa: BLE001
             point.diverged(f"no readable trajectory ({e})")
             return point
-        g = value(p, "g")
+        g = self.value("g")
         e, ke = [], []
         for _, fr in frames:
             ei, ki = physics.total_energy(fr, WIDTH, g)

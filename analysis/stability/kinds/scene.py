@@ -25,28 +25,31 @@ COMPARE_FRAME = 1
 M_EFF_NOMINAL = {"pair": 0.45, "base": 0.8}
 
 
-def scene_params(case):
-    return dict(width=WIDTH, **case.params)
+class WholeScene(Kind):
+    """A kind that runs the scene's base and grains: the case's deck variables at width WIDTH,
+    the step rounded as the deck does (a base cycle is whole steps)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.params = dict(width=WIDTH, **self.case.params)
+        self.f = self.value("f")
+
+    def value(self, name):
+        """A deck variable of the case, or the deck's default."""
+        return float(self.params.get(name, parameters.defaults()[name]))
+
+    def dt_used(self, dt):
+        return parameters.dt_used(self.f, dt)
 
 
-def value(params, name):
-    """A scene variable of the case, or the deck's default."""
-    return float(params.get(name, parameters.defaults()[name]))
-
-
-class Scene(Kind):
+class Scene(WholeScene):
     name = "scene"
     tolerance = 0.05
     measure = "rms grain position difference after one base cycle vs dt_ref = dt_min/2 [sigma]"
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        self.params = scene_params(self.case)
-        self.f = value(self.params, "f")
         self.ref_frames = None
-
-    def dt_used(self, dt):
-        return parameters.dt_used(self.f, dt)
 
     def prepare(self, case_dir, dts):
         dt_ref = min(dts) / 2.0
@@ -101,7 +104,7 @@ class Scene(Kind):
         return read_reference_frames(run_dir / "trajectory.txt", run_dir / "final.data")
 
     def predictions(self):
-        gamma_n = value(self.params, "gamma_n")
+        gamma_n = self.value("gamma_n")
         out = {"two_body_pair": 2.0 * M_EFF_NOMINAL["pair"] / gamma_n,
                "two_body_base": 2.0 * M_EFF_NOMINAL["base"] / gamma_n}
         if self.ref_frames:
