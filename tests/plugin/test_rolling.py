@@ -24,6 +24,7 @@ import pytest
 from scipy.optimize import brentq
 
 from analysis import engines
+from analysis.contact_physics import lj_force
 from analysis.lammps_files import read_dump, write_sphere_data
 from tests.plugin.decks import header
 
@@ -64,11 +65,6 @@ run %(roll)d
 """
 
 
-def lj_force(r, sigma, eps=EPS):
-    sr6 = (sigma / r) ** 6
-    return 48.0 * eps / r * (sr6 * sr6 - 0.5 * sr6)
-
-
 def disk_offsets():
     """Horizontal offsets of the row's disks from the grain, placed midway between two disks."""
     return (np.arange(-10, 10) + 0.5) * SPACING
@@ -84,7 +80,7 @@ def rest_geometry():
     def excess(y):
         r = np.hypot(dx, y)
         inside = r < CUT * sigma
-        return np.sum(lj_force(r[inside], sigma) * y / r[inside]) - M_GRAIN * G
+        return np.sum(lj_force(r[inside], sigma, EPS) * y / r[inside]) - M_GRAIN * G
 
     y = brentq(excess, 0.9 * sigma, np.sqrt((CUT * sigma) ** 2 - (0.5 * SPACING) ** 2) - 1e-12,
                xtol=1e-15)
