@@ -108,7 +108,7 @@ endfunction()
 function(sawtooth_add_styles target lammps)
   set(dir ${SAWTOOTH_PLUGIN_SOURCE_DIR})
   add_library(${target} OBJECT ${dir}/pair_gran_lj.cpp ${dir}/fix_flow_strata.cpp ${dir}/fix_nve_disc.cpp ${dir}/fix_vibrate.cpp
-              ${dir}/command_check_variable.cpp ${dir}/style_args.cpp ${dir}/sawtoothplugin.cpp)
+              ${dir}/check_variable.cpp ${dir}/style_args.cpp ${dir}/sawtoothplugin.cpp)
   target_link_libraries(${target} PUBLIC ${lammps})
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   # no errno from sqrt: lets it inline in the pair kernel (3 % faster); nothing reads errno

@@ -7,7 +7,7 @@
 #include "lammpsplugin.h"
 #include "version.h"
 
-#include "command_check_variable.h"
+#include "check_variable.h"
 #include "fix_flow_strata.h"
 #include "fix_nve_disc.h"
 #include "fix_vibrate.h"

@@ -12,7 +12,7 @@
      every variable set with -var on the command line must have been checked before (in this
      process) or be one of the NAMEs; a name given twice is warned about. */
 
-#include "command_check_variable.h"
+#include "check_variable.h"
 
 #include "style_args.h"
 

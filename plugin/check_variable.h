@@ -5,8 +5,8 @@
    directory), naming the variable, its value and the rule; and stops it when the command line
    sets a variable (-var) that the deck does not know. */
 
-#ifndef SAWTOOTH_COMMAND_CHECK_VARIABLE_H
-#define SAWTOOTH_COMMAND_CHECK_VARIABLE_H
+#ifndef SAWTOOTH_CHECK_VARIABLE_H
+#define SAWTOOTH_CHECK_VARIABLE_H
 
 #include "command.h"
 
