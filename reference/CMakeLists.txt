@@ -5,7 +5,6 @@
 
 add_library(sawtooth_ref STATIC
   src/params.cpp
-  src/json.cpp
   src/sawtooth_base.cpp
   src/scene.cpp
   src/cell_list.cpp
@@ -15,7 +14,9 @@ add_library(sawtooth_ref STATIC
   src/output.cpp
   src/run.cpp)
 target_include_directories(sawtooth_ref PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sawtooth_ref PUBLIC Eigen3::Eigen)
+# JSON through Debian's nlohmann-json3-dev (header only)
+find_package(nlohmann_json 3.2 REQUIRED)
+target_link_libraries(sawtooth_ref PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 # -fno-math-errno: nothing reads errno, and without it std::sqrt blocks vectorising the contact loop.
 target_compile_options(sawtooth_ref PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 

@@ -49,12 +49,12 @@ std::string format(const char *fmt, ...)
   return buffer;
 }
 
-std::string numberList(const std::vector<double> &values)
+Json numberList(const std::vector<double> &values)
 {
-  std::string out = "[";
-  for (std::size_t k = 0; k < values.size(); ++k)
-    out += (k ? ", " : "") + jsonNumber(values[k]);
-  return out + "]";
+  Json list = Json::array();
+  for (const double x : values)
+    list.push_back(jsonNumber(x));
+  return list;
 }
 
 } // namespace
@@ -98,60 +98,62 @@ void writeSummary(const std::string &path, const RunInfo &info, const BlockSerie
 {
   const Params &p = *info.params;
   const MeanError overall = series.overall();
-  std::string levels = "[";
-  for (const LevelSummary &s : series.levels()) {
-    levels += std::string(levels.size() > 1 ? ",\n    " : "\n    ") +
-              "{\"level\": " + std::to_string(s.level) + ", \"z\": " + jsonNumber(s.z) +
-              ", \"count\": " + jsonNumber(s.count) + ", \"density\": " + jsonNumber(s.density) +
-              ", \"v\": " + jsonNumber(s.v) + ", \"err\": " + jsonNumber(s.err) +
-              ", \"blocks_used\": " + std::to_string(s.blocksUsed) + "}";
-  }
-  levels += levels.size() > 1 ? "\n  ]" : "]";
+  Json levels = Json::array();
+  for (const LevelSummary &s : series.levels())
+    levels.push_back({{"level", s.level},
+                      {"z", jsonNumber(s.z)},
+                      {"count", jsonNumber(s.count)},
+                      {"density", jsonNumber(s.density)},
+                      {"v", jsonNumber(s.v)},
+                      {"err", jsonNumber(s.err)},
+                      {"blocks_used", s.blocksUsed}});
   const double stepRate = info.wallTime > 0.0 ? info.stepsDone / info.wallTime : 0.0;
-
-  std::string json = "{\n";
-  json += "  \"engine\": \"reference\",\n";
-  json += "  \"status\": " + jsonString(info.status) + ",\n";
-  json += "  \"finished\": " + std::string(info.status == "finished" ? "true" : "false") + ",\n";
-  json += "  \"stop\": " +
-          (info.status == "stopped" ? "{\"tag\": " + jsonString(info.stopTag) +
-                                          ", \"message\": " + jsonString(info.stopMessage) + "}"
-                                    : std::string("null")) +
-          ",\n";
-  json += "  \"run_id\": " + jsonString(info.runId) + ",\n";
   char hostName[256] = "";
   gethostname(hostName, sizeof hostName - 1);
-  json += "  \"provenance\": {\"version\": \"" SAWTOOTH_VERSION "\", \"commit\": \"" SAWTOOTH_GIT_COMMIT
-          "\", \"dirty\": " + std::string(SAWTOOTH_GIT_DIRTY ? "true" : "false") +
-          ", \"lammps_version\": null, \"host\": " + jsonString(hostName) + "},\n";
-  json += "  \"parameters\": " + parametersJson(p) + ",\n";
-  json += "  \"variant\": " + jsonString(info.variant) + ",\n";
-  json += "  \"steps_per_cycle\": " + std::to_string(info.stepsPerCycle) + ",\n";
-  json += "  \"dt_used\": " + jsonNumber(info.dtUsed) + ",\n";
-  json += "  \"grains\": " + std::to_string(info.grains) + ",\n";
-  json += "  \"base_disks\": " + std::to_string(info.baseDisks) + ",\n";
-  json += "  \"box\": {\"xlo\": " + jsonNumber(info.box.xlo) +
-          ", \"xhi\": " + jsonNumber(info.box.xlo + info.box.length) +
-          ", \"ylo\": " + jsonNumber(info.box.yLow) + ", \"yhi\": " + jsonNumber(info.box.yHigh) +
-          "},\n";
-  json += "  \"valley_y\": " + jsonNumber(info.valleyY) + ",\n";
-  json += "  \"blocks_done\": " + std::to_string(series.blocksDone()) + ",\n";
-  json += "  \"blocks\": " + std::to_string(p.blocks) + ",\n";
-  json += "  \"block_cycles\": " + std::to_string(p.blockCycles()) + ",\n";
-  json += "  \"equilibrate\": " + std::to_string(p.equilibrate) + ",\n";
-  json += "  \"cycles\": " + std::to_string(p.cycles) + ",\n";
-  json += "  \"overall\": {\"v\": " + jsonNumber(overall.mean) +
-          ", \"err\": " + jsonNumber(overall.err) +
-          ", \"block_values\": " + numberList(series.overallValues()) + "},\n";
-  json += "  \"levels\": " + levels + ",\n";
-  json += "  \"levels_used\": " + std::to_string(series.levelsUsed()) + ",\n";
-  json += "  \"above_fraction\": " + jsonNumber(series.aboveFraction()) + ",\n";
-  json += "  \"steps_done\": " + std::to_string(info.stepsDone) + ",\n";
-  json += "  \"wall_time\": " + jsonNumber(info.wallTime) + ",\n";
-  json += "  \"steps_per_second\": " + jsonNumber(stepRate) + ",\n";
-  json += "  \"grain_steps_per_second\": " + jsonNumber(stepRate * info.grains) + "\n";
-  json += "}\n";
-  writeFileAtomically(path, json);
+
+  Json json = Json::object();
+  json["engine"] = "reference";
+  json["status"] = info.status;
+  json["finished"] = info.status == "finished";
+  json["stop"] = info.status == "stopped"
+                     ? Json{{"tag", info.stopTag}, {"message", info.stopMessage}}
+                     : Json(nullptr);
+  json["run_id"] = info.runId;
+  json["resumed_from_run"] = nullptr; // the kernel has no restart files
+  json["first_step"] = info.firstStep;
+  json["step"] = info.step;
+  json["provenance"] = {{"version", SAWTOOTH_VERSION},
+                        {"commit", SAWTOOTH_GIT_COMMIT},
+                        {"dirty", static_cast<bool>(SAWTOOTH_GIT_DIRTY)},
+                        {"lammps_version", nullptr},
+                        {"host", hostName}};
+  json["parameters"] = parametersJson(p);
+  json["variant"] = info.variant;
+  json["steps_per_cycle"] = info.stepsPerCycle;
+  json["dt_used"] = jsonNumber(info.dtUsed);
+  json["grains"] = info.grains;
+  json["base_disks"] = info.baseDisks;
+  json["box"] = {{"xlo", jsonNumber(info.box.xlo)},
+                 {"xhi", jsonNumber(info.box.xlo + info.box.length)},
+                 {"ylo", jsonNumber(info.box.yLow)},
+                 {"yhi", jsonNumber(info.box.yHigh)}};
+  json["valley_y"] = jsonNumber(info.valleyY);
+  json["blocks_done"] = series.blocksDone();
+  json["blocks"] = p.blocks;
+  json["block_cycles"] = p.blockCycles();
+  json["equilibrate"] = p.equilibrate;
+  json["cycles"] = p.cycles;
+  json["overall"] = {{"v", jsonNumber(overall.mean)},
+                     {"err", jsonNumber(overall.err)},
+                     {"block_values", numberList(series.overallValues())}};
+  json["levels"] = levels;
+  json["levels_used"] = series.levelsUsed();
+  json["above_fraction"] = jsonNumber(series.aboveFraction());
+  json["steps_done"] = info.stepsDone;
+  json["wall_time"] = jsonNumber(info.wallTime);
+  json["steps_per_second"] = jsonNumber(stepRate);
+  json["grain_steps_per_second"] = jsonNumber(stepRate * info.grains);
+  writeFileAtomically(path, jsonText(json, 2) + "\n");
 }
 
 std::vector<AtomRef> atomsInIdOrder(const Simulation &sim)

@@ -47,7 +47,7 @@ struct Option {
   std::string name; // canonical spelling, with underscores
   std::string allowed;
   std::function<void(const std::string &)> set;
-  std::function<std::string()> json;
+  std::function<Json()> json;
 };
 
 [[noreturn]] void reject(const std::string &name, const std::string &value, const std::string &why,
@@ -103,7 +103,7 @@ Option optionalReal(const std::string &name, std::optional<double> &target,
             if (!ok(x)) reject(name, value, "is out of range", allowed + " or auto");
             target = x;
           },
-          [&target] { return target ? jsonNumber(*target) : std::string("\"auto\""); }};
+          [&target] { return target ? jsonNumber(*target) : Json("auto"); }};
 }
 
 template <class Int>
@@ -118,7 +118,7 @@ Option integer(const std::string &name, Int &target, long long minimum, const st
             target = static_cast<Int>(k);
             if (given) *given = true;
           },
-          [&target] { return std::to_string(target); }};
+          [&target] { return Json(target); }};
 }
 
 template <class Int>
@@ -137,7 +137,7 @@ Option optionalInteger(const std::string &name, std::optional<Int> &target, long
               reject(name, value, "is out of range", shown);
             target = static_cast<Int>(k);
           },
-          [&target] { return target ? std::to_string(*target) : std::string("null"); }};
+          [&target] { return target ? Json(*target) : Json(nullptr); }};
 }
 
 template <class T>
@@ -157,8 +157,8 @@ Option choice(const std::string &name, T &target, std::vector<std::pair<std::str
           },
           [&target, words] {
             for (const auto &w : words)
-              if (w.second == target) return jsonString(w.first);
-            return std::string("null");
+              if (w.second == target) return Json(w.first);
+            return Json(nullptr);
           }};
 }
 
@@ -169,7 +169,7 @@ Option text(const std::string &name, std::string &target, const std::string &all
             if (value.empty()) reject(name, value, "is empty", allowed);
             target = value;
           },
-          [&target] { return target.empty() ? std::string("null") : jsonString(target); }};
+          [&target] { return target.empty() ? Json(nullptr) : Json(target); }};
 }
 
 std::uint64_t seedValue(const std::string &value)
@@ -213,7 +213,7 @@ std::vector<Option> optionTable(Params &p)
       optionalInteger("nlevels", p.nlevels, 1, "a positive integer", true),
       {"seed", "an integer 0 <= seed < 2^64",
        [&p](const std::string &value) { p.seed = seedValue(value); },
-       [&p] { return std::to_string(p.seed); }},
+       [&p] { return Json(p.seed); }},
       choice<bool>("strata", p.strata, {{"yes", true}, {"no", false}}),
       choice<ArmRule>("arms", p.arms, {{"contact", ArmRule::Contact}, {"radius", ArmRule::Radius}}),
       real(
@@ -325,27 +325,25 @@ std::string usageText()
          "interchangeable)\n"
          "options (default in brackets):\n";
   for (const Option &o : optionTable(defaults))
-    out << "  --" << o.name << "  [" << o.json() << "]  " << o.allowed << "\n";
+    out << "  --" << o.name << "  [" << jsonText(o.json()) << "]  " << o.allowed << "\n";
   out << "  --steps N alone runs N steps without measuring; with --cycles it measures and stops at "
          "N.\n";
   return out.str();
 }
 
-std::string parametersJson(const Params &params)
+Json parametersJson(const Params &params)
 {
   Params copy = params;
-  std::string json = "{";
+  Json json = Json::object();
   for (const Option &o : optionTable(copy)) {
-    if (json.size() > 1) json += ", ";
-    json += jsonString(o.name) + ": ";
     if (o.name == "nlevels")
-      json += std::to_string(params.levelCount());
+      json[o.name] = params.levelCount();
     else if (o.name == "gentle" && params.base == BaseShape::Symmetric)
-      json += jsonNumber(0.5);
+      json[o.name] = jsonNumber(0.5);
     else
-      json += o.json();
+      json[o.name] = o.json();
   }
-  return json + "}";
+  return json;
 }
 
 } // namespace sawtooth_ref

@@ -104,6 +104,8 @@ int runSimulation(const Params &p)
   info.box = sim.box();
   info.valleyY = sim.valleyY();
   info.runId = newRunId();
+  info.firstStep = sim.stepIndex();
+  info.step = sim.stepIndex();
   if (measuring) {
     std::filesystem::create_directories(p.out);
     if (p.strata)
@@ -127,6 +129,7 @@ int runSimulation(const Params &p)
     info.status = "stopped";
     info.stopTag = tag;
     info.stopMessage = message;
+    info.step = sim.stepIndex();
     info.wallTime = secondsSince(stepping);
     if (measuring) writeSummary(summaryPath, info, series);
   };
@@ -144,6 +147,7 @@ int runSimulation(const Params &p)
         const double blockValue = block.overall;
         series.add(std::move(block));
         info.stepsDone = s;
+        info.step = sim.stepIndex();
         info.wallTime = secondsSince(stepping);
         writeSummary(summaryPath, info, series);
         std::fprintf(
@@ -162,6 +166,7 @@ int runSimulation(const Params &p)
     throw;
   }
   info.stepsDone = totalSteps;
+  info.step = sim.stepIndex();
   info.wallTime = secondsSince(stepping);
   info.status = "finished";
   if (p.image) writeSnapshot((std::filesystem::path(p.out) / "snapshot.dump").string(), sim);

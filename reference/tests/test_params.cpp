@@ -121,29 +121,41 @@ TEST(CommandLine, UnknownOrIncompleteOptions)
 
 TEST(CommandLine, ParametersJsonListsEveryOption)
 {
-  const std::string json = parametersJson(parse({"--s", "9", "--base", "symmetric"}));
-  for (const char *key : {"\"f\": 0.5", "\"s\": 9", "\"h\": 4", "\"gentle\": 0.5",
-                          "\"nlevels\": 20", "\"strata\": \"yes\"", "\"arms\": \"contact\"",
-                          "\"base\": \"symmetric\"", "\"steps\": null", "\"seed\": 12345"})
-    EXPECT_TRUE(mentions(json, key)) << key << " missing in " << json;
+  const Json json = parametersJson(parse({"--s", "9", "--base", "symmetric"}));
+  EXPECT_EQ(json["f"], 0.5);
+  EXPECT_EQ(json["s"], 9);
+  EXPECT_EQ(json["h"], 4);
+  EXPECT_EQ(json["gentle"], 0.5);
+  EXPECT_EQ(json["nlevels"], 20);
+  EXPECT_EQ(json["strata"], "yes");
+  EXPECT_EQ(json["arms"], "contact");
+  EXPECT_EQ(json["base"], "symmetric");
+  EXPECT_TRUE(json["steps"].is_null());
+  EXPECT_EQ(json["seed"], 12345);
+  // integral values as integers, as the deck writes them
+  EXPECT_EQ(jsonText(json["width"]), "90");
 }
 
-// Any text makes valid JSON: quotes, backslashes and control characters escaped, everything
-// beyond ASCII as \u escapes (pairs above U+FFFF), bytes that are not UTF-8 as U+FFFD.
+// Any text makes valid JSON of pure ASCII: quotes, backslashes and control characters escaped,
+// everything beyond ASCII as \u escapes (pairs above U+FFFF), bytes that are not UTF-8 as U+FFFD.
 TEST(Json, StringsAreValidForAnyBytes)
 {
-  EXPECT_EQ(jsonString("a\"b\\c"), "\"a\\\"b\\\\c\"");
-  EXPECT_EQ(jsonString("tab\there\nline\x01"), "\"tab\\u0009here\\u000aline\\u0001\"");
-  EXPECT_EQ(jsonString("caf\xc3\xa9"), "\"caf\\u00e9\"");
-  EXPECT_EQ(jsonString("\xf0\x9f\x98\x80"), "\"\\ud83d\\ude00\"");    // U+1F600
-  EXPECT_EQ(jsonString("bad\xff\xc3"), "\"bad\\ufffd\\ufffd\"");
-  EXPECT_EQ(jsonString("\xc0\xaf"), "\"\\ufffd\\ufffd\"");               // overlong '/'
+  EXPECT_EQ(jsonText("a\"b\\c"), "\"a\\\"b\\\\c\"");
+  EXPECT_EQ(jsonText("tab\there\nline\x01"), "\"tab\\there\\nline\\u0001\"");
+  EXPECT_EQ(jsonText("caf\xc3\xa9"), "\"caf\\u00e9\"");
+  EXPECT_EQ(jsonText("\xf0\x9f\x98\x80"), "\"\\ud83d\\ude00\"");    // U+1F600
+  EXPECT_EQ(jsonText("bad\xff\xc3"), "\"bad\\ufffd\\ufffd\"");
+  EXPECT_EQ(jsonText("\xc0\xaf"), "\"\\ufffd\\ufffd\"");               // overlong '/'
 }
 
 TEST(Json, NumbersReadBackExactly)
 {
-  for (const double x : {0.1, 1.0 / 3.0, 1.0 / (0.3 * 667), 6.02214076e23, -5e-324, 0.0})
-    EXPECT_EQ(std::strtod(jsonNumber(x).c_str(), nullptr), x) << jsonNumber(x);
-  EXPECT_EQ(jsonNumber(std::nan("")), "null");
-  EXPECT_EQ(jsonNumber(1.0 / 0.0), "null");
+  for (const double x : {0.1, 1.0 / 3.0, 1.0 / (0.3 * 667), 6.02214076e23, -5e-324, 0.0, -0.0,
+                         90.0, -3.0, 1e300, 9007199254740993.0})
+    EXPECT_EQ(std::strtod(jsonText(jsonNumber(x)).c_str(), nullptr), x) << jsonText(jsonNumber(x));
+  EXPECT_TRUE(std::signbit(std::strtod(jsonText(jsonNumber(-0.0)).c_str(), nullptr)));
+  EXPECT_EQ(jsonText(jsonNumber(std::nan(""))), "null");
+  EXPECT_EQ(jsonText(jsonNumber(1.0 / 0.0)), "null");
+  EXPECT_EQ(jsonText(jsonNumber(-1.0 / 0.0)), "null");
+  EXPECT_EQ(jsonText(jsonNumber(std::optional<double>())), "null");
 }

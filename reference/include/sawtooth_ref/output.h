@@ -49,6 +49,8 @@ struct RunInfo {
   std::size_t baseDisks = 0;
   Box box;              // effective box: y outside [ylo, yhi] is a lost grain
   double valleyY = 0.0; // z = 0 of the levels
+  long firstStep = 0;            // the step the run starts from
+  long step = 0;                 // the step of the summary
   long stepsDone = 0;
   double wallTime = 0.0;
   std::string runId;            // no other run shares it

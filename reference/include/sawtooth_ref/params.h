@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "sawtooth_ref/json.h"
+
 namespace sawtooth_ref {
 
 enum class BaseShape { Sawtooth, Flat, Symmetric };
@@ -90,6 +92,6 @@ public:
 Params parseCommandLine(const std::vector<std::string> &args);
 std::string usageText();
 // Every command-line parameter with its effective value, as one JSON object.
-std::string parametersJson(const Params &params);
+Json parametersJson(const Params &params);
 
 } // namespace sawtooth_ref
