@@ -18,6 +18,7 @@
 #include "error.h"
 #include "group.h"
 #include "memory.h"
+#include "neighbor.h"
 #include "update.h"
 
 #include "fmt/format.h"
@@ -42,8 +43,8 @@ static const char *const USAGE =
 FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), origin(0), equilibrate(100), cycles(1000), blocks(10), strata(true),
     level(nullptr), finished_sum(0.0), finished_count(0.0), finished_above(0.0),
-    running_flow(0.0), ngrains(0), first_step(0), status(Status::RUNNING),
-    summary_started(false)
+    running_flow(0.0), ngrains(0), first_step(0), wall_done(0.0), run_start(0.0), in_run(false),
+    status(Status::RUNNING), summary_started(false)
 {
   if (lmp->citeme) lmp->citeme->add(Sawtooth::CITATION);
   if (narg < 7) error->all(FLERR, "Illegal {} command: expected {}", CMD, USAGE);
@@ -141,6 +142,8 @@ FixFlowStrata::~FixFlowStrata()
 // command of the same deck continues (setup makes it running again).
 void FixFlowStrata::post_run()
 {
+  wall_done += MPI_Wtime() - run_start;
+  in_run = false;
   if (!summary_started || status != Status::RUNNING) return;
   status = Status::STOPPED;
   stop_tag = "incomplete";
@@ -187,6 +190,8 @@ void FixFlowStrata::init()
 
 void FixFlowStrata::setup(int)
 {
+  run_start = MPI_Wtime();
+  in_run = true;
   const bigint since = update->ntimestep - origin;
   if (since >= 0 && since % steps_per_cycle == 0) assign_levels();
   if (status == Status::STOPPED && stop_tag == "incomplete") {
@@ -485,12 +490,18 @@ void FixFlowStrata::write_summary() const
                   "\", \"dirty\": " + std::string(SAWTOOTH_GIT_DIRTY ? "true" : "false") +
                   ", \"lammps_version\": " + json_string(lmp->version) +
                   ", \"host\": " + json_string(host) + "},\n  \"parameters\": {";
-  for (size_t k = 0; k < meta.size(); k++)
+  bool skin_given = false;
+  for (size_t k = 0; k < meta.size(); k++) {
     j += (k ? ", " : "") + json_string(meta[k].first) + ": " + json_value(meta[k].second);
+    skin_given = skin_given || meta[k].first == "skin";
+  }
+  // the skin changes no physics (a continued run may use another), so it is no meta value
+  if (!skin_given) j += std::string(meta.empty() ? "" : ", ") + "\"skin\": " + json_number(neighbor->skin);
   const Sawtooth::BlockStat overall = Sawtooth::block_stat(block_overall);
   j += "},\n  \"steps_per_cycle\": " + std::to_string(steps_per_cycle) +
        ",\n  \"dt_used\": " + json_number(update->dt) + ",\n  \"grains\": " +
-       std::to_string(ngrains) + ",\n  \"blocks_done\": " + std::to_string(block_overall.size()) +
+       std::to_string(ngrains) + ",\n  \"base_disks\": " + std::to_string(atom->natoms - ngrains) +
+       ",\n  \"blocks_done\": " + std::to_string(block_overall.size()) +
        ",\n  \"blocks\": " + std::to_string(blocks) + ",\n  \"block_cycles\": " +
        std::to_string(block_cycles) + ",\n  \"equilibrate\": " + std::to_string(equilibrate) +
        ",\n  \"cycles\": " + std::to_string(cycles) + ",\n  \"overall\": {\"v\": " +
@@ -514,7 +525,14 @@ void FixFlowStrata::write_summary() const
     }
   }
   j += "],\n  \"levels_used\": " + std::to_string(used) + ",\n  \"above_fraction\": " +
-       json_number(finished_count > 0 ? finished_above / finished_count : 0.0) + "\n}\n";
+       json_number(finished_count > 0 ? finished_above / finished_count : 0.0);
+  // the cost of this process's run commands, as the kernel reports it
+  const bigint steps_done = update->ntimestep - first_step;
+  const double wall_time = wall_done + (in_run ? MPI_Wtime() - run_start : 0.0);
+  const double step_rate = wall_time > 0.0 ? steps_done / wall_time : 0.0;
+  j += ",\n  \"steps_done\": " + std::to_string(steps_done) + ",\n  \"wall_time\": " +
+       json_number(wall_time) + ",\n  \"steps_per_second\": " + json_number(step_rate) +
+       ",\n  \"grain_steps_per_second\": " + json_number(step_rate * ngrains) + "\n}\n";
 
   if (!write_atomically(summary_file, j))
     error->one(FLERR, "{}: cannot write summary {}: {}", CMD, summary_file, strerror(errno));
@@ -522,22 +540,37 @@ void FixFlowStrata::write_summary() const
 
 /* ----------------------------------------------------------------------
    restart: protocol and parameters (checked on reading), the run id, finished blocks and the
-   partial block's sums. Layout: a format mark, the numbers, the byte length of a text of
-   NUL-separated words (run id, then meta key and value pairs), the text.
+   partial block's sums. Written and read in one order with one running index: the format mark,
+   the protocol, the totals, the partial sums, the blocks, then the byte length of a text of
+   NUL-separated words (run id, then meta key and value pairs) and the text.
 ------------------------------------------------------------------------- */
 
-static constexpr double RESTART_FORMAT = -2.0;    // older files start with N >= 1
+// Format 1 (before the run's parameters were recorded) started with N >= 1; a layout change
+// takes the next negative number, so no file is ever read with another layout than its own.
+static constexpr double RESTART_FORMAT = -2.0;
+
+// The measurement protocol a continued run must keep, in restart order.
+std::vector<std::pair<const char *, double>> FixFlowStrata::protocol() const
+{
+  return {{"N", (double) steps_per_cycle}, {"origin", (double) origin},
+          {"nlevels", (double) nlevels},   {"strata", strata ? 1.0 : 0.0},
+          {"equilibrate", (double) equilibrate}, {"cycles", (double) cycles},
+          {"blocks", (double) blocks}};
+}
 
 void FixFlowStrata::write_restart(FILE *fp)
 {
-  std::vector<double> g(acc.size());
-  MPI_Allreduce(acc.data(), g.data(), (int) acc.size(), MPI_DOUBLE, MPI_SUM, world);
+  std::vector<double> partial(acc.size());
+  MPI_Allreduce(acc.data(), partial.data(), (int) acc.size(), MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
-  std::vector<double> list = {RESTART_FORMAT, (double) steps_per_cycle, (double) origin,
-                              (double) nlevels, strata ? 1.0 : 0.0, (double) equilibrate,
-                              (double) cycles, (double) blocks, (double) block_overall.size(),
-                              finished_sum, finished_count, finished_above, running_flow};
-  list.insert(list.end(), g.begin(), g.end());
+  std::vector<double> list = {RESTART_FORMAT};
+  for (const auto &p : protocol()) list.push_back(p.second);
+  list.push_back((double) block_overall.size());
+  list.push_back(finished_sum);
+  list.push_back(finished_count);
+  list.push_back(finished_above);
+  list.push_back(running_flow);
+  list.insert(list.end(), partial.begin(), partial.end());
   for (size_t b = 0; b < block_overall.size(); b++) {
     list.push_back(block_overall[b]);
     if (strata) {
@@ -555,50 +588,68 @@ void FixFlowStrata::write_restart(FILE *fp)
   fwrite(text.data(), 1, text.size(), fp);
 }
 
+// Everything is read in the layout the file records (its own nlevels, strata, blocks) and
+// checked before any of it is kept: the parameters first, as they name what changed (f rather
+// than the N it implies), then the protocol.
 void FixFlowStrata::restart(char *buf)
 {
   const double *list = (const double *) buf;
-  if (list[0] != RESTART_FORMAT)
+  int n = 0;
+  const double format = list[n++];
+  if (format >= 1.0)
     error->all(FLERR, "{}: the restart file was written by an older fix flow/strata that does not "
                "record the run's parameters: a continued run cannot be checked; start a new run",
                CMD);
-  list++;
-  // the parameters first (they name what changed, e.g. f rather than N); the text lies after
-  // the blocks, whose size the recorded protocol gives
-  const int done = (int) list[7], nlevels_then = (int) list[2];
-  const bool strata_then = list[3] != 0.0;
-  size_t m = 12 + (strata_then ? 2 * nlevels_then + 3 : 2);
-  m += (size_t) done * (1 + (strata_then ? 2 * nlevels_then : 0));
-  check_restart_meta(std::string((const char *) (list + m + 1), (size_t) list[m]));
-
-  const double now[7] = {(double) steps_per_cycle, (double) origin, (double) nlevels,
-                         strata ? 1.0 : 0.0, (double) equilibrate, (double) cycles,
-                         (double) blocks};
-  const char *names[7] = {"N", "origin", "nlevels", "strata", "equilibrate", "cycles", "blocks"};
-  for (int k = 0; k < 7; k++)
-    if (list[k] != now[k])
-      error->all(FLERR, "{}: the restart file was written with {} = {}, but the fix now has {}; "
-                 "a continued run must keep the measurement protocol", CMD, names[k], list[k],
-                 now[k]);
-  finished_sum = list[8];
-  finished_count = list[9];
-  finished_above = list[10];
-  running_flow = list[11];
-  m = 12;
-  for (int k = 0; k < acc_size(); k++) acc[k] = comm->me == 0 ? list[m + k] : 0.0;
-  m += acc_size();
-  block_overall.clear();
-  block_v.clear();
-  block_ncount.clear();
+  if (format != RESTART_FORMAT)
+    error->all(FLERR, "{}: the restart file has fix flow/strata data of format {}, but this "
+               "version (sawtooth " SAWTOOTH_VERSION ") reads format {} only: continue it with "
+               "the version that wrote it, or start a new run", CMD, -format, -RESTART_FORMAT);
+  const auto now = protocol();
+  std::vector<double> then;
+  for (size_t k = 0; k < now.size(); k++) then.push_back(list[n++]);
+  const auto recorded = [&](const char *name) {
+    for (size_t k = 0; k < now.size(); k++)
+      if (strcmp(now[k].first, name) == 0) return then[k];
+    return 0.0;
+  };
+  const int levels_then = (int) recorded("nlevels");
+  const bool strata_then = recorded("strata") != 0.0;
+  const int done = (int) list[n++];
+  const double sum = list[n++];
+  const double count = list[n++];
+  const double above = list[n++];
+  const double flow = list[n++];
+  const int acc_then = strata_then ? 2 * levels_then + 3 : 2;
+  const std::vector<double> partial(list + n, list + n + acc_then);
+  n += acc_then;
+  std::vector<double> overall;
+  std::vector<std::vector<double>> v, ncount;
   for (int b = 0; b < done; b++) {
-    block_overall.push_back(list[m++]);
-    if (strata) {
-      block_v.emplace_back(list + m, list + m + nlevels);
-      m += nlevels;
-      block_ncount.emplace_back(list + m, list + m + nlevels);
-      m += nlevels;
+    overall.push_back(list[n++]);
+    if (strata_then) {
+      v.emplace_back(list + n, list + n + levels_then);
+      n += levels_then;
+      ncount.emplace_back(list + n, list + n + levels_then);
+      n += levels_then;
     }
   }
+  const size_t text_size = (size_t) list[n++];
+  check_restart_meta(std::string((const char *) (list + n), text_size));
+
+  for (size_t k = 0; k < now.size(); k++)
+    if (then[k] != now[k].second)
+      error->all(FLERR, "{}: the restart file was written with {} = {}, but the fix now has {}; "
+                 "a continued run must keep the measurement protocol", CMD, now[k].first,
+                 then[k], now[k].second);
+  finished_sum = sum;
+  finished_count = count;
+  finished_above = above;
+  running_flow = flow;
+  // the partial sums are counted once, on rank 0
+  for (int k = 0; k < acc_size(); k++) acc[k] = comm->me == 0 ? partial[k] : 0.0;
+  block_overall = overall;
+  block_v = v;
+  block_ncount = ncount;
 }
 
 // Two meta values agree when they are the same text or the same number (0.5 and 0.50).

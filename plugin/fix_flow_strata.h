@@ -65,6 +65,9 @@ class FixFlowStrata : public Fix {
   // the run's identity and how it ends (written into the summary)
   std::string run_id, resumed_from;    // resumed_from: run_id of the run that wrote the restart
   bigint first_step;                   // step at which this process's run started
+  double wall_done;                    // wall time of this process's finished run commands
+  double run_start;                    // MPI_Wtime() at the start of the current run command
+  bool in_run;
   enum class Status { RUNNING, FINISHED, STOPPED } status;
   std::string stop_tag, stop_message;
   bool summary_started;                // setup() has written the first summary
@@ -77,6 +80,7 @@ class FixFlowStrata : public Fix {
   void stopped(const std::string &message);
   static void on_stop(void *self, const std::string &message);
   void check_restart_meta(const std::string &blob);
+  std::vector<std::pair<const char *, double>> protocol() const;
   int acc_size() const { return strata ? 2 * nlevels + 3 : 2; }
 };
 

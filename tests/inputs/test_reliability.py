@@ -68,12 +68,15 @@ def test_resume_with_other_physics_stops_naming_it(first_run, tmp_path, name, va
 
 def test_resume_from_the_final_restart_writes_the_same_summary(first_run, tmp_path):
     first = load(first_run / "summary.json")
-    final = first_run / f"restart.{first['steps_per_cycle'] * TINY['cycles']}"
+    final_step = first["steps_per_cycle"] * TINY["cycles"]
+    final = first_run / f"restart.{final_step}"
     run("launcher", tmp_path, **dict(TINY, resume="yes", restart_file=final)).check()
     again = load(tmp_path / "summary.json")
     assert again["status"] == "finished" and again["finished"] is True
     assert again["overall"] == first["overall"] and again["levels"] == first["levels"]
     assert again["resumed_from_run"] == first["run_id"] != again["run_id"]
+    # the cost of the continued run is its own: no step was left to do
+    assert again["steps_done"] == 0 and again["first_step"] == again["step"] == final_step
 
 
 def test_resume_without_restart_file_says_so(tmp_path):
@@ -251,6 +254,36 @@ def test_finished_runs_have_their_own_id(engine, tmp_path):
         assert s["cycles"] == TINY["cycles"] and s["blocks_done"] == TINY["blocks"]
         ids.append(s["run_id"])
     assert ids[0] != ids[1]
+
+
+# Keys only the kernel writes: its variant is chosen by the integrator (on the LAMMPS side the
+# pair style logs its own), and the box and valley line are made by the kernel's scene builder
+# (the deck makes them in LAMMPS, where the fix only measures).
+KERNEL_ONLY = {"variant", "box", "valley_y"}
+
+
+def test_both_engines_write_the_same_summary_keys(tmp_path):
+    """One reader for both engines: the same keys at every level of summary.json (apart from
+    KERNEL_ONLY), the same scene (grains and base disks, built independently), and a cost that
+    is what its parts say."""
+    s = {}
+    for engine in ("launcher", "reference"):
+        run(engine, tmp_path / engine, **TINY, skin=0.5).check()
+        s[engine] = load(tmp_path / engine / "summary.json")
+    lmp, ref = s["launcher"], s["reference"]
+    assert set(lmp) == set(ref) - KERNEL_ONLY
+    for key in ("provenance", "overall"):
+        assert set(lmp[key]) == set(ref[key]), key
+    assert set(lmp["levels"][0]) == set(ref["levels"][0])
+    assert lmp["parameters"]["skin"] == ref["parameters"]["skin"] == 0.5
+    assert (lmp["grains"], lmp["base_disks"]) == (ref["grains"], ref["base_disks"])
+    assert lmp["base_disks"] > 0
+    for summary in (lmp, ref):
+        steps = summary["steps_per_cycle"] * TINY["cycles"]
+        assert (summary["first_step"], summary["step"], summary["steps_done"]) == (0, steps, steps)
+        assert summary["wall_time"] > 0
+        assert summary["grain_steps_per_second"] == pytest.approx(
+            summary["steps_done"] * summary["grains"] / summary["wall_time"], rel=1e-12)
 
 
 def test_deck_that_ends_before_the_last_block_says_incomplete(tmp_path):
