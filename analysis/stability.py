@@ -117,6 +117,7 @@ PAPER_WIDTH = 90.0
 WIDTH = 36.0                  # scene width here; the tooth width 90/s is kept
 CUT = 2.0 ** (1.0 / 6.0)
 MAX_SPEED = 1.0e3             # sigma/tau: a "finished" run with a faster grain is garbage
+COMPARED_FRAME = 1            # scene trajectories are compared after the first whole cycle
 
 TOLERANCE = {"scene": 0.05, "energy": 1e-3, "impact": 0.03, "creep": 1e-3}
 MEASURE = {
@@ -684,11 +685,6 @@ def check_finished_scene(frames, run_dir, nsteps, claims_success):
     return ""
 
 
-def compare_cycle(f):
-    """Index of the frame (whole cycle) at which scene trajectories are compared: the first."""
-    return 1
-
-
 def trajectory_difference(frames, ref_frames, k, width=WIDTH):
     """(rms position difference, rms velocity difference) of the grains at frame k."""
     a, b = frames[k][1], ref_frames[k][1]
@@ -986,7 +982,7 @@ class CaseRunner:
         if c.kind == "scene":
             point, frames = run_scene_point(c, dt, self.engine, rd, s)
             if point.stable and self.ref_frames is not None:
-                k = compare_cycle(float(scene_params(c).get("f", 0.5)))
+                k = COMPARED_FRAME
                 if k < len(frames) and k < len(self.ref_frames):
                     point.error, point.error2 = trajectory_difference(frames, self.ref_frames, k)
         elif c.kind == "energy":
