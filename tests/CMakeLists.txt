@@ -66,3 +66,7 @@ if(SAWTOOTH_LONG_TESTS)
   add_pytest(pytest.long ${CMAKE_CURRENT_SOURCE_DIR} "long" long)
   set_tests_properties(pytest.long PROPERTIES TIMEOUT 36000)
 endif()
+
+# Formatting and lint of the whole tree (clang-format, black, pyflakes: docs/formatting.md)
+add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/tools/check-format)
+set_tests_properties(format PROPERTIES TIMEOUT 300 LABELS format)
