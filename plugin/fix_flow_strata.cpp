@@ -323,6 +323,18 @@ static double mean_ncount(const std::vector<std::vector<double>> &block_ncount, 
   return block_ncount.empty() ? 0.0 : sum / block_ncount.size();
 }
 
+// The y of level l's centre, and the number density of a level that holds count grains on
+// average (per unit area of its slab of the box).
+double FixFlowStrata::level_centre(int l) const
+{
+  return y0 + (l + 0.5) * dz;
+}
+
+double FixFlowStrata::density(double count) const
+{
+  return count / (domain->xprd * dz);
+}
+
 double FixFlowStrata::compute_vector(int i)
 {
   const Sawtooth::BlockStat overall = Sawtooth::block_stat(block_overall);
@@ -337,11 +349,11 @@ double FixFlowStrata::compute_vector(int i)
 double FixFlowStrata::compute_array(int l, int j)
 {
   switch (j) {
-    case 0: return y0 + (l + 0.5) * dz;
+    case 0: return level_centre(l);
     case 1: return mean_ncount(block_ncount, l);
     case 2: return level_stat(block_v, l).mean;
     case 3: return level_stat(block_v, l).err;
-    case 4: return mean_ncount(block_ncount, l) / (domain->xprd * dz);
+    case 4: return density(mean_ncount(block_ncount, l));
     default: return level_stat(block_v, l).n;
   }
 }
@@ -371,9 +383,9 @@ void FixFlowStrata::write_block_file() const
     for (double n : block_ncount[b]) total += n;
     t += fmt::format("{} {} {:.10g}\n", step, nlevels, total);
     for (int l = 0; l < nlevels; l++)
-      t += fmt::format("{} {:.10g} {:.10g} {:.12g} {:.10g}\n", l + 1, y0 + (l + 0.5) * dz,
+      t += fmt::format("{} {:.10g} {:.10g} {:.12g} {:.10g}\n", l + 1, level_centre(l),
                        block_ncount[b][l], std::isnan(block_v[b][l]) ? 0.0 : block_v[b][l],
-                       block_ncount[b][l] / (domain->xprd * dz));
+                       density(block_ncount[b][l]));
   }
   if (!write_atomically(block_file, t))
     error->one(FLERR, "{}: cannot write block file {}: {}", CMD, block_file, strerror(errno));
@@ -517,8 +529,8 @@ void FixFlowStrata::write_summary() const
       const double n = mean_ncount(block_ncount, l);
       if (s.n > 0) used++;
       j += std::string(l ? ",\n    " : "\n    ") + "{\"level\": " + std::to_string(l) +
-           ", \"z\": " + json_number(y0 + (l + 0.5) * dz) + ", \"count\": " + json_number(n) +
-           ", \"density\": " + json_number(n / (domain->xprd * dz)) +
+           ", \"z\": " + json_number(level_centre(l)) + ", \"count\": " + json_number(n) +
+           ", \"density\": " + json_number(density(n)) +
            ", \"v\": " + (s.n ? json_number(s.mean) : "null") +
            ", \"err\": " + (s.n ? json_number(s.err) : "null") +
            ", \"blocks_used\": " + std::to_string(s.n) + "}";

@@ -81,6 +81,8 @@ class FixFlowStrata : public Fix {
   static void on_stop(void *self, const std::string &message);
   void check_restart_meta(const std::string &blob);
   std::vector<std::pair<const char *, double>> protocol() const;
+  double level_centre(int l) const;
+  double density(double count) const;
   int acc_size() const { return strata ? 2 * nlevels + 3 : 2; }
 };
 
