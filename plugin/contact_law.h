@@ -39,7 +39,7 @@ struct ContactForce {
 };
 
 // LJ repulsion magnitude along n: (48 eps / r) [(sigma/r)^12 - (sigma/r)^6 / 2].
-inline double lj_force(double eps, double sigma_sq, double rinv)
+inline double lj_force(double sigma_sq, double rinv, double eps)
 {
   const double sr2 = sigma_sq * rinv * rinv;
   const double sr6 = sr2 * sr2 * sr2;
@@ -47,7 +47,7 @@ inline double lj_force(double eps, double sigma_sq, double rinv)
 }
 
 // LJ energy shifted to zero at the cutoff: 4 eps [(sigma/r)^12 - (sigma/r)^6] + eps.
-inline double lj_energy(double eps, double sigma_sq, double rsq)
+inline double lj_energy(double sigma_sq, double rsq, double eps)
 {
   const double sr6 = sigma_sq * sigma_sq * sigma_sq / (rsq * rsq * rsq);
   return 4.0 * eps * sr6 * (sr6 - 1.0) + eps;
@@ -77,7 +77,7 @@ inline ContactForce contact_force(const ContactState &s, const ContactCoeffs &c)
   const double rinv = 1.0 / r;
   const double nx = s.dx * rinv, ny = s.dy * rinv;
 
-  double f_normal = lj_force(c.eps, sigma * sigma, rinv);
+  double f_normal = lj_force(sigma * sigma, rinv, c.eps);
   if (DAMPING) f_normal -= c.gamma_n * (s.dvx * nx + s.dvy * ny);
   out.f_normal = f_normal;
   out.fx = f_normal * nx;

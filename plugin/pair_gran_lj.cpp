@@ -162,7 +162,7 @@ void PairGranLJ::eval()
         if (TANGENTIAL) torque[j][2] += c.torque_j;
       }
       if (EVFLAG) {
-        const double evdwl = eflag_either ? Sawtooth::lj_energy(coeffs.eps, sigma_sq, rsq) : 0.0;
+        const double evdwl = eflag_either ? Sawtooth::lj_energy(sigma_sq, rsq, coeffs.eps) : 0.0;
         ev_tally_xyz(i, j, nlocal, NEWTON, evdwl, 0.0, c.fx, c.fy, 0.0, dx, dy, 0.0);
       }
     }
@@ -428,7 +428,7 @@ double PairGranLJ::single(int i, int j, int itype, int jtype, double rsq, double
   svector[1] = c.f_tangential;
   svector[2] = c.slip;
   svector[3] = c.torque_i;
-  return Sawtooth::lj_energy(coeffs.eps, sigma * sigma, rsq);
+  return Sawtooth::lj_energy(sigma * sigma, rsq, coeffs.eps);
 }
 
 // 'neighbor multi' sizes bins and stencils per atom (collection/interval) from these; an explicit

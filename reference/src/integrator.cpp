@@ -12,9 +12,9 @@ namespace sawtooth_ref {
 
 namespace {
 
-std::string describeVariant(bool friction, bool damping, ArmRule arms)
+std::string describeVariant(bool tangential, bool damping, ArmRule arms)
 {
-  std::string name = friction
+  std::string name = tangential
                          ? std::string("friction (") +
                                (arms == ArmRule::Contact ? "contact-point" : "radius") +
                                " arms, rotation integrated)"
@@ -53,17 +53,17 @@ Simulation::Simulation(Scene scene, const ForceField &forceField, const BaseMoti
   baseTorque_.assign(base_.size(), 0.0);
 
   const ContactLaw &law = forceField_.law;
-  const bool friction = law.gammaS > 0.0 && law.mu > 0.0;
   const bool damping = law.gammaN > 0.0;
+  const bool tangential = law.gammaS > 0.0 && law.mu > 0.0;
   const bool contactArms = forceField_.arms == ArmRule::Contact;
-  if (friction && damping && contactArms) useVariant<Variant<true, true, ArmRule::Contact>>();
-  if (friction && damping && !contactArms) useVariant<Variant<true, true, ArmRule::Radius>>();
-  if (friction && !damping && contactArms) useVariant<Variant<true, false, ArmRule::Contact>>();
-  if (friction && !damping && !contactArms) useVariant<Variant<true, false, ArmRule::Radius>>();
-  if (!friction && damping) useVariant<Variant<false, true, ArmRule::Contact>>();
-  if (!friction && !damping) useVariant<Variant<false, false, ArmRule::Contact>>();
-  rotates_ = friction;
-  variantName_ = describeVariant(friction, damping, forceField_.arms);
+  if (damping && tangential && contactArms) useVariant<Variant<true, true, ArmRule::Contact>>();
+  if (damping && tangential && !contactArms) useVariant<Variant<true, true, ArmRule::Radius>>();
+  if (!damping && tangential && contactArms) useVariant<Variant<false, true, ArmRule::Contact>>();
+  if (!damping && tangential && !contactArms) useVariant<Variant<false, true, ArmRule::Radius>>();
+  if (damping && !tangential) useVariant<Variant<true, false, ArmRule::Contact>>();
+  if (!damping && !tangential) useVariant<Variant<false, false, ArmRule::Contact>>();
+  rotates_ = tangential;
+  variantName_ = describeVariant(tangential, damping, forceField_.arms);
 
   if (base_.size() > 0) {
     double ylo = base_.rest[0].y(), yhi = ylo;
@@ -125,7 +125,7 @@ template <class V> void Simulation::stepWith()
 
   for (std::size_t i = 0; i < n; ++i) {
     v[i] += kick[i] * force[i];
-    if constexpr (V::friction) omega[i] += spin[i] * torque[i];
+    if constexpr (V::tangential) omega[i] += spin[i] * torque[i];
     x[i] += dt * v[i];
     if (!(x[i].x() >= xlo && x[i].x() < xhi) && std::isfinite(x[i].x())) {
       // any number of box lengths: an unstable step can carry a grain further than one
@@ -145,7 +145,7 @@ template <class V> void Simulation::stepWith()
 
   for (std::size_t i = 0; i < n; ++i) {
     v[i] += kick[i] * force[i];
-    if constexpr (V::friction) omega[i] += spin[i] * torque[i];
+    if constexpr (V::tangential) omega[i] += spin[i] * torque[i];
     if (!std::isfinite(v[i].x() + v[i].y() + omega[i])) reportNonFinite(i);
   }
 }
@@ -181,7 +181,7 @@ template <class V> void Simulation::computeForces()
 
   std::fill(force_.begin(), force_.end(), Eigen::Vector2d::Zero());
   std::fill(baseForce_.begin(), baseForce_.end(), Eigen::Vector2d::Zero());
-  if constexpr (V::friction) {
+  if constexpr (V::tangential) {
     std::fill(torque_.begin(), torque_.end(), 0.0);
     std::fill(baseTorque_.begin(), baseTorque_.end(), 0.0);
   }
@@ -219,7 +219,7 @@ template <class V> void Simulation::computeForces()
     const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
     force[i] += f;
     force[j] -= f;
-    if constexpr (V::friction) {
+    if constexpr (V::tangential) {
       torque[i] += cb.ti[c];
       torque[j] += cb.tj[c];
     }
@@ -257,7 +257,7 @@ template <class V> void Simulation::computeForces()
     const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
     force[i] += f;
     baseForce[b] -= f;
-    if constexpr (V::friction) {
+    if constexpr (V::tangential) {
       torque[i] += cb.ti[c];
       baseTorque[b] += cb.tj[c];
     }
@@ -282,7 +282,7 @@ template <class V> void Simulation::evaluateContacts(std::size_t count)
   // The twelve arrays are distinct; saying so lets GCC vectorise (too many to check at run time).
 #pragma GCC ivdep
   for (std::size_t c = 0; c < count; ++c)
-    contactForce<V>(law, rx[c], ry[c], vx[c], vy[c], wi[c], wj[c], di[c], dj[c], fx[c], fy[c],
+    contactForce<V>(rx[c], ry[c], vx[c], vy[c], wi[c], wj[c], di[c], dj[c], law, fx[c], fy[c],
                     ti[c], tj[c]);
 }
 
@@ -376,13 +376,15 @@ double Simulation::potentialEnergy() const
     const PairIndex p = grainPairs_.pairs[k];
     Eigen::Vector2d rij = grains_.x[p.i] - grains_.x[p.j];
     rij.x() = minimumImage(rij.x(), box_.length);
-    e += ljEnergy(rij.norm(), 0.5 * (grains_.diameter[p.i] + grains_.diameter[p.j]), eps);
+    const double sigma = 0.5 * (grains_.diameter[p.i] + grains_.diameter[p.j]);
+    e += ljEnergy(sigma * sigma, rij.squaredNorm(), eps);
   }
   for (std::size_t k = 0; k < basePairs_.count; ++k) {
     const PairIndex p = basePairs_.pairs[k];
     Eigen::Vector2d rib = grains_.x[p.i] - basePosition(p.j);
     rib.x() = minimumImage(rib.x(), box_.length);
-    e += ljEnergy(rib.norm(), 0.5 * (grains_.diameter[p.i] + base_.diameter[p.j]), eps);
+    const double sigma = 0.5 * (grains_.diameter[p.i] + base_.diameter[p.j]);
+    e += ljEnergy(sigma * sigma, rib.squaredNorm(), eps);
   }
   for (std::size_t i = 0; i < grains_.size(); ++i)
     e += grains_.mass[i] * forceField_.gravity * grains_.x[i].y();

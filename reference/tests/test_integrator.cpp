@@ -188,7 +188,7 @@ BruteForce bruteForce(const Simulation &sim, const std::vector<Vector2d> &v,
       Vector2d rij = g.x[i] - g.x[j];
       rij.x() -= L * std::round(rij.x() / L);
       const PairForce pf =
-          pairForce<Full>(ff.law, rij, v[i] - v[j], w[i], w[j], g.diameter[i], g.diameter[j]);
+          pairForce<Full>(rij, v[i] - v[j], w[i], w[j], g.diameter[i], g.diameter[j], ff.law);
       out.f[i] += pf.onI;
       out.f[j] -= pf.onI;
       out.t[i] += pf.torqueI;
@@ -197,8 +197,8 @@ BruteForce bruteForce(const Simulation &sim, const std::vector<Vector2d> &v,
     for (std::size_t b = 0; b < sim.base().size(); ++b) {
       Vector2d rib = g.x[i] - sim.basePosition(b);
       rib.x() -= L * std::round(rib.x() / L);
-      const PairForce pf = pairForce<Full>(ff.law, rib, v[i] - Vector2d(0, sim.baseVelocity()),
-                                           w[i], 0.0, g.diameter[i], sim.base().diameter[b]);
+      const PairForce pf = pairForce<Full>(rib, v[i] - Vector2d(0, sim.baseVelocity()), w[i], 0.0,
+                                           g.diameter[i], sim.base().diameter[b], ff.law);
       out.f[i] += pf.onI;
       out.t[i] += pf.torqueI;
     }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// The pair law of MODEL.md (LJ repulsion, normal damping, capped viscous friction) as pure
-// functions.
+// The pair law of MODEL.md (LJ repulsion, normal damping, Coulomb-capped viscous tangential
+// force) as pure functions, arguments in the order of docs/glossary.md.
 #pragma once
 
 #include <Eigen/Core>
@@ -27,9 +27,9 @@ inline double cutoffFactor()
 }
 
 // Which terms a run needs, fixed once per run so that absent terms cost nothing.
-template <bool Friction, bool Damping, ArmRule Arms> struct Variant {
-  static constexpr bool friction = Friction;
+template <bool Damping, bool Tangential, ArmRule Arms> struct Variant {
   static constexpr bool damping = Damping;
+  static constexpr bool tangential = Tangential;
   static constexpr ArmRule arms = Arms;
 };
 
@@ -40,19 +40,19 @@ struct PairForce {
 };
 
 // Magnitude of the LJ repulsion along n (positive = repulsive) for r < 2^(1/6) sigma, given
-// rInv = 1/r (the caller needs 1/r anyway; one division per pair).
-inline double ljForce(double rInv, double sigma, double eps)
+// sigma^2 and rInv = 1/r (the caller needs 1/r anyway; one division per pair).
+inline double ljForce(double sigmaSq, double rInv, double eps)
 {
-  const double sr2 = sigma * sigma * rInv * rInv;
+  const double sr2 = sigmaSq * rInv * rInv;
   const double sr6 = sr2 * sr2 * sr2;
   return 48.0 * eps * rInv * sr6 * (sr6 - 0.5);
 }
 
 // Shifted LJ energy 4 eps [(s/r)^12 - (s/r)^6] + eps, zero at and beyond the cutoff.
-inline double ljEnergy(double r, double sigma, double eps)
+inline double ljEnergy(double sigmaSq, double rSq, double eps)
 {
-  if (r * r >= cutoffFactorSq * sigma * sigma) return 0.0;
-  const double sr2 = sigma * sigma / (r * r);
+  if (rSq >= cutoffFactorSq * sigmaSq) return 0.0;
+  const double sr2 = sigmaSq / rSq;
   const double sr6 = sr2 * sr2 * sr2;
   return 4.0 * eps * (sr6 * sr6 - sr6) + eps;
 }
@@ -74,7 +74,7 @@ inline void contactArms(double r, double di, double dj, double &ai, double &aj)
 
 // Signed tangential force F (along s) opposing the slip: -sign(v_s) min(mu |F_normal|, gamma_s
 // |v_s|). At v_s = 0 the magnitude is min(.., 0) = 0, so no 0/0 guard is needed (F = -0.0).
-inline double tangentialForce(double slip, double normalForce, double mu, double gammaS)
+inline double tangentialForce(double slip, double normalForce, double gammaS, double mu)
 {
   const double magnitude = std::min(mu * std::abs(normalForce), gammaS * std::abs(slip));
   return -std::copysign(magnitude, slip);
@@ -84,24 +84,24 @@ inline double tangentialForce(double slip, double normalForce, double mu, double
 // that a loop over many contacts vectorises.  (rx, ry) = r_i - r_j, (vx, vy) = v_i - v_j;
 // returns the force on i (the force on j is its negative) and both torques.
 template <class V>
-inline void contactForce(const ContactLaw &law, double rx, double ry, double vx, double vy,
-                         double wi, double wj, double di, double dj, double &fx, double &fy,
+inline void contactForce(double rx, double ry, double vx, double vy, double wi, double wj,
+                         double di, double dj, const ContactLaw &law, double &fx, double &fy,
                          double &torqueI, double &torqueJ)
 {
   const double sigma = 0.5 * (di + dj);
   const double r = std::sqrt(rx * rx + ry * ry);
   const double rInv = 1.0 / r;
   const double nx = rx * rInv, ny = ry * rInv;
-  double normalForce = ljForce(rInv, sigma, law.eps);
+  double normalForce = ljForce(sigma * sigma, rInv, law.eps);
   if constexpr (V::damping) normalForce -= law.gammaN * (vx * nx + vy * ny);
   double forceX = normalForce * nx, forceY = normalForce * ny;
   double tauI = 0.0, tauJ = 0.0;
-  if constexpr (V::friction) {
+  if constexpr (V::tangential) {
     const double sx = -ny, sy = nx; // s = z x n
     double ai, aj;
     contactArms<V::arms>(r, di, dj, ai, aj);
     const double slip = vx * sx + vy * sy - (ai * wi + aj * wj);
-    const double F = tangentialForce(slip, normalForce, law.mu, law.gammaS);
+    const double F = tangentialForce(slip, normalForce, law.gammaS, law.mu);
     forceX += F * sx;
     forceY += F * sy;
     tauI = -ai * F;
@@ -116,13 +116,13 @@ inline void contactForce(const ContactLaw &law, double rx, double ry, double vx,
 
 // Force and torques of one pair.  rij = r_i - r_j, vij = v_i - v_j, w = omega (CCW), d = diameters.
 template <class V>
-inline PairForce pairForce(const ContactLaw &law, const Eigen::Vector2d &rij,
-                           const Eigen::Vector2d &vij, double wi, double wj, double di, double dj)
+inline PairForce pairForce(const Eigen::Vector2d &rij, const Eigen::Vector2d &vij, double wi,
+                           double wj, double di, double dj, const ContactLaw &law)
 {
   PairForce out;
   const double sigma = 0.5 * (di + dj);
   if (rij.squaredNorm() >= cutoffFactorSq * sigma * sigma) return out;
-  contactForce<V>(law, rij.x(), rij.y(), vij.x(), vij.y(), wi, wj, di, dj, out.onI.x(), out.onI.y(),
+  contactForce<V>(rij.x(), rij.y(), vij.x(), vij.y(), wi, wj, di, dj, law, out.onI.x(), out.onI.y(),
                   out.torqueI, out.torqueJ);
   return out;
 }
