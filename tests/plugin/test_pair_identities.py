@@ -10,9 +10,11 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump, write_sphere_data
-from tests.plugin import contact_model
+from tests.engines import contact_model
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
-from tests.plugin.test_pair_golden import BOX, COEFFS, deck, pair_configurations, place
+from tests.engines.pairs import (BOX, TYPE_DIAMETERS, TYPE_LAWS, TYPE_PAIRS, pair_configurations,
+                                 place)
+from tests.engines.runs import forces_deck
 
 
 def cross(a, b):
@@ -78,12 +80,12 @@ def test_rigid_motion_has_no_friction(lammps, tmp_path):
 
 @pytest.mark.parametrize("arms", ["contact", "radius"])
 def test_contacts_dissipate_and_conserve_angular_momentum(lammps, tmp_path, arms):
-    configs = pair_configurations(seed=99)
+    configs = pair_configurations(type_pairs=TYPE_PAIRS, diameters=TYPE_DIAMETERS, seed=99)
     atoms, pairs = place(configs)
     run_dir = tmp_path / "run"
     run_dir.mkdir()
     write_sphere_data(run_dir / "pairs.data", (0.0, BOX, 0.0, BOX), atoms, ntypes=3)
-    lammps(deck(arms), variables={"newton": "on"}).check()
+    lammps(forces_deck("pairs.data", TYPE_LAWS, arms), variables={"newton": "on"}).check()
     got = read_dump(run_dir / "forces.dump")
     for k, (c, (xi, xj)) in enumerate(zip(configs, pairs)):
         i, j = 2 * k, 2 * k + 1
@@ -108,7 +110,7 @@ def test_contacts_dissipate_and_conserve_angular_momentum(lammps, tmp_path, arms
 def test_single_and_energy_tally_match_the_model(lammps, tmp_path):
     """single() (through compute pair/local) and the energy tally (thermo pe) of every pair
     against the independent model."""
-    configs = pair_configurations(seed=11)
+    configs = pair_configurations(type_pairs=TYPE_PAIRS, diameters=TYPE_DIAMETERS, seed=11)
     atoms, pairs = place(configs)
     run_dir = tmp_path / "run"
     run_dir.mkdir()
@@ -118,7 +120,7 @@ def test_single_and_energy_tally_match_the_model(lammps, tmp_path):
              "dump loc all local 1 pairs.local c_pp[1] c_pp[2] c_pl[*]\n"
              "dump_modify loc format float %.17g\nthermo_style custom step pe\n"
              "thermo_modify norm no format float %.17g\n")
-    res = lammps(deck("contact").replace("run 0\n", extra + "run 0\n"),
+    res = lammps(forces_deck("pairs.data", TYPE_LAWS).replace("run 0\n", extra + "run 0\n"),
                  variables={"newton": "on"}).check()
     pe = float([l.split() for l in res.stdout.splitlines() if l.split()[:1] == ["0"]][0][1])
     rows = np.array([[float(x) for x in l.split()] for l in
@@ -127,7 +129,7 @@ def test_single_and_energy_tally_match_the_model(lammps, tmp_path):
     by_atoms = {(int(r[0]), int(r[1])): r[2:] for r in rows}
     total = 0.0
     for k, (c, (xi, xj)) in enumerate(zip(configs, pairs)):
-        eps, gn, gs, mu = COEFFS[tuple(sorted(c["types"]))]
+        eps, gn, gs, mu = TYPE_LAWS[tuple(sorted(c["types"]))]
         r = np.linalg.norm(xi - xj)
         e = contact_model.energy(r, *c["d"], eps)
         total += e

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump, write_sphere_data
-from tests.plugin import contact_model
+from tests.engines import contact_model
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
-from tests.plugin.test_pair_golden import BOX, pair_configurations, place
+from tests.engines.pairs import BOX, pair_configurations, place
 
 VARIANTS = {
     "full": ((1.0, 5.0, 5.0, 0.5), "LJ repulsion + normal damping + tangential friction and torque"),
@@ -26,8 +26,6 @@ def test_variant_is_selected_and_exact(lammps, tmp_path, variant):
     coeffs, log_line = VARIANTS[variant]
     configs = pair_configurations(seed=3)
     atoms, pairs = place(configs)
-    for a in atoms:
-        a["type"] = 1 if a["type"] == 3 else a["type"]
     run_dir = tmp_path / "run"
     run_dir.mkdir()
     write_sphere_data(run_dir / "pairs.data", (0.0, BOX, 0.0, BOX), atoms, ntypes=2)

@@ -40,7 +40,7 @@ struct Params {
 
   // Integration and safety nets.
   double dt = 0.005;
-  double skin = 0.3; // neighbour-list skin: speed only (results agree to round-off)
+  double skin = 0.6; // neighbour-list skin: speed only; the deck's default (docs/glossary.md)
   double overlapLimit = 0.7;
   double stepLimit = 0.15;
   std::optional<double> yTop; // grains above are lost: error

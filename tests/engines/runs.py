@@ -1,0 +1,62 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""Every engine as a pytest parameter (the launcher, each PLUGIN host, the kernel), and the two
+things the cross-engine tests ask of an engine: the forces of a data file's state, and a run of
+the scene with its summary."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from analysis import engines
+from analysis.lammps_files import read_dump
+from analysis.scene import Summary, run_scene
+from tests.plugin import hosts
+from tests.plugin.decks import FORCE_DUMP, HEADER_2D
+
+ENGINES = hosts.MODES + [pytest.param("reference", id="reference")]
+
+
+def is_lammps(engine: str) -> bool:
+    return engine != "reference"
+
+
+def forces_deck(data, law_of_types, arms="contact") -> str:
+    """A LAMMPS deck writing forces.dump after 'run 0' on the state in a data file."""
+    coeffs = "".join(f"pair_coeff {i} {j} {' '.join(map(str, law))}\n"
+                     for (i, j), law in law_of_types.items())
+    return (HEADER_2D + f"read_data {data}\npair_style gran/lj arms {arms}\n" + coeffs
+            + "run 0\n" + FORCE_DUMP)
+
+
+def forces(engine, run_dir, data, law_of_types, arms="contact", newton="on"):
+    """Forces and torques ('id', 'fx', 'fy', 'tqz', sorted by id) of the state in a data file
+    after 'run 0' (LAMMPS) or --steps=0 (the kernel), without gravity. law_of_types maps type
+    pairs to (eps, gamma_n, gamma_s, mu); the kernel has one law for every pair (MODEL.md)."""
+    run_dir = Path(run_dir)
+    if is_lammps(engine):
+        engines.run_lammps(forces_deck(Path(data).resolve(), law_of_types, arms), run_dir, variables={"newton": newton}, mode=engine).check()
+        return read_dump(run_dir / "forces.dump")
+    (law,) = set(law_of_types.values())
+    eps, gamma_n, gamma_s, mu = law
+    params = dict(eps=eps, gamma_n=gamma_n, gamma_s=gamma_s, mu=mu, arms=arms, g=0.0, steps=0)
+    engines.run_reference(params, run_dir, args=[f"--from_data={Path(data).resolve()}",
+                                                 "--dump_forces=forces.txt"]).check()
+    return read_kernel_table(run_dir / "forces.txt", rename={"tz": "tqz"})
+
+
+def read_kernel_table(path, rename=None):
+    """A whitespace table of the kernel with a '# name name ... (note)' header, sorted by id."""
+    lines = Path(path).read_text().splitlines()
+    names = [l for l in lines if l.startswith("#")][-1].lstrip("#").split("(")[0].split()
+    names = [(rename or {}).get(n, n) for n in names]
+    rows = np.loadtxt(path, comments="#", ndmin=2)
+    rows = rows[np.argsort(rows[:, names.index("id")])]
+    return {n: rows[:, k] for k, n in enumerate(names)}
+
+
+def scene(engine, params, out) -> Summary:
+    """Runs the scene with deck variables params (kernel: the same names as options)."""
+    run_scene(params, out, engine=engine).check()
+    return Summary.load(Path(out) / "summary.json")
