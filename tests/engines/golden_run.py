@@ -1,0 +1,104 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""The golden run (tests/golden/README.md): a four-cycle scene small enough that every engine
+reproduces it to round-off, the numbers of its summary that are compared, the comparison with
+its tolerance, and the command that writes the golden files again:
+
+    SAWTOOTH_BUILD=build /usr/bin/python3 -m tests.engines.golden_run
+"""
+
+import json
+import math
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from analysis import engines
+from analysis.scene import DECK_HEAD, Summary, run_scene
+
+GOLDEN_DIR = engines.REPO / "tests" / "golden"
+GOLDEN = GOLDEN_DIR / "scene.json"
+INITIAL_STATE = GOLDEN_DIR / "scene_initial.data"
+
+# 40 grains, 176 base disks, 1600 steps: short enough that the engines agree to round-off
+SCENE = dict(f=0.5, s=4, h=2, width=20, seed=7, cycles=4, equilibrate=0, blocks=2)
+
+# |got - golden| <= TOLERANCE max(1, |golden|). Measured (tests/golden/README.md): round-off
+# (other summation orders: skins 0.3-0.6, the kernel against LAMMPS) moves these numbers by at
+# most 5e-11, a relative change of 1e-6 in gamma_n or mu by 3e-3 to 1e-2.
+TOLERANCE = 1e-8
+
+# the state of the scene at step 0 as the deck builds it, for the kernel, whose own grid uses
+# another random sequence
+MAKE_INITIAL_STATE = DECK_HEAD + """include ${inputs}/scene.lmp
+include ${inputs}/dynamics.lmp
+run 0
+write_data state.data nocoeff
+"""
+
+
+def numbers(summary: Summary) -> dict:
+    """What a golden run compares: how it ended, its size, and every measured number."""
+    d = summary.data
+    return {"finished": d["finished"], "grains": d["grains"], "steps_per_cycle": d["steps_per_cycle"],
+            "dt_used": d["dt_used"], "blocks_done": d["blocks_done"], "levels_used": d["levels_used"],
+            "overall": {k: d["overall"][k] for k in ("v", "err", "block_values")},
+            "levels": [{k: l[k] for k in ("level", "z", "count", "density", "v", "err", "blocks_used")}
+                       for l in d["levels"]]}
+
+
+def differences(got, golden, tolerance=TOLERANCE, where="") -> list:
+    """Every place where got and golden differ: by more than the tolerance for reals, at all for
+    anything else. Returns (where, got, golden) triples."""
+    if isinstance(golden, dict):
+        if set(got) != set(golden):
+            return [(where, sorted(got), sorted(golden))]
+        return [d for k in golden for d in differences(got[k], golden[k], tolerance, f"{where}/{k}")]
+    if isinstance(golden, list):
+        if len(got) != len(golden):
+            return [(where + " (length)", len(got), len(golden))]
+        return [d for k, (a, b) in enumerate(zip(got, golden))
+                for d in differences(a, b, tolerance, f"{where}[{k}]")]
+    if isinstance(golden, float) and isinstance(got, (int, float)) and not isinstance(got, bool):
+        ok = math.isfinite(got) and abs(got - golden) <= tolerance * max(1.0, abs(golden))
+        return [] if ok else [(where, got, golden)]
+    return [] if got == golden else [(where, got, golden)]
+
+
+def run(engine: str, out, scene=None) -> Summary:
+    """The golden scene on an engine: the deck on LAMMPS engines, the kernel from the deck's
+    initial state. scene overrides SCENE (the tests perturb it)."""
+    out = Path(out)
+    scene = scene or SCENE
+    if engine == "reference":
+        res = engines.run_reference(scene, out, args=[f"--from_data={INITIAL_STATE}"])
+    else:
+        res = run_scene(scene, out, engine=engine)
+    res.check()
+    return Summary.load(out / "summary.json")
+
+
+def write_golden():
+    """Writes the initial state and the summary of the launcher's run, and checks that the kernel
+    reproduces it before anything is kept."""
+    with tempfile.TemporaryDirectory() as tmp:
+        engines.run_lammps(MAKE_INITIAL_STATE, Path(tmp) / "state", variables=SCENE).check()
+        state = (Path(tmp) / "state" / "state.data").read_text()
+        launcher = run("launcher", Path(tmp) / "launcher")
+        INITIAL_STATE.write_text(state)
+        kernel = run("reference", Path(tmp) / "reference")
+    diff = differences(numbers(kernel), numbers(launcher))
+    if diff:
+        sys.exit(f"the kernel does not reproduce the launcher's run: {diff[:5]}")
+    commit = subprocess.run(["git", "-C", str(engines.REPO), "rev-parse", "--short", "HEAD"],
+                            capture_output=True, text=True).stdout.strip()
+    made = {"engine": "launcher", "commit": commit, "lammps_version":
+            engines.provenance("launcher")["lammps_version"]}
+    GOLDEN.write_text(json.dumps({"scene": SCENE, "made_with": made,
+                                  "numbers": numbers(launcher)}, indent=1) + "\n")
+    print(f"wrote {GOLDEN} and {INITIAL_STATE}")
+
+
+if __name__ == "__main__":
+    write_golden()
