@@ -1,8 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Every engine as a pytest parameter (the launcher, each PLUGIN host, the kernel), and the two
-things the cross-engine tests ask of an engine: the forces of a data file's state, and a run of
-the scene with its summary."""
+"""Every engine as a pytest parameter (the launcher, each PLUGIN host, the kernel), and what the
+golden contacts ask of an engine: the forces and torques of the state in a data file."""
 
 from pathlib import Path
 
@@ -11,7 +10,6 @@ import pytest
 
 from analysis import engines
 from analysis.lammps_files import read_dump
-from analysis.scene import Summary, run_scene
 from tests.plugin import hosts
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
 
@@ -55,8 +53,3 @@ def read_kernel_table(path, rename=None):
     rows = rows[np.argsort(rows[:, names.index("id")])]
     return {n: rows[:, k] for k, n in enumerate(names)}
 
-
-def scene(engine, params, out) -> Summary:
-    """Runs the scene with deck variables params (kernel: the same names as options)."""
-    run_scene(params, out, engine=engine).check()
-    return Summary.load(Path(out) / "summary.json")

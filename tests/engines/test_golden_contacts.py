@@ -14,7 +14,7 @@ from tests.plugin import hosts
 # each law switches a term on or off, so that every specialised kernel of both engines is checked
 LAWS = {"paper": (1.0, 5.0, 5.0, 0.5), "stiff_rough": (1.3, 4.0, 6.0, 0.4),
         "no_rotation": (0.8, 2.0, 0.0, 0.5), "frictionless": (1.0, 5.0, 5.0, 0.0),
-        "undamped": (1.0, 0.0, 5.0, 0.5)}
+        "undamped": (1.0, 0.0, 5.0, 0.5), "conservative": (1.0, 0.0, 0.0, 0.0)}
 
 def assert_matches_model(got, configs, placed, law_of, arms):
     atoms, pair_positions = placed
