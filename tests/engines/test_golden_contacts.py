@@ -47,15 +47,15 @@ def test_forces_and_torques_match_independent_model(tmp_path, engine, law, arms)
     configs = pairs.pair_configurations()
     placed = write_pairs(tmp_path / "state", configs, ntypes=2)
     coeffs = LAWS[law]
-    # LAMMPS: also with newton off, where ghost pairs are computed on both sides
-    for newton in ("on", "off") if runs.is_lammps(engine) else ("on",):
-        got = runs.forces(engine, tmp_path / f"newton_{newton}", tmp_path / "state" / "pairs.data",
-                          {(1, 1): coeffs, (1, 2): coeffs, (2, 2): coeffs}, arms, newton)
-        regimes = assert_matches_model(got, configs, placed, lambda types: coeffs, arms)
+    got = runs.forces(engine, tmp_path / "run", tmp_path / "state" / "pairs.data",
+                      {(1, 1): coeffs, (1, 2): coeffs, (2, 2): coeffs}, arms)
+    regimes = assert_matches_model(got, configs, placed, lambda types: coeffs, arms)
     if coeffs[2] > 0 and coeffs[3] > 0:    # the pairs reach both friction regimes
         assert regimes["viscous"] >= 4 and regimes["coulomb"] >= 4, regimes
 
 
+# LAMMPS only, with newton on and off (off: pairs across processes or periodic images are
+# computed on both sides)
 @pytest.mark.parametrize("engine", hosts.MODES)
 @pytest.mark.parametrize("newton", ["on", "off"])
 @pytest.mark.parametrize("arms", ["contact", "radius"])
