@@ -49,8 +49,8 @@ def numbers(summary: Summary) -> dict:
 
 
 def differences(got, golden, tolerance=TOLERANCE, where="") -> list:
-    """Every place where got and golden differ: by more than the tolerance for reals, at all for
-    anything else. Returns (where, got, golden) triples."""
+    """Every place where got and golden differ: numbers by more than the tolerance, anything
+    else at all. Returns (where, got, golden) triples."""
     if isinstance(golden, dict):
         if set(got) != set(golden):
             return [(where, sorted(got), sorted(golden))]
@@ -60,10 +60,14 @@ def differences(got, golden, tolerance=TOLERANCE, where="") -> list:
             return [(where + " (length)", len(got), len(golden))]
         return [d for k, (a, b) in enumerate(zip(got, golden))
                 for d in differences(a, b, tolerance, f"{where}[{k}]")]
-    if isinstance(golden, float) and isinstance(got, (int, float)) and not isinstance(got, bool):
+    if is_number(golden) and is_number(got):    # integers below 1e8 must then be equal
         ok = math.isfinite(got) and abs(got - golden) <= tolerance * max(1.0, abs(golden))
         return [] if ok else [(where, got, golden)]
     return [] if got == golden else [(where, got, golden)]
+
+
+def is_number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
 def run(engine: str, out, scene=None) -> Summary:

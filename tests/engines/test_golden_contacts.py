@@ -16,6 +16,7 @@ LAWS = {"paper": (1.0, 5.0, 5.0, 0.5), "stiff_rough": (1.3, 4.0, 6.0, 0.4),
         "no_rotation": (0.8, 2.0, 0.0, 0.5), "frictionless": (1.0, 5.0, 5.0, 0.0),
         "undamped": (1.0, 0.0, 5.0, 0.5), "conservative": (1.0, 0.0, 0.0, 0.0)}
 
+
 def assert_matches_model(got, configs, placed, law_of, arms):
     atoms, pair_positions = placed
     f_exp, t_exp, regimes = pairs.expected(configs, pair_positions, law_of, arms)
@@ -54,8 +55,8 @@ def test_forces_and_torques_match_independent_model(tmp_path, engine, law, arms)
         assert regimes["viscous"] >= 4 and regimes["coulomb"] >= 4, regimes
 
 
-# LAMMPS only, with newton on and off (off: pairs across processes or periodic images are
-# computed on both sides)
+# LAMMPS only (the kernel has one law for every pair, MODEL.md), with newton on and off (off:
+# a pair across the periodic boundary is computed on both sides)
 @pytest.mark.parametrize("engine", hosts.MODES)
 @pytest.mark.parametrize("newton", ["on", "off"])
 @pytest.mark.parametrize("arms", ["contact", "radius"])

@@ -43,6 +43,6 @@ def test_a_perturbed_coefficient_fails_the_comparison(tmp_path, engine, name):
     scene = golden_run.SCENE | {name: defaults[name] * (1 + 1e-6)}
     got = golden_run.numbers(golden_run.run(engine, tmp_path, scene))
     diff = golden_run.differences(got, GOLDEN["numbers"])
-    worst = max(abs(a - b) for _, a, b in diff if isinstance(b, float))
+    worst = max(abs(a - b) for _, a, b in diff if golden_run.is_number(b))
     print(f"{engine}, {name} x (1 + 1e-6): {len(diff)} numbers differ, worst by {worst:.2e}")
     assert len(diff) >= 10 and worst > 100 * golden_run.TOLERANCE
