@@ -20,13 +20,14 @@ from analysis.scene import DECK_HEAD, Summary, run_scene
 GOLDEN_DIR = engines.REPO / "tests" / "golden"
 GOLDEN = GOLDEN_DIR / "scene.json"
 INITIAL_STATE = GOLDEN_DIR / "scene_initial.data"
+KERNEL_GOLDEN = GOLDEN_DIR / "kernel_scene.json"    # the kernel's own grid (its random numbers)
 
 # 40 grains, 176 base disks, 1600 steps: short enough that the engines agree to round-off
 SCENE = dict(f=0.5, s=4, h=2, width=20, seed=7, cycles=4, equilibrate=0, blocks=2)
 
 # |got - golden| <= TOLERANCE max(1, |golden|). Measured (tests/golden/README.md): round-off
 # (other summation orders: skins 0.3-0.6, the kernel against LAMMPS) moves these numbers by at
-# most 5e-11, a relative change of 1e-6 in gamma_n or mu by 3e-3 to 1e-2.
+# most 9e-10, a relative change of 1e-6 in gamma_n or mu by 3e-3 to 1e-2.
 TOLERANCE = 1e-8
 
 # the state of the scene at step 0 as the deck builds it, for the kernel, whose own grid uses
@@ -70,13 +71,15 @@ def is_number(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
-def run(engine: str, out, scene=None) -> Summary:
+def run(engine: str, out, scene=None, own_grid=False) -> Summary:
     """The golden scene on an engine: the deck on LAMMPS engines, the kernel from the deck's
-    initial state. scene overrides SCENE (the tests perturb it)."""
+    initial state (own_grid: from the grid it builds itself). scene overrides SCENE (the tests
+    perturb it)."""
     out = Path(out)
     scene = scene or SCENE
     if engine == "reference":
-        res = engines.run_reference(scene, out, args=[f"--from_data={INITIAL_STATE}"])
+        args = [] if own_grid else [f"--from_data={INITIAL_STATE}"]
+        res = engines.run_reference(scene, out, args=args)
     else:
         res = run_scene(scene, out, engine=engine)
     res.check()
@@ -84,24 +87,27 @@ def run(engine: str, out, scene=None) -> Summary:
 
 
 def write_golden():
-    """Writes the initial state and the summary of the launcher's run, and checks that the kernel
-    reproduces it before anything is kept."""
+    """Writes the initial state and the summary of the launcher's run, once the kernel has
+    reproduced it, and the summary of the kernel's run from its own grid."""
     with tempfile.TemporaryDirectory() as tmp:
         engines.run_lammps(MAKE_INITIAL_STATE, Path(tmp) / "state", variables=SCENE).check()
         state = (Path(tmp) / "state" / "state.data").read_text()
         launcher = run("launcher", Path(tmp) / "launcher")
         INITIAL_STATE.write_text(state)
         kernel = run("reference", Path(tmp) / "reference")
+        kernel_grid = run("reference", Path(tmp) / "kernel_grid", own_grid=True)
     diff = differences(numbers(kernel), numbers(launcher))
     if diff:
         sys.exit(f"the kernel does not reproduce the launcher's run: {diff[:5]}")
     commit = subprocess.run(["git", "-C", str(engines.REPO), "rev-parse", "--short", "HEAD"],
                             capture_output=True, text=True).stdout.strip()
-    made = {"engine": "launcher", "commit": commit, "lammps_version":
-            engines.provenance("launcher")["lammps_version"]}
-    GOLDEN.write_text(json.dumps({"scene": SCENE, "made_with": made,
-                                  "numbers": numbers(launcher)}, indent=1) + "\n")
-    print(f"wrote {GOLDEN} and {INITIAL_STATE}")
+    for path, engine, summary in ((GOLDEN, "launcher", launcher),
+                                  (KERNEL_GOLDEN, "reference", kernel_grid)):
+        made = {"engine": engine, "commit": commit,
+                "lammps_version": engines.provenance(engine)["lammps_version"]}
+        path.write_text(json.dumps({"scene": SCENE, "made_with": made,
+                                    "numbers": numbers(summary)}, indent=1) + "\n")
+    print(f"wrote {GOLDEN}, {KERNEL_GOLDEN} and {INITIAL_STATE}")
 
 
 if __name__ == "__main__":
