@@ -42,8 +42,9 @@ def main(argv=None):
             for engine in args.engines:
                 for h in args.heights:
                     for skin in args.skins:
-                        params = dict(s=20, h=h, cycles=args.cycles, equilibrate=0, blocks=1,
-                                      skin=skin)
+                        params = dict(
+                            s=20, h=h, cycles=args.cycles, equilibrate=0, blocks=1, skin=skin
+                        )
                         out = Path(tmp) / f"{engine}_{h}_{skin}_{r}"
                         times.setdefault((engine, h, skin), []).append(timed(engine, params, out))
     base = max(args.skins)

@@ -20,7 +20,7 @@ from analysis.scene import DECK_HEAD, Summary, run_scene
 GOLDEN_DIR = engines.REPO / "tests" / "golden"
 GOLDEN = GOLDEN_DIR / "scene.json"
 INITIAL_STATE = GOLDEN_DIR / "scene_initial.data"
-KERNEL_GOLDEN = GOLDEN_DIR / "kernel_scene.json"    # the kernel's own grid (its random numbers)
+KERNEL_GOLDEN = GOLDEN_DIR / "kernel_scene.json"  # the kernel's own grid (its random numbers)
 
 # 40 grains, 176 base disks, 1600 steps: short enough that the engines agree to round-off
 SCENE = dict(f=0.5, s=4, h=2, width=20, seed=7, cycles=4, equilibrate=0, blocks=2)
@@ -32,21 +32,32 @@ TOLERANCE = 1e-8
 
 # the state of the scene at step 0 as the deck builds it, for the kernel, whose own grid uses
 # another random sequence
-MAKE_INITIAL_STATE = DECK_HEAD + """include ${inputs}/scene.lmp
+MAKE_INITIAL_STATE = (
+    DECK_HEAD
+    + """include ${inputs}/scene.lmp
 include ${inputs}/dynamics.lmp
 run 0
 write_data state.data nocoeff
 """
+)
 
 
 def numbers(summary: Summary) -> dict:
     """What a golden run compares: how it ended, its size, and every measured number."""
     d = summary.data
-    return {"finished": d["finished"], "grains": d["grains"], "steps_per_cycle": d["steps_per_cycle"],
-            "dt_used": d["dt_used"], "blocks_done": d["blocks_done"], "levels_used": d["levels_used"],
-            "overall": {k: d["overall"][k] for k in ("v", "err", "block_values")},
-            "levels": [{k: l[k] for k in ("level", "z", "count", "density", "v", "err", "blocks_used")}
-                       for l in d["levels"]]}
+    return {
+        "finished": d["finished"],
+        "grains": d["grains"],
+        "steps_per_cycle": d["steps_per_cycle"],
+        "dt_used": d["dt_used"],
+        "blocks_done": d["blocks_done"],
+        "levels_used": d["levels_used"],
+        "overall": {k: d["overall"][k] for k in ("v", "err", "block_values")},
+        "levels": [
+            {k: l[k] for k in ("level", "z", "count", "density", "v", "err", "blocks_used")}
+            for l in d["levels"]
+        ],
+    }
 
 
 def differences(got, golden, tolerance=TOLERANCE, where="") -> list:
@@ -55,13 +66,18 @@ def differences(got, golden, tolerance=TOLERANCE, where="") -> list:
     if isinstance(golden, dict):
         if set(got) != set(golden):
             return [(where, sorted(got), sorted(golden))]
-        return [d for k in golden for d in differences(got[k], golden[k], tolerance, f"{where}/{k}")]
+        return [
+            d for k in golden for d in differences(got[k], golden[k], tolerance, f"{where}/{k}")
+        ]
     if isinstance(golden, list):
         if len(got) != len(golden):
             return [(where + " (length)", len(got), len(golden))]
-        return [d for k, (a, b) in enumerate(zip(got, golden))
-                for d in differences(a, b, tolerance, f"{where}[{k}]")]
-    if is_number(golden) and is_number(got):    # integers below 1e8 must then be equal
+        return [
+            d
+            for k, (a, b) in enumerate(zip(got, golden))
+            for d in differences(a, b, tolerance, f"{where}[{k}]")
+        ]
+    if is_number(golden) and is_number(got):  # integers below 1e8 must then be equal
         ok = math.isfinite(got) and abs(got - golden) <= tolerance * max(1.0, abs(golden))
         return [] if ok else [(where, got, golden)]
     return [] if got == golden else [(where, got, golden)]
@@ -99,14 +115,24 @@ def write_golden():
     diff = differences(numbers(kernel), numbers(launcher))
     if diff:
         sys.exit(f"the kernel does not reproduce the launcher's run: {diff[:5]}")
-    commit = subprocess.run(["git", "-C", str(engines.REPO), "rev-parse", "--short", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
-    for path, engine, summary in ((GOLDEN, "launcher", launcher),
-                                  (KERNEL_GOLDEN, "reference", kernel_grid)):
-        made = {"engine": engine, "commit": commit,
-                "lammps_version": engines.provenance(engine)["lammps_version"]}
-        path.write_text(json.dumps({"scene": SCENE, "made_with": made,
-                                    "numbers": numbers(summary)}, indent=1) + "\n")
+    commit = subprocess.run(
+        ["git", "-C", str(engines.REPO), "rev-parse", "--short", "HEAD"],
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
+    for path, engine, summary in (
+        (GOLDEN, "launcher", launcher),
+        (KERNEL_GOLDEN, "reference", kernel_grid),
+    ):
+        made = {
+            "engine": engine,
+            "commit": commit,
+            "lammps_version": engines.provenance(engine)["lammps_version"],
+        }
+        path.write_text(
+            json.dumps({"scene": SCENE, "made_with": made, "numbers": numbers(summary)}, indent=1)
+            + "\n"
+        )
     print(f"wrote {GOLDEN}, {KERNEL_GOLDEN} and {INITIAL_STATE}")
 
 

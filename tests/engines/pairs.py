@@ -14,8 +14,14 @@ DIAMETERS = {1: (0.9, 1.0), 2: (0.33, 0.33)}
 
 # LAMMPS looks the law up per type pair: types 1 and 3 are grains, 2 a base disk, and each type
 # pair has its own (eps, gamma_n, gamma_s, mu). The kernel has one law for every pair (MODEL.md).
-TYPE_LAWS = {(1, 1): (1.0, 5.0, 5.0, 0.5), (1, 2): (1.3, 4.0, 6.0, 0.4), (1, 3): (0.8, 2.0, 0.0, 0.5),
-             (2, 2): (1.0, 5.0, 5.0, 0.5), (2, 3): (1.0, 5.0, 5.0, 0.0), (3, 3): (1.0, 0.0, 5.0, 0.5)}
+TYPE_LAWS = {
+    (1, 1): (1.0, 5.0, 5.0, 0.5),
+    (1, 2): (1.3, 4.0, 6.0, 0.4),
+    (1, 3): (0.8, 2.0, 0.0, 0.5),
+    (2, 2): (1.0, 5.0, 5.0, 0.5),
+    (2, 3): (1.0, 5.0, 5.0, 0.0),
+    (3, 3): (1.0, 0.0, 5.0, 0.5),
+}
 TYPE_PAIRS = ((1, 1), (1, 2), (1, 3), (3, 3), (2, 3))
 TYPE_DIAMETERS = DIAMETERS | {3: (0.9, 1.0)}
 
@@ -52,14 +58,15 @@ def place(configs):
         cx = SPACING * (1 + k % per_row)
         cy = SPACING * (1 + k // per_row)
         if k == len(configs) - 4:
-            cx = 0.0    # straddles the periodic boundary (not a grazing pair: ill-conditioned)
+            cx = 0.0  # straddles the periodic boundary (not a grazing pair: ill-conditioned)
         n = np.array([np.cos(c["angle"]), np.sin(c["angle"])])
         xi = np.array([cx, cy]) + 0.5 * c["r"] * n
         xj = np.array([cx, cy]) - 0.5 * c["r"] * n
         xi[0], xj[0] = xi[0] % BOX, xj[0] % BOX
         for a, (x, t, d, v, w) in enumerate(zip((xi, xj), c["types"], c["d"], c["v"], c["w"])):
-            atoms.append(dict(id=2 * k + a + 1, type=t, d=d, x=x[0], y=x[1], vx=v[0],
-                              vy=v[1], omega=w))
+            atoms.append(
+                dict(id=2 * k + a + 1, type=t, d=d, x=x[0], y=x[1], vx=v[0], vy=v[1], omega=w)
+            )
         xj_image = xj + np.array([BOX * np.round((xi[0] - xj[0]) / BOX), 0.0])
         pairs.append((xi, xj_image))
     return atoms, pairs

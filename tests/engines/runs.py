@@ -22,10 +22,16 @@ def is_lammps(engine: str) -> bool:
 
 def forces_deck(data, law_of_types, arms="contact") -> str:
     """A LAMMPS deck writing forces.dump after 'run 0' on the state in a data file."""
-    coeffs = "".join(f"pair_coeff {i} {j} {' '.join(map(str, law))}\n"
-                     for (i, j), law in law_of_types.items())
-    return (HEADER_2D + f"read_data {data}\npair_style gran/lj arms {arms}\n" + coeffs
-            + "run 0\n" + FORCE_DUMP)
+    coeffs = "".join(
+        f"pair_coeff {i} {j} {' '.join(map(str, law))}\n" for (i, j), law in law_of_types.items()
+    )
+    return (
+        HEADER_2D
+        + f"read_data {data}\npair_style gran/lj arms {arms}\n"
+        + coeffs
+        + "run 0\n"
+        + FORCE_DUMP
+    )
 
 
 def forces(engine, run_dir, data, law_of_types, arms="contact", newton="on"):
@@ -34,13 +40,19 @@ def forces(engine, run_dir, data, law_of_types, arms="contact", newton="on"):
     pairs to (eps, gamma_n, gamma_s, mu); the kernel has one law for every pair (MODEL.md)."""
     run_dir = Path(run_dir)
     if is_lammps(engine):
-        engines.run_lammps(forces_deck(Path(data).resolve(), law_of_types, arms), run_dir, variables={"newton": newton}, mode=engine).check()
+        engines.run_lammps(
+            forces_deck(Path(data).resolve(), law_of_types, arms),
+            run_dir,
+            variables={"newton": newton},
+            mode=engine,
+        ).check()
         return read_dump(run_dir / "forces.dump")
     (law,) = set(law_of_types.values())
     eps, gamma_n, gamma_s, mu = law
     params = dict(eps=eps, gamma_n=gamma_n, gamma_s=gamma_s, mu=mu, arms=arms, g=0.0, steps=0)
-    engines.run_reference(params, run_dir, args=[f"--from_data={Path(data).resolve()}",
-                                                 "--dump_forces=forces.txt"]).check()
+    engines.run_reference(
+        params, run_dir, args=[f"--from_data={Path(data).resolve()}", "--dump_forces=forces.txt"]
+    ).check()
     return read_kernel_table(run_dir / "forces.txt", rename={"tz": "tqz"})
 
 
@@ -52,4 +64,3 @@ def read_kernel_table(path, rename=None):
     rows = np.loadtxt(path, comments="#", ndmin=2)
     rows = rows[np.argsort(rows[:, names.index("id")])]
     return {n: rows[:, k] for k, n in enumerate(names)}
-

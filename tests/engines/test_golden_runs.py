@@ -14,8 +14,11 @@ GOLDEN = json.loads(golden_run.GOLDEN.read_text())
 KERNEL_GOLDEN = json.loads(golden_run.KERNEL_GOLDEN.read_text())
 
 # (engine, own_grid, golden): the deck's scene on LAMMPS and on the kernel, and the kernel's grid
-RUNS = {"launcher": ("launcher", False, GOLDEN), "reference": ("reference", False, GOLDEN),
-        "reference_own_grid": ("reference", True, KERNEL_GOLDEN)}
+RUNS = {
+    "launcher": ("launcher", False, GOLDEN),
+    "reference": ("reference", False, GOLDEN),
+    "reference_own_grid": ("reference", True, KERNEL_GOLDEN),
+}
 
 
 def rerun(tmp_path, name, **change):
@@ -28,8 +31,9 @@ def test_golden_files_are_the_scene_they_say():
     for golden in (GOLDEN, KERNEL_GOLDEN):
         assert golden["scene"] == golden_run.SCENE
         assert golden["numbers"]["finished"] and golden["numbers"]["levels_used"] >= 5
-    assert golden_run.differences(KERNEL_GOLDEN["numbers"], GOLDEN["numbers"]), \
-        "the kernel's own grid should be another initial state"
+    assert golden_run.differences(
+        KERNEL_GOLDEN["numbers"], GOLDEN["numbers"]
+    ), "the kernel's own grid should be another initial state"
 
 
 @pytest.mark.parametrize("engine", runs.ENGINES)
@@ -52,8 +56,9 @@ def test_round_off_of_another_summation_order_stays_within_tolerance(tmp_path, n
     physics with other round-off, which the chaos of four cycles amplifies."""
     got, golden = rerun(tmp_path, name, skin=skin)
     assert not golden_run.differences(got, golden)
-    assert golden_run.differences(got, golden, tolerance=0.0), \
-        "no round-off difference at all: this does not test the tolerance"
+    assert golden_run.differences(
+        got, golden, tolerance=0.0
+    ), "no round-off difference at all: this does not test the tolerance"
 
 
 @pytest.mark.parametrize("name", list(RUNS))

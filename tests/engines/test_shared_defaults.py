@@ -11,11 +11,13 @@ import pytest
 
 from analysis import engines
 
-try:    # the deck's one table of variables (analysis/parameters.py, issue 9 item 1)
+try:  # the deck's one table of variables (analysis/parameters.py, issue 9 item 1)
     from analysis import parameters
+
     DECK_DEFAULTS = {name: str(spec.default) for name, spec in parameters.SPECS.items()}
-except ImportError:    # before that module: the same parser, in the sweep
+except ImportError:  # before that module: the same parser, in the sweep
     from analysis import sweep
+
     DECK_DEFAULTS = {name: spec.default for name, spec in sweep.deck_variables().items()}
 
 KERNEL_ONLY = {
@@ -40,17 +42,20 @@ DECK_ONLY = {
 def kernel_options() -> dict:
     """name -> (default as printed, allowed) from `sawtooth-ref --help`."""
     exe = engines.reference_command()
-    text = subprocess.run(exe + ["--help"], capture_output=True, text=True, check=True,
-                          timeout=60).stdout
-    options = {m.group(1): (m.group(2), m.group(3))
-               for m in re.finditer(r"^\s+--(\w+)\s+\[(.*?)\]\s+(.*)$", text, re.M)}
+    text = subprocess.run(
+        exe + ["--help"], capture_output=True, text=True, check=True, timeout=60
+    ).stdout
+    options = {
+        m.group(1): (m.group(2), m.group(3))
+        for m in re.finditer(r"^\s+--(\w+)\s+\[(.*?)\]\s+(.*)$", text, re.M)
+    }
     assert len(options) > 20, f"no option table in sawtooth-ref --help:\n{text}"
     return options
 
 
 def same_default(kernel: str, allowed: str, deck: str) -> bool:
     kernel = kernel.strip('"')
-    if kernel == "null" and "or auto" in allowed:    # an unset optional value is "auto"
+    if kernel == "null" and "or auto" in allowed:  # an unset optional value is "auto"
         kernel = "auto"
     try:
         return float(kernel) == float(deck)
@@ -62,8 +67,11 @@ def test_every_shared_name_has_the_same_default():
     options = kernel_options()
     shared = sorted(set(options) & set(DECK_DEFAULTS))
     assert len(shared) >= 30, shared
-    differ = {n: (options[n][0], DECK_DEFAULTS[n]) for n in shared
-              if not same_default(options[n][0], options[n][1], DECK_DEFAULTS[n])}
+    differ = {
+        n: (options[n][0], DECK_DEFAULTS[n])
+        for n in shared
+        if not same_default(options[n][0], options[n][1], DECK_DEFAULTS[n])
+    }
     assert not differ, f"kernel default vs deck default: {differ}"
 
 
@@ -73,9 +81,16 @@ def test_names_of_one_engine_only_are_the_listed_ones():
     assert set(DECK_DEFAULTS) - set(options) == set(DECK_ONLY)
 
 
-@pytest.mark.parametrize("kernel, allowed, deck, same", [
-    ("0.6", "skin > 0", "0.6", True), ("1", "A >= 0", "1.0", True),
-    ("0.3", "skin > 0", "0.6", False), ('"yes"', "yes | no", "yes", True),
-    ("null", "a positive integer or auto", "auto", True), ("null", "a file name", "auto", False)])
+@pytest.mark.parametrize(
+    "kernel, allowed, deck, same",
+    [
+        ("0.6", "skin > 0", "0.6", True),
+        ("1", "A >= 0", "1.0", True),
+        ("0.3", "skin > 0", "0.6", False),
+        ('"yes"', "yes | no", "yes", True),
+        ("null", "a positive integer or auto", "auto", True),
+        ("null", "a file name", "auto", False),
+    ],
+)
 def test_default_comparison_can_fail(kernel, allowed, deck, same):
     assert same_default(kernel, allowed, deck) == same
