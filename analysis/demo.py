@@ -5,18 +5,18 @@
 import sys
 from pathlib import Path
 
-from analysis import plots
-from analysis.scene import Summary, run_scene
+from analysis import engines, parameters, plots
+
+DEFAULTS = parameters.defaults()
+TEETH = 10          # the demo's scene has fewer, wider teeth than the deck's default
 
 
 def add_parser(sub):
     d = sub.add_parser("demo", help="run one scene and show its flow profile")
-    d.add_argument("--f", type=float, default=0.5)
-    d.add_argument("--s", type=int, default=10)
-    d.add_argument("--h", type=int, default=4)
-    d.add_argument("--cycles", type=int, default=1000)
-    d.add_argument("--equilibrate", type=int, default=100)
-    d.add_argument("--blocks", type=int, default=10)
+    d.add_argument("--f", type=float, default=DEFAULTS["f"])
+    d.add_argument("--s", type=int, default=TEETH)
+    for name in ("h", "cycles", "equilibrate", "blocks"):
+        d.add_argument(f"--{name}", type=int, default=DEFAULTS[name])
     d.add_argument("--engine", choices=["launcher", "plugin", "reference"], default="launcher")
     d.add_argument("--np", type=int, default=1)
     d.add_argument("--out", default="runs/demo")
@@ -29,11 +29,11 @@ def run(args):
     out = Path(args.out)
     print(f"running the sawtooth scene {params} with the {args.engine} engine into {out} ...",
           flush=True)
-    res = run_scene(params, out, engine=args.engine, np=args.np)
+    res = engines.get(args.engine).run_scene(params, out, np=args.np)
     if res.returncode != 0:
         print("\n".join(res.output.splitlines()[-20:]), file=sys.stderr)
         return 1
-    summary = Summary.load(out / "summary.json")
+    summary = res.summary()
     print(f"done in {res.wall_time:.0f} s\n")
     print(summary.table())
     plots.profile_plot([(f"s={args.s} f={args.f} h={args.h}", summary)], out / "profile.png",

@@ -24,6 +24,9 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent    # the repository, or PREFIX/share/sawtooth
 INPUTS = REPO / "inputs"
 SCENE_DECK = INPUTS / "in.sawtooth"
+# the start of a deck built from the scene's pieces (inputs/*.lmp): styles, settings, parameters
+DECK_HEAD = (f"variable inputs index {INPUTS}\n"
+             "include ${inputs}/setup.lmp\ninclude ${inputs}/parameters.lmp\n")
 PATHS_FILE = "sawtooth_paths.json"
 NAMES = ("launcher", "plugin", "plugin:<year>", "reference")
 
@@ -241,13 +244,14 @@ class Engine:
         raise NotImplementedError
 
     def run_scene(self, params: dict, out, np=1, timeout=24 * 3600, extra=None,
-                  screen=True) -> Run:
+                  screen=True, args=()) -> Run:
         """Runs the scene (inputs/in.sawtooth, or the kernel with the same names as options) into
-        directory out; extra: further variables (after params)."""
+        directory out; extra: further variables (after params); args: further command-line
+        words."""
         out = Path(out).resolve()
         out.mkdir(parents=True, exist_ok=True)
         cmd = self.scene_command({**params, **(extra or {})}, out, np, screen=screen)
-        return execute(cmd, out, timeout)
+        return execute(cmd + list(args), out, timeout)
 
     def provenance(self) -> dict:
         """What produces this engine's results: sawtooth version, git commit (and dirty tree) of
@@ -286,10 +290,11 @@ class Lammps(Engine):
         return self.program()
 
     def scene_command(self, params, out, np=1, mpi=None, screen=True):
+        """-var inputs and out first (params may name other ones), then the deck variables."""
         cmd = self.command(np, mpi) + ["-in", str(SCENE_DECK), "-log", "log.lammps"]
         cmd += [] if screen else ["-screen", "none"]
-        cmd += ["-nocite", "-var", "inputs", str(INPUTS), "-var", "out", str(out)]
-        for k, v in params.items():
+        cmd.append("-nocite")
+        for k, v in {"inputs": str(INPUTS), "out": str(out), **params}.items():
             cmd += ["-var", k, str(v)]
         return cmd
 

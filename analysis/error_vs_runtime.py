@@ -11,15 +11,15 @@ them (MODEL.md's 10 blocks), and its wall time the measured one scaled by (equil
 is the combination of both block errors. Output: error_vs_runtime.csv and .png in --out."""
 
 import csv
-import json
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
-from analysis import engines
-from analysis.scene import run_scene
+from analysis import engines, parameters
+
+DEFAULTS = parameters.defaults()
+TEETH = 10          # the scene of the demo
 
 SMALL_BLOCK = 5    # cycles
 GROUPS = 10        # blocks of the error estimate
@@ -37,30 +37,25 @@ def prefix_stats(block_values, length):
 def run_one(engine, scene, dt, cycles, equilibrate, out):
     params = dict(scene, dt=dt, cycles=equilibrate + cycles, equilibrate=equilibrate,
                   blocks=cycles // SMALL_BLOCK, strata="no")
-    start = time.time()
-    if engine == "reference":
-        res = engines.run_reference(params, out)
-    else:
-        res = run_scene(params, out, engine=engine)
-    wall = time.time() - start
-    summary = out / "summary.json"
-    if res.returncode != 0 or not summary.exists():
+    res = engines.get(engine).run_scene(params, out)
+    summary = res.summary()
+    if res.returncode != 0 or summary is None:
         tail = " | ".join(l for l in res.output.splitlines()[-3:] if l.strip())
-        return None, wall, tail
-    data = json.loads(summary.read_text())
-    return data["overall"]["block_values"], wall, ""
+        return None, res.wall_time, tail
+    return summary.block_values, res.wall_time, ""
 
 
 def add_parser(sub):
     p = sub.add_parser("error_vs_runtime", help="flow error against run time, per dt and engine")
-    p.add_argument("--f", type=float, default=0.5)
-    p.add_argument("--s", type=int, default=10)
-    p.add_argument("--h", type=int, default=4)
+    p.add_argument("--f", type=float, default=DEFAULTS["f"])
+    p.add_argument("--s", type=int, default=TEETH)
+    p.add_argument("--h", type=int, default=DEFAULTS["h"])
     p.add_argument("--engines", nargs="+", default=["launcher", "reference"],
                    choices=["launcher", "plugin", "reference"])
-    p.add_argument("--dts", type=float, nargs="+", default=[0.01, 0.005, 0.0025, 0.00125])
+    p.add_argument("--dts", type=float, nargs="+",
+                   default=[DEFAULTS["dt"] * k for k in (2, 1, 0.5, 0.25)])
     p.add_argument("--lengths", type=int, nargs="+", default=[50, 100, 200, 500, 1000])
-    p.add_argument("--equilibrate", type=int, default=100)
+    p.add_argument("--equilibrate", type=int, default=DEFAULTS["equilibrate"])
     p.add_argument("--out", default="runs/error_vs_runtime")
     p.set_defaults(run=run)
 
@@ -127,6 +122,7 @@ def plot(rows, path, scene):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from analysis.figures import CONTOUR_INTERVAL
     fig, ax = plt.subplots(figsize=(6, 4.5))
     markers = {"launcher": "o", "plugin": "s", "reference": "^"}
     for engine in sorted({r["engine"] for r in rows}):
@@ -139,8 +135,9 @@ def plot(rows, path, scene):
                               label=f"{engine}, dt={dt:g}: block error")
             ax.loglog(t, [max(r["difference"], 1e-5) for r in sel], ls=":",
                       marker=markers.get(engine, "o"), mfc="none", color=line.get_color())
-    ax.axhline(0.013, color="k", lw=0.8, ls="--")
-    ax.text(ax.get_xlim()[0] * 1.1, 0.0137, "paper's contour interval 0.013", fontsize=7)
+    ax.axhline(CONTOUR_INTERVAL, color="k", lw=0.8, ls="--")
+    ax.text(ax.get_xlim()[0] * 1.1, CONTOUR_INTERVAL + 0.0007,
+            f"paper's contour interval {CONTOUR_INTERVAL:g}", fontsize=7)
     ax.set_xlabel("wall time (s, one core)")
     ax.set_ylabel("error of the overall flow")
     ax.set_title(f"f = {scene['f']}, s = {scene['s']}, h = {scene['h']}: solid = block error, "

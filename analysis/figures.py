@@ -10,6 +10,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from analysis import parameters  # noqa: E402
+
 CONTOUR_INTERVAL = 0.013    # the paper's
 STILL = 1e-9                # |flow| below this is no flow at all (round-off of zero)
 
@@ -65,8 +67,12 @@ def contour_figure(rows, x, y, path, title, interval=CONTOUR_INTERVAL, xlabel=No
     return xs, ys, z
 
 
-def flow_vs_gamma_figure(series, path, g=5.0, amplitude=1.0):
-    """series: {label: rows with f, flow, err}; the flow against Gamma = A (2 pi f)^2 / g."""
+DEFAULTS = parameters.defaults()
+
+
+def flow_vs_gamma_figure(series, path, g=DEFAULTS["g"], amplitude=DEFAULTS["A"]):
+    """series: {label: rows with f, flow, err}; the flow against Gamma = A (2 pi f)^2 / g (the
+    deck's g and A unless given)."""
     fig, ax = plt.subplots(figsize=(5.5, 4))
     for label, rows in series.items():
         rows = sorted(rows, key=lambda r: float(r["f"]))

@@ -1,9 +1,11 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Readers and writers for LAMMPS text files used by the harness: data files and custom dumps."""
+"""Readers and writers for LAMMPS text files used by the harness: data files and custom dumps
+(one numpy reader, iter_dump_frames, under every dump function here)."""
+
+from pathlib import Path
 
 import numpy as np
-from pathlib import Path
 
 
 def iter_dump_frames(path):
@@ -21,10 +23,25 @@ def iter_dump_frames(path):
             while not header.startswith("ITEM: ATOMS"):  # the box bounds
                 header = next(lines)
             names = header.split()[2:]
-            rows = np.loadtxt([next(lines) for _ in range(natoms)], ndmin=2)
+            body = " ".join(next(lines) for _ in range(natoms))
+            rows = np.array(body.split(), dtype=float).reshape(natoms, len(names))
             if "id" in names:
                 rows = rows[np.argsort(rows[:, names.index("id")])]
             yield step, {n: rows[:, k] for k, n in enumerate(names)}
+
+
+def read_frames(path):
+    """Every snapshot of a dump whose atom count does not change, stacked: (steps, {column: array
+    of shape (frames, atoms)}), atoms sorted by id."""
+    steps, frames = [], []
+    for step, columns in iter_dump_frames(path):
+        steps.append(step)
+        frames.append(columns)
+    if not frames:
+        raise ValueError(f"{path} holds no snapshot")
+    if len({len(next(iter(f.values()))) for f in frames}) > 1:
+        raise ValueError(f"{path}: the number of atoms changes between snapshots")
+    return np.array(steps), {name: np.stack([f[name] for f in frames]) for name in frames[0]}
 
 
 def read_dump(path) -> dict:

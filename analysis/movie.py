@@ -19,12 +19,13 @@ from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 from analysis.lammps_files import iter_dump_frames  # noqa: E402
-from analysis.scene import Summary, run_scene  # noqa: E402
+from analysis import engines  # noqa: E402
 from analysis import parameters  # noqa: E402
 
 GRAIN_TYPE, BASE_TYPE = 1, 2
 ARROW_REACH = 0.25          # the longest arrow spans this fraction of the window shown
 MIN_COUNT = 2.0             # levels holding fewer grains on average get no arrow (as in Figs. 5, 6)
+DEFAULTS = parameters.defaults()
 
 
 def levels_at_minimum(y, y0, dz):
@@ -82,7 +83,7 @@ def render(frames, levels, summary, path, steps_per_cycle, amplitude, x_range, f
     lo, hi = x_range
     nlev = max(max(lv.values(), default=0) for lv in levels) + 1
     cmap = plt.get_cmap("viridis", max(nlev, 2))
-    flows = [(z, v) for z, v, _, count, _ in summary.levels(min_count=MIN_COUNT)]
+    flows = [(l.z, l.v) for l in summary.levels(min_count=MIN_COUNT)]
     reach = ARROW_REACH * (hi - lo)
     scale = reach / max([abs(v) for _, v in flows] + [1e-3])
     x_arrow = hi + 1.0 + reach
@@ -134,10 +135,10 @@ def render(frames, levels, summary, path, steps_per_cycle, amplitude, x_range, f
 
 def add_parser(sub):
     p = sub.add_parser("movie", help="animate a few base cycles of a scene (MP4, or GIF)")
-    p.add_argument("--f", type=float, default=0.5)
+    p.add_argument("--f", type=float, default=DEFAULTS["f"])
     p.add_argument("--s", type=int, default=40)
     p.add_argument("--h", type=int, default=8)
-    p.add_argument("--width", type=float, default=90.0, help="system width L")
+    p.add_argument("--width", type=float, default=DEFAULTS["width"], help="system width L")
     p.add_argument("--window", type=float, default=30.0,
                    help="width of the part shown, from x = 0 (the whole system if larger)")
     p.add_argument("--equilibrate", type=int, default=40, help="cycles discarded")
@@ -182,23 +183,23 @@ def run(args):
         return 2
     out = Path(args.out)
     cycles = args.equilibrate + args.measure
-    steps_per_cycle = parameters.steps_per_cycle(args.f, parameters.defaults()["dt"])
+    steps_per_cycle = parameters.steps_per_cycle(args.f, DEFAULTS["dt"])
     every = frame_interval(steps_per_cycle, args.frames_per_cycle)
     params = dict(f=args.f, s=args.s, h=args.h, width=args.width, cycles=cycles,
                   equilibrate=args.equilibrate, blocks=1, dump_every=every,
                   dump_start=cycles - args.shown)
     print(f"running {params} ({args.engine}) into {out} ...", flush=True)
-    res = run_scene(params, out, engine=args.engine)
+    res = engines.get(args.engine).run_scene(params, out)
     if res.returncode != 0:
         print("\n".join(res.output.splitlines()[-20:]), file=sys.stderr)
         return 1
-    summary = Summary.load(out / "summary.json")
-    if summary.data.get("steps_per_cycle") != steps_per_cycle:
-        print(f"movie: the run used {summary.data.get('steps_per_cycle')} steps per cycle, "
+    summary = res.summary()
+    if summary.protocol["steps_per_cycle"] != steps_per_cycle:
+        print(f"movie: the run used {summary.protocol['steps_per_cycle']} steps per cycle, "
               f"expected {steps_per_cycle}", file=sys.stderr)
         return 1
     frames = [dict(columns, step=step) for step, columns in iter_dump_frames(out / "trajectory.dump")]
-    p = summary.data["parameters"]
+    p = summary.parameters
     levels = assign_levels(frames, steps_per_cycle, y0=0.0, dz=float(p["dz"]))
     path = render(frames, levels, summary, out / f"movie.{fmt}", steps_per_cycle,
                   amplitude=float(p["A"]), x_range=(0.0, min(args.window, args.width)),

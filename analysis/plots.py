@@ -21,7 +21,7 @@ def _profiles(ax, curves, min_count):
         levels = summary.levels(min_count=min_count)
         if not levels:
             continue
-        z, v, err = (np.array(c) for c in list(zip(*levels))[:3])
+        z, v, err = (np.array([getattr(l, k) for l in levels]) for k in ("z", "v", "err"))
         ax.errorbar(z, v, yerr=err, marker="o", ms=3, capsize=2, label=label)
     ax.axhline(0.0, color="k", lw=0.6)
     ax.set_xlabel("z")
@@ -62,11 +62,11 @@ def snapshot_plot(dump_path, summary, path, x_range=(0.0, 30.0), arrow_scale=20.
         patches = [Circle((x, y), r) for x, y, r in zip(d["x"][m], d["y"][m], d["radius"][m])]
         ax.add_collection(PatchCollection(patches, facecolor=face, edgecolor="k", lw=0.2))
     levels = summary.levels(min_count=SNAPSHOT_MIN_COUNT)
-    reach = arrow_scale * max([abs(l[1]) for l in levels] + [0.05])
+    reach = arrow_scale * max([abs(l.v) for l in levels] + [0.05])
     x_arrow = hi + 1.0 + reach
-    for z, v, err, count, _ in levels:
-        ax.annotate("", xy=(x_arrow + arrow_scale * v, z), xytext=(x_arrow, z),
-                    arrowprops=dict(arrowstyle="->", color="tab:blue" if v > 0 else "tab:red",
+    for l in levels:
+        ax.annotate("", xy=(x_arrow + arrow_scale * l.v, l.z), xytext=(x_arrow, l.z),
+                    arrowprops=dict(arrowstyle="->", color="tab:blue" if l.v > 0 else "tab:red",
                                     lw=1.5))
     ymax = max(d["y"][sel & (d["type"] == 1)].max() + 1, 6)
     ax.axvline(hi + 0.5, color="0.7", lw=0.5)
@@ -75,7 +75,7 @@ def snapshot_plot(dump_path, summary, path, x_range=(0.0, 30.0), arrow_scale=20.
     ax.set_aspect("equal")
     ax.set_xlabel("x")
     ax.set_ylabel("y")
-    p = summary.data["parameters"]
+    p = summary.parameters
     ax.set_title(f"s = {p.get('s')}, h = {p.get('h')}, f = {p.get('f')}: arrows = level flow "
                  f"(x{arrow_scale:g})", fontsize=9)
     fig.tight_layout()

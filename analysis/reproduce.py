@@ -24,7 +24,6 @@ prints the estimated cost of --full from its own measured cost per grain-step. R
 """
 
 import csv
-import json
 import subprocess
 import sys
 import time
@@ -33,8 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis import engines, figures, parameters, plots
-from analysis.scene import Summary
+from analysis import cost, engines, figures, parameters, plots
+from analysis.results import Summary
 
 PROTOCOLS = {
     "tiny": dict(cycles=6, equilibrate=2, blocks=2, width=20),
@@ -153,13 +152,13 @@ def draw(fig: Figure, sweep_dir: Path, fig_dir: Path):
     curves, plotted, panels = [], [], {}
     min_count = PROFILE_MIN_COUNT if fig.kind == "profiles" else plots.SNAPSHOT_MIN_COUNT
     for r in rows:
-        summary = Summary.load(sweep_dir / "points" / r["dir"] / "summary.json")
+        summary = Summary.load(sweep_dir / "points" / r["dir"])
         label = ", ".join(f"{k} = {r[k]}" for k in fig.grids["reduced"] if k != "f")
         curves.append((label, summary))
         panels.setdefault(f"f = {r['f']}" if "f" in r else "", []).append((label, summary))
-        for z, v, err, count, density in summary.levels(min_count=min_count):
-            plotted.append({**{k: r[k] for k in fig.grids["reduced"]}, "z": z, "v": v, "err": err,
-                            "count": count})
+        for lev in summary.levels(min_count=min_count):
+            plotted.append({**{k: r[k] for k in fig.grids["reduced"]}, "z": lev.z, "v": lev.v,
+                            "err": lev.err, "count": lev.count})
     if fig.kind == "profiles":
         plots.profile_panels(sorted(panels.items()), png, title=fig.title, min_count=min_count)
     else:
@@ -175,9 +174,7 @@ def cost_per_grain_step(rows):
     for r in rows:
         if r["status"] != "ok" or not r.get("wall_time"):
             continue
-        point = json.loads(Path(r["_dir"], "summary.json").read_text())
-        steps = point["steps_per_cycle"] * point["cycles"]
-        costs.append(float(r["wall_time"]) / (point["grains"] * steps))
+        costs.append(float(r["wall_time"]) / Summary.load(r["_dir"]).grain_steps)
     return costs
 
 
@@ -185,16 +182,11 @@ def full_cost_estimate(fig: Figure, per_grain_step):
     """Seconds of one core for the --full sweep of a figure."""
     import itertools
     from analysis import sweep as sweep_module
-    specs = parameters.SPECS
-    grid = {k: sweep_module.parse_values(specs[k], v) for k, v in fig.grids["full"].items()}
-    total = 0.0
-    proto = fig.protocol("full")
-    for combo in itertools.product(*grid.values()):
-        p = {**fig.fixed, **dict(zip(grid, combo))}
-        f, h = float(p.get("f", 0.5)), int(p.get("h", 4))
-        steps = round(1.0 / (f * 0.005)) * proto["cycles"]
-        total += per_grain_step * 90 * h * steps
-    return total
+    grid = {k: sweep_module.parse_values(parameters.SPECS[k], v)
+            for k, v in fig.grids["full"].items()}
+    base = {**parameters.defaults(), **fig.fixed, **fig.protocol("full")}
+    return sum(per_grain_step * cost.grain_steps({**base, **dict(zip(grid, combo))})
+               for combo in itertools.product(*grid.values()))
 
 
 def add_parser(sub):

@@ -28,7 +28,8 @@ class Level:
 
 @dataclass
 class Summary:
-    """summary.json of one run (data: the file's content)."""
+    """summary.json of one run (data: the file's content). A key a partial summary lacks raises
+    KeyError naming it."""
     data: dict
     path: Path = None
 
@@ -46,12 +47,6 @@ class Summary:
         if not isinstance(data, dict):
             raise ValueError(f"{path}: not a summary (a JSON {type(data).__name__})")
         return cls(data, path)
-
-    def _get(self, key):
-        try:
-            return self.data[key]
-        except KeyError:
-            raise ValueError(f"{self.path or 'summary'} has no {key!r}") from None
 
     # how the run ended
     @property
@@ -73,11 +68,11 @@ class Summary:
 
     @property
     def blocks_done(self) -> int:
-        return int(self._get("blocks_done"))
+        return int(self.data["blocks_done"])
 
     @property
     def blocks(self) -> int:
-        return int(self._get("blocks"))
+        return int(self.data["blocks"])
 
     @property
     def levels_used(self):
@@ -87,13 +82,13 @@ class Summary:
     @property
     def flow(self):
         """The overall flow and its block error, (v, err)."""
-        overall = self._get("overall")
+        overall = self.data["overall"]
         return overall["v"], overall["err"]
 
     @property
     def block_values(self) -> list:
         """The overall flow of every finished block, in order."""
-        return list(self._get("overall")["block_values"])
+        return list(self.data["overall"]["block_values"])
 
     @property
     def flow_is_finite(self) -> bool:
@@ -106,7 +101,7 @@ class Summary:
 
     def _all_levels(self):
         return [Level(int(l["level"]), l["z"], l["v"], l["err"], l["count"], l["density"],
-                      int(l["blocks_used"])) for l in self._get("levels")]
+                      int(l["blocks_used"])) for l in self.data["levels"]]
 
     # what ran
     @property
@@ -133,7 +128,7 @@ class Summary:
 
     @property
     def grains(self) -> int:
-        return int(self._get("grains"))
+        return int(self.data["grains"])
 
     @property
     def steps_done(self) -> int:
@@ -143,7 +138,7 @@ class Summary:
             return int(self.data["steps_done"])
         if self.data.get("step") is not None and self.data.get("first_step") is not None:
             return int(self.data["step"]) - int(self.data["first_step"])
-        return int(self._get("steps_per_cycle")) * int(self._get("cycles"))
+        return int(self.data["steps_per_cycle"]) * int(self.data["cycles"])
 
     @property
     def grain_steps(self) -> int:

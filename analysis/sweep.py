@@ -158,7 +158,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from analysis import cost, engines, parameters
+from analysis import cost, engines, parameters, results
 from analysis.progress import Progress
 
 ENGINES = ("launcher", "plugin", "reference")
@@ -509,15 +509,15 @@ def error_line(pdir: Path):
 
 def read_result(pdir: Path):
     """The summary of a finished run as a result dict; ValueError(reason) if it is not complete."""
-    s = read_json(pdir / "summary.json")
-    if s is None:
+    try:
+        s = results.Summary.load(pdir)
+    except ValueError:
         raise ValueError("no readable summary.json")
     try:
-        flow, err = s["overall"]["v"], s["overall"]["err"]
-        blocks_done, blocks = int(s["blocks_done"]), int(s["blocks"])
-        levels = [{k: l[k] for k in PROFILE_FIELDS} for l in s["levels"]
-                  if l["blocks_used"] > 0 and l["count"] > 0]
-        levels_used = s.get("levels_used", len(levels))
+        flow, err = s.flow
+        blocks_done, blocks = s.blocks_done, s.blocks
+        levels = [{k: getattr(l, k) for k in PROFILE_FIELDS} for l in s.levels()]
+        levels_used = s.data.get("levels_used", len(levels))
     except (KeyError, TypeError, ValueError) as e:
         raise ValueError(f"summary.json lacks {e}")
     if blocks_done < blocks:

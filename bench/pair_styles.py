@@ -90,13 +90,13 @@ def main():
     runs = {name: [] for name in STYLES}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        res = engines.run_lammps(PREPARE, tmp / "prepare").check()
+        res = engines.get("launcher").run_deck(PREPARE, tmp / "prepare").check()
         data = tmp / "prepare" / "packed.data"
         atoms = int(next(l.split()[0] for l in data.read_text().splitlines() if "atoms" in l))
         for r in range(a.rounds):
             for k, name in enumerate(STYLES if r % 2 == 0 else list(STYLES)[::-1]):
                 deck = RUN.format(data=data, style=STYLES[name], dynamics=DYNAMICS, steps=a.steps)
-                res = engines.run_lammps(deck, tmp / f"r{r}-{k}").check()
+                res = engines.get("launcher").run_deck(deck, tmp / f"r{r}-{k}").check()
                 runs[name].append(measure(res.stdout))
     ref = runs["gran/lj"]
     print(f"{atoms} atoms (grains + base disks), {a.steps} steps, {a.rounds} interleaved rounds, "

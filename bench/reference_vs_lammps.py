@@ -13,7 +13,6 @@ neighbour-list build count, the kernel's rebuild counts. Writes a plot of the co
 grain-step against the number of grains."""
 
 import argparse
-import json
 import re
 import resource
 import statistics
@@ -22,12 +21,13 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import engines  # noqa: E402
-from analysis.scene import DECK_HEAD  # noqa: E402
+from analysis import cost, engines, parameters  # noqa: E402
 from bench.timing import (breakdown, cpu_share, format_breakdown, loop_time,  # noqa: E402
                           neighbor_builds, spread)  # noqa: E402
 
-SCENE = dict(s=20, f=0.5, width=90)
+DEFAULTS = parameters.defaults()
+SCENE = {k: DEFAULTS[k] for k in ("s", "f", "width")}      # the deck's scene
+DECK_HEAD = engines.DECK_HEAD
 
 # the deck's own scene and dynamics, settled, then saved at a base minimum (a whole cycle)
 SETTLE = (DECK_HEAD + "include ${inputs}/scene.lmp\ninclude ${inputs}/dynamics.lmp\n"
@@ -40,7 +40,7 @@ MEASURE = (DECK_HEAD + "read_restart ${state}\nreset_timestep 0\n"
 
 
 def lammps(mode, h, cycles, state, cwd):
-    res = engines.run_lammps(MEASURE, cwd, mode=mode, variables=dict(
+    res = engines.get(mode).run_deck(MEASURE, cwd, variables=dict(
         SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1, state=state, out=cwd)).check()
     t = loop_time(res.stdout)
     return dict(time=t, cpu=t * cpu_share(res.stdout), sections=breakdown(res.stdout),
@@ -54,11 +54,11 @@ def child_cpu():
 
 def kernel(h, cycles, data, cwd):
     before = child_cpu()
-    res = engines.run_reference(dict(SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1,
-                                     from_data=data), cwd).check()
+    res = engines.get("reference").run_scene(dict(SCENE, h=h, cycles=cycles, equilibrate=0,
+                                                  blocks=1, from_data=data), cwd).check()
     cpu = child_cpu() - before    # the whole process: reading the state costs milliseconds
     rebuilt = re.search(r"rebuilt (\d+) \(grain-grain\) and (\d+) \(grain-base\)", res.stdout)
-    return dict(time=json.loads((Path(cwd) / "summary.json").read_text())["wall_time"], cpu=cpu,
+    return dict(time=res.summary().data["wall_time"], cpu=cpu,
                 builds=f"{rebuilt.group(1)} grain-grain, {rebuilt.group(2)} grain-base")
 
 
@@ -72,10 +72,10 @@ def plot(rows, path):
         if pts:
             ax.plot(*zip(*pts), "o-", label="sawtooth-ref (kernel)" if engine == "reference"
                     else f"LAMMPS {engine}")
-    ax.set_xlabel("grains N (width 90, h = N / 90)")
+    ax.set_xlabel(f"grains N (width {SCENE['width']:g}, h = N / {SCENE['width']:g})")
     ax.set_ylabel("ns per grain-step (CPU time, median over rounds)")
     ax.set_ylim(bottom=0)
-    ax.set_title("steady state, s = 20, f = 0.5, one core")
+    ax.set_title(f"steady state, s = {SCENE['s']}, f = {SCENE['f']}, one core")
     ax.legend()
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
@@ -94,8 +94,9 @@ def main():
         ap.error(f"--cycles {a.cycles}: a steady-state rate needs at least 20 measured cycles")
     modes = ["launcher"] + (["plugin"] if engines.paths().get("plugin_host") else [])
     engine_order = ["reference"] + modes
-    steps = 400 * a.cycles
-    print(f"s = 20, f = 0.5, width 90; settled {a.settle} cycles, then {a.cycles} cycles "
+    steps = cost.steps({**DEFAULTS, "cycles": a.cycles})
+    print(f"s = {SCENE['s']}, f = {SCENE['f']}, width {SCENE['width']:g}; settled {a.settle} "
+          f"cycles, then {a.cycles} cycles "
           f"({steps} steps) measured; {a.rounds} interleaved rounds, one core each")
     if "plugin" not in modes:
         print("(no PLUGIN host configured: plugin mode left out)")
@@ -103,7 +104,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for h in a.h:
             base = Path(tmp) / f"h{h}"
-            engines.run_lammps(SETTLE, base / "settle", variables=dict(
+            engines.get("launcher").run_deck(SETTLE, base / "settle", variables=dict(
                 SCENE, h=h, cycles=a.settle, equilibrate=0, blocks=1, out=base / "settle")).check()
             state, data = base / "settle" / "settled.restart", base / "settle" / "settled.data"
             runs = {e: [] for e in engine_order}
@@ -112,7 +113,7 @@ def main():
                     cwd = base / f"{e}-{r}"
                     runs[e].append(kernel(h, a.cycles, data, cwd) if e == "reference"
                                    else lammps(e, h, a.cycles, state, cwd))
-            grains = 90 * h
+            grains = cost.grains({**SCENE, "h": h})
             ref = runs["reference"]
             print(f"\nh = {h}: {grains} grains")
             for e in engine_order:

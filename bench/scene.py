@@ -15,11 +15,11 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import engines  # noqa: E402
-from analysis.scene import DECK_HEAD  # noqa: E402
+from analysis import cost, engines, parameters  # noqa: E402
 from bench.timing import cpu_share, loop_time  # noqa: E402
 
-HEAD = DECK_HEAD + "include ${inputs}/scene.lmp\n"
+HEAD = engines.DECK_HEAD + "include ${inputs}/scene.lmp\n"
+DEFAULTS = parameters.defaults()      # s = 20, f = 0.5, the deck's scene
 
 # stock contact styles of the same class: LJ with type-averaged sigma plus Hookean friction
 STOCK_PAIR = """pair_style hybrid/overlay lj/cut 1.0664 gran/hooke 2000 NULL 50 NULL 0.5 1
@@ -50,25 +50,27 @@ def main():
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--h", type=int, nargs="+", default=[4, 10])
     a = ap.parse_args()
+    launcher = engines.get("launcher")
     with tempfile.TemporaryDirectory() as tmp:
         for h in a.h:
             times = {name: [] for name in VARIANTS}
             for r in range(a.rounds):
                 for k, (name, deck) in enumerate(VARIANTS.items()):
-                    res = engines.run_lammps(deck, Path(tmp) / f"h{h}-r{r}-{k}",
-                                             variables=dict(h=h, s=20, f=0.5, cycles=a.cycles,
-                                                            equilibrate=0, blocks=1)).check()
+                    res = launcher.run_deck(deck, Path(tmp) / f"h{h}-r{r}-{k}",
+                                            variables=dict(h=h, cycles=a.cycles, equilibrate=0,
+                                                           blocks=1)).check()
                     times[name].append(loop_time(res.stdout) * cpu_share(res.stdout))
             median = {name: statistics.median(t) for name, t in times.items()}
-            steps = a.cycles * 400
+            values = {**DEFAULTS, "h": h, "cycles": a.cycles}
+            steps = cost.steps(values)
             ref = median["gran/lj + flow/strata"]
-            print(f"h = {h}, s = 20, f = 0.5: {90 * h} grains, {steps} steps, median CPU time of "
-                  f"{a.rounds} rounds")
+            print(f"h = {h}, s = {DEFAULTS['s']}, f = {DEFAULTS['f']}: {cost.grains(values)} "
+                  f"grains, {steps} steps, median CPU time of {a.rounds} rounds")
             for name, t in median.items():
                 print(f"  {name:38s} {steps / t:9.0f} steps/s   time ratio to gran/lj + strata "
                       f"{t / ref:5.2f}")
-            cost = (ref - median["gran/lj, no strata fix"]) / ref
-            print(f"  strata fix cost: {100 * cost:+.1f} % of a step")
+            strata_cost = (ref - median["gran/lj, no strata fix"]) / ref
+            print(f"  strata fix cost: {100 * strata_cost:+.1f} % of a step")
 
 
 if __name__ == "__main__":

@@ -39,20 +39,27 @@ sudo_cmd=()
 packages=(lammps liblammps-dev python3-lammps libopenmpi-dev openmpi-bin libeigen3-dev cmake g++
           make libgtest-dev python3-numpy python3-scipy python3-pytest python3-matplotlib
           python3-mpi4py dpkg-dev pkg-config git xz-utils slurm-wlm munge ffmpeg)
+# wanted, not needed: analysis/api.py returns a pandas DataFrame with it, plain rows without
+optional=(python3-pandas)
 
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
-done
+not_installed() {
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || echo "$p"
+  done
+}
+mapfile -t missing < <(not_installed "${packages[@]}")
+mapfile -t missing_optional < <(not_installed "${optional[@]}")
 
 if [ "$no_apt" = 1 ]; then
+  [ ${#missing_optional[@]} -eq 0 ] || say "optional Debian packages not installed: ${missing_optional[*]}"
   if [ ${#missing[@]} -gt 0 ]; then
     die "without apt (--no-apt) these Debian packages are missing: ${missing[*]}
   Ask an administrator for: apt-get install ${missing[*]}
   Or build only the plugin against your own LAMMPS (README, 'Use your own LAMMPS'):
   cmake -S plugin -B build-plugin -DLAMMPS_BUILD_DIR=<your LAMMPS build directory>"
   fi
-elif [ ${#missing[@]} -gt 0 ]; then
+elif [ $((${#missing[@]} + ${#missing_optional[@]})) -gt 0 ]; then
+  missing+=("${missing_optional[@]}")
   say "installing: ${missing[*]}"
   "${sudo_cmd[@]}" apt-get update -qq
   "${sudo_cmd[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"

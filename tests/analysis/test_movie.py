@@ -9,7 +9,7 @@ import pytest
 from analysis import movie
 from analysis.__main__ import main
 from analysis.lammps_files import iter_dump_frames
-from analysis.scene import Summary
+from analysis.results import Summary
 
 
 def test_levels_at_minimum_floor_and_clamp():
@@ -56,7 +56,8 @@ def test_tiny_movie_levels_match_the_fix(tmp_path):
     with Image.open(gif) as im:
         frames_in_movie = im.n_frames
     frames = [dict(columns, step=step) for step, columns in iter_dump_frames(out / "trajectory.dump")]
-    steps_per_cycle = Summary.load(out / "summary.json").data["steps_per_cycle"]
+    summary = Summary.load(out)
+    steps_per_cycle = summary.protocol["steps_per_cycle"]
     every = movie.frame_interval(steps_per_cycle, 4)
     # frames from the first measured base minimum to the end of the run, both included
     assert [f["step"] for f in frames] == list(range(4 * steps_per_cycle,
@@ -64,10 +65,9 @@ def test_tiny_movie_levels_match_the_fix(tmp_path):
     assert frames_in_movie == len(frames)
     # levels are constant within a cycle, so the frame average over the measured cycles equals
     # the fix's per-step average count of each level exactly
-    summary = Summary.load(out / "summary.json")
-    levels = movie.assign_levels(frames, steps_per_cycle, 0.0, float(summary.data["parameters"]["dz"]))
+    levels = movie.assign_levels(frames, steps_per_cycle, 0.0, float(summary.parameters["dz"]))
     measured = [lv for f, lv in zip(frames, levels) if f["step"] < 6 * steps_per_cycle]
-    for l in summary.data["levels"]:
+    for l in summary.data["levels"]:         # every level, also those the fix found empty
         mean = np.mean([sum(v == l["level"] for v in lv.values()) for lv in measured])
         assert mean == pytest.approx(l["count"], abs=1e-9), l
 

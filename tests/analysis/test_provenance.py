@@ -1,10 +1,9 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Provenance: what the harness records in sweep.json (engines.provenance) and what the reference
+"""Provenance: what the harness records in sweep.json (Engine.provenance) and what the reference
 kernel records in summary.json name the version, the commit of the source tree the engines were
 built from, the LAMMPS version of each engine and the machine."""
 
-import json
 import re
 import shutil
 import socket
@@ -32,7 +31,7 @@ def engine_names():
 
 @pytest.mark.parametrize("engine", engine_names())
 def test_provenance_names_version_commit_lammps_and_host(engine):
-    p = engines.provenance(engine)
+    p = engines.get(engine).provenance()
     assert p["version"] == engines.paths()["version"] and p["engine"] == engine
     assert p["commit"] == source_commit(), "the engines were built from another commit: rebuild"
     assert isinstance(p["dirty"], bool)
@@ -46,9 +45,9 @@ def test_provenance_names_version_commit_lammps_and_host(engine):
 
 
 def test_reference_summary_records_provenance(tmp_path):
-    res = engines.run_reference({"h": 1, "s": 10, "cycles": 3, "equilibrate": 1, "blocks": 2}, tmp_path)
-    res.check()
-    prov = json.loads((tmp_path / "summary.json").read_text())["provenance"]
+    run = engines.get("reference").run_scene({"h": 1, "s": 10, "cycles": 3, "equilibrate": 1,
+                                              "blocks": 2}, tmp_path)
+    prov = run.check().summary().provenance
     assert prov == {"version": engines.paths()["version"], "commit": source_commit(),
                     "dirty": prov["dirty"], "lammps_version": None, "host": socket.gethostname()}
     assert isinstance(prov["dirty"], bool)

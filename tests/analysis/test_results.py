@@ -86,5 +86,5 @@ def test_unreadable_summaries_are_named(tmp_path):
     with pytest.raises(ValueError, match="not a summary"):
         results.Summary.load(tmp_path)
     (tmp_path / "summary.json").write_text(json.dumps({"blocks": 2}))
-    with pytest.raises(ValueError, match="'overall'"):
+    with pytest.raises(KeyError, match="'overall'"):
         results.Summary.load(tmp_path).flow

@@ -34,14 +34,13 @@ def kernel_built():
 ])
 def test_cost_counts_what_the_engine_runs(tmp_path, values):
     # overlap_limit and step_limit 0: the coarse time steps here must not stop the run
-    res = engines.run_reference({**values, "equilibrate": values["cycles"] // 2, "blocks": 1,
-                                 "overlap_limit": 0, "step_limit": 0},
-                                    tmp_path / "run", timeout=120)
-    res.check()
-    s = json.loads((tmp_path / "run" / "summary.json").read_text())
-    assert cost.grains(values) == s["grains"]
-    assert cost.steps(values) == s["steps_done"]
-    assert cost.grain_steps(values) == s["grains"] * s["steps_done"]
+    run = engines.get("reference").run_scene({**values, "equilibrate": values["cycles"] // 2,
+                                              "blocks": 1, "overlap_limit": 0, "step_limit": 0},
+                                             tmp_path / "run", timeout=120)
+    s = run.check().summary()
+    assert cost.grains(values) == s.grains
+    assert cost.steps(values) == s.steps_done
+    assert cost.grain_steps(values) == s.grain_steps
 
 
 def test_estimate_scales_with_the_work():

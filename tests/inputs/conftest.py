@@ -6,10 +6,10 @@ in before its run: every grain at every step, and the base every 25 steps; the d
 trajectory dump is switched on too (-var dump_every 100)."""
 
 import functools
-import json
 
 import pytest
 
+from analysis import lammps_files
 from tests.inputs import scene
 from tests.inputs.scene import DUMPS, SHORT
 
@@ -18,19 +18,19 @@ class ShortRun:
     def __init__(self, cwd, result):
         self.cwd, self.result = cwd, result
         self.variables = dict(SHORT)
-        self.N = scene.steps_per_cycle(0.5)
+        self.N = scene.steps_per_cycle(scene.DEFAULTS["f"])
 
     @functools.cached_property
     def summary(self):
-        return json.loads((self.cwd / "summary.json").read_text())
+        return scene.summary(self.cwd)
 
     @functools.cached_property
     def grains(self):
-        return scene.read_frames(self.cwd / "grains.dump")
+        return lammps_files.read_frames(self.cwd / "grains.dump")
 
     @functools.cached_property
     def base(self):
-        return scene.read_frames(self.cwd / "base.dump")
+        return lammps_files.read_frames(self.cwd / "base.dump")
 
 
 @pytest.fixture(scope="session")

@@ -1,20 +1,21 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Helpers for the scene tests: running inputs/in.sawtooth (as is, or with extra output commands
-spliced in before its final run), reading multi-frame dumps, and an independent model of the
-sawtooth profile of MODEL.md (built from the polyline, not from the deck)."""
+spliced in before its final run), and an independent model of the sawtooth profile of MODEL.md
+(built from the polyline, not from the deck)."""
 
-import json
 import math
 from pathlib import Path
 
 import numpy as np
+from lammps.formats import LogFile
 
-from analysis import engines
+from analysis import engines, parameters, results
 
 REPO = engines.REPO
-INPUTS = REPO / "inputs"
-DECK = INPUTS / "in.sawtooth"
+INPUTS = engines.INPUTS
+DECK = engines.SCENE_DECK
+DEFAULTS = parameters.defaults()
 RUN_LINE = "run ${nsteps} upto"
 
 # a full-precision snapshot of every atom, written by a deck that stops before the run
@@ -53,30 +54,17 @@ def run_scene(cwd, deck=DECK, mode="launcher", np=1, timeout=600, **variables):
     cwd.mkdir(parents=True, exist_ok=True)
     v = {"inputs": str(INPUTS), "out": str(cwd.resolve())}
     v.update({k: str(x) for k, x in variables.items()})
-    return engines.run_lammps(deck, cwd, variables=v, mode=mode, np=np, timeout=timeout)
+    return engines.get(mode).run_deck(deck, cwd, variables=v, np=np, timeout=timeout)
 
 
 def summary(cwd) -> dict:
-    return json.loads((Path(cwd) / "summary.json").read_text())
+    """The content of cwd/summary.json."""
+    return results.Summary.load(cwd).data
 
 
-def read_frames(path):
-    """All frames of a text dump with a fixed atom count (sorted by id): (steps, {column: array
-    of shape (frames, atoms)})."""
-    lines = Path(path).read_text().split("\n")
-    n = int(lines[3])
-    names = lines[8].split()[2:]
-    per = 9 + n
-    nframes = len(lines) // per
-    assert nframes > 0 and all(lines[k * per] == "ITEM: TIMESTEP" for k in range(nframes))
-    steps = np.array([int(lines[k * per + 1]) for k in range(nframes)])
-    body = " ".join(" ".join(lines[k * per + 9:(k + 1) * per]) for k in range(nframes))
-    data = np.array(body.split(), dtype=float).reshape(nframes, n, len(names))
-    return steps, {name: data[:, :, c] for c, name in enumerate(names)}
-
-
-def steps_per_cycle(f, dt=0.005) -> int:
-    return int(math.floor(1.0 / (f * dt) + 0.5))
+def steps_per_cycle(f, dt=DEFAULTS["dt"]) -> int:
+    """N at frequency f (and the deck's default dt)."""
+    return parameters.steps_per_cycle(f, dt)
 
 
 def block_stat(values):
@@ -88,7 +76,7 @@ def block_stat(values):
     return values.mean(), err
 
 
-def intervals(length, spacing=0.165) -> int:
+def intervals(length, spacing=DEFAULTS["base_spacing"]) -> int:
     """MODEL.md: each edge is divided into round(length/spacing) equal intervals (at least one)."""
     return max(1, int(math.floor(length / spacing + 0.5)))
 
@@ -97,8 +85,9 @@ class Profile:
     """The base polyline of MODEL.md over one period [0, L]: tooth k has its valley at x = k w,
     y = 0, its peak at x = k w + gentle w, y = H (mirror: x -> L - x); or the flat line y = 0."""
 
-    def __init__(self, width=90.0, s=20, H=2.0, gentle=0.99, kind="sawtooth", mirror=False,
-                 spacing=0.165):
+    def __init__(self, width=DEFAULTS["width"], s=DEFAULTS["s"], H=DEFAULTS["tooth_height"],
+                 gentle=DEFAULTS["gentle"], kind="sawtooth", mirror=False,
+                 spacing=DEFAULTS["base_spacing"]):
         self.L, self.s, self.H, self.kind, self.mirror = float(width), int(s), H, kind, mirror
         self.gentle = 0.5 if kind == "symmetric" else gentle
         self.spacing = spacing
@@ -167,22 +156,11 @@ def periodic_dx(a, b, L):
     return d - L * np.round(d / L)
 
 
-def log_thermo(log_text: str):
-    """The thermo rows of every run in a log: list of (header names, rows as float arrays)."""
-    runs, lines = [], log_text.splitlines()
-    for i, line in enumerate(lines):
-        if line.split()[:1] == ["Step"]:
-            names, rows = line.split(), []
-            for row in lines[i + 1:]:
-                if row.startswith("Loop time"):
-                    break
-                parts = row.split()
-                try:
-                    rows.append([float(p) for p in parts])
-                except ValueError:
-                    continue
-            runs.append((names, np.array(rows)))
-    return runs
+def log_thermo(log_path):
+    """The thermo table of every completed run of a LAMMPS log (lammps.formats.LogFile): list of
+    (column names, rows as a float array)."""
+    return [(list(run), np.column_stack([run[k] for k in run]))
+            for run in LogFile(str(log_path)).runs]
 
 
 def postprocess(steps, y, vx, N, equilibrate, cycles, blocks, dz, nlevels, y0=0.0):

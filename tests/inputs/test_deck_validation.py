@@ -9,6 +9,7 @@ import re
 import numpy as np
 import pytest
 
+from analysis import lammps_files
 from analysis.lammps_files import read_dump
 from tests.inputs import scene
 from tests.inputs.scene import Profile
@@ -35,7 +36,7 @@ def test_overrides_take_effect(tmp_path):
     # a restart file at the end of the one block (cycles 1..2), trajectory every 100 steps,
     # final snapshot
     assert "restart.1600" in {p.name for p in tmp_path.glob("restart.*")}
-    steps, _ = scene.read_frames(tmp_path / "trajectory.dump")
+    steps, _ = lammps_files.read_frames(tmp_path / "trajectory.dump")
     assert np.array_equal(steps, np.arange(0, 1601, 100))
     snap = read_dump(tmp_path / "snapshot.dump")
     assert set(snap) == {"id", "type", "x", "y", "radius", "vx", "vy", "omegaz"}
@@ -66,7 +67,7 @@ def test_restart_every_and_thermo_cycles_overrides(tmp_path):
     steps = sorted(int(p.suffix[1:]) for p in tmp_path.glob("restart.*"))
     assert {1200, 1600, 2000, 2400} <= set(steps) and steps[-1] == 2400
     assert np.all(np.diff(steps) == 400)
-    names, rows = scene.log_thermo((tmp_path / "log.lammps").read_text())[-1]
+    names, rows = scene.log_thermo(tmp_path / "log.lammps")[-1]
     assert list(rows[:, 0]) == [0, 400, 800, 1200, 1600, 2000, 2400]
 
 

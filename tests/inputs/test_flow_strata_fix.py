@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from lammps.formats import AvgChunkFile
 
-from analysis import engines
+from analysis import engines, lammps_files
 from tests.inputs import scene
 from tests.inputs.scene import DUMPS, SHORT
 
@@ -122,7 +122,7 @@ def test_overall_flow_equals_net_displacement(short_run):
 
 def test_progress_columns(short_run):
     """thermo columns f_strata[4] (running mean flow) and f_strata[3] (blocks done)."""
-    names, rows = scene.log_thermo((short_run.cwd / "log.lammps").read_text())[-1]
+    names, rows = scene.log_thermo(short_run.cwd / "log.lammps")[-1]
     last = dict(zip(names, rows[-1]))
     steps, g = short_run.grains
     N, E, C = short_run.N, SHORT["equilibrate"], SHORT["cycles"]
@@ -150,7 +150,7 @@ def test_levels_above_nlevels_and_other_dz(tmp_path):
     assert res.returncode == 0, "-var nlevels 4 fails:\n" + res.output[-1500:]
     summ = scene.summary(tmp_path)
     assert summ["parameters"]["nlevels"] == 4 and len(summ["levels"]) == 4
-    steps, g = scene.read_frames(tmp_path / "grains.dump")
+    steps, g = lammps_files.read_frames(tmp_path / "grains.dump")
     check_against_postprocessing(summ, steps, g, v, 30)
     assert summ["above_fraction"] > 0.1
 
@@ -172,7 +172,7 @@ def test_one_and_two_ranks_agree_on_a_short_run(tmp_path):
     two = scene.run_scene(tmp_path / "np2", np=2, **MPI_SCENE).check()
     assert "1 by 1 by 1 MPI processor grid" in one.stdout
     assert "2 by 1 by 1 MPI processor grid" in two.stdout
-    steps, c = scene.read_frames(tmp_path / "np1" / "cross.dump")
+    steps, c = lammps_files.read_frames(tmp_path / "np1" / "cross.dump")
     side = c["x"] < 30.0
     N = scene.steps_per_cycle(0.5)
     crossings = 0

@@ -27,14 +27,7 @@ def needs(engine):
 def run(engine, out, args=(), **params):
     """One scene run on an engine, the deck's variables as -var (LAMMPS) or options (kernel)."""
     needs(engine)
-    out = Path(out)
-    if engine == "reference":
-        return engines.run_reference({k: str(v) for k, v in params.items()}, out, args=args,
-                                     timeout=600)
-    out.mkdir(parents=True, exist_ok=True)
-    v = {"inputs": str(scene.INPUTS), "out": str(out.resolve())}
-    v.update({k: str(x) for k, x in params.items()})
-    return engines.run_lammps(scene.DECK, out, variables=v, mode=engine, timeout=600, args=args)
+    return engines.get(engine).run_scene(params, out, timeout=600, args=args)
 
 
 def load(path):
@@ -143,7 +136,7 @@ def test_summary_json_is_valid_for_any_meta_value(engine, tmp_path):
     deck = FLOW_DECK.format(inputs=scene.INPUTS, meta=meta)
     (tmp_path / "in.deck").write_bytes(deck.encode("utf-8", "surrogateescape"))
     # the log echoes the raw byte: read it leniently
-    proc = subprocess.run(engines.lammps_command(engine) + ["-in", "in.deck", "-log", "none",
+    proc = subprocess.run(engines.get(engine).command() + ["-in", "in.deck", "-log", "none",
                                                             "-var", "note", NON_ASCII],
                           cwd=tmp_path, capture_output=True, env=engines.mpi_env(), timeout=120)
     output = (proc.stdout + proc.stderr).decode("utf-8", "replace")
@@ -167,7 +160,7 @@ def test_kernel_summary_is_valid_for_any_path(tmp_path):
     out = tmp_path / "caf\u00e9 \t\U0001F600\udcff"
     options = [f"--{k}={v}" for k, v in dict(TINY, cycles=2, equilibrate=0, blocks=1).items()]
     # the kernel prints the path too: its output is read as bytes
-    proc = subprocess.run(engines.reference_command() + options + [f"--out={out}"],
+    proc = subprocess.run([engines.get("reference").executable(), *options, f"--out={out}"],
                           capture_output=True, timeout=120)
     assert proc.returncode == 0, proc.stderr[-1000:]
     text = (out / "summary.json").read_bytes().decode("ascii")
@@ -183,7 +176,7 @@ def test_nested_missing_output_directory_is_created(engine, tmp_path):
     out = tmp_path / "a" / "b" / "c"
     params = dict(TINY, cycles=2, equilibrate=0, blocks=1)
     if engine == "reference":
-        res = engines.run_reference(params, out)
+        res = engines.get("reference").run_scene(params, out)
     else:
         needs(engine)
         v = {"inputs": str(scene.INPUTS), "out": str(out), **params}

@@ -6,16 +6,15 @@ within the block errors."""
 
 import pytest
 
-from analysis.scene import Summary, run_scene
+from analysis import engines
 
 # s = 10, h = 4, f = 0.5 has a clear negative flow (about -0.05) in a few hundred cycles
 BASE = dict(f=0.5, s=10, h=4, cycles=300, equilibrate=50, blocks=10, strata="no")
 
 
 def flow(tmp_path, name, **change):
-    res = run_scene({**BASE, **change}, tmp_path / name)
-    res.check()
-    return Summary.load(tmp_path / name / "summary.json").flow
+    run = engines.get("launcher").run_scene({**BASE, **change}, tmp_path / name)
+    return run.check().summary().flow
 
 
 def test_mirrored_teeth_reverse_the_flow(tmp_path):

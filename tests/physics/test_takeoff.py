@@ -7,9 +7,8 @@ for our soft one; for Gamma < 1 it never leaves, hence no flow."""
 import numpy as np
 import pytest
 
-from analysis.lammps_files import read_dump
-from analysis import engines
-from analysis.scene import DECK
+from analysis import engines, parameters
+from analysis.lammps_files import iter_dump_frames
 
 CUT = 2.0 ** (1.0 / 6.0)
 
@@ -21,19 +20,14 @@ def contact_history(tmp_path, f, cycles):
                   dmin=0.8, dmax=0.8, dump_every=1, strata="no")
     out = tmp_path / f"f{f}"
     # the scene deck, with the grains starting at rest (no rolling over the bumps of the row)
-    deck = DECK.read_text().replace("include ${inputs}/output.lmp\n",
+    deck = engines.SCENE_DECK.read_text().replace("include ${inputs}/output.lmp\n",
                                     "include ${inputs}/output.lmp\nvelocity grains set 0 0 0\n")
     assert "velocity grains set 0 0 0" in deck
-    engines.run_lammps(deck, out, variables={"inputs": DECK.parent, "out": out, **params}).check()
-    text = (out / "trajectory.dump").read_text().split("ITEM: TIMESTEP\n")[1:]
+    engines.get("launcher").run_deck(deck, out, variables={"inputs": engines.INPUTS, "out": out,
+                                                          **params}).check()
     steps, touching = [], []
-    n = int(round(1.0 / (f * 0.005)))
-    for frame in text:
-        lines = frame.splitlines()
-        step = int(lines[0])
-        cols = lines[7].split()[2:]
-        rows = np.array([[float(x) for x in l.split()] for l in lines[8:]])
-        d = dict(zip(cols, rows.T))
+    n = parameters.steps_per_cycle(f, parameters.defaults()["dt"])
+    for step, d in iter_dump_frames(out / "trajectory.dump"):
         grain, base = d["type"] == 1, d["type"] == 2
         # grain-disk distances in the periodic x direction
         dx = d["x"][grain][:, None] - d["x"][base][None, :]
@@ -47,7 +41,8 @@ def contact_history(tmp_path, f, cycles):
 
 @pytest.mark.parametrize("f", [0.38, 0.4])
 def test_take_off_phase(tmp_path, f):
-    gamma = 1.0 * (2 * np.pi * f) ** 2 / 5.0
+    d = parameters.defaults()
+    gamma = d["A"] * (2 * np.pi * f) ** 2 / d["g"]
     predicted = np.arccos(-1.0 / gamma) / (2 * np.pi)
     steps, touching, n = contact_history(tmp_path, f, cycles=12)
     first = []

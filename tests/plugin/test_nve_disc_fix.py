@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump
-from analysis.scene import DECK_HEAD
+from analysis.engines import DECK_HEAD
 
 # the deck's small scene (s = 10, h = 2, width 30) with its base motion, not yet integrated
 SCENE = (DECK_HEAD + "include ${inputs}/scene.lmp\nneighbor ${skin} bin\n"

@@ -12,8 +12,10 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump
-from analysis.scene import DECK, DECK_HEAD, Summary, run_scene
-from tests.inputs.scene import read_frames
+from analysis import engines
+from analysis.engines import DECK_HEAD, SCENE_DECK as DECK
+from analysis.results import Summary
+from analysis.lammps_files import read_frames
 
 # the small scene of the deck (s = 10, h = 2, width 30): base + grains + gran/lj, not yet moving
 SCENE = DECK_HEAD + "include ${inputs}/scene.lmp\n"
@@ -151,7 +153,8 @@ def test_flow_agrees_with_the_old_deck(tmp_path):
         flows = []
         for name, inputs in (("new", DECK.parent), ("old", old_inputs)):
             out = tmp_path / f"h{h}-s{s}-{name}"
-            run_scene(dict(protocol, h=h, s=s), out, extra={"inputs": inputs}).check()
+            engines.get("launcher").run_scene(dict(protocol, h=h, s=s), out,
+                                             extra={"inputs": inputs}).check()
             flows.append(Summary.load(out / "summary.json").flow)
         (v_new, e_new), (v_old, e_old) = flows
         rows.append((h, s, v_new, e_new, v_old, e_old, abs(v_new - v_old) / math.hypot(e_new, e_old)))

@@ -3,17 +3,15 @@
 """Shared pieces of the kernel-vs-LAMMPS cross-checks: the same scene state handed to both
 engines through a LAMMPS data file, and readers for their force and trajectory outputs."""
 
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from analysis import engines
-from analysis.lammps_files import read_dump
-from analysis.scene import DECK_HEAD
+from analysis.lammps_files import iter_dump_frames, read_dump
 
-LAMMPS_HEAD = DECK_HEAD
+LAMMPS_HEAD = engines.DECK_HEAD
 
 # builds the scene, runs it for whole cycles (base back at rest, grains in contact and moving),
 # writes its state and the forces of that state (run 0: full-step velocities)
@@ -53,19 +51,19 @@ run ${nsteps_cc}
 """
 
 
-def reference_exe():
-    exe = engines.paths().get("reference")
-    if not exe or not Path(exe).exists():
-        pytest.skip("the reference kernel is not built")
-    return exe
+def kernel():
+    """The reference kernel (the test is skipped where it is not built)."""
+    eng = engines.get("reference")
+    if eng.missing():
+        pytest.skip(eng.missing())
+    return eng
 
 
 def run_reference(cwd, params, *args, timeout=3600):
-    cmd = [reference_exe()] + [f"--{k}={v}" for k, v in params.items()] + list(args)
-    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
-    if proc.returncode != 0:
-        raise RuntimeError(f"sawtooth-ref failed ({proc.returncode}):\n{proc.stderr[-3000:]}")
-    return proc
+    """sawtooth-ref with the parameters as options and further arguments (--from_data=...) in
+    cwd; RuntimeError with its output unless it finished."""
+    options = [f"--{k}={v}" for k, v in params.items()]
+    return kernel().run([*options, *args], cwd, timeout).check()
 
 
 def read_table(path):
@@ -77,15 +75,9 @@ def read_table(path):
 
 
 def read_lammps_trajectory(path):
-    """Frames of a sorted custom dump -> {step: {column: array}}."""
-    frames = {}
-    for chunk in Path(path).read_text().split("ITEM: TIMESTEP\n")[1:]:
-        lines = chunk.splitlines()
-        cols = lines[7].split()[2:]
-        rows = np.array([[float(x) for x in l.split()] for l in lines[8:]])
-        frames[int(lines[0])] = dict(zip(cols, rows.T))
-    return frames
+    """Frames of a custom dump -> {step: {column: array sorted by id}}."""
+    return dict(iter_dump_frames(path))
 
 
-__all__ = ["MAKE_STATE", "FORCES_FROM_STATE", "TRAJECTORY_FROM_STATE", "PROTOCOL_FROM_STATE", "read_dump", "run_reference", "read_table",
-           "read_lammps_trajectory", "reference_exe"]
+__all__ = ["MAKE_STATE", "FORCES_FROM_STATE", "TRAJECTORY_FROM_STATE", "PROTOCOL_FROM_STATE",
+           "read_dump", "run_reference", "read_table", "read_lammps_trajectory", "kernel"]

@@ -4,13 +4,11 @@
 identical state, trajectories that agree until chaos separates them (the divergence and its
 growth rate are printed), and the same statistics on several scene points."""
 
-import json
-
 import numpy as np
 import pytest
 
-from analysis import engines
-from analysis.scene import Summary
+from analysis import engines, parameters
+from analysis.results import Summary
 from tests.reference.crosscheck import (FORCES_FROM_STATE, MAKE_STATE, PROTOCOL_FROM_STATE,
                                         TRAJECTORY_FROM_STATE, read_dump, read_lammps_trajectory,
                                         read_table, run_reference)
@@ -41,7 +39,7 @@ def test_identical_state_gives_identical_forces(state, variant):
     ref = {k: rows[np.argsort(rows[:, header.index("id")]), i] for i, k in enumerate(header)}
     assert np.array_equal(ref["id"], lmp["id"])
     in_contact = np.abs(lmp["tqz"]) > 0
-    assert (in_contact.sum() > 100) == (variant.get("gamma_s", 5.0) > 0)
+    assert (in_contact.sum() > 100) == (variant.get("gamma_s", parameters.defaults()["gamma_s"]) > 0)
     for a, b in (("fx", "fx"), ("fy", "fy"), ("tqz", "tz")):
         scale = np.abs(lmp[a]).max() + 1e-300
         err = np.abs(lmp[a] - ref[b]).max() / scale
@@ -59,7 +57,7 @@ def test_trajectories_agree_then_diverge_exponentially(state):
     lmp = read_lammps_trajectory(state / "lmp_traj" / "traj.dump")
     header, rows = read_table(state / "ref_traj.txt")
     col = {k: i for i, k in enumerate(header)}
-    width = 90.0
+    width = parameters.defaults()["width"]
     divergence = []
     for step in range(1, steps + 1):
         r = rows[rows[:, col["step"]] == step]
@@ -71,7 +69,7 @@ def test_trajectories_agree_then_diverge_exponentially(state):
         dy = frame["y"] - r[:, col["y"]]
         divergence.append(np.hypot(dx, dy).max())
     divergence = np.array(divergence)
-    t = np.arange(1, steps + 1) * 0.005
+    t = np.arange(1, steps + 1) * parameters.dt_used(params["f"], parameters.defaults()["dt"])
     grow = divergence > 1e-13
     rate = np.polyfit(t[grow], np.log(divergence[grow]), 1)[0] if grow.sum() > 10 else 0.0
     for k in (10, 50, 100, 200, 300, 400):
@@ -98,18 +96,17 @@ def compare_statistics(tmp_path, point, cycles, equilibrate):
     engines.run_lammps(PROTOCOL_FROM_STATE, lmp_dir,
                        variables=point | protocol | {"data": data, "out": lmp_dir}).check()
     run_reference(tmp_path, point | protocol | {"out": ref_dir}, f"--from_data={data}")
-    lmp = Summary.load(lmp_dir / "summary.json")
-    ref = Summary.load(ref_dir / "summary.json")
+    lmp, ref = Summary.load(lmp_dir), Summary.load(ref_dir)
     (v1, e1), (v2, e2) = lmp.flow, ref.flow
     combined = np.hypot(e1, e2)
     print(f"{point}: LAMMPS {v1:+.4f} +- {e1:.4f}, kernel {v2:+.4f} +- {e2:.4f}, "
           f"difference {(v1 - v2) / combined:+.2f} sigma")
     deviations = []
-    ref_levels = {round(l["z"], 6): l for l in ref.data["levels"]}
-    for l in lmp.data["levels"]:
-        other = ref_levels.get(round(l["z"], 6))
-        if other and l["count"] > 5 and other["count"] > 5 and l["err"] and other["err"]:
-            deviations.append((l["v"] - other["v"]) / np.hypot(l["err"], other["err"]))
+    ref_levels = {round(l.z, 6): l for l in ref.levels(min_count=5)}
+    for l in lmp.levels(min_count=5):
+        other = ref_levels.get(round(l.z, 6))
+        if other and l.err and other.err:
+            deviations.append((l.v - other.v) / np.hypot(l.err, other.err))
     print(f"  levels: deviations in sigma {np.round(deviations, 2).tolist()}")
     return (v1 - v2) / combined, np.array(deviations)
 
