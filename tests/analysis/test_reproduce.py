@@ -4,7 +4,6 @@
 plots (the CSV written beside each picture) are those of the sweep tables and point summaries."""
 
 import csv
-import json
 import subprocess
 import sys
 from pathlib import Path
@@ -12,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from analysis import engines
+from analysis.results import Summary
 from analysis.reproduce import FIGURES
 
 REPO = Path(__file__).resolve().parents[2]
@@ -67,8 +67,7 @@ def test_every_figure_on_every_engine(every_figure, name):
     plotted = rows(tiny_dir / "figures" / f"{name}.csv")
     assert plotted, f"{name} on {engine} plotted no numbers"
     for r in rows(tiny_dir / "sweeps" / name / "results.csv"):
-        summary = json.loads((tiny_dir / "sweeps" / name / "points" / r["dir"] /
-                              "summary.json").read_text())
+        summary = Summary.load(tiny_dir / "sweeps" / name / "points" / r["dir"]).data
         assert summary["engine"] == ("reference" if engine == "reference" else "lammps")
         assert summary["status"] == "finished" and summary["finished"] is True
 
@@ -87,8 +86,7 @@ def test_contour_data_match_the_sweep_table(tiny):
     for p in plotted:
         r = table[(p["f"], p["s"])]
         assert float(p["flow"]) == pytest.approx(float(r["flow"]), rel=1e-12)
-        summary = json.loads((tiny / "sweeps" / "fig2" / "points" / r["dir"] /
-                              "summary.json").read_text())
+        summary = Summary.load(tiny / "sweeps" / "fig2" / "points" / r["dir"]).data
         assert float(p["flow"]) == pytest.approx(summary["overall"]["v"], rel=1e-9)
 
 
@@ -97,8 +95,7 @@ def test_profile_data_match_the_point_summaries(tiny):
     plotted = rows(tiny / "figures" / "fig5.csv")
     assert {p["s"] for p in plotted} == set(table)
     for s, r in table.items():
-        summary = json.loads((tiny / "sweeps" / "fig5" / "points" / r["dir"] /
-                              "summary.json").read_text())
+        summary = Summary.load(tiny / "sweeps" / "fig5" / "points" / r["dir"]).data
         levels = {round(l["z"], 6): l for l in summary["levels"]}
         mine = [p for p in plotted if p["s"] == s]
         assert mine

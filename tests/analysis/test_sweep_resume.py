@@ -13,6 +13,8 @@ from pathlib import Path
 
 import pytest
 
+from analysis.results import Summary
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
 from test_sweep import (REPO, point_dirs, processes_in, read_csv, run_sweep,  # noqa: E402
                         sweep_cmd, without)
@@ -73,7 +75,7 @@ def test_resume_after_kill(tmp_path, uninterrupted, sig):
     for d in point_dirs(out):
         if d.name in before:
             rec = json.loads((d / "done.json").read_text())
-            summary = json.loads((d / "summary.json").read_text())
+            summary = Summary.load(d).data
             assert rec["flow"] == summary["overall"]["v"]
             assert summary["blocks_done"] == summary["blocks"]
         elif (d / "point.json").exists():

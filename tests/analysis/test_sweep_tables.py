@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from analysis import engines
+from analysis.results import Summary
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
 from test_sweep import TINY, point_dirs, read_csv, run_sweep, without  # noqa: E402
@@ -26,7 +27,7 @@ def check_tables(out, grid_names, set_values):
     for r in results:
         d = out / "points" / r["dir"]
         point = json.loads((d / "point.json").read_text())
-        summary = json.loads((d / "summary.json").read_text())
+        summary = Summary.load(d).data
         assert r["status"] == "ok" and r["error"] == ""
         assert {k: r[k] for k in point["params"]} == point["params"]
         assert {k: r[k] for k in set_values} == set_values
@@ -77,8 +78,8 @@ def test_plugin_engine_and_two_ranks(tmp_path):
     check_tables(two, ["s"], {"h": "2"})
     # another decomposition sums forces in another order: the same scene to round-off growth
     # only, so only the grain count and the protocol must agree exactly
-    a = json.loads((two / "points" / "p0000_s5" / "summary.json").read_text())
-    b = json.loads((ref / "points" / "p0000_s5" / "summary.json").read_text())
+    a = Summary.load(two / "points" / "p0000_s5").data
+    b = Summary.load(ref / "points" / "p0000_s5").data
     assert (a["grains"], a["blocks_done"], a["steps_per_cycle"]) == \
         (b["grains"], b["blocks_done"], b["steps_per_cycle"])
 

@@ -6,7 +6,6 @@ errors); the overall flow against the grains' net unwrapped displacement (exact 
 identity); results on 1 and 2 MPI ranks; restart continuation; the plugin-mode host."""
 
 import math
-import subprocess
 
 import numpy as np
 import pytest
@@ -347,9 +346,7 @@ def test_plugin_host_without_plugin_stops(tmp_path):
     host = engines.paths().get("plugin_host")
     if not host:
         pytest.skip("no PLUGIN host configured")
-    proc = subprocess.run([host, "-in", str(scene.DECK), "-var", "inputs", str(scene.INPUTS),
-                           "-var", "out", str(tmp_path), "-nocite", "-log", "none"],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=120,
-                          env=engines.mpi_env(), stdin=subprocess.DEVNULL)
-    assert proc.returncode != 0 and "ERROR" in proc.stdout + proc.stderr
+    run = engines.execute([host, "-in", scene.DECK, "-var", "inputs", scene.INPUTS,
+                           "-var", "out", tmp_path, "-nocite", "-log", "none"], tmp_path, 120)
+    assert run.returncode != 0 and run.ending.kind == "error"
     assert not (tmp_path / "summary.json").exists()

@@ -11,6 +11,7 @@ m = d^2), no gravity, no base.
 
 import numpy as np
 import pytest
+from lammps.formats import LogFile
 
 from analysis import engines
 from analysis.lammps_files import read_dump, write_sphere_data
@@ -81,18 +82,9 @@ run ${nsteps}
 """
 
 
-def thermo_table(log_text):
+def thermo_table(log_path):
     """The thermo rows of the last run in a LAMMPS log, as {column: array}."""
-    lines = log_text.splitlines()
-    start = max(i for i, l in enumerate(lines) if l.split()[:1] == ["Step"])
-    names = lines[start].split()
-    rows = []
-    for l in lines[start + 1:]:
-        if l.startswith("Loop time"):
-            break
-        rows.append([float(x) for x in l.split()])
-    rows = np.array(rows)
-    return {n: rows[:, k] for k, n in enumerate(names)}
+    return {k: np.array(v) for k, v in LogFile(str(log_path)).runs[-1].items()}
 
 
 # Each gas is chaotic: a few hard collisions dominate one realisation's fluctuation, so the
@@ -113,7 +105,7 @@ def energy_runs(tmp_path_factory):
             every = int(round(SAMPLE / dt))
             engines.run_lammps(ENERGY_DECK % dict(coeffs="1.0 0.0 0.0 0.0"), cwd, mode=MODE,
                                variables=dict(dt=dt, nsteps=nsteps, every=every)).check()
-            t = thermo_table((cwd / "log.lammps").read_text())
+            t = thermo_table(cwd / "log.lammps")
             assert len(t["Step"]) == nsteps // every + 1
             out[dt].append((t, read_dump(cwd / "final.dump")))
     return out
@@ -172,7 +164,7 @@ def test_momentum_conserved_with_damping(tmp_path):
     write_sphere_data(tmp_path / "gas.data", box, atoms, ntypes=1)
     engines.run_lammps(MOMENTUM_DECK % dict(coeffs="1.0 5.0 5.0 0.5"), tmp_path, mode=MODE,
                        variables=dict(dt=0.005, nsteps=400, every=1)).check()
-    t = thermo_table((tmp_path / "log.lammps").read_text())
+    t = thermo_table(tmp_path / "log.lammps")
     p = np.stack([t["c_p[1]"], t["c_p[2]"]], axis=1)
     p0 = np.array([sum(a["d"] ** 2 * a["vx"] for a in atoms), sum(a["d"] ** 2 * a["vy"] for a in atoms)])
     dp = np.hypot(*(p - p[0]).T).max() / N_GRAINS

@@ -24,7 +24,7 @@ import pytest
 from scipy.optimize import brentq
 
 from analysis import engines
-from analysis.lammps_files import read_dump, write_sphere_data
+from analysis.lammps_files import read_dump, read_frames, write_sphere_data
 from tests.plugin.decks import header
 
 MODE = "launcher"
@@ -97,18 +97,8 @@ def rest_geometry():
 
 def read_trajectory(path):
     """All snapshots of a one-atom dump: {column: array over time}, plus 'step'."""
-    blocks = path.read_text().split("ITEM: TIMESTEP\n")[1:]
-    names = None
-    rows = []
-    for b in blocks:
-        lines = b.strip().splitlines()
-        k = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
-        names = lines[k].split()[2:]
-        rows.append([float(lines[0])] + [float(x) for x in lines[k + 1].split()])
-    rows = np.array(rows)
-    out = {n: rows[:, i + 1] for i, n in enumerate(names)}
-    out["step"] = rows[:, 0]
-    return out
+    steps, frames = read_frames(path)
+    return {**{n: a[:, 0] for n, a in frames.items()}, "step": steps.astype(float)}
 
 
 def run_roll(tmp_path, v0, gamma_n_roll):
