@@ -343,9 +343,9 @@ class PluginHost(Lammps):
     def host(self) -> dict:
         hosts = paths().get("hosts") or {}
         if not hosts:
-            raise RuntimeError("no PLUGIN host configured: tools/setup.sh sets SAWTOOTH_LAMMPS_HOSTS "
-                               "in a build; for an install prefix, set SAWTOOTH_LMP to the lmp of a "
-                               "LAMMPS with the PLUGIN package")
+            raise RuntimeError("no PLUGIN host configured: tools/setup.sh sets "
+                               "SAWTOOTH_LAMMPS_HOSTS in a build; for an install prefix, set "
+                               "SAWTOOTH_LMP to the lmp of a LAMMPS with the PLUGIN package")
         tag = self.year or next(iter(hosts))
         if tag not in hosts:
             raise ValueError(f"engine {self.name}: no PLUGIN host of {tag}; configured: "

@@ -106,7 +106,8 @@ class Summary:
     # what ran
     @property
     def protocol(self) -> dict:
-        """f, dt (requested), dt_used, steps_per_cycle, cycles, equilibrate, blocks, block_cycles."""
+        """f, dt (requested), dt_used, steps_per_cycle, cycles, equilibrate, blocks and
+        block_cycles of the run."""
         p = self.parameters
         return {"f": p.get("f"), "dt": p.get("dt"), **{k: self.data.get(k) for k in PROTOCOL_KEYS}}
 

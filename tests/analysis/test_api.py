@@ -25,7 +25,8 @@ def blocks(kind):
 def example(tmp_path_factory):
     """The directory in which the document's commands and its Python example ran."""
     cwd = tmp_path_factory.mktemp("doc")
-    env = {**os.environ, "PYTHONPATH": str(engines.REPO), "SAWTOOTH_BUILD": str(engines.build_dir())}
+    env = {**os.environ, "PYTHONPATH": str(engines.REPO),
+           "SAWTOOTH_BUILD": str(engines.build_dir())}
     for command in blocks("sh"):
         subprocess.run(command, shell=True, cwd=cwd, env=env, check=True, timeout=600)
     (python,) = blocks("python")

@@ -39,7 +39,8 @@ def test_identical_state_gives_identical_forces(state, variant):
     ref = {k: rows[np.argsort(rows[:, header.index("id")]), i] for i, k in enumerate(header)}
     assert np.array_equal(ref["id"], lmp["id"])
     in_contact = np.abs(lmp["tqz"]) > 0
-    assert (in_contact.sum() > 100) == (variant.get("gamma_s", parameters.defaults()["gamma_s"]) > 0)
+    gamma_s = variant.get("gamma_s", parameters.defaults()["gamma_s"])
+    assert (in_contact.sum() > 100) == (gamma_s > 0)
     for a, b in (("fx", "fx"), ("fy", "fy"), ("tqz", "tz")):
         scale = np.abs(lmp[a]).max() + 1e-300
         err = np.abs(lmp[a] - ref[b]).max() / scale
