@@ -6,13 +6,12 @@ errors); the overall flow against the grains' net unwrapped displacement (exact 
 identity); results on 1 and 2 MPI ranks; restart continuation; the plugin-mode host."""
 
 import math
-import subprocess
 
 import numpy as np
 import pytest
 from lammps.formats import AvgChunkFile
 
-from analysis import engines
+from analysis import engines, lammps_files
 from tests.inputs import scene
 from tests.inputs.scene import DUMPS, SHORT
 
@@ -122,7 +121,7 @@ def test_overall_flow_equals_net_displacement(short_run):
 
 def test_progress_columns(short_run):
     """thermo columns f_strata[4] (running mean flow) and f_strata[3] (blocks done)."""
-    names, rows = scene.log_thermo((short_run.cwd / "log.lammps").read_text())[-1]
+    names, rows = scene.log_thermo(short_run.cwd / "log.lammps")[-1]
     last = dict(zip(names, rows[-1]))
     steps, g = short_run.grains
     N, E, C = short_run.N, SHORT["equilibrate"], SHORT["cycles"]
@@ -150,7 +149,7 @@ def test_levels_above_nlevels_and_other_dz(tmp_path):
     assert res.returncode == 0, "-var nlevels 4 fails:\n" + res.output[-1500:]
     summ = scene.summary(tmp_path)
     assert summ["parameters"]["nlevels"] == 4 and len(summ["levels"]) == 4
-    steps, g = scene.read_frames(tmp_path / "grains.dump")
+    steps, g = lammps_files.read_frames(tmp_path / "grains.dump")
     check_against_postprocessing(summ, steps, g, v, 30)
     assert summ["above_fraction"] > 0.1
 
@@ -172,7 +171,7 @@ def test_one_and_two_ranks_agree_on_a_short_run(tmp_path):
     two = scene.run_scene(tmp_path / "np2", np=2, **MPI_SCENE).check()
     assert "1 by 1 by 1 MPI processor grid" in one.stdout
     assert "2 by 1 by 1 MPI processor grid" in two.stdout
-    steps, c = scene.read_frames(tmp_path / "np1" / "cross.dump")
+    steps, c = lammps_files.read_frames(tmp_path / "np1" / "cross.dump")
     side = c["x"] < 30.0
     N = scene.steps_per_cycle(0.5)
     crossings = 0
@@ -347,9 +346,7 @@ def test_plugin_host_without_plugin_stops(tmp_path):
     host = engines.paths().get("plugin_host")
     if not host:
         pytest.skip("no PLUGIN host configured")
-    proc = subprocess.run([host, "-in", str(scene.DECK), "-var", "inputs", str(scene.INPUTS),
-                           "-var", "out", str(tmp_path), "-nocite", "-log", "none"],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=120,
-                          env=engines.mpi_env(), stdin=subprocess.DEVNULL)
-    assert proc.returncode != 0 and "ERROR" in proc.stdout + proc.stderr
+    run = engines.execute([host, "-in", scene.DECK, "-var", "inputs", scene.INPUTS,
+                           "-var", "out", tmp_path, "-nocite", "-log", "none"], tmp_path, 120)
+    assert run.returncode != 0 and run.ending.kind == "error"
     assert not (tmp_path / "summary.json").exists()
