@@ -21,6 +21,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from analysis import results
+
 REPO = Path(__file__).resolve().parent.parent    # the repository, or PREFIX/share/sawtooth
 INPUTS = REPO / "inputs"
 SCENE_DECK = INPUTS / "in.sawtooth"
@@ -152,7 +154,6 @@ class Run:
 
     def summary(self):
         """results.Summary of cwd/summary.json, or None when the run left none."""
-        from analysis import results
         f = Path(self.cwd) / results.FILE
         return results.Summary.load(f) if f.exists() else None
 
