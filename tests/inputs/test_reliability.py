@@ -6,12 +6,10 @@ numbers for any input; output paths; a summary that always says how its run ende
 it is; the same stop rules (and tags) on both engines; degenerate scenes refused or warned."""
 
 import json
-import subprocess
-from pathlib import Path
 
 import pytest
 
-from analysis import engines
+from analysis import engines, results
 from tests.inputs import scene
 
 LAMMPS_ENGINES = ("launcher", "plugin")
@@ -31,7 +29,7 @@ def run(engine, out, args=(), **params):
 
 
 def load(path):
-    return json.loads(Path(path).read_text())
+    return results.Summary.load(path).data
 
 
 # ---------------------------------------------------------------------------------------------
@@ -136,10 +134,10 @@ def test_summary_json_is_valid_for_any_meta_value(engine, tmp_path):
     deck = FLOW_DECK.format(inputs=scene.INPUTS, meta=meta)
     (tmp_path / "in.deck").write_bytes(deck.encode("utf-8", "surrogateescape"))
     # the log echoes the raw byte: read it leniently
-    proc = subprocess.run(engines.get(engine).command() + ["-in", "in.deck", "-log", "none",
-                                                            "-var", "note", NON_ASCII],
-                          cwd=tmp_path, capture_output=True, env=engines.mpi_env(), timeout=120)
-    output = (proc.stdout + proc.stderr).decode("utf-8", "replace")
+    proc = engines.execute(engines.get(engine).command() + ["-in", "in.deck", "-log", "none",
+                                                             "-var", "note", NON_ASCII],
+                           tmp_path, timeout=120)
+    output = proc.output
     assert proc.returncode == 0, output[-1500:]
     p = load(tmp_path / "summary.json")["parameters"]
     assert [p[f"k{i}"] for i in range(len(AWKWARD))] == AWKWARD, output[-500:]
@@ -159,9 +157,8 @@ def test_kernel_summary_is_valid_for_any_path(tmp_path):
     # a TAB, non-ASCII characters and a byte that is not UTF-8 (0xff) in the directory name
     out = tmp_path / "caf\u00e9 \t\U0001F600\udcff"
     options = [f"--{k}={v}" for k, v in dict(TINY, cycles=2, equilibrate=0, blocks=1).items()]
-    # the kernel prints the path too: its output is read as bytes
-    proc = subprocess.run([engines.get("reference").executable(), *options, f"--out={out}"],
-                          capture_output=True, timeout=120)
+    # the kernel prints the path too: its output is read leniently
+    proc = engines.get("reference").run([*options, f"--out={out}"], tmp_path, timeout=120)
     assert proc.returncode == 0, proc.stderr[-1000:]
     text = (out / "summary.json").read_bytes().decode("ascii")
     shown = str(out.resolve()).encode("utf-8", "surrogateescape").decode("utf-8", "replace")
