@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis import engines
+from analysis import engines, results
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
 from test_sweep import TINY, point_dirs, read_csv, run_sweep, without  # noqa: E402
@@ -37,7 +37,7 @@ def assert_same_as_normal(out, normal):
     for name in names:
         a, b = out / "points" / name, normal / "points" / name
         # the same results; only the identity of the run (its run id) differs
-        sa, sb = (json.loads((d / "summary.json").read_text()) for d in (a, b))
+        sa, sb = (results.Summary.load(d).data for d in (a, b))
         assert sa.pop("run_id") != sb.pop("run_id") and sa == sb, name
         assert (a / "strata.dat").read_bytes() == (b / "strata.dat").read_bytes(), name
     assert without(read_csv(out / "results.csv"), "wall_time") == \

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis import engines
+from analysis import engines, results
 
 SCENE = ["-var", "s", "10", "-var", "h", "2", "-var", "width", "30", "-var", "cycles", "6",
          "-var", "equilibrate", "2", "-var", "blocks", "2"]
@@ -39,7 +39,7 @@ def installed_scene(lmp, prefix, cwd, env=None):
                      prefix / libdirs[0] / "sawtooth" / "sawtoothplugin.so", "-var", "out", cwd,
                      *SCENE, "-nocite"], cwd, env)
     assert "Loading plugin: Levanon-Rapaport grain contact" in out, out[-1500:]
-    return json.loads((Path(cwd) / "summary.json").read_text())
+    return results.Summary.load(cwd).data
 
 
 def test_full_install_is_relocatable_and_runs_from_anywhere(tmp_path):

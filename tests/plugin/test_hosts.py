@@ -5,7 +5,6 @@ with fix flow/strata runs in plugin mode and records its provenance and citation
 version gives the same forces on the same state (1e-12) and scene statistics within the combined
 block errors; a plugin compiled for one LAMMPS version refuses to run in another."""
 
-import json
 import math
 import re
 import socket
@@ -13,7 +12,7 @@ import socket
 import pytest
 from scipy.stats import chi2
 
-from analysis import engines
+from analysis import engines, results
 from analysis.lammps_files import read_dump
 from tests.plugin import hosts
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
@@ -40,7 +39,7 @@ def scene(tmp_path_factory):
             out = tmp_path_factory.mktemp(mode.replace(":", ""))
             res = engines.run_lammps(DECK, out, {**SCENE, "inputs": DECK.parent, "out": out},
                                      mode=mode, cite=True).check()
-            done[mode] = res, json.loads((out / "summary.json").read_text())
+            done[mode] = res, results.Summary.load(out).data
         return done[mode]
     return run
 
