@@ -158,10 +158,6 @@ class Run:
         return results.Summary.load(f) if f.exists() else None
 
 
-# the old name, until analysis/stability.py (helper `stability`) moves to Run
-Result = Run
-
-
 def _has_error(text):
     return any(_ERROR.match(l.strip()) for l in text.splitlines())
 

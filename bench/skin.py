@@ -14,7 +14,7 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis.scene import run_scene  # noqa: E402
+from analysis import engines  # noqa: E402
 
 
 def child_cpu() -> float:
@@ -24,7 +24,7 @@ def child_cpu() -> float:
 
 def timed(engine, params, out) -> float:
     start = child_cpu()
-    run_scene(params, out, engine=engine).check()
+    engines.get(engine).run_scene(params, out).check()
     return child_cpu() - start
 
 

@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 
 from analysis import engines
-from analysis.scene import DECK_HEAD, Summary, run_scene
+from analysis.results import Summary
 
 GOLDEN_DIR = engines.REPO / "tests" / "golden"
 GOLDEN = GOLDEN_DIR / "scene.json"
@@ -33,7 +33,7 @@ TOLERANCE = 1e-8
 # the state of the scene at step 0 as the deck builds it, for the kernel, whose own grid uses
 # another random sequence
 MAKE_INITIAL_STATE = (
-    DECK_HEAD
+    engines.DECK_HEAD
     + """include ${inputs}/scene.lmp
 include ${inputs}/dynamics.lmp
 run 0
@@ -93,13 +93,9 @@ def run(engine: str, out, scene=None, own_grid=False) -> Summary:
     perturb it)."""
     out = Path(out)
     scene = scene or SCENE
-    if engine == "reference":
-        args = [] if own_grid else [f"--from_data={INITIAL_STATE}"]
-        res = engines.run_reference(scene, out, args=args)
-    else:
-        res = run_scene(scene, out, engine=engine)
-    res.check()
-    return Summary.load(out / "summary.json")
+    eng = engines.get(engine)
+    extra = {} if eng.is_lammps or own_grid else {"from_data": INITIAL_STATE}
+    return eng.run_scene(scene, out, extra=extra).check().summary()
 
 
 def write_golden():
@@ -127,7 +123,7 @@ def write_golden():
         made = {
             "engine": engine,
             "commit": commit,
-            "lammps_version": engines.provenance(engine)["lammps_version"],
+            "lammps_version": engines.get(engine).provenance()["lammps_version"],
         }
         path.write_text(
             json.dumps({"scene": SCENE, "made_with": made, "numbers": numbers(summary)}, indent=1)

@@ -50,9 +50,8 @@ def forces(engine, run_dir, data, law_of_types, arms="contact", newton="on"):
     (law,) = set(law_of_types.values())
     eps, gamma_n, gamma_s, mu = law
     params = dict(eps=eps, gamma_n=gamma_n, gamma_s=gamma_s, mu=mu, arms=arms, g=0.0, steps=0)
-    engines.run_reference(
-        params, run_dir, args=[f"--from_data={Path(data).resolve()}", "--dump_forces=forces.txt"]
-    ).check()
+    files = {"from_data": Path(data).resolve(), "dump_forces": "forces.txt"}
+    engines.get("reference").run_scene(params, run_dir, extra=files).check()
     return read_kernel_table(run_dir / "forces.txt", rename={"tz": "tqz"})
 
 

@@ -9,16 +9,9 @@ import subprocess
 
 import pytest
 
-from analysis import engines
+from analysis import engines, parameters
 
-try:  # the deck's one table of variables (analysis/parameters.py, issue 9 item 1)
-    from analysis import parameters
-
-    DECK_DEFAULTS = {name: str(spec.default) for name, spec in parameters.SPECS.items()}
-except ImportError:  # before that module: the same parser, in the sweep
-    from analysis import sweep
-
-    DECK_DEFAULTS = {name: spec.default for name, spec in sweep.deck_variables().items()}
+DECK_DEFAULTS = {name: str(spec.default) for name, spec in parameters.SPECS.items()}
 
 KERNEL_ONLY = {
     "steps": "a plain run of N steps without measuring, for the cross-checks (LAMMPS: 'run N')",
@@ -41,7 +34,7 @@ DECK_ONLY = {
 
 def kernel_options() -> dict:
     """name -> (default as printed, allowed) from `sawtooth-ref --help`."""
-    exe = engines.reference_command()
+    exe = [engines.get("reference").executable()]
     text = subprocess.run(
         exe + ["--help"], capture_output=True, text=True, check=True, timeout=60
     ).stdout
