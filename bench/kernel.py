@@ -1,0 +1,109 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""Benchmark of the reference kernel alone at steady state, and of one kernel build against
+another (--baseline: e.g. a build of main) side by side. For each layer thickness h (s = 20,
+f = 0.5, width 90) the kernel settles the scene for --settle cycles and saves it; then every
+build runs --cycles measured cycles from that same state, interleaved over --rounds rounds (the
+order reversed every other round). Printed per build: grain-steps/s from the process's CPU time
+(steadier than wall time on a shared machine), the ratio to the baseline in CPU and wall time
+(median [min, max] over rounds: the noise), the list rebuild counts, and whether both builds end
+in the same state byte for byte (the same trajectory, not merely the same statistics)."""
+
+import argparse
+import filecmp
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis import engines  # noqa: E402
+from bench.timing import spread  # noqa: E402
+
+SCENE = dict(s=20, f=0.5, width=90)
+
+
+def run(binary, params, out):
+    """One kernel run: (CPU time of the whole process, wall time of its stepping, summary, stdout)."""
+    out.mkdir(parents=True, exist_ok=True)
+    cmd = [str(binary)] + [f"--{k}={v}" for k, v in params.items()] + [f"--out={out}"]
+    with open(out / "stdout", "w+") as log:
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL)
+        _, status, usage = os.wait4(proc.pid, 0)
+        log.seek(0)
+        text = log.read()
+    if os.waitstatus_to_exitcode(status) != 0:
+        sys.exit(f"{' '.join(cmd)} failed:\n{text[-2000:]}")
+    summary = json.loads((out / "summary.json").read_text())
+    return usage.ru_utime + usage.ru_stime, summary["wall_time"], summary, text
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--h", type=int, nargs="+", default=[4, 10, 16, 32])
+    ap.add_argument("--settle", type=int, default=100, help="cycles to reach steady state")
+    ap.add_argument("--cycles", type=int, default=20, help="measured cycles (at least 20)")
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--binary", default=None, help="sawtooth-ref to measure (default: the build's)")
+    ap.add_argument("--baseline", default=None, help="another sawtooth-ref to compare with")
+    ap.add_argument("--strata", choices=("yes", "no"), default="yes")
+    ap.add_argument("--skin", type=float, default=None, help="neighbour skin (default: the kernel's)")
+    a = ap.parse_args()
+    if a.cycles < 20:
+        ap.error(f"--cycles {a.cycles}: a steady-state rate needs at least 20 measured cycles")
+    builds = {"kernel": Path(a.binary or engines.paths()["reference"]).resolve()}
+    if a.baseline:
+        builds["baseline"] = Path(a.baseline).resolve()
+    for name, path in builds.items():
+        if not os.access(path, os.X_OK):
+            ap.error(f"{name} {path}: not an executable")
+    order = list(builds)
+    extra = {} if a.skin is None else {"skin": a.skin}
+    print(f"s = 20, f = 0.5, width 90, strata {a.strata}; settled {a.settle} cycles, then "
+          f"{a.cycles} cycles measured; {a.rounds} interleaved rounds, one core each")
+    for name, path in builds.items():
+        print(f"  {name}: {path}")
+    with tempfile.TemporaryDirectory() as tmp:
+        for h in a.h:
+            base = Path(tmp) / f"h{h}"
+            state = base / "settled.data"
+            run(builds["kernel"], dict(SCENE, h=h, cycles=a.settle, equilibrate=0, blocks=1,
+                                       strata="no", write_data=state, **extra), base / "settle")
+            runs = {name: [] for name in order}
+            for r in range(a.rounds):
+                for name in (order if r % 2 == 0 else order[::-1]):
+                    out = base / f"{name}-{r}"
+                    runs[name].append(run(builds[name], dict(
+                        SCENE, cycles=a.cycles, equilibrate=0, blocks=1, strata=a.strata,
+                        from_data=state, write_data=out / "final.data", **extra), out))
+            print(f"\nh = {h}")
+            for name in order:
+                cpu = statistics.median(x[0] for x in runs[name])
+                summary, text = runs[name][-1][2], runs[name][-1][3]
+                work = summary["grains"] * summary["steps_done"]
+                rebuilt = re.search(r"rebuilt (\d+) \(grain-grain\) and (\d+) \(grain-base\)", text)
+                line = (f"  {name:8s} {summary['grains']:5d} grains {work / cpu:9.3g} grain-steps/s "
+                        f"(cpu), rebuilds {rebuilt.group(1)} grain-grain {rebuilt.group(2)} "
+                        f"grain-base")
+                if name != "kernel":
+                    ref = runs["kernel"]
+                    line += ("\n           kernel speed-up: cpu "
+                             + spread([x[0] / y[0] for x, y in zip(runs[name], ref)])
+                             + ", wall " + spread([x[1] / y[1] for x, y in zip(runs[name], ref)]))
+                    same = filecmp.cmp(base / "kernel-0" / "final.data",
+                                       base / f"{name}-0" / "final.data", shallow=False)
+                    line += f"; final state byte-identical: {'yes' if same else 'NO'}"
+                print(line, flush=True)
+
+
+if __name__ == "__main__":
+    start = time.time()
+    main()
+    print(f"\n({time.time() - start:.0f} s in all)")
