@@ -17,7 +17,10 @@ add_library(sawtooth_ref STATIC
 target_include_directories(sawtooth_ref PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sawtooth_ref PUBLIC Eigen3::Eigen)
 # -fno-math-errno: nothing reads errno, and without it std::sqrt blocks vectorising the contact loop.
-target_compile_options(sawtooth_ref PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
+# -ffp-contract=off: no fused multiply-add, so that the AVX2 versions of the hot loops
+# (dispatch.h), or a build with -march=native, give the same trajectory bit for bit.
+target_compile_options(sawtooth_ref PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno
+                       -ffp-contract=off)
 
 add_executable(sawtooth-ref app/main.cpp)
 target_link_libraries(sawtooth-ref PRIVATE sawtooth_ref)

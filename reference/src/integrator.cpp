@@ -2,6 +2,7 @@
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Velocity Verlet over the moving base, with the force law specialised once per run.
 #include "sawtooth_ref/integrator.h"
+#include "sawtooth_ref/dispatch.h"
 
 #include <algorithm>
 #include <cmath>
@@ -108,7 +109,7 @@ void Simulation::step()
   (this->*stepFunction_)();
 }
 
-template <class V> void Simulation::stepWith()
+template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
 {
   const std::size_t n = grains_.size();
   const double dt = settings_.dt;
@@ -155,7 +156,7 @@ template <class V> void Simulation::stepWith()
 //  2. gather: their relative position and velocity, spins and diameters, side by side;
 //  3. evaluate: the pair law on those arrays, a loop without branches that vectorises;
 //  4. scatter: forces and torques back onto the grains (and the base disks' reactions).
-template <class V> void Simulation::computeForces()
+template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
 {
   const double length = box_.length;
   const double overlapSq = settings_.overlapLimit * settings_.overlapLimit;
@@ -272,7 +273,7 @@ template <class V> void Simulation::computeForces()
   if (tooFast) reportStepLimit();
 }
 
-template <class V> void Simulation::evaluateContacts(std::size_t count)
+template <class V> SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_t count)
 {
   const ContactLaw law = forceField_.law;
   ContactBuffer &cb = contacts_;
