@@ -7,7 +7,8 @@ f = 0.5, width 90) the kernel settles the scene for --settle cycles and saves it
 build runs --cycles measured cycles from that same state, interleaved over --rounds rounds (the
 order reversed every other round). Printed per build: grain-steps/s from the process's CPU time
 (steadier than wall time on a shared machine), the ratio to the baseline in CPU and wall time
-(median [min, max] over rounds: the noise), the list rebuild counts, and whether both builds end
+(median [min, max] over rounds: the noise; and the ratio of each build's fastest run, the
+least disturbed), the list rebuild counts, and whether both builds end
 in the same state byte for byte (the same trajectory, not merely the same statistics)."""
 
 import argparse
@@ -94,9 +95,11 @@ def main():
                         f"grain-base")
                 if name != "kernel":
                     ref = runs["kernel"]
+                    best = min(x[0] for x in runs[name]) / min(y[0] for y in ref)
                     line += ("\n           kernel speed-up: cpu "
                              + spread([x[0] / y[0] for x, y in zip(runs[name], ref)])
-                             + ", wall " + spread([x[1] / y[1] for x, y in zip(runs[name], ref)]))
+                             + f" (fastest runs {best:.2f}), wall "
+                             + spread([x[1] / y[1] for x, y in zip(runs[name], ref)]))
                     same = filecmp.cmp(base / "kernel-0" / "final.data",
                                        base / f"{name}-0" / "final.data", shallow=False)
                     line += f"; final state byte-identical: {'yes' if same else 'NO'}"

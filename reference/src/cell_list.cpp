@@ -7,11 +7,10 @@
 #include <string>
 
 #include "sawtooth_ref/contact.h"
-#include "sawtooth_ref/dispatch.h"
 
 namespace sawtooth_ref {
 
-SAWTOOTH_REF_HOT void CellGrid::build(const std::vector<Eigen::Vector2d> &points, double yShift, double xlo,
+void CellGrid::build(const std::vector<Eigen::Vector2d> &points, double yShift, double xlo,
                      double length, double ylo, double yhi, double minCell)
 {
   xlo_ = xlo;
@@ -64,7 +63,7 @@ PairIndex *reserve(NeighbourList &list, std::size_t room)
 
 // Candidates are written unconditionally and kept by advancing the output only when they
 // qualify: the tests are unpredictable, and branch-free appends are several times faster.
-SAWTOOTH_REF_HOT void buildGrainPairs(const CellGrid &grid, const std::vector<Eigen::Vector2d> &x,
+void buildGrainPairs(const CellGrid &grid, const std::vector<Eigen::Vector2d> &x,
                      const std::vector<double> &diameter, double length, double skin,
                      NeighbourList &list)
 {
@@ -85,7 +84,7 @@ SAWTOOTH_REF_HOT void buildGrainPairs(const CellGrid &grid, const std::vector<Ei
   list.count = static_cast<std::size_t>(out - list.pairs.data());
 }
 
-SAWTOOTH_REF_HOT void buildGrainBasePairs(const CellGrid &baseGrid, const std::vector<Eigen::Vector2d> &x,
+void buildGrainBasePairs(const CellGrid &baseGrid, const std::vector<Eigen::Vector2d> &x,
                          const std::vector<double> &diameter, double baseOffset,
                          const std::vector<Eigen::Vector2d> &baseRest,
                          const std::vector<double> &baseDiameter, double length, double skin,

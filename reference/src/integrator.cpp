@@ -152,8 +152,9 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
 }
 
 // Forces in four passes over flat arrays, because the contact arithmetic is what costs:
-//  1. select: the listed pairs inside their cutoff, branch-free (the test is unpredictable);
-//  2. gather: their relative position and velocity, spins and diameters, side by side;
+//  1. select: the listed pairs inside their cutoff, branch-free (the test is unpredictable),
+//     with the separation each test computed (the gather need not fetch the positions again);
+//  2. gather: their relative velocity, spins and diameters, side by side;
 //  3. evaluate: the pair law on those arrays, a loop without branches that vectorises;
 //  4. scatter: forces and torques back onto the grains (and the base disks' reactions).
 template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
@@ -196,12 +197,12 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
     const double dy = x[p.i].y() - x[p.j].y();
     const double sigma = 0.5 * (d[p.i] + d[p.j]);
     cb.pair[m] = p;
+    cb.rx[m] = dx;
+    cb.ry[m] = dy;
     m += dx * dx + dy * dy < cutoffFactorSq * sigma * sigma;
   }
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, j = cb.pair[c].j;
-    cb.rx[c] = minimumImage(x[i].x() - x[j].x(), length);
-    cb.ry[c] = x[i].y() - x[j].y();
     cb.vx[c] = v[i].x() - v[j].x();
     cb.vy[c] = v[i].y() - v[j].y();
     cb.wi[c] = omega[i];
@@ -234,12 +235,12 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
     const double dy = x[p.i].y() - (baseRest[p.j].y() + baseShift);
     const double sigma = 0.5 * (d[p.i] + baseD[p.j]);
     cb.pair[m] = p;
+    cb.rx[m] = dx;
+    cb.ry[m] = dy;
     m += dx * dx + dy * dy < cutoffFactorSq * sigma * sigma;
   }
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, b = cb.pair[c].j;
-    cb.rx[c] = minimumImage(x[i].x() - baseRest[b].x(), length);
-    cb.ry[c] = x[i].y() - (baseRest[b].y() + baseShift);
     cb.vx[c] = v[i].x();
     cb.vy[c] = v[i].y() - baseVy;
     cb.wi[c] = omega[i];
