@@ -76,6 +76,7 @@ Simulation::Simulation(Scene scene, const ForceField &forceField, const BaseMoti
         cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter)) +
         settings_.skin;
     baseGrid_.build(base_.rest, 0.0, box_.xlo, box_.length, ylo, yhi, range);
+    baseTop_ = yhi;
   }
 }
 
@@ -291,9 +292,9 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_
 void Simulation::updateListsIfNeeded()
 {
   // A grain-grain pair can close by the sum of both displacements (<= skin when each is <=
-  // skin/2); a grain-base pair only by the grain's displacement relative to the rigid base.
+  // skin/2); a grain-base pair only by the grain's displacement relative to the rigid base
+  // (allowed: its slack, see buildBaseList).
   const double halfSkinSq = 0.25 * settings_.skin * settings_.skin;
-  const double skinSq = settings_.skin * settings_.skin;
   const std::size_t n = grains_.size();
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = minimumImage(grains_.x[i].x() - xAtGrainBuild_[i].x(), box_.length);
@@ -305,10 +306,11 @@ void Simulation::updateListsIfNeeded()
   }
   if (base_.size() == 0) return;
   const double baseMove = baseOffset_ - offsetAtBaseBuild_;
+  const double *slackSq = baseSlackSq_.data();
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = minimumImage(grains_.x[i].x() - xAtBaseBuild_[i].x(), box_.length);
     const double dy = grains_.x[i].y() - xAtBaseBuild_[i].y() - baseMove;
-    if (dx * dx + dy * dy > skinSq) {
+    if (dx * dx + dy * dy > slackSq[i]) {
       buildBaseList();
       return;
     }
@@ -344,6 +346,17 @@ void Simulation::buildBaseList()
   }
   xAtBaseBuild_ = grains_.x;
   offsetAtBaseBuild_ = baseOffset_;
+  // How far each grain may move relative to the base before the list can miss a pair: the skin,
+  // or, for a grain higher above the base than its reach, the height it would have to fall to
+  // touch any base disk (the grains in the gas above the bed move fast but are far from it).
+  const double skin = settings_.skin;
+  const double reachTop = baseTop_ + cutoffFactor() * 0.5 *
+                                         (largest(grains_.diameter) + largest(base_.diameter));
+  baseSlackSq_.resize(grains_.size());
+  for (std::size_t i = 0; i < grains_.size(); ++i) {
+    const double slack = std::max(skin, grains_.x[i].y() - baseOffset_ - reachTop);
+    baseSlackSq_[i] = slack * slack;
+  }
   ++baseListBuilds_;
   reserveContacts(basePairs_);
 }

@@ -276,6 +276,44 @@ TEST(Integrator, ForcesMatchBruteForceInTheNarrowestPeriodicStrip)
   expectSameForces(sim, expected);
 }
 
+TEST(Integrator, AGrainThrownFromHighAboveMeetsTheBaseOnTime)
+{
+  // The grain-base list is kept while a grain far above the base has not fallen to within its
+  // reach (see buildBaseList): a lone grain thrown down from high above the moving base (only it
+  // can call for a rebuild) must feel every base disk from its first contact on.
+  Params p;
+  p.layers = 1;
+  p.teeth = 4;
+  p.width = 20.0;
+  Scene scene = buildScene(p);
+  double baseTop = 0.0;
+  for (const Vector2d &c : scene.base.rest)
+    baseTop = std::max(baseTop, c.y());
+  scene.grains = Grains();
+  scene.grains.add(1, Vector2d(3.3, baseTop + 6.0), Vector2d(0.5, -6.0), 0.0, 0.95, 0.95 * 0.95);
+  ForceField ff;
+  ff.law = ContactLaw{p.eps, p.gammaN, p.gammaS, p.mu};
+  ff.gravity = p.gravity;
+  const double dt = p.dtUsed();
+  Simulation sim(scene, ff, BaseMotion{p.amplitude, p.frequency, p.stepsPerCycle()},
+                 IntegratorSettings{dt, 0.3, 0.7});
+  sim.setup();
+  int touching = 0;
+  for (int k = 0; k < 800; ++k) {
+    sim.step();
+    const Grains &g = sim.grains();
+    const double inertia = g.mass[0] * g.diameter[0] * g.diameter[0] / 8.0;
+    const std::vector<Vector2d> vHalf{g.v[0] - 0.5 * dt / g.mass[0] * sim.grainForces()[0]};
+    const std::vector<double> wHalf{g.omega[0] - 0.5 * dt / inertia * sim.grainTorques()[0]};
+    const BruteForce expected = bruteForce(sim, vHalf, wHalf, ff);
+    touching += (expected.f[0] - Vector2d(0.0, -g.mass[0] * ff.gravity)).norm() > 0.0;
+    expectSameForces(sim, expected);
+    if (HasFailure()) FAIL() << "step " << sim.stepIndex();
+  }
+  EXPECT_GT(touching, 20) << "the grain must have reached the base";
+  EXPECT_LT(sim.baseListBuilds(), 400) << "far from the base the grain needs no rebuilds";
+}
+
 TEST(Integrator, OverlapIsALoudError)
 {
   Scene scene = freeScene(20.0);
