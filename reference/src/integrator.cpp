@@ -350,8 +350,8 @@ void Simulation::buildBaseList()
   // or, for a grain higher above the base than its reach, the height it would have to fall to
   // touch any base disk (the grains in the gas above the bed move fast but are far from it).
   const double skin = settings_.skin;
-  const double reachTop = baseTop_ + cutoffFactor() * 0.5 *
-                                         (largest(grains_.diameter) + largest(base_.diameter));
+  const double reachTop =
+      baseTop_ + cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter));
   baseSlackSq_.resize(grains_.size());
   for (std::size_t i = 0; i < grains_.size(); ++i) {
     const double slack = std::max(skin, grains_.x[i].y() - baseOffset_ - reachTop);

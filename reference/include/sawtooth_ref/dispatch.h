@@ -7,7 +7,7 @@
 // built with -ffp-contract=off), so they give the same trajectory bit for bit.
 #pragma once
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__gnu_linux__) && \
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__gnu_linux__) &&   \
     !defined(SAWTOOTH_REF_NO_DISPATCH)
 #define SAWTOOTH_REF_HOT __attribute__((target_clones("avx2", "default")))
 #else

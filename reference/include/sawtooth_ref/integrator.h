@@ -123,7 +123,7 @@ private:
   std::vector<Eigen::Vector2d> xAtGrainBuild_;
   std::vector<Eigen::Vector2d> xAtBaseBuild_;
   double offsetAtBaseBuild_ = 0.0;
-  double baseTop_ = 0.0;             // highest base-disk centre at rest
+  double baseTop_ = 0.0;            // highest base-disk centre at rest
   std::vector<double> baseSlackSq_; // squared displacement each grain may make, see buildBaseList
   // Scratch for the pairs in contact during one force evaluation, one array per quantity.
   struct ContactBuffer {
