@@ -2,6 +2,7 @@
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Velocity Verlet over the moving base, with the force law specialised once per run.
 #include "sawtooth_ref/integrator.h"
+#include "sawtooth_ref/dispatch.h"
 
 #include <algorithm>
 #include <cmath>
@@ -75,6 +76,7 @@ Simulation::Simulation(Scene scene, const ForceField &forceField, const BaseMoti
         cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter)) +
         settings_.skin;
     baseGrid_.build(base_.rest, 0.0, box_.xlo, box_.length, ylo, yhi, range);
+    baseTop_ = yhi;
   }
 }
 
@@ -108,7 +110,7 @@ void Simulation::step()
   (this->*stepFunction_)();
 }
 
-template <class V> void Simulation::stepWith()
+template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
 {
   const std::size_t n = grains_.size();
   const double dt = settings_.dt;
@@ -151,11 +153,12 @@ template <class V> void Simulation::stepWith()
 }
 
 // Forces in four passes over flat arrays, because the contact arithmetic is what costs:
-//  1. select: the listed pairs inside their cutoff, branch-free (the test is unpredictable);
-//  2. gather: their relative position and velocity, spins and diameters, side by side;
+//  1. select: the listed pairs inside their cutoff, branch-free (the test is unpredictable),
+//     with the separation each test computed (the gather need not fetch the positions again);
+//  2. gather: their relative velocity, spins and diameters, side by side;
 //  3. evaluate: the pair law on those arrays, a loop without branches that vectorises;
 //  4. scatter: forces and torques back onto the grains (and the base disks' reactions).
-template <class V> void Simulation::computeForces()
+template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
 {
   const double length = box_.length;
   const double overlapSq = settings_.overlapLimit * settings_.overlapLimit;
@@ -195,12 +198,12 @@ template <class V> void Simulation::computeForces()
     const double dy = x[p.i].y() - x[p.j].y();
     const double sigma = 0.5 * (d[p.i] + d[p.j]);
     cb.pair[m] = p;
+    cb.rx[m] = dx;
+    cb.ry[m] = dy;
     m += dx * dx + dy * dy < cutoffFactorSq * sigma * sigma;
   }
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, j = cb.pair[c].j;
-    cb.rx[c] = minimumImage(x[i].x() - x[j].x(), length);
-    cb.ry[c] = x[i].y() - x[j].y();
     cb.vx[c] = v[i].x() - v[j].x();
     cb.vy[c] = v[i].y() - v[j].y();
     cb.wi[c] = omega[i];
@@ -233,12 +236,12 @@ template <class V> void Simulation::computeForces()
     const double dy = x[p.i].y() - (baseRest[p.j].y() + baseShift);
     const double sigma = 0.5 * (d[p.i] + baseD[p.j]);
     cb.pair[m] = p;
+    cb.rx[m] = dx;
+    cb.ry[m] = dy;
     m += dx * dx + dy * dy < cutoffFactorSq * sigma * sigma;
   }
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, b = cb.pair[c].j;
-    cb.rx[c] = minimumImage(x[i].x() - baseRest[b].x(), length);
-    cb.ry[c] = x[i].y() - (baseRest[b].y() + baseShift);
     cb.vx[c] = v[i].x();
     cb.vy[c] = v[i].y() - baseVy;
     cb.wi[c] = omega[i];
@@ -272,7 +275,7 @@ template <class V> void Simulation::computeForces()
   if (tooFast) reportStepLimit();
 }
 
-template <class V> void Simulation::evaluateContacts(std::size_t count)
+template <class V> SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_t count)
 {
   const ContactLaw law = forceField_.law;
   ContactBuffer &cb = contacts_;
@@ -289,9 +292,9 @@ template <class V> void Simulation::evaluateContacts(std::size_t count)
 void Simulation::updateListsIfNeeded()
 {
   // A grain-grain pair can close by the sum of both displacements (<= skin when each is <=
-  // skin/2); a grain-base pair only by the grain's displacement relative to the rigid base.
+  // skin/2); a grain-base pair only by the grain's displacement relative to the rigid base
+  // (allowed: its slack, see buildBaseList).
   const double halfSkinSq = 0.25 * settings_.skin * settings_.skin;
-  const double skinSq = settings_.skin * settings_.skin;
   const std::size_t n = grains_.size();
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = minimumImage(grains_.x[i].x() - xAtGrainBuild_[i].x(), box_.length);
@@ -303,10 +306,11 @@ void Simulation::updateListsIfNeeded()
   }
   if (base_.size() == 0) return;
   const double baseMove = baseOffset_ - offsetAtBaseBuild_;
+  const double *slackSq = baseSlackSq_.data();
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = minimumImage(grains_.x[i].x() - xAtBaseBuild_[i].x(), box_.length);
     const double dy = grains_.x[i].y() - xAtBaseBuild_[i].y() - baseMove;
-    if (dx * dx + dy * dy > skinSq) {
+    if (dx * dx + dy * dy > slackSq[i]) {
       buildBaseList();
       return;
     }
@@ -342,6 +346,17 @@ void Simulation::buildBaseList()
   }
   xAtBaseBuild_ = grains_.x;
   offsetAtBaseBuild_ = baseOffset_;
+  // How far each grain may move relative to the base before the list can miss a pair: the skin,
+  // or, for a grain higher above the base than its reach, the height it would have to fall to
+  // touch any base disk (the grains in the gas above the bed move fast but are far from it).
+  const double skin = settings_.skin;
+  const double reachTop =
+      baseTop_ + cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter));
+  baseSlackSq_.resize(grains_.size());
+  for (std::size_t i = 0; i < grains_.size(); ++i) {
+    const double slack = std::max(skin, grains_.x[i].y() - baseOffset_ - reachTop);
+    baseSlackSq_[i] = slack * slack;
+  }
   ++baseListBuilds_;
   reserveContacts(basePairs_);
 }
