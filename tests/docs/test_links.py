@@ -13,16 +13,6 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 PAGES = [REPO / "README.md"] + sorted((REPO / "docs").glob("*.md"))
 
-# Pages that other helpers of this round write (coordinator's INTERFACES.md, section 7); they
-# appear only when their branches are merged. A link to one of them is checked once it exists.
-WRITTEN_ELSEWHERE = {
-    "docs/python_api.md",
-    "docs/glossary.md",
-    "docs/formatting.md",
-    "docs/stability.md",
-    "docs/performance.md",
-}
-
 # doc page -> the C++ class whose argument parsing it documents
 STYLE_PAGES = {
     "pair_gran_lj.md": "PairGranLJ",
@@ -62,7 +52,7 @@ def anchors(text: str) -> set:
     return found
 
 
-def broken_links(page: Path, repo: Path = REPO, skip=frozenset()) -> list:
+def broken_links(page: Path, repo: Path = REPO) -> list:
     """Relative links of page whose file (inside repo) or #anchor does not exist."""
     text = page.read_text()
     bad = []
@@ -76,8 +66,6 @@ def broken_links(page: Path, repo: Path = REPO, skip=frozenset()) -> list:
         except ValueError:
             bad.append(f"{target} (outside the repository)")
             continue
-        if rel in skip and not dest.exists():
-            continue
         if not dest.exists():
             bad.append(f"{target} (no file {rel})")
         elif anchor and dest.suffix == ".md" and anchor not in anchors(dest.read_text()):
@@ -87,13 +75,7 @@ def broken_links(page: Path, repo: Path = REPO, skip=frozenset()) -> list:
 
 @pytest.mark.parametrize("page", PAGES, ids=lambda p: p.relative_to(REPO).as_posix())
 def test_relative_links_and_images_resolve(page):
-    assert broken_links(page, skip=WRITTEN_ELSEWHERE) == []
-
-
-def test_pages_written_elsewhere():
-    missing = sorted(p for p in WRITTEN_ELSEWHERE if not (REPO / p).exists())
-    if missing:
-        pytest.skip("linked, written by other helpers, not merged yet: " + ", ".join(missing))
+    assert broken_links(page) == []
 
 
 def test_every_page_is_on_the_map():
