@@ -14,12 +14,14 @@ COMMANDS = [demo, sweep, reproduce, stability, error_vs_runtime, movie]
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python3 -m analysis", description=__doc__)
-    ap.add_argument("--prefix", help="take the engines from this install prefix (as SAWTOOTH_PREFIX)")
+    ap.add_argument(
+        "--prefix", help="take the engines from this install prefix (as SAWTOOTH_PREFIX)"
+    )
     sub = ap.add_subparsers(dest="command", required=True)
     for module in COMMANDS:
         module.add_parser(sub)
     args = ap.parse_args(argv)
-    if args.prefix:    # through the environment, so that worker processes see it too
+    if args.prefix:  # through the environment, so that worker processes see it too
         os.environ["SAWTOOTH_PREFIX"] = args.prefix
         os.environ.pop("SAWTOOTH_BUILD", None)
     return args.run(args)

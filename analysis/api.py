@@ -19,8 +19,10 @@ def run(out, engine="launcher", np=1, timeout=24 * 3600, **params) -> results.Su
     stop and the engine's message); its summary, if any, stays in out."""
     unknown = sorted(set(params) - set(parameters.SPECS))
     if unknown:
-        raise ValueError(f"unknown deck variable(s) {', '.join(unknown)}; the variables of "
-                         f"inputs/parameters.lmp: {', '.join(sorted(parameters.SPECS))}")
+        raise ValueError(
+            f"unknown deck variable(s) {', '.join(unknown)}; the variables of "
+            f"inputs/parameters.lmp: {', '.join(sorted(parameters.SPECS))}"
+        )
     outcome = engines.get(engine).run_scene(params, out, np=np, timeout=timeout)
     return outcome.check().summary()
 
@@ -56,8 +58,10 @@ def load_sweep(directory, profiles=False, as_rows=False):
     as_rows is False), else a list of dicts."""
     path = Path(directory) / ("profiles.csv" if profiles else "results.csv")
     if not path.exists():
-        raise FileNotFoundError(f"{path} is missing: {directory} is no sweep directory (or the "
-                                "sweep has not started)")
+        raise FileNotFoundError(
+            f"{path} is missing: {directory} is no sweep directory (or the "
+            "sweep has not started)"
+        )
     with open(path, newline="") as fh:
         rows = [{k: _value(v) for k, v in r.items()} for r in csv.DictReader(fh)]
     return _table(rows, as_rows)

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-CUT = 2.0 ** (1.0 / 6.0)          # r_c / sigma
+CUT = 2.0 ** (1.0 / 6.0)  # r_c / sigma
 
 
 def lj_energy(r, sigma, eps=1.0):
@@ -33,7 +33,7 @@ def lj_force(r, sigma, eps=1.0):
 
 def lj_curvature(r, sigma, eps=1.0):
     """U''(r), the stiffness of the contact along the line of centres."""
-    return 4.0 * eps * (156.0 * sigma ** 12 / r ** 14 - 42.0 * sigma ** 6 / r ** 8)
+    return 4.0 * eps * (156.0 * sigma**12 / r**14 - 42.0 * sigma**6 / r**8)
 
 
 # ------------------------------------------------------------------------------------------
@@ -52,16 +52,17 @@ def restitution(v, sigma, m_eff, eps=1.0, gamma_n=5.0, rtol=1e-11, atol=1e-13, m
 
     def leave(t, y):
         return y[0] - rc
+
     leave.terminal = True
     leave.direction = 1.0
 
     from scipy.integrate import solve_ivp
+
     # a harmonic estimate of the contact time bounds the integration span generously
-    k = 36.0 * 2.0 ** (2.0 / 3.0) * eps / sigma ** 2
+    k = 36.0 * 2.0 ** (2.0 / 3.0) * eps / sigma**2
     t_max = 50.0 * np.pi / np.sqrt(k / m_eff) + 10.0 * sigma / v
     # the event fires only on outward crossings (direction +1), so not at the start r = r_c
-    sol = solve_ivp(rhs, (0.0, t_max), [rc, -v], method=method, rtol=rtol, atol=atol,
-                    events=leave)
+    sol = solve_ivp(rhs, (0.0, t_max), [rc, -v], method=method, rtol=rtol, atol=atol, events=leave)
     if sol.status != 1 or len(sol.t_events[0]) == 0:
         raise RuntimeError(f"no separation for v = {v}: {sol.message}")
     return sol.y_events[0][0][1] / v, sol.t_events[0][0]
@@ -96,6 +97,7 @@ def creep_ode(r0, sigma, m_eff, gamma_n, t_end, eps=1.0):
     """(r, r') at t_end of the normal law from rest at r0, the overdamped opening of a contact
     at large gamma_n: Radau at rtol 1e-11, cross-checked with DOP853."""
     from scipy.integrate import solve_ivp
+
     rc = CUT * sigma
 
     def rhs(t, y):
@@ -140,8 +142,9 @@ def two_body_limit(m_eff, sigma, gamma_n, eps=1.0):
 def contact_pairs(frame, width):
     """Pairs (i, j, dx, dy, r, sigma_ij) within the cutoff, base-base excluded."""
     from scipy.spatial import cKDTree
+
     x = np.mod(frame["x"], width)
-    x[x >= width] -= width                          # np.mod(-1e-17, L) == L
+    x[x >= width] -= width  # np.mod(-1e-17, L) == L
     y = frame["y"] - frame["y"].min()
     ybox = 2.0 * (y.max() + 10.0)
     tree = cKDTree(np.c_[x, y], boxsize=[width, ybox])
@@ -168,8 +171,9 @@ def total_energy(frame, width, g, eps=1.0):
     grain = frame["type"] == 1
     d = 2.0 * frame["radius"][grain]
     m = d * d
-    ke = 0.5 * np.sum(m * (frame["vx"][grain] ** 2 + frame["vy"][grain] ** 2)) \
-        + 0.5 * np.sum(m * d * d / 8.0 * frame["omegaz"][grain] ** 2)
+    ke = 0.5 * np.sum(m * (frame["vx"][grain] ** 2 + frame["vy"][grain] ** 2)) + 0.5 * np.sum(
+        m * d * d / 8.0 * frame["omegaz"][grain] ** 2
+    )
     pe_g = np.sum(m * g * frame["y"][grain])
     _, _, _, _, r, sigma = contact_pairs(frame, width)
     return ke + pe_g + float(np.sum(lj_energy(r, sigma, eps))), ke
@@ -182,6 +186,7 @@ def network_rates(frame, width, gamma_n, eps=1.0):
     touching grains has lambda_D = 4 gamma_n / m = 2 gamma_n / m_eff."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.linalg import eigsh
+
     grain = frame["type"] == 1
     index = -np.ones(len(grain), int)
     index[grain] = np.arange(int(grain.sum()))
@@ -192,8 +197,9 @@ def network_rates(frame, width, gamma_n, eps=1.0):
     n = np.stack([dx / r, dy / r], axis=1)
     nn = n[:, :, None] * n[:, None, :]
     eye = np.eye(2)[None]
-    hess = lj_curvature(r, sigma, eps)[:, None, None] * nn \
-        + (-lj_force(r, sigma, eps) / r)[:, None, None] * (eye - nn)
+    hess = lj_curvature(r, sigma, eps)[:, None, None] * nn + (-lj_force(r, sigma, eps) / r)[
+        :, None, None
+    ] * (eye - nn)
     damp = gamma_n * nn
     minv = 1.0 / np.sqrt((2.0 * frame["radius"][grain]) ** 2)
 
@@ -207,8 +213,10 @@ def network_rates(frame, width, gamma_n, eps=1.0):
                     rows.append(2 * ia[ok] + p)
                     cols.append(2 * ib[ok] + q)
                     vals.append(sign * blocks[ok, p, q] * minv[ia[ok]] * minv[ib[ok]])
-        mat = coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                         shape=(2 * ng, 2 * ng)).tocsr()
+        mat = coo_matrix(
+            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+            shape=(2 * ng, 2 * ng),
+        ).tocsr()
         if 2 * ng <= 1200:
             return float(np.linalg.eigvalsh(mat.toarray())[-1])
         return float(eigsh(mat, k=1, which="LA", return_eigenvectors=False, tol=1e-6)[0])

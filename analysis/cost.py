@@ -38,6 +38,5 @@ def seconds(values: dict, engine: str, np: int = 1, rate: float = None) -> float
 def measured_rate(finished) -> float:
     """Grain-steps per second per rank from finished points, [(values, np, wall_time)]: the
     median over points whose run took long enough to measure (None if there is none)."""
-    rates = [grain_steps(v) * 1.0 / (np * wall) for v, np, wall in finished
-             if wall and wall > 5.0]
+    rates = [grain_steps(v) * 1.0 / (np * wall) for v, np, wall in finished if wall and wall > 5.0]
     return statistics.median(rates) if rates else None

@@ -8,7 +8,7 @@ from pathlib import Path
 from analysis import engines, parameters, plots
 
 DEFAULTS = parameters.defaults()
-TEETH = 10          # the demo's scene has fewer, wider teeth than the deck's default
+TEETH = 10  # the demo's scene has fewer, wider teeth than the deck's default
 
 
 def add_parser(sub):
@@ -24,11 +24,20 @@ def add_parser(sub):
 
 
 def run(args):
-    params = dict(f=args.f, s=args.s, h=args.h, cycles=args.cycles,
-                  equilibrate=args.equilibrate, blocks=args.blocks, image="yes")
+    params = dict(
+        f=args.f,
+        s=args.s,
+        h=args.h,
+        cycles=args.cycles,
+        equilibrate=args.equilibrate,
+        blocks=args.blocks,
+        image="yes",
+    )
     out = Path(args.out)
-    print(f"running the sawtooth scene {params} with the {args.engine} engine into {out} ...",
-          flush=True)
+    print(
+        f"running the sawtooth scene {params} with the {args.engine} engine into {out} ...",
+        flush=True,
+    )
     res = engines.get(args.engine).run_scene(params, out, np=args.np)
     if res.returncode != 0:
         print("\n".join(res.output.splitlines()[-20:]), file=sys.stderr)
@@ -36,8 +45,11 @@ def run(args):
     summary = res.summary()
     print(f"done in {res.wall_time:.0f} s\n")
     print(summary.table())
-    plots.profile_plot([(f"s={args.s} f={args.f} h={args.h}", summary)], out / "profile.png",
-                       title="stratified flow v(z)")
+    plots.profile_plot(
+        [(f"s={args.s} f={args.f} h={args.h}", summary)],
+        out / "profile.png",
+        title="stratified flow v(z)",
+    )
     plots.snapshot_plot(out / "snapshot.dump", summary, out / "snapshot.png")
     print(f"\nwrote {out / 'profile.png'} and {out / 'snapshot.png'}")
     return 0

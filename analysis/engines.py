@@ -23,23 +23,34 @@ from pathlib import Path
 
 from analysis import results
 
-REPO = Path(__file__).resolve().parent.parent    # the repository, or PREFIX/share/sawtooth
+REPO = Path(__file__).resolve().parent.parent  # the repository, or PREFIX/share/sawtooth
 INPUTS = REPO / "inputs"
 SCENE_DECK = INPUTS / "in.sawtooth"
 # the start of a deck built from the scene's pieces (inputs/*.lmp): styles, settings, parameters
-DECK_HEAD = (f"variable inputs index {INPUTS}\n"
-             "include ${inputs}/setup.lmp\ninclude ${inputs}/parameters.lmp\n")
+DECK_HEAD = (
+    f"variable inputs index {INPUTS}\n"
+    "include ${inputs}/setup.lmp\ninclude ${inputs}/parameters.lmp\n"
+)
 PATHS_FILE = "sawtooth_paths.json"
 NAMES = ("launcher", "plugin", "plugin:<year>", "reference")
 
 # how a run can end; the first four after "finished" are the tags the engines print
-KINDS = ("finished", "overlap_limit", "step_limit", "non_finite", "lost_grains", "error",
-         "killed", "timeout")
+KINDS = (
+    "finished",
+    "overlap_limit",
+    "step_limit",
+    "non_finite",
+    "lost_grains",
+    "error",
+    "killed",
+    "timeout",
+)
 STOP_TAGS = KINDS[1:5]
 
 
 # ---------------------------------------------------------------------------------------------
 # Where the engines are
+
 
 def build_dir() -> Path:
     """Where the engines come from: the build directory, or the prefix's share/sawtooth."""
@@ -55,13 +66,17 @@ def paths() -> dict:
     """Executables and files of the current build or install (absolute paths)."""
     f = build_dir() / PATHS_FILE
     if not f.exists():
-        raise FileNotFoundError(f"{f} is missing: run tools/setup.sh (or set SAWTOOTH_BUILD to a "
-                                "build directory, or SAWTOOTH_PREFIX to an install prefix)")
+        raise FileNotFoundError(
+            f"{f} is missing: run tools/setup.sh (or set SAWTOOTH_BUILD to a "
+            "build directory, or SAWTOOTH_PREFIX to an install prefix)"
+        )
     p = json.loads(f.read_text())
     if p.get("relative_to") == "prefix":
         prefix = (f.parent / p["prefix"]).resolve()
-        p = {k: (str(prefix / v) if v and k in ("launcher", "plugin", "reference") else v)
-             for k, v in p.items()}
+        p = {
+            k: (str(prefix / v) if v and k in ("launcher", "plugin", "reference") else v)
+            for k, v in p.items()
+        }
         p["prefix"] = str(prefix)
         if os.environ.get("SAWTOOTH_LMP"):
             p["hosts"] = {"user": {"lmp": os.environ["SAWTOOTH_LMP"], "plugin": p["plugin"]}}
@@ -80,10 +95,12 @@ def mpi_env() -> dict:
 # ---------------------------------------------------------------------------------------------
 # How a run ended
 
+
 @dataclass(frozen=True)
 class Ending:
     """kind: one of KINDS; message: the engine's own words (its ERROR line without the source
     location), or what the harness saw (a signal, a timeout, the last line of output)."""
+
     kind: str
     message: str = ""
 
@@ -115,13 +132,15 @@ def classify(returncode, output, timed_out=False, signal=None) -> Ending:
             message = _LOCATION.sub("", line.strip())
             return Ending(m.group(1) if m.group(1) in STOP_TAGS else "error", message)
     last = [l.strip() for l in lines if l.strip()][-1:] or [""]
-    return Ending("error", f"exit status {returncode} without an ERROR line; last output: "
-                           f"{last[0][:200]}")
+    return Ending(
+        "error", f"exit status {returncode} without an ERROR line; last output: " f"{last[0][:200]}"
+    )
 
 
 @dataclass
 class Run:
     """One finished engine process."""
+
     returncode: int
     stdout: str
     stderr: str
@@ -148,8 +167,10 @@ class Run:
         ending = self.ending
         if not ending.ok:
             tail = "\n".join(self.output.splitlines()[-30:])
-            raise RuntimeError(f"engine run in {self.cwd} ended {ending.kind} (exit status "
-                               f"{self.returncode}): {ending.message}\n{tail}")
+            raise RuntimeError(
+                f"engine run in {self.cwd} ended {ending.kind} (exit status "
+                f"{self.returncode}): {ending.message}\n{tail}"
+            )
         return self
 
     def summary(self):
@@ -165,21 +186,35 @@ def _has_error(text):
 # ---------------------------------------------------------------------------------------------
 # Processes
 
+
 def execute(cmd, cwd, timeout=None, env=None) -> Run:
     """Runs cmd in cwd, output captured, stdin closed; a run over `timeout` seconds is killed and
     comes back with timed_out set."""
     cwd = Path(cwd)
     start = time.time()
     try:
-        proc = subprocess.run([str(c) for c in cmd], cwd=cwd, capture_output=True, text=True,
-                              timeout=timeout, env=env or mpi_env(), stdin=subprocess.DEVNULL,
-                              errors="replace")
+        proc = subprocess.run(
+            [str(c) for c in cmd],
+            cwd=cwd,
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            env=env or mpi_env(),
+            stdin=subprocess.DEVNULL,
+            errors="replace",
+        )
         return Run(proc.returncode, proc.stdout, proc.stderr, cwd, time.time() - start)
     except subprocess.TimeoutExpired as e:
         out = e.stdout.decode(errors="replace") if isinstance(e.stdout, bytes) else (e.stdout or "")
         err = e.stderr.decode(errors="replace") if isinstance(e.stderr, bytes) else (e.stderr or "")
-        return Run(-signals.SIGKILL, out, err + f"\ntimeout after {timeout} s", cwd,
-                   time.time() - start, timed_out=True)
+        return Run(
+            -signals.SIGKILL,
+            out,
+            err + f"\ntimeout after {timeout} s",
+            cwd,
+            time.time() - start,
+            timed_out=True,
+        )
 
 
 try:
@@ -191,11 +226,13 @@ except OSError:
 def _death_signal(parent):
     """preexec_fn of background engines: they die with the harness (prctl PR_SET_PDEATHSIG, kept
     across exec), even when it is SIGKILLed; and at once if it is already gone."""
+
     def setup():
         if _libc is not None:
             _libc.prctl(1, signals.SIGKILL, 0, 0, 0)
         if os.getppid() != parent:
             os._exit(1)
+
     return setup
 
 
@@ -203,9 +240,16 @@ def start(cmd, cwd: Path, output: Path) -> subprocess.Popen:
     """Starts cmd in the background, stdout and stderr into the file output, in its own process
     group (stop() ends mpirun and its ranks together) that dies with this process."""
     with open(output, "wb") as out:
-        return subprocess.Popen([str(c) for c in cmd], cwd=cwd, stdout=out,
-                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, env=mpi_env(),
-                                start_new_session=True, preexec_fn=_death_signal(os.getpid()))
+        return subprocess.Popen(
+            [str(c) for c in cmd],
+            cwd=cwd,
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            env=mpi_env(),
+            start_new_session=True,
+            preexec_fn=_death_signal(os.getpid()),
+        )
 
 
 def stop(proc, grace=5.0):
@@ -227,8 +271,10 @@ def stop(proc, grace=5.0):
 # ---------------------------------------------------------------------------------------------
 # The engines
 
+
 class Engine:
     """An engine by name; subclasses say how to start it and how to give it the scene."""
+
     name: str
     is_lammps = True
 
@@ -240,8 +286,9 @@ class Engine:
         """The argv of a scene run with the given deck variables into directory out."""
         raise NotImplementedError
 
-    def run_scene(self, params: dict, out, np=1, timeout=24 * 3600, extra=None,
-                  screen=True, args=()) -> Run:
+    def run_scene(
+        self, params: dict, out, np=1, timeout=24 * 3600, extra=None, screen=True, args=()
+    ) -> Run:
         """Runs the scene (inputs/in.sawtooth, or the kernel with the same names as options) into
         directory out; extra: further variables (after params); args: further command-line
         words."""
@@ -256,15 +303,29 @@ class Engine:
         Asked from the built binaries themselves (--version): it describes what actually runs."""
         p = paths()
         exe = p["reference"] if not self.is_lammps else p["launcher"]
-        line = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=60,
-                              env=mpi_env(), stdin=subprocess.DEVNULL).stdout
-        m = re.search(r"sawtooth(?:-ref)? (\S+) \(commit (\w+)(, with uncommitted changes)?\)"
-                      r"(?:, LAMMPS (.+))?", line)
+        line = subprocess.run(
+            [exe, "--version"],
+            capture_output=True,
+            text=True,
+            timeout=60,
+            env=mpi_env(),
+            stdin=subprocess.DEVNULL,
+        ).stdout
+        m = re.search(
+            r"sawtooth(?:-ref)? (\S+) \(commit (\w+)(, with uncommitted changes)?\)"
+            r"(?:, LAMMPS (.+))?",
+            line,
+        )
         if not m:
             raise RuntimeError(f"{exe} --version printed no version line: {line!r}")
-        return {"version": m.group(1), "commit": m.group(2), "dirty": bool(m.group(3)),
-                "lammps_version": self.lammps_version(m.group(4)), "engine": self.name,
-                "host": socket.gethostname()}
+        return {
+            "version": m.group(1),
+            "commit": m.group(2),
+            "dirty": bool(m.group(3)),
+            "lammps_version": self.lammps_version(m.group(4)),
+            "engine": self.name,
+            "host": socket.gethostname(),
+        }
 
     def lammps_version(self, launcher_version):
         return launcher_version
@@ -295,8 +356,7 @@ class Lammps(Engine):
             cmd += ["-var", k, str(v)]
         return cmd
 
-    def run_deck(self, deck, cwd, variables=None, np=1, timeout=600, args=(),
-                 cite=False) -> Run:
+    def run_deck(self, deck, cwd, variables=None, np=1, timeout=600, args=(), cite=False) -> Run:
         """Runs a deck (a path, or the text of one, written to cwd/in.deck) in cwd with -var NAME
         VALUE for each variable. cite=True has LAMMPS write its citation reminder to log.cite."""
         cwd = Path(cwd).resolve()
@@ -324,8 +384,11 @@ class Launcher(Lammps):
 
     def missing(self):
         exe = paths().get("launcher") or ""
-        return "" if exe and Path(exe).is_file() else \
-            f"engine launcher: launcher is not built ({exe!r} in {build_dir()})"
+        return (
+            ""
+            if exe and Path(exe).is_file()
+            else f"engine launcher: launcher is not built ({exe!r} in {build_dir()})"
+        )
 
 
 class PluginHost(Lammps):
@@ -340,13 +403,16 @@ class PluginHost(Lammps):
     def host(self) -> dict:
         hosts = paths().get("hosts") or {}
         if not hosts:
-            raise RuntimeError("no PLUGIN host configured: tools/setup.sh sets "
-                               "SAWTOOTH_LAMMPS_HOSTS in a build; for an install prefix, set "
-                               "SAWTOOTH_LMP to the lmp of a LAMMPS with the PLUGIN package")
+            raise RuntimeError(
+                "no PLUGIN host configured: tools/setup.sh sets "
+                "SAWTOOTH_LAMMPS_HOSTS in a build; for an install prefix, set "
+                "SAWTOOTH_LMP to the lmp of a LAMMPS with the PLUGIN package"
+            )
         tag = self.year or next(iter(hosts))
         if tag not in hosts:
-            raise ValueError(f"engine {self.name}: no PLUGIN host of {tag}; configured: "
-                             f"{', '.join(hosts)}")
+            raise ValueError(
+                f"engine {self.name}: no PLUGIN host of {tag}; configured: " f"{', '.join(hosts)}"
+            )
         return hosts[tag]
 
     def program(self):
@@ -373,6 +439,7 @@ class PluginHost(Lammps):
 
 class Kernel(Engine):
     """sawtooth-ref, the independent kernel: the scene's deck variables are its options."""
+
     is_lammps = False
 
     def __init__(self):
@@ -386,14 +453,24 @@ class Kernel(Engine):
 
     def missing(self):
         exe = paths().get("reference") or ""
-        return "" if exe and Path(exe).is_file() else \
-            (f"reference kernel not built (engines.paths()['reference'] is {exe!r} in "
-             f"{build_dir()})")
+        return (
+            ""
+            if exe and Path(exe).is_file()
+            else (
+                f"reference kernel not built (engines.paths()['reference'] is {exe!r} in "
+                f"{build_dir()})"
+            )
+        )
 
     def options(self) -> set:
         """The option names sawtooth-ref --help lists."""
-        usage = subprocess.run([self.executable(), "--help"], capture_output=True, text=True,
-                               timeout=30, stdin=subprocess.DEVNULL).stdout
+        usage = subprocess.run(
+            [self.executable(), "--help"],
+            capture_output=True,
+            text=True,
+            timeout=30,
+            stdin=subprocess.DEVNULL,
+        ).stdout
         return set(re.findall(r"^\s*--(\w+)", usage, re.M))
 
     def scene_command(self, params, out, np=1, mpi=None, screen=True):
@@ -420,8 +497,8 @@ def get(name: str) -> Engine:
         return Kernel()
     if name == "plugin":
         return PluginHost()
-    if name.startswith("plugin:") and name[len("plugin:"):]:
-        return PluginHost(name[len("plugin:"):])
+    if name.startswith("plugin:") and name[len("plugin:") :]:
+        return PluginHost(name[len("plugin:") :])
     raise ValueError(f"engine must be one of {', '.join(NAMES)}, not {name!r}")
 
 

@@ -19,10 +19,10 @@ import numpy as np
 from analysis import engines, parameters
 
 DEFAULTS = parameters.defaults()
-TEETH = 10          # the scene of the demo
+TEETH = 10  # the scene of the demo
 
-SMALL_BLOCK = 5    # cycles
-GROUPS = 10        # blocks of the error estimate
+SMALL_BLOCK = 5  # cycles
+GROUPS = 10  # blocks of the error estimate
 
 
 def prefix_stats(block_values, length):
@@ -35,8 +35,14 @@ def prefix_stats(block_values, length):
 
 
 def run_one(engine, scene, dt, cycles, equilibrate, out):
-    params = dict(scene, dt=dt, cycles=equilibrate + cycles, equilibrate=equilibrate,
-                  blocks=cycles // SMALL_BLOCK, strata="no")
+    params = dict(
+        scene,
+        dt=dt,
+        cycles=equilibrate + cycles,
+        equilibrate=equilibrate,
+        blocks=cycles // SMALL_BLOCK,
+        strata="no",
+    )
     res = engines.get(engine).run_scene(params, out)
     summary = res.summary()
     if res.returncode != 0 or summary is None:
@@ -50,10 +56,15 @@ def add_parser(sub):
     p.add_argument("--f", type=float, default=DEFAULTS["f"])
     p.add_argument("--s", type=int, default=TEETH)
     p.add_argument("--h", type=int, default=DEFAULTS["h"])
-    p.add_argument("--engines", nargs="+", default=["launcher", "reference"],
-                   choices=["launcher", "plugin", "reference"])
-    p.add_argument("--dts", type=float, nargs="+",
-                   default=[DEFAULTS["dt"] * k for k in (2, 1, 0.5, 0.25)])
+    p.add_argument(
+        "--engines",
+        nargs="+",
+        default=["launcher", "reference"],
+        choices=["launcher", "plugin", "reference"],
+    )
+    p.add_argument(
+        "--dts", type=float, nargs="+", default=[DEFAULTS["dt"] * k for k in (2, 1, 0.5, 0.25)]
+    )
     p.add_argument("--lengths", type=int, nargs="+", default=[50, 100, 200, 500, 1000])
     p.add_argument("--equilibrate", type=int, default=DEFAULTS["equilibrate"])
     p.add_argument("--out", default="runs/error_vs_runtime")
@@ -63,8 +74,11 @@ def add_parser(sub):
 def run(args):
     for length in args.lengths:
         if length <= 0 or length % (SMALL_BLOCK * GROUPS):
-            print(f"error_vs_runtime: --lengths {length}: each length must be a positive multiple "
-                  f"of {SMALL_BLOCK * GROUPS} cycles", file=sys.stderr)
+            print(
+                f"error_vs_runtime: --lengths {length}: each length must be a positive multiple "
+                f"of {SMALL_BLOCK * GROUPS} cycles",
+                file=sys.stderr,
+            )
             return 2
     if any(dt <= 0 for dt in args.dts):
         print("error_vs_runtime: --dts must be positive", file=sys.stderr)
@@ -78,25 +92,47 @@ def run(args):
         runs = {}
         for dt in sorted(args.dts):
             print(f"{engine}: dt = {dt}, {args.equilibrate} + {longest} cycles ...", flush=True)
-            values, wall, failure = run_one(engine, scene, dt, longest, args.equilibrate,
-                                            out / f"{engine}_dt{dt}")
+            values, wall, failure = run_one(
+                engine, scene, dt, longest, args.equilibrate, out / f"{engine}_dt{dt}"
+            )
             runs[dt] = (values, wall, failure)
-        finest = min(dt for dt in runs if runs[dt][0] is not None) if any(
-            r[0] is not None for r in runs.values()) else None
+        finest = (
+            min(dt for dt in runs if runs[dt][0] is not None)
+            if any(r[0] is not None for r in runs.values())
+            else None
+        )
         best = prefix_stats(runs[finest][0], longest) if finest else (np.nan, np.nan)
         for dt, (values, wall, failure) in runs.items():
             for length in sorted(args.lengths):
-                row = dict(engine=engine, dt=dt, cycles=length, status="ok" if values else "failed",
-                           message=failure)
+                row = dict(
+                    engine=engine,
+                    dt=dt,
+                    cycles=length,
+                    status="ok" if values else "failed",
+                    message=failure,
+                )
                 if values:
                     v, e = prefix_stats(values, length)
-                    row.update(flow=v, err=e, difference=abs(v - best[0]),
-                               difference_err=float(np.hypot(e, best[1])),
-                               wall_time=wall * (args.equilibrate + length) /
-                               (args.equilibrate + longest))
+                    row.update(
+                        flow=v,
+                        err=e,
+                        difference=abs(v - best[0]),
+                        difference_err=float(np.hypot(e, best[1])),
+                        wall_time=wall * (args.equilibrate + length) / (args.equilibrate + longest),
+                    )
                 rows.append(row)
-    fields = ["engine", "dt", "cycles", "status", "flow", "err", "difference", "difference_err",
-              "wall_time", "message"]
+    fields = [
+        "engine",
+        "dt",
+        "cycles",
+        "status",
+        "flow",
+        "err",
+        "difference",
+        "difference_err",
+        "wall_time",
+        "message",
+    ]
     with open(out / "error_vs_runtime.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=fields)
         w.writeheader()
@@ -108,40 +144,65 @@ def run(args):
 
 
 def print_table(rows):
-    print(f"\n{'engine':9s} {'dt':>8s} {'cycles':>6s} {'flow':>9s} {'err':>8s} {'|diff|':>8s} "
-          f"{'wall s':>7s}")
+    print(
+        f"\n{'engine':9s} {'dt':>8s} {'cycles':>6s} {'flow':>9s} {'err':>8s} {'|diff|':>8s} "
+        f"{'wall s':>7s}"
+    )
     for r in rows:
         if r["status"] != "ok":
             print(f"{r['engine']:9s} {r['dt']:8g} {r['cycles']:6d}   failed: {r['message']}")
             continue
-        print(f"{r['engine']:9s} {r['dt']:8g} {r['cycles']:6d} {r['flow']:+9.5f} {r['err']:8.5f} "
-              f"{r['difference']:8.5f} {r['wall_time']:7.1f}")
+        print(
+            f"{r['engine']:9s} {r['dt']:8g} {r['cycles']:6d} {r['flow']:+9.5f} {r['err']:8.5f} "
+            f"{r['difference']:8.5f} {r['wall_time']:7.1f}"
+        )
 
 
 def plot(rows, path, scene):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from analysis.figures import CONTOUR_INTERVAL
+
     fig, ax = plt.subplots(figsize=(6, 4.5))
     markers = {"launcher": "o", "plugin": "s", "reference": "^"}
     for engine in sorted({r["engine"] for r in rows}):
         for dt in sorted({r["dt"] for r in rows}):
-            sel = [r for r in rows if r["engine"] == engine and r["dt"] == dt and r["status"] == "ok"]
+            sel = [
+                r for r in rows if r["engine"] == engine and r["dt"] == dt and r["status"] == "ok"
+            ]
             if not sel:
                 continue
             t = [r["wall_time"] for r in sel]
-            line, = ax.loglog(t, [r["err"] for r in sel], marker=markers.get(engine, "o"),
-                              label=f"{engine}, dt={dt:g}: block error")
-            ax.loglog(t, [max(r["difference"], 1e-5) for r in sel], ls=":",
-                      marker=markers.get(engine, "o"), mfc="none", color=line.get_color())
+            (line,) = ax.loglog(
+                t,
+                [r["err"] for r in sel],
+                marker=markers.get(engine, "o"),
+                label=f"{engine}, dt={dt:g}: block error",
+            )
+            ax.loglog(
+                t,
+                [max(r["difference"], 1e-5) for r in sel],
+                ls=":",
+                marker=markers.get(engine, "o"),
+                mfc="none",
+                color=line.get_color(),
+            )
     ax.axhline(CONTOUR_INTERVAL, color="k", lw=0.8, ls="--")
-    ax.text(ax.get_xlim()[0] * 1.1, CONTOUR_INTERVAL + 0.0007,
-            f"paper's contour interval {CONTOUR_INTERVAL:g}", fontsize=7)
+    ax.text(
+        ax.get_xlim()[0] * 1.1,
+        CONTOUR_INTERVAL + 0.0007,
+        f"paper's contour interval {CONTOUR_INTERVAL:g}",
+        fontsize=7,
+    )
     ax.set_xlabel("wall time (s, one core)")
     ax.set_ylabel("error of the overall flow")
-    ax.set_title(f"f = {scene['f']}, s = {scene['s']}, h = {scene['h']}: solid = block error, "
-                 f"dotted = |difference from finest dt, longest run|", fontsize=8)
+    ax.set_title(
+        f"f = {scene['f']}, s = {scene['s']}, h = {scene['h']}: solid = block error, "
+        f"dotted = |difference from finest dt, longest run|",
+        fontsize=8,
+    )
     ax.legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(path, dpi=150)

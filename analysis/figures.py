@@ -12,8 +12,8 @@ import numpy as np  # noqa: E402
 
 from analysis import parameters  # noqa: E402
 
-CONTOUR_INTERVAL = 0.013    # the paper's
-STILL = 1e-9                # |flow| below this is no flow at all (round-off of zero)
+CONTOUR_INTERVAL = 0.013  # the paper's
+STILL = 1e-9  # |flow| below this is no flow at all (round-off of zero)
 
 
 def grid(rows, x, y, value="flow"):
@@ -55,12 +55,15 @@ def contour_figure(rows, x, y, path, title, interval=CONTOUR_INTERVAL, xlabel=No
     X, Y = np.meshgrid(xs, ys)
     ax.plot(X[~still], Y[~still], ".", color="0.4", ms=2)
     if still.any():
-        ax.plot(X[still], Y[still], "x", color="0.3", ms=4, label="no flow: the layer stays on the base")
+        ax.plot(
+            X[still], Y[still], "x", color="0.3", ms=4, label="no flow: the layer stays on the base"
+        )
         ax.legend(fontsize=7, loc="lower left")
     ax.set_xlabel(xlabel or x)
     ax.set_ylabel(ylabel or y)
-    ax.set_title(f"{title}\ncontour interval {interval:g}; solid > 0, dashed < 0, thick = 0",
-                 fontsize=9)
+    ax.set_title(
+        f"{title}\ncontour interval {interval:g}; solid > 0, dashed < 0, thick = 0", fontsize=9
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=150)
     plt.close(fig)
@@ -78,8 +81,15 @@ def flow_vs_gamma_figure(series, path, g=DEFAULTS["g"], amplitude=DEFAULTS["A"])
         rows = sorted(rows, key=lambda r: float(r["f"]))
         f = np.array([float(r["f"]) for r in rows])
         gamma = amplitude * (2 * np.pi * f) ** 2 / g
-        ax.errorbar(gamma, [float(r["flow"]) for r in rows], [float(r["err"]) for r in rows],
-                    marker="o", ms=3, capsize=2, label=label)
+        ax.errorbar(
+            gamma,
+            [float(r["flow"]) for r in rows],
+            [float(r["err"]) for r in rows],
+            marker="o",
+            ms=3,
+            capsize=2,
+            label=label,
+        )
     ax.axhline(0.0, color="k", lw=0.6)
     ax.axvline(1.0, color="0.5", lw=0.6, ls=":")
     ax.set_xlabel("Gamma = A (2 pi f)^2 / g")
@@ -94,8 +104,13 @@ def controls_figure(rows, path, title):
     """rows: dicts with label, flow, err: a bar per base variant."""
     fig, ax = plt.subplots(figsize=(5, 3.5))
     labels = [r["label"] for r in rows]
-    ax.bar(labels, [float(r["flow"]) for r in rows], yerr=[float(r["err"]) for r in rows],
-           capsize=4, color=["tab:orange", "tab:purple", "tab:gray", "tab:green"][:len(rows)])
+    ax.bar(
+        labels,
+        [float(r["flow"]) for r in rows],
+        yerr=[float(r["err"]) for r in rows],
+        capsize=4,
+        color=["tab:orange", "tab:purple", "tab:gray", "tab:green"][: len(rows)],
+    )
     ax.axhline(0.0, color="k", lw=0.6)
     ax.set_ylabel("overall flow")
     ax.set_title(title, fontsize=9)

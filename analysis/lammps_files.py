@@ -17,7 +17,7 @@ def iter_dump_frames(path):
             if not line.startswith("ITEM: TIMESTEP"):
                 continue
             step = int(next(lines))
-            next(lines)                                 # ITEM: NUMBER OF ATOMS
+            next(lines)  # ITEM: NUMBER OF ATOMS
             natoms = int(next(lines))
             header = next(lines)
             while not header.startswith("ITEM: ATOMS"):  # the box bounds
@@ -60,15 +60,19 @@ def write_sphere_data(path, box, atoms, ntypes=2):
     box = (xlo, xhi, ylo, yhi); atoms = list of dicts with id, type, d (diameter), x, y and
     optional m (mass, default d^2 as in MODEL.md), vx, vy, omega."""
     xlo, xhi, ylo, yhi = box
-    out = [f"sawtooth test configuration\n\n{len(atoms)} atoms\n{ntypes} atom types\n",
-           f"{xlo!r} {xhi!r} xlo xhi\n{ylo!r} {yhi!r} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n"]
+    out = [
+        f"sawtooth test configuration\n\n{len(atoms)} atoms\n{ntypes} atom types\n",
+        f"{xlo!r} {xhi!r} xlo xhi\n{ylo!r} {yhi!r} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n",
+    ]
     for a in atoms:
         d = a["d"]
         m = a.get("m", d * d)
-        density = m / (4.0 / 3.0 * np.pi * (d / 2) ** 3)    # LAMMPS converts with the 3D volume
+        density = m / (4.0 / 3.0 * np.pi * (d / 2) ** 3)  # LAMMPS converts with the 3D volume
         out.append(f"{a['id']} {a['type']} {d!r} {density!r} {a['x']!r} {a['y']!r} 0.0\n")
     out.append("\nVelocities\n\n")
     for a in atoms:
-        out.append(f"{a['id']} {a.get('vx', 0.0)!r} {a.get('vy', 0.0)!r} 0.0 0.0 0.0 "
-                   f"{a.get('omega', 0.0)!r}\n")
+        out.append(
+            f"{a['id']} {a.get('vx', 0.0)!r} {a.get('vy', 0.0)!r} 0.0 0.0 0.0 "
+            f"{a.get('omega', 0.0)!r}\n"
+        )
     Path(path).write_text("".join(out))

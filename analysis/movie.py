@@ -23,8 +23,8 @@ from analysis import engines  # noqa: E402
 from analysis import parameters  # noqa: E402
 
 GRAIN_TYPE, BASE_TYPE = 1, 2
-ARROW_REACH = 0.25          # the longest arrow spans this fraction of the window shown
-MIN_COUNT = 2.0             # levels holding fewer grains on average get no arrow (as in Figs. 5, 6)
+ARROW_REACH = 0.25  # the longest arrow spans this fraction of the window shown
+MIN_COUNT = 2.0  # levels holding fewer grains on average get no arrow (as in Figs. 5, 6)
 DEFAULTS = parameters.defaults()
 
 
@@ -65,8 +65,9 @@ def assign_levels(frames, steps_per_cycle, y0, dz):
     for fr in frames:
         grains = fr["type"] == GRAIN_TYPE
         if fr["step"] % steps_per_cycle == 0:
-            current = dict(zip(fr["id"][grains].astype(int),
-                               levels_at_minimum(fr["y"][grains], y0, dz)))
+            current = dict(
+                zip(fr["id"][grains].astype(int), levels_at_minimum(fr["y"][grains], y0, dz))
+            )
             for p in pending:
                 out[p] = current
             pending = []
@@ -97,21 +98,38 @@ def render(frames, levels, summary, path, steps_per_cycle, amplitude, x_range, f
         sel = (fr["x"] >= lo - 1) & (fr["x"] <= hi + 1)
         base = sel & (fr["type"] == BASE_TYPE)
         grains = sel & (fr["type"] == GRAIN_TYPE)
-        ax.add_collection(PatchCollection(
-            [Circle((x, y), r) for x, y, r in zip(fr["x"][base], fr["y"][base], fr["radius"][base])],
-            facecolor="#555555", edgecolor="none"))
+        ax.add_collection(
+            PatchCollection(
+                [
+                    Circle((x, y), r)
+                    for x, y, r in zip(fr["x"][base], fr["y"][base], fr["radius"][base])
+                ],
+                facecolor="#555555",
+                edgecolor="none",
+            )
+        )
         colours = [cmap(lv.get(int(i), 0)) for i in fr["id"][grains]]
-        ax.add_collection(PatchCollection(
-            [Circle((x, y), r) for x, y, r in zip(fr["x"][grains], fr["y"][grains],
-                                                   fr["radius"][grains])],
-            facecolor=colours, edgecolor="k", lw=0.2))
+        ax.add_collection(
+            PatchCollection(
+                [
+                    Circle((x, y), r)
+                    for x, y, r in zip(fr["x"][grains], fr["y"][grains], fr["radius"][grains])
+                ],
+                facecolor=colours,
+                edgecolor="k",
+                lw=0.2,
+            )
+        )
         phase = base_phase(fr["step"], steps_per_cycle)
         y_base = base_height(phase, amplitude)
         for z, v in flows:
             # arrows at the level centres, carried with the base (levels are measured from it)
-            ax.annotate("", xy=(x_arrow + scale * v, z + y_base), xytext=(x_arrow, z + y_base),
-                        arrowprops=dict(arrowstyle="->", color="tab:blue" if v > 0 else "tab:red",
-                                        lw=1.5))
+            ax.annotate(
+                "",
+                xy=(x_arrow + scale * v, z + y_base),
+                xytext=(x_arrow, z + y_base),
+                arrowprops=dict(arrowstyle="->", color="tab:blue" if v > 0 else "tab:red", lw=1.5),
+            )
         ax.axvline(hi + 0.5, color="0.7", lw=0.5)
         ax.set_xlim(lo, x_arrow + reach + 0.5)
         ax.set_ylim(-0.5, ymax)
@@ -119,8 +137,11 @@ def render(frames, levels, summary, path, steps_per_cycle, amplitude, x_range, f
         ax.set_xticks([])
         ax.set_yticks([])
         cycle = fr["step"] // steps_per_cycle
-        ax.set_title(f"cycle {cycle}, base phase {phase:.2f} (y_base = {y_base:.2f}); colour = "
-                     f"level held this cycle; arrows = level flow x{scale:.3g}", fontsize=8)
+        ax.set_title(
+            f"cycle {cycle}, base phase {phase:.2f} (y_base = {y_base:.2f}); colour = "
+            f"level held this cycle; arrows = level flow x{scale:.3g}",
+            fontsize=8,
+        )
 
     fig.subplots_adjust(left=0.01, right=0.99, bottom=0.01, top=0.92)
     anim = animation.FuncAnimation(fig, draw, frames=len(frames))
@@ -139,16 +160,28 @@ def add_parser(sub):
     p.add_argument("--s", type=int, default=40)
     p.add_argument("--h", type=int, default=8)
     p.add_argument("--width", type=float, default=DEFAULTS["width"], help="system width L")
-    p.add_argument("--window", type=float, default=30.0,
-                   help="width of the part shown, from x = 0 (the whole system if larger)")
+    p.add_argument(
+        "--window",
+        type=float,
+        default=30.0,
+        help="width of the part shown, from x = 0 (the whole system if larger)",
+    )
     p.add_argument("--equilibrate", type=int, default=40, help="cycles discarded")
-    p.add_argument("--measure", type=int, default=40,
-                   help="cycles measured for the level-flow arrows; the movie shows the last ones")
+    p.add_argument(
+        "--measure",
+        type=int,
+        default=40,
+        help="cycles measured for the level-flow arrows; the movie shows the last ones",
+    )
     p.add_argument("--shown", type=int, default=4, help="base cycles in the movie")
     p.add_argument("--frames-per-cycle", type=int, default=25)
     p.add_argument("--engine", choices=["launcher", "plugin"], default="launcher")
-    p.add_argument("--format", choices=["auto", "mp4", "gif"], default="auto",
-                   help="auto: MP4 where ffmpeg is installed, GIF otherwise")
+    p.add_argument(
+        "--format",
+        choices=["auto", "mp4", "gif"],
+        default="auto",
+        help="auto: MP4 where ffmpeg is installed, GIF otherwise",
+    )
     p.add_argument("--dpi", type=int, default=100, help="pixels per inch (the frame is 10 in wide)")
     p.add_argument("--out", default="runs/movie")
     p.set_defaults(run=run)
@@ -163,15 +196,21 @@ def movie_format(requested):
 
 
 def run(args):
-    for name, value, low in (("--shown", args.shown, 1), ("--equilibrate", args.equilibrate, 0),
-                             ("--measure", args.measure, 1), ("--dpi", args.dpi, 10),
-                             ("--frames-per-cycle", args.frames_per_cycle, 1)):
+    for name, value, low in (
+        ("--shown", args.shown, 1),
+        ("--equilibrate", args.equilibrate, 0),
+        ("--measure", args.measure, 1),
+        ("--dpi", args.dpi, 10),
+        ("--frames-per-cycle", args.frames_per_cycle, 1),
+    ):
         if value < low:
             print(f"movie: {name} must be an integer >= {low}, got {value}", file=sys.stderr)
             return 2
     if args.shown > args.measure:
-        print(f"movie: --shown ({args.shown}) must not exceed --measure ({args.measure})",
-              file=sys.stderr)
+        print(
+            f"movie: --shown ({args.shown}) must not exceed --measure ({args.measure})",
+            file=sys.stderr,
+        )
         return 2
     if not args.window > 0:
         print(f"movie: --window must be > 0, got {args.window}", file=sys.stderr)
@@ -185,9 +224,17 @@ def run(args):
     cycles = args.equilibrate + args.measure
     steps_per_cycle = parameters.steps_per_cycle(args.f, DEFAULTS["dt"])
     every = frame_interval(steps_per_cycle, args.frames_per_cycle)
-    params = dict(f=args.f, s=args.s, h=args.h, width=args.width, cycles=cycles,
-                  equilibrate=args.equilibrate, blocks=1, dump_every=every,
-                  dump_start=cycles - args.shown)
+    params = dict(
+        f=args.f,
+        s=args.s,
+        h=args.h,
+        width=args.width,
+        cycles=cycles,
+        equilibrate=args.equilibrate,
+        blocks=1,
+        dump_every=every,
+        dump_start=cycles - args.shown,
+    )
     print(f"running {params} ({args.engine}) into {out} ...", flush=True)
     res = engines.get(args.engine).run_scene(params, out)
     if res.returncode != 0:
@@ -195,14 +242,26 @@ def run(args):
         return 1
     summary = res.summary()
     if summary.protocol["steps_per_cycle"] != steps_per_cycle:
-        print(f"movie: the run used {summary.protocol['steps_per_cycle']} steps per cycle, "
-              f"expected {steps_per_cycle}", file=sys.stderr)
+        print(
+            f"movie: the run used {summary.protocol['steps_per_cycle']} steps per cycle, "
+            f"expected {steps_per_cycle}",
+            file=sys.stderr,
+        )
         return 1
-    frames = [dict(columns, step=step) for step, columns in iter_dump_frames(out / "trajectory.dump")]
+    frames = [
+        dict(columns, step=step) for step, columns in iter_dump_frames(out / "trajectory.dump")
+    ]
     p = summary.parameters
     levels = assign_levels(frames, steps_per_cycle, y0=0.0, dz=float(p["dz"]))
-    path = render(frames, levels, summary, out / f"movie.{fmt}", steps_per_cycle,
-                  amplitude=float(p["A"]), x_range=(0.0, min(args.window, args.width)),
-                  dpi=args.dpi)
+    path = render(
+        frames,
+        levels,
+        summary,
+        out / f"movie.{fmt}",
+        steps_per_cycle,
+        amplitude=float(p["A"]),
+        x_range=(0.0, min(args.window, args.width)),
+        dpi=args.dpi,
+    )
     print(f"wrote {path} ({len(frames)} frames, {args.shown} cycles)")
     return 0

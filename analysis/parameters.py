@@ -19,16 +19,17 @@ PARAMETERS = REPO / "inputs" / "parameters.lmp"
 class Spec:
     """A deck variable: its default (typed: int, float or str), the kind and range or choices of
     its check_variable rule (kind None: unchecked), and the comment of its `variable` line."""
+
     name: str
     default: object
-    kind: str = None            # None | "int" | "real" | "choice"
+    kind: str = None  # None | "int" | "real" | "choice"
     low: float = -math.inf
     high: float = math.inf
     choices: tuple = ()
     doc: str = ""
     low_open: bool = False
     high_open: bool = False
-    text: str = ""              # the default exactly as the deck writes it
+    text: str = ""  # the default exactly as the deck writes it
 
     def describe(self) -> str:
         if self.kind == "choice":
@@ -94,13 +95,16 @@ def read_specs(path=PARAMETERS) -> dict:
     for line in text.splitlines():
         m = _VARIABLE.match(line.strip())
         if m and m.group(1) not in found:
-            found[m.group(1)] = {"name": m.group(1), "text": m.group(2),
-                                 "doc": (m.group(3) or "").strip()}
+            found[m.group(1)] = {
+                "name": m.group(1),
+                "text": m.group(2),
+                "doc": (m.group(3) or "").strip(),
+            }
     for cmd in deck_commands(text):
         for m in re.finditer(r"check_variable\s+([^\"]+)", cmd):
             words = m.group(1).split()
             for i in range(0, len(words) - 2, 3):
-                name, kind, arg = words[i:i + 3]
+                name, kind, arg = words[i : i + 3]
                 spec = found.get(name)
                 if spec is None or "kind" in spec:
                     continue
@@ -109,10 +113,14 @@ def read_specs(path=PARAMETERS) -> dict:
                 elif kind in ("int", "real"):
                     r = _RANGE.match(arg)
                     if r:
-                        spec.update(kind=kind, low=_bound(r.group(2)), high=_bound(r.group(3)),
-                                    low_open=r.group(1) == "(", high_open=r.group(4) == ")")
-    return {name: Spec(default=_typed(s.get("kind"), s["text"]), **s)
-            for name, s in found.items()}
+                        spec.update(
+                            kind=kind,
+                            low=_bound(r.group(2)),
+                            high=_bound(r.group(3)),
+                            low_open=r.group(1) == "(",
+                            high_open=r.group(4) == ")",
+                        )
+    return {name: Spec(default=_typed(s.get("kind"), s["text"]), **s) for name, s in found.items()}
 
 
 SPECS = read_specs()

@@ -34,28 +34,55 @@ def prepare_job(sweep: sw.Sweep, points, partitions, jobdir: Path, timeout=None)
     tasks.mkdir()
     for i, p in enumerate(points, 1):
         pdir = sw.prepare_point(sweep, p, command=f"multi-partition job {jobdir.name}, task {i}")
-        sw.atomic_write(tasks / f"task{i}.lmp", f"variable pointdir string {pdir}\n"
-                                                f"include {pdir}/point.lmp\n")
-    sw.atomic_write(tasks / "reset.lmp", "".join(f"variable {n} delete\n"
-                                                 for n in deck_variable_names()))
+        sw.atomic_write(
+            tasks / f"task{i}.lmp",
+            f"variable pointdir string {pdir}\n" f"include {pdir}/point.lmp\n",
+        )
+    sw.atomic_write(
+        tasks / "reset.lmp", "".join(f"variable {n} delete\n" for n in deck_variable_names())
+    )
     p = engines.paths()
     nparts = min(partitions, len(points))
     lmp = engines.get(sweep.engine).command()
     if sweep.engine == "launcher":
         lmp += ["-var", "plugin", p["plugin"]]
-    cmd = [p.get("mpirun") or "mpirun", "-np", str(nparts * sweep.np), *lmp,
-           "-partition", f"{nparts}x{sweep.np}", "-in", str(PARTITION_DECK), "-nocite",
-           "-log", str(jobdir / "logs" / "log.lammps"), "-plog", str(jobdir / "logs" / "log"),
-           "-pscreen", str(jobdir / "logs" / "screen"),
-           "-var", "tasks", str(tasks), "-var", "ntasks", str(len(points)),
-           "-var", "inputs", str(engines.INPUTS)]
+    cmd = [
+        p.get("mpirun") or "mpirun",
+        "-np",
+        str(nparts * sweep.np),
+        *lmp,
+        "-partition",
+        f"{nparts}x{sweep.np}",
+        "-in",
+        str(PARTITION_DECK),
+        "-nocite",
+        "-log",
+        str(jobdir / "logs" / "log.lammps"),
+        "-plog",
+        str(jobdir / "logs" / "log"),
+        "-pscreen",
+        str(jobdir / "logs" / "screen"),
+        "-var",
+        "tasks",
+        str(tasks),
+        "-var",
+        "ntasks",
+        str(len(points)),
+        "-var",
+        "inputs",
+        str(engines.INPUTS),
+    ]
     if timeout is not None:
         cmd += ["-var", "point_timeout", str(max(1, int(math.ceil(timeout))))]
-    sw.atomic_write(jobdir / "job.sh", "#!/bin/sh\n# multi-partition sweep job (python3 -m "
-                    "analysis sweep); uloop keeps its counter in this directory\ncd "
-                    + shlex.quote(str(jobdir))
-                    + " && rm -f tmp.lammps.variable tmp.lammps.variable.lock && \\\n  "
-                    + shlex.join(cmd) + "\n")
+    sw.atomic_write(
+        jobdir / "job.sh",
+        "#!/bin/sh\n# multi-partition sweep job (python3 -m "
+        "analysis sweep); uloop keeps its counter in this directory\ncd "
+        + shlex.quote(str(jobdir))
+        + " && rm -f tmp.lammps.variable tmp.lammps.variable.lock && \\\n  "
+        + shlex.join(cmd)
+        + "\n",
+    )
     os.chmod(jobdir / "job.sh", 0o755)
     return cmd, nparts
 
@@ -78,8 +105,9 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
         batch, nparts = ([suspects.pop(0)], 1) if suspects else (pending, partitions)
         jobdir = sw.next_job_dir(sweep.out / "partitions")
         cmd, nparts = prepare_job(sweep, batch, nparts, jobdir, timeout)
-        progress.message(f"multi-partition job {jobdir.name}: {len(batch)} points on {nparts} "
-                         "partitions")
+        progress.message(
+            f"multi-partition job {jobdir.name}: {len(batch)} points on {nparts} " "partitions"
+        )
         proc = engines.start(cmd, jobdir, jobdir / "output.txt")
         left = {p.index: p for p in batch}
 
@@ -92,8 +120,9 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
                     table.record(p, rec)
                     if rec["status"] != "ok":
                         progress.message(f"failed: {p.name}: {rec['reason']}")
-            started = sum(1 for p in left.values()
-                          if (sweep.point_dir(p) / "lammps.started").exists())
+            started = sum(
+                1 for p in left.values() if (sweep.point_dir(p) / "lammps.started").exists()
+            )
             progress.update(*table.counts(), running=started)
 
         try:
@@ -106,29 +135,42 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
         collect()
         if proc.returncode != 0:
             # MPI_Abort: the point with the ERROR failed; the others in flight were killed
-            in_flight = [p for p in left.values()
-                         if (sweep.point_dir(p) / "lammps.started").exists()]
-            blamed = [p for p in in_flight if any(l.startswith("ERROR") for l in
-                                                  sw.tail(sweep.point_dir(p) / "log.lammps", 400))]
+            in_flight = [
+                p for p in left.values() if (sweep.point_dir(p) / "lammps.started").exists()
+            ]
+            blamed = [
+                p
+                for p in in_flight
+                if any(
+                    l.startswith("ERROR") for l in sw.tail(sweep.point_dir(p) / "log.lammps", 400)
+                )
+            ]
             if not blamed and len(in_flight) == 1:
                 blamed = in_flight
             elif not blamed:
                 suspects = sweep.longest_first(in_flight)
-                progress.message(f"job {jobdir.name} ended in an error that no point's log "
-                                 f"shows: its {len(in_flight)} points in flight run again alone")
+                progress.message(
+                    f"job {jobdir.name} ended in an error that no point's log "
+                    f"shows: its {len(in_flight)} points in flight run again alone"
+                )
             for p in blamed:
                 del left[p.index]
-                rec = sw.failed_record(p, sweep.point_dir(p), f"LAMMPS error in multi-partition "
-                                       f"job {jobdir.name} (exit status {proc.returncode})",
-                                       proc.returncode)
+                rec = sw.failed_record(
+                    p,
+                    sweep.point_dir(p),
+                    f"LAMMPS error in multi-partition "
+                    f"job {jobdir.name} (exit status {proc.returncode})",
+                    proc.returncode,
+                )
                 if not rec["error"].lstrip().startswith("ERROR"):
                     rec["error"] = job_error(jobdir) or rec["error"]
                 table.record(p, rec)
                 progress.message(f"failed: {p.name}: {rec['error']}")
         if len(left) == len(batch) and not suspects:
             out = "\n".join(sw.tail(jobdir / "output.txt", 20))
-            raise RuntimeError(f"multi-partition job {jobdir} finished no point (exit status "
-                               f"{proc.returncode}):\n{out}")
-        pending = [p for p in pending if p.index in left or p.index not in
-                   {b.index for b in batch}]
+            raise RuntimeError(
+                f"multi-partition job {jobdir} finished no point (exit status "
+                f"{proc.returncode}):\n{out}"
+            )
+        pending = [p for p in pending if p.index in left or p.index not in {b.index for b in batch}]
         suspects = [p for p in suspects if p.index in {q.index for q in pending}]

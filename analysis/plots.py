@@ -13,7 +13,7 @@ from matplotlib.patches import Circle  # noqa: E402
 
 from analysis.lammps_files import read_dump  # noqa: E402
 
-SNAPSHOT_MIN_COUNT = 0.5    # levels with fewer grains on average get no arrow
+SNAPSHOT_MIN_COUNT = 0.5  # levels with fewer grains on average get no arrow
 
 
 def _profiles(ax, curves, min_count):
@@ -37,8 +37,9 @@ def profile_plot(curves, path, title="", min_count=0.5):
 def profile_panels(panels, path, title="", min_count=0.5):
     """panels: list of (panel title, curves) drawn side by side on one v axis (see
     profile_plot)."""
-    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4), sharey=True,
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        1, len(panels), figsize=(5 * len(panels), 4), sharey=True, squeeze=False
+    )
     for ax, (panel_title, curves) in zip(axes[0], panels):
         _profiles(ax, curves, min_count)
         if panel_title:
@@ -65,9 +66,12 @@ def snapshot_plot(dump_path, summary, path, x_range=(0.0, 30.0), arrow_scale=20.
     reach = arrow_scale * max([abs(l.v) for l in levels] + [0.05])
     x_arrow = hi + 1.0 + reach
     for l in levels:
-        ax.annotate("", xy=(x_arrow + arrow_scale * l.v, l.z), xytext=(x_arrow, l.z),
-                    arrowprops=dict(arrowstyle="->", color="tab:blue" if l.v > 0 else "tab:red",
-                                    lw=1.5))
+        ax.annotate(
+            "",
+            xy=(x_arrow + arrow_scale * l.v, l.z),
+            xytext=(x_arrow, l.z),
+            arrowprops=dict(arrowstyle="->", color="tab:blue" if l.v > 0 else "tab:red", lw=1.5),
+        )
     ymax = max(d["y"][sel & (d["type"] == 1)].max() + 1, 6)
     ax.axvline(hi + 0.5, color="0.7", lw=0.5)
     ax.set_xlim(lo, x_arrow + reach + 0.5)
@@ -76,8 +80,11 @@ def snapshot_plot(dump_path, summary, path, x_range=(0.0, 30.0), arrow_scale=20.
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     p = summary.parameters
-    ax.set_title(f"s = {p.get('s')}, h = {p.get('h')}, f = {p.get('f')}: arrows = level flow "
-                 f"(x{arrow_scale:g})", fontsize=9)
+    ax.set_title(
+        f"s = {p.get('s')}, h = {p.get('h')}, f = {p.get('f')}: arrows = level flow "
+        f"(x{arrow_scale:g})",
+        fontsize=9,
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=150)
     plt.close(fig)

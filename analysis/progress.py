@@ -25,8 +25,18 @@ class Progress:
     close(). done/failed count every finished point, including those finished by an earlier run
     (given at construction); the estimate only uses the points finished in this session."""
 
-    def __init__(self, total, done=0, failed=0, stream=None, label="sweep", width=28,
-                 enabled=True, tty=None, clock=time.monotonic):
+    def __init__(
+        self,
+        total,
+        done=0,
+        failed=0,
+        stream=None,
+        label="sweep",
+        width=28,
+        enabled=True,
+        tty=None,
+        clock=time.monotonic,
+    ):
         self.total = total
         self.stream = stream if stream is not None else sys.stderr
         self.label = label
@@ -56,10 +66,12 @@ class Progress:
         frac = finished / self.total if self.total else 1.0
         fill = int(round(frac * self.width))
         bar = "#" * fill + "." * (self.width - fill)
-        return (f"{self.label} [{bar}] {finished}/{self.total} "
-                f"({self.done} ok, {self.failed} failed, {self.running} running) "
-                f"elapsed {format_duration(self.clock() - self.start)}, "
-                f"ETA {format_duration(self.eta())}")
+        return (
+            f"{self.label} [{bar}] {finished}/{self.total} "
+            f"({self.done} ok, {self.failed} failed, {self.running} running) "
+            f"elapsed {format_duration(self.clock() - self.start)}, "
+            f"ETA {format_duration(self.eta())}"
+        )
 
     def update(self, done=None, failed=None, running=None, force=False):
         if done is not None:

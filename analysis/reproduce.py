@@ -55,62 +55,128 @@ PROFILE_MIN_COUNT = 2.0
 class Figure:
     name: str
     title: str
-    grids: dict              # fidelity -> {variable: spec}
-    fixed: dict              # common values
-    kind: str                # contour | profiles | snapshot | controls | gamma
+    grids: dict  # fidelity -> {variable: spec}
+    fixed: dict  # common values
+    kind: str  # contour | profiles | snapshot | controls | gamma
     axes: tuple = ()
-    profile: bool = False    # needs per-level bookkeeping and the longer protocol
+    profile: bool = False  # needs per-level bookkeeping and the longer protocol
     extra: dict = field(default_factory=dict)
 
     def protocol(self, fidelity):
         return (PROFILE_PROTOCOLS if self.profile else PROTOCOLS)[fidelity]
 
 
-FS_GRID = {"tiny": {"f": "0.9,1.0", "s": "5,10"},
-           "reduced": {"f": "0.3:0.7:0.1", "s": "5,10,15,20,30,40,45"},
-           "full": {"f": "0.3:0.7:0.05", "s": "5,10,15,20,25,30,35,40,45"}}
+FS_GRID = {
+    "tiny": {"f": "0.9,1.0", "s": "5,10"},
+    "reduced": {"f": "0.3:0.7:0.1", "s": "5,10,15,20,30,40,45"},
+    "full": {"f": "0.3:0.7:0.05", "s": "5,10,15,20,25,30,35,40,45"},
+}
 # the paper's Figs. 5 and 6 show "several sets of f and s values"; one panel per f
-PROFILE_FS = {"tiny": {"f": "0.5", "s": "10,40"}, "reduced": {"f": "0.5", "s": "10,20,30,40"},
-              "full": {"f": "0.4,0.5,0.6", "s": "10,15,20,25,30,40"}}
+PROFILE_FS = {
+    "tiny": {"f": "0.5", "s": "10,40"},
+    "reduced": {"f": "0.5", "s": "10,20,30,40"},
+    "full": {"f": "0.4,0.5,0.6", "s": "10,15,20,25,30,40"},
+}
 
-FIGURES = {f.name: f for f in [
-    Figure("fig1", "Fig. 1: part of a system with s = 40 (h = 8, f = 0.5), stratified flow",
-           {k: {"s": "40"} for k in PROTOCOLS}, dict(h=8, f=0.5, image="yes"), "snapshot",
-           profile=True),
-    Figure("fig2", "Fig. 2: overall flow against f and s, h = 4", FS_GRID,
-           dict(h=4, strata="no"), "contour", axes=("f", "s")),
-    Figure("fig3", "Fig. 3: overall flow against f and s, h = 10", FS_GRID,
-           dict(h=10, strata="no"), "contour", axes=("f", "s")),
-    Figure("fig4", "Fig. 4: overall flow against s and h, f = 0.5",
-           {"tiny": {"s": "5,10", "h": "1,2"},
-            "reduced": {"s": "5,10,20,30,40", "h": "1,2,4,6,8,12,16"},
-            "full": {"s": "5:45:5", "h": "1:16:1"}},
-           dict(f=0.5, strata="no"), "contour", axes=("s", "h")),
-    Figure("fig5", "Fig. 5: stratified flow v(z), h = 8", PROFILE_FS,
-           dict(h=8), "profiles", profile=True),
-    Figure("fig6", "Fig. 6: stratified flow v(z), h = 12", PROFILE_FS,
-           dict(h=12), "profiles", profile=True),
-    Figure("no_rotation", "No rotation (gamma_s = 0): overall flow against f and s, h = 4",
-           {"tiny": FS_GRID["tiny"], "reduced": {"f": "0.3:0.7:0.1", "s": "5,10,20,30,40"},
-            "full": FS_GRID["full"]},
-           dict(h=4, gamma_s=0, strata="no"), "contour", axes=("f", "s")),
-    Figure("controls", "Controls: sawtooth, mirrored, symmetric and flat bases (s = 10, h = 4, "
-           "f = 0.5)", {k: {"base": "sawtooth,symmetric,flat", "mirror": "no,yes"}
-                        for k in PROTOCOLS}, dict(s=10, h=4, f=0.5, strata="no"), "controls"),
-    Figure("gamma", "Overall flow against Gamma (h = 4)",
-           {"tiny": {"f": "0.3,1.0", "s": "10"}, "reduced": {"f": "0.2:0.8:0.05", "s": "10,40"},
-            "full": {"f": "0.2:0.8:0.025", "s": "10,20,40"}},
-           dict(h=4, strata="no"), "gamma"),
-]}
+FIGURES = {
+    f.name: f
+    for f in [
+        Figure(
+            "fig1",
+            "Fig. 1: part of a system with s = 40 (h = 8, f = 0.5), stratified flow",
+            {k: {"s": "40"} for k in PROTOCOLS},
+            dict(h=8, f=0.5, image="yes"),
+            "snapshot",
+            profile=True,
+        ),
+        Figure(
+            "fig2",
+            "Fig. 2: overall flow against f and s, h = 4",
+            FS_GRID,
+            dict(h=4, strata="no"),
+            "contour",
+            axes=("f", "s"),
+        ),
+        Figure(
+            "fig3",
+            "Fig. 3: overall flow against f and s, h = 10",
+            FS_GRID,
+            dict(h=10, strata="no"),
+            "contour",
+            axes=("f", "s"),
+        ),
+        Figure(
+            "fig4",
+            "Fig. 4: overall flow against s and h, f = 0.5",
+            {
+                "tiny": {"s": "5,10", "h": "1,2"},
+                "reduced": {"s": "5,10,20,30,40", "h": "1,2,4,6,8,12,16"},
+                "full": {"s": "5:45:5", "h": "1:16:1"},
+            },
+            dict(f=0.5, strata="no"),
+            "contour",
+            axes=("s", "h"),
+        ),
+        Figure(
+            "fig5",
+            "Fig. 5: stratified flow v(z), h = 8",
+            PROFILE_FS,
+            dict(h=8),
+            "profiles",
+            profile=True,
+        ),
+        Figure(
+            "fig6",
+            "Fig. 6: stratified flow v(z), h = 12",
+            PROFILE_FS,
+            dict(h=12),
+            "profiles",
+            profile=True,
+        ),
+        Figure(
+            "no_rotation",
+            "No rotation (gamma_s = 0): overall flow against f and s, h = 4",
+            {
+                "tiny": FS_GRID["tiny"],
+                "reduced": {"f": "0.3:0.7:0.1", "s": "5,10,20,30,40"},
+                "full": FS_GRID["full"],
+            },
+            dict(h=4, gamma_s=0, strata="no"),
+            "contour",
+            axes=("f", "s"),
+        ),
+        Figure(
+            "controls",
+            "Controls: sawtooth, mirrored, symmetric and flat bases (s = 10, h = 4, " "f = 0.5)",
+            {k: {"base": "sawtooth,symmetric,flat", "mirror": "no,yes"} for k in PROTOCOLS},
+            dict(s=10, h=4, f=0.5, strata="no"),
+            "controls",
+        ),
+        Figure(
+            "gamma",
+            "Overall flow against Gamma (h = 4)",
+            {
+                "tiny": {"f": "0.3,1.0", "s": "10"},
+                "reduced": {"f": "0.2:0.8:0.05", "s": "10,40"},
+                "full": {"f": "0.2:0.8:0.025", "s": "10,20,40"},
+            },
+            dict(h=4, strata="no"),
+            "gamma",
+        ),
+    ]
+}
 
 
 def sweep_command(fig: Figure, fidelity, out: Path, engine, workers):
     grid = fig.grids[fidelity]
     fixed = {**fig.fixed, **fig.protocol(fidelity)}
-    return ([sys.executable, "-m", "analysis", "sweep", "--grid"] +
-            [f"{k}={v}" for k, v in grid.items()] + ["--set"] +
-            [f"{k}={v}" for k, v in fixed.items()] +
-            ["--engine", engine, "--workers", str(workers), "--out", str(out)])
+    return (
+        [sys.executable, "-m", "analysis", "sweep", "--grid"]
+        + [f"{k}={v}" for k, v in grid.items()]
+        + ["--set"]
+        + [f"{k}={v}" for k, v in fixed.items()]
+        + ["--engine", engine, "--workers", str(workers), "--out", str(out)]
+    )
 
 
 def read_rows(path):
@@ -157,8 +223,15 @@ def draw(fig: Figure, sweep_dir: Path, fig_dir: Path):
         curves.append((label, summary))
         panels.setdefault(f"f = {r['f']}" if "f" in r else "", []).append((label, summary))
         for lev in summary.levels(min_count=min_count):
-            plotted.append({**{k: r[k] for k in fig.grids["reduced"]}, "z": lev.z, "v": lev.v,
-                            "err": lev.err, "count": lev.count})
+            plotted.append(
+                {
+                    **{k: r[k] for k in fig.grids["reduced"]},
+                    "z": lev.z,
+                    "v": lev.v,
+                    "err": lev.err,
+                    "count": lev.count,
+                }
+            )
     if fig.kind == "profiles":
         plots.profile_panels(sorted(panels.items()), png, title=fig.title, min_count=min_count)
     else:
@@ -182,18 +255,28 @@ def full_cost_estimate(fig: Figure, per_grain_step):
     """Seconds of one core for the --full sweep of a figure."""
     import itertools
     from analysis import sweep as sweep_module
-    grid = {k: sweep_module.parse_values(parameters.SPECS[k], v)
-            for k, v in fig.grids["full"].items()}
+
+    grid = {
+        k: sweep_module.parse_values(parameters.SPECS[k], v) for k, v in fig.grids["full"].items()
+    }
     base = {**parameters.defaults(), **fig.fixed, **fig.protocol("full")}
-    return sum(per_grain_step * cost.grain_steps({**base, **dict(zip(grid, combo))})
-               for combo in itertools.product(*grid.values()))
+    return sum(
+        per_grain_step * cost.grain_steps({**base, **dict(zip(grid, combo))})
+        for combo in itertools.product(*grid.values())
+    )
 
 
 def add_parser(sub):
-    for name, helptext in (("reproduce", "all the paper's figures (and beyond)"),
-                           ("figure", "one figure: fig1 ... fig6, no_rotation, controls, gamma")):
-        p = sub.add_parser(name, help=helptext, description=__doc__,
-                           formatter_class=__import__("argparse").RawDescriptionHelpFormatter)
+    for name, helptext in (
+        ("reproduce", "all the paper's figures (and beyond)"),
+        ("figure", "one figure: fig1 ... fig6, no_rotation, controls, gamma"),
+    ):
+        p = sub.add_parser(
+            name,
+            help=helptext,
+            description=__doc__,
+            formatter_class=__import__("argparse").RawDescriptionHelpFormatter,
+        )
         if name == "figure":
             p.add_argument("names", nargs="+", choices=sorted(FIGURES), metavar="NAME")
         p.add_argument("--full", action="store_true", help="the paper's protocol and grids")
@@ -218,8 +301,9 @@ def run(args):
         sweep_dir = out_fidelity / "sweeps" / name
         print(f"== {name}: {fig.title}", flush=True)
         t0 = time.time()
-        rc = subprocess.call(sweep_command(fig, fidelity, sweep_dir, args.engine, args.workers),
-                             cwd=engines.REPO)
+        rc = subprocess.call(
+            sweep_command(fig, fidelity, sweep_dir, args.engine, args.workers), cwd=engines.REPO
+        )
         if rc == 2:
             return 2
         if rc != 0:

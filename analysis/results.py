@@ -17,6 +17,7 @@ class Level:
     """One height level of the stratified-flow measurement (MODEL.md): its index and centre z,
     the mean flow v with its block error, the mean grain count and areal density, and the number
     of blocks in which it held grains."""
+
     level: int
     z: float
     v: float
@@ -30,6 +31,7 @@ class Level:
 class Summary:
     """summary.json of one run (data: the file's content). A key a partial summary lacks raises
     KeyError naming it."""
+
     data: dict
     path: Path = None
 
@@ -54,8 +56,9 @@ class Summary:
         """Did the run complete every block? ('finished' where the engine writes it.)"""
         if "finished" in self.data:
             return bool(self.data["finished"])
-        return self.data.get("blocks_done") is not None and \
-            self.data.get("blocks_done") == self.data.get("blocks")
+        return self.data.get("blocks_done") is not None and self.data.get(
+            "blocks_done"
+        ) == self.data.get("blocks")
 
     @property
     def status(self) -> str:
@@ -100,8 +103,18 @@ class Summary:
         return [lev for lev in self._all_levels() if lev.blocks_used > 0 and lev.count > min_count]
 
     def _all_levels(self):
-        return [Level(int(l["level"]), l["z"], l["v"], l["err"], l["count"], l["density"],
-                      int(l["blocks_used"])) for l in self.data["levels"]]
+        return [
+            Level(
+                int(l["level"]),
+                l["z"],
+                l["v"],
+                l["err"],
+                l["count"],
+                l["density"],
+                int(l["blocks_used"]),
+            )
+            for l in self.data["levels"]
+        ]
 
     # what ran
     @property
@@ -159,9 +172,13 @@ class Summary:
         for l in self._all_levels():
             if l.blocks_used == 0:
                 continue
-            rows.append(f"{l.level:5d} {l.z:6.2f} {l.count:8.2f} {l.density:8.4f} "
-                        f"{l.v:+10.5f} {l.err:9.5f}")
+            rows.append(
+                f"{l.level:5d} {l.z:6.2f} {l.count:8.2f} {l.density:8.4f} "
+                f"{l.v:+10.5f} {l.err:9.5f}"
+            )
         v, e = self.flow
-        rows.append(f"overall flow v = {v:+.5f} +- {e:.5f}  ({self.data['blocks_done']} blocks, "
-                    f"{self.data['grains']} grains)")
+        rows.append(
+            f"overall flow v = {v:+.5f} +- {e:.5f}  ({self.data['blocks_done']} blocks, "
+            f"{self.data['grains']} grains)"
+        )
         return "\n".join(rows)

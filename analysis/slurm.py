@@ -33,8 +33,20 @@ SLACK = 3.0
 POINT_MARGIN = 60.0
 TASK_MARGIN = 300.0
 # Job states in which a task may still run its points (squeue / scontrol / sacct names).
-LIVE = {"PENDING", "RUNNING", "CONFIGURING", "COMPLETING", "REQUEUED", "REQUEUE_HOLD",
-        "REQUEUE_FED", "RESIZING", "SUSPENDED", "SIGNALING", "STAGE_OUT", "STOPPED"}
+LIVE = {
+    "PENDING",
+    "RUNNING",
+    "CONFIGURING",
+    "COMPLETING",
+    "REQUEUED",
+    "REQUEUE_HOLD",
+    "REQUEUE_FED",
+    "RESIZING",
+    "SUSPENDED",
+    "SIGNALING",
+    "STAGE_OUT",
+    "STOPPED",
+}
 STATES = ("done", "failed", "running", "pending", "missing")
 
 
@@ -44,19 +56,20 @@ class SlurmError(Exception):
 
 @dataclass
 class Options:
-    task_work: float = 1800.0     # target seconds of work per array task
-    max_running: int = None       # the %M of --array=0-N%M
-    time_limit: str = None        # overrides the estimated per-task limit (Slurm syntax)
+    task_work: float = 1800.0  # target seconds of work per array task
+    max_running: int = None  # the %M of --array=0-N%M
+    time_limit: str = None  # overrides the estimated per-task limit (Slurm syntax)
     partition: str = None
     account: str = None
     qos: str = None
-    sbatch: tuple = ()            # further #SBATCH options, e.g. --mem=2G
-    setup: tuple = ()             # shell lines before the run, e.g. module load openmpi
-    srun: tuple = ("srun",)       # launcher of R > 1 ranks inside a task
+    sbatch: tuple = ()  # further #SBATCH options, e.g. --mem=2G
+    setup: tuple = ()  # shell lines before the run, e.g. module load openmpi
+    srun: tuple = ("srun",)  # launcher of R > 1 ranks inside a task
 
 
 # ---------------------------------------------------------------------------------------------
 # Batches and time limits (pure)
+
 
 def make_batches(estimates: dict, target: float) -> list:
     """{point: seconds} -> lists of points with about `target` seconds of work each: as many
@@ -93,6 +106,7 @@ def array_spec(ntasks: int, max_running=None) -> str:
 # ---------------------------------------------------------------------------------------------
 # Writing and submitting a job
 
+
 def srun_prefix(opts: Options, np: int) -> list:
     return [*opts.srun, f"--ntasks={np}", "--cpus-per-task=1", "--kill-on-bad-exit=1"]
 
@@ -120,31 +134,53 @@ def write_job(sweep, points, opts: Options, timeout=None, retry_failed=False, ra
         entries = []
         for i in batch:
             p = by_index[i]
-            entries.append({"point": i, "dir": p.name, "estimate": round(estimates[i], 1),
-                            "timeout": round(point_timeout(estimates[i], timeout), 1),
-                            "command": sw.point_command(sweep, p, sweep.point_dir(p), srun)})
+            entries.append(
+                {
+                    "point": i,
+                    "dir": p.name,
+                    "estimate": round(estimates[i], 1),
+                    "timeout": round(point_timeout(estimates[i], timeout), 1),
+                    "command": sw.point_command(sweep, p, sweep.point_dir(p), srun),
+                }
+            )
         tasks.append(entries)
         limits.append(sum(e["timeout"] for e in entries) + TASK_MARGIN)
-    sw.atomic_json(jobdir / "batches.json", {
-        "sweep": str(sweep.out), "retry_failed": retry_failed, "rate": rate,
-        "created": time.strftime("%Y-%m-%dT%H:%M:%S"), "batches": tasks})
-    sbatch = [f"--{k}={v}" for k, v in (("partition", opts.partition),
-                                         ("account", opts.account), ("qos", opts.qos)) if v]
-    environment = [f"export {k}={shlex.quote(v)}" for k, v in sorted(os.environ.items())
-                   if k.startswith("SAWTOOTH_")]
-    script = render(TEMPLATE.read_text(), {
-        "NAME": f"sawtooth-{sweep.out.name}",
-        "ARRAY": array_spec(len(tasks), opts.max_running),
-        "NTASKS": str(sweep.np),
-        "TIME": opts.time_limit or slurm_time(max(limits)),
-        "LOGS": str(jobdir / "logs"),
-        "SBATCH": "\n".join(f"#SBATCH {o}" for o in [*sbatch, *opts.sbatch]),
-        "SETUP": "\n".join(opts.setup),
-        "ENVIRONMENT": "\n".join(environment),
-        "REPO": shlex.quote(str(engines.REPO)),
-        "PYTHON": shlex.quote(sys.executable),
-        "JOBDIR": shlex.quote(str(jobdir)),
-    })
+    sw.atomic_json(
+        jobdir / "batches.json",
+        {
+            "sweep": str(sweep.out),
+            "retry_failed": retry_failed,
+            "rate": rate,
+            "created": time.strftime("%Y-%m-%dT%H:%M:%S"),
+            "batches": tasks,
+        },
+    )
+    sbatch = [
+        f"--{k}={v}"
+        for k, v in (("partition", opts.partition), ("account", opts.account), ("qos", opts.qos))
+        if v
+    ]
+    environment = [
+        f"export {k}={shlex.quote(v)}"
+        for k, v in sorted(os.environ.items())
+        if k.startswith("SAWTOOTH_")
+    ]
+    script = render(
+        TEMPLATE.read_text(),
+        {
+            "NAME": f"sawtooth-{sweep.out.name}",
+            "ARRAY": array_spec(len(tasks), opts.max_running),
+            "NTASKS": str(sweep.np),
+            "TIME": opts.time_limit or slurm_time(max(limits)),
+            "LOGS": str(jobdir / "logs"),
+            "SBATCH": "\n".join(f"#SBATCH {o}" for o in [*sbatch, *opts.sbatch]),
+            "SETUP": "\n".join(opts.setup),
+            "ENVIRONMENT": "\n".join(environment),
+            "REPO": shlex.quote(str(engines.REPO)),
+            "PYTHON": shlex.quote(sys.executable),
+            "JOBDIR": shlex.quote(str(jobdir)),
+        },
+    )
     sw.atomic_write(jobdir / "job.sh", script)
     os.chmod(jobdir / "job.sh", 0o755)
     return jobdir
@@ -153,10 +189,13 @@ def write_job(sweep, points, opts: Options, timeout=None, retry_failed=False, ra
 def _slurm(cmd, what):
     """Runs a Slurm client command (SlurmError if it is not installed)."""
     if shutil.which(cmd[0]) is None:
-        raise SlurmError(f"{what}: {cmd[0]} not found (no Slurm client on this machine; set "
-                         "SLURM_CONF if the cluster's configuration is elsewhere)")
-    proc = subprocess.run(cmd, capture_output=True, text=True, stdin=subprocess.DEVNULL,
-                          timeout=120)
+        raise SlurmError(
+            f"{what}: {cmd[0]} not found (no Slurm client on this machine; set "
+            "SLURM_CONF if the cluster's configuration is elsewhere)"
+        )
+    proc = subprocess.run(
+        cmd, capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=120
+    )
     return proc
 
 
@@ -164,8 +203,10 @@ def submit(jobdir: Path) -> str:
     """sbatch --parsable job.sh; the job id, also written to jobdir/job_id."""
     proc = _slurm(["sbatch", "--parsable", str(jobdir / "job.sh")], "submitting")
     if proc.returncode != 0:
-        raise SlurmError(f"sbatch refused {jobdir / 'job.sh'} (exit status {proc.returncode}): "
-                         f"{proc.stderr.strip() or proc.stdout.strip()}")
+        raise SlurmError(
+            f"sbatch refused {jobdir / 'job.sh'} (exit status {proc.returncode}): "
+            f"{proc.stderr.strip() or proc.stdout.strip()}"
+        )
     job_id = proc.stdout.strip().split(";")[0]
     if not job_id.isdigit():
         raise SlurmError(f"sbatch --parsable printed {proc.stdout.strip()!r}, not a job id")
@@ -176,10 +217,11 @@ def submit(jobdir: Path) -> str:
 # ---------------------------------------------------------------------------------------------
 # Jobs, scheduler states, point states
 
+
 @dataclass
 class Job:
     dir: Path
-    id: str               # None while not submitted
+    id: str  # None while not submitted
     retry_failed: bool
     batches: list
 
@@ -219,9 +261,13 @@ def scheduler_states(job_ids) -> dict:
     elif "Invalid job id" not in proc.stderr:
         raise SlurmError(f"squeue failed: {proc.stderr.strip()}")
     if shutil.which("sacct"):
-        acct = subprocess.run(["sacct", "-n", "-X", "-P", "-j", ",".join(ids), "-o",
-                               "JobID,State"], capture_output=True, text=True,
-                              stdin=subprocess.DEVNULL, timeout=120)
+        acct = subprocess.run(
+            ["sacct", "-n", "-X", "-P", "-j", ",".join(ids), "-o", "JobID,State"],
+            capture_output=True,
+            text=True,
+            stdin=subprocess.DEVNULL,
+            timeout=120,
+        )
         if acct.returncode == 0 and "disabled" not in acct.stderr + acct.stdout:
             for line in acct.stdout.splitlines():
                 m = re.match(r"^(\d+)_(\d+)\|(.*)$", line.strip())
@@ -251,8 +297,9 @@ def point_states(sweep, records: dict, jobs: list, states: dict) -> dict:
         job, k = last.get(p.index, (None, None))
         live = job is not None and states.get((job.id, k)) in LIVE
         tag = f"{job.id}_{k}" if job is not None else None
-        will_run = rec is None or (rec["status"] == "failed" and job.retry_failed
-                                   and rec.get("slurm_job") != tag)
+        will_run = rec is None or (
+            rec["status"] == "failed" and job.retry_failed and rec.get("slurm_job") != tag
+        )
         if live and will_run:
             info = sw.read_json(sweep.point_dir(p) / "point.json") or {}
             running = states[job.id, k] == "RUNNING" and info.get("slurm_job") == tag
@@ -287,35 +334,49 @@ def live_jobs(out: Path) -> list:
 # ---------------------------------------------------------------------------------------------
 # The sweep command's Slurm modes
 
+
 def options_from(args) -> Options:
     if not args.task_work > 0:
         raise sw.UsageError("--task-work must be positive (seconds of work per array task)")
     if args.max_running is not None and args.max_running < 1:
         raise sw.UsageError("--max-running must be at least 1")
-    if args.time_limit is not None and not re.fullmatch(r"(\d+-)?\d+(:\d+){0,2}",
-                                                        args.time_limit):
-        raise sw.UsageError(f"--time-limit {args.time_limit}: a Slurm time (MINUTES, "
-                            "HH:MM:SS or D-HH:MM:SS)")
+    if args.time_limit is not None and not re.fullmatch(r"(\d+-)?\d+(:\d+){0,2}", args.time_limit):
+        raise sw.UsageError(
+            f"--time-limit {args.time_limit}: a Slurm time (MINUTES, " "HH:MM:SS or D-HH:MM:SS)"
+        )
     for line in args.sbatch:
         if not line.startswith("-") or "\n" in line:
             raise sw.UsageError(f"--sbatch {line!r}: one sbatch option such as --mem=2G")
-    return Options(task_work=args.task_work, max_running=args.max_running,
-                   time_limit=args.time_limit, partition=args.partition, account=args.account,
-                   qos=args.qos, sbatch=tuple(args.sbatch), setup=tuple(args.setup),
-                   srun=tuple(shlex.split(args.srun)))
+    return Options(
+        task_work=args.task_work,
+        max_running=args.max_running,
+        time_limit=args.time_limit,
+        partition=args.partition,
+        account=args.account,
+        qos=args.qos,
+        sbatch=tuple(args.sbatch),
+        setup=tuple(args.setup),
+        srun=tuple(shlex.split(args.srun)),
+    )
 
 
 def print_status(sweep, jobs, states, points, stream=sys.stdout) -> int:
     counts = {s: sum(1 for v in points.values() if v[0] == s) for s in STATES}
-    print(f"sweep {sweep.out}: {len(sweep.points)} points: " +
-          ", ".join(f"{counts[s]} {s}" for s in STATES), file=stream)
+    print(
+        f"sweep {sweep.out}: {len(sweep.points)} points: "
+        + ", ".join(f"{counts[s]} {s}" for s in STATES),
+        file=stream,
+    )
     for job in jobs:
         tasks = {}
         for k in range(len(job.batches)):
             s = states.get((job.id, k), "UNKNOWN" if job.id else "NOT SUBMITTED")
             tasks[s] = tasks.get(s, 0) + 1
-        print(f"  {job.dir.name} (job {job.id or '-'}): {len(job.batches)} tasks: " +
-              ", ".join(f"{n} {s}" for s, n in sorted(tasks.items())), file=stream)
+        print(
+            f"  {job.dir.name} (job {job.id or '-'}): {len(job.batches)} tasks: "
+            + ", ".join(f"{n} {s}" for s, n in sorted(tasks.items())),
+            file=stream,
+        )
     by_name = {p.index: p for p in sweep.points}
     for state in ("running", "failed", "missing"):
         names = [by_name[i].name for i, v in sorted(points.items()) if v[0] == state]
@@ -343,23 +404,32 @@ def command(args, sweep, table) -> int:
         todo = [p for p in sweep.points if points[p.index][0] in wanted]
         if not todo:
             busy = sum(1 for v in points.values() if v[0] in ("pending", "running"))
-            print("nothing to submit: every point is done" + (" or failed" if "failed" not in
-                  wanted else "") + (f" ({busy} still queued or running)" if busy else ""),
-                  file=sys.stderr)
+            print(
+                "nothing to submit: every point is done"
+                + (" or failed" if "failed" not in wanted else "")
+                + (f" ({busy} still queued or running)" if busy else ""),
+                file=sys.stderr,
+            )
             return sw.report(sweep, table)
         rate = sweep.measured_rate(table.records)
-        jobdir = write_job(sweep, todo, opts, args.timeout, retry_failed="failed" in wanted,
-                           rate=rate)
+        jobdir = write_job(
+            sweep, todo, opts, args.timeout, retry_failed="failed" in wanted, rate=rate
+        )
         batches = sw.read_json(jobdir / "batches.json")["batches"]
         work = max(sum(e["estimate"] for e in b) for b in batches)
-        print(f"{jobdir / 'job.sh'}: {len(todo)} points in {len(batches)} array tasks of at "
-              f"most {work:.0f} s estimated work each (target {opts.task_work:g} s"
-              + ("; speed measured on this sweep's finished points" if rate else "") + ")")
+        print(
+            f"{jobdir / 'job.sh'}: {len(todo)} points in {len(batches)} array tasks of at "
+            f"most {work:.0f} s estimated work each (target {opts.task_work:g} s"
+            + ("; speed measured on this sweep's finished points" if rate else "")
+            + ")"
+        )
         if submit_now:
             print(f"submitted: job {submit(jobdir)}")
         else:
-            print("submit it with --submit (the job id goes to job_id, for --status), or by "
-                  f"hand: cd {shlex.quote(str(jobdir))} && sbatch --parsable job.sh > job_id")
+            print(
+                "submit it with --submit (the job id goes to job_id, for --status), or by "
+                f"hand: cd {shlex.quote(str(jobdir))} && sbatch --parsable job.sh > job_id"
+            )
         return 0
     except SlurmError as e:
         print(f"sweep: error: {e}", file=sys.stderr)
@@ -369,14 +439,16 @@ def command(args, sweep, table) -> int:
 # ---------------------------------------------------------------------------------------------
 # The array task
 
+
 def load_sweep(out: Path):
     """The Sweep recorded in DIR/sweep.json."""
     meta = sw.read_json(out / "sweep.json")
     if meta is None:
         raise RuntimeError(f"{out / 'sweep.json'} is missing or unreadable")
     d = meta["definition"]
-    s = sw.Sweep(out, d["engine"], d["np"], [(n, v) for n, v in d["grid"]],
-                 [(n, v) for n, v in d["set"]])
+    s = sw.Sweep(
+        out, d["engine"], d["np"], [(n, v) for n, v in d["grid"]], [(n, v) for n, v in d["set"]]
+    )
     s.make_points()
     return s
 
@@ -410,23 +482,37 @@ def run_task(jobdir: Path, task: int) -> int:
         held.append(lock)
         pdir = sweep.point_dir(p)
         rec = sw.load_marker(p, pdir) if pdir.exists() else None
-        if rec is not None and (rec["status"] == "ok" or not job["retry_failed"]
-                                or rec.get("slurm_job") == tag):
+        if rec is not None and (
+            rec["status"] == "ok" or not job["retry_failed"] or rec.get("slurm_job") == tag
+        ):
             print(f"{p.name}: skipped (already {rec['status']})", flush=True)
             continue
         todo.append(p)
-    print(f"task {tag} on {os.uname().nodename}: {len(todo)} of {len(entries)} points to run",
-          flush=True)
+    print(
+        f"task {tag} on {os.uname().nodename}: {len(todo)} of {len(entries)} points to run",
+        flush=True,
+    )
     table = sw.Table(sweep, tables=False, stamp={"slurm_job": tag})
     progress = Progress(len(todo), stream=sys.stdout, label=f"task {task}", tty=False)
     with sw.Signals() as signals:
         try:
-            sw.run_local(sweep, todo, table, 1, {i: entries[i]["timeout"] for i in entries},
-                         progress, signals, commands={i: entries[i]["command"] for i in entries},
-                         point_info={"slurm_job": tag})
+            sw.run_local(
+                sweep,
+                todo,
+                table,
+                1,
+                {i: entries[i]["timeout"] for i in entries},
+                progress,
+                signals,
+                commands={i: entries[i]["command"] for i in entries},
+                point_info={"slurm_job": tag},
+            )
         except sw.Interrupted as e:
-            print(f"task {tag}: stopped by signal {e.signum}; the point it ran has no marker "
-                  "(--resubmit runs it again)", flush=True)
+            print(
+                f"task {tag}: stopped by signal {e.signum}; the point it ran has no marker "
+                "(--resubmit runs it again)",
+                flush=True,
+            )
             return 128 + e.signum
         finally:
             progress.close()
@@ -440,8 +526,11 @@ def run_task(jobdir: Path, task: int) -> int:
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 3 or argv[0] != "run" or not argv[2].isdigit():
-        print("usage: python3 -m analysis.slurm run JOBDIR TASK (run by the job script of "
-              "python3 -m analysis sweep --slurm)", file=sys.stderr)
+        print(
+            "usage: python3 -m analysis.slurm run JOBDIR TASK (run by the job script of "
+            "python3 -m analysis sweep --slurm)",
+            file=sys.stderr,
+        )
         return 2
     return run_task(Path(argv[1]).resolve(), int(argv[2]))
 

@@ -180,6 +180,7 @@ class UsageError(Exception):
 # ---------------------------------------------------------------------------------------------
 # Deck variables and values
 
+
 def _number(text):
     try:
         x = float(text)
@@ -201,10 +202,11 @@ def canonical(spec: parameters.Spec, raw: str) -> str:
         return raw
     x = _number(raw)
     if x is None:
-        if raw == spec.text:             # e.g. nlevels auto
+        if raw == spec.text:  # e.g. nlevels auto
             return raw
-        raise UsageError(f"{spec.name} = {raw}: not a number; {spec.name} must be "
-                         f"{spec.describe()}")
+        raise UsageError(
+            f"{spec.name} = {raw}: not a number; {spec.name} must be " f"{spec.describe()}"
+        )
     if spec.kind == "int":
         if not x.is_integer():
             raise UsageError(f"{spec.name} = {raw}: must be {spec.describe()}")
@@ -233,8 +235,10 @@ def parse_values(spec: parameters.Spec, text: str) -> list:
             raise UsageError(f"{spec.name}={text}: the step must not be zero")
         n = math.floor((stop - start) / step + 1e-9)
         if n < 0:
-            raise UsageError(f"{spec.name}={text}: empty range (from {parts[0]} to {parts[1]} "
-                             f"in steps of {parts[2]} gives no value)")
+            raise UsageError(
+                f"{spec.name}={text}: empty range (from {parts[0]} to {parts[1]} "
+                f"in steps of {parts[2]} gives no value)"
+            )
         if n > 100000:
             raise UsageError(f"{spec.name}={text}: {n + 1} values: too many")
         values = [canonical(spec, repr(start + k * step)) for k in range(n + 1)]
@@ -261,8 +265,10 @@ def _assignments(items, what, specs):
         if name in RESERVED:
             raise UsageError(f"{what} {name}: not a sweep variable ({RESERVED[name]})")
         if name not in specs:
-            raise UsageError(f"{what} {name}: unknown deck variable (the variables of "
-                             f"inputs/parameters.lmp: {', '.join(sorted(specs))})")
+            raise UsageError(
+                f"{what} {name}: unknown deck variable (the variables of "
+                f"inputs/parameters.lmp: {', '.join(sorted(specs))})"
+            )
         if not text.strip():
             raise UsageError(f"{what} {name}: no value given")
         out.append((name, text.strip()))
@@ -272,11 +278,12 @@ def _assignments(items, what, specs):
 # ---------------------------------------------------------------------------------------------
 # The sweep and its points
 
+
 @dataclass
 class Point:
     index: int
-    params: dict          # grid values then fixed values, canonical strings
-    name: str             # directory name under points/
+    params: dict  # grid values then fixed values, canonical strings
+    name: str  # directory name under points/
 
 
 @dataclass
@@ -284,14 +291,17 @@ class Sweep:
     out: Path
     engine: str
     np: int
-    grid: list            # [(name, [values])]
-    fixed: list           # [(name, value)]
+    grid: list  # [(name, [values])]
+    fixed: list  # [(name, value)]
     points: list = field(default_factory=list)
 
     def definition(self) -> dict:
-        return {"engine": self.engine, "np": self.np,
-                "grid": [[n, list(v)] for n, v in self.grid],
-                "set": [[n, v] for n, v in self.fixed]}
+        return {
+            "engine": self.engine,
+            "np": self.np,
+            "grid": [[n, list(v)] for n, v in self.grid],
+            "set": [[n, v] for n, v in self.fixed],
+        }
 
     @property
     def param_names(self):
@@ -303,8 +313,9 @@ class Sweep:
         for i, combo in enumerate(itertools.product(*[v for _, v in self.grid])):
             params = dict(zip(names, combo))
             params.update(dict(self.fixed))
-            label = "".join(f"_{n}{re.sub(r'[^A-Za-z0-9.+-]', '', v)}"
-                            for n, v in zip(names, combo))
+            label = "".join(
+                f"_{n}{re.sub(r'[^A-Za-z0-9.+-]', '', v)}" for n, v in zip(names, combo)
+            )
             self.points.append(Point(i, params, f"p{i:04d}{label}"[:100]))
         return self.points
 
@@ -327,9 +338,13 @@ class Sweep:
     def measured_rate(self, records) -> float:
         """Grain-steps per second per rank measured on this sweep's finished points, or None."""
         pts = {p.index: p for p in self.points}
-        return cost.measured_rate([(self.values(pts[i]), self.np, r.get("wall_time"))
-                                   for i, r in records.items()
-                                   if r["status"] == "ok" and i in pts])
+        return cost.measured_rate(
+            [
+                (self.values(pts[i]), self.np, r.get("wall_time"))
+                for i, r in records.items()
+                if r["status"] == "ok" and i in pts
+            ]
+        )
 
 
 def build_sweep(args) -> Sweep:
@@ -342,9 +357,17 @@ def build_sweep(args) -> Sweep:
         raise UsageError("--workers must be at least 1")
     if args.timeout is not None and not args.timeout > 0:
         raise UsageError("--timeout must be positive (seconds)")
-    modes = [m for m, on in (("--slurm", args.slurm or args.submit), ("--status", args.status),
-                             ("--resubmit", args.resubmit), ("--partitions", args.partitions),
-                             ("--collect", args.collect)) if on]
+    modes = [
+        m
+        for m, on in (
+            ("--slurm", args.slurm or args.submit),
+            ("--status", args.status),
+            ("--resubmit", args.resubmit),
+            ("--partitions", args.partitions),
+            ("--collect", args.collect),
+        )
+        if on
+    ]
     if len(modes) > 1:
         raise UsageError(f"{' and '.join(modes)} exclude each other")
     if args.partitions is not None and args.partitions < 1:
@@ -352,17 +375,21 @@ def build_sweep(args) -> Sweep:
     if args.print_cluster_command and args.partitions is None:
         raise UsageError("--print-cluster-command needs --partitions P")
     if args.partitions is not None and args.engine == "reference":
-        raise UsageError("--partitions runs LAMMPS's multi-partition mode: engine launcher or "
-                         "plugin")
+        raise UsageError(
+            "--partitions runs LAMMPS's multi-partition mode: engine launcher or " "plugin"
+        )
     if args.slurm or args.submit or args.status or args.resubmit:
         from analysis import slurm
+
         slurm.options_from(args)
     if args.engine == "reference" and args.np != 1:
         raise UsageError("--np applies to the LAMMPS engines only")
     out_text = str(args.out)
     if any(c.isspace() for c in out_text) or any(c in out_text for c in "\"'$&#{}"):
-        raise UsageError(f"--out {out_text!r}: LAMMPS cannot take a path with spaces, quotes, "
-                         "'$', '&', '#' or braces")
+        raise UsageError(
+            f"--out {out_text!r}: LAMMPS cannot take a path with spaces, quotes, "
+            "'$', '&', '#' or braces"
+        )
     specs = parameters.SPECS
     grid_items = _assignments([x for group in args.grid for x in group], "--grid", specs)
     set_items = _assignments([x for group in args.set for x in group], "--set", specs)
@@ -392,9 +419,11 @@ def check_protocol(params, specs):
     if equilibrate >= cycles:
         raise UsageError(f"equilibrate = {equilibrate} must be smaller than cycles = {cycles}")
     if (cycles - equilibrate) % blocks:
-        raise UsageError(f"blocks = {blocks} does not divide cycles - equilibrate = {cycles} - "
-                         f"{equilibrate} = {cycles - equilibrate}: choose blocks among its "
-                         "divisors")
+        raise UsageError(
+            f"blocks = {blocks} does not divide cycles - equilibrate = {cycles} - "
+            f"{equilibrate} = {cycles - equilibrate}: choose blocks among its "
+            "divisors"
+        )
 
 
 def check_engine(engine, partitions=False, names=()):
@@ -413,8 +442,10 @@ def check_engine(engine, partitions=False, names=()):
             raise UsageError(f"reference kernel {engines.paths()['reference']} does not run: {e}")
         missing = [n for n in names if n not in options and n.replace("_", "-") not in options]
         if options and missing:
-            raise UsageError(f"the reference kernel has no option for {', '.join(missing)} "
-                             f"(sawtooth-ref --help lists its options)")
+            raise UsageError(
+                f"the reference kernel has no option for {', '.join(missing)} "
+                f"(sawtooth-ref --help lists its options)"
+            )
         return
     if why:
         raise UsageError(why)
@@ -433,8 +464,10 @@ def check_existing(sweep: Sweep):
     sj = out / "sweep.json"
     if not sj.exists():
         if any(not f.name.startswith(".") for f in out.iterdir()):
-            raise UsageError(f"--out {out}: exists, is not empty and holds no sweep "
-                             "(no sweep.json): choose a new directory")
+            raise UsageError(
+                f"--out {out}: exists, is not empty and holds no sweep "
+                "(no sweep.json): choose a new directory"
+            )
         return
     try:
         old = json.loads(sj.read_text())["definition"]
@@ -442,15 +475,22 @@ def check_existing(sweep: Sweep):
         raise UsageError(f"{sj}: unreadable ({e}); choose a new --out")
     new = sweep.definition()
     if old != new:
-        diffs = [f"  {k}: recorded {json.dumps(old.get(k))}, now {json.dumps(new.get(k))}"
-                 for k in new if old.get(k) != new.get(k)]
-        raise UsageError(f"--out {out} holds a different sweep (sweep.json):\n" + "\n".join(diffs)
-                         + "\nrerun with the recorded definition to resume it, or choose a new "
-                         "--out")
+        diffs = [
+            f"  {k}: recorded {json.dumps(old.get(k))}, now {json.dumps(new.get(k))}"
+            for k in new
+            if old.get(k) != new.get(k)
+        ]
+        raise UsageError(
+            f"--out {out} holds a different sweep (sweep.json):\n"
+            + "\n".join(diffs)
+            + "\nrerun with the recorded definition to resume it, or choose a new "
+            "--out"
+        )
 
 
 # ---------------------------------------------------------------------------------------------
 # Files: atomic writes, markers, tables
+
 
 def atomic_write(path, text: str):
     """Writes text to path so that path is either the old or the whole new file, even on SIGKILL
@@ -496,8 +536,9 @@ def error_line(pdir: Path):
     """The ERROR line of a failed LAMMPS run (log or output), else the last non-empty line."""
     for name in ("log.lammps", "output.txt"):
         lines = tail(pdir / name, 400)
-        errs = ([l for l in lines if l.lstrip().startswith("ERROR")] or
-                [l for l in lines if "ERROR" in l or "error:" in l or "UNSTABLE" in l])
+        errs = [l for l in lines if l.lstrip().startswith("ERROR")] or [
+            l for l in lines if "ERROR" in l or "error:" in l or "UNSTABLE" in l
+        ]
         if errs:
             return errs[-1].strip()
     for name in ("output.txt", "log.lammps"):
@@ -524,21 +565,41 @@ def read_result(pdir: Path):
         raise ValueError(f"summary.json: {blocks_done} of {blocks} blocks done")
     if not (isinstance(flow, (int, float)) and math.isfinite(flow)):
         raise ValueError(f"summary.json: flow is {flow!r}")
-    return {"flow": flow, "err": err, "blocks_done": blocks_done, "levels_used": levels_used,
-            "levels": levels}
+    return {
+        "flow": flow,
+        "err": err,
+        "blocks_done": blocks_done,
+        "levels_used": levels_used,
+        "levels": levels,
+    }
 
 
 def done_record(point: Point, result: dict, wall_time: float) -> dict:
-    return {"status": "ok", "point": point.index, "dir": point.name, "params": point.params,
-            "wall_time": wall_time, **result}
+    return {
+        "status": "ok",
+        "point": point.index,
+        "dir": point.name,
+        "params": point.params,
+        "wall_time": wall_time,
+        **result,
+    }
 
 
-def failed_record(point: Point, pdir: Path, reason: str, returncode=None, wall_time=None,
-                  find_error=True) -> dict:
-    return {"status": "failed", "point": point.index, "dir": point.name, "params": point.params,
-            "reason": reason, "returncode": returncode, "wall_time": wall_time,
-            "error": error_line(pdir) if find_error else "",
-            "log_tail": tail(pdir / "log.lammps"), "output_tail": tail(pdir / "output.txt", 15)}
+def failed_record(
+    point: Point, pdir: Path, reason: str, returncode=None, wall_time=None, find_error=True
+) -> dict:
+    return {
+        "status": "failed",
+        "point": point.index,
+        "dir": point.name,
+        "params": point.params,
+        "reason": reason,
+        "returncode": returncode,
+        "wall_time": wall_time,
+        "error": error_line(pdir) if find_error else "",
+        "log_tail": tail(pdir / "log.lammps"),
+        "output_tail": tail(pdir / "output.txt", 15),
+    }
 
 
 def load_marker(point: Point, pdir: Path):
@@ -597,17 +658,26 @@ class Table:
                 rw.writerow([p.index, p.name] + values + [""] * 5 + ["pending", ""])
                 continue
             if rec["status"] == "ok":
-                rw.writerow([p.index, p.name] + values +
-                            [_fmt(rec[k]) for k in ("flow", "err", "blocks_done", "levels_used",
-                                                    "wall_time")] + ["ok", ""])
+                rw.writerow(
+                    [p.index, p.name]
+                    + values
+                    + [
+                        _fmt(rec[k])
+                        for k in ("flow", "err", "blocks_done", "levels_used", "wall_time")
+                    ]
+                    + ["ok", ""]
+                )
                 for lev in rec["levels"]:
                     pw.writerow([p.index] + values + [_fmt(lev[k]) for k in PROFILE_FIELDS])
             else:
                 error = rec.get("reason", "")
                 if rec.get("error"):
                     error += ": " + rec["error"]
-                rw.writerow([p.index, p.name] + values +
-                            ["", "", "", "", _fmt(rec.get("wall_time")), "failed", error])
+                rw.writerow(
+                    [p.index, p.name]
+                    + values
+                    + ["", "", "", "", _fmt(rec.get("wall_time")), "failed", error]
+                )
         atomic_write(self.sweep.out / "results.csv", res.getvalue())
         atomic_write(self.sweep.out / "profiles.csv", prof.getvalue())
 
@@ -625,8 +695,13 @@ def harvest(point: Point, pdir: Path):
         if m.exists():
             wall = m.stat().st_mtime - t0 if t0 is not None else None
             if marker == "lammps.incomplete":
-                return failed_record(point, pdir, "timeout: the run stopped before all blocks "
-                                     "(timer timeout)", wall_time=wall, find_error=False)
+                return failed_record(
+                    point,
+                    pdir,
+                    "timeout: the run stopped before all blocks " "(timer timeout)",
+                    wall_time=wall,
+                    find_error=False,
+                )
             try:
                 return done_record(point, read_result(pdir), wall)
             except ValueError as e:
@@ -675,11 +750,19 @@ def prepare_point(sweep: Sweep, point: Point, command=None, info=None) -> Path:
     lines += [f"variable {k} index {v}" for k, v in point.params.items()]
     lines.append(f"variable out index {pdir}")
     atomic_write(pdir / "point.lmp", "\n".join(lines) + "\n")
-    atomic_json(pdir / "point.json", {"point": point.index, "dir": point.name,
-                                      "params": point.params, "engine": sweep.engine,
-                                      "np": sweep.np, "command": command,
-                                      "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
-                                      **(info or {})})
+    atomic_json(
+        pdir / "point.json",
+        {
+            "point": point.index,
+            "dir": point.name,
+            "params": point.params,
+            "engine": sweep.engine,
+            "np": sweep.np,
+            "command": command,
+            "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
+            **(info or {}),
+        },
+    )
     return pdir
 
 
@@ -687,17 +770,19 @@ def point_command(sweep: Sweep, point: Point, pdir: Path, mpi=None) -> list:
     """The engine command of one point (its screen output off: log.lammps has it). mpi: the
     launcher of R > 1 ranks in place of the build's mpirun (srun inside a Slurm allocation),
     given as the words before the program."""
-    return engines.get(sweep.engine).scene_command(point.params, pdir, sweep.np, mpi=mpi,
-                                                   screen=False)
+    return engines.get(sweep.engine).scene_command(
+        point.params, pdir, sweep.np, mpi=mpi, screen=False
+    )
 
 
-def run_local(sweep, pending, table, workers, timeout, progress, signals, commands=None,
-              point_info=None):
+def run_local(
+    sweep, pending, table, workers, timeout, progress, signals, commands=None, point_info=None
+):
     """Runs the pending points in their order, up to `workers` at a time, each as its own engine
     process. timeout: seconds per point, None, or {point index: seconds or None}; commands:
     {point index: command} in place of point_command; point_info: extra fields of point.json."""
     queue = list(pending)
-    running = {}     # index -> (point, proc, start)
+    running = {}  # index -> (point, proc, start)
     try:
         while queue or running:
             signals.check()
@@ -719,12 +804,18 @@ def run_local(sweep, pending, table, workers, timeout, progress, signals, comman
                     if limit is not None and wall > limit:
                         engines.stop(proc)
                         del running[idx]
-                        rec = failed_record(p, pdir, f"timeout after {limit:g} s",
-                                            proc.returncode, wall, find_error=False)
+                        rec = failed_record(
+                            p,
+                            pdir,
+                            f"timeout after {limit:g} s",
+                            proc.returncode,
+                            wall,
+                            find_error=False,
+                        )
                         table.record(p, rec)
                         progress.message(f"failed: {p.name}: {rec['reason']}")
                     continue
-                signals.check()       # an engine killed by our own stop signal did not fail
+                signals.check()  # an engine killed by our own stop signal did not fail
                 del running[idx]
                 if rc != 0:
                     rec = failed_record(p, pdir, f"exit status {rc}", rc, wall)
@@ -745,6 +836,7 @@ def run_local(sweep, pending, table, workers, timeout, progress, signals, comman
 # ---------------------------------------------------------------------------------------------
 # Jobs (multi-partition: analysis/partitions.py; Slurm: analysis/slurm.py)
 
+
 def next_job_dir(base: Path) -> Path:
     """base/jobN for the first N not taken (each job keeps its files, later jobs add to them)."""
     base.mkdir(parents=True, exist_ok=True)
@@ -757,74 +849,138 @@ def next_job_dir(base: Path) -> Path:
 # ---------------------------------------------------------------------------------------------
 # Command
 
+
 def add_parser(sub):
-    d = sub.add_parser("sweep", help="run a resumable grid of scenes over deck variables",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    d.add_argument("--grid", nargs="+", action="append", default=[], metavar="NAME=SPEC",
-                   help="grid variables: NAME=START:STOP:STEP (inclusive) or NAME=a,b,c")
-    d.add_argument("--set", nargs="+", action="append", default=[], metavar="NAME=VALUE",
-                   help="values common to all points")
+    d = sub.add_parser(
+        "sweep",
+        help="run a resumable grid of scenes over deck variables",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    d.add_argument(
+        "--grid",
+        nargs="+",
+        action="append",
+        default=[],
+        metavar="NAME=SPEC",
+        help="grid variables: NAME=START:STOP:STEP (inclusive) or NAME=a,b,c",
+    )
+    d.add_argument(
+        "--set",
+        nargs="+",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="values common to all points",
+    )
     d.add_argument("--engine", default="launcher", help="launcher | plugin | reference")
     d.add_argument("--np", type=int, default=1, help="MPI ranks per point (LAMMPS engines)")
     d.add_argument("--workers", type=int, default=1, help="points run side by side")
     d.add_argument("--timeout", type=float, default=None, help="seconds allowed per point")
     d.add_argument("--out", required=True, help="sweep directory (runs/NAME)")
     d.add_argument("--retry-failed", action="store_true", help="run failed points again")
-    d.add_argument("--partitions", type=int, default=None, metavar="P",
-                   help="run as one LAMMPS multi-partition job with P partitions")
-    d.add_argument("--print-cluster-command", action="store_true",
-                   help="with --partitions: prepare the job, print its command, run nothing")
-    d.add_argument("--collect", action="store_true",
-                   help="gather finished points into the tables; run nothing")
+    d.add_argument(
+        "--partitions",
+        type=int,
+        default=None,
+        metavar="P",
+        help="run as one LAMMPS multi-partition job with P partitions",
+    )
+    d.add_argument(
+        "--print-cluster-command",
+        action="store_true",
+        help="with --partitions: prepare the job, print its command, run nothing",
+    )
+    d.add_argument(
+        "--collect", action="store_true", help="gather finished points into the tables; run nothing"
+    )
     d.add_argument("--quiet", action="store_true", help="no progress bar")
     c = d.add_argument_group("Slurm (see 'Slurm array jobs' above)")
-    c.add_argument("--slurm", action="store_true",
-                   help="write a Slurm array job for the points not yet run (DIR/slurm/jobN)")
+    c.add_argument(
+        "--slurm",
+        action="store_true",
+        help="write a Slurm array job for the points not yet run (DIR/slurm/jobN)",
+    )
     c.add_argument("--submit", action="store_true", help="with --slurm: sbatch it as well")
-    c.add_argument("--status", action="store_true",
-                   help="done/failed/running/pending/missing points and the jobs' tasks")
-    c.add_argument("--resubmit", action="store_true",
-                   help="submit a new array job for the failed and missing points only")
-    c.add_argument("--task-work", type=float, default=1800.0, metavar="SECONDS",
-                   help="estimated work per array task: points are batched to about this "
-                        "(default 1800)")
-    c.add_argument("--max-running", type=int, default=None, metavar="M",
-                   help="at most M array tasks at once (--array=0-N%%M)")
-    c.add_argument("--time-limit", default=None, metavar="TIME",
-                   help="per-task time limit (default: from the estimated cost)")
+    c.add_argument(
+        "--status",
+        action="store_true",
+        help="done/failed/running/pending/missing points and the jobs' tasks",
+    )
+    c.add_argument(
+        "--resubmit",
+        action="store_true",
+        help="submit a new array job for the failed and missing points only",
+    )
+    c.add_argument(
+        "--task-work",
+        type=float,
+        default=1800.0,
+        metavar="SECONDS",
+        help="estimated work per array task: points are batched to about this " "(default 1800)",
+    )
+    c.add_argument(
+        "--max-running",
+        type=int,
+        default=None,
+        metavar="M",
+        help="at most M array tasks at once (--array=0-N%%M)",
+    )
+    c.add_argument(
+        "--time-limit",
+        default=None,
+        metavar="TIME",
+        help="per-task time limit (default: from the estimated cost)",
+    )
     c.add_argument("--partition", default=None, help="sbatch --partition")
     c.add_argument("--account", default=None, help="sbatch --account")
     c.add_argument("--qos", default=None, help="sbatch --qos")
-    c.add_argument("--sbatch", action="append", default=[], metavar="OPTION",
-                   help="a further sbatch option for the job script, e.g. --sbatch=--mem=2G "
-                        "(repeatable)")
-    c.add_argument("--setup", action="append", default=[], metavar="LINE",
-                   help="a shell line the job runs first, e.g. --setup 'module load openmpi' "
-                        "(repeatable)")
-    c.add_argument("--srun", default="srun", metavar="COMMAND",
-                   help="launcher of --np R > 1 ranks inside a task (default srun; e.g. "
-                        "'srun --mpi=pmix')")
+    c.add_argument(
+        "--sbatch",
+        action="append",
+        default=[],
+        metavar="OPTION",
+        help="a further sbatch option for the job script, e.g. --sbatch=--mem=2G " "(repeatable)",
+    )
+    c.add_argument(
+        "--setup",
+        action="append",
+        default=[],
+        metavar="LINE",
+        help="a shell line the job runs first, e.g. --setup 'module load openmpi' " "(repeatable)",
+    )
+    c.add_argument(
+        "--srun",
+        default="srun",
+        metavar="COMMAND",
+        help="launcher of --np R > 1 ranks inside a task (default srun; e.g. " "'srun --mpi=pmix')",
+    )
     d.set_defaults(run=run)
 
 
 def report(sweep: Sweep, table: Table, stream=sys.stdout) -> int:
     ok, failed = table.counts()
     pending = len(sweep.points) - ok - failed
-    print(f"sweep {sweep.out}: {len(sweep.points)} points: {ok} ok, {failed} failed, "
-          f"{pending} pending   ({sweep.out / 'results.csv'}, {sweep.out / 'profiles.csv'})",
-          file=stream)
+    print(
+        f"sweep {sweep.out}: {len(sweep.points)} points: {ok} ok, {failed} failed, "
+        f"{pending} pending   ({sweep.out / 'results.csv'}, {sweep.out / 'profiles.csv'})",
+        file=stream,
+    )
     fails = [r for i, r in sorted(table.records.items()) if r["status"] != "ok"]
     if fails:
         print("failed points:", file=stream)
         for r in fails:
-            print(f"  {r['dir']}: {r['reason']}" + (f": {r['error']}" if r.get("error") else ""),
-                  file=stream)
+            print(
+                f"  {r['dir']}: {r['reason']}" + (f": {r['error']}" if r.get("error") else ""),
+                file=stream,
+            )
             print(f"    log: {sweep.out / 'points' / r['dir'] / 'failed.json'}", file=stream)
     return 1 if failed or pending else 0
 
 
 def run(args):
     from analysis import partitions
+
     try:
         sweep = build_sweep(args)
         check_existing(sweep)
@@ -834,23 +990,28 @@ def run(args):
 
     out = sweep.out
     out.mkdir(parents=True, exist_ok=True)
-    lock = open(out / ".lock", "w")        # not inherited by the engines (close-on-exec)
+    lock = open(out / ".lock", "w")  # not inherited by the engines (close-on-exec)
     try:
         fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
         print(f"sweep: error: another sweep is running into {out}", file=sys.stderr)
         return EXIT_BAD_INPUT
     try:
-        check_existing(sweep)              # again, under the lock
+        check_existing(sweep)  # again, under the lock
     except UsageError as e:
         print(f"sweep: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     if not (out / "sweep.json").exists():
-        atomic_json(out / "sweep.json", {"definition": sweep.definition(),
-                                         "deck": str(engines.SCENE_DECK.relative_to(engines.REPO)),
-                                         "points": len(sweep.points),
-                                         "created": time.strftime("%Y-%m-%dT%H:%M:%S"),
-                                         "provenance": engines.get(sweep.engine).provenance()})
+        atomic_json(
+            out / "sweep.json",
+            {
+                "definition": sweep.definition(),
+                "deck": str(engines.SCENE_DECK.relative_to(engines.REPO)),
+                "points": len(sweep.points),
+                "created": time.strftime("%Y-%m-%dT%H:%M:%S"),
+                "provenance": engines.get(sweep.engine).provenance(),
+            },
+        )
     (out / "points").mkdir(exist_ok=True)
 
     table = Table(sweep)
@@ -859,7 +1020,7 @@ def run(args):
         pdir = sweep.point_dir(p)
         rec = load_marker(p, pdir) if pdir.exists() else None
         if rec is None and pdir.exists():
-            rec = harvest(p, pdir)          # finished by a multi-partition (cluster) job
+            rec = harvest(p, pdir)  # finished by a multi-partition (cluster) job
             if rec is not None:
                 table.record(p, rec)
                 continue
@@ -875,16 +1036,20 @@ def run(args):
         return report(sweep, table)
     if args.slurm or args.submit or args.status or args.resubmit:
         from analysis import slurm
+
         return slurm.command(args, sweep, table)
     try:
         from analysis import slurm
+
         live = slurm.live_jobs(out)
     except slurm.SlurmError:
         live = []
     if live:
-        print(f"sweep: error: Slurm job(s) {', '.join(live)} of this sweep are still queued or "
-              "running: wait for them (--status) or scancel them before running it here",
-              file=sys.stderr)
+        print(
+            f"sweep: error: Slurm job(s) {', '.join(live)} of this sweep are still queued or "
+            "running: wait for them (--status) or scancel them before running it here",
+            file=sys.stderr,
+        )
         return EXIT_BAD_INPUT
     pending = sweep.longest_first(pending, sweep.measured_rate(table.records))
     if args.print_cluster_command:
@@ -892,15 +1057,20 @@ def run(args):
             print("nothing to run: every point is finished", file=sys.stderr)
             return report(sweep, table)
         jobdir = next_job_dir(out / "cluster")
-        cmd, nparts = partitions.prepare_job(sweep, pending, args.partitions, jobdir,
-                                             args.timeout)
-        print(f"# {len(pending)} points on {nparts} partitions of {sweep.np} rank(s); "
-              f"task list in {jobdir / 'tasks'}; the same in {jobdir / 'job.sh'}")
-        print(f"cd {shlex.quote(str(jobdir))} && "
-              "rm -f tmp.lammps.variable tmp.lammps.variable.lock")
+        cmd, nparts = partitions.prepare_job(sweep, pending, args.partitions, jobdir, args.timeout)
+        print(
+            f"# {len(pending)} points on {nparts} partitions of {sweep.np} rank(s); "
+            f"task list in {jobdir / 'tasks'}; the same in {jobdir / 'job.sh'}"
+        )
+        print(
+            f"cd {shlex.quote(str(jobdir))} && "
+            "rm -f tmp.lammps.variable tmp.lammps.variable.lock"
+        )
         print(shlex.join(cmd))
-        print(f"# afterwards: python3 -m analysis sweep {' '.join(map(shlex.quote, _argv_hint()))} "
-              "--collect")
+        print(
+            f"# afterwards: python3 -m analysis sweep {' '.join(map(shlex.quote, _argv_hint()))} "
+            "--collect"
+        )
         return 0
 
     progress = Progress(len(sweep.points), *table.counts(), enabled=not args.quiet)
@@ -908,14 +1078,17 @@ def run(args):
     with Signals() as signals:
         try:
             if args.partitions is not None:
-                partitions.run_partitions(sweep, pending, table, args.partitions, args.timeout,
-                                          progress, signals)
+                partitions.run_partitions(
+                    sweep, pending, table, args.partitions, args.timeout, progress, signals
+                )
             else:
                 run_local(sweep, pending, table, args.workers, args.timeout, progress, signals)
         except Interrupted as e:
             status = 128 + e.signum
-            progress.message(f"sweep: interrupted by signal {e.signum}; finished points are kept, "
-                             "rerun the same command to go on")
+            progress.message(
+                f"sweep: interrupted by signal {e.signum}; finished points are kept, "
+                "rerun the same command to go on"
+            )
         except RuntimeError as e:
             status = 1
             progress.message(f"sweep: error: {e}")

@@ -35,8 +35,7 @@ def run(binary, params, out):
     out.mkdir(parents=True, exist_ok=True)
     cmd = [str(binary)] + [f"--{k}={v}" for k, v in params.items()] + [f"--out={out}"]
     with open(out / "stdout", "w+") as log:
-        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL)
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
         _, status, usage = os.wait4(proc.pid, 0)
         log.seek(0)
         text = log.read()
@@ -55,7 +54,9 @@ def main():
     ap.add_argument("--binary", default=None, help="sawtooth-ref to measure (default: the build's)")
     ap.add_argument("--baseline", default=None, help="another sawtooth-ref to compare with")
     ap.add_argument("--strata", choices=("yes", "no"), default="yes")
-    ap.add_argument("--skin", type=float, default=None, help="neighbour skin (default: the kernel's)")
+    ap.add_argument(
+        "--skin", type=float, default=None, help="neighbour skin (default: the kernel's)"
+    )
     a = ap.parse_args()
     if a.cycles < 20:
         ap.error(f"--cycles {a.cycles}: a steady-state rate needs at least 20 measured cycles")
@@ -67,41 +68,75 @@ def main():
             ap.error(f"{name} {path}: not an executable")
     order = list(builds)
     extra = {} if a.skin is None else {"skin": a.skin}
-    print(f"s = 20, f = 0.5, width 90, strata {a.strata}; settled {a.settle} cycles, then "
-          f"{a.cycles} cycles measured; {a.rounds} interleaved rounds, one core each")
+    print(
+        f"s = 20, f = 0.5, width 90, strata {a.strata}; settled {a.settle} cycles, then "
+        f"{a.cycles} cycles measured; {a.rounds} interleaved rounds, one core each"
+    )
     for name, path in builds.items():
         print(f"  {name}: {path}")
     with tempfile.TemporaryDirectory() as tmp:
         for h in a.h:
             base = Path(tmp) / f"h{h}"
             state = base / "settled.data"
-            run(builds["kernel"], dict(SCENE, h=h, cycles=a.settle, equilibrate=0, blocks=1,
-                                       strata="no", write_data=state, **extra), base / "settle")
+            run(
+                builds["kernel"],
+                dict(
+                    SCENE,
+                    h=h,
+                    cycles=a.settle,
+                    equilibrate=0,
+                    blocks=1,
+                    strata="no",
+                    write_data=state,
+                    **extra,
+                ),
+                base / "settle",
+            )
             runs = {name: [] for name in order}
             for r in range(a.rounds):
-                for name in (order if r % 2 == 0 else order[::-1]):
+                for name in order if r % 2 == 0 else order[::-1]:
                     out = base / f"{name}-{r}"
-                    runs[name].append(run(builds[name], dict(
-                        SCENE, cycles=a.cycles, equilibrate=0, blocks=1, strata=a.strata,
-                        from_data=state, write_data=out / "final.data", **extra), out))
+                    runs[name].append(
+                        run(
+                            builds[name],
+                            dict(
+                                SCENE,
+                                cycles=a.cycles,
+                                equilibrate=0,
+                                blocks=1,
+                                strata=a.strata,
+                                from_data=state,
+                                write_data=out / "final.data",
+                                **extra,
+                            ),
+                            out,
+                        )
+                    )
             print(f"\nh = {h}")
             for name in order:
                 cpu = statistics.median(x[0] for x in runs[name])
                 summary, text = runs[name][-1][2], runs[name][-1][3]
                 work = summary["grains"] * summary["steps_done"]
                 rebuilt = re.search(r"rebuilt (\d+) \(grain-grain\) and (\d+) \(grain-base\)", text)
-                line = (f"  {name:8s} {summary['grains']:5d} grains {work / cpu:9.3g} grain-steps/s "
-                        f"(cpu), rebuilds {rebuilt.group(1)} grain-grain {rebuilt.group(2)} "
-                        f"grain-base")
+                line = (
+                    f"  {name:8s} {summary['grains']:5d} grains {work / cpu:9.3g} grain-steps/s "
+                    f"(cpu), rebuilds {rebuilt.group(1)} grain-grain {rebuilt.group(2)} "
+                    f"grain-base"
+                )
                 if name != "kernel":
                     ref = runs["kernel"]
                     best = min(x[0] for x in runs[name]) / min(y[0] for y in ref)
-                    line += ("\n           kernel speed-up: cpu "
-                             + spread([x[0] / y[0] for x, y in zip(runs[name], ref)])
-                             + f" (fastest runs {best:.2f}), wall "
-                             + spread([x[1] / y[1] for x, y in zip(runs[name], ref)]))
-                    same = filecmp.cmp(base / "kernel-0" / "final.data",
-                                       base / f"{name}-0" / "final.data", shallow=False)
+                    line += (
+                        "\n           kernel speed-up: cpu "
+                        + spread([x[0] / y[0] for x, y in zip(runs[name], ref)])
+                        + f" (fastest runs {best:.2f}), wall "
+                        + spread([x[1] / y[1] for x, y in zip(runs[name], ref)])
+                    )
+                    same = filecmp.cmp(
+                        base / "kernel-0" / "final.data",
+                        base / f"{name}-0" / "final.data",
+                        shallow=False,
+                    )
                     line += f"; final state byte-identical: {'yes' if same else 'NO'}"
                 print(line, flush=True)
 

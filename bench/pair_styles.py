@@ -27,7 +27,8 @@ fix wall grains wall/reflect yhi EDGE
 timestep 0.005
 """
 
-PREPARE = """dimension 2
+PREPARE = (
+    """dimension 2
 units lj
 atom_style sphere
 boundary p f p
@@ -49,19 +50,23 @@ set type * density/disc 1.2732395447
 velocity grains create 0.5 4711 loop geom
 pair_style gran/lj
 pair_coeff * * 1 5 5 0.5
-""" + DYNAMICS + """run 6000
+"""
+    + DYNAMICS
+    + """run 6000
 write_data packed.data nocoeff
 """
+)
 
 STYLES = {
     "gran/lj": "pair_style gran/lj\npair_coeff * * 1 5 5 0.5\n",
     "hybrid/overlay lj/cut + gran/hooke": (
         "pair_style hybrid/overlay lj/cut 1.0664 gran/hooke 2000 NULL 50 NULL 0.5 1\n"
         "pair_coeff 1 1 lj/cut 1 0.95\npair_coeff 1 2 lj/cut 1 0.6575\n"
-        "pair_coeff 2 2 lj/cut 1 0.33\npair_coeff * * gran/hooke\n"),
+        "pair_coeff 2 2 lj/cut 1 0.33\npair_coeff * * gran/hooke\n"
+    ),
     "gran/hooke": "pair_style gran/hooke 2000 NULL 50 NULL 0.5 1\npair_coeff * *\n",
     "lj/cut": "pair_style lj/cut 1.0664\npair_coeff 1 1 1 0.95\npair_coeff 1 2 1 0.6575\n"
-              "pair_coeff 2 2 1 0.33\n",
+    "pair_coeff 2 2 1 0.33\n",
 }
 
 RUN = """dimension 2
@@ -99,16 +104,22 @@ def main():
                 res = engines.get("launcher").run_deck(deck, tmp / f"r{r}-{k}").check()
                 runs[name].append(measure(res.stdout))
     ref = runs["gran/lj"]
-    print(f"{atoms} atoms (grains + base disks), {a.steps} steps, {a.rounds} interleaved rounds, "
-          f"1 rank; CPU time, medians")
-    print(f"{'style':36s} {'steps/s':>8s} {'pair us/atom-step':>18s}  {'time / gran/lj':24s} "
-          f"section shares (last round, %)")
+    print(
+        f"{atoms} atoms (grains + base disks), {a.steps} steps, {a.rounds} interleaved rounds, "
+        f"1 rank; CPU time, medians"
+    )
+    print(
+        f"{'style':36s} {'steps/s':>8s} {'pair us/atom-step':>18s}  {'time / gran/lj':24s} "
+        f"section shares (last round, %)"
+    )
     for name, rs in runs.items():
         cpu = statistics.median(x["cpu"] for x in rs)
         pair = statistics.median(x["pair"] for x in rs)
         ratio = spread([x["cpu"] / y["cpu"] for x, y in zip(rs, ref)])
-        print(f"{name:36s} {a.steps / cpu:8.0f} {1e6 * pair / (atoms * a.steps):18.4f}  "
-              f"{ratio:24s} {format_breakdown(rs[-1]['sections'])}")
+        print(
+            f"{name:36s} {a.steps / cpu:8.0f} {1e6 * pair / (atoms * a.steps):18.4f}  "
+            f"{ratio:24s} {format_breakdown(rs[-1]['sections'])}"
+        )
 
 
 if __name__ == "__main__":

@@ -22,29 +22,52 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis import cost, engines, parameters  # noqa: E402
-from bench.timing import (breakdown, cpu_share, format_breakdown, loop_time,  # noqa: E402
-                          neighbor_builds, spread)  # noqa: E402
+from bench.timing import (
+    breakdown,
+    cpu_share,
+    format_breakdown,
+    loop_time,  # noqa: E402
+    neighbor_builds,
+    spread,
+)  # noqa: E402
 
 DEFAULTS = parameters.defaults()
-SCENE = {k: DEFAULTS[k] for k in ("s", "f", "width")}      # the deck's scene
+SCENE = {k: DEFAULTS[k] for k in ("s", "f", "width")}  # the deck's scene
 DECK_HEAD = engines.DECK_HEAD
 
 # the deck's own scene and dynamics, settled, then saved at a base minimum (a whole cycle)
-SETTLE = (DECK_HEAD + "include ${inputs}/scene.lmp\ninclude ${inputs}/dynamics.lmp\n"
-          "thermo ${nsteps}\nrun ${nsteps}\nwrite_restart settled.restart\n"
-          "write_data settled.data nocoeff\n")
+SETTLE = (
+    DECK_HEAD + "include ${inputs}/scene.lmp\ninclude ${inputs}/dynamics.lmp\n"
+    "thermo ${nsteps}\nrun ${nsteps}\nwrite_restart settled.restart\n"
+    "write_data settled.data nocoeff\n"
+)
 # what a user's run does from there: the deck's dynamics and measurement, clock restarted at 0
-MEASURE = (DECK_HEAD + "read_restart ${state}\nreset_timestep 0\n"
-           "include ${inputs}/dynamics.lmp\ninclude ${inputs}/measure.lmp\n"
-           "thermo ${nsteps}\nrun ${nsteps}\n")
+MEASURE = (
+    DECK_HEAD + "read_restart ${state}\nreset_timestep 0\n"
+    "include ${inputs}/dynamics.lmp\ninclude ${inputs}/measure.lmp\n"
+    "thermo ${nsteps}\nrun ${nsteps}\n"
+)
 
 
 def lammps(mode, h, cycles, state, cwd):
-    res = engines.get(mode).run_deck(MEASURE, cwd, variables=dict(
-        SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1, state=state, out=cwd)).check()
+    res = (
+        engines.get(mode)
+        .run_deck(
+            MEASURE,
+            cwd,
+            variables=dict(
+                SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1, state=state, out=cwd
+            ),
+        )
+        .check()
+    )
     t = loop_time(res.stdout)
-    return dict(time=t, cpu=t * cpu_share(res.stdout), sections=breakdown(res.stdout),
-                builds=neighbor_builds(res.stdout))
+    return dict(
+        time=t,
+        cpu=t * cpu_share(res.stdout),
+        sections=breakdown(res.stdout),
+        builds=neighbor_builds(res.stdout),
+    )
 
 
 def child_cpu():
@@ -54,24 +77,35 @@ def child_cpu():
 
 def kernel(h, cycles, data, cwd):
     before = child_cpu()
-    res = engines.get("reference").run_scene(dict(SCENE, h=h, cycles=cycles, equilibrate=0,
-                                                  blocks=1, from_data=data), cwd).check()
-    cpu = child_cpu() - before    # the whole process: reading the state costs milliseconds
+    res = (
+        engines.get("reference")
+        .run_scene(dict(SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1, from_data=data), cwd)
+        .check()
+    )
+    cpu = child_cpu() - before  # the whole process: reading the state costs milliseconds
     rebuilt = re.search(r"rebuilt (\d+) \(grain-grain\) and (\d+) \(grain-base\)", res.stdout)
-    return dict(time=res.summary().data["wall_time"], cpu=cpu,
-                builds=f"{rebuilt.group(1)} grain-grain, {rebuilt.group(2)} grain-base")
+    return dict(
+        time=res.summary().data["wall_time"],
+        cpu=cpu,
+        builds=f"{rebuilt.group(1)} grain-grain, {rebuilt.group(2)} grain-base",
+    )
 
 
 def plot(rows, path):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(figsize=(6, 4))
     for engine in ("reference", "launcher", "plugin"):
         pts = [(n, 1e9 * t / (n * steps)) for n, steps, e, t in rows if e == engine]
         if pts:
-            ax.plot(*zip(*pts), "o-", label="sawtooth-ref (kernel)" if engine == "reference"
-                    else f"LAMMPS {engine}")
+            ax.plot(
+                *zip(*pts),
+                "o-",
+                label="sawtooth-ref (kernel)" if engine == "reference" else f"LAMMPS {engine}",
+            )
     ax.set_xlabel(f"grains N (width {SCENE['width']:g}, h = N / {SCENE['width']:g})")
     ax.set_ylabel("ns per grain-step (CPU time, median over rounds)")
     ax.set_ylim(bottom=0)
@@ -95,38 +129,60 @@ def main():
     modes = ["launcher"] + (["plugin"] if engines.paths().get("plugin_host") else [])
     engine_order = ["reference"] + modes
     steps = cost.steps({**DEFAULTS, "cycles": a.cycles})
-    print(f"s = {SCENE['s']}, f = {SCENE['f']}, width {SCENE['width']:g}; settled {a.settle} "
-          f"cycles, then {a.cycles} cycles "
-          f"({steps} steps) measured; {a.rounds} interleaved rounds, one core each")
+    print(
+        f"s = {SCENE['s']}, f = {SCENE['f']}, width {SCENE['width']:g}; settled {a.settle} "
+        f"cycles, then {a.cycles} cycles "
+        f"({steps} steps) measured; {a.rounds} interleaved rounds, one core each"
+    )
     if "plugin" not in modes:
         print("(no PLUGIN host configured: plugin mode left out)")
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for h in a.h:
             base = Path(tmp) / f"h{h}"
-            engines.get("launcher").run_deck(SETTLE, base / "settle", variables=dict(
-                SCENE, h=h, cycles=a.settle, equilibrate=0, blocks=1, out=base / "settle")).check()
+            engines.get("launcher").run_deck(
+                SETTLE,
+                base / "settle",
+                variables=dict(
+                    SCENE, h=h, cycles=a.settle, equilibrate=0, blocks=1, out=base / "settle"
+                ),
+            ).check()
             state, data = base / "settle" / "settled.restart", base / "settle" / "settled.data"
             runs = {e: [] for e in engine_order}
             for r in range(a.rounds):
-                for e in (engine_order if r % 2 == 0 else engine_order[::-1]):
+                for e in engine_order if r % 2 == 0 else engine_order[::-1]:
                     cwd = base / f"{e}-{r}"
-                    runs[e].append(kernel(h, a.cycles, data, cwd) if e == "reference"
-                                   else lammps(e, h, a.cycles, state, cwd))
+                    runs[e].append(
+                        kernel(h, a.cycles, data, cwd)
+                        if e == "reference"
+                        else lammps(e, h, a.cycles, state, cwd)
+                    )
             grains = cost.grains({**SCENE, "h": h})
             ref = runs["reference"]
             print(f"\nh = {h}: {grains} grains")
             for e in engine_order:
                 cpu = statistics.median(x["cpu"] for x in runs[e])
                 rows.append((grains, steps, e, cpu))
-                ratio = "" if e == "reference" else (
-                    "/ kernel: wall " + spread([x["time"] / y["time"] for x, y in zip(runs[e], ref)])
-                    + ", cpu " + spread([x["cpu"] / y["cpu"] for x, y in zip(runs[e], ref)]))
+                ratio = (
+                    ""
+                    if e == "reference"
+                    else (
+                        "/ kernel: wall "
+                        + spread([x["time"] / y["time"] for x, y in zip(runs[e], ref)])
+                        + ", cpu "
+                        + spread([x["cpu"] / y["cpu"] for x, y in zip(runs[e], ref)])
+                    )
+                )
                 last = runs[e][-1]
-                detail = (f"rebuilds {last['builds']}" if e == "reference" else
-                          f"% {format_breakdown(last['sections'])}, builds {last['builds']}")
-                print(f"  {e:9s} {steps / cpu:8.0f} steps/s {grains * steps / cpu:9.3g} grain-steps/s"
-                      f" (cpu)  {ratio:58s} {detail}")
+                detail = (
+                    f"rebuilds {last['builds']}"
+                    if e == "reference"
+                    else f"% {format_breakdown(last['sections'])}, builds {last['builds']}"
+                )
+                print(
+                    f"  {e:9s} {steps / cpu:8.0f} steps/s {grains * steps / cpu:9.3g} grain-steps/s"
+                    f" (cpu)  {ratio:58s} {detail}"
+                )
     plot(rows, a.plot)
     print(f"\ncost per grain-step against N: {a.plot}")
 

@@ -19,7 +19,7 @@ from analysis import cost, engines, parameters  # noqa: E402
 from bench.timing import cpu_share, loop_time  # noqa: E402
 
 HEAD = engines.DECK_HEAD + "include ${inputs}/scene.lmp\n"
-DEFAULTS = parameters.defaults()      # s = 20, f = 0.5, the deck's scene
+DEFAULTS = parameters.defaults()  # s = 20, f = 0.5, the deck's scene
 
 # stock contact styles of the same class: LJ with type-averaged sigma plus Hookean friction
 STOCK_PAIR = """pair_style hybrid/overlay lj/cut 1.0664 gran/hooke 2000 NULL 50 NULL 0.5 1
@@ -29,18 +29,25 @@ pair_coeff 2 2 lj/cut 1 0.33
 pair_coeff * * gran/hooke
 """
 
-FLOW_FIX = ("fix strata grains flow/strata ${steps_per_cycle} 0.0 ${dz} ${nlevels} origin 0 "
-            "equilibrate 0 cycles ${cycles} blocks 1 file strata.dat summary summary.json\n")
-STOCK_STRATA = ("compute lay grains chunk/atom bin/1d y 0.0 ${dz} units box ids nfreq discard yes\n"
-                "fix prof grains ave/chunk 1 ${steps_per_cycle} ${steps_per_cycle} lay vx "
-                "ave one file prof.dat\n")
+FLOW_FIX = (
+    "fix strata grains flow/strata ${steps_per_cycle} 0.0 ${dz} ${nlevels} origin 0 "
+    "equilibrate 0 cycles ${cycles} blocks 1 file strata.dat summary summary.json\n"
+)
+STOCK_STRATA = (
+    "compute lay grains chunk/atom bin/1d y 0.0 ${dz} units box ids nfreq discard yes\n"
+    "fix prof grains ave/chunk 1 ${steps_per_cycle} ${steps_per_cycle} lay vx "
+    "ave one file prof.dat\n"
+)
 TAIL = "thermo ${nsteps}\nrun ${nsteps}\n"
 
 VARIANTS = {
     "gran/lj + flow/strata": HEAD + "include ${inputs}/dynamics.lmp\n" + FLOW_FIX + TAIL,
     "gran/lj, no strata fix": HEAD + "include ${inputs}/dynamics.lmp\n" + TAIL,
-    "stock: hybrid/overlay + chunk/atom": HEAD + STOCK_PAIR + "include ${inputs}/dynamics.lmp\n"
-                                          + STOCK_STRATA + TAIL,
+    "stock: hybrid/overlay + chunk/atom": HEAD
+    + STOCK_PAIR
+    + "include ${inputs}/dynamics.lmp\n"
+    + STOCK_STRATA
+    + TAIL,
 }
 
 
@@ -56,19 +63,25 @@ def main():
             times = {name: [] for name in VARIANTS}
             for r in range(a.rounds):
                 for k, (name, deck) in enumerate(VARIANTS.items()):
-                    res = launcher.run_deck(deck, Path(tmp) / f"h{h}-r{r}-{k}",
-                                            variables=dict(h=h, cycles=a.cycles, equilibrate=0,
-                                                           blocks=1)).check()
+                    res = launcher.run_deck(
+                        deck,
+                        Path(tmp) / f"h{h}-r{r}-{k}",
+                        variables=dict(h=h, cycles=a.cycles, equilibrate=0, blocks=1),
+                    ).check()
                     times[name].append(loop_time(res.stdout) * cpu_share(res.stdout))
             median = {name: statistics.median(t) for name, t in times.items()}
             values = {**DEFAULTS, "h": h, "cycles": a.cycles}
             steps = cost.steps(values)
             ref = median["gran/lj + flow/strata"]
-            print(f"h = {h}, s = {DEFAULTS['s']}, f = {DEFAULTS['f']}: {cost.grains(values)} "
-                  f"grains, {steps} steps, median CPU time of {a.rounds} rounds")
+            print(
+                f"h = {h}, s = {DEFAULTS['s']}, f = {DEFAULTS['f']}: {cost.grains(values)} "
+                f"grains, {steps} steps, median CPU time of {a.rounds} rounds"
+            )
             for name, t in median.items():
-                print(f"  {name:38s} {steps / t:9.0f} steps/s   time ratio to gran/lj + strata "
-                      f"{t / ref:5.2f}")
+                print(
+                    f"  {name:38s} {steps / t:9.0f} steps/s   time ratio to gran/lj + strata "
+                    f"{t / ref:5.2f}"
+                )
             strata_cost = (ref - median["gran/lj, no strata fix"]) / ref
             print(f"  strata fix cost: {100 * strata_cost:+.1f} % of a step")
 

@@ -16,7 +16,7 @@ def loop_time(log: str) -> float:
 
 def breakdown(log: str) -> dict:
     """Per-section share of the last run's loop time, in % (LAMMPS's own timer)."""
-    table = log[log.rindex("MPI task timing breakdown"):]
+    table = log[log.rindex("MPI task timing breakdown") :]
     shares = {}
     for name in SECTIONS:
         m = re.search(rf"^{name}\s*\|.*\|\s*([0-9.]+)\s*$", table, re.M)

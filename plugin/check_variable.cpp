@@ -57,8 +57,10 @@ static bool parse_range(const std::string &text, Sawtooth::Range &r)
   if ((open != '[' && open != '(') || (close != ']' && close != ')') || comma == std::string::npos)
     return false;
   auto bound = [](const std::string &s, double &x) {
-    if (s == "inf") x = Sawtooth::INF;
-    else if (s == "-inf") x = -Sawtooth::INF;
+    if (s == "inf")
+      x = Sawtooth::INF;
+    else if (s == "-inf")
+      x = -Sawtooth::INF;
     else {
       char *end = nullptr;
       x = strtod(s.c_str(), &end);
@@ -104,12 +106,12 @@ void CheckVariable::command(int narg, char **arg)
       continue;
     }
     const auto fail = [&](const std::string &must) {
-      const std::string message =
-          fmt::format("Deck variable: {} = {} is not allowed{}; it must be {}", name, value,
-                      reason, must);
+      const std::string message = fmt::format(
+          "Deck variable: {} = {} is not allowed{}; it must be {}", name, value, reason, must);
       if (!warn) error->all(FLERR, message);
-      error->warning(FLERR, message.substr(0, message.find(" is not allowed")) +
-                                " is doubtful" + reason + "; it should be " + must);
+      error->warning(FLERR,
+                     message.substr(0, message.find(" is not allowed")) + " is doubtful" + reason +
+                         "; it should be " + must);
     };
     if (kind == "choice") {
       if (("," + rule + ",").find("," + std::string(value) + ",") == std::string::npos)
@@ -118,8 +120,10 @@ void CheckVariable::command(int narg, char **arg)
     }
     Sawtooth::Range range;
     if (kind != "int" && kind != "real")
-      error->all(FLERR, "check_variable: kind {} for {} must be int, real, choice, path, file or "
-                 "directory", kind, name);
+      error->all(FLERR,
+                 "check_variable: kind {} for {} must be int, real, choice, path, file or "
+                 "directory",
+                 kind, name);
     if (!parse_range(rule, range))
       error->all(FLERR, "check_variable: range {} for {} is not an interval like [1,10] or (0,inf)",
                  rule, name);
@@ -137,9 +141,11 @@ void CheckVariable::check_path(const std::string &name, const std::string &value
 {
   const bool bad = value.empty() || value.find_first_of(" \t\n\r\"'$&#{}") != std::string::npos;
   if (bad)
-    error->all(FLERR, "Deck variable: {} = '{}' is not allowed{}; it must be a path without "
+    error->all(FLERR,
+               "Deck variable: {} = '{}' is not allowed{}; it must be a path without "
                "spaces, quotes, '$', '&', '#' or braces (LAMMPS splits and substitutes command "
-               "words)", name, value, reason);
+               "words)",
+               name, value, reason);
 }
 
 void CheckVariable::check_file(const std::string &name, const std::string &value,
@@ -149,8 +155,10 @@ void CheckVariable::check_file(const std::string &name, const std::string &value
   std::string why;
   if (comm->me == 0) {
     FILE *fp = fopen(value.c_str(), "rb");
-    if (fp) fclose(fp);
-    else why = strerror(errno);
+    if (fp)
+      fclose(fp);
+    else
+      why = strerror(errno);
     ok = fp != nullptr;
   }
   MPI_Bcast(&ok, 1, MPI_INT, 0, world);
@@ -167,15 +175,18 @@ void CheckVariable::check_directory(const std::string &name, const std::string &
   if (comm->me == 0) {
     std::error_code ec;
     std::filesystem::create_directories(value, ec);
-    if (!ec && !std::filesystem::is_directory(value, ec)) why = "exists and is not a directory";
-    else if (ec) why = ec.message();
+    if (!ec && !std::filesystem::is_directory(value, ec))
+      why = "exists and is not a directory";
+    else if (ec)
+      why = ec.message();
     ok = why.empty();
   }
   MPI_Bcast(&ok, 1, MPI_INT, 0, world);
   if (!ok)
-    error->all(FLERR, "Deck variable: {} = {} is not allowed{}; it must be a directory for the "
-               "outputs (created with its parents if missing){}", name, value, reason,
-               why.empty() ? "" : ": " + why);
+    error->all(FLERR,
+               "Deck variable: {} = {} is not allowed{}; it must be a directory for the "
+               "outputs (created with its parents if missing){}",
+               name, value, reason, why.empty() ? "" : ": " + why);
 }
 
 // The names after -var / -v on this process's command line, in order (Linux: /proc/self/cmdline;
@@ -199,7 +210,8 @@ void CheckVariable::check_command_line(int narg, char **arg)
   bool readable = false;
   const std::vector<std::string> given = command_line_variables(readable);
   if (!readable) {
-    error->warning(FLERR, "check_variable: cannot read this process's command line: -var names "
+    error->warning(FLERR,
+                   "check_variable: cannot read this process's command line: -var names "
                    "are not checked");
     return;
   }
@@ -211,16 +223,20 @@ void CheckVariable::check_command_line(int narg, char **arg)
     std::string list, known_list;
     for (const std::string &n : unknown) list += (list.empty() ? "" : ", ") + n;
     for (const std::string &n : known) known_list += (known_list.empty() ? "" : " ") + n;
-    error->all(FLERR, "Deck variable: -var {} is not a variable of this deck (misspelt?); the "
-               "deck's variables are: {}", list, known_list);
+    error->all(FLERR,
+               "Deck variable: -var {} is not a variable of this deck (misspelt?); the "
+               "deck's variables are: {}",
+               list, known_list);
   }
   std::set<std::string> warned;
   for (const std::string &name : given) {
     const long times = std::count(given.begin(), given.end(), name);
     if (times > 1 && warned.insert(name).second) {
       const char *value = input->variable->retrieve(name.c_str());
-      error->warning(FLERR, "-var {} is given {} times: LAMMPS keeps the first value ({}) and "
-                     "ignores the others", name, times, value ? value : "?");
+      error->warning(FLERR,
+                     "-var {} is given {} times: LAMMPS keeps the first value ({}) and "
+                     "ignores the others",
+                     name, times, value ? value : "?");
     }
   }
 }

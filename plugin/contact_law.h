@@ -23,19 +23,19 @@ struct ContactCoeffs {
 
 // Relative geometry and kinematics of one pair, i minus j, in the xy plane.
 struct ContactState {
-  double dx, dy, rsq;        // r_ij = r_i - r_j and its square
-  double dvx, dvy;           // v_ij = v_i - v_j
-  double omega_i, omega_j;   // angular velocities about z, counter-clockwise positive
-  double radius_i, radius_j; // sigma_i/2, sigma_j/2
+  double dx, dy, rsq;           // r_ij = r_i - r_j and its square
+  double dvx, dvy;              // v_ij = v_i - v_j
+  double omega_i, omega_j;      // angular velocities about z, counter-clockwise positive
+  double radius_i, radius_j;    // sigma_i/2, sigma_j/2
 };
 
 struct ContactForce {
-  double fx, fy;           // force on i (on j: the opposite)
-  double torque_i;         // z torque on i
-  double torque_j;         // z torque on j
-  double f_normal;         // f_r + f_n along n, positive = repulsive
-  double f_tangential;     // F along s = z x n
-  double slip;             // v_s
+  double fx, fy;          // force on i (on j: the opposite)
+  double torque_i;        // z torque on i
+  double torque_j;        // z torque on j
+  double f_normal;        // f_r + f_n along n, positive = repulsive
+  double f_tangential;    // F along s = z x n
+  double slip;            // v_s
 };
 
 // LJ repulsion magnitude along n: (48 eps / r) [(sigma/r)^12 - (sigma/r)^6 / 2].

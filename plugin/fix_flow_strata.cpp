@@ -42,8 +42,8 @@ static const char *const USAGE =
 
 FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), origin(0), equilibrate(100), cycles(1000), blocks(10), strata(true),
-    level(nullptr), finished_sum(0.0), finished_count(0.0), finished_above(0.0),
-    running_flow(0.0), ngrains(0), first_step(0), wall_done(0.0), run_start(0.0), in_run(false),
+    level(nullptr), finished_sum(0.0), finished_count(0.0), finished_above(0.0), running_flow(0.0),
+    ngrains(0), first_step(0), wall_done(0.0), run_start(0.0), in_run(false),
     status(Status::RUNNING), summary_started(false)
 {
   if (lmp->citeme) lmp->citeme->add(Sawtooth::CITATION);
@@ -90,9 +90,10 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "{}: equilibrate = {} must be smaller than cycles = {}", CMD, equilibrate,
                cycles);
   if ((cycles - equilibrate) % blocks)
-    error->all(FLERR, "{}: blocks = {} does not divide the {} measured cycles (cycles {} - "
-               "equilibrate {}); choose blocks among the divisors", CMD, blocks,
-               cycles - equilibrate, cycles, equilibrate);
+    error->all(FLERR,
+               "{}: blocks = {} does not divide the {} measured cycles (cycles {} - "
+               "equilibrate {}); choose blocks among the divisors",
+               CMD, blocks, cycles - equilibrate, cycles, equilibrate);
   block_cycles = (cycles - equilibrate) / blocks;
   if (!strata && !block_file.empty())
     error->all(FLERR, "{}: 'file' writes per-level records and needs 'strata yes'", CMD);
@@ -121,8 +122,8 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
   char text[40] = {0};
   if (comm->me == 0) {
     std::random_device random;
-    snprintf(text, sizeof(text), "%lx-%x-%08x", (unsigned long) time(nullptr),
-             (unsigned) getpid(), (unsigned) random());
+    snprintf(text, sizeof(text), "%lx-%x-%08x", (unsigned long) time(nullptr), (unsigned) getpid(),
+             (unsigned) random());
   }
   MPI_Bcast(text, sizeof(text), MPI_CHAR, 0, world);
   run_id = text;
@@ -223,10 +224,12 @@ void FixFlowStrata::end_of_step()
     // LAMMPS notices lost atoms only at thermo output: never let a block be recorded without them
     const bigint n = group->count(igroup);
     if (n != ngrains)
-      Sawtooth::stop_all(error, FLERR, fmt::format(
-          "[lost_grains] {}: {} of the {} grains of group {} were lost by step {} (they left the "
-          "box: the run is unstable or the box too low)", CMD, ngrains - n, ngrains,
-          group->names[igroup], update->ntimestep));
+      Sawtooth::stop_all(error, FLERR,
+                         fmt::format("[lost_grains] {}: {} of the {} grains of group {} were lost "
+                                     "by step {} (they left the "
+                                     "box: the run is unstable or the box too low)",
+                                     CMD, ngrains - n, ngrains, group->names[igroup],
+                                     update->ntimestep));
   }
   if (cycle >= equilibrate && cycle < cycles) {
     if (strata)
@@ -257,9 +260,12 @@ template <bool STRATA> void FixFlowStrata::accumulate()
     if (!(mask[i] & groupbit)) continue;
     const double vx = v[i][0];
     if (!std::isfinite(vx))
-      Sawtooth::stop_one(error, FLERR, fmt::format(
-          "[non_finite] {}: atom {} has velocity vx = {} on step {}: the run is unstable (time "
-          "step too large for these coefficients?)", CMD, atom->tag[i], vx, update->ntimestep));
+      Sawtooth::stop_one(
+          error, FLERR,
+          fmt::format(
+              "[non_finite] {}: atom {} has velocity vx = {} on step {}: the run is unstable (time "
+              "step too large for these coefficients?)",
+              CMD, atom->tag[i], vx, update->ntimestep));
     total_sum += vx;
     total_count += 1.0;
     if (STRATA) {
@@ -284,9 +290,10 @@ void FixFlowStrata::finish_block()
   const double steps = (double) block_cycles * steps_per_cycle;
   const double total_sum = g[acc_size() - 2], total_count = g[acc_size() - 1];
   if (!std::isfinite(total_sum / total_count))
-    Sawtooth::stop_all(error, FLERR, fmt::format(
-        "[non_finite] {}: the flow of block {} is {}: the run is unstable", CMD,
-        block_overall.size() + 1, total_sum / total_count));
+    Sawtooth::stop_all(
+        error, FLERR,
+        fmt::format("[non_finite] {}: the flow of block {} is {}: the run is unstable", CMD,
+                    block_overall.size() + 1, total_sum / total_count));
   block_overall.push_back(total_sum / total_count);
   finished_sum += total_sum;
   finished_count += total_count;
@@ -339,22 +346,32 @@ double FixFlowStrata::compute_vector(int i)
 {
   const Sawtooth::BlockStat overall = Sawtooth::block_stat(block_overall);
   switch (i) {
-    case 0: return overall.mean;
-    case 1: return overall.err;
-    case 2: return (double) block_overall.size();
-    default: return running_flow;
+    case 0:
+      return overall.mean;
+    case 1:
+      return overall.err;
+    case 2:
+      return (double) block_overall.size();
+    default:
+      return running_flow;
   }
 }
 
 double FixFlowStrata::compute_array(int l, int j)
 {
   switch (j) {
-    case 0: return level_centre(l);
-    case 1: return mean_ncount(block_ncount, l);
-    case 2: return level_stat(block_v, l).mean;
-    case 3: return level_stat(block_v, l).err;
-    case 4: return density(mean_ncount(block_ncount, l));
-    default: return level_stat(block_v, l).n;
+    case 0:
+      return level_centre(l);
+    case 1:
+      return mean_ncount(block_ncount, l);
+    case 2:
+      return level_stat(block_v, l).mean;
+    case 3:
+      return level_stat(block_v, l).err;
+    case 4:
+      return density(mean_ncount(block_ncount, l));
+    default:
+      return level_stat(block_v, l).n;
   }
 }
 
@@ -376,7 +393,8 @@ void FixFlowStrata::write_block_file() const
 {
   std::string t = fmt::format("# Chunk-averaged data for fix {} and group {}\n"
                               "# Timestep Number-of-chunks Total-count\n"
-                              "# Chunk Coord1 Ncount vx density\n", id, group->names[igroup]);
+                              "# Chunk Coord1 Ncount vx density\n",
+                              id, group->names[igroup]);
   for (size_t b = 0; b < block_v.size(); b++) {
     const bigint step = origin + (equilibrate + (bigint) (b + 1) * block_cycles) * steps_per_cycle;
     double total = 0.0;
@@ -406,7 +424,9 @@ static std::string json_number(double x)
 // One UTF-8 sequence at s[k]: its code point and length, or length 0 if the bytes are not UTF-8.
 static int utf8_code_point(const std::string &s, size_t k, unsigned &cp)
 {
-  const auto byte = [&](size_t i) { return (unsigned char) s[i]; };
+  const auto byte = [&](size_t i) {
+    return (unsigned char) s[i];
+  };
   const unsigned c = byte(k);
   const int n = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 ? 2 : 0;
   if (c < 0xC2 || c > 0xF4 || k + n > s.size()) return 0;
@@ -425,7 +445,9 @@ static int utf8_code_point(const std::string &s, size_t k, unsigned &cp)
 static std::string json_string(const std::string &s)
 {
   std::string out = "\"";
-  const auto escape = [&out](unsigned u) { out += fmt::format("\\u{:04x}", u); };
+  const auto escape = [&out](unsigned u) {
+    out += fmt::format("\\u{:04x}", u);
+  };
   for (size_t k = 0; k < s.size();) {
     const unsigned char c = s[k];
     if (c == '"' || c == '\\') {
@@ -464,8 +486,10 @@ static bool is_json_number(const std::string &s)
     return k > start;
   };
   if (k < s.size() && s[k] == '-') k++;
-  if (k < s.size() && s[k] == '0') k++;
-  else if (!digits()) return false;
+  if (k < s.size() && s[k] == '0')
+    k++;
+  else if (!digits())
+    return false;
   if (k < s.size() && s[k] == '.' && (++k, !digits())) return false;
   if (k < s.size() && (s[k] == 'e' || s[k] == 'E')) {
     k++;
@@ -488,37 +512,42 @@ void FixFlowStrata::write_summary() const
   static const char *const STATUS[] = {"running", "finished", "stopped"};
   char host[256] = "";
   gethostname(host, sizeof host - 1);
-  std::string j = "{\n  \"engine\": \"lammps\",\n  \"status\": \"" + std::string(STATUS[(int) status]) +
-                  "\",\n  \"finished\": " + (status == Status::FINISHED ? "true" : "false") +
-                  ",\n  \"stop\": " +
-                  (status == Status::STOPPED ? "{\"tag\": " + json_string(stop_tag) +
-                                                   ", \"message\": " + json_string(stop_message) + "}"
-                                             : std::string("null")) +
-                  ",\n  \"run_id\": " + json_string(run_id) + ",\n  \"resumed_from_run\": " +
-                  (resumed_from.empty() ? std::string("null") : json_string(resumed_from)) +
-                  ",\n  \"first_step\": " + std::to_string(first_step) +
-                  ",\n  \"step\": " + std::to_string(update->ntimestep) +
-                  ",\n  \"provenance\": {\"version\": \"" SAWTOOTH_VERSION "\", \"commit\": \"" SAWTOOTH_GIT_COMMIT
-                  "\", \"dirty\": " + std::string(SAWTOOTH_GIT_DIRTY ? "true" : "false") +
-                  ", \"lammps_version\": " + json_string(lmp->version) +
-                  ", \"host\": " + json_string(host) + "},\n  \"parameters\": {";
+  std::string j = "{\n  \"engine\": \"lammps\",\n  \"status\": \"" +
+      std::string(STATUS[(int) status]) +
+      "\",\n  \"finished\": " + (status == Status::FINISHED ? "true" : "false") +
+      ",\n  \"stop\": " +
+      (status == Status::STOPPED ? "{\"tag\": " + json_string(stop_tag) +
+               ", \"message\": " + json_string(stop_message) + "}"
+                                 : std::string("null")) +
+      ",\n  \"run_id\": " + json_string(run_id) + ",\n  \"resumed_from_run\": " +
+      (resumed_from.empty() ? std::string("null") : json_string(resumed_from)) +
+      ",\n  \"first_step\": " + std::to_string(first_step) +
+      ",\n  \"step\": " + std::to_string(update->ntimestep) +
+      ",\n  \"provenance\": {\"version\": \"" SAWTOOTH_VERSION
+      "\", \"commit\": \"" SAWTOOTH_GIT_COMMIT "\", \"dirty\": " +
+      std::string(SAWTOOTH_GIT_DIRTY ? "true" : "false") +
+      ", \"lammps_version\": " + json_string(lmp->version) + ", \"host\": " + json_string(host) +
+      "},\n  \"parameters\": {";
   bool skin_given = false;
   for (size_t k = 0; k < meta.size(); k++) {
     j += (k ? ", " : "") + json_string(meta[k].first) + ": " + json_value(meta[k].second);
     skin_given = skin_given || meta[k].first == "skin";
   }
   // the skin changes no physics (a continued run may use another), so it is no meta value
-  if (!skin_given) j += std::string(meta.empty() ? "" : ", ") + "\"skin\": " + json_number(neighbor->skin);
+  if (!skin_given)
+    j += std::string(meta.empty() ? "" : ", ") + "\"skin\": " + json_number(neighbor->skin);
   const Sawtooth::BlockStat overall = Sawtooth::block_stat(block_overall);
   j += "},\n  \"steps_per_cycle\": " + std::to_string(steps_per_cycle) +
-       ",\n  \"dt_used\": " + json_number(update->dt) + ",\n  \"grains\": " +
-       std::to_string(ngrains) + ",\n  \"base_disks\": " + std::to_string(atom->natoms - ngrains) +
-       ",\n  \"blocks_done\": " + std::to_string(block_overall.size()) +
-       ",\n  \"blocks\": " + std::to_string(blocks) + ",\n  \"block_cycles\": " +
-       std::to_string(block_cycles) + ",\n  \"equilibrate\": " + std::to_string(equilibrate) +
-       ",\n  \"cycles\": " + std::to_string(cycles) + ",\n  \"overall\": {\"v\": " +
-       json_number(overall.mean) + ", \"err\": " + json_number(overall.err) +
-       ", \"block_values\": [";
+      ",\n  \"dt_used\": " + json_number(update->dt) +
+      ",\n  \"grains\": " + std::to_string(ngrains) +
+      ",\n  \"base_disks\": " + std::to_string(atom->natoms - ngrains) +
+      ",\n  \"blocks_done\": " + std::to_string(block_overall.size()) +
+      ",\n  \"blocks\": " + std::to_string(blocks) +
+      ",\n  \"block_cycles\": " + std::to_string(block_cycles) +
+      ",\n  \"equilibrate\": " + std::to_string(equilibrate) +
+      ",\n  \"cycles\": " + std::to_string(cycles) +
+      ",\n  \"overall\": {\"v\": " + json_number(overall.mean) +
+      ", \"err\": " + json_number(overall.err) + ", \"block_values\": [";
   for (size_t b = 0; b < block_overall.size(); b++)
     j += (b ? ", " : "") + json_number(block_overall[b]);
   j += "]},\n  \"levels\": [";
@@ -529,22 +558,23 @@ void FixFlowStrata::write_summary() const
       const double n = mean_ncount(block_ncount, l);
       if (s.n > 0) used++;
       j += std::string(l ? ",\n    " : "\n    ") + "{\"level\": " + std::to_string(l) +
-           ", \"z\": " + json_number(level_centre(l)) + ", \"count\": " + json_number(n) +
-           ", \"density\": " + json_number(density(n)) +
-           ", \"v\": " + (s.n ? json_number(s.mean) : "null") +
-           ", \"err\": " + (s.n ? json_number(s.err) : "null") +
-           ", \"blocks_used\": " + std::to_string(s.n) + "}";
+          ", \"z\": " + json_number(level_centre(l)) + ", \"count\": " + json_number(n) +
+          ", \"density\": " + json_number(density(n)) +
+          ", \"v\": " + (s.n ? json_number(s.mean) : "null") +
+          ", \"err\": " + (s.n ? json_number(s.err) : "null") +
+          ", \"blocks_used\": " + std::to_string(s.n) + "}";
     }
   }
   j += "],\n  \"levels_used\": " + std::to_string(used) + ",\n  \"above_fraction\": " +
-       json_number(finished_count > 0 ? finished_above / finished_count : 0.0);
+      json_number(finished_count > 0 ? finished_above / finished_count : 0.0);
   // the cost of this process's run commands, as the kernel reports it
   const bigint steps_done = update->ntimestep - first_step;
   const double wall_time = wall_done + (in_run ? MPI_Wtime() - run_start : 0.0);
   const double step_rate = wall_time > 0.0 ? steps_done / wall_time : 0.0;
-  j += ",\n  \"steps_done\": " + std::to_string(steps_done) + ",\n  \"wall_time\": " +
-       json_number(wall_time) + ",\n  \"steps_per_second\": " + json_number(step_rate) +
-       ",\n  \"grain_steps_per_second\": " + json_number(step_rate * ngrains) + "\n}\n";
+  j += ",\n  \"steps_done\": " + std::to_string(steps_done) +
+      ",\n  \"wall_time\": " + json_number(wall_time) +
+      ",\n  \"steps_per_second\": " + json_number(step_rate) +
+      ",\n  \"grain_steps_per_second\": " + json_number(step_rate * ngrains) + "\n}\n";
 
   if (!write_atomically(summary_file, j))
     error->one(FLERR, "{}: cannot write summary {}: {}", CMD, summary_file, strerror(errno));
@@ -564,9 +594,12 @@ static constexpr double RESTART_FORMAT = -2.0;
 // The measurement protocol a continued run must keep, in restart order.
 std::vector<std::pair<const char *, double>> FixFlowStrata::protocol() const
 {
-  return {{"N", (double) steps_per_cycle}, {"origin", (double) origin},
-          {"nlevels", (double) nlevels},   {"strata", strata ? 1.0 : 0.0},
-          {"equilibrate", (double) equilibrate}, {"cycles", (double) cycles},
+  return {{"N", (double) steps_per_cycle},
+          {"origin", (double) origin},
+          {"nlevels", (double) nlevels},
+          {"strata", strata ? 1.0 : 0.0},
+          {"equilibrate", (double) equilibrate},
+          {"cycles", (double) cycles},
           {"blocks", (double) blocks}};
 }
 
@@ -609,13 +642,16 @@ void FixFlowStrata::restart(char *buf)
   int n = 0;
   const double format = list[n++];
   if (format >= 1.0)
-    error->all(FLERR, "{}: the restart file was written by an older fix flow/strata that does not "
+    error->all(FLERR,
+               "{}: the restart file was written by an older fix flow/strata that does not "
                "record the run's parameters: a continued run cannot be checked; start a new run",
                CMD);
   if (format != RESTART_FORMAT)
-    error->all(FLERR, "{}: the restart file has fix flow/strata data of format {}, but this "
+    error->all(FLERR,
+               "{}: the restart file has fix flow/strata data of format {}, but this "
                "version (sawtooth " SAWTOOTH_VERSION ") reads format {} only: continue it with "
-               "the version that wrote it, or start a new run", CMD, -format, -RESTART_FORMAT);
+               "the version that wrote it, or start a new run",
+               CMD, -format, -RESTART_FORMAT);
   const auto now = protocol();
   std::vector<double> then;
   for (size_t k = 0; k < now.size(); k++) then.push_back(list[n++]);
@@ -650,9 +686,10 @@ void FixFlowStrata::restart(char *buf)
 
   for (size_t k = 0; k < now.size(); k++)
     if (then[k] != now[k].second)
-      error->all(FLERR, "{}: the restart file was written with {} = {}, but the fix now has {}; "
-                 "a continued run must keep the measurement protocol", CMD, now[k].first,
-                 then[k], now[k].second);
+      error->all(FLERR,
+                 "{}: the restart file was written with {} = {}, but the fix now has {}; "
+                 "a continued run must keep the measurement protocol",
+                 CMD, now[k].first, then[k], now[k].second);
   finished_sum = sum;
   finished_count = count;
   finished_above = above;
@@ -705,9 +742,11 @@ void FixFlowStrata::check_restart_meta(const std::string &blob)
     if (!value_in(recorded, kv.first))
       diffs += fmt::format("; {} = {} now, not recorded in the restart", kv.first, kv.second);
   if (!diffs.empty())
-    error->all(FLERR, "{}: a continued run must be the same physics and scene as the run that "
+    error->all(FLERR,
+               "{}: a continued run must be the same physics and scene as the run that "
                "wrote the restart file, but it differs{}. Continue with the values of the "
-               "restart (see its summary.json), or start a new run", CMD, diffs);
+               "restart (see its summary.json), or start a new run",
+               CMD, diffs);
 }
 
 /* ----------------------------------------------------------------------

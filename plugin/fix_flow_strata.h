@@ -70,7 +70,7 @@ class FixFlowStrata : public Fix {
   bool in_run;
   enum class Status { RUNNING, FINISHED, STOPPED } status;
   std::string stop_tag, stop_message;
-  bool summary_started;                // setup() has written the first summary
+  bool summary_started;    // setup() has written the first summary
 
   void assign_levels();
   template <bool STRATA> void accumulate();

@@ -56,8 +56,10 @@ void FixNVEDisc::init()
     if ((atom->mask[i] & groupbit) && !(atom->radius[i] > 0.0 && atom->rmass[i] > 0.0)) bad_local++;
   MPI_Allreduce(&bad_local, &bad, 1, MPI_INT, MPI_SUM, world);
   if (bad)
-    error->all(FLERR, "{}: {} atoms of group {} have a radius or mass <= 0; disks need both "
-               "positive", CMD, bad, group->names[igroup]);
+    error->all(FLERR,
+               "{}: {} atoms of group {} have a radius or mass <= 0; disks need both "
+               "positive",
+               CMD, bad, group->names[igroup]);
 }
 
 // the first half kick of a run uses the setup force: it needs gravity as well

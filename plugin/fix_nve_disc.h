@@ -20,8 +20,8 @@ class FixNVEDisc : public Fix {
   void final_integrate() override;
 
  private:
-  double g;             // gravitational acceleration along -y (0: none)
-  double dtv, dtf;      // dt and dt/2 (force-to-velocity units)
+  double g;           // gravitational acceleration along -y (0: none)
+  double dtv, dtf;    // dt and dt/2 (force-to-velocity units)
   void add_gravity();
 };
 

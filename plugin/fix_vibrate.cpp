@@ -37,24 +37,29 @@ static inline double speed(double amplitude, double omega, double phase)
 FixVibrate::FixVibrate(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), rest(nullptr)
 {
   if (narg != 5 && narg != 7)
-    error->all(FLERR, "{}: expected 'fix ID group vibrate A f [axis x|y|z]', got {} arguments",
-               CMD, narg);
+    error->all(FLERR, "{}: expected 'fix ID group vibrate A f [axis x|y|z]', got {} arguments", CMD,
+               narg);
   amplitude = Sawtooth::real_arg(error, CMD, "A", arg[3], Sawtooth::non_negative());
   frequency = Sawtooth::real_arg(error, CMD, "f", arg[4], Sawtooth::non_negative());
   axis = 1;
   if (narg == 7) {
     const std::string key = arg[5], value = arg[6];
     if (key != "axis") error->all(FLERR, "{}: unknown keyword {}; allowed: axis", CMD, key);
-    if (value == "x") axis = 0;
-    else if (value == "y") axis = 1;
-    else if (value == "z") axis = 2;
-    else error->all(FLERR, "{}: axis = {} is not allowed; it must be x, y or z", CMD, value);
+    if (value == "x")
+      axis = 0;
+    else if (value == "y")
+      axis = 1;
+    else if (value == "z")
+      axis = 2;
+    else
+      error->all(FLERR, "{}: axis = {} is not allowed; it must be x, y or z", CMD, value);
   }
-  if (axis == 2 && domain->dimension == 2)
-    error->all(FLERR, "{}: axis z in a 2D system", CMD);
+  if (axis == 2 && domain->dimension == 2) error->all(FLERR, "{}: axis z in a 2D system", CMD);
   if (domain->periodicity[axis])
-    error->all(FLERR, "{}: the {} axis is periodic; the vibration must be along a non-periodic "
-               "axis", CMD, "xyz"[axis]);
+    error->all(FLERR,
+               "{}: the {} axis is periodic; the vibration must be along a non-periodic "
+               "axis",
+               CMD, "xyz"[axis]);
 
   time_integrate = 1;
   restart_peratom = 1;
@@ -81,8 +86,10 @@ int FixVibrate::setmask()
 void FixVibrate::init()
 {
   if (domain->periodicity[axis])
-    error->all(FLERR, "{}: the {} axis became periodic; the vibration must be along a "
-               "non-periodic axis", CMD, "xyz"[axis]);
+    error->all(FLERR,
+               "{}: the {} axis became periodic; the vibration must be along a "
+               "non-periodic axis",
+               CMD, "xyz"[axis]);
 }
 
 // t = step dt, as the deck's clock (lowest at whole cycles from step 0). Not LAMMPS's elapsed

@@ -31,8 +31,8 @@ class FixVibrate : public Fix {
 
  private:
   double amplitude, frequency;
-  int axis;         // 0, 1, 2: x, y, z
-  double *rest;     // per-atom coordinate along the axis at phase 0 (the lowest position)
+  int axis;        // 0, 1, 2: x, y, z
+  double *rest;    // per-atom coordinate along the axis at phase 0 (the lowest position)
 
   double time_now() const;
 };

@@ -21,9 +21,9 @@
 #include "update.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <algorithm>
 #include <limits>
 #include <vector>
 
@@ -147,8 +147,8 @@ void PairGranLJ::eval()
       const double vdot = dvx * dx + dvy * dy;
       if (vdot * vdot > step_sq * sigma_sq * rsq) step_error(i, j, vdot / std::sqrt(rsq), sigma);
 
-      const ContactState state{dx, dy, rsq, dvx, dvy,
-                               omegai, TANGENTIAL ? omega[j][2] : 0.0, radi, radius[j]};
+      const ContactState state{
+          dx, dy, rsq, dvx, dvy, omegai, TANGENTIAL ? omega[j][2] : 0.0, radi, radius[j]};
       const ContactCoeffs &coeffs = coeffs_i[type[j]];
       const ContactForce c =
           Sawtooth::contact_force<DAMPING, TANGENTIAL, CONTACT_ARMS>(state, coeffs);
@@ -182,21 +182,28 @@ template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void PairGranLJ::sel
 
 void PairGranLJ::overlap_error(int i, int j, double r, double sigma)
 {
-  Sawtooth::stop_one(error, FLERR, fmt::format(
-      "[overlap_limit] {}: atoms {} and {} at distance {:.6g} = {:.4g} sigma_ij (sigma_ij = {:.6g}) on step {}: "
-      "closer than overlap_limit {} sigma_ij; the time step is too large for this impact, or "
-      "the state is corrupt (NaN)", STYLE, atom->tag[i], atom->tag[j], r, r / sigma, sigma,
-      update->ntimestep, overlap_limit));
+  Sawtooth::stop_one(
+      error, FLERR,
+      fmt::format(
+          "[overlap_limit] {}: atoms {} and {} at distance {:.6g} = {:.4g} sigma_ij (sigma_ij = "
+          "{:.6g}) on step {}: "
+          "closer than overlap_limit {} sigma_ij; the time step is too large for this impact, or "
+          "the state is corrupt (NaN)",
+          STYLE, atom->tag[i], atom->tag[j], r, r / sigma, sigma, update->ntimestep,
+          overlap_limit));
 }
 
 void PairGranLJ::step_error(int i, int j, double vn, double sigma)
 {
-  Sawtooth::stop_one(error, FLERR, fmt::format(
-      "[step_limit] {}: atoms {} and {} approach or separate at normal speed {:.6g} on step {}: one step "
-      "(dt = {}) moves them by {:.3g} sigma_ij, more than step_limit {}; the contact is not "
-      "resolved and its restitution would be wrong: reduce dt", STYLE, atom->tag[i],
-      atom->tag[j], std::fabs(vn), update->ntimestep, update->dt,
-      std::fabs(vn) * update->dt / sigma, step_limit));
+  Sawtooth::stop_one(
+      error, FLERR,
+      fmt::format(
+          "[step_limit] {}: atoms {} and {} approach or separate at normal speed {:.6g} on step "
+          "{}: one step "
+          "(dt = {}) moves them by {:.3g} sigma_ij, more than step_limit {}; the contact is not "
+          "resolved and its restitution would be wrong: reduce dt",
+          STYLE, atom->tag[i], atom->tag[j], std::fabs(vn), update->ntimestep, update->dt,
+          std::fabs(vn) * update->dt / sigma, step_limit));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -210,8 +217,10 @@ void PairGranLJ::settings(int narg, char **arg)
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg)
-      error->all(FLERR, "{}: keyword {} needs a value (pair_style gran/lj [arms contact|radius] "
-                 "[overlap_limit x] [step_limit x])", STYLE, key);
+      error->all(FLERR,
+                 "{}: keyword {} needs a value (pair_style gran/lj [arms contact|radius] "
+                 "[overlap_limit x] [step_limit x])",
+                 STYLE, key);
     const std::string value = arg[iarg + 1];
     if (key == "arms") {
       if (value == "contact")
@@ -222,11 +231,11 @@ void PairGranLJ::settings(int narg, char **arg)
         error->all(FLERR, "{}: arms = {} is not allowed; it must be contact or radius", STYLE,
                    value);
     } else if (key == "overlap_limit") {
-      overlap_limit = Sawtooth::real_arg(error, STYLE, "overlap_limit", arg[iarg + 1],
-                                         {0.0, 1.0, false, true});
+      overlap_limit =
+          Sawtooth::real_arg(error, STYLE, "overlap_limit", arg[iarg + 1], {0.0, 1.0, false, true});
     } else if (key == "step_limit") {
-      step_limit = Sawtooth::real_arg(error, STYLE, "step_limit", arg[iarg + 1],
-                                      {0.0, 1.0, false, true});
+      step_limit =
+          Sawtooth::real_arg(error, STYLE, "step_limit", arg[iarg + 1], {0.0, 1.0, false, true});
     } else {
       error->all(FLERR, "{}: unknown keyword {}; allowed: arms, overlap_limit, step_limit", STYLE,
                  key);
@@ -238,8 +247,10 @@ void PairGranLJ::settings(int narg, char **arg)
 void PairGranLJ::coeff(int narg, char **arg)
 {
   if (narg != 6 && narg != 7)
-    error->all(FLERR, "{}: expected 'pair_coeff I J eps gamma_n gamma_s mu [cutoff]' (6 or 7 "
-               "arguments), got {}", COEFF, narg);
+    error->all(FLERR,
+               "{}: expected 'pair_coeff I J eps gamma_n gamma_s mu [cutoff]' (6 or 7 "
+               "arguments), got {}",
+               COEFF, narg);
   if (!allocated) allocate();
 
   const int ntypes = atom->ntypes;
@@ -252,8 +263,10 @@ void PairGranLJ::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, ntypes, jlo, jhi, error);
 
   const double eps_one = Sawtooth::real_arg(error, COEFF, "eps", arg[2], Sawtooth::positive());
-  const double gn_one = Sawtooth::real_arg(error, COEFF, "gamma_n", arg[3], Sawtooth::non_negative());
-  const double gs_one = Sawtooth::real_arg(error, COEFF, "gamma_s", arg[4], Sawtooth::non_negative());
+  const double gn_one =
+      Sawtooth::real_arg(error, COEFF, "gamma_n", arg[3], Sawtooth::non_negative());
+  const double gs_one =
+      Sawtooth::real_arg(error, COEFF, "gamma_s", arg[4], Sawtooth::non_negative());
   const double mu_one = Sawtooth::real_arg(error, COEFF, "mu", arg[5], Sawtooth::non_negative());
   const double cut_one =
       narg == 7 ? Sawtooth::real_arg(error, COEFF, "cutoff", arg[6], Sawtooth::positive()) : -1.0;
@@ -283,8 +296,10 @@ void PairGranLJ::init_style()
     error->all(FLERR, "{} needs per-atom radius, rmass, omega and torque: use 'atom_style sphere'",
                STYLE);
   if (comm->ghost_velocity == 0)
-    error->all(FLERR, "{} needs ghost velocities for damping and friction: add 'comm_modify vel "
-               "yes'", STYLE);
+    error->all(FLERR,
+               "{} needs ghost velocities for damping and friction: add 'comm_modify vel "
+               "yes'",
+               STYLE);
 
   // largest radius per type over all ranks: it sets the neighbor cutoff in init_one
   const int ntypes = atom->ntypes;
@@ -300,8 +315,10 @@ void PairGranLJ::init_style()
   int bad = 0;
   MPI_Allreduce(&bad_local, &bad, 1, MPI_INT, MPI_SUM, world);
   if (bad)
-    error->all(FLERR, "{}: {} atoms have a diameter <= 0 (or NaN); every grain and base disk "
-               "needs a positive diameter", STYLE, bad);
+    error->all(FLERR,
+               "{}: {} atoms have a diameter <= 0 (or NaN); every grain and base disk "
+               "needs a positive diameter",
+               STYLE, bad);
   MPI_Allreduce(local, maxrad_type, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
   delete[] local;
 
@@ -315,17 +332,24 @@ void PairGranLJ::init_style()
       if (k.gamma_n > 0.0) damping = true;
       if (k.gamma_s > 0.0 && k.mu > 0.0) tangential = true;
     }
-  if (damping && tangential && contact_arms) select_kernels<true, true, true>();
-  else if (damping && tangential) select_kernels<true, true, false>();
-  else if (damping) select_kernels<true, false, true>();
-  else if (tangential && contact_arms) select_kernels<false, true, true>();
-  else if (tangential) select_kernels<false, true, false>();
-  else select_kernels<false, false, true>();
+  if (damping && tangential && contact_arms)
+    select_kernels<true, true, true>();
+  else if (damping && tangential)
+    select_kernels<true, true, false>();
+  else if (damping)
+    select_kernels<true, false, true>();
+  else if (tangential && contact_arms)
+    select_kernels<false, true, true>();
+  else if (tangential)
+    select_kernels<false, true, false>();
+  else
+    select_kernels<false, false, true>();
 
   if (comm->me == 0)
     utils::logmesg(lmp, "{} kernel: LJ repulsion{}{}{}\n", STYLE,
                    damping ? " + normal damping" : " (no normal damping)",
-                   tangential ? " + tangential friction and torque" : " (no tangential force, no torque)",
+                   tangential ? " + tangential friction and torque"
+                              : " (no tangential force, no torque)",
                    tangential ? (contact_arms ? ", contact-point arms" : ", radius arms") : "");
 
   neighbor->request(this, instance_me);
@@ -356,10 +380,12 @@ void PairGranLJ::damping_stability_warnings()
       const double gn = pair_coeffs(i, j).gamma_n;
       const double ratio = gn * update->dt / m_eff;
       if (ratio >= 1.0)
-        error->warning(FLERR, "{}: gamma_n dt / m_eff = {:.3g} for the lightest atoms of types "
+        error->warning(FLERR,
+                       "{}: gamma_n dt / m_eff = {:.3g} for the lightest atoms of types "
                        "{} {}: explicit normal damping of two free atoms is unstable from 2 on, "
                        "dense contacts from about 1 (dt < {:.3g} is safe if both are "
-                       "integrated)", STYLE, ratio, i, j, 0.5 * m_eff / gn);
+                       "integrated)",
+                       STYLE, ratio, i, j, 0.5 * m_eff / gn);
     }
 }
 
@@ -384,9 +410,10 @@ double PairGranLJ::init_one(int i, int j)
   double cut = cut_auto;
   if (cut_user[i][j] > 0.0) {
     if (cut_user[i][j] < cut_auto)
-      error->all(FLERR, "{}: cutoff {} for types {} {} is smaller than 2^(1/6)(r_max,{} + r_max,{}) "
-                 "= {:.8g} for the atoms present; pairs would be missed", COEFF, cut_user[i][j], i, j,
-                 i, j, cut_auto);
+      error->all(FLERR,
+                 "{}: cutoff {} for types {} {} is smaller than 2^(1/6)(r_max,{} + r_max,{}) "
+                 "= {:.8g} for the atoms present; pairs would be missed",
+                 COEFF, cut_user[i][j], i, j, i, j, cut_auto);
     cut = cut_user[i][j];
   }
 
@@ -415,14 +442,13 @@ double PairGranLJ::single(int i, int j, int itype, int jtype, double rsq, double
 
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   const ContactState state{x[i][0] - x[j][0], x[i][1] - x[j][1], rsq,
-                           v[i][0] - v[j][0], v[i][1] - v[j][1],
-                           omega[i][2], omega[j][2], radius[i], radius[j]};
+                           v[i][0] - v[j][0], v[i][1] - v[j][1], omega[i][2],
+                           omega[j][2],       radius[i],         radius[j]};
   const ContactCoeffs coeffs{eps[itype][jtype], gamma_n[itype][jtype], gamma_s[itype][jtype],
                              mu[itype][jtype]};
   // the general kernel: single() is for analysis, not speed
-  const ContactForce c = contact_arms
-      ? Sawtooth::contact_force<true, true, true>(state, coeffs)
-      : Sawtooth::contact_force<true, true, false>(state, coeffs);
+  const ContactForce c = contact_arms ? Sawtooth::contact_force<true, true, true>(state, coeffs)
+                                      : Sawtooth::contact_force<true, true, false>(state, coeffs);
   fforce = c.f_normal / std::sqrt(rsq);
   svector[0] = c.f_normal;
   svector[1] = c.f_tangential;

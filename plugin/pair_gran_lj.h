@@ -36,21 +36,19 @@ class PairGranLJ : public Pair {
   void write_data(FILE *) override;
   void write_data_all(FILE *) override;
 
-
  private:
   double **eps, **gamma_n, **gamma_s, **mu;
-  double **cut_user;        // explicit cutoff from pair_coeff, or -1 (automatic)
-  double *maxrad_type;      // largest radius per type over all ranks, set in init_style
+  double **cut_user;      // explicit cutoff from pair_coeff, or -1 (automatic)
+  double *maxrad_type;    // largest radius per type over all ranks, set in init_style
   std::vector<Sawtooth::ContactCoeffs> table;    // (ntypes+1)^2 packed copy for the kernel
-  int contact_arms;         // 1: arms a_i = r sigma_i/(sigma_i+sigma_j); 0: the radii (Rapaport)
-  double overlap_limit;     // error when r < overlap_limit * sigma_ij (0 = no check)
-  double step_limit;        // error when a step moves a pair by more than step_limit sigma_ij
+  int contact_arms;        // 1: arms a_i = r sigma_i/(sigma_i+sigma_j); 0: the radii (Rapaport)
+  double overlap_limit;    // error when r < overlap_limit * sigma_ij (0 = no check)
+  double step_limit;       // error when a step moves a pair by more than step_limit sigma_ij
 
   using Kernel = void (PairGranLJ::*)();
   Kernel kernel[2][2];    // [evflag][newton_pair]
 
-  template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
-  void eval();
+  template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void eval();
   template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void select_kernels();
 
   void allocate();

@@ -55,19 +55,20 @@ static void check_host(LAMMPS *lmp)
   std::string problem;
   if (lammps_version(lmp) != LAMMPS_VERSION_NUMBER)
     problem = "it was compiled for LAMMPS " LAMMPS_VERSION " (" +
-              std::to_string(LAMMPS_VERSION_NUMBER) + ") but this LAMMPS is " +
-              std::to_string(lammps_version(lmp));
+        std::to_string(LAMMPS_VERSION_NUMBER) + ") but this LAMMPS is " +
+        std::to_string(lammps_version(lmp));
   const char *types[] = {"bigint", "tagint", "imageint"};
   const int sizes[] = {(int) sizeof(bigint), (int) sizeof(tagint), (int) sizeof(imageint)};
   for (int k = 0; k < 3 && problem.empty(); k++)
     if (lammps_extract_setting(lmp, types[k]) != sizes[k])
       problem = "it was compiled with " + std::to_string(sizes[k]) + "-byte " + types[k] +
-                " but this LAMMPS has " + std::to_string(lammps_extract_setting(lmp, types[k])) +
-                " (LAMMPS_SIZES differ)";
+          " but this LAMMPS has " + std::to_string(lammps_extract_setting(lmp, types[k])) +
+          " (LAMMPS_SIZES differ)";
   if (!problem.empty())
-    lmp->error->all(__FILE__, __LINE__, "sawtoothplugin.so cannot be loaded: " + problem +
-                    ". Rebuild it against this LAMMPS: cmake -S plugin -B build-plugin "
-                    "-DLAMMPS_BUILD_DIR=<its build directory>");
+    lmp->error->all(__FILE__, __LINE__,
+                    "sawtoothplugin.so cannot be loaded: " + problem +
+                        ". Rebuild it against this LAMMPS: cmake -S plugin -B build-plugin "
+                        "-DLAMMPS_BUILD_DIR=<its build directory>");
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)

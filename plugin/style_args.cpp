@@ -37,15 +37,16 @@ bool Range::contains(double x) const
   return true;
 }
 
-double real_arg(Error *error, const std::string &command, const std::string &name,
-                const char *text, const Range &range)
+double real_arg(Error *error, const std::string &command, const std::string &name, const char *text,
+                const Range &range)
 {
   char *end = nullptr;
   errno = 0;
   const double x = text ? std::strtod(text, &end) : 0.0;
   const bool parsed = text && *text && end && *end == '\0' && errno == 0;
   if (!parsed || !std::isfinite(x) || !range.contains(x))
-    error->all(FLERR, command + ": " + name + " = " + (text ? text : "(missing)") +
+    error->all(FLERR,
+               command + ": " + name + " = " + (text ? text : "(missing)") +
                    " is not allowed; it must be a finite number in " + range.str());
   return x;
 }
@@ -104,7 +105,8 @@ long integer_arg(Error *error, const std::string &command, const std::string &na
   const long n = text ? std::strtol(text, &end, 10) : 0;
   const bool parsed = text && *text && end && *end == '\0' && errno == 0;
   if (!parsed || n < lo || n > hi)
-    error->all(FLERR, command + ": " + name + " = " + (text ? text : "(missing)") +
+    error->all(FLERR,
+               command + ": " + name + " = " + (text ? text : "(missing)") +
                    " is not allowed; it must be an integer in [" + std::to_string(lo) + ", " +
                    std::to_string(hi) + "]");
   return n;

@@ -23,8 +23,14 @@ struct Range {
 };
 
 constexpr double INF = std::numeric_limits<double>::infinity();
-inline Range non_negative() { return {0.0, INF, false, true}; }
-inline Range positive() { return {0.0, INF, true, true}; }
+inline Range non_negative()
+{
+  return {0.0, INF, false, true};
+}
+inline Range positive()
+{
+  return {0.0, INF, true, true};
+}
 
 // A finite real in range, or error->all("<command>: <name> = <text> ...").
 double real_arg(LAMMPS_NS::Error *error, const std::string &command, const std::string &name,

@@ -44,27 +44,48 @@ def integer_at_least(low):
         if n < low:
             raise argparse.ArgumentTypeError(f"{text!r} must be >= {low}")
         return n
+
     return parse
 
 
 def add_parser(sub):
     p = sub.add_parser(
-        "stability", help="largest stable time step per regime, and the error growth before it",
+        "stability",
+        help="largest stable time step per regime, and the error growth before it",
         description="Runs each case at increasing dt (then bisects the stability limit) and "
-                    "reports the largest stable dt, the error at dt = 0.005 and a safe dt. "
-                    "Cases: " + ", ".join(c.name for c in CASES) + ".")
-    p.add_argument("--cases", nargs="+", metavar="CASE", choices=[c.name for c in CASES] + ["all"],
-                   help=f"cases to run (default: all; with --quick: {' '.join(QUICK_CASES)})")
+        "reports the largest stable dt, the error at dt = 0.005 and a safe dt. "
+        "Cases: " + ", ".join(c.name for c in CASES) + ".",
+    )
+    p.add_argument(
+        "--cases",
+        nargs="+",
+        metavar="CASE",
+        choices=[c.name for c in CASES] + ["all"],
+        help=f"cases to run (default: all; with --quick: {' '.join(QUICK_CASES)})",
+    )
     p.add_argument("--engine", choices=ENGINES, default="launcher")
     p.add_argument("--out", default="runs/stability", help="output directory")
-    p.add_argument("--quick", action="store_true",
-                   help="shorter runs, fewer phases and bisection steps, fewer cases (~1 min)")
-    p.add_argument("--dts", nargs="+", type=positive_float, metavar="DT",
-                   help="dt ladder for every case (default: per case, 0.00125 ... 0.04)")
-    p.add_argument("--refine", type=integer_at_least(0), default=None,
-                   help="bisection steps on the stability limit (default 4; --quick 3)")
-    p.add_argument("--jobs", type=integer_at_least(1), default=1,
-                   help="runs side by side (default 1)")
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="shorter runs, fewer phases and bisection steps, fewer cases (~1 min)",
+    )
+    p.add_argument(
+        "--dts",
+        nargs="+",
+        type=positive_float,
+        metavar="DT",
+        help="dt ladder for every case (default: per case, 0.00125 ... 0.04)",
+    )
+    p.add_argument(
+        "--refine",
+        type=integer_at_least(0),
+        default=None,
+        help="bisection steps on the stability limit (default 4; --quick 3)",
+    )
+    p.add_argument(
+        "--jobs", type=integer_at_least(1), default=1, help="runs side by side (default 1)"
+    )
     p.add_argument("--list", action="store_true", help="list the cases and exit")
     p.set_defaults(run=run)
 
@@ -87,16 +108,21 @@ def run(args):
     cases = [CASE_BY_NAME[n] for n in dict.fromkeys(names)]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    print(f"stability suite: {len(cases)} cases on the {args.engine} engine "
-          f"({'quick' if args.quick else 'full'}) into {out}", flush=True)
+    print(
+        f"stability suite: {len(cases)} cases on the {args.engine} engine "
+        f"({'quick' if args.quick else 'full'}) into {out}",
+        flush=True,
+    )
     start = time.time()
     results = run_suite(cases, args.engine, out, settings, jobs=args.jobs, dts=args.dts)
     wall = time.time() - start
     write_outputs(results, out, args.engine, settings, wall)
     print()
     print(summary_table(results))
-    print(f"\nwall time {wall:.0f} s; per case CSV and plot in {out}/CASE/, "
-          f"tables in {out}/summary.csv, summary.json, summary.txt")
+    print(
+        f"\nwall time {wall:.0f} s; per case CSV and plot in {out}/CASE/, "
+        f"tables in {out}/summary.csv, summary.json, summary.txt"
+    )
     return 0
 
 
@@ -107,6 +133,8 @@ def run_suite(cases, engine, out, settings, jobs=1, dts=None, log=None):
         t0 = time.time()
         r = run_case(c, engine, out, settings, jobs=jobs, dts=dts, log=log)
         results.append(r)
-        log(f"  {c.name:12s} stable <= {fmt(r.dt_stable)}  unstable {fmt(r.dt_unstable)}  "
-            f"err(0.005) {fmt(r.error_at_0005)}  ({time.time() - t0:.1f} s)")
+        log(
+            f"  {c.name:12s} stable <= {fmt(r.dt_stable)}  unstable {fmt(r.dt_unstable)}  "
+            f"err(0.005) {fmt(r.error_at_0005)}  ({time.time() - t0:.1f} s)"
+        )
     return results

@@ -8,20 +8,21 @@ from dataclasses import dataclass, field
 from analysis import parameters
 
 LADDER = (0.00125, 0.0025, 0.005, 0.01, 0.02, 0.04)
-FINE_LADDER = (0.0003125, 0.000625) + LADDER       # for the strongly damped cases
-PAPER_WIDTH = parameters.defaults()["width"]   # L of the paper, over which s counts the teeth
-WIDTH = 36.0                  # scene width here; the tooth width 90/s is kept
+FINE_LADDER = (0.0003125, 0.000625) + LADDER  # for the strongly damped cases
+PAPER_WIDTH = parameters.defaults()["width"]  # L of the paper, over which s counts the teeth
+WIDTH = 36.0  # scene width here; the tooth width 90/s is kept
 
 
 @dataclass
 class Settings:
     """What distinguishes --quick from the full suite."""
-    scene_time: float = 4.0       # tau of the scene runs (whole cycles; at least one)
-    energy_time: float = 4.0      # tau of the damping-off runs
-    impact_phases: int = 8        # entry phases per impact speed
-    creep_time: float = 2.0       # tau
-    refine: int = 4               # bisection steps between largest stable and smallest unstable
-    timeout: float = 900.0        # s per run
+
+    scene_time: float = 4.0  # tau of the scene runs (whole cycles; at least one)
+    energy_time: float = 4.0  # tau of the damping-off runs
+    impact_phases: int = 8  # entry phases per impact speed
+    creep_time: float = 2.0  # tau
+    refine: int = 4  # bisection steps between largest stable and smallest unstable
+    timeout: float = 900.0  # s per run
 
 
 FULL = Settings()
@@ -31,7 +32,7 @@ QUICK = Settings(scene_time=2.0, energy_time=2.0, impact_phases=4, creep_time=2.
 @dataclass
 class Case:
     name: str
-    kind: str                     # a key of kinds.KINDS: scene | energy | impact | creep
+    kind: str  # a key of kinds.KINDS: scene | energy | impact | creep
     description: str
     params: dict = field(default_factory=dict)
     dts: tuple = LADDER
@@ -56,16 +57,38 @@ CASES = [
     _scene("mu0", "no friction cap, mu = 0", mu=0.0),
     _scene("gn50", "large normal damping gamma_n = 50", gamma_n=50.0),
     _scene("gn500", "large normal damping gamma_n = 500", FINE_LADDER, gamma_n=500.0),
-    Case("gn50_pair", "creep", "two-body limit: free pair, m_eff 0.4475, gamma_n = 50",
-         dict(body="pair", gamma_n=50.0)),
-    Case("gn50_base", "creep", "two-body limit: grain d 0.9 on a base disk, m_eff 0.81, "
-         "gamma_n = 50", dict(body="base", gamma_n=50.0)),
-    Case("gn500_pair", "creep", "two-body limit: free pair, m_eff 0.4475, gamma_n = 500",
-         dict(body="pair", gamma_n=500.0), FINE_LADDER),
-    Case("gn500_base", "creep", "two-body limit: grain d 0.9 on a base disk, m_eff 0.81, "
-         "gamma_n = 500", dict(body="base", gamma_n=500.0), FINE_LADDER),
-    Case("damping_off", "energy", "gamma_n = gamma_s = mu = 0, base at rest (A = 0): energy",
-         dict(s=8, h=4, A=0.0, gamma_n=0.0, gamma_s=0.0, mu=0.0)),
+    Case(
+        "gn50_pair",
+        "creep",
+        "two-body limit: free pair, m_eff 0.4475, gamma_n = 50",
+        dict(body="pair", gamma_n=50.0),
+    ),
+    Case(
+        "gn50_base",
+        "creep",
+        "two-body limit: grain d 0.9 on a base disk, m_eff 0.81, " "gamma_n = 50",
+        dict(body="base", gamma_n=50.0),
+    ),
+    Case(
+        "gn500_pair",
+        "creep",
+        "two-body limit: free pair, m_eff 0.4475, gamma_n = 500",
+        dict(body="pair", gamma_n=500.0),
+        FINE_LADDER,
+    ),
+    Case(
+        "gn500_base",
+        "creep",
+        "two-body limit: grain d 0.9 on a base disk, m_eff 0.81, " "gamma_n = 500",
+        dict(body="base", gamma_n=500.0),
+        FINE_LADDER,
+    ),
+    Case(
+        "damping_off",
+        "energy",
+        "gamma_n = gamma_s = mu = 0, base at rest (A = 0): energy",
+        dict(s=8, h=4, A=0.0, gamma_n=0.0, gamma_s=0.0, mu=0.0),
+    ),
     Case("impact_v2", "impact", "grain onto a fixed base disk at v = 2", dict(v=2.0)),
     Case("impact_v5", "impact", "grain onto a fixed base disk at v = 5", dict(v=5.0)),
     Case("impact_v8", "impact", "grain onto a fixed base disk at v = 8", dict(v=8.0)),

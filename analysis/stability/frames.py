@@ -35,11 +35,13 @@ def read_data_atoms(path):
         elif section == "Velocities" and len(w) >= 7:
             vel[int(w[0])] = (float(w[1]), float(w[2]), float(w[6]))
     ids = np.array(sorted(atoms))
-    out = {"id": ids.astype(float),
-           "type": np.array([atoms[i][0] for i in ids], float),
-           "radius": np.array([0.5 * atoms[i][1] for i in ids]),
-           "x": np.array([atoms[i][2] for i in ids]),
-           "y": np.array([atoms[i][3] for i in ids])}
+    out = {
+        "id": ids.astype(float),
+        "type": np.array([atoms[i][0] for i in ids], float),
+        "radius": np.array([0.5 * atoms[i][1] for i in ids]),
+        "x": np.array([atoms[i][2] for i in ids]),
+        "y": np.array([atoms[i][3] for i in ids]),
+    }
     out["vx"] = np.array([vel.get(i, (0.0, 0.0, 0.0))[0] for i in ids])
     out["vy"] = np.array([vel.get(i, (0.0, 0.0, 0.0))[1] for i in ids])
     out["omegaz"] = np.array([vel.get(i, (0.0, 0.0, 0.0))[2] for i in ids])
@@ -60,12 +62,25 @@ def read_reference_frames(traj_path, data_path):
         r = rows[rows[:, 0] == step]
         r = r[np.argsort(r[:, 1])]
         k = np.array([by_id[int(i)] for i in r[:, 1]], int)
-        fr = {"id": r[:, 1], "type": np.ones(len(r)), "radius": data["radius"][k],
-              "x": r[:, 2], "y": r[:, 3], "vx": r[:, 4], "vy": r[:, 5], "omegaz": r[:, 6]}
+        fr = {
+            "id": r[:, 1],
+            "type": np.ones(len(r)),
+            "radius": data["radius"][k],
+            "x": r[:, 2],
+            "y": r[:, 3],
+            "vx": r[:, 4],
+            "vy": r[:, 5],
+            "omegaz": r[:, 6],
+        }
         if base.any():
             for name in fr:
-                src = {"type": data["type"], "radius": data["radius"], "id": data["id"],
-                       "x": data["x"], "y": data["y"]}.get(name)
+                src = {
+                    "type": data["type"],
+                    "radius": data["radius"],
+                    "id": data["id"],
+                    "x": data["x"],
+                    "y": data["y"],
+                }.get(name)
                 extra = src[base] if src is not None else np.zeros(int(base.sum()))
                 fr[name] = np.concatenate([fr[name], extra])
             order = np.argsort(fr["id"])

@@ -21,17 +21,17 @@ ENDINGS = {
 @dataclass
 class RunPoint:
     case: str
-    dt: float                     # requested
+    dt: float  # requested
     dt_used: float
-    status: str = "ok"            # ok | unstable | diverged | crashed | error | timeout
+    status: str = "ok"  # ok | unstable | diverged | crashed | error | timeout
     exit_code: int = 0
-    stop_reason: str = ""         # step | overlap | nan | lost | signal N | other | not_stopped
+    stop_reason: str = ""  # step | overlap | nan | lost | signal N | other | not_stopped
     message: str = ""
     error: float = float("nan")
     error2: float = float("nan")
     wall_time: float = 0.0
     summary_claims_success: bool = False
-    role: str = "ladder"          # ladder | bisection | reference
+    role: str = "ladder"  # ladder | bisection | reference
     run_dir: str = ""
 
     @property

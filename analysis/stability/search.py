@@ -13,8 +13,8 @@ import numpy as np
 from analysis import parameters
 from analysis.stability import kinds
 
-SAFETY = 0.5                  # safe dt <= SAFETY x largest stable dt
-PAPER_DT = parameters.defaults()["dt"]   # the error reported beside the limit is at the paper's dt
+SAFETY = 0.5  # safe dt <= SAFETY x largest stable dt
+PAPER_DT = parameters.defaults()["dt"]  # the error reported beside the limit is at the paper's dt
 
 
 @dataclass
@@ -22,12 +22,12 @@ class CaseResult:
     case: object
     kind: object
     points: list
-    dt_stable: float = float("nan")       # largest stable dt with every smaller one stable
-    dt_unstable: float = float("nan")     # smallest unstable dt above it
+    dt_stable: float = float("nan")  # largest stable dt with every smaller one stable
+    dt_unstable: float = float("nan")  # smallest unstable dt above it
     error_at_0005: float = float("nan")
     status_at_0005: str = ""
     safe_dt: float = float("nan")
-    order: float = float("nan")           # log-log slope of the error below SAFETY dt_stable
+    order: float = float("nan")  # log-log slope of the error below SAFETY dt_stable
     predictions: dict = field(default_factory=dict)
     reference: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
@@ -52,8 +52,10 @@ def run_case(case, engine, out, settings, jobs=1, dts=None, log=print):
         point = kind.run_point(dt, run_dir)
         point.role = role
         if not point.stable and point.summary_claims_success:
-            log(f"  WARNING {case.name} dt {dt:g}: the run stopped ({point.message}) but "
-                f"{run_dir}/summary.json claims success")
+            log(
+                f"  WARNING {case.name} dt {dt:g}: the run stopped ({point.message}) but "
+                f"{run_dir}/summary.json claims success"
+            )
         return point
 
     if jobs > 1:
@@ -68,7 +70,7 @@ def run_case(case, engine, out, settings, jobs=1, dts=None, log=print):
         dt = math.sqrt(lo * hi)
         used = kind.dt_used(dt)
         if any(abs(q.dt_used - used) <= 1e-12 * used for q in points):
-            break                       # the rounding of dt gives a step already run
+            break  # the rounding of dt gives a step already run
         points.append(run(dt, "bisection"))
     return verdict(case, kind, points)
 
@@ -76,8 +78,10 @@ def run_case(case, engine, out, settings, jobs=1, dts=None, log=print):
 def bracket(points):
     """(largest stable dt with every smaller tried dt stable, smallest unstable dt above it);
     runs that failed for another reason (error, timeout) say nothing either way."""
-    pts = sorted((p for p in points if p.status in ("ok", "unstable", "diverged", "crashed")),
-                 key=lambda p: p.dt_used)
+    pts = sorted(
+        (p for p in points if p.status in ("ok", "unstable", "diverged", "crashed")),
+        key=lambda p: p.dt_used,
+    )
     stable = float("nan")
     for p in pts:
         if not p.stable:
@@ -96,18 +100,27 @@ def verdict(case, kind, points):
     at = [p for p in pts if abs(p.dt - PAPER_DT) < 1e-12 and p.role == "ladder"]
     if at:
         r.error_at_0005, r.status_at_0005 = at[0].error, at[0].status
-    ok = [p for p in pts if p.stable and np.isfinite(p.error) and
-          (not math.isfinite(r.dt_stable) or p.dt_used <= r.dt_stable * (1 + 1e-12))]
-    safe = [p for p in ok if p.error <= kind.tolerance and
-            p.dt_used <= SAFETY * r.dt_stable * (1 + 1e-9)]
+    ok = [
+        p
+        for p in pts
+        if p.stable
+        and np.isfinite(p.error)
+        and (not math.isfinite(r.dt_stable) or p.dt_used <= r.dt_stable * (1 + 1e-12))
+    ]
+    safe = [
+        p
+        for p in ok
+        if p.error <= kind.tolerance and p.dt_used <= SAFETY * r.dt_stable * (1 + 1e-9)
+    ]
     if safe:
         r.safe_dt = max(p.dt_used for p in safe)
     fit = [p for p in ok if p.dt_used <= SAFETY * r.dt_stable * (1 + 1e-9) and p.error > 0]
     if math.isnan(r.dt_stable):
         fit = []
     if len(fit) >= 2:
-        r.order = float(np.polyfit(np.log([p.dt_used for p in fit]),
-                                   np.log([p.error for p in fit]), 1)[0])
+        r.order = float(
+            np.polyfit(np.log([p.dt_used for p in fit]), np.log([p.error for p in fit]), 1)[0]
+        )
     r.predictions = kind.predictions()
     if kind.reference_point is not None:
         r.ref_point = kind.reference_point

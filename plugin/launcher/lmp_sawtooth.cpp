@@ -51,8 +51,10 @@ void register_style(lammpsplugin_t *p, void *ptr)
   else if (style == "command")
     (*lmp->input->command_map)[p->name] = (Input::CommandCreator) p->creator.v1;
   else
-    lmp->error->all(FLERR, "lmp_sawtooth: cannot register {} style {}: only pair, fix, compute "
-                    "and command styles are supported", style, p->name);
+    lmp->error->all(FLERR,
+                    "lmp_sawtooth: cannot register {} style {}: only pair, fix, compute "
+                    "and command styles are supported",
+                    style, p->name);
   const std::string entry = style + " " + p->name + " (" + loading_from + ")";
   if (std::find(registered.begin(), registered.end(), entry) == registered.end())
     registered.push_back(entry);
@@ -64,8 +66,9 @@ class PluginCommand : public Command {
 
   void command(int narg, char **arg) override
   {
-    const std::string usage = "lmp_sawtooth supports 'plugin load FILE [FILE ...]', 'plugin load "
-                              "builtin' (the built-in styles again, after 'clear') and 'plugin list'";
+    const std::string usage =
+        "lmp_sawtooth supports 'plugin load FILE [FILE ...]', 'plugin load "
+        "builtin' (the built-in styles again, after 'clear') and 'plugin list'";
     if (narg < 1) error->all(FLERR, "Illegal plugin command: {}", usage);
     const std::string action = arg[0];
     if (action == "load") {
@@ -91,7 +94,8 @@ class PluginCommand : public Command {
     void *handle = dlopen(file, RTLD_NOW | RTLD_GLOBAL);
     if (!handle) error->all(FLERR, "plugin load: cannot open {}: {}", file, dlerror());
     void *init = dlsym(handle, "lammpsplugin_init");
-    if (!init) error->all(FLERR, "plugin load: {} has no lammpsplugin_init(): not a LAMMPS plugin", file);
+    if (!init)
+      error->all(FLERR, "plugin load: {} has no lammpsplugin_init(): not a LAMMPS plugin", file);
     loading_from = file;
     ((lammpsplugin_initfunc) init)(lmp, handle, (void *) &register_style);
     loading_from = "built in";
@@ -107,7 +111,7 @@ Command *plugin_command_creator(LAMMPS *lmp)
 std::string version_line()
 {
   return std::string("sawtooth " SAWTOOTH_VERSION " (commit " SAWTOOTH_GIT_COMMIT) +
-         (SAWTOOTH_GIT_DIRTY ? ", with uncommitted changes" : "") + "), LAMMPS " LAMMPS_VERSION;
+      (SAWTOOTH_GIT_DIRTY ? ", with uncommitted changes" : "") + "), LAMMPS " LAMMPS_VERSION;
 }
 
 }    // namespace

@@ -133,7 +133,7 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
       // any number of box lengths: an unstable step can carry a grain further than one
       const double shift = std::floor((x[i].x() - xlo) / box_.length);
       x[i].x() -= shift * box_.length;
-      if (x[i].x() >= xhi) x[i].x() -= box_.length;    // round-off at the upper edge
+      if (x[i].x() >= xhi) x[i].x() -= box_.length; // round-off at the upper edge
       image[i] += static_cast<int>(shift);
     }
     if (!(x[i].y() >= box_.yLow && x[i].y() <= box_.yHigh) || !std::isfinite(x[i].x()))
@@ -163,9 +163,8 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
   const double length = box_.length;
   const double overlapSq = settings_.overlapLimit * settings_.overlapLimit;
   // |v_n| dt > stepLimit sigma  <=>  (v_ij . r_ij)^2 > (stepLimit/dt)^2 sigma^2 r^2
-  const double stepSq = settings_.stepLimit > 0.0
-                            ? std::pow(settings_.stepLimit / settings_.dt, 2)
-                            : std::numeric_limits<double>::infinity();
+  const double stepSq = settings_.stepLimit > 0.0 ? std::pow(settings_.stepLimit / settings_.dt, 2)
+                                                  : std::numeric_limits<double>::infinity();
   // Raw pointers in locals: Eigen's vector stores may alias anything, so through the
   // std::vector members every store would force a reload of every data pointer and bound.
   const Eigen::Vector2d *x = grains_.x.data();
@@ -486,10 +485,10 @@ void Simulation::reportStepLimit() const
   }
   std::ostringstream msg;
   msg.precision(6);
-  msg << "step " << step_ << ": grain " << a << " and " << (withBase ? "base disk " : "grain ")
-      << b << " approach or separate at normal speed " << speed << ": one step (dt = "
-      << settings_.dt << ") moves them by " << worst << " sigma_ij, more than step_limit "
-      << settings_.stepLimit << "; the contact is not resolved and its restitution would be "
+  msg << "step " << step_ << ": grain " << a << " and " << (withBase ? "base disk " : "grain ") << b
+      << " approach or separate at normal speed " << speed << ": one step (dt = " << settings_.dt
+      << ") moves them by " << worst << " sigma_ij, more than step_limit " << settings_.stepLimit
+      << "; the contact is not resolved and its restitution would be "
       << "wrong: reduce dt";
   throw InstabilityError("step_limit", msg.str());
 }

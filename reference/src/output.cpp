@@ -171,11 +171,11 @@ void writeSnapshot(const std::string &path, const Simulation &sim)
 {
   const std::vector<AtomRef> order = atomsInIdOrder(sim);
   const Box &box = sim.box();
-  std::string text = format("ITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ATOMS\n%zu\n"
-                            "ITEM: BOX BOUNDS pp ff pp\n%.17g %.17g\n%.17g %.17g\n-0.5 0.5\n"
-                            "ITEM: ATOMS id type x y radius vx vy omegaz\n",
-                            sim.stepIndex(), order.size(), box.xlo, box.xlo + box.length,
-                            box.yLow, box.yHigh);
+  std::string text =
+      format("ITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ATOMS\n%zu\n"
+             "ITEM: BOX BOUNDS pp ff pp\n%.17g %.17g\n%.17g %.17g\n-0.5 0.5\n"
+             "ITEM: ATOMS id type x y radius vx vy omegaz\n",
+             sim.stepIndex(), order.size(), box.xlo, box.xlo + box.length, box.yLow, box.yHigh);
   const Grains &g = sim.grains();
   for (const auto &[id, isBase, k] : order) {
     if (isBase) {

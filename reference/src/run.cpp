@@ -134,30 +134,30 @@ int runSimulation(const Params &p)
     if (measuring) writeSummary(summaryPath, info, series);
   };
   try {
-  for (long s = 1; s <= totalSteps; ++s) {
-    const bool inMeasurement = measuring && s > firstMeasured && s <= lastMeasured;
-    // Levels are assigned at the base minimum that opens each cycle, before its first step.
-    if (inMeasurement && (s - 1) % N == 0) recorder.assignLevels(sim.grains().x);
-    sim.step();
-    if (inMeasurement) {
-      recorder.accumulate(sim.grains().v);
-      if ((s - firstMeasured) % blockSteps == 0) {
-        BlockRecord block = recorder.closeBlock(s);
-        if (strataFile) strataFile->write(block);
-        const double blockValue = block.overall;
-        series.add(std::move(block));
-        info.stepsDone = s;
-        info.step = sim.stepIndex();
-        info.wallTime = secondsSince(stepping);
-        writeSummary(summaryPath, info, series);
-        std::fprintf(
-            stderr,
-            "[sawtooth-ref] block %d/%ld done at step %ld (cycle %ld): v = %.6g, %.0f steps/s\n",
-            series.blocksDone(), p.blocks, s, s / N, blockValue, s / info.wallTime);
+    for (long s = 1; s <= totalSteps; ++s) {
+      const bool inMeasurement = measuring && s > firstMeasured && s <= lastMeasured;
+      // Levels are assigned at the base minimum that opens each cycle, before its first step.
+      if (inMeasurement && (s - 1) % N == 0) recorder.assignLevels(sim.grains().x);
+      sim.step();
+      if (inMeasurement) {
+        recorder.accumulate(sim.grains().v);
+        if ((s - firstMeasured) % blockSteps == 0) {
+          BlockRecord block = recorder.closeBlock(s);
+          if (strataFile) strataFile->write(block);
+          const double blockValue = block.overall;
+          series.add(std::move(block));
+          info.stepsDone = s;
+          info.step = sim.stepIndex();
+          info.wallTime = secondsSince(stepping);
+          writeSummary(summaryPath, info, series);
+          std::fprintf(
+              stderr,
+              "[sawtooth-ref] block %d/%ld done at step %ld (cycle %ld): v = %.6g, %.0f steps/s\n",
+              series.blocksDone(), p.blocks, s, s / N, blockValue, s / info.wallTime);
+        }
       }
+      if (trajectory && s % p.every == 0) trajectory->write(sim);
     }
-    if (trajectory && s % p.every == 0) trajectory->write(sim);
-  }
   } catch (const InstabilityError &e) {
     stopped(e.tag(), e.what());
     throw;

@@ -53,26 +53,29 @@ ToothProfile toothProfile(const Params &p)
 void checkBase(const Params &p)
 {
   const double w = p.width / p.teeth;
-  const double spacing = p.base == BaseShape::Flat
-                             ? p.width / edgeIntervals(p.width, p.baseSpacing)
-                             : largestDiskSpacing(toothProfile(p));
+  const double spacing = p.base == BaseShape::Flat ? p.width / edgeIntervals(p.width, p.baseSpacing)
+                                                   : largestDiskSpacing(toothProfile(p));
   std::ostringstream msg;
   if (p.base != BaseShape::Flat && w < p.baseDiameter) {
-    msg << "options --width " << p.width << " and --s " << p.teeth << ": the tooth width width/s = "
-        << w << " is narrower than a base disk (base_d = " << p.baseDiameter
+    msg << "options --width " << p.width << " and --s " << p.teeth
+        << ": the tooth width width/s = " << w
+        << " is narrower than a base disk (base_d = " << p.baseDiameter
         << "): no tooth; allowed: width/s >= base_d";
     throw UsageError(msg.str());
   }
   if (spacing - p.baseDiameter >= p.dmin) {
     msg << "option --base_spacing " << p.baseSpacing << ": neighbouring base disks are "
-        << spacing - p.baseDiameter << " apart (spacing - base_d), so grains of diameter dmin = "
-        << p.dmin << " fall between them; allowed: spacing - base_d < dmin";
+        << spacing - p.baseDiameter
+        << " apart (spacing - base_d), so grains of diameter dmin = " << p.dmin
+        << " fall between them; allowed: spacing - base_d < dmin";
     throw UsageError(msg.str());
   }
   if (p.base != BaseShape::Flat && w < p.dmax)
-    std::fprintf(stderr, "sawtooth-ref: warning: the tooth width width/s = %g is below the largest "
+    std::fprintf(stderr,
+                 "sawtooth-ref: warning: the tooth width width/s = %g is below the largest "
                  "grain (dmax = %g): grains cannot enter the valleys, the base acts as a rough "
-                 "flat one\n", w, p.dmax);
+                 "flat one\n",
+                 w, p.dmax);
 }
 
 } // namespace

@@ -143,15 +143,15 @@ TEST(Json, StringsAreValidForAnyBytes)
   EXPECT_EQ(jsonText("a\"b\\c"), "\"a\\\"b\\\\c\"");
   EXPECT_EQ(jsonText("tab\there\nline\x01"), "\"tab\\there\\nline\\u0001\"");
   EXPECT_EQ(jsonText("caf\xc3\xa9"), "\"caf\\u00e9\"");
-  EXPECT_EQ(jsonText("\xf0\x9f\x98\x80"), "\"\\ud83d\\ude00\"");    // U+1F600
+  EXPECT_EQ(jsonText("\xf0\x9f\x98\x80"), "\"\\ud83d\\ude00\""); // U+1F600
   EXPECT_EQ(jsonText("bad\xff\xc3"), "\"bad\\ufffd\\ufffd\"");
-  EXPECT_EQ(jsonText("\xc0\xaf"), "\"\\ufffd\\ufffd\"");               // overlong '/'
+  EXPECT_EQ(jsonText("\xc0\xaf"), "\"\\ufffd\\ufffd\""); // overlong '/'
 }
 
 TEST(Json, NumbersReadBackExactly)
 {
-  for (const double x : {0.1, 1.0 / 3.0, 1.0 / (0.3 * 667), 6.02214076e23, -5e-324, 0.0, -0.0,
-                         90.0, -3.0, 1e300, 9007199254740993.0})
+  for (const double x : {0.1, 1.0 / 3.0, 1.0 / (0.3 * 667), 6.02214076e23, -5e-324, 0.0, -0.0, 90.0,
+                         -3.0, 1e300, 9007199254740993.0})
     EXPECT_EQ(std::strtod(jsonText(jsonNumber(x)).c_str(), nullptr), x) << jsonText(jsonNumber(x));
   EXPECT_TRUE(std::signbit(std::strtod(jsonText(jsonNumber(-0.0)).c_str(), nullptr)));
   EXPECT_EQ(jsonText(jsonNumber(std::nan(""))), "null");

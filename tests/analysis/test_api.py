@@ -25,13 +25,22 @@ def blocks(kind):
 def example(tmp_path_factory):
     """The directory in which the document's commands and its Python example ran."""
     cwd = tmp_path_factory.mktemp("doc")
-    env = {**os.environ, "PYTHONPATH": str(engines.REPO),
-           "SAWTOOTH_BUILD": str(engines.build_dir())}
+    env = {
+        **os.environ,
+        "PYTHONPATH": str(engines.REPO),
+        "SAWTOOTH_BUILD": str(engines.build_dir()),
+    }
     for command in blocks("sh"):
         subprocess.run(command, shell=True, cwd=cwd, env=env, check=True, timeout=600)
     (python,) = blocks("python")
-    proc = subprocess.run([sys.executable, "-c", python], cwd=cwd, env=env, capture_output=True,
-                          text=True, timeout=600)
+    proc = subprocess.run(
+        [sys.executable, "-c", python],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode == 0, proc.stderr[-2000:]
     return cwd, proc.stdout
 
@@ -57,6 +66,7 @@ def test_load_sweep_holds_what_the_points_measured(example, monkeypatch, without
             if name == "pandas":
                 raise ImportError("no pandas here")
             return real_import(name, *args, **kw)
+
         monkeypatch.setattr(builtins, "__import__", refuse)
     else:
         pytest.importorskip("pandas")
@@ -71,7 +81,8 @@ def test_load_sweep_holds_what_the_points_measured(example, monkeypatch, without
         assert (r["flow"], r["err"]) == s.flow and r["h"] == 2 and r["blocks_done"] == 4
     profiles = api.load_sweep(sweep, profiles=True, as_rows=True)
     assert [(p["point"], p["level"]) for p in profiles] == [
-        (r["point"], l.level) for r in rows for l in summaries[r["dir"]].levels()]
+        (r["point"], l.level) for r in rows for l in summaries[r["dir"]].levels()
+    ]
 
 
 def test_run_names_a_stop_and_an_unknown_variable(tmp_path):

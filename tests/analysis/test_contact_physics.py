@@ -27,18 +27,20 @@ def test_energy_and_force_vanish_at_the_cutoff():
     rc = physics.CUT * SIGMA
     assert abs(physics.lj_energy(rc, SIGMA)) < 1e-12
     assert abs(physics.lj_force(rc, SIGMA)) < 1e-12
-    assert physics.lj_curvature(SIGMA, SIGMA) == pytest.approx(456.0 / SIGMA ** 2)
+    assert physics.lj_curvature(SIGMA, SIGMA) == pytest.approx(456.0 / SIGMA**2)
 
 
 def verlet_map_radius(k, gamma, m, dt):
     """Spectral radius of one velocity-Verlet step of m x'' = -k x - gamma v, the damping taken
     at the half-step velocity (fix nve/sphere with gran/lj): the linear map of the state
     (x, v, f), built by stepping the unit states."""
+
     def step(x, v, f):
         v_half = v + 0.5 * dt * f / m
         x = x + dt * v_half
         f = -k * x - gamma * v_half
         return x, v_half + 0.5 * dt * f / m, f
+
     cols = [step(*unit) for unit in np.eye(3)]
     return max(abs(np.linalg.eigvals(np.array(cols).T)))
 
@@ -48,9 +50,9 @@ def test_linear_limit_is_where_the_verlet_map_turns_unstable(k, gamma):
     m = 0.45
     dt = physics.linear_limit(gamma / m, k / m)
     if gamma == 0.0:
-        assert dt == pytest.approx(2.0 / math.sqrt(k / m))   # omega dt < 2
+        assert dt == pytest.approx(2.0 / math.sqrt(k / m))  # omega dt < 2
     if k == 0.0:
-        assert dt == pytest.approx(2.0 * m / gamma)          # gamma dt / m < 2
+        assert dt == pytest.approx(2.0 * m / gamma)  # gamma dt / m < 2
     assert verlet_map_radius(k, gamma, m, 0.99 * dt) <= 1.0 + 1e-12
     assert verlet_map_radius(k, gamma, m, 1.01 * dt) > 1.0
 
@@ -59,7 +61,7 @@ def test_two_body_limit_lies_below_the_bare_damping_bound():
     m_eff, sigma, gamma_n = 0.4475, 0.95, 50.0
     stiff = physics.two_body_limit(m_eff, sigma, gamma_n)
     assert stiff < 2.0 * m_eff / gamma_n
-    a, b = gamma_n * stiff / m_eff, 456.0 / sigma ** 2 * stiff ** 2 / m_eff
+    a, b = gamma_n * stiff / m_eff, 456.0 / sigma**2 * stiff**2 / m_eff
     assert b + 2.0 * a == pytest.approx(4.0)
 
 
@@ -70,9 +72,11 @@ def test_undamped_collision_returns_all_its_energy():
 
 def test_verlet_restitution_converges_to_the_ode():
     e_ode, _ = physics.restitution(2.0, SIGMA, 0.45)
-    errs = [abs(physics.verlet_restitution(2.0, SIGMA, 0.45, dt, gap=0.0) - e_ode)
-            for dt in (0.004, 0.001)]
-    assert errs[1] < errs[0] / 2.5, errs            # first order in dt
+    errs = [
+        abs(physics.verlet_restitution(2.0, SIGMA, 0.45, dt, gap=0.0) - e_ode)
+        for dt in (0.004, 0.001)
+    ]
+    assert errs[1] < errs[0] / 2.5, errs  # first order in dt
 
 
 def test_creep_is_overdamped_at_large_damping():
@@ -85,8 +89,15 @@ def test_creep_is_overdamped_at_large_damping():
 
 def ring(n=8, d=1.0):
     """n equal grains touching in a periodic row (width n d)."""
-    return {"type": np.ones(n), "radius": np.full(n, 0.5 * d), "x": d * (np.arange(n) + 0.5),
-            "y": np.zeros(n), "vx": np.zeros(n), "vy": np.zeros(n), "omegaz": np.zeros(n)}, n * d
+    return {
+        "type": np.ones(n),
+        "radius": np.full(n, 0.5 * d),
+        "x": d * (np.arange(n) + 0.5),
+        "y": np.zeros(n),
+        "vx": np.zeros(n),
+        "vy": np.zeros(n),
+        "omegaz": np.zeros(n),
+    }, n * d
 
 
 def test_ring_modes():

@@ -14,9 +14,9 @@ ENGINES = ("launcher", "plugin", "plugin:2025", "reference")
 TINY = dict(s=10, h=2, width=20, cycles=4, equilibrate=2, blocks=2)
 # each forces one stop within a few steps (the first -var wins, so these come first)
 FORCED = {
-    "overlap_limit": dict(overlap_limit=0.99),            # resting contacts are closer than that
-    "step_limit": dict(f=2.0, dt=0.02),                   # impacts no step of 0.02 resolves
-    "lost_grains": dict(dt=0.2, overlap_limit=0, step_limit=0),   # grains fly out of the box
+    "overlap_limit": dict(overlap_limit=0.99),  # resting contacts are closer than that
+    "step_limit": dict(f=2.0, dt=0.02),  # impacts no step of 0.02 resolves
+    "lost_grains": dict(dt=0.2, overlap_limit=0, step_limit=0),  # grains fly out of the box
 }
 
 
@@ -44,7 +44,7 @@ def test_a_forced_stop_is_classified_by_its_tag(name, tag, tmp_path):
     assert run.returncode > 0
     assert run.ending.kind == tag and not run.ending.ok, run.output[-1500:]
     assert f"[{tag}]" in run.ending.message and "ERROR" in run.ending.message
-    assert "fix_flow_strata.cpp:" not in run.ending.message      # no source location
+    assert "fix_flow_strata.cpp:" not in run.ending.message  # no source location
     s = run.summary()
     assert s is not None and not s.finished and s.stop["tag"] == tag
     with pytest.raises(RuntimeError, match=tag):
@@ -52,8 +52,7 @@ def test_a_forced_stop_is_classified_by_its_tag(name, tag, tmp_path):
 
 
 def test_a_stop_written_only_to_the_log_is_found_there(tmp_path):
-    run = engine("launcher").run_scene({**FORCED["overlap_limit"], **TINY}, tmp_path,
-                                       screen=False)
+    run = engine("launcher").run_scene({**FORCED["overlap_limit"], **TINY}, tmp_path, screen=False)
     assert "[overlap_limit]" not in run.stdout
     assert run.ending.kind == "overlap_limit"
 
@@ -96,8 +95,9 @@ def test_only_the_tag_decides_never_the_wording():
     assert engines.classify(1, "ERROR: [no_such_tag] x").kind == "error"
     assert engines.classify(1, "WARNING: [step_limit] x\n").kind == "error"
     assert engines.classify(0, "step_limit overlap_limit").kind == "finished"
-    assert engines.classify(3, "ERROR: [lost_grains] a\nERROR: [non_finite] b").kind == \
-        "lost_grains"
+    assert (
+        engines.classify(3, "ERROR: [lost_grains] a\nERROR: [non_finite] b").kind == "lost_grains"
+    )
     assert engines.classify(1, "", signal=15).kind == "killed"
     assert engines.classify(None, "", timed_out=True).kind == "timeout"
 
@@ -114,6 +114,7 @@ def test_names():
 
 def test_a_deck_runs_on_each_lammps_engine(tmp_path):
     for name in ENGINES[:3]:
-        run = engine(name).run_deck('print "x = $(v_a*2)"\n', tmp_path / name.replace(":", "_"),
-                                    variables={"a": 21})
+        run = engine(name).run_deck(
+            'print "x = $(v_a*2)"\n', tmp_path / name.replace(":", "_"), variables={"a": 21}
+        )
         assert "x = 42" in run.check().output

@@ -26,8 +26,10 @@ def test_base_phase_and_height():
     assert movie.base_height(0.25, 0.7) == pytest.approx(0.7)
 
 
-@pytest.mark.parametrize("n, want, every", [(200, 25, 8), (200, 30, 5), (667, 20, 29),
-                                            (7, 3, 1), (200, 1, 200), (200, 500, 1)])
+@pytest.mark.parametrize(
+    "n, want, every",
+    [(200, 25, 8), (200, 30, 5), (667, 20, 29), (7, 3, 1), (200, 1, 200), (200, 500, 1)],
+)
 def test_frame_interval_divides_the_cycle(n, want, every):
     got = movie.frame_interval(n, want)
     assert got == every
@@ -36,8 +38,13 @@ def test_frame_interval_divides_the_cycle(n, want, every):
 
 def test_assign_levels_keeps_the_level_for_the_cycle():
     def frame(step, ys):
-        return {"step": step, "id": np.arange(1, len(ys) + 1), "type": np.ones(len(ys)),
-                "y": np.array(ys)}
+        return {
+            "step": step,
+            "id": np.arange(1, len(ys) + 1),
+            "type": np.ones(len(ys)),
+            "y": np.array(ys),
+        }
+
     frames = [frame(0, [0.5, 3.0]), frame(5, [2.9, 0.1]), frame(10, [2.9, 0.1])]
     levels = movie.assign_levels(frames, 10, 0.0, 1.2)
     assert levels[0] == {1: 0, 2: 2} and levels[1] == {1: 0, 2: 2}
@@ -48,26 +55,51 @@ def test_assign_levels_keeps_the_level_for_the_cycle():
 
 def test_tiny_movie_levels_match_the_fix(tmp_path):
     out = tmp_path / "m"
-    rc = main(["movie", "--s", "10", "--h", "3", "--width", "12", "--equilibrate", "4",
-               "--measure", "2", "--shown", "2", "--frames-per-cycle", "4", "--format", "gif", "--out", str(out)])
+    rc = main(
+        [
+            "movie",
+            "--s",
+            "10",
+            "--h",
+            "3",
+            "--width",
+            "12",
+            "--equilibrate",
+            "4",
+            "--measure",
+            "2",
+            "--shown",
+            "2",
+            "--frames-per-cycle",
+            "4",
+            "--format",
+            "gif",
+            "--out",
+            str(out),
+        ]
+    )
     assert rc == 0
     gif = out / "movie.gif"
     from PIL import Image
+
     with Image.open(gif) as im:
         frames_in_movie = im.n_frames
-    frames = [dict(columns, step=step) for step, columns in iter_dump_frames(out / "trajectory.dump")]
+    frames = [
+        dict(columns, step=step) for step, columns in iter_dump_frames(out / "trajectory.dump")
+    ]
     summary = Summary.load(out)
     steps_per_cycle = summary.protocol["steps_per_cycle"]
     every = movie.frame_interval(steps_per_cycle, 4)
     # frames from the first measured base minimum to the end of the run, both included
-    assert [f["step"] for f in frames] == list(range(4 * steps_per_cycle,
-                                                     6 * steps_per_cycle + 1, every))
+    assert [f["step"] for f in frames] == list(
+        range(4 * steps_per_cycle, 6 * steps_per_cycle + 1, every)
+    )
     assert frames_in_movie == len(frames)
     # levels are constant within a cycle, so the frame average over the measured cycles equals
     # the fix's per-step average count of each level exactly
     levels = movie.assign_levels(frames, steps_per_cycle, 0.0, float(summary.parameters["dz"]))
     measured = [lv for f, lv in zip(frames, levels) if f["step"] < 6 * steps_per_cycle]
-    for l in summary.data["levels"]:         # every level, also those the fix found empty
+    for l in summary.data["levels"]:  # every level, also those the fix found empty
         mean = np.mean([sum(v == l["level"] for v in lv.values()) for lv in measured])
         assert mean == pytest.approx(l["count"], abs=1e-9), l
 

@@ -14,12 +14,17 @@ def test_defaults_are_what_the_deck_uses(tmp_path):
     # the deck itself prints what it got: every default, as LAMMPS parsed inputs/parameters.lmp
     # (but those it replaces by a derived value: nlevels auto, restart_every 0, ...)
     derived = re.findall(r"variable (\w+) delete", parameters.PARAMETERS.read_text())
-    names = [n for n, s in parameters.SPECS.items()
-             if s.kind in ("int", "real", "choice") and n not in derived]
+    names = [
+        n
+        for n, s in parameters.SPECS.items()
+        if s.kind in ("int", "real", "choice") and n not in derived
+    ]
     assert "f" in names and "nlevels" in derived
-    deck = (f"variable inputs index {engines.INPUTS}\ninclude ${{inputs}}/setup.lmp\n"
-            f"include ${{inputs}}/parameters.lmp\n" +
-            "".join(f'print "value {n} ${{{n}}}"\n' for n in names))
+    deck = (
+        f"variable inputs index {engines.INPUTS}\ninclude ${{inputs}}/setup.lmp\n"
+        f"include ${{inputs}}/parameters.lmp\n"
+        + "".join(f'print "value {n} ${{{n}}}"\n' for n in names)
+    )
     run = engines.get("launcher").run_deck(deck, tmp_path).check()
     printed = dict(l.split()[1:3] for l in run.stdout.splitlines() if l.startswith("value "))
     assert set(printed) == set(names)
@@ -30,8 +35,9 @@ def test_defaults_are_what_the_deck_uses(tmp_path):
     assert isinstance(parameters.defaults()["width"], float)
 
 
-@pytest.mark.parametrize("f, dt", [(0.5, 0.005), (0.3, 0.005), (0.7, 0.0025), (1.0, 0.4),
-                                   (0.2, 0.001), (2.0, 0.25)])
+@pytest.mark.parametrize(
+    "f, dt", [(0.5, 0.005), (0.3, 0.005), (0.7, 0.0025), (1.0, 0.4), (0.2, 0.001), (2.0, 0.25)]
+)
 def test_steps_per_cycle_is_lammps_round(tmp_path, f, dt):
     # LAMMPS's own arithmetic, the expression of inputs/parameters.lmp; 1/(1.0 * 0.4) = 2.5 and
     # 1/(2 * 0.25) = 2 test the half and the exact case
@@ -45,10 +51,12 @@ def test_steps_per_cycle_is_lammps_round(tmp_path, f, dt):
 
 def test_specs_of_a_deck(tmp_path):
     deck = tmp_path / "p.lmp"
-    deck.write_text("variable a index 3   # an int\nvariable b index 0.5\nvariable c index no\n"
-                    "variable d index auto\nvariable e index x\n"
-                    "check_variable a int [1,10] b real (0,1) &\n  c choice yes,no\n"
-                    'if "${d} != auto" then "check_variable d int [1,inf)"\n')
+    deck.write_text(
+        "variable a index 3   # an int\nvariable b index 0.5\nvariable c index no\n"
+        "variable d index auto\nvariable e index x\n"
+        "check_variable a int [1,10] b real (0,1) &\n  c choice yes,no\n"
+        'if "${d} != auto" then "check_variable d int [1,inf)"\n'
+    )
     specs = parameters.read_specs(deck)
     assert specs["a"] == parameters.Spec("a", 3, "int", 1.0, 10.0, doc="an int", text="3")
     assert specs["b"].default == 0.5 and specs["b"].low_open and specs["b"].high_open

@@ -34,23 +34,29 @@ def uses_of_tests(source, filename="<module>"):
     found = []
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
-            found += [(node.lineno, f"import {a.name}") for a in node.names
-                      if names_tests(a.name)]
+            found += [(node.lineno, f"import {a.name}") for a in node.names if names_tests(a.name)]
         elif isinstance(node, ast.ImportFrom) and node.module and names_tests(node.module):
             found.append((node.lineno, f"from {node.module} import ..."))
-        elif isinstance(node, ast.Constant) and isinstance(node.value, str) \
-                and id(node) not in skip and names_tests(node.value):
+        elif (
+            isinstance(node, ast.Constant)
+            and isinstance(node.value, str)
+            and id(node) not in skip
+            and names_tests(node.value)
+        ):
             found.append((node.lineno, repr(node.value)))
     return found
 
 
-@pytest.mark.parametrize("source", [
-    "from tests.plugin import normal_ode\n",
-    "import tests.plugin.normal_ode as ode\n",
-    "path = REPO / 'tests' / 'plugin' / 'normal_ode.py'\n",
-    "spec = spec_from_file_location('x', '/repo/tests/plugin/normal_ode.py')\n",
-    "mod = importlib.import_module('tests.plugin.normal_ode')\n",
-])
+@pytest.mark.parametrize(
+    "source",
+    [
+        "from tests.plugin import normal_ode\n",
+        "import tests.plugin.normal_ode as ode\n",
+        "path = REPO / 'tests' / 'plugin' / 'normal_ode.py'\n",
+        "spec = spec_from_file_location('x', '/repo/tests/plugin/normal_ode.py')\n",
+        "mod = importlib.import_module('tests.plugin.normal_ode')\n",
+    ],
+)
 def test_the_check_sees_a_dependency(source):
     assert uses_of_tests(source), source
 
@@ -63,9 +69,15 @@ def test_the_check_lets_prose_and_other_names_pass():
 def test_no_module_under_analysis_uses_tests():
     modules = sorted(ANALYSIS.rglob("*.py"))
     assert len(modules) > 10, f"analysis/ not found at {ANALYSIS}"
-    bad = [f"{m.relative_to(ANALYSIS.parent)}:{line}: {what}"
-           for m in modules for line, what in uses_of_tests(m.read_text(), str(m))]
+    bad = [
+        f"{m.relative_to(ANALYSIS.parent)}:{line}: {what}"
+        for m in modules
+        for line, what in uses_of_tests(m.read_text(), str(m))
+    ]
     others = [f for f in ANALYSIS.rglob("*") if f.is_file() and f.suffix not in (".py", ".pyc")]
-    bad += [f"{f.relative_to(ANALYSIS.parent)}: names tests/" for f in others
-            if "tests/" in f.read_text(errors="replace")]
+    bad += [
+        f"{f.relative_to(ANALYSIS.parent)}: names tests/"
+        for f in others
+        if "tests/" in f.read_text(errors="replace")
+    ]
     assert not bad, "the product depends on its tests:\n" + "\n".join(bad)

@@ -41,13 +41,22 @@ def test_provenance_names_version_commit_lammps_and_host(engine):
     elif engine == "launcher":
         assert re.fullmatch(r"\d{1,2} [A-Z][a-z]{2} \d{4}", p["lammps_version"]), p
     else:
-        assert p["lammps_version"] == engines.paths()["hosts"][engine.partition(":")[2]]["lammps_version"]
+        assert (
+            p["lammps_version"]
+            == engines.paths()["hosts"][engine.partition(":")[2]]["lammps_version"]
+        )
 
 
 def test_reference_summary_records_provenance(tmp_path):
-    run = engines.get("reference").run_scene({"h": 1, "s": 10, "cycles": 3, "equilibrate": 1,
-                                              "blocks": 2}, tmp_path)
+    run = engines.get("reference").run_scene(
+        {"h": 1, "s": 10, "cycles": 3, "equilibrate": 1, "blocks": 2}, tmp_path
+    )
     prov = run.check().summary().provenance
-    assert prov == {"version": engines.paths()["version"], "commit": source_commit(),
-                    "dirty": prov["dirty"], "lammps_version": None, "host": socket.gethostname()}
+    assert prov == {
+        "version": engines.paths()["version"],
+        "commit": source_commit(),
+        "dirty": prov["dirty"],
+        "lammps_version": None,
+        "host": socket.gethostname(),
+    }
     assert isinstance(prov["dirty"], bool)

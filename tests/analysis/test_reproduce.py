@@ -29,9 +29,23 @@ def reproduce_tiny(engine, out):
     """Every figure at the smallest fidelity on one engine; the tiny output directory."""
     if engine == "plugin" and not engines.paths().get("plugin_host"):
         pytest.skip("no PLUGIN host configured (SAWTOOTH_PLUGIN_HOST)")
-    proc = subprocess.run([sys.executable, "-m", "analysis", "reproduce", "--tiny", "--engine",
-                           engine, "--out", str(out)], cwd=REPO, capture_output=True,
-                          text=True, timeout=900)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "analysis",
+            "reproduce",
+            "--tiny",
+            "--engine",
+            engine,
+            "--out",
+            str(out),
+        ],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return out / "tiny"
 
@@ -45,6 +59,7 @@ def reproduced(tmp_path_factory):
         if engine not in done:
             done[engine] = reproduce_tiny(engine, tmp_path_factory.mktemp(f"reproduce-{engine}"))
         return done[engine]
+
     return get
 
 
@@ -103,7 +118,7 @@ def test_profile_data_match_the_point_summaries(tiny):
             level = levels[round(float(p["z"]), 6)]
             assert float(p["v"]) == pytest.approx(level["v"], rel=1e-9)
             assert float(p["err"]) == pytest.approx(level["err"], rel=1e-9, abs=1e-15)
-            assert level["count"] >= 2.0    # sparse levels are left out of profiles
+            assert level["count"] >= 2.0  # sparse levels are left out of profiles
 
 
 def test_gamma_and_control_data_match_the_tables(tiny):
@@ -118,7 +133,11 @@ def test_gamma_and_control_data_match_the_tables(tiny):
 
 
 def test_unknown_figure_is_refused(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "analysis", "figure", "fig9", "--out",
-                           str(tmp_path / "x")], cwd=REPO, capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "analysis", "figure", "fig9", "--out", str(tmp_path / "x")],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 2 and "invalid choice" in proc.stderr
     assert not (tmp_path / "x").exists()

@@ -48,8 +48,9 @@ def test_protocol_is_the_one_asked_for(finished):
 def test_levels_are_those_that_held_grains(finished):
     raw = finished.data["levels"]
     levels = finished.levels()
-    assert [l.level for l in levels] == [l["level"] for l in raw
-                                         if l["blocks_used"] > 0 and l["count"] > 0]
+    assert [l.level for l in levels] == [
+        l["level"] for l in raw if l["blocks_used"] > 0 and l["count"] > 0
+    ]
     # the mean counts of all levels add up to the grains that were below the top level
     total = sum(l["count"] for l in raw)
     assert total == pytest.approx(finished.grains * (1 - finished.data["above_fraction"]))

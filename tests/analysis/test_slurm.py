@@ -25,11 +25,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import 
 from test_sweep import TINY, read_csv, run_sweep, without  # noqa: E402
 
 SCRIPT = engines.REPO / "tools" / "slurm-local.sh"
-WAIT = 900          # seconds a job may take on a loaded machine before the test gives up
+WAIT = 900  # seconds a job may take on a loaded machine before the test gives up
 KERNEL = ["--engine", "reference"]
 # six points, the last one unstable; dt sets the cost, so the order of the runs is not the grid's
-GRID = ["--grid", "dt=0.002,0.0025,0.003,0.004,0.005,0.5", "--set", "s=10",
-        *[t for t in TINY if not t.startswith("dt=")]]
+GRID = [
+    "--grid",
+    "dt=0.002,0.0025,0.003,0.004,0.005,0.5",
+    "--set",
+    "s=10",
+    *[t for t in TINY if not t.startswith("dt=")],
+]
 
 
 @pytest.fixture(scope="module")
@@ -37,16 +42,25 @@ def cluster(tmp_path_factory):
     """A running one-node Slurm; SLURM_CONF points the clients at it for the module's tests."""
     missing = [exe for exe in ("slurmctld", "slurmd", "munged", "sbatch") if not shutil.which(exe)]
     if missing:
-        pytest.skip(f"Slurm is not installed ({', '.join(missing)} not found): apt-get install "
-                    "slurm-wlm munge (tools/setup.sh does)")
+        pytest.skip(
+            f"Slurm is not installed ({', '.join(missing)} not found): apt-get install "
+            "slurm-wlm munge (tools/setup.sh does)"
+        )
     if not Path(engines.paths().get("reference") or "").is_file():
         pytest.skip("the reference kernel is not built")
     d = tmp_path_factory.mktemp("slurm")
-    start = subprocess.run(["bash", str(SCRIPT), "start", str(d)], capture_output=True,
-                           text=True, timeout=180, stdin=subprocess.DEVNULL)
+    start = subprocess.run(
+        ["bash", str(SCRIPT), "start", str(d)],
+        capture_output=True,
+        text=True,
+        timeout=180,
+        stdin=subprocess.DEVNULL,
+    )
     if start.returncode != 0:
-        pytest.skip(f"the one-node Slurm did not start here (tools/slurm-local.sh exit "
-                    f"{start.returncode}): {start.stderr.strip()[-1500:]}")
+        pytest.skip(
+            f"the one-node Slurm did not start here (tools/slurm-local.sh exit "
+            f"{start.returncode}): {start.stderr.strip()[-1500:]}"
+        )
     old = os.environ.get("SLURM_CONF")
     os.environ["SLURM_CONF"] = str(d / "slurm.conf")
     try:
@@ -76,8 +90,9 @@ def batches(out, n):
 
 
 def squeue(jid):
-    q = subprocess.run(["squeue", "-h", "-r", "-j", jid, "-o", "%K %T"], capture_output=True,
-                       text=True, timeout=60)
+    q = subprocess.run(
+        ["squeue", "-h", "-r", "-j", jid, "-o", "%K %T"], capture_output=True, text=True, timeout=60
+    )
     return q.stdout.split("\n") if q.returncode == 0 and q.stdout.strip() else []
 
 
@@ -91,8 +106,9 @@ def wait_gone(jid, timeout=WAIT):
 
 def task_states(jid):
     """{array task: JobState} from scontrol (this cluster has no accounting database)."""
-    show = subprocess.run(["scontrol", "show", "job", "-o", jid], capture_output=True,
-                          text=True, timeout=60)
+    show = subprocess.run(
+        ["scontrol", "show", "job", "-o", jid], capture_output=True, text=True, timeout=60
+    )
     states = {}
     for line in show.stdout.splitlines():
         f = dict(w.split("=", 1) for w in line.split() if "=" in w)
@@ -124,15 +140,18 @@ def summary(path):
 def assert_same_tables(out, local):
     """Results and profiles as the local path's (the wall times aside), the same summaries and
     per-level data files."""
-    assert without(read_csv(out / "results.csv"), "wall_time") == \
-        without(read_csv(local / "results.csv"), "wall_time")
+    assert without(read_csv(out / "results.csv"), "wall_time") == without(
+        read_csv(local / "results.csv"), "wall_time"
+    )
     assert (out / "profiles.csv").read_text() == (local / "profiles.csv").read_text()
     for d in (local / "points").iterdir():
         if (d / "summary.json").exists():
-            assert summary(out / "points" / d.name / "summary.json") == \
-                summary(d / "summary.json"), d.name
-            assert (out / "points" / d.name / "strata.dat").read_bytes() == \
-                (d / "strata.dat").read_bytes(), d.name
+            assert summary(out / "points" / d.name / "summary.json") == summary(
+                d / "summary.json"
+            ), d.name
+            assert (out / "points" / d.name / "strata.dat").read_bytes() == (
+                d / "strata.dat"
+            ).read_bytes(), d.name
 
 
 def test_array_sweep_isolates_a_failure_and_resubmits_it(cluster, tmp_path):
@@ -141,14 +160,36 @@ def test_array_sweep_isolates_a_failure_and_resubmits_it(cluster, tmp_path):
     out = tmp_path / "slurm"
     # three tasks of two points each (each point is estimated at about 0.5 s), two at a time;
     # the options a site needs pass through to the job script and this cluster accepts them
-    written = run_sweep(*KERNEL, *GRID, "--out", out, "--slurm", "--task-work", "1.2",
-                        "--max-running", "2", "--partition", "local", "--account", "physics",
-                        "--sbatch=--mem=200M", "--setup", "echo set-up line ran", check=0)
+    written = run_sweep(
+        *KERNEL,
+        *GRID,
+        "--out",
+        out,
+        "--slurm",
+        "--task-work",
+        "1.2",
+        "--max-running",
+        "2",
+        "--partition",
+        "local",
+        "--account",
+        "physics",
+        "--sbatch=--mem=200M",
+        "--setup",
+        "echo set-up line ran",
+        check=0,
+    )
     script = (out / "slurm" / "job1" / "job.sh").read_text()
-    for line in ("#SBATCH --array=0-2%2", "#SBATCH --partition=local", "#SBATCH --account=physics",
-                 "#SBATCH --mem=200M", "#SBATCH --ntasks=1", "echo set-up line ran"):
+    for line in (
+        "#SBATCH --array=0-2%2",
+        "#SBATCH --partition=local",
+        "#SBATCH --account=physics",
+        "#SBATCH --mem=200M",
+        "#SBATCH --ntasks=1",
+        "echo set-up line ran",
+    ):
         assert line + "\n" in script, line
-    assert "#SBATCH --time=0-00:08:00\n" in script   # 2 x (3 x 0.5 s + 60 s) + 300 s, rounded up
+    assert "#SBATCH --time=0-00:08:00\n" in script  # 2 x (3 x 0.5 s + 60 s) + 300 s, rounded up
     assert not (out / "slurm" / "job1" / "job_id").exists(), "written, not submitted"
     assert "sbatch --parsable" in written.stdout
     tasks = batches(out, 1)
@@ -157,8 +198,9 @@ def test_array_sweep_isolates_a_failure_and_resubmits_it(cluster, tmp_path):
     assert all(float(b[0]["estimate"]) >= float(b[1]["estimate"]) for b in tasks)
 
     # submitted by hand as the tool suggests
-    subprocess.run(written.stdout.split("by hand: ", 1)[1].splitlines()[0], shell=True,
-                   check=True, timeout=60)
+    subprocess.run(
+        written.stdout.split("by hand: ", 1)[1].splitlines()[0], shell=True, check=True, timeout=60
+    )
     jid = job_id(out, 1)
     wait_gone(jid)
     bad = next(e for b in tasks for e in b if "_dt0.5" in e["dir"])
@@ -187,8 +229,9 @@ def test_array_sweep_isolates_a_failure_and_resubmits_it(cluster, tmp_path):
     jid2 = job_id(out, 2)
     wait_gone(jid2)
     after = markers(out)
-    assert {k: v for k, v in after.items() if k != bad["dir"]} == \
-        {k: v for k, v in before.items() if k != bad["dir"]}, "only the failed point ran again"
+    assert {k: v for k, v in after.items() if k != bad["dir"]} == {
+        k: v for k, v in before.items() if k != bad["dir"]
+    }, "only the failed point ran again"
     assert after[bad["dir"]][1] != before[bad["dir"]][1]
     rec = json.loads((out / "points" / bad["dir"] / "failed.json").read_text())
     assert rec["slurm_job"] == f"{jid2}_0"
@@ -199,15 +242,25 @@ def test_array_sweep_isolates_a_failure_and_resubmits_it(cluster, tmp_path):
 
 def test_cancelled_task_loses_and_duplicates_nothing(cluster, tmp_path):
     # four points of a few seconds each in one task, run one after the other
-    grid = ["--grid", "s=5,10,20,40", "--set", "f=1.0", "h=4", "width=90", "cycles=500",
-            "equilibrate=100", "blocks=2"]
+    grid = [
+        "--grid",
+        "s=5,10,20,40",
+        "--set",
+        "f=1.0",
+        "h=4",
+        "width=90",
+        "cycles=500",
+        "equilibrate=100",
+        "blocks=2",
+    ]
     out = tmp_path / "slurm"
     run_sweep(*KERNEL, *grid, "--out", out, "--slurm", "--submit", "--task-work", "1e6", check=0)
     assert len(batches(out, 1)) == 1
     jid = job_id(out, 1)
     t0 = time.time()
-    while not (markers(out) and len(list((out / "points").glob("*/point.json"))) >
-               len(markers(out))):
+    while not (
+        markers(out) and len(list((out / "points").glob("*/point.json"))) > len(markers(out))
+    ):
         assert squeue(jid), "the task ended before it could be cancelled mid-run"
         assert time.time() - t0 < WAIT
         time.sleep(0.2)
@@ -220,21 +273,27 @@ def test_cancelled_task_loses_and_duplicates_nothing(cluster, tmp_path):
     wait_gone(jid)
     assert task_states(jid) == {0: "CANCELLED"}
     kept = markers(out)
-    assert kept and all(name == "done.json" for name, _ in kept.values()), \
-        "the cancelled point is not recorded as failed"
+    assert kept and all(
+        name == "done.json" for name, _ in kept.values()
+    ), "the cancelled point is not recorded as failed"
     status = run_sweep(*KERNEL, *grid, "--out", out, "--status", check=1)
-    assert f"{len(kept)} done, 0 failed, 0 running, 0 pending, {4 - len(kept)} missing" in \
-        status.stdout
+    assert (
+        f"{len(kept)} done, 0 failed, 0 running, 0 pending, {4 - len(kept)} missing"
+        in status.stdout
+    )
 
     run_sweep(*KERNEL, *grid, "--out", out, "--resubmit", check=0)
-    assert sorted(e["dir"] for e in batches(out, 2)[0]) == \
-        sorted(e["dir"] for e in batches(out, 1)[0] if e["dir"] not in kept)
+    assert sorted(e["dir"] for e in batches(out, 2)[0]) == sorted(
+        e["dir"] for e in batches(out, 1)[0] if e["dir"] not in kept
+    )
     wait_gone(job_id(out, 2))
     final = markers(out)
     assert len(final) == 4 and all(name == "done.json" for name, _ in final.values())
     assert {k: final[k] for k in kept} == kept, "finished points were not run again"
-    assert "4 ok, 0 failed, 0 pending" in \
-        run_sweep(*KERNEL, *grid, "--out", out, "--collect", check=0).stdout
+    assert (
+        "4 ok, 0 failed, 0 pending"
+        in run_sweep(*KERNEL, *grid, "--out", out, "--collect", check=0).stdout
+    )
     local = tmp_path / "local"
     run_sweep(*KERNEL, *grid, "--workers", "2", "--out", local, "--quiet", check=0)
     assert_same_tables(out, local)

@@ -27,16 +27,27 @@ def kernel_built():
 
 
 @pytest.mark.skipif(not kernel_built(), reason="the reference kernel is not built")
-@pytest.mark.parametrize("values", [
-    {"h": 2, "width": 20, "f": 1.0, "dt": 0.005, "cycles": 4},
-    {"h": 3, "width": 17.6, "f": 0.7, "dt": 0.004, "cycles": 6},    # round(1/(f dt)) = 357
-    {"h": 1, "width": 33, "f": 0.9, "dt": 0.009, "cycles": 8},      # 123.5 -> 123 steps
-])
+@pytest.mark.parametrize(
+    "values",
+    [
+        {"h": 2, "width": 20, "f": 1.0, "dt": 0.005, "cycles": 4},
+        {"h": 3, "width": 17.6, "f": 0.7, "dt": 0.004, "cycles": 6},  # round(1/(f dt)) = 357
+        {"h": 1, "width": 33, "f": 0.9, "dt": 0.009, "cycles": 8},  # 123.5 -> 123 steps
+    ],
+)
 def test_cost_counts_what_the_engine_runs(tmp_path, values):
     # overlap_limit and step_limit 0: the coarse time steps here must not stop the run
-    run = engines.get("reference").run_scene({**values, "equilibrate": values["cycles"] // 2,
-                                              "blocks": 1, "overlap_limit": 0, "step_limit": 0},
-                                             tmp_path / "run", timeout=120)
+    run = engines.get("reference").run_scene(
+        {
+            **values,
+            "equilibrate": values["cycles"] // 2,
+            "blocks": 1,
+            "overlap_limit": 0,
+            "step_limit": 0,
+        },
+        tmp_path / "run",
+        timeout=120,
+    )
     s = run.check().summary()
     assert cost.grains(values) == s.grains
     assert cost.steps(values) == s.steps_done
@@ -49,13 +60,16 @@ def test_estimate_scales_with_the_work():
     assert t == pytest.approx(360 * 400000 / cost.RATE["reference"])
     for key, factor in (("h", 2), ("width", 2), ("cycles", 3)):
         more = {**base, key: base[key] * factor}
-        assert cost.seconds(more, "reference") - cost.STARTUP["reference"] == \
-            pytest.approx(factor * t)
-    assert cost.seconds({**base, "f": 0.25}, "launcher", np=2) - cost.STARTUP["launcher"] == \
-        pytest.approx(360 * 800000 / cost.RATE["launcher"] / 2)
+        assert cost.seconds(more, "reference") - cost.STARTUP["reference"] == pytest.approx(
+            factor * t
+        )
+    assert cost.seconds({**base, "f": 0.25}, "launcher", np=2) - cost.STARTUP[
+        "launcher"
+    ] == pytest.approx(360 * 800000 / cost.RATE["launcher"] / 2)
     # a measured speed: wall time includes the start-up, so short runs do not count
-    assert cost.measured_rate([(base, 1, 10.0), (base, 2, 4.0), (base, 1, 1.0)]) == \
-        pytest.approx(360 * 400000 / 10.0)
+    assert cost.measured_rate([(base, 1, 10.0), (base, 2, 4.0), (base, 1, 1.0)]) == pytest.approx(
+        360 * 400000 / 10.0
+    )
     assert cost.measured_rate([(base, 1, 1.0)]) is None
 
 
@@ -70,8 +84,9 @@ def test_batches_hold_the_target_work_longest_first():
         assert sorted(flat) == list(range(n)), "every point exactly once"
         total = sum(est.values())
         # a point longer than the target fills a batch of its own
-        assert len(batches) == min(n, max(1, math.ceil(sum(min(e, target) for e in
-                                                            est.values()) / target - 1e-9)))
+        assert len(batches) == min(
+            n, max(1, math.ceil(sum(min(e, target) for e in est.values()) / target - 1e-9))
+        )
         biggest = max(est.values())
         for b in batches:
             assert [est[i] for i in b] == sorted((est[i] for i in b), reverse=True)
@@ -98,41 +113,73 @@ def test_time_limits():
 def test_job_script_and_batches(tmp_path, monkeypatch):
     monkeypatch.setenv("SAWTOOTH_BUILD", str(engines.build_dir()))
     out = tmp_path / "sweep"
-    proc = run_sweep(*KERNEL, "--grid", "cycles=4,8,16,32", "--set",
-                     *[t for t in TINY if not t.startswith("cycles=")], "--out", out, "--slurm",
-                     "--timeout", "100", "--qos", "short", "--sbatch=--constraint=avx2",
-                     "--setup", "module load openmpi", "--time-limit", "2:00:00", check=0)
+    proc = run_sweep(
+        *KERNEL,
+        "--grid",
+        "cycles=4,8,16,32",
+        "--set",
+        *[t for t in TINY if not t.startswith("cycles=")],
+        "--out",
+        out,
+        "--slurm",
+        "--timeout",
+        "100",
+        "--qos",
+        "short",
+        "--sbatch=--constraint=avx2",
+        "--setup",
+        "module load openmpi",
+        "--time-limit",
+        "2:00:00",
+        check=0,
+    )
     job = out / "slurm" / "job1"
     script = (job / "job.sh").read_text()
     assert f"{job / 'job.sh'}: 4 points in 1 array tasks" in proc.stdout
-    for line in ("#SBATCH --array=0-0", "#SBATCH --qos=short", "#SBATCH --constraint=avx2",
-                 "#SBATCH --time=2:00:00", "module load openmpi",
-                 f"export SAWTOOTH_BUILD={engines.build_dir()}",
-                 f"#SBATCH --output={job / 'logs'}/task-%a.out"):
+    for line in (
+        "#SBATCH --array=0-0",
+        "#SBATCH --qos=short",
+        "#SBATCH --constraint=avx2",
+        "#SBATCH --time=2:00:00",
+        "module load openmpi",
+        f"export SAWTOOTH_BUILD={engines.build_dir()}",
+        f"#SBATCH --output={job / 'logs'}/task-%a.out",
+    ):
         assert line + "\n" in script, line
-    assert script.rstrip().endswith(f"-m analysis.slurm run {job} \"$SLURM_ARRAY_TASK_ID\"")
+    assert script.rstrip().endswith(f'-m analysis.slurm run {job} "$SLURM_ARRAY_TASK_ID"')
     (batch,) = json.loads((job / "batches.json").read_text())["batches"]
-    assert [e["dir"].split("_")[1] for e in batch] == ["cycles32", "cycles16", "cycles8",
-                                                       "cycles4"]
+    assert [e["dir"].split("_")[1] for e in batch] == ["cycles32", "cycles16", "cycles8", "cycles4"]
     assert all(e["timeout"] == 100 for e in batch)
     # each command is the local path's, for the point's own directory
     assert batch[0]["command"][0] == engines.paths()["reference"]
     assert batch[0]["command"][-2:] == ["--out", str(out / "points" / batch[0]["dir"])]
     assert not (job / "job_id").exists()
     # written again: the points are not queued (no job id), so a second job gets them all
-    run_sweep(*KERNEL, "--grid", "cycles=4,8,16,32", "--set",
-              *[t for t in TINY if not t.startswith("cycles=")], "--out", out, "--slurm", check=0)
+    run_sweep(
+        *KERNEL,
+        "--grid",
+        "cycles=4,8,16,32",
+        "--set",
+        *[t for t in TINY if not t.startswith("cycles=")],
+        "--out",
+        out,
+        "--slurm",
+        check=0,
+    )
     assert (out / "slurm" / "job2" / "batches.json").exists()
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--slurm", "--partitions", "2"], "--slurm and --partitions exclude each other"),
-    (["--status", "--collect"], "--status and --collect exclude each other"),
-    (["--slurm", "--task-work", "0"], "--task-work must be positive"),
-    (["--slurm", "--max-running", "0"], "--max-running must be at least 1"),
-    (["--slurm", "--time-limit", "1h"], "--time-limit 1h: a Slurm time"),
-    (["--slurm", "--sbatch", "mem=2G"], "--sbatch 'mem=2G': one sbatch option"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--slurm", "--partitions", "2"], "--slurm and --partitions exclude each other"),
+        (["--status", "--collect"], "--status and --collect exclude each other"),
+        (["--slurm", "--task-work", "0"], "--task-work must be positive"),
+        (["--slurm", "--max-running", "0"], "--max-running must be at least 1"),
+        (["--slurm", "--time-limit", "1h"], "--time-limit 1h: a Slurm time"),
+        (["--slurm", "--sbatch", "mem=2G"], "--sbatch 'mem=2G': one sbatch option"),
+    ],
+)
 def test_bad_slurm_options(tmp_path, args, message):
     out = tmp_path / "sweep"
     proc = run_sweep("--grid", "s=5,10", "--set", *TINY, "--out", out, *args, check=2)
@@ -143,15 +190,31 @@ def test_bad_slurm_options(tmp_path, args, message):
 @pytest.mark.skipif(not kernel_built(), reason="the reference kernel is not built")
 def test_local_sweep_runs_longest_first(tmp_path):
     out = tmp_path / "sweep"
-    run_sweep(*KERNEL, "--grid", "cycles=4,8,16", "h=2,3", "--set",
-              *[t for t in TINY if t.split("=")[0] not in ("cycles", "h")], "--out", out,
-              "--quiet", check=0)
-    started = sorted(((d / "point.json").stat().st_mtime_ns, d.name)
-                     for d in (out / "points").iterdir())
+    run_sweep(
+        *KERNEL,
+        "--grid",
+        "cycles=4,8,16",
+        "h=2,3",
+        "--set",
+        *[t for t in TINY if t.split("=")[0] not in ("cycles", "h")],
+        "--out",
+        out,
+        "--quiet",
+        check=0,
+    )
+    started = sorted(
+        ((d / "point.json").stat().st_mtime_ns, d.name) for d in (out / "points").iterdir()
+    )
     order = [name.split("_", 1)[1] for _, name in started]
     # cost h x cycles: 48, 32, 24, 16, 12, 8 (grid order would start with cycles4_h2)
-    assert order == ["cycles16_h3", "cycles16_h2", "cycles8_h3", "cycles8_h2", "cycles4_h3",
-                     "cycles4_h2"]
+    assert order == [
+        "cycles16_h3",
+        "cycles16_h2",
+        "cycles8_h3",
+        "cycles8_h2",
+        "cycles4_h3",
+        "cycles4_h2",
+    ]
 
 
 @pytest.mark.skipif(not kernel_built(), reason="the reference kernel is not built")
@@ -160,7 +223,7 @@ def test_point_states_from_markers_and_scheduler(tmp_path):
     live task will still run the point; no marker and no live task is missing."""
     out = tmp_path / "sweep"
     args = [*KERNEL, "--grid", "s=5,10,20,40,45", "--set", *TINY, "--out", out]
-    run_sweep(*args, "--slurm", "--task-work", "1e-3", check=0)       # one point per task
+    run_sweep(*args, "--slurm", "--task-work", "1e-3", check=0)  # one point per task
     (out / "slurm" / "job1" / "job_id").write_text("41\n")
     s = slurm.load_sweep(out)
     job = slurm.jobs_of(out)[0]
@@ -170,22 +233,41 @@ def test_point_states_from_markers_and_scheduler(tmp_path):
     # the task of s20 runs it (its point.json carries the task's tag), s40 waits, s45's task
     # was cancelled before it got there
     sw.prepare_point(s, pts["s20"], [], {"slurm_job": f"41_{task[pts['s20'].index]}"})
-    states = {("41", task[pts["s5"].index]): "COMPLETED",
-              ("41", task[pts["s10"].index]): "FAILED",
-              ("41", task[pts["s20"].index]): "RUNNING",
-              ("41", task[pts["s40"].index]): "PENDING",
-              ("41", task[pts["s45"].index]): "CANCELLED"}
-    got = {name: slurm.point_states(s, recs, [job], states)[p.index][0]
-           for name, p in pts.items()}
-    assert got == {"s5": "done", "s10": "failed", "s20": "running", "s40": "pending",
-                   "s45": "missing"}
+    states = {
+        ("41", task[pts["s5"].index]): "COMPLETED",
+        ("41", task[pts["s10"].index]): "FAILED",
+        ("41", task[pts["s20"].index]): "RUNNING",
+        ("41", task[pts["s40"].index]): "PENDING",
+        ("41", task[pts["s45"].index]): "CANCELLED",
+    }
+    got = {name: slurm.point_states(s, recs, [job], states)[p.index][0] for name, p in pts.items()}
+    assert got == {
+        "s5": "done",
+        "s10": "failed",
+        "s20": "running",
+        "s40": "pending",
+        "s45": "missing",
+    }
     # a retry job queued for the failed point: pending until its task has run it
     retry = slurm.Job(out / "slurm" / "job2", "42", True, [[{"point": pts["s10"].index}]])
-    assert slurm.point_states(s, recs, [job, retry], {**states, ("42", 0): "PENDING"})[
-        pts["s10"].index][0] == "pending"
+    assert (
+        slurm.point_states(s, recs, [job, retry], {**states, ("42", 0): "PENDING"})[
+            pts["s10"].index
+        ][0]
+        == "pending"
+    )
     recs[pts["s10"].index] = {"status": "failed", "slurm_job": "42_0"}
-    assert slurm.point_states(s, recs, [job, retry], {**states, ("42", 0): "RUNNING"})[
-        pts["s10"].index][0] == "failed"
+    assert (
+        slurm.point_states(s, recs, [job, retry], {**states, ("42", 0): "RUNNING"})[
+            pts["s10"].index
+        ][0]
+        == "failed"
+    )
     # nothing known to the scheduler any more (purged): markers decide, the rest is missing
-    assert sorted(v[0] for v in slurm.point_states(s, recs, [job], {}).values()) == \
-        ["done", "failed", "missing", "missing", "missing"]
+    assert sorted(v[0] for v in slurm.point_states(s, recs, [job], {}).values()) == [
+        "done",
+        "failed",
+        "missing",
+        "missing",
+        "missing",
+    ]

@@ -40,8 +40,13 @@ GAMMA_N = 500.0
 
 
 def cli(*args, timeout=900):
-    return subprocess.run([sys.executable, "-m", "analysis", "stability", *args],
-                          cwd=engines.REPO, capture_output=True, text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "analysis", "stability", *args],
+        cwd=engines.REPO,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -50,8 +55,9 @@ def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("stability_quick")
     res = cli("--quick", "--out", str(out))
     print(res.stdout[-4000:])
-    assert res.returncode == 0, \
-        f"stability --quick failed ({res.returncode}):\n{res.stderr[-3000:]}"
+    assert (
+        res.returncode == 0
+    ), f"stability --quick failed ({res.returncode}):\n{res.stderr[-3000:]}"
     data = json.loads((out / "summary.json").read_text())
     return {c["name"]: c for c in data["cases"]}, out, res.stdout
 
@@ -179,8 +185,12 @@ def test_lost_grains_leave_no_successful_summary(tmp_path):
     """overlap_limit 0 and step_limit 0 (allowed: they disable the checks) at dt = 0.04, one
     cycle: grains are shot out of the box. The run must stop, and its summary must not claim
     success."""
-    case = stc.Case("no_overlap_check", "scene", "overlap_limit 0, step_limit 0",
-                    dict(s=8, overlap_limit=0.0, step_limit=0.0))
+    case = stc.Case(
+        "no_overlap_check",
+        "scene",
+        "overlap_limit 0, step_limit 0",
+        dict(s=8, overlap_limit=0.0, step_limit=0.0),
+    )
     point, _ = Scene(case, "launcher", stc.Settings(scene_time=2.0)).run(0.04, tmp_path / "lost")
     assert point.exit_code != 0 and point.stop_reason == "lost", point
     assert_stopped_loudly(point)
@@ -192,7 +202,7 @@ def test_lost_grains_leave_no_successful_summary(tmp_path):
 
 def lj_curvature_at_sigma(sigma):
     """U''(sigma) of 4 eps [(s/r)^12 - (s/r)^6] with eps = 1: 4 (156 - 42) / sigma^2."""
-    return 456.0 / sigma ** 2
+    return 456.0 / sigma**2
 
 
 @pytest.mark.parametrize("name, body", [("gn500_pair", "pair"), ("gn500_base", "base")])
@@ -212,9 +222,11 @@ def test_isolated_contact_limit_is_gamma_dt_over_m_eff_2(quick, name, body):
     a, k = GAMMA_N / m_eff, lj_curvature_at_sigma(sigma) / m_eff
     stiff = (-a + math.sqrt(a * a + 4.0 * k)) / k
     lo, hi = c["dt_stable"], c["dt_unstable"]
-    print(f"{name}: stable <= {lo}, unstable at {hi}; predicted {stiff:.6g} .. {bare:.6g} "
-          f"(gamma_n dt/m_eff at the bracket: {GAMMA_N * lo / m_eff:.3f} .. "
-          f"{GAMMA_N * hi / m_eff:.3f})")
+    print(
+        f"{name}: stable <= {lo}, unstable at {hi}; predicted {stiff:.6g} .. {bare:.6g} "
+        f"(gamma_n dt/m_eff at the bracket: {GAMMA_N * lo / m_eff:.3f} .. "
+        f"{GAMMA_N * hi / m_eff:.3f})"
+    )
     assert lo is not None and hi is not None, c
     assert hi / lo <= 1.10, f"bracket too wide: {lo} .. {hi}"
     assert lo <= 1.02 * bare, f"stable at {lo}, beyond the two-body bound {bare}"
@@ -240,10 +252,12 @@ def test_scene_limit_is_the_chain_bound(quick):
     lo, hi = c["dt_stable"], c["dt_unstable"]
     pred = c["predictions"]
     mid = math.sqrt(lo * hi)
-    print(f"gn500 scene: stable <= {lo}, unstable at {hi}: gamma_n dt/m_eff = "
-          f"{GAMMA_N * lo / 0.45:.3f} .. {GAMMA_N * hi / 0.45:.3f}; network bound at t = 0 "
-          f"{pred['network_initial']:.4g}, over the run {pred['network']:.4g} .. "
-          f"{pred['network_max']:.4g}")
+    print(
+        f"gn500 scene: stable <= {lo}, unstable at {hi}: gamma_n dt/m_eff = "
+        f"{GAMMA_N * lo / 0.45:.3f} .. {GAMMA_N * hi / 0.45:.3f}; network bound at t = 0 "
+        f"{pred['network_initial']:.4g}, over the run {pred['network']:.4g} .. "
+        f"{pred['network_max']:.4g}"
+    )
     assert lo is not None and hi is not None
     assert 0.75 <= GAMMA_N * mid / 0.45 <= 1.35
     assert hi >= 0.9 * pred["network"]
@@ -262,12 +276,16 @@ def test_energy_error_scales_as_dt_squared(quick):
     cases, _, _ = quick
     c = cases["damping_off"]
     limit = c["dt_stable"]
-    pts = sorted((p for p in stable_points(c) if p["dt_used"] <= 0.5 * limit),
-                 key=lambda p: p["dt_used"])
+    pts = sorted(
+        (p for p in stable_points(c) if p["dt_used"] <= 0.5 * limit), key=lambda p: p["dt_used"]
+    )
     dts = np.array([p["dt_used"] for p in pts])
     err = np.array([p["error"] for p in pts])
-    print("damping off: " + ", ".join(f"dt {d:g}: {e:.3e}" for d, e in zip(dts, err)) +
-          f"; largest stable dt {limit}")
+    print(
+        "damping off: "
+        + ", ".join(f"dt {d:g}: {e:.3e}" for d, e in zip(dts, err))
+        + f"; largest stable dt {limit}"
+    )
     assert len(pts) >= 3, "too few stable points below half the stability limit"
     slope = np.polyfit(np.log(dts), np.log(err), 1)[0]
     print(f"log-log slope {slope:.3f}")
@@ -299,15 +317,18 @@ def test_impact_restitution_converges_to_the_ode(quick):
 # 4. the command line
 
 
-@pytest.mark.parametrize("args, needle", [
-    (["--cases", "nosuch"], "invalid choice: 'nosuch'"),
-    (["--engine", "lammps9"], "invalid choice: 'lammps9'"),
-    (["--dts", "0.005", "-0.01"], "a time step must be a finite number > 0"),
-    (["--dts", "fast"], "'fast' is not a number"),
-    (["--refine", "-1"], "must be >= 0"),
-    (["--jobs", "0"], "must be >= 1"),
-    (["--bogus"], "unrecognized arguments: --bogus"),
-])
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--cases", "nosuch"], "invalid choice: 'nosuch'"),
+        (["--engine", "lammps9"], "invalid choice: 'lammps9'"),
+        (["--dts", "0.005", "-0.01"], "a time step must be a finite number > 0"),
+        (["--dts", "fast"], "'fast' is not a number"),
+        (["--refine", "-1"], "must be >= 0"),
+        (["--jobs", "0"], "must be >= 1"),
+        (["--bogus"], "unrecognized arguments: --bogus"),
+    ],
+)
 def test_bad_cli_input_exits_2(args, needle):
     res = cli(*args, timeout=60)
     print(res.stderr)
@@ -343,8 +364,14 @@ def test_reference_stops_an_unstable_scene(reference, tmp_path):
 
 
 def test_reference_two_body_limit(reference, tmp_path):
-    r = run_case(stc.CASE_BY_NAME["gn500_pair"], reference, tmp_path, stc.QUICK,
-                 dts=(0.00125, 0.0025), log=print)
+    r = run_case(
+        stc.CASE_BY_NAME["gn500_pair"],
+        reference,
+        tmp_path,
+        stc.QUICK,
+        dts=(0.00125, 0.0025),
+        log=print,
+    )
     predicted = 2.0 * M_EFF_PAIR / GAMMA_N
     print(f"reference: stable <= {r.dt_stable}, unstable {r.dt_unstable}, predicted {predicted}")
     assert r.dt_stable <= 1.02 * predicted <= 1.03 * r.dt_unstable
@@ -366,7 +393,9 @@ def test_gamma_50_limit_includes_the_stiffness(tmp_path, body):
     a, k = 50.0 / m_eff, lj_curvature_at_sigma(sigma) / m_eff
     stiff = (-a + math.sqrt(a * a + 4.0 * k)) / k
     bare = 2.0 * m_eff / 50.0
-    print(f"gn50_{body}: stable <= {r.dt_stable}, unstable {r.dt_unstable}; "
-          f"predicted {stiff:.5g} (stiffness at contact) .. {bare:.5g} (none)")
+    print(
+        f"gn50_{body}: stable <= {r.dt_stable}, unstable {r.dt_unstable}; "
+        f"predicted {stiff:.5g} (stiffness at contact) .. {bare:.5g} (none)"
+    )
     assert r.dt_unstable / r.dt_stable <= 1.10
     assert r.dt_stable <= 1.02 * bare and r.dt_unstable >= 0.99 * stiff

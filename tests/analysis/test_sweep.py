@@ -31,11 +31,19 @@ def sweep_cmd(*args):
 
 def run_sweep(*args, timeout=300, check=None):
     """Runs the sweep command line; returns the CompletedProcess (text)."""
-    proc = subprocess.run(sweep_cmd(*args), cwd=REPO, capture_output=True, text=True,
-                          timeout=timeout, stdin=subprocess.DEVNULL)
+    proc = subprocess.run(
+        sweep_cmd(*args),
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        stdin=subprocess.DEVNULL,
+    )
     if check is not None:
-        assert proc.returncode == check, (f"exit {proc.returncode}, expected {check}\n"
-                                          f"stdout:\n{proc.stdout}\nstderr:\n{proc.stderr}")
+        assert proc.returncode == check, (
+            f"exit {proc.returncode}, expected {check}\n"
+            f"stdout:\n{proc.stdout}\nstderr:\n{proc.stderr}"
+        )
     return proc
 
 
@@ -71,6 +79,7 @@ def processes_in(directory):
 
 # ------------------------------------------------------------------------------ unit tests
 
+
 @pytest.fixture(scope="module")
 def specs():
     return parameters.SPECS
@@ -78,8 +87,11 @@ def specs():
 
 def test_deck_variables_parsed(specs):
     text = (REPO / "inputs" / "parameters.lmp").read_text()
-    n_index = sum(1 for line in text.splitlines()
-                  if line.split()[:1] == ["variable"] and line.split()[2:3] == ["index"])
+    n_index = sum(
+        1
+        for line in text.splitlines()
+        if line.split()[:1] == ["variable"] and line.split()[2:3] == ["index"]
+    )
     assert len(specs) == n_index
     assert specs["f"].kind == "real" and specs["f"].low == 0 and specs["f"].low_open
     assert specs["s"].kind == "int" and specs["s"].low == 1 and specs["s"].high == 100000
@@ -101,19 +113,22 @@ def test_ranges_inclusive_with_tolerance(specs):
     assert sweep.parse_values(specs["nlevels"], "auto,30") == ["auto", "30"]
 
 
-@pytest.mark.parametrize("var,text,message", [
-    ("f", "0.7:0.3:0.1", "empty range"),
-    ("f", "0.3:0.7:0", "step"),
-    ("f", "0.3:0.7", "START:STOP:STEP"),
-    ("s", "abc", "not a number"),
-    ("s", "2.5", "integer"),
-    ("s", "0", "integer in [1, 100000]"),
-    ("f", "0", "(0, inf)"),
-    ("overlap_limit", "1", "[0, 1)"),
-    ("base", "zigzag", "one of sawtooth"),
-    ("s", "5,,10", "empty value"),
-    ("s", "5,5", "twice"),
-])
+@pytest.mark.parametrize(
+    "var,text,message",
+    [
+        ("f", "0.7:0.3:0.1", "empty range"),
+        ("f", "0.3:0.7:0", "step"),
+        ("f", "0.3:0.7", "START:STOP:STEP"),
+        ("s", "abc", "not a number"),
+        ("s", "2.5", "integer"),
+        ("s", "0", "integer in [1, 100000]"),
+        ("f", "0", "(0, inf)"),
+        ("overlap_limit", "1", "[0, 1)"),
+        ("base", "zigzag", "one of sawtooth"),
+        ("s", "5,,10", "empty value"),
+        ("s", "5,5", "twice"),
+    ],
+)
 def test_bad_values(specs, var, text, message):
     with pytest.raises(sweep.UsageError, match=None) as e:
         sweep.parse_values(specs[var], text)
@@ -126,7 +141,7 @@ def test_progress_bar_eta():
     bar = Progress(10, done=2, failed=0, stream=stream, tty=False, clock=lambda: t[0])
     assert bar.eta() is None and "ETA --:--" in bar.line()
     t[0] = 30.0
-    bar.update(done=4, failed=1, running=2)     # 3 finished in 30 s, 5 left -> 50 s
+    bar.update(done=4, failed=1, running=2)  # 3 finished in 30 s, 5 left -> 50 s
     assert bar.eta() == pytest.approx(50.0)
     assert "5/10 (4 ok, 1 failed, 2 running)" in stream.getvalue()
     assert "ETA 0:50" in stream.getvalue()
@@ -136,6 +151,7 @@ def test_progress_bar_eta():
 
 
 # ------------------------------------------------------------------------------ command line
+
 
 def reference_built():
     exe = engines.paths().get("reference") or ""
@@ -158,7 +174,7 @@ BAD = [
     (["--grid", "s=5", "--workers", "0"], "at least 1"),
     (["--grid", "s=5", "--print-cluster-command"], "needs --partitions"),
     (["--grid", "s=5", "--partitions", "2", "--engine", "reference"], "launcher or plugin"),
-    (["--grid", "s=5", "--workers", "two"], "invalid int value"),        # argparse
+    (["--grid", "s=5", "--workers", "two"], "invalid int value"),  # argparse
 ]
 
 
@@ -185,13 +201,27 @@ def test_reference_not_built(tmp_path):
 def test_other_sweep_in_out_is_refused(tmp_path):
     out = tmp_path / "sweep"
     # --print-cluster-command records the sweep (sweep.json, point directories) and runs nothing
-    run_sweep("--grid", "s=5,10", "--set", *TINY, "--partitions", "2", "--print-cluster-command",
-              "--out", out, check=0, timeout=60)
+    run_sweep(
+        "--grid",
+        "s=5,10",
+        "--set",
+        *TINY,
+        "--partitions",
+        "2",
+        "--print-cluster-command",
+        "--out",
+        out,
+        check=0,
+        timeout=60,
+    )
     before = sorted((p, p.stat().st_mtime_ns) for p in out.rglob("*"))
     definition = json.loads((out / "sweep.json").read_text())["definition"]
     assert definition["grid"] == [["s", ["5", "10"]]]
-    for args in (["--grid", "s=5,20"], ["--grid", "s=5,10", "seed=1,2"],
-                 ["--grid", "s=5,10", "--engine", "plugin"]):
+    for args in (
+        ["--grid", "s=5,20"],
+        ["--grid", "s=5,10", "seed=1,2"],
+        ["--grid", "s=5,10", "--engine", "plugin"],
+    ):
         proc = run_sweep(*args, "--set", *TINY, "--out", out, timeout=60)
         assert proc.returncode == 2
         assert "holds a different sweep" in proc.stderr

@@ -17,8 +17,18 @@ SET = ["--set", "f=1.0", "width=20", "h=2", "equilibrate=2", "blocks=2"]
 
 def test_lammps_error_is_recorded_and_others_finish(tmp_path):
     out = tmp_path / "sweep"
-    args = ["--grid", "dt=0.005,0.5", "s=5,10", *SET, "cycles=4", "--workers", "2",
-            "--out", out, "--quiet"]
+    args = [
+        "--grid",
+        "dt=0.005,0.5",
+        "s=5,10",
+        *SET,
+        "cycles=4",
+        "--workers",
+        "2",
+        "--out",
+        out,
+        "--quiet",
+    ]
     proc = run_sweep(*args, check=1)
     rows = {r["dir"]: r for r in read_csv(out / "results.csv")}
     assert len(rows) == 4
@@ -30,11 +40,19 @@ def test_lammps_error_is_recorded_and_others_finish(tmp_path):
             assert r["flow"] == ""
             rec = json.loads((d / "failed.json").read_text())
             assert rec["status"] == "failed" and rec["returncode"] == 1
-            assert rec["params"] == {"dt": "0.5", "s": r["s"], "f": "1", "width": "20", "h": "2",
-                                     "equilibrate": "2", "blocks": "2", "cycles": "4"}
+            assert rec["params"] == {
+                "dt": "0.5",
+                "s": r["s"],
+                "f": "1",
+                "width": "20",
+                "h": "2",
+                "equilibrate": "2",
+                "blocks": "2",
+                "cycles": "4",
+            }
             assert any(l.startswith("ERROR") and "Pair gran/lj" in l for l in rec["log_tail"])
             assert not (d / "done.json").exists()
-            assert name in proc.stdout          # the final report lists it
+            assert name in proc.stdout  # the final report lists it
         else:
             assert r["status"] == "ok" and float(r["flow"]) == float(r["flow"])
             assert (d / "done.json").exists() and not (d / "failed.json").exists()
@@ -42,11 +60,17 @@ def test_lammps_error_is_recorded_and_others_finish(tmp_path):
     assert "failed points:" in proc.stdout
 
     # a rerun keeps the failures (not run again) and still exits 1 ...
-    stamps = {d.name: (d / "failed.json").stat().st_mtime_ns for d in point_dirs(out)
-              if (d / "failed.json").exists()}
+    stamps = {
+        d.name: (d / "failed.json").stat().st_mtime_ns
+        for d in point_dirs(out)
+        if (d / "failed.json").exists()
+    }
     run_sweep(*args, check=1)
-    assert stamps == {d.name: (d / "failed.json").stat().st_mtime_ns for d in point_dirs(out)
-                      if (d / "failed.json").exists()}
+    assert stamps == {
+        d.name: (d / "failed.json").stat().st_mtime_ns
+        for d in point_dirs(out)
+        if (d / "failed.json").exists()
+    }
     # ... and --retry-failed runs them again (and they fail again)
     proc = run_sweep(*args, "--retry-failed", check=1)
     for name, stamp in stamps.items():
@@ -57,8 +81,19 @@ def test_lammps_error_is_recorded_and_others_finish(tmp_path):
 def test_timeout_is_a_failure(tmp_path):
     out = tmp_path / "sweep"
     # cycles=3000 takes far longer than the 6 s allowed; cycles=4 well under
-    proc = run_sweep("--grid", "cycles=4,3000", *SET, "--timeout", "6", "--workers", "2",
-                     "--out", out, "--quiet", check=1)
+    proc = run_sweep(
+        "--grid",
+        "cycles=4,3000",
+        *SET,
+        "--timeout",
+        "6",
+        "--workers",
+        "2",
+        "--out",
+        out,
+        "--quiet",
+        check=1,
+    )
     rows = {r["cycles"]: r for r in read_csv(out / "results.csv")}
     assert rows["4"]["status"] == "ok"
     assert rows["3000"]["status"] == "failed" and "timeout after 6 s" in rows["3000"]["error"]

@@ -40,8 +40,9 @@ def assert_same_as_normal(out, normal):
         sa, sb = (results.Summary.load(d).data for d in (a, b))
         assert sa.pop("run_id") != sb.pop("run_id") and sa == sb, name
         assert (a / "strata.dat").read_bytes() == (b / "strata.dat").read_bytes(), name
-    assert without(read_csv(out / "results.csv"), "wall_time") == \
-        without(read_csv(normal / "results.csv"), "wall_time")
+    assert without(read_csv(out / "results.csv"), "wall_time") == without(
+        read_csv(normal / "results.csv"), "wall_time"
+    )
     assert (out / "profiles.csv").read_text() == (normal / "profiles.csv").read_text()
 
 
@@ -50,8 +51,13 @@ def test_two_partitions_locally(tmp_path, normal):
     proc = run_sweep(*GRID, "--set", *TINY, "--partitions", "2", "--out", out, "--quiet", check=0)
     assert "4 ok, 0 failed, 0 pending" in proc.stdout
     job = out / "partitions" / "job1"
-    assert sorted(p.name for p in (job / "logs").iterdir()) == \
-        ["log.0", "log.1", "log.lammps", "screen.0", "screen.1"]
+    assert sorted(p.name for p in (job / "logs").iterdir()) == [
+        "log.0",
+        "log.1",
+        "log.lammps",
+        "screen.0",
+        "screen.1",
+    ]
     assert "Running on 2 partitions" in (job / "logs" / "log.lammps").read_text()
     # points 3 and 4 went to whichever partition asked first, after a point and a clear (the
     # universe screen: mpirun's stdout)
@@ -66,24 +72,36 @@ def test_two_partitions_locally(tmp_path, normal):
 
 def test_printed_cluster_command(tmp_path, normal):
     out = tmp_path / "sweep"
-    proc = run_sweep(*GRID, "--set", *TINY, "--partitions", "2", "--print-cluster-command",
-                     "--out", out, check=0)
+    proc = run_sweep(
+        *GRID, "--set", *TINY, "--partitions", "2", "--print-cluster-command", "--out", out, check=0
+    )
     lines = [l for l in proc.stdout.splitlines() if not l.startswith("#")]
     assert lines[0].startswith("cd ") and "rm -f tmp.lammps.variable" in lines[0]
     assert re.search(r"-np 2 .*-partition 2x1 -in \S+/inputs/in.partitions", lines[1])
     assert "--collect" in proc.stdout
     job = out / "cluster" / "job1"
-    assert sorted(p.name for p in (job / "tasks").iterdir()) == \
-        ["reset.lmp", "task1.lmp", "task2.lmp", "task3.lmp", "task4.lmp"]
-    for d in point_dirs(out):     # prepared, not run
+    assert sorted(p.name for p in (job / "tasks").iterdir()) == [
+        "reset.lmp",
+        "task1.lmp",
+        "task2.lmp",
+        "task3.lmp",
+        "task4.lmp",
+    ]
+    for d in point_dirs(out):  # prepared, not run
         assert (d / "point.json").exists() and (d / "point.lmp").exists()
         assert not (d / "summary.json").exists()
-    assert "4 pending" in run_sweep(*GRID, "--set", *TINY, "--out", out, "--collect",
-                                    check=1).stdout
+    assert (
+        "4 pending" in run_sweep(*GRID, "--set", *TINY, "--out", out, "--collect", check=1).stdout
+    )
 
     # what a user would submit: the printed command, as a shell script
-    job_run = subprocess.run(["sh", str(job / "job.sh")], capture_output=True, text=True,
-                             env=engines.mpi_env(), timeout=300)
+    job_run = subprocess.run(
+        ["sh", str(job / "job.sh")],
+        capture_output=True,
+        text=True,
+        env=engines.mpi_env(),
+        timeout=300,
+    )
     assert job_run.returncode == 0, job_run.stdout + job_run.stderr
 
     collected = run_sweep(*GRID, "--set", *TINY, "--out", out, "--collect", check=0)
@@ -94,8 +112,21 @@ def test_printed_cluster_command(tmp_path, normal):
 def test_failure_and_timeout_in_partitions(tmp_path):
     out = tmp_path / "sweep"
     set_ = [t for t in TINY if not t.startswith("cycles=")] + ["h=2"]
-    proc = run_sweep("--grid", "dt=0.005,0.5", "cycles=4,3000", "--set", *set_,
-                     "--partitions", "2", "--timeout", "6", "--out", out, "--quiet", check=1)
+    proc = run_sweep(
+        "--grid",
+        "dt=0.005,0.5",
+        "cycles=4,3000",
+        "--set",
+        *set_,
+        "--partitions",
+        "2",
+        "--timeout",
+        "6",
+        "--out",
+        out,
+        "--quiet",
+        check=1,
+    )
     rows = {(r["dt"], r["cycles"]): r for r in read_csv(out / "results.csv")}
     assert rows["0.005", "4"]["status"] == "ok"
     timed_out = rows["0.005", "3000"]
@@ -123,8 +154,20 @@ def test_error_ends_the_job_and_only_lost_points_run_again(tmp_path, engine):
     set_ = [t for t in TINY if not t.startswith("cycles=")] + ["h=2", "cycles=200"]
     # longest first: dt = 0.0005 (10 times the steps of dt = 0.005) on one partition; on the
     # other dt = 0.005, then dt = 0.5, which stops at its first impact while the long one runs
-    proc = run_sweep("--grid", "dt=0.005,0.5,0.0005", "--set", *set_, "--partitions", "2",
-                     "--engine", engine, "--out", out, "--quiet", check=1)
+    proc = run_sweep(
+        "--grid",
+        "dt=0.005,0.5,0.0005",
+        "--set",
+        *set_,
+        "--partitions",
+        "2",
+        "--engine",
+        engine,
+        "--out",
+        out,
+        "--quiet",
+        check=1,
+    )
     assert "2 ok, 1 failed, 0 pending" in proc.stdout
     rows = {r["dt"]: r for r in read_csv(out / "results.csv")}
     assert [rows[dt]["status"] for dt in ("0.0005", "0.005", "0.5")] == ["ok", "ok", "failed"]
@@ -136,8 +179,12 @@ def test_error_ends_the_job_and_only_lost_points_run_again(tmp_path, engine):
 
     def points_of(job):
         tasks = sorted(p.name for p in (jobs / job / "tasks").iterdir() if p.name != "reset.lmp")
-        return [dt for t in tasks for dt in rows
-                if rows[dt]["dir"] in (jobs / job / "tasks" / t).read_text()]
+        return [
+            dt
+            for t in tasks
+            for dt in rows
+            if rows[dt]["dir"] in (jobs / job / "tasks" / t).read_text()
+        ]
 
     assert points_of("job1") == ["0.0005", "0.005", "0.5"]
     assert points_of("job2") == ["0.0005"], "only the lost point runs again"
@@ -145,8 +192,10 @@ def test_error_ends_the_job_and_only_lost_points_run_again(tmp_path, engine):
     assert sorted(p.name for p in jobs.iterdir()) == sorted({"job1", "job2", blamed_in})
     if engine == "plugin":
         assert points_of("job3") == ["0.5"]
-    made_by = {dt: json.loads((out / "points" / rows[dt]["dir"] / "point.json").read_text())
-               ["command"] for dt in rows}
+    made_by = {
+        dt: json.loads((out / "points" / rows[dt]["dir"] / "point.json").read_text())["command"]
+        for dt in rows
+    }
     assert made_by["0.0005"].startswith("multi-partition job job2")
     assert made_by["0.005"].startswith("multi-partition job job1")
     rec = json.loads((out / "points" / rows["0.5"]["dir"] / "failed.json").read_text())

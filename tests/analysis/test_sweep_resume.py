@@ -16,8 +16,15 @@ import pytest
 from analysis.results import Summary
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
-from test_sweep import (REPO, point_dirs, processes_in, read_csv, run_sweep,  # noqa: E402
-                        sweep_cmd, without)
+from test_sweep import (
+    REPO,
+    point_dirs,
+    processes_in,
+    read_csv,
+    run_sweep,  # noqa: E402
+    sweep_cmd,
+    without,
+)
 
 # four points of about a second each (one worker), so that the sweep can be caught between them
 GRID = ["--grid", "s=5,10,20,40"]
@@ -36,21 +43,29 @@ def snapshot(out):
     snap = {}
     for d in point_dirs(out):
         if (d / "done.json").exists():
-            snap[d.name] = tuple((d / f).stat().st_mtime_ns
-                                 for f in ("done.json", "point.json", "summary.json"))
+            snap[d.name] = tuple(
+                (d / f).stat().st_mtime_ns for f in ("done.json", "point.json", "summary.json")
+            )
     return snap
 
 
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
 def test_resume_after_kill(tmp_path, uninterrupted, sig):
     out = tmp_path / "sweep"
-    proc = subprocess.Popen(sweep_cmd(*GRID, *SET, "--out", out, "--quiet"), cwd=REPO,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        sweep_cmd(*GRID, *SET, "--out", out, "--quiet"),
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     deadline = time.time() + 120
     while not (out / "points").exists() or not any(
-            (d / "done.json").exists() for d in point_dirs(out)):
-        assert proc.poll() is None, f"the sweep ended before the first point was seen:\n" \
-                                    f"{proc.communicate()}"
+        (d / "done.json").exists() for d in point_dirs(out)
+    ):
+        assert proc.poll() is None, (
+            f"the sweep ended before the first point was seen:\n" f"{proc.communicate()}"
+        )
         assert time.time() < deadline
         time.sleep(0.01)
     proc.send_signal(sig)
@@ -100,8 +115,22 @@ def test_resume_after_kill(tmp_path, uninterrupted, sig):
 
 def test_rerun_of_finished_sweep_runs_nothing(tmp_path):
     out = tmp_path / "sweep"
-    args = ["--grid", "s=5,10", "--set", "f=1.0", "width=20", "h=2", "cycles=4",
-            "equilibrate=2", "blocks=2", "--out", out, "--quiet", "--workers", "2"]
+    args = [
+        "--grid",
+        "s=5,10",
+        "--set",
+        "f=1.0",
+        "width=20",
+        "h=2",
+        "cycles=4",
+        "equilibrate=2",
+        "blocks=2",
+        "--out",
+        out,
+        "--quiet",
+        "--workers",
+        "2",
+    ]
     run_sweep(*args, check=0)
     before = snapshot(out)
     table = (out / "results.csv").read_text()

@@ -22,7 +22,7 @@ def check_tables(out, grid_names, set_values):
     profiles = read_csv(out / "profiles.csv")
     dirs = point_dirs(out)
     assert [r["dir"] for r in results] == [d.name for d in dirs]
-    assert list(results[0])[:2 + len(grid_names)] == ["point", "dir", *grid_names]
+    assert list(results[0])[: 2 + len(grid_names)] == ["point", "dir", *grid_names]
     n_levels = 0
     for r in results:
         d = out / "points" / r["dir"]
@@ -55,8 +55,19 @@ def check_tables(out, grid_names, set_values):
 
 def test_tables_match_summaries(tmp_path):
     out = tmp_path / "sweep"
-    run_sweep("--grid", "s=5,20", "gamma_s=0,5", "--set", *TINY, "--workers", "2",
-              "--out", out, "--quiet", check=0)
+    run_sweep(
+        "--grid",
+        "s=5,20",
+        "gamma_s=0,5",
+        "--set",
+        *TINY,
+        "--workers",
+        "2",
+        "--out",
+        out,
+        "--quiet",
+        check=0,
+    )
     check_tables(out, ["s", "gamma_s"], {"width": "20", "h": "2", "cycles": "4", "f": "1"})
     flows = {r["dir"]: r["flow"] for r in read_csv(out / "results.csv")}
     assert len(set(flows.values())) == 4, "different parameters, different flows"
@@ -64,15 +75,29 @@ def test_tables_match_summaries(tmp_path):
 
 def test_plugin_engine_and_two_ranks(tmp_path):
     ref = tmp_path / "launcher"
-    run_sweep("--grid", "s=5,10", "--set", *TINY, "--workers", "2", "--out", ref, "--quiet",
-              check=0)
+    run_sweep(
+        "--grid", "s=5,10", "--set", *TINY, "--workers", "2", "--out", ref, "--quiet", check=0
+    )
     plugin = tmp_path / "plugin"
-    run_sweep("--grid", "s=5,10", "--set", *TINY, "--engine", "plugin", "--workers", "2",
-              "--out", plugin, "--quiet", check=0)
+    run_sweep(
+        "--grid",
+        "s=5,10",
+        "--set",
+        *TINY,
+        "--engine",
+        "plugin",
+        "--workers",
+        "2",
+        "--out",
+        plugin,
+        "--quiet",
+        check=0,
+    )
     check_tables(plugin, ["s"], {"h": "2"})
     # launcher and plugin host run the same styles: identical results
-    assert without(read_csv(plugin / "results.csv"), "wall_time") == \
-        without(read_csv(ref / "results.csv"), "wall_time")
+    assert without(read_csv(plugin / "results.csv"), "wall_time") == without(
+        read_csv(ref / "results.csv"), "wall_time"
+    )
     two = tmp_path / "np2"
     run_sweep("--grid", "s=5", "--set", *TINY, "--np", "2", "--out", two, "--quiet", check=0)
     check_tables(two, ["s"], {"h": "2"})
@@ -80,8 +105,11 @@ def test_plugin_engine_and_two_ranks(tmp_path):
     # only, so only the grain count and the protocol must agree exactly
     a = Summary.load(two / "points" / "p0000_s5").data
     b = Summary.load(ref / "points" / "p0000_s5").data
-    assert (a["grains"], a["blocks_done"], a["steps_per_cycle"]) == \
-        (b["grains"], b["blocks_done"], b["steps_per_cycle"])
+    assert (a["grains"], a["blocks_done"], a["steps_per_cycle"]) == (
+        b["grains"],
+        b["blocks_done"],
+        b["steps_per_cycle"],
+    )
 
 
 def test_reference_engine(tmp_path):
@@ -89,6 +117,18 @@ def test_reference_engine(tmp_path):
     if not exe or not Path(exe).is_file():
         pytest.skip("reference kernel not built (engines.paths()['reference'] is empty or missing)")
     out = tmp_path / "sweep"
-    run_sweep("--grid", "s=5,10", "--set", *TINY, "--engine", "reference", "--workers", "2",
-              "--out", out, "--quiet", check=0)
+    run_sweep(
+        "--grid",
+        "s=5,10",
+        "--set",
+        *TINY,
+        "--engine",
+        "reference",
+        "--workers",
+        "2",
+        "--out",
+        out,
+        "--quiet",
+        check=0,
+    )
     check_tables(out, ["s"], {"h": "2"})

@@ -19,8 +19,10 @@ DEFAULTS = parameters.defaults()
 RUN_LINE = "run ${nsteps} upto"
 
 # a full-precision snapshot of every atom, written by a deck that stops before the run
-STATE_DUMP = ("write_dump all custom ${out}/state.dump id type x y radius mass vx vy omegaz "
-              "modify sort id format float %.17g\n")
+STATE_DUMP = (
+    "write_dump all custom ${out}/state.dump id type x y radius mass vx vy omegaz "
+    "modify sort id format float %.17g\n"
+)
 
 
 # the small scene of the shared `short_run` (tests/inputs/conftest.py) and the full-precision
@@ -85,9 +87,16 @@ class Profile:
     """The base polyline of MODEL.md over one period [0, L]: tooth k has its valley at x = k w,
     y = 0, its peak at x = k w + gentle w, y = H (mirror: x -> L - x); or the flat line y = 0."""
 
-    def __init__(self, width=DEFAULTS["width"], s=DEFAULTS["s"], H=DEFAULTS["tooth_height"],
-                 gentle=DEFAULTS["gentle"], kind="sawtooth", mirror=False,
-                 spacing=DEFAULTS["base_spacing"]):
+    def __init__(
+        self,
+        width=DEFAULTS["width"],
+        s=DEFAULTS["s"],
+        H=DEFAULTS["tooth_height"],
+        gentle=DEFAULTS["gentle"],
+        kind="sawtooth",
+        mirror=False,
+        spacing=DEFAULTS["base_spacing"],
+    ):
         self.L, self.s, self.H, self.kind, self.mirror = float(width), int(s), H, kind, mirror
         self.gentle = 0.5 if kind == "symmetric" else gentle
         self.spacing = spacing
@@ -131,7 +140,7 @@ class Profile:
         a, b = self.vertices[:-1], self.vertices[1:]
         ab = b - a
         seglen = np.hypot(ab[:, 0], ab[:, 1])
-        t = np.einsum("psk,sk->ps", p[:, None, :] - a[None], ab) / seglen ** 2
+        t = np.einsum("psk,sk->ps", p[:, None, :] - a[None], ab) / seglen**2
         t = np.clip(t, 0.0, 1.0)
         closest = a[None] + t[..., None] * ab[None]
         d = np.hypot(*(p[:, None, :] - closest).transpose(2, 0, 1))
@@ -159,8 +168,9 @@ def periodic_dx(a, b, L):
 def log_thermo(log_path):
     """The thermo table of every completed run of a LAMMPS log (lammps.formats.LogFile): list of
     (column names, rows as a float array)."""
-    return [(list(run), np.column_stack([run[k] for k in run]))
-            for run in LogFile(str(log_path)).runs]
+    return [
+        (list(run), np.column_stack([run[k] for k in run])) for run in LogFile(str(log_path)).runs
+    ]
 
 
 def postprocess(steps, y, vx, N, equilibrate, cycles, blocks, dz, nlevels, y0=0.0):
@@ -178,7 +188,7 @@ def postprocess(steps, y, vx, N, equilibrate, cycles, blocks, dz, nlevels, y0=0.
         for k in range(equilibrate + b * per_block, equilibrate + (b + 1) * per_block):
             level = np.floor((y[k * N] - y0) / dz)
             level = np.where(level >= 0, level, 0).astype(int)
-            v = vx[k * N + 1:(k + 1) * N + 1]
+            v = vx[k * N + 1 : (k + 1) * N + 1]
             total += v.sum()
             count += v.size
             for l in range(nlevels):

@@ -19,8 +19,9 @@ TOL = 1e-9
 
 def base_after_setup(tmp_path, name, **variables):
     cwd = tmp_path / name
-    res = scene.run_scene(cwd, scene.deck_text(scene.STATE_DUMP, stop=True), h=1,
-                          **variables).check()
+    res = scene.run_scene(
+        cwd, scene.deck_text(scene.STATE_DUMP, stop=True), h=1, **variables
+    ).check()
     state = read_dump(cwd / "state.dump")
     base = {k: v[state["type"] == 2] for k, v in state.items()}
     return res, base

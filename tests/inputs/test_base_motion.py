@@ -58,10 +58,22 @@ def test_base_motion_follows_f_A_and_adjusted_dt(tmp_path):
     """f = 0.7: 1/(f dt) = 285.71 -> N = 286 steps, dt_used = 1/(0.7 * 286); A = 0.5."""
     f, A = 0.7, 0.5
     every = 13
-    dump = (f"dump b base custom {every} ${{out}}/base.dump id x y vx vy omegaz\n"
-            "dump_modify b sort id format float %.17g\n")
-    res = scene.run_scene(tmp_path, scene.deck_text(dump), s=10, h=1, width=30, f=f, A=A,
-                          cycles=2, equilibrate=0, blocks=1).check()
+    dump = (
+        f"dump b base custom {every} ${{out}}/base.dump id x y vx vy omegaz\n"
+        "dump_modify b sort id format float %.17g\n"
+    )
+    res = scene.run_scene(
+        tmp_path,
+        scene.deck_text(dump),
+        s=10,
+        h=1,
+        width=30,
+        f=f,
+        A=A,
+        cycles=2,
+        equilibrate=0,
+        blocks=1,
+    ).check()
     N = scene.steps_per_cycle(f)
     assert N == 286
     summ = scene.summary(tmp_path)
@@ -80,8 +92,9 @@ def test_deck_trajectory_dump_option(short_run):
     steps, d = lammps_files.read_frames(short_run.cwd / "trajectory.dump")
     header = (short_run.cwd / "trajectory.dump").read_text().splitlines()[8]
     assert header.split()[2:] == ["id", "type", "x", "y", "radius", "vx", "vy", "omegaz"]
-    assert np.array_equal(steps, np.arange(0, SHORT["cycles"] * short_run.N + 1,
-                                           SHORT["dump_every"]))
+    assert np.array_equal(
+        steps, np.arange(0, SHORT["cycles"] * short_run.N + 1, SHORT["dump_every"])
+    )
     assert np.all(np.diff(d["id"], axis=1) > 0)
     base = d["type"][0] == 2
     dy, vy = expected_motion(steps, 0.5, 0.005, 1.0)

@@ -18,8 +18,20 @@ SMALL = dict(s=10, h=1, width=30, cycles=4, equilibrate=2, blocks=2)
 
 
 def test_overrides_take_effect(tmp_path):
-    v = dict(h=3, width=30.5, s=5, f=0.25, cycles=2, equilibrate=1, blocks=1, dz=0.8, seed=7,
-             gamma_n=4.0, dump_every=100, image="yes")
+    v = dict(
+        h=3,
+        width=30.5,
+        s=5,
+        f=0.25,
+        cycles=2,
+        equilibrate=1,
+        blocks=1,
+        dz=0.8,
+        seed=7,
+        gamma_n=4.0,
+        dump_every=100,
+        image="yes",
+    )
     res = scene.run_scene(tmp_path, **v).check()
     summ = scene.summary(tmp_path)
     assert summ["grains"] == 3 * 30
@@ -46,8 +58,9 @@ def test_overrides_take_effect(tmp_path):
 
 def test_dt_override_adjusts_to_whole_cycles(tmp_path):
     """dt 0.004, f 0.3: 1/(f dt) = 833.33 -> 833 steps, dt_used = 1/(0.3 * 833)."""
-    scene.run_scene(tmp_path, **dict(SMALL, dt=0.004, f=0.3, cycles=1, equilibrate=0,
-                                     blocks=1)).check()
+    scene.run_scene(
+        tmp_path, **dict(SMALL, dt=0.004, f=0.3, cycles=1, equilibrate=0, blocks=1)
+    ).check()
     summ = scene.summary(tmp_path)
     assert summ["steps_per_cycle"] == 833
     assert summ["dt_used"] == pytest.approx(1 / (0.3 * 833), rel=1e-11)
@@ -73,29 +86,50 @@ def test_restart_every_and_thermo_cycles_overrides(tmp_path):
 
 # (variable, value, text the ERROR must contain)
 BAD = [
-    ("s", "0", "s = 0"), ("s", "-3", "s = -3"), ("s", "2.5", "s = 2.5"),
-    ("s", "abc", "s = abc"), ("h", "0", "h = 0"), ("h", "1.5", "h = 1.5"),
-    ("f", "0", "f = 0"), ("f", "-0.5", "f = -0.5"), ("f", "abc", "f = abc"),
-    ("dt", "0", "dt = 0"), ("dt", "-0.005", "dt = -0.005"),
-    ("blocks", "0", "blocks = 0"), ("blocks", "1.5", "blocks = 1.5"),
-    ("blocks", "3", "blocks = 3"),              # does not divide cycles - equilibrate = 2
-    ("dz", "0", "dz = 0"), ("dz", "-1.2", "dz = -1.2"),
-    ("cycles", "0", "cycles = 0"), ("equilibrate", "4", "equilibrate = 4"),
+    ("s", "0", "s = 0"),
+    ("s", "-3", "s = -3"),
+    ("s", "2.5", "s = 2.5"),
+    ("s", "abc", "s = abc"),
+    ("h", "0", "h = 0"),
+    ("h", "1.5", "h = 1.5"),
+    ("f", "0", "f = 0"),
+    ("f", "-0.5", "f = -0.5"),
+    ("f", "abc", "f = abc"),
+    ("dt", "0", "dt = 0"),
+    ("dt", "-0.005", "dt = -0.005"),
+    ("blocks", "0", "blocks = 0"),
+    ("blocks", "1.5", "blocks = 1.5"),
+    ("blocks", "3", "blocks = 3"),  # does not divide cycles - equilibrate = 2
+    ("dz", "0", "dz = 0"),
+    ("dz", "-1.2", "dz = -1.2"),
+    ("cycles", "0", "cycles = 0"),
+    ("equilibrate", "4", "equilibrate = 4"),
     ("equilibrate", "-1", "equilibrate = -1"),
-    ("strata", "maybe", "strata = maybe"), ("base", "zigzag", "base = zigzag"),
-    ("mirror", "maybe", "mirror = maybe"), ("arms", "sideways", "arms = sideways"),
-    ("image", "maybe", "image = maybe"), ("resume", "maybe", "resume = maybe"),
-    ("gentle", "1.5", "gentle = 1.5"), ("width", "0", "width = 0"),
-    ("width", "0.5", "width = 0.5"),             # no grain column fits
-    ("base_d", "0", "base_d = 0"), ("dmin", "0", "dmin = 0"),
-    ("dmin", "1.1", "dmin = 1.1"),               # above the length unit (the largest grain)
-    ("dmax", "0.85", "dmax_minus_dmin"),         # dmax below dmin = 0.9
-    ("A", "-1", "A = -1"), ("g", "-5", "g = -5"), ("mu", "-0.5", "mu = -0.5"),
-    ("gamma_n", "nan", "gamma_n = nan"), ("eps", "0", "eps = 0"),
-    ("seed", "0", "seed = 0"), ("dump_every", "-1", "dump_every = -1"),
-    ("overlap_limit", "1", "overlap_limit = 1"), ("skin", "0", "skin = 0"),
-    ("nlevels", "0", "nlevels = 0"), ("nlevels", "abc", "nlevels = abc"),
-    ("f", "150", "steps_per_cycle"),             # f dt so large that a cycle is < 2 steps
+    ("strata", "maybe", "strata = maybe"),
+    ("base", "zigzag", "base = zigzag"),
+    ("mirror", "maybe", "mirror = maybe"),
+    ("arms", "sideways", "arms = sideways"),
+    ("image", "maybe", "image = maybe"),
+    ("resume", "maybe", "resume = maybe"),
+    ("gentle", "1.5", "gentle = 1.5"),
+    ("width", "0", "width = 0"),
+    ("width", "0.5", "width = 0.5"),  # no grain column fits
+    ("base_d", "0", "base_d = 0"),
+    ("dmin", "0", "dmin = 0"),
+    ("dmin", "1.1", "dmin = 1.1"),  # above the length unit (the largest grain)
+    ("dmax", "0.85", "dmax_minus_dmin"),  # dmax below dmin = 0.9
+    ("A", "-1", "A = -1"),
+    ("g", "-5", "g = -5"),
+    ("mu", "-0.5", "mu = -0.5"),
+    ("gamma_n", "nan", "gamma_n = nan"),
+    ("eps", "0", "eps = 0"),
+    ("seed", "0", "seed = 0"),
+    ("dump_every", "-1", "dump_every = -1"),
+    ("overlap_limit", "1", "overlap_limit = 1"),
+    ("skin", "0", "skin = 0"),
+    ("nlevels", "0", "nlevels = 0"),
+    ("nlevels", "abc", "nlevels = abc"),
+    ("f", "150", "steps_per_cycle"),  # f dt so large that a cycle is < 2 steps
 ]
 
 
@@ -121,8 +155,10 @@ def test_resume_with_other_protocol_stops(tmp_path):
     in its restart state, the deck's protocol among them)."""
     first = tmp_path / "first"
     scene.run_scene(first, **SMALL).check()
-    res = scene.run_scene(tmp_path / "second", **dict(SMALL, cycles=6, resume="yes",
-                                                      restart_file=str(first / "restart.1200")))
+    res = scene.run_scene(
+        tmp_path / "second",
+        **dict(SMALL, cycles=6, resume="yes", restart_file=str(first / "restart.1200")),
+    )
     assert res.returncode != 0, "resumed with cycles 6 from a cycles-4 restart: exit code 0"
     assert "cycles = 4 in the restart, 6 now" in res.output, res.output[-1500:]
     assert not (tmp_path / "second" / "summary.json").exists()

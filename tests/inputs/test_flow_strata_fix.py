@@ -15,19 +15,21 @@ from analysis import engines, lammps_files
 from tests.inputs import scene
 from tests.inputs.scene import DUMPS, SHORT
 
-RTOL = 1e-9        # summary.json and strata.dat print 12 significant digits
+RTOL = 1e-9  # summary.json and strata.dat print 12 significant digits
 
 
 def close(a, b, rtol=RTOL, atol=1e-12):
-    return np.allclose(np.asarray(a, float), np.asarray(b, float), rtol=rtol, atol=atol,
-                       equal_nan=True)
+    return np.allclose(
+        np.asarray(a, float), np.asarray(b, float), rtol=rtol, atol=atol, equal_nan=True
+    )
 
 
 def check_against_postprocessing(summ, steps, g, v, L):
     """Compares summary.json with scene.postprocess() of the dumped grains."""
     N, nl, dz = summ["steps_per_cycle"], summ["parameters"]["nlevels"], v["dz"]
-    pp = scene.postprocess(steps, g["y"], g["vx"], N, v["equilibrate"], v["cycles"],
-                           v["blocks"], dz, nl)
+    pp = scene.postprocess(
+        steps, g["y"], g["vx"], N, v["equilibrate"], v["cycles"], v["blocks"], dz, nl
+    )
     assert summ["grains"] == g["vx"].shape[1]
     assert summ["blocks_done"] == v["blocks"]
     assert summ["block_cycles"] == (v["cycles"] - v["equilibrate"]) // v["blocks"]
@@ -82,7 +84,7 @@ def test_block_file_matches_postprocessing(short_run):
     for l, ch in enumerate(f.chunks):
         assert close([c[0] for c in ch["coord"]], [(l + 0.5) * 1.2] * B)
         assert close(ch["ncount"], pp["ncount"][:, l])
-        assert close(ch["vx"], np.nan_to_num(pp["v"][:, l]))     # empty level written as 0
+        assert close(ch["vx"], np.nan_to_num(pp["v"][:, l]))  # empty level written as 0
         assert close(ch["density"], pp["ncount"][:, l] / (SHORT["width"] * 1.2))
     assert close(f.total_count, pp["ncount"].sum(axis=1))
 
@@ -110,12 +112,13 @@ def test_overall_flow_equals_net_displacement(short_run):
         exact = (disp + boundary).sum() / (ng * T)
         assert exact == pytest.approx(blocks[b], rel=1e-9, abs=1e-12)
         naive = disp.sum() / (ng * T)
-        bound = (dt / 2 * np.abs(g["vx"][n1] - g["vx"][n0])
-                 + dt * dt / 4 * np.abs(a[n1] - a[n0])).sum() / (ng * T)
+        bound = (
+            dt / 2 * np.abs(g["vx"][n1] - g["vx"][n0]) + dt * dt / 4 * np.abs(a[n1] - a[n0])
+        ).sum() / (ng * T)
         assert abs(naive - blocks[b]) <= bound + 1e-12
         assert bound < 0.05 * max(abs(blocks[b]), 0.02)
     # the sum of v itself, from the dump, over all measured steps
-    v_all = g["vx"][E * N + 1:C * N + 1].mean()
+    v_all = g["vx"][E * N + 1 : C * N + 1].mean()
     assert v_all == pytest.approx(np.mean(blocks), rel=1e-9)
 
 
@@ -126,9 +129,11 @@ def test_progress_columns(short_run):
     steps, g = short_run.grains
     N, E, C = short_run.N, SHORT["equilibrate"], SHORT["cycles"]
     assert last["Step"] == C * N and last["f_strata[3]"] == SHORT["blocks"]
-    assert last["f_strata[4]"] == pytest.approx(g["vx"][E * N + 1:C * N + 1].mean(), rel=1e-6)
-    assert (f"overall flow = {short_run.summary['overall']['v']:.5f} +- "
-            f"{short_run.summary['overall']['err']:.5f}") in short_run.result.stdout
+    assert last["f_strata[4]"] == pytest.approx(g["vx"][E * N + 1 : C * N + 1].mean(), rel=1e-6)
+    assert (
+        f"overall flow = {short_run.summary['overall']['v']:.5f} +- "
+        f"{short_run.summary['overall']['err']:.5f}"
+    ) in short_run.result.stdout
 
 
 def test_strata_no_keeps_the_overall_flow(short_run, tmp_path):
@@ -165,8 +170,10 @@ def test_one_and_two_ranks_agree_on_a_short_run(tmp_path):
     block values measured), so every block value, level mean and count must agree closely. The
     box (60 x 35) splits 2 x 1 at x = 30; grains cross between ranks within a cycle, so their
     levels must travel with them."""
-    track = ("dump cross grains custom 20 ${out}/cross.dump id x\n"
-             "dump_modify cross sort id format float %.17g\n")
+    track = (
+        "dump cross grains custom 20 ${out}/cross.dump id x\n"
+        "dump_modify cross sort id format float %.17g\n"
+    )
     one = scene.run_scene(tmp_path / "np1", scene.deck_text(track), **MPI_SCENE).check()
     two = scene.run_scene(tmp_path / "np2", np=2, **MPI_SCENE).check()
     assert "1 by 1 by 1 MPI processor grid" in one.stdout
@@ -180,8 +187,9 @@ def test_one_and_two_ranks_agree_on_a_short_run(tmp_path):
         crossings += np.any(side[frames] != side[steps == k * N], axis=0).sum()
     assert crossings >= 5, "no grain changes rank within a cycle: the test proves nothing"
     a, b = scene.summary(tmp_path / "np1"), scene.summary(tmp_path / "np2")
-    assert np.allclose(a["overall"]["block_values"], b["overall"]["block_values"], rtol=0,
-                       atol=1e-7)
+    assert np.allclose(
+        a["overall"]["block_values"], b["overall"]["block_values"], rtol=0, atol=1e-7
+    )
     for la, lb in zip(a["levels"], b["levels"]):
         assert la["count"] == lb["count"] and la["blocks_used"] == lb["blocks_used"]
         if la["v"] is not None:
@@ -232,15 +240,20 @@ def restart_runs(tmp_path_factory):
     root = tmp_path_factory.mktemp("restart")
     scene.run_scene(root / "unsplit", **RESTART_SCENE).check()
     for step in SPLITS.values():
-        scene.run_scene(root / f"split_{step}", scene.deck_text(f"run {step}\n"),
-                        **RESTART_SCENE).check()
+        scene.run_scene(
+            root / f"split_{step}", scene.deck_text(f"run {step}\n"), **RESTART_SCENE
+        ).check()
     return root
 
 
 def resume(root, step, name, np_=1):
-    return scene.run_scene(root / name, np=np_, resume="yes",
-                           restart_file=str(root / "unsplit" / f"restart.{step}"),
-                           **RESTART_SCENE)
+    return scene.run_scene(
+        root / name,
+        np=np_,
+        resume="yes",
+        restart_file=str(root / "unsplit" / f"restart.{step}"),
+        **RESTART_SCENE,
+    )
 
 
 def test_restart_every_cycle(restart_runs):
@@ -303,8 +316,9 @@ def test_resumed_mid_block_on_two_ranks(restart_runs):
     assert "2 by 1 by 1" in res.stdout or "1 by 2 by 1" in res.stdout
     r = scene.summary(restart_runs / "resumed_np2")
     s = scene.summary(restart_runs / f"split_{step}")
-    assert np.allclose(r["overall"]["block_values"], s["overall"]["block_values"], rtol=0,
-                       atol=1e-7)
+    assert np.allclose(
+        r["overall"]["block_values"], s["overall"]["block_values"], rtol=0, atol=1e-7
+    )
     for lr, ls in zip(r["levels"], s["levels"]):
         assert lr["count"] == pytest.approx(ls["count"], rel=1e-12)
 
@@ -315,11 +329,17 @@ def test_resumed_summary_keeps_the_parameters_symmetric_base(tmp_path):
     v = dict(s=10, h=1, width=30, cycles=2, equilibrate=0, blocks=2, base="symmetric")
     scene.run_scene(tmp_path / "first", **v).check()
     assert scene.summary(tmp_path / "first")["parameters"]["gentle"] == 0.5
-    res = scene.run_scene(tmp_path / "resumed", resume="yes",
-                          restart_file=str(tmp_path / "first" / "restart.400"), **v)
+    res = scene.run_scene(
+        tmp_path / "resumed",
+        resume="yes",
+        restart_file=str(tmp_path / "first" / "restart.400"),
+        **v,
+    )
     assert res.returncode == 0, "resumed run failed:\n" + res.output[-1500:]
-    assert (scene.summary(tmp_path / "resumed")["parameters"]
-            == scene.summary(tmp_path / "first")["parameters"])
+    assert (
+        scene.summary(tmp_path / "resumed")["parameters"]
+        == scene.summary(tmp_path / "first")["parameters"]
+    )
 
 
 def test_split_run_differs_from_unsplit_only_after_the_split(restart_runs):
@@ -337,8 +357,9 @@ def test_plugin_mode_runs_the_deck(tmp_path):
     scene.run_scene(tmp_path / "launcher", **v).check()
     scene.run_scene(tmp_path / "plugin", mode="plugin", **v).check()
     a, b = scene.summary(tmp_path / "launcher"), scene.summary(tmp_path / "plugin")
-    assert np.allclose(a["overall"]["block_values"], b["overall"]["block_values"], rtol=0,
-                       atol=1e-6)
+    assert np.allclose(
+        a["overall"]["block_values"], b["overall"]["block_values"], rtol=0, atol=1e-6
+    )
     assert [l["count"] for l in a["levels"]] == [l["count"] for l in b["levels"]]
 
 
@@ -346,7 +367,23 @@ def test_plugin_host_without_plugin_stops(tmp_path):
     host = engines.paths().get("plugin_host")
     if not host:
         pytest.skip("no PLUGIN host configured")
-    run = engines.execute([host, "-in", scene.DECK, "-var", "inputs", scene.INPUTS,
-                           "-var", "out", tmp_path, "-nocite", "-log", "none"], tmp_path, 120)
+    run = engines.execute(
+        [
+            host,
+            "-in",
+            scene.DECK,
+            "-var",
+            "inputs",
+            scene.INPUTS,
+            "-var",
+            "out",
+            tmp_path,
+            "-nocite",
+            "-log",
+            "none",
+        ],
+        tmp_path,
+        120,
+    )
     assert run.returncode != 0 and run.ending.kind == "error"
     assert not (tmp_path / "summary.json").exists()

@@ -18,8 +18,9 @@ H_TOOTH, BASE_D = 2.0, 0.33
 
 
 def grains_after_setup(cwd, np_=1, **variables):
-    res = scene.run_scene(cwd, scene.deck_text(scene.STATE_DUMP, stop=True), np=np_,
-                          **variables).check()
+    res = scene.run_scene(
+        cwd, scene.deck_text(scene.STATE_DUMP, stop=True), np=np_, **variables
+    ).check()
     state = read_dump(cwd / "state.dump")
     return res, {k: v[state["type"] == 1] for k, v in state.items()}
 
@@ -54,7 +55,7 @@ def test_diameters_uniform(default_grains):
     assert d.min() >= 0.9 and d.max() <= 1.0
     ks = stats.kstest((d - 0.9) / 0.1, "uniform")
     assert ks.pvalue > 1e-3, f"diameters not uniform in [0.9, 1]: KS p = {ks.pvalue:.2g}"
-    assert d.std() > 0.02     # not all equal (uniform: 0.1/sqrt(12) = 0.029)
+    assert d.std() > 0.02  # not all equal (uniform: 0.1/sqrt(12) = 0.029)
 
 
 def test_unit_speeds_random_directions_no_spin(default_grains):
@@ -111,8 +112,15 @@ def test_same_initial_state_on_one_and_two_ranks(tmp_path):
 def test_initial_grid_has_no_overlaps(tmp_path, dmin, dmax):
     """The unit-spaced grid must not start with overlapping grains for any diameters the deck
     accepts: either the deck rejects the value, naming it, or the grains are apart."""
-    res = scene.run_scene(tmp_path, scene.deck_text(scene.STATE_DUMP, stop=True), h=3,
-                          width=30, s=10, dmin=dmin, dmax=dmax)
+    res = scene.run_scene(
+        tmp_path,
+        scene.deck_text(scene.STATE_DUMP, stop=True),
+        h=3,
+        width=30,
+        s=10,
+        dmin=dmin,
+        dmax=dmax,
+    )
     if res.returncode != 0:
         assert "dmax" in res.output, res.output[-1500:]
         return
@@ -123,8 +131,10 @@ def test_initial_grid_has_no_overlaps(tmp_path, dmin, dmax):
     dist = np.hypot(dx, y[:, None] - y[None])
     np.fill_diagonal(dist, np.inf)
     overlap = (r[:, None] + r[None]) - dist
-    assert overlap.max() <= 0, (f"dmax = {dmax} is accepted but neighbouring grains start "
-                                f"overlapping by {overlap.max():.3f}")
+    assert overlap.max() <= 0, (
+        f"dmax = {dmax} is accepted but neighbouring grains start "
+        f"overlapping by {overlap.max():.3f}"
+    )
 
 
 def test_mass_and_inertia_used_by_the_integrator(short_run):
@@ -150,5 +160,5 @@ def test_mass_and_inertia_used_by_the_integrator(short_run):
     ok = np.abs(dw) > 1e-3
     assert ok.sum() > 100, "too few spin changes to measure the inertia"
     i_est = dt * tsum[ok] / (2 * dw[ok])
-    inertia = np.broadcast_to(d ** 4 / 8, dw.shape)[ok]
+    inertia = np.broadcast_to(d**4 / 8, dw.shape)[ok]
     assert np.abs(i_est / inertia - 1).max() < 1e-8

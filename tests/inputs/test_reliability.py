@@ -35,6 +35,7 @@ def load(path):
 # ---------------------------------------------------------------------------------------------
 # 1. resume: the same physics and scene, or an error naming what differs, before any output
 
+
 @pytest.fixture(scope="module")
 def first_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("first")
@@ -42,15 +43,31 @@ def first_run(tmp_path_factory):
     return out
 
 
-@pytest.mark.parametrize("name, value", [("s", 5), ("width", 21), ("tooth_height", 1.5),
-                                         ("A", 0.8), ("f", 0.25), ("dt", 0.004), ("g", 4.0),
-                                         ("gamma_n", 4.0), ("mu", 0.4), ("arms", "radius"),
-                                         ("seed", 7), ("base", "symmetric"), ("mirror", "yes"),
-                                         ("step_limit", 0.2), ("dmin", 0.8)])
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("s", 5),
+        ("width", 21),
+        ("tooth_height", 1.5),
+        ("A", 0.8),
+        ("f", 0.25),
+        ("dt", 0.004),
+        ("g", 4.0),
+        ("gamma_n", 4.0),
+        ("mu", 0.4),
+        ("arms", "radius"),
+        ("seed", 7),
+        ("base", "symmetric"),
+        ("mirror", "yes"),
+        ("step_limit", 0.2),
+        ("dmin", 0.8),
+    ],
+)
 def test_resume_with_other_physics_stops_naming_it(first_run, tmp_path, name, value):
     restart = sorted(first_run.glob("restart.*"), key=lambda p: int(p.suffix[1:]))[0]
-    res = run("launcher", tmp_path, **dict(TINY, resume="yes", restart_file=restart,
-                                           **{name: value}))
+    res = run(
+        "launcher", tmp_path, **dict(TINY, resume="yes", restart_file=restart, **{name: value})
+    )
     assert res.returncode != 0
     error = next(l for l in res.output.splitlines() if l.startswith("ERROR"))
     assert f" {name} = " in error and "restart" in error, error
@@ -79,6 +96,7 @@ def test_resume_without_restart_file_says_so(tmp_path):
 # ---------------------------------------------------------------------------------------------
 # 3. -var names: unknown ones stop the deck, a repeated one is warned about (the first wins)
 
+
 @pytest.mark.parametrize("engine", ENGINES)
 def test_unknown_variable_stops_listing_the_known_ones(engine, tmp_path):
     res = run(engine, tmp_path, **dict(TINY, cylces=10))
@@ -106,7 +124,7 @@ def test_integer_check_says_integer(tmp_path):
 # ---------------------------------------------------------------------------------------------
 # 4. JSON: valid for any text, numbers exact
 
-AWKWARD = ["tab\there", "quote\"back\\slash", "ctrl\x01"]
+AWKWARD = ["tab\there", 'quote"back\\slash', "ctrl\x01"]
 # LAMMPS mangles non-ASCII characters of input lines, not those of -var values
 NON_ASCII = "caf\u00e9_\u03c3_\U0001F600"
 FLOW_DECK = """variable inputs index {inputs}
@@ -137,9 +155,12 @@ def test_summary_json_is_valid_for_any_meta_value(engine, tmp_path):
     deck = FLOW_DECK.format(inputs=scene.INPUTS, meta=meta)
     (tmp_path / "in.deck").write_bytes(deck.encode("utf-8", "surrogateescape"))
     # the log echoes the raw byte: read it leniently
-    proc = engines.execute(engines.get(engine).command() + ["-in", "in.deck", "-log", "none",
-                                                             "-var", "note", NON_ASCII],
-                           tmp_path, timeout=120)
+    proc = engines.execute(
+        engines.get(engine).command()
+        + ["-in", "in.deck", "-log", "none", "-var", "note", NON_ASCII],
+        tmp_path,
+        timeout=120,
+    )
     output = proc.output
     assert proc.returncode == 0, output[-1500:]
     p = load(tmp_path / "summary.json")["parameters"]
@@ -170,6 +191,7 @@ def test_kernel_summary_is_valid_for_any_path(tmp_path):
 
 # ---------------------------------------------------------------------------------------------
 # 5. output paths: nested missing directories are made; LAMMPS refuses spaces up front
+
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_nested_missing_output_directory_is_created(engine, tmp_path):
@@ -212,14 +234,22 @@ UNSTABLE = dict(f=2.0, cycles=10, equilibrate=2, blocks=8)
 @pytest.mark.parametrize("engine", ENGINES)
 def test_unstable_run_stops_with_a_tag_and_says_so(engine, tmp_path):
     needs(engine)
-    stale = {"engine": "old", "status": "finished", "finished": True, "blocks_done": 8,
-             "blocks": 8, "overall": {"v": 0.1, "err": 0.01, "block_values": []}, "levels": []}
+    stale = {
+        "engine": "old",
+        "status": "finished",
+        "finished": True,
+        "blocks_done": 8,
+        "blocks": 8,
+        "overall": {"v": 0.1, "err": 0.01, "block_values": []},
+        "levels": [],
+    }
     tmp_path.mkdir(exist_ok=True)
     (tmp_path / "summary.json").write_text(json.dumps(stale))
     res = run(engine, tmp_path, **UNSTABLE)
     assert res.returncode != 0
-    assert any(l.startswith("ERROR: [step_limit] ") for l in res.output.splitlines()), \
-        res.output[-2000:]
+    assert any(l.startswith("ERROR: [step_limit] ") for l in res.output.splitlines()), res.output[
+        -2000:
+    ]
     s = load(tmp_path / "summary.json")
     assert s["engine"] != "old" and s["status"] == "stopped" and s["finished"] is False
     assert s["stop"]["tag"] == "step_limit" and "step_limit" in s["stop"]["message"]
@@ -273,7 +303,8 @@ def test_both_engines_write_the_same_summary_keys(tmp_path):
         assert (summary["first_step"], summary["step"], summary["steps_done"]) == (0, steps, steps)
         assert summary["wall_time"] > 0
         assert summary["grain_steps_per_second"] == pytest.approx(
-            summary["steps_done"] * summary["grains"] / summary["wall_time"], rel=1e-12)
+            summary["steps_done"] * summary["grains"] / summary["wall_time"], rel=1e-12
+        )
 
 
 def test_deck_that_ends_before_the_last_block_says_incomplete(tmp_path):
@@ -289,12 +320,16 @@ def test_deck_that_ends_before_the_last_block_says_incomplete(tmp_path):
 # ---------------------------------------------------------------------------------------------
 # 8. degenerate scenes
 
+
 @pytest.mark.parametrize("engine", ENGINES)
-@pytest.mark.parametrize("params, words", [
-    (dict(width=1, s=20), "narrower than a base disk"),
-    (dict(width=20, s=10, base_spacing=1.3), "fall between"),
-    (dict(width=20, base="flat", base_spacing=1.5), "fall between"),
-])
+@pytest.mark.parametrize(
+    "params, words",
+    [
+        (dict(width=1, s=20), "narrower than a base disk"),
+        (dict(width=20, s=10, base_spacing=1.3), "fall between"),
+        (dict(width=20, base="flat", base_spacing=1.5), "fall between"),
+    ],
+)
 def test_degenerate_base_is_refused(engine, tmp_path, params, words):
     res = run(engine, tmp_path, **dict(TINY, **params))
     assert res.returncode != 0 and words in res.output, res.output[-1000:]
@@ -303,6 +338,9 @@ def test_degenerate_base_is_refused(engine, tmp_path, params, words):
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_teeth_narrower_than_a_grain_are_warned_about(engine, tmp_path):
-    res = run(engine, tmp_path, **dict(TINY, width=20, s=40, base_d=0.2, cycles=2, equilibrate=0,
-                                       blocks=1)).check()
+    res = run(
+        engine,
+        tmp_path,
+        **dict(TINY, width=20, s=40, base_d=0.2, cycles=2, equilibrate=0, blocks=1),
+    ).check()
     assert "cannot enter the valleys" in res.output

@@ -20,7 +20,7 @@ def flow(tmp_path, name, **change):
 def test_mirrored_teeth_reverse_the_flow(tmp_path):
     v, e = flow(tmp_path, "normal")
     vm, em = flow(tmp_path, "mirror", mirror="yes")
-    combined = (e ** 2 + em ** 2) ** 0.5
+    combined = (e**2 + em**2) ** 0.5
     print(f"flow {v:+.4f} +- {e:.4f}, mirrored {vm:+.4f} +- {em:.4f}")
     assert abs(v) > 4 * e, "the reference point must have a significant flow"
     assert vm * v < 0 and abs(v + vm) < 3 * combined

@@ -16,15 +16,30 @@ CUT = 2.0 ** (1.0 / 6.0)
 def contact_history(tmp_path, f, cycles):
     """Per step: does each grain touch the flat base row? A monolayer of grains of diameter 0.8
     on the unit grid: they do not touch each other (1 > 2^(1/6) 0.8), so each rests alone."""
-    params = dict(f=f, s=1, h=1, width=12, base="flat", cycles=cycles, equilibrate=0, blocks=1,
-                  dmin=0.8, dmax=0.8, dump_every=1, strata="no")
+    params = dict(
+        f=f,
+        s=1,
+        h=1,
+        width=12,
+        base="flat",
+        cycles=cycles,
+        equilibrate=0,
+        blocks=1,
+        dmin=0.8,
+        dmax=0.8,
+        dump_every=1,
+        strata="no",
+    )
     out = tmp_path / f"f{f}"
     # the scene deck, with the grains starting at rest (no rolling over the bumps of the row)
-    deck = engines.SCENE_DECK.read_text().replace("include ${inputs}/output.lmp\n",
-                                    "include ${inputs}/output.lmp\nvelocity grains set 0 0 0\n")
+    deck = engines.SCENE_DECK.read_text().replace(
+        "include ${inputs}/output.lmp\n",
+        "include ${inputs}/output.lmp\nvelocity grains set 0 0 0\n",
+    )
     assert "velocity grains set 0 0 0" in deck
-    engines.get("launcher").run_deck(deck, out, variables={"inputs": engines.INPUTS, "out": out,
-                                                          **params}).check()
+    engines.get("launcher").run_deck(
+        deck, out, variables={"inputs": engines.INPUTS, "out": out, **params}
+    ).check()
     steps, touching = [], []
     n = parameters.steps_per_cycle(f, parameters.defaults()["dt"])
     for step, d in iter_dump_frames(out / "trajectory.dump"):
@@ -55,8 +70,10 @@ def test_take_off_phase(tmp_path, f):
             if not t[phase <= 0.15].all() or t.all():
                 continue
             first.append(phase[np.argmin(t)])
-    print(f"f={f} Gamma={gamma:.3f}: predicted take-off phase {predicted:.4f}, "
-          f"measured {np.median(first):.4f} (min {min(first):.4f}, {len(first)} events)")
+    print(
+        f"f={f} Gamma={gamma:.3f}: predicted take-off phase {predicted:.4f}, "
+        f"measured {np.median(first):.4f} (min {min(first):.4f}, {len(first)} events)"
+    )
     assert len(first) >= 10
     # soft contacts: the grain leaves a little after the rigid-contact phase, never before
     assert np.min(first) >= predicted - 1.0 / n
@@ -64,7 +81,7 @@ def test_take_off_phase(tmp_path, f):
 
 
 def test_no_take_off_below_gamma_one(tmp_path):
-    f = 0.3    # Gamma = 0.71
+    f = 0.3  # Gamma = 0.71
     steps, touching, n = contact_history(tmp_path, f, cycles=4)
     settled = steps > n
     assert touching[settled].all(), "a grain left the base although Gamma < 1"

@@ -4,13 +4,18 @@
 
 LOAD_STYLES = 'if "$(is_defined(variable,plugin))" then "plugin load ${plugin}"\n'
 
+
 def header(boundary="p p p", newton="${newton}"):
     """The start of a 2D granular test deck (the styles loaded in either mode)."""
-    return LOAD_STYLES + ("dimension 2\nunits lj\natom_style sphere\n"
-                          f"boundary {boundary}\ncomm_modify vel yes\nnewton {newton}\n")
+    return LOAD_STYLES + (
+        "dimension 2\nunits lj\natom_style sphere\n"
+        f"boundary {boundary}\ncomm_modify vel yes\nnewton {newton}\n"
+    )
 
 
 HEADER_2D = header()
 
-FORCE_DUMP = ("write_dump all custom forces.dump id x y vx vy omegaz fx fy tqz "
-              "modify format float %.17g sort id\n")
+FORCE_DUMP = (
+    "write_dump all custom forces.dump id x y vx vy omegaz fx fy tqz "
+    "modify format float %.17g sort id\n"
+)

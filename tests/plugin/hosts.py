@@ -14,11 +14,16 @@ def _plugin_modes():
         tags = list(engines.paths().get("hosts", {}))
     except FileNotFoundError:
         tags = []
-    if not tags:    # no host configured: the tests then fail, saying so
+    if not tags:  # no host configured: the tests then fail, saying so
         return [pytest.param("plugin", id="plugin")]
-    return [pytest.param(f"plugin:{t}", id=f"plugin{t}",
-                         marks=[] if k == 0 else [getattr(pytest.mark, f"lammps{t}")])
-            for k, t in enumerate(tags)]
+    return [
+        pytest.param(
+            f"plugin:{t}",
+            id=f"plugin{t}",
+            marks=[] if k == 0 else [getattr(pytest.mark, f"lammps{t}")],
+        )
+        for k, t in enumerate(tags)
+    ]
 
 
 PLUGIN_MODES = _plugin_modes()

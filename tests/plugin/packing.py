@@ -14,15 +14,33 @@ def dense_packing(path, seed=5, rows=16):
     rng = np.random.default_rng(seed)
     atoms = []
     for k in range(int(WIDTH / 0.165)):
-        atoms.append(dict(id=len(atoms) + 1, type=2, d=0.33, x=0.165 * k, y=1.0,
-                          vx=0.0, vy=rng.normal(0, 0.5), omega=0.0))
+        atoms.append(
+            dict(
+                id=len(atoms) + 1,
+                type=2,
+                d=0.33,
+                x=0.165 * k,
+                y=1.0,
+                vx=0.0,
+                vy=rng.normal(0, 0.5),
+                omega=0.0,
+            )
+        )
     for row in range(rows):
         for col in range(int(WIDTH / 0.97)):
             d = rng.uniform(0.9, 1.0)
-            atoms.append(dict(id=len(atoms) + 1, type=1, d=d,
-                              x=(0.97 * col + rng.uniform(-0.02, 0.02) + 0.5 * (row % 2)) % WIDTH,
-                              y=1.0 + 0.6 + 0.9 * row + rng.uniform(-0.02, 0.02),
-                              vx=rng.normal(0, 1), vy=rng.normal(0, 1), omega=rng.normal(0, 2)))
+            atoms.append(
+                dict(
+                    id=len(atoms) + 1,
+                    type=1,
+                    d=d,
+                    x=(0.97 * col + rng.uniform(-0.02, 0.02) + 0.5 * (row % 2)) % WIDTH,
+                    y=1.0 + 0.6 + 0.9 * row + rng.uniform(-0.02, 0.02),
+                    vx=rng.normal(0, 1),
+                    vy=rng.normal(0, 1),
+                    omega=rng.normal(0, 2),
+                )
+            )
     write_sphere_data(path, (0.0, WIDTH, 0.0, HEIGHT), atoms, ntypes=2)
     return atoms
 

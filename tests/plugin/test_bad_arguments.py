@@ -21,7 +21,9 @@ GOOD = {
 
 def deck(**change):
     p = {**GOOD, **change}
-    return LOAD_STYLES + f"""{p['dimension']}
+    return (
+        LOAD_STYLES
+        + f"""{p['dimension']}
 units lj
 {p['atom_style']}
 boundary p p p
@@ -35,25 +37,57 @@ create_atoms 1 single $(2+{p['spacing']}) 5 0
 {p['pair_coeff']}
 run 0
 """
+    )
 
 
 CASES = [
     ("unknown_keyword", dict(pair_style="pair_style gran/lj spin 1"), "unknown keyword spin"),
-    ("keyword_without_value", dict(pair_style="pair_style gran/lj arms"), "keyword arms needs a value"),
+    (
+        "keyword_without_value",
+        dict(pair_style="pair_style gran/lj arms"),
+        "keyword arms needs a value",
+    ),
     ("bad_arms", dict(pair_style="pair_style gran/lj arms sideways"), "arms = sideways"),
-    ("overlap_limit_range", dict(pair_style="pair_style gran/lj overlap_limit 1.5"),
-     "overlap_limit = 1.5 is not allowed; it must be a finite number in [0, 1)"),
+    (
+        "overlap_limit_range",
+        dict(pair_style="pair_style gran/lj overlap_limit 1.5"),
+        "overlap_limit = 1.5 is not allowed; it must be a finite number in [0, 1)",
+    ),
     ("too_few", dict(pair_coeff="pair_coeff * * 1 5 5"), "(6 or 7 arguments), got 5"),
     ("too_many", dict(pair_coeff="pair_coeff * * 1 5 5 0.5 2 3"), "(6 or 7 arguments), got 8"),
     ("non_numeric_eps", dict(pair_coeff="pair_coeff * * abc 5 5 0.5"), "eps = abc is not allowed"),
-    ("negative_eps", dict(pair_coeff="pair_coeff * * -1 5 5 0.5"), "eps = -1 is not allowed; it must be a finite number in (0, inf)"),
-    ("negative_gamma_n", dict(pair_coeff="pair_coeff * * 1 -5 5 0.5"), "gamma_n = -5 is not allowed; it must be a finite number in [0, inf)"),
+    (
+        "negative_eps",
+        dict(pair_coeff="pair_coeff * * -1 5 5 0.5"),
+        "eps = -1 is not allowed; it must be a finite number in (0, inf)",
+    ),
+    (
+        "negative_gamma_n",
+        dict(pair_coeff="pair_coeff * * 1 -5 5 0.5"),
+        "gamma_n = -5 is not allowed; it must be a finite number in [0, inf)",
+    ),
     ("nan_gamma_s", dict(pair_coeff="pair_coeff * * 1 5 nan 0.5"), "gamma_s = nan is not allowed"),
     ("inf_mu", dict(pair_coeff="pair_coeff * * 1 5 5 inf"), "mu = inf is not allowed"),
-    ("type_I_out_of_range", dict(pair_coeff="pair_coeff 3 1 1 5 5 0.5"), "atom type I = 3 is not allowed; it must be an integer in [1, 2]"),
-    ("type_J_out_of_range", dict(pair_coeff="pair_coeff 1 0 1 5 5 0.5"), "atom type J = 0 is not allowed"),
-    ("negative_cutoff", dict(pair_coeff="pair_coeff * * 1 5 5 0.5 -1"), "cutoff = -1 is not allowed"),
-    ("cutoff_too_small", dict(pair_coeff="pair_coeff * * 1 5 5 0.5 0.9"), "is smaller than 2^(1/6)"),
+    (
+        "type_I_out_of_range",
+        dict(pair_coeff="pair_coeff 3 1 1 5 5 0.5"),
+        "atom type I = 3 is not allowed; it must be an integer in [1, 2]",
+    ),
+    (
+        "type_J_out_of_range",
+        dict(pair_coeff="pair_coeff 1 0 1 5 5 0.5"),
+        "atom type J = 0 is not allowed",
+    ),
+    (
+        "negative_cutoff",
+        dict(pair_coeff="pair_coeff * * 1 5 5 0.5 -1"),
+        "cutoff = -1 is not allowed",
+    ),
+    (
+        "cutoff_too_small",
+        dict(pair_coeff="pair_coeff * * 1 5 5 0.5 0.9"),
+        "is smaller than 2^(1/6)",
+    ),
     ("three_d", dict(dimension="dimension 3"), "use 'dimension 2'"),
     ("no_ghost_velocity", dict(comm="comm_modify vel no"), "add 'comm_modify vel yes'"),
     ("not_sphere", dict(atom_style="atom_style atomic", diameter=""), "use 'atom_style sphere'"),
@@ -85,9 +119,15 @@ def test_unstable_damping_is_warned(lammps):
     """gamma_n dt / m_eff = 500 x 0.005 / 0.5 = 5 for two free unit grains: past the explicit
     damping limit 2; the paper's gamma_n = 5 (ratio 0.05) gives no warning."""
     density = "set type 1 density/disc 1.2732395447\n"
-    bad = lammps(deck(pair_coeff="pair_coeff * * 1 500 5 0.5",
-                      diameter="set type 1 diameter 1.0\n" + density), name="bad")
+    bad = lammps(
+        deck(
+            pair_coeff="pair_coeff * * 1 500 5 0.5", diameter="set type 1 diameter 1.0\n" + density
+        ),
+        name="bad",
+    )
     good = lammps(deck(diameter="set type 1 diameter 1.0\n" + density), name="good")
-    assert "WARNING: Pair gran/lj: gamma_n dt / m_eff = 5 for the lightest atoms of types 1 1" \
-        in bad.output, bad.output[-1500:]
+    assert (
+        "WARNING: Pair gran/lj: gamma_n dt / m_eff = 5 for the lightest atoms of types 1 1"
+        in bad.output
+    ), bad.output[-1500:]
     assert good.returncode == 0 and "gamma_n dt / m_eff" not in good.output

@@ -21,9 +21,9 @@ MODE = "launcher"
 N_GRAINS = 100
 CUT = 2.0 ** (1.0 / 6.0)
 DTS = (0.005, 0.0025, 0.00125)
-RUN_TIME = 20.0              # tau
-SAMPLE = 0.005               # tau between energy samples: the same instants at every dt
-RATIO_RANGE = (3.0, 5.5)     # rms(dt) / rms(dt/2); dt^2 scaling gives 4
+RUN_TIME = 20.0  # tau
+SAMPLE = 0.005  # tau between energy samples: the same instants at every dt
+RATIO_RANGE = (3.0, 5.5)  # rms(dt) / rms(dt/2); dt^2 scaling gives 4
 SEED = 20010611
 
 
@@ -32,26 +32,38 @@ def gas(packing, seed=SEED):
     t = 0), unit speed in random directions, omega = 0. Returns (box, atoms, L)."""
     rng = np.random.default_rng(seed)
     d = rng.uniform(0.9, 1.0, N_GRAINS)
-    L = float(np.sqrt(np.sum(np.pi * d ** 2 / 4) / packing))
+    L = float(np.sqrt(np.sum(np.pi * d**2 / 4) / packing))
     pos = np.zeros((0, 2))
     for i in range(N_GRAINS):
         for _ in range(100000):
             p = rng.uniform(0.0, L, 2)
             dx = p - pos
-            dx -= L * np.round(dx / L)                      # minimum image
+            dx -= L * np.round(dx / L)  # minimum image
             if np.all(np.hypot(dx[:, 0], dx[:, 1]) >= CUT * 0.5 * (d[i] + d[:i]) + 0.01):
                 pos = np.vstack([pos, p])
                 break
         else:
             raise RuntimeError("could not place the grains")
     phi = rng.uniform(0.0, 2.0 * np.pi, N_GRAINS)
-    atoms = [dict(id=i + 1, type=1, d=float(d[i]), x=float(pos[i][0]), y=float(pos[i][1]),
-                  vx=float(np.cos(phi[i])), vy=float(np.sin(phi[i])), omega=0.0)
-             for i in range(N_GRAINS)]
+    atoms = [
+        dict(
+            id=i + 1,
+            type=1,
+            d=float(d[i]),
+            x=float(pos[i][0]),
+            y=float(pos[i][1]),
+            vx=float(np.cos(phi[i])),
+            vy=float(np.sin(phi[i])),
+            omega=0.0,
+        )
+        for i in range(N_GRAINS)
+    ]
     return (0.0, L, 0.0, L), atoms, L
 
 
-HEAD = header(newton="on") + """\
+HEAD = (
+    header(newton="on")
+    + """\
 read_data gas.data
 group grains type 1
 pair_style gran/lj
@@ -62,16 +74,22 @@ fix 1 grains nve/sphere disc
 fix 2 all enforce2d
 timestep ${dt}
 """
+)
 
-ENERGY_DECK = HEAD + """\
+ENERGY_DECK = (
+    HEAD
+    + """\
 thermo_style custom step time ke pe etotal
 thermo_modify norm no format float %%.17g
 thermo ${every}
 run ${nsteps}
 write_dump all custom final.dump id x y vx vy omegaz modify format float %%.17g sort id
 """
+)
 
-MOMENTUM_DECK = HEAD + """\
+MOMENTUM_DECK = (
+    HEAD
+    + """\
 variable px atom mass*vx
 variable py atom mass*vy
 compute p all reduce sum v_px v_py
@@ -80,6 +98,7 @@ thermo_modify norm no format float %%.17g
 thermo ${every}
 run ${nsteps}
 """
+)
 
 
 def thermo_table(log_path):
@@ -103,8 +122,12 @@ def energy_runs(tmp_path_factory):
             write_sphere_data(cwd / "gas.data", box, atoms, ntypes=1)
             nsteps = int(round(RUN_TIME / dt))
             every = int(round(SAMPLE / dt))
-            engines.run_lammps(ENERGY_DECK % dict(coeffs="1.0 0.0 0.0 0.0"), cwd, mode=MODE,
-                               variables=dict(dt=dt, nsteps=nsteps, every=every)).check()
+            engines.run_lammps(
+                ENERGY_DECK % dict(coeffs="1.0 0.0 0.0 0.0"),
+                cwd,
+                mode=MODE,
+                variables=dict(dt=dt, nsteps=nsteps, every=every),
+            ).check()
             t = thermo_table(cwd / "log.lammps")
             assert len(t["Step"]) == nsteps // every + 1
             out[dt].append((t, read_dump(cwd / "final.dump")))
@@ -123,13 +146,16 @@ def test_energy_fluctuation_scales_as_dt_squared(energy_runs):
             assert t["PotEng"].max() > 1e-3 and in_contact > 0.5, "too few collisions to test"
             assert np.all(final["omegaz"] == 0.0), "grains rotate although gamma_s = mu = 0"
         rms[dt] = float(np.sqrt(np.mean(variances)))
-        print(f"dt={dt}: rms(E-<E>) over {len(runs)} gases = {rms[dt]:.4e} "
-              f"(single gases {', '.join(f'{np.sqrt(v):.2e}' for v in variances)})")
+        print(
+            f"dt={dt}: rms(E-<E>) over {len(runs)} gases = {rms[dt]:.4e} "
+            f"(single gases {', '.join(f'{np.sqrt(v):.2e}' for v in variances)})"
+        )
     ratios = [rms[a] / rms[b] for a, b in zip(DTS, DTS[1:])]
     print("rms ratios for successive halvings of dt:", [f"{r:.3f}" for r in ratios])
     for (a, b), r in zip(zip(DTS, DTS[1:]), ratios):
-        assert RATIO_RANGE[0] <= r <= RATIO_RANGE[1], \
-            f"rms(E) ratio dt {a} / dt {b} = {r:.3f}, not ~4 (dt^2): rms {rms}"
+        assert (
+            RATIO_RANGE[0] <= r <= RATIO_RANGE[1]
+        ), f"rms(E) ratio dt {a} / dt {b} = {r:.3f}, not ~4 (dt^2): rms {rms}"
 
 
 def test_energy_does_not_drift(energy_runs):
@@ -142,8 +168,10 @@ def test_energy_does_not_drift(energy_runs):
             e, time = t["TotEng"], t["Time"]
             drift = drift_over_run(time, e)
             rms = float(np.std(e))
-            print(f"dt={dt}: drift over {time[-1] - time[0]:.1f} tau = {drift:+.4e} "
-                  f"(drift/E0 = {drift / e[0]:+.3e}, drift/rms = {drift / rms:+.3f})")
+            print(
+                f"dt={dt}: drift over {time[-1] - time[0]:.1f} tau = {drift:+.4e} "
+                f"(drift/E0 = {drift / e[0]:+.3e}, drift/rms = {drift / rms:+.3f})"
+            )
             assert abs(drift) < 10.0 * rms, f"dt={dt}: drift {drift:.3e} vs rms {rms:.3e}"
             if dt == min(DTS):
                 assert abs(drift) / e[0] < 1e-4, f"dt={dt}: drift/E0 = {drift / e[0]:.3e}"
@@ -162,15 +190,23 @@ def test_momentum_conserved_with_damping(tmp_path):
     for a in atoms:
         a["omega"] = float(rng.uniform(-2.0, 2.0))
     write_sphere_data(tmp_path / "gas.data", box, atoms, ntypes=1)
-    engines.run_lammps(MOMENTUM_DECK % dict(coeffs="1.0 5.0 5.0 0.5"), tmp_path, mode=MODE,
-                       variables=dict(dt=0.005, nsteps=400, every=1)).check()
+    engines.run_lammps(
+        MOMENTUM_DECK % dict(coeffs="1.0 5.0 5.0 0.5"),
+        tmp_path,
+        mode=MODE,
+        variables=dict(dt=0.005, nsteps=400, every=1),
+    ).check()
     t = thermo_table(tmp_path / "log.lammps")
     p = np.stack([t["c_p[1]"], t["c_p[2]"]], axis=1)
-    p0 = np.array([sum(a["d"] ** 2 * a["vx"] for a in atoms), sum(a["d"] ** 2 * a["vy"] for a in atoms)])
+    p0 = np.array(
+        [sum(a["d"] ** 2 * a["vx"] for a in atoms), sum(a["d"] ** 2 * a["vy"] for a in atoms)]
+    )
     dp = np.hypot(*(p - p[0]).T).max() / N_GRAINS
     loss = 1.0 - t["KinEng"][-1] / t["KinEng"][0]
-    print(f"\nP(0) = {p[0]} (from the data file: {p0}); max |P(t) - P(0)| per grain = {dp:.3e}; "
-          f"translational KE lost to damping: {100 * loss:.1f} %; max PE {t['PotEng'].max():.3f}")
+    print(
+        f"\nP(0) = {p[0]} (from the data file: {p0}); max |P(t) - P(0)| per grain = {dp:.3e}; "
+        f"translational KE lost to damping: {100 * loss:.1f} %; max PE {t['PotEng'].max():.3f}"
+    )
     assert np.allclose(p[0], p0, rtol=0, atol=1e-12), "initial momentum differs from the data file"
     assert loss > 0.05, "damping hardly acted: the test would not see a momentum leak"
     assert dp < 1e-10, f"momentum not conserved: max |P(t) - P(0)| per grain = {dp:.3e}"

@@ -37,10 +37,12 @@ def scene(tmp_path_factory):
     def run(mode):
         if mode not in done:
             out = tmp_path_factory.mktemp(mode.replace(":", ""))
-            res = engines.run_lammps(DECK, out, {**SCENE, "inputs": DECK.parent, "out": out},
-                                     mode=mode, cite=True).check()
+            res = engines.run_lammps(
+                DECK, out, {**SCENE, "inputs": DECK.parent, "out": out}, mode=mode, cite=True
+            ).check()
             done[mode] = res, results.Summary.load(out).data
         return done[mode]
+
     return run
 
 
@@ -57,7 +59,7 @@ def test_scene_runs_with_provenance_and_citation(scene, mode):
     assert prov["host"] == socket.gethostname()
     cite = (res.cwd / "log.cite").read_text()
     assert "Levanon" in cite and "10.1103/PhysRevE.64.011304" in cite
-    assert "sawtooth " + engines.paths()["version"] in res.stdout    # plugin info
+    assert "sawtooth " + engines.paths()["version"] in res.stdout  # plugin info
 
 
 @pytest.mark.parametrize("mode", FURTHER)
@@ -69,10 +71,13 @@ def test_scene_statistics_agree_with_first_host(scene, mode):
     va, ea = a["overall"]["v"], a["overall"]["err"]
     vb, eb = b["overall"]["v"], b["overall"]["err"]
     assert abs(va - vb) <= 3 * math.hypot(ea, eb), f"{FIRST}: {va}+-{ea}, {mode}: {vb}+-{eb}"
-    z2 = [(la["v"] - lb["v"]) ** 2 / (la["err"] ** 2 + lb["err"] ** 2)
-          for la, lb in zip(a["levels"], b["levels"])
-          if la["blocks_used"] == lb["blocks_used"] == SCENE["blocks"]
-          and min(la["count"], lb["count"]) > 1 and la["err"] + lb["err"] > 0]
+    z2 = [
+        (la["v"] - lb["v"]) ** 2 / (la["err"] ** 2 + lb["err"] ** 2)
+        for la, lb in zip(a["levels"], b["levels"])
+        if la["blocks_used"] == lb["blocks_used"] == SCENE["blocks"]
+        and min(la["count"], lb["count"]) > 1
+        and la["err"] + lb["err"] > 0
+    ]
     assert len(z2) >= 4 and sum(z2) <= chi2.ppf(0.999, len(z2)), z2
 
 
@@ -84,8 +89,9 @@ def test_step0_forces_agree_with_first_host(lammps, tmp_path, mode):
         name = m.replace(":", "")
         (tmp_path / name).mkdir()
         dense_packing(tmp_path / name / "packing.data")
-        lammps(header + SETUP + "run 0\n" + FORCE_DUMP, name=name, mode=m,
-               variables={"newton": "on"}).check()
+        lammps(
+            header + SETUP + "run 0\n" + FORCE_DUMP, name=name, mode=m, variables={"newton": "on"}
+        ).check()
         out[m] = read_dump(tmp_path / name / "forces.dump")
     a, b = out[FIRST], out[mode]
     assert (a["id"] == b["id"]).all() and abs(a["tqz"]).max() > 0
@@ -97,8 +103,13 @@ def test_step0_forces_agree_with_first_host(lammps, tmp_path, mode):
 @pytest.mark.parametrize("mode", FURTHER)
 def test_plugin_of_another_version_is_refused(lammps, mode):
     """The first host's plugin in this host: no style may register, the run must not start."""
-    res = lammps("plugin load ${other}\npair_style gran/lj\n",
-                 variables={"other": host_info(FIRST)["plugin"]}, mode=mode)
+    res = lammps(
+        "plugin load ${other}\npair_style gran/lj\n",
+        variables={"other": host_info(FIRST)["plugin"]},
+        mode=mode,
+    )
     assert res.returncode != 0
-    assert ("sawtoothplugin.so cannot be loaded: it was compiled for LAMMPS" in res.output
-            or "undefined symbol" in res.output), res.output[-1500:]
+    assert (
+        "sawtoothplugin.so cannot be loaded: it was compiled for LAMMPS" in res.output
+        or "undefined symbol" in res.output
+    ), res.output[-1500:]

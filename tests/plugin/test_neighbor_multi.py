@@ -24,8 +24,9 @@ NEIGHBOR = {
 def run(lammps, tmp_path, name, neighbor):
     (tmp_path / name).mkdir()
     dense_packing(tmp_path / name / "packing.data")
-    return lammps(HEADER + SETUP + neighbor + "run 200\n" + FORCE_DUMP, name=name,
-                  variables={"newton": "on"})
+    return lammps(
+        HEADER + SETUP + neighbor + "run 200\n" + FORCE_DUMP, name=name, variables={"newton": "on"}
+    )
 
 
 @pytest.mark.parametrize("name", ["multi by type", "multi by size"])

@@ -11,15 +11,19 @@ from analysis.lammps_files import read_dump
 from analysis.engines import DECK_HEAD
 
 # the deck's small scene (s = 10, h = 2, width 30) with its base motion, not yet integrated
-SCENE = (DECK_HEAD + "include ${inputs}/scene.lmp\nneighbor ${skin} bin\n"
-         "neigh_modify delay 0 every 1 check yes exclude type 2 2\n"
-         "fix base_motion base vibrate ${A} ${f}\n")
+SCENE = (
+    DECK_HEAD + "include ${inputs}/scene.lmp\nneighbor ${skin} bin\n"
+    "neigh_modify delay 0 every 1 check yes exclude type 2 2\n"
+    "fix base_motion base vibrate ${A} ${f}\n"
+)
 VARS = dict(s=10, h=2, width=30, cycles=1, equilibrate=0, blocks=1, out=".")
 STOCK = {"sphere": "fix integrate grains nve/sphere disc\n", "point": "fix integrate grains nve\n"}
 STOCK_REST = "fix gravity grains gravity ${g} vector 0 -1 0\nfix two_d all enforce2d\n"
 FUSED = "fix integrate grains nve/disc gravity ${g}\n"
-STATE = ("run 600\nwrite_dump all custom state.dump id x y vx vy omegaz fx fy tqz "
-         "modify sort id format float %.17g\n")
+STATE = (
+    "run 600\nwrite_dump all custom state.dump id x y vx vy omegaz fx fy tqz "
+    "modify sort id format float %.17g\n"
+)
 
 
 @pytest.mark.parametrize("np_ranks", [1, 2])
@@ -29,8 +33,9 @@ def test_same_trajectory_as_stock_styles(lammps, tmp_path, gamma_s, stock, np_ra
     velocities, spins, forces and torques equal the stock path's bit for bit (the fused fix does
     the same floating-point operations in the same order)."""
     variables = dict(VARS, gamma_s=gamma_s)
-    lammps(SCENE + STOCK[stock] + STOCK_REST + STATE, name="stock", np=np_ranks,
-           variables=variables).check()
+    lammps(
+        SCENE + STOCK[stock] + STOCK_REST + STATE, name="stock", np=np_ranks, variables=variables
+    ).check()
     res = lammps(SCENE + FUSED + STATE, name="fused", np=np_ranks, variables=variables).check()
     assert ("no tangential force" in res.stdout) == (gamma_s == 0.0)
     a = read_dump(tmp_path / "stock" / "state.dump")
@@ -43,13 +48,15 @@ def test_same_trajectory_as_stock_styles(lammps, tmp_path, gamma_s, stock, np_ra
 def test_free_fall_and_spin(lammps, tmp_path):
     """One disk in free flight under g = 2.5, spinning: y(t) = y0 + v0 t - g t^2 / 2 exactly
     (velocity Verlet is exact for constant force), vx and omega constant."""
-    deck = ("dimension 2\nunits lj\natom_style sphere\nboundary p f p\ncomm_modify vel yes\n"
-            "region box block 0 10 -100 10 -0.5 0.5\ncreate_box 1 box\n"
-            "create_atoms 1 single 5 0 0\nset atom 1 diameter 1 density/disc 1.2732395447351628\n"
-            "velocity all set 0.3 1.5 0\nset atom 1 omega 0 0 0.7\n"
-            "pair_style gran/lj\npair_coeff * * 1 5 5 0.5\ntimestep 0.01\n"
-            "fix integrate all nve/disc gravity 2.5\nrun 300\n"
-            "write_dump all custom state.dump id x y vx vy omegaz modify format float %.17g\n")
+    deck = (
+        "dimension 2\nunits lj\natom_style sphere\nboundary p f p\ncomm_modify vel yes\n"
+        "region box block 0 10 -100 10 -0.5 0.5\ncreate_box 1 box\n"
+        "create_atoms 1 single 5 0 0\nset atom 1 diameter 1 density/disc 1.2732395447351628\n"
+        "velocity all set 0.3 1.5 0\nset atom 1 omega 0 0 0.7\n"
+        "pair_style gran/lj\npair_coeff * * 1 5 5 0.5\ntimestep 0.01\n"
+        "fix integrate all nve/disc gravity 2.5\nrun 300\n"
+        "write_dump all custom state.dump id x y vx vy omegaz modify format float %.17g\n"
+    )
     lammps(deck, name="fall").check()
     s = read_dump(tmp_path / "fall" / "state.dump")
     t = 3.0
@@ -59,11 +66,14 @@ def test_free_fall_and_spin(lammps, tmp_path):
     assert s["vx"][0] == 0.3 and s["omegaz"][0] == 0.7
 
 
-@pytest.mark.parametrize("args, message", [
-    ("gravity -1", "fix nve/disc: gravity = -1"),
-    ("gravity", "expected 'fix ID group nve/disc [gravity g]'"),
-    ("g 5", "unknown keyword g; allowed: gravity"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        ("gravity -1", "fix nve/disc: gravity = -1"),
+        ("gravity", "expected 'fix ID group nve/disc [gravity g]'"),
+        ("g 5", "unknown keyword g; allowed: gravity"),
+    ],
+)
 def test_bad_arguments(lammps, args, message):
     res = lammps(SCENE + f"fix i grains nve/disc {args}\n", name="bad", variables=VARS)
     assert res.returncode != 0
@@ -71,8 +81,11 @@ def test_bad_arguments(lammps, args, message):
 
 
 def test_needs_2d(lammps):
-    res = lammps("units lj\natom_style sphere\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
-                 "fix i all nve/disc\n", name="3d")
+    res = lammps(
+        "units lj\natom_style sphere\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
+        "fix i all nve/disc\n",
+        name="3d",
+    )
     assert res.returncode != 0
     assert "fix nve/disc is for 2D systems" in res.output
 

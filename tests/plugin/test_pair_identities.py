@@ -12,8 +12,14 @@ import pytest
 from analysis.lammps_files import read_dump, write_sphere_data
 from tests.engines import contact_model
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
-from tests.engines.pairs import (BOX, TYPE_DIAMETERS, TYPE_LAWS, TYPE_PAIRS, pair_configurations,
-                                 place)
+from tests.engines.pairs import (
+    BOX,
+    TYPE_DIAMETERS,
+    TYPE_LAWS,
+    TYPE_PAIRS,
+    pair_configurations,
+    place,
+)
 from tests.engines.runs import forces_deck
 
 
@@ -26,12 +32,14 @@ def test_force_is_minus_energy_gradient(lammps, tmp_path, dj):
     di, h = 1.0, 1e-6
     sigma = 0.5 * (di + dj)
     ratios = [0.86, 0.92, 1.0, 1.06, 1.1]
-    lines = [HEADER_2D.replace("newton ${newton}", "newton on"),
-             "atom_modify map array\nregion box block -10 10 -10 10 -0.5 0.5\ncreate_box 1 box\n",
-             "create_atoms 1 single 0 0 0\ncreate_atoms 1 single 1 0 0\n",
-             f"set atom 1 diameter {di}\nset atom 2 diameter {dj}\n",
-             "set type 1 density/disc 1.2732395447\npair_style gran/lj\n",
-             "pair_coeff * * 1.7 5 5 0.5\nthermo_modify norm no\nvariable fx2 equal fx[2]\n"]
+    lines = [
+        HEADER_2D.replace("newton ${newton}", "newton on"),
+        "atom_modify map array\nregion box block -10 10 -10 10 -0.5 0.5\ncreate_box 1 box\n",
+        "create_atoms 1 single 0 0 0\ncreate_atoms 1 single 1 0 0\n",
+        f"set atom 1 diameter {di}\nset atom 2 diameter {dj}\n",
+        "set type 1 density/disc 1.2732395447\npair_style gran/lj\n",
+        "pair_coeff * * 1.7 5 5 0.5\nthermo_modify norm no\nvariable fx2 equal fx[2]\n",
+    ]
     for q in ratios:
         for k, x in enumerate((q * sigma - h, q * sigma + h, q * sigma)):
             lines.append(f"set atom 2 x {x!r}\nrun 0\n")
@@ -44,7 +52,9 @@ def test_force_is_minus_energy_gradient(lammps, tmp_path, dj):
         force = table[(q, 2)][1]
         fd = -(e_plus - e_minus) / (2 * h)
         assert abs(fd - force) <= 1e-6 * max(1.0, abs(force)), (q, fd, force)
-        assert np.isclose(table[(q, 2)][0], contact_model.energy(q * sigma, di, dj, 1.7), rtol=1e-12)
+        assert np.isclose(
+            table[(q, 2)][0], contact_model.energy(q * sigma, di, dj, 1.7), rtol=1e-12
+        )
 
 
 def test_rigid_motion_has_no_friction(lammps, tmp_path):
@@ -60,16 +70,22 @@ def test_rigid_motion_has_no_friction(lammps, tmp_path):
         omega, vel = rng.normal(0, 2), rng.normal(0, 1, 2)
         for a, (x, d) in enumerate(((c + 0.3 * r * n, di), (c - 0.7 * r * n, dj))):
             v = vel + omega * np.array([-(x - c)[1], (x - c)[0]])
-            atoms.append(dict(id=2 * k + a + 1, type=1, d=d, x=x[0], y=x[1], vx=v[0], vy=v[1],
-                              omega=omega))
-        f_lj, _, _ = contact_model.contact(c + 0.3 * r * n, c - 0.7 * r * n, (0, 0), (0, 0), 0, 0,
-                                           di, dj, 1.0, 0.0, 0.0, 0.0)
+            atoms.append(
+                dict(id=2 * k + a + 1, type=1, d=d, x=x[0], y=x[1], vx=v[0], vy=v[1], omega=omega)
+            )
+        f_lj, _, _ = contact_model.contact(
+            c + 0.3 * r * n, c - 0.7 * r * n, (0, 0), (0, 0), 0, 0, di, dj, 1.0, 0.0, 0.0, 0.0
+        )
         expect += [f_lj, -f_lj]
     run_dir = tmp_path / "run"
     run_dir.mkdir()
     write_sphere_data(run_dir / "pairs.data", (0.0, 100.0, 0.0, 80.0), atoms, ntypes=1)
-    lammps(HEADER_2D + "read_data pairs.data\npair_style gran/lj\npair_coeff * * 1 5 5 0.5\nrun 0\n"
-           + FORCE_DUMP, variables={"newton": "on"}).check()
+    lammps(
+        HEADER_2D
+        + "read_data pairs.data\npair_style gran/lj\npair_coeff * * 1 5 5 0.5\nrun 0\n"
+        + FORCE_DUMP,
+        variables={"newton": "on"},
+    ).check()
     got = read_dump(run_dir / "forces.dump")
     f = np.column_stack([got["fx"], got["fy"]])
     expect = np.array(expect)
@@ -101,7 +117,9 @@ def test_contacts_dissipate_and_conserve_angular_momentum(lammps, tmp_path, arms
         aj = np.linalg.norm(rij) - ai if arms == "contact" else dj / 2
         slip = (np.subtract(*c["v"])).dot(s) - (ai * c["w"][0] + aj * c["w"][1])
         F = fi.dot(s)
-        assert F * slip <= 1e-14 * scale * abs(slip), f"pair {k}: friction does work F v_s = {F * slip}"
+        assert F * slip <= 1e-14 * scale * abs(
+            slip
+        ), f"pair {k}: friction does work F v_s = {F * slip}"
         L = cross(rij, fi) + got["tqz"][i] + got["tqz"][j]
         if arms == "contact":
             assert abs(L) <= 1e-12 * scale, f"pair {k}: dL/dt = {L}"
@@ -115,17 +133,28 @@ def test_single_and_energy_tally_match_the_model(lammps, tmp_path):
     run_dir = tmp_path / "run"
     run_dir.mkdir()
     write_sphere_data(run_dir / "pairs.data", (0.0, BOX, 0.0, BOX), atoms, ntypes=3)
-    extra = ("compute pl all pair/local dist eng force p1 p2 p3 p4\n"
-             "compute pp all property/local patom1 patom2\n"
-             "dump loc all local 1 pairs.local c_pp[1] c_pp[2] c_pl[*]\n"
-             "dump_modify loc format float %.17g\nthermo_style custom step pe\n"
-             "thermo_modify norm no format float %.17g\n")
-    res = lammps(forces_deck("pairs.data", TYPE_LAWS).replace("run 0\n", extra + "run 0\n"),
-                 variables={"newton": "on"}).check()
+    extra = (
+        "compute pl all pair/local dist eng force p1 p2 p3 p4\n"
+        "compute pp all property/local patom1 patom2\n"
+        "dump loc all local 1 pairs.local c_pp[1] c_pp[2] c_pl[*]\n"
+        "dump_modify loc format float %.17g\nthermo_style custom step pe\n"
+        "thermo_modify norm no format float %.17g\n"
+    )
+    res = lammps(
+        forces_deck("pairs.data", TYPE_LAWS).replace("run 0\n", extra + "run 0\n"),
+        variables={"newton": "on"},
+    ).check()
     pe = float([l.split() for l in res.stdout.splitlines() if l.split()[:1] == ["0"]][0][1])
-    rows = np.array([[float(x) for x in l.split()] for l in
-                     (run_dir / "pairs.local").read_text().split("ITEM: ENTRIES")[1].splitlines()[1:]
-                     if l.strip()])
+    rows = np.array(
+        [
+            [float(x) for x in l.split()]
+            for l in (run_dir / "pairs.local")
+            .read_text()
+            .split("ITEM: ENTRIES")[1]
+            .splitlines()[1:]
+            if l.strip()
+        ]
+    )
     by_atoms = {(int(r[0]), int(r[1])): r[2:] for r in rows}
     total = 0.0
     for k, (c, (xi, xj)) in enumerate(zip(configs, pairs)):

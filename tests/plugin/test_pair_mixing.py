@@ -31,15 +31,20 @@ run 0
 
 
 def forces(lammps, tmp_path, name, extra="", gn1=2.0, gn2=8.0):
-    res = lammps(HEADER_2D + PAIR.format(gn1=gn1, gn2=gn2, extra=extra) + FORCE_DUMP, name=name,
-                 variables={"newton": "on"}).check()
+    res = lammps(
+        HEADER_2D + PAIR.format(gn1=gn1, gn2=gn2, extra=extra) + FORCE_DUMP,
+        name=name,
+        variables={"newton": "on"},
+    ).check()
     return res, read_dump(tmp_path / name / "forces.dump")
 
 
 def test_mixed_pair_is_the_geometric_mean(lammps, tmp_path):
     _, mixed = forces(lammps, tmp_path, "mixed")
-    explicit = (f"pair_coeff 1 2 {math.sqrt(2.0)!r} {math.sqrt(16.0)!r} {math.sqrt(36.0)!r} "
-                f"{math.sqrt(0.15)!r}\n")
+    explicit = (
+        f"pair_coeff 1 2 {math.sqrt(2.0)!r} {math.sqrt(16.0)!r} {math.sqrt(36.0)!r} "
+        f"{math.sqrt(0.15)!r}\n"
+    )
     _, written = forces(lammps, tmp_path, "written", extra=explicit)
     assert np.abs(mixed["fx"]).max() > 1.0 and np.abs(mixed["tqz"]).max() > 0.01
     for k in ("fx", "fy", "tqz"):
@@ -51,7 +56,11 @@ def test_damping_warning_covers_mixed_pairs(lammps, tmp_path):
     gives gamma_n dt / m_eff = 5.125 for the 1 2 pair (1 1: 2, 2 2: 12.5)."""
     res, _ = forces(lammps, tmp_path, "warn", gn1=200.0, gn2=800.0)
     m1, m2 = 1.0, 0.64
-    warned = {tuple(m[1:]): float(m[0]) for m in re.findall(
-        r"gamma_n dt / m_eff = ([0-9.]+) for the lightest atoms of types (\d) (\d)", res.output)}
+    warned = {
+        tuple(m[1:]): float(m[0])
+        for m in re.findall(
+            r"gamma_n dt / m_eff = ([0-9.]+) for the lightest atoms of types (\d) (\d)", res.output
+        )
+    }
     assert warned[("1", "2")] == pytest.approx(400.0 * 0.005 / (m1 * m2 / (m1 + m2)), rel=1e-2)
     assert warned[("1", "1")] == pytest.approx(2.0) and warned[("2", "2")] == pytest.approx(12.5)

@@ -11,11 +11,26 @@ from tests.plugin.decks import HEADER_2D
 from tests.engines.pairs import BOX, pair_configurations, place
 
 VARIANTS = {
-    "full": ((1.0, 5.0, 5.0, 0.5), "LJ repulsion + normal damping + tangential friction and torque"),
-    "no_rotation": ((1.0, 5.0, 0.0, 0.5), "LJ repulsion + normal damping (no tangential force, no torque)"),
-    "frictionless": ((1.0, 5.0, 5.0, 0.0), "LJ repulsion + normal damping (no tangential force, no torque)"),
-    "undamped": ((1.0, 0.0, 5.0, 0.5), "LJ repulsion (no normal damping) + tangential friction and torque"),
-    "conservative": ((1.0, 0.0, 0.0, 0.0), "LJ repulsion (no normal damping) (no tangential force, no torque)"),
+    "full": (
+        (1.0, 5.0, 5.0, 0.5),
+        "LJ repulsion + normal damping + tangential friction and torque",
+    ),
+    "no_rotation": (
+        (1.0, 5.0, 0.0, 0.5),
+        "LJ repulsion + normal damping (no tangential force, no torque)",
+    ),
+    "frictionless": (
+        (1.0, 5.0, 5.0, 0.0),
+        "LJ repulsion + normal damping (no tangential force, no torque)",
+    ),
+    "undamped": (
+        (1.0, 0.0, 5.0, 0.5),
+        "LJ repulsion (no normal damping) + tangential friction and torque",
+    ),
+    "conservative": (
+        (1.0, 0.0, 0.0, 0.0),
+        "LJ repulsion (no normal damping) (no tangential force, no torque)",
+    ),
 }
 
 
@@ -26,7 +41,9 @@ def test_variant_is_selected_and_logged(lammps, tmp_path, variant):
     run_dir = tmp_path / "run"
     run_dir.mkdir()
     write_sphere_data(run_dir / "pairs.data", (0.0, BOX, 0.0, BOX), atoms, ntypes=2)
-    res = lammps(HEADER_2D + "read_data pairs.data\npair_style gran/lj\n"
-                 f"pair_coeff * * {' '.join(map(str, coeffs))}\nrun 0\n",
-                 variables={"newton": "on"}).check()
+    res = lammps(
+        HEADER_2D + "read_data pairs.data\npair_style gran/lj\n"
+        f"pair_coeff * * {' '.join(map(str, coeffs))}\nrun 0\n",
+        variables={"newton": "on"},
+    ).check()
     assert f"Pair gran/lj kernel: {log_line}" in res.stdout

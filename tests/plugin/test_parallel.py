@@ -12,13 +12,19 @@ from tests.plugin import hosts
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
 from tests.plugin.packing import SETUP, dense_packing
 
-LAYOUTS = [(1, "1 1 1", "on"), (1, "1 1 1", "off"), (2, "2 1 1", "on"), (2, "2 1 1", "off"),
-           (2, "1 2 1", "on"), (2, "1 2 1", "off")]
+LAYOUTS = [
+    (1, "1 1 1", "on"),
+    (1, "1 1 1", "off"),
+    (2, "2 1 1", "on"),
+    (2, "2 1 1", "off"),
+    (2, "1 2 1", "on"),
+    (2, "1 2 1", "off"),
+]
 
 
 def deck(grid, steps):
     header = HEADER_2D.replace("boundary p p p", "boundary p f p")
-    return (header + f"processors {grid}\n" + SETUP + f"run {steps}\n" + FORCE_DUMP)
+    return header + f"processors {grid}\n" + SETUP + f"run {steps}\n" + FORCE_DUMP
 
 
 def run_layouts(lammps, tmp_path, steps, mode="launcher"):
@@ -27,8 +33,9 @@ def run_layouts(lammps, tmp_path, steps, mode="launcher"):
         name = f"np{np_}_{grid.replace(' ', '')}_{newton}"
         (tmp_path / name).mkdir()
         dense_packing(tmp_path / name / "packing.data")
-        lammps(deck(grid, steps), name=name, variables={"newton": newton}, np=np_,
-               mode=mode).check()
+        lammps(
+            deck(grid, steps), name=name, variables={"newton": newton}, np=np_, mode=mode
+        ).check()
         results[(np_, grid, newton)] = read_dump(tmp_path / name / "forces.dump")
     return results
 
@@ -67,7 +74,12 @@ def test_plugin_mode_matches_launcher_mode(lammps, tmp_path, np_, plugin):
     for mode in ("launcher", plugin):
         (tmp_path / mode).mkdir()
         dense_packing(tmp_path / mode / "packing.data")
-        lammps(deck("2 1 1" if np_ == 2 else "1 1 1", 20), name=mode, mode=mode, np=np_,
-               variables={"newton": "on"}).check()
+        lammps(
+            deck("2 1 1" if np_ == 2 else "1 1 1", 20),
+            name=mode,
+            mode=mode,
+            np=np_,
+            variables={"newton": "on"},
+        ).check()
         out[mode] = read_dump(tmp_path / mode / "forces.dump")
     assert max_relative(out[plugin], out["launcher"], ["x", "y", "fx", "fy", "tqz"]) <= 1e-13

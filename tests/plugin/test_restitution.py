@@ -35,24 +35,30 @@ DTS = (0.005, 0.0025, 0.00125)
 # the free pair cannot meet it: the half-step damping bias alone is -3.0 % there (m_eff 0.45,
 # gamma_n dt / (2 m_eff) = 2.8 %), predicted and checked in test_bias_is_half_step_damping, and
 # the measured mean is -3.7 %. So 4 % for that case; the grain on a base disk keeps 3 %.
-TOLERANCE = {("pair", 0.005): 0.04, ("base", 0.005): 0.03, ("pair", 0.00125): 0.01,
-             ("base", 0.00125): 0.01}
+TOLERANCE = {
+    ("pair", 0.005): 0.04,
+    ("base", 0.005): 0.03,
+    ("pair", 0.00125): 0.01,
+    ("base", 0.00125): 0.01,
+}
 EPS, GAMMA_N, GAMMA_S, MU = 1.0, 5.0, 5.0, 0.5
 D1, D2, D_BASE = 1.0, 0.9, 0.33
 GAP = 1e-3
-N_PHASES = 16                # entry phases per speed, (k + 1/2)/N_PHASES of a step: never a tie
-ROW = 3.0                    # vertical spacing of the pairs (interaction range is < 1.5)
-COLUMN = 25.0                # horizontal spacing of the speeds: the fastest grain moves < 10
-RUN_TIME = 1.5               # tau: longest ODE contact is ~0.29 tau, approach <= 0.015 tau
-SCATTER_MARGIN = 1.25        # on the first-order crossing bound gamma_n dt / m_eff
+N_PHASES = 16  # entry phases per speed, (k + 1/2)/N_PHASES of a step: never a tie
+ROW = 3.0  # vertical spacing of the pairs (interaction range is < 1.5)
+COLUMN = 25.0  # horizontal spacing of the speeds: the fastest grain moves < 10
+RUN_TIME = 1.5  # tau: longest ODE contact is ~0.29 tau, approach <= 0.015 tau
+SCATTER_MARGIN = 1.25  # on the first-order crossing bound gamma_n dt / m_eff
 
 CASES = {
     # name: (sigma_ij, m_eff)
-    "pair": (0.5 * (D1 + D2), D1 ** 2 * D2 ** 2 / (D1 ** 2 + D2 ** 2)),
-    "base": (0.5 * (D1 + D_BASE), D1 ** 2),
+    "pair": (0.5 * (D1 + D2), D1**2 * D2**2 / (D1**2 + D2**2)),
+    "base": (0.5 * (D1 + D_BASE), D1**2),
 }
 
-DECK = header(newton="on") + """\
+DECK = (
+    header(newton="on")
+    + """\
 read_data collide.data
 group grains type 1
 pair_style gran/lj
@@ -67,6 +73,7 @@ thermo 100000
 run ${nsteps}
 write_dump all custom final.dump id type x y vx vy omegaz modify format float %%.17g sort id
 """
+)
 
 
 def gap(v, dt, k):
@@ -85,11 +92,15 @@ def layout(dt):
                 r0 = contact_physics.CUT * sigma + gap(v, dt, k)
                 y = ROW * (row + 0.5)
                 i, j = len(atoms) + 1, len(atoms) + 2
-                if case == "pair":      # free pair in its centre-of-mass frame: relative speed v
-                    m1, m2 = D1 ** 2, D2 ** 2
-                    atoms.append(dict(id=i, type=1, d=D1, x=x0 - 0.5 * r0, y=y, vx=v * m2 / (m1 + m2)))
-                    atoms.append(dict(id=j, type=1, d=D2, x=x0 + 0.5 * r0, y=y, vx=-v * m1 / (m1 + m2)))
-                else:                   # grain at v onto a fixed base disk (type 2, not integrated)
+                if case == "pair":  # free pair in its centre-of-mass frame: relative speed v
+                    m1, m2 = D1**2, D2**2
+                    atoms.append(
+                        dict(id=i, type=1, d=D1, x=x0 - 0.5 * r0, y=y, vx=v * m2 / (m1 + m2))
+                    )
+                    atoms.append(
+                        dict(id=j, type=1, d=D2, x=x0 + 0.5 * r0, y=y, vx=-v * m1 / (m1 + m2))
+                    )
+                else:  # grain at v onto a fixed base disk (type 2, not integrated)
                     atoms.append(dict(id=i, type=1, d=D1, x=x0 - r0, y=y, vx=v))
                     atoms.append(dict(id=j, type=2, d=D_BASE, x=x0, y=y))
                 pairs[(case, v, k)] = (i, j)
@@ -126,15 +137,17 @@ def measured(tmp_path_factory):
         assert len(d["id"]) == len(atoms), "atoms were lost"
         e = {key: np.zeros(N_PHASES) for key in ode_keys()}
         for (case, v, k), (i, j) in pairs.items():
-            i, j = i - 1, j - 1          # dump sorted by id, ids 1..N
+            i, j = i - 1, j - 1  # dump sorted by id, ids 1..N
             sigma, _ = CASES[case]
             sep = d["x"][j] - d["x"][i]
             dvx = d["vx"][i] - d["vx"][j]
             # separated and flying apart, so the final velocities are the outgoing ones
-            assert sep > contact_physics.CUT * sigma and dvx < 0.0, (
-                f"dt={dt} {case} v={v} phase {k}: not separated at the end (gap {sep}, dv {dvx})")
-            assert d["y"][i] == d["y"][j] and d["vy"][i] == 0.0 and d["omegaz"][i] == 0.0, \
-                f"dt={dt} {case} v={v}: collision did not stay head-on"
+            assert (
+                sep > contact_physics.CUT * sigma and dvx < 0.0
+            ), f"dt={dt} {case} v={v} phase {k}: not separated at the end (gap {sep}, dv {dvx})"
+            assert (
+                d["y"][i] == d["y"][j] and d["vy"][i] == 0.0 and d["omegaz"][i] == 0.0
+            ), f"dt={dt} {case} v={v}: collision did not stay head-on"
             e[(case, v)][k] = -dvx / v
         out[dt] = e
     return out
@@ -152,10 +165,13 @@ def deviations(measured, ode, dt, key):
 def test_deviation_table(measured, ode):
     """Prints the deviation table (phase mean and range per dt); checks that the phase-mean
     bias converges with dt, roughly as dt (ratio ~4 over a 4x smaller dt)."""
-    print("\nrestitution: relative deviation (e_lammps - e_ode)/e_ode, "
-          f"mean [min, max] over {N_PHASES} entry phases")
-    print(f"{'case':5s} {'v':>5s} {'e_ode':>11s} "
-          + " ".join(f"{'dt=' + str(dt):>29s}" for dt in DTS))
+    print(
+        "\nrestitution: relative deviation (e_lammps - e_ode)/e_ode, "
+        f"mean [min, max] over {N_PHASES} entry phases"
+    )
+    print(
+        f"{'case':5s} {'v':>5s} {'e_ode':>11s} " + " ".join(f"{'dt=' + str(dt):>29s}" for dt in DTS)
+    )
     for key in ode_keys():
         cells = []
         for dt in DTS:
@@ -165,9 +181,12 @@ def test_deviation_table(measured, ode):
     worst_mean = {dt: max(abs(deviations(measured, ode, dt, k).mean()) for k in ode) for dt in DTS}
     worst_single = {dt: max(abs(deviations(measured, ode, dt, k)).max() for k in ode) for dt in DTS}
     print("worst |phase-mean deviation| per dt:", {dt: f"{w:.3e}" for dt, w in worst_mean.items()})
-    print("worst |single-pair deviation| per dt:", {dt: f"{w:.3e}" for dt, w in worst_single.items()})
-    assert worst_mean[DTS[0]] > worst_mean[DTS[1]] > worst_mean[DTS[2]], \
-        f"phase-mean bias does not shrink with dt: {worst_mean}"
+    print(
+        "worst |single-pair deviation| per dt:", {dt: f"{w:.3e}" for dt, w in worst_single.items()}
+    )
+    assert (
+        worst_mean[DTS[0]] > worst_mean[DTS[1]] > worst_mean[DTS[2]]
+    ), f"phase-mean bias does not shrink with dt: {worst_mean}"
     ratio = worst_mean[DTS[0]] / worst_mean[DTS[2]]
     print(f"worst phase-mean bias ratio dt {DTS[0]} / dt {DTS[2]}: {ratio:.2f} (O(dt): 4)")
     assert 2.5 < ratio < 6.0, f"phase-mean bias is not O(dt): ratio {ratio:.2f} for dt / 4"
@@ -180,9 +199,16 @@ def ode_shifted():
     Velocity Verlet evaluates the damping at v(t + dt/2) = v(t + dt) - (dt/2) a: the damping
     force is -gamma_n v(t + dt) + (gamma_n dt / 2) a, i.e. the inertia gamma_n dt / 2 is taken
     off the mass. This predicts the systematic (phase-mean) bias to first order in dt."""
-    return {dt: {(case, v): contact_physics.restitution(v, sigma, m_eff - 0.5 * GAMMA_N * dt, EPS,
-                                                   GAMMA_N)[0]
-                 for case, (sigma, m_eff) in CASES.items() for v in SPEEDS} for dt in DTS}
+    return {
+        dt: {
+            (case, v): contact_physics.restitution(
+                v, sigma, m_eff - 0.5 * GAMMA_N * dt, EPS, GAMMA_N
+            )[0]
+            for case, (sigma, m_eff) in CASES.items()
+            for v in SPEEDS
+        }
+        for dt in DTS
+    }
 
 
 @pytest.mark.parametrize("dt", DTS)
@@ -213,8 +239,10 @@ def test_restitution_matches_ode(measured, ode, case, dt):
     bad = []
     for v in SPEEDS:
         dev = deviations(measured, ode, dt, (case, v))
-        line = (f"v={v}: <e_lammps>={measured[dt][(case, v)].mean():.6f} e_ode={ode[(case, v)]:.6f} "
-                f"mean dev={dev.mean():+.3e} (single pairs {dev.min():+.3e} .. {dev.max():+.3e})")
+        line = (
+            f"v={v}: <e_lammps>={measured[dt][(case, v)].mean():.6f} e_ode={ode[(case, v)]:.6f} "
+            f"mean dev={dev.mean():+.3e} (single pairs {dev.min():+.3e} .. {dev.max():+.3e})"
+        )
         print(f"{case} dt={dt} {line}")
         if not abs(dev.mean()) <= tol:
             bad.append(line)
@@ -228,10 +256,15 @@ def test_phase_scatter_within_crossing_bound(measured, ode, case, dt):
     crossings, gamma_n dt / m_eff relative (first order), times a 25 % margin."""
     _, m_eff = CASES[case]
     bound = SCATTER_MARGIN * GAMMA_N * dt / m_eff
-    spread = {v: np.abs(measured[dt][(case, v)] / measured[dt][(case, v)].mean() - 1.0).max()
-              for v in SPEEDS}
-    print(f"{case} dt={dt}: max |e/<e> - 1| per speed "
-          + " ".join(f"{v}:{s:.2e}" for v, s in spread.items()) + f"; bound {bound:.2e}")
+    spread = {
+        v: np.abs(measured[dt][(case, v)] / measured[dt][(case, v)].mean() - 1.0).max()
+        for v in SPEEDS
+    }
+    print(
+        f"{case} dt={dt}: max |e/<e> - 1| per speed "
+        + " ".join(f"{v}:{s:.2e}" for v, s in spread.items())
+        + f"; bound {bound:.2e}"
+    )
     assert max(spread.values()) <= bound, f"{case} dt={dt}: scatter {spread} exceeds {bound:.3e}"
 
 
@@ -243,11 +276,15 @@ def test_lammps_is_velocity_verlet_of_the_normal_law(measured):
         for case, (sigma, m_eff) in CASES.items():
             for v in SPEEDS:
                 for k in range(N_PHASES):
-                    e = contact_physics.verlet_restitution(v, sigma, m_eff, dt, gap(v, dt, k), EPS, GAMMA_N)
+                    e = contact_physics.verlet_restitution(
+                        v, sigma, m_eff, dt, gap(v, dt, k), EPS, GAMMA_N
+                    )
                     diff = abs(measured[dt][(case, v)][k] - e)
                     worst = max(worst, diff)
-                    assert diff < 1e-9, (f"{case} dt={dt} v={v} phase {k}: LAMMPS e = "
-                                         f"{measured[dt][(case, v)][k]!r}, Verlet emulation {e!r}")
+                    assert diff < 1e-9, (
+                        f"{case} dt={dt} v={v} phase {k}: LAMMPS e = "
+                        f"{measured[dt][(case, v)][k]!r}, Verlet emulation {e!r}"
+                    )
     print(f"largest |e_lammps - e_verlet|: {worst:.2e}")
 
 
@@ -257,7 +294,9 @@ def test_restitution_rises_with_speed(ode, measured, case):
     Checked on the ODE (all seven speeds) and on the phase-mean LAMMPS values at dt = 0.00125."""
     e_ode = [ode[(case, v)] for v in SPEEDS]
     e_lmp = [measured[DTS[-1]][(case, v)].mean() for v in SPEEDS]
-    print(f"{case}: e_ode = {np.round(e_ode, 6).tolist()}; <e_lammps>(dt={DTS[-1]}) = "
-          f"{np.round(e_lmp, 6).tolist()}")
+    print(
+        f"{case}: e_ode = {np.round(e_ode, 6).tolist()}; <e_lammps>(dt={DTS[-1]}) = "
+        f"{np.round(e_lmp, 6).tolist()}"
+    )
     assert np.all(np.diff(e_ode) > 0), f"ODE restitution not increasing: {e_ode}"
     assert np.all(np.diff(e_lmp) > 0), f"LAMMPS restitution not increasing: {e_lmp}"

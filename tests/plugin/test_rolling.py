@@ -30,18 +30,20 @@ from tests.plugin.decks import header
 
 MODE = "launcher"
 CUT = 2.0 ** (1.0 / 6.0)
-D_GRAIN, M_GRAIN, D_BASE, SPACING, N_BASE = 1.0, 1.0, 0.33, 0.165, 256   # row width 42.24
+D_GRAIN, M_GRAIN, D_BASE, SPACING, N_BASE = 1.0, 1.0, 0.33, 0.165, 256  # row width 42.24
 R = 0.5 * D_GRAIN
-INERTIA = M_GRAIN * D_GRAIN ** 2 / 8.0
+INERTIA = M_GRAIN * D_GRAIN**2 / 8.0
 G = 5.0
 EPS, GAMMA_N, GAMMA_S, MU = 1.0, 5.0, 5.0, 0.5
 DT = 0.005
-SETTLE_STEPS = 2000          # 10 tau: the vertical oscillation decays as exp(-gamma_n t / 2m)
-ROLL_STEPS = 300             # 1.5 tau: rolling sets in after < 0.3 tau
-SLIP_FRACTION = 0.01         # onset: |u + omega rho| < 1 % of v0
+SETTLE_STEPS = 2000  # 10 tau: the vertical oscillation decays as exp(-gamma_n t / 2m)
+ROLL_STEPS = 300  # 1.5 tau: rolling sets in after < 0.3 tau
+SLIP_FRACTION = 0.01  # onset: |u + omega rho| < 1 % of v0
 V0S = (1.0, 2.0)
 
-DECK = header(boundary="p f p", newton="on") + """\
+DECK = (
+    header(boundary="p f p", newton="on")
+    + """\
 read_data roll.data
 group grain type 1
 pair_style gran/lj
@@ -63,6 +65,7 @@ dump 1 grain custom 1 roll.dump id x y vx vy omegaz
 dump_modify 1 format float %%.17g
 run %(roll)d
 """
+)
 
 
 def disk_offsets():
@@ -82,8 +85,9 @@ def rest_geometry():
         inside = r < CUT * sigma
         return np.sum(lj_force(r[inside], sigma, EPS) * y / r[inside]) - M_GRAIN * G
 
-    y = brentq(excess, 0.9 * sigma, np.sqrt((CUT * sigma) ** 2 - (0.5 * SPACING) ** 2) - 1e-12,
-               xtol=1e-15)
+    y = brentq(
+        excess, 0.9 * sigma, np.sqrt((CUT * sigma) ** 2 - (0.5 * SPACING) ** 2) - 1e-12, xtol=1e-15
+    )
     r = np.hypot(0.5 * SPACING, y)
     n_contacts = int(np.sum(np.hypot(dx, y) < CUT * sigma))
     arm = r * D_GRAIN / (D_GRAIN + D_BASE)
@@ -102,12 +106,21 @@ def run_roll(tmp_path, v0, gamma_n_roll):
     geo = rest_geometry()
     atoms = [dict(id=1, type=1, d=D_GRAIN, m=M_GRAIN, x=0.5 * L, y=geo["y"] + 0.01)]
     atoms += [dict(id=k + 2, type=2, d=D_BASE, x=(k + 0.5) * SPACING, y=0.0) for k in range(N_BASE)]
-    assert abs(0.5 * L / SPACING - round(0.5 * L / SPACING)) < 1e-12     # grain midway between disks
+    assert abs(0.5 * L / SPACING - round(0.5 * L / SPACING)) < 1e-12  # grain midway between disks
     write_sphere_data(tmp_path / "roll.data", (0.0, L, -1.0, 6.0), atoms)
-    deck = DECK % dict(eps=EPS, gamma_n=GAMMA_N, gamma_s=GAMMA_S, mu=MU, g=G, dt=DT,
-                       settle=SETTLE_STEPS, roll=ROLL_STEPS)
-    engines.run_lammps(deck, tmp_path, mode=MODE,
-                       variables=dict(v0=v0, gamma_n_roll=gamma_n_roll)).check()
+    deck = DECK % dict(
+        eps=EPS,
+        gamma_n=GAMMA_N,
+        gamma_s=GAMMA_S,
+        mu=MU,
+        g=G,
+        dt=DT,
+        settle=SETTLE_STEPS,
+        roll=ROLL_STEPS,
+    )
+    engines.run_lammps(
+        deck, tmp_path, mode=MODE, variables=dict(v0=v0, gamma_n_roll=gamma_n_roll)
+    ).check()
     rest = read_dump(tmp_path / "rest.dump")
     traj = read_trajectory(tmp_path / "roll.dump")
     traj["t"] = traj["step"] * DT
@@ -122,9 +135,14 @@ def analyse(geo, traj, v0):
     assert len(below), f"v0={v0}: never rolls (min |u + omega rho| = {slip_rho.min():.3e})"
     k = below[0]
     after = (traj["t"] > traj["t"][k]) & (traj["t"] <= traj["t"][k] + 0.5)
-    return dict(k=k, t=traj["t"][k], ratio=u[k] / v0, min_slip_R=slip_R.min() / v0,
-                rolling_radius=np.mean(u[after] / -w[after]),
-                slip_after=slip_rho[after].max() / v0)
+    return dict(
+        k=k,
+        t=traj["t"][k],
+        ratio=u[k] / v0,
+        min_slip_R=slip_R.min() / v0,
+        rolling_radius=np.mean(u[after] / -w[after]),
+        slip_after=slip_rho[after].max() / v0,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -140,12 +158,16 @@ def rolls(tmp_path_factory):
 def test_grain_settles_in_contact(rolls):
     """After settling, the grain is at rest at the independently computed equilibrium height."""
     geo = rest_geometry()
-    print(f"\nrest: y = {geo['y']:.9f} (r = {geo['r']:.6f} = {geo['r'] / geo['sigma']:.4f} sigma_ij, "
-          f"cutoff {CUT:.4f} sigma_ij), {geo['contacts']} contacts, arm a_i = {geo['arm']:.6f}, "
-          f"rolling radius rho = {geo['rho']:.6f}")
+    print(
+        f"\nrest: y = {geo['y']:.9f} (r = {geo['r']:.6f} = {geo['r'] / geo['sigma']:.4f} sigma_ij, "
+        f"cutoff {CUT:.4f} sigma_ij), {geo['contacts']} contacts, arm a_i = {geo['arm']:.6f}, "
+        f"rolling radius rho = {geo['rho']:.6f}"
+    )
     for key, (_, rest, _, _) in rolls.items():
         y, vx, vy, w = rest["y"][0], rest["vx"][0], rest["vy"][0], rest["omegaz"][0]
-        print(f"v0={key[0]}, gamma_n(roll)={key[1]} run: LAMMPS rest y = {y:.9f}, vx = {vx:.2e}, vy = {vy:.2e}, omega = {w:.2e}")
+        print(
+            f"v0={key[0]}, gamma_n(roll)={key[1]} run: LAMMPS rest y = {y:.9f}, vx = {vx:.2e}, vy = {vy:.2e}, omega = {w:.2e}"
+        )
         assert abs(y - geo["y"]) < 1e-6, f"rest height {y} differs from equilibrium {geo['y']}"
         assert abs(vx) < 1e-12 and abs(vy) < 1e-8 and abs(w) < 1e-12, "grain not at rest"
         assert geo["contacts"] == 2
@@ -159,11 +181,13 @@ def test_rolls_at_rigid_disk_speed_without_normal_damping(rolls, v0):
     geo, _, traj, a = rolls[(v0, 0.0)]
     expected = 1.0 / (1.0 + INERTIA / (M_GRAIN * geo["rho"] ** 2))
     dev = a["ratio"] / expected - 1.0
-    print(f"\nv0={v0}, gamma_n=0 while rolling: onset t = {a['t']:.3f}, u/v0 = {a['ratio']:.5f}; "
-          f"rigid disk with rho={geo['rho']:.4f}: {expected:.5f} (dev {dev:+.2%}); "
-          f"2/3 (rho = R): dev {a['ratio'] / (2 / 3) - 1:+.2%}; rolling radius u/|omega| = "
-          f"{a['rolling_radius']:.5f}; max slip after onset {a['slip_after']:.2%} v0; "
-          f"min |u + omega R| = {a['min_slip_R']:.2%} v0")
+    print(
+        f"\nv0={v0}, gamma_n=0 while rolling: onset t = {a['t']:.3f}, u/v0 = {a['ratio']:.5f}; "
+        f"rigid disk with rho={geo['rho']:.4f}: {expected:.5f} (dev {dev:+.2%}); "
+        f"2/3 (rho = R): dev {a['ratio'] / (2 / 3) - 1:+.2%}; rolling radius u/|omega| = "
+        f"{a['rolling_radius']:.5f}; max slip after onset {a['slip_after']:.2%} v0; "
+        f"min |u + omega R| = {a['min_slip_R']:.2%} v0"
+    )
     assert abs(dev) <= 0.01, f"u/v0 = {a['ratio']:.5f}, rigid-disk value {expected:.5f}"
 
 
@@ -174,8 +198,10 @@ def test_rolling_radius_is_contact_arm_over_cos_theta(rolls, v0, gamma_n):
     (rho = 0.553), not the radius 0.5: checked on the mean of u / |omega| over 0.5 tau after the
     onset (1 %), while the slip stays small (< 2 % of v0, the grains rock over the disks)."""
     geo, _, _, a = rolls[(v0, gamma_n)]
-    print(f"\nv0={v0} gamma_n={gamma_n}: <u/|omega|> = {a['rolling_radius']:.5f}, rho = "
-          f"{geo['rho']:.5f}, R = {R}; max slip after onset {a['slip_after']:.2%} v0")
+    print(
+        f"\nv0={v0} gamma_n={gamma_n}: <u/|omega|> = {a['rolling_radius']:.5f}, rho = "
+        f"{geo['rho']:.5f}, R = {R}; max slip after onset {a['slip_after']:.2%} v0"
+    )
     assert abs(a["rolling_radius"] / geo["rho"] - 1.0) < 0.01
     assert a["slip_after"] < 0.02
 
@@ -189,8 +215,10 @@ def test_rolls_near_two_thirds_with_paper_coefficients(rolls, v0):
     _, _, _, a = rolls[(v0, GAMMA_N)]
     _, _, _, a0 = rolls[(v0, 0.0)]
     dev = a["ratio"] / (2.0 / 3.0) - 1.0
-    print(f"\nv0={v0}, paper coefficients: onset t = {a['t']:.3f}, u/v0 = {a['ratio']:.5f} "
-          f"= {a['ratio'] / (2 / 3):.4f} x 2/3 (dev {dev:+.2%}); without normal damping "
-          f"{a0['ratio']:.5f}; min |u + omega R| over the run = {a['min_slip_R']:.2%} v0")
+    print(
+        f"\nv0={v0}, paper coefficients: onset t = {a['t']:.3f}, u/v0 = {a['ratio']:.5f} "
+        f"= {a['ratio'] / (2 / 3):.4f} x 2/3 (dev {dev:+.2%}); without normal damping "
+        f"{a0['ratio']:.5f}; min |u + omega R| over the run = {a['min_slip_R']:.2%} v0"
+    )
     assert abs(dev) <= 0.05, f"u/v0 = {a['ratio']:.5f} is {dev:+.2%} from 2/3"
     assert a["ratio"] < a0["ratio"], "normal damping raised the rolling speed"

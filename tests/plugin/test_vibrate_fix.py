@@ -34,10 +34,13 @@ fix integrate grains nve/sphere disc
 fix gravity grains gravity ${g} vector 0 -1 0
 fix two_d all enforce2d
 """
-ALL_DUMP = ("write_dump all custom state.dump id type x y vx vy omegaz fx fy tqz "
-            "modify sort id format float %.17g\n")
-BASE_DUMP = ("dump b base custom {every} base.dump id y vx vy\n"
-             "dump_modify b sort id format float %.17g\n")
+ALL_DUMP = (
+    "write_dump all custom state.dump id type x y vx vy omegaz fx fy tqz "
+    "modify sort id format float %.17g\n"
+)
+BASE_DUMP = (
+    "dump b base custom {every} base.dump id y vx vy\n" "dump_modify b sort id format float %.17g\n"
+)
 
 
 def run(lammps, name, motion, body, **extra):
@@ -52,7 +55,9 @@ def test_same_state_as_fix_move_to_round_off(lammps, tmp_path, steps):
     body = f"run {steps}\n" + ALL_DUMP
     run(lammps, "move", FIX_MOVE, body)
     run(lammps, "vibrate", VIBRATE, body)
-    a, b = read_dump(tmp_path / "move" / "state.dump"), read_dump(tmp_path / "vibrate" / "state.dump")
+    a, b = read_dump(tmp_path / "move" / "state.dump"), read_dump(
+        tmp_path / "vibrate" / "state.dump"
+    )
     assert np.array_equal(a["id"], b["id"])
     grains = a["type"] == 1
     # the grains have met the base by then: the comparison covers grain-base contacts
@@ -73,7 +78,9 @@ def test_motion_follows_the_law(lammps, tmp_path):
     rest = b["y"][0]
     disp = b["y"] - rest[None]
     assert np.abs(disp - (A * (1 - np.cos(2 * math.pi * f * t)))[:, None]).max() < 1e-12
-    assert np.abs(b["vy"] - (2 * math.pi * f * A * np.sin(2 * math.pi * f * t))[:, None]).max() < 1e-12
+    assert (
+        np.abs(b["vy"] - (2 * math.pi * f * A * np.sin(2 * math.pi * f * t))[:, None]).max() < 1e-12
+    )
     assert not np.any(b["vx"])
 
 
@@ -81,8 +88,12 @@ def test_start_mid_run_has_no_jump(lammps, tmp_path):
     """Created at t0 != 0 the atoms are taken to be on their trajectory: the first step moves
     them by A[cos w t0 - cos w (t0 + dt)], not by the full offset A(1 - cos w t0)."""
     A, f, dt = 1.0, 0.5, 0.005
-    body = ("run 100\nunfix base_motion\n" + ALL_DUMP.replace("state.dump", "before.dump")
-            + "fix again base vibrate ${A} ${f}\nrun 1\n" + ALL_DUMP)
+    body = (
+        "run 100\nunfix base_motion\n"
+        + ALL_DUMP.replace("state.dump", "before.dump")
+        + "fix again base vibrate ${A} ${f}\nrun 1\n"
+        + ALL_DUMP
+    )
     run(lammps, "mid", VIBRATE, body)
     a = read_dump(tmp_path / "mid" / "before.dump")
     b = read_dump(tmp_path / "mid" / "state.dump")
@@ -98,24 +109,34 @@ def test_restart_continues_exactly(lammps, tmp_path):
     to the unsplit run's (its motion depends only on the rest positions and the step)."""
     dump = BASE_DUMP.format(every=50)
     run(lammps, "whole", VIBRATE, "run 300\nwrite_restart state.restart\n" + dump + "run 200\n")
-    lammps(f"variable inputs index {DECK.parent}\ninclude {DECK.parent}/setup.lmp\nread_restart ../whole/state.restart\n"
-           + (VIBRATE + REST).replace("${A} ${f}", "1.0 0.5").replace("${skin}", "0.6")
-           .replace("${g}", "5.0") + dump + "run 200\n", name="resumed").check()
+    lammps(
+        f"variable inputs index {DECK.parent}\ninclude {DECK.parent}/setup.lmp\nread_restart ../whole/state.restart\n"
+        + (VIBRATE + REST)
+        .replace("${A} ${f}", "1.0 0.5")
+        .replace("${skin}", "0.6")
+        .replace("${g}", "5.0")
+        + dump
+        + "run 200\n",
+        name="resumed",
+    ).check()
     _, a = read_frames(tmp_path / "whole" / "base.dump")
     _, b = read_frames(tmp_path / "resumed" / "base.dump")
     for k in ("y", "vx", "vy"):
         assert np.array_equal(a[k][1:], b[k][1:]), k
 
 
-@pytest.mark.parametrize("args, message", [
-    ("-1 0.5", "fix vibrate: A = -1"),
-    ("1 nan", "fix vibrate: f = nan"),
-    ("1 0.5 axis x", "the x axis is periodic"),
-    ("1 0.5 axis w", "axis = w is not allowed; it must be x, y or z"),
-    ("1 0.5 axis z", "axis z in a 2D system"),
-    ("1 0.5 phase 0", "unknown keyword phase"),
-    ("1", "expected 'fix ID group vibrate A f [axis x|y|z]'"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        ("-1 0.5", "fix vibrate: A = -1"),
+        ("1 nan", "fix vibrate: f = nan"),
+        ("1 0.5 axis x", "the x axis is periodic"),
+        ("1 0.5 axis w", "axis = w is not allowed; it must be x, y or z"),
+        ("1 0.5 axis z", "axis z in a 2D system"),
+        ("1 0.5 phase 0", "unknown keyword phase"),
+        ("1", "expected 'fix ID group vibrate A f [axis x|y|z]'"),
+    ],
+)
 def test_bad_arguments(lammps, args, message):
     res = lammps(SCENE + f"fix v base vibrate {args}\n", name="bad", variables=VARS)
     assert res.returncode != 0
@@ -153,11 +174,14 @@ def test_flow_agrees_with_the_old_deck(tmp_path):
         flows = []
         for name, inputs in (("new", DECK.parent), ("old", old_inputs)):
             out = tmp_path / f"h{h}-s{s}-{name}"
-            engines.get("launcher").run_scene(dict(protocol, h=h, s=s), out,
-                                             extra={"inputs": inputs}).check()
+            engines.get("launcher").run_scene(
+                dict(protocol, h=h, s=s), out, extra={"inputs": inputs}
+            ).check()
             flows.append(Summary.load(out / "summary.json").flow)
         (v_new, e_new), (v_old, e_old) = flows
-        rows.append((h, s, v_new, e_new, v_old, e_old, abs(v_new - v_old) / math.hypot(e_new, e_old)))
+        rows.append(
+            (h, s, v_new, e_new, v_old, e_old, abs(v_new - v_old) / math.hypot(e_new, e_old))
+        )
     print("\n h  s   new flow        old flow        |diff| / combined error")
     for h, s, vn, en, vo, eo, z in rows:
         print(f"{h:2d} {s:2d}  {vn:+.4f} {en:.4f}  {vo:+.4f} {eo:.4f}  {z:.2f}")

@@ -15,16 +15,21 @@ LAMMPS_HEAD = engines.DECK_HEAD
 
 # builds the scene, runs it for whole cycles (base back at rest, grains in contact and moving),
 # writes its state and the forces of that state (run 0: full-step velocities)
-MAKE_STATE = LAMMPS_HEAD + """include ${inputs}/scene.lmp
+MAKE_STATE = (
+    LAMMPS_HEAD
+    + """include ${inputs}/scene.lmp
 include ${inputs}/dynamics.lmp
 run $(v_warm_cycles*v_steps_per_cycle)
 run 0
 write_data state.data nocoeff
 write_dump all custom forces.dump id fx fy tqz x y modify format float %.17g sort id
 """
+)
 
 # the same dynamics from the data file
-FROM_STATE = LAMMPS_HEAD + """read_data ${data}
+FROM_STATE = (
+    LAMMPS_HEAD
+    + """read_data ${data}
 group grains type 1
 group base type 2
 pair_style gran/lj arms ${arms} overlap_limit ${overlap_limit} step_limit ${step_limit}
@@ -32,23 +37,33 @@ pair_coeff * * ${eps} ${gamma_n} ${gamma_s} ${mu}
 timestep ${dt_used}
 include ${inputs}/dynamics.lmp
 """
+)
 
 # its forces (possibly with other coefficients than the run that made the state)
-FORCES_FROM_STATE = FROM_STATE + """run 0
+FORCES_FROM_STATE = (
+    FROM_STATE
+    + """run 0
 write_dump all custom forces.dump id fx fy tqz modify format float %.17g sort id
 """
+)
 
 # the measured protocol (fix flow/strata, outputs into ${out}) from the data file
-PROTOCOL_FROM_STATE = FROM_STATE + """include ${inputs}/measure.lmp
+PROTOCOL_FROM_STATE = (
+    FROM_STATE
+    + """include ${inputs}/measure.lmp
 include ${inputs}/output.lmp
 run ${nsteps}
 """
+)
 
 # its trajectory, a frame every step
-TRAJECTORY_FROM_STATE = FROM_STATE + """dump traj grains custom 1 traj.dump id x y vx vy omegaz
+TRAJECTORY_FROM_STATE = (
+    FROM_STATE
+    + """dump traj grains custom 1 traj.dump id x y vx vy omegaz
 dump_modify traj sort id format float %.17g
 run ${nsteps_cc}
 """
+)
 
 
 def kernel():
@@ -79,5 +94,14 @@ def read_lammps_trajectory(path):
     return dict(iter_dump_frames(path))
 
 
-__all__ = ["MAKE_STATE", "FORCES_FROM_STATE", "TRAJECTORY_FROM_STATE", "PROTOCOL_FROM_STATE",
-           "read_dump", "run_reference", "read_table", "read_lammps_trajectory", "kernel"]
+__all__ = [
+    "MAKE_STATE",
+    "FORCES_FROM_STATE",
+    "TRAJECTORY_FROM_STATE",
+    "PROTOCOL_FROM_STATE",
+    "read_dump",
+    "run_reference",
+    "read_table",
+    "read_lammps_trajectory",
+    "kernel",
+]

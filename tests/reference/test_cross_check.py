@@ -9,9 +9,16 @@ import pytest
 
 from analysis import engines, parameters
 from analysis.results import Summary
-from tests.reference.crosscheck import (FORCES_FROM_STATE, MAKE_STATE, PROTOCOL_FROM_STATE,
-                                        TRAJECTORY_FROM_STATE, read_dump, read_lammps_trajectory,
-                                        read_table, run_reference)
+from tests.reference.crosscheck import (
+    FORCES_FROM_STATE,
+    MAKE_STATE,
+    PROTOCOL_FROM_STATE,
+    TRAJECTORY_FROM_STATE,
+    read_dump,
+    read_lammps_trajectory,
+    read_table,
+    run_reference,
+)
 
 SCENE = dict(f=0.5, s=10, h=4, warm_cycles=2)
 
@@ -27,14 +34,22 @@ def state(tmp_path_factory):
 def test_identical_state_gives_identical_forces(state, variant):
     params = {k: v for k, v in SCENE.items() if k != "warm_cycles"} | variant
     name = "_".join(variant) or "paper"
-    if variant:    # the LAMMPS forces of this variant, on the same state
-        engines.run_lammps(FORCES_FROM_STATE, state / f"lmp_{name}",
-                           variables=params | {"data": state / "state.data"}).check()
+    if variant:  # the LAMMPS forces of this variant, on the same state
+        engines.run_lammps(
+            FORCES_FROM_STATE,
+            state / f"lmp_{name}",
+            variables=params | {"data": state / "state.data"},
+        ).check()
         lmp = read_dump(state / f"lmp_{name}" / "forces.dump")
     else:
         lmp = read_dump(state / "forces.dump")
-    run_reference(state, params, f"--from_data={state / 'state.data'}", "--steps=0",
-                  f"--dump_forces=ref_{name}.txt")
+    run_reference(
+        state,
+        params,
+        f"--from_data={state / 'state.data'}",
+        "--steps=0",
+        f"--dump_forces=ref_{name}.txt",
+    )
     header, rows = read_table(state / f"ref_{name}.txt")
     ref = {k: rows[np.argsort(rows[:, header.index("id")]), i] for i, k in enumerate(header)}
     assert np.array_equal(ref["id"], lmp["id"])
@@ -51,10 +66,19 @@ def test_identical_state_gives_identical_forces(state, variant):
 def test_trajectories_agree_then_diverge_exponentially(state):
     steps = 400
     params = {k: v for k, v in SCENE.items() if k != "warm_cycles"}
-    engines.run_lammps(TRAJECTORY_FROM_STATE, state / "lmp_traj",
-                       variables=params | {"data": state / "state.data", "nsteps_cc": steps}).check()
-    run_reference(state, params, f"--from_data={state / 'state.data'}", f"--steps={steps}",
-                  "--trajectory=ref_traj.txt", "--every=1")
+    engines.run_lammps(
+        TRAJECTORY_FROM_STATE,
+        state / "lmp_traj",
+        variables=params | {"data": state / "state.data", "nsteps_cc": steps},
+    ).check()
+    run_reference(
+        state,
+        params,
+        f"--from_data={state / 'state.data'}",
+        f"--steps={steps}",
+        "--trajectory=ref_traj.txt",
+        "--every=1",
+    )
     lmp = read_lammps_trajectory(state / "lmp_traj" / "traj.dump")
     header, rows = read_table(state / "ref_traj.txt")
     col = {k: i for i, k in enumerate(header)}
@@ -75,8 +99,10 @@ def test_trajectories_agree_then_diverge_exponentially(state):
     rate = np.polyfit(t[grow], np.log(divergence[grow]), 1)[0] if grow.sum() > 10 else 0.0
     for k in (10, 50, 100, 200, 300, 400):
         print(f"step {k:4d}: max position difference {divergence[k - 1]:.3e}")
-    print(f"exponential growth rate of the difference: {rate:.2f} per tau "
-          f"(doubling time {np.log(2) / rate if rate > 0 else np.inf:.3f} tau)")
+    print(
+        f"exponential growth rate of the difference: {rate:.2f} per tau "
+        f"(doubling time {np.log(2) / rate if rate > 0 else np.inf:.3f} tau)"
+    )
     assert divergence[:100].max() < 1e-8, "the engines disagree within the first 100 steps"
 
 
@@ -94,14 +120,17 @@ def compare_statistics(tmp_path, point, cycles, equilibrate):
     lmp_dir, ref_dir = tmp_path / "lammps", tmp_path / "reference"
     engines.run_lammps(MAKE_STATE, tmp_path / "state", variables=point | {"warm_cycles": 0}).check()
     data = tmp_path / "state" / "state.data"
-    engines.run_lammps(PROTOCOL_FROM_STATE, lmp_dir,
-                       variables=point | protocol | {"data": data, "out": lmp_dir}).check()
+    engines.run_lammps(
+        PROTOCOL_FROM_STATE, lmp_dir, variables=point | protocol | {"data": data, "out": lmp_dir}
+    ).check()
     run_reference(tmp_path, point | protocol | {"out": ref_dir}, f"--from_data={data}")
     lmp, ref = Summary.load(lmp_dir), Summary.load(ref_dir)
     (v1, e1), (v2, e2) = lmp.flow, ref.flow
     combined = np.hypot(e1, e2)
-    print(f"{point}: LAMMPS {v1:+.4f} +- {e1:.4f}, kernel {v2:+.4f} +- {e2:.4f}, "
-          f"difference {(v1 - v2) / combined:+.2f} sigma")
+    print(
+        f"{point}: LAMMPS {v1:+.4f} +- {e1:.4f}, kernel {v2:+.4f} +- {e2:.4f}, "
+        f"difference {(v1 - v2) / combined:+.2f} sigma"
+    )
     deviations = []
     ref_levels = {round(l.z, 6): l for l in ref.levels(min_count=5)}
     for l in lmp.levels(min_count=5):

@@ -9,7 +9,7 @@ from pathlib import Path
 from analysis import engines
 from analysis.stability.outcome import RunPoint
 
-DECKS = engines.INPUTS / "stability"      # the suite's own decks, beside the scene's
+DECKS = engines.INPUTS / "stability"  # the suite's own decks, beside the scene's
 
 
 def fresh(run_dir):
@@ -25,6 +25,7 @@ class Kind:
     """One case of one kind on one engine (a name of engines.get). Subclasses set `name`,
     `tolerance` (of the error, for the safe dt) and `measure` (what the error is), and implement
     run_point."""
+
     name = ""
     tolerance = float("nan")
     measure = ""
@@ -32,7 +33,7 @@ class Kind:
     def __init__(self, case, engine, settings, log=print):
         self.case, self.settings, self.log = case, settings, log
         self.engine = engines.get(engine)
-        self.reference_point = None     # a run of the case's own, reported beside the ladder
+        self.reference_point = None  # a run of the case's own, reported beside the ladder
 
     def dt_used(self, dt):
         """The step a requested dt becomes."""

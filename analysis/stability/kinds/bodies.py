@@ -10,10 +10,10 @@ from analysis.stability.frames import read_data_atoms, read_frames
 from analysis.stability.kinds.base import DECKS, fresh
 
 D_BASE = parameters.defaults()["base_d"]
-ROW = 3.0                     # vertical spacing of the pairs (interaction range is < 1.5)
+ROW = 3.0  # vertical spacing of the pairs (interaction range is < 1.5)
 BOX_X = 40.0
 DECK = DECKS / "bodies.lmp"
-KERNEL_STEPS_PER_CYCLE = 1000   # the kernel's f is chosen so that its cycle rounding keeps dt
+KERNEL_STEPS_PER_CYCLE = 1000  # the kernel's f is chosen so that its cycle rounding keeps dt
 
 
 def run_bodies(engine, run_dir, dt, steps, atoms, box, coeffs, timeout):
@@ -24,16 +24,28 @@ def run_bodies(engine, run_dir, dt, steps, atoms, box, coeffs, timeout):
     gamma_n, gamma_s, mu = coeffs
     contact = dict(dt=repr(dt), gamma_n=gamma_n, gamma_s=gamma_s, mu=mu)
     if engine.is_lammps:
-        run = engine.run_deck(DECK, run_dir, dict(contact, inputs=engines.INPUTS,
-                                                  out=run_dir.resolve(), run_steps=steps),
-                              timeout=timeout)
+        run = engine.run_deck(
+            DECK,
+            run_dir,
+            dict(contact, inputs=engines.INPUTS, out=run_dir.resolve(), run_steps=steps),
+            timeout=timeout,
+        )
         final = run_dir / "final.dump"
         state = read_frames(final)[-1][1] if run.returncode == 0 and final.exists() else None
     else:
-        run = engine.run_scene(dict(
-            contact, from_data=run_dir / "bodies.data", steps=steps, A=0.0, g=0.0,
-            f=repr(1.0 / (KERNEL_STEPS_PER_CYCLE * dt)), write_data=run_dir / "final.data"),
-            run_dir, timeout=timeout)
+        run = engine.run_scene(
+            dict(
+                contact,
+                from_data=run_dir / "bodies.data",
+                steps=steps,
+                A=0.0,
+                g=0.0,
+                f=repr(1.0 / (KERNEL_STEPS_PER_CYCLE * dt)),
+                write_data=run_dir / "final.data",
+            ),
+            run_dir,
+            timeout=timeout,
+        )
         final = run_dir / "final.data"
         state = read_data_atoms(final) if run.returncode == 0 and final.exists() else None
     return run, state

@@ -14,7 +14,7 @@ from analysis.stability.kinds.base import DECKS, fresh
 from analysis.stability.kinds.scene import WholeScene
 from analysis.stability.outcome import record_ending
 
-SAMPLE = 0.04                 # tau between energy samples (the largest ladder dt)
+SAMPLE = 0.04  # tau between energy samples (the largest ladder dt)
 DECK = DECKS / "energy.lmp"
 
 
@@ -33,20 +33,41 @@ class Energy(WholeScene):
         point = self.point(dt, run_dir)
         run_dir = fresh(run_dir)
         if self.engine.is_lammps:
-            run = self.engine.run_deck(DECK, run_dir, dict(
-                p, dt=repr(dt), inputs=engines.INPUTS, out=run_dir.resolve(),
-                sample_every=every, run_steps=steps), timeout=self.settings.timeout)
+            run = self.engine.run_deck(
+                DECK,
+                run_dir,
+                dict(
+                    p,
+                    dt=repr(dt),
+                    inputs=engines.INPUTS,
+                    out=run_dir.resolve(),
+                    sample_every=every,
+                    run_steps=steps,
+                ),
+                timeout=self.settings.timeout,
+            )
         else:
-            run = self.engine.run_scene(dict(p, dt=repr(dt)), run_dir, extra=dict(
-                steps=steps, every=every, trajectory=run_dir / "trajectory.txt",
-                write_data=run_dir / "final.data"), timeout=self.settings.timeout)
+            run = self.engine.run_scene(
+                dict(p, dt=repr(dt)),
+                run_dir,
+                extra=dict(
+                    steps=steps,
+                    every=every,
+                    trajectory=run_dir / "trajectory.txt",
+                    write_data=run_dir / "final.data",
+                ),
+                timeout=self.settings.timeout,
+            )
         record_ending(point, run)
         if not point.finished:
             return point
         try:
-            frames = read_frames(run_dir / "energy.dump") if self.engine.is_lammps else \
-                read_reference_frames(run_dir / "trajectory.txt", run_dir / "final.data")
-        except Exception as e:                                  # noqa: BLE001
+            frames = (
+                read_frames(run_dir / "energy.dump")
+                if self.engine.is_lammps
+                else read_reference_frames(run_dir / "trajectory.txt", run_dir / "final.data")
+            )
+        except Exception as e:  # noqa: BLE001
             point.diverged(f"no readable trajectory ({e})")
             return point
         g = self.value("g")

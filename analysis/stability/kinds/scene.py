@@ -15,7 +15,7 @@ from analysis.stability.frames import read_frames, read_reference_frames
 from analysis.stability.kinds.base import Kind, fresh
 from analysis.stability.outcome import record_ending
 
-MAX_SPEED = 1.0e3             # sigma/tau: a "finished" run with a faster grain is garbage
+MAX_SPEED = 1.0e3  # sigma/tau: a "finished" run with a faster grain is garbage
 # Whole cycles are the only instants on a step at every dt; frame 1 is the end of the first
 # cycle, the fall onto the rising base and the first impacts. Later cycles of the chaotic layer
 # saturate the difference (0.2-0.6 sigma after two or three cycles at f = 1 and 1.5).
@@ -57,15 +57,21 @@ class Scene(WholeScene):
         point.role = "reference"
         self.reference_point = point
         if not point.stable:
-            self.log(f"  {self.case.name}: reference run at dt {dt_ref:g} did not finish: "
-                     f"{point.message}")
+            self.log(
+                f"  {self.case.name}: reference run at dt {dt_ref:g} did not finish: "
+                f"{point.message}"
+            )
         self.ref_frames = frames
 
     def run_point(self, dt, run_dir):
         point, frames = self.run(dt, run_dir)
         k = COMPARE_FRAME
-        if point.stable and self.ref_frames is not None and k < len(frames) \
-                and k < len(self.ref_frames):
+        if (
+            point.stable
+            and self.ref_frames is not None
+            and k < len(frames)
+            and k < len(self.ref_frames)
+        ):
             point.error, point.error2 = trajectory_difference(frames, self.ref_frames, k)
         return point
 
@@ -76,20 +82,24 @@ class Scene(WholeScene):
         cycles = max(1, int(math.ceil(self.settings.scene_time * self.f - 1e-9)))
         point = self.point(dt, run_dir)
         run_dir = fresh(run_dir)
-        scene = dict(self.params, dt=repr(dt), cycles=cycles, equilibrate=0, blocks=cycles,
-                     strata="no")
+        scene = dict(
+            self.params, dt=repr(dt), cycles=cycles, equilibrate=0, blocks=cycles, strata="no"
+        )
         if self.engine.is_lammps:
             extra = dict(dump_every=n, restart_every=1000)
         else:
-            extra = dict(trajectory=str(run_dir / "trajectory.txt"), every=n,
-                         write_data=str(run_dir / "final.data"))
+            extra = dict(
+                trajectory=str(run_dir / "trajectory.txt"),
+                every=n,
+                write_data=str(run_dir / "final.data"),
+            )
         run = self.engine.run_scene(scene, run_dir, timeout=self.settings.timeout, extra=extra)
         record_ending(point, run)
         if not point.finished:
             return point, None
         try:
             frames = self.frames(run_dir)
-        except Exception as e:                                  # noqa: BLE001
+        except Exception as e:  # noqa: BLE001
             point.diverged(f"no readable trajectory ({e})")
             return point, None
         why = check_finished_scene(frames, run, cycles * n, point.summary_claims_success)
@@ -105,8 +115,10 @@ class Scene(WholeScene):
 
     def predictions(self):
         gamma_n = self.value("gamma_n")
-        out = {"two_body_pair": 2.0 * M_EFF_NOMINAL["pair"] / gamma_n,
-               "two_body_base": 2.0 * M_EFF_NOMINAL["base"] / gamma_n}
+        out = {
+            "two_body_pair": 2.0 * M_EFF_NOMINAL["pair"] / gamma_n,
+            "two_body_base": 2.0 * M_EFF_NOMINAL["base"] / gamma_n,
+        }
         if self.ref_frames:
             limits = []
             for step, fr in self.ref_frames:

@@ -39,7 +39,7 @@ struct ForceField {
 
 struct IntegratorSettings {
   double dt = 0.005;
-  double skin = 0.6; // as Params::skin
+  double skin = 0.6;         // as Params::skin
   double overlapLimit = 0.7; // r < overlapLimit sigma_ij is an error
   double stepLimit = 0.15;   // |v_n| dt > stepLimit sigma_ij for a pair in contact is an error
 };

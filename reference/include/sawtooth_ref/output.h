@@ -49,13 +49,13 @@ struct RunInfo {
   std::size_t baseDisks = 0;
   Box box;              // effective box: y outside [ylo, yhi] is a lost grain
   double valleyY = 0.0; // z = 0 of the levels
-  long firstStep = 0;            // the step the run starts from
-  long step = 0;                 // the step of the summary
+  long firstStep = 0;   // the step the run starts from
+  long step = 0;        // the step of the summary
   long stepsDone = 0;
   double wallTime = 0.0;
-  std::string runId;            // no other run shares it
+  std::string runId;              // no other run shares it
   std::string status = "running"; // running | finished | stopped
-  std::string stopTag;          // when stopped: step_limit, overlap_limit, non_finite, ... or error
+  std::string stopTag; // when stopped: step_limit, overlap_limit, non_finite, ... or error
   std::string stopMessage;
 };
 
