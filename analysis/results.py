@@ -10,6 +10,8 @@ from pathlib import Path
 
 FILE = "summary.json"
 PROTOCOL_KEYS = ("steps_per_cycle", "dt_used", "cycles", "equilibrate", "blocks", "block_cycles")
+# what differs between two runs of the same physics: the run's identity and how fast it ran
+RUN_SPECIFIC = ("run_id", "wall_time", "steps_per_second", "grain_steps_per_second")
 
 
 @dataclass(frozen=True)
@@ -166,6 +168,13 @@ class Summary:
         if wall is None or not self.grain_steps:
             return None
         return float(wall) / self.grain_steps
+
+    def physics(self) -> dict:
+        """The summary without what differs between two runs of the same physics (RUN_SPECIFIC,
+        and the output directory among the parameters): two runs of one point compare equal."""
+        d = {k: v for k, v in self.data.items() if k not in RUN_SPECIFIC}
+        d["parameters"] = {k: v for k, v in self.parameters.items() if k != "out"}
+        return d
 
     def table(self) -> str:
         rows = [f"{'level':>5s} {'z':>6s} {'grains':>8s} {'density':>8s} {'v':>10s} {'error':>9s}"]

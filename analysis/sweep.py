@@ -91,7 +91,7 @@ loops. A point whose run finished all its blocks gets lammps.done (the tool turn
 done.json after reading its summary); --timeout becomes LAMMPS's `timer timeout` per point.
 Each job lives in DIR/partitions/jobN/ (see below for what happens on an ERROR). Per-point logs are
 DIR/points/.../log.lammps, partition logs DIR/partitions/jobN/logs/. Serial points (R = 1) give
-the same summary.json, byte for byte, as the normal path (the tests check it).
+the normal path's summary.json, apart from the run id and the timing (the tests check it).
 
     --partitions P --print-cluster-command  prepares the job (sweep.json, point directories, the
         task list in DIR/cluster/jobN/tasks) and prints the command (also in job.sh) without

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis import engines
+from analysis import engines, results
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
 from test_sweep import TINY, read_csv, run_sweep, without  # noqa: E402
@@ -130,11 +130,7 @@ def markers(out):
 
 def summary(path):
     """summary.json without what depends on where and how fast it ran, and the run's own id."""
-    s = json.loads(path.read_text())
-    for k in ("wall_time", "steps_per_second", "grain_steps_per_second", "run_id"):
-        s.pop(k, None)
-    s.get("parameters", {}).pop("out", None)
-    return s
+    return results.Summary.load(path).physics()
 
 
 def assert_same_tables(out, local):

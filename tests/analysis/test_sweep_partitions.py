@@ -36,9 +36,9 @@ def assert_same_as_normal(out, normal):
     assert [d.name for d in point_dirs(out)] == names and len(names) == 4
     for name in names:
         a, b = out / "points" / name, normal / "points" / name
-        # the same results; only the identity of the run (its run id) differs
-        sa, sb = (results.Summary.load(d).data for d in (a, b))
-        assert sa.pop("run_id") != sb.pop("run_id") and sa == sb, name
+        # the same results; only the identity of the run and its speed differ
+        sa, sb = (results.Summary.load(d) for d in (a, b))
+        assert sa.run_id != sb.run_id and sa.physics() == sb.physics(), name
         assert (a / "strata.dat").read_bytes() == (b / "strata.dat").read_bytes(), name
     assert without(read_csv(out / "results.csv"), "wall_time") == without(
         read_csv(normal / "results.csv"), "wall_time"
