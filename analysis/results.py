@@ -14,6 +14,12 @@ PROTOCOL_KEYS = ("steps_per_cycle", "dt_used", "cycles", "equilibrate", "blocks"
 RUN_SPECIFIC = ("run_id", "wall_time", "steps_per_second", "grain_steps_per_second")
 
 
+def estimate(err):
+    """A block error as a number: nan where the summary has none (null: fewer than two blocks
+    held a value, so there is nothing to estimate it from)."""
+    return math.nan if err is None else err
+
+
 @dataclass(frozen=True)
 class Level:
     """One height level of the stratified-flow measurement (MODEL.md): its index and centre z,
@@ -86,9 +92,10 @@ class Summary:
     # what it measured
     @property
     def flow(self):
-        """The overall flow and its block error, (v, err)."""
+        """The overall flow and its block error, (v, err); err is nan with fewer than two blocks
+        (no estimate: the engines write null)."""
         overall = self.data["overall"]
-        return overall["v"], overall["err"]
+        return overall["v"], estimate(overall["err"])
 
     @property
     def block_values(self) -> list:
@@ -110,7 +117,7 @@ class Summary:
                 int(l["level"]),
                 l["z"],
                 l["v"],
-                l["err"],
+                estimate(l["err"]),
                 l["count"],
                 l["density"],
                 int(l["blocks_used"]),

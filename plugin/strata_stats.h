@@ -7,6 +7,7 @@
 #define SAWTOOTH_STRATA_STATS_H
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace Sawtooth {
@@ -22,13 +23,13 @@ inline int level_of(double y, double y0, double dz, int nlevels)
 
 struct BlockStat {
   double mean;    // mean of the block values
-  double err;     // sample standard deviation (n-1) / sqrt(n); 0 for fewer than two values
+  double err;     // sample standard deviation (n-1) / sqrt(n); NaN (no estimate) for n < 2
   int n;          // number of blocks that had a value
 };
 
 inline BlockStat block_stat(const std::vector<double> &values)
 {
-  BlockStat s{0.0, 0.0, (int) values.size()};
+  BlockStat s{0.0, std::numeric_limits<double>::quiet_NaN(), (int) values.size()};
   if (s.n == 0) return s;
   for (double v : values) s.mean += v;
   s.mean /= s.n;
