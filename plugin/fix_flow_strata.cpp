@@ -667,7 +667,7 @@ void FixFlowStrata::restart(char *buf)
   const double count = list[n++];
   const double above = list[n++];
   const double flow = list[n++];
-  const int acc_then = strata_then ? 2 * levels_then + 3 : 2;
+  const int acc_then = acc_size(strata_then, levels_then);
   const std::vector<double> partial(list + n, list + n + acc_then);
   n += acc_then;
   std::vector<double> overall;

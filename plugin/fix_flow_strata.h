@@ -83,7 +83,10 @@ class FixFlowStrata : public Fix {
   std::vector<std::pair<const char *, double>> protocol() const;
   double level_centre(int l) const;
   double density(double count) const;
-  int acc_size() const { return strata ? 2 * nlevels + 3 : 2; }
+  // the per-step accumulators: per level sum vx and count, the above-top count, then the
+  // overall sum and count (the last two)
+  static int acc_size(bool strata, int nlevels) { return strata ? 2 * nlevels + 3 : 2; }
+  int acc_size() const { return acc_size(strata, nlevels); }
 };
 
 }    // namespace LAMMPS_NS
