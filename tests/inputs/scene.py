@@ -70,11 +70,12 @@ def steps_per_cycle(f, dt=DEFAULTS["dt"]) -> int:
 
 
 def block_stat(values):
-    """Mean and standard error (sample std / sqrt(n)) of block values; err 0 for one value."""
+    """Mean and standard error (sample std / sqrt(n)) of block values; err nan for one value (no
+    estimate: the engines write null)."""
     values = np.asarray(values, dtype=float)
     if values.size == 0:
         return None, None
-    err = values.std(ddof=1) / math.sqrt(values.size) if values.size > 1 else 0.0
+    err = values.std(ddof=1) / math.sqrt(values.size) if values.size > 1 else math.nan
     return values.mean(), err
 
 
