@@ -53,7 +53,7 @@ Simulation::Simulation(Scene scene, const ForceField &forceField, const BaseMoti
   baseForce_.assign(base_.size(), Eigen::Vector2d::Zero());
   baseTorque_.assign(base_.size(), 0.0);
 
-  const ContactLaw &law = forceField_.law;
+  const ContactCoeffs &law = forceField_.law;
   const bool damping = law.gammaN > 0.0;
   const bool tangential = law.gammaS > 0.0 && law.mu > 0.0;
   const bool contactArms = forceField_.arms == ArmRule::Contact;
@@ -276,7 +276,7 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
 
 template <class V> SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_t count)
 {
-  const ContactLaw law = forceField_.law;
+  const ContactCoeffs law = forceField_.law;
   ContactBuffer &cb = contacts_;
   const double *rx = cb.rx.data(), *ry = cb.ry.data(), *vx = cb.vx.data(), *vy = cb.vy.data();
   const double *wi = cb.wi.data(), *wj = cb.wj.data(), *di = cb.di.data(), *dj = cb.dj.data();

@@ -97,7 +97,7 @@ void StrataFile::write(const BlockRecord &block)
 void writeSummary(const std::string &path, const RunInfo &info, const BlockSeries &series)
 {
   const Params &p = *info.params;
-  const MeanError overall = series.overall();
+  const BlockStat overall = series.overall();
   Json levels = Json::array();
   for (const LevelSummary &s : series.levels())
     levels.push_back({{"level", s.level},

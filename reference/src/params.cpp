@@ -14,6 +14,10 @@
 
 namespace sawtooth_ref {
 
+namespace {
+constexpr double pi = 3.14159265358979323846;
+}
+
 long Params::stepsPerCycle() const
 {
   return std::lround(1.0 / (frequency * dt));
@@ -38,7 +42,11 @@ long Params::totalSteps() const
 
 double Params::defaultTop() const
 {
-  return toothHeight + 2.0 * amplitude + 10.0 * layers + 50.0;
+  // The base peaks at speed v = 2 pi f A; a grain it throws up elastically leaves at 2v at
+  // most and rises (2v)^2/(2g) above the base's highest point, H + 2A (docs/glossary.md).
+  const double peakSpeed = 2.0 * pi * frequency * amplitude;
+  const double flight = 2.0 * peakSpeed * peakSpeed / gravity;
+  return toothHeight + 2.0 * amplitude + 3.0 * layers + flight + 20.0;
 }
 
 namespace {
@@ -78,43 +86,88 @@ long long toInteger(const std::string &name, const std::string &value, const std
   return k;
 }
 
-Option real(const std::string &name, double &target, std::function<bool(double)> ok,
-            const std::string &allowed)
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+// An allowed interval, written as the deck's check_variable writes it ("[1, 100000]", "(0, inf)"),
+// so that one reading of `sawtooth-ref --help` and of inputs/parameters.lmp compares the two.
+struct Range {
+  double low, high;
+  bool lowOpen, highOpen;
+
+  bool contains(double x) const
+  {
+    return (lowOpen ? x > low : x >= low) && (highOpen ? x < high : x <= high);
+  }
+  std::string text(const char *kind) const
+  {
+    const auto bound = [](double b) {
+      if (std::isinf(b)) return std::string(b > 0 ? "inf" : "-inf");
+      std::ostringstream out;
+      out.precision(17);
+      out << b;
+      return out.str();
+    };
+    return std::string(kind) + " in " + (lowOpen ? "(" : "[") + bound(low) + ", " + bound(high) +
+           (highOpen ? ")" : "]");
+  }
+};
+
+constexpr Range positive{0.0, inf, true, true};
+constexpr Range nonNegative{0.0, inf, false, true};
+
+// The allowed column of --help: the range, then what else the option must satisfy.
+std::string allowedText(const Range &range, const char *kind, const std::string &note)
 {
+  return range.text(kind) + (note.empty() ? "" : "; " + note);
+}
+
+Option real(const std::string &name, double &target, const Range &range,
+            const std::string &note = "")
+{
+  const std::string allowed = allowedText(range, "a real number", note);
   return {name, allowed,
-          [&target, ok, name, allowed](const std::string &value) {
+          [&target, range, name, allowed](const std::string &value) {
             const double x = toReal(name, value, allowed);
-            if (!ok(x)) reject(name, value, "is out of range", allowed);
+            if (!range.contains(x)) reject(name, value, "is out of range", allowed);
             target = x;
           },
           [&target] { return jsonNumber(target); }};
 }
 
-Option optionalReal(const std::string &name, std::optional<double> &target,
-                    std::function<bool(double)> ok, const std::string &allowed)
+Option optionalReal(const std::string &name, std::optional<double> &target, const Range &range)
 {
-  return {name, allowed + " or auto",
-          [&target, ok, name, allowed](const std::string &value) {
+  const std::string allowed = allowedText(range, "a real number", "") + " or auto";
+  return {name, allowed,
+          [&target, range, name, allowed](const std::string &value) {
             if (value == "auto") {
               target.reset();
               return;
             }
-            const double x = toReal(name, value, allowed + " or auto");
-            if (!ok(x)) reject(name, value, "is out of range", allowed + " or auto");
+            const double x = toReal(name, value, allowed);
+            if (!range.contains(x)) reject(name, value, "is out of range", allowed);
             target = x;
           },
           [&target] { return target ? jsonNumber(*target) : Json("auto"); }};
 }
 
-template <class Int>
-Option integer(const std::string &name, Int &target, long long minimum, const std::string &allowed,
-               bool *given = nullptr)
+// An integer in [low, high]; high = inf means as large as Int holds.
+template <class Int> bool integerFits(long long k, long long low, double high)
 {
+  return k >= low && static_cast<double>(k) <= high &&
+         static_cast<unsigned long long>(k) <=
+             static_cast<unsigned long long>(std::numeric_limits<Int>::max());
+}
+
+template <class Int>
+Option integer(const std::string &name, Int &target, long long low, double high,
+               const std::string &note = "", bool *given = nullptr)
+{
+  const std::string allowed =
+      allowedText({static_cast<double>(low), high, false, std::isinf(high)}, "an integer", note);
   return {name, allowed,
-          [&target, minimum, name, allowed, given](const std::string &value) {
+          [&target, low, high, name, allowed, given](const std::string &value) {
             const long long k = toInteger(name, value, allowed);
-            if (k < minimum || k > static_cast<long long>(std::numeric_limits<Int>::max()))
-              reject(name, value, "is out of range", allowed);
+            if (!integerFits<Int>(k, low, high)) reject(name, value, "is out of range", allowed);
             target = static_cast<Int>(k);
             if (given) *given = true;
           },
@@ -122,19 +175,20 @@ Option integer(const std::string &name, Int &target, long long minimum, const st
 }
 
 template <class Int>
-Option optionalInteger(const std::string &name, std::optional<Int> &target, long long minimum,
-                       const std::string &allowed, bool allowAuto)
+Option optionalInteger(const std::string &name, std::optional<Int> &target, long long low,
+                       double high, bool allowAuto)
 {
-  const std::string shown = allowAuto ? allowed + " or auto" : allowed;
+  const std::string range =
+      allowedText({static_cast<double>(low), high, false, std::isinf(high)}, "an integer", "");
+  const std::string shown = allowAuto ? range + " or auto" : range;
   return {name, shown,
-          [&target, minimum, name, shown, allowAuto](const std::string &value) {
+          [&target, low, high, name, shown, allowAuto](const std::string &value) {
             if (allowAuto && value == "auto") {
               target.reset();
               return;
             }
             const long long k = toInteger(name, value, shown);
-            if (k < minimum || k > static_cast<long long>(std::numeric_limits<Int>::max()))
-              reject(name, value, "is out of range", shown);
+            if (!integerFits<Int>(k, low, high)) reject(name, value, "is out of range", shown);
             target = static_cast<Int>(k);
           },
           [&target] { return target ? Json(*target) : Json(nullptr); }};
@@ -172,71 +226,57 @@ Option text(const std::string &name, std::string &target, const std::string &all
           [&target] { return target.empty() ? Json(nullptr) : Json(target); }};
 }
 
-std::uint64_t seedValue(const std::string &value)
-{
-  const std::string allowed = "an integer 0 <= seed < 2^64";
-  if (value.empty() || value[0] == '-') reject("seed", value, "is out of range", allowed);
-  char *end = nullptr;
-  errno = 0;
-  const unsigned long long k = std::strtoull(value.c_str(), &end, 10);
-  if (*end != '\0' || errno == ERANGE) reject("seed", value, "is not an integer", allowed);
-  return k;
-}
-
 std::vector<Option> optionTable(Params &p)
 {
-  const auto positive = [](double x) { return x > 0.0; };
-  const auto nonNegative = [](double x) { return x >= 0.0; };
+  // The ranges of the shared options are the deck's (inputs/parameters.lmp, docs/glossary.md).
+  const Range unit{0.0, 1.0, false, false};      // a fraction
+  const Range diameter{0.0, 1.0, true, false};   // the length unit is the largest diameter
+  const Range belowOne{0.0, 1.0, false, true};   // a fraction of sigma_ij; 0 disables
+  const Range atLeastOne{1.0, inf, false, true}; // one grain column
   std::vector<Option> table = {
-      real("f", p.frequency, positive, "f > 0 (cycles per time unit)"),
-      integer("s", p.teeth, 1, "a positive integer number of teeth"),
-      integer("h", p.layers, 1, "a positive integer number of grain rows"),
-      real("A", p.amplitude, nonNegative, "A >= 0"),
-      real("tooth_height", p.toothHeight, positive, "tooth_height > 0"),
-      real(
-          "gentle", p.gentle, [](double x) { return x >= 0.0 && x <= 1.0; }, "0 <= gentle <= 1"),
-      real("width", p.width, positive, "width > 0"),
-      real("base_d", p.baseDiameter, positive, "base_d > 0"),
-      real("base_spacing", p.baseSpacing, positive, "base_spacing > 0"),
-      real("dmin", p.dmin, positive, "dmin > 0 (and dmin <= dmax)"),
-      real("dmax", p.dmax, positive, "dmax > 0 (and dmin <= dmax)"),
-      real("g", p.gravity, nonNegative, "g >= 0"),
-      real("eps", p.eps, positive, "eps > 0"),
-      real("gamma_n", p.gammaN, nonNegative, "gamma_n >= 0"),
-      real("gamma_s", p.gammaS, nonNegative, "gamma_s >= 0"),
-      real("mu", p.mu, nonNegative, "mu >= 0"),
-      real("dt", p.dt, positive, "dt > 0"),
-      integer("cycles", p.cycles, 1, "a positive integer", &p.cyclesGiven),
-      integer("equilibrate", p.equilibrate, 0, "an integer 0 <= equilibrate < cycles"),
-      integer("blocks", p.blocks, 1, "a positive integer dividing cycles - equilibrate"),
-      real("dz", p.levelThickness, positive, "dz > 0"),
-      optionalInteger("nlevels", p.nlevels, 1, "a positive integer", true),
-      {"seed", "an integer 0 <= seed < 2^64",
-       [&p](const std::string &value) { p.seed = seedValue(value); },
-       [&p] { return Json(p.seed); }},
+      real("f", p.frequency, positive, "cycles per time unit"),
+      integer("s", p.teeth, 1, 100000, "number of teeth"),
+      integer("h", p.layers, 1, 100000, "rows of the initial grid"),
+      real("A", p.amplitude, nonNegative),
+      real("tooth_height", p.toothHeight, nonNegative, "0: a flat-topped base"),
+      real("gentle", p.gentle, unit),
+      real("width", p.width, atLeastOne, "room for one grain column"),
+      real("base_d", p.baseDiameter, positive),
+      real("base_spacing", p.baseSpacing, positive),
+      real("dmin", p.dmin, diameter, "and dmin <= dmax"),
+      real("dmax", p.dmax, diameter, "the length unit is the largest diameter; dmin <= dmax"),
+      real("g", p.gravity, nonNegative),
+      real("eps", p.eps, positive),
+      real("gamma_n", p.gammaN, nonNegative),
+      real("gamma_s", p.gammaS, nonNegative),
+      real("mu", p.mu, nonNegative),
+      real("dt", p.dt, positive),
+      integer("cycles", p.cycles, 1, 1e8, "", &p.cyclesGiven),
+      integer("equilibrate", p.equilibrate, 0, 1e8, "and equilibrate < cycles"),
+      integer("blocks", p.blocks, 1, 1e5, "dividing cycles - equilibrate"),
+      real("dz", p.levelThickness, positive),
+      optionalInteger("nlevels", p.nlevels, 1, 1e5, true),
+      integer("seed", p.seed, 1, 9e8, "LAMMPS's generator takes no other"),
       choice<bool>("strata", p.strata, {{"yes", true}, {"no", false}}),
       choice<ArmRule>("arms", p.arms, {{"contact", ArmRule::Contact}, {"radius", ArmRule::Radius}}),
-      real(
-          "overlap_limit", p.overlapLimit, [](double x) { return x >= 0.0 && x < 1.0; },
-          "0 <= overlap_limit < 1 (0 disables the check)"),
-      real(
-          "step_limit", p.stepLimit, [](double x) { return x >= 0.0 && x < 1.0; },
-          "0 <= step_limit < 1: stop when one step moves a pair in contact by more than "
-          "step_limit sigma_ij along its normal (0 disables the check)"),
+      real("overlap_limit", p.overlapLimit, belowOne, "0 disables the check"),
+      real("step_limit", p.stepLimit, belowOne,
+           "stop when one step moves a pair in contact by more than step_limit sigma_ij along "
+           "its normal (0 disables the check)"),
       choice<BaseShape>("base", p.base,
                         {{"sawtooth", BaseShape::Sawtooth},
                          {"flat", BaseShape::Flat},
                          {"symmetric", BaseShape::Symmetric}}),
       choice<bool>("mirror", p.mirror, {{"no", false}, {"yes", true}}),
-      optionalInteger("steps", p.steps, 0, "an integer >= 0", false),
-      optionalReal("y_top", p.yTop, positive, "y_top > 0"),
-      real("skin", p.skin, positive, "skin > 0 (neighbour-list skin; speed only)"),
+      optionalInteger("steps", p.steps, 0, inf, false),
+      optionalReal("y_top", p.yTop, positive),
+      real("skin", p.skin, positive, "neighbour-list skin; speed only"),
       text("out", p.out, "a directory (created if missing)"),
       text("from_data", p.fromData, "a LAMMPS data file (atom_style sphere)"),
       text("write_data", p.writeData, "a file name"),
       text("dump_forces", p.dumpForces, "a file name"),
       text("trajectory", p.trajectory, "a file name"),
-      integer("every", p.every, 1, "a positive integer number of steps"),
+      integer("every", p.every, 1, inf, "steps between frames"),
       choice<bool>("image", p.image, {{"no", false}, {"yes", true}}),
   };
   return table;

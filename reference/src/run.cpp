@@ -60,7 +60,7 @@ int runSimulation(const Params &p)
   const double dt = p.dtUsed();
 
   ForceField forceField;
-  forceField.law = ContactLaw{p.eps, p.gammaN, p.gammaS, p.mu};
+  forceField.law = ContactCoeffs{p.eps, p.gammaN, p.gammaS, p.mu};
   forceField.arms = p.arms;
   forceField.gravity = p.gravity;
   BaseMotion motion{p.amplitude, p.frequency, N};
@@ -181,7 +181,7 @@ int runSimulation(const Params &p)
               stepRate * sim.grains().size(), sim.grainListBuilds(), sim.baseListBuilds());
   if (measuring) {
     writeSummary(summaryPath, info, series);
-    const MeanError overall = series.overall();
+    const BlockStat overall = series.overall();
     std::printf("overall flow: v = %.6g +- %.2g (%d blocks of %ld cycles)\n", overall.mean,
                 overall.err, series.blocksDone(), p.blockCycles());
     if (p.strata)

@@ -122,6 +122,10 @@ Scene buildScene(const Params &p)
   scene.box.length = p.width;
   scene.valleyY = 0.0;
   scene.box.yLow = scene.valleyY - 5.0;
+  if (!p.yTop && !(p.gravity > 0.0))
+    throw UsageError("option --g: value '0': a scene built on the grid needs g > 0 for the top "
+                     "of its box (without gravity a grain thrown up never comes back); allowed: "
+                     "g > 0, or --y_top, or --from_data");
   scene.box.yHigh = p.yTop ? *p.yTop : p.defaultTop();
   if (scene.box.yHigh <= yRow0 + p.layers)
     throw UsageError("option --y_top: value '" + std::to_string(scene.box.yHigh) +

@@ -7,9 +7,9 @@
 
 namespace sawtooth_ref {
 
-MeanError meanAndStandardError(const std::vector<double> &values)
+BlockStat blockStat(const std::vector<double> &values)
 {
-  MeanError out;
+  BlockStat out;
   out.n = static_cast<int>(values.size());
   if (out.n == 0) return out;
   double sum = 0.0;
@@ -41,7 +41,7 @@ void FlowRecorder::assignLevels(const std::vector<Eigen::Vector2d> &x)
   if (!stratified_) return;
   level_.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i)
-    level_[i] = levelIndex(x[i].y(), y0_, dz_, nlevels_);
+    level_[i] = levelOf(x[i].y(), y0_, dz_, nlevels_);
 }
 
 void FlowRecorder::accumulate(const std::vector<Eigen::Vector2d> &v)
@@ -106,7 +106,7 @@ std::vector<LevelSummary> BlockSeries::levels() const
     s.density /= blocksDone();
     s.blocksUsed = static_cast<int>(velocities.size());
     if (s.blocksUsed > 0) {
-      const MeanError me = meanAndStandardError(velocities);
+      const BlockStat me = blockStat(velocities);
       s.v = me.mean;
       s.err = me.err;
     }

@@ -18,7 +18,7 @@ using RadiusArms = Variant<true, true, ArmRule::Radius>;
 using Conservative = Variant<false, false, ArmRule::Contact>;
 using DampedOnly = Variant<true, false, ArmRule::Contact>;
 
-const ContactLaw paperLaw{1.0, 5.0, 5.0, 0.5};
+const ContactCoeffs paperLaw{1.0, 5.0, 5.0, 0.5};
 
 // Independent transcription of the paper's formulas, with std::pow.
 double handForce(double r, double sigma, double eps)
@@ -67,11 +67,11 @@ RandomPair randomPair(std::mt19937_64 &rng)
 
 } // namespace
 
-TEST(ContactLaw, LjAtSigmaIsTwentyFourEpsOverSigmaAndEnergyEps)
+TEST(ContactCoeffs, LjAtSigmaIsTwentyFourEpsOverSigmaAndEnergyEps)
 {
   // At r = sigma: (s/r)^12 - 0.5 (s/r)^6 = 1/2, so f = 24 eps/sigma and E = eps exactly.
   const double di = 0.9, dj = 1.0, sigma = 0.95, eps = 1.7;
-  const ContactLaw law{eps, 0.0, 0.0, 0.0};
+  const ContactCoeffs law{eps, 0.0, 0.0, 0.0};
   const Vector2d n = unit(0.3);
   const PairForce p =
       pairForce<Conservative>(sigma * n, Vector2d(0.3, -0.2), 0.0, 0.0, di, dj, law);
@@ -80,7 +80,7 @@ TEST(ContactLaw, LjAtSigmaIsTwentyFourEpsOverSigmaAndEnergyEps)
   EXPECT_NEAR(energyAt(sigma, sigma, eps), eps, 1e-14);
 }
 
-TEST(ContactLaw, PureLjMatchesHandFormulaAtSeveralDistances)
+TEST(ContactCoeffs, PureLjMatchesHandFormulaAtSeveralDistances)
 {
   const double di = 1.0, dj = 0.33, sigma = 0.665;
   for (const double ratio : {0.85, 0.93, 1.0, 1.05, 1.1}) {
@@ -94,7 +94,7 @@ TEST(ContactLaw, PureLjMatchesHandFormulaAtSeveralDistances)
   }
 }
 
-TEST(ContactLaw, EnergyAndForceVanishContinuouslyAtCutoff)
+TEST(ContactCoeffs, EnergyAndForceVanishContinuouslyAtCutoff)
 {
   const double sigma = 0.95, rc = std::pow(2.0, 1.0 / 6.0) * sigma;
   EXPECT_NEAR(handEnergy(rc, sigma, 1.0), 0.0, 1e-14) << "hand formula sanity";
@@ -111,7 +111,7 @@ TEST(ContactLaw, EnergyAndForceVanishContinuouslyAtCutoff)
   EXPECT_EQ(outside.torqueI, 0.0);
 }
 
-TEST(ContactLaw, ForceIsMinusEnergyDerivative)
+TEST(ContactCoeffs, ForceIsMinusEnergyDerivative)
 {
   const double di = 0.93, dj = 0.97, sigma = 0.95, h = 1e-6;
   for (const double ratio : {0.82, 0.9, 0.97, 1.03, 1.09}) {
@@ -123,7 +123,7 @@ TEST(ContactLaw, ForceIsMinusEnergyDerivative)
   }
 }
 
-TEST(ContactLaw, NormalDampingOpposesNormalRelativeVelocity)
+TEST(ContactCoeffs, NormalDampingOpposesNormalRelativeVelocity)
 {
   const double sigma = 0.95, r = 0.98 * sigma;
   const Vector2d n = unit(0.4), s = perp(n);
@@ -142,7 +142,7 @@ TEST(ContactLaw, NormalDampingOpposesNormalRelativeVelocity)
   EXPECT_LT(q.onI.dot(n), 0.0);
 }
 
-TEST(ContactLaw, ViscousRegimeBelowCoulombCap)
+TEST(ContactCoeffs, ViscousRegimeBelowCoulombCap)
 {
   const double di = 0.9, dj = 1.0, sigma = 0.95, r = 0.97 * sigma;
   const Vector2d n = unit(1.3), s = perp(n);
@@ -159,7 +159,7 @@ TEST(ContactLaw, ViscousRegimeBelowCoulombCap)
   EXPECT_NEAR(p.torqueJ, -aj * F, 1e-12);
 }
 
-TEST(ContactLaw, CoulombCapUsesNetNormalForce)
+TEST(ContactCoeffs, CoulombCapUsesNetNormalForce)
 {
   const double di = 1.0, dj = 0.33, sigma = 0.665, r = 0.95 * sigma;
   const Vector2d n = unit(-0.6), s = perp(n);
@@ -171,7 +171,7 @@ TEST(ContactLaw, CoulombCapUsesNetNormalForce)
   EXPECT_NEAR(p.onI.dot(n), fNormal, 1e-10);
 }
 
-TEST(ContactLaw, ZeroSlipGivesExactlyZeroTangentialForce)
+TEST(ContactCoeffs, ZeroSlipGivesExactlyZeroTangentialForce)
 {
   // n along x makes v_ij . s exactly zero for a purely normal v_ij.
   const PairForce p =
@@ -179,10 +179,10 @@ TEST(ContactLaw, ZeroSlipGivesExactlyZeroTangentialForce)
   EXPECT_EQ(p.onI.y(), 0.0);
   EXPECT_EQ(p.torqueI, 0.0);
   EXPECT_EQ(p.torqueJ, 0.0);
-  EXPECT_EQ(tangentialForce(0.0, 10.0, 5.0, 0.5), 0.0);
+  EXPECT_EQ(cappedTangential(0.0, 10.0, 5.0, 0.5), 0.0);
 }
 
-TEST(ContactLaw, RigidRotationOfAPairHasNoSlip)
+TEST(ContactCoeffs, RigidRotationOfAPairHasNoSlip)
 {
   const double di = 0.92, dj = 0.98, Omega = 1.7;
   const Vector2d centre(0.3, -0.4), xi(1.0, 2.0), xj = xi - 0.9 * unit(0.8);
@@ -200,7 +200,7 @@ TEST(ContactLaw, RigidRotationOfAPairHasNoSlip)
   EXPECT_GT(std::abs(q.onI.dot(perp(n))), 1e-3);
 }
 
-TEST(ContactLaw, TangentialForceAlwaysDissipates)
+TEST(ContactCoeffs, TangentialForceAlwaysDissipates)
 {
   std::mt19937_64 rng(7);
   int touching = 0;
@@ -221,7 +221,7 @@ TEST(ContactLaw, TangentialForceAlwaysDissipates)
   EXPECT_GT(touching, 10000) << "most random pairs must be in contact for the test to mean much";
 }
 
-TEST(ContactLaw, PairAngularMomentumIsConserved)
+TEST(ContactCoeffs, PairAngularMomentumIsConserved)
 {
   std::mt19937_64 rng(11);
   for (int k = 0; k < 5000; ++k) {
@@ -233,7 +233,7 @@ TEST(ContactLaw, PairAngularMomentumIsConserved)
   }
 }
 
-TEST(ContactLaw, NewtonsThirdLawUnderExchangeOfPartners)
+TEST(ContactCoeffs, NewtonsThirdLawUnderExchangeOfPartners)
 {
   std::mt19937_64 rng(13);
   for (int k = 0; k < 2000; ++k) {

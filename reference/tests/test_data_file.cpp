@@ -81,7 +81,7 @@ TEST(DataFile, WriteThenReadGivesTheStateBack)
   p.layers = 1;
   p.teeth = 9;
   ForceField ff;
-  ff.law = ContactLaw{p.eps, p.gammaN, p.gammaS, p.mu};
+  ff.law = ContactCoeffs{p.eps, p.gammaN, p.gammaS, p.mu};
   ff.gravity = p.gravity;
   Simulation sim(buildScene(p), ff, BaseMotion{p.amplitude, p.frequency, p.stepsPerCycle()},
                  IntegratorSettings{p.dtUsed(), 0.3, 0.7});

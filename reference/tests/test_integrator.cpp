@@ -61,7 +61,7 @@ Scene ring(std::uint64_t seed)
 ForceField noForceField(double gravity)
 {
   ForceField ff;
-  ff.law = ContactLaw{1.0, 0.0, 0.0, 0.0};
+  ff.law = ContactCoeffs{1.0, 0.0, 0.0, 0.0};
   ff.gravity = gravity;
   return ff;
 }
@@ -155,7 +155,7 @@ TEST(Integrator, EnergyFluctuationScalesAsDtSquared)
 TEST(Integrator, MomentumConservedWithDampingAndFriction)
 {
   ForceField ff;
-  ff.law = ContactLaw{1.0, 5.0, 5.0, 0.5};
+  ff.law = ContactCoeffs{1.0, 5.0, 5.0, 0.5};
   ff.gravity = 0.0;
   Simulation sim(cluster(9), ff, stillBase, IntegratorSettings{0.005, 0.3, 0.5});
   EXPECT_TRUE(sim.rotates());
@@ -224,7 +224,7 @@ TEST(Integrator, ForcesMatchBruteForcePairSumInThePaperScene)
   p.layers = 2;
   p.teeth = 10;
   ForceField ff;
-  ff.law = ContactLaw{p.eps, p.gammaN, p.gammaS, p.mu};
+  ff.law = ContactCoeffs{p.eps, p.gammaN, p.gammaS, p.mu};
   ff.gravity = p.gravity;
   const double dt = p.dtUsed();
   Simulation sim(buildScene(p), ff, BaseMotion{p.amplitude, p.frequency, p.stepsPerCycle()},
@@ -264,7 +264,7 @@ TEST(Integrator, ForcesMatchBruteForceInTheNarrowestPeriodicStrip)
                      Vector2d(u(rng) - 0.5, u(rng) - 0.5), u(rng) - 0.5, d, d * d);
   }
   ForceField ff;
-  ff.law = ContactLaw{1.0, 5.0, 5.0, 0.5};
+  ff.law = ContactCoeffs{1.0, 5.0, 5.0, 0.5};
   ff.gravity = 0.0;
   Simulation sim(scene, ff, stillBase, IntegratorSettings{0.005, 0.3, 0.5});
   sim.setup();
@@ -292,7 +292,7 @@ TEST(Integrator, AGrainThrownFromHighAboveMeetsTheBaseOnTime)
   scene.grains = Grains();
   scene.grains.add(1, Vector2d(3.3, baseTop + 6.0), Vector2d(0.5, -6.0), 0.0, 0.95, 0.95 * 0.95);
   ForceField ff;
-  ff.law = ContactLaw{p.eps, p.gammaN, p.gammaS, p.mu};
+  ff.law = ContactCoeffs{p.eps, p.gammaN, p.gammaS, p.mu};
   ff.gravity = p.gravity;
   const double dt = p.dtUsed();
   Simulation sim(scene, ff, BaseMotion{p.amplitude, p.frequency, p.stepsPerCycle()},
@@ -350,7 +350,7 @@ TEST(Integrator, BaseDisksFollowThePrescribedMotion)
   p.layers = 1;
   p.teeth = 10;
   ForceField ff;
-  ff.law = ContactLaw{p.eps, p.gammaN, p.gammaS, p.mu};
+  ff.law = ContactCoeffs{p.eps, p.gammaN, p.gammaS, p.mu};
   const long N = p.stepsPerCycle();
   Simulation sim(buildScene(p), ff, BaseMotion{p.amplitude, p.frequency, N},
                  IntegratorSettings{p.dtUsed(), 0.3, 0.7});

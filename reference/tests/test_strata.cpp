@@ -14,26 +14,26 @@ TEST(Levels, FloorClampAndAboveTally)
 {
   const double dz = 1.2;
   const int nlevels = 5;
-  EXPECT_EQ(levelIndex(0.0, 0.0, dz, nlevels), 0);
-  EXPECT_EQ(levelIndex(1.19, 0.0, dz, nlevels), 0);
-  EXPECT_EQ(levelIndex(1.21, 0.0, dz, nlevels), 1);
-  EXPECT_EQ(levelIndex(2.5, 0.0, dz, nlevels), 2);
-  EXPECT_EQ(levelIndex(-0.3, 0.0, dz, nlevels), 0) << "below the valley line: clamped to level 0";
-  EXPECT_EQ(levelIndex(-40.0, 0.0, dz, nlevels), 0);
-  EXPECT_EQ(levelIndex(5.9, 0.0, dz, nlevels), 4);
-  EXPECT_EQ(levelIndex(6.1, 0.0, dz, nlevels), nlevels) << "level 5 and up: the above tally";
-  EXPECT_EQ(levelIndex(1e9, 0.0, dz, nlevels), nlevels);
-  EXPECT_EQ(levelIndex(3.0, 2.0, 0.5, nlevels), 2) << "measured from y0";
+  EXPECT_EQ(levelOf(0.0, 0.0, dz, nlevels), 0);
+  EXPECT_EQ(levelOf(1.19, 0.0, dz, nlevels), 0);
+  EXPECT_EQ(levelOf(1.21, 0.0, dz, nlevels), 1);
+  EXPECT_EQ(levelOf(2.5, 0.0, dz, nlevels), 2);
+  EXPECT_EQ(levelOf(-0.3, 0.0, dz, nlevels), 0) << "below the valley line: clamped to level 0";
+  EXPECT_EQ(levelOf(-40.0, 0.0, dz, nlevels), 0);
+  EXPECT_EQ(levelOf(5.9, 0.0, dz, nlevels), 4);
+  EXPECT_EQ(levelOf(6.1, 0.0, dz, nlevels), nlevels) << "level 5 and up: the above tally";
+  EXPECT_EQ(levelOf(1e9, 0.0, dz, nlevels), nlevels);
+  EXPECT_EQ(levelOf(3.0, 2.0, 0.5, nlevels), 2) << "measured from y0";
 }
 
 TEST(Statistics, MeanAndStandardErrorUseSampleDeviation)
 {
-  const MeanError me = meanAndStandardError({1.0, 2.0, 3.0, 4.0});
+  const BlockStat me = blockStat({1.0, 2.0, 3.0, 4.0});
   EXPECT_DOUBLE_EQ(me.mean, 2.5);
   EXPECT_NEAR(me.err, std::sqrt(5.0 / 3.0) / 2.0, 1e-15);
   EXPECT_EQ(me.n, 4);
-  EXPECT_EQ(meanAndStandardError({3.0}).err, 0.0);
-  EXPECT_EQ(meanAndStandardError({}).n, 0);
+  EXPECT_EQ(blockStat({3.0}).err, 0.0);
+  EXPECT_EQ(blockStat({}).n, 0);
 }
 
 TEST(Statistics, BlocksOfAHandWorkedExample)
@@ -68,7 +68,7 @@ TEST(Statistics, BlocksOfAHandWorkedExample)
   EXPECT_DOUBLE_EQ(b2.overall, 2.0);
   series.add(b2);
 
-  const MeanError overall = series.overall();
+  const BlockStat overall = series.overall();
   EXPECT_DOUBLE_EQ(overall.mean, 2.5);
   EXPECT_NEAR(overall.err, 0.5, 1e-15); // sd(3, 2) = 1/sqrt 2, over sqrt 2
 

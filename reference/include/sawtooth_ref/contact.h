@@ -12,7 +12,7 @@
 
 namespace sawtooth_ref {
 
-struct ContactLaw {
+struct ContactCoeffs {
   double eps = 1.0;
   double gammaN = 5.0;
   double gammaS = 5.0;
@@ -74,7 +74,7 @@ inline void contactArms(double r, double di, double dj, double &ai, double &aj)
 
 // Signed tangential force F (along s) opposing the slip: -sign(v_s) min(mu |F_normal|, gamma_s
 // |v_s|). At v_s = 0 the magnitude is min(.., 0) = 0, so no 0/0 guard is needed (F = -0.0).
-inline double tangentialForce(double slip, double normalForce, double gammaS, double mu)
+inline double cappedTangential(double slip, double normalForce, double gammaS, double mu)
 {
   const double magnitude = std::min(mu * std::abs(normalForce), gammaS * std::abs(slip));
   return -std::copysign(magnitude, slip);
@@ -85,7 +85,7 @@ inline double tangentialForce(double slip, double normalForce, double gammaS, do
 // returns the force on i (the force on j is its negative) and both torques.
 template <class V>
 inline void contactForce(double rx, double ry, double vx, double vy, double wi, double wj,
-                         double di, double dj, const ContactLaw &law, double &fx, double &fy,
+                         double di, double dj, const ContactCoeffs &law, double &fx, double &fy,
                          double &torqueI, double &torqueJ)
 {
   const double sigma = 0.5 * (di + dj);
@@ -101,7 +101,7 @@ inline void contactForce(double rx, double ry, double vx, double vy, double wi, 
     double ai, aj;
     contactArms<V::arms>(r, di, dj, ai, aj);
     const double slip = vx * sx + vy * sy - (ai * wi + aj * wj);
-    const double F = tangentialForce(slip, normalForce, law.gammaS, law.mu);
+    const double F = cappedTangential(slip, normalForce, law.gammaS, law.mu);
     forceX += F * sx;
     forceY += F * sy;
     tauI = -ai * F;
@@ -117,7 +117,7 @@ inline void contactForce(double rx, double ry, double vx, double vy, double wi, 
 // Force and torques of one pair.  rij = r_i - r_j, vij = v_i - v_j, w = omega (CCW), d = diameters.
 template <class V>
 inline PairForce pairForce(const Eigen::Vector2d &rij, const Eigen::Vector2d &vij, double wi,
-                           double wj, double di, double dj, const ContactLaw &law)
+                           double wj, double di, double dj, const ContactCoeffs &law)
 {
   PairForce out;
   const double sigma = 0.5 * (di + dj);

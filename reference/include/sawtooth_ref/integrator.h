@@ -32,7 +32,7 @@ private:
 };
 
 struct ForceField {
-  ContactLaw law;
+  ContactCoeffs law;
   ArmRule arms = ArmRule::Contact;
   double gravity = 5.0;
 };

@@ -79,7 +79,8 @@ struct Params {
   bool measuring() const { return !steps || cyclesGiven; }
   long totalSteps() const;
   long blockCycles() const { return (cycles - equilibrate) / blocks; }
-  // Top of the box for the built scene: valley + tooth_height + 2A + 10 h + 50.
+  // Top of the box for the built scene, the deck's formula: valley + tooth_height + 2A + 3 h
+  // + 2 (2 pi f A)^2/g + 20, the highest a grain thrown up by the base flies. Needs g > 0.
   double defaultTop() const;
 };
 

@@ -12,7 +12,7 @@ namespace sawtooth_ref {
 
 // Level of a grain at height y: floor((y - y0)/dz) clamped to >= 0; levels >= nlevels all map to
 // nlevels, the "above" tally.
-inline int levelIndex(double y, double y0, double dz, int nlevels)
+inline int levelOf(double y, double y0, double dz, int nlevels)
 {
   const double level = std::floor((y - y0) / dz);
   if (level < 0.0) return 0;
@@ -20,12 +20,12 @@ inline int levelIndex(double y, double y0, double dz, int nlevels)
   return static_cast<int>(level);
 }
 
-struct MeanError {
+struct BlockStat {
   double mean = 0.0;
   double err = 0.0; // sample standard deviation (ddof = 1) / sqrt(n); 0 when n < 2
   int n = 0;
 };
-MeanError meanAndStandardError(const std::vector<double> &values);
+BlockStat blockStat(const std::vector<double> &values);
 
 // One finished block.
 struct BlockRecord {
@@ -83,7 +83,7 @@ public:
   int blocksDone() const { return static_cast<int>(blocks_.size()); }
 
   std::vector<double> overallValues() const;
-  MeanError overall() const { return meanAndStandardError(overallValues()); }
+  BlockStat overall() const { return blockStat(overallValues()); }
   std::vector<LevelSummary> levels() const;
   int levelsUsed() const;
   double aboveFraction() const;
