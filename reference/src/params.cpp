@@ -32,7 +32,7 @@ int Params::levelCount() const
 {
   if (nlevels) return *nlevels;
   // The small tolerance keeps exact quotients such as 24/1.2 from rounding up a level.
-  return static_cast<int>(std::ceil((toothHeight + 3.0 * layers + 10.0) / levelThickness - 1e-9));
+  return static_cast<int>(std::ceil((toothHeight + 3.0 * layers + 10.0) / dz - 1e-9));
 }
 
 long Params::totalSteps() const
@@ -254,7 +254,7 @@ std::vector<Option> optionTable(Params &p)
       integer("cycles", p.cycles, 1, 1e8, "", &p.cyclesGiven),
       integer("equilibrate", p.equilibrate, 0, 1e8, "and equilibrate < cycles"),
       integer("blocks", p.blocks, 1, 1e5, "dividing cycles - equilibrate"),
-      real("dz", p.levelThickness, positive),
+      real("dz", p.dz, positive),
       optionalInteger("nlevels", p.nlevels, 1, 1e5, true),
       integer("seed", p.seed, 1, 9e8, "LAMMPS's generator takes no other"),
       choice<bool>("strata", p.strata, {{"yes", true}, {"no", false}}),

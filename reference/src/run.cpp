@@ -90,8 +90,7 @@ int runSimulation(const Params &p)
   const long firstMeasured = p.equilibrate * N; // measured steps: firstMeasured+1 .. lastMeasured
   const long lastMeasured = p.cycles * N;
   const long blockSteps = p.blockCycles() * N;
-  FlowRecorder recorder(p.levelCount(), sim.valleyY(), p.levelThickness, sim.box().length,
-                        p.strata);
+  FlowRecorder recorder(p.levelCount(), sim.valleyY(), p.dz, sim.box().length, p.strata);
   BlockSeries series;
   std::unique_ptr<StrataFile> strataFile;
   RunInfo info;
@@ -115,8 +114,8 @@ int runSimulation(const Params &p)
     std::printf("measuring: %ld cycles, first %ld discarded, %ld blocks of %ld cycles; ", p.cycles,
                 p.equilibrate, p.blocks, p.blockCycles());
     if (p.strata)
-      std::printf("%d levels of dz = %g above the valley line y0 = %g\n", p.levelCount(),
-                  p.levelThickness, sim.valleyY());
+      std::printf("%d levels of dz = %g above the valley line y0 = %g\n", p.levelCount(), p.dz,
+                  sim.valleyY());
     else
       std::printf("overall flow only (--strata no)\n");
     std::fflush(stdout);

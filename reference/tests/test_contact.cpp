@@ -67,7 +67,7 @@ RandomPair randomPair(std::mt19937_64 &rng)
 
 } // namespace
 
-TEST(ContactCoeffs, LjAtSigmaIsTwentyFourEpsOverSigmaAndEnergyEps)
+TEST(ContactLaw, LjAtSigmaIsTwentyFourEpsOverSigmaAndEnergyEps)
 {
   // At r = sigma: (s/r)^12 - 0.5 (s/r)^6 = 1/2, so f = 24 eps/sigma and E = eps exactly.
   const double di = 0.9, dj = 1.0, sigma = 0.95, eps = 1.7;
@@ -80,7 +80,7 @@ TEST(ContactCoeffs, LjAtSigmaIsTwentyFourEpsOverSigmaAndEnergyEps)
   EXPECT_NEAR(energyAt(sigma, sigma, eps), eps, 1e-14);
 }
 
-TEST(ContactCoeffs, PureLjMatchesHandFormulaAtSeveralDistances)
+TEST(ContactLaw, PureLjMatchesHandFormulaAtSeveralDistances)
 {
   const double di = 1.0, dj = 0.33, sigma = 0.665;
   for (const double ratio : {0.85, 0.93, 1.0, 1.05, 1.1}) {
@@ -94,7 +94,7 @@ TEST(ContactCoeffs, PureLjMatchesHandFormulaAtSeveralDistances)
   }
 }
 
-TEST(ContactCoeffs, EnergyAndForceVanishContinuouslyAtCutoff)
+TEST(ContactLaw, EnergyAndForceVanishContinuouslyAtCutoff)
 {
   const double sigma = 0.95, rc = std::pow(2.0, 1.0 / 6.0) * sigma;
   EXPECT_NEAR(handEnergy(rc, sigma, 1.0), 0.0, 1e-14) << "hand formula sanity";
@@ -111,7 +111,7 @@ TEST(ContactCoeffs, EnergyAndForceVanishContinuouslyAtCutoff)
   EXPECT_EQ(outside.torqueI, 0.0);
 }
 
-TEST(ContactCoeffs, ForceIsMinusEnergyDerivative)
+TEST(ContactLaw, ForceIsMinusEnergyDerivative)
 {
   const double di = 0.93, dj = 0.97, sigma = 0.95, h = 1e-6;
   for (const double ratio : {0.82, 0.9, 0.97, 1.03, 1.09}) {
@@ -123,7 +123,7 @@ TEST(ContactCoeffs, ForceIsMinusEnergyDerivative)
   }
 }
 
-TEST(ContactCoeffs, NormalDampingOpposesNormalRelativeVelocity)
+TEST(ContactLaw, NormalDampingOpposesNormalRelativeVelocity)
 {
   const double sigma = 0.95, r = 0.98 * sigma;
   const Vector2d n = unit(0.4), s = perp(n);
@@ -142,7 +142,7 @@ TEST(ContactCoeffs, NormalDampingOpposesNormalRelativeVelocity)
   EXPECT_LT(q.onI.dot(n), 0.0);
 }
 
-TEST(ContactCoeffs, ViscousRegimeBelowCoulombCap)
+TEST(ContactLaw, ViscousRegimeBelowCoulombCap)
 {
   const double di = 0.9, dj = 1.0, sigma = 0.95, r = 0.97 * sigma;
   const Vector2d n = unit(1.3), s = perp(n);
@@ -159,7 +159,7 @@ TEST(ContactCoeffs, ViscousRegimeBelowCoulombCap)
   EXPECT_NEAR(p.torqueJ, -aj * F, 1e-12);
 }
 
-TEST(ContactCoeffs, CoulombCapUsesNetNormalForce)
+TEST(ContactLaw, CoulombCapUsesNetNormalForce)
 {
   const double di = 1.0, dj = 0.33, sigma = 0.665, r = 0.95 * sigma;
   const Vector2d n = unit(-0.6), s = perp(n);
@@ -171,7 +171,7 @@ TEST(ContactCoeffs, CoulombCapUsesNetNormalForce)
   EXPECT_NEAR(p.onI.dot(n), fNormal, 1e-10);
 }
 
-TEST(ContactCoeffs, ZeroSlipGivesExactlyZeroTangentialForce)
+TEST(ContactLaw, ZeroSlipGivesExactlyZeroTangentialForce)
 {
   // n along x makes v_ij . s exactly zero for a purely normal v_ij.
   const PairForce p =
@@ -182,7 +182,7 @@ TEST(ContactCoeffs, ZeroSlipGivesExactlyZeroTangentialForce)
   EXPECT_EQ(cappedTangential(0.0, 10.0, 5.0, 0.5), 0.0);
 }
 
-TEST(ContactCoeffs, RigidRotationOfAPairHasNoSlip)
+TEST(ContactLaw, RigidRotationOfAPairHasNoSlip)
 {
   const double di = 0.92, dj = 0.98, Omega = 1.7;
   const Vector2d centre(0.3, -0.4), xi(1.0, 2.0), xj = xi - 0.9 * unit(0.8);
@@ -200,7 +200,7 @@ TEST(ContactCoeffs, RigidRotationOfAPairHasNoSlip)
   EXPECT_GT(std::abs(q.onI.dot(perp(n))), 1e-3);
 }
 
-TEST(ContactCoeffs, TangentialForceAlwaysDissipates)
+TEST(ContactLaw, TangentialForceAlwaysDissipates)
 {
   std::mt19937_64 rng(7);
   int touching = 0;
@@ -221,7 +221,7 @@ TEST(ContactCoeffs, TangentialForceAlwaysDissipates)
   EXPECT_GT(touching, 10000) << "most random pairs must be in contact for the test to mean much";
 }
 
-TEST(ContactCoeffs, PairAngularMomentumIsConserved)
+TEST(ContactLaw, PairAngularMomentumIsConserved)
 {
   std::mt19937_64 rng(11);
   for (int k = 0; k < 5000; ++k) {
@@ -233,7 +233,7 @@ TEST(ContactCoeffs, PairAngularMomentumIsConserved)
   }
 }
 
-TEST(ContactCoeffs, NewtonsThirdLawUnderExchangeOfPartners)
+TEST(ContactLaw, NewtonsThirdLawUnderExchangeOfPartners)
 {
   std::mt19937_64 rng(13);
   for (int k = 0; k < 2000; ++k) {

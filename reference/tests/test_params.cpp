@@ -83,22 +83,29 @@ TEST(CommandLine, StepsAloneDoNotMeasure)
 TEST(CommandLine, BadValuesNameOptionValueAndRange)
 {
   std::string m = failure({"--gentle", "1.5"});
-  EXPECT_TRUE(mentions(m, "--gentle") && mentions(m, "1.5") && mentions(m, "0 <= gentle <= 1"))
+  EXPECT_TRUE(mentions(m, "--gentle") && mentions(m, "1.5") &&
+              mentions(m, "a real number in [0, 1]"))
       << m;
   m = failure({"--s", "20.5"});
   EXPECT_TRUE(mentions(m, "--s") && mentions(m, "20.5") && mentions(m, "integer")) << m;
   m = failure({"--h", "0"});
-  EXPECT_TRUE(mentions(m, "--h") && mentions(m, "positive")) << m;
+  EXPECT_TRUE(mentions(m, "--h") && mentions(m, "an integer in [1, 100000]")) << m;
   m = failure({"--f", "fast"});
-  EXPECT_TRUE(mentions(m, "--f") && mentions(m, "fast") && mentions(m, "f > 0")) << m;
+  EXPECT_TRUE(mentions(m, "--f") && mentions(m, "fast") && mentions(m, "(0, inf)")) << m;
   m = failure({"--dt", "-0.1"});
-  EXPECT_TRUE(mentions(m, "--dt") && mentions(m, "dt > 0")) << m;
+  EXPECT_TRUE(mentions(m, "--dt") && mentions(m, "a real number in (0, inf)")) << m;
   m = failure({"--arms", "sideways"});
   EXPECT_TRUE(mentions(m, "--arms") && mentions(m, "contact | radius")) << m;
   m = failure({"--dz", "0"});
   EXPECT_TRUE(mentions(m, "--dz")) << m;
   m = failure({"--blocks", "0"});
   EXPECT_TRUE(mentions(m, "--blocks")) << m;
+  // The deck's bounds (inputs/parameters.lmp): a seed LAMMPS takes, a diameter at most the unit.
+  m = failure({"--seed", "0"});
+  EXPECT_TRUE(mentions(m, "--seed") && mentions(m, "[1, 900000000]")) << m;
+  m = failure({"--dmax", "1.5"});
+  EXPECT_TRUE(mentions(m, "--dmax") && mentions(m, "(0, 1]")) << m;
+  EXPECT_EQ(failure({"--tooth_height", "0"}), "") << "a flat-topped base is allowed";
 }
 
 TEST(CommandLine, InconsistentCombinationsAreRejected)

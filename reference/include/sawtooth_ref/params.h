@@ -53,7 +53,7 @@ struct Params {
   long blocks = 10;
   bool cyclesGiven = false;
   std::optional<long> steps;
-  double levelThickness = 1.2; // dz
+  double dz = 1.2; // level thickness
   std::optional<int> nlevels;
   std::uint64_t seed = 12345;
   bool strata = true;
