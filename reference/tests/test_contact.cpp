@@ -18,7 +18,7 @@ using RadiusArms = Variant<true, true, ArmRule::Radius>;
 using Conservative = Variant<false, false, ArmRule::Contact>;
 using DampedOnly = Variant<true, false, ArmRule::Contact>;
 
-const ContactLaw paperLaw{1.0, 5.0, 5.0, 0.5};
+const ContactCoeffs paperLaw{1.0, 5.0, 5.0, 0.5};
 
 // Independent transcription of the paper's formulas, with std::pow.
 double handForce(double r, double sigma, double eps)
@@ -71,7 +71,7 @@ TEST(ContactLaw, LjAtSigmaIsTwentyFourEpsOverSigmaAndEnergyEps)
 {
   // At r = sigma: (s/r)^12 - 0.5 (s/r)^6 = 1/2, so f = 24 eps/sigma and E = eps exactly.
   const double di = 0.9, dj = 1.0, sigma = 0.95, eps = 1.7;
-  const ContactLaw law{eps, 0.0, 0.0, 0.0};
+  const ContactCoeffs law{eps, 0.0, 0.0, 0.0};
   const Vector2d n = unit(0.3);
   const PairForce p =
       pairForce<Conservative>(sigma * n, Vector2d(0.3, -0.2), 0.0, 0.0, di, dj, law);
@@ -179,7 +179,7 @@ TEST(ContactLaw, ZeroSlipGivesExactlyZeroTangentialForce)
   EXPECT_EQ(p.onI.y(), 0.0);
   EXPECT_EQ(p.torqueI, 0.0);
   EXPECT_EQ(p.torqueJ, 0.0);
-  EXPECT_EQ(tangentialForce(0.0, 10.0, 5.0, 0.5), 0.0);
+  EXPECT_EQ(cappedTangential(0.0, 10.0, 5.0, 0.5), 0.0);
 }
 
 TEST(ContactLaw, RigidRotationOfAPairHasNoSlip)
