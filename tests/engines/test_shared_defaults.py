@@ -196,9 +196,9 @@ def text(value):
     return f"{value:.17g}" if isinstance(value, float) else str(value)
 
 
-# The deck computes Gamma = A (2 pi f)^2/g while reading its parameters: g = 0 (a kernel run from
-# a data file without gravity) stops it there with LAMMPS's "Divide by 0".
-DECK_REFUSES = {("g", 0.0): "the deck divides by g for Gamma and the top of its box"}
+# In the range, refused for a scene built on the grid, in the same words by both engines: g = 0
+# (Gamma and the top of the box divide by g; the kernel takes g = 0 from a data file)
+SCENE_REFUSES = {("g", 0.0): "a scene built on the grid needs g > 0 for the top of its box"}
 
 
 @pytest.mark.parametrize("name, value, accepted", probes())
@@ -220,21 +220,31 @@ def test_kernel_refuses_outside_the_range(name, value, accepted):
 
 @pytest.mark.parametrize("name, value, accepted", probes())
 def test_deck_refuses_outside_the_range(tmp_path, name, value, accepted):
-    if (name, value) in DECK_REFUSES:
-        pytest.xfail(DECK_REFUSES[(name, value)])
     run = engines.run_lammps(
         f"include {parameters.PARAMETERS}\n",
         tmp_path,
         {k: text(v) for k, v in {**COMPANIONS.get(name, {}), name: value}.items()},
         timeout=120,
     )
-    if accepted:
+    if (name, value) in SCENE_REFUSES:
+        assert run.returncode != 0 and f"{name} = " in run.ending.message, run.ending.message
+        assert SCENE_REFUSES[(name, value)] in run.ending.message, run.ending.message
+    elif accepted:
         assert run.ending.ok, run.ending.message
     else:
         assert run.returncode != 0
         message = run.ending.message
         assert f"{name} = " in message and "is not allowed" in message, message
         assert range_named(message) == deck_range(parameters.SPECS[name])[1:], message
+
+
+@pytest.mark.parametrize("name, value", SCENE_REFUSES)
+def test_kernel_refuses_a_grid_scene_the_deck_refuses(tmp_path, name, value):
+    run = engines.get("reference").run_scene(
+        {name: value, "cycles": 2, "equilibrate": 0, "blocks": 1}, tmp_path
+    )
+    assert run.returncode == 2 and f"option --{name}: value '{text(value)}'" in run.output
+    assert SCENE_REFUSES[(name, value)] in run.output, run.output
 
 
 # -- the top of the box --------------------------------------------------------------------------
