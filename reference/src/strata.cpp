@@ -108,7 +108,7 @@ std::vector<LevelSummary> BlockSeries::levels() const
     if (s.blocksUsed > 0) {
       const BlockStat me = blockStat(velocities);
       s.v = me.mean;
-      s.err = me.err;
+      if (me.n >= 2) s.err = me.err;
     }
     out.push_back(s);
   }

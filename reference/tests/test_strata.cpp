@@ -32,7 +32,7 @@ TEST(Statistics, MeanAndStandardErrorUseSampleDeviation)
   EXPECT_DOUBLE_EQ(me.mean, 2.5);
   EXPECT_NEAR(me.err, std::sqrt(5.0 / 3.0) / 2.0, 1e-15);
   EXPECT_EQ(me.n, 4);
-  EXPECT_EQ(blockStat({3.0}).err, 0.0);
+  EXPECT_TRUE(std::isnan(blockStat({3.0}).err)) << "one value gives no error estimate";
   EXPECT_EQ(blockStat({}).n, 0);
 }
 
@@ -82,7 +82,7 @@ TEST(Statistics, BlocksOfAHandWorkedExample)
   EXPECT_DOUBLE_EQ(levels[0].density, 0.2);
   EXPECT_DOUBLE_EQ(*levels[1].v, 3.0);
   EXPECT_EQ(levels[1].blocksUsed, 1);
-  EXPECT_DOUBLE_EQ(*levels[1].err, 0.0) << "a single block has no error estimate";
+  EXPECT_FALSE(levels[1].err.has_value()) << "a single block has no error estimate";
   EXPECT_DOUBLE_EQ(levels[1].count, 0.5);
   EXPECT_EQ(series.levelsUsed(), 2);
   EXPECT_DOUBLE_EQ(series.aboveFraction(), 2.0 / 9.0);

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -22,7 +23,9 @@ inline int levelOf(double y, double y0, double dz, int nlevels)
 
 struct BlockStat {
   double mean = 0.0;
-  double err = 0.0; // sample standard deviation (ddof = 1) / sqrt(n); 0 when n < 2
+  // sample standard deviation (ddof = 1) / sqrt(n); NaN when n < 2: one block value gives no
+  // estimate, and 0 would read as an exact value (the summary writes null)
+  double err = std::numeric_limits<double>::quiet_NaN();
   int n = 0;
 };
 BlockStat blockStat(const std::vector<double> &values);
