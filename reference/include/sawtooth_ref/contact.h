@@ -13,10 +13,10 @@
 namespace sawtooth_ref {
 
 struct ContactCoeffs {
-  double eps = 1.0;
-  double gammaN = 5.0;
-  double gammaS = 5.0;
-  double mu = 0.5;
+  double eps = defaults::eps;
+  double gammaN = defaults::gammaN;
+  double gammaS = defaults::gammaS;
+  double mu = defaults::mu;
 };
 
 // (2^(1/6))^2: pairs interact for r^2 < cutoffFactorSq * sigma_ij^2.

@@ -34,14 +34,14 @@ private:
 struct ForceField {
   ContactCoeffs law;
   ArmRule arms = ArmRule::Contact;
-  double gravity = 5.0;
+  double gravity = defaults::gravity;
 };
 
 struct IntegratorSettings {
-  double dt = 0.005;
-  double skin = 0.6;         // as Params::skin
-  double overlapLimit = 0.7; // r < overlapLimit sigma_ij is an error
-  double stepLimit = 0.15;   // |v_n| dt > stepLimit sigma_ij for a pair in contact is an error
+  double dt = defaults::dt;
+  double skin = defaults::skin;
+  double overlapLimit = defaults::overlapLimit; // r < overlapLimit sigma_ij is an error
+  double stepLimit = defaults::stepLimit; // |v_n| dt > stepLimit sigma_ij in contact: an error
 };
 
 class Simulation {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sawtooth_ref/defaults.h"
 #include "sawtooth_ref/json.h"
 
 namespace sawtooth_ref {
@@ -18,10 +19,10 @@ enum class ArmRule { Contact, Radius };
 
 struct Params {
   // Base geometry and motion.
-  double frequency = 0.5; // f, cycles per time unit
-  int teeth = 20;         // s
-  int layers = 4;         // h, rows of the initial grid
-  double amplitude = 1.0; // A
+  double frequency = defaults::frequency; // f, cycles per time unit
+  int teeth = 20;                         // s
+  int layers = 4;                         // h, rows of the initial grid
+  double amplitude = defaults::amplitude; // A
   double toothHeight = 2.0;
   double gentle = 0.99; // projected fraction of the tooth taken by the gentle edge
   double width = 90.0;  // L, periodic in x
@@ -33,18 +34,18 @@ struct Params {
   // Grains and contact law.
   double dmin = 0.9;
   double dmax = 1.0;
-  double gravity = 5.0;
-  double eps = 1.0;
-  double gammaN = 5.0;
-  double gammaS = 5.0;
-  double mu = 0.5;
+  double gravity = defaults::gravity;
+  double eps = defaults::eps;
+  double gammaN = defaults::gammaN;
+  double gammaS = defaults::gammaS;
+  double mu = defaults::mu;
   ArmRule arms = ArmRule::Contact;
 
   // Integration and safety nets.
-  double dt = 0.005;
-  double skin = 0.6; // neighbour-list skin: speed only; the deck's default (docs/glossary.md)
-  double overlapLimit = 0.7;
-  double stepLimit = 0.15;
+  double dt = defaults::dt;
+  double skin = defaults::skin;
+  double overlapLimit = defaults::overlapLimit;
+  double stepLimit = defaults::stepLimit;
   std::optional<double> yTop; // grains above are lost: error
 
   // Protocol and measurement.

@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "sawtooth_ref/defaults.h"
+
 namespace sawtooth_ref {
 
 struct ToothProfile {
@@ -38,9 +40,9 @@ std::vector<Eigen::Vector2d> mirrored(std::vector<Eigen::Vector2d> centres, doub
 // y_base(t) = A (1 - cos 2 pi f t), v_base = 2 pi f A sin 2 pi f t, at t = step dt with
 // dt = 1/(f N): the phase is taken as 2 pi (step mod N)/N so whole cycles are exact minima.
 struct BaseMotion {
-  double amplitude = 1.0;
-  double frequency = 0.5;
-  long stepsPerCycle = 400;
+  double amplitude = defaults::amplitude;
+  double frequency = defaults::frequency;
+  long stepsPerCycle = defaults::stepsPerCycle;
 
   double offset(long step) const;
   double velocity(long step) const;
