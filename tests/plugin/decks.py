@@ -2,7 +2,10 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Deck fragments shared by the pair-style tests."""
 
-LOAD_STYLES = 'if "$(is_defined(variable,plugin))" then "plugin load ${plugin}"\n'
+from analysis import engines
+
+# the styles in either mode, as every deck loads them (inputs/styles.lmp)
+LOAD_STYLES = f"include {engines.INPUTS}/styles.lmp\n"
 
 
 def header(boundary="p p p", newton="${newton}"):
