@@ -6,10 +6,12 @@ the sweep runs the longest points first and sizes its Slurm tasks and time limit
 import math
 import statistics
 
+from analysis import engines
 from analysis.parameters import steps_per_cycle
 
 # Grain-steps per second on one core (README, Performance: kernel 1.8e7 to 2.7e7, LAMMPS
-# 4.5e6 to 8.2e6 on this machine), rounded down so that estimates err on the long side.
+# 4.5e6 to 8.2e6 on this machine), rounded down so that estimates err on the long side. Keyed by
+# engine family: every plugin:YEAR host runs the same styles at the plugin's rate.
 RATE = {"reference": 1.5e7, "launcher": 4.5e6, "plugin": 4.5e6}
 # Seconds to start an engine and build the scene (LAMMPS parses the decks and loads the styles).
 STARTUP = {"reference": 0.5, "launcher": 2.0, "plugin": 2.0}
@@ -31,8 +33,9 @@ def grain_steps(values: dict) -> float:
 
 def seconds(values: dict, engine: str, np: int = 1, rate: float = None) -> float:
     """Estimated wall time of one point: start-up plus grain-steps at `rate` per rank (the
-    engine's default rate unless a measured one is given)."""
-    return STARTUP[engine] + grain_steps(values) / ((rate or RATE[engine]) * np)
+    engine's default rate unless a measured one is given); engine: a name engines.get() knows."""
+    family = engines.get(engine).family
+    return STARTUP[family] + grain_steps(values) / ((rate or RATE[family]) * np)
 
 
 def measured_rate(finished) -> float:

@@ -276,6 +276,7 @@ class Engine:
     """An engine by name; subclasses say how to start it and how to give it the scene."""
 
     name: str
+    family: str  # launcher, plugin or reference: what the engine is, whatever its LAMMPS year
     is_lammps = True
 
     def missing(self) -> str:
@@ -376,6 +377,8 @@ class Lammps(Engine):
 class Launcher(Lammps):
     """lmp_sawtooth: Debian's liblammps with the styles built in."""
 
+    family = "launcher"
+
     def __init__(self):
         self.name = "launcher"
 
@@ -395,6 +398,8 @@ class PluginHost(Lammps):
     """A PLUGIN-enabled LAMMPS that loads sawtoothplugin.so (-var plugin FILE): the build's host of
     a given LAMMPS year (plugin:2021, plugin:2025), the first one for plain `plugin`, or in an
     install prefix the lmp named by SAWTOOTH_LMP."""
+
+    family = "plugin"
 
     def __init__(self, year=None):
         self.name = f"plugin:{year}" if year else "plugin"
@@ -440,6 +445,7 @@ class PluginHost(Lammps):
 class Kernel(Engine):
     """sawtooth-ref, the independent kernel: the scene's deck variables are its options."""
 
+    family = "reference"
     is_lammps = False
 
     def __init__(self):
@@ -499,7 +505,7 @@ def get(name: str) -> Engine:
         return PluginHost()
     if name.startswith("plugin:") and name[len("plugin:") :]:
         return PluginHost(name[len("plugin:") :])
-    raise ValueError(f"engine must be one of {', '.join(NAMES)}, not {name!r}")
+    raise ValueError(f"unknown engine {name!r}: one of {', '.join(NAMES)}")
 
 
 def run_lammps(deck, cwd, variables=None, mode="launcher", **kw) -> Run:

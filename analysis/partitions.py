@@ -43,8 +43,9 @@ def prepare_job(sweep: sw.Sweep, points, partitions, jobdir: Path, timeout=None)
     )
     p = engines.paths()
     nparts = min(partitions, len(points))
-    lmp = engines.get(sweep.engine).command()
-    if sweep.engine == "launcher":
+    engine = engines.get(sweep.engine)
+    lmp = engine.command()
+    if engine.family == "launcher":
         lmp += ["-var", "plugin", p["plugin"]]
     cmd = [
         p.get("mpirun") or "mpirun",

@@ -5,7 +5,7 @@
 Synopsis
 
     python3 -m analysis sweep --grid NAME=SPEC [NAME=SPEC ...] [--set NAME=VALUE ...]
-        [--engine launcher|plugin|reference] [--np R] [--workers N] [--timeout SECONDS]
+        [--engine launcher|plugin[:YEAR]|reference] [--np R] [--workers N] [--timeout SECONDS]
         [--retry-failed] [--quiet] --out DIR
         [--partitions P [--print-cluster-command]] [--collect]
         [--slurm [--submit] | --status | --resubmit] [--task-work SECONDS] [--max-running M]
@@ -161,7 +161,6 @@ from pathlib import Path
 from analysis import cost, engines, parameters, results
 from analysis.progress import Progress
 
-ENGINES = ("launcher", "plugin", "reference")
 RESERVED = {
     "out": "every point gets its own directory under --out",
     "resume": "points are restarted by the sweep itself",
@@ -349,8 +348,10 @@ class Sweep:
 
 def build_sweep(args) -> Sweep:
     """Validates the command line into a Sweep (UsageError on any problem; creates nothing)."""
-    if args.engine not in ENGINES:
-        raise UsageError(f"--engine {args.engine}: unknown engine (one of {', '.join(ENGINES)})")
+    try:
+        engines.get(args.engine)
+    except ValueError as e:
+        raise UsageError(f"--engine: {e}")
     if args.np < 1:
         raise UsageError("--np must be at least 1")
     if args.workers < 1:
@@ -873,7 +874,9 @@ def add_parser(sub):
         metavar="NAME=VALUE",
         help="values common to all points",
     )
-    d.add_argument("--engine", default="launcher", help="launcher | plugin | reference")
+    d.add_argument(
+        "--engine", default="launcher", help="launcher | plugin | plugin:YEAR | reference"
+    )
     d.add_argument("--np", type=int, default=1, help="MPI ranks per point (LAMMPS engines)")
     d.add_argument("--workers", type=int, default=1, help="points run side by side")
     d.add_argument("--timeout", type=float, default=None, help="seconds allowed per point")

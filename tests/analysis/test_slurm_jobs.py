@@ -66,6 +66,8 @@ def test_estimate_scales_with_the_work():
     assert cost.seconds({**base, "f": 0.25}, "launcher", np=2) - cost.STARTUP[
         "launcher"
     ] == pytest.approx(360 * 800000 / cost.RATE["launcher"] / 2)
+    # every PLUGIN host of a LAMMPS year is estimated as the plugin engine
+    assert cost.seconds(base, "plugin:2025") == cost.seconds(base, "plugin")
     # a measured speed: wall time includes the start-up, so short runs do not count
     assert cost.measured_rate([(base, 1, 10.0), (base, 2, 4.0), (base, 1, 1.0)]) == pytest.approx(
         360 * 400000 / 10.0

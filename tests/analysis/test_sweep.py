@@ -198,6 +198,22 @@ def test_reference_not_built(tmp_path):
     assert not out.exists()
 
 
+def test_sweep_on_the_plugin_host_of_a_year(tmp_path):
+    """plugin:YEAR is an engine name like any other: the sweep estimates its points (by the
+    plugin's rate) and runs them on that host."""
+    hosts = list(engines.paths().get("hosts") or {})
+    if "2025" not in hosts:
+        pytest.skip(f"no PLUGIN host of LAMMPS 2025 configured (hosts: {hosts})")
+    out = tmp_path / "sweep"
+    run_sweep("--grid", "s=5", "--set", *TINY, "--engine", "plugin:2025", "--out", out, check=0)
+    (row,) = read_csv(out / "results.csv")
+    assert row["status"] == "ok" and float(row["flow"]) == float(row["flow"])
+    (pdir,) = point_dirs(out)
+    point = json.loads((pdir / "point.json").read_text())
+    assert point["engine"] == "plugin:2025"
+    assert point["command"][0] == engines.get("plugin:2025").host()["lmp"]
+
+
 def test_other_sweep_in_out_is_refused(tmp_path):
     out = tmp_path / "sweep"
     # --print-cluster-command records the sweep (sweep.json, point directories) and runs nothing
