@@ -17,7 +17,7 @@ def add_parser(sub):
     d.add_argument("--s", type=int, default=TEETH)
     for name in ("h", "cycles", "equilibrate", "blocks"):
         d.add_argument(f"--{name}", type=int, default=DEFAULTS[name])
-    d.add_argument("--engine", choices=["launcher", "plugin", "reference"], default="launcher")
+    d.add_argument("--engine", type=engines.argument, default="launcher")
     d.add_argument("--np", type=int, default=1)
     d.add_argument("--out", default="runs/demo")
     d.set_defaults(run=run)

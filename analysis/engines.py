@@ -10,6 +10,7 @@ share/sawtooth/sawtooth_paths.json relative to the prefix); the prefix this harn
 in; the repository's build/. Plugin mode in a prefix runs the PLUGIN-enabled lmp named by
 SAWTOOTH_LMP (your own LAMMPS)."""
 
+import argparse
 import ctypes
 import json
 import os
@@ -506,6 +507,26 @@ def get(name: str) -> Engine:
     if name.startswith("plugin:") and name[len("plugin:") :]:
         return PluginHost(name[len("plugin:") :])
     raise ValueError(f"unknown engine {name!r}: one of {', '.join(NAMES)}")
+
+
+def argument(name: str) -> str:
+    """argparse type= of every command's --engine: the name itself if get() knows it, else
+    argparse's usage error naming the engines there are."""
+    try:
+        get(name)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e))
+    return name
+
+
+def lammps_argument(name: str) -> str:
+    """argument() for the commands that need LAMMPS (dumps, decks): the kernel is refused."""
+    if not get(argument(name)).is_lammps:
+        lammps = [n for n in NAMES if n != "reference"]
+        raise argparse.ArgumentTypeError(
+            f"engine {name!r} is not a LAMMPS engine: one of {', '.join(lammps)}"
+        )
+    return name
 
 
 def run_lammps(deck, cwd, variables=None, mode="launcher", **kw) -> Run:

@@ -60,7 +60,7 @@ def add_parser(sub):
         "--engines",
         nargs="+",
         default=["launcher", "reference"],
-        choices=["launcher", "plugin", "reference"],
+        type=engines.argument,
     )
     p.add_argument(
         "--dts", type=float, nargs="+", default=[DEFAULTS["dt"] * k for k in (2, 1, 0.5, 0.25)]

@@ -175,7 +175,7 @@ def add_parser(sub):
     )
     p.add_argument("--shown", type=int, default=4, help="base cycles in the movie")
     p.add_argument("--frames-per-cycle", type=int, default=25)
-    p.add_argument("--engine", choices=["launcher", "plugin"], default="launcher")
+    p.add_argument("--engine", type=engines.lammps_argument, default="launcher")
     p.add_argument(
         "--format",
         choices=["auto", "mp4", "gif"],

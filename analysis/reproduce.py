@@ -3,7 +3,7 @@
 """python3 -m analysis reproduce | figure NAME: the paper's figures (and the ones beyond it) from
 sweeps of the scene deck.
 
-    python3 -m analysis reproduce [--full] [--engine launcher|plugin|reference] [--workers 2]
+    python3 -m analysis reproduce [--full] [--engine launcher|plugin[:YEAR]|reference] [--workers 2]
     python3 -m analysis figure fig2 [--full] ...
 
 Each figure is one resumable sweep (python3 -m analysis sweep) into OUT/sweeps/NAME, then a
@@ -281,7 +281,7 @@ def add_parser(sub):
             p.add_argument("names", nargs="+", choices=sorted(FIGURES), metavar="NAME")
         p.add_argument("--full", action="store_true", help="the paper's protocol and grids")
         p.add_argument("--tiny", action="store_true", help=__import__("argparse").SUPPRESS)
-        p.add_argument("--engine", default="launcher", choices=["launcher", "plugin", "reference"])
+        p.add_argument("--engine", default="launcher", type=engines.argument)
         p.add_argument("--workers", type=int, default=2)
         p.add_argument("--out", default="runs/reproduce")
         p.set_defaults(run=run)

@@ -348,10 +348,6 @@ class Sweep:
 
 def build_sweep(args) -> Sweep:
     """Validates the command line into a Sweep (UsageError on any problem; creates nothing)."""
-    try:
-        engines.get(args.engine)
-    except ValueError as e:
-        raise UsageError(f"--engine: {e}")
     if args.np < 1:
         raise UsageError("--np must be at least 1")
     if args.workers < 1:
@@ -875,7 +871,10 @@ def add_parser(sub):
         help="values common to all points",
     )
     d.add_argument(
-        "--engine", default="launcher", help="launcher | plugin | plugin:YEAR | reference"
+        "--engine",
+        type=engines.argument,
+        default="launcher",
+        help="launcher | plugin | plugin:YEAR | reference",
     )
     d.add_argument("--np", type=int, default=1, help="MPI ranks per point (LAMMPS engines)")
     d.add_argument("--workers", type=int, default=1, help="points run side by side")

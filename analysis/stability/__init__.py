@@ -3,7 +3,7 @@
 """python3 -m analysis stability: the largest stable time step per regime, and how the error
 grows on the way there (docs/stability.md: the cases, the measures, the table).
 
-    python3 -m analysis stability [--cases CASE ... | all] [--engine launcher|plugin|reference]
+    python3 -m analysis stability [--cases CASE ... | all] [--engine launcher|plugin[:YEAR]|reference]
         [--out runs/stability] [--quick] [--dts DT ...] [--refine N] [--jobs J] [--list]
 
 Exit status 0 when the suite ran (whatever it found), 1 when the engine is unavailable, 2 for
@@ -21,8 +21,6 @@ from analysis import engines
 from analysis.stability.cases import CASE_BY_NAME, CASES, FULL, QUICK, QUICK_CASES, Settings
 from analysis.stability.report import fmt, summary_table, write_outputs
 from analysis.stability.search import run_case
-
-ENGINES = ("launcher", "plugin", "reference")
 
 
 def positive_float(text):
@@ -63,7 +61,7 @@ def add_parser(sub):
         choices=[c.name for c in CASES] + ["all"],
         help=f"cases to run (default: all; with --quick: {' '.join(QUICK_CASES)})",
     )
-    p.add_argument("--engine", choices=ENGINES, default="launcher")
+    p.add_argument("--engine", type=engines.argument, default="launcher")
     p.add_argument("--out", default="runs/stability", help="output directory")
     p.add_argument(
         "--quick",

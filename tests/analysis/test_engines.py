@@ -6,8 +6,11 @@ forced to stop (overlap_limit, step_limit, lost_grains), refused (an ERROR witho
 and timed out; non_finite, which no short scene reaches before another check stops it, from the
 message formats both engines print."""
 
+import argparse
+
 import pytest
 
+from analysis import __main__ as cli
 from analysis import engines
 
 ENGINES = ("launcher", "plugin", "plugin:2025", "reference")
@@ -106,10 +109,50 @@ def test_names():
     for name in ENGINES:
         eng = engines.get(name)
         assert eng.name == name and eng.is_lammps == (name != "reference")
+        assert eng.family == name.split(":")[0]
     with pytest.raises(ValueError, match="launcher, plugin"):
         engines.get("lammps")
     with pytest.raises(ValueError, match="one core"):
         engines.get("reference").scene_command(TINY, "/tmp", np=2)
+
+
+# every command that takes --engine, with the words before it (the command's required arguments)
+COMMANDS = {
+    "demo": ["demo"],
+    "sweep": ["sweep", "--out", "x"],
+    "reproduce": ["reproduce"],
+    "figure": ["figure", "fig2"],
+    "stability": ["stability"],
+    "error_vs_runtime": ["error_vs_runtime"],
+    "movie": ["movie"],
+}
+
+
+def command_line():
+    ap = argparse.ArgumentParser(prog="python3 -m analysis")
+    sub = ap.add_subparsers(dest="command", required=True)
+    for module in cli.COMMANDS:
+        module.add_parser(sub)
+    return ap
+
+
+@pytest.mark.parametrize("words", COMMANDS.values(), ids=COMMANDS)
+def test_every_command_takes_the_same_engine_names(words, capsys):
+    option = "--engines" if words[0] == "error_vs_runtime" else "--engine"
+    args = command_line().parse_args([*words, option, "plugin:2025"])
+    assert getattr(args, option[2:]) in ("plugin:2025", ["plugin:2025"])
+    with pytest.raises(SystemExit) as e:
+        command_line().parse_args([*words, option, "lammps"])
+    assert e.value.code == 2
+    assert "unknown engine 'lammps': one of launcher, plugin, plugin:<year>, reference" in (
+        capsys.readouterr().err
+    )
+
+
+def test_the_movie_needs_a_lammps_engine(capsys):
+    with pytest.raises(SystemExit):
+        command_line().parse_args(["movie", "--engine", "reference"])
+    assert "not a LAMMPS engine: one of launcher, plugin, plugin:<year>" in capsys.readouterr().err
 
 
 def test_a_deck_runs_on_each_lammps_engine(tmp_path):

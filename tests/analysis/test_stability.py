@@ -321,7 +321,7 @@ def test_impact_restitution_converges_to_the_ode(quick):
     "args, needle",
     [
         (["--cases", "nosuch"], "invalid choice: 'nosuch'"),
-        (["--engine", "lammps9"], "invalid choice: 'lammps9'"),
+        (["--engine", "lammps9"], "unknown engine 'lammps9': one of launcher, plugin"),
         (["--dts", "0.005", "-0.01"], "a time step must be a finite number > 0"),
         (["--dts", "fast"], "'fast' is not a number"),
         (["--refine", "-1"], "must be >= 0"),
