@@ -126,16 +126,24 @@ def classify(returncode, output, timed_out=False, signal=None) -> Ending:
         return Ending("killed", f"killed by signal {signal}")
     if returncode == 0:
         return Ending("finished")
-    lines = output.splitlines()
-    for line in lines:
+    said = error_ending(output)
+    if said is not None:
+        return said
+    last = [l.strip() for l in output.splitlines() if l.strip()][-1:] or [""]
+    return Ending(
+        "error", f"exit status {returncode} without an ERROR line; last output: " f"{last[0][:200]}"
+    )
+
+
+def error_ending(output) -> Ending:
+    """The ending the first `ERROR: [tag] ...` line of the output says (a line without a known
+    tag is "error"), or None when the output has no ERROR line."""
+    for line in output.splitlines():
         m = _ERROR.match(line.strip())
         if m:
             message = _LOCATION.sub("", line.strip())
             return Ending(m.group(1) if m.group(1) in STOP_TAGS else "error", message)
-    last = [l.strip() for l in lines if l.strip()][-1:] or [""]
-    return Ending(
-        "error", f"exit status {returncode} without an ERROR line; last output: " f"{last[0][:200]}"
-    )
+    return None
 
 
 @dataclass
@@ -159,7 +167,7 @@ class Run:
         ERROR line (-screen none, or an error written to the log only)."""
         text = self.output
         log = Path(self.cwd) / "log.lammps"
-        if self.returncode != 0 and not _has_error(text) and log.exists():
+        if self.returncode != 0 and error_ending(text) is None and log.exists():
             text += "\n" + log.read_text(errors="replace")
         return classify(self.returncode, text, self.timed_out)
 
@@ -178,10 +186,6 @@ class Run:
         """results.Summary of cwd/summary.json, or None when the run left none."""
         f = Path(self.cwd) / results.FILE
         return results.Summary.load(f) if f.exists() else None
-
-
-def _has_error(text):
-    return any(_ERROR.match(l.strip()) for l in text.splitlines())
 
 
 # ---------------------------------------------------------------------------------------------

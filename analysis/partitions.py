@@ -88,12 +88,10 @@ def prepare_job(sweep: sw.Sweep, points, partitions, jobdir: Path, timeout=None)
     return cmd, nparts
 
 
-def job_error(jobdir: Path) -> str:
-    """The last LAMMPS ERROR line of a job's own output (mpirun's stdout and stderr); Open MPI's
-    own reports (ORTE_ERROR_LOG ...) only where LAMMPS printed none."""
-    lines = [l.strip() for l in sw.tail(jobdir / "output.txt", 400)]
-    errs = [l for l in lines if l.startswith("ERROR")] or [l for l in lines if "ERROR" in l]
-    return errs[-1] if errs else ""
+def said_error(path: Path):
+    """The ending an ERROR line in the last lines of a file says (engines.error_ending), or
+    None."""
+    return engines.error_ending("\n".join(sw.tail(path, 400)))
 
 
 def run_partitions(sweep, pending, table, partitions, timeout, progress, signals):
@@ -139,13 +137,7 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
             in_flight = [
                 p for p in left.values() if (sweep.point_dir(p) / "lammps.started").exists()
             ]
-            blamed = [
-                p
-                for p in in_flight
-                if any(
-                    l.startswith("ERROR") for l in sw.tail(sweep.point_dir(p) / "log.lammps", 400)
-                )
-            ]
+            blamed = [p for p in in_flight if said_error(sweep.point_dir(p) / "log.lammps")]
             if not blamed and len(in_flight) == 1:
                 blamed = in_flight
             elif not blamed:
@@ -156,15 +148,22 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
                 )
             for p in blamed:
                 del left[p.index]
+                pdir = sweep.point_dir(p)
+                # the point's own ERROR line, else the job's (mpirun's output), else its exit
+                ending = (
+                    said_error(pdir / "log.lammps")
+                    or said_error(pdir / "output.txt")
+                    or said_error(jobdir / "output.txt")
+                    or engines.classify(proc.returncode, "")
+                )
                 rec = sw.failed_record(
                     p,
-                    sweep.point_dir(p),
+                    pdir,
                     f"LAMMPS error in multi-partition "
                     f"job {jobdir.name} (exit status {proc.returncode})",
                     proc.returncode,
+                    ending=ending,
                 )
-                if not rec["error"].lstrip().startswith("ERROR"):
-                    rec["error"] = job_error(jobdir) or rec["error"]
                 table.record(p, rec)
                 progress.message(f"failed: {p.name}: {rec['error']}")
         if len(left) == len(batch) and not suspects:

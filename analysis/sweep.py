@@ -529,20 +529,11 @@ def tail(path, n=LOG_TAIL):
     return data.splitlines()[-n:]
 
 
-def error_line(pdir: Path):
-    """The ERROR line of a failed LAMMPS run (log or output), else the last non-empty line."""
-    for name in ("log.lammps", "output.txt"):
-        lines = tail(pdir / name, 400)
-        errs = [l for l in lines if l.lstrip().startswith("ERROR")] or [
-            l for l in lines if "ERROR" in l or "error:" in l or "UNSTABLE" in l
-        ]
-        if errs:
-            return errs[-1].strip()
-    for name in ("output.txt", "log.lammps"):
-        lines = [l for l in tail(pdir / name, 20) if l.strip()]
-        if lines:
-            return lines[-1].strip()
-    return ""
+def point_ending(pdir: Path, returncode) -> engines.Ending:
+    """How a point's engine process ended: engines.classify of its output.txt (and of its
+    log.lammps when the screen output, often off, has no ERROR line)."""
+    output = "\n".join(tail(pdir / "output.txt", 400))
+    return engines.Run(returncode, output, "", pdir).ending
 
 
 def read_result(pdir: Path):
@@ -583,8 +574,16 @@ def done_record(point: Point, result: dict, wall_time: float) -> dict:
 
 
 def failed_record(
-    point: Point, pdir: Path, reason: str, returncode=None, wall_time=None, find_error=True
+    point: Point, pdir: Path, reason: str, returncode=None, wall_time=None, ending=None
 ) -> dict:
+    """The record of a failed point. reason: what the sweep saw (exit status, timeout, an
+    incomplete summary); ending: how the engine ended (default: point_ending), recorded as
+    `ending` {kind, message}, and its message as `error` (none for a timeout: the sweep stopped
+    the run). A process that finished but left no complete result ended in an error."""
+    ending = ending or point_ending(pdir, returncode)
+    error = "" if ending.ok or ending.kind == "timeout" else ending.message
+    if ending.ok:
+        ending = engines.Ending("error", reason)
     return {
         "status": "failed",
         "point": point.index,
@@ -593,7 +592,8 @@ def failed_record(
         "reason": reason,
         "returncode": returncode,
         "wall_time": wall_time,
-        "error": error_line(pdir) if find_error else "",
+        "error": error,
+        "ending": {"kind": ending.kind, "message": ending.message},
         "log_tail": tail(pdir / "log.lammps"),
         "output_tail": tail(pdir / "output.txt", 15),
     }
@@ -692,17 +692,16 @@ def harvest(point: Point, pdir: Path):
         if m.exists():
             wall = m.stat().st_mtime - t0 if t0 is not None else None
             if marker == "lammps.incomplete":
+                reason = "timeout: the run stopped before all blocks (timer timeout)"
                 return failed_record(
-                    point,
-                    pdir,
-                    "timeout: the run stopped before all blocks " "(timer timeout)",
-                    wall_time=wall,
-                    find_error=False,
+                    point, pdir, reason, wall_time=wall, ending=engines.Ending("timeout", reason)
                 )
             try:
                 return done_record(point, read_result(pdir), wall)
-            except ValueError as e:
-                return failed_record(point, pdir, str(e), wall_time=wall)
+            except ValueError as e:  # the deck finished the point, its summary is incomplete
+                return failed_record(
+                    point, pdir, str(e), wall_time=wall, ending=engines.Ending("finished")
+                )
     return None
 
 
@@ -807,7 +806,7 @@ def run_local(
                             f"timeout after {limit:g} s",
                             proc.returncode,
                             wall,
-                            find_error=False,
+                            ending=engines.classify(proc.returncode, "", timed_out=True),
                         )
                         table.record(p, rec)
                         progress.message(f"failed: {p.name}: {rec['reason']}")

@@ -2,12 +2,15 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Failing points: a LAMMPS error (dt = 0.5 passes the command-line checks, then the first impact
 breaks the pair style's step_limit or overlap_limit check) and a timeout are recorded with their
-log tails, the other points finish, the report lists the failures and the exit status is 1. Failed points are kept on a rerun and
-redone with --retry-failed."""
+log tails, the other points finish, the report lists the failures and the exit status is 1. Failed
+points are kept on a rerun and redone with --retry-failed. failed.json says how the engine ended
+(`ending`: the kind engines.classify reads from the engine's tag, and its message)."""
 
 import json
 import sys
 from pathlib import Path
+
+import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
 from test_sweep import point_dirs, processes_in, read_csv, run_sweep  # noqa: E402
@@ -51,6 +54,8 @@ def test_lammps_error_is_recorded_and_others_finish(tmp_path):
                 "cycles": "4",
             }
             assert any(l.startswith("ERROR") and "Pair gran/lj" in l for l in rec["log_tail"])
+            assert rec["ending"]["kind"] in ("step_limit", "overlap_limit")
+            assert "Pair gran/lj" in rec["ending"]["message"]
             assert not (d / "done.json").exists()
             assert name in proc.stdout  # the final report lists it
         else:
@@ -100,5 +105,28 @@ def test_timeout_is_a_failure(tmp_path):
     assert 6 <= float(rows["3000"]["wall_time"]) < 40
     rec = json.loads((out / "points" / rows["3000"]["dir"] / "failed.json").read_text())
     assert rec["log_tail"], "the log tail of the stopped run is kept"
+    assert rec["ending"]["kind"] == "timeout"
     assert "timeout" in proc.stdout
     assert processes_in(out) == []
+
+
+# each forces one stop within a few steps of the tiny scene
+FORCED = {
+    "overlap_limit": ["overlap_limit=0.99"],  # resting contacts are closer than that
+    "step_limit": ["f=2.0", "dt=0.02"],  # impacts that no step of 0.02 resolves
+}
+
+
+@pytest.mark.parametrize("kind", FORCED)
+def test_a_forced_stop_is_recorded_with_its_kind(kind, tmp_path):
+    out = tmp_path / "sweep"
+    forced = FORCED[kind]
+    rest = [a for a in SET[1:] if a.split("=")[0] not in {f.split("=")[0] for f in forced}]
+    run_sweep(
+        "--grid", "s=5", "--set", *rest, *forced, "cycles=4", "--out", out, "--quiet", check=1
+    )
+    (row,) = read_csv(out / "results.csv")
+    assert row["status"] == "failed"
+    rec = json.loads((out / "points" / row["dir"] / "failed.json").read_text())
+    assert rec["ending"]["kind"] == kind
+    assert f"[{kind}]" in rec["ending"]["message"] and rec["error"] == rec["ending"]["message"]
