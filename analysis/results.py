@@ -77,6 +77,19 @@ class Summary:
         """{"tag", "message"} of a stopped run, else None."""
         return self.data.get("stop")
 
+    def incomplete_reason(self):
+        """Why this summary is not a complete result (None when it is): a block not done, an
+        overall flow that is no finite number, or a key missing."""
+        try:
+            if not self.finished:
+                return f"{FILE}: {self.blocks_done} of {self.blocks} blocks done"
+            v = self.flow[0]
+        except (KeyError, TypeError, ValueError) as e:
+            return f"{FILE} lacks {e}"
+        if not (isinstance(v, (int, float)) and math.isfinite(v)):
+            return f"{FILE}: flow is {v!r}"
+        return None
+
     @property
     def blocks_done(self) -> int:
         return int(self.data["blocks_done"])
@@ -101,11 +114,6 @@ class Summary:
     def block_values(self) -> list:
         """The overall flow of every finished block, in order."""
         return list(self.data["overall"]["block_values"])
-
-    @property
-    def flow_is_finite(self) -> bool:
-        v = self.flow[0]
-        return isinstance(v, (int, float)) and math.isfinite(v)
 
     def levels(self, min_count=0.0) -> list:
         """Levels that held grains (in some block) with a mean count above min_count."""

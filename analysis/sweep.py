@@ -542,21 +542,19 @@ def read_result(pdir: Path):
         s = results.Summary.load(pdir)
     except ValueError:
         raise ValueError("no readable summary.json")
+    why = s.incomplete_reason()
+    if why:
+        raise ValueError(why)
     try:
         flow, err = s.flow
-        blocks_done, blocks = s.blocks_done, s.blocks
         levels = [{k: getattr(l, k) for k in PROFILE_FIELDS} for l in s.levels()]
         levels_used = s.data.get("levels_used", len(levels))
     except (KeyError, TypeError, ValueError) as e:
         raise ValueError(f"summary.json lacks {e}")
-    if blocks_done < blocks:
-        raise ValueError(f"summary.json: {blocks_done} of {blocks} blocks done")
-    if not (isinstance(flow, (int, float)) and math.isfinite(flow)):
-        raise ValueError(f"summary.json: flow is {flow!r}")
     return {
         "flow": flow,
         "err": err,
-        "blocks_done": blocks_done,
+        "blocks_done": s.blocks_done,
         "levels_used": levels_used,
         "levels": levels,
     }

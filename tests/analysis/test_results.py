@@ -43,6 +43,7 @@ def test_protocol_is_the_one_asked_for(finished):
     assert finished.steps_done == 6 * 667 and finished.grains == 2 * 20
     assert finished.grain_steps == 40 * 6 * 667
     assert finished.finished and finished.stop is None and finished.run_id
+    assert finished.incomplete_reason() is None
 
 
 def test_levels_are_those_that_held_grains(finished):
@@ -75,6 +76,15 @@ def test_a_stopped_run(tmp_path):
     s = run.summary()
     assert not s.finished and s.status == "stopped" and s.stop["tag"] == "overlap_limit"
     assert s.blocks_done < s.blocks
+    assert s.incomplete_reason() == f"summary.json: {s.blocks_done} of {s.blocks} blocks done"
+
+
+def test_a_summary_without_a_finite_flow_is_incomplete(finished, tmp_path):
+    for v in (None, math.nan, "x"):
+        data = {**finished.data, "overall": {**finished.data["overall"], "v": v}}
+        assert results.Summary(data).incomplete_reason() == f"summary.json: flow is {v!r}"
+    data = {k: x for k, x in finished.data.items() if k not in ("finished", "blocks_done")}
+    assert results.Summary(data).incomplete_reason() == "summary.json lacks 'blocks_done'"
 
 
 def test_unreadable_summaries_are_named(tmp_path):

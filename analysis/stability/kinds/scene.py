@@ -102,7 +102,7 @@ class Scene(WholeScene):
         except Exception as e:  # noqa: BLE001
             point.diverged(f"no readable trajectory ({e})")
             return point, None
-        why = check_finished_scene(frames, run, cycles * n, point.summary_claims_success)
+        why = check_finished_scene(frames, run, cycles * n)
         if why:
             point.diverged(why)
             return point, None
@@ -134,16 +134,15 @@ class Scene(WholeScene):
         return out
 
 
-def check_finished_scene(frames, run, nsteps, claims_success):
+def check_finished_scene(frames, run, nsteps):
     """Why a run that exited 0 is not a valid result ('' if it is)."""
-    if not claims_success:
-        return "exit 0 but summary.json missing or incomplete"
     try:
-        v, _ = run.summary().flow
-        if v is None or not math.isfinite(v):
-            return f"exit 0 but the summary's overall flow is {v}"
-    except (ValueError, KeyError, TypeError) as e:
-        return f"exit 0 but summary.json unreadable ({e})"
+        summary = run.summary()
+    except ValueError as e:
+        return f"exit 0 but {e}"
+    why = "summary.json missing" if summary is None else summary.incomplete_reason()
+    if why:
+        return f"exit 0 but {why}"
     if not frames or frames[-1][0] != nsteps:
         return f"exit 0 but the trajectory ends at step {frames[-1][0] if frames else None}"
     n0 = int(np.sum(frames[0][1]["type"] == 1))
