@@ -9,8 +9,6 @@ from pathlib import Path
 
 from analysis import engines, parameters, results
 
-defaults = parameters.defaults
-
 
 def run(out, engine="launcher", np=1, timeout=24 * 3600, **params) -> results.Summary:
     """Runs the scene with the given deck variables (the deck's defaults for the others) into

@@ -533,6 +533,6 @@ def lammps_argument(name: str) -> str:
     return name
 
 
-def run_lammps(deck, cwd, variables=None, mode="launcher", **kw) -> Run:
-    """get(mode).run_deck(...): the short form the deck tests use."""
-    return get(mode).run_deck(deck, cwd, variables, **kw)
+def run_lammps(deck, cwd, variables=None, engine="launcher", **kw) -> Run:
+    """get(engine).run_deck(...): the short form the deck tests use."""
+    return get(engine).run_deck(deck, cwd, variables, **kw)

@@ -49,9 +49,9 @@ MEASURE = (
 )
 
 
-def lammps(mode, h, cycles, state, cwd):
+def lammps(engine, h, cycles, state, cwd):
     res = (
-        engines.get(mode)
+        engines.get(engine)
         .run_deck(
             MEASURE,
             cwd,
@@ -126,15 +126,15 @@ def main():
     a = ap.parse_args()
     if a.cycles < 20:
         ap.error(f"--cycles {a.cycles}: a steady-state rate needs at least 20 measured cycles")
-    modes = ["launcher"] + (["plugin"] if engines.paths().get("plugin_host") else [])
-    engine_order = ["reference"] + modes
+    lammps_engines = ["launcher"] + ([] if engines.get("plugin").missing() else ["plugin"])
+    engine_order = ["reference"] + lammps_engines
     steps = cost.steps({**DEFAULTS, "cycles": a.cycles})
     print(
         f"s = {SCENE['s']}, f = {SCENE['f']}, width {SCENE['width']:g}; settled {a.settle} "
         f"cycles, then {a.cycles} cycles "
         f"({steps} steps) measured; {a.rounds} interleaved rounds, one core each"
     )
-    if "plugin" not in modes:
+    if "plugin" not in lammps_engines:
         print("(no PLUGIN host configured: plugin mode left out)")
     rows = []
     with tempfile.TemporaryDirectory() as tmp:

@@ -26,7 +26,7 @@ def pytest_configure(config):
 
 @pytest.fixture
 def lammps(tmp_path):
-    """lammps(deck, name='run', **kw) runs a deck in tmp_path/name and returns the Result."""
+    """lammps(deck, name='run', **kw) runs a deck in tmp_path/name and returns its engines.Run."""
 
     def run(deck, name="run", **kw):
         return engines.run_lammps(deck, tmp_path / name, **kw)

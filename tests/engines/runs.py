@@ -44,7 +44,7 @@ def forces(engine, run_dir, data, law_of_types, arms="contact", newton="on"):
             forces_deck(Path(data).resolve(), law_of_types, arms),
             run_dir,
             variables={"newton": newton},
-            mode=engine,
+            engine=engine,
         ).check()
         return read_dump(run_dir / "forces.dump")
     (law,) = set(law_of_types.values())

@@ -9,7 +9,7 @@ import functools
 
 import pytest
 
-from analysis import lammps_files
+from analysis import lammps_files, parameters
 from tests.inputs import scene
 from tests.inputs.scene import DUMPS, SHORT
 
@@ -18,7 +18,7 @@ class ShortRun:
     def __init__(self, cwd, result):
         self.cwd, self.result = cwd, result
         self.variables = dict(SHORT)
-        self.N = scene.steps_per_cycle(scene.DEFAULTS["f"])
+        self.N = parameters.steps_per_cycle(scene.DEFAULTS["f"], scene.DEFAULTS["dt"])
 
     @functools.cached_property
     def summary(self):

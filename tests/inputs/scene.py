@@ -50,23 +50,18 @@ def deck_text(before_run: str = "", after_run: str = "", stop: bool = False) -> 
     return src[:i] + before_run + src[i:j] + "\n" + after_run + src[j:]
 
 
-def run_scene(cwd, deck=DECK, mode="launcher", np=1, timeout=600, **variables):
+def run_scene(cwd, deck=DECK, engine="launcher", np=1, timeout=600, **variables):
     """Runs a scene deck in cwd with -var inputs/out set to absolute paths."""
     cwd = Path(cwd)
     cwd.mkdir(parents=True, exist_ok=True)
     v = {"inputs": str(INPUTS), "out": str(cwd.resolve())}
     v.update({k: str(x) for k, x in variables.items()})
-    return engines.get(mode).run_deck(deck, cwd, variables=v, np=np, timeout=timeout)
+    return engines.get(engine).run_deck(deck, cwd, variables=v, np=np, timeout=timeout)
 
 
 def summary(cwd) -> dict:
     """The content of cwd/summary.json."""
     return results.Summary.load(cwd).data
-
-
-def steps_per_cycle(f, dt=DEFAULTS["dt"]) -> int:
-    """N at frequency f (and the deck's default dt)."""
-    return parameters.steps_per_cycle(f, dt)
 
 
 def block_stat(values):

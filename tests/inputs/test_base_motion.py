@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from analysis import lammps_files
+from analysis import lammps_files, parameters
 from tests.inputs import scene
 from tests.inputs.scene import BASE_EVERY, SHORT
 from tests.inputs.scene import Profile
@@ -19,7 +19,7 @@ TOL = 1e-10
 
 
 def expected_motion(steps, f, dt, A):
-    N = scene.steps_per_cycle(f, dt)
+    N = parameters.steps_per_cycle(f, dt)
     t = np.asarray(steps, float) * (1.0 / (f * N))
     return A * (1 - np.cos(2 * np.pi * f * t)), 2 * np.pi * f * A * np.sin(2 * np.pi * f * t)
 
@@ -74,7 +74,7 @@ def test_base_motion_follows_f_A_and_adjusted_dt(tmp_path):
         equilibrate=0,
         blocks=1,
     ).check()
-    N = scene.steps_per_cycle(f)
+    N = parameters.steps_per_cycle(f, scene.DEFAULTS["dt"])
     assert N == 286
     summ = scene.summary(tmp_path)
     assert summ["steps_per_cycle"] == N

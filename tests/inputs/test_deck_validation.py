@@ -9,7 +9,7 @@ import re
 import numpy as np
 import pytest
 
-from analysis import lammps_files
+from analysis import lammps_files, parameters
 from analysis.lammps_files import read_dump
 from tests.inputs import scene
 from tests.inputs.scene import Profile
@@ -35,7 +35,7 @@ def test_overrides_take_effect(tmp_path):
     res = scene.run_scene(tmp_path, **v).check()
     summ = scene.summary(tmp_path)
     assert summ["grains"] == 3 * 30
-    assert summ["steps_per_cycle"] == 800 == scene.steps_per_cycle(0.25)
+    assert summ["steps_per_cycle"] == 800 == parameters.steps_per_cycle(0.25, scene.DEFAULTS["dt"])
     assert summ["dt_used"] == pytest.approx(0.005, rel=1e-12)
     assert summ["cycles"] == 2 and summ["equilibrate"] == 1 and summ["blocks"] == 1
     # nlevels auto = ceil((H + 3 h + 10)/dz) = ceil(21/0.8) = 27

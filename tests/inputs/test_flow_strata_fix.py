@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from lammps.formats import AvgChunkFile
 
-from analysis import engines, lammps_files
+from analysis import engines, lammps_files, parameters
 from tests.inputs import scene
 from tests.inputs.scene import DUMPS, SHORT
 
@@ -180,7 +180,7 @@ def test_one_and_two_ranks_agree_on_a_short_run(tmp_path):
     assert "2 by 1 by 1 MPI processor grid" in two.stdout
     steps, c = lammps_files.read_frames(tmp_path / "np1" / "cross.dump")
     side = c["x"] < 30.0
-    N = scene.steps_per_cycle(0.5)
+    N = parameters.steps_per_cycle(0.5, scene.DEFAULTS["dt"])
     crossings = 0
     for k in range(MPI_SCENE["cycles"]):
         frames = (steps >= k * N) & (steps <= (k + 1) * N)
@@ -355,7 +355,7 @@ def test_split_run_differs_from_unsplit_only_after_the_split(restart_runs):
 def test_plugin_mode_runs_the_deck(tmp_path):
     v = dict(s=10, h=2, width=30, cycles=3, equilibrate=1, blocks=2)
     scene.run_scene(tmp_path / "launcher", **v).check()
-    scene.run_scene(tmp_path / "plugin", mode="plugin", **v).check()
+    scene.run_scene(tmp_path / "plugin", engine="plugin", **v).check()
     a, b = scene.summary(tmp_path / "launcher"), scene.summary(tmp_path / "plugin")
     assert np.allclose(
         a["overall"]["block_values"], b["overall"]["block_values"], rtol=0, atol=1e-6

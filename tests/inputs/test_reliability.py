@@ -202,7 +202,7 @@ def test_nested_missing_output_directory_is_created(engine, tmp_path):
     else:
         needs(engine)
         v = {"inputs": str(scene.INPUTS), "out": str(out), **params}
-        res = engines.run_lammps(scene.DECK, tmp_path, variables=v, mode=engine)
+        res = engines.run_lammps(scene.DECK, tmp_path, variables=v, engine=engine)
     res.check()
     assert load(out / "summary.json")["finished"] is True
 
@@ -211,7 +211,7 @@ def test_nested_missing_output_directory_is_created(engine, tmp_path):
 def test_output_path_with_spaces_is_refused_before_anything_is_made(engine, tmp_path):
     needs(engine)
     v = {"inputs": str(scene.INPUTS), "out": "runs/x y/z", **TINY}
-    res = engines.run_lammps(scene.DECK, tmp_path, variables=v, mode=engine)
+    res = engines.run_lammps(scene.DECK, tmp_path, variables=v, engine=engine)
     assert res.returncode != 0
     assert "out = 'runs/x y/z' is not allowed; it must be a path without spaces" in res.output
     assert not (tmp_path / "runs").exists()

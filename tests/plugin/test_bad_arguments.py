@@ -108,10 +108,10 @@ def test_good_deck_runs(lammps):
     assert lammps(deck()).returncode == 0
 
 
-@pytest.mark.parametrize("mode", hosts.PLUGIN_MODES)
+@pytest.mark.parametrize("engine", hosts.PLUGIN_MODES)
 @pytest.mark.parametrize("name,change,message", [CASES[7], CASES[16]], ids=["eps", "ghost"])
-def test_bad_input_in_plugin_mode(lammps, name, change, message, mode):
-    res = lammps(deck(**change), name=name, mode=mode)
+def test_bad_input_in_plugin_mode(lammps, name, change, message, engine):
+    res = lammps(deck(**change), name=name, engine=engine)
     assert res.returncode != 0 and message in res.output
 
 

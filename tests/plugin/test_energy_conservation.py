@@ -17,7 +17,7 @@ from analysis import engines
 from analysis.lammps_files import read_dump, write_sphere_data
 from tests.plugin.decks import header
 
-MODE = "launcher"
+ENGINE = "launcher"
 N_GRAINS = 100
 CUT = 2.0 ** (1.0 / 6.0)
 DTS = (0.005, 0.0025, 0.00125)
@@ -125,7 +125,7 @@ def energy_runs(tmp_path_factory):
             engines.run_lammps(
                 ENERGY_DECK % dict(coeffs="1.0 0.0 0.0 0.0"),
                 cwd,
-                mode=MODE,
+                engine=ENGINE,
                 variables=dict(dt=dt, nsteps=nsteps, every=every),
             ).check()
             t = thermo_table(cwd / "log.lammps")
@@ -193,7 +193,7 @@ def test_momentum_conserved_with_damping(tmp_path):
     engines.run_lammps(
         MOMENTUM_DECK % dict(coeffs="1.0 5.0 5.0 0.5"),
         tmp_path,
-        mode=MODE,
+        engine=ENGINE,
         variables=dict(dt=0.005, nsteps=400, every=1),
     ).check()
     t = thermo_table(tmp_path / "log.lammps")

@@ -94,7 +94,7 @@ def test_plugin_mode_matches_launcher(lammps, tmp_path):
     """Both new fixes load as a plugin too: the same 600 steps in the PLUGIN host and in the
     launcher give the same state bit for bit."""
     lammps(SCENE + FUSED + STATE, name="launcher", variables=VARS).check()
-    res = lammps(SCENE + FUSED + STATE, name="plugin", mode="plugin", variables=VARS).check()
+    res = lammps(SCENE + FUSED + STATE, name="plugin", engine="plugin", variables=VARS).check()
     assert "Loading plugin: Rigid vibration" in res.stdout
     assert "Loading plugin: Velocity Verlet for 2D disks" in res.stdout
     a = read_dump(tmp_path / "launcher" / "state.dump")

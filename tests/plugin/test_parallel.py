@@ -27,14 +27,14 @@ def deck(grid, steps):
     return header + f"processors {grid}\n" + SETUP + f"run {steps}\n" + FORCE_DUMP
 
 
-def run_layouts(lammps, tmp_path, steps, mode="launcher"):
+def run_layouts(lammps, tmp_path, steps, engine="launcher"):
     results = {}
     for np_, grid, newton in LAYOUTS:
         name = f"np{np_}_{grid.replace(' ', '')}_{newton}"
         (tmp_path / name).mkdir()
         dense_packing(tmp_path / name / "packing.data")
         lammps(
-            deck(grid, steps), name=name, variables={"newton": newton}, np=np_, mode=mode
+            deck(grid, steps), name=name, variables={"newton": newton}, np=np_, engine=engine
         ).check()
         results[(np_, grid, newton)] = read_dump(tmp_path / name / "forces.dump")
     return results
@@ -46,9 +46,9 @@ def max_relative(a, b, keys):
     return num / den
 
 
-@pytest.mark.parametrize("mode", hosts.MODES)
-def test_step0_forces_independent_of_decomposition_and_newton(lammps, tmp_path, mode):
-    res = run_layouts(lammps, tmp_path, 0, mode)
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_step0_forces_independent_of_decomposition_and_newton(lammps, tmp_path, engine):
+    res = run_layouts(lammps, tmp_path, 0, engine)
     ref = res[LAYOUTS[0]]
     assert len(ref["id"]) > 500 and np.abs(ref["tqz"]).max() > 0
     for layout, got in res.items():
@@ -71,15 +71,15 @@ def test_short_trajectory_independent_of_decomposition(lammps, tmp_path):
 def test_plugin_mode_matches_launcher_mode(lammps, tmp_path, np_, plugin):
     """Every host, also another LAMMPS version, integrates the same state to the same trajectory."""
     out = {}
-    for mode in ("launcher", plugin):
-        (tmp_path / mode).mkdir()
-        dense_packing(tmp_path / mode / "packing.data")
+    for engine in ("launcher", plugin):
+        (tmp_path / engine).mkdir()
+        dense_packing(tmp_path / engine / "packing.data")
         lammps(
             deck("2 1 1" if np_ == 2 else "1 1 1", 20),
-            name=mode,
-            mode=mode,
+            name=engine,
+            engine=engine,
             np=np_,
             variables={"newton": "on"},
         ).check()
-        out[mode] = read_dump(tmp_path / mode / "forces.dump")
+        out[engine] = read_dump(tmp_path / engine / "forces.dump")
     assert max_relative(out[plugin], out["launcher"], ["x", "y", "fx", "fy", "tqz"]) <= 1e-13

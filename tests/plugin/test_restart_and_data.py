@@ -25,22 +25,22 @@ MIXED = SETUP.replace(
 FIXES = SETUP[SETUP.index("fix nve") :]
 
 
-def first_run(lammps, tmp_path, mode):
+def first_run(lammps, tmp_path, engine):
     (tmp_path / "a").mkdir()
     dense_packing(tmp_path / "a" / "packing.data")
     lammps(
         HEADER + MIXED + "run 30\nwrite_restart state.restart\nwrite_data state.data pair ij\n"
         "run 0\n" + FORCE_DUMP,
         name="a",
-        mode=mode,
+        engine=engine,
         variables={"newton": "on"},
     ).check()
     return read_dump(tmp_path / "a" / "forces.dump")
 
 
-@pytest.mark.parametrize("mode", hosts.MODES)
-def test_restart_round_trip_gives_identical_forces(lammps, tmp_path, mode):
-    before = first_run(lammps, tmp_path, mode)
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_restart_round_trip_gives_identical_forces(lammps, tmp_path, engine):
+    before = first_run(lammps, tmp_path, engine)
     res = lammps(
         HEADER + "read_restart ../a/state.restart\ncomm_modify vel yes\n"
         "neigh_modify delay 0 every 1 check yes exclude type 2 2\n"
@@ -48,7 +48,7 @@ def test_restart_round_trip_gives_identical_forces(lammps, tmp_path, mode):
         + "run 0\n"
         + FORCE_DUMP,
         name="b",
-        mode=mode,
+        engine=engine,
         variables={"newton": "on"},
     ).check()
     assert "radius arms" in res.stdout
@@ -57,9 +57,9 @@ def test_restart_round_trip_gives_identical_forces(lammps, tmp_path, mode):
         assert np.array_equal(before[k], after[k]), k
 
 
-@pytest.mark.parametrize("mode", hosts.MODES)
-def test_data_file_round_trip_gives_identical_forces(lammps, tmp_path, mode):
-    before = first_run(lammps, tmp_path, mode)
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_data_file_round_trip_gives_identical_forces(lammps, tmp_path, engine):
+    before = first_run(lammps, tmp_path, engine)
     text = (tmp_path / "a" / "state.data").read_text()
     assert "PairIJ Coeffs # gran/lj" in text
     lammps(
@@ -67,7 +67,7 @@ def test_data_file_round_trip_gives_identical_forces(lammps, tmp_path, mode):
         "read_data ../a/state.data\nneigh_modify delay 0 every 1 check yes exclude type 2 2\n"
         "group grains type 1\n" + FIXES + "run 0\n" + FORCE_DUMP,
         name="b",
-        mode=mode,
+        engine=engine,
         variables={"newton": "on"},
     ).check()
     after = read_dump(tmp_path / "b" / "forces.dump")
@@ -93,21 +93,21 @@ FORMAT_MARK = -2.0  # the first double of the fix's restart data (format 2)
 
 
 @pytest.fixture
-def flow_restart(lammps, tmp_path, mode):
+def flow_restart(lammps, tmp_path, engine):
     lammps(
         HEADER_2D + FLOW + FLOW_FIXES + "run 20\nwrite_restart state.restart\n",
         name="a",
-        mode=mode,
+        engine=engine,
         variables={"newton": "on"},
     ).check()
     return tmp_path / "a" / "state.restart"
 
 
-@pytest.mark.parametrize("mode", hosts.MODES)
-def test_flow_strata_restart_continues_the_run(lammps, tmp_path, flow_restart, mode):
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_flow_strata_restart_continues_the_run(lammps, tmp_path, flow_restart, engine):
     first = json.loads((tmp_path / "a" / "summary.json").read_text())
     assert first["blocks_done"] == 1 and first["step"] == 20
-    lammps(RESUME, name="b", mode=mode).check()
+    lammps(RESUME, name="b", engine=engine).check()
     resumed = json.loads((tmp_path / "b" / "summary.json").read_text())
     assert resumed["finished"] and resumed["blocks_done"] == 2
     assert resumed["overall"]["block_values"][0] == first["overall"]["block_values"][0]
@@ -115,12 +115,12 @@ def test_flow_strata_restart_continues_the_run(lammps, tmp_path, flow_restart, m
     assert (resumed["first_step"], resumed["step"], resumed["steps_done"]) == (20, 40, 20)
 
 
-@pytest.mark.parametrize("mode", hosts.MODES)
+@pytest.mark.parametrize("engine", hosts.MODES)
 @pytest.mark.parametrize(
     "mark, words", [(-3.0, "format 3, but this version"), (10.0, "older fix flow/strata")]
 )
 def test_flow_strata_restart_of_another_layout_is_refused(
-    lammps, tmp_path, flow_restart, mode, mark, words
+    lammps, tmp_path, flow_restart, engine, mark, words
 ):
     """A file of another layout (a later format, or format 1 that began with N = 10) stops the
     continued run with an error that says so, before it writes anything."""
@@ -128,7 +128,7 @@ def test_flow_strata_restart_of_another_layout_is_refused(
     written = struct.pack("<dd", FORMAT_MARK, 10.0)
     assert data.count(written) == 1
     flow_restart.write_bytes(data.replace(written, struct.pack("<dd", mark, 10.0)))
-    res = lammps(RESUME, name="b", mode=mode)
+    res = lammps(RESUME, name="b", engine=engine)
     assert res.returncode != 0
     error = next(l for l in res.output.splitlines() if l.startswith("ERROR"))
     assert "fix flow/strata" in error and words in error and "start a new run" in error, error

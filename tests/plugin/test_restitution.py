@@ -28,7 +28,7 @@ from analysis import contact_physics, engines
 from analysis.lammps_files import read_dump, write_sphere_data
 from tests.plugin.decks import header
 
-MODE = "launcher"
+ENGINE = "launcher"
 SPEEDS = (0.1, 0.2, 0.5, 1.0, 2.0, 4.0, 8.0)
 DTS = (0.005, 0.0025, 0.00125)
 # |<e_lammps> - e_ode| / e_ode (dt 0.0025: table only). The issue asked for 3 % at dt = 0.005;
@@ -132,7 +132,7 @@ def measured(tmp_path_factory):
         cwd = tmp_path_factory.mktemp(f"restitution_dt{dt}")
         write_sphere_data(cwd / "collide.data", box, atoms)
         nsteps = int(round(RUN_TIME / dt))
-        engines.run_lammps(deck, cwd, variables=dict(dt=dt, nsteps=nsteps), mode=MODE).check()
+        engines.run_lammps(deck, cwd, variables=dict(dt=dt, nsteps=nsteps), engine=ENGINE).check()
         d = read_dump(cwd / "final.dump")
         assert len(d["id"]) == len(atoms), "atoms were lost"
         e = {key: np.zeros(N_PHASES) for key in ode_keys()}

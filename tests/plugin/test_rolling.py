@@ -28,7 +28,7 @@ from analysis.contact_physics import lj_force
 from analysis.lammps_files import read_dump, read_frames, write_sphere_data
 from tests.plugin.decks import header
 
-MODE = "launcher"
+ENGINE = "launcher"
 CUT = 2.0 ** (1.0 / 6.0)
 D_GRAIN, M_GRAIN, D_BASE, SPACING, N_BASE = 1.0, 1.0, 0.33, 0.165, 256  # row width 42.24
 R = 0.5 * D_GRAIN
@@ -119,7 +119,7 @@ def run_roll(tmp_path, v0, gamma_n_roll):
         roll=ROLL_STEPS,
     )
     engines.run_lammps(
-        deck, tmp_path, mode=MODE, variables=dict(v0=v0, gamma_n_roll=gamma_n_roll)
+        deck, tmp_path, engine=ENGINE, variables=dict(v0=v0, gamma_n_roll=gamma_n_roll)
     ).check()
     rest = read_dump(tmp_path / "rest.dump")
     traj = read_trajectory(tmp_path / "roll.dump")

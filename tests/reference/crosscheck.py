@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from analysis import engines
-from analysis.lammps_files import iter_dump_frames, read_dump
+from analysis.lammps_files import read_dump
 
 LAMMPS_HEAD = engines.DECK_HEAD
 
@@ -89,11 +89,6 @@ def read_table(path):
     return header, rows
 
 
-def read_lammps_trajectory(path):
-    """Frames of a custom dump -> {step: {column: array sorted by id}}."""
-    return dict(iter_dump_frames(path))
-
-
 __all__ = [
     "MAKE_STATE",
     "FORCES_FROM_STATE",
@@ -102,6 +97,5 @@ __all__ = [
     "read_dump",
     "run_reference",
     "read_table",
-    "read_lammps_trajectory",
     "kernel",
 ]

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from analysis import engines, parameters
+from analysis.lammps_files import iter_dump_frames
 from analysis.results import Summary
 from tests.reference.crosscheck import (
     FORCES_FROM_STATE,
@@ -15,7 +16,6 @@ from tests.reference.crosscheck import (
     PROTOCOL_FROM_STATE,
     TRAJECTORY_FROM_STATE,
     read_dump,
-    read_lammps_trajectory,
     read_table,
     run_reference,
 )
@@ -79,7 +79,7 @@ def test_trajectories_agree_then_diverge_exponentially(state):
         "--trajectory=ref_traj.txt",
         "--every=1",
     )
-    lmp = read_lammps_trajectory(state / "lmp_traj" / "traj.dump")
+    lmp = dict(iter_dump_frames(state / "lmp_traj" / "traj.dump"))
     header, rows = read_table(state / "ref_traj.txt")
     col = {k: i for i, k in enumerate(header)}
     width = parameters.defaults()["width"]
