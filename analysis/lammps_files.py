@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Readers and writers for LAMMPS text files used by the harness: data files and custom dumps
-(one numpy reader, iter_dump_frames, under every dump function here)."""
+"""Readers and writers for LAMMPS text files used by the harness: data files, custom dumps (one
+numpy reader, iter_dump_frames, under every dump function here) and thermo logs."""
 
 from pathlib import Path
 
@@ -54,6 +54,40 @@ def read_dump(path) -> dict:
     return frame
 
 
+def read_sphere_data(path) -> dict:
+    """Atoms (and Velocities) of a 2D LAMMPS data file, atom_style sphere, as one frame: id, type,
+    radius, x, y, vx, vy, omegaz arrays sorted by id (velocities 0 where the file has none)."""
+    lines = Path(path).read_text().splitlines()
+    atoms, vel, section = {}, {}, None
+    for raw in lines:
+        line = raw.split("#")[0].strip()
+        if not line:
+            continue
+        if line in ("Atoms", "Velocities"):
+            section = line
+            continue
+        if line[0].isalpha():
+            section = None
+            continue
+        w = line.split()
+        if section == "Atoms" and len(w) >= 7:
+            atoms[int(w[0])] = (int(w[1]), float(w[2]), float(w[4]), float(w[5]))
+        elif section == "Velocities" and len(w) >= 7:
+            vel[int(w[0])] = (float(w[1]), float(w[2]), float(w[6]))
+    ids = np.array(sorted(atoms))
+    out = {
+        "id": ids.astype(float),
+        "type": np.array([atoms[i][0] for i in ids], float),
+        "radius": np.array([0.5 * atoms[i][1] for i in ids]),
+        "x": np.array([atoms[i][2] for i in ids]),
+        "y": np.array([atoms[i][3] for i in ids]),
+    }
+    out["vx"] = np.array([vel.get(i, (0.0, 0.0, 0.0))[0] for i in ids])
+    out["vy"] = np.array([vel.get(i, (0.0, 0.0, 0.0))[1] for i in ids])
+    out["omegaz"] = np.array([vel.get(i, (0.0, 0.0, 0.0))[2] for i in ids])
+    return out
+
+
 def write_sphere_data(path, box, atoms, ntypes=2):
     """Writes a 2D atom_style sphere data file.
 
@@ -76,3 +110,11 @@ def write_sphere_data(path, box, atoms, ntypes=2):
             f"{a.get('omega', 0.0)!r}\n"
         )
     Path(path).write_text("".join(out))
+
+
+def read_thermo(log_path, run=-1) -> dict:
+    """The thermo table of one completed run of a LAMMPS log (the last by default), as {column:
+    array} in the log's column order; read by lammps.formats.LogFile (python3-lammps)."""
+    from lammps.formats import LogFile
+
+    return {k: np.array(v) for k, v in LogFile(str(log_path)).runs[run].items()}

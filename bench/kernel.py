@@ -13,7 +13,6 @@ in the same state byte for byte (the same trajectory, not merely the same statis
 
 import argparse
 import filecmp
-import json
 import os
 import re
 import statistics
@@ -24,7 +23,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import engines  # noqa: E402
+from analysis import engines, results  # noqa: E402
 from bench.timing import spread  # noqa: E402
 
 SCENE = dict(s=20, f=0.5, width=90)
@@ -41,8 +40,8 @@ def run(binary, params, out):
         text = log.read()
     if os.waitstatus_to_exitcode(status) != 0:
         sys.exit(f"{' '.join(cmd)} failed:\n{text[-2000:]}")
-    summary = json.loads((out / "summary.json").read_text())
-    return usage.ru_utime + usage.ru_stime, summary["wall_time"], summary, text
+    summary = results.Summary.load(out)
+    return usage.ru_utime + usage.ru_stime, summary.data["wall_time"], summary, text
 
 
 def main():
@@ -116,10 +115,10 @@ def main():
             for name in order:
                 cpu = statistics.median(x[0] for x in runs[name])
                 summary, text = runs[name][-1][2], runs[name][-1][3]
-                work = summary["grains"] * summary["steps_done"]
+                work = summary.grain_steps
                 rebuilt = re.search(r"rebuilt (\d+) \(grain-grain\) and (\d+) \(grain-base\)", text)
                 line = (
-                    f"  {name:8s} {summary['grains']:5d} grains {work / cpu:9.3g} grain-steps/s "
+                    f"  {name:8s} {summary.grains:5d} grains {work / cpu:9.3g} grain-steps/s "
                     f"(cpu), rebuilds {rebuilt.group(1)} grain-grain {rebuilt.group(2)} "
                     f"grain-base"
                 )

@@ -3,11 +3,9 @@
 """Configurations of the suite's runs as frames, dicts of arrays sorted by id (id, type, radius,
 x, y, vx, vy, omegaz): LAMMPS dumps, and the reference kernel's trajectory and data files."""
 
-from pathlib import Path
-
 import numpy as np
 
-from analysis.lammps_files import iter_dump_frames
+from analysis.lammps_files import iter_dump_frames, read_sphere_data
 
 
 def read_frames(path):
@@ -15,45 +13,12 @@ def read_frames(path):
     return list(iter_dump_frames(path))
 
 
-def read_data_atoms(path):
-    """Atoms (and Velocities) of a LAMMPS data file, atom_style sphere, as one frame."""
-    lines = Path(path).read_text().splitlines()
-    atoms, vel, section = {}, {}, None
-    for raw in lines:
-        line = raw.split("#")[0].strip()
-        if not line:
-            continue
-        if line in ("Atoms", "Velocities"):
-            section = line
-            continue
-        if line[0].isalpha():
-            section = None
-            continue
-        w = line.split()
-        if section == "Atoms" and len(w) >= 7:
-            atoms[int(w[0])] = (int(w[1]), float(w[2]), float(w[4]), float(w[5]))
-        elif section == "Velocities" and len(w) >= 7:
-            vel[int(w[0])] = (float(w[1]), float(w[2]), float(w[6]))
-    ids = np.array(sorted(atoms))
-    out = {
-        "id": ids.astype(float),
-        "type": np.array([atoms[i][0] for i in ids], float),
-        "radius": np.array([0.5 * atoms[i][1] for i in ids]),
-        "x": np.array([atoms[i][2] for i in ids]),
-        "y": np.array([atoms[i][3] for i in ids]),
-    }
-    out["vx"] = np.array([vel.get(i, (0.0, 0.0, 0.0))[0] for i in ids])
-    out["vy"] = np.array([vel.get(i, (0.0, 0.0, 0.0))[1] for i in ids])
-    out["omegaz"] = np.array([vel.get(i, (0.0, 0.0, 0.0))[2] for i in ids])
-    return out
-
-
 def read_reference_frames(traj_path, data_path):
     """Frames of a sawtooth-ref --trajectory file (grains only: step id x y vx vy omega), with
     type and radius from its --write_data file; base disks are added at their data-file
     positions (the frames used here are taken at whole cycles, where the base is at rest
     position, or with A = 0)."""
-    data = read_data_atoms(data_path)
+    data = read_sphere_data(data_path)
     by_id = {int(i): k for k, i in enumerate(data["id"])}
     rows = np.loadtxt(traj_path, ndmin=2)
     frames = []

@@ -30,6 +30,7 @@ import numpy as np
 import pytest
 
 from analysis import engines
+from analysis.results import Summary
 from analysis.stability import cases as stc
 from analysis.stability.kinds.creep import M_EFF_PAIR, Creep, creep_bodies
 from analysis.stability.kinds.scene import Scene
@@ -108,8 +109,8 @@ def assert_stopped_loudly(point):
     assert not point.summary_claims_success, f"{point.run_dir}/summary.json claims success"
     summary = Path(point.run_dir) / "summary.json"
     if summary.exists():
-        s = json.loads(summary.read_text())
-        assert s.get("finished") is not True and s.get("blocks_done") != s.get("blocks"), s
+        s = Summary.load(summary)
+        assert not s.finished and s.incomplete_reason(), s.data
 
 
 def test_huge_damping_stops_with_a_clear_message(tmp_path):

@@ -8,7 +8,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-from lammps.formats import LogFile
 
 from analysis import engines, parameters, results
 
@@ -158,14 +157,6 @@ class Profile:
 def periodic_dx(a, b, L):
     d = np.asarray(a) - np.asarray(b)
     return d - L * np.round(d / L)
-
-
-def log_thermo(log_path):
-    """The thermo table of every completed run of a LAMMPS log (lammps.formats.LogFile): list of
-    (column names, rows as a float array)."""
-    return [
-        (list(run), np.column_stack([run[k] for k in run])) for run in LogFile(str(log_path)).runs
-    ]
 
 
 def postprocess(steps, y, vx, N, equilibrate, cycles, blocks, dz, nlevels, y0=0.0):

@@ -80,8 +80,8 @@ def test_restart_every_and_thermo_cycles_overrides(tmp_path):
     steps = sorted(int(p.suffix[1:]) for p in tmp_path.glob("restart.*"))
     assert {1200, 1600, 2000, 2400} <= set(steps) and steps[-1] == 2400
     assert np.all(np.diff(steps) == 400)
-    names, rows = scene.log_thermo(tmp_path / "log.lammps")[-1]
-    assert list(rows[:, 0]) == [0, 400, 800, 1200, 1600, 2000, 2400]
+    thermo = lammps_files.read_thermo(tmp_path / "log.lammps")
+    assert list(thermo["Step"]) == [0, 400, 800, 1200, 1600, 2000, 2400]
 
 
 # (variable, value, text the ERROR must contain)

@@ -124,8 +124,7 @@ def test_overall_flow_equals_net_displacement(short_run):
 
 def test_progress_columns(short_run):
     """thermo columns f_strata[4] (running mean flow) and f_strata[3] (blocks done)."""
-    names, rows = scene.log_thermo(short_run.cwd / "log.lammps")[-1]
-    last = dict(zip(names, rows[-1]))
+    last = {k: v[-1] for k, v in lammps_files.read_thermo(short_run.cwd / "log.lammps").items()}
     steps, g = short_run.grains
     N, E, C = short_run.N, SHORT["equilibrate"], SHORT["cycles"]
     assert last["Step"] == C * N and last["f_strata[3]"] == SHORT["blocks"]

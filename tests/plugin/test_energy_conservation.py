@@ -11,10 +11,9 @@ m = d^2), no gravity, no base.
 
 import numpy as np
 import pytest
-from lammps.formats import LogFile
 
 from analysis import engines
-from analysis.lammps_files import read_dump, write_sphere_data
+from analysis.lammps_files import read_dump, read_thermo, write_sphere_data
 from tests.plugin.decks import header
 
 ENGINE = "launcher"
@@ -101,11 +100,6 @@ run ${nsteps}
 )
 
 
-def thermo_table(log_path):
-    """The thermo rows of the last run in a LAMMPS log, as {column: array}."""
-    return {k: np.array(v) for k, v in LogFile(str(log_path)).runs[-1].items()}
-
-
 # Each gas is chaotic: a few hard collisions dominate one realisation's fluctuation, so the
 # scaling is measured on the mean variance over independent gases.
 GASES = 4
@@ -128,7 +122,7 @@ def energy_runs(tmp_path_factory):
                 engine=ENGINE,
                 variables=dict(dt=dt, nsteps=nsteps, every=every),
             ).check()
-            t = thermo_table(cwd / "log.lammps")
+            t = read_thermo(cwd / "log.lammps")
             assert len(t["Step"]) == nsteps // every + 1
             out[dt].append((t, read_dump(cwd / "final.dump")))
     return out
@@ -196,7 +190,7 @@ def test_momentum_conserved_with_damping(tmp_path):
         engine=ENGINE,
         variables=dict(dt=0.005, nsteps=400, every=1),
     ).check()
-    t = thermo_table(tmp_path / "log.lammps")
+    t = read_thermo(tmp_path / "log.lammps")
     p = np.stack([t["c_p[1]"], t["c_p[2]"]], axis=1)
     p0 = np.array(
         [sum(a["d"] ** 2 * a["vx"] for a in atoms), sum(a["d"] ** 2 * a["vy"] for a in atoms)]

@@ -4,13 +4,13 @@
 read_restart and write_data / read_data, giving identical forces; fix flow/strata's state
 continues from a restart file, and restart data of another layout is refused."""
 
-import json
 import struct
 
 import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump
+from analysis.results import Summary
 from tests.plugin import hosts
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D, LOAD_STYLES
 from tests.plugin.packing import SETUP, dense_packing
@@ -105,14 +105,14 @@ def flow_restart(lammps, tmp_path, engine):
 
 @pytest.mark.parametrize("engine", hosts.MODES)
 def test_flow_strata_restart_continues_the_run(lammps, tmp_path, flow_restart, engine):
-    first = json.loads((tmp_path / "a" / "summary.json").read_text())
-    assert first["blocks_done"] == 1 and first["step"] == 20
+    first = Summary.load(tmp_path / "a")
+    assert first.blocks_done == 1 and first.data["step"] == 20
     lammps(RESUME, name="b", engine=engine).check()
-    resumed = json.loads((tmp_path / "b" / "summary.json").read_text())
-    assert resumed["finished"] and resumed["blocks_done"] == 2
-    assert resumed["overall"]["block_values"][0] == first["overall"]["block_values"][0]
-    assert resumed["resumed_from_run"] == first["run_id"]
-    assert (resumed["first_step"], resumed["step"], resumed["steps_done"]) == (20, 40, 20)
+    resumed = Summary.load(tmp_path / "b")
+    assert resumed.finished and resumed.blocks_done == 2
+    assert resumed.block_values[0] == first.block_values[0]
+    assert resumed.data["resumed_from_run"] == first.run_id
+    assert (resumed.data["first_step"], resumed.data["step"], resumed.steps_done) == (20, 40, 20)
 
 
 @pytest.mark.parametrize("engine", hosts.MODES)

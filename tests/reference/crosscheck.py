@@ -81,12 +81,14 @@ def run_reference(cwd, params, *args, timeout=3600):
     return kernel().run([*options, *args], cwd, timeout).check()
 
 
-def read_table(path):
-    """Whitespace table with a '#' header naming the columns (the kernel's outputs)."""
+def read_kernel_table(path, rename=None):
+    """A whitespace table of the kernel with a '# name name ... (note)' header, sorted by id."""
     lines = Path(path).read_text().splitlines()
-    header = [l for l in lines if l.startswith("#")][-1].lstrip("#").split("(")[0].split()
-    rows = np.array([[float(x) for x in l.split()] for l in lines if l and not l.startswith("#")])
-    return header, rows
+    names = [l for l in lines if l.startswith("#")][-1].lstrip("#").split("(")[0].split()
+    names = [(rename or {}).get(n, n) for n in names]
+    rows = np.loadtxt(path, comments="#", ndmin=2)
+    rows = rows[np.argsort(rows[:, names.index("id")])]
+    return {n: rows[:, k] for k, n in enumerate(names)}
 
 
 __all__ = [
@@ -96,6 +98,6 @@ __all__ = [
     "PROTOCOL_FROM_STATE",
     "read_dump",
     "run_reference",
-    "read_table",
+    "read_kernel_table",
     "kernel",
 ]

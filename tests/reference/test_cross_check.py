@@ -16,7 +16,7 @@ from tests.reference.crosscheck import (
     PROTOCOL_FROM_STATE,
     TRAJECTORY_FROM_STATE,
     read_dump,
-    read_table,
+    read_kernel_table,
     run_reference,
 )
 
@@ -50,8 +50,7 @@ def test_identical_state_gives_identical_forces(state, variant):
         "--steps=0",
         f"--dump_forces=ref_{name}.txt",
     )
-    header, rows = read_table(state / f"ref_{name}.txt")
-    ref = {k: rows[np.argsort(rows[:, header.index("id")]), i] for i, k in enumerate(header)}
+    ref = read_kernel_table(state / f"ref_{name}.txt")
     assert np.array_equal(ref["id"], lmp["id"])
     in_contact = np.abs(lmp["tqz"]) > 0
     gamma_s = variant.get("gamma_s", parameters.defaults()["gamma_s"])
@@ -80,18 +79,16 @@ def test_trajectories_agree_then_diverge_exponentially(state):
         "--every=1",
     )
     lmp = dict(iter_dump_frames(state / "lmp_traj" / "traj.dump"))
-    header, rows = read_table(state / "ref_traj.txt")
-    col = {k: i for i, k in enumerate(header)}
+    ref = read_kernel_table(state / "ref_traj.txt")
     width = parameters.defaults()["width"]
     divergence = []
     for step in range(1, steps + 1):
-        r = rows[rows[:, col["step"]] == step]
-        r = r[np.argsort(r[:, col["id"]])]
+        at = ref["step"] == step  # the rows of one step, sorted by id
         frame = lmp[step]
-        assert np.array_equal(frame["id"], r[:, col["id"]])
-        dx = frame["x"] - r[:, col["x"]]
+        assert np.array_equal(frame["id"], ref["id"][at])
+        dx = frame["x"] - ref["x"][at]
         dx -= width * np.round(dx / width)
-        dy = frame["y"] - r[:, col["y"]]
+        dy = frame["y"] - ref["y"][at]
         divergence.append(np.hypot(dx, dy).max())
     divergence = np.array(divergence)
     t = np.arange(1, steps + 1) * parameters.dt_used(params["f"], parameters.defaults()["dt"])

@@ -6,7 +6,8 @@ sawtooth-ref --from_data); each body pair sits on its own row of the box."""
 
 from analysis import engines, parameters
 from analysis.lammps_files import write_sphere_data
-from analysis.stability.frames import read_data_atoms, read_frames
+from analysis.lammps_files import read_sphere_data
+from analysis.stability.frames import read_frames
 from analysis.stability.kinds.base import DECKS, fresh
 
 D_BASE = parameters.defaults()["base_d"]
@@ -47,5 +48,5 @@ def run_bodies(engine, run_dir, dt, steps, atoms, box, coeffs, timeout):
             timeout=timeout,
         )
         final = run_dir / "final.data"
-        state = read_data_atoms(final) if run.returncode == 0 and final.exists() else None
+        state = read_sphere_data(final) if run.returncode == 0 and final.exists() else None
     return run, state
