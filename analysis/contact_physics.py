@@ -16,7 +16,10 @@ import math
 
 import numpy as np
 
+from analysis import parameters
+
 CUT = 2.0 ** (1.0 / 6.0)  # r_c / sigma
+GAMMA_N = parameters.defaults()["gamma_n"]  # the deck's normal damping, where none is given
 
 
 def lj_energy(r, sigma, eps=1.0):
@@ -40,7 +43,7 @@ def lj_curvature(r, sigma, eps=1.0):
 # one contact as an ODE
 
 
-def restitution(v, sigma, m_eff, eps=1.0, gamma_n=5.0, rtol=1e-11, atol=1e-13, method="DOP853"):
+def restitution(v, sigma, m_eff, eps=1.0, gamma_n=GAMMA_N, rtol=1e-11, atol=1e-13, method="DOP853"):
     """Coefficient of restitution e = r'(t_out) / v (and the contact duration t_out) of a head-on
     collision at relative speed v > 0: start at r = r_c with r' = -v, stop at the first outward
     crossing of r_c."""
@@ -68,7 +71,7 @@ def restitution(v, sigma, m_eff, eps=1.0, gamma_n=5.0, rtol=1e-11, atol=1e-13, m
     return sol.y_events[0][0][1] / v, sol.t_events[0][0]
 
 
-def verlet_restitution(v, sigma, m_eff, dt, gap, eps=1.0, gamma_n=5.0, max_steps=1_000_000):
+def verlet_restitution(v, sigma, m_eff, dt, gap, eps=1.0, gamma_n=GAMMA_N, max_steps=1_000_000):
     """The same collision integrated as fix nve/sphere does it (velocity Verlet, forces at the
     new positions with the half-step velocities), starting a distance gap outside the cutoff:
     the discrete scheme written from its definition, which separates integrator error from

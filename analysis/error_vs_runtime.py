@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from analysis import engines, parameters
+from analysis.demo import TEETH  # the scene of the demo
 
 DEFAULTS = parameters.defaults()
-TEETH = 10  # the scene of the demo
 
 SMALL_BLOCK = 5  # cycles
 GROUPS = 10  # blocks of the error estimate

@@ -8,6 +8,7 @@ import json
 
 import pytest
 
+from analysis import parameters
 from tests.engines import golden_run, runs
 
 GOLDEN = json.loads(golden_run.GOLDEN.read_text())
@@ -62,9 +63,12 @@ def test_round_off_of_another_summation_order_stays_within_tolerance(tmp_path, n
 
 
 @pytest.mark.parametrize("name", list(RUNS))
-@pytest.mark.parametrize("coefficient, default", [("gamma_n", 5.0), ("mu", 0.5)])
-def test_a_perturbed_coefficient_fails_the_comparison(tmp_path, name, coefficient, default):
-    got, golden = rerun(tmp_path, name, **{coefficient: default * (1 + 1e-6)})
+@pytest.mark.parametrize("coefficient", ["gamma_n", "mu"])
+def test_a_perturbed_coefficient_fails_the_comparison(tmp_path, name, coefficient):
+    # the golden scene leaves both at the deck's defaults
+    assert coefficient not in golden_run.SCENE
+    value = parameters.defaults()[coefficient]
+    got, golden = rerun(tmp_path, name, **{coefficient: value * (1 + 1e-6)})
     diff = golden_run.differences(got, golden)
     worst = max(abs(a - b) for _, a, b in diff if golden_run.is_number(b))
     print(f"{name}, {coefficient} x (1 + 1e-6): {len(diff)} numbers differ, worst by {worst:.2e}")
