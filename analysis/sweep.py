@@ -64,8 +64,10 @@ runs). Two sweeps cannot run into one DIR at the same time (a lock file).
 Failures. A point whose engine exits with a non-zero status (a LAMMPS ERROR such as an
 overlap_limit stop, a lost grain, an invalid value), runs longer than --timeout, or leaves an
 incomplete or unreadable summary is recorded in failed.json (reason, exit status, the tail of its
-log and output) and in results.csv (status failed, error = the ERROR line); the other points go
-on. Failed points are not retried on a rerun unless --retry-failed is given. The final report
+log and output, and ending: {kind, message}, how the engine ended as engines.classify reads it
+from the engine's `ERROR: [tag]` line: overlap_limit, step_limit, non_finite, lost_grains, error,
+killed or timeout) and in results.csv (status failed, error = the engine's ERROR line); the other
+points go on. Failed points are not retried on a rerun unless --retry-failed is given. The final report
 lists the failures; the exit status is 1 if any point failed (or is left unfinished), else 0.
 
 Order. Points run longest first, in every mode (local, multi-partition, Slurm), by the estimate
