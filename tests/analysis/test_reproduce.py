@@ -27,8 +27,8 @@ ENGINES = ("launcher", "plugin", "reference")
 
 def reproduce_tiny(engine, out):
     """Every figure at the smallest fidelity on one engine; the tiny output directory."""
-    if engine == "plugin" and not engines.paths().get("plugin_host"):
-        pytest.skip("no PLUGIN host configured (SAWTOOTH_PLUGIN_HOST)")
+    if engines.get(engine).missing():
+        pytest.skip(engines.get(engine).missing())
     proc = subprocess.run(
         [
             sys.executable,

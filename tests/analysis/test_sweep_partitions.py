@@ -148,8 +148,8 @@ def test_error_ends_the_job_and_only_lost_points_run_again(tmp_path, engine):
     finished before the abort keeps its marker, the failed one is recorded with its ERROR. The
     exceptions build aborts before the failing point's log gets its ERROR line: then each point
     in flight runs alone, which tells the failing one."""
-    if engine == "plugin" and not engines.paths().get("plugin_host"):
-        pytest.skip("no PLUGIN host configured (SAWTOOTH_PLUGIN_HOST)")
+    if engines.get(engine).missing():
+        pytest.skip(engines.get(engine).missing())
     out = tmp_path / "sweep"
     set_ = [t for t in TINY if not t.startswith("cycles=")] + ["h=2", "cycles=200"]
     # longest first: dt = 0.0005 (10 times the steps of dt = 0.005) on one partition; on the

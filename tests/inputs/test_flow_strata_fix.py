@@ -363,9 +363,10 @@ def test_plugin_mode_runs_the_deck(tmp_path):
 
 
 def test_plugin_host_without_plugin_stops(tmp_path):
-    host = engines.paths().get("plugin_host")
-    if not host:
-        pytest.skip("no PLUGIN host configured")
+    plugin = engines.get("plugin")
+    if plugin.missing():
+        pytest.skip(plugin.missing())
+    host = plugin.host()["lmp"]
     run = engines.execute(
         [
             host,

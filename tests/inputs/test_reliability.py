@@ -18,8 +18,8 @@ TINY = dict(s=10, h=2, width=20, cycles=4, equilibrate=2, blocks=2)
 
 
 def needs(engine):
-    if engine == "plugin" and not engines.paths().get("plugin_host"):
-        pytest.skip("no PLUGIN host configured (SAWTOOTH_PLUGIN_HOST)")
+    if engines.get(engine).missing():
+        pytest.skip(engines.get(engine).missing())
 
 
 def run(engine, out, args=(), **params):
