@@ -64,11 +64,12 @@ def summary(cwd) -> dict:
 
 
 def block_stat(values):
-    """Mean and standard error (sample std / sqrt(n)) of block values; err 0 for one value."""
+    """Mean and standard error (sample std / sqrt(n)) of block values; no error estimate (nan)
+    from one value, as the engines write it (null in summary.json)."""
     values = np.asarray(values, dtype=float)
     if values.size == 0:
         return None, None
-    err = values.std(ddof=1) / math.sqrt(values.size) if values.size > 1 else 0.0
+    err = values.std(ddof=1) / math.sqrt(values.size) if values.size > 1 else math.nan
     return values.mean(), err
 
 

@@ -192,7 +192,7 @@ def test_one_and_two_ranks_agree_on_a_short_run(tmp_path):
     for la, lb in zip(a["levels"], b["levels"]):
         assert la["count"] == lb["count"] and la["blocks_used"] == lb["blocks_used"]
         if la["v"] is not None:
-            assert abs(la["v"] - lb["v"]) < 1e-7 and abs(la["err"] - lb["err"]) < 1e-7
+            assert abs(la["v"] - lb["v"]) < 1e-7 and close(la["err"], lb["err"], rtol=0, atol=1e-7)
     fa = AvgChunkFile(str(tmp_path / "np1" / "strata.dat"))
     fb = AvgChunkFile(str(tmp_path / "np2" / "strata.dat"))
     for ca, cb in zip(fa.chunks, fb.chunks):
