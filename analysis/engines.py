@@ -10,6 +10,7 @@ share/sawtooth/sawtooth_paths.json relative to the prefix); the prefix this harn
 in; the repository's build/. Plugin mode in a prefix runs the PLUGIN-enabled lmp named by
 SAWTOOTH_LMP (your own LAMMPS)."""
 
+import argparse
 import ctypes
 import json
 import os
@@ -125,16 +126,24 @@ def classify(returncode, output, timed_out=False, signal=None) -> Ending:
         return Ending("killed", f"killed by signal {signal}")
     if returncode == 0:
         return Ending("finished")
-    lines = output.splitlines()
-    for line in lines:
+    said = error_ending(output)
+    if said is not None:
+        return said
+    last = [l.strip() for l in output.splitlines() if l.strip()][-1:] or [""]
+    return Ending(
+        "error", f"exit status {returncode} without an ERROR line; last output: " f"{last[0][:200]}"
+    )
+
+
+def error_ending(output) -> Ending:
+    """The ending the first `ERROR: [tag] ...` line of the output says (a line without a known
+    tag is "error"), or None when the output has no ERROR line."""
+    for line in output.splitlines():
         m = _ERROR.match(line.strip())
         if m:
             message = _LOCATION.sub("", line.strip())
             return Ending(m.group(1) if m.group(1) in STOP_TAGS else "error", message)
-    last = [l.strip() for l in lines if l.strip()][-1:] or [""]
-    return Ending(
-        "error", f"exit status {returncode} without an ERROR line; last output: " f"{last[0][:200]}"
-    )
+    return None
 
 
 @dataclass
@@ -158,7 +167,7 @@ class Run:
         ERROR line (-screen none, or an error written to the log only)."""
         text = self.output
         log = Path(self.cwd) / "log.lammps"
-        if self.returncode != 0 and not _has_error(text) and log.exists():
+        if self.returncode != 0 and error_ending(text) is None and log.exists():
             text += "\n" + log.read_text(errors="replace")
         return classify(self.returncode, text, self.timed_out)
 
@@ -177,10 +186,6 @@ class Run:
         """results.Summary of cwd/summary.json, or None when the run left none."""
         f = Path(self.cwd) / results.FILE
         return results.Summary.load(f) if f.exists() else None
-
-
-def _has_error(text):
-    return any(_ERROR.match(l.strip()) for l in text.splitlines())
 
 
 # ---------------------------------------------------------------------------------------------
@@ -276,6 +281,7 @@ class Engine:
     """An engine by name; subclasses say how to start it and how to give it the scene."""
 
     name: str
+    family: str  # launcher, plugin or reference: what the engine is, whatever its LAMMPS year
     is_lammps = True
 
     def missing(self) -> str:
@@ -376,6 +382,8 @@ class Lammps(Engine):
 class Launcher(Lammps):
     """lmp_sawtooth: Debian's liblammps with the styles built in."""
 
+    family = "launcher"
+
     def __init__(self):
         self.name = "launcher"
 
@@ -395,6 +403,8 @@ class PluginHost(Lammps):
     """A PLUGIN-enabled LAMMPS that loads sawtoothplugin.so (-var plugin FILE): the build's host of
     a given LAMMPS year (plugin:2021, plugin:2025), the first one for plain `plugin`, or in an
     install prefix the lmp named by SAWTOOTH_LMP."""
+
+    family = "plugin"
 
     def __init__(self, year=None):
         self.name = f"plugin:{year}" if year else "plugin"
@@ -440,6 +450,7 @@ class PluginHost(Lammps):
 class Kernel(Engine):
     """sawtooth-ref, the independent kernel: the scene's deck variables are its options."""
 
+    family = "reference"
     is_lammps = False
 
     def __init__(self):
@@ -499,9 +510,29 @@ def get(name: str) -> Engine:
         return PluginHost()
     if name.startswith("plugin:") and name[len("plugin:") :]:
         return PluginHost(name[len("plugin:") :])
-    raise ValueError(f"engine must be one of {', '.join(NAMES)}, not {name!r}")
+    raise ValueError(f"unknown engine {name!r}: one of {', '.join(NAMES)}")
 
 
-def run_lammps(deck, cwd, variables=None, mode="launcher", **kw) -> Run:
-    """get(mode).run_deck(...): the short form the deck tests use."""
-    return get(mode).run_deck(deck, cwd, variables, **kw)
+def argument(name: str) -> str:
+    """argparse type= of every command's --engine: the name itself if get() knows it, else
+    argparse's usage error naming the engines there are."""
+    try:
+        get(name)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e))
+    return name
+
+
+def lammps_argument(name: str) -> str:
+    """argument() for the commands that need LAMMPS (dumps, decks): the kernel is refused."""
+    if not get(argument(name)).is_lammps:
+        lammps = [n for n in NAMES if n != "reference"]
+        raise argparse.ArgumentTypeError(
+            f"engine {name!r} is not a LAMMPS engine: one of {', '.join(lammps)}"
+        )
+    return name
+
+
+def run_lammps(deck, cwd, variables=None, engine="launcher", **kw) -> Run:
+    """get(engine).run_deck(...): the short form the deck tests use."""
+    return get(engine).run_deck(deck, cwd, variables, **kw)

@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from analysis import engines, parameters
+from analysis.demo import TEETH  # the scene of the demo
 
 DEFAULTS = parameters.defaults()
-TEETH = 10  # the scene of the demo
 
 SMALL_BLOCK = 5  # cycles
 GROUPS = 10  # blocks of the error estimate
@@ -60,7 +60,7 @@ def add_parser(sub):
         "--engines",
         nargs="+",
         default=["launcher", "reference"],
-        choices=["launcher", "plugin", "reference"],
+        type=engines.argument,
     )
     p.add_argument(
         "--dts", type=float, nargs="+", default=[DEFAULTS["dt"] * k for k in (2, 1, 0.5, 0.25)]

@@ -5,7 +5,7 @@
 Synopsis
 
     python3 -m analysis sweep --grid NAME=SPEC [NAME=SPEC ...] [--set NAME=VALUE ...]
-        [--engine launcher|plugin|reference] [--np R] [--workers N] [--timeout SECONDS]
+        [--engine launcher|plugin[:YEAR]|reference] [--np R] [--workers N] [--timeout SECONDS]
         [--retry-failed] [--quiet] --out DIR
         [--partitions P [--print-cluster-command]] [--collect]
         [--slurm [--submit] | --status | --resubmit] [--task-work SECONDS] [--max-running M]
@@ -64,8 +64,10 @@ runs). Two sweeps cannot run into one DIR at the same time (a lock file).
 Failures. A point whose engine exits with a non-zero status (a LAMMPS ERROR such as an
 overlap_limit stop, a lost grain, an invalid value), runs longer than --timeout, or leaves an
 incomplete or unreadable summary is recorded in failed.json (reason, exit status, the tail of its
-log and output) and in results.csv (status failed, error = the ERROR line); the other points go
-on. Failed points are not retried on a rerun unless --retry-failed is given. The final report
+log and output, and ending: {kind, message}, how the engine ended as engines.classify reads it
+from the engine's `ERROR: [tag]` line: overlap_limit, step_limit, non_finite, lost_grains, error,
+killed or timeout) and in results.csv (status failed, error = the engine's ERROR line); the other
+points go on. Failed points are not retried on a rerun unless --retry-failed is given. The final report
 lists the failures; the exit status is 1 if any point failed (or is left unfinished), else 0.
 
 Order. Points run longest first, in every mode (local, multi-partition, Slurm), by the estimate
@@ -161,7 +163,6 @@ from pathlib import Path
 from analysis import cost, engines, parameters, results
 from analysis.progress import Progress
 
-ENGINES = ("launcher", "plugin", "reference")
 RESERVED = {
     "out": "every point gets its own directory under --out",
     "resume": "points are restarted by the sweep itself",
@@ -349,8 +350,6 @@ class Sweep:
 
 def build_sweep(args) -> Sweep:
     """Validates the command line into a Sweep (UsageError on any problem; creates nothing)."""
-    if args.engine not in ENGINES:
-        raise UsageError(f"--engine {args.engine}: unknown engine (one of {', '.join(ENGINES)})")
     if args.np < 1:
         raise UsageError("--np must be at least 1")
     if args.workers < 1:
@@ -532,20 +531,11 @@ def tail(path, n=LOG_TAIL):
     return data.splitlines()[-n:]
 
 
-def error_line(pdir: Path):
-    """The ERROR line of a failed LAMMPS run (log or output), else the last non-empty line."""
-    for name in ("log.lammps", "output.txt"):
-        lines = tail(pdir / name, 400)
-        errs = [l for l in lines if l.lstrip().startswith("ERROR")] or [
-            l for l in lines if "ERROR" in l or "error:" in l or "UNSTABLE" in l
-        ]
-        if errs:
-            return errs[-1].strip()
-    for name in ("output.txt", "log.lammps"):
-        lines = [l for l in tail(pdir / name, 20) if l.strip()]
-        if lines:
-            return lines[-1].strip()
-    return ""
+def point_ending(pdir: Path, returncode) -> engines.Ending:
+    """How a point's engine process ended: engines.classify of its output.txt (and of its
+    log.lammps when the screen output, often off, has no ERROR line)."""
+    output = "\n".join(tail(pdir / "output.txt", 400))
+    return engines.Run(returncode, output, "", pdir).ending
 
 
 def read_result(pdir: Path):
@@ -554,21 +544,19 @@ def read_result(pdir: Path):
         s = results.Summary.load(pdir)
     except ValueError:
         raise ValueError("no readable summary.json")
+    why = s.incomplete_reason()
+    if why:
+        raise ValueError(why)
     try:
         flow, err = s.flow
-        blocks_done, blocks = s.blocks_done, s.blocks
         levels = [{k: getattr(l, k) for k in PROFILE_FIELDS} for l in s.levels()]
         levels_used = s.data.get("levels_used", len(levels))
     except (KeyError, TypeError, ValueError) as e:
         raise ValueError(f"summary.json lacks {e}")
-    if blocks_done < blocks:
-        raise ValueError(f"summary.json: {blocks_done} of {blocks} blocks done")
-    if not (isinstance(flow, (int, float)) and math.isfinite(flow)):
-        raise ValueError(f"summary.json: flow is {flow!r}")
     return {
         "flow": flow,
         "err": err,
-        "blocks_done": blocks_done,
+        "blocks_done": s.blocks_done,
         "levels_used": levels_used,
         "levels": levels,
     }
@@ -586,8 +574,16 @@ def done_record(point: Point, result: dict, wall_time: float) -> dict:
 
 
 def failed_record(
-    point: Point, pdir: Path, reason: str, returncode=None, wall_time=None, find_error=True
+    point: Point, pdir: Path, reason: str, returncode=None, wall_time=None, ending=None
 ) -> dict:
+    """The record of a failed point. reason: what the sweep saw (exit status, timeout, an
+    incomplete summary); ending: how the engine ended (default: point_ending), recorded as
+    `ending` {kind, message}, and its message as `error` (none for a timeout: the sweep stopped
+    the run). A process that finished but left no complete result ended in an error."""
+    ending = ending or point_ending(pdir, returncode)
+    error = "" if ending.ok or ending.kind == "timeout" else ending.message
+    if ending.ok:
+        ending = engines.Ending("error", reason)
     return {
         "status": "failed",
         "point": point.index,
@@ -596,7 +592,8 @@ def failed_record(
         "reason": reason,
         "returncode": returncode,
         "wall_time": wall_time,
-        "error": error_line(pdir) if find_error else "",
+        "error": error,
+        "ending": {"kind": ending.kind, "message": ending.message},
         "log_tail": tail(pdir / "log.lammps"),
         "output_tail": tail(pdir / "output.txt", 15),
     }
@@ -695,17 +692,16 @@ def harvest(point: Point, pdir: Path):
         if m.exists():
             wall = m.stat().st_mtime - t0 if t0 is not None else None
             if marker == "lammps.incomplete":
+                reason = "timeout: the run stopped before all blocks (timer timeout)"
                 return failed_record(
-                    point,
-                    pdir,
-                    "timeout: the run stopped before all blocks " "(timer timeout)",
-                    wall_time=wall,
-                    find_error=False,
+                    point, pdir, reason, wall_time=wall, ending=engines.Ending("timeout", reason)
                 )
             try:
                 return done_record(point, read_result(pdir), wall)
-            except ValueError as e:
-                return failed_record(point, pdir, str(e), wall_time=wall)
+            except ValueError as e:  # the deck finished the point, its summary is incomplete
+                return failed_record(
+                    point, pdir, str(e), wall_time=wall, ending=engines.Ending("finished")
+                )
     return None
 
 
@@ -810,7 +806,7 @@ def run_local(
                             f"timeout after {limit:g} s",
                             proc.returncode,
                             wall,
-                            find_error=False,
+                            ending=engines.classify(proc.returncode, "", timed_out=True),
                         )
                         table.record(p, rec)
                         progress.message(f"failed: {p.name}: {rec['reason']}")
@@ -873,7 +869,12 @@ def add_parser(sub):
         metavar="NAME=VALUE",
         help="values common to all points",
     )
-    d.add_argument("--engine", default="launcher", help="launcher | plugin | reference")
+    d.add_argument(
+        "--engine",
+        type=engines.argument,
+        default="launcher",
+        help="launcher | plugin | plugin:YEAR | reference",
+    )
     d.add_argument("--np", type=int, default=1, help="MPI ranks per point (LAMMPS engines)")
     d.add_argument("--workers", type=int, default=1, help="points run side by side")
     d.add_argument("--timeout", type=float, default=None, help="seconds allowed per point")

@@ -8,7 +8,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-from lammps.formats import LogFile
 
 from analysis import engines, parameters, results
 
@@ -50,23 +49,18 @@ def deck_text(before_run: str = "", after_run: str = "", stop: bool = False) -> 
     return src[:i] + before_run + src[i:j] + "\n" + after_run + src[j:]
 
 
-def run_scene(cwd, deck=DECK, mode="launcher", np=1, timeout=600, **variables):
+def run_scene(cwd, deck=DECK, engine="launcher", np=1, timeout=600, **variables):
     """Runs a scene deck in cwd with -var inputs/out set to absolute paths."""
     cwd = Path(cwd)
     cwd.mkdir(parents=True, exist_ok=True)
     v = {"inputs": str(INPUTS), "out": str(cwd.resolve())}
     v.update({k: str(x) for k, x in variables.items()})
-    return engines.get(mode).run_deck(deck, cwd, variables=v, np=np, timeout=timeout)
+    return engines.get(engine).run_deck(deck, cwd, variables=v, np=np, timeout=timeout)
 
 
 def summary(cwd) -> dict:
     """The content of cwd/summary.json."""
     return results.Summary.load(cwd).data
-
-
-def steps_per_cycle(f, dt=DEFAULTS["dt"]) -> int:
-    """N at frequency f (and the deck's default dt)."""
-    return parameters.steps_per_cycle(f, dt)
 
 
 def block_stat(values):
@@ -164,14 +158,6 @@ class Profile:
 def periodic_dx(a, b, L):
     d = np.asarray(a) - np.asarray(b)
     return d - L * np.round(d / L)
-
-
-def log_thermo(log_path):
-    """The thermo table of every completed run of a LAMMPS log (lammps.formats.LogFile): list of
-    (column names, rows as a float array)."""
-    return [
-        (list(run), np.column_stack([run[k] for k in run])) for run in LogFile(str(log_path)).runs
-    ]
 
 
 def postprocess(steps, y, vx, N, equilibrate, cycles, blocks, dz, nlevels, y0=0.0):

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from lammps.formats import AvgChunkFile
 
-from analysis import engines, lammps_files
+from analysis import engines, lammps_files, parameters
 from tests.inputs import scene
 from tests.inputs.scene import DUMPS, SHORT
 
@@ -124,8 +124,7 @@ def test_overall_flow_equals_net_displacement(short_run):
 
 def test_progress_columns(short_run):
     """thermo columns f_strata[4] (running mean flow) and f_strata[3] (blocks done)."""
-    names, rows = scene.log_thermo(short_run.cwd / "log.lammps")[-1]
-    last = dict(zip(names, rows[-1]))
+    last = {k: v[-1] for k, v in lammps_files.read_thermo(short_run.cwd / "log.lammps").items()}
     steps, g = short_run.grains
     N, E, C = short_run.N, SHORT["equilibrate"], SHORT["cycles"]
     assert last["Step"] == C * N and last["f_strata[3]"] == SHORT["blocks"]
@@ -180,7 +179,7 @@ def test_one_and_two_ranks_agree_on_a_short_run(tmp_path):
     assert "2 by 1 by 1 MPI processor grid" in two.stdout
     steps, c = lammps_files.read_frames(tmp_path / "np1" / "cross.dump")
     side = c["x"] < 30.0
-    N = scene.steps_per_cycle(0.5)
+    N = parameters.steps_per_cycle(0.5, scene.DEFAULTS["dt"])
     crossings = 0
     for k in range(MPI_SCENE["cycles"]):
         frames = (steps >= k * N) & (steps <= (k + 1) * N)
@@ -356,7 +355,7 @@ def test_split_run_differs_from_unsplit_only_after_the_split(restart_runs):
 def test_plugin_mode_runs_the_deck(tmp_path):
     v = dict(s=10, h=2, width=30, cycles=3, equilibrate=1, blocks=2)
     scene.run_scene(tmp_path / "launcher", **v).check()
-    scene.run_scene(tmp_path / "plugin", mode="plugin", **v).check()
+    scene.run_scene(tmp_path / "plugin", engine="plugin", **v).check()
     a, b = scene.summary(tmp_path / "launcher"), scene.summary(tmp_path / "plugin")
     assert np.allclose(
         a["overall"]["block_values"], b["overall"]["block_values"], rtol=0, atol=1e-6
@@ -365,9 +364,10 @@ def test_plugin_mode_runs_the_deck(tmp_path):
 
 
 def test_plugin_host_without_plugin_stops(tmp_path):
-    host = engines.paths().get("plugin_host")
-    if not host:
-        pytest.skip("no PLUGIN host configured")
+    plugin = engines.get("plugin")
+    if plugin.missing():
+        pytest.skip(plugin.missing())
+    host = plugin.host()["lmp"]
     run = engines.execute(
         [
             host,
