@@ -1,10 +1,10 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""The physics of the MODEL.md contact written independently of both engines: the LJ pair law,
+"""The physics of the docs/model.md contact written independently of both engines: the LJ pair law,
 the head-on collision and the damped creep as high-accuracy ODEs, velocity Verlet of one
 contact, the energy of a configuration, and linear stability bounds of the time step.
 
-Units are MODEL.md's: grain mass m = d^2, disk moment of inertia m d^2 / 8; a pair's sigma is
+Units are docs/model.md's: grain mass m = d^2, disk moment of inertia m d^2 / 8; a pair's sigma is
 the sum of the radii, r_c = 2^(1/6) sigma. The normal law along the line of centres is
 
     m_eff r'' = F_LJ(r) - gamma_n r'   for r < r_c (no force beyond),
@@ -23,7 +23,7 @@ GAMMA_N = parameters.defaults()["gamma_n"]  # the deck's normal damping, where n
 
 
 def lj_energy(r, sigma, eps=1.0):
-    """Shifted LJ energy, zero at the cutoff (the WCA form of MODEL.md)."""
+    """Shifted LJ energy, zero at the cutoff (the WCA form of docs/model.md)."""
     sr6 = (sigma / r) ** 6
     return 4.0 * eps * (sr6 * sr6 - sr6) + eps
 

@@ -6,7 +6,7 @@ length, against wall time, for each engine.
 For each engine and dt one run of equilibrate + max(lengths) cycles is made with 5-cycle blocks.
 A run of L measured cycles is its first L cycles (the same seed gives exactly that run): its flow
 is the mean of the first L/5 block values, its error the standard error of 10 equal groups of
-them (MODEL.md's 10 blocks), and its wall time the measured one scaled by (equilibrate + L) /
+them (docs/model.md's 10 blocks), and its wall time the measured one scaled by (equilibrate + L) /
 (equilibrate + max L). The 'difference' is |flow - flow(finest dt, longest run)|, whose own error
 is the combination of both block errors. Output: error_vs_runtime.csv and .png in --out."""
 

@@ -92,7 +92,7 @@ def write_sphere_data(path, box, atoms, ntypes=2):
     """Writes a 2D atom_style sphere data file.
 
     box = (xlo, xhi, ylo, yhi); atoms = list of dicts with id, type, d (diameter), x, y and
-    optional m (mass, default d^2 as in MODEL.md), vx, vy, omega."""
+    optional m (mass, default d^2 as in docs/model.md), vx, vy, omega."""
     xlo, xhi, ylo, yhi = box
     out = [
         f"sawtooth test configuration\n\n{len(atoms)} atoms\n{ntypes} atom types\n",

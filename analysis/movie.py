@@ -30,7 +30,7 @@ DEFAULTS = parameters.defaults()
 
 def levels_at_minimum(y, y0, dz):
     """The level each grain holds for a cycle: floor((y - y0)/dz) at the base minimum, clamped
-    below at 0 (the rule of fix flow/strata and MODEL.md)."""
+    below at 0 (the rule of fix flow/strata and docs/model.md)."""
     return np.maximum(np.floor((np.asarray(y) - y0) / dz), 0).astype(int)
 
 
@@ -40,7 +40,7 @@ def base_phase(step, steps_per_cycle):
 
 
 def base_height(phase, amplitude):
-    """y_base = A (1 - cos 2 pi phase) (MODEL.md)."""
+    """y_base = A (1 - cos 2 pi phase) (docs/model.md)."""
     return amplitude * (1.0 - math.cos(2.0 * math.pi * phase))
 
 

@@ -22,7 +22,7 @@ def estimate(err):
 
 @dataclass(frozen=True)
 class Level:
-    """One height level of the stratified-flow measurement (MODEL.md): its index and centre z,
+    """One height level of the stratified-flow measurement (docs/model.md): its index and centre z,
     the mean flow v with its block error, the mean grain count and areal density, and the number
     of blocks in which it held grains."""
 

@@ -2,7 +2,7 @@
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* The grain contact law of Levanon & Rapaport (2001) as a pure function: LJ repulsion cut at
    2^(1/6) sigma_ij, normal viscous damping, Coulomb-capped viscous tangential force with rotation.
-   Shared by the pair style's inner loop and its single(); see MODEL.md for every sign. */
+   Shared by the pair style's inner loop and its single(); see docs/model.md for every sign. */
 
 #ifndef SAWTOOTH_CONTACT_LAW_H
 #define SAWTOOTH_CONTACT_LAW_H
@@ -92,7 +92,7 @@ inline ContactForce contact_force(const ContactState &s, const ContactCoeffs &c)
       arm_i = s.radius_i;
       arm_j = s.radius_j;
     }
-    // s = z x n = (-ny, nx); the physical slip has a minus before the rotation (MODEL.md).
+    // s = z x n = (-ny, nx); the physical slip has a minus before the rotation (docs/model.md).
     const double slip = -s.dvx * ny + s.dvy * nx - (arm_i * s.omega_i + arm_j * s.omega_j);
     const double ft = capped_tangential(slip, f_normal, c.gamma_s, c.mu);
     out.slip = slip;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-/* The stratified-flow measurement of MODEL.md as pure functions: level assignment at a base
+/* The stratified-flow measurement of docs/model.md as pure functions: level assignment at a base
    minimum, and block statistics (mean and standard error of block means). */
 
 #ifndef SAWTOOTH_STRATA_STATS_H

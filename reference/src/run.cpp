@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// One command-line run: build or read the scene, integrate, measure per MODEL.md, write files.
+// One command-line run: build or read the scene, integrate, measure per docs/model.md, write files.
 #include "sawtooth_ref/run.h"
 
 #include <chrono>

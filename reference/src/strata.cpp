@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// Level bookkeeping and block statistics, line by line as MODEL.md defines them.
+// Level bookkeeping and block statistics, line by line as docs/model.md defines them.
 #include "sawtooth_ref/strata.h"
 
 #include <algorithm>

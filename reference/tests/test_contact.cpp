@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// The pair law against hand formulas and the exact properties MODEL.md promises.
+// The pair law against hand formulas and the exact properties docs/model.md promises.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// The base builder against the geometry of MODEL.md, and the prescribed base motion.
+// The base builder against the geometry of docs/model.md, and the prescribed base motion.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""The movie command: its pure helpers against the rules of MODEL.md, and one tiny movie whose
+"""The movie command: its pure helpers against the rules of docs/model.md, and one tiny movie whose
 level colouring reproduces the level counts that fix flow/strata measured independently."""
 
 import numpy as np

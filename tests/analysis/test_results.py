@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """results.Summary on real summaries of both engines: the overall flow is the mean of its block
-values with the standard error of the mean (MODEL.md), the protocol is the one asked for, levels
+values with the standard error of the mean (docs/model.md), the protocol is the one asked for, levels
 are those that held grains, a stopped run says so, and an unreadable file is named."""
 
 import json

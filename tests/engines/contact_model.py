@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""The contact law of MODEL.md written again, independently of plugin/, in plain numpy: the
+"""The contact law of docs/model.md written again, independently of plugin/, in plain numpy: the
 expected values of the golden-contact tests."""
 
 import numpy as np

@@ -13,7 +13,7 @@ SPACING = 6.0
 DIAMETERS = {1: (0.9, 1.0), 2: (0.33, 0.33)}
 
 # LAMMPS looks the law up per type pair: types 1 and 3 are grains, 2 a base disk, and each type
-# pair has its own (eps, gamma_n, gamma_s, mu). The kernel has one law for every pair (MODEL.md).
+# pair has its own (eps, gamma_n, gamma_s, mu). The kernel has one law for every pair (docs/model.md).
 TYPE_LAWS = {
     (1, 1): (1.0, 5.0, 5.0, 0.5),
     (1, 2): (1.3, 4.0, 6.0, 0.4),

@@ -37,7 +37,7 @@ def forces_deck(data, law_of_types, arms="contact") -> str:
 def forces(engine, run_dir, data, law_of_types, arms="contact", newton="on"):
     """Forces and torques ('id', 'fx', 'fy', 'tqz', sorted by id) of the state in a data file
     after 'run 0' (LAMMPS) or --steps=0 (the kernel), without gravity. law_of_types maps type
-    pairs to (eps, gamma_n, gamma_s, mu); the kernel has one law for every pair (MODEL.md)."""
+    pairs to (eps, gamma_n, gamma_s, mu); the kernel has one law for every pair (docs/model.md)."""
     run_dir = Path(run_dir)
     if is_lammps(engine):
         engines.run_lammps(

@@ -2,7 +2,7 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Golden contacts on every engine (launcher, each PLUGIN host, the kernel): forces and torques
 of the same isolated pairs after 'run 0' / --steps=0, against the independent numpy model of
-MODEL.md (contact_model.py), relative error <= 1e-10."""
+docs/model.md (contact_model.py), relative error <= 1e-10."""
 
 import numpy as np
 import pytest
@@ -67,7 +67,7 @@ def test_forces_and_torques_match_independent_model(tmp_path, engine, law, arms)
         assert regimes["viscous"] >= 4 and regimes["coulomb"] >= 4, regimes
 
 
-# LAMMPS only (the kernel has one law for every pair, MODEL.md), with newton on and off (off:
+# LAMMPS only (the kernel has one law for every pair, docs/model.md), with newton on and off (off:
 # a pair across the periodic boundary is computed on both sides)
 @pytest.mark.parametrize("engine", hosts.MODES)
 @pytest.mark.parametrize("newton", ["on", "off"])

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Helpers for the scene tests: running inputs/in.sawtooth (as is, or with extra output commands
-spliced in before its final run), and an independent model of the sawtooth profile of MODEL.md
+spliced in before its final run), and an independent model of the sawtooth profile of docs/model.md
 (built from the polyline, not from the deck)."""
 
 import math
@@ -74,12 +74,12 @@ def block_stat(values):
 
 
 def intervals(length, spacing=DEFAULTS["base_spacing"]) -> int:
-    """MODEL.md: each edge is divided into round(length/spacing) equal intervals (at least one)."""
+    """docs/model.md: each edge is divided into round(length/spacing) equal intervals (at least one)."""
     return max(1, int(math.floor(length / spacing + 0.5)))
 
 
 class Profile:
-    """The base polyline of MODEL.md over one period [0, L]: tooth k has its valley at x = k w,
+    """The base polyline of docs/model.md over one period [0, L]: tooth k has its valley at x = k w,
     y = 0, its peak at x = k w + gentle w, y = H (mirror: x -> L - x); or the flat line y = 0."""
 
     def __init__(
@@ -161,7 +161,7 @@ def periodic_dx(a, b, L):
 
 
 def postprocess(steps, y, vx, N, equilibrate, cycles, blocks, dz, nlevels, y0=0.0):
-    """The stratified-flow measurement of MODEL.md redone from a per-step dump (frames at steps
+    """The stratified-flow measurement of docs/model.md redone from a per-step dump (frames at steps
     0..cycles*N, atoms in a fixed order): level l = floor((y - y0)/dz) at step k N (clamped
     below at 0; l >= nlevels is 'above'), kept for cycle k; vx of steps k N + 1 .. (k+1) N
     accumulated per level; cycles equilibrate..cycles-1 measured, in equal blocks."""

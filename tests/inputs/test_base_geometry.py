@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The base as the deck builds it (type-2 atoms right after set-up, before any step), against the
-sawtooth polyline of MODEL.md: disk counts from the edge lengths (round(length/0.165) intervals
+sawtooth polyline of docs/model.md: disk counts from the edge lengths (round(length/0.165) intervals
 per edge), every centre on the polyline, a disk at every valley and peak, equal spacing along
 each edge with no gap, 99:1 projected edges; mirrored, symmetric and flat variants."""
 

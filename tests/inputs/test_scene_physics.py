@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Physics smoke checks of the whole scene on small, short runs (L = 60, s = 10, h = 2: 120
-grains; a few seconds each). Expectations from MODEL.md: no take-off and so no flow for
+grains; a few seconds each). Expectations from docs/model.md: no take-off and so no flow for
 Gamma < 1; no flow on a flat or symmetric base; mirrored teeth reverse the flow."""
 
 import math
@@ -71,7 +71,7 @@ def test_mirrored_teeth_reverse_the_flow(tmp_path):
     assert abs(va + vb) < 3 * math.hypot(ea, eb), (va, ea, vb, eb)
     top = max(l["level"] for l in a["levels"] if l["count"] > 0)
     assert top >= 5
-    # the count-weighted mean of the level velocities is the overall flow (MODEL.md: the
+    # the count-weighted mean of the level velocities is the overall flow (docs/model.md: the
     # paper's density-weighted mean), block by block, when no grain is above the levels
     for name, summ in (("plain", a), ("mirror", b)):
         assert summ["above_fraction"] == 0

@@ -11,7 +11,7 @@ that it is outside the cutoff at t = 0 and the approach takes at most ~0.015 tau
 
 Two time-step errors, both O(dt), make e_lammps differ from e_ode:
 - the damping is evaluated at half-step velocities (velocity Verlet): a systematic bias;
-- the damping force jumps from 0 to -gamma_n r' when r crosses the cutoff (MODEL.md: the net
+- the damping force jumps from 0 to -gamma_n r' when r crosses the cutoff (docs/model.md: the net
   normal force is not clipped), so the impulse of the step that contains a crossing is off by up
   to gamma_n |r'| dt / 2, depending on where in the step the crossing falls: a relative error of
   up to gamma_n dt / (2 m_eff) on entry and again on exit. For the free pair
@@ -270,7 +270,7 @@ def test_phase_scatter_within_crossing_bound(measured, ode, case, dt):
 
 def test_lammps_is_velocity_verlet_of_the_normal_law(measured):
     """The whole deviation is the integrator's: every pair agrees with an independent velocity
-    Verlet integration of the MODEL.md normal law (same start gap) to round-off."""
+    Verlet integration of the docs/model.md normal law (same start gap) to round-off."""
     worst = 0.0
     for dt in DTS:
         for case, (sigma, m_eff) in CASES.items():
@@ -290,7 +290,7 @@ def test_lammps_is_velocity_verlet_of_the_normal_law(measured):
 
 @pytest.mark.parametrize("case", list(CASES))
 def test_restitution_rises_with_speed(ode, measured, case):
-    """MODEL.md: restitution rises with impact speed (a stiffer, shorter contact at high speed).
+    """docs/model.md: restitution rises with impact speed (a stiffer, shorter contact at high speed).
     Checked on the ODE (all seven speeds) and on the phase-mean LAMMPS values at dt = 0.00125."""
     e_ode = [ode[(case, v)] for v in SPEEDS]
     e_lmp = [measured[DTS[-1]][(case, v)].mean() for v in SPEEDS]

@@ -6,7 +6,7 @@ the tangential forces act at the contacts, so the angular momentum about the con
 m rho u - I omega, is conserved while the grain slips; once it rolls (u = -omega rho),
 u / v0 = 1 / (1 + I / (m rho^2)), which is 2/3 for a rolling radius rho = R = 0.5.
 
-Two properties of the soft model shift this (MODEL.md, not an error of the pair style):
+Two properties of the soft model shift this (docs/model.md, not an error of the pair style):
 - rolling radius: the resting grain floats where the weight balances the soft LJ repulsion, at
   r ~ 0.731 from its two supporting disks, beyond sigma_ij = 0.665 (the cutoff is 0.746). With
   the contact arm a_i = r sigma_i / (sigma_i + sigma_j) = 0.550 > R, zero slip at both contacts
@@ -194,7 +194,7 @@ def test_rolls_at_rigid_disk_speed_without_normal_damping(rolls, v0):
 @pytest.mark.parametrize("gamma_n", (0.0, GAMMA_N))
 @pytest.mark.parametrize("v0", V0S)
 def test_rolling_radius_is_contact_arm_over_cos_theta(rolls, v0, gamma_n):
-    """Rolling (zero slip at the contacts) means u = rho |omega| with the MODEL.md contact arm
+    """Rolling (zero slip at the contacts) means u = rho |omega| with the docs/model.md contact arm
     (rho = 0.553), not the radius 0.5: checked on the mean of u / |omega| over 0.5 tau after the
     onset (1 %), while the slip stays small (< 2 % of v0, the grains rock over the disks)."""
     geo, _, _, a = rolls[(v0, gamma_n)]

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// The pair law of MODEL.md (LJ repulsion, normal damping, Coulomb-capped viscous tangential
+// The pair law of docs/model.md (LJ repulsion, normal damping, Coulomb-capped viscous tangential
 // force) as pure functions, arguments in the order of docs/glossary.md.
 #pragma once
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// Run parameters of the reference kernel (names follow MODEL.md) and their command-line parsing.
+// Run parameters of the reference kernel (names follow docs/model.md) and their command-line
+// parsing.
 #pragma once
 
 #include <cstdint>

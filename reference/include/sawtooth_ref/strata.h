@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// Flow measurement: per-cycle level assignment, per-block averages, block statistics (MODEL.md).
+// Flow measurement: per-cycle level assignment, per-block averages, block statistics
+// (docs/model.md).
 #pragma once
 
 #include <Eigen/Core>
