@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Identities the contact law must satisfy, checked on gran/lj output alone: the force is minus
-the gradient of the energy, rigid motion feels no friction, every contact dissipates, and pair
-angular momentum is conserved."""
+"""Identities the contact law must satisfy, checked on gran/lj output alone, in the launcher and
+in every PLUGIN host: the force is minus the gradient of the energy, rigid motion feels no
+friction, every contact dissipates, and pair angular momentum is conserved. (The kernel checks
+the same identities on its pure functions: reference/tests/test_contact.cpp.)"""
 
 import re
 
@@ -11,6 +12,7 @@ import pytest
 
 from analysis.lammps_files import read_dump, write_sphere_data
 from tests.engines import contact_model
+from tests.plugin import hosts
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
 from tests.engines.pairs import (
     BOX,
@@ -22,13 +24,15 @@ from tests.engines.pairs import (
 )
 from tests.engines.runs import forces_deck
 
+pytestmark = pytest.mark.parametrize("engine", hosts.MODES)
+
 
 def cross(a, b):
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
 @pytest.mark.parametrize("dj", [0.9, 0.33])
-def test_force_is_minus_energy_gradient(lammps, tmp_path, dj):
+def test_force_is_minus_energy_gradient(lammps, engine, tmp_path, dj):
     di, h = 1.0, 1e-6
     sigma = 0.5 * (di + dj)
     ratios = [0.86, 0.92, 1.0, 1.06, 1.1]
@@ -44,7 +48,7 @@ def test_force_is_minus_energy_gradient(lammps, tmp_path, dj):
         for k, x in enumerate((q * sigma - h, q * sigma + h, q * sigma)):
             lines.append(f"set atom 2 x {x!r}\nrun 0\n")
             lines.append(f'print "FD {q} {k} $(pe:%.17g) $(v_fx2:%.17g)"\n')
-    res = lammps("".join(lines)).check()
+    res = lammps("".join(lines), engine=engine).check()
     rows = [l.split() for l in res.stdout.splitlines() if re.match(r"^FD ", l)]
     table = {(float(r[1]), int(r[2])): (float(r[3]), float(r[4])) for r in rows}
     for q in ratios:
@@ -57,7 +61,7 @@ def test_force_is_minus_energy_gradient(lammps, tmp_path, dj):
         )
 
 
-def test_rigid_motion_has_no_friction(lammps, tmp_path):
+def test_rigid_motion_has_no_friction(lammps, engine, tmp_path):
     """A pair translating and rotating rigidly: zero slip, zero normal speed, so the force is the
     bare LJ repulsion along n and there is no torque."""
     rng = np.random.default_rng(7)
@@ -85,6 +89,7 @@ def test_rigid_motion_has_no_friction(lammps, tmp_path):
         + "read_data pairs.data\npair_style gran/lj\npair_coeff * * 1 5 5 0.5\nrun 0\n"
         + FORCE_DUMP,
         variables={"newton": "on"},
+        engine=engine,
     ).check()
     got = read_dump(run_dir / "forces.dump")
     f = np.column_stack([got["fx"], got["fy"]])
@@ -95,13 +100,15 @@ def test_rigid_motion_has_no_friction(lammps, tmp_path):
 
 
 @pytest.mark.parametrize("arms", ["contact", "radius"])
-def test_contacts_dissipate_and_conserve_angular_momentum(lammps, tmp_path, arms):
+def test_contacts_dissipate_and_conserve_angular_momentum(lammps, engine, tmp_path, arms):
     configs = pair_configurations(type_pairs=TYPE_PAIRS, diameters=TYPE_DIAMETERS, seed=99)
     atoms, pairs = place(configs)
     run_dir = tmp_path / "run"
     run_dir.mkdir()
     write_sphere_data(run_dir / "pairs.data", (0.0, BOX, 0.0, BOX), atoms, ntypes=3)
-    lammps(forces_deck("pairs.data", TYPE_LAWS, arms), variables={"newton": "on"}).check()
+    lammps(
+        forces_deck("pairs.data", TYPE_LAWS, arms), variables={"newton": "on"}, engine=engine
+    ).check()
     got = read_dump(run_dir / "forces.dump")
     for k, (c, (xi, xj)) in enumerate(zip(configs, pairs)):
         i, j = 2 * k, 2 * k + 1
@@ -125,7 +132,7 @@ def test_contacts_dissipate_and_conserve_angular_momentum(lammps, tmp_path, arms
             assert abs(L) <= 1e-12 * scale, f"pair {k}: dL/dt = {L}"
 
 
-def test_single_and_energy_tally_match_the_model(lammps, tmp_path):
+def test_single_and_energy_tally_match_the_model(lammps, engine, tmp_path):
     """single() (through compute pair/local) and the energy tally (thermo pe) of every pair
     against the independent model."""
     configs = pair_configurations(type_pairs=TYPE_PAIRS, diameters=TYPE_DIAMETERS, seed=11)
@@ -143,6 +150,7 @@ def test_single_and_energy_tally_match_the_model(lammps, tmp_path):
     res = lammps(
         forces_deck("pairs.data", TYPE_LAWS).replace("run 0\n", extra + "run 0\n"),
         variables={"newton": "on"},
+        engine=engine,
     ).check()
     pe = float([l.split() for l in res.stdout.splitlines() if l.split()[:1] == ["0"]][0][1])
     rows = np.array(
