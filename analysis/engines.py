@@ -131,7 +131,7 @@ def classify(returncode, output, timed_out=False, signal=None) -> Ending:
         return said
     last = [l.strip() for l in output.splitlines() if l.strip()][-1:] or [""]
     return Ending(
-        "error", f"exit status {returncode} without an ERROR line; last output: " f"{last[0][:200]}"
+        "error", f"exit status {returncode} without an ERROR line; last output: {last[0][:200]}"
     )
 
 
@@ -421,7 +421,7 @@ class PluginHost(Lammps):
         tag = self.year or next(iter(hosts))
         if tag not in hosts:
             raise ValueError(
-                f"engine {self.name}: no PLUGIN host of {tag}; configured: " f"{', '.join(hosts)}"
+                f"engine {self.name}: no PLUGIN host of {tag}; configured: {', '.join(hosts)}"
             )
         return hosts[tag]
 

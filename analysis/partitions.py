@@ -36,7 +36,7 @@ def prepare_job(sweep: sw.Sweep, points, partitions, jobdir: Path, timeout=None)
         pdir = sw.prepare_point(sweep, p, command=f"multi-partition job {jobdir.name}, task {i}")
         sw.atomic_write(
             tasks / f"task{i}.lmp",
-            f"variable pointdir string {pdir}\n" f"include {pdir}/point.lmp\n",
+            f"variable pointdir string {pdir}\ninclude {pdir}/point.lmp\n",
         )
     sw.atomic_write(
         tasks / "reset.lmp", "".join(f"variable {n} delete\n" for n in deck_variable_names())
@@ -105,7 +105,7 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
         jobdir = sw.next_job_dir(sweep.out / "partitions")
         cmd, nparts = prepare_job(sweep, batch, nparts, jobdir, timeout)
         progress.message(
-            f"multi-partition job {jobdir.name}: {len(batch)} points on {nparts} " "partitions"
+            f"multi-partition job {jobdir.name}: {len(batch)} points on {nparts} partitions"
         )
         proc = engines.start(cmd, jobdir, jobdir / "output.txt")
         left = {p.index: p for p in batch}

@@ -147,7 +147,7 @@ FIGURES = {
         ),
         Figure(
             "controls",
-            "Controls: sawtooth, mirrored, symmetric and flat bases (s = 10, h = 4, " "f = 0.5)",
+            "Controls: sawtooth, mirrored, symmetric and flat bases (s = 10, h = 4, f = 0.5)",
             {k: {"base": "sawtooth,symmetric,flat", "mirror": "no,yes"} for k in PROTOCOLS},
             dict(s=10, h=4, f=0.5, strata="no"),
             "controls",

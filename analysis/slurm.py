@@ -342,7 +342,7 @@ def options_from(args) -> Options:
         raise sw.UsageError("--max-running must be at least 1")
     if args.time_limit is not None and not re.fullmatch(r"(\d+-)?\d+(:\d+){0,2}", args.time_limit):
         raise sw.UsageError(
-            f"--time-limit {args.time_limit}: a Slurm time (MINUTES, " "HH:MM:SS or D-HH:MM:SS)"
+            f"--time-limit {args.time_limit}: a Slurm time (MINUTES, HH:MM:SS or D-HH:MM:SS)"
         )
     for line in args.sbatch:
         if not line.startswith("-") or "\n" in line:

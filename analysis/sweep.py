@@ -206,7 +206,7 @@ def canonical(spec: parameters.Spec, raw: str) -> str:
         if raw == spec.text:  # e.g. nlevels auto
             return raw
         raise UsageError(
-            f"{spec.name} = {raw}: not a number; {spec.name} must be " f"{spec.describe()}"
+            f"{spec.name} = {raw}: not a number; {spec.name} must be {spec.describe()}"
         )
     if spec.kind == "int":
         if not x.is_integer():
@@ -375,7 +375,7 @@ def build_sweep(args) -> Sweep:
         raise UsageError("--print-cluster-command needs --partitions P")
     if args.partitions is not None and args.engine == "reference":
         raise UsageError(
-            "--partitions runs LAMMPS's multi-partition mode: engine launcher or " "plugin"
+            "--partitions runs LAMMPS's multi-partition mode: engine launcher or plugin"
         )
     if args.slurm or args.submit or args.status or args.resubmit:
         from analysis import slurm
@@ -918,7 +918,7 @@ def add_parser(sub):
         type=float,
         default=1800.0,
         metavar="SECONDS",
-        help="estimated work per array task: points are batched to about this " "(default 1800)",
+        help="estimated work per array task: points are batched to about this (default 1800)",
     )
     c.add_argument(
         "--max-running",
@@ -941,20 +941,20 @@ def add_parser(sub):
         action="append",
         default=[],
         metavar="OPTION",
-        help="a further sbatch option for the job script, e.g. --sbatch=--mem=2G " "(repeatable)",
+        help="a further sbatch option for the job script, e.g. --sbatch=--mem=2G (repeatable)",
     )
     c.add_argument(
         "--setup",
         action="append",
         default=[],
         metavar="LINE",
-        help="a shell line the job runs first, e.g. --setup 'module load openmpi' " "(repeatable)",
+        help="a shell line the job runs first, e.g. --setup 'module load openmpi' (repeatable)",
     )
     c.add_argument(
         "--srun",
         default="srun",
         metavar="COMMAND",
-        help="launcher of --np R > 1 ranks inside a task (default srun; e.g. " "'srun --mpi=pmix')",
+        help="launcher of --np R > 1 ranks inside a task (default srun; e.g. 'srun --mpi=pmix')",
     )
     d.set_defaults(run=run)
 

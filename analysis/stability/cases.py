@@ -66,7 +66,7 @@ CASES = [
     Case(
         "gn50_base",
         "creep",
-        "two-body limit: grain d 0.9 on a base disk, m_eff 0.81, " "gamma_n = 50",
+        "two-body limit: grain d 0.9 on a base disk, m_eff 0.81, gamma_n = 50",
         dict(body="base", gamma_n=50.0),
     ),
     Case(
@@ -79,7 +79,7 @@ CASES = [
     Case(
         "gn500_base",
         "creep",
-        "two-body limit: grain d 0.9 on a base disk, m_eff 0.81, " "gamma_n = 500",
+        "two-body limit: grain d 0.9 on a base disk, m_eff 0.81, gamma_n = 500",
         dict(body="base", gamma_n=500.0),
         FINE_LADDER,
     ),

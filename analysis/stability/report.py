@@ -227,7 +227,7 @@ def summary_table(results):
                 lines.append(f"NOT STOPPED: {r.case.name} dt {p.dt_used:.4g}: {p.message}")
             elif p.status == "crashed":
                 lines.append(
-                    f"CRASHED: {r.case.name} dt {p.dt_used:.4g}: {p.message} " f"(in {p.run_dir})"
+                    f"CRASHED: {r.case.name} dt {p.dt_used:.4g}: {p.message} (in {p.run_dir})"
                 )
     return "\n".join(lines)
 

@@ -63,9 +63,9 @@ def test_resume_after_kill(tmp_path, uninterrupted, sig):
     while not (out / "points").exists() or not any(
         (d / "done.json").exists() for d in point_dirs(out)
     ):
-        assert proc.poll() is None, (
-            f"the sweep ended before the first point was seen:\n" f"{proc.communicate()}"
-        )
+        assert (
+            proc.poll() is None
+        ), f"the sweep ended before the first point was seen:\n{proc.communicate()}"
         assert time.time() < deadline
         time.sleep(0.01)
     proc.send_signal(sig)

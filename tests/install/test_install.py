@@ -136,7 +136,7 @@ def test_full_install_is_relocatable_and_runs_from_anywhere(tmp_path):
         [
             "/usr/bin/python3",
             "-c",
-            "from analysis import engines; import json; " "print(json.dumps(engines.paths()))",
+            "from analysis import engines; import json; print(json.dumps(engines.paths()))",
         ],
         elsewhere,
         env,

@@ -39,7 +39,7 @@ ALL_DUMP = (
     "modify sort id format float %.17g\n"
 )
 BASE_DUMP = (
-    "dump b base custom {every} base.dump id y vx vy\n" "dump_modify b sort id format float %.17g\n"
+    "dump b base custom {every} base.dump id y vx vy\ndump_modify b sort id format float %.17g\n"
 )
 
 

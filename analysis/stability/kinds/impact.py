@@ -78,7 +78,7 @@ class Impact(Kind):
             vx = state["vx"][gi]
             if not (np.isfinite(vx) and abs(sep) > physics.CUT * SIGMA and vx < 0.0):
                 point.diverged(
-                    f"exit 0 but phase {k} did not rebound (separation {sep:.4g}, " f"vx {vx:.4g})"
+                    f"exit 0 but phase {k} did not rebound (separation {sep:.4g}, vx {vx:.4g})"
                 )
                 return point
             e.append(-vx / v)
