@@ -268,8 +268,9 @@ void PairGranLJ::coeff(int narg, char **arg)
   const double gs_one =
       Sawtooth::real_arg(error, COEFF, "gamma_s", arg[4], Sawtooth::non_negative());
   const double mu_one = Sawtooth::real_arg(error, COEFF, "mu", arg[5], Sawtooth::non_negative());
-  const double cut_one =
-      narg == 7 ? Sawtooth::real_arg(error, COEFF, "cutoff", arg[6], Sawtooth::positive()) : -1.0;
+  const double cut_one = narg == 7
+      ? Sawtooth::real_arg(error, COEFF, "cutoff", arg[6], Sawtooth::non_negative())
+      : -1.0;
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
@@ -323,6 +324,7 @@ void PairGranLJ::init_style()
   delete[] local;
 
   damping_stability_warnings();
+  multi_binning_warning();
 
   // the kernel carries only the terms some type pair needs
   bool damping = false, tangential = false;
@@ -370,12 +372,7 @@ void PairGranLJ::damping_stability_warnings()
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
       if (!std::isfinite(mmin[i]) || !std::isfinite(mmin[j])) continue;
-      bool excluded = false;    // neigh_modify exclude type I J: these pairs never interact
-      for (int k = 0; k < neighbor->nex_type; k++)
-        if ((neighbor->ex1_type[k] == i && neighbor->ex2_type[k] == j) ||
-            (neighbor->ex1_type[k] == j && neighbor->ex2_type[k] == i))
-          excluded = true;
-      if (excluded) continue;
+      if (type_pair_excluded(i, j)) continue;
       const double m_eff = mmin[i] * mmin[j] / (mmin[i] + mmin[j]);
       const double gn = pair_coeffs(i, j).gamma_n;
       const double ratio = gn * update->dt / m_eff;
@@ -387,6 +384,37 @@ void PairGranLJ::damping_stability_warnings()
                        "integrated)",
                        STYLE, ratio, i, j, 0.5 * m_eff / gn);
     }
+}
+
+// neighbor multi bins each collection at half its own cutoff. A type whose atoms do not interact
+// with each other (cutoff 0, such as a rigid wall's) has none: LAMMPS then gives it one bin the
+// size of the box, and every build visits all pairs of its atoms, unless neigh_modify binsize sets
+// the bins of the collection with the smallest cutoff.
+void PairGranLJ::multi_binning_warning()
+{
+  if (comm->me != 0 || neighbor->style != Neighbor::MULTI || neighbor->interval_collection_flag)
+    return;
+  int unbinned = 0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    if (setflag[i][i] && cut_user[i][i] == 0.0) unbinned++;
+  if (unbinned > 1 || (unbinned == 1 && !neighbor->binsizeflag))
+    error->warning(FLERR,
+                   "{}: neighbor multi with {} atom type(s) of cutoff 0 to their own type: "
+                   "LAMMPS bins such a type in one bin, and each neighbor build then visits all "
+                   "pairs of its atoms; give one such type at most, and set its bins with "
+                   "neigh_modify binsize (e.g. half the largest cutoff plus the skin)",
+                   STYLE, unbinned);
+}
+
+// Type pairs that never interact: excluded by neigh_modify exclude type I J, or given cutoff 0
+bool PairGranLJ::type_pair_excluded(int i, int j) const
+{
+  if (setflag[i][j] && cut_user[i][j] == 0.0) return true;
+  for (int k = 0; k < neighbor->nex_type; k++)
+    if ((neighbor->ex1_type[k] == i && neighbor->ex2_type[k] == j) ||
+        (neighbor->ex1_type[k] == j && neighbor->ex2_type[k] == i))
+      return true;
+  return false;
 }
 
 // Type pair I J as pair_coeff set it, or mixed: geometric means of the I I and J J coefficients
@@ -408,7 +436,9 @@ double PairGranLJ::init_one(int i, int j)
   if (setflag[i][j] == 0) cut_user[i][j] = -1.0;
   const double cut_auto = std::sqrt(CUTOFF_SQ_FACTOR) * (maxrad_type[i] + maxrad_type[j]);
   double cut = cut_auto;
-  if (cut_user[i][j] > 0.0) {
+  if (cut_user[i][j] == 0.0) {
+    cut = 0.0;    // the pair does not interact: never in a list (neighbor multi: no stencil)
+  } else if (cut_user[i][j] > 0.0) {
     if (cut_user[i][j] < cut_auto)
       error->all(FLERR,
                  "{}: cutoff {} for types {} {} is smaller than 2^(1/6)(r_max,{} + r_max,{}) "
@@ -538,7 +568,7 @@ void PairGranLJ::write_data_all(FILE *fp)
     for (int j = i; j <= atom->ntypes; j++) {
       fprintf(fp, "%d %d %.17g %.17g %.17g %.17g", i, j, eps[i][j], gamma_n[i][j], gamma_s[i][j],
               mu[i][j]);
-      if (cut_user[i][j] > 0.0) fprintf(fp, " %.17g", cut_user[i][j]);
+      if (cut_user[i][j] >= 0.0) fprintf(fp, " %.17g", cut_user[i][j]);
       fputc('\n', fp);
     }
 }

@@ -53,6 +53,8 @@ class PairGranLJ : public Pair {
 
   void allocate();
   Sawtooth::ContactCoeffs pair_coeffs(int i, int j) const;
+  bool type_pair_excluded(int i, int j) const;
+  void multi_binning_warning();
   void damping_stability_warnings();
   [[noreturn]] void overlap_error(int i, int j, double r, double sigma);
   [[noreturn]] void step_error(int i, int j, double vn, double sigma);
