@@ -22,11 +22,12 @@ HEAD = engines.DECK_HEAD + "include ${inputs}/scene.lmp\n"
 DEFAULTS = parameters.defaults()  # s = 20, f = 0.5, the deck's scene
 
 # stock contact styles of the same class: LJ with type-averaged sigma plus Hookean friction
+# (after the deck's dynamics, which gives gran/lj's base pair cutoff 0: stock says 'none')
 STOCK_PAIR = """pair_style hybrid/overlay lj/cut 1.0664 gran/hooke 2000 NULL 50 NULL 0.5 1
+pair_coeff * * gran/hooke
 pair_coeff 1 1 lj/cut 1 0.95
 pair_coeff 1 2 lj/cut 1 0.6400
-pair_coeff 2 2 lj/cut 1 0.33
-pair_coeff * * gran/hooke
+pair_coeff 2 2 none
 """
 
 FLOW_FIX = (
@@ -44,8 +45,8 @@ VARIANTS = {
     "gran/lj + flow/strata": HEAD + "include ${inputs}/dynamics.lmp\n" + FLOW_FIX + TAIL,
     "gran/lj, no strata fix": HEAD + "include ${inputs}/dynamics.lmp\n" + TAIL,
     "stock: hybrid/overlay + chunk/atom": HEAD
-    + STOCK_PAIR
     + "include ${inputs}/dynamics.lmp\n"
+    + STOCK_PAIR
     + STOCK_STRATA
     + TAIL,
 }
