@@ -151,3 +151,35 @@ def test_statistics_agree_long(tmp_path, point):
     overall, levels = compare_statistics(tmp_path, point, cycles=1000, equilibrate=100)
     assert abs(overall) < 3.0
     assert len(levels) >= 3 and np.mean(np.abs(levels) < 3.0) >= 0.9
+
+
+# The paper's protocol (1000 cycles, 100 discarded, 10 blocks) on the f = 0.5 row of Fig. 2 (h = 4,
+# every s of its full grid) and at h = 10, s = 40 (Fig. 3): six minutes on one core.
+FIG2_ROW = [dict(f=0.5, s=s, h=4) for s in (5, 10, 15, 20, 25, 30, 35, 40, 45)]
+FIG2_ROW.append(dict(f=0.5, s=40, h=10))
+# collected over the parametrised runs: a test of the whole set after the last one
+DEVIATIONS = {}
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("point", FIG2_ROW, ids=[f"s{p['s']}_h{p['h']}" for p in FIG2_ROW])
+def test_flow_agrees_on_fig2_row_long(tmp_path, point):
+    """The faster LAMMPS path (issue 12) measures the kernel's physics: each point's overall flow
+    within 3.5 combined errors (block errors understate the error where the layer keeps a memory
+    of its packing, see POINTS)."""
+    overall, _ = compare_statistics(tmp_path, point, cycles=1000, equilibrate=100)
+    DEVIATIONS[(point["s"], point["h"])] = overall
+    assert abs(overall) < 3.5
+
+
+@pytest.mark.long
+def test_fig2_row_deviations_are_errors_not_a_bias_long():
+    """Over the points run above: the mean squared deviation is below 3 (1 if the block errors
+    were exact; 3 has a chance of 1e-3 for ten honest points), and the deviations do not all
+    have one sign, as a systematic difference between the engines would give."""
+    if len(DEVIATIONS) < len(FIG2_ROW):
+        pytest.skip("needs every point of test_flow_agrees_on_fig2_row_long in this session")
+    z = np.array(list(DEVIATIONS.values()))
+    print(f"deviations in sigma: {np.round(z, 2).tolist()}")
+    assert np.mean(z**2) < 3.0
+    assert 0 < np.sum(z > 0) < len(z)
