@@ -6,6 +6,12 @@
 #    (or -DLAMMPS_SOURCE_DIR=<its source> -DLAMMPS_SIZES=<its sizes>); no GTest, Python or Eigen;
 #  - the full build (top-level CMakeLists.txt): the lmp_sawtooth launcher on the system liblammps,
 #    its plugin, and one plugin per LAMMPS host in SAWTOOTH_LAMMPS_HOSTS, for the tests.
+
+# The pair style's contact loop has AVX2 and baseline versions (pair_gran_lj.cpp): without fused
+# multiply-add both do the same IEEE operations and give the same forces bit for bit. Set here,
+# before either build below creates its targets, for every build of the styles.
+set_source_files_properties(pair_gran_lj.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.16)
   include(${CMAKE_CURRENT_SOURCE_DIR}/../cmake/Version.cmake)

@@ -59,9 +59,8 @@ inline double capped_tangential(double slip, double f_normal, double gamma_s, do
   const double viscous = gamma_s * std::fabs(slip);
   const double coulomb = mu * std::fabs(f_normal);
   const double magnitude = viscous < coulomb ? viscous : coulomb;
-  if (slip > 0.0) return -magnitude;
-  if (slip < 0.0) return magnitude;
-  return 0.0;
+  // selects, not branches: the pair style's loop over a batch of contacts vectorises
+  return slip > 0.0 ? -magnitude : (slip < 0.0 ? magnitude : 0.0);
 }
 
 // The full contact. Caller guarantees rsq < CUTOFF_SQ_FACTOR sigma_ij^2.

@@ -40,6 +40,17 @@ static const double DEFAULT_OVERLAP_LIMIT = 0.7;
 // crossed in a few steps and restitution comes out wrong (even above 1)
 static const double DEFAULT_STEP_LIMIT = 0.15;
 
+// On x86-64 Linux with GCC the contact-law loop is compiled twice, for the baseline instruction
+// set and for AVX2, and the loader picks the one the processor runs: one binary, 4-wide vectors
+// where there are any. Both do the same IEEE operations (AVX2 brings no fused multiply-add, and
+// this file is compiled with -ffp-contract=off), so they give the same forces bit for bit.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__gnu_linux__) && \
+    !defined(SAWTOOTH_NO_DISPATCH)
+#define SAWTOOTH_HOT __attribute__((target_clones("avx2", "default")))
+#else
+#define SAWTOOTH_HOT
+#endif
+
 PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp)
 {
   if (lmp->citeme) lmp->citeme->add(Sawtooth::CITATION);
@@ -101,39 +112,51 @@ void PairGranLJ::compute(int eflag, int vflag)
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
+// Contacts per batch: the batch's arrays (about 30 kB) stay in the level-1 cache.
+static const int BATCH_CONTACTS = 256;
+
+static bool same_law(const ContactCoeffs &a, const ContactCoeffs &b)
+{
+  return a.eps == b.eps && a.gamma_n == b.gamma_n && a.gamma_s == b.gamma_s && a.mu == b.mu;
+}
+
+// The contact law is evaluated in four passes over batches of contacts, as in the reference
+// kernel's design (written again here: plugin/ shares no code with it): select the listed pairs
+// inside their cutoff (branch-free), gather what the law needs into flat arrays, evaluate the law
+// and the limit checks in one loop without branches, which the compiler vectorises, and scatter
+// the forces. Every contact does the same IEEE operations as in a pair-by-pair loop, and the
+// scatter adds them in the same order, so the forces are those of such a loop bit for bit.
 template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
 void PairGranLJ::eval()
 {
   // per-atom arrays are contiguous: index them as flat triples, saving a pointer load per use
   using Triple = double[3];
   const Triple *x = (const Triple *) atom->x[0];
-  const Triple *v = (const Triple *) atom->v[0];
-  const Triple *omega = (const Triple *) atom->omega[0];
-  Triple *f = (Triple *) atom->f[0];
-  Triple *torque = (Triple *) atom->torque[0];
   const double *radius = atom->radius;
-  const int *type = atom->type;
-  const int nlocal = atom->nlocal;
-  const double overlap_sq = overlap_limit * overlap_limit;
-  // |v_n| dt > step_limit sigma  <=>  (v_ij . r_ij)^2 > step_limit^2 sigma^2 r^2 / dt^2
-  const double step_sq = step_limit > 0.0 ? step_limit * step_limit / (update->dt * update->dt)
-                                          : std::numeric_limits<double>::infinity();
-
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
+  if (batch.capacity == 0) batch.reserve(BATCH_CONTACTS);
+  int *cj = batch.j.data(), *run_atom = batch.run_atom.data(), *run_end = batch.run_end.data();
+  double *cdx = batch.dx.data(), *cdy = batch.dy.data(), *crsq = batch.rsq.data();
+  int m = 0, runs = 0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const ContactCoeffs *coeffs_i = &table[type[i] * (atom->ntypes + 1)];
-    const double xi = x[i][0], yi = x[i][1], radi = radius[i];
-    const double vxi = v[i][0], vyi = v[i][1];
-    const double omegai = TANGENTIAL ? omega[i][2] : 0.0;
-    double fxi = 0.0, fyi = 0.0, tzi = 0.0;
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
-
+    if (m + jnum > batch.capacity) {
+      flush<EVFLAG, NEWTON, DAMPING, TANGENTIAL, CONTACT_ARMS>(m, runs);
+      m = runs = 0;
+      if (jnum > batch.capacity) {
+        batch.reserve(jnum);
+        cj = batch.j.data(), run_atom = batch.run_atom.data(), run_end = batch.run_end.data();
+        cdx = batch.dx.data(), cdy = batch.dy.data(), crsq = batch.rsq.data();
+      }
+    }
+    const double xi = x[i][0], yi = x[i][1], radi = radius[i];
+    const int first = m;
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const double dx = xi - x[j][0];
@@ -141,29 +164,196 @@ void PairGranLJ::eval()
       const double rsq = dx * dx + dy * dy;
       const double sigma = radi + radius[j];
       const double sigma_sq = sigma * sigma;
-      if (rsq >= CUTOFF_SQ_FACTOR * sigma_sq) continue;
-      if (!(rsq >= overlap_sq * sigma_sq)) overlap_error(i, j, std::sqrt(rsq), sigma);
-      const double dvx = vxi - v[j][0], dvy = vyi - v[j][1];
-      const double vdot = dvx * dx + dvy * dy;
-      if (vdot * vdot > step_sq * sigma_sq * rsq) step_error(i, j, vdot / std::sqrt(rsq), sigma);
+      cj[m] = j;
+      cdx[m] = dx;
+      cdy[m] = dy;
+      crsq[m] = rsq;
+      // written as 'not outside' so that a NaN distance is kept, and the overlap check stops it
+      m += !(rsq >= CUTOFF_SQ_FACTOR * sigma_sq);
+    }
+    if (m > first) {
+      run_atom[runs] = i;
+      run_end[runs] = m;
+      runs++;
+    }
+  }
+  flush<EVFLAG, NEWTON, DAMPING, TANGENTIAL, CONTACT_ARMS>(m, runs);
+}
 
-      const ContactState state{
-          dx, dy, rsq, dvx, dvy, omegai, TANGENTIAL ? omega[j][2] : 0.0, radi, radius[j]};
-      const ContactCoeffs &coeffs = coeffs_i[type[j]];
-      const ContactForce c =
-          Sawtooth::contact_force<DAMPING, TANGENTIAL, CONTACT_ARMS>(state, coeffs);
+template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+void PairGranLJ::flush(int contacts, int runs)
+{
+  if (contacts == 0) return;
+  gather<TANGENTIAL>(runs);
+  const double overlap_sq = overlap_limit * overlap_limit;
+  // |v_n| dt > step_limit sigma  <=>  (v_ij . r_ij)^2 > step_limit^2 sigma^2 r^2 / dt^2
+  const double step_sq = step_limit > 0.0 ? step_limit * step_limit / (update->dt * update->dt)
+                                          : std::numeric_limits<double>::infinity();
+  const ContactCoeffs *law = one_law ? &common_law : nullptr;
+  if (evaluate<DAMPING, TANGENTIAL, CONTACT_ARMS>(batch, contacts, law, overlap_sq, step_sq))
+    limit_error(runs, overlap_sq, step_sq);
+  scatter<EVFLAG, NEWTON, TANGENTIAL>(runs);
+}
 
-      fxi += c.fx;
-      fyi += c.fy;
-      if (TANGENTIAL) tzi += c.torque_i;
+void PairGranLJ::ContactBatch::reserve(int contacts)
+{
+  capacity = contacts;
+  j.resize(contacts);
+  run_atom.resize(contacts);
+  run_end.resize(contacts);
+  for (std::vector<double> *a :
+       {&dx, &dy, &rsq, &dvx, &dvy, &omega_i, &omega_j, &radius_i, &radius_j, &eps, &gamma_n,
+        &gamma_s, &mu, &fx, &fy, &torque_i, &torque_j})
+    a->resize(contacts);
+}
+
+// Velocities, spins and radii of each selected contact, and its coefficients unless every type
+// pair has the same.
+template <bool TANGENTIAL> void PairGranLJ::gather(int runs)
+{
+  using Triple = double[3];
+  const Triple *v = (const Triple *) atom->v[0];
+  const Triple *omega = (const Triple *) atom->omega[0];
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const int stride = atom->ntypes + 1;
+  const int *cj = batch.j.data(), *run_atom = batch.run_atom.data();
+  const int *run_end = batch.run_end.data();
+  double *dvx = batch.dvx.data(), *dvy = batch.dvy.data();
+  double *omega_i = batch.omega_i.data(), *omega_j = batch.omega_j.data();
+  double *radius_i = batch.radius_i.data(), *radius_j = batch.radius_j.data();
+  double *eps = batch.eps.data(), *gamma_n = batch.gamma_n.data();
+  double *gamma_s = batch.gamma_s.data(), *mu = batch.mu.data();
+  int c = 0;
+  for (int k = 0; k < runs; k++) {
+    const int i = run_atom[k];
+    const ContactCoeffs *coeffs_i = &table[type[i] * stride];
+    const double vxi = v[i][0], vyi = v[i][1], radi = radius[i];
+    const double omegai = TANGENTIAL ? omega[i][2] : 0.0;
+    for (const int end = run_end[k]; c < end; c++) {
+      const int j = cj[c];
+      dvx[c] = vxi - v[j][0];
+      dvy[c] = vyi - v[j][1];
+      omega_i[c] = omegai;
+      omega_j[c] = TANGENTIAL ? omega[j][2] : 0.0;
+      radius_i[c] = radi;
+      radius_j[c] = radius[j];
+      if (!one_law) {
+        const ContactCoeffs &coeffs = coeffs_i[type[j]];
+        eps[c] = coeffs.eps;
+        gamma_n[c] = coeffs.gamma_n;
+        gamma_s[c] = coeffs.gamma_s;
+        mu[c] = coeffs.mu;
+      }
+    }
+  }
+}
+
+// The two limits of a contact: closer than overlap_limit sigma_ij (written as 'not at least' so
+// that a NaN distance breaks it), and moved by more than step_limit sigma_ij in one step.
+static inline bool overlaps(double rsq, double sigma, double overlap_sq)
+{
+  return !(rsq >= overlap_sq * (sigma * sigma));
+}
+
+static inline bool too_fast(double dx, double dy, double rsq, double dvx, double dvy, double sigma,
+                            double step_sq)
+{
+  const double vdot = dvx * dx + dvy * dy;
+  return vdot * vdot > step_sq * (sigma * sigma) * rsq;
+}
+
+// The contact law over the batch, with its coefficients per contact or the one law of every
+// pair; true if a contact breaks a limit. The loop the time goes into, compiled for AVX2 where
+// it can.
+template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+SAWTOOTH_HOT bool PairGranLJ::evaluate(ContactBatch &b, int contacts, const ContactCoeffs *law,
+                                       double overlap_sq, double step_sq)
+{
+  const double *dx = b.dx.data(), *dy = b.dy.data(), *rsq = b.rsq.data();
+  const double *dvx = b.dvx.data(), *dvy = b.dvy.data();
+  const double *omega_i = b.omega_i.data(), *omega_j = b.omega_j.data();
+  const double *radius_i = b.radius_i.data(), *radius_j = b.radius_j.data();
+  const double *eps = b.eps.data(), *gamma_n = b.gamma_n.data(), *gamma_s = b.gamma_s.data();
+  const double *mu = b.mu.data();
+  double *fx = b.fx.data(), *fy = b.fy.data(), *torque_i = b.torque_i.data();
+  double *torque_j = b.torque_j.data();
+  int broken = 0;
+  const auto contact = [&](int c, const ContactCoeffs &coeffs) {
+    const ContactState state{dx[c],      dy[c],      rsq[c],      dvx[c],     dvy[c],
+                             omega_i[c], omega_j[c], radius_i[c], radius_j[c]};
+    const ContactForce f =
+        Sawtooth::contact_force<DAMPING, TANGENTIAL, CONTACT_ARMS>(state, coeffs);
+    fx[c] = f.fx;
+    fy[c] = f.fy;
+    torque_i[c] = f.torque_i;
+    torque_j[c] = f.torque_j;
+    const double sigma = radius_i[c] + radius_j[c];
+    broken |= overlaps(rsq[c], sigma, overlap_sq) |
+        too_fast(dx[c], dy[c], rsq[c], dvx[c], dvy[c], sigma, step_sq);
+  };
+  // The arrays are distinct; saying so lets GCC vectorise (too many to check at run time).
+  if (law) {
+    const ContactCoeffs coeffs = *law;
+#pragma GCC ivdep
+    for (int c = 0; c < contacts; c++) contact(c, coeffs);
+  } else {
+#pragma GCC ivdep
+    for (int c = 0; c < contacts; c++)
+      contact(c, ContactCoeffs{eps[c], gamma_n[c], gamma_s[c], mu[c]});
+  }
+  return broken != 0;
+}
+
+// The error of the first contact of the batch, in neighbour-list order, that breaks a limit.
+void PairGranLJ::limit_error(int runs, double overlap_sq, double step_sq)
+{
+  const ContactBatch &b = batch;
+  int c = 0;
+  for (int k = 0; k < runs; k++)
+    for (const int i = b.run_atom[k]; c < b.run_end[k]; c++) {
+      const double sigma = b.radius_i[c] + b.radius_j[c];
+      if (overlaps(b.rsq[c], sigma, overlap_sq))
+        overlap_error(i, b.j[c], std::sqrt(b.rsq[c]), sigma);
+      if (too_fast(b.dx[c], b.dy[c], b.rsq[c], b.dvx[c], b.dvy[c], sigma, step_sq)) {
+        const double vdot = b.dvx[c] * b.dx[c] + b.dvy[c] * b.dy[c];
+        step_error(i, b.j[c], vdot / std::sqrt(b.rsq[c]), sigma);
+      }
+    }
+}
+
+// Each run's forces summed into its atom i after its partners, as a pair-by-pair loop adds them.
+template <int EVFLAG, int NEWTON, bool TANGENTIAL> void PairGranLJ::scatter(int runs)
+{
+  using Triple = double[3];
+  Triple *f = (Triple *) atom->f[0];
+  Triple *torque = (Triple *) atom->torque[0];
+  const int nlocal = atom->nlocal;
+  const int *cj = batch.j.data(), *run_atom = batch.run_atom.data();
+  const int *run_end = batch.run_end.data();
+  const double *fx = batch.fx.data(), *fy = batch.fy.data();
+  const double *torque_i = batch.torque_i.data(), *torque_j = batch.torque_j.data();
+  int c = 0;
+  for (int k = 0; k < runs; k++) {
+    const int i = run_atom[k];
+    double fxi = 0.0, fyi = 0.0, tzi = 0.0;
+    for (const int end = run_end[k]; c < end; c++) {
+      const int j = cj[c];
+      fxi += fx[c];
+      fyi += fy[c];
+      if (TANGENTIAL) tzi += torque_i[c];
       if (NEWTON || j < nlocal) {
-        f[j][0] -= c.fx;
-        f[j][1] -= c.fy;
-        if (TANGENTIAL) torque[j][2] += c.torque_j;
+        f[j][0] -= fx[c];
+        f[j][1] -= fy[c];
+        if (TANGENTIAL) torque[j][2] += torque_j[c];
       }
       if (EVFLAG) {
-        const double evdwl = eflag_either ? Sawtooth::lj_energy(sigma_sq, rsq, coeffs.eps) : 0.0;
-        ev_tally_xyz(i, j, nlocal, NEWTON, evdwl, 0.0, c.fx, c.fy, 0.0, dx, dy, 0.0);
+        const double sigma = batch.radius_i[c] + batch.radius_j[c];
+        const double eps = one_law ? common_law.eps : batch.eps[c];
+        const double evdwl = eflag_either ? Sawtooth::lj_energy(sigma * sigma, batch.rsq[c], eps)
+                                          : 0.0;
+        ev_tally_xyz(i, j, nlocal, NEWTON, evdwl, 0.0, fx[c], fy[c], 0.0, batch.dx[c], batch.dy[c],
+                     0.0);
       }
     }
     f[i][0] += fxi;
@@ -328,11 +518,14 @@ void PairGranLJ::init_style()
 
   // the kernel carries only the terms some type pair needs
   bool damping = false, tangential = false;
+  common_law = pair_coeffs(1, 1);
+  one_law = true;
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
       const ContactCoeffs k = pair_coeffs(i, j);
       if (k.gamma_n > 0.0) damping = true;
       if (k.gamma_s > 0.0 && k.mu > 0.0) tangential = true;
+      one_law = one_law && same_law(k, common_law);
     }
   if (damping && tangential && contact_arms)
     select_kernels<true, true, true>();

@@ -48,7 +48,30 @@ class PairGranLJ : public Pair {
   using Kernel = void (PairGranLJ::*)();
   Kernel kernel[2][2];    // [evflag][newton_pair]
 
+  // The contacts of one batch, one array per quantity, so that the contact law runs as a
+  // vectorised loop over them. A run is the contacts of one atom i, in neighbour-list order.
+  struct ContactBatch {
+    std::vector<int> j;
+    std::vector<double> dx, dy, rsq, dvx, dvy, omega_i, omega_j, radius_i, radius_j;
+    std::vector<double> eps, gamma_n, gamma_s, mu;
+    std::vector<double> fx, fy, torque_i, torque_j;
+    std::vector<int> run_atom, run_end;    // atom i of each run, and one past its last contact
+    int capacity = 0;
+    void reserve(int contacts);
+  };
+  ContactBatch batch;
+  Sawtooth::ContactCoeffs common_law{};    // the coefficients of type pair 1 1, and
+  bool one_law = false;                    // whether every type pair has them: none gathered
+
   template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void eval();
+  template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+  void flush(int contacts, int runs);
+  template <bool TANGENTIAL> void gather(int runs);
+  template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+  static bool evaluate(ContactBatch &b, int contacts, const Sawtooth::ContactCoeffs *law,
+                       double overlap_sq, double step_sq);
+  void limit_error(int runs, double overlap_sq, double step_sq);
+  template <int EVFLAG, int NEWTON, bool TANGENTIAL> void scatter(int runs);
   template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void select_kernels();
 
   void allocate();
