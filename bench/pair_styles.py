@@ -4,7 +4,8 @@
 """Benchmark: gran/lj against stock LAMMPS styles of the same physics class on one packed 2D
 configuration (~1300 grains of diameter 0.9-1.0 settled under gravity on a row of 0.33 disks),
 with the integration the scene uses (fix nve/disc with gravity). All styles run the same steps
-in the lmp_sawtooth launcher, interleaved over rounds (order reversed every other round). Printed:
+in the lmp_sawtooth launcher (and gran/lj also in --baseline, another build of the launcher, e.g.
+one of main), interleaved over rounds (order reversed every other round). Printed:
 steps/s and pair time per atom-step from CPU time (loop time x LAMMPS's 'CPU use': the time the
 run had a core on a shared machine), LAMMPS's section breakdown, and the whole-step time ratio
 of each style to gran/lj, median [min, max] over rounds."""
@@ -87,21 +88,47 @@ def measure(log: str):
     return dict(cpu=cpu, pair=cpu * breakdown(log)["Pair"] / 100, sections=breakdown(log))
 
 
+class Baseline(engines.Launcher):
+    """Another build of the launcher, given by its path."""
+
+    def __init__(self, exe: Path):
+        super().__init__()
+        self.exe = exe
+
+    def program(self):
+        return [str(self.exe)]
+
+
+BASELINE = "gran/lj in --baseline"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--steps", type=int, default=4000)
     ap.add_argument("--rounds", type=int, default=4)
+    ap.add_argument(
+        "--baseline",
+        type=Path,
+        help="another lmp_sawtooth (e.g. built from main): its gran/lj is timed beside this one's",
+    )
     a = ap.parse_args()
-    runs = {name: [] for name in STYLES}
+    launcher = engines.get("launcher")
+    cases = {name: (launcher, style) for name, style in STYLES.items()}
+    if a.baseline:
+        if not a.baseline.is_file():
+            sys.exit(f"pair_styles.py: --baseline {a.baseline} is not a file")
+        cases[BASELINE] = (Baseline(a.baseline.resolve()), STYLES["gran/lj"])
+    runs = {name: [] for name in cases}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        res = engines.get("launcher").run_deck(PREPARE, tmp / "prepare").check()
+        res = launcher.run_deck(PREPARE, tmp / "prepare").check()
         data = tmp / "prepare" / "packed.data"
         atoms = int(next(l.split()[0] for l in data.read_text().splitlines() if "atoms" in l))
         for r in range(a.rounds):
-            for k, name in enumerate(STYLES if r % 2 == 0 else list(STYLES)[::-1]):
-                deck = RUN.format(data=data, style=STYLES[name], dynamics=DYNAMICS, steps=a.steps)
-                res = engines.get("launcher").run_deck(deck, tmp / f"r{r}-{k}").check()
+            for k, name in enumerate(cases if r % 2 == 0 else list(cases)[::-1]):
+                engine, style = cases[name]
+                deck = RUN.format(data=data, style=style, dynamics=DYNAMICS, steps=a.steps)
+                res = engine.run_deck(deck, tmp / f"r{r}-{k}").check()
                 runs[name].append(measure(res.stdout))
     ref = runs["gran/lj"]
     print(
@@ -120,6 +147,9 @@ def main():
             f"{name:36s} {a.steps / cpu:8.0f} {1e6 * pair / (atoms * a.steps):18.4f}  "
             f"{ratio:24s} {format_breakdown(rs[-1]['sections'])}"
         )
+    if a.baseline:
+        pair = spread([x["pair"] / y["pair"] for x, y in zip(runs[BASELINE], ref)])
+        print(f"pair time of --baseline's gran/lj / this build's: {pair}")
 
 
 if __name__ == "__main__":
