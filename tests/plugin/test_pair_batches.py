@@ -3,7 +3,7 @@
 """gran/lj evaluates its contacts in batches (docs/performance.md, "The pair loop"): a dense
 packing with many more contacts than one batch holds gives the forces, torques and energy of the
 independent model summed over every pair, with newton on and off, with one law for every type pair
-and with a law per type pair; and a pair breaking overlap_limit or step_limit is named whether it
+and with a law per type pair, and with lists longer than a batch; and a pair breaking overlap_limit or step_limit is named whether it
 comes first or last in LAMMPS's spatially sorted order, i.e. in the first or in a later batch."""
 
 import re
@@ -24,6 +24,13 @@ LAWS = {
         (1, 1): (1.0, 5.0, 5.0, 0.5),
         (1, 2): (1.0, 5.0, 5.0, 0.5),
         (2, 2): (1.0, 5.0, 5.0, 0.5),
+    },
+    # a cutoff of 16 (pair_coeff's optional 5th number) lists about 300 pairs per atom, more than
+    # a batch: the batch grows to hold one atom's list
+    "long_lists": {
+        (1, 1): (1.0, 5.0, 5.0, 0.5, 16.0),
+        (1, 2): (1.0, 5.0, 5.0, 0.5, 16.0),
+        (2, 2): (1.0, 5.0, 5.0, 0.5, 16.0),
     },
     "law_per_type_pair": {
         (1, 1): (1.0, 5.0, 5.0, 0.5),
@@ -64,7 +71,7 @@ def model(atoms, law_of_types):
         for j in i + 1 + np.flatnonzero(near):
             if types[i] == 2 and types[j] == 2:
                 continue
-            law = law_of_types[tuple(sorted((types[i], types[j])))]
+            law = law_of_types[tuple(sorted((types[i], types[j])))][:4]
             xj = pos[i] - (dx[j - i - 1], dy[j - i - 1])
             a, b = atoms[i], atoms[j]
             f, ti, tj = contact_model.contact(
@@ -102,6 +109,9 @@ def test_dense_packing_matches_pair_by_pair_model(lammps, tmp_path, engine, newt
     assert np.abs(got["tqz"] - torque).max() <= 1e-12 * np.abs(torque).max() * np.sqrt(contacts)
     pe = float(re.search(r"^PE (\S+)", res.stdout, re.M).group(1))
     assert pe == pytest.approx(energy, rel=1e-12)
+    if law == "long_lists":
+        listed = float(re.search(r"^Ave neighs/atom = (\S+)", res.stdout, re.M).group(1))
+        assert listed > 256, listed
 
 
 def with_offending_pair(atoms, where, limit):
