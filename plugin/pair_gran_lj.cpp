@@ -112,7 +112,7 @@ void PairGranLJ::compute(int eflag, int vflag)
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
-// Contacts per batch: the batch's arrays (about 30 kB) stay in the level-1 cache.
+// Contacts per batch: its arrays (about 40 kB) stay in the near caches; 64 to 1024 run alike.
 static const int BATCH_CONTACTS = 256;
 
 static bool same_law(const ContactCoeffs &a, const ContactCoeffs &b)
