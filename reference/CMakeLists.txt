@@ -20,8 +20,11 @@ target_link_libraries(sawtooth_ref PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_
 # -fno-math-errno: nothing reads errno, and without it std::sqrt blocks vectorising the contact loop.
 # -ffp-contract=off: no fused multiply-add, so that the AVX2 versions of the hot loops
 # (dispatch.h), or a build with -march=native, give the same trajectory bit for bit.
+# -fno-trapping-math: nothing traps on floating-point exceptions, and without it GCC keeps every
+# conditional (minimum image, the rebuild and box tests) a branch instead of a vectorised select;
+# it changes no result (operations and their order stay as written).
 target_compile_options(sawtooth_ref PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno
-                       -ffp-contract=off)
+                       -fno-trapping-math -ffp-contract=off)
 
 add_executable(sawtooth-ref app/main.cpp)
 target_link_libraries(sawtooth-ref PRIVATE sawtooth_ref)

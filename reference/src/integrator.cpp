@@ -124,11 +124,18 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
   const double *torque = torque_.data();
   const double *kick = halfDtOverMass_.data();
   const double *spin = halfDtOverInertia_.data();
+  const double ylo = box_.yLow, yhi = box_.yHigh;
+  const double huge = std::numeric_limits<double>::max();
 
+  // Kick and drift in one loop without branches (it vectorises); wrapping and the box test
+  // after it, since a grain crosses the seam once in thousands of steps.
   for (std::size_t i = 0; i < n; ++i) {
     v[i] += kick[i] * force[i];
     if constexpr (V::tangential) omega[i] += spin[i] * torque[i];
     x[i] += dt * v[i];
+  }
+  bool lost = false;
+  for (std::size_t i = 0; i < n; ++i) {
     if (!(x[i].x() >= xlo && x[i].x() < xhi) && std::isfinite(x[i].x())) {
       // any number of box lengths: an unstable step can carry a grain further than one
       const double shift = std::floor((x[i].x() - xlo) / box_.length);
@@ -136,20 +143,23 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
       if (x[i].x() >= xhi) x[i].x() -= box_.length; // round-off at the upper edge
       image[i] += static_cast<int>(shift);
     }
-    if (!(x[i].y() >= box_.yLow && x[i].y() <= box_.yHigh) || !std::isfinite(x[i].x()))
-      reportLost(i);
+    lost |= !(x[i].y() >= ylo && x[i].y() <= yhi) | !(std::abs(x[i].x()) <= huge);
   }
+  if (lost) reportLost(firstLost());
 
   ++step_;
   moveBaseTo(step_);
   updateListsIfNeeded();
   computeForces<V>();
 
+  // A sum is finite only if its terms are; NaN fails every comparison.
+  bool finite = true;
   for (std::size_t i = 0; i < n; ++i) {
     v[i] += kick[i] * force[i];
     if constexpr (V::tangential) omega[i] += spin[i] * torque[i];
-    if (!std::isfinite(v[i].x() + v[i].y() + omega[i])) reportNonFinite(i);
+    finite &= std::abs(v[i].x() + v[i].y() + omega[i]) <= huge;
   }
+  if (!finite) reportNonFinite(firstNonFinite());
 }
 
 // Forces in four passes over flat arrays, because the contact arithmetic is what costs:
@@ -288,32 +298,35 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_
                     ti[c], tj[c]);
 }
 
-void Simulation::updateListsIfNeeded()
+SAWTOOTH_REF_HOT void Simulation::updateListsIfNeeded()
 {
   // A grain-grain pair can close by the sum of both displacements (<= skin when each is <=
   // skin/2); a grain-base pair only by the grain's displacement relative to the rigid base
-  // (allowed: its slack, see buildBaseList).
+  // (allowed: its slack, see buildBaseList). Each test runs over all grains without an early
+  // exit: a loop without branches vectorises, and a rebuild is due in one step of several.
+  const double length = box_.length;
   const double halfSkinSq = 0.25 * settings_.skin * settings_.skin;
   const std::size_t n = grains_.size();
+  const Eigen::Vector2d *x = grains_.x.data();
+  const Eigen::Vector2d *x0 = xAtGrainBuild_.data();
+  bool moved = false;
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = minimumImage(grains_.x[i].x() - xAtGrainBuild_[i].x(), box_.length);
-    const double dy = grains_.x[i].y() - xAtGrainBuild_[i].y();
-    if (dx * dx + dy * dy > halfSkinSq) {
-      buildGrainList();
-      break;
-    }
+    const double dx = minimumImage(x[i].x() - x0[i].x(), length);
+    const double dy = x[i].y() - x0[i].y();
+    moved |= dx * dx + dy * dy > halfSkinSq;
   }
+  if (moved) buildGrainList();
   if (base_.size() == 0) return;
   const double baseMove = baseOffset_ - offsetAtBaseBuild_;
   const double *slackSq = baseSlackSq_.data();
+  const Eigen::Vector2d *xb = xAtBaseBuild_.data();
+  moved = false;
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = minimumImage(grains_.x[i].x() - xAtBaseBuild_[i].x(), box_.length);
-    const double dy = grains_.x[i].y() - xAtBaseBuild_[i].y() - baseMove;
-    if (dx * dx + dy * dy > slackSq[i]) {
-      buildBaseList();
-      return;
-    }
+    const double dx = minimumImage(x[i].x() - xb[i].x(), length);
+    const double dy = x[i].y() - xb[i].y() - baseMove;
+    moved |= dx * dx + dy * dy > slackSq[i];
   }
+  if (moved) buildBaseList();
 }
 
 void Simulation::buildGrainList()
@@ -491,6 +504,24 @@ void Simulation::reportStepLimit() const
       << "; the contact is not resolved and its restitution would be "
       << "wrong: reduce dt";
   throw InstabilityError("step_limit", msg.str());
+}
+
+std::size_t Simulation::firstLost() const
+{
+  std::size_t i = 0;
+  while (i + 1 < grains_.size() && grains_.x[i].y() >= box_.yLow &&
+         grains_.x[i].y() <= box_.yHigh && std::isfinite(grains_.x[i].x()))
+    ++i;
+  return i;
+}
+
+std::size_t Simulation::firstNonFinite() const
+{
+  std::size_t i = 0;
+  while (i + 1 < grains_.size() &&
+         std::isfinite(grains_.v[i].x() + grains_.v[i].y() + grains_.omega[i]))
+    ++i;
+  return i;
 }
 
 void Simulation::reportLost(std::size_t i) const

@@ -36,25 +36,62 @@ FlowRecorder::FlowRecorder(int nlevels, double y0, double dz, double width, bool
 {
 }
 
+namespace {
+
+// term(0) + ... + term(n - 1) in four interleaved partial sums: one running sum would make every
+// addition wait for the previous one (the recorder then cost 5 % of a step).
+template <class Term> double sum4(std::size_t n, Term term)
+{
+  double s[4] = {0.0, 0.0, 0.0, 0.0};
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4)
+    for (std::size_t u = 0; u < 4; ++u)
+      s[u] += term(k + u);
+  for (; k < n; ++k)
+    s[0] += term(k);
+  return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
+} // namespace
+
 void FlowRecorder::assignLevels(const std::vector<Eigen::Vector2d> &x)
 {
   if (!stratified_) return;
+  // The grains grouped by level (counting sort, ascending index within a level): each step then
+  // sums a level's vx without a store per grain.
   level_.resize(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i)
+  levelStart_.assign(nlevels_ + 2, 0);
+  for (std::size_t i = 0; i < x.size(); ++i) {
     level_[i] = levelOf(x[i].y(), y0_, dz_, nlevels_);
+    ++levelStart_[level_[i] + 1];
+  }
+  for (int l = 0; l <= nlevels_; ++l)
+    levelStart_[l + 1] += levelStart_[l];
+  std::vector<int> cursor(levelStart_.begin(), levelStart_.end() - 1);
+  byLevel_.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    byLevel_[cursor[level_[i]]++] = static_cast<int>(i);
 }
 
 void FlowRecorder::accumulate(const std::vector<Eigen::Vector2d> &v)
 {
-  for (std::size_t i = 0; i < v.size(); ++i)
-    totalSumVx_ += v[i].x();
   totalCount_ += static_cast<long long>(v.size());
   ++steps_;
-  if (!stratified_) return;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    sumVx_[level_[i]] += v[i].x();
-    ++count_[level_[i]];
+  if (!stratified_) {
+    totalSumVx_ += sum4(v.size(), [&](std::size_t i) { return v[i].x(); });
+    return;
   }
+  double step = 0.0;
+  for (int l = 0; l <= nlevels_; ++l) {
+    const int first = levelStart_[l], last = levelStart_[l + 1];
+    const int *members = byLevel_.data() + first;
+    const double s = sum4(static_cast<std::size_t>(last - first),
+                          [&](std::size_t k) { return v[members[k]].x(); });
+    sumVx_[l] += s;
+    count_[l] += last - first;
+    step += s;
+  }
+  totalSumVx_ += step;
 }
 
 BlockRecord FlowRecorder::closeBlock(long endStep)

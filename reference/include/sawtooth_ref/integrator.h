@@ -94,6 +94,8 @@ private:
   void reserveContacts(const NeighbourList &list);
   [[noreturn]] void reportOverlap() const;
   [[noreturn]] void reportStepLimit() const;
+  std::size_t firstLost() const;      // the first grain outside the box (or not finite)
+  std::size_t firstNonFinite() const; // the first grain with a non-finite v or omega
   [[noreturn]] void reportLost(std::size_t i) const;
   [[noreturn]] void reportNonFinite(std::size_t i) const;
 

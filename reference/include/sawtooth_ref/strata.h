@@ -63,7 +63,9 @@ private:
   int nlevels_;
   double y0_, dz_, width_;
   bool stratified_;
-  std::vector<int> level_; // per grain; nlevels_ = above
+  std::vector<int> level_;      // per grain; nlevels_ = above
+  std::vector<int> byLevel_;    // grain indices grouped by level
+  std::vector<int> levelStart_; // level l holds byLevel_[levelStart_[l] .. levelStart_[l + 1])
   std::vector<double> sumVx_;
   std::vector<long long> count_;
   double totalSumVx_ = 0.0;
