@@ -50,6 +50,8 @@ Simulation::Simulation(Scene scene, const ForceField &forceField, const BaseMoti
   }
   force_.assign(n, Eigen::Vector2d::Zero());
   torque_.assign(n, 0.0);
+  forceOdd_.assign(n, Eigen::Vector2d::Zero());
+  torqueOdd_.assign(n, 0.0);
   baseForce_.assign(base_.size(), Eigen::Vector2d::Zero());
   baseTorque_.assign(base_.size(), 0.0);
 
@@ -166,15 +168,15 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
 //  1. select: the listed pairs inside their cutoff, branch-free (the test is unpredictable),
 //     with the separation each test computed (the gather need not fetch the positions again);
 //  2. gather: their relative velocity, spins and diameters, side by side;
-//  3. evaluate: the pair law on those arrays, a loop without branches that vectorises;
+//  3. evaluate: the pair law and the overlap and step-limit tests on those arrays, a loop
+//     without branches that vectorises;
 //  4. scatter: forces and torques back onto the grains (and the base disks' reactions).
+// The scatter sends the even and the odd contacts to two separate sums per grain, added at the
+// end: the list holds each grain's pairs one after another, and with one sum every addition to
+// a grain waited for the store of the previous one.
 template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
 {
   const double length = box_.length;
-  const double overlapSq = settings_.overlapLimit * settings_.overlapLimit;
-  // |v_n| dt > stepLimit sigma  <=>  (v_ij . r_ij)^2 > (stepLimit/dt)^2 sigma^2 r^2
-  const double stepSq = settings_.stepLimit > 0.0 ? std::pow(settings_.stepLimit / settings_.dt, 2)
-                                                  : std::numeric_limits<double>::infinity();
   // Raw pointers in locals: Eigen's vector stores may alias anything, so through the
   // std::vector members every store would force a reload of every data pointer and bound.
   const Eigen::Vector2d *x = grains_.x.data();
@@ -187,16 +189,26 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
   const double baseVy = baseVelocity_;
   Eigen::Vector2d *force = force_.data();
   double *torque = torque_.data();
+  Eigen::Vector2d *forceOdd = forceOdd_.data();
+  double *torqueOdd = torqueOdd_.data();
   Eigen::Vector2d *baseForce = baseForce_.data();
   double *baseTorque = baseTorque_.data();
   ContactBuffer &cb = contacts_;
 
   std::fill(force_.begin(), force_.end(), Eigen::Vector2d::Zero());
+  std::fill(forceOdd_.begin(), forceOdd_.end(), Eigen::Vector2d::Zero());
   std::fill(baseForce_.begin(), baseForce_.end(), Eigen::Vector2d::Zero());
   if constexpr (V::tangential) {
     std::fill(torque_.begin(), torque_.end(), 0.0);
+    std::fill(torqueOdd_.begin(), torqueOdd_.end(), 0.0);
     std::fill(baseTorque_.begin(), baseTorque_.end(), 0.0);
   }
+  // One contact's share: force on grain i into the sums of parity `odd`.
+  const auto addToGrain = [&](bool odd, int i, const Eigen::Vector2d &f, double t) {
+    Eigen::Vector2d *fs = odd ? forceOdd : force;
+    fs[i] += f;
+    if constexpr (V::tangential) (odd ? torqueOdd : torque)[i] += t;
+  };
   bool tooClose = false, tooFast = false;
 
   // Grain-grain pairs.
@@ -219,22 +231,14 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
     cb.wj[c] = omega[j];
     cb.di[c] = d[i];
     cb.dj[c] = d[j];
-    const double sigma = 0.5 * (d[i] + d[j]);
-    const double rsq = cb.rx[c] * cb.rx[c] + cb.ry[c] * cb.ry[c];
-    const double vdot = cb.vx[c] * cb.rx[c] + cb.vy[c] * cb.ry[c];
-    tooClose |= rsq < overlapSq * sigma * sigma;
-    tooFast |= vdot * vdot > stepSq * sigma * sigma * rsq;
   }
-  evaluateContacts<V>(m);
+  evaluateContacts<V>(m, tooClose, tooFast);
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, j = cb.pair[c].j;
     const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
-    force[i] += f;
-    force[j] -= f;
-    if constexpr (V::tangential) {
-      torque[i] += cb.ti[c];
-      torque[j] += cb.tj[c];
-    }
+    const bool odd = c & 1;
+    addToGrain(odd, i, f, cb.ti[c]);
+    addToGrain(odd, j, -f, cb.tj[c]);
   }
 
   // Grain-base pairs: the partner is a base disk at rest + (0, offset), moving with (0, v_base).
@@ -257,45 +261,56 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
     cb.wj[c] = 0.0;
     cb.di[c] = d[i];
     cb.dj[c] = baseD[b];
-    const double sigma = 0.5 * (d[i] + baseD[b]);
-    const double rsq = cb.rx[c] * cb.rx[c] + cb.ry[c] * cb.ry[c];
-    const double vdot = cb.vx[c] * cb.rx[c] + cb.vy[c] * cb.ry[c];
-    tooClose |= rsq < overlapSq * sigma * sigma;
-    tooFast |= vdot * vdot > stepSq * sigma * sigma * rsq;
   }
-  evaluateContacts<V>(m);
+  evaluateContacts<V>(m, tooClose, tooFast);
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, b = cb.pair[c].j;
     const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
-    force[i] += f;
+    addToGrain(c & 1, i, f, cb.ti[c]);
     baseForce[b] -= f;
-    if constexpr (V::tangential) {
-      torque[i] += cb.ti[c];
-      baseTorque[b] += cb.tj[c];
-    }
+    if constexpr (V::tangential) baseTorque[b] += cb.tj[c];
   }
 
-  // Gravity after the pair forces, as LAMMPS adds it (fix gravity, post_force).
+  // The two sums, then gravity after the pair forces, as LAMMPS adds it (fix gravity,
+  // post_force).
   const double g = forceField_.gravity;
-  for (std::size_t i = 0; i < grains_.size(); ++i)
-    force[i].y() -= grains_.mass[i] * g;
+  const double *mass = grains_.mass.data();
+  for (std::size_t i = 0; i < grains_.size(); ++i) {
+    force[i] += forceOdd[i];
+    force[i].y() -= mass[i] * g;
+    if constexpr (V::tangential) torque[i] += torqueOdd[i];
+  }
 
   if (tooClose) reportOverlap();
   if (tooFast) reportStepLimit();
 }
 
-template <class V> SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_t count)
+template <class V>
+SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_t count, bool &tooClose, bool &tooFast)
 {
   const ContactCoeffs law = forceField_.law;
+  const double overlapSq = settings_.overlapLimit * settings_.overlapLimit;
+  // |v_n| dt > stepLimit sigma  <=>  (v_ij . r_ij)^2 > (stepLimit/dt)^2 sigma^2 r^2
+  const double stepSq = settings_.stepLimit > 0.0 ? std::pow(settings_.stepLimit / settings_.dt, 2)
+                                                  : std::numeric_limits<double>::infinity();
   ContactBuffer &cb = contacts_;
   const double *rx = cb.rx.data(), *ry = cb.ry.data(), *vx = cb.vx.data(), *vy = cb.vy.data();
   const double *wi = cb.wi.data(), *wj = cb.wj.data(), *di = cb.di.data(), *dj = cb.dj.data();
   double *fx = cb.fx.data(), *fy = cb.fy.data(), *ti = cb.ti.data(), *tj = cb.tj.data();
+  int close = 0, fast = 0; // int, not bool: GCC vectorises an | reduction over int only
   // The twelve arrays are distinct; saying so lets GCC vectorise (too many to check at run time).
 #pragma GCC ivdep
-  for (std::size_t c = 0; c < count; ++c)
+  for (std::size_t c = 0; c < count; ++c) {
+    const double sigmaSq = 0.25 * (di[c] + dj[c]) * (di[c] + dj[c]);
+    const double rsq = rx[c] * rx[c] + ry[c] * ry[c];
+    const double vdot = vx[c] * rx[c] + vy[c] * ry[c];
+    close |= rsq < overlapSq * sigmaSq;
+    fast |= vdot * vdot > stepSq * sigmaSq * rsq;
     contactForce<V>(rx[c], ry[c], vx[c], vy[c], wi[c], wj[c], di[c], dj[c], law, fx[c], fy[c],
                     ti[c], tj[c]);
+  }
+  tooClose |= close != 0;
+  tooFast |= fast != 0;
 }
 
 SAWTOOTH_REF_HOT void Simulation::updateListsIfNeeded()

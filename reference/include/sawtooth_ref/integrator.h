@@ -86,7 +86,9 @@ private:
   template <class V> void useVariant();
   template <class V> void stepWith();
   template <class V> void computeForces();
-  template <class V> void evaluateContacts(std::size_t count);
+  // Forces of the first count contacts of contacts_; sets the flags if one is too close or too
+  // fast.
+  template <class V> void evaluateContacts(std::size_t count, bool &tooClose, bool &tooFast);
   void moveBaseTo(long step);
   void updateListsIfNeeded();
   void buildGrainList();
@@ -115,6 +117,8 @@ private:
   std::vector<double> halfDtOverInertia_;
   std::vector<Eigen::Vector2d> force_;
   std::vector<double> torque_;
+  std::vector<Eigen::Vector2d> forceOdd_; // the odd contacts' sums, see computeForces
+  std::vector<double> torqueOdd_;
   std::vector<Eigen::Vector2d> baseForce_;
   std::vector<double> baseTorque_;
 
