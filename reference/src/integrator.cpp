@@ -117,37 +117,43 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
   const std::size_t n = grains_.size();
   const double dt = settings_.dt;
   const double xlo = box_.xlo, xhi = box_.xlo + box_.length;
-  // Raw pointers, for the same aliasing reason as in computeForces.
-  Eigen::Vector2d *x = grains_.x.data();
-  Eigen::Vector2d *v = grains_.v.data();
+  // Raw pointers, for the same aliasing reason as in computeForces, and to the components: GCC
+  // vectorises the loops over plain doubles, not over Eigen's 2-vectors.
+  double *x = grains_.x.data()->data(); // x[2 i], x[2 i + 1]: grain i's x and y
+  double *v = grains_.v.data()->data();
   double *omega = grains_.omega.data();
   int *image = grains_.image.data();
-  const Eigen::Vector2d *force = force_.data();
+  const double *force = force_.data()->data();
   const double *torque = torque_.data();
   const double *kick = halfDtOverMass_.data();
   const double *spin = halfDtOverInertia_.data();
   const double ylo = box_.yLow, yhi = box_.yHigh;
   const double huge = std::numeric_limits<double>::max();
 
-  // Kick and drift in one loop without branches (it vectorises); wrapping and the box test
-  // after it, since a grain crosses the seam once in thousands of steps.
+  // Kick, drift and the box test in one loop without branches; the wrap after it, since a grain
+  // crosses the seam once in thousands of steps (and wrapping moves no grain in y).
+  int lost = 0, outside = 0; // int, not bool: GCC vectorises an | reduction over int only
+  // x, v, omega, force, torque, kick and spin are distinct arrays
+#pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
-    v[i] += kick[i] * force[i];
+    v[2 * i] += kick[i] * force[2 * i];
+    v[2 * i + 1] += kick[i] * force[2 * i + 1];
     if constexpr (V::tangential) omega[i] += spin[i] * torque[i];
-    x[i] += dt * v[i];
-  }
-  bool lost = false;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!(x[i].x() >= xlo && x[i].x() < xhi) && std::isfinite(x[i].x())) {
-      // any number of box lengths: an unstable step can carry a grain further than one
-      const double shift = std::floor((x[i].x() - xlo) / box_.length);
-      x[i].x() -= shift * box_.length;
-      if (x[i].x() >= xhi) x[i].x() -= box_.length; // round-off at the upper edge
-      image[i] += static_cast<int>(shift);
-    }
-    lost |= !(x[i].y() >= ylo && x[i].y() <= yhi) | !(std::abs(x[i].x()) <= huge);
+    x[2 * i] += dt * v[2 * i];
+    x[2 * i + 1] += dt * v[2 * i + 1];
+    lost |= !(x[2 * i + 1] >= ylo) | !(x[2 * i + 1] <= yhi) | !(std::abs(x[2 * i]) <= huge);
+    outside |= !(x[2 * i] >= xlo) | !(x[2 * i] < xhi);
   }
   if (lost) reportLost(firstLost());
+  for (std::size_t i = 0; outside && i < n; ++i) {
+    if (!(x[2 * i] >= xlo && x[2 * i] < xhi)) {
+      // any number of box lengths: an unstable step can carry a grain further than one
+      const double shift = std::floor((x[2 * i] - xlo) / box_.length);
+      x[2 * i] -= shift * box_.length;
+      if (x[2 * i] >= xhi) x[2 * i] -= box_.length; // round-off at the upper edge
+      image[i] += static_cast<int>(shift);
+    }
+  }
 
   ++step_;
   moveBaseTo(step_);
@@ -155,11 +161,13 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
   computeForces<V>();
 
   // A sum is finite only if its terms are; NaN fails every comparison.
-  bool finite = true;
+  int finite = 1;
+#pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
-    v[i] += kick[i] * force[i];
+    v[2 * i] += kick[i] * force[2 * i];
+    v[2 * i + 1] += kick[i] * force[2 * i + 1];
     if constexpr (V::tangential) omega[i] += spin[i] * torque[i];
-    finite &= std::abs(v[i].x() + v[i].y() + omega[i]) <= huge;
+    finite &= std::abs(v[2 * i] + v[2 * i + 1] + omega[i]) <= huge;
   }
   if (!finite) reportNonFinite(firstNonFinite());
 }
@@ -322,23 +330,23 @@ SAWTOOTH_REF_HOT void Simulation::updateListsIfNeeded()
   const double length = box_.length;
   const double halfSkinSq = 0.25 * settings_.skin * settings_.skin;
   const std::size_t n = grains_.size();
-  const Eigen::Vector2d *x = grains_.x.data();
-  const Eigen::Vector2d *x0 = xAtGrainBuild_.data();
-  bool moved = false;
+  const double *x = grains_.x.data()->data(); // plain doubles: see stepWith
+  const double *x0 = xAtGrainBuild_.data()->data();
+  int moved = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = minimumImage(x[i].x() - x0[i].x(), length);
-    const double dy = x[i].y() - x0[i].y();
+    const double dx = minimumImage(x[2 * i] - x0[2 * i], length);
+    const double dy = x[2 * i + 1] - x0[2 * i + 1];
     moved |= dx * dx + dy * dy > halfSkinSq;
   }
   if (moved) buildGrainList();
   if (base_.size() == 0) return;
   const double baseMove = baseOffset_ - offsetAtBaseBuild_;
   const double *slackSq = baseSlackSq_.data();
-  const Eigen::Vector2d *xb = xAtBaseBuild_.data();
-  moved = false;
+  const double *xb = xAtBaseBuild_.data()->data();
+  moved = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = minimumImage(x[i].x() - xb[i].x(), length);
-    const double dy = x[i].y() - xb[i].y() - baseMove;
+    const double dx = minimumImage(x[2 * i] - xb[2 * i], length);
+    const double dy = x[2 * i + 1] - xb[2 * i + 1] - baseMove;
     moved |= dx * dx + dy * dy > slackSq[i];
   }
   if (moved) buildBaseList();

@@ -234,9 +234,9 @@ void TrajectoryFile::write(const Simulation &sim)
   std::string text;
   for (const auto &[id, isBase, i] : atomsInIdOrder(sim))
     if (!isBase)
-      text += format("%ld %ld %.17g %.17g %.17g %.17g %.17g\n", sim.stepIndex(), id,
-                     grains.x[i].x(), grains.x[i].y(), grains.v[i].x(), grains.v[i].y(),
-                     grains.omega[i]);
+      text +=
+          format("%ld %ld %.17g %.17g %.17g %.17g %.17g\n", sim.stepIndex(), id, grains.x[i].x(),
+                 grains.x[i].y(), grains.v[i].x(), grains.v[i].y(), grains.omega[i]);
   writeAndFlush(file_, text, path_);
 }
 
