@@ -102,8 +102,7 @@ void Simulation::moveBaseTo(long step)
 void Simulation::setup()
 {
   moveBaseTo(step_);
-  buildGrainList();
-  buildBaseList();
+  sortGrainsByCell(); // builds both lists
   (this->*forceFunction_)();
 }
 

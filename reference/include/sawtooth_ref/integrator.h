@@ -49,7 +49,8 @@ public:
   Simulation(Scene scene, const ForceField &forceField, const BaseMotion &motion,
              const IntegratorSettings &settings);
 
-  // Forces from the initial state, base at t = 0 (offset 0, velocity 0).
+  // Forces from the initial state, base at t = 0 (offset 0, velocity 0), the grains sorted by
+  // cell (see sortGrainsByCell).
   void setup();
   // One step n -> n+1: half kick, drift, base to t_{n+1}, forces, half kick.
   void step();
