@@ -8,11 +8,12 @@ build runs --cycles measured cycles from that same state, interleaved over --rou
 order reversed every other round). Printed per build: grain-steps/s from the process's CPU time
 (steadier than wall time on a shared machine), the ratio to the baseline in CPU and wall time
 (median [min, max] over rounds: the noise; and the ratio of each build's fastest run, the
-least disturbed), the list rebuild counts, and whether both builds end
-in the same state byte for byte (the same trajectory, not merely the same statistics)."""
+least disturbed), the list rebuild counts, and the largest difference between both builds'
+forces at the settled state (relative to the largest force there): round-off when both evaluate
+the same forces, whatever order they sum them in (their trajectories then part at round-off
+level and are compared by their statistics, not byte for byte)."""
 
 import argparse
-import filecmp
 import os
 import re
 import statistics
@@ -42,6 +43,28 @@ def run(binary, params, out):
         sys.exit(f"{' '.join(cmd)} failed:\n{text[-2000:]}")
     summary = results.Summary.load(out)
     return usage.ru_utime + usage.ru_stime, summary.data["wall_time"], summary, text
+
+
+def forces_at(binary, state, out, extra):
+    """Forces and torques at the state in the data file, by grain id (the builds' force dumps)."""
+    out.mkdir(parents=True, exist_ok=True)
+    dump = out / "forces.txt"
+    cmd = [str(binary), f"--from_data={state}", "--steps=0", f"--dump_forces={dump}"]
+    cmd += [f"--{k}={v}" for k, v in dict(SCENE, **extra).items()] + [f"--out={out}"]
+    done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if done.returncode != 0:
+        sys.exit(f"{' '.join(cmd)} failed:\n{done.stdout[-2000:]}")
+    rows = (line.split() for line in dump.read_text().splitlines() if not line.startswith("#"))
+    return {int(r[0]): tuple(float(c) for c in r[1:4]) for r in rows}
+
+
+def force_difference(a, b):
+    """Largest |f_a - f_b| (fx, fy, tz) over all atoms, relative to the largest |f_a|."""
+    if a.keys() != b.keys():
+        sys.exit("the force dumps list different atoms")
+    worst = max(max(abs(x - y) for x, y in zip(a[k], b[k])) for k in a)
+    scale = max(max(abs(x) for x in f) for f in a.values())
+    return worst / scale
 
 
 def main():
@@ -105,7 +128,6 @@ def main():
                                 blocks=1,
                                 strata=a.strata,
                                 from_data=state,
-                                write_data=out / "final.data",
                                 **extra,
                             ),
                             out,
@@ -131,12 +153,11 @@ def main():
                         + f" (fastest runs {best:.2f}), wall "
                         + spread([x[1] / y[1] for x, y in zip(runs[name], ref)])
                     )
-                    same = filecmp.cmp(
-                        base / "kernel-0" / "final.data",
-                        base / f"{name}-0" / "final.data",
-                        shallow=False,
+                    diff = force_difference(
+                        forces_at(builds["kernel"], state, base / "forces-kernel", extra),
+                        forces_at(builds[name], state, base / f"forces-{name}", extra),
                     )
-                    line += f"; final state byte-identical: {'yes' if same else 'NO'}"
+                    line += f"; forces at the settled state differ by {diff:.1e} (relative)"
                 print(line, flush=True)
 
 
