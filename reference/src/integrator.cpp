@@ -24,6 +24,12 @@ std::string describeVariant(bool tangential, bool damping, ArmRule arms)
   return name;
 }
 
+// The grain-base list's skin, as a fraction of the grain-grain one: a grain near the base lists
+// many of the small, closely set base disks (at h = 10 about 6 for each one it touches), so a
+// thinner shell drops more candidates from every step's select pass than the extra rebuilds
+// cost (measured: 1.09x at h = 4, 1.02-1.04x at h = 8-32).
+constexpr double baseSkinFactor = 0.5;
+
 double largest(const std::vector<double> &values)
 {
   double m = 0.0;
@@ -76,7 +82,7 @@ Simulation::Simulation(Scene scene, const ForceField &forceField, const BaseMoti
     }
     const double range =
         cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter)) +
-        settings_.skin;
+        baseSkinFactor * settings_.skin;
     baseGrid_.build(base_.rest, 0.0, box_.xlo, box_.length, ylo, yhi, range);
     baseTop_ = yhi;
   }
@@ -407,7 +413,7 @@ void Simulation::buildBaseList()
 {
   if (base_.size() > 0) {
     buildGrainBasePairs(baseGrid_, grains_.x, grains_.diameter, baseOffset_, base_.rest,
-                        base_.diameter, box_.length, settings_.skin, basePairs_);
+                        base_.diameter, box_.length, baseSkinFactor * settings_.skin, basePairs_);
   } else {
     basePairs_.count = 0;
   }
@@ -416,7 +422,7 @@ void Simulation::buildBaseList()
   // How far each grain may move relative to the base before the list can miss a pair: the skin,
   // or, for a grain higher above the base than its reach, the height it would have to fall to
   // touch any base disk (the grains in the gas above the bed move fast but are far from it).
-  const double skin = settings_.skin;
+  const double skin = baseSkinFactor * settings_.skin;
   const double reachTop =
       baseTop_ + cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter));
   baseSlackSq_.resize(grains_.size());
