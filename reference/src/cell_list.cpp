@@ -52,11 +52,12 @@ void CellGrid::build(const std::vector<Eigen::Vector2d> &points, double yShift, 
 
 namespace {
 
-// Room for one more grain's base partners: at most every point of a 3 x 3 block.
-PairIndex *reserve(NeighbourList &list, std::size_t room)
+// Room for `room` more entries after the first count.
+void reserve(NeighbourList &list, std::size_t room)
 {
-  if (list.pairs.size() < list.count + room) list.pairs.resize(2 * (list.count + room));
-  return list.pairs.data() + list.count;
+  if (list.pairs.size() >= list.count + room) return;
+  list.pairs.resize(2 * (list.count + room));
+  list.cutoffSq.resize(list.pairs.size());
 }
 
 } // namespace
@@ -70,18 +71,23 @@ void buildGrainPairs(const CellGrid &grid, const std::vector<Eigen::Vector2d> &x
   const double cut = cutoffFactor();
   // Each point meets at most the points of 5 cells (own, right, three above).
   const std::size_t room = static_cast<std::size_t>(grid.points()) * 5 * grid.maxOccupancy();
-  if (list.pairs.size() < room) list.pairs.resize(room);
-  PairIndex *out = list.pairs.data();
+  list.count = 0;
+  reserve(list, room);
+  PairIndex *pairs = list.pairs.data();
+  double *cutoffSq = list.cutoffSq.data();
+  std::size_t n = 0;
   const Eigen::Vector2d *xs = x.data();
   const double *ds = diameter.data();
   grid.forEachNearbyPair([&](int a, int b) {
     const double dx = minimumImage(xs[a].x() - xs[b].x(), length);
     const double dy = xs[a].y() - xs[b].y();
     const double range = cut * 0.5 * (ds[a] + ds[b]) + skin;
-    *out = {a, b};
-    out += dx * dx + dy * dy < range * range;
+    const double sigma = 0.5 * (ds[a] + ds[b]);
+    pairs[n] = {a, b};
+    cutoffSq[n] = cutoffFactorSq * sigma * sigma;
+    n += dx * dx + dy * dy < range * range;
   });
-  list.count = static_cast<std::size_t>(out - list.pairs.data());
+  list.count = n;
 }
 
 void buildGrainBasePairs(const CellGrid &baseGrid, const std::vector<Eigen::Vector2d> &x,
@@ -94,8 +100,10 @@ void buildGrainBasePairs(const CellGrid &baseGrid, const std::vector<Eigen::Vect
   const std::size_t room = 9 * static_cast<std::size_t>(baseGrid.maxOccupancy());
   list.count = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    PairIndex *const first = reserve(list, room);
-    PairIndex *out = first;
+    reserve(list, room);
+    PairIndex *pairs = list.pairs.data();
+    double *cutoffSq = list.cutoffSq.data();
+    std::size_t n = list.count;
     const Eigen::Vector2d p(x[i].x(), x[i].y() - baseOffset);
     const double di = diameter[i];
     const int self = static_cast<int>(i);
@@ -105,10 +113,12 @@ void buildGrainBasePairs(const CellGrid &baseGrid, const std::vector<Eigen::Vect
       const double dx = minimumImage(p.x() - rest[b].x(), length);
       const double dy = p.y() - rest[b].y();
       const double range = cut * 0.5 * (di + ds[b]) + skin;
-      *out = {self, b};
-      out += dx * dx + dy * dy < range * range;
+      const double sigma = 0.5 * (di + ds[b]);
+      pairs[n] = {self, b};
+      cutoffSq[n] = cutoffFactorSq * sigma * sigma;
+      n += dx * dx + dy * dy < range * range;
     });
-    list.count += static_cast<std::size_t>(out - first);
+    list.count = n;
   }
 }
 

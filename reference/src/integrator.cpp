@@ -178,8 +178,9 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
 }
 
 // Forces in four passes over flat arrays, because the contact arithmetic is what costs:
-//  1. select: the listed pairs inside their cutoff, branch-free (the test is unpredictable),
-//     with the separation each test computed (the gather need not fetch the positions again);
+//  1. select: the listed pairs inside their cutoff (stored with the list), branch-free (the test
+//     is unpredictable), with the separation each test computed (the gather need not fetch the
+//     positions again);
 //  2. gather: their relative velocity, spins and diameters, side by side;
 //  3. evaluate: the pair law and the overlap and step-limit tests on those arrays, a loop
 //     without branches that vectorises;
@@ -226,15 +227,15 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
 
   // Grain-grain pairs.
   std::size_t m = 0;
+  const double *cutoffSq = grainPairs_.cutoffSq.data();
   for (std::size_t k = 0; k < grainPairs_.count; ++k) {
     const PairIndex p = grainPairs_.pairs[k];
     const double dx = minimumImage(x[p.i].x() - x[p.j].x(), length);
     const double dy = x[p.i].y() - x[p.j].y();
-    const double sigma = 0.5 * (d[p.i] + d[p.j]);
     cb.pair[m] = p;
     cb.rx[m] = dx;
     cb.ry[m] = dy;
-    m += dx * dx + dy * dy < cutoffFactorSq * sigma * sigma;
+    m += dx * dx + dy * dy < cutoffSq[k];
   }
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, j = cb.pair[c].j;
@@ -256,15 +257,15 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
 
   // Grain-base pairs: the partner is a base disk at rest + (0, offset), moving with (0, v_base).
   m = 0;
+  const double *baseCutoffSq = basePairs_.cutoffSq.data();
   for (std::size_t k = 0; k < basePairs_.count; ++k) {
     const PairIndex p = basePairs_.pairs[k];
     const double dx = minimumImage(x[p.i].x() - baseRest[p.j].x(), length);
     const double dy = x[p.i].y() - (baseRest[p.j].y() + baseShift);
-    const double sigma = 0.5 * (d[p.i] + baseD[p.j]);
     cb.pair[m] = p;
     cb.rx[m] = dx;
     cb.ry[m] = dy;
-    m += dx * dx + dy * dy < cutoffFactorSq * sigma * sigma;
+    m += dx * dx + dy * dy < baseCutoffSq[k];
   }
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, b = cb.pair[c].j;

@@ -109,6 +109,7 @@ struct PairIndex {
 };
 struct NeighbourList {
   std::vector<PairIndex> pairs;
+  std::vector<double> cutoffSq; // 2^(1/3) sigma_ij^2 of each pair: the force loop's test
   std::size_t count = 0;
 };
 
