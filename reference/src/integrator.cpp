@@ -287,11 +287,17 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
 
   // The two sums, then gravity after the pair forces, as LAMMPS adds it (fix gravity,
   // post_force).
+  // Over plain doubles, so that it vectorises (see stepWith).
   const double g = forceField_.gravity;
   const double *mass = grains_.mass.data();
-  for (std::size_t i = 0; i < grains_.size(); ++i) {
-    force[i] += forceOdd[i];
-    force[i].y() -= mass[i] * g;
+  double *f = force->data();
+  const double *fOdd = forceOdd->data();
+  const std::size_t n = grains_.size();
+#pragma GCC ivdep
+  for (std::size_t i = 0; i < n; ++i) {
+    f[2 * i] += fOdd[2 * i];
+    f[2 * i + 1] += fOdd[2 * i + 1];
+    f[2 * i + 1] -= mass[i] * g;
     if constexpr (V::tangential) torque[i] += torqueOdd[i];
   }
 
