@@ -108,7 +108,8 @@ void Simulation::moveBaseTo(long step)
 void Simulation::setup()
 {
   moveBaseTo(step_);
-  sortGrainsByCell(); // builds both lists
+  buildGrainList();
+  buildBaseList();
   (this->*forceFunction_)();
 }
 
@@ -364,56 +365,23 @@ SAWTOOTH_REF_HOT void Simulation::updateListsIfNeeded()
   if (moved) buildBaseList();
 }
 
-void Simulation::binGrains()
-{
-  const std::size_t n = grains_.size();
-  if (n == 0) return;
-  double ylo = grains_.x[0].y(), yhi = ylo;
-  for (const Eigen::Vector2d &r : grains_.x) {
-    ylo = std::min(ylo, r.y());
-    yhi = std::max(yhi, r.y());
-  }
-  const double range = cutoffFactor() * largest(grains_.diameter) + settings_.skin;
-  grainGrid_.build(grains_.x, 0.0, box_.xlo, box_.length, ylo, yhi, range);
-}
-
 void Simulation::buildGrainList()
 {
-  binGrains();
+  const std::size_t n = grains_.size();
+  if (n > 0) {
+    double ylo = grains_.x[0].y(), yhi = ylo;
+    for (const Eigen::Vector2d &r : grains_.x) {
+      ylo = std::min(ylo, r.y());
+      yhi = std::max(yhi, r.y());
+    }
+    const double range = cutoffFactor() * largest(grains_.diameter) + settings_.skin;
+    grainGrid_.build(grains_.x, 0.0, box_.xlo, box_.length, ylo, yhi, range);
+  }
   buildGrainPairs(grainGrid_, grains_.x, grains_.diameter, box_.length, settings_.skin,
                   grainPairs_);
   xAtGrainBuild_ = grains_.x;
   ++grainListBuilds_;
   reserveContacts(grainPairs_);
-}
-
-namespace {
-
-// a[k] = old a[order[k]]
-template <class T> void permute(std::vector<T> &a, const std::vector<int> &order)
-{
-  std::vector<T> old(std::move(a));
-  a.resize(old.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    a[k] = old[order[k]];
-}
-
-} // namespace
-
-void Simulation::sortGrainsByCell()
-{
-  binGrains();
-  const std::vector<int> order = grainGrid_.binnedOrder();
-  for (auto *a : {&grains_.x, &grains_.v, &force_})
-    permute(*a, order);
-  for (auto *a : {&grains_.omega, &grains_.diameter, &grains_.mass, &torque_, &halfDtOverMass_,
-                  &halfDtOverInertia_})
-    permute(*a, order);
-  permute(grains_.id, order);
-  permute(grains_.image, order);
-  // Both lists and their reference positions hold indices or per-grain values: rebuilt.
-  buildGrainList();
-  buildBaseList();
 }
 
 void Simulation::buildBaseList()

@@ -232,11 +232,10 @@ void TrajectoryFile::write(const Simulation &sim)
 {
   const Grains &grains = sim.grains();
   std::string text;
-  for (const auto &[id, isBase, i] : atomsInIdOrder(sim))
-    if (!isBase)
-      text +=
-          format("%ld %ld %.17g %.17g %.17g %.17g %.17g\n", sim.stepIndex(), id, grains.x[i].x(),
-                 grains.x[i].y(), grains.v[i].x(), grains.v[i].y(), grains.omega[i]);
+  for (std::size_t i = 0; i < grains.size(); ++i)
+    text +=
+        format("%ld %ld %.17g %.17g %.17g %.17g %.17g\n", sim.stepIndex(), grains.id[i],
+               grains.x[i].x(), grains.x[i].y(), grains.v[i].x(), grains.v[i].y(), grains.omega[i]);
   writeAndFlush(file_, text, path_);
 }
 

@@ -135,9 +135,6 @@ int runSimulation(const Params &p)
   try {
     for (long s = 1; s <= totalSteps; ++s) {
       const bool inMeasurement = measuring && s > firstMeasured && s <= lastMeasured;
-      // Grains are renumbered by cell once a cycle (they move little in one), before the levels
-      // are assigned: the levels refer to the grains by index.
-      if ((s - 1) % N == 0) sim.sortGrainsByCell();
       // Levels are assigned at the base minimum that opens each cycle, before its first step.
       if (inMeasurement && (s - 1) % N == 0) recorder.assignLevels(sim.grains().x);
       sim.step();

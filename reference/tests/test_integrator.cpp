@@ -314,63 +314,6 @@ TEST(Integrator, AGrainThrownFromHighAboveMeetsTheBaseOnTime)
   EXPECT_LT(sim.baseListBuilds(), 400) << "far from the base the grain needs no rebuilds";
 }
 
-// Renumbering by cell (Simulation::sortGrainsByCell) must change nothing but the order of the
-// force sums: a sorted and an unsorted copy of one mixed state, stepped on, stay the same grains
-// to round-off, id by id, with every per-grain quantity (state, mass, forces) carried along.
-TEST(Integrator, SortingTheGrainsByCellKeepsEveryGrainsStateAndForces)
-{
-  Params p;
-  p.layers = 4;
-  p.teeth = 10;
-  ForceField ff;
-  ff.law = ContactCoeffs{p.eps, p.gammaN, p.gammaS, p.mu};
-  ff.gravity = p.gravity;
-  Simulation sim(buildScene(p), ff, BaseMotion{p.amplitude, p.frequency, p.stepsPerCycle()},
-                 IntegratorSettings{p.dtUsed(), 0.3, 0.7});
-  sim.setup();
-  for (int k = 0; k < 1500; ++k) // mixes the grains: the cell order is no longer the id order
-    sim.step();
-  Simulation sorted = sim;
-  sorted.sortGrainsByCell();
-  const auto slotOfId = [](const Grains &g) {
-    std::vector<std::size_t> slot(g.size() + 1);
-    for (std::size_t k = 0; k < g.size(); ++k)
-      slot[static_cast<std::size_t>(g.id[k])] = k;
-    return slot;
-  };
-  // The grains now follow their rows up the box, and no longer their ids.
-  const Grains &a0 = sorted.grains();
-  std::size_t outOfIdOrder = 0, downward = 0;
-  for (std::size_t k = 1; k < a0.size(); ++k) {
-    outOfIdOrder += a0.id[k] < a0.id[k - 1];
-    downward += a0.x[k].y() < a0.x[k - 1].y() - 1.5; // back down by more than one cell row
-  }
-  EXPECT_GT(outOfIdOrder, a0.size() / 10);
-  EXPECT_EQ(downward, 0u);
-  for (int k = 0; k < 60; ++k) {
-    sim.step();
-    sorted.step();
-  }
-  const Grains &a = sim.grains(), &b = sorted.grains();
-  ASSERT_EQ(a.size(), b.size());
-  const std::vector<std::size_t> inA = slotOfId(a);
-  double worstForce = 0.0, forceScale = 0.0;
-  for (std::size_t k = 0; k < b.size(); ++k) {
-    const std::size_t i = inA[static_cast<std::size_t>(b.id[k])];
-    ASSERT_EQ(a.id[i], b.id[k]);
-    EXPECT_EQ(a.diameter[i], b.diameter[k]);
-    EXPECT_EQ(a.mass[i], b.mass[k]);
-    EXPECT_EQ(a.image[i], b.image[k]);
-    EXPECT_NEAR((a.x[i] - b.x[k]).norm(), 0.0, 1e-10) << "grain " << b.id[k];
-    EXPECT_NEAR((a.v[i] - b.v[k]).norm(), 0.0, 1e-8) << "grain " << b.id[k];
-    EXPECT_NEAR(a.omega[i], b.omega[k], 1e-8) << "grain " << b.id[k];
-    worstForce = std::max(worstForce, (sim.grainForces()[i] - sorted.grainForces()[k]).norm());
-    forceScale = std::max(forceScale, sim.grainForces()[i].norm());
-  }
-  EXPECT_LT(worstForce, 1e-8 * forceScale);
-  EXPECT_GT(forceScale, 1.0) << "the grains must press on each other";
-}
-
 TEST(Integrator, OverlapIsALoudError)
 {
   Scene scene = freeScene(20.0);

@@ -81,8 +81,6 @@ public:
   }
 
   int points() const { return static_cast<int>(items_.size()); }
-  // The points' indices cell by cell (cells row by row from the bottom, left to right).
-  const std::vector<int> &binnedOrder() const { return items_; }
   int maxOccupancy() const { return maxOccupancy_; } // most points in one cell
 
 private:

@@ -49,17 +49,10 @@ public:
   Simulation(Scene scene, const ForceField &forceField, const BaseMotion &motion,
              const IntegratorSettings &settings);
 
-  // Forces from the initial state, base at t = 0 (offset 0, velocity 0), the grains sorted by
-  // cell (see sortGrainsByCell).
+  // Forces from the initial state, base at t = 0 (offset 0, velocity 0).
   void setup();
   // One step n -> n+1: half kick, drift, base to t_{n+1}, forces, half kick.
   void step();
-  // Renumbers the grains in the order of their cells (row by row), so that the grains of a pair
-  // lie close in memory; the ids, the state and the forces stay (the lists are rebuilt, and the
-  // forces then sum in another order: equal to round-off). Indices into grains() change; call it
-  // where nothing holds one (run.cpp: at the start of each cycle, before the levels are
-  // assigned).
-  void sortGrainsByCell();
 
   long stepIndex() const { return step_; }
   double time() const { return static_cast<double>(step_) * settings_.dt; }
@@ -98,7 +91,6 @@ private:
   template <class V> void evaluateContacts(std::size_t count, bool &tooClose, bool &tooFast);
   void moveBaseTo(long step);
   void updateListsIfNeeded();
-  void binGrains();
   void buildGrainList();
   void buildBaseList();
   void reserveContacts(const NeighbourList &list);

@@ -12,8 +12,7 @@
 
 namespace sawtooth_ref {
 
-// Mobile grains (LAMMPS type 1), sorted by id in a scene (the integrator renumbers them by cell,
-// see Simulation::sortGrainsByCell: the ids say which grain is which).
+// Mobile grains (LAMMPS type 1), kept sorted by id.
 struct Grains {
   std::vector<long> id;
   std::vector<Eigen::Vector2d> x; // wrapped into [xlo, xlo + L)
