@@ -24,6 +24,12 @@ std::string describeVariant(bool tangential, bool damping, ArmRule arms)
   return name;
 }
 
+// The grain-base list's skin, as a fraction of the grain-grain one: a grain near the base lists
+// many of the small, closely set base disks (at h = 10 about 6 for each one it touches), so a
+// thinner shell drops more candidates from every step's select pass than the extra rebuilds
+// cost (measured: 1.09x at h = 4, 1.02-1.04x at h = 8-32).
+constexpr double baseSkinFactor = 0.5;
+
 double largest(const std::vector<double> &values)
 {
   double m = 0.0;
@@ -50,6 +56,8 @@ Simulation::Simulation(Scene scene, const ForceField &forceField, const BaseMoti
   }
   force_.assign(n, Eigen::Vector2d::Zero());
   torque_.assign(n, 0.0);
+  forceOdd_.assign(n, Eigen::Vector2d::Zero());
+  torqueOdd_.assign(n, 0.0);
   baseForce_.assign(base_.size(), Eigen::Vector2d::Zero());
   baseTorque_.assign(base_.size(), 0.0);
 
@@ -74,7 +82,7 @@ Simulation::Simulation(Scene scene, const ForceField &forceField, const BaseMoti
     }
     const double range =
         cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter)) +
-        settings_.skin;
+        baseSkinFactor * settings_.skin;
     baseGrid_.build(base_.rest, 0.0, box_.xlo, box_.length, ylo, yhi, range);
     baseTop_ = yhi;
   }
@@ -115,29 +123,42 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
   const std::size_t n = grains_.size();
   const double dt = settings_.dt;
   const double xlo = box_.xlo, xhi = box_.xlo + box_.length;
-  // Raw pointers, for the same aliasing reason as in computeForces.
-  Eigen::Vector2d *x = grains_.x.data();
-  Eigen::Vector2d *v = grains_.v.data();
+  // Raw pointers, for the same aliasing reason as in computeForces, and to the components: GCC
+  // vectorises the loops over plain doubles, not over Eigen's 2-vectors.
+  double *x = grains_.x.data()->data(); // x[2 i], x[2 i + 1]: grain i's x and y
+  double *v = grains_.v.data()->data();
   double *omega = grains_.omega.data();
   int *image = grains_.image.data();
-  const Eigen::Vector2d *force = force_.data();
+  const double *force = force_.data()->data();
   const double *torque = torque_.data();
   const double *kick = halfDtOverMass_.data();
   const double *spin = halfDtOverInertia_.data();
+  const double ylo = box_.yLow, yhi = box_.yHigh;
+  const double huge = std::numeric_limits<double>::max();
 
+  // Kick, drift and the box test in one loop without branches; the wrap after it, since a grain
+  // crosses the seam once in thousands of steps (and wrapping moves no grain in y).
+  int lost = 0, outside = 0; // int, not bool: GCC vectorises an | reduction over int only
+  // x, v, omega, force, torque, kick and spin are distinct arrays
+#pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
-    v[i] += kick[i] * force[i];
+    v[2 * i] += kick[i] * force[2 * i];
+    v[2 * i + 1] += kick[i] * force[2 * i + 1];
     if constexpr (V::tangential) omega[i] += spin[i] * torque[i];
-    x[i] += dt * v[i];
-    if (!(x[i].x() >= xlo && x[i].x() < xhi) && std::isfinite(x[i].x())) {
+    x[2 * i] += dt * v[2 * i];
+    x[2 * i + 1] += dt * v[2 * i + 1];
+    lost |= !(x[2 * i + 1] >= ylo) | !(x[2 * i + 1] <= yhi) | !(std::abs(x[2 * i]) <= huge);
+    outside |= !(x[2 * i] >= xlo) | !(x[2 * i] < xhi);
+  }
+  if (lost) reportLost(firstLost());
+  for (std::size_t i = 0; outside && i < n; ++i) {
+    if (!(x[2 * i] >= xlo && x[2 * i] < xhi)) {
       // any number of box lengths: an unstable step can carry a grain further than one
-      const double shift = std::floor((x[i].x() - xlo) / box_.length);
-      x[i].x() -= shift * box_.length;
-      if (x[i].x() >= xhi) x[i].x() -= box_.length; // round-off at the upper edge
+      const double shift = std::floor((x[2 * i] - xlo) / box_.length);
+      x[2 * i] -= shift * box_.length;
+      if (x[2 * i] >= xhi) x[2 * i] -= box_.length; // round-off at the upper edge
       image[i] += static_cast<int>(shift);
     }
-    if (!(x[i].y() >= box_.yLow && x[i].y() <= box_.yHigh) || !std::isfinite(x[i].x()))
-      reportLost(i);
   }
 
   ++step_;
@@ -145,26 +166,32 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
   updateListsIfNeeded();
   computeForces<V>();
 
+  // A sum is finite only if its terms are; NaN fails every comparison.
+  int finite = 1;
+#pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
-    v[i] += kick[i] * force[i];
+    v[2 * i] += kick[i] * force[2 * i];
+    v[2 * i + 1] += kick[i] * force[2 * i + 1];
     if constexpr (V::tangential) omega[i] += spin[i] * torque[i];
-    if (!std::isfinite(v[i].x() + v[i].y() + omega[i])) reportNonFinite(i);
+    finite &= std::abs(v[2 * i] + v[2 * i + 1] + omega[i]) <= huge;
   }
+  if (!finite) reportNonFinite(firstNonFinite());
 }
 
 // Forces in four passes over flat arrays, because the contact arithmetic is what costs:
-//  1. select: the listed pairs inside their cutoff, branch-free (the test is unpredictable),
-//     with the separation each test computed (the gather need not fetch the positions again);
+//  1. select: the listed pairs inside their cutoff (stored with the list), branch-free (the test
+//     is unpredictable), with the separation each test computed (the gather need not fetch the
+//     positions again);
 //  2. gather: their relative velocity, spins and diameters, side by side;
-//  3. evaluate: the pair law on those arrays, a loop without branches that vectorises;
+//  3. evaluate: the pair law and the overlap and step-limit tests on those arrays, a loop
+//     without branches that vectorises;
 //  4. scatter: forces and torques back onto the grains (and the base disks' reactions).
+// The scatter sends the even and the odd contacts to two separate sums per grain, added at the
+// end: the list holds each grain's pairs one after another, and with one sum every addition to
+// a grain waited for the store of the previous one.
 template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
 {
   const double length = box_.length;
-  const double overlapSq = settings_.overlapLimit * settings_.overlapLimit;
-  // |v_n| dt > stepLimit sigma  <=>  (v_ij . r_ij)^2 > (stepLimit/dt)^2 sigma^2 r^2
-  const double stepSq = settings_.stepLimit > 0.0 ? std::pow(settings_.stepLimit / settings_.dt, 2)
-                                                  : std::numeric_limits<double>::infinity();
   // Raw pointers in locals: Eigen's vector stores may alias anything, so through the
   // std::vector members every store would force a reload of every data pointer and bound.
   const Eigen::Vector2d *x = grains_.x.data();
@@ -177,29 +204,39 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
   const double baseVy = baseVelocity_;
   Eigen::Vector2d *force = force_.data();
   double *torque = torque_.data();
+  Eigen::Vector2d *forceOdd = forceOdd_.data();
+  double *torqueOdd = torqueOdd_.data();
   Eigen::Vector2d *baseForce = baseForce_.data();
   double *baseTorque = baseTorque_.data();
   ContactBuffer &cb = contacts_;
 
   std::fill(force_.begin(), force_.end(), Eigen::Vector2d::Zero());
+  std::fill(forceOdd_.begin(), forceOdd_.end(), Eigen::Vector2d::Zero());
   std::fill(baseForce_.begin(), baseForce_.end(), Eigen::Vector2d::Zero());
   if constexpr (V::tangential) {
     std::fill(torque_.begin(), torque_.end(), 0.0);
+    std::fill(torqueOdd_.begin(), torqueOdd_.end(), 0.0);
     std::fill(baseTorque_.begin(), baseTorque_.end(), 0.0);
   }
+  // One contact's share: force on grain i into the sums of parity `odd`.
+  const auto addToGrain = [&](bool odd, int i, const Eigen::Vector2d &f, double t) {
+    Eigen::Vector2d *fs = odd ? forceOdd : force;
+    fs[i] += f;
+    if constexpr (V::tangential) (odd ? torqueOdd : torque)[i] += t;
+  };
   bool tooClose = false, tooFast = false;
 
   // Grain-grain pairs.
   std::size_t m = 0;
+  const double *cutoffSq = grainPairs_.cutoffSq.data();
   for (std::size_t k = 0; k < grainPairs_.count; ++k) {
     const PairIndex p = grainPairs_.pairs[k];
     const double dx = minimumImage(x[p.i].x() - x[p.j].x(), length);
     const double dy = x[p.i].y() - x[p.j].y();
-    const double sigma = 0.5 * (d[p.i] + d[p.j]);
     cb.pair[m] = p;
     cb.rx[m] = dx;
     cb.ry[m] = dy;
-    m += dx * dx + dy * dy < cutoffFactorSq * sigma * sigma;
+    m += dx * dx + dy * dy < cutoffSq[k];
   }
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, j = cb.pair[c].j;
@@ -209,35 +246,27 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
     cb.wj[c] = omega[j];
     cb.di[c] = d[i];
     cb.dj[c] = d[j];
-    const double sigma = 0.5 * (d[i] + d[j]);
-    const double rsq = cb.rx[c] * cb.rx[c] + cb.ry[c] * cb.ry[c];
-    const double vdot = cb.vx[c] * cb.rx[c] + cb.vy[c] * cb.ry[c];
-    tooClose |= rsq < overlapSq * sigma * sigma;
-    tooFast |= vdot * vdot > stepSq * sigma * sigma * rsq;
   }
-  evaluateContacts<V>(m);
+  evaluateContacts<V>(m, tooClose, tooFast);
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, j = cb.pair[c].j;
     const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
-    force[i] += f;
-    force[j] -= f;
-    if constexpr (V::tangential) {
-      torque[i] += cb.ti[c];
-      torque[j] += cb.tj[c];
-    }
+    const bool odd = c & 1;
+    addToGrain(odd, i, f, cb.ti[c]);
+    addToGrain(odd, j, -f, cb.tj[c]);
   }
 
   // Grain-base pairs: the partner is a base disk at rest + (0, offset), moving with (0, v_base).
   m = 0;
+  const double *baseCutoffSq = basePairs_.cutoffSq.data();
   for (std::size_t k = 0; k < basePairs_.count; ++k) {
     const PairIndex p = basePairs_.pairs[k];
     const double dx = minimumImage(x[p.i].x() - baseRest[p.j].x(), length);
     const double dy = x[p.i].y() - (baseRest[p.j].y() + baseShift);
-    const double sigma = 0.5 * (d[p.i] + baseD[p.j]);
     cb.pair[m] = p;
     cb.rx[m] = dx;
     cb.ry[m] = dy;
-    m += dx * dx + dy * dy < cutoffFactorSq * sigma * sigma;
+    m += dx * dx + dy * dy < baseCutoffSq[k];
   }
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, b = cb.pair[c].j;
@@ -247,73 +276,93 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
     cb.wj[c] = 0.0;
     cb.di[c] = d[i];
     cb.dj[c] = baseD[b];
-    const double sigma = 0.5 * (d[i] + baseD[b]);
-    const double rsq = cb.rx[c] * cb.rx[c] + cb.ry[c] * cb.ry[c];
-    const double vdot = cb.vx[c] * cb.rx[c] + cb.vy[c] * cb.ry[c];
-    tooClose |= rsq < overlapSq * sigma * sigma;
-    tooFast |= vdot * vdot > stepSq * sigma * sigma * rsq;
   }
-  evaluateContacts<V>(m);
+  evaluateContacts<V>(m, tooClose, tooFast);
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, b = cb.pair[c].j;
     const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
-    force[i] += f;
+    addToGrain(c & 1, i, f, cb.ti[c]);
     baseForce[b] -= f;
-    if constexpr (V::tangential) {
-      torque[i] += cb.ti[c];
-      baseTorque[b] += cb.tj[c];
-    }
+    if constexpr (V::tangential) baseTorque[b] += cb.tj[c];
   }
 
-  // Gravity after the pair forces, as LAMMPS adds it (fix gravity, post_force).
+  // The two sums, then gravity after the pair forces, as LAMMPS adds it (fix gravity,
+  // post_force).
+  // Over plain doubles, so that it vectorises (see stepWith).
   const double g = forceField_.gravity;
-  for (std::size_t i = 0; i < grains_.size(); ++i)
-    force[i].y() -= grains_.mass[i] * g;
+  const double *mass = grains_.mass.data();
+  double *f = force->data();
+  const double *fOdd = forceOdd->data();
+  const std::size_t n = grains_.size();
+#pragma GCC ivdep
+  for (std::size_t i = 0; i < n; ++i) {
+    f[2 * i] += fOdd[2 * i];
+    f[2 * i + 1] += fOdd[2 * i + 1];
+    f[2 * i + 1] -= mass[i] * g;
+    if constexpr (V::tangential) torque[i] += torqueOdd[i];
+  }
 
   if (tooClose) reportOverlap();
   if (tooFast) reportStepLimit();
 }
 
-template <class V> SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_t count)
+template <class V>
+SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_t count, bool &tooClose, bool &tooFast)
 {
   const ContactCoeffs law = forceField_.law;
+  const double overlapSq = settings_.overlapLimit * settings_.overlapLimit;
+  // |v_n| dt > stepLimit sigma  <=>  (v_ij . r_ij)^2 > (stepLimit/dt)^2 sigma^2 r^2
+  const double stepSq = settings_.stepLimit > 0.0 ? std::pow(settings_.stepLimit / settings_.dt, 2)
+                                                  : std::numeric_limits<double>::infinity();
   ContactBuffer &cb = contacts_;
   const double *rx = cb.rx.data(), *ry = cb.ry.data(), *vx = cb.vx.data(), *vy = cb.vy.data();
   const double *wi = cb.wi.data(), *wj = cb.wj.data(), *di = cb.di.data(), *dj = cb.dj.data();
   double *fx = cb.fx.data(), *fy = cb.fy.data(), *ti = cb.ti.data(), *tj = cb.tj.data();
+  int close = 0, fast = 0; // int, not bool: GCC vectorises an | reduction over int only
   // The twelve arrays are distinct; saying so lets GCC vectorise (too many to check at run time).
 #pragma GCC ivdep
-  for (std::size_t c = 0; c < count; ++c)
+  for (std::size_t c = 0; c < count; ++c) {
+    const double sigmaSq = 0.25 * (di[c] + dj[c]) * (di[c] + dj[c]);
+    const double rsq = rx[c] * rx[c] + ry[c] * ry[c];
+    const double vdot = vx[c] * rx[c] + vy[c] * ry[c];
+    close |= rsq < overlapSq * sigmaSq;
+    fast |= vdot * vdot > stepSq * sigmaSq * rsq;
     contactForce<V>(rx[c], ry[c], vx[c], vy[c], wi[c], wj[c], di[c], dj[c], law, fx[c], fy[c],
                     ti[c], tj[c]);
+  }
+  tooClose |= close != 0;
+  tooFast |= fast != 0;
 }
 
-void Simulation::updateListsIfNeeded()
+SAWTOOTH_REF_HOT void Simulation::updateListsIfNeeded()
 {
   // A grain-grain pair can close by the sum of both displacements (<= skin when each is <=
   // skin/2); a grain-base pair only by the grain's displacement relative to the rigid base
-  // (allowed: its slack, see buildBaseList).
+  // (allowed: its slack, see buildBaseList). Each test runs over all grains without an early
+  // exit: a loop without branches vectorises, and a rebuild is due in one step of several.
+  const double length = box_.length;
   const double halfSkinSq = 0.25 * settings_.skin * settings_.skin;
   const std::size_t n = grains_.size();
+  const double *x = grains_.x.data()->data(); // plain doubles: see stepWith
+  const double *x0 = xAtGrainBuild_.data()->data();
+  int moved = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = minimumImage(grains_.x[i].x() - xAtGrainBuild_[i].x(), box_.length);
-    const double dy = grains_.x[i].y() - xAtGrainBuild_[i].y();
-    if (dx * dx + dy * dy > halfSkinSq) {
-      buildGrainList();
-      break;
-    }
+    const double dx = minimumImage(x[2 * i] - x0[2 * i], length);
+    const double dy = x[2 * i + 1] - x0[2 * i + 1];
+    moved |= dx * dx + dy * dy > halfSkinSq;
   }
+  if (moved) buildGrainList();
   if (base_.size() == 0) return;
   const double baseMove = baseOffset_ - offsetAtBaseBuild_;
   const double *slackSq = baseSlackSq_.data();
+  const double *xb = xAtBaseBuild_.data()->data();
+  moved = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = minimumImage(grains_.x[i].x() - xAtBaseBuild_[i].x(), box_.length);
-    const double dy = grains_.x[i].y() - xAtBaseBuild_[i].y() - baseMove;
-    if (dx * dx + dy * dy > slackSq[i]) {
-      buildBaseList();
-      return;
-    }
+    const double dx = minimumImage(x[2 * i] - xb[2 * i], length);
+    const double dy = x[2 * i + 1] - xb[2 * i + 1] - baseMove;
+    moved |= dx * dx + dy * dy > slackSq[i];
   }
+  if (moved) buildBaseList();
 }
 
 void Simulation::buildGrainList()
@@ -339,7 +388,7 @@ void Simulation::buildBaseList()
 {
   if (base_.size() > 0) {
     buildGrainBasePairs(baseGrid_, grains_.x, grains_.diameter, baseOffset_, base_.rest,
-                        base_.diameter, box_.length, settings_.skin, basePairs_);
+                        base_.diameter, box_.length, baseSkinFactor * settings_.skin, basePairs_);
   } else {
     basePairs_.count = 0;
   }
@@ -348,7 +397,7 @@ void Simulation::buildBaseList()
   // How far each grain may move relative to the base before the list can miss a pair: the skin,
   // or, for a grain higher above the base than its reach, the height it would have to fall to
   // touch any base disk (the grains in the gas above the bed move fast but are far from it).
-  const double skin = settings_.skin;
+  const double skin = baseSkinFactor * settings_.skin;
   const double reachTop =
       baseTop_ + cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter));
   baseSlackSq_.resize(grains_.size());
@@ -491,6 +540,24 @@ void Simulation::reportStepLimit() const
       << "; the contact is not resolved and its restitution would be "
       << "wrong: reduce dt";
   throw InstabilityError("step_limit", msg.str());
+}
+
+std::size_t Simulation::firstLost() const
+{
+  std::size_t i = 0;
+  while (i + 1 < grains_.size() && grains_.x[i].y() >= box_.yLow &&
+         grains_.x[i].y() <= box_.yHigh && std::isfinite(grains_.x[i].x()))
+    ++i;
+  return i;
+}
+
+std::size_t Simulation::firstNonFinite() const
+{
+  std::size_t i = 0;
+  while (i + 1 < grains_.size() &&
+         std::isfinite(grains_.v[i].x() + grains_.v[i].y() + grains_.omega[i]))
+    ++i;
+  return i;
 }
 
 void Simulation::reportLost(std::size_t i) const

@@ -86,7 +86,9 @@ private:
   template <class V> void useVariant();
   template <class V> void stepWith();
   template <class V> void computeForces();
-  template <class V> void evaluateContacts(std::size_t count);
+  // Forces of the first count contacts of contacts_; sets the flags if one is too close or too
+  // fast.
+  template <class V> void evaluateContacts(std::size_t count, bool &tooClose, bool &tooFast);
   void moveBaseTo(long step);
   void updateListsIfNeeded();
   void buildGrainList();
@@ -94,6 +96,8 @@ private:
   void reserveContacts(const NeighbourList &list);
   [[noreturn]] void reportOverlap() const;
   [[noreturn]] void reportStepLimit() const;
+  std::size_t firstLost() const;      // the first grain outside the box (or not finite)
+  std::size_t firstNonFinite() const; // the first grain with a non-finite v or omega
   [[noreturn]] void reportLost(std::size_t i) const;
   [[noreturn]] void reportNonFinite(std::size_t i) const;
 
@@ -113,6 +117,8 @@ private:
   std::vector<double> halfDtOverInertia_;
   std::vector<Eigen::Vector2d> force_;
   std::vector<double> torque_;
+  std::vector<Eigen::Vector2d> forceOdd_; // the odd contacts' sums, see computeForces
+  std::vector<double> torqueOdd_;
   std::vector<Eigen::Vector2d> baseForce_;
   std::vector<double> baseTorque_;
 
