@@ -336,64 +336,27 @@ SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_t count, bool &tooC
 
 SAWTOOTH_REF_HOT void Simulation::updateListsIfNeeded()
 {
-  // Grain-grain list: the relative rebuild criterion. A pair's separation changes by at most
-  // |d_i - d_j| <= |d_i - u| + |d_j - u| for displacements d since the build and any u common to
-  // all grains, and a pair left out of the list was farther than its cutoff by the skin; so the
-  // list is rebuilt only when the two largest displacements relative to the set's mean
-  // displacement u, summed, exceed the skin. The mean takes out the bed's shared rise and fall
-  // with the base, which no pair feels. A grain-base pair can close only by the grain's
-  // displacement relative to the rigid base (allowed: its slack, see buildBaseList). The loops
-  // run over all grains without an early exit: loops without branches vectorise, and a rebuild
-  // is due in one step of several.
+  // A grain-grain pair can close by the sum of both displacements (<= skin when each is <=
+  // skin/2); a grain-base pair only by the grain's displacement relative to the rigid base
+  // (allowed: its slack, see buildBaseList). Each test runs over all grains without an early
+  // exit: a loop without branches vectorises, and a rebuild is due in one step of several.
   const double length = box_.length;
+  const double halfSkinSq = 0.25 * settings_.skin * settings_.skin;
   const std::size_t n = grains_.size();
   const double *x = grains_.x.data()->data(); // plain doubles: see stepWith
-  if (n > 0) {
-    const double *x0 = xAtGrainBuild_.data()->data();
-    double *dxs = displacementX_.data(), *dys = displacementY_.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      dxs[i] = minimumImage(x[2 * i] - x0[2 * i], length);
-      dys[i] = x[2 * i + 1] - x0[2 * i + 1];
-    }
-    // The mean in four partial sums, written out: they vectorise, and every instruction set adds
-    // in the same order (same u, same rebuilds, same trajectory).
-    double sx[4] = {0.0, 0.0, 0.0, 0.0}, sy[4] = {0.0, 0.0, 0.0, 0.0};
-    std::size_t i = 0;
-    for (; i + 4 <= n; i += 4) {
-      for (std::size_t l = 0; l < 4; ++l) {
-        sx[l] += dxs[i + l];
-        sy[l] += dys[i + l];
-      }
-    }
-    for (; i < n; ++i) {
-      sx[0] += dxs[i];
-      sy[0] += dys[i];
-    }
-    const double ux = ((sx[0] + sx[1]) + (sx[2] + sx[3])) / static_cast<double>(n);
-    const double uy = ((sy[0] + sy[1]) + (sy[2] + sy[3])) / static_cast<double>(n);
-    // While every grain is within skin/2 of u (the usual step), the two largest sum to at most
-    // the skin; otherwise the two largest are found (squared: the order is the same).
-    const double halfSkinSq = 0.25 * settings_.skin * settings_.skin;
-    double *rsq = dxs; // each displacement is read before its square replaces it
-    int over = 0;
-    for (i = 0; i < n; ++i) {
-      rsq[i] = (dxs[i] - ux) * (dxs[i] - ux) + (dys[i] - uy) * (dys[i] - uy);
-      over |= rsq[i] > halfSkinSq;
-    }
-    if (over) {
-      double first = 0.0, second = 0.0;
-      for (i = 0; i < n; ++i) {
-        second = std::max(second, std::min(first, rsq[i]));
-        first = std::max(first, rsq[i]);
-      }
-      if (std::sqrt(first) + std::sqrt(second) > settings_.skin) buildGrainList();
-    }
+  const double *x0 = xAtGrainBuild_.data()->data();
+  int moved = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = minimumImage(x[2 * i] - x0[2 * i], length);
+    const double dy = x[2 * i + 1] - x0[2 * i + 1];
+    moved |= dx * dx + dy * dy > halfSkinSq;
   }
+  if (moved) buildGrainList();
   if (base_.size() == 0) return;
   const double baseMove = baseOffset_ - offsetAtBaseBuild_;
   const double *slackSq = baseSlackSq_.data();
   const double *xb = xAtBaseBuild_.data()->data();
-  int moved = 0;
+  moved = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = minimumImage(x[2 * i] - xb[2 * i], length);
     const double dy = x[2 * i + 1] - xb[2 * i + 1] - baseMove;
@@ -417,8 +380,6 @@ void Simulation::buildGrainList()
   buildGrainPairs(grainGrid_, grains_.x, grains_.diameter, box_.length, settings_.skin,
                   grainPairs_);
   xAtGrainBuild_ = grains_.x;
-  displacementX_.resize(n);
-  displacementY_.resize(n);
   ++grainListBuilds_;
   reserveContacts(grainPairs_);
 }

@@ -317,66 +317,20 @@ TEST(Integrator, AGrainThrownFromHighAboveMeetsTheBaseOnTime)
   EXPECT_LT(sim.baseListBuilds(), 400) << "far from the base the grain needs no rebuilds";
 }
 
-// The grain-grain list is kept while the two largest displacements relative to the grains' mean
-// displacement, summed, stay within the skin (see updateListsIfNeeded). A compressed cluster
-// sent off at a speed that moves every grain by more than skin/2 in each step: its shared motion
-// calls for no rebuild, only the grains' motion relative to each other does, and the list must
-// still hold every pair in contact (forces against the brute-force sum at every step).
-TEST(Integrator, AClusterMovingTogetherIsRebuiltOnlyForItsRelativeMotion)
-{
-  Scene scene = cluster(11);
-  const Vector2d shared(10.0, 40.0);
-  for (Vector2d &v : scene.grains.v)
-    v += shared;
-  ForceField ff;
-  ff.law = ContactCoeffs{1.0, 5.0, 5.0, 0.5};
-  ff.gravity = 0.0;
-  const double dt = 0.005, skin = 0.3;
-  const long steps = 1000;
-  Simulation sim(scene, ff, stillBase, IntegratorSettings{dt, skin, 0.5});
-  sim.setup();
-  double fastest = 0.0; // largest speed of a grain relative to the grains' mean velocity
-  int touching = 0;
-  for (long k = 0; k < steps; ++k) {
-    sim.step();
-    const BruteForce expected = bruteForceAfterStep(sim, dt, ff);
-    for (const Vector2d &f : expected.f)
-      touching += f.norm() > 0.0;
-    expectSameForces(sim, expected);
-    if (HasFailure()) FAIL() << "step " << sim.stepIndex();
-    const Grains &g = sim.grains();
-    Vector2d mean = Vector2d::Zero();
-    for (const Vector2d &v : g.v)
-      mean += v / static_cast<double>(g.size());
-    for (const Vector2d &v : g.v)
-      fastest = std::max(fastest, (v - mean).norm());
-  }
-  EXPECT_GT(touching, 300) << "the grains must have been in contact";
-  // Between two rebuilds two grains must part from the mean by the skin, at most 2 * fastest
-  // per unit time (10 % margin: the drift uses half-step velocities).
-  const double relativeBound = 1.0 + steps * dt * 2.0 * 1.1 * fastest / skin;
-  EXPECT_LE(sim.grainListBuilds(), relativeBound) << "fastest relative speed " << fastest;
-  // Holding each grain to skin/2 of its own displacement would cost a rebuild at every step
-  // (every grain moves by more than skin/2 in one), ten times the bound or more.
-  EXPECT_GT((shared.norm() - fastest) * dt, 0.5 * skin);
-  EXPECT_LT(relativeBound, 0.1 * steps);
-}
-
-// Two grains closing in on each other head-on while every grain shares a fast drift: the mean
-// displacement is the drift, each of the two parts from it by w t, and their pair, set just
-// outside the listed range (cutoff + skin + 0.01), reaches its cutoff once 2 w t > skin + 0.01.
-// The list must be rebuilt before that (a criterion twice as lax fails here).
+// Two grains closing in on each other head-on at w each, among grains at rest, their pair set
+// just outside the listed range (cutoff + skin + 0.01): it reaches its cutoff once
+// 2 w t > skin + 0.01, by when each grain has moved by more than skin/2 (the rebuild rule, see
+// updateListsIfNeeded). The list must hold the pair from then on (a rule twice as lax fails).
 TEST(Integrator, TwoGrainsClosingInOnEachOtherAreListedOnTime)
 {
   const double skin = 0.3, dt = 0.005, w = 1.0;
-  const Vector2d shared(3.0, 15.0);
   const double cutoff = std::sqrt(cutoffFactorSq); // sigma = 1
   Scene scene = freeScene(40.0);
   for (int k = 0; k < 10; ++k)
-    scene.grains.add(k + 1, Vector2d(1.0 + 4.0 * k, 10.0), shared, 0.0, 1.0, 1.0);
+    scene.grains.add(k + 1, Vector2d(1.0 + 4.0 * k, 10.0), Vector2d::Zero(), 0.0, 1.0, 1.0);
   const double gap = cutoff + skin + 0.01;
-  scene.grains.add(11, Vector2d(20.0, 20.0), shared + Vector2d(w, 0.0), 0.0, 1.0, 1.0);
-  scene.grains.add(12, Vector2d(20.0 + gap, 20.0), shared - Vector2d(w, 0.0), 0.0, 1.0, 1.0);
+  scene.grains.add(11, Vector2d(20.0, 20.0), Vector2d(w, 0.0), 0.0, 1.0, 1.0);
+  scene.grains.add(12, Vector2d(20.0 + gap, 20.0), Vector2d(-w, 0.0), 0.0, 1.0, 1.0);
   ForceField ff;
   ff.gravity = 0.0;
   Simulation sim(scene, ff, stillBase, IntegratorSettings{dt, skin, 0.5});

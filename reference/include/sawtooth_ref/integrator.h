@@ -127,7 +127,6 @@ private:
   NeighbourList grainPairs_;
   NeighbourList basePairs_;
   std::vector<Eigen::Vector2d> xAtGrainBuild_;
-  std::vector<double> displacementX_, displacementY_; // scratch of updateListsIfNeeded
   std::vector<Eigen::Vector2d> xAtBaseBuild_;
   double offsetAtBaseBuild_ = 0.0;
   double baseTop_ = 0.0;            // highest base-disk centre at rest
