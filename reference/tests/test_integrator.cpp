@@ -218,6 +218,21 @@ void expectSameForces(const Simulation &sim, const BruteForce &expected)
   }
 }
 
+// The forces of the latest step saw x(t+dt) with half-step velocities: the brute-force sum at
+// that state, with the final half kick undone.
+BruteForce bruteForceAfterStep(const Simulation &sim, double dt, const ForceField &ff)
+{
+  const Grains &g = sim.grains();
+  std::vector<Vector2d> vHalf(g.size());
+  std::vector<double> wHalf(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    vHalf[i] = g.v[i] - 0.5 * dt / g.mass[i] * sim.grainForces()[i];
+    const double inertia = g.mass[i] * g.diameter[i] * g.diameter[i] / 8.0;
+    wHalf[i] = g.omega[i] - 0.5 * dt / inertia * sim.grainTorques()[i];
+  }
+  return bruteForce(sim, vHalf, wHalf, ff);
+}
+
 TEST(Integrator, ForcesMatchBruteForcePairSumInThePaperScene)
 {
   Params p;
@@ -239,16 +254,7 @@ TEST(Integrator, ForcesMatchBruteForcePairSumInThePaperScene)
     sim.step();
   ASSERT_GT(baseContacts(), 40);
 
-  // The latest forces saw x(t+dt) with half-step velocities: undo the final half kick.
-  const Grains &g = sim.grains();
-  std::vector<Vector2d> vHalf(g.size());
-  std::vector<double> wHalf(g.size());
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    vHalf[i] = g.v[i] - 0.5 * dt / g.mass[i] * sim.grainForces()[i];
-    const double inertia = g.mass[i] * g.diameter[i] * g.diameter[i] / 8.0;
-    wHalf[i] = g.omega[i] - 0.5 * dt / inertia * sim.grainTorques()[i];
-  }
-  expectSameForces(sim, bruteForce(sim, vHalf, wHalf, ff));
+  expectSameForces(sim, bruteForceAfterStep(sim, dt, ff));
 }
 
 TEST(Integrator, ForcesMatchBruteForceInTheNarrowestPeriodicStrip)
@@ -301,17 +307,43 @@ TEST(Integrator, AGrainThrownFromHighAboveMeetsTheBaseOnTime)
   int touching = 0;
   for (int k = 0; k < 800; ++k) {
     sim.step();
+    const BruteForce expected = bruteForceAfterStep(sim, dt, ff);
     const Grains &g = sim.grains();
-    const double inertia = g.mass[0] * g.diameter[0] * g.diameter[0] / 8.0;
-    const std::vector<Vector2d> vHalf{g.v[0] - 0.5 * dt / g.mass[0] * sim.grainForces()[0]};
-    const std::vector<double> wHalf{g.omega[0] - 0.5 * dt / inertia * sim.grainTorques()[0]};
-    const BruteForce expected = bruteForce(sim, vHalf, wHalf, ff);
     touching += (expected.f[0] - Vector2d(0.0, -g.mass[0] * ff.gravity)).norm() > 0.0;
     expectSameForces(sim, expected);
     if (HasFailure()) FAIL() << "step " << sim.stepIndex();
   }
   EXPECT_GT(touching, 20) << "the grain must have reached the base";
   EXPECT_LT(sim.baseListBuilds(), 400) << "far from the base the grain needs no rebuilds";
+}
+
+// Two grains closing in on each other head-on at w each, among grains at rest, their pair set
+// just outside the listed range (cutoff + skin + 0.01): it reaches its cutoff once
+// 2 w t > skin + 0.01, by when each grain has moved by more than skin/2 (the rebuild rule, see
+// updateListsIfNeeded). The list must hold the pair from then on (a rule twice as lax fails).
+TEST(Integrator, TwoGrainsClosingInOnEachOtherAreListedOnTime)
+{
+  const double skin = 0.3, dt = 0.005, w = 1.0;
+  const double cutoff = std::sqrt(cutoffFactorSq); // sigma = 1
+  Scene scene = freeScene(40.0);
+  for (int k = 0; k < 10; ++k)
+    scene.grains.add(k + 1, Vector2d(1.0 + 4.0 * k, 10.0), Vector2d::Zero(), 0.0, 1.0, 1.0);
+  const double gap = cutoff + skin + 0.01;
+  scene.grains.add(11, Vector2d(20.0, 20.0), Vector2d(w, 0.0), 0.0, 1.0, 1.0);
+  scene.grains.add(12, Vector2d(20.0 + gap, 20.0), Vector2d(-w, 0.0), 0.0, 1.0, 1.0);
+  ForceField ff;
+  ff.gravity = 0.0;
+  Simulation sim(scene, ff, stillBase, IntegratorSettings{dt, skin, 0.5});
+  sim.setup();
+  int touching = 0;
+  for (int k = 0; k < 300; ++k) {
+    sim.step();
+    const BruteForce expected = bruteForceAfterStep(sim, dt, ff);
+    touching += expected.f[10].norm() > 0.0;
+    expectSameForces(sim, expected);
+    if (HasFailure()) FAIL() << "step " << sim.stepIndex();
+  }
+  EXPECT_GT(touching, 10) << "the two grains must have collided";
 }
 
 TEST(Integrator, OverlapIsALoudError)
