@@ -10,7 +10,8 @@
 # The pair style's contact loop has AVX2 and baseline versions (pair_gran_lj.cpp): without fused
 # multiply-add both do the same IEEE operations and give the same forces bit for bit. Set here,
 # before either build below creates its targets, for every build of the styles.
-set_source_files_properties(pair_gran_lj.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(pair_gran_lj.cpp fix_base_contact.cpp PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.16)

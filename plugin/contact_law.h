@@ -104,6 +104,20 @@ inline ContactForce contact_force(const ContactState &s, const ContactCoeffs &c)
   return out;
 }
 
+// The two limits of a contact: closer than overlap_limit sigma_ij (written as 'not at least' so
+// that a NaN distance breaks it), and moved by more than step_limit sigma_ij in one step.
+inline bool overlaps(double rsq, double sigma, double overlap_sq)
+{
+  return !(rsq >= overlap_sq * (sigma * sigma));
+}
+
+inline bool too_fast(double dx, double dy, double rsq, double dvx, double dvy, double sigma,
+                     double step_sq)
+{
+  const double vdot = dvx * dx + dvy * dy;
+  return vdot * vdot > step_sq * (sigma * sigma) * rsq;
+}
+
 }    // namespace Sawtooth
 
 #endif

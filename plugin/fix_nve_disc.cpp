@@ -51,6 +51,7 @@ void FixNVEDisc::init()
 {
   dtv = update->dt;
   dtf = 0.5 * update->dt * force->ftm2v;
+  factors.clear();    // dt may have changed
   int bad_local = 0, bad = 0;
   for (int i = 0; i < atom->nlocal; i++)
     if ((atom->mask[i] & groupbit) && !(atom->radius[i] > 0.0 && atom->rmass[i] > 0.0)) bad_local++;
@@ -79,38 +80,67 @@ void FixNVEDisc::add_gravity()
     if (mask[i] & groupbit) f[i][1] += rmass[i] * yacc;
 }
 
+// The factors of atom i: the divisions dtf/m and dtf/(I r^2 m) of the stock fix, in the same
+// order (so the same bits), done once per mass and radius instead of twice per step. Takes the
+// arrays, not the fix: members would be reloaded after every store to a double.
+static inline const FixNVEDisc::Factors &factors_of(FixNVEDisc::Factors *factors,
+                                                    const double *rmass, const double *radius,
+                                                    double dtf, int i)
+{
+  FixNVEDisc::Factors &k = factors[i];
+  const double m = rmass[i], r = radius[i];
+  if (!(k.mass == m && k.radius == r)) k = {m, r, dtf / m, dtf / INERTIA / (r * r * m)};
+  return k;
+}
+
+// Per-atom arrays as flat triples (they are contiguous), and each new velocity kept in a local:
+// with double** rows the compiler must assume x and v alias and reloads v after storing it.
+using Triple = double[3];
+
 void FixNVEDisc::initial_integrate(int)
 {
-  double **x = atom->x, **v = atom->v, **f = atom->f;
-  double **omega = atom->omega, **torque = atom->torque;
-  const double *radius = atom->radius, *rmass = atom->rmass;
+  Triple *x = (Triple *) atom->x[0], *v = (Triple *) atom->v[0];
+  const Triple *f = (const Triple *) atom->f[0], *torque = (const Triple *) atom->torque[0];
+  Triple *omega = (Triple *) atom->omega[0];
+  const double *rmass = atom->rmass, *radius = atom->radius;
   const int *mask = atom->mask;
-  const double dtfrotate = dtf / INERTIA;
-  for (int i = 0; i < atom->nlocal; i++)
-    if (mask[i] & groupbit) {
-      const double dtfm = dtf / rmass[i];
-      v[i][0] += dtfm * f[i][0];
-      v[i][1] += dtfm * f[i][1];
-      x[i][0] += dtv * v[i][0];
-      x[i][1] += dtv * v[i][1];
-      omega[i][2] += dtfrotate / (radius[i] * radius[i] * rmass[i]) * torque[i][2];
+  const double dt = dtv;    // locals: members are reloaded after every store
+  const int bit = groupbit, nlocal = atom->nlocal;
+  if ((int) factors.size() < atom->nmax) factors.resize(atom->nmax, Factors{0.0, 0.0, 0.0, 0.0});
+  Factors *table = factors.data();
+  const double half = dtf;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & bit) {
+      const Factors &k = factors_of(table, rmass, radius, half, i);
+      const double vx = v[i][0] + k.translate * f[i][0];
+      const double vy = v[i][1] + k.translate * f[i][1];
+      v[i][0] = vx;
+      v[i][1] = vy;
+      x[i][0] += dt * vx;
+      x[i][1] += dt * vy;
+      omega[i][2] += k.rotate * torque[i][2];
     }
 }
 
 void FixNVEDisc::final_integrate()
 {
-  double **v = atom->v, **f = atom->f;
-  double **omega = atom->omega, **torque = atom->torque;
-  const double *radius = atom->radius, *rmass = atom->rmass;
+  Triple *v = (Triple *) atom->v[0], *f = (Triple *) atom->f[0];
+  const Triple *torque = (const Triple *) atom->torque[0];
+  Triple *omega = (Triple *) atom->omega[0];
+  const double *rmass = atom->rmass, *radius = atom->radius;
   const int *mask = atom->mask;
-  const double dtfrotate = dtf / INERTIA;
   const double yacc = -g;
-  for (int i = 0; i < atom->nlocal; i++)
-    if (mask[i] & groupbit) {
-      if (g != 0.0) f[i][1] += rmass[i] * yacc;
-      const double dtfm = dtf / rmass[i];
-      v[i][0] += dtfm * f[i][0];
-      v[i][1] += dtfm * f[i][1];
-      omega[i][2] += dtfrotate / (radius[i] * radius[i] * rmass[i]) * torque[i][2];
+  const bool gravity = g != 0.0;
+  const int bit = groupbit, nlocal = atom->nlocal;
+  if ((int) factors.size() < atom->nmax) factors.resize(atom->nmax, Factors{0.0, 0.0, 0.0, 0.0});
+  Factors *table = factors.data();
+  const double half = dtf;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & bit) {
+      if (gravity) f[i][1] += rmass[i] * yacc;
+      const Factors &k = factors_of(table, rmass, radius, half, i);
+      v[i][0] += k.translate * f[i][0];
+      v[i][1] += k.translate * f[i][1];
+      omega[i][2] += k.rotate * torque[i][2];
     }
 }

@@ -8,6 +8,8 @@
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixNVEDisc : public Fix {
@@ -23,6 +25,17 @@ class FixNVEDisc : public Fix {
   double g;           // gravitational acceleration along -y (0: none)
   double dtv, dtf;    // dt and dt/2 (force-to-velocity units)
   void add_gravity();
+
+ public:
+  // Each atom's half-step factors dt/(2m) and dt/(2I) (I = m r^2/2), kept with the mass and
+  // radius they were computed from: an atom whose mass and radius are those, in any slot after
+  // sorting or migration, has them, so a factor is divided out again only when they differ.
+  struct Factors {
+    double mass, radius, translate, rotate;
+  };
+
+ private:
+  std::vector<Factors> factors;
 };
 
 }    // namespace LAMMPS_NS

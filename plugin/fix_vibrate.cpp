@@ -100,12 +100,18 @@ double FixVibrate::time_now() const
 }
 
 // Called after the step counter advanced: x and v of the new step, as fix move does.
-void FixVibrate::initial_integrate(int)
+void FixVibrate::motion_now(double &dx, double &vx) const
 {
   const double omega = 2.0 * MathConst::MY_PI * frequency;
   const double phase = omega * time_now();
-  const double dx = displacement(amplitude, phase);
-  const double vx = speed(amplitude, omega, phase);
+  dx = displacement(amplitude, phase);
+  vx = speed(amplitude, omega, phase);
+}
+
+void FixVibrate::initial_integrate(int)
+{
+  double dx, vx;
+  motion_now(dx, vx);
   double **x = atom->x;
   double **v = atom->v;
   const int *mask = atom->mask;

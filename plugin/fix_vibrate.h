@@ -29,6 +29,12 @@ class FixVibrate : public Fix {
   int maxsize_restart() override { return 2; }
   double memory_usage() override;
 
+  // The motion at the current step, for fix base/contact: the axis, the displacement from the
+  // rest coordinate along it and the speed, and each local atom's rest coordinate.
+  int vibration_axis() const { return axis; }
+  void motion_now(double &displacement, double &speed) const;
+  const double *rest_coordinates() const { return rest; }
+
  private:
   double amplitude, frequency;
   int axis;        // 0, 1, 2: x, y, z

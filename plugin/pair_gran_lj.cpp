@@ -185,14 +185,20 @@ void PairGranLJ::flush(int contacts, int runs)
 {
   if (contacts == 0) return;
   gather<TANGENTIAL>(runs);
-  const double overlap_sq = overlap_limit * overlap_limit;
-  // |v_n| dt > step_limit sigma  <=>  (v_ij . r_ij)^2 > step_limit^2 sigma^2 r^2 / dt^2
-  const double step_sq = step_limit > 0.0 ? step_limit * step_limit / (update->dt * update->dt)
-                                          : std::numeric_limits<double>::infinity();
+  double overlap_sq, step_sq;
+  limits(overlap_sq, step_sq);
   const ContactCoeffs *law = one_law ? &common_law : nullptr;
   if (evaluate<DAMPING, TANGENTIAL, CONTACT_ARMS>(batch, contacts, law, overlap_sq, step_sq))
     limit_error(runs, overlap_sq, step_sq);
   scatter<EVFLAG, NEWTON, TANGENTIAL>(runs);
+}
+
+void PairGranLJ::limits(double &overlap_sq, double &step_sq) const
+{
+  overlap_sq = overlap_limit * overlap_limit;
+  // |v_n| dt > step_limit sigma  <=>  (v_ij . r_ij)^2 > step_limit^2 sigma^2 r^2 / dt^2
+  step_sq = step_limit > 0.0 ? step_limit * step_limit / (update->dt * update->dt)
+                             : std::numeric_limits<double>::infinity();
 }
 
 void PairGranLJ::ContactBatch::reserve(int contacts)
@@ -249,20 +255,6 @@ template <bool TANGENTIAL> void PairGranLJ::gather(int runs)
   }
 }
 
-// The two limits of a contact: closer than overlap_limit sigma_ij (written as 'not at least' so
-// that a NaN distance breaks it), and moved by more than step_limit sigma_ij in one step.
-static inline bool overlaps(double rsq, double sigma, double overlap_sq)
-{
-  return !(rsq >= overlap_sq * (sigma * sigma));
-}
-
-static inline bool too_fast(double dx, double dy, double rsq, double dvx, double dvy, double sigma,
-                            double step_sq)
-{
-  const double vdot = dvx * dx + dvy * dy;
-  return vdot * vdot > step_sq * (sigma * sigma) * rsq;
-}
-
 // The contact law over the batch, with its coefficients per contact or the one law of every
 // pair; true if a contact breaks a limit. The loop the time goes into, compiled for AVX2 where
 // it can.
@@ -289,8 +281,8 @@ SAWTOOTH_HOT bool PairGranLJ::evaluate(ContactBatch &b, int contacts, const Cont
     torque_i[c] = f.torque_i;
     torque_j[c] = f.torque_j;
     const double sigma = radius_i[c] + radius_j[c];
-    broken |= overlaps(rsq[c], sigma, overlap_sq) |
-        too_fast(dx[c], dy[c], rsq[c], dvx[c], dvy[c], sigma, step_sq);
+    broken |= Sawtooth::overlaps(rsq[c], sigma, overlap_sq) |
+        Sawtooth::too_fast(dx[c], dy[c], rsq[c], dvx[c], dvy[c], sigma, step_sq);
   };
   // The arrays are distinct; saying so lets GCC vectorise (too many to check at run time).
   if (law) {
@@ -305,6 +297,13 @@ SAWTOOTH_HOT bool PairGranLJ::evaluate(ContactBatch &b, int contacts, const Cont
   return broken != 0;
 }
 
+// fix base/contact evaluates its batches with the full law (zero coefficients give the same
+// forces as the variants without their terms)
+template bool PairGranLJ::evaluate<true, true, true>(ContactBatch &, int, const ContactCoeffs *,
+                                                     double, double);
+template bool PairGranLJ::evaluate<true, true, false>(ContactBatch &, int, const ContactCoeffs *,
+                                                      double, double);
+
 // The error of the first contact of the batch, in neighbour-list order, that breaks a limit.
 void PairGranLJ::limit_error(int runs, double overlap_sq, double step_sq)
 {
@@ -313,11 +312,11 @@ void PairGranLJ::limit_error(int runs, double overlap_sq, double step_sq)
   for (int k = 0; k < runs; k++)
     for (const int i = b.run_atom[k]; c < b.run_end[k]; c++) {
       const double sigma = b.radius_i[c] + b.radius_j[c];
-      if (overlaps(b.rsq[c], sigma, overlap_sq))
-        overlap_error(i, b.j[c], std::sqrt(b.rsq[c]), sigma);
-      if (too_fast(b.dx[c], b.dy[c], b.rsq[c], b.dvx[c], b.dvy[c], sigma, step_sq)) {
+      if (Sawtooth::overlaps(b.rsq[c], sigma, overlap_sq))
+        overlap_stop(STYLE, atom->tag[i], atom->tag[b.j[c]], std::sqrt(b.rsq[c]), sigma);
+      if (Sawtooth::too_fast(b.dx[c], b.dy[c], b.rsq[c], b.dvx[c], b.dvy[c], sigma, step_sq)) {
         const double vdot = b.dvx[c] * b.dx[c] + b.dvy[c] * b.dy[c];
-        step_error(i, b.j[c], vdot / std::sqrt(b.rsq[c]), sigma);
+        step_stop(STYLE, atom->tag[i], atom->tag[b.j[c]], vdot / std::sqrt(b.rsq[c]), sigma);
       }
     }
 }
@@ -370,7 +369,7 @@ template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void PairGranLJ::sel
   kernel[1][1] = &PairGranLJ::eval<1, 1, DAMPING, TANGENTIAL, CONTACT_ARMS>;
 }
 
-void PairGranLJ::overlap_error(int i, int j, double r, double sigma)
+void PairGranLJ::overlap_stop(const char *who, tagint a, tagint b, double r, double sigma) const
 {
   Sawtooth::stop_one(
       error, FLERR,
@@ -379,11 +378,10 @@ void PairGranLJ::overlap_error(int i, int j, double r, double sigma)
           "{:.6g}) on step {}: "
           "closer than overlap_limit {} sigma_ij; the time step is too large for this impact, or "
           "the state is corrupt (NaN)",
-          STYLE, atom->tag[i], atom->tag[j], r, r / sigma, sigma, update->ntimestep,
-          overlap_limit));
+          who, a, b, r, r / sigma, sigma, update->ntimestep, overlap_limit));
 }
 
-void PairGranLJ::step_error(int i, int j, double vn, double sigma)
+void PairGranLJ::step_stop(const char *who, tagint a, tagint b, double vn, double sigma) const
 {
   Sawtooth::stop_one(
       error, FLERR,
@@ -392,7 +390,7 @@ void PairGranLJ::step_error(int i, int j, double vn, double sigma)
           "{}: one step "
           "(dt = {}) moves them by {:.3g} sigma_ij, more than step_limit {}; the contact is not "
           "resolved and its restitution would be wrong: reduce dt",
-          STYLE, atom->tag[i], atom->tag[j], std::fabs(vn), update->ntimestep, update->dt,
+          who, a, b, std::fabs(vn), update->ntimestep, update->dt,
           std::fabs(vn) * update->dt / sigma, step_limit));
 }
 

@@ -36,17 +36,16 @@ class PairGranLJ : public Pair {
   void write_data(FILE *) override;
   void write_data_all(FILE *) override;
 
- private:
-  double **eps, **gamma_n, **gamma_s, **mu;
-  double **cut_user;      // explicit cutoff from pair_coeff, or -1 (automatic)
-  double *maxrad_type;    // largest radius per type over all ranks, set in init_style
-  std::vector<Sawtooth::ContactCoeffs> table;    // (ntypes+1)^2 packed copy for the kernel
-  int contact_arms;        // 1: arms a_i = r sigma_i/(sigma_i+sigma_j); 0: the radii (Rapaport)
-  double overlap_limit;    // error when r < overlap_limit * sigma_ij (0 = no check)
-  double step_limit;       // error when a step moves a pair by more than step_limit sigma_ij
-
-  using Kernel = void (PairGranLJ::*)();
-  Kernel kernel[2][2];    // [evflag][newton_pair]
+  // For fix base/contact, which computes the contacts of a rigid base with this law: the
+  // coefficients of a type pair, whether the arms are the contact point's, the two limits as
+  // the squares the contact checks take, whether a type pair is left out of the lists, and the
+  // stops a broken limit ends the run with (naming the style that found it).
+  Sawtooth::ContactCoeffs pair_coeffs(int i, int j) const;
+  bool contact_point_arms() const { return contact_arms != 0; }
+  void limits(double &overlap_sq, double &step_sq) const;
+  bool type_pair_excluded(int i, int j) const;
+  [[noreturn]] void overlap_stop(const char *who, tagint a, tagint b, double r, double sigma) const;
+  [[noreturn]] void step_stop(const char *who, tagint a, tagint b, double vn, double sigma) const;
 
   // The contacts of one batch, one array per quantity, so that the contact law runs as a
   // vectorised loop over them. A run is the contacts of one atom i, in neighbour-list order.
@@ -59,6 +58,24 @@ class PairGranLJ : public Pair {
     int capacity = 0;
     void reserve(int contacts);
   };
+  // The law over a batch (its coefficients per contact, or law for all); true if a contact
+  // breaks a limit. Compiled for the law variants the pair style and fix base/contact use.
+  template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+  static bool evaluate(ContactBatch &b, int contacts, const Sawtooth::ContactCoeffs *law,
+                       double overlap_sq, double step_sq);
+
+ private:
+  double **eps, **gamma_n, **gamma_s, **mu;
+  double **cut_user;      // explicit cutoff from pair_coeff, or -1 (automatic)
+  double *maxrad_type;    // largest radius per type over all ranks, set in init_style
+  std::vector<Sawtooth::ContactCoeffs> table;    // (ntypes+1)^2 packed copy for the kernel
+  int contact_arms;        // 1: arms a_i = r sigma_i/(sigma_i+sigma_j); 0: the radii (Rapaport)
+  double overlap_limit;    // error when r < overlap_limit * sigma_ij (0 = no check)
+  double step_limit;       // error when a step moves a pair by more than step_limit sigma_ij
+
+  using Kernel = void (PairGranLJ::*)();
+  Kernel kernel[2][2];    // [evflag][newton_pair]
+
   ContactBatch batch;
   Sawtooth::ContactCoeffs common_law{};    // the coefficients of type pair 1 1, and
   bool one_law = false;                    // whether every type pair has them: none gathered
@@ -67,20 +84,13 @@ class PairGranLJ : public Pair {
   template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
   void flush(int contacts, int runs);
   template <bool TANGENTIAL> void gather(int runs);
-  template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
-  static bool evaluate(ContactBatch &b, int contacts, const Sawtooth::ContactCoeffs *law,
-                       double overlap_sq, double step_sq);
   void limit_error(int runs, double overlap_sq, double step_sq);
   template <int EVFLAG, int NEWTON, bool TANGENTIAL> void scatter(int runs);
   template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void select_kernels();
 
   void allocate();
-  Sawtooth::ContactCoeffs pair_coeffs(int i, int j) const;
-  bool type_pair_excluded(int i, int j) const;
   void multi_binning_warning();
   void damping_stability_warnings();
-  [[noreturn]] void overlap_error(int i, int j, double r, double sigma);
-  [[noreturn]] void step_error(int i, int j, double vn, double sigma);
 };
 
 }    // namespace LAMMPS_NS

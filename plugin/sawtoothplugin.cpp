@@ -8,6 +8,7 @@
 #include "version.h"
 
 #include "check_variable.h"
+#include "fix_base_contact.h"
 #include "fix_flow_strata.h"
 #include "fix_nve_disc.h"
 #include "fix_vibrate.h"
@@ -34,6 +35,11 @@ static Fix *flow_strata_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *vibrate_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixVibrate(lmp, argc, argv);
+}
+
+static Fix *base_contact_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixBaseContact(lmp, argc, argv);
 }
 
 static Fix *nve_disc_creator(LAMMPS *lmp, int argc, char **argv)
@@ -98,6 +104,12 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "vibrate";
   plugin.info = "Rigid vibration A(1 - cos 2 pi f t) of a group along one axis, exact velocity";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &vibrate_creator;
+  (*register_style)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "base/contact";
+  plugin.info = "Contacts of grains with a rigid fix vibrate base, from its rest positions";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &base_contact_creator;
   (*register_style)(&plugin, lmp);
 
   plugin.style = "fix";

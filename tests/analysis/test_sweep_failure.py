@@ -85,11 +85,12 @@ def test_lammps_error_is_recorded_and_others_finish(tmp_path):
 
 def test_timeout_is_a_failure(tmp_path):
     out = tmp_path / "sweep"
-    # cycles=3000 takes far longer than the 6 s allowed; cycles=4 well under
+    # cycles=3000 takes far longer than the 6 s allowed; cycles=4 well under. At f = 0.5, not
+    # SET's 1.0: a layer shaken that hard throws a grain out of the box now and then (lost_grains)
     proc = run_sweep(
         "--grid",
         "cycles=4,3000",
-        *SET,
+        *[a if a != "f=1.0" else "f=0.5" for a in SET],
         "--timeout",
         "6",
         "--workers",

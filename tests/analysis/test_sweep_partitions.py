@@ -111,7 +111,10 @@ def test_printed_cluster_command(tmp_path, normal):
 
 def test_failure_and_timeout_in_partitions(tmp_path):
     out = tmp_path / "sweep"
-    set_ = [t for t in TINY if not t.startswith("cycles=")] + ["h=2"]
+    # at f = 0.5, not TINY's 1.0: a layer shaken that hard throws a grain out of the box now and
+    # then (lost_grains), which would end the long point before its timeout
+    set_ = [("f=0.5" if t == "f=1.0" else t) for t in TINY if not t.startswith("cycles=")]
+    set_ += ["h=2"]
     proc = run_sweep(
         "--grid",
         "dt=0.005,0.5",

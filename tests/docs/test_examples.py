@@ -17,6 +17,7 @@ PAGES = [
     "pair_gran_lj.md",
     "fix_flow_strata.md",
     "fix_vibrate.md",
+    "fix_base_contact.md",
     "fix_nve_disc.md",
     "check_variable.md",
 ]

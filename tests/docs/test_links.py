@@ -18,6 +18,7 @@ STYLE_PAGES = {
     "pair_gran_lj.md": "PairGranLJ",
     "fix_flow_strata.md": "FixFlowStrata",
     "fix_vibrate.md": "FixVibrate",
+    "fix_base_contact.md": "FixBaseContact",
     "fix_nve_disc.md": "FixNVEDisc",
     "check_variable.md": "CheckVariable",
 }
@@ -108,7 +109,8 @@ def page_keywords(text: str) -> set:
 
 def class_source(cls: str) -> str:
     """The plugin source file that defines the methods of class cls."""
-    files = [f for f in sorted((REPO / "plugin").glob("*.cpp")) if f"{cls}::" in f.read_text()]
+    defines = re.compile(rf"^[^\s/].*\b{cls}::", re.M)  # a definition starts its line
+    files = [f for f in sorted((REPO / "plugin").glob("*.cpp")) if defines.search(f.read_text())]
     assert files, f"no plugin/*.cpp defines {cls}"
     return "".join(f.read_text() for f in files)
 

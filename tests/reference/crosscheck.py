@@ -22,7 +22,7 @@ include ${inputs}/dynamics.lmp
 run $(v_warm_cycles*v_steps_per_cycle)
 run 0
 write_data state.data nocoeff
-write_dump all custom forces.dump id fx fy tqz x y modify format float %.17g sort id
+write_dump all custom forces.dump id type fx fy tqz x y modify format float %.17g sort id
 """
 )
 
@@ -43,7 +43,7 @@ include ${inputs}/dynamics.lmp
 FORCES_FROM_STATE = (
     FROM_STATE
     + """run 0
-write_dump all custom forces.dump id fx fy tqz modify format float %.17g sort id
+write_dump all custom forces.dump id type fx fy tqz modify format float %.17g sort id
 """
 )
 

@@ -52,12 +52,15 @@ def test_identical_state_gives_identical_forces(state, variant):
     )
     ref = read_kernel_table(state / f"ref_{name}.txt")
     assert np.array_equal(ref["id"], lmp["id"])
-    in_contact = np.abs(lmp["tqz"]) > 0
+    # the grains' forces (the deck's fix base/contact leaves the base disks without forces:
+    # fix vibrate ignores them)
+    grains = lmp["type"] == 1
+    in_contact = np.abs(lmp["tqz"][grains]) > 0
     gamma_s = variant.get("gamma_s", parameters.defaults()["gamma_s"])
     assert (in_contact.sum() > 100) == (gamma_s > 0)
     for a, b in (("fx", "fx"), ("fy", "fy"), ("tqz", "tz")):
-        scale = np.abs(lmp[a]).max() + 1e-300
-        err = np.abs(lmp[a] - ref[b]).max() / scale
+        scale = np.abs(lmp[a][grains]).max() + 1e-300
+        err = np.abs(lmp[a][grains] - ref[b][grains]).max() / scale
         print(f"{variant or 'paper'} {a}: max |LAMMPS - kernel| / max |LAMMPS| = {err:.2e}")
         assert err <= 1e-10
 

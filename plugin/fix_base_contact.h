@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
+/* fix base/contact: the contacts of a group of grains with a rigid vibrating base (the atoms of
+   a fix vibrate), found from the base's rest positions and its one displacement instead of
+   through LAMMPS's neighbour lists, and computed with pair gran/lj's contact law and limits. */
+
+#ifndef SAWTOOTH_FIX_BASE_CONTACT_H
+#define SAWTOOTH_FIX_BASE_CONTACT_H
+
+#include "fix.h"
+
+#include "contact_law.h"
+#include "pair_gran_lj.h"
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixBaseContact : public Fix {
+ public:
+  FixBaseContact(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+  double memory_usage() override;
+
+ private:
+  std::string vibrate_id;
+  double skin;    // a grain's base partners are those within contact range + skin
+  class FixVibrate *vibrate = nullptr;
+  PairGranLJ *pair = nullptr;
+
+  // The base on every rank, in tag order: rest positions (phase 0) and radii.
+  struct Disk {
+    double x, y, radius;
+    tagint tag;
+    int type;
+  };
+  std::vector<Disk> base;
+  double base_ylo = 0.0, base_yhi = 0.0, base_rmax = 0.0;
+  // the disks binned by rest position: cells at least one grain's partner range wide
+  double cell_xlo = 0.0, cell_ylo = 0.0, cell_wx = 1.0, cell_wy = 1.0;
+  int ncx = 0, ncy = 0;
+  bool periodic_x = false;
+  std::vector<int> cell_first, cell_disks;
+
+  // Per grain, by tag (so that a grain keeps its partners through LAMMPS's sorting and
+  // migration): its reference position in the base's frame when its partners were listed (NaN:
+  // never), how far it may move from there before they are listed again (squared), and the slot
+  // of its partners, if it has any: the disks' image positions at rest (periodic shift
+  // included), radii and indices in base, `capacity` per slot.
+  struct Partner {
+    double x, y, radius;
+    int disk;
+  };
+  struct Grain {    // as made: never listed (a NaN reference fails every test)
+    double ref_x = std::numeric_limits<double>::quiet_NaN(), ref_y = 0.0, slack_sq = 0.0;
+    int npartners = 0, slot = -1;
+  };
+  std::vector<Grain> by_tag;         // kept between LAMMPS's builds, when local order changes
+  std::vector<int> local_grains;     // local indices of the group's atoms, since the last build
+  std::vector<tagint> local_tags;    // and their tags
+  std::vector<Grain> local_state;    // and their state, in that order
+  std::vector<Partner> partners;
+  std::vector<int> free_slots;
+  int nslots = 0;
+  int capacity = 16;
+  std::vector<Partner> found;    // one grain's, while it is listed
+  bigint seen_build = -1;        // LAMMPS's last reneighbouring this fix has seen
+
+  std::vector<Sawtooth::ContactCoeffs> law;            // [grain type][base type], (ntypes+1)^2
+  const Sawtooth::ContactCoeffs *one_law = nullptr;    // &law[...] if every pair has it
+  PairGranLJ::ContactBatch batch;
+  bool contact_arms = true;
+  double overlap_sq = 0.0, step_sq = 0.0;
+  double energy = 0.0;
+  double on_base[2] = {0.0, 0.0}, on_base_all[2] = {0.0, 0.0};    // force of the grains on it
+  bigint on_base_step = -1;
+
+  void gather_base();
+  void bin_base();
+  void forget_all();
+  void widen();
+  void list(int i, Grain &g, double displacement);
+  template <bool CONTACT_ARMS> void compute(int vflag);
+  template <bool CONTACT_ARMS> void flush(int contacts, int runs, bool energy);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
