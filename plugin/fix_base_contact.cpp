@@ -6,9 +6,9 @@
    The base of fix vibrate is rigid: every disk sits at its rest position plus one displacement
    along y. In the base's frame the disks stand still, so a grain's base partners, listed within
    contact range + skin, stay valid until the grain itself has moved by the skin in that frame;
-   each grain is listed again on its own when it has, and all of them when LAMMPS reneighbours
-   (local indices change then). A grain farther from the base's band than its contact range
-   plus the skin has no partners until it has moved by that distance. The pair style must leave
+   each grain is listed again on its own when it has. Its partners are kept by tag, so they
+   survive LAMMPS's sorting and migration. A grain farther from the base's band than its
+   contact range plus the skin has no partners until it has moved by that distance. The pair style must leave
    the grain-base type pairs out of its lists (cutoff 0 in pair_coeff), or they would count
    twice; the law, its coefficients and its limits are the pair style's. */
 
@@ -80,6 +80,16 @@ int FixBaseContact::setmask()
 
 void FixBaseContact::init()
 {
+  if (update->whichflag == 2)
+    error->all(FLERR, "{}: not for energy minimization (it computes forces in post_force only)",
+               CMD);
+  if (!atom->tag_enable)
+    error->all(FLERR, "{}: needs atom IDs (the grains' partners are kept by ID)", CMD);
+  if (domain->box_change_size || domain->box_change_shape)
+    error->all(FLERR,
+               "{}: the box changes size or shape during the run; the base's cells and periodic "
+               "images are set at its start",
+               CMD);
   Fix *f = nullptr;
   for (int k = 0; k < modify->nfix; k++)
     if (vibrate_id == modify->fix[k]->id) f = modify->fix[k];
@@ -109,11 +119,13 @@ void FixBaseContact::init()
     error->all(FLERR, "{}: some atoms are in group {} and in the base (group {} of fix {})", CMD,
                group->names[igroup], group->names[vibrate->igroup], vibrate_id);
   law.assign((ntypes + 1) * (ntypes + 1), ContactCoeffs{0.0, 0.0, 0.0, 0.0});
+  checked.assign(ntypes + 1, 0);    // the grain types whose pairs with the base were checked
   const ContactCoeffs *first_law = nullptr;
   bool same = true;
   for (int ti = 1; ti <= ntypes; ti++)
     for (int tb = 1; tb <= ntypes; tb++) {
       if (!seen[1 + ti] || !seen[1 + ntypes + 1 + tb]) continue;
+      checked[ti] = 1;
       const int lo = std::min(ti, tb), hi = std::max(ti, tb);    // the pair style's order
       if (!pair->type_pair_excluded(lo, hi))
         error->all(FLERR,
@@ -199,8 +211,14 @@ void FixBaseContact::bin_base()
   for (int i = 0; i < atom->nlocal; i++)
     if (atom->mask[i] & groupbit) rmax_local = std::max(rmax_local, atom->radius[i]);
   MPI_Allreduce(&rmax_local, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  grain_rmax = rmax;
   const double range = CUTOFF_FACTOR * (rmax + base_rmax) + skin;
   periodic_x = domain->xperiodic;
+  if (periodic_x && domain->xprd < 2.0 * range)
+    error->all(FLERR,
+               "{}: the periodic box is {} wide, less than twice a grain's reach to the base "
+               "({}): a grain could touch two images of one disk",
+               CMD, domain->xprd, range);
   if (periodic_x) {
     cell_xlo = domain->boxlo[0];
     ncx = std::max(1, (int) (domain->xprd / range));
@@ -266,8 +284,16 @@ void FixBaseContact::list(int i, Grain &g, double d)
     Sawtooth::stop_one(error, FLERR,
                        fmt::format("[non_finite] {}: atom {} is at ({}, {}) on step {}", CMD, t,
                                    atom->x[i][0], atom->x[i][1], update->ntimestep));
+  if (ri > grain_rmax || !checked[atom->type[i]])
+    Sawtooth::stop_one(error, FLERR,
+                       fmt::format("{}: atom {} (type {}, radius {}) joined the grains after the "
+                                   "run started with a new type or a radius above {}; start a "
+                                   "new run",
+                                   CMD, t, atom->type[i], ri, grain_rmax));
   g.ref_x = px;
   g.ref_y = py;
+  g.radius = ri;
+  g.type = atom->type[i];
   g.npartners = 0;
   const double range = CUTOFF_FACTOR * (ri + base_rmax);
   const double gap = std::max(py - base_yhi, base_ylo - py) - range;
@@ -376,7 +402,10 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
     const int i = local_grains[k];
     Grain &g = local_state[k];
     const double mx = x[i][0] - g.ref_x, my = (x[i][1] - d) - g.ref_y;
-    if (!(mx * mx + my * my <= g.slack_sq)) list(i, g, d);    // NaN: never listed
+    // NaN: never listed; a new radius or type (a fix, or a command between runs without setup)
+    // needs new partners and a new law
+    if (!(mx * mx + my * my <= g.slack_sq) || radius[i] != g.radius || type[i] != g.type)
+      list(i, g, d);
     const int n = g.npartners;
     if (n == 0) continue;
     if (m + n > batch.capacity) {
@@ -424,6 +453,8 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
     runs++;
   }
   flush<CONTACT_ARMS>(m, runs, want_energy);
+  forces_step = update->ntimestep;
+  if (want_energy) energy_step = update->ntimestep;
 }
 
 template <bool CONTACT_ARMS> void FixBaseContact::flush(int contacts, int runs, bool want_energy)
@@ -473,11 +504,46 @@ template <bool CONTACT_ARMS> void FixBaseContact::flush(int contacts, int runs, 
   }
 }
 
+// The contacts' LJ energy at the positions of this step's forces: tallied with them when the
+// step computes the potential energy, else summed here on demand.
 double FixBaseContact::compute_scalar()
 {
+  if (energy_step != update->ntimestep) {
+    if (forces_step != update->ntimestep)
+      error->all(FLERR,
+                 "{}: its energy is known only on a step whose forces it computed (step {}, not "
+                 "{}); read it during a run",
+                 CMD, forces_step, update->ntimestep);
+    energy = contact_energy();
+    energy_step = update->ntimestep;
+  }
   double all = 0.0;
   MPI_Allreduce(&energy, &all, 1, MPI_DOUBLE, MPI_SUM, world);
   return all;
+}
+
+double FixBaseContact::contact_energy() const
+{
+  double d, vb;
+  vibrate->motion_now(d, vb);
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const int stride = atom->ntypes + 1;
+  double sum = 0.0;
+  for (size_t k = 0; k < local_grains.size(); k++) {
+    const Grain &g = local_state[k];
+    const int i = local_grains[k];
+    for (int p = 0; p < g.npartners; p++) {
+      const Partner &b = partners[(size_t) g.slot * capacity + p];
+      const double dx = x[i][0] - b.x, dy = x[i][1] - (b.y + d);
+      const double rsq = dx * dx + dy * dy, sigma = radius[i] + b.radius;
+      if (rsq < CUTOFF_SQ_FACTOR * (sigma * sigma))
+        sum +=
+            Sawtooth::lj_energy(sigma * sigma, rsq, law[type[i] * stride + base[b.disk].type].eps);
+    }
+  }
+  return sum;
 }
 
 // The force of the group's grains on the base: x, then y.

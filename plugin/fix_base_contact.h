@@ -43,6 +43,8 @@ class FixBaseContact : public Fix {
   };
   std::vector<Disk> base;
   double base_ylo = 0.0, base_yhi = 0.0, base_rmax = 0.0;
+  double grain_rmax = 0.0;      // the largest grain radius at the run's start: sets the cells
+  std::vector<char> checked;    // grain types whose pairs with the base types were checked
   // the disks binned by rest position: cells at least one grain's partner range wide
   double cell_xlo = 0.0, cell_ylo = 0.0, cell_wx = 1.0, cell_wy = 1.0;
   int ncx = 0, ncy = 0;
@@ -60,7 +62,8 @@ class FixBaseContact : public Fix {
   };
   struct Grain {    // as made: never listed (a NaN reference fails every test)
     double ref_x = std::numeric_limits<double>::quiet_NaN(), ref_y = 0.0, slack_sq = 0.0;
-    int npartners = 0, slot = -1;
+    double radius = 0.0;    // its radius and type when listed: listed again if they change
+    int type = 0, npartners = 0, slot = -1;
   };
   std::vector<Grain> by_tag;         // kept between LAMMPS's builds, when local order changes
   std::vector<int> local_grains;     // local indices of the group's atoms, since the last build
@@ -79,6 +82,8 @@ class FixBaseContact : public Fix {
   bool contact_arms = true;
   double overlap_sq = 0.0, step_sq = 0.0;
   double energy = 0.0;
+  bigint forces_step = -1, energy_step = -1;    // the steps of the last forces and energy
+  double contact_energy() const;
   double on_base[2] = {0.0, 0.0}, on_base_all[2] = {0.0, 0.0};    // force of the grains on it
   bigint on_base_step = -1;
 

@@ -83,7 +83,9 @@ def settled(tmp_path, engine):
     return tmp_path / "settle" / "settled.data"
 
 
-def run(tmp_path, engine, name, data, path, body, arms="contact", laws=1, skin="", grid=None):
+def run(
+    tmp_path, engine, name, data, path, body, arms="contact", laws=1, skin="", grid=None, **extra
+):
     """The settled scene under 'pair' (the pair style lists the grain-base pairs) or 'fix'."""
     retype = "" if laws == 1 else TYPE3.format(cut=" 0" if path == "fix" else "")
     contacts = NO_PAIR + FIX.format(skin=skin) if path == "fix" else ON_BASE
@@ -91,7 +93,7 @@ def run(tmp_path, engine, name, data, path, body, arms="contact", laws=1, skin="
     parts = dict(data=data, arms=arms, retype=retype, contacts=contacts, body=body + DUMP)
     deck = from_data(processors=processors, **parts)
     np_ = 2 if grid else 1
-    res = engines.run_lammps(deck, tmp_path / name, VARS, engine=engine, np=np_).check()
+    res = engines.run_lammps(deck, tmp_path / name, VARS | extra, engine=engine, np=np_).check()
     return read_dump(tmp_path / name / "state.dump"), first_thermo(res.stdout)
 
 
@@ -251,3 +253,67 @@ def test_broken_limits_name_the_grain_and_the_disk(tmp_path, engine, settled, li
     assert m, res.output[-1500:]
     assert int(m.group(1)) == grain_id
     assert atoms["type"][atoms["id"] == int(m.group(2))][0] == 2
+
+
+ENERGY_EVERY_STEP = """variable e equal f_base_contact
+fix record all ave/time 1 1 1 v_e file energy.txt format " %.17g"
+thermo {thermo}
+run 200
+"""
+
+
+def test_energy_on_every_step_it_is_read(tmp_path, engine, settled):
+    """The fix's scalar read on every step: tallied with the forces where the step computes pe
+    (thermo every step), summed on demand where it does not (thermo every 100): the same."""
+    files = {}
+    for thermo in (1, 100):
+        name = f"thermo{thermo}"
+        body = ENERGY_EVERY_STEP.format(thermo=thermo)
+        run(tmp_path, engine, name, settled, "fix", body)
+        files[thermo] = np.loadtxt(tmp_path / name / "energy.txt", comments="#")
+    tallied, on_demand = files[1][:, 1], files[100][:, 1]
+    assert len(tallied) == 201 and (tallied > 0).all()
+    assert np.abs(on_demand - tallied).max() <= 1e-12 * tallied.max()
+
+
+def test_a_grain_that_grows_is_listed_again(tmp_path, engine, settled):
+    """The base at rest (A = 0) and the bed settled on it; then, between sub-runs without setup
+    (run every, pre no), the smallest grain touching the base grows to the largest diameter: its
+    partners must be listed again with its new reach, as the pair style's lists (whose cutoff
+    already holds the largest grain) find them. The fix's skin, 0.02, is below the growth of its
+    contact range (2^(1/6) x 0.05), and the resting grain hardly moves."""
+    atoms = read_sphere_data(settled)
+    grains = atoms["type"] == 1
+    low = np.flatnonzero(grains & (atoms["y"] < np.quantile(atoms["y"][grains], 0.3)))
+    grain = int(atoms["id"][low[np.argmin(atoms["radius"][low])]])
+    dmax = 2 * atoms["radius"][grains].max()
+    assert dmax - 2 * atoms["radius"][atoms["id"] == grain][0] > 0.05
+    body = f'run 2000\nrun 400 pre no every 100 "set atom {grain} diameter {dmax:.17g}"\n'
+    a, _ = run(tmp_path, engine, "pair", settled, "pair", body, A=0.0)
+    b, _ = run(tmp_path, engine, "fix", settled, "fix", body, skin=" skin 0.02", A=0.0)
+    assert_same(a, b, 1e-7)
+
+
+REFUSED = {
+    "minimize": ("min_style cg\nminimize 0 1e-8 10 100\n", r"not for energy minimization"),
+    "box changes": (
+        "fix grow all deform 1 x final 0 31 remap x\nrun 10\n",
+        r"the box changes size or shape during the run",
+    ),
+    "periodic box too narrow": (
+        "group keep id <> 1 8\ngroup keep id 400\ngroup away subtract all keep\n"
+        "delete_atoms group away\n"
+        "change_box all x final 0 1.5 remap units box\nrun 1\n",
+        r"the periodic box is 1.5 wide, less than twice a grain's reach",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(REFUSED))
+def test_runs_it_cannot_serve_are_refused(tmp_path, engine, settled, case):
+    body, message = REFUSED[case]
+    parts = dict(processors="", data=settled, arms="contact", retype="", body=body)
+    deck = from_data(contacts=NO_PAIR + FIX.format(skin=""), **parts)
+    res = engines.run_lammps(deck, tmp_path / "refused", VARS, engine=engine)
+    assert res.returncode != 0
+    assert re.search(message, res.output), res.output[-1500:]
