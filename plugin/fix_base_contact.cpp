@@ -318,14 +318,20 @@ void FixBaseContact::list(int i, Grain &g, double d)
         columns[ncol++] = c;
     }
   }
-  const double period = domain->xprd;
+  const double period = domain->xprd, half_period = 0.5 * period;
   for (int iy = std::max(0, iy0 - 1); iy <= std::min(ncy - 1, iy0 + 1); iy++)
     for (int c = 0; c < ncol; c++) {
       const int cell = iy * ncx + columns[c];
       for (int m = cell_first[cell]; m < cell_first[cell + 1]; m++) {
         const int k = cell_disks[m];
         const Disk &b = base[k];
-        const double shift = periodic_x ? period * std::nearbyint((px - b.x) / period) : 0.0;
+        // the nearest image: grains and disks are within the box but for a skin, so the
+        // separation is within one period (comparisons: nearbyint is a libm call on x86-64)
+        const double sep = px - b.x;
+        const double shift = !periodic_x ? 0.0
+            : sep > half_period          ? period
+            : sep < -half_period         ? -period
+                                         : 0.0;
         const double dx = px - (b.x + shift), dy = py - b.y;
         const double reach = CUTOFF_FACTOR * (ri + b.radius) + skin;
         if (dx * dx + dy * dy < reach * reach)

@@ -253,9 +253,12 @@ template <bool STRATA> void FixFlowStrata::accumulate()
   const int nlocal = atom->nlocal;
   double *sum_vx = acc.data();
   double *count = acc.data() + nlevels;
-  double &above = acc[2 * nlevels];
-  double &total_sum = acc[acc_size() - 2];
-  double &total_count = acc[acc_size() - 1];
+  // the sums over all grains in locals (the same additions in the same order), stored back
+  // after the loop: through references into acc each one waited on the last store. Without
+  // strata acc holds the two totals only.
+  double above = STRATA ? acc[2 * nlevels] : 0.0;
+  double total_sum = acc[acc_size() - 2];
+  double total_count = acc[acc_size() - 1];
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double vx = v[i][0];
@@ -279,6 +282,9 @@ template <bool STRATA> void FixFlowStrata::accumulate()
       }
     }
   }
+  if (STRATA) acc[2 * nlevels] = above;
+  acc[acc_size() - 2] = total_sum;
+  acc[acc_size() - 1] = total_count;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -112,14 +112,16 @@ void FixVibrate::initial_integrate(int)
 {
   double dx, vx;
   motion_now(dx, vx);
-  double **x = atom->x;
-  double **v = atom->v;
+  using Triple = double[3];    // contiguous per-atom arrays, indexed flat; everything in locals
+  Triple *x = (Triple *) atom->x[0], *v = (Triple *) atom->v[0];
+  const double *rest_of = rest;
   const int *mask = atom->mask;
-  for (int i = 0; i < atom->nlocal; i++)
-    if (mask[i] & groupbit) {
-      x[i][axis] = rest[i] + dx;
+  const int bit = groupbit, along = axis, nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & bit) {
+      x[i][along] = rest_of[i] + dx;
       v[i][0] = v[i][1] = v[i][2] = 0.0;
-      v[i][axis] = vx;
+      v[i][along] = vx;
     }
 }
 

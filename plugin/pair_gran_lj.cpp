@@ -141,6 +141,7 @@ void PairGranLJ::eval()
   if (batch.capacity == 0) batch.reserve(BATCH_CONTACTS);
   int *cj = batch.j.data(), *run_atom = batch.run_atom.data(), *run_end = batch.run_end.data();
   double *cdx = batch.dx.data(), *cdy = batch.dy.data(), *crsq = batch.rsq.data();
+  double *cradius = batch.radius_j.data();
   int m = 0, runs = 0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -153,6 +154,7 @@ void PairGranLJ::eval()
         batch.reserve(jnum);
         cj = batch.j.data(), run_atom = batch.run_atom.data(), run_end = batch.run_end.data();
         cdx = batch.dx.data(), cdy = batch.dy.data(), crsq = batch.rsq.data();
+        cradius = batch.radius_j.data();
       }
     }
     const double xi = x[i][0], yi = x[i][1], radi = radius[i];
@@ -162,9 +164,11 @@ void PairGranLJ::eval()
       const double dx = xi - x[j][0];
       const double dy = yi - x[j][1];
       const double rsq = dx * dx + dy * dy;
-      const double sigma = radi + radius[j];
+      const double radj = radius[j];
+      const double sigma = radi + radj;
       const double sigma_sq = sigma * sigma;
       cj[m] = j;
+      cradius[m] = radj;
       cdx[m] = dx;
       cdy[m] = dy;
       crsq[m] = rsq;
@@ -213,8 +217,8 @@ void PairGranLJ::ContactBatch::reserve(int contacts)
     a->resize(contacts);
 }
 
-// Velocities, spins and radii of each selected contact, and its coefficients unless every type
-// pair has the same.
+// Velocities, spins and atom i's radius for each selected contact (select wrote j's radius, which
+// it had loaded), and its coefficients unless every type pair has the same.
 template <bool TANGENTIAL> void PairGranLJ::gather(int runs)
 {
   using Triple = double[3];
@@ -227,7 +231,7 @@ template <bool TANGENTIAL> void PairGranLJ::gather(int runs)
   const int *run_end = batch.run_end.data();
   double *dvx = batch.dvx.data(), *dvy = batch.dvy.data();
   double *omega_i = batch.omega_i.data(), *omega_j = batch.omega_j.data();
-  double *radius_i = batch.radius_i.data(), *radius_j = batch.radius_j.data();
+  double *radius_i = batch.radius_i.data();
   double *eps = batch.eps.data(), *gamma_n = batch.gamma_n.data();
   double *gamma_s = batch.gamma_s.data(), *mu = batch.mu.data();
   int c = 0;
@@ -243,7 +247,6 @@ template <bool TANGENTIAL> void PairGranLJ::gather(int runs)
       omega_i[c] = omegai;
       omega_j[c] = TANGENTIAL ? omega[j][2] : 0.0;
       radius_i[c] = radi;
-      radius_j[c] = radius[j];
       if (!one_law) {
         const ContactCoeffs &coeffs = coeffs_i[type[j]];
         eps[c] = coeffs.eps;

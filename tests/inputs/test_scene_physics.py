@@ -79,7 +79,10 @@ def test_mirrored_teeth_reverse_the_flow(tmp_path):
         n = np.array([c["ncount"] for c in f.chunks])
         v = np.array([c["vx"] for c in f.chunks])
         weighted = (n * v).sum(axis=0) / n.sum(axis=0)
-        assert np.allclose(weighted, summ["overall"]["block_values"], rtol=1e-9, atol=1e-12)
+        # the file's counts carry 10 significant digits: a block value near 0 is known to about
+        # 1e-10 of the largest level velocity, not to 1e-9 of itself
+        tol = 1e-9 * np.abs(v).max()
+        assert np.allclose(weighted, summ["overall"]["block_values"], rtol=1e-9, atol=tol)
 
 
 @pytest.mark.long
