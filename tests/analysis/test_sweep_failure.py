@@ -85,11 +85,11 @@ def test_lammps_error_is_recorded_and_others_finish(tmp_path):
 
 def test_timeout_is_a_failure(tmp_path):
     out = tmp_path / "sweep"
-    # cycles=3000 takes far longer than the 6 s allowed; cycles=4 well under. At f = 0.5, not
+    # cycles=300000 takes far longer than the 6 s allowed; cycles=4 well under. At f = 0.5, not
     # SET's 1.0: a layer shaken that hard throws a grain out of the box now and then (lost_grains)
     proc = run_sweep(
         "--grid",
-        "cycles=4,3000",
+        "cycles=4,300000",
         *[a if a != "f=1.0" else "f=0.5" for a in SET],
         "--timeout",
         "6",
@@ -102,9 +102,9 @@ def test_timeout_is_a_failure(tmp_path):
     )
     rows = {r["cycles"]: r for r in read_csv(out / "results.csv")}
     assert rows["4"]["status"] == "ok"
-    assert rows["3000"]["status"] == "failed" and "timeout after 6 s" in rows["3000"]["error"]
-    assert 6 <= float(rows["3000"]["wall_time"]) < 40
-    rec = json.loads((out / "points" / rows["3000"]["dir"] / "failed.json").read_text())
+    assert rows["300000"]["status"] == "failed" and "timeout after 6 s" in rows["300000"]["error"]
+    assert 6 <= float(rows["300000"]["wall_time"]) < 40
+    rec = json.loads((out / "points" / rows["300000"]["dir"] / "failed.json").read_text())
     assert rec["log_tail"], "the log tail of the stopped run is kept"
     assert rec["ending"]["kind"] == "timeout"
     assert "timeout" in proc.stdout

@@ -118,7 +118,7 @@ def test_failure_and_timeout_in_partitions(tmp_path):
     proc = run_sweep(
         "--grid",
         "dt=0.005,0.5",
-        "cycles=4,3000",
+        "cycles=4,300000",
         "--set",
         *set_,
         "--partitions",
@@ -132,10 +132,10 @@ def test_failure_and_timeout_in_partitions(tmp_path):
     )
     rows = {(r["dt"], r["cycles"]): r for r in read_csv(out / "results.csv")}
     assert rows["0.005", "4"]["status"] == "ok"
-    timed_out = rows["0.005", "3000"]
+    timed_out = rows["0.005", "300000"]
     assert timed_out["status"] == "failed" and "timeout" in timed_out["error"]
     assert (out / "points" / timed_out["dir"] / "lammps.incomplete").exists()
-    for key in (("0.5", "4"), ("0.5", "3000")):
+    for key in (("0.5", "4"), ("0.5", "300000")):
         r = rows[key]
         assert r["status"] == "failed" and "LAMMPS error" in r["error"]
         rec = json.loads((out / "points" / r["dir"] / "failed.json").read_text())
