@@ -137,10 +137,11 @@ void FixNVEDisc::final_integrate()
   const double half = dtf;
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & bit) {
-      if (gravity) f[i][1] += rmass[i] * yacc;
+      double fy = f[i][1];
+      if (gravity) f[i][1] = fy = fy + rmass[i] * yacc;
       const Factors &k = factors_of(table, rmass, radius, half, i);
       v[i][0] += k.translate * f[i][0];
-      v[i][1] += k.translate * f[i][1];
+      v[i][1] += k.translate * fy;
       omega[i][2] += k.rotate * torque[i][2];
     }
 }
