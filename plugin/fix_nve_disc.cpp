@@ -93,6 +93,13 @@ static inline const FixNVEDisc::Factors &factors_of(FixNVEDisc::Factors *factors
   return k;
 }
 
+// The factors for every local atom slot (a slot never filled has mass 0: it is divided out).
+FixNVEDisc::Factors *FixNVEDisc::factor_table()
+{
+  if ((int) factors.size() < atom->nmax) factors.resize(atom->nmax, Factors{0.0, 0.0, 0.0, 0.0});
+  return factors.data();
+}
+
 // Per-atom arrays as flat triples (they are contiguous), and each new velocity kept in a local:
 // with double** rows the compiler must assume x and v alias and reloads v after storing it.
 using Triple = double[3];
@@ -106,8 +113,7 @@ void FixNVEDisc::initial_integrate(int)
   const int *mask = atom->mask;
   const double dt = dtv;    // locals: members are reloaded after every store
   const int bit = groupbit, nlocal = atom->nlocal;
-  if ((int) factors.size() < atom->nmax) factors.resize(atom->nmax, Factors{0.0, 0.0, 0.0, 0.0});
-  Factors *table = factors.data();
+  Factors *table = factor_table();
   const double half = dtf;
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & bit) {
@@ -132,8 +138,7 @@ void FixNVEDisc::final_integrate()
   const double yacc = -g;
   const bool gravity = g != 0.0;
   const int bit = groupbit, nlocal = atom->nlocal;
-  if ((int) factors.size() < atom->nmax) factors.resize(atom->nmax, Factors{0.0, 0.0, 0.0, 0.0});
-  Factors *table = factors.data();
+  Factors *table = factor_table();
   const double half = dtf;
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & bit) {

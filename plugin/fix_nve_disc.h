@@ -36,6 +36,7 @@ class FixNVEDisc : public Fix {
 
  private:
   std::vector<Factors> factors;
+  Factors *factor_table();
 };
 
 }    // namespace LAMMPS_NS
