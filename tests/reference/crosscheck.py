@@ -14,7 +14,8 @@ from analysis.lammps_files import read_dump
 LAMMPS_HEAD = engines.DECK_HEAD
 
 # builds the scene, runs it for whole cycles (base back at rest, grains in contact and moving),
-# writes its state and the forces of that state (run 0: full-step velocities)
+# writes its state, the forces of that state (run 0: full-step velocities) and the force of the
+# grains on the base (fix base/contact's vector: the base disks carry no force in LAMMPS)
 MAKE_STATE = (
     LAMMPS_HEAD
     + """include ${inputs}/scene.lmp
@@ -23,6 +24,7 @@ run $(v_warm_cycles*v_steps_per_cycle)
 run 0
 write_data state.data nocoeff
 write_dump all custom forces.dump id type fx fy tqz x y modify format float %.17g sort id
+print "$(f_base_contact[1]:%.17g) $(f_base_contact[2]:%.17g)" file base_force.txt screen no
 """
 )
 
@@ -44,6 +46,7 @@ FORCES_FROM_STATE = (
     FROM_STATE
     + """run 0
 write_dump all custom forces.dump id type fx fy tqz modify format float %.17g sort id
+print "$(f_base_contact[1]:%.17g) $(f_base_contact[2]:%.17g)" file base_force.txt screen no
 """
 )
 

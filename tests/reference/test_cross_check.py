@@ -34,15 +34,13 @@ def state(tmp_path_factory):
 def test_identical_state_gives_identical_forces(state, variant):
     params = {k: v for k, v in SCENE.items() if k != "warm_cycles"} | variant
     name = "_".join(variant) or "paper"
+    where = state / f"lmp_{name}" if variant else state
     if variant:  # the LAMMPS forces of this variant, on the same state
         engines.run_lammps(
-            FORCES_FROM_STATE,
-            state / f"lmp_{name}",
-            variables=params | {"data": state / "state.data"},
+            FORCES_FROM_STATE, where, variables=params | {"data": state / "state.data"}
         ).check()
-        lmp = read_dump(state / f"lmp_{name}" / "forces.dump")
-    else:
-        lmp = read_dump(state / "forces.dump")
+    lmp = read_dump(where / "forces.dump")
+    on_base = np.loadtxt(where / "base_force.txt")
     run_reference(
         state,
         params,
@@ -63,6 +61,12 @@ def test_identical_state_gives_identical_forces(state, variant):
         err = np.abs(lmp[a][grains] - ref[b][grains]).max() / scale
         print(f"{variant or 'paper'} {a}: max |LAMMPS - kernel| / max |LAMMPS| = {err:.2e}")
         assert err <= 1e-10
+    # the force of the grains on the base: the sum of the kernel's reactions on its disks
+    base = ~grains
+    kernel_on_base = np.array([ref["fx"][base].sum(), ref["fy"][base].sum()])
+    assert kernel_on_base[1] < 0  # the bed's weight
+    scale = np.abs(ref["fy"][base]).max() * np.sqrt(base.sum())
+    assert np.abs(on_base - kernel_on_base).max() <= 1e-10 * scale, (on_base, kernel_on_base)
 
 
 def test_trajectories_agree_then_diverge_exponentially(state):
