@@ -188,6 +188,8 @@ void FixBaseContact::gather_base()
   std::sort(base.begin(), base.end(), [](const Disk &a, const Disk &b) {
     return a.tag < b.tag;
   });
+  base_tags.resize(base.size());
+  for (size_t k = 0; k < base.size(); k++) base_tags[k] = base[k].tag;
   if (base.empty())
     error->all(FLERR, "{}: the base (group {} of fix {}) has no atoms", CMD,
                group->names[vibrate->igroup], vibrate_id);
@@ -274,6 +276,13 @@ void FixBaseContact::widen()
   capacity = wider;
 }
 
+// A grain without partners gives its slot back.
+void FixBaseContact::release(Grain &g)
+{
+  if (g.slot >= 0) free_slots.push_back(g.slot);
+  g.slot = -1;
+}
+
 // Grain i's partners: the disks within contact range + skin of its position in the base's
 // frame, and how far it may move before they are listed again.
 void FixBaseContact::list(int i, Grain &g, double d)
@@ -299,8 +308,7 @@ void FixBaseContact::list(int i, Grain &g, double d)
   const double gap = std::max(py - base_yhi, base_ylo - py) - range;
   if (gap > skin) {    // farther from the base's band than its range + skin: none for a while
     g.slack_sq = gap * gap;
-    if (g.slot >= 0) free_slots.push_back(g.slot);
-    g.slot = -1;
+    release(g);
     return;
   }
   g.slack_sq = skin * skin;
@@ -339,8 +347,7 @@ void FixBaseContact::list(int i, Grain &g, double d)
       }
     }
   if (found.empty()) {
-    if (g.slot >= 0) free_slots.push_back(g.slot);
-    g.slot = -1;
+    release(g);
     return;
   }
   while ((int) found.size() > capacity) widen();
@@ -364,17 +371,12 @@ void FixBaseContact::post_force(int vflag)
     compute<false>(vflag);
 }
 
-// Contacts per batch, as in the pair style.
-static const int BATCH_CONTACTS = 256;
-
 // Each grain's partners inside their contact range are selected into a batch (branch-free, as
 // in the pair style), the batch is evaluated by the pair style's vectorised law, and each
 // grain's contacts are summed into its force and torque in partner order.
 template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
 {
   v_init(vflag);
-  const bool want_energy = update->eflag_global == update->ntimestep;
-  energy = 0.0;
   on_base[0] = on_base[1] = 0.0;
   on_base_step = -1;
   double d, vb;
@@ -394,7 +396,7 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
         local_state.push_back(by_tag[t]);
       }
   }
-  if (batch.capacity == 0) batch.reserve(BATCH_CONTACTS);
+  if (batch.capacity == 0) batch.reserve(PairGranLJ::BATCH_CONTACTS);
 
   using Triple = double[3];
   const Triple *x = (const Triple *) atom->x[0], *v = (const Triple *) atom->v[0];
@@ -415,7 +417,7 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
     const int n = g.npartners;
     if (n == 0) continue;
     if (m + n > batch.capacity) {
-      flush<CONTACT_ARMS>(m, runs, want_energy);
+      flush<CONTACT_ARMS>(m, runs);
       m = runs = 0;
       if (n > batch.capacity) batch.reserve(n);
     }
@@ -458,31 +460,18 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
     batch.run_end[runs] = m;
     runs++;
   }
-  flush<CONTACT_ARMS>(m, runs, want_energy);
+  flush<CONTACT_ARMS>(m, runs);
   forces_step = update->ntimestep;
-  if (want_energy) energy_step = update->ntimestep;
+  energy_step = -1;    // new forces: the energy is summed again when read
 }
 
-template <bool CONTACT_ARMS> void FixBaseContact::flush(int contacts, int runs, bool want_energy)
+template <bool CONTACT_ARMS> void FixBaseContact::flush(int contacts, int runs)
 {
   if (contacts == 0) return;
   const PairGranLJ::ContactBatch &b = batch;
-  if (PairGranLJ::evaluate<true, true, CONTACT_ARMS>(batch, contacts, one_law, overlap_sq,
-                                                     step_sq)) {
-    int c = 0;    // the first contact, in grain and partner order, that breaks a limit
-    for (int k = 0; k < runs; k++)
-      for (const int i = b.run_atom[k]; c < b.run_end[k]; c++) {
-        const double sigma = b.radius_i[c] + b.radius_j[c];
-        const tagint disk = base[b.j[c]].tag;
-        if (Sawtooth::overlaps(b.rsq[c], sigma, overlap_sq))
-          pair->overlap_stop(CMD, atom->tag[i], disk, std::sqrt(b.rsq[c]), sigma);
-        if (Sawtooth::too_fast(b.dx[c], b.dy[c], b.rsq[c], b.dvx[c], b.dvy[c], sigma, step_sq))
-          pair->step_stop(CMD, atom->tag[i], disk,
-                          (b.dvx[c] * b.dx[c] + b.dvy[c] * b.dy[c]) / std::sqrt(b.rsq[c]), sigma);
-      }
-  }
+  if (PairGranLJ::evaluate<true, true, CONTACT_ARMS>(batch, contacts, one_law, overlap_sq, step_sq))
+    pair->limit_stop(CMD, batch, runs, overlap_sq, step_sq, base_tags.data());
   double **f = atom->f, **torque = atom->torque;
-  const int stride = atom->ntypes + 1;
   int c = 0;
   for (int k = 0; k < runs; k++) {
     const int i = b.run_atom[k];
@@ -491,12 +480,6 @@ template <bool CONTACT_ARMS> void FixBaseContact::flush(int contacts, int runs, 
       fxi += b.fx[c];
       fyi += b.fy[c];
       tzi += b.torque_i[c];
-      if (want_energy) {
-        const double sigma = b.radius_i[c] + b.radius_j[c];
-        const double eps = one_law ? one_law->eps
-                                   : law[atom->type[i] * stride + base[b.j[c]].type].eps;
-        energy += Sawtooth::lj_energy(sigma * sigma, b.rsq[c], eps);
-      }
       if (vflag_global) {
         double w[6] = {b.dx[c] * b.fx[c], b.dy[c] * b.fy[c], 0.0, b.dx[c] * b.fy[c], 0.0, 0.0};
         v_tally(i, w);
@@ -510,8 +493,8 @@ template <bool CONTACT_ARMS> void FixBaseContact::flush(int contacts, int runs, 
   }
 }
 
-// The contacts' LJ energy at the positions of this step's forces: tallied with them when the
-// step computes the potential energy, else summed here on demand.
+// The contacts' LJ energy at the positions of this step's forces, summed when it is read (the
+// positions do not change between the forces and the end of the step).
 double FixBaseContact::compute_scalar()
 {
   if (energy_step != update->ntimestep) {

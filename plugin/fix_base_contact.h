@@ -42,6 +42,7 @@ class FixBaseContact : public Fix {
     int type;
   };
   std::vector<Disk> base;
+  std::vector<tagint> base_tags;    // base[k].tag, for the limit stops
   double base_ylo = 0.0, base_yhi = 0.0, base_rmax = 0.0;
   double grain_rmax = 0.0;      // the largest grain radius at the run's start: sets the cells
   std::vector<char> checked;    // grain types whose pairs with the base types were checked
@@ -92,8 +93,9 @@ class FixBaseContact : public Fix {
   void forget_all();
   void widen();
   void list(int i, Grain &g, double displacement);
+  void release(Grain &g);
   template <bool CONTACT_ARMS> void compute(int vflag);
-  template <bool CONTACT_ARMS> void flush(int contacts, int runs, bool energy);
+  template <bool CONTACT_ARMS> void flush(int contacts, int runs);
 };
 
 }    // namespace LAMMPS_NS

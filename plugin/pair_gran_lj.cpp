@@ -112,9 +112,6 @@ void PairGranLJ::compute(int eflag, int vflag)
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
-// Contacts per batch: its arrays (about 40 kB) stay in the near caches; 64 to 1024 run alike.
-static const int BATCH_CONTACTS = 256;
-
 static bool same_law(const ContactCoeffs &a, const ContactCoeffs &b)
 {
   return a.eps == b.eps && a.gamma_n == b.gamma_n && a.gamma_s == b.gamma_s && a.mu == b.mu;
@@ -193,7 +190,7 @@ void PairGranLJ::flush(int contacts, int runs)
   limits(overlap_sq, step_sq);
   const ContactCoeffs *law = one_law ? &common_law : nullptr;
   if (evaluate<DAMPING, TANGENTIAL, CONTACT_ARMS>(batch, contacts, law, overlap_sq, step_sq))
-    limit_error(runs, overlap_sq, step_sq);
+    limit_stop(STYLE, batch, runs, overlap_sq, step_sq, atom->tag);
   scatter<EVFLAG, NEWTON, TANGENTIAL>(runs);
 }
 
@@ -307,19 +304,21 @@ template bool PairGranLJ::evaluate<true, true, true>(ContactBatch &, int, const 
 template bool PairGranLJ::evaluate<true, true, false>(ContactBatch &, int, const ContactCoeffs *,
                                                       double, double);
 
-// The error of the first contact of the batch, in neighbour-list order, that breaks a limit.
-void PairGranLJ::limit_error(int runs, double overlap_sq, double step_sq)
+// The error of the first contact of the batch, in run order, that breaks a limit: atom i of its
+// run and its partner, named by partner_tag[j] (atom tags here; fix base/contact passes the base
+// disks' tags).
+void PairGranLJ::limit_stop(const char *who, const ContactBatch &b, int runs, double overlap_sq,
+                            double step_sq, const tagint *partner_tag) const
 {
-  const ContactBatch &b = batch;
   int c = 0;
   for (int k = 0; k < runs; k++)
     for (const int i = b.run_atom[k]; c < b.run_end[k]; c++) {
       const double sigma = b.radius_i[c] + b.radius_j[c];
       if (Sawtooth::overlaps(b.rsq[c], sigma, overlap_sq))
-        overlap_stop(STYLE, atom->tag[i], atom->tag[b.j[c]], std::sqrt(b.rsq[c]), sigma);
+        overlap_stop(who, atom->tag[i], partner_tag[b.j[c]], std::sqrt(b.rsq[c]), sigma);
       if (Sawtooth::too_fast(b.dx[c], b.dy[c], b.rsq[c], b.dvx[c], b.dvy[c], sigma, step_sq)) {
         const double vdot = b.dvx[c] * b.dx[c] + b.dvy[c] * b.dy[c];
-        step_stop(STYLE, atom->tag[i], atom->tag[b.j[c]], vdot / std::sqrt(b.rsq[c]), sigma);
+        step_stop(who, atom->tag[i], partner_tag[b.j[c]], vdot / std::sqrt(b.rsq[c]), sigma);
       }
     }
 }

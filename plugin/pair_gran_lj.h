@@ -38,14 +38,11 @@ class PairGranLJ : public Pair {
 
   // For fix base/contact, which computes the contacts of a rigid base with this law: the
   // coefficients of a type pair, whether the arms are the contact point's, the two limits as
-  // the squares the contact checks take, whether a type pair is left out of the lists, and the
-  // stops a broken limit ends the run with (naming the style that found it).
+  // the squares the contact checks take, and whether a type pair is left out of the lists.
   Sawtooth::ContactCoeffs pair_coeffs(int i, int j) const;
   bool contact_point_arms() const { return contact_arms != 0; }
   void limits(double &overlap_sq, double &step_sq) const;
   bool type_pair_excluded(int i, int j) const;
-  [[noreturn]] void overlap_stop(const char *who, tagint a, tagint b, double r, double sigma) const;
-  [[noreturn]] void step_stop(const char *who, tagint a, tagint b, double vn, double sigma) const;
 
   // The contacts of one batch, one array per quantity, so that the contact law runs as a
   // vectorised loop over them. A run is the contacts of one atom i, in neighbour-list order.
@@ -63,6 +60,12 @@ class PairGranLJ : public Pair {
   template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
   static bool evaluate(ContactBatch &b, int contacts, const Sawtooth::ContactCoeffs *law,
                        double overlap_sq, double step_sq);
+  // Contacts per batch: its arrays (about 40 kB) stay in the near caches; 64 to 1024 run alike.
+  static constexpr int BATCH_CONTACTS = 256;
+  // The stop for the batch's first contact that breaks a limit (after evaluate said one does),
+  // naming who found it, atom i's tag and its partner's, partner_tag[j].
+  void limit_stop(const char *who, const ContactBatch &b, int runs, double overlap_sq,
+                  double step_sq, const tagint *partner_tag) const;
 
  private:
   double **eps, **gamma_n, **gamma_s, **mu;
@@ -84,7 +87,8 @@ class PairGranLJ : public Pair {
   template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
   void flush(int contacts, int runs);
   template <bool TANGENTIAL> void gather(int runs);
-  void limit_error(int runs, double overlap_sq, double step_sq);
+  [[noreturn]] void overlap_stop(const char *who, tagint a, tagint b, double r, double sigma) const;
+  [[noreturn]] void step_stop(const char *who, tagint a, tagint b, double vn, double sigma) const;
   template <int EVFLAG, int NEWTON, bool TANGENTIAL> void scatter(int runs);
   template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void select_kernels();
 
