@@ -40,13 +40,14 @@ static const double DEFAULT_OVERLAP_LIMIT = 0.7;
 // crossed in a few steps and restitution comes out wrong (even above 1)
 static const double DEFAULT_STEP_LIMIT = 0.15;
 
-// On x86-64 Linux with GCC the contact-law loop is compiled twice, for the baseline instruction
-// set and for AVX2, and the loader picks the one the processor runs: one binary, 4-wide vectors
-// where there are any. Both do the same IEEE operations (AVX2 brings no fused multiply-add, and
-// this file is compiled with -ffp-contract=off), so they give the same forces bit for bit.
+// On x86-64 Linux with GCC the contact-law loop is compiled three times, for the baseline
+// instruction set, for AVX2 and for AVX-512, and the loader picks the widest the processor runs:
+// one binary, 4- or 8-wide vectors where there are any. All do the same IEEE operations (this
+// file is compiled with -ffp-contract=off: no fused multiply-add), so they give the same forces
+// bit for bit.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__gnu_linux__) && \
     !defined(SAWTOOTH_NO_DISPATCH)
-#define SAWTOOTH_HOT __attribute__((target_clones("avx2", "default")))
+#define SAWTOOTH_HOT __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define SAWTOOTH_HOT
 #endif

@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// SAWTOOTH_REF_HOT marks the loops that dominate a run: on x86-64 (GCC) each is compiled twice,
-// for the baseline instruction set and for AVX2, and the loader picks the one the processor
-// runs, so one binary stays portable and uses 4-wide vectors where it can. Both versions do the
-// same IEEE operations in the same order (AVX2 brings no fused multiply-add, and the kernel is
-// built with -ffp-contract=off), so they give the same trajectory bit for bit.
+// SAWTOOTH_REF_HOT marks the loops that dominate a run: on x86-64 (GCC) each is compiled three
+// times, for the baseline instruction set, for AVX2 and for AVX-512, and the loader picks the
+// widest the processor runs, so one binary stays portable and uses 4- or 8-wide vectors where it
+// can. All versions do the same IEEE operations in the same order (the kernel is built with
+// -ffp-contract=off: no fused multiply-add), so they give the same trajectory bit for bit.
 #pragma once
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__gnu_linux__) &&   \
     !defined(SAWTOOTH_REF_NO_DISPATCH)
-#define SAWTOOTH_REF_HOT __attribute__((target_clones("avx2", "default")))
+#define SAWTOOTH_REF_HOT __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define SAWTOOTH_REF_HOT
 #endif
