@@ -250,7 +250,8 @@ template <bool STRATA> void FixFlowStrata::accumulate()
 {
   double **v = atom->v;
   const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
+  // with 'atom_modify first' on the group its atoms come first (as LAMMPS's integrators use it)
+  const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
   double *sum_vx = acc.data();
   double *count = acc.data() + nlevels;
   // the sums over all grains in locals (the same additions in the same order), stored back

@@ -76,7 +76,8 @@ void FixNVEDisc::add_gravity()
   const double *rmass = atom->rmass;
   const int *mask = atom->mask;
   const double yacc = -g;
-  for (int i = 0; i < atom->nlocal; i++)
+  const int nlocal = group_end();
+  for (int i = 0; i < nlocal; i++)
     if (mask[i] & groupbit) f[i][1] += rmass[i] * yacc;
 }
 
@@ -100,6 +101,13 @@ FixNVEDisc::Factors *FixNVEDisc::factor_table()
   return factors.data();
 }
 
+// One past the last local atom of the group: with 'atom_modify first' on the fix's group its
+// atoms come first (LAMMPS's own integrators stop there too).
+int FixNVEDisc::group_end() const
+{
+  return igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
+}
+
 // Per-atom arrays as flat triples (they are contiguous), and each new velocity kept in a local:
 // with double** rows the compiler must assume x and v alias and reloads v after storing it.
 using Triple = double[3];
@@ -112,7 +120,7 @@ void FixNVEDisc::initial_integrate(int)
   const double *rmass = atom->rmass, *radius = atom->radius;
   const int *mask = atom->mask;
   const double dt = dtv;    // locals: members are reloaded after every store
-  const int bit = groupbit, nlocal = atom->nlocal;
+  const int bit = groupbit, nlocal = group_end();
   Factors *table = factor_table();
   const double half = dtf;
   for (int i = 0; i < nlocal; i++)
@@ -137,7 +145,7 @@ void FixNVEDisc::final_integrate()
   const int *mask = atom->mask;
   const double yacc = -g;
   const bool gravity = g != 0.0;
-  const int bit = groupbit, nlocal = atom->nlocal;
+  const int bit = groupbit, nlocal = group_end();
   Factors *table = factor_table();
   const double half = dtf;
   for (int i = 0; i < nlocal; i++)

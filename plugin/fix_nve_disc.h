@@ -25,6 +25,7 @@ class FixNVEDisc : public Fix {
   double g;           // gravitational acceleration along -y (0: none)
   double dtv, dtf;    // dt and dt/2 (force-to-velocity units)
   void add_gravity();
+  int group_end() const;
 
  public:
   // Each atom's half-step factors dt/(2m) and dt/(2I) (I = m r^2/2), kept with the mass and
