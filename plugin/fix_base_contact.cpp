@@ -404,8 +404,11 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
   const double *radius = atom->radius;
   const int *type = atom->type;
   const int stride = atom->ntypes + 1;
+  // First every grain: listed again if it has moved by its slack, and noted if it has partners
+  // (branch-free: most grains are far from the base, in no order). Then those grains only.
   const int ngrains = (int) local_grains.size();
-  int m = 0, runs = 0;
+  near.resize(ngrains);
+  int *near_k = near.data(), nnear = 0;
   for (int k = 0; k < ngrains; k++) {
     const int i = local_grains[k];
     Grain &g = local_state[k];
@@ -414,8 +417,15 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
     // needs new partners and a new law
     if (!(mx * mx + my * my <= g.slack_sq) || radius[i] != g.radius || type[i] != g.type)
       list(i, g, d);
+    near_k[nnear] = k;
+    nnear += g.npartners > 0;
+  }
+  int m = 0, runs = 0;
+  for (int q = 0; q < nnear; q++) {
+    const int k = near_k[q];
+    const int i = local_grains[k];
+    const Grain &g = local_state[k];
     const int n = g.npartners;
-    if (n == 0) continue;
     if (m + n > batch.capacity) {
       flush<CONTACT_ARMS>(m, runs);
       m = runs = 0;

@@ -70,6 +70,7 @@ class FixBaseContact : public Fix {
   std::vector<int> local_grains;     // local indices of the group's atoms, since the last build
   std::vector<tagint> local_tags;    // and their tags
   std::vector<Grain> local_state;    // and their state, in that order
+  std::vector<int> near;             // this step: those with partners (indices into the three)
   std::vector<Partner> partners;
   std::vector<int> free_slots;
   int nslots = 0;
