@@ -70,12 +70,22 @@ sawtooth_add_plugin(sawtoothplugin OBJECTS sawtooth_styles LAMMPS lammps_system
                     OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugin)
 install(TARGETS sawtoothplugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sawtooth)
 
-add_executable(lmp_sawtooth launcher/lmp_sawtooth.cpp $<TARGET_OBJECTS:sawtooth_styles>)
-target_include_directories(lmp_sawtooth BEFORE PRIVATE "${LAMMPS_SOURCE_DIR}/src")
-target_link_libraries(lmp_sawtooth PRIVATE lammps_system LAMMPS::lammps ${CMAKE_DL_LIBS})
-set_target_properties(lmp_sawtooth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-sawtooth_provenance(lmp_sawtooth)
+# sawtooth_launcher(<program> <objects>): the system LAMMPS with those styles built in.
+function(sawtooth_launcher program objects)
+  add_executable(${program} launcher/lmp_sawtooth.cpp $<TARGET_OBJECTS:${objects}>)
+  target_include_directories(${program} BEFORE PRIVATE "${LAMMPS_SOURCE_DIR}/src")
+  target_link_libraries(${program} PRIVATE lammps_system LAMMPS::lammps ${CMAKE_DL_LIBS})
+  set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  sawtooth_provenance(${program})
+endfunction()
+sawtooth_launcher(lmp_sawtooth sawtooth_styles)
 install(TARGETS lmp_sawtooth RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The same launcher with the dispatch off (baseline x86-64 only), for the test that the AVX-512
+# and AVX2 versions run the same trajectory bit for bit (tests/plugin/test_dispatch.py); not
+# installed.
+sawtooth_add_styles(sawtooth_styles_undispatched lammps_system)
+target_compile_definitions(sawtooth_styles_undispatched PRIVATE SAWTOOTH_NO_DISPATCH)
+sawtooth_launcher(lmp_sawtooth_undispatched sawtooth_styles_undispatched)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/inputs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sawtooth/inputs)
 
 # PLUGIN hosts for the tests: one plugin per host, compiled against that host's own headers and

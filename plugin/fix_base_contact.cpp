@@ -558,5 +558,5 @@ double FixBaseContact::compute_vector(int n)
 double FixBaseContact::memory_usage()
 {
   return (double) base.size() * sizeof(Disk) + (double) partners.size() * sizeof(Partner) +
-      (double) by_tag.size() * sizeof(Grain);
+      (double) by_tag.size() * sizeof(Grain) + (double) near.size() * sizeof(int);
 }

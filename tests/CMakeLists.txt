@@ -17,6 +17,7 @@ if(TARGET sawtooth-ref)
 endif()
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/sawtooth_paths.json CONTENT "{
   \"launcher\": \"$<TARGET_FILE:lmp_sawtooth>\",
+  \"launcher_undispatched\": \"$<TARGET_FILE:lmp_sawtooth_undispatched>\",
   \"plugin\": \"$<TARGET_FILE:sawtoothplugin>\",
   \"plugin_host\": \"${plugin_host_wrapper}\",
   \"hosts\": ${SAWTOOTH_HOSTS_JSON},
