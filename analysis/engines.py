@@ -380,18 +380,20 @@ class Lammps(Engine):
 
 
 class Launcher(Lammps):
-    """lmp_sawtooth: Debian's liblammps with the styles built in."""
+    """lmp_sawtooth: Debian's liblammps with the styles built in; exe: another build of it (a
+    benchmark's baseline, the test's build without the dispatch), by its path."""
 
     family = "launcher"
 
-    def __init__(self):
+    def __init__(self, exe=None):
         self.name = "launcher"
+        self.exe = str(exe) if exe else None
 
     def program(self):
-        return [paths()["launcher"]]
+        return [self.exe or paths()["launcher"]]
 
     def missing(self):
-        exe = paths().get("launcher") or ""
+        exe = self.exe or paths().get("launcher") or ""
         return (
             ""
             if exe and Path(exe).is_file()

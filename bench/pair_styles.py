@@ -88,17 +88,6 @@ def measure(log: str):
     return dict(cpu=cpu, pair=cpu * breakdown(log)["Pair"] / 100, sections=breakdown(log))
 
 
-class Baseline(engines.Launcher):
-    """Another build of the launcher, given by its path."""
-
-    def __init__(self, exe: Path):
-        super().__init__()
-        self.exe = exe
-
-    def program(self):
-        return [str(self.exe)]
-
-
 BASELINE = "gran/lj in --baseline"
 
 
@@ -117,7 +106,7 @@ def main():
     if a.baseline:
         if not a.baseline.is_file():
             sys.exit(f"pair_styles.py: --baseline {a.baseline} is not a file")
-        cases[BASELINE] = (Baseline(a.baseline.resolve()), STYLES["gran/lj"])
+        cases[BASELINE] = (engines.Launcher(a.baseline.resolve()), STYLES["gran/lj"])
     runs = {name: [] for name in cases}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)

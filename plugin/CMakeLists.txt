@@ -7,9 +7,9 @@
 #  - the full build (top-level CMakeLists.txt): the lmp_sawtooth launcher on the system liblammps,
 #    its plugin, and one plugin per LAMMPS host in SAWTOOTH_LAMMPS_HOSTS, for the tests.
 
-# The pair style's contact loop has AVX2 and baseline versions (pair_gran_lj.cpp): without fused
-# multiply-add both do the same IEEE operations and give the same forces bit for bit. Set here,
-# before either build below creates its targets, for every build of the styles.
+# The pair style's contact loop has AVX-512, AVX2 and baseline versions (pair_gran_lj.cpp):
+# without fused multiply-add all do the same IEEE operations and give the same forces bit for
+# bit. Set here, before either build below creates its targets, for every build of the styles.
 set_source_files_properties(pair_gran_lj.cpp fix_base_contact.cpp PROPERTIES COMPILE_OPTIONS
                             -ffp-contract=off)
 

@@ -21,24 +21,16 @@ DECK = (
 VARS = dict(s=10, h=4, width=30, cycles=1, equilibrate=0, blocks=1, out=".")
 
 
-class Twin(engines.Launcher):
-    """lmp_sawtooth built with the dispatch off."""
-
-    def __init__(self, exe):
-        super().__init__()
-        self.exe = exe
-
-    def program(self):
-        return [self.exe]
-
-
 def test_dispatched_versions_run_the_baseline_trajectory(tmp_path):
     """30 cycles from the grid (impacts on the base, settling, rolling): every grain's position,
     velocity, spin, force and torque equal the baseline build's bit for bit."""
     twin = engines.paths().get("launcher_undispatched")
     if not twin:
         pytest.skip("an installed tree has no undispatched twin of the launcher")
-    for name, engine in (("dispatched", engines.get("launcher")), ("baseline", Twin(twin))):
+    for name, engine in (
+        ("dispatched", engines.get("launcher")),
+        ("baseline", engines.Launcher(twin)),
+    ):
         engine.run_deck(DECK, tmp_path / name, variables=VARS).check()
     a = read_dump(tmp_path / "dispatched" / "state.dump")
     b = read_dump(tmp_path / "baseline" / "state.dump")
