@@ -15,6 +15,7 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "group.h"
 #include "memory.h"
 #include "neigh_list.h"
 #include "neighbor.h"
@@ -64,6 +65,7 @@ PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp)
   contact_arms = 1;
   overlap_limit = DEFAULT_OVERLAP_LIMIT;
   step_limit = DEFAULT_STEP_LIMIT;
+  list_mode = LIST_AUTO;
   eps = gamma_n = gamma_s = mu = cut_user = nullptr;
   maxrad_type = nullptr;
   select_kernels<true, true, true>();
@@ -109,6 +111,11 @@ void PairGranLJ::allocate()
 void PairGranLJ::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  // LAMMPS has just reneighboured (its atoms may have been sorted, exchanged, new), or the
+  // atoms changed without it (a run without setup after deleting some): the list anew
+  if (own_list &&
+      (neighbor->ago == 0 || atom->nlocal != own_nlocal || atom->nlocal + atom->nghost != own_nall))
+    build_own_list();
   (this->*kernel[evflag ? 1 : 0][force->newton_pair ? 1 : 0])();
   if (vflag_fdotr) virial_fdotr_compute();
 }
@@ -131,10 +138,10 @@ void PairGranLJ::eval()
   using Triple = double[3];
   const Triple *x = (const Triple *) atom->x[0];
   const double *radius = atom->radius;
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
+  const int inum = own_list ? own.inum() : list->inum;
+  const int *ilist = own_list ? own.ilist() : list->ilist;
+  const int *numneigh = own_list ? own.numneigh() : list->numneigh;
+  int *const *firstneigh = own_list ? own.firstneigh() : list->firstneigh;
 
   if (batch.capacity == 0) batch.reserve(BATCH_CONTACTS);
   int *cj = batch.j.data(), *run_atom = batch.run_atom.data(), *run_end = batch.run_end.data();
@@ -404,13 +411,14 @@ void PairGranLJ::settings(int narg, char **arg)
   contact_arms = 1;
   overlap_limit = DEFAULT_OVERLAP_LIMIT;
   step_limit = DEFAULT_STEP_LIMIT;
+  list_mode = LIST_AUTO;
   int iarg = 0;
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg)
       error->all(FLERR,
                  "{}: keyword {} needs a value (pair_style gran/lj [arms contact|radius] "
-                 "[overlap_limit x] [step_limit x])",
+                 "[overlap_limit x] [step_limit x] [neigh auto|own|lammps])",
                  STYLE, key);
     const std::string value = arg[iarg + 1];
     if (key == "arms") {
@@ -427,9 +435,19 @@ void PairGranLJ::settings(int narg, char **arg)
     } else if (key == "step_limit") {
       step_limit =
           Sawtooth::real_arg(error, STYLE, "step_limit", arg[iarg + 1], {0.0, 1.0, false, true});
+    } else if (key == "neigh") {
+      if (value == "auto")
+        list_mode = LIST_AUTO;
+      else if (value == "own")
+        list_mode = LIST_OWN;
+      else if (value == "lammps")
+        list_mode = LIST_LAMMPS;
+      else
+        error->all(FLERR, "{}: neigh = {} is not allowed; it must be auto, own or lammps", STYLE,
+                   value);
     } else {
-      error->all(FLERR, "{}: unknown keyword {}; allowed: arms, overlap_limit, step_limit", STYLE,
-                 key);
+      error->all(FLERR, "{}: unknown keyword {}; allowed: arms, overlap_limit, step_limit, neigh",
+                 STYLE, key);
     }
     iarg += 2;
   }
@@ -548,7 +566,81 @@ void PairGranLJ::init_style()
                               : " (no tangential force, no torque)",
                    tangential ? (contact_arms ? ", contact-point arms" : ", radius arms") : "");
 
-  neighbor->request(this, instance_me);
+  const char *obstacle = list_mode == LIST_LAMMPS ? "neigh lammps" : own_list_obstacle();
+  if (list_mode == LIST_OWN && obstacle)
+    error->all(FLERR, "{}: neigh own is not possible with {}; use neigh auto or lammps", STYLE,
+               obstacle);
+  own_list = obstacle == nullptr;
+  own_nlocal = own_nall = -1;
+  if (comm->me == 0)
+    utils::logmesg(lmp, "{} neighbour list: {}{}\n", STYLE,
+                   own_list ? "its own, rebuilt whenever LAMMPS reneighbours" : "LAMMPS's",
+                   own_list ? "" : fmt::format(" ({})", obstacle));
+  if (!own_list) neighbor->request(this, instance_me);
+}
+
+// Why the style's own list could not give the pairs LAMMPS's list would, or nullptr. It keeps
+// LAMMPS's newton rule, type exclusions, include group and skin; LAMMPS's list is needed for the
+// rest: a hybrid's skip lists, newton off, special bonds, group and molecule exclusions.
+const char *PairGranLJ::own_list_obstacle() const
+{
+  if (force->pair != this) return "pair_style hybrid (gran/lj as one of its styles)";
+  if (!force->newton_pair) return "newton off for pairs";
+  if (atom->molecular) return "a molecular atom style (special bonds)";
+  if (neighbor->nex_group || neighbor->nex_mol) return "neigh_modify exclude group or molecule";
+  return nullptr;
+}
+
+// The own list from the atoms as they are: pairs within 2^(1/6)(r_i + r_j) + skin of the type
+// pairs that interact, of the include group's atoms if there is one. LAMMPS's ghosts cover
+// its neighbour cutoff, which the radii at the run's start set: a larger atom stops the run.
+void PairGranLJ::build_own_list()
+{
+  const int ntypes = atom->ntypes, stride = ntypes + 1;
+  own_active.assign((size_t) stride * stride, 0);
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = 1; j <= ntypes; j++)
+      own_active[i * stride + j] = cutsq[i][j] > 0.0 && !type_pair_excluded(i, j);
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const int include = neighbor->includegroup;
+  using Triple = double[3];
+  const Sawtooth::ListAtoms atoms{(const Triple *) atom->x[0],
+                                  atom->radius,
+                                  atom->type,
+                                  atom->mask,
+                                  include ? atom->nfirst : nlocal,
+                                  nlocal,
+                                  nall,
+                                  include ? group->bitmask[include] : 0};
+  const double factor = std::sqrt(CUTOFF_SQ_FACTOR), skin = neighbor->skin;
+  const int bad = own.build(atoms, Sawtooth::ListRule{own_active.data(), stride, factor, skin});
+  if (bad >= 0)
+    Sawtooth::stop_one(error, FLERR,
+                       fmt::format("[non_finite] {}: atom {} is at ({}, {}) on step {}", STYLE,
+                                   atom->tag[bad], atom->x[bad][0], atom->x[bad][1],
+                                   update->ntimestep));
+  const std::vector<double> &rmax = own.max_radius();
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) {
+      if (!own_active[i * stride + j] || rmax[i] == 0.0 || rmax[j] == 0.0) continue;
+      const double reach = factor * (rmax[i] + rmax[j]) + skin;
+      if (reach * reach > neighbor->cutneighsq[i][j] * (1.0 + 1e-12))
+        Sawtooth::stop_one(
+            error, FLERR,
+            fmt::format("{}: atoms of types {} {} reach {:.8g} (radii up to {:.8g}, {:.8g} plus "
+                        "the skin), beyond the neighbour cutoff {:.8g} set at the run's start "
+                        "(step {}): their contacts could be missed; start a new run after the "
+                        "radii grow, or give the pair a larger cutoff in pair_coeff",
+                        STYLE, i, j, reach, rmax[i], rmax[j], std::sqrt(neighbor->cutneighsq[i][j]),
+                        update->ntimestep));
+    }
+  own_nlocal = nlocal;
+  own_nall = nall;
+}
+
+double PairGranLJ::memory_usage()
+{
+  return Pair::memory_usage() + own.memory_usage();
 }
 
 // Explicit normal damping of a pair of free atoms is unstable for gamma_n dt / m_eff >= 2 (and

@@ -9,6 +9,7 @@
 #include "pair.h"
 
 #include "contact_law.h"
+#include "pair_list.h"
 
 #include <vector>
 
@@ -35,6 +36,7 @@ class PairGranLJ : public Pair {
   void read_restart_settings(FILE *) override;
   void write_data(FILE *) override;
   void write_data_all(FILE *) override;
+  double memory_usage() override;
 
   // For fix base/contact, which computes the contacts of a rigid base with this law: the
   // coefficients of a type pair, whether the arms are the contact point's, the two limits as
@@ -75,6 +77,17 @@ class PairGranLJ : public Pair {
   int contact_arms;        // 1: arms a_i = r sigma_i/(sigma_i+sigma_j); 0: the radii (Rapaport)
   double overlap_limit;    // error when r < overlap_limit * sigma_ij (0 = no check)
   double step_limit;       // error when a step moves a pair by more than step_limit sigma_ij
+
+  // Whose neighbour list the contacts come from: its own (Sawtooth::PairList, rebuilt whenever
+  // LAMMPS reneighbours) where that gives the pairs LAMMPS's would, else LAMMPS's.
+  enum ListMode { LIST_AUTO, LIST_OWN, LIST_LAMMPS };
+  int list_mode;
+  bool own_list = false;
+  Sawtooth::PairList own;
+  std::vector<char> own_active;    // the type pairs in the own list, (ntypes+1)^2
+  int own_nlocal = -1, own_nall = -1;
+  const char *own_list_obstacle() const;
+  void build_own_list();
 
   using Kernel = void (PairGranLJ::*)();
   Kernel kernel[2][2];    // [evflag][newton_pair]

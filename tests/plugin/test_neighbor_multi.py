@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""gran/lj under 'neighbor multi': per-type collections and size intervals (which call the pair
-style's atom2cut/radii2cut) find the same contacts as 'neighbor bin', over a run with rebuilds;
+"""gran/lj on LAMMPS's lists ('neigh lammps') under 'neighbor multi': per-type collections and size
+intervals (which call the pair style's atom2cut/radii2cut) find the same contacts as 'neighbor
+bin', over a run with rebuilds;
 an interval below an atom's contact range 2^(1/6) d is refused by LAMMPS. A type pair given
 cutoff 0 (the scene deck's base) does not interact: with no exclusion, under 'bin' and 'multi',
 the run is that of 'neigh_modify exclude type 2 2'; a 'multi' deck that leaves such a type
@@ -13,6 +14,9 @@ import pytest
 from analysis.lammps_files import read_dump
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
 from tests.plugin.packing import SETUP, dense_packing
+
+# LAMMPS's lists: the style's own list (test_pair_list.py) does not read the neighbor style
+ON_LAMMPS_LISTS = SETUP.replace("pair_style gran/lj\n", "pair_style gran/lj neigh lammps\n")
 
 HEADER = HEADER_2D.replace("boundary p p p", "boundary p f p")
 INTERVALS = "neighbor 0.3 multi\nneigh_modify collection/interval 2 {base} {grains}\n"
@@ -33,7 +37,9 @@ def run(lammps, tmp_path, name, neighbor):
     (tmp_path / name).mkdir()
     dense_packing(tmp_path / name / "packing.data")
     return lammps(
-        HEADER + SETUP + neighbor + "run 200\n" + FORCE_DUMP, name=name, variables={"newton": "on"}
+        HEADER + ON_LAMMPS_LISTS + neighbor + "run 200\n" + FORCE_DUMP,
+        name=name,
+        variables={"newton": "on"},
     )
 
 

@@ -2,8 +2,9 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """gran/lj evaluates its contacts in batches (docs/performance.md, "The pair loop"): a dense
 packing with many more contacts than one batch holds gives the forces, torques and energy of the
-independent model summed over every pair, with newton on and off, with one law for every type pair
-and with a law per type pair, and with lists longer than a batch; and a pair breaking overlap_limit or step_limit is named whether it
+independent model summed over every pair, from the style's own list and from LAMMPS's (newton on
+and off), with one law for every type pair and with a law per type pair, and with LAMMPS's lists
+longer than a batch; and a pair breaking overlap_limit or step_limit is named whether it
 comes first or last in LAMMPS's spatially sorted order, i.e. in the first or in a later batch."""
 
 import re
@@ -25,8 +26,8 @@ LAWS = {
         (1, 2): (1.0, 5.0, 5.0, 0.5),
         (2, 2): (1.0, 5.0, 5.0, 0.5),
     },
-    # a cutoff of 16 (pair_coeff's optional 5th number) lists about 300 pairs per atom, more than
-    # a batch: the batch grows to hold one atom's list
+    # a cutoff of 16 (pair_coeff's optional 5th number) in LAMMPS's lists lists about 300 pairs
+    # per atom, more than a batch: the batch grows to hold one atom's list
     "long_lists": {
         (1, 1): (1.0, 5.0, 5.0, 0.5, 16.0),
         (1, 2): (1.0, 5.0, 5.0, 0.5, 16.0),
@@ -40,13 +41,13 @@ LAWS = {
 }
 
 
-def deck(law_of_types):
+def deck(law_of_types, style="gran/lj"):
     coeffs = "".join(
         f"pair_coeff {i} {j} {' '.join(map(str, law))}\n" for (i, j), law in law_of_types.items()
     )
     return (
         header(boundary="p f p")
-        + "read_data packing.data\npair_style gran/lj\n"
+        + f"read_data packing.data\npair_style {style}\n"
         + coeffs
         + "neigh_modify exclude type 2 2\nthermo_style custom step pe\nthermo_modify norm no\n"
         + "run 0\n"
@@ -94,12 +95,19 @@ def model(atoms, law_of_types):
     return force, torque, energy, contacts
 
 
-@pytest.mark.parametrize("newton", ["on", "off"])
+# the style's own list (newton on only) and LAMMPS's
+LISTS = [("on", "own"), ("on", "lammps"), ("off", "lammps")]
+OWN_LIST = "Pair gran/lj neighbour list: its own"
+
+
+@pytest.mark.parametrize("newton,lists", LISTS)
 @pytest.mark.parametrize("law", list(LAWS))
-def test_dense_packing_matches_pair_by_pair_model(lammps, tmp_path, engine, newton, law):
+def test_dense_packing_matches_pair_by_pair_model(lammps, tmp_path, engine, newton, lists, law):
     (tmp_path / "run").mkdir()
     atoms = dense_packing(tmp_path / "run" / "packing.data")
-    res = lammps(deck(LAWS[law]), variables={"newton": newton}, engine=engine).check()
+    style = f"gran/lj neigh {lists}"
+    res = lammps(deck(LAWS[law], style), variables={"newton": newton}, engine=engine).check()
+    assert (OWN_LIST in res.stdout) == (lists == "own")
     got = read_dump(tmp_path / "run" / "forces.dump")
     force, torque, energy, contacts = model(atoms, LAWS[law])
     assert contacts > 1000, contacts  # several batches of 256 contacts
@@ -109,7 +117,7 @@ def test_dense_packing_matches_pair_by_pair_model(lammps, tmp_path, engine, newt
     assert np.abs(got["tqz"] - torque).max() <= 1e-12 * np.abs(torque).max() * np.sqrt(contacts)
     pe = float(re.search(r"^PE (\S+)", res.stdout, re.M).group(1))
     assert pe == pytest.approx(energy, rel=1e-12)
-    if law == "long_lists":
+    if law == "long_lists" and lists == "lammps":
         listed = float(re.search(r"^Ave neighs/atom = (\S+)", res.stdout, re.M).group(1))
         assert listed > 256, listed
 

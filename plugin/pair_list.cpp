@@ -1,0 +1,188 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
+/* The pair style's own half neighbour list: cells by counting sort, each pair of atoms in the
+   same or adjacent cells met once (a cell meets the rest of itself, its right neighbour and the
+   three cells above), and every candidate written whether it is kept or not, the output
+   advancing only when it is: the tests are unpredictable, and a branch per candidate is what
+   made LAMMPS's generic builder slow here. */
+
+#include "pair_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+using namespace Sawtooth;
+
+namespace {
+
+// Cells per dimension for an extent, at least `width` wide, at least one.
+double cells_across(double extent, double width)
+{
+  return std::max(1.0, std::floor(extent / width));
+}
+
+}    // namespace
+
+int PairList::build(const ListAtoms &a, const ListRule &rule)
+{
+  const int stride = rule.stride;
+  ilist_.clear();
+  numneigh_.clear();
+  neigh_.clear();
+  firstneigh_.clear();
+  max_radius_.assign(stride, 0.0);
+
+  // the atoms to list: the centres, and the ghosts of the group, of types that interact at all
+  std::vector<char> listed_type(stride, 0);
+  for (int t = 0; t < stride; t++)
+    for (int u = 0; u < stride; u++)
+      if (rule.active[t * stride + u]) listed_type[t] = 1;
+  members_.clear();
+  const double inf = std::numeric_limits<double>::infinity();
+  double xlo = inf, xhi = -inf, ylo = inf, yhi = -inf;
+  for (int k = 0; k < a.nall; k++) {
+    if (k == a.centers) k = a.nlocal;    // locals past the centres are never listed
+    if (k >= a.nall) break;
+    if (k >= a.nlocal && a.groupbit && !(a.mask[k] & a.groupbit)) continue;
+    if (!listed_type[a.type[k]]) continue;
+    const double x = a.x[k][0], y = a.x[k][1];
+    if (!std::isfinite(x) || !std::isfinite(y)) {
+      members_.clear();
+      return k;
+    }
+    members_.push_back(k);
+    xlo = std::min(xlo, x);
+    xhi = std::max(xhi, x);
+    ylo = std::min(ylo, y);
+    yhi = std::max(yhi, y);
+    max_radius_[a.type[k]] = std::max(max_radius_[a.type[k]], a.radius[k]);
+  }
+
+  ilist_.resize(a.centers);
+  for (int i = 0; i < a.centers; i++) ilist_[i] = i;
+  numneigh_.assign(a.centers, 0);
+  firstneigh_.assign(a.centers, nullptr);
+  const int nb = (int) members_.size();
+  if (nb == 0) return -1;
+
+  // cells wider than any pair's reach (the margin keeps round-off in the cell index harmless),
+  // at most about two per atom, however far apart the atoms are
+  const double rmax = *std::max_element(max_radius_.begin(), max_radius_.end());
+  const double width = (rule.range_factor * 2.0 * rmax + rule.skin) * (1.0 + 1e-12);
+  double fx = cells_across(xhi - xlo, width), fy = cells_across(yhi - ylo, width);
+  const double most = 2.0 * nb + 16.0;
+  while (fx * fy > most) {
+    if (fx >= fy)
+      fx = std::max(1.0, std::floor(0.5 * fx));
+    else
+      fy = std::max(1.0, std::floor(0.5 * fy));
+  }
+  const int nx = (int) fx, ny = (int) fy;
+  const double wx = std::max(width, (xhi - xlo) / nx), wy = std::max(width, (yhi - ylo) / ny);
+
+  cell_start_.assign((size_t) nx * ny + 1, 0);
+  cell_of_.resize(nb);
+  for (int m = 0; m < nb; m++) {
+    const int k = members_[m];
+    const int cx = std::min(nx - 1, (int) ((a.x[k][0] - xlo) / wx));
+    const int cy = std::min(ny - 1, (int) ((a.x[k][1] - ylo) / wy));
+    cell_of_[m] = cy * nx + cx;
+    cell_start_[cell_of_[m] + 1]++;
+  }
+  for (int c = 0; c < nx * ny; c++) cell_start_[c + 1] += cell_start_[c];
+  cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  bx_.resize(nb);
+  by_.resize(nb);
+  br_.resize(nb);
+  bt_.resize(nb);
+  bi_.resize(nb);
+  for (int m = 0; m < nb; m++) {
+    const int k = members_[m], p = cursor_[cell_of_[m]]++;
+    bx_[p] = a.x[k][0];
+    by_[p] = a.x[k][1];
+    br_[p] = a.radius[k];
+    bt_[p] = a.type[k];
+    bi_[p] = k;
+  }
+
+  const double *bx = bx_.data(), *by = by_.data(), *br = br_.data();
+  const int *bt = bt_.data(), *bi = bi_.data(), *start = cell_start_.data();
+  const double f = rule.range_factor, skin = rule.skin;
+  const int nlocal = a.nlocal;
+  size_t n = 0;
+  for (int cy = 0; cy < ny; cy++)
+    for (int cx = 0; cx < nx; cx++) {
+      const int c = cy * nx + cx;
+      // the rest of this cell and its right neighbour are one range; so are the cells above
+      const int own_end = start[cx + 1 < nx ? c + 2 : c + 1];
+      int above_lo = 0, above_hi = 0;
+      if (cy + 1 < ny) {
+        above_lo = start[(cy + 1) * nx + std::max(cx - 1, 0)];
+        above_hi = start[(cy + 1) * nx + std::min(cx + 1, nx - 1) + 1];
+      }
+      for (int p = start[c]; p < start[c + 1]; p++) {
+        const size_t room = n + (size_t) (own_end - p - 1) + (size_t) (above_hi - above_lo);
+        if (room > owner_.size()) {
+          owner_.resize(2 * room);
+          partner_.resize(2 * room);
+        }
+        int *owner = owner_.data(), *partner = partner_.data();
+        const double xa = bx[p], ya = by[p], ra = br[p];
+        const char *active = rule.active + bt[p] * stride;
+        const int ia = bi[p];
+        const int ranges[2][2] = {{p + 1, own_end}, {above_lo, above_hi}};
+        if (ia < nlocal) {
+          // a local centre: every local partner, a ghost only if it lies above
+          for (const auto &r : ranges)
+            for (int q = r[0]; q < r[1]; q++) {
+              const double dx = xa - bx[q], dy = ya - by[q];
+              const double reach = f * (ra + br[q]) + skin;
+              const bool near = dx * dx + dy * dy < reach * reach;
+              const bool above = (by[q] > ya) | ((by[q] == ya) & (bx[q] > xa));
+              owner[n] = ia;
+              partner[n] = bi[q];
+              n += near & (active[bt[q]] != 0) & ((bi[q] < nlocal) | above);
+            }
+        } else {
+          // a ghost centre: a local partner, listed as the local's, if the ghost lies above it
+          for (const auto &r : ranges)
+            for (int q = r[0]; q < r[1]; q++) {
+              const double dx = xa - bx[q], dy = ya - by[q];
+              const double reach = f * (ra + br[q]) + skin;
+              const bool near = dx * dx + dy * dy < reach * reach;
+              const bool above = (ya > by[q]) | ((ya == by[q]) & (xa > bx[q]));
+              owner[n] = bi[q];
+              partner[n] = ia;
+              n += near & (active[bt[q]] != 0) & (bi[q] < nlocal) & above;
+            }
+        }
+      }
+    }
+
+  // by owner, each owner's partners in the order found
+  for (size_t k = 0; k < n; k++) numneigh_[owner_[k]]++;
+  neigh_.resize(n);
+  int offset = 0;
+  for (int i = 0; i < a.centers; i++) {
+    firstneigh_[i] = neigh_.data() + offset;
+    offset += numneigh_[i];
+  }
+  cursor_.assign(a.centers, 0);
+  for (size_t k = 0; k < n; k++) {
+    const int i = owner_[k];
+    firstneigh_[i][cursor_[i]++] = partner_[k];
+  }
+  return -1;
+}
+
+double PairList::memory_usage() const
+{
+  const double doubles = (double) (bx_.capacity() + by_.capacity() + br_.capacity());
+  const double ints =
+      (double) (bt_.capacity() + bi_.capacity() + cell_of_.capacity() + cell_start_.capacity() +
+                cursor_.capacity() + members_.capacity() + owner_.capacity() + partner_.capacity() +
+                ilist_.capacity() + numneigh_.capacity() + neigh_.capacity());
+  return doubles * sizeof(double) + ints * sizeof(int) +
+      (double) firstneigh_.capacity() * sizeof(int *);
+}

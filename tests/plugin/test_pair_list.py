@@ -1,0 +1,132 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""gran/lj's own neighbour list ('neigh auto' or 'own', plugin/pair_list.cpp) against LAMMPS's
+('neigh lammps'), the independent path: over 200 steps of a dense, moving packing with many
+rebuilds, periodic images and, on 2 ranks, ghosts of the other rank, state and forces agree to
+round-off, with the base left out by a type exclusion, by cutoff 0, or by an include group whose
+ghosts are mixed with the base's. (test_pair_batches.py checks both lists against the independent
+pair-by-pair model.) Where the own list could not give LAMMPS's pairs, 'auto' takes LAMMPS's
+and says why, and 'own' stops naming the reason; an atom growing past the neighbour cutoff
+stops the run instead of losing contacts."""
+
+import numpy as np
+import pytest
+
+from analysis.lammps_files import read_dump
+from tests.plugin import hosts
+from tests.plugin.decks import FORCE_DUMP, HEADER_2D
+from tests.plugin.packing import SETUP, dense_packing
+
+HEADER = HEADER_2D.replace("boundary p p p", "boundary p f p")
+OWN = "Pair gran/lj neighbour list: its own"
+LAMMPS = "Pair gran/lj neighbour list: LAMMPS's"
+# ways to leave the base's own pairs out; the include group also leaves out the grain-base pairs
+# (in both lists alike), and its ghosts include the base's (no comm_modify group)
+BASE = {
+    "exclude type": "",
+    "cutoff 0": "pair_coeff 2 2 1 5 5 0.5 0\nneigh_modify exclude none\n",
+    # (the grains then fall through the base onto a reflecting floor)
+    "include group": (
+        "atom_modify first grains\nneigh_modify include grains\n"
+        "fix floor grains wall/reflect ylo EDGE\n"
+    ),
+}
+LAYOUTS = {1: "1 1 1", 2: "2 1 1", 3: "1 2 1"}
+
+
+def with_list(lists, extra=""):
+    return SETUP.replace("pair_style gran/lj\n", f"pair_style gran/lj neigh {lists}\n") + extra
+
+
+def run(
+    lammps, tmp_path, name, body, np_=1, grid="1 1 1", newton="on", engine="launcher", header=HEADER
+):
+    (tmp_path / name).mkdir()
+    dense_packing(tmp_path / name / "packing.data")
+    deck = header + f"processors {grid}\n" + body
+    return lammps(deck, name=name, variables={"newton": newton}, np=np_, engine=engine)
+
+
+def same_state(tmp_path, a, b, grains_only=False):
+    """Both runs' states agree to round-off (all atoms, or the grains: LAMMPS leaves the forces
+    on atoms outside an include group as they were, and those slots change owners)."""
+    one = read_dump(tmp_path / a / "forces.dump")
+    two = read_dump(tmp_path / b / "forces.dump")
+    assert np.array_equal(one["id"], two["id"])
+    if grains_only:
+        grains = np.isin(
+            one["id"], [p["id"] for p in dense_packing(tmp_path / "ids.data") if p["type"] == 1]
+        )
+        one = {k: v[grains] for k, v in one.items()}
+        two = {k: v[grains] for k, v in two.items()}
+    for k in ("x", "y", "vx", "vy", "omegaz", "fx", "fy", "tqz"):
+        scale = max(np.abs(one[k]).max(), 1.0)
+        assert np.abs(one[k] - two[k]).max() <= 1e-10 * scale, k
+
+
+@pytest.mark.parametrize("base", list(BASE))
+@pytest.mark.parametrize("ranks", [1, 2, 3], ids=["1 rank", "2 ranks along x", "2 ranks along y"])
+def test_same_run_as_lammps_lists(lammps, tmp_path, base, ranks):
+    """200 steps (many rebuilds) from the own list and from LAMMPS's agree to round-off: every
+    pair is found once, across the periodic seam and the ranks' boundary too."""
+    np_, grid = min(ranks, 2), LAYOUTS[ranks]
+    steps = "run 200\n" + FORCE_DUMP
+    res = run(lammps, tmp_path, "lammps", with_list("lammps", BASE[base]) + steps, np_, grid)
+    assert LAMMPS in res.check().stdout
+    res = run(lammps, tmp_path, "own", with_list("auto", BASE[base]) + steps, np_, grid)
+    assert OWN in res.check().stdout
+    assert "Neighbor list builds = " in res.stdout
+    builds = int(res.stdout.split("Neighbor list builds = ")[-1].split()[0])
+    assert builds >= 10, builds
+    same_state(tmp_path, "lammps", "own", grains_only=base == "include group")
+
+
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_same_step_forces_on_every_host(lammps, tmp_path, engine):
+    """The forces of the packing as read, from either list, in each way of running LAMMPS."""
+    steps = "run 0\n" + FORCE_DUMP
+    run(lammps, tmp_path, "lammps", with_list("lammps") + steps, engine=engine).check()
+    assert (
+        OWN in run(lammps, tmp_path, "own", with_list("own") + steps, engine=engine).check().stdout
+    )
+    same_state(tmp_path, "lammps", "own")
+
+
+OBSTACLES = {
+    "newton off": ("", "off", "newton off for pairs"),
+    "hybrid": ("", "on", "pair_style hybrid"),
+    "group exclusion": ("neigh_modify exclude group base base\n", "on", "exclude group"),
+}
+
+
+@pytest.mark.parametrize("case", list(OBSTACLES))
+def test_lammps_lists_where_the_own_list_cannot_do(lammps, tmp_path, case):
+    """'auto' falls back to LAMMPS's list and says why; 'own' refuses, naming the reason."""
+    extra, newton, reason = OBSTACLES[case]
+    for lists in ("auto", "own"):
+        body = with_list(lists, extra)
+        if case == "hybrid":
+            body = body.replace(
+                f"pair_style gran/lj neigh {lists}\npair_coeff * *",
+                f"pair_style hybrid/overlay gran/lj neigh {lists} zero 1.0\n"
+                "pair_coeff * * zero\npair_coeff * * gran/lj",
+            )
+        res = run(lammps, tmp_path, lists, body + "run 0\n", newton=newton)
+        if lists == "auto":
+            assert LAMMPS in res.check().stdout and reason in res.stdout
+        else:
+            assert res.returncode != 0
+            assert "neigh own is not possible with" in res.output and reason in res.output
+
+
+def test_an_atom_growing_past_the_cutoff_stops_the_run(lammps, tmp_path):
+    """The ghosts and the neighbour cutoff are set by the radii at the run's start: a grain
+    grown beyond (fix adapt) would lose contacts, so the list stops the run and says so."""
+    grow = (
+        "variable d equal ramp(1.0,1.05)\nfix grow grains adapt 1 atom diameter v_d\n"
+        "neigh_modify check no\nrun 50\n"
+    )
+    dynamic = HEADER.replace("atom_style sphere", "atom_style sphere 1")
+    res = run(lammps, tmp_path, "grow", with_list("auto") + grow, header=dynamic)
+    assert res.returncode != 0
+    assert "beyond the neighbour cutoff" in res.output and "start a new run" in res.output
