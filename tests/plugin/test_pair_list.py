@@ -30,6 +30,8 @@ BASE = {
         "atom_modify first grains\nneigh_modify include grains\n"
         "fix floor grains wall/reflect ylo EDGE\n"
     ),
+    # one grain 2900 above the layer: the own list's cells are coarsened to about two per atom
+    "far grain": "change_box all y final 0 3000\nset atom 400 y 2900\n",
 }
 LAYOUTS = {1: "1 1 1", 2: "2 1 1", 3: "1 2 1"}
 
