@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 from lammps.formats import AvgChunkFile
+from scipy import stats
 
 from tests.inputs import scene
 
@@ -16,6 +17,18 @@ SCENE = dict(s=10, h=2, width=60, strata="yes")
 # 200 cycles of which 20 discarded, 10 blocks of 18 cycles (~36 tau, longer than the
 # correlation time of the flow; shorter blocks of 3 cycles gave visibly correlated values)
 STATS = dict(cycles=200, equilibrate=20, blocks=10)
+
+
+def null_bound(blocks):
+    """How many standard errors the mean of `blocks` block values of a zero flow stays within,
+    but for 0.2 % of runs: Student's t with blocks - 1 degrees of freedom (4.30 for 10 blocks).
+    Three errors, as these tests had, is exceeded by 1.5 % of such means, and more often when
+    neighbouring blocks are correlated: of 20 runs of the paper's symmetric scene (10 seeds,
+    both neighbour lists) two landed at 3.0 and 3.6 errors, none beyond."""
+    return stats.t.ppf(1 - 0.001, blocks - 1)
+
+
+NULL = null_bound(STATS["blocks"])
 
 
 def run(tmp_path, name, **v):
@@ -48,14 +61,14 @@ def test_flat_base_gives_no_flow(tmp_path):
     summ = run(tmp_path, "flat", base="flat")
     o = summ["overall"]
     assert o["err"] > 0
-    assert abs(o["v"]) < 3 * o["err"], f"flat base: flow {o['v']:.4f} +- {o['err']:.4f}"
+    assert abs(o["v"]) < NULL * o["err"], f"flat base: flow {o['v']:.4f} +- {o['err']:.4f}"
 
 
 def test_symmetric_teeth_give_no_flow(tmp_path):
     summ = run(tmp_path, "symmetric", base="symmetric")
     o = summ["overall"]
     assert o["err"] > 0
-    assert abs(o["v"]) < 3 * o["err"], f"symmetric base: flow {o['v']:.4f} +- {o['err']:.4f}"
+    assert abs(o["v"]) < NULL * o["err"], f"symmetric base: flow {o['v']:.4f} +- {o['err']:.4f}"
 
 
 def test_mirrored_teeth_reverse_the_flow(tmp_path):
@@ -68,7 +81,7 @@ def test_mirrored_teeth_reverse_the_flow(tmp_path):
     assert abs(va) > 3 * ea, f"no significant flow on the sawtooth: {va:.4f} +- {ea:.4f}"
     assert abs(vb) > 3 * eb, f"no significant flow on the mirror: {vb:.4f} +- {eb:.4f}"
     assert va * vb < 0
-    assert abs(va + vb) < 3 * math.hypot(ea, eb), (va, ea, vb, eb)
+    assert abs(va + vb) < NULL * math.hypot(ea, eb), (va, ea, vb, eb)
     top = max(l["level"] for l in a["levels"] if l["count"] > 0)
     assert top >= 5
     # the count-weighted mean of the level velocities is the overall flow (docs/model.md: the
@@ -92,7 +105,8 @@ def test_no_flow_paper_scene(tmp_path, kind):
     v = dict(s=20, h=4, width=90, cycles=500, equilibrate=100, blocks=10, base=kind)
     scene.run_scene(tmp_path, **v).check()
     o = scene.summary(tmp_path)["overall"]
-    assert abs(o["v"]) < 3 * o["err"], f"{kind} base: flow {o['v']:.4f} +- {o['err']:.4f}"
+    bound = null_bound(v["blocks"])
+    assert abs(o["v"]) < bound * o["err"], f"{kind} base: flow {o['v']:.4f} +- {o['err']:.4f}"
 
 
 @pytest.mark.long
@@ -105,4 +119,4 @@ def test_mirror_reverses_flow_paper_scene(tmp_path):
     a = scene.summary(tmp_path / "plain")["overall"]
     b = scene.summary(tmp_path / "mirror")["overall"]
     assert a["v"] < -3 * a["err"] and b["v"] > 3 * b["err"]
-    assert abs(a["v"] + b["v"]) < 3 * math.hypot(a["err"], b["err"])
+    assert abs(a["v"] + b["v"]) < null_bound(v["blocks"]) * math.hypot(a["err"], b["err"])
