@@ -111,11 +111,23 @@ void PairGranLJ::allocate()
 void PairGranLJ::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  // LAMMPS has just reneighboured (its atoms may have been sorted, exchanged, new), or the
-  // atoms changed without it (a run without setup after deleting some): the list anew
-  if (own_list &&
-      (neighbor->ago == 0 || atom->nlocal != own_nlocal || atom->nlocal + atom->nghost != own_nall))
-    build_own_list();
+  // The list anew when LAMMPS has just reneighboured (its atoms may have been sorted,
+  // exchanged, new). A list that is stale otherwise (atoms added or deleted, or LAMMPS
+  // initialised again, as write_data and delete_atoms overlap do, since the last build) cannot
+  // be rebuilt without LAMMPS's ghosts being up to date: a stop (a 'run ... pre no' after such
+  // commands), where LAMMPS's own list would be used stale.
+  if (own_list) {
+    const bool stale = own_nlocal < 0 || atom->nlocal != own_nlocal ||
+        atom->nlocal + atom->nghost != own_nall;
+    if (stale && neighbor->ago != 0)
+      Sawtooth::stop_one(error, FLERR,
+                         fmt::format("{}: the atoms changed, or LAMMPS was initialised again, "
+                                     "without LAMMPS reneighbouring before step {} (a 'run ... "
+                                     "pre no' after adding or deleting atoms, write_data or "
+                                     "delete_atoms?): use 'pre yes'",
+                                     STYLE, update->ntimestep));
+    if (neighbor->ago == 0) build_own_list();
+  }
   (this->*kernel[evflag ? 1 : 0][force->newton_pair ? 1 : 0])();
   if (vflag_fdotr) virial_fdotr_compute();
 }
@@ -533,7 +545,6 @@ void PairGranLJ::init_style()
   delete[] local;
 
   damping_stability_warnings();
-  multi_binning_warning();
 
   // the kernel carries only the terms some type pair needs
   bool damping = false, tangential = false;
@@ -576,31 +587,41 @@ void PairGranLJ::init_style()
     utils::logmesg(lmp, "{} neighbour list: {}{}\n", STYLE,
                    own_list ? "its own, rebuilt whenever LAMMPS reneighbours" : "LAMMPS's",
                    own_list ? "" : fmt::format(" ({})", obstacle));
-  if (!own_list) neighbor->request(this, instance_me);
+  if (!own_list) {
+    multi_binning_warning();
+    neighbor->request(this, instance_me);
+  }
 }
 
 // Why the style's own list could not give the pairs LAMMPS's list would, or nullptr. It keeps
-// LAMMPS's newton rule, type exclusions, include group and skin; LAMMPS's list is needed for the
-// rest: a hybrid's skip lists, newton off, special bonds, group and molecule exclusions.
+// LAMMPS's cutoffs, newton rule, type exclusions and include group; LAMMPS's list is needed for
+// the rest: a hybrid's skip lists, newton off, special bonds, group and molecule exclusions,
+// comm_modify mode multi (whose reduced ghosts LAMMPS's multi lists rely on, pairs of a small
+// and a large atom listed from the small atom's side) and respa (atoms move between a rebuild
+// and the outer level's forces).
 const char *PairGranLJ::own_list_obstacle() const
 {
   if (force->pair != this) return "pair_style hybrid (gran/lj as one of its styles)";
   if (!force->newton_pair) return "newton off for pairs";
   if (atom->molecular) return "a molecular atom style (special bonds)";
   if (neighbor->nex_group || neighbor->nex_mol) return "neigh_modify exclude group or molecule";
+  if (comm->mode != Comm::SINGLE) return "comm_modify mode multi";
+  if (utils::strmatch(update->integrate_style, "^respa")) return "run_style respa";
   return nullptr;
 }
 
-// The own list from the atoms as they are: pairs within 2^(1/6)(r_i + r_j) + skin of the type
-// pairs that interact, of the include group's atoms if there is one. LAMMPS's ghosts cover
-// its neighbour cutoff, which the radii at the run's start set: a larger atom stops the run.
+// The own list from the atoms as they are: the pairs of the type pairs that interact within
+// LAMMPS's neighbour cutoff (from the types' largest radii at the run's start, plus the skin),
+// as LAMMPS's list has them, of the include group's atoms if there is one. An atom grown past
+// the cutoff since (its contacts could be missed: the ghosts cover the cutoff) stops the run.
 void PairGranLJ::build_own_list()
 {
   const int ntypes = atom->ntypes, stride = ntypes + 1;
-  own_active.assign((size_t) stride * stride, 0);
+  own_reach_sq.assign((size_t) stride * stride, 0.0);
   for (int i = 1; i <= ntypes; i++)
     for (int j = 1; j <= ntypes; j++)
-      own_active[i * stride + j] = cutsq[i][j] > 0.0 && !type_pair_excluded(i, j);
+      if (cutsq[i][j] > 0.0 && !type_pair_excluded(i, j))
+        own_reach_sq[i * stride + j] = neighbor->cutneighsq[i][j];
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const int include = neighbor->includegroup;
   using Triple = double[3];
@@ -612,8 +633,7 @@ void PairGranLJ::build_own_list()
                                   nlocal,
                                   nall,
                                   include ? group->bitmask[include] : 0};
-  const double factor = std::sqrt(CUTOFF_SQ_FACTOR), skin = neighbor->skin;
-  const int bad = own.build(atoms, Sawtooth::ListRule{own_active.data(), stride, factor, skin});
+  const int bad = own.build(atoms, Sawtooth::ListRule{own_reach_sq.data(), stride});
   if (bad >= 0)
     Sawtooth::stop_one(error, FLERR,
                        fmt::format("[non_finite] {}: atom {} is at ({}, {}) on step {}", STYLE,
@@ -622,8 +642,8 @@ void PairGranLJ::build_own_list()
   const std::vector<double> &rmax = own.max_radius();
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
-      if (!own_active[i * stride + j] || rmax[i] == 0.0 || rmax[j] == 0.0) continue;
-      const double reach = factor * (rmax[i] + rmax[j]) + skin;
+      if (own_reach_sq[i * stride + j] == 0.0 || rmax[i] == 0.0 || rmax[j] == 0.0) continue;
+      const double reach = std::sqrt(CUTOFF_SQ_FACTOR) * (rmax[i] + rmax[j]) + neighbor->skin;
       if (reach * reach > neighbor->cutneighsq[i][j] * (1.0 + 1e-12))
         Sawtooth::stop_one(
             error, FLERR,

@@ -84,7 +84,7 @@ class PairGranLJ : public Pair {
   int list_mode;
   bool own_list = false;
   Sawtooth::PairList own;
-  std::vector<char> own_active;    // the type pairs in the own list, (ntypes+1)^2
+  std::vector<double> own_reach_sq;    // LAMMPS's cutoff of each type pair, 0: not listed
   int own_nlocal = -1, own_nall = -1;
   const char *own_list_obstacle() const;
   void build_own_list();

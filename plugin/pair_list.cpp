@@ -33,11 +33,16 @@ int PairList::build(const ListAtoms &a, const ListRule &rule)
   firstneigh_.clear();
   max_radius_.assign(stride, 0.0);
 
-  // the atoms to list: the centres, and the ghosts of the group, of types that interact at all
+  // the atoms to list: the centres, and the ghosts of the group, of types that interact at all;
+  // cells at least the longest reach wide
   std::vector<char> listed_type(stride, 0);
+  double reach_sq_max = 0.0;
   for (int t = 0; t < stride; t++)
     for (int u = 0; u < stride; u++)
-      if (rule.active[t * stride + u]) listed_type[t] = 1;
+      if (rule.reach_sq[t * stride + u] > 0.0) {
+        listed_type[t] = 1;
+        reach_sq_max = std::max(reach_sq_max, rule.reach_sq[t * stride + u]);
+      }
   members_.clear();
   const double inf = std::numeric_limits<double>::infinity();
   double xlo = inf, xhi = -inf, ylo = inf, yhi = -inf;
@@ -68,8 +73,7 @@ int PairList::build(const ListAtoms &a, const ListRule &rule)
 
   // cells wider than any pair's reach (the margin keeps round-off in the cell index harmless),
   // at most about two per atom, however far apart the atoms are
-  const double rmax = *std::max_element(max_radius_.begin(), max_radius_.end());
-  const double width = (rule.range_factor * 2.0 * rmax + rule.skin) * (1.0 + 1e-12);
+  const double width = std::sqrt(reach_sq_max) * (1.0 + 1e-9);
   double fx = cells_across(xhi - xlo, width), fy = cells_across(yhi - ylo, width);
   const double most = 2.0 * nb + 16.0;
   while (fx * fy > most) {
@@ -94,21 +98,18 @@ int PairList::build(const ListAtoms &a, const ListRule &rule)
   cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
   bx_.resize(nb);
   by_.resize(nb);
-  br_.resize(nb);
   bt_.resize(nb);
   bi_.resize(nb);
   for (int m = 0; m < nb; m++) {
     const int k = members_[m], p = cursor_[cell_of_[m]]++;
     bx_[p] = a.x[k][0];
     by_[p] = a.x[k][1];
-    br_[p] = a.radius[k];
     bt_[p] = a.type[k];
     bi_[p] = k;
   }
 
-  const double *bx = bx_.data(), *by = by_.data(), *br = br_.data();
+  const double *bx = bx_.data(), *by = by_.data();
   const int *bt = bt_.data(), *bi = bi_.data(), *start = cell_start_.data();
-  const double f = rule.range_factor, skin = rule.skin;
   const int nlocal = a.nlocal;
   size_t n = 0;
   for (int cy = 0; cy < ny; cy++)
@@ -128,8 +129,8 @@ int PairList::build(const ListAtoms &a, const ListRule &rule)
           partner_.resize(2 * room);
         }
         int *owner = owner_.data(), *partner = partner_.data();
-        const double xa = bx[p], ya = by[p], ra = br[p];
-        const char *active = rule.active + bt[p] * stride;
+        const double xa = bx[p], ya = by[p];
+        const double *reach_sq = rule.reach_sq + bt[p] * stride;
         const int ia = bi[p];
         const int ranges[2][2] = {{p + 1, own_end}, {above_lo, above_hi}};
         if (ia < nlocal) {
@@ -137,24 +138,22 @@ int PairList::build(const ListAtoms &a, const ListRule &rule)
           for (const auto &r : ranges)
             for (int q = r[0]; q < r[1]; q++) {
               const double dx = xa - bx[q], dy = ya - by[q];
-              const double reach = f * (ra + br[q]) + skin;
-              const bool near = dx * dx + dy * dy < reach * reach;
+              const bool near = dx * dx + dy * dy < reach_sq[bt[q]];
               const bool above = (by[q] > ya) | ((by[q] == ya) & (bx[q] > xa));
               owner[n] = ia;
               partner[n] = bi[q];
-              n += near & (active[bt[q]] != 0) & ((bi[q] < nlocal) | above);
+              n += near & ((bi[q] < nlocal) | above);
             }
         } else {
           // a ghost centre: a local partner, listed as the local's, if the ghost lies above it
           for (const auto &r : ranges)
             for (int q = r[0]; q < r[1]; q++) {
               const double dx = xa - bx[q], dy = ya - by[q];
-              const double reach = f * (ra + br[q]) + skin;
-              const bool near = dx * dx + dy * dy < reach * reach;
+              const bool near = dx * dx + dy * dy < reach_sq[bt[q]];
               const bool above = (ya > by[q]) | ((ya == by[q]) & (xa > bx[q]));
               owner[n] = bi[q];
               partner[n] = ia;
-              n += near & (active[bt[q]] != 0) & (bi[q] < nlocal) & above;
+              n += near & (bi[q] < nlocal) & above;
             }
         }
       }
@@ -178,7 +177,7 @@ int PairList::build(const ListAtoms &a, const ListRule &rule)
 
 double PairList::memory_usage() const
 {
-  const double doubles = (double) (bx_.capacity() + by_.capacity() + br_.capacity());
+  const double doubles = (double) (bx_.capacity() + by_.capacity());
   const double ints =
       (double) (bt_.capacity() + bi_.capacity() + cell_of_.capacity() + cell_start_.capacity() +
                 cursor_.capacity() + members_.capacity() + owner_.capacity() + partner_.capacity() +

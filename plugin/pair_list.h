@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* The pair style's own half neighbour list on one rank (docs/performance.md, "The fifth round"):
-   the pairs within their contact range plus the skin, from cells of the atoms' own bounding box,
-   with branch-free appends. Plain arrays in, plain arrays out: no LAMMPS class is read here. */
+   the pairs within their type pair's neighbour cutoff, from cells of the atoms' own bounding
+   box, with branch-free appends. Plain arrays in, plain arrays out: no LAMMPS class is read. */
 
 #ifndef SAWTOOTH_PAIR_LIST_H
 #define SAWTOOTH_PAIR_LIST_H
@@ -23,17 +23,16 @@ struct ListAtoms {
   int groupbit;    // a ghost is listed only if its mask has this bit (0: every ghost)
 };
 
-// Which type pairs interact, and the reach of a pair: range_factor (r_i + r_j) + skin.
+// The reach of each type pair, squared (LAMMPS's neighbour cutoff: contact range of the type's
+// largest radii + skin), 0 for a type pair that does not interact: reach_sq[ti * stride + tj].
 struct ListRule {
-  const char *active;    // active[ti * stride + tj]
+  const double *reach_sq;
   int stride;
-  double range_factor;
-  double skin;
 };
 
 class PairList {
  public:
-  // Every interacting pair within reach, once on this rank: a pair of locals always, a local and
+  // Every pair closer than its type pair's reach, once on this rank: a pair of locals always, a local and
   // a ghost only if the ghost lies above the local (larger y, or equal y and larger x). That is
   // LAMMPS's rule for half lists with newton on: a pair seen on two ranks, or twice on one rank
   // through periodic images, is kept by exactly one of them. Returns -1, or the index of an atom
@@ -50,8 +49,8 @@ class PairList {
   double memory_usage() const;
 
  private:
-  // the listed atoms by cell: positions, radii, types and atom indices; cell_start is the CSR
-  std::vector<double> bx_, by_, br_;
+  // the listed atoms by cell: positions, types and atom indices; cell_start is the CSR
+  std::vector<double> bx_, by_;
   std::vector<int> bt_, bi_, cell_of_, cell_start_, cursor_, members_;
   // pairs as found (owner, partner), then by owner
   std::vector<int> owner_, partner_;

@@ -6,8 +6,9 @@ rebuilds, periodic images and, on 2 ranks, ghosts of the other rank, state and f
 round-off, with the base left out by a type exclusion, by cutoff 0, or by an include group whose
 ghosts are mixed with the base's. (test_pair_batches.py checks both lists against the independent
 pair-by-pair model.) Where the own list could not give LAMMPS's pairs, 'auto' takes LAMMPS's
-and says why, and 'own' stops naming the reason; an atom growing past the neighbour cutoff
-stops the run instead of losing contacts."""
+and says why, and 'own' stops naming the reason. Grains growing within the neighbour cutoff keep
+their contacts; an atom growing past it, or atoms deleted without LAMMPS reneighbouring, stop the
+run instead of losing contacts."""
 
 import numpy as np
 import pytest
@@ -98,6 +99,12 @@ OBSTACLES = {
     "newton off": ("", "off", "newton off for pairs"),
     "hybrid": ("", "on", "pair_style hybrid"),
     "group exclusion": ("neigh_modify exclude group base base\n", "on", "exclude group"),
+    "comm mode multi": (
+        "neighbor 0.3 multi\ncomm_modify mode multi\n",
+        "on",
+        "comm_modify mode multi",
+    ),
+    "respa": ("run_style respa 2 2\n", "on", "run_style respa"),
 }
 
 
@@ -121,6 +128,26 @@ def test_lammps_lists_where_the_own_list_cannot_do(lammps, tmp_path, case):
             assert "neigh own is not possible with" in res.output and reason in res.output
 
 
+DYNAMIC = HEADER.replace("atom_style sphere", "atom_style sphere 1")
+
+
+def test_grains_growing_within_the_cutoff(lammps, tmp_path):
+    """Every grain shrinks to 0.85 (fix adapt), then grows at step 21 to 0.99, below the
+    largest diameter at the start, which sets the neighbour cutoff; LAMMPS's displacement check
+    (skin 0.1) decides the rebuilds. The own list reaches as far as LAMMPS's cutoff, not just
+    the radii at its last build (which would miss the pairs closer than 2^(1/6) 0.99 but
+    farther than 2^(1/6) 0.85 + skin), so the runs agree."""
+    grow = (
+        "neighbor 0.1 bin\n"
+        'variable d equal "0.85 + 0.14*(step > 20)"\n'
+        "fix grow grains adapt 1 atom diameter v_d\n"
+    )
+    steps = grow + "run 200\n" + FORCE_DUMP
+    run(lammps, tmp_path, "lammps", with_list("lammps") + steps, header=DYNAMIC).check()
+    run(lammps, tmp_path, "own", with_list("own") + steps, header=DYNAMIC).check()
+    same_state(tmp_path, "lammps", "own")
+
+
 def test_an_atom_growing_past_the_cutoff_stops_the_run(lammps, tmp_path):
     """The ghosts and the neighbour cutoff are set by the radii at the run's start: a grain
     grown beyond (fix adapt) would lose contacts, so the list stops the run and says so."""
@@ -128,7 +155,23 @@ def test_an_atom_growing_past_the_cutoff_stops_the_run(lammps, tmp_path):
         "variable d equal ramp(1.0,1.05)\nfix grow grains adapt 1 atom diameter v_d\n"
         "neigh_modify check no\nrun 50\n"
     )
-    dynamic = HEADER.replace("atom_style sphere", "atom_style sphere 1")
-    res = run(lammps, tmp_path, "grow", with_list("auto") + grow, header=dynamic)
+    res = run(lammps, tmp_path, "grow", with_list("auto") + grow, header=DYNAMIC)
     assert res.returncode != 0
     assert "beyond the neighbour cutoff" in res.output and "start a new run" in res.output
+
+
+@pytest.mark.parametrize("pre", ["yes", "no"])
+def test_atoms_deleted_without_reneighbouring_stop_the_run(lammps, tmp_path, pre):
+    """After delete_atoms, 'run ... pre no' leaves LAMMPS's ghosts and lists as they were until
+    LAMMPS next reneighbours (here not before 5 steps): the own list cannot be rebuilt from
+    them, and the run stops saying so; 'pre yes' runs."""
+    body = (
+        "neigh_modify delay 5 every 5 check yes\nrun 10\n"
+        "group gone id 500\ndelete_atoms group gone compress no\n"
+    )
+    res = run(lammps, tmp_path, pre, with_list("auto") + body + f"run 10 pre {pre}\n")
+    if pre == "yes":
+        res.check()
+    else:
+        assert res.returncode != 0
+        assert "without LAMMPS reneighbouring" in res.output and "use 'pre yes'" in res.output
