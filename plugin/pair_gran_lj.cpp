@@ -112,21 +112,23 @@ void PairGranLJ::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   // The list anew when LAMMPS has just reneighboured (its atoms may have been sorted,
-  // exchanged, new). A list that is stale otherwise (atoms added or deleted, or LAMMPS
-  // initialised again, as write_data and delete_atoms overlap do, since the last build) cannot
-  // be rebuilt without LAMMPS's ghosts being up to date: a stop (a 'run ... pre no' after such
-  // commands), where LAMMPS's own list would be used stale.
+  // exchanged, new), or at the first forces since LAMMPS was initialised without
+  // reneighbouring (write_restart and write_data, between the chunks of a 'run every', move
+  // atoms and refresh the ghosts). Atoms added or deleted since (a 'run ... pre no' after
+  // delete_atoms) leave no valid ghosts to list from: a stop, where LAMMPS's own list would be
+  // used stale.
   if (own_list) {
-    const bool stale = own_nlocal < 0 || atom->nlocal != own_nlocal ||
-        atom->nlocal + atom->nghost != own_nall;
-    if (stale && neighbor->ago != 0)
+    const bool fresh = own_nlocal < 0;
+    const bool changed = fresh
+        ? atom->natoms != init_natoms
+        : atom->nlocal != own_nlocal || atom->nlocal + atom->nghost != own_nall;
+    if (changed && neighbor->ago != 0)
       Sawtooth::stop_one(error, FLERR,
-                         fmt::format("{}: the atoms changed, or LAMMPS was initialised again, "
-                                     "without LAMMPS reneighbouring before step {} (a 'run ... "
-                                     "pre no' after adding or deleting atoms, write_data or "
-                                     "delete_atoms?): use 'pre yes'",
+                         fmt::format("{}: atoms were added or deleted without LAMMPS "
+                                     "reneighbouring before step {} (a 'run ... pre no' after "
+                                     "delete_atoms or create_atoms?): use 'pre yes'",
                                      STYLE, update->ntimestep));
-    if (neighbor->ago == 0) build_own_list();
+    if (fresh || neighbor->ago == 0) build_own_list();
   }
   (this->*kernel[evflag ? 1 : 0][force->newton_pair ? 1 : 0])();
   if (vflag_fdotr) virial_fdotr_compute();
@@ -583,6 +585,7 @@ void PairGranLJ::init_style()
                obstacle);
   own_list = obstacle == nullptr;
   own_nlocal = own_nall = -1;
+  init_natoms = atom->natoms;
   if (comm->me == 0)
     utils::logmesg(lmp, "{} neighbour list: {}{}\n", STYLE,
                    own_list ? "its own, rebuilt whenever LAMMPS reneighbours" : "LAMMPS's",

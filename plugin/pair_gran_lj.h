@@ -84,8 +84,9 @@ class PairGranLJ : public Pair {
   int list_mode;
   bool own_list = false;
   Sawtooth::PairList own;
-  std::vector<double> own_reach_sq;    // LAMMPS's cutoff of each type pair, 0: not listed
-  int own_nlocal = -1, own_nall = -1;
+  std::vector<double> own_reach_sq;      // LAMMPS's cutoff of each type pair, 0: not listed
+  int own_nlocal = -1, own_nall = -1;    // the atoms at its last build (-1: none since init)
+  bigint init_natoms = 0;                // the atoms at the last init
   const char *own_list_obstacle() const;
   void build_own_list();
 

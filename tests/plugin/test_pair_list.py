@@ -160,6 +160,17 @@ def test_an_atom_growing_past_the_cutoff_stops_the_run(lammps, tmp_path):
     assert "beyond the neighbour cutoff" in res.output and "start a new run" in res.output
 
 
+def test_write_restart_between_chunks_of_a_run(lammps, tmp_path):
+    """write_restart initialises LAMMPS and moves atoms between the chunks of a 'run every'
+    (which skips the set-up after the first chunk): the list is rebuilt from the ghosts it
+    leaves, and the run is LAMMPS's list's to round-off. (Chunks change a run by themselves,
+    whatever the list: the fixes see the end of a run between them.)"""
+    chunks = 'run 200 every 50 "write_restart chunk.restart"\n' + FORCE_DUMP
+    run(lammps, tmp_path, "lammps", with_list("lammps") + chunks).check()
+    assert OWN in run(lammps, tmp_path, "own", with_list("own") + chunks).check().stdout
+    same_state(tmp_path, "lammps", "own")
+
+
 @pytest.mark.parametrize("pre", ["yes", "no"])
 def test_atoms_deleted_without_reneighbouring_stop_the_run(lammps, tmp_path, pre):
     """After delete_atoms, 'run ... pre no' leaves LAMMPS's ghosts and lists as they were until
@@ -174,4 +185,5 @@ def test_atoms_deleted_without_reneighbouring_stop_the_run(lammps, tmp_path, pre
         res.check()
     else:
         assert res.returncode != 0
-        assert "without LAMMPS reneighbouring" in res.output and "use 'pre yes'" in res.output
+        assert "deleted without LAMMPS reneighbouring" in res.output
+        assert "use 'pre yes'" in res.output
