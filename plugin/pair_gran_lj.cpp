@@ -620,11 +620,13 @@ const char *PairGranLJ::own_list_obstacle() const
 void PairGranLJ::build_own_list()
 {
   const int ntypes = atom->ntypes, stride = ntypes + 1;
-  own_reach_sq.assign((size_t) stride * stride, 0.0);
-  for (int i = 1; i <= ntypes; i++)
-    for (int j = 1; j <= ntypes; j++)
-      if (cutsq[i][j] > 0.0 && !type_pair_excluded(i, j))
-        own_reach_sq[i * stride + j] = neighbor->cutneighsq[i][j];
+  if (own_nlocal < 0) {    // the first build since init: LAMMPS's cutoffs are set by now
+    own_reach_sq.assign((size_t) stride * stride, 0.0);
+    for (int i = 1; i <= ntypes; i++)
+      for (int j = 1; j <= ntypes; j++)
+        if (cutsq[i][j] > 0.0 && !type_pair_excluded(i, j))
+          own_reach_sq[i * stride + j] = neighbor->cutneighsq[i][j];
+  }
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const int include = neighbor->includegroup;
   using Triple = double[3];

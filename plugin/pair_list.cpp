@@ -46,23 +46,23 @@ int PairList::build(const ListAtoms &a, const ListRule &rule)
   members_.clear();
   const double inf = std::numeric_limits<double>::infinity();
   double xlo = inf, xhi = -inf, ylo = inf, yhi = -inf;
-  for (int k = 0; k < a.nall; k++) {
-    if (k == a.centers) k = a.nlocal;    // locals past the centres are never listed
-    if (k >= a.nall) break;
-    if (k >= a.nlocal && a.groupbit && !(a.mask[k] & a.groupbit)) continue;
-    if (!listed_type[a.type[k]]) continue;
-    const double x = a.x[k][0], y = a.x[k][1];
-    if (!std::isfinite(x) || !std::isfinite(y)) {
-      members_.clear();
-      return k;
+  const int atom_ranges[2][2] = {{0, a.centers}, {a.nlocal, a.nall}};    // not locals past them
+  for (const auto &r : atom_ranges)
+    for (int k = r[0]; k < r[1]; k++) {
+      if (k >= a.nlocal && a.groupbit && !(a.mask[k] & a.groupbit)) continue;
+      if (!listed_type[a.type[k]]) continue;
+      const double x = a.x[k][0], y = a.x[k][1];
+      if (!std::isfinite(x) || !std::isfinite(y)) {
+        members_.clear();
+        return k;
+      }
+      members_.push_back(k);
+      xlo = std::min(xlo, x);
+      xhi = std::max(xhi, x);
+      ylo = std::min(ylo, y);
+      yhi = std::max(yhi, y);
+      max_radius_[a.type[k]] = std::max(max_radius_[a.type[k]], a.radius[k]);
     }
-    members_.push_back(k);
-    xlo = std::min(xlo, x);
-    xhi = std::max(xhi, x);
-    ylo = std::min(ylo, y);
-    yhi = std::max(yhi, y);
-    max_radius_[a.type[k]] = std::max(max_radius_[a.type[k]], a.radius[k]);
-  }
 
   ilist_.resize(a.centers);
   for (int i = 0; i < a.centers; i++) ilist_[i] = i;

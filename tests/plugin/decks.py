@@ -22,3 +22,7 @@ FORCE_DUMP = (
     "write_dump all custom forces.dump id x y vx vy omegaz fx fy tqz "
     "modify format float %.17g sort id\n"
 )
+
+# what gran/lj logs at init about the neighbour list it uses
+OWN_LIST = "Pair gran/lj neighbour list: its own"
+LAMMPS_LIST = "Pair gran/lj neighbour list: LAMMPS's"

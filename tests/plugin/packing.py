@@ -57,3 +57,8 @@ fix g grains gravity 5 vector 0 -1 0
 fix e2 all enforce2d
 timestep 0.005
 """
+
+
+def setup(neigh):
+    """SETUP with gran/lj on the given neighbour list (its keyword neigh: auto, own or lammps)."""
+    return SETUP.replace("pair_style gran/lj\n", f"pair_style gran/lj neigh {neigh}\n")

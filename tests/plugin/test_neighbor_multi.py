@@ -13,10 +13,10 @@ import pytest
 
 from analysis.lammps_files import read_dump
 from tests.plugin.decks import FORCE_DUMP, HEADER_2D
-from tests.plugin.packing import SETUP, dense_packing
+from tests.plugin.packing import dense_packing, setup
 
 # LAMMPS's lists: the style's own list (test_pair_list.py) does not read the neighbor style
-ON_LAMMPS_LISTS = SETUP.replace("pair_style gran/lj\n", "pair_style gran/lj neigh lammps\n")
+ON_LAMMPS_LISTS = setup("lammps")
 
 HEADER = HEADER_2D.replace("boundary p p p", "boundary p f p")
 INTERVALS = "neighbor 0.3 multi\nneigh_modify collection/interval 2 {base} {grains}\n"

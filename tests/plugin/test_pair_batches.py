@@ -15,7 +15,7 @@ import pytest
 from analysis.lammps_files import read_dump, write_sphere_data
 from tests.engines import contact_model
 from tests.plugin import hosts
-from tests.plugin.decks import FORCE_DUMP, header
+from tests.plugin.decks import FORCE_DUMP, OWN_LIST, header
 from tests.plugin.packing import HEIGHT, WIDTH, dense_packing
 
 pytestmark = pytest.mark.parametrize("engine", hosts.MODES)
@@ -97,7 +97,6 @@ def model(atoms, law_of_types):
 
 # the style's own list (newton on only) and LAMMPS's
 LISTS = [("on", "own"), ("on", "lammps"), ("off", "lammps")]
-OWN_LIST = "Pair gran/lj neighbour list: its own"
 
 
 @pytest.mark.parametrize("newton,lists", LISTS)

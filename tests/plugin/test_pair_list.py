@@ -13,14 +13,12 @@ run instead of losing contacts."""
 import numpy as np
 import pytest
 
-from analysis.lammps_files import read_dump
+from analysis.lammps_files import read_dump, read_sphere_data
 from tests.plugin import hosts
-from tests.plugin.decks import FORCE_DUMP, HEADER_2D
-from tests.plugin.packing import SETUP, dense_packing
+from tests.plugin.decks import FORCE_DUMP, HEADER_2D, LAMMPS_LIST, OWN_LIST
+from tests.plugin.packing import dense_packing, setup
 
 HEADER = HEADER_2D.replace("boundary p p p", "boundary p f p")
-OWN = "Pair gran/lj neighbour list: its own"
-LAMMPS = "Pair gran/lj neighbour list: LAMMPS's"
 # ways to leave the base's own pairs out; the include group also leaves out the grain-base pairs
 # (in both lists alike), and its ghosts include the base's (no comm_modify group)
 BASE = {
@@ -38,7 +36,7 @@ LAYOUTS = {1: "1 1 1", 2: "2 1 1", 3: "1 2 1"}
 
 
 def with_list(lists, extra=""):
-    return SETUP.replace("pair_style gran/lj\n", f"pair_style gran/lj neigh {lists}\n") + extra
+    return setup(lists) + extra
 
 
 def run(
@@ -57,9 +55,8 @@ def same_state(tmp_path, a, b, grains_only=False):
     two = read_dump(tmp_path / b / "forces.dump")
     assert np.array_equal(one["id"], two["id"])
     if grains_only:
-        grains = np.isin(
-            one["id"], [p["id"] for p in dense_packing(tmp_path / "ids.data") if p["type"] == 1]
-        )
+        atoms = read_sphere_data(tmp_path / a / "packing.data")
+        grains = np.isin(one["id"], atoms["id"][atoms["type"] == 1])
         one = {k: v[grains] for k, v in one.items()}
         two = {k: v[grains] for k, v in two.items()}
     for k in ("x", "y", "vx", "vy", "omegaz", "fx", "fy", "tqz"):
@@ -75,9 +72,9 @@ def test_same_run_as_lammps_lists(lammps, tmp_path, base, ranks):
     np_, grid = min(ranks, 2), LAYOUTS[ranks]
     steps = "run 200\n" + FORCE_DUMP
     res = run(lammps, tmp_path, "lammps", with_list("lammps", BASE[base]) + steps, np_, grid)
-    assert LAMMPS in res.check().stdout
+    assert LAMMPS_LIST in res.check().stdout
     res = run(lammps, tmp_path, "own", with_list("auto", BASE[base]) + steps, np_, grid)
-    assert OWN in res.check().stdout
+    assert OWN_LIST in res.check().stdout
     assert "Neighbor list builds = " in res.stdout
     builds = int(res.stdout.split("Neighbor list builds = ")[-1].split()[0])
     assert builds >= 10, builds
@@ -90,7 +87,8 @@ def test_same_step_forces_on_every_host(lammps, tmp_path, engine):
     steps = "run 0\n" + FORCE_DUMP
     run(lammps, tmp_path, "lammps", with_list("lammps") + steps, engine=engine).check()
     assert (
-        OWN in run(lammps, tmp_path, "own", with_list("own") + steps, engine=engine).check().stdout
+        OWN_LIST
+        in run(lammps, tmp_path, "own", with_list("own") + steps, engine=engine).check().stdout
     )
     same_state(tmp_path, "lammps", "own")
 
@@ -122,7 +120,7 @@ def test_lammps_lists_where_the_own_list_cannot_do(lammps, tmp_path, case):
             )
         res = run(lammps, tmp_path, lists, body + "run 0\n", newton=newton)
         if lists == "auto":
-            assert LAMMPS in res.check().stdout and reason in res.stdout
+            assert LAMMPS_LIST in res.check().stdout and reason in res.stdout
         else:
             assert res.returncode != 0
             assert "neigh own is not possible with" in res.output and reason in res.output
@@ -167,7 +165,7 @@ def test_write_restart_between_chunks_of_a_run(lammps, tmp_path):
     whatever the list: the fixes see the end of a run between them.)"""
     chunks = 'run 200 every 50 "write_restart chunk.restart"\n' + FORCE_DUMP
     run(lammps, tmp_path, "lammps", with_list("lammps") + chunks).check()
-    assert OWN in run(lammps, tmp_path, "own", with_list("own") + chunks).check().stdout
+    assert OWN_LIST in run(lammps, tmp_path, "own", with_list("own") + chunks).check().stdout
     same_state(tmp_path, "lammps", "own")
 
 
