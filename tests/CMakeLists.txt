@@ -3,7 +3,7 @@
 # Test registration: one ctest entry per pytest file (so 'ctest -j2' runs them side by side),
 # run through /usr/bin/python3 with the paths of this build, labelled by its room (tests/<room>/),
 # so that 'ctest -L plugin' runs one room. Tests parametrized over the PLUGIN hosts (hosts.MODES,
-# hosts.PLUGIN_MODES, or every engine: tests/engines/runs.py ENGINES) mark every host
+# hosts.PLUGIN_MODES, or every engine: tests/support/runs.py ENGINES) mark every host
 # but the first with 'lammps<year>': such a file gets one more entry per further host, labelled
 # lammps<year> too (ctest -L lammps2025), and the hosts run side by side. Long physics runs are
 # marked 'long' in pytest and left out; -DSAWTOOTH_LONG_TESTS=ON adds them as one entry labelled

@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """pytest set-up shared by every test room: the repository on sys.path, the 'long' marker and one
-marker per further PLUGIN host (tests/plugin/hosts.py), and a fixture that runs LAMMPS decks in a
-fresh directory."""
+marker per further PLUGIN host (tests/support/hosts.py), a fixture that runs LAMMPS decks in a
+fresh directory, and the short run of the scene deck that the deck's and fix flow/strata's tests
+share."""
 
 import sys
 from pathlib import Path
@@ -12,6 +13,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from analysis import engines  # noqa: E402
+from tests.support import scene  # noqa: E402
 
 
 def pytest_configure(config):
@@ -32,3 +34,9 @@ def lammps(tmp_path):
         return engines.run_lammps(deck, tmp_path / name, **kw)
 
     return run
+
+
+@pytest.fixture(scope="session")
+def short_run(tmp_path_factory):
+    """scene.ShortRun, run once per session."""
+    return scene.ShortRun(tmp_path_factory.mktemp("short_run"))

@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import write_sphere_data
-from tests.engines import pairs, runs
-from tests.plugin import hosts
+from tests.support import hosts, pairs, runs
 
 # each law switches a term on or off, so that every specialised kernel of both engines is checked
 LAWS = {

@@ -9,7 +9,7 @@ import json
 import pytest
 
 from analysis import parameters
-from tests.engines import golden_run, runs
+from tests.support import golden_run, runs
 
 GOLDEN = json.loads(golden_run.GOLDEN.read_text())
 KERNEL_GOLDEN = json.loads(golden_run.KERNEL_GOLDEN.read_text())

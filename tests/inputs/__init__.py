@@ -1,3 +1,4 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Tests of the sawtooth scene decks (inputs/) and of fix flow/strata as the deck uses it."""
+"""Tests of the scene decks (inputs/): what they build, check, run and write, on every engine
+where the kernel has a twin option."""

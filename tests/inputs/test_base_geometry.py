@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump
-from tests.inputs import scene
-from tests.inputs.scene import Profile
+from tests.support import scene
+from tests.support.scene import Profile
 
 TOL = 1e-9
 

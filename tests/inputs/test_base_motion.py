@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from analysis import lammps_files, parameters
-from tests.inputs import scene
-from tests.inputs.scene import BASE_EVERY, SHORT
-from tests.inputs.scene import Profile
+from tests.support import scene
+from tests.support.scene import BASE_EVERY, SHORT
+from tests.support.scene import Profile
 
 TOL = 1e-10
 

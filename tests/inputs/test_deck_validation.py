@@ -11,8 +11,8 @@ import pytest
 
 from analysis import lammps_files, parameters
 from analysis.lammps_files import read_dump
-from tests.inputs import scene
-from tests.inputs.scene import Profile
+from tests.support import scene
+from tests.support.scene import Profile
 
 SMALL = dict(s=10, h=1, width=30, cycles=4, equilibrate=2, blocks=2)
 

@@ -12,7 +12,7 @@ import pytest
 from scipy import stats
 
 from analysis.lammps_files import read_dump
-from tests.inputs import scene
+from tests.support import scene
 
 H_TOOTH, BASE_D = 2.0, 0.33
 

@@ -10,7 +10,7 @@ import json
 import pytest
 
 from analysis import engines, results
-from tests.inputs import scene
+from tests.support import scene
 
 LAMMPS_ENGINES = ("launcher", "plugin")
 ENGINES = LAMMPS_ENGINES + ("reference",)

@@ -11,7 +11,7 @@ import pytest
 from lammps.formats import AvgChunkFile
 from scipy import stats
 
-from tests.inputs import scene
+from tests.support import scene
 
 SCENE = dict(s=10, h=2, width=60, strata="yes")
 # 200 cycles of which 20 discarded, 10 blocks of 18 cycles (~36 tau, longer than the

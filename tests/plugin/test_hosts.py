@@ -14,9 +14,9 @@ from scipy.stats import chi2
 
 from analysis import engines, results
 from analysis.lammps_files import read_dump
-from tests.plugin import hosts
-from tests.plugin.decks import FORCE_DUMP, HEADER_2D
-from tests.plugin.packing import SETUP, dense_packing
+from tests.support import hosts
+from tests.support.decks import FORCE_DUMP, HEADER_2D
+from tests.support.packing import SETUP, dense_packing
 
 DECK = engines.REPO / "inputs" / "in.sawtooth"
 # 10 blocks of 20 cycles on a narrow layer: about 10 s per host, a flow several errors from zero

@@ -12,8 +12,8 @@ import pytest
 from lammps.formats import AvgChunkFile
 
 from analysis import engines, lammps_files, parameters
-from tests.inputs import scene
-from tests.inputs.scene import DUMPS, SHORT
+from tests.support import scene
+from tests.support.scene import DUMPS, SHORT
 
 RTOL = 1e-9  # summary.json and strata.dat print 12 significant digits
 

@@ -5,8 +5,8 @@ the allowed range), with a non-zero exit."""
 
 import pytest
 
-from tests.plugin import hosts
-from tests.plugin.decks import LOAD_STYLES
+from tests.support import hosts
+from tests.support.decks import LOAD_STYLES
 
 GOOD = {
     "dimension": "dimension 2",

@@ -26,7 +26,7 @@ import pytest
 
 from analysis import contact_physics, engines
 from analysis.lammps_files import read_dump, write_sphere_data
-from tests.plugin.decks import header
+from tests.support.decks import header
 
 ENGINE = "launcher"
 SPEEDS = (0.1, 0.2, 0.5, 1.0, 2.0, 4.0, 8.0)

@@ -4,7 +4,7 @@
 reproduces it to round-off, the numbers of its summary that are compared, the comparison with
 its tolerance, and the command that writes the golden files again:
 
-    SAWTOOTH_BUILD=build /usr/bin/python3 -m tests.engines.golden_run
+    SAWTOOTH_BUILD=build /usr/bin/python3 -m tests.support.golden_run
 """
 
 import json

@@ -7,8 +7,8 @@ tests/engines/test_golden_contacts.py."""
 import pytest
 
 from analysis.lammps_files import write_sphere_data
-from tests.plugin.decks import HEADER_2D
-from tests.engines.pairs import BOX, pair_configurations, place
+from tests.support.decks import HEADER_2D
+from tests.support.pairs import BOX, pair_configurations, place
 
 VARIANTS = {
     "full": (

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump
-from tests.plugin.decks import FORCE_DUMP, HEADER_2D
-from tests.plugin.packing import dense_packing, setup
+from tests.support.decks import FORCE_DUMP, HEADER_2D
+from tests.support.packing import dense_packing, setup
 
-# LAMMPS's lists: the style's own list (test_pair_list.py) does not read the neighbor style
+# LAMMPS's lists: the style's own list (test_pair_gran_lj_list.py) does not read the neighbor style
 ON_LAMMPS_LISTS = setup("lammps")
 
 HEADER = HEADER_2D.replace("boundary p p p", "boundary p f p")

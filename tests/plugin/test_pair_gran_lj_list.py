@@ -4,7 +4,7 @@
 ('neigh lammps'), the independent path: over 200 steps of a dense, moving packing with many
 rebuilds, periodic images and, on 2 ranks, ghosts of the other rank, state and forces agree to
 round-off, with the base left out by a type exclusion, by cutoff 0, or by an include group whose
-ghosts are mixed with the base's. (test_pair_batches.py checks both lists against the independent
+ghosts are mixed with the base's. (test_pair_gran_lj_batches.py checks both lists against the independent
 pair-by-pair model.) Where the own list could not give LAMMPS's pairs, 'auto' takes LAMMPS's
 and says why, and 'own' stops naming the reason. Grains growing within the neighbour cutoff keep
 their contacts; an atom growing past it, or atoms deleted without LAMMPS reneighbouring, stop the
@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump, read_sphere_data
-from tests.plugin import hosts
-from tests.plugin.decks import FORCE_DUMP, HEADER_2D, LAMMPS_LIST, OWN_LIST
-from tests.plugin.packing import dense_packing, setup
+from tests.support import hosts
+from tests.support.decks import FORCE_DUMP, HEADER_2D, LAMMPS_LIST, OWN_LIST
+from tests.support.packing import dense_packing, setup
 
 HEADER = HEADER_2D.replace("boundary p p p", "boundary p f p")
 # ways to leave the base's own pairs out; the include group also leaves out the grain-base pairs

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump
-from tests.plugin import hosts
-from tests.plugin.decks import FORCE_DUMP, HEADER_2D
-from tests.plugin.packing import SETUP, dense_packing
+from tests.support import hosts
+from tests.support.decks import FORCE_DUMP, HEADER_2D
+from tests.support.packing import SETUP, dense_packing
 
 LAYOUTS = [
     (1, "1 1 1", "on"),

@@ -1,15 +1,17 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Helpers for the scene tests: running inputs/in.sawtooth (as is, or with extra output commands
-spliced in before its final run), and an independent model of the sawtooth profile of docs/model.md
-(built from the polyline, not from the deck)."""
+spliced in before its final run), the shared short run of the deck, and independent models of
+the sawtooth profile of docs/model.md (built from the polyline, not from the deck) and of the
+stratified-flow measurement."""
 
+import functools
 import math
 from pathlib import Path
 
 import numpy as np
 
-from analysis import engines, parameters, results
+from analysis import engines, lammps_files, parameters, results
 
 REPO = engines.REPO
 INPUTS = engines.INPUTS
@@ -24,8 +26,9 @@ STATE_DUMP = (
 )
 
 
-# the small scene of the shared `short_run` (tests/inputs/conftest.py) and the full-precision
-# dumps spliced into its deck: every grain at every step, the base every BASE_EVERY steps
+# the small scene of the shared `ShortRun` (the fixture short_run of tests/conftest.py) and the
+# full-precision dumps spliced into its deck: every grain at every step, the base every BASE_EVERY
+# steps
 SHORT = dict(s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2, dump_every=100)
 BASE_EVERY = 25
 
@@ -61,6 +64,30 @@ def run_scene(cwd, deck=DECK, engine="launcher", np=1, timeout=600, **variables)
 def summary(cwd) -> dict:
     """The content of cwd/summary.json."""
     return results.Summary.load(cwd).data
+
+
+class ShortRun:
+    """inputs/in.sawtooth run once on the SHORT scene (L = 30, s = 10, h = 2: 60 grains, 6 cycles
+    of 400 steps) with the DUMPS spliced in before its run; the deck's own trajectory dump is
+    switched on too (-var dump_every 100)."""
+
+    def __init__(self, cwd):
+        self.cwd = Path(cwd)
+        self.result = run_scene(self.cwd, deck_text(before_run=DUMPS), **SHORT).check()
+        self.variables = dict(SHORT)
+        self.N = parameters.steps_per_cycle(DEFAULTS["f"], DEFAULTS["dt"])
+
+    @functools.cached_property
+    def summary(self):
+        return summary(self.cwd)
+
+    @functools.cached_property
+    def grains(self):
+        return lammps_files.read_frames(self.cwd / "grains.dump")
+
+    @functools.cached_property
+    def base(self):
+        return lammps_files.read_frames(self.cwd / "base.dump")
 
 
 def block_stat(values):

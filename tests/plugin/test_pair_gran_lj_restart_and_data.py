@@ -11,9 +11,9 @@ import pytest
 
 from analysis.lammps_files import read_dump
 from analysis.results import Summary
-from tests.plugin import hosts
-from tests.plugin.decks import FORCE_DUMP, HEADER_2D, LOAD_STYLES
-from tests.plugin.packing import SETUP, dense_packing
+from tests.support import hosts
+from tests.support.decks import FORCE_DUMP, HEADER_2D, LOAD_STYLES
+from tests.support.packing import SETUP, dense_packing
 
 HEADER = HEADER_2D.replace("boundary p p p", "boundary p f p")
 MIXED = SETUP.replace(

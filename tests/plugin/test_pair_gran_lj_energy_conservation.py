@@ -14,7 +14,7 @@ import pytest
 
 from analysis import engines
 from analysis.lammps_files import read_dump, read_thermo, write_sphere_data
-from tests.plugin.decks import header
+from tests.support.decks import header
 
 ENGINE = "launcher"
 N_GRAINS = 100

@@ -13,10 +13,9 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump, write_sphere_data
-from tests.engines import contact_model
-from tests.plugin import hosts
-from tests.plugin.decks import FORCE_DUMP, OWN_LIST, header
-from tests.plugin.packing import HEIGHT, WIDTH, dense_packing
+from tests.support import contact_model, hosts
+from tests.support.decks import FORCE_DUMP, OWN_LIST, header
+from tests.support.packing import HEIGHT, WIDTH, dense_packing
 
 pytestmark = pytest.mark.parametrize("engine", hosts.MODES)
 

@@ -1,17 +1,18 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Every engine as a pytest parameter (the launcher, each PLUGIN host, the kernel), and what the
-golden contacts ask of an engine: the forces and torques of the state in a data file."""
+golden contacts ask of an engine: the forces and torques of the state in a data file, and the
+reader of the kernel's tables."""
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from analysis import engines
 from analysis.lammps_files import read_dump
-from tests.plugin import hosts
-from tests.plugin.decks import FORCE_DUMP, HEADER_2D
-from tests.reference.crosscheck import read_kernel_table
+from tests.support import hosts
+from tests.support.decks import FORCE_DUMP, HEADER_2D
 
 ENGINES = hosts.MODES + [pytest.param("reference", id="reference")]
 
@@ -53,3 +54,13 @@ def forces(engine, run_dir, data, law_of_types, arms="contact", newton="on"):
     files = {"from_data": Path(data).resolve(), "dump_forces": "forces.txt"}
     engines.get("reference").run_scene(params, run_dir, extra=files).check()
     return read_kernel_table(run_dir / "forces.txt", rename={"tz": "tqz"})
+
+
+def read_kernel_table(path, rename=None):
+    """A whitespace table of the kernel with a '# name name ... (note)' header, sorted by id."""
+    lines = Path(path).read_text().splitlines()
+    names = [l for l in lines if l.startswith("#")][-1].lstrip("#").split("(")[0].split()
+    names = [(rename or {}).get(n, n) for n in names]
+    rows = np.loadtxt(path, comments="#", ndmin=2)
+    rows = rows[np.argsort(rows[:, names.index("id")])]
+    return {n: rows[:, k] for k, n in enumerate(names)}

@@ -8,17 +8,16 @@ import numpy as np
 import pytest
 
 from analysis import engines, parameters
-from analysis.lammps_files import iter_dump_frames
+from analysis.lammps_files import iter_dump_frames, read_dump
 from analysis.results import Summary
-from tests.reference.crosscheck import (
+from tests.engines.crosscheck import (
     FORCES_FROM_STATE,
     MAKE_STATE,
     PROTOCOL_FROM_STATE,
     TRAJECTORY_FROM_STATE,
-    read_dump,
-    read_kernel_table,
     run_reference,
 )
+from tests.support.runs import read_kernel_table
 
 SCENE = dict(f=0.5, s=10, h=4, warm_cycles=2)
 
@@ -171,9 +170,9 @@ DEVIATIONS = {}
 @pytest.mark.long
 @pytest.mark.parametrize("point", FIG2_ROW, ids=[f"s{p['s']}_h{p['h']}" for p in FIG2_ROW])
 def test_flow_agrees_on_fig2_row_long(tmp_path, point):
-    """The faster LAMMPS path (issue 12) measures the kernel's physics: each point's overall flow
-    within 3.5 combined errors (block errors understate the error where the layer keeps a memory
-    of its packing, see POINTS)."""
+    """LAMMPS, with its fast contact loops, measures the kernel's physics: each point's overall
+    flow within 3.5 combined errors (block errors understate the error where the layer keeps a
+    memory of its packing, see POINTS)."""
     overall, _ = compare_statistics(tmp_path, point, cycles=1000, equilibrate=100)
     DEVIATIONS[(point["s"], point["h"])] = overall
     assert abs(overall) < 3.5

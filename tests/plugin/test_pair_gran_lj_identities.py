@@ -11,10 +11,9 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump, write_sphere_data
-from tests.engines import contact_model
-from tests.plugin import hosts
-from tests.plugin.decks import FORCE_DUMP, HEADER_2D
-from tests.engines.pairs import (
+from tests.support import contact_model, hosts
+from tests.support.decks import FORCE_DUMP, HEADER_2D
+from tests.support.pairs import (
     BOX,
     TYPE_DIAMETERS,
     TYPE_LAWS,
@@ -22,7 +21,7 @@ from tests.engines.pairs import (
     pair_configurations,
     place,
 )
-from tests.engines.runs import forces_deck
+from tests.support.runs import forces_deck
 
 pytestmark = pytest.mark.parametrize("engine", hosts.MODES)
 

@@ -26,7 +26,7 @@ from scipy.optimize import brentq
 from analysis import engines
 from analysis.contact_physics import lj_force
 from analysis.lammps_files import read_dump, read_frames, write_sphere_data
-from tests.plugin.decks import header
+from tests.support.decks import header
 
 ENGINE = "launcher"
 CUT = 2.0 ** (1.0 / 6.0)

@@ -1,15 +1,12 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Shared pieces of the kernel-vs-LAMMPS cross-checks: the same scene state handed to both
-engines through a LAMMPS data file, and readers for their force and trajectory outputs."""
+"""The decks of the kernel-vs-LAMMPS cross-checks (test_cross_check.py): the same scene state
+handed to both engines through a LAMMPS data file, its forces, trajectory and measured protocol;
+and the kernel run on that state."""
 
-from pathlib import Path
-
-import numpy as np
 import pytest
 
 from analysis import engines
-from analysis.lammps_files import read_dump
 
 LAMMPS_HEAD = engines.DECK_HEAD
 
@@ -83,24 +80,3 @@ def run_reference(cwd, params, *args, timeout=3600):
     options = [f"--{k}={v}" for k, v in params.items()]
     return kernel().run([*options, *args], cwd, timeout).check()
 
-
-def read_kernel_table(path, rename=None):
-    """A whitespace table of the kernel with a '# name name ... (note)' header, sorted by id."""
-    lines = Path(path).read_text().splitlines()
-    names = [l for l in lines if l.startswith("#")][-1].lstrip("#").split("(")[0].split()
-    names = [(rename or {}).get(n, n) for n in names]
-    rows = np.loadtxt(path, comments="#", ndmin=2)
-    rows = rows[np.argsort(rows[:, names.index("id")])]
-    return {n: rows[:, k] for k, n in enumerate(names)}
-
-
-__all__ = [
-    "MAKE_STATE",
-    "FORCES_FROM_STATE",
-    "TRAJECTORY_FROM_STATE",
-    "PROTOCOL_FROM_STATE",
-    "read_dump",
-    "run_reference",
-    "read_kernel_table",
-    "kernel",
-]

@@ -3,7 +3,7 @@
 """fix base/contact: the grains' contacts with the rigid base of fix vibrate, found from the
 base's rest positions instead of LAMMPS's lists. The pair style computing the same contacts from
 its lists is the independent path (it is itself checked against the independent contact model in
-test_pair_batches.py): forces, torques, energy and pressure of a settled scene agree to round-off,
+test_pair_gran_lj_batches.py): forces, torques, energy and pressure of a settled scene agree to round-off,
 with one law or a law per type pair and either torque arm; trajectories with grains moving fast
 against the base (relisted on their own) and grains falling from far above it (a long slack)
 agree to round-off too, on 1 and 2 MPI ranks; bad decks and broken limits stop with errors that
@@ -16,7 +16,7 @@ import pytest
 
 from analysis import engines
 from analysis.lammps_files import read_dump, read_sphere_data
-from tests.plugin import hosts
+from tests.support import hosts
 
 pytestmark = pytest.mark.parametrize("engine", hosts.MODES)
 

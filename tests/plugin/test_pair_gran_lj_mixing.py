@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from analysis.lammps_files import read_dump
-from tests.plugin.decks import FORCE_DUMP, HEADER_2D
+from tests.support.decks import FORCE_DUMP, HEADER_2D
 
 # a type 1 grain and a type 2 grain in contact, moving towards each other and spinning
 PAIR = """region box block -5 5 -5 5 -0.5 0.5

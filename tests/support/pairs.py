@@ -6,7 +6,7 @@ file that every engine reads, with the forces and torques the independent model 
 
 import numpy as np
 
-from tests.engines import contact_model
+from tests.support import contact_model
 
 BOX = 120.0
 SPACING = 6.0
