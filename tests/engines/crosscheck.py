@@ -79,4 +79,3 @@ def run_reference(cwd, params, *args, timeout=3600):
     cwd; RuntimeError with its output unless it finished."""
     options = [f"--{k}={v}" for k, v in params.items()]
     return kernel().run([*options, *args], cwd, timeout).check()
-

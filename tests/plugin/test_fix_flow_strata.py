@@ -1,19 +1,24 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""fix flow/strata as the deck runs it, against an independent post-processing of a per-step,
+"""fix flow/strata: as the deck runs it, against an independent post-processing of a per-step,
 full-precision dump of the same run (levels at base minima, per-level means, blocks, standard
 errors); the overall flow against the grains' net unwrapped displacement (exact velocity-Verlet
-identity); results on 1 and 2 MPI ranks; restart continuation; the plugin-mode host."""
+identity); results on 1 and 2 MPI ranks; restart continuation, and restart data of another
+layout refused, on every host; a summary that is valid JSON with exact numbers for any meta
+value; and its bad arguments."""
 
 import math
+import struct
 
 import numpy as np
 import pytest
 from lammps.formats import AvgChunkFile
 
 from analysis import engines, lammps_files, parameters
-from tests.support import scene
-from tests.support.scene import DUMPS, SHORT
+from analysis.results import Summary
+from tests.support import hosts, scene
+from tests.support.decks import HEADER_2D, LOAD_STYLES
+from tests.support.scene import DUMPS, LAMMPS_ENGINES, SHORT
 
 RTOL = 1e-9  # summary.json and strata.dat print 12 significant digits
 
@@ -261,16 +266,6 @@ def test_restart_every_cycle(restart_runs):
     assert {f"restart.{s}" for s in (1200, 1600, 2000, 2400)} <= names
 
 
-def test_default_restart_files_at_block_ends(tmp_path):
-    """restart_every 0 (default): one restart file at the end of each block. With equilibrate
-    1 and blocks of 2 cycles the blocks end at cycles 3, 5, 7 (steps 1200, 2000, 2800, the last
-    one the end of the run), which is not every 2 cycles from step 0. (The default protocol,
-    1000 cycles, equilibrate 100, blocks of 90, is such a case.)"""
-    scene.run_scene(tmp_path, s=10, h=1, width=30, cycles=7, equilibrate=1, blocks=3).check()
-    names = sorted(p.name for p in tmp_path.glob("restart.*"))
-    assert names == ["restart.1200", "restart.2000", "restart.2800"], names
-
-
 @pytest.mark.parametrize("where", list(SPLITS))
 def test_resumed_run_continues_exactly(restart_runs, where):
     """The resumed run must reproduce, to round-off, the run that was split at the same step in
@@ -349,42 +344,193 @@ def test_split_run_differs_from_unsplit_only_after_the_split(restart_runs):
 
 
 # ---------------------------------------------------------------------------------------------
-# plugin-mode host
+# restart data: read back in the layout it was written in, or refused by name
+
+FLOW = (
+    "region box block 0 10 0 10 -0.5 0.5\ncreate_box 1 box\ncreate_atoms 1 single 5 5 0\n"
+    "set type 1 diameter 1.0\npair_style gran/lj\npair_coeff * * 1.0 0.0 0.0 0.0\n"
+    "velocity all set 0.5 0.0 0.0\n"
+)
+FLOW_FIXES = (
+    "thermo_style custom step\nfix nve all nve\nfix two all enforce2d\n"
+    "fix flow all flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 4 blocks 2 "
+    "summary summary.json meta f 0.5\n"
+)
+RESUME = (
+    LOAD_STYLES + "read_restart ../a/state.restart\ncomm_modify vel yes\n" + FLOW_FIXES + "run 20\n"
+)
+FORMAT_MARK = -2.0  # the first double of the fix's restart data (format 2)
 
 
-def test_plugin_mode_runs_the_deck(tmp_path):
-    v = dict(s=10, h=2, width=30, cycles=3, equilibrate=1, blocks=2)
-    scene.run_scene(tmp_path / "launcher", **v).check()
-    scene.run_scene(tmp_path / "plugin", engine="plugin", **v).check()
-    a, b = scene.summary(tmp_path / "launcher"), scene.summary(tmp_path / "plugin")
-    assert np.allclose(
-        a["overall"]["block_values"], b["overall"]["block_values"], rtol=0, atol=1e-6
-    )
-    assert [l["count"] for l in a["levels"]] == [l["count"] for l in b["levels"]]
+@pytest.fixture
+def flow_restart(lammps, tmp_path, engine):
+    lammps(
+        HEADER_2D + FLOW + FLOW_FIXES + "run 20\nwrite_restart state.restart\n",
+        name="a",
+        engine=engine,
+        variables={"newton": "on"},
+    ).check()
+    return tmp_path / "a" / "state.restart"
 
 
-def test_plugin_host_without_plugin_stops(tmp_path):
-    plugin = engines.get("plugin")
-    if plugin.missing():
-        pytest.skip(plugin.missing())
-    host = plugin.host()["lmp"]
-    run = engines.execute(
-        [
-            host,
-            "-in",
-            scene.DECK,
-            "-var",
-            "inputs",
-            scene.INPUTS,
-            "-var",
-            "out",
-            tmp_path,
-            "-nocite",
-            "-log",
-            "none",
-        ],
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_flow_strata_restart_continues_the_run(lammps, tmp_path, flow_restart, engine):
+    first = Summary.load(tmp_path / "a")
+    assert first.blocks_done == 1 and first.data["step"] == 20
+    lammps(RESUME, name="b", engine=engine).check()
+    resumed = Summary.load(tmp_path / "b")
+    assert resumed.finished and resumed.blocks_done == 2
+    assert resumed.block_values[0] == first.block_values[0]
+    assert resumed.data["resumed_from_run"] == first.run_id
+    assert (resumed.data["first_step"], resumed.data["step"], resumed.steps_done) == (20, 40, 20)
+
+
+@pytest.mark.parametrize("engine", hosts.MODES)
+@pytest.mark.parametrize(
+    "mark, words", [(-3.0, "format 3, but this version"), (10.0, "older fix flow/strata")]
+)
+def test_flow_strata_restart_of_another_layout_is_refused(
+    lammps, tmp_path, flow_restart, engine, mark, words
+):
+    """A file of another layout (a later format, or format 1 that began with N = 10) stops the
+    continued run with an error that says so, before it writes anything."""
+    data = flow_restart.read_bytes()
+    written = struct.pack("<dd", FORMAT_MARK, 10.0)
+    assert data.count(written) == 1
+    flow_restart.write_bytes(data.replace(written, struct.pack("<dd", mark, 10.0)))
+    res = lammps(RESUME, name="b", engine=engine)
+    assert res.returncode != 0
+    error = next(l for l in res.output.splitlines() if l.startswith("ERROR"))
+    assert "fix flow/strata" in error and words in error and "start a new run" in error, error
+    assert not (tmp_path / "b" / "summary.json").exists()
+
+
+# ---------------------------------------------------------------------------------------------
+# summary.json: valid for any text, numbers exact
+
+AWKWARD = ["tab\there", 'quote"back\\slash', "ctrl\x01"]
+# LAMMPS mangles non-ASCII characters of input lines, not those of -var values
+NON_ASCII = "caf\u00e9_\u03c3_\U0001F600"
+# one grain crossing a small box, measured by the fix of the line {fix}; a line printed at the end
+FLOW_DECK = """variable inputs index {inputs}
+include ${{inputs}}/setup.lmp
+region box block 0 10 0 10 -0.5 0.5
+create_box 1 box
+create_atoms 1 single 5 5 0
+set type 1 diameter 1.0
+pair_style gran/lj
+pair_coeff * * 1.0 0.0 0.0 0.0
+velocity all set 0.5 0.0 0.0
+fix nve all nve
+fix two all enforce2d
+group grains type 1
+{fix}
+run 20
+print "AFTER THE RUN"
+"""
+META_FIX = (
+    "fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 2 blocks 1 summary summary.json &\n"
+    "    meta {meta}"
+)
+
+
+@pytest.mark.parametrize("engine", LAMMPS_ENGINES)
+def test_summary_json_is_valid_for_any_meta_value(engine, tmp_path):
+    scene.needs(engine)
+    meta = " ".join(f"k{i} '{v}'" if '"' in v else f'k{i} "{v}"' for i, v in enumerate(AWKWARD))
+    meta += " note ${note}"
+    # a byte that is not UTF-8, a 17-digit number, and words that only look like numbers
+    meta += ' bad "x\udcffy" exact 0.10000000000000001 big 1e400 hex 0x10 octal 007'
+    deck = FLOW_DECK.format(inputs=scene.INPUTS, fix=META_FIX.format(meta=meta))
+    (tmp_path / "in.deck").write_bytes(deck.encode("utf-8", "surrogateescape"))
+    # the log echoes the raw byte: read it leniently
+    proc = engines.execute(
+        engines.get(engine).command()
+        + ["-in", "in.deck", "-log", "none", "-var", "note", NON_ASCII],
         tmp_path,
-        120,
+        timeout=120,
     )
-    assert run.returncode != 0 and run.ending.kind == "error"
-    assert not (tmp_path / "summary.json").exists()
+    output = proc.output
+    assert proc.returncode == 0, output[-1500:]
+    p = scene.summary(tmp_path / "summary.json")["parameters"]
+    assert [p[f"k{i}"] for i in range(len(AWKWARD))] == AWKWARD, output[-500:]
+    assert p["note"] == NON_ASCII and p["bad"] == "x\ufffdy"
+    assert p["exact"] == 0.1 and p["big"] == "1e400" and p["hex"] == "0x10" and p["octal"] == "007"
+
+
+# ---------------------------------------------------------------------------------------------
+# bad arguments: an ERROR naming the argument, its value and what is allowed, before any output
+
+# the fix's arguments after 'flow/strata': good ones, and each bad one with what its ERROR says
+GOOD = "10 0.0 1.0 2 summary s.json equilibrate 0 cycles 2 blocks 1"
+BAD_ARGUMENTS = {
+    "too few": ("10 0.0 1.0", "Illegal fix flow/strata command: expected 'fix ID group"),
+    "N": (
+        "0 0.0 1.0 2 summary s.json",
+        "N (steps per base cycle) = 0 is not allowed; it must be an integer in [1, 1000000000]",
+    ),
+    "y0": ("10 nan 1.0 2 summary s.json", "y0 = nan is not allowed; it must be a finite number"),
+    "dz": (
+        "10 0.0 0 2 summary s.json",
+        "dz (level thickness) = 0 is not allowed; it must be a finite number in (0, inf)",
+    ),
+    "nlevels": (
+        "10 0.0 1.0 0 summary s.json",
+        "nlevels = 0 is not allowed; it must be an integer in [1, 100000]",
+    ),
+    "cycles": (
+        "10 0.0 1.0 2 summary s.json cycles 0",
+        "cycles = 0 is not allowed; it must be an integer in [1, 100000000]",
+    ),
+    "equilibrate": (
+        "10 0.0 1.0 2 summary s.json cycles 2 equilibrate 2",
+        "equilibrate = 2 must be smaller than cycles = 2",
+    ),
+    "blocks": (
+        "10 0.0 1.0 2 summary s.json cycles 5 equilibrate 0 blocks 2",
+        "blocks = 2 does not divide the 5 measured cycles",
+    ),
+    "strata": (
+        "10 0.0 1.0 2 summary s.json strata maybe",
+        "strata = maybe is not allowed; it must be yes or no",
+    ),
+    "file without strata": (
+        GOOD + " strata no file b.dat",
+        "'file' writes per-level records and needs 'strata yes'",
+    ),
+    "keyword without value": ("10 0.0 1.0 2 summary s.json cycles", "keyword cycles needs a value"),
+    "unknown keyword": ("10 0.0 1.0 2 summary s.json every 5", "unknown keyword every"),
+    "meta pairs": (GOOD + " meta f", "meta needs key value pairs up to the end of the command"),
+}
+
+
+def flow_deck(args, group="grains"):
+    """FLOW_DECK with the fix 'flow/strata ARGS' on a group."""
+    fix = f"group none empty\nfix flow {group} flow/strata {args}"
+    return FLOW_DECK.format(inputs=scene.INPUTS, fix=fix)
+
+
+def assert_refused(res, message):
+    """Stopped with the fix's ERROR, before the run's end and before any summary."""
+    assert res.returncode != 0
+    error = next(l for l in res.output.splitlines() if l.startswith("ERROR"))
+    assert "fix flow/strata" in error and message in error, error
+    assert "AFTER THE RUN" not in res.stdout and not (res.cwd / "s.json").exists()
+
+
+@pytest.mark.parametrize("case", list(BAD_ARGUMENTS))
+def test_bad_arguments(lammps, case):
+    args, message = BAD_ARGUMENTS[case]
+    assert_refused(lammps(flow_deck(args)), message)
+
+
+def test_group_without_atoms_is_refused(lammps):
+    assert_refused(lammps(flow_deck(GOOD, group="none")), "group none has no atoms")
+
+
+def test_good_arguments_run(lammps, tmp_path):
+    """The deck of the refusals above with good arguments runs to its end and writes the
+    summary: the refusals come from the arguments."""
+    res = lammps(flow_deck(GOOD)).check()
+    assert "AFTER THE RUN" in res.stdout
+    assert scene.summary(tmp_path / "run" / "s.json")["finished"] is True

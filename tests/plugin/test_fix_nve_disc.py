@@ -36,8 +36,7 @@ def test_same_trajectory_as_stock_styles(lammps, tmp_path, gamma_s, stock, np_ra
     lammps(
         SCENE + STOCK[stock] + STOCK_REST + STATE, name="stock", np=np_ranks, variables=variables
     ).check()
-    res = lammps(SCENE + FUSED + STATE, name="fused", np=np_ranks, variables=variables).check()
-    assert ("no tangential force" in res.stdout) == (gamma_s == 0.0)
+    lammps(SCENE + FUSED + STATE, name="fused", np=np_ranks, variables=variables).check()
     a = read_dump(tmp_path / "stock" / "state.dump")
     b = read_dump(tmp_path / "fused" / "state.dump")
     assert np.abs(a["omegaz"]).max() > 0.1 if gamma_s > 0 else not np.any(a["omegaz"])

@@ -130,4 +130,5 @@ def test_unstable_damping_is_warned(lammps):
         "WARNING: Pair gran/lj: gamma_n dt / m_eff = 5 for the lightest atoms of types 1 1"
         in bad.output
     ), bad.output[-1500:]
+    assert bad.returncode == 0  # a warning: the run goes on
     assert good.returncode == 0 and "gamma_n dt / m_eff" not in good.output

@@ -6,7 +6,7 @@ rebuilds, periodic images and, on 2 ranks, ghosts of the other rank, state and f
 round-off, with the base left out by a type exclusion, by cutoff 0, or by an include group whose
 ghosts are mixed with the base's. (test_pair_gran_lj_batches.py checks both lists against the independent
 pair-by-pair model.) Where the own list could not give LAMMPS's pairs, 'auto' takes LAMMPS's
-and says why, and 'own' stops naming the reason. Grains growing within the neighbour cutoff keep
+(the same forces bit for bit) and says why, and 'own' stops naming the reason. Grains growing within the neighbour cutoff keep
 their contacts; an atom growing past it, or atoms deleted without LAMMPS reneighbouring, stop the
 run instead of losing contacts."""
 
@@ -108,9 +108,10 @@ OBSTACLES = {
 
 @pytest.mark.parametrize("case", list(OBSTACLES))
 def test_lammps_lists_where_the_own_list_cannot_do(lammps, tmp_path, case):
-    """'auto' falls back to LAMMPS's list and says why; 'own' refuses, naming the reason."""
+    """'auto' falls back to LAMMPS's list and says why (its forces are those of 'neigh lammps'
+    bit for bit); 'own' refuses, naming the reason."""
     extra, newton, reason = OBSTACLES[case]
-    for lists in ("auto", "own"):
+    for lists in ("lammps", "auto", "own"):
         body = with_list(lists, extra)
         if case == "hybrid":
             body = body.replace(
@@ -118,12 +119,17 @@ def test_lammps_lists_where_the_own_list_cannot_do(lammps, tmp_path, case):
                 f"pair_style hybrid/overlay gran/lj neigh {lists} zero 1.0\n"
                 "pair_coeff * * zero\npair_coeff * * gran/lj",
             )
-        res = run(lammps, tmp_path, lists, body + "run 0\n", newton=newton)
+        res = run(lammps, tmp_path, lists, body + "run 0\n" + FORCE_DUMP, newton=newton)
         if lists == "auto":
             assert LAMMPS_LIST in res.check().stdout and reason in res.stdout
-        else:
+        elif lists == "own":
             assert res.returncode != 0
             assert "neigh own is not possible with" in res.output and reason in res.output
+        else:
+            res.check()
+    auto, lammps_list = (read_dump(tmp_path / k / "forces.dump") for k in ("auto", "lammps"))
+    for k in ("fx", "fy", "tqz"):
+        assert np.array_equal(auto[k], lammps_list[k]), k
 
 
 DYNAMIC = HEADER.replace("atom_style sphere", "atom_style sphere 1")

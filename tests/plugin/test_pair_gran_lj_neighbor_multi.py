@@ -6,7 +6,7 @@ bin', over a run with rebuilds;
 an interval below an atom's contact range 2^(1/6) d is refused by LAMMPS. A type pair given
 cutoff 0 (the scene deck's base) does not interact: with no exclusion, under 'bin' and 'multi',
 the run is that of 'neigh_modify exclude type 2 2'; a 'multi' deck that leaves such a type
-without bins is warned about."""
+without bins is warned about, and its run is still that of 'bin'."""
 
 import numpy as np
 import pytest
@@ -55,8 +55,13 @@ def test_same_forces_as_bin(lammps, tmp_path, name):
     res = run(lammps, tmp_path, "multi", NEIGHBOR[name]).check()
     assert ("pair build: half/multi" in res.stdout) == ("multi" in name)
     assert UNBINNED not in res.output
-    a = read_dump(tmp_path / "bin" / "forces.dump")
-    b = read_dump(tmp_path / "multi" / "forces.dump")
+    same_state(tmp_path / "bin", tmp_path / "multi")
+
+
+def same_state(a, b):
+    """The states and forces of two runs agree to round-off (only the order of the sums
+    differs)."""
+    a, b = read_dump(a / "forces.dump"), read_dump(b / "forces.dump")
     for k in ("x", "y", "vx", "vy", "omegaz", "fx", "fy", "tqz"):
         scale = max(np.abs(a[k]).max(), 1.0)
         assert np.abs(a[k] - b[k]).max() <= 1e-10 * scale, k
@@ -78,3 +83,5 @@ def test_unbinned_type_under_multi_is_warned_about(lammps, tmp_path, binsize):
     deck = NO_BASE_PAIR + "neighbor 0.3 multi\n" + binsize
     res = run(lammps, tmp_path, "warned", deck).check()
     assert (UNBINNED in res.output) == (binsize == "")
+    run(lammps, tmp_path, "bin", NEIGHBOR["bin"]).check()
+    same_state(tmp_path / "bin", tmp_path / "warned")

@@ -1,15 +1,16 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Helpers for the scene tests: running inputs/in.sawtooth (as is, or with extra output commands
-spliced in before its final run), the shared short run of the deck, and independent models of
-the sawtooth profile of docs/model.md (built from the polyline, not from the deck) and of the
-stratified-flow measurement."""
+spliced in before its final run) or an engine's scene, the shared short run of the deck, and
+independent models of the sawtooth profile of docs/model.md (built from the polyline, not from
+the deck) and of the stratified-flow measurement."""
 
 import functools
 import math
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from analysis import engines, lammps_files, parameters, results
 
@@ -61,9 +62,28 @@ def run_scene(cwd, deck=DECK, engine="launcher", np=1, timeout=600, **variables)
     return engines.get(engine).run_deck(deck, cwd, variables=v, np=np, timeout=timeout)
 
 
-def summary(cwd) -> dict:
-    """The content of cwd/summary.json."""
-    return results.Summary.load(cwd).data
+def summary(path) -> dict:
+    """The content of a summary file, or of a run directory's summary.json."""
+    return results.Summary.load(path).data
+
+
+# The engines a scene runs on by name: LAMMPS (the launcher; the plugin in the first PLUGIN host)
+# and the kernel, and a scene small enough for the checks that need a run, not statistics.
+LAMMPS_ENGINES = ("launcher", "plugin")
+ENGINES = LAMMPS_ENGINES + ("reference",)
+TINY = dict(s=10, h=2, width=20, cycles=4, equilibrate=2, blocks=2)
+
+
+def needs(engine):
+    """Skips the test where the engine is not built."""
+    if engines.get(engine).missing():
+        pytest.skip(engines.get(engine).missing())
+
+
+def run_on(engine, out, args=(), **params):
+    """One scene run on an engine, the deck's variables as -var (LAMMPS) or options (kernel)."""
+    needs(engine)
+    return engines.get(engine).run_scene(params, out, timeout=600, args=args)
 
 
 class ShortRun:

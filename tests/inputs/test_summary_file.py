@@ -1,0 +1,63 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""summary.json as both engines write it for the scene: numbers that read back exactly, valid
+JSON for any output path, and the same keys at every level, so that one reader serves both."""
+
+import json
+
+import pytest
+
+from analysis import engines
+from tests.support import scene
+from tests.support.scene import ENGINES, TINY
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_summary_numbers_read_back_exactly(engine, tmp_path):
+    # f = 0.3: N = 667 steps per cycle, dt = 1/(f N) is no short decimal
+    scene.run_on(engine, tmp_path, **dict(TINY, f=0.3, cycles=2, equilibrate=0, blocks=1)).check()
+    s = scene.summary(tmp_path / "summary.json")
+    assert s["steps_per_cycle"] == 667 and s["dt_used"] == 1.0 / (0.3 * 667)
+
+
+def test_kernel_summary_is_valid_for_any_path(tmp_path):
+    # a TAB, non-ASCII characters and a byte that is not UTF-8 (0xff) in the directory name
+    out = tmp_path / "caf\u00e9 \t\U0001F600\udcff"
+    options = [f"--{k}={v}" for k, v in dict(TINY, cycles=2, equilibrate=0, blocks=1).items()]
+    # the kernel prints the path too: its output is read leniently
+    proc = engines.get("reference").run([*options, f"--out={out}"], tmp_path, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-1000:]
+    text = (out / "summary.json").read_bytes().decode("ascii")
+    shown = str(out.resolve()).encode("utf-8", "surrogateescape").decode("utf-8", "replace")
+    assert json.loads(text)["parameters"]["out"] == shown
+
+
+# Keys only the kernel writes: its variant is chosen by the integrator (on the LAMMPS side the
+# pair style logs its own), and the box and valley line are made by the kernel's scene builder
+# (the deck makes them in LAMMPS, where the fix only measures).
+KERNEL_ONLY = {"variant", "box", "valley_y"}
+
+
+def test_both_engines_write_the_same_summary_keys(tmp_path):
+    """One reader for both engines: the same keys at every level of summary.json (apart from
+    KERNEL_ONLY), the same scene (grains and base disks, built independently), and a cost that
+    is what its parts say."""
+    s = {}
+    for engine in ("launcher", "reference"):
+        scene.run_on(engine, tmp_path / engine, **TINY, skin=0.5).check()
+        s[engine] = scene.summary(tmp_path / engine / "summary.json")
+    lmp, ref = s["launcher"], s["reference"]
+    assert set(lmp) == set(ref) - KERNEL_ONLY
+    for key in ("provenance", "overall"):
+        assert set(lmp[key]) == set(ref[key]), key
+    assert set(lmp["levels"][0]) == set(ref["levels"][0])
+    assert lmp["parameters"]["skin"] == ref["parameters"]["skin"] == 0.5
+    assert (lmp["grains"], lmp["base_disks"]) == (ref["grains"], ref["base_disks"])
+    assert lmp["base_disks"] > 0
+    for summary in (lmp, ref):
+        steps = summary["steps_per_cycle"] * TINY["cycles"]
+        assert (summary["first_step"], summary["step"], summary["steps_done"]) == (0, steps, steps)
+        assert summary["wall_time"] > 0
+        assert summary["grain_steps_per_second"] == pytest.approx(
+            summary["steps_done"] * summary["grains"] / summary["wall_time"], rel=1e-12
+        )
