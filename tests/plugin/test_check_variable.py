@@ -56,13 +56,21 @@ NUMBER_RULES = {
     "real from -inf": ("real (-inf,0]", ["-1000000000000", "0"], ["0.1", "-inf"], "(-inf, 0]"),
     "real words": ("real (-inf,inf)", ["-2.5", "7"], ["nan", "abc", "1.5.2"], "(-inf, inf)"),
 }
-PASSING = [(r, v) for r, (_, ok, _, _) in NUMBER_RULES.items() for v in ok]
 FAILING = [(r, v) for r, (_, _, bad, _) in NUMBER_RULES.items() for v in bad]
 
 
-@pytest.mark.parametrize("rule, value", PASSING, ids=[f"{r}: {v}" for r, v in PASSING])
-def test_number_in_its_range_passes(lammps, rule, value):
-    passes(lammps(deck(f"check_variable x {NUMBER_RULES[rule][0]}"), variables={"x": value}))
+def each(rule, values):
+    """One deck run checking every value (x0, x1, ...) against the rule: the variables, and the
+    line that checks them all."""
+    variables = {f"x{k}": v for k, v in enumerate(values)}
+    return variables, "check_variable " + " ".join(f"{name} {rule}" for name in variables)
+
+
+@pytest.mark.parametrize("rule", [r for r, (_, ok, _, _) in NUMBER_RULES.items() if ok])
+def test_numbers_in_their_range_pass(lammps, rule):
+    text, good, _, _ = NUMBER_RULES[rule]
+    variables, line = each(text, good)
+    passes(lammps(deck(line), variables=variables))
 
 
 @pytest.mark.parametrize("rule, value", FAILING, ids=[f"{r}: {v}" for r, v in FAILING])
@@ -73,9 +81,9 @@ def test_number_outside_its_range_stops_naming_it(lammps, rule, value):
     assert f"Deck variable: x = {value} is not allowed; {must(kind, allowed)}" in error, error
 
 
-@pytest.mark.parametrize("value", ["yes", "no", "maybe"])
-def test_choice_passes_its_words(lammps, value):
-    passes(lammps(deck("check_variable x choice yes,no,maybe"), variables={"x": value}))
+def test_choice_passes_its_words(lammps):
+    variables, line = each("choice yes,no,maybe", ["yes", "no", "maybe"])
+    passes(lammps(deck(line), variables=variables))
 
 
 @pytest.mark.parametrize("value", ["ye", "YES", "yes_no", "perhaps"])
@@ -84,9 +92,9 @@ def test_choice_stops_on_any_other_word(lammps, value):
     assert f"x = {value} is not allowed; it must be one of yes,no,maybe" in error, error
 
 
-@pytest.mark.parametrize("value", ["runs/a", "/abs/path/out.1", "../up", "a-b_c.d"])
-def test_path_passes_words_lammps_can_take(lammps, value):
-    passes(lammps(deck("check_variable p path"), variables={"p": value}))
+def test_path_passes_words_lammps_can_take(lammps):
+    variables, line = each("path", ["runs/a", "/abs/path/out.1", "../up", "a-b_c.d"])
+    passes(lammps(deck(line), variables=variables))
 
 
 @pytest.mark.parametrize(
@@ -129,15 +137,13 @@ def test_directory_passes_an_existing_one(lammps, tmp_path):
     assert (tmp_path / "out" / "kept.txt").read_text() == "kept\n"
 
 
-@pytest.mark.parametrize(
-    "where, why", [("file", "exists and is not a directory"), ("file/sub", "Not a directory")]
-)
-def test_directory_stops_where_none_can_be(lammps, tmp_path, where, why):
+@pytest.mark.parametrize("where", ["file", "file/sub"], ids=["a file", "under a file"])
+def test_directory_stops_where_none_can_be(lammps, tmp_path, where):
     (tmp_path / "file").write_text("a file\n")
     out = tmp_path / where
     error = refused(lammps(deck("check_variable out directory"), variables={"out": out}))
     assert f"out = {out} is not allowed; it must be a directory for the outputs" in error, error
-    assert why in error, error
+    assert "not a directory" in error.lower(), error
     assert (tmp_path / "file").read_text() == "a file\n"
 
 

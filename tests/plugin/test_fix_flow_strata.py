@@ -464,7 +464,10 @@ def test_summary_json_is_valid_for_any_meta_value(engine, tmp_path):
 # the fix's arguments after 'flow/strata': good ones, and each bad one with what its ERROR says
 GOOD = "10 0.0 1.0 2 summary s.json equilibrate 0 cycles 2 blocks 1"
 BAD_ARGUMENTS = {
-    "too few": ("10 0.0 1.0", "Illegal fix flow/strata command: expected 'fix ID group"),
+    "too few": (
+        "10 0.0 1.0",
+        "Illegal fix flow/strata command: expected fix ID group flow/strata N",
+    ),
     "N": (
         "0 0.0 1.0 2 summary s.json",
         "N (steps per base cycle) = 0 is not allowed; it must be an integer in [1, 1000000000]",

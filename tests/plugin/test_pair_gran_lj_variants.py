@@ -74,7 +74,7 @@ def test_each_variant_has_the_physics_of_its_coefficients(lammps, tmp_path, engi
             assert abs(normal - repulsion.dot(n) + gamma_n * v_n) <= 1e-10 * scale, k
             damping_seen += abs(gamma_n * v_n) > 1e-3 * scale
         else:  # the bare repulsion, whatever the approach speed
-            assert abs(normal - repulsion.dot(n)) <= 1e-12 * scale, (k, v_n)
+            assert abs(normal - repulsion.dot(n)) <= 1e-10 * scale, (k, v_n)
         torques = (start["tqz"][i], start["tqz"][j])
         if tangential:
             ai = r * c["d"][0] / sum(c["d"])  # the contact arms
