@@ -1,13 +1,13 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""fix base/contact: the grains' contacts with the rigid base of fix vibrate, found from the
-base's rest positions instead of LAMMPS's lists. The pair style computing the same contacts from
-its lists is the independent path (it is itself checked against the independent contact model in
-test_pair_gran_lj_batches.py): forces, torques, energy and pressure of a settled scene agree to round-off,
-with one law or a law per type pair and either torque arm; trajectories with grains moving fast
-against the base (relisted on their own) and grains falling from far above it (a long slack)
-agree to round-off too, on 1 and 2 MPI ranks; bad decks and broken limits stop with errors that
-name the argument or the atoms."""
+"""fix base/contact: the grains' contacts with the rigid base of fix vibrate, found from the base's
+rest positions instead of LAMMPS's lists. The pair style computing the same contacts from its lists
+is the independent path (it is itself checked against the independent contact model in
+test_pair_gran_lj_batches.py): forces, torques, energy and pressure of a settled scene agree to
+round-off, with one law or a law per type pair and either torque arm; trajectories with grains
+moving fast against the base (relisted on their own) and grains falling from far above it (a long
+slack) agree to round-off too, on 1 and 2 MPI ranks; bad decks and broken limits stop with errors
+that name the argument or the atoms."""
 
 import re
 

@@ -429,8 +429,8 @@ run 20
 print "AFTER THE RUN"
 """
 META_FIX = (
-    "fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 2 blocks 1 summary summary.json &\n"
-    "    meta {meta}"
+    "fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 2 blocks 1 &\n"
+    "    summary summary.json meta {meta}"
 )
 
 

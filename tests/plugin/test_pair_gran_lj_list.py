@@ -4,11 +4,11 @@
 ('neigh lammps'), the independent path: over 200 steps of a dense, moving packing with many
 rebuilds, periodic images and, on 2 ranks, ghosts of the other rank, state and forces agree to
 round-off, with the base left out by a type exclusion, by cutoff 0, or by an include group whose
-ghosts are mixed with the base's. (test_pair_gran_lj_batches.py checks both lists against the independent
-pair-by-pair model.) Where the own list could not give LAMMPS's pairs, 'auto' takes LAMMPS's
-(the same forces bit for bit) and says why, and 'own' stops naming the reason. Grains growing within the neighbour cutoff keep
-their contacts; an atom growing past it, or atoms deleted without LAMMPS reneighbouring, stop the
-run instead of losing contacts."""
+ghosts are mixed with the base's. (test_pair_gran_lj_batches.py checks both lists against the
+independent pair-by-pair model.) Where the own list could not give LAMMPS's pairs, 'auto' takes
+LAMMPS's (the same forces bit for bit) and says why, and 'own' stops naming the reason. Grains
+growing within the neighbour cutoff keep their contacts; an atom growing past it, or atoms deleted
+without LAMMPS reneighbouring, stop the run instead of losing contacts."""
 
 import numpy as np
 import pytest
