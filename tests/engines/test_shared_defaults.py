@@ -245,6 +245,7 @@ def test_kernel_refuses_a_grid_scene_the_deck_refuses(tmp_path, name, value):
     )
     assert run.returncode == 2 and f"option --{name}: value '{text(value)}'" in run.output
     assert SCENE_REFUSES[(name, value)] in run.output, run.output
+    assert not (tmp_path / "summary.json").exists()
 
 
 # -- the top of the box --------------------------------------------------------------------------

@@ -147,7 +147,6 @@ def test_resume_without_restart_file_stops(tmp_path):
     assert res.returncode != 0 and "ERROR" in res.output
     assert "restart_file = none is not allowed (resume yes continues the run" in res.output
     assert not (tmp_path / "summary.json").exists()
-    assert not (tmp_path / "summary.json").exists()
 
 
 def test_resume_with_other_protocol_stops(tmp_path):

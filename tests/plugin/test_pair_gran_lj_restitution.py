@@ -17,9 +17,9 @@ Two time-step errors, both O(dt), make e_lammps differ from e_ode:
   up to gamma_n dt / (2 m_eff) on entry and again on exit. For the free pair
   (m_eff = 0.448) that is 2.8 % per crossing at dt = 0.005.
 The second term depends on an arbitrary choice (the start gap), so every speed is run with
-N_PHASES pairs whose entry falls uniformly across one step. The limits of the brief (3 % at
-dt = 0.005, 1 % at dt = 0.00125) apply to the phase mean, the systematic part; the scatter of the
-single pairs about that mean is checked against the crossing bound gamma_n dt / m_eff."""
+N_PHASES pairs whose entry falls uniformly across one step. The target accuracy (3 % at
+dt = 0.005, 1 % at dt = 0.00125) applies to the phase mean, the systematic part; the scatter of
+the single pairs about that mean is checked against the crossing bound gamma_n dt / m_eff."""
 
 import numpy as np
 import pytest
@@ -31,8 +31,8 @@ from tests.support.decks import header
 ENGINE = "launcher"
 SPEEDS = (0.1, 0.2, 0.5, 1.0, 2.0, 4.0, 8.0)
 DTS = (0.005, 0.0025, 0.00125)
-# |<e_lammps> - e_ode| / e_ode (dt 0.0025: table only). The issue asked for 3 % at dt = 0.005;
-# the free pair cannot meet it: the half-step damping bias alone is -3.0 % there (m_eff 0.45,
+# |<e_lammps> - e_ode| / e_ode (dt 0.0025: table only). The target is 3 % at dt = 0.005; the
+# free pair cannot meet it: the half-step damping bias alone is -3.0 % there (m_eff 0.45,
 # gamma_n dt / (2 m_eff) = 2.8 %), predicted and checked in test_bias_is_half_step_damping, and
 # the measured mean is -3.7 %. So 4 % for that case; the grain on a base disk keeps 3 %.
 TOLERANCE = {

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Deck fragments shared by the pair-style tests."""
+"""Deck fragments shared by the plugin and engine tests: the styles loaded, a 2D granular header,
+a full-precision force dump, and what gran/lj logs about its neighbour list."""
 
 from analysis import engines
 

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""A dense, many-contact 2D configuration for the parallel and restart tests: jittered grains
-above a row of base disks, random velocities and spins, fully reproducible from a seed."""
+"""A dense, many-contact 2D configuration for the pair style's tests (lists, batches, ranks,
+restarts, hosts): jittered grains above a row of base disks, random velocities and spins, fully
+reproducible from a seed."""
 
 import numpy as np
 
