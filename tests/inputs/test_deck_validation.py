@@ -11,8 +11,8 @@ import pytest
 
 from analysis import lammps_files, parameters
 from analysis.lammps_files import read_dump
-from tests.inputs import scene
-from tests.inputs.scene import Profile
+from tests.support import scene
+from tests.support.scene import Profile
 
 SMALL = dict(s=10, h=1, width=30, cycles=4, equilibrate=2, blocks=2)
 
@@ -146,7 +146,6 @@ def test_resume_without_restart_file_stops(tmp_path):
     res = scene.run_scene(tmp_path, **dict(SMALL, resume="yes"))
     assert res.returncode != 0 and "ERROR" in res.output
     assert "restart_file = none is not allowed (resume yes continues the run" in res.output
-    assert not (tmp_path / "summary.json").exists()
     assert not (tmp_path / "summary.json").exists()
 
 
