@@ -7,7 +7,8 @@ import argparse
 import os
 import sys
 
-from analysis import demo, error_vs_runtime, movie, reproduce, stability, sweep
+from analysis import demo, error_vs_runtime, movie, reproduce, stability
+from analysis.sweep import cli as sweep
 
 COMMANDS = [demo, sweep, reproduce, stability, error_vs_runtime, movie]
 

@@ -10,10 +10,10 @@ from pathlib import Path
 from analysis import engines, parameters, results
 
 
-def run(out, engine="launcher", np=1, timeout=24 * 3600, **params) -> results.Summary:
+def run(out, engine="launcher", ranks=1, timeout=24 * 3600, **params) -> results.Summary:
     """Runs the scene with the given deck variables (the deck's defaults for the others) into
-    directory out on an engine (launcher, plugin, plugin:YEAR, reference) and returns its
-    Summary. A run that did not finish raises RuntimeError saying how it ended (the tag of its
+    directory out on an engine (launcher, plugin, plugin:YEAR, reference), on ranks MPI ranks,
+    and returns its Summary. A run that did not finish raises RuntimeError saying how it ended (the tag of its
     stop and the engine's message); its summary, if any, stays in out."""
     unknown = sorted(set(params) - set(parameters.SPECS))
     if unknown:
@@ -21,7 +21,7 @@ def run(out, engine="launcher", np=1, timeout=24 * 3600, **params) -> results.Su
             f"unknown deck variable(s) {', '.join(unknown)}; the variables of "
             f"inputs/parameters.lmp: {', '.join(sorted(parameters.SPECS))}"
         )
-    outcome = engines.get(engine).run_scene(params, out, np=np, timeout=timeout)
+    outcome = engines.get(engine).run_scene(params, out, ranks=ranks, timeout=timeout)
     return outcome.check().summary()
 
 
@@ -29,9 +29,9 @@ def _value(text):
     """A table cell as a number where it is one ('' becomes None)."""
     if text == "":
         return None
-    for kind in (int, float):
+    for number in (int, float):
         try:
-            return kind(text)
+            return number(text)
         except ValueError:
             pass
     return text

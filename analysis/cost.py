@@ -31,15 +31,17 @@ def grain_steps(values: dict) -> float:
     return float(grains(values)) * steps(values)
 
 
-def seconds(values: dict, engine: str, np: int = 1, rate: float = None) -> float:
-    """Estimated wall time of one point: start-up plus grain-steps at `rate` per rank (the
-    engine's default rate unless a measured one is given); engine: a name engines.get() knows."""
-    family = engines.get(engine).family
-    return STARTUP[family] + grain_steps(values) / ((rate or RATE[family]) * np)
+def seconds(values: dict, engine: engines.Engine, ranks: int = 1, rate: float = None) -> float:
+    """Estimated wall time of one point on ranks MPI ranks: start-up plus grain-steps at `rate`
+    per rank (the engine's default rate unless a measured one is given)."""
+    family = engine.family
+    return STARTUP[family] + grain_steps(values) / ((rate or RATE[family]) * ranks)
 
 
 def measured_rate(finished) -> float:
-    """Grain-steps per second per rank from finished points, [(values, np, wall_time)]: the
+    """Grain-steps per second per rank from finished points, [(values, ranks, wall_time)]: the
     median over points whose run took long enough to measure (None if there is none)."""
-    rates = [grain_steps(v) * 1.0 / (np * wall) for v, np, wall in finished if wall and wall > 5.0]
+    rates = [
+        grain_steps(v) * 1.0 / (ranks * wall) for v, ranks, wall in finished if wall and wall > 5.0
+    ]
     return statistics.median(rates) if rates else None

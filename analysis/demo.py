@@ -8,13 +8,12 @@ from pathlib import Path
 from analysis import engines, parameters, plots
 
 DEFAULTS = parameters.defaults()
-TEETH = 10  # the demo's scene has fewer, wider teeth than the deck's default
 
 
 def add_parser(sub):
     d = sub.add_parser("demo", help="run one scene and show its flow profile")
     d.add_argument("--f", type=float, default=DEFAULTS["f"])
-    d.add_argument("--s", type=int, default=TEETH)
+    d.add_argument("--s", type=int, default=parameters.DEMO_TEETH)
     for name in ("h", "cycles", "equilibrate", "blocks"):
         d.add_argument(f"--{name}", type=int, default=DEFAULTS[name])
     d.add_argument("--engine", type=engines.argument, default="launcher")
@@ -34,11 +33,12 @@ def run(args):
         image="yes",
     )
     out = Path(args.out)
+    engine = engines.get(args.engine)
     print(
-        f"running the sawtooth scene {params} with the {args.engine} engine into {out} ...",
+        f"running the sawtooth scene {params} with the {engine.name} engine into {out} ...",
         flush=True,
     )
-    res = engines.get(args.engine).run_scene(params, out, np=args.np)
+    res = engine.run_scene(params, out, ranks=args.np)
     if res.returncode != 0:
         print("\n".join(res.output.splitlines()[-20:]), file=sys.stderr)
         return 1

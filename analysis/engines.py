@@ -23,10 +23,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from analysis import results
+from analysis.paths import INPUTS, REPO, SCENE_DECK
 
-REPO = Path(__file__).resolve().parent.parent  # the repository, or PREFIX/share/sawtooth
-INPUTS = REPO / "inputs"
-SCENE_DECK = INPUTS / "in.sawtooth"
 # the start of a deck built from the scene's pieces (inputs/*.lmp): styles, settings, parameters
 DECK_HEAD = (
     f"variable inputs index {INPUTS}\n"
@@ -288,19 +286,20 @@ class Engine:
         """Why this engine cannot run here ('' when it can)."""
         raise NotImplementedError
 
-    def scene_command(self, params: dict, out, np=1, mpi=None, screen=True) -> list:
-        """The argv of a scene run with the given deck variables into directory out."""
+    def scene_command(self, params: dict, out, ranks=1, mpi=None, screen=True) -> list:
+        """The argv of a scene run with the given deck variables into directory out, on ranks MPI
+        ranks."""
         raise NotImplementedError
 
     def run_scene(
-        self, params: dict, out, np=1, timeout=24 * 3600, extra=None, screen=True, args=()
+        self, params: dict, out, ranks=1, timeout=24 * 3600, extra=None, screen=True, args=()
     ) -> Run:
         """Runs the scene (inputs/in.sawtooth, or the kernel with the same names as options) into
         directory out; extra: further variables (after params); args: further command-line
         words."""
         out = Path(out).resolve()
         out.mkdir(parents=True, exist_ok=True)
-        cmd = self.scene_command({**params, **(extra or {})}, out, np, screen=screen)
+        cmd = self.scene_command({**params, **(extra or {})}, out, ranks, screen=screen)
         return execute(cmd + list(args), out, timeout)
 
     def provenance(self) -> dict:
@@ -344,25 +343,25 @@ class Lammps(Engine):
         """The words that start this LAMMPS with the sawtooth styles (one rank)."""
         raise NotImplementedError
 
-    def command(self, np=1, mpi=None) -> list:
-        """program(), on np MPI ranks through the build's mpirun, or after the words of mpi (srun
-        inside a Slurm allocation) when given."""
-        if np > 1 and mpi is not None:
+    def command(self, ranks=1, mpi=None) -> list:
+        """program(), on ranks MPI ranks through the build's mpirun, or after the words of mpi
+        (srun inside a Slurm allocation) when given."""
+        if ranks > 1 and mpi is not None:
             return [*mpi, *self.program()]
-        if np > 1:
-            return [paths().get("mpirun") or "mpirun", "-np", str(np), *self.program()]
+        if ranks > 1:
+            return [paths().get("mpirun") or "mpirun", "-np", str(ranks), *self.program()]
         return self.program()
 
-    def scene_command(self, params, out, np=1, mpi=None, screen=True):
+    def scene_command(self, params, out, ranks=1, mpi=None, screen=True):
         """-var inputs and out first (params may name other ones), then the deck variables."""
-        cmd = self.command(np, mpi) + ["-in", str(SCENE_DECK), "-log", "log.lammps"]
+        cmd = self.command(ranks, mpi) + ["-in", str(SCENE_DECK), "-log", "log.lammps"]
         cmd += [] if screen else ["-screen", "none"]
         cmd.append("-nocite")
         for k, v in {"inputs": str(INPUTS), "out": str(out), **params}.items():
             cmd += ["-var", k, str(v)]
         return cmd
 
-    def run_deck(self, deck, cwd, variables=None, np=1, timeout=600, args=(), cite=False) -> Run:
+    def run_deck(self, deck, cwd, variables=None, ranks=1, timeout=600, args=(), cite=False) -> Run:
         """Runs a deck (a path, or the text of one, written to cwd/in.deck) in cwd with -var NAME
         VALUE for each variable. cite=True has LAMMPS write its citation reminder to log.cite."""
         cwd = Path(cwd).resolve()
@@ -372,7 +371,7 @@ class Lammps(Engine):
         else:
             deck_path = cwd / "in.deck"
             deck_path.write_text(deck)
-        cmd = self.command(np) + ["-in", str(deck_path), "-log", "log.lammps"]
+        cmd = self.command(ranks) + ["-in", str(deck_path), "-log", "log.lammps"]
         cmd += ["-cite", "log.cite"] if cite else ["-nocite"]
         for k, v in (variables or {}).items():
             cmd += ["-var", k, str(v)]
@@ -486,9 +485,9 @@ class Kernel(Engine):
         ).stdout
         return set(re.findall(r"^\s*--(\w+)", usage, re.M))
 
-    def scene_command(self, params, out, np=1, mpi=None, screen=True):
-        if np != 1:
-            raise ValueError("the reference kernel runs on one core (np = 1)")
+    def scene_command(self, params, out, ranks=1, mpi=None, screen=True):
+        if ranks != 1:
+            raise ValueError("the reference kernel runs on one core (one rank)")
         cmd = [self.executable()]
         for k, v in params.items():
             cmd += [f"--{k}", str(v)]

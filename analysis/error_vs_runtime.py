@@ -14,10 +14,14 @@ import csv
 import sys
 from pathlib import Path
 
-import numpy as np
+import matplotlib
 
-from analysis import engines, parameters
-from analysis.demo import TEETH  # the scene of the demo
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from analysis import engines, parameters  # noqa: E402
+from analysis.figures import CONTOUR_INTERVAL  # noqa: E402
 
 DEFAULTS = parameters.defaults()
 
@@ -34,7 +38,7 @@ def prefix_stats(block_values, length):
     return groups.mean(), groups.std(ddof=1) / np.sqrt(GROUPS)
 
 
-def run_one(engine, scene, dt, cycles, equilibrate, out):
+def run_one(engine: engines.Engine, scene, dt, cycles, equilibrate, out):
     params = dict(
         scene,
         dt=dt,
@@ -43,7 +47,7 @@ def run_one(engine, scene, dt, cycles, equilibrate, out):
         blocks=cycles // SMALL_BLOCK,
         strata="no",
     )
-    res = engines.get(engine).run_scene(params, out)
+    res = engine.run_scene(params, out)
     summary = res.summary()
     if res.returncode != 0 or summary is None:
         tail = " | ".join(l for l in res.output.splitlines()[-3:] if l.strip())
@@ -54,7 +58,7 @@ def run_one(engine, scene, dt, cycles, equilibrate, out):
 def add_parser(sub):
     p = sub.add_parser("error_vs_runtime", help="flow error against run time, per dt and engine")
     p.add_argument("--f", type=float, default=DEFAULTS["f"])
-    p.add_argument("--s", type=int, default=TEETH)
+    p.add_argument("--s", type=int, default=parameters.DEMO_TEETH)
     p.add_argument("--h", type=int, default=DEFAULTS["h"])
     p.add_argument(
         "--engines",
@@ -88,12 +92,14 @@ def run(args):
     scene = dict(f=args.f, s=args.s, h=args.h)
     longest = max(args.lengths)
     rows = []
-    for engine in args.engines:
+    for engine in [engines.get(name) for name in args.engines]:
         runs = {}
         for dt in sorted(args.dts):
-            print(f"{engine}: dt = {dt}, {args.equilibrate} + {longest} cycles ...", flush=True)
+            print(
+                f"{engine.name}: dt = {dt}, {args.equilibrate} + {longest} cycles ...", flush=True
+            )
             values, wall, failure = run_one(
-                engine, scene, dt, longest, args.equilibrate, out / f"{engine}_dt{dt}"
+                engine, scene, dt, longest, args.equilibrate, out / f"{engine.name}_dt{dt}"
             )
             runs[dt] = (values, wall, failure)
         finest = (
@@ -105,7 +111,7 @@ def run(args):
         for dt, (values, wall, failure) in runs.items():
             for length in sorted(args.lengths):
                 row = dict(
-                    engine=engine,
+                    engine=engine.name,
                     dt=dt,
                     cycles=length,
                     status="ok" if values else "failed",
@@ -159,12 +165,6 @@ def print_table(rows):
 
 
 def plot(rows, path, scene):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from analysis.figures import CONTOUR_INTERVAL
-
     fig, ax = plt.subplots(figsize=(6, 4.5))
     markers = {"launcher": "o", "plugin": "s", "reference": "^"}
     for engine in sorted({r["engine"] for r in rows}):

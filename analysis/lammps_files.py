@@ -30,7 +30,7 @@ def iter_dump_frames(path):
             yield step, {n: rows[:, k] for k, n in enumerate(names)}
 
 
-def read_frames(path):
+def read_dump_frames(path):
     """Every snapshot of a dump whose atom count does not change, stacked: (steps, {column: array
     of shape (frames, atoms)}), atoms sorted by id."""
     steps, frames = [], []

@@ -4,7 +4,6 @@
 GIF where ffmpeg is missing): base disks, grains coloured by the level they hold for the cycle,
 the measured level flows as arrows, and the phase of the base."""
 
-import math
 import shutil
 import sys
 from pathlib import Path
@@ -13,35 +12,18 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 from matplotlib import animation  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
+from analysis import engines, parameters  # noqa: E402
 from analysis.lammps_files import iter_dump_frames  # noqa: E402
-from analysis import engines  # noqa: E402
-from analysis import parameters  # noqa: E402
+from analysis.model import base_height, base_phase, levels_at_minimum  # noqa: E402
 
 GRAIN_TYPE, BASE_TYPE = 1, 2
 ARROW_REACH = 0.25  # the longest arrow spans this fraction of the window shown
 MIN_COUNT = 2.0  # levels holding fewer grains on average get no arrow (as in Figs. 5, 6)
 DEFAULTS = parameters.defaults()
-
-
-def levels_at_minimum(y, y0, dz):
-    """The level each grain holds for a cycle: floor((y - y0)/dz) at the base minimum, clamped
-    below at 0 (the rule of fix flow/strata and docs/model.md)."""
-    return np.maximum(np.floor((np.asarray(y) - y0) / dz), 0).astype(int)
-
-
-def base_phase(step, steps_per_cycle):
-    """Phase of the base in cycles, in [0, 1): 0 at the base minimum."""
-    return (step % steps_per_cycle) / steps_per_cycle
-
-
-def base_height(phase, amplitude):
-    """y_base = A (1 - cos 2 pi phase) (docs/model.md)."""
-    return amplitude * (1.0 - math.cos(2.0 * math.pi * phase))
 
 
 def frame_interval(steps_per_cycle, frames_per_cycle):
@@ -235,8 +217,9 @@ def run(args):
         dump_every=every,
         dump_start=cycles - args.shown,
     )
-    print(f"running {params} ({args.engine}) into {out} ...", flush=True)
-    res = engines.get(args.engine).run_scene(params, out)
+    engine = engines.get(args.engine)
+    print(f"running {params} ({engine.name}) into {out} ...", flush=True)
+    res = engine.run_scene(params, out)
     if res.returncode != 0:
         print("\n".join(res.output.splitlines()[-20:]), file=sys.stderr)
         return 1

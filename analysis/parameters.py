@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""The deck's variables, read from inputs/parameters.lmp: names, defaults, kinds and ranges (from
+"""The deck's variables, read from inputs/parameters.lmp: names, defaults, types and ranges (from
 its check_variable lines), and the protocol quantities derived from them as the deck derives
 them. Python never repeats a paper default or N = round(1/(f dt)): it asks this module."""
 
@@ -10,19 +10,19 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from analysis.engines import REPO
+from analysis.paths import INPUTS
 
-PARAMETERS = REPO / "inputs" / "parameters.lmp"
+PARAMETERS = INPUTS / "parameters.lmp"
 
 
 @dataclass(frozen=True)
 class Spec:
-    """A deck variable: its default (typed: int, float or str), the kind and range or choices of
-    its check_variable rule (kind None: unchecked), and the comment of its `variable` line."""
+    """A deck variable: its default (typed: int, float or str), the type and range or choices of
+    its check_variable rule (type None: unchecked), and the comment of its `variable` line."""
 
     name: str
     default: object
-    kind: str = None  # None | "int" | "real" | "choice"
+    type: str = None  # None | "int" | "real" | "choice"
     low: float = -math.inf
     high: float = math.inf
     choices: tuple = ()
@@ -32,12 +32,12 @@ class Spec:
     text: str = ""  # the default exactly as the deck writes it
 
     def describe(self) -> str:
-        if self.kind == "choice":
+        if self.type == "choice":
             return "one of " + ", ".join(self.choices)
-        if self.kind in ("int", "real"):
+        if self.type in ("int", "real"):
             lo = "-inf" if self.low == -math.inf else f"{self.low:g}"
             hi = "inf" if self.high == math.inf else f"{self.high:g}"
-            word = "an integer" if self.kind == "int" else "a real number"
+            word = "an integer" if self.type == "int" else "a real number"
             left, right = "(" if self.low_open else "[", ")" if self.high_open else "]"
             return f"{word} in {left}{lo}, {hi}{right}"
         return "any value"
@@ -73,12 +73,12 @@ def _bound(text):
     return float(t)
 
 
-def _typed(kind, text):
+def _typed(rule, text):
     """The default as a number where the rule says it is one (nlevels auto stays a string)."""
     try:
-        if kind == "int":
+        if rule == "int":
             return int(text)
-        if kind == "real":
+        if rule == "real":
             return float(text)
     except ValueError:
         pass
@@ -104,26 +104,28 @@ def read_specs(path=PARAMETERS) -> dict:
         for m in re.finditer(r"check_variable\s+([^\"]+)", cmd):
             words = m.group(1).split()
             for i in range(0, len(words) - 2, 3):
-                name, kind, arg = words[i : i + 3]
+                name, rule, arg = words[i : i + 3]
                 spec = found.get(name)
-                if spec is None or "kind" in spec:
+                if spec is None or "type" in spec:
                     continue
-                if kind == "choice":
-                    spec.update(kind="choice", choices=tuple(arg.split(",")))
-                elif kind in ("int", "real"):
+                if rule == "choice":
+                    spec.update(type="choice", choices=tuple(arg.split(",")))
+                elif rule in ("int", "real"):
                     r = _RANGE.match(arg)
                     if r:
                         spec.update(
-                            kind=kind,
+                            type=rule,
                             low=_bound(r.group(2)),
                             high=_bound(r.group(3)),
                             low_open=r.group(1) == "(",
                             high_open=r.group(4) == ")",
                         )
-    return {name: Spec(default=_typed(s.get("kind"), s["text"]), **s) for name, s in found.items()}
+    return {name: Spec(default=_typed(s.get("type"), s["text"]), **s) for name, s in found.items()}
 
 
 SPECS = read_specs()
+# the scene of the demo and of error_vs_runtime: fewer, wider teeth than the deck's default
+DEMO_TEETH = 10
 
 
 def defaults() -> dict:

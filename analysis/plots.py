@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""The paper's kinds of picture: velocity profiles v(z) with block error bars (Figs. 5, 6) and
+"""The paper's pictures: velocity profiles v(z) with block error bars (Figs. 5, 6) and
 a snapshot of grains on the base with arrows for the stratified flow (Fig. 1)."""
 
 import matplotlib

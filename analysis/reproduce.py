@@ -6,8 +6,9 @@ sweeps of the scene deck.
     python3 -m analysis reproduce [--full] [--engine launcher|plugin[:YEAR]|reference] [--workers 2]
     python3 -m analysis figure fig2 [--full] ...
 
-Each figure is one resumable sweep (python3 -m analysis sweep) into OUT/sweeps/NAME, then a
-picture OUT/figures/NAME.png with the plotted numbers beside it (NAME.csv). The default fidelity
+Each figure is one resumable sweep into OUT/sweeps/NAME, run in this process by the sweep
+command's core and local backend (analysis/sweep/), then a picture OUT/figures/NAME.png with the
+plotted numbers beside it (NAME.csv). The default fidelity
 is reduced (short runs, coarse grids: the whole set in about half an hour on 2 cores); --full
 uses the paper's protocol (1000 cycles, 100 discarded, 10 blocks) and finer grids; the reduced run
 prints the estimated cost of --full from its own measured cost per grain-step. Rerunning resumes.
@@ -23,8 +24,9 @@ prints the estimated cost of --full from its own measured cost per grain-step. R
     gamma        the flow against Gamma = A (2 pi f)^2 / g, across the take-off threshold
 """
 
+import argparse
 import csv
-import subprocess
+import itertools
 import sys
 import time
 from dataclasses import dataclass, field
@@ -34,6 +36,8 @@ import numpy as np
 
 from analysis import cost, engines, figures, parameters, plots
 from analysis.results import Summary
+from analysis.sweep import core, local, slurm
+from analysis.sweep.grid import EXIT_BAD_INPUT, UsageError, parse_values
 
 PROTOCOLS = {
     "tiny": dict(cycles=6, equilibrate=2, blocks=2, width=20),
@@ -57,7 +61,7 @@ class Figure:
     title: str
     grids: dict  # fidelity -> {variable: spec}
     fixed: dict  # common values
-    kind: str  # contour | profiles | snapshot | controls | gamma
+    style: str  # contour | profiles | snapshot | controls | gamma
     axes: tuple = ()
     profile: bool = False  # needs per-level bookkeeping and the longer protocol
     extra: dict = field(default_factory=dict)
@@ -167,21 +171,21 @@ FIGURES = {
 }
 
 
-def sweep_command(fig: Figure, fidelity, out: Path, engine, workers):
-    grid = fig.grids[fidelity]
+def run_sweep(fig: Figure, fidelity, out: Path, engine: engines.Engine, workers):
+    """Runs (or resumes) the figure's sweep into out on this machine, as the sweep command does:
+    its exit status and the rows of its results table (store.result_row: the parameters as
+    canonical strings, the numbers as numbers)."""
     fixed = {**fig.fixed, **fig.protocol(fidelity)}
-    return (
-        [sys.executable, "-m", "analysis", "sweep", "--grid"]
-        + [f"{k}={v}" for k, v in grid.items()]
-        + ["--set"]
-        + [f"{k}={v}" for k, v in fixed.items()]
-        + ["--engine", engine, "--workers", str(workers), "--out", str(out)]
-    )
-
-
-def read_rows(path):
-    with open(path, newline="") as fh:
-        return [r for r in csv.DictReader(fh)]
+    try:
+        sweep = core.build_sweep(out, engine, fig.grids[fidelity].items(), fixed.items())
+        with core.opened(sweep) as (table, pending):
+            slurm.refuse_live(sweep.out)
+            status = local.run(sweep, table, pending, workers)
+            code = core.report(sweep, table)
+    except UsageError as e:
+        print(f"sweep: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT, []
+    return (code if status is None else status), table.rows()
 
 
 def write_rows(path, rows, fields):
@@ -191,32 +195,33 @@ def write_rows(path, rows, fields):
         w.writerows(rows)
 
 
-def draw(fig: Figure, sweep_dir: Path, fig_dir: Path):
-    """Draws one figure from its sweep; returns the rows it plotted (also in NAME.csv)."""
-    rows = [r for r in read_rows(sweep_dir / "results.csv") if r["status"] == "ok"]
+def draw(fig: Figure, sweep_dir: Path, table_rows, fig_dir: Path):
+    """Draws one figure from the rows of its sweep's results table; returns the rows it plotted
+    (also in NAME.csv)."""
+    rows = [r for r in table_rows if r["status"] == "ok"]
     png, data = fig_dir / f"{fig.name}.png", fig_dir / f"{fig.name}.csv"
     if not rows:
         raise RuntimeError(f"{fig.name}: no finished point in {sweep_dir}")
-    if fig.kind == "contour":
+    if fig.style == "contour":
         x, y = fig.axes
         figures.contour_figure(rows, x, y, png, fig.title)
         write_rows(data, rows, [x, y, "flow", "err"])
         return rows
-    if fig.kind == "gamma":
+    if fig.style == "gamma":
         series = {}
         for r in rows:
             series.setdefault(f"s = {r['s']}", []).append(r)
         figures.flow_vs_gamma_figure(series, png)
         write_rows(data, rows, ["s", "f", "flow", "err"])
         return rows
-    if fig.kind == "controls":
+    if fig.style == "controls":
         for r in rows:
             r["label"] = r["base"] + (" mirrored" if r["mirror"] == "yes" else "")
         figures.controls_figure(rows, png, fig.title)
         write_rows(data, rows, ["label", "base", "mirror", "flow", "err"])
         return rows
     curves, plotted, panels = [], [], {}
-    min_count = PROFILE_MIN_COUNT if fig.kind == "profiles" else plots.SNAPSHOT_MIN_COUNT
+    min_count = PROFILE_MIN_COUNT if fig.style == "profiles" else plots.SNAPSHOT_MIN_COUNT
     for r in rows:
         summary = Summary.load(sweep_dir / "points" / r["dir"])
         label = ", ".join(f"{k} = {r[k]}" for k in fig.grids["reduced"] if k != "f")
@@ -232,7 +237,7 @@ def draw(fig: Figure, sweep_dir: Path, fig_dir: Path):
                     "count": lev.count,
                 }
             )
-    if fig.kind == "profiles":
+    if fig.style == "profiles":
         plots.profile_panels(sorted(panels.items()), png, title=fig.title, min_count=min_count)
     else:
         point = sweep_dir / "points" / rows[0]["dir"]
@@ -241,24 +246,20 @@ def draw(fig: Figure, sweep_dir: Path, fig_dir: Path):
     return plotted
 
 
-def cost_per_grain_step(rows):
-    """Measured wall seconds per grain-step of the finished points of a sweep."""
+def cost_per_grain_step(sweep_dir: Path, rows):
+    """Measured wall seconds per grain-step of the finished points of a sweep (its table rows)."""
     costs = []
     for r in rows:
-        if r["status"] != "ok" or not r.get("wall_time"):
+        if r["status"] != "ok" or not r["wall_time"]:
             continue
-        costs.append(float(r["wall_time"]) / Summary.load(r["_dir"]).grain_steps)
+        summary = Summary.load(sweep_dir / "points" / r["dir"])
+        costs.append(r["wall_time"] / summary.grain_steps)
     return costs
 
 
 def full_cost_estimate(fig: Figure, per_grain_step):
     """Seconds of one core for the --full sweep of a figure."""
-    import itertools
-    from analysis import sweep as sweep_module
-
-    grid = {
-        k: sweep_module.parse_values(parameters.SPECS[k], v) for k, v in fig.grids["full"].items()
-    }
+    grid = {k: parse_values(parameters.SPECS[k], v) for k, v in fig.grids["full"].items()}
     base = {**parameters.defaults(), **fig.fixed, **fig.protocol("full")}
     return sum(
         per_grain_step * cost.grain_steps({**base, **dict(zip(grid, combo))})
@@ -275,12 +276,12 @@ def add_parser(sub):
             name,
             help=helptext,
             description=__doc__,
-            formatter_class=__import__("argparse").RawDescriptionHelpFormatter,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
         )
         if name == "figure":
             p.add_argument("names", nargs="+", choices=sorted(FIGURES), metavar="NAME")
         p.add_argument("--full", action="store_true", help="the paper's protocol and grids")
-        p.add_argument("--tiny", action="store_true", help=__import__("argparse").SUPPRESS)
+        p.add_argument("--tiny", action="store_true", help=argparse.SUPPRESS)
         p.add_argument("--engine", default="launcher", type=engines.argument)
         p.add_argument("--workers", type=int, default=2)
         p.add_argument("--out", default="runs/reproduce")
@@ -290,6 +291,7 @@ def add_parser(sub):
 def run(args):
     fidelity = "full" if args.full else ("tiny" if args.tiny else "reduced")
     names = getattr(args, "names", None) or list(FIGURES)
+    engine = engines.get(args.engine)
     out = Path(args.out)
     out_fidelity = out / fidelity
     fig_dir = out_fidelity / "figures"
@@ -301,24 +303,19 @@ def run(args):
         sweep_dir = out_fidelity / "sweeps" / name
         print(f"== {name}: {fig.title}", flush=True)
         t0 = time.time()
-        rc = subprocess.call(
-            sweep_command(fig, fidelity, sweep_dir, args.engine, args.workers), cwd=engines.REPO
-        )
-        if rc == 2:
-            return 2
+        rc, rows = run_sweep(fig, fidelity, sweep_dir, engine, args.workers)
+        if rc == EXIT_BAD_INPUT or rc > 128:  # bad input, or stopped by a signal
+            return rc
         if rc != 0:
             status = 1
             print(f"{name}: some points failed (see {sweep_dir}/results.csv); drawing the rest")
         try:
-            draw(fig, sweep_dir, fig_dir)
+            draw(fig, sweep_dir, rows, fig_dir)
         except RuntimeError as e:
             print(e, file=sys.stderr)
             status = 1
             continue
-        rows = read_rows(sweep_dir / "results.csv")
-        for r in rows:
-            r["_dir"] = sweep_dir / "points" / r["dir"]
-        costs = cost_per_grain_step(rows)
+        costs = cost_per_grain_step(sweep_dir, rows)
         estimate = full_cost_estimate(fig, float(np.median(costs))) if costs else float("nan")
         report.append((name, time.time() - t0, len(rows), estimate))
     print(f"\nfigures in {fig_dir}; {time.time() - start:.0f} s in all")

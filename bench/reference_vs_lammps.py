@@ -49,18 +49,12 @@ MEASURE = (
 )
 
 
-def lammps(engine, h, cycles, state, cwd):
-    res = (
-        engines.get(engine)
-        .run_deck(
-            MEASURE,
-            cwd,
-            variables=dict(
-                SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1, state=state, out=cwd
-            ),
-        )
-        .check()
-    )
+def lammps(engine: engines.Engine, h, cycles, state, cwd):
+    res = engine.run_deck(
+        MEASURE,
+        cwd,
+        variables=dict(SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1, state=state, out=cwd),
+    ).check()
     t = loop_time(res.stdout)
     return dict(
         time=t,
@@ -75,13 +69,11 @@ def child_cpu():
     return r.ru_utime + r.ru_stime
 
 
-def kernel(h, cycles, data, cwd):
+def kernel(engine: engines.Engine, h, cycles, data, cwd):
     before = child_cpu()
-    res = (
-        engines.get("reference")
-        .run_scene(dict(SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1, from_data=data), cwd)
-        .check()
-    )
+    res = engine.run_scene(
+        dict(SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1, from_data=data), cwd
+    ).check()
     cpu = child_cpu() - before  # the whole process: reading the state costs milliseconds
     rebuilt = re.search(r"rebuilt (\d+) \(grain-grain\) and (\d+) \(grain-base\)", res.stdout)
     return dict(
@@ -128,6 +120,7 @@ def main():
         ap.error(f"--cycles {a.cycles}: a steady-state rate needs at least 20 measured cycles")
     lammps_engines = ["launcher"] + ([] if engines.get("plugin").missing() else ["plugin"])
     engine_order = ["reference"] + lammps_engines
+    chosen = {e: engines.get(e) for e in engine_order}
     steps = cost.steps({**DEFAULTS, "cycles": a.cycles})
     print(
         f"s = {SCENE['s']}, f = {SCENE['f']}, width {SCENE['width']:g}; settled {a.settle} "
@@ -140,7 +133,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for h in a.h:
             base = Path(tmp) / f"h{h}"
-            engines.get("launcher").run_deck(
+            chosen["launcher"].run_deck(
                 SETTLE,
                 base / "settle",
                 variables=dict(
@@ -153,9 +146,9 @@ def main():
                 for e in engine_order if r % 2 == 0 else engine_order[::-1]:
                     cwd = base / f"{e}-{r}"
                     runs[e].append(
-                        kernel(h, a.cycles, data, cwd)
+                        kernel(chosen[e], h, a.cycles, data, cwd)
                         if e == "reference"
-                        else lammps(e, h, a.cycles, state, cwd)
+                        else lammps(chosen[e], h, a.cycles, state, cwd)
                     )
             grains = cost.grains({**SCENE, "h": h})
             ref = runs["reference"]

@@ -22,9 +22,9 @@ def child_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def timed(engine, params, out) -> float:
+def timed(engine: engines.Engine, params, out) -> float:
     start = child_cpu()
-    engines.get(engine).run_scene(params, out).check()
+    engine.run_scene(params, out).check()
     return child_cpu() - start
 
 
@@ -37,6 +37,7 @@ def main(argv=None):
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args(argv)
     times = {}
+    chosen = {name: engines.get(name) for name in args.engines}
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(args.rounds):
             for engine in args.engines:
@@ -46,7 +47,9 @@ def main(argv=None):
                             s=20, h=h, cycles=args.cycles, equilibrate=0, blocks=1, skin=skin
                         )
                         out = Path(tmp) / f"{engine}_{h}_{skin}_{r}"
-                        times.setdefault((engine, h, skin), []).append(timed(engine, params, out))
+                        times.setdefault((engine, h, skin), []).append(
+                            timed(chosen[engine], params, out)
+                        )
     base = max(args.skins)
     print(f"CPU time of {args.cycles} cycles (s = 20, f = 0.5), median of {args.rounds} rounds")
     print(f"{'engine':>10s} {'h':>3s} {'skin':>5s} {'CPU s':>8s} {'vs skin ' + str(base):>13s}")

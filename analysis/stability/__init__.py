@@ -7,7 +7,7 @@ grows on the way there (docs/stability.md: the cases, the measures, the table).
         [--out runs/stability] [--quick] [--dts DT ...] [--refine N] [--jobs J] [--list]
 
 Exit status 0 when the suite ran (whatever it found), 1 when the engine is unavailable, 2 for
-bad arguments. The package: cases (data), kinds/ (one class per kind of case: scene, energy,
+bad arguments. The package: cases (data), families/ (one class per case family: scene, energy,
 impact, creep), search (ladder, bracket, bisection, verdicts), report (CSV, plots, tables)."""
 
 import argparse
@@ -91,9 +91,10 @@ def add_parser(sub):
 def run(args):
     if args.list:
         for c in CASES:
-            print(f"{c.name:12s} {c.kind:7s} {c.description}")
+            print(f"{c.name:12s} {c.family:7s} {c.description}")
         return 0
-    why = engines.get(args.engine).missing()
+    engine = engines.get(args.engine)
+    why = engine.missing()
     if why:
         print(f"stability: engine {args.engine} is unavailable: {why}", file=sys.stderr)
         return 1
@@ -112,9 +113,9 @@ def run(args):
         flush=True,
     )
     start = time.time()
-    results = run_suite(cases, args.engine, out, settings, jobs=args.jobs, dts=args.dts)
+    results = run_suite(cases, engine, out, settings, jobs=args.jobs, dts=args.dts)
     wall = time.time() - start
-    write_outputs(results, out, args.engine, settings, wall)
+    write_outputs(results, out, engine.name, settings, wall)
     print()
     print(summary_table(results))
     print(

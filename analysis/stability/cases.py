@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The cases of the stability suite and its two settings (full and --quick): data only; what a
-kind of case runs and measures is in kinds/."""
+case family runs and measures is in families/."""
 
 from dataclasses import dataclass, field
 
@@ -32,7 +32,7 @@ QUICK = Settings(scene_time=2.0, energy_time=2.0, impact_phases=4, creep_time=2.
 @dataclass
 class Case:
     name: str
-    kind: str  # a key of kinds.KINDS: scene | energy | impact | creep
+    family: str  # a key of families.FAMILIES: scene | energy | impact | creep
     description: str
     params: dict = field(default_factory=dict)
     dts: tuple = LADDER

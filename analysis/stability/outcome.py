@@ -5,6 +5,10 @@ verdict that a run the engine finished is garbage after all ('diverged')."""
 
 from dataclasses import dataclass
 
+# the role and the directory name of a case's baseline run in the suite's outputs (CASE.csv,
+# summary.json, CASE/reference/)
+BASELINE = "reference"
+
 # engines.Ending.kind -> (status, stop_reason); "killed" gets the signal as its reason
 ENDINGS = {
     "finished": ("ok", ""),
@@ -31,7 +35,7 @@ class RunPoint:
     error2: float = float("nan")
     wall_time: float = 0.0
     summary_claims_success: bool = False
-    role: str = "ladder"  # ladder | bisection | reference
+    role: str = "ladder"  # ladder | bisection | BASELINE
     run_dir: str = ""
 
     @property

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis.stability import kinds
+from analysis.stability import families
 from analysis.stability.search import SAFETY
 
 CSV_FIELDS = (
@@ -28,14 +28,14 @@ CSV_FIELDS = (
     "summary_claims_success",
     "role",
 )
-MEASURE = {name: k.measure for name, k in kinds.KINDS.items()}
+MEASURE = {name: f.measure for name, f in families.FAMILIES.items()}
 
 
 def write_case_csv(result, path):
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(CSV_FIELDS)
-        for p in result.points + ([result.ref_point] if result.ref_point else []):
+        for p in result.points + ([result.baseline_point] if result.baseline_point else []):
             w.writerow(
                 [
                     p.case,
@@ -129,7 +129,7 @@ def plot_case(result, path):
     ax.set_xlabel("dt used (tau)")
     ax.set_ylabel("error")
     ax.set_title(f"{c.name}: {c.description}", fontsize=8)
-    ax.text(0.02, 0.02, result.kind.measure, transform=ax.transAxes, fontsize=6)
+    ax.text(0.02, 0.02, result.family.measure, transform=ax.transAxes, fontsize=6)
     ax.legend(fontsize=6, loc="upper left")
     fig.tight_layout()
     fig.savefig(path, dpi=130)
@@ -163,7 +163,7 @@ def summary_rows(results):
         rows.append(
             dict(
                 case=r.case.name,
-                kind=r.case.kind,
+                kind=r.case.family,  # the column's name in summary.csv
                 largest_stable_dt=stable,
                 first_unstable_dt=fmt(r.dt_unstable),
                 error_at_0005=e005,
@@ -247,10 +247,10 @@ def write_outputs(results, out, engine, settings, wall):
         js["cases"].append(
             dict(
                 name=r.case.name,
-                kind=r.case.kind,
+                kind=r.case.family,  # the key's name in summary.json
                 description=r.case.description,
                 params=r.case.params,
-                measure=r.kind.measure,
+                measure=r.family.measure,
                 tolerance=r.tolerance,
                 dt_stable=_num(r.dt_stable),
                 dt_unstable=_num(r.dt_unstable),
@@ -258,7 +258,7 @@ def write_outputs(results, out, engine, settings, wall):
                 safe_dt=_num(r.safe_dt),
                 order=_num(r.order),
                 predictions={k: _num(v) for k, v in r.predictions.items()},
-                reference=r.reference,
+                reference=asdict(r.baseline_point) if r.baseline_point else {},
                 notes=r.notes,
                 points=[{k: _num(v) for k, v in asdict(p).items()} for p in r.points],
             )

@@ -5,13 +5,13 @@ unstable], bisection in log dt, and the verdicts (largest stable dt, safe dt, er
 
 import math
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from analysis import parameters
-from analysis.stability import kinds
+from analysis.stability import families
 
 SAFETY = 0.5  # safe dt <= SAFETY x largest stable dt
 PAPER_DT = parameters.defaults()["dt"]  # the error reported beside the limit is at the paper's dt
@@ -20,7 +20,7 @@ PAPER_DT = parameters.defaults()["dt"]  # the error reported beside the limit is
 @dataclass
 class CaseResult:
     case: object
-    kind: object
+    family: object
     points: list
     dt_stable: float = float("nan")  # largest stable dt with every smaller one stable
     dt_unstable: float = float("nan")  # smallest unstable dt above it
@@ -29,27 +29,26 @@ class CaseResult:
     safe_dt: float = float("nan")
     order: float = float("nan")  # log-log slope of the error below SAFETY dt_stable
     predictions: dict = field(default_factory=dict)
-    reference: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
-    ref_point: object = None
+    baseline_point: object = None  # the RunPoint of the case's baseline run, if it has one
 
     @property
     def tolerance(self):
-        return self.kind.tolerance
+        return self.family.tolerance
 
 
 def run_case(case, engine, out, settings, jobs=1, dts=None, log=print):
-    """Runs one case on one engine into out/CASE: the ladder (jobs runs side by side), then
-    settings.refine bisection steps. Returns its CaseResult."""
-    kind = kinds.for_case(case, engine, settings, log)
+    """Runs one case on one engines.Engine into out/CASE: the ladder (jobs runs side by side),
+    then settings.refine bisection steps. Returns its CaseResult."""
+    family = families.for_case(case, engine, settings, log)
     case_dir = Path(out) / case.name
     case_dir.mkdir(parents=True, exist_ok=True)
     dts = tuple(sorted(dts or case.dts))
-    kind.prepare(case_dir, dts)
+    family.prepare(case_dir, dts)
 
     def run(dt, role="ladder"):
         run_dir = case_dir / f"dt_{dt:.6g}"
-        point = kind.run_point(dt, run_dir)
+        point = family.run_point(dt, run_dir)
         point.role = role
         if not point.stable and point.summary_claims_success:
             log(
@@ -68,11 +67,11 @@ def run_case(case, engine, out, settings, jobs=1, dts=None, log=print):
         if not (math.isfinite(lo) and math.isfinite(hi)):
             break
         dt = math.sqrt(lo * hi)
-        used = kind.dt_used(dt)
+        used = family.dt_used(dt)
         if any(abs(q.dt_used - used) <= 1e-12 * used for q in points):
             break  # the rounding of dt gives a step already run
         points.append(run(dt, "bisection"))
-    return verdict(case, kind, points)
+    return verdict(case, family, points)
 
 
 def bracket(points):
@@ -90,12 +89,12 @@ def bracket(points):
     return stable, float("nan")
 
 
-def verdict(case, kind, points):
+def verdict(case, family, points):
     """The case's result from its runs: the bracket, the error at the paper's dt, the safe dt
     (largest tested dt within the tolerance, every smaller one stable, at most SAFETY x the
     largest stable dt), the order of the error there, the predictions and the engine defects."""
     pts = sorted(points, key=lambda p: p.dt_used)
-    r = CaseResult(case, kind, pts)
+    r = CaseResult(case, family, pts)
     r.dt_stable, r.dt_unstable = bracket(pts)
     at = [p for p in pts if abs(p.dt - PAPER_DT) < 1e-12 and p.role == "ladder"]
     if at:
@@ -110,7 +109,7 @@ def verdict(case, kind, points):
     safe = [
         p
         for p in ok
-        if p.error <= kind.tolerance and p.dt_used <= SAFETY * r.dt_stable * (1 + 1e-9)
+        if p.error <= family.tolerance and p.dt_used <= SAFETY * r.dt_stable * (1 + 1e-9)
     ]
     if safe:
         r.safe_dt = max(p.dt_used for p in safe)
@@ -121,10 +120,8 @@ def verdict(case, kind, points):
         r.order = float(
             np.polyfit(np.log([p.dt_used for p in fit]), np.log([p.error for p in fit]), 1)[0]
         )
-    r.predictions = kind.predictions()
-    if kind.reference_point is not None:
-        r.ref_point = kind.reference_point
-        r.reference = asdict(r.ref_point)
+    r.predictions = family.predictions()
+    r.baseline_point = family.baseline_point
     for p in pts:
         if not p.stable and p.summary_claims_success:
             r.notes.append(f"dt {p.dt_used:.6g}: run stopped but summary.json claims success")

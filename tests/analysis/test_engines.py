@@ -113,7 +113,7 @@ def test_names():
     with pytest.raises(ValueError, match="launcher, plugin"):
         engines.get("lammps")
     with pytest.raises(ValueError, match="one core"):
-        engines.get("reference").scene_command(TINY, "/tmp", np=2)
+        engines.get("reference").scene_command(TINY, "/tmp", ranks=2)
 
 
 # every command that takes --engine, with the words before it (the command's required arguments)

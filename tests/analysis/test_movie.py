@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""The movie command: its pure helpers against the rules of docs/model.md, and one tiny movie whose
-level colouring reproduces the level counts that fix flow/strata measured independently."""
+"""The movie command: its frame and level helpers against the rules of docs/model.md, and one tiny
+movie whose level colouring reproduces the level counts that fix flow/strata measured
+independently."""
 
 import numpy as np
 import pytest
@@ -10,20 +11,6 @@ from analysis import movie
 from analysis.__main__ import main
 from analysis.lammps_files import iter_dump_frames
 from analysis.results import Summary
-
-
-def test_levels_at_minimum_floor_and_clamp():
-    y = np.array([-0.3, 0.0, 1.19, 1.2, 5.0])
-    assert movie.levels_at_minimum(y, 0.0, 1.2).tolist() == [0, 0, 0, 1, 4]
-    assert movie.levels_at_minimum([2.5], 0.5, 1.0).tolist() == [2]
-
-
-def test_base_phase_and_height():
-    assert movie.base_phase(400, 200) == 0.0
-    assert movie.base_phase(450, 200) == 0.25
-    assert movie.base_height(0.0, 1.0) == 0.0
-    assert movie.base_height(0.5, 1.0) == pytest.approx(2.0)
-    assert movie.base_height(0.25, 0.7) == pytest.approx(0.7)
 
 
 @pytest.mark.parametrize(

@@ -17,7 +17,7 @@ def test_defaults_are_what_the_deck_uses(tmp_path):
     names = [
         n
         for n, s in parameters.SPECS.items()
-        if s.kind in ("int", "real", "choice") and n not in derived
+        if s.type in ("int", "real", "choice") and n not in derived
     ]
     assert "f" in names and "nlevels" in derived
     deck = (
@@ -62,5 +62,5 @@ def test_specs_of_a_deck(tmp_path):
     assert specs["b"].default == 0.5 and specs["b"].low_open and specs["b"].high_open
     assert specs["b"].describe() == "a real number in (0, 1)"
     assert specs["c"].choices == ("yes", "no") and specs["c"].describe() == "one of yes, no"
-    assert specs["d"].default == "auto" and specs["d"].kind == "int"
-    assert specs["e"].kind is None and specs["e"].describe() == "any value"
+    assert specs["d"].default == "auto" and specs["d"].type == "int"
+    assert specs["e"].type is None and specs["e"].describe() == "any value"

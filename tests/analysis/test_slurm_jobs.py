@@ -13,8 +13,8 @@ from pathlib import Path
 
 import pytest
 
-from analysis import cost, engines, slurm
-from analysis import sweep as sw
+from analysis import cost, engines
+from analysis.sweep import core, local, slurm
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
 from test_sweep import TINY, run_sweep  # noqa: E402
@@ -56,18 +56,19 @@ def test_cost_counts_what_the_engine_runs(tmp_path, values):
 
 def test_estimate_scales_with_the_work():
     base = {"h": 4, "width": 90, "f": 0.5, "dt": 0.005, "cycles": 1000}
-    t = cost.seconds(base, "reference") - cost.STARTUP["reference"]
+    kernel, launcher = engines.get("reference"), engines.get("launcher")
+    t = cost.seconds(base, kernel) - cost.STARTUP["reference"]
     assert t == pytest.approx(360 * 400000 / cost.RATE["reference"])
     for key, factor in (("h", 2), ("width", 2), ("cycles", 3)):
         more = {**base, key: base[key] * factor}
-        assert cost.seconds(more, "reference") - cost.STARTUP["reference"] == pytest.approx(
-            factor * t
-        )
-    assert cost.seconds({**base, "f": 0.25}, "launcher", np=2) - cost.STARTUP[
+        assert cost.seconds(more, kernel) - cost.STARTUP["reference"] == pytest.approx(factor * t)
+    assert cost.seconds({**base, "f": 0.25}, launcher, ranks=2) - cost.STARTUP[
         "launcher"
     ] == pytest.approx(360 * 800000 / cost.RATE["launcher"] / 2)
     # every PLUGIN host of a LAMMPS year is estimated as the plugin engine
-    assert cost.seconds(base, "plugin:2025") == cost.seconds(base, "plugin")
+    assert cost.seconds(base, engines.get("plugin:2025")) == cost.seconds(
+        base, engines.get("plugin")
+    )
     # a measured speed: wall time includes the start-up, so short runs do not count
     assert cost.measured_rate([(base, 1, 10.0), (base, 2, 4.0), (base, 1, 1.0)]) == pytest.approx(
         360 * 400000 / 10.0
@@ -148,7 +149,7 @@ def test_job_script_and_batches(tmp_path, monkeypatch):
         f"#SBATCH --output={job / 'logs'}/task-%a.out",
     ):
         assert line + "\n" in script, line
-    assert script.rstrip().endswith(f'-m analysis.slurm run {job} "$SLURM_ARRAY_TASK_ID"')
+    assert script.rstrip().endswith(f'-m analysis.sweep.slurm run {job} "$SLURM_ARRAY_TASK_ID"')
     (batch,) = json.loads((job / "batches.json").read_text())["batches"]
     assert [e["dir"].split("_")[1] for e in batch] == ["cycles32", "cycles16", "cycles8", "cycles4"]
     assert all(e["timeout"] == 100 for e in batch)
@@ -227,14 +228,14 @@ def test_point_states_from_markers_and_scheduler(tmp_path):
     args = [*KERNEL, "--grid", "s=5,10,20,40,45", "--set", *TINY, "--out", out]
     run_sweep(*args, "--slurm", "--task-work", "1e-3", check=0)  # one point per task
     (out / "slurm" / "job1" / "job_id").write_text("41\n")
-    s = slurm.load_sweep(out)
+    s = core.Sweep.load(out)
     job = slurm.jobs_of(out)[0]
     task = job.task_of()
     pts = {p.name.split("_")[1]: p for p in s.points}
     recs = {pts["s5"].index: {"status": "ok"}, pts["s10"].index: {"status": "failed"}}
     # the task of s20 runs it (its point.json carries the task's tag), s40 waits, s45's task
     # was cancelled before it got there
-    sw.prepare_point(s, pts["s20"], [], {"slurm_job": f"41_{task[pts['s20'].index]}"})
+    local.prepare_point(s, pts["s20"], [], {"slurm_job": f"41_{task[pts['s20'].index]}"})
     states = {
         ("41", task[pts["s5"].index]): "COMPLETED",
         ("41", task[pts["s10"].index]): "FAILED",

@@ -32,12 +32,13 @@ import pytest
 from analysis import engines
 from analysis.results import Summary
 from analysis.stability import cases as stc
-from analysis.stability.kinds.creep import M_EFF_PAIR, Creep, creep_bodies
-from analysis.stability.kinds.scene import Scene
+from analysis.stability.families.creep import M_EFF_PAIR, Creep, creep_bodies
+from analysis.stability.families.scene import Scene
 from analysis.stability.report import CSV_FIELDS, summary_rows
 from analysis.stability.search import run_case
 
 GAMMA_N = 500.0
+LAUNCHER = engines.get("launcher")
 
 
 def cli(*args, timeout=900):
@@ -68,7 +69,7 @@ def stable_points(case):
 
 
 def test_quick_run_covers_the_cases_and_writes_outputs(quick):
-    """Every quick case has its CSV (one row per run plus the scene reference run) and plot,
+    """Every quick case has its CSV (one row per run plus the scene's baseline run) and plot,
     and the printed table names each case with its largest stable dt."""
     cases, out, stdout = quick
     assert set(cases) == set(stc.QUICK_CASES)
@@ -119,13 +120,13 @@ def test_huge_damping_stops_with_a_clear_message(tmp_path):
     write no successful summary; the suite reports the case unstable at every tried dt."""
     case = stc.Case("gn5000", "scene", "gamma_n = 5000", dict(s=8, gamma_n=5000.0))
     settings = stc.Settings(scene_time=2.0, refine=0)
-    point, frames = Scene(case, "launcher", settings).run(0.005, tmp_path / "single")
+    point, frames = Scene(case, LAUNCHER, settings).run(0.005, tmp_path / "single")
     assert frames is None
     assert_stopped_loudly(point)
     assert point.message.startswith("ERROR"), point.message
     print(f"exit {point.exit_code}: {point.message}")
 
-    r = run_case(case, "launcher", tmp_path / "suite", settings, dts=(0.005, 0.01), log=print)
+    r = run_case(case, LAUNCHER, tmp_path / "suite", settings, dts=(0.005, 0.01), log=print)
     assert all(p.status == "unstable" for p in r.points)
     assert math.isnan(r.dt_stable)
     row = summary_rows([r])[0]
@@ -153,7 +154,9 @@ def plugin_unstable_run(tmp_path):
     if why:
         pytest.skip(why)
     case = stc.Case("gn5000", "scene", "gamma_n = 5000", dict(s=8, gamma_n=5000.0))
-    point, _ = Scene(case, "plugin", stc.Settings(scene_time=2.0)).run(0.005, tmp_path / "plugin")
+    point, _ = Scene(case, engines.get("plugin"), stc.Settings(scene_time=2.0)).run(
+        0.005, tmp_path / "plugin"
+    )
     print(point)
     return point
 
@@ -175,9 +178,9 @@ def test_a_contact_blown_apart_is_never_counted_stable(tmp_path):
     """gamma_n dt / m_eff = 11 on an isolated pair: the contact must not come out as a stable
     run, whether the engine stops it (unstable) or finishes with the grains shot through each
     other (diverged: the suite compares with the ODE and refuses it)."""
-    kind = Creep(stc.CASE_BY_NAME["gn500_pair"], "launcher", stc.QUICK)
-    kind.prepare(tmp_path, ())
-    point = kind.run_point(0.01, tmp_path / "pair")
+    family = Creep(stc.CASE_BY_NAME["gn500_pair"], LAUNCHER, stc.QUICK)
+    family.prepare(tmp_path, ())
+    point = family.run_point(0.01, tmp_path / "pair")
     print(point)
     assert point.status in ("unstable", "diverged")
 
@@ -192,7 +195,7 @@ def test_lost_grains_leave_no_successful_summary(tmp_path):
         "overlap_limit 0, step_limit 0",
         dict(s=8, overlap_limit=0.0, step_limit=0.0),
     )
-    point, _ = Scene(case, "launcher", stc.Settings(scene_time=2.0)).run(0.04, tmp_path / "lost")
+    point, _ = Scene(case, LAUNCHER, stc.Settings(scene_time=2.0)).run(0.04, tmp_path / "lost")
     assert point.exit_code != 0 and point.stop_reason == "lost", point
     assert_stopped_loudly(point)
 
@@ -351,10 +354,11 @@ def test_unavailable_reference_engine_is_reported():
 
 @pytest.fixture
 def reference():
-    why = engines.get("reference").missing()
+    kernel = engines.get("reference")
+    why = kernel.missing()
     if why:
         pytest.skip(why)
-    return "reference"
+    return kernel
 
 
 def test_reference_stops_an_unstable_scene(reference, tmp_path):
@@ -389,7 +393,7 @@ def test_gamma_50_limit_includes_the_stiffness(tmp_path, body):
     b + 2 a < 4 with a = gamma_n dt / m_eff, b = U''(r) dt^2 / m_eff lowers the limit by 8 %
     (pair) and 23 % (base) at the start, r = sigma_ij (U'' = 456 eps / sigma^2), less as the
     contact creeps open. The bracket must lie between the two values."""
-    r = run_case(stc.CASE_BY_NAME[f"gn50_{body}"], "launcher", tmp_path, stc.FULL, log=print)
+    r = run_case(stc.CASE_BY_NAME[f"gn50_{body}"], LAUNCHER, tmp_path, stc.FULL, log=print)
     _, m_eff, sigma, _ = creep_bodies(body)
     a, k = 50.0 / m_eff, lj_curvature_at_sigma(sigma) / m_eff
     stiff = (-a + math.sqrt(a * a + 4.0 * k)) / k

@@ -17,8 +17,9 @@ from pathlib import Path
 
 import pytest
 
-from analysis import engines, parameters, sweep
+from analysis import engines, parameters
 from analysis.progress import Progress, format_duration
+from analysis.sweep import grid
 
 REPO = engines.REPO
 # a tiny scene: 40 grains, 200 steps per cycle, 4 cycles, 2 blocks (well under a second)
@@ -93,24 +94,24 @@ def test_deck_variables_parsed(specs):
         if line.split()[:1] == ["variable"] and line.split()[2:3] == ["index"]
     )
     assert len(specs) == n_index
-    assert specs["f"].kind == "real" and specs["f"].low == 0 and specs["f"].low_open
-    assert specs["s"].kind == "int" and specs["s"].low == 1 and specs["s"].high == 100000
-    assert specs["base"].kind == "choice"
+    assert specs["f"].type == "real" and specs["f"].low == 0 and specs["f"].low_open
+    assert specs["s"].type == "int" and specs["s"].low == 1 and specs["s"].high == 100000
+    assert specs["base"].type == "choice"
     assert specs["base"].choices == ("sawtooth", "symmetric", "flat")
     assert specs["overlap_limit"].high_open and specs["overlap_limit"].high == 1
     assert specs["nlevels"].default == "auto"
 
 
 def test_ranges_inclusive_with_tolerance(specs):
-    assert sweep.parse_values(specs["f"], "0.3:0.7:0.1") == ["0.3", "0.4", "0.5", "0.6", "0.7"]
-    assert sweep.parse_values(specs["f"], "0.1:0.3:0.1") == ["0.1", "0.2", "0.3"]
-    assert sweep.parse_values(specs["s"], "5:40:5") == [str(x) for x in range(5, 41, 5)]
-    assert sweep.parse_values(specs["s"], "40:10:-10") == ["40", "30", "20", "10"]
-    assert sweep.parse_values(specs["f"], "0.5:0.5:0.1") == ["0.5"]
-    assert sweep.parse_values(specs["s"], "5,10,20,40") == ["5", "10", "20", "40"]
-    assert sweep.parse_values(specs["f"], "0.50,1.0,2") == ["0.5", "1", "2"]
-    assert sweep.parse_values(specs["base"], "flat,sawtooth") == ["flat", "sawtooth"]
-    assert sweep.parse_values(specs["nlevels"], "auto,30") == ["auto", "30"]
+    assert grid.parse_values(specs["f"], "0.3:0.7:0.1") == ["0.3", "0.4", "0.5", "0.6", "0.7"]
+    assert grid.parse_values(specs["f"], "0.1:0.3:0.1") == ["0.1", "0.2", "0.3"]
+    assert grid.parse_values(specs["s"], "5:40:5") == [str(x) for x in range(5, 41, 5)]
+    assert grid.parse_values(specs["s"], "40:10:-10") == ["40", "30", "20", "10"]
+    assert grid.parse_values(specs["f"], "0.5:0.5:0.1") == ["0.5"]
+    assert grid.parse_values(specs["s"], "5,10,20,40") == ["5", "10", "20", "40"]
+    assert grid.parse_values(specs["f"], "0.50,1.0,2") == ["0.5", "1", "2"]
+    assert grid.parse_values(specs["base"], "flat,sawtooth") == ["flat", "sawtooth"]
+    assert grid.parse_values(specs["nlevels"], "auto,30") == ["auto", "30"]
 
 
 @pytest.mark.parametrize(
@@ -130,8 +131,8 @@ def test_ranges_inclusive_with_tolerance(specs):
     ],
 )
 def test_bad_values(specs, var, text, message):
-    with pytest.raises(sweep.UsageError, match=None) as e:
-        sweep.parse_values(specs[var], text)
+    with pytest.raises(grid.UsageError, match=None) as e:
+        grid.parse_values(specs[var], text)
     assert message in str(e.value)
 
 

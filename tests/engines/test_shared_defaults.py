@@ -114,10 +114,10 @@ def kernel_range(allowed: str):
 
 def deck_range(spec):
     """The same tuple from the deck's check_variable rule (analysis.parameters.SPECS)."""
-    if spec.kind == "choice":
+    if spec.type == "choice":
         return ("choice", tuple(sorted(spec.choices)))
-    if spec.kind in ("int", "real"):
-        return (spec.kind, spec.low, spec.high, spec.low_open, spec.high_open)
+    if spec.type in ("int", "real"):
+        return (spec.type, spec.low, spec.high, spec.low_open, spec.high_open)
     return None
 
 
@@ -154,7 +154,7 @@ def numeric_shared():
     return sorted(
         n
         for n, spec in parameters.SPECS.items()
-        if spec.kind in ("int", "real") and n not in DECK_ONLY
+        if spec.type in ("int", "real") and n not in DECK_ONLY
     )
 
 
@@ -169,14 +169,14 @@ def probes():
     out = []
     for name in numeric_shared():
         spec = parameters.SPECS[name]
-        step = 1 if spec.kind == "int" else 1e-6
+        step = 1 if spec.type == "int" else 1e-6
         for bound, is_open, inward in (
             (spec.low, spec.low_open, +1),
             (spec.high, spec.high_open, -1),
         ):
             if math.isinf(bound):
                 continue
-            if spec.kind == "int":
+            if spec.type == "int":
                 bound = int(bound)
             inside, outside = (
                 (bound + inward * step, bound) if is_open else (bound, bound - inward * step)

@@ -26,11 +26,11 @@ class ShortRun:
 
     @functools.cached_property
     def grains(self):
-        return lammps_files.read_frames(self.cwd / "grains.dump")
+        return lammps_files.read_dump_frames(self.cwd / "grains.dump")
 
     @functools.cached_property
     def base(self):
-        return lammps_files.read_frames(self.cwd / "base.dump")
+        return lammps_files.read_dump_frames(self.cwd / "base.dump")
 
 
 @pytest.fixture(scope="session")

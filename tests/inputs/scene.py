@@ -55,7 +55,7 @@ def run_scene(cwd, deck=DECK, engine="launcher", np=1, timeout=600, **variables)
     cwd.mkdir(parents=True, exist_ok=True)
     v = {"inputs": str(INPUTS), "out": str(cwd.resolve())}
     v.update({k: str(x) for k, x in variables.items()})
-    return engines.get(engine).run_deck(deck, cwd, variables=v, np=np, timeout=timeout)
+    return engines.get(engine).run_deck(deck, cwd, variables=v, ranks=np, timeout=timeout)
 
 
 def summary(cwd) -> dict:

@@ -79,7 +79,7 @@ def test_base_motion_follows_f_A_and_adjusted_dt(tmp_path):
     summ = scene.summary(tmp_path)
     assert summ["steps_per_cycle"] == N
     assert summ["dt_used"] == pytest.approx(1 / (f * N), rel=1e-11)
-    steps, b = lammps_files.read_frames(tmp_path / "base.dump")
+    steps, b = lammps_files.read_dump_frames(tmp_path / "base.dump")
     assert steps[-1] == 2 * N - (2 * N) % every
     check_base_frames(steps, b, Profile(30, 10), f, 0.005, A)
     assert "Gamma = A (2 pi f)^2 / g = %.4f" % (A * (2 * math.pi * f) ** 2 / 5) in res.stdout
@@ -89,7 +89,7 @@ def test_deck_trajectory_dump_option(short_run):
     """-var dump_every 100 writes trajectory.dump every 100 steps with the documented columns
     (id type x y radius vx vy omegaz), sorted by id; its base columns follow the motion law to
     the dump's printed precision."""
-    steps, d = lammps_files.read_frames(short_run.cwd / "trajectory.dump")
+    steps, d = lammps_files.read_dump_frames(short_run.cwd / "trajectory.dump")
     header = (short_run.cwd / "trajectory.dump").read_text().splitlines()[8]
     assert header.split()[2:] == ["id", "type", "x", "y", "radius", "vx", "vy", "omegaz"]
     assert np.array_equal(

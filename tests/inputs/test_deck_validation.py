@@ -48,7 +48,7 @@ def test_overrides_take_effect(tmp_path):
     # a restart file at the end of the one block (cycles 1..2), trajectory every 100 steps,
     # final snapshot
     assert "restart.1600" in {p.name for p in tmp_path.glob("restart.*")}
-    steps, _ = lammps_files.read_frames(tmp_path / "trajectory.dump")
+    steps, _ = lammps_files.read_dump_frames(tmp_path / "trajectory.dump")
     assert np.array_equal(steps, np.arange(0, 1601, 100))
     snap = read_dump(tmp_path / "snapshot.dump")
     assert set(snap) == {"id", "type", "x", "y", "radius", "vx", "vy", "omegaz"}

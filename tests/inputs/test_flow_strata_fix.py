@@ -153,7 +153,7 @@ def test_levels_above_nlevels_and_other_dz(tmp_path):
     assert res.returncode == 0, "-var nlevels 4 fails:\n" + res.output[-1500:]
     summ = scene.summary(tmp_path)
     assert summ["parameters"]["nlevels"] == 4 and len(summ["levels"]) == 4
-    steps, g = lammps_files.read_frames(tmp_path / "grains.dump")
+    steps, g = lammps_files.read_dump_frames(tmp_path / "grains.dump")
     check_against_postprocessing(summ, steps, g, v, 30)
     assert summ["above_fraction"] > 0.1
 
@@ -177,7 +177,7 @@ def test_one_and_two_ranks_agree_on_a_short_run(tmp_path):
     two = scene.run_scene(tmp_path / "np2", np=2, **MPI_SCENE).check()
     assert "1 by 1 by 1 MPI processor grid" in one.stdout
     assert "2 by 1 by 1 MPI processor grid" in two.stdout
-    steps, c = lammps_files.read_frames(tmp_path / "np1" / "cross.dump")
+    steps, c = lammps_files.read_dump_frames(tmp_path / "np1" / "cross.dump")
     side = c["x"] < 30.0
     N = parameters.steps_per_cycle(0.5, scene.DEFAULTS["dt"])
     crossings = 0

@@ -93,7 +93,7 @@ def run(
     parts = dict(data=data, arms=arms, retype=retype, contacts=contacts, body=body + DUMP)
     deck = from_data(processors=processors, **parts)
     np_ = 2 if grid else 1
-    res = engines.run_lammps(deck, tmp_path / name, VARS | extra, engine=engine, np=np_).check()
+    res = engines.run_lammps(deck, tmp_path / name, VARS | extra, engine=engine, ranks=np_).check()
     return read_dump(tmp_path / name / "state.dump"), first_thermo(res.stdout)
 
 

@@ -34,9 +34,9 @@ def test_same_trajectory_as_stock_styles(lammps, tmp_path, gamma_s, stock, np_ra
     the same floating-point operations in the same order)."""
     variables = dict(VARS, gamma_s=gamma_s)
     lammps(
-        SCENE + STOCK[stock] + STOCK_REST + STATE, name="stock", np=np_ranks, variables=variables
+        SCENE + STOCK[stock] + STOCK_REST + STATE, name="stock", ranks=np_ranks, variables=variables
     ).check()
-    res = lammps(SCENE + FUSED + STATE, name="fused", np=np_ranks, variables=variables).check()
+    res = lammps(SCENE + FUSED + STATE, name="fused", ranks=np_ranks, variables=variables).check()
     assert ("no tangential force" in res.stdout) == (gamma_s == 0.0)
     a = read_dump(tmp_path / "stock" / "state.dump")
     b = read_dump(tmp_path / "fused" / "state.dump")

@@ -45,7 +45,7 @@ def run(
     (tmp_path / name).mkdir()
     dense_packing(tmp_path / name / "packing.data")
     deck = header + f"processors {grid}\n" + body
-    return lammps(deck, name=name, variables={"newton": newton}, np=np_, engine=engine)
+    return lammps(deck, name=name, variables={"newton": newton}, ranks=np_, engine=engine)
 
 
 def same_state(tmp_path, a, b, grains_only=False):

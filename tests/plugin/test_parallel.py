@@ -34,7 +34,7 @@ def run_layouts(lammps, tmp_path, steps, engine="launcher"):
         (tmp_path / name).mkdir()
         dense_packing(tmp_path / name / "packing.data")
         lammps(
-            deck(grid, steps), name=name, variables={"newton": newton}, np=np_, engine=engine
+            deck(grid, steps), name=name, variables={"newton": newton}, ranks=np_, engine=engine
         ).check()
         results[(np_, grid, newton)] = read_dump(tmp_path / name / "forces.dump")
     return results
@@ -78,7 +78,7 @@ def test_plugin_mode_matches_launcher_mode(lammps, tmp_path, np_, plugin):
             deck("2 1 1" if np_ == 2 else "1 1 1", 20),
             name=engine,
             engine=engine,
-            np=np_,
+            ranks=np_,
             variables={"newton": "on"},
         ).check()
         out[engine] = read_dump(tmp_path / engine / "forces.dump")

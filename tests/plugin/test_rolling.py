@@ -25,7 +25,7 @@ from scipy.optimize import brentq
 
 from analysis import engines
 from analysis.contact_physics import lj_force
-from analysis.lammps_files import read_dump, read_frames, write_sphere_data
+from analysis.lammps_files import read_dump, read_dump_frames, write_sphere_data
 from tests.plugin.decks import header
 
 ENGINE = "launcher"
@@ -97,7 +97,7 @@ def rest_geometry():
 
 def read_trajectory(path):
     """All snapshots of a one-atom dump: {column: array over time}, plus 'step'."""
-    steps, frames = read_frames(path)
+    steps, frames = read_dump_frames(path)
     return {**{n: a[:, 0] for n, a in frames.items()}, "step": steps.astype(float)}
 
 

@@ -15,7 +15,7 @@ from analysis.lammps_files import read_dump
 from analysis import engines
 from analysis.engines import DECK_HEAD, SCENE_DECK as DECK
 from analysis.results import Summary
-from analysis.lammps_files import read_frames
+from analysis.lammps_files import read_dump_frames
 
 # the small scene of the deck (s = 10, h = 2, width 30): base + grains + gran/lj, not yet moving
 SCENE = DECK_HEAD + "include ${inputs}/scene.lmp\n"
@@ -73,7 +73,7 @@ def test_motion_follows_the_law(lammps, tmp_path):
     A, f, dt = 0.7, 0.3, 0.005
     body = "timestep 0.005\n" + BASE_DUMP.format(every=7) + "run 700\n"
     run(lammps, "law", VIBRATE, body, A=A, f=f)
-    steps, b = read_frames(tmp_path / "law" / "base.dump")
+    steps, b = read_dump_frames(tmp_path / "law" / "base.dump")
     t = steps * dt
     rest = b["y"][0]
     disp = b["y"] - rest[None]
@@ -119,8 +119,8 @@ def test_restart_continues_exactly(lammps, tmp_path):
         + "run 200\n",
         name="resumed",
     ).check()
-    _, a = read_frames(tmp_path / "whole" / "base.dump")
-    _, b = read_frames(tmp_path / "resumed" / "base.dump")
+    _, a = read_dump_frames(tmp_path / "whole" / "base.dump")
+    _, b = read_dump_frames(tmp_path / "resumed" / "base.dump")
     for k in ("y", "vx", "vy"):
         assert np.array_equal(a[k][1:], b[k][1:]), k
 

@@ -8,10 +8,11 @@ import numpy as np
 
 from analysis import contact_physics as physics
 from analysis import engines
+from analysis.kernel_files import read_kernel_frames
+from analysis.lammps_files import iter_dump_frames
 from analysis.stability.cases import WIDTH
-from analysis.stability.frames import read_frames, read_reference_frames
-from analysis.stability.kinds.base import DECKS, fresh
-from analysis.stability.kinds.scene import WholeScene
+from analysis.stability.families.base import DECKS, fresh
+from analysis.stability.families.scene import WholeScene
 from analysis.stability.outcome import record_ending
 
 SAMPLE = 0.04  # tau between energy samples (the largest ladder dt)
@@ -63,9 +64,9 @@ class Energy(WholeScene):
             return point
         try:
             frames = (
-                read_frames(run_dir / "energy.dump")
+                list(iter_dump_frames(run_dir / "energy.dump"))
                 if self.engine.is_lammps
-                else read_reference_frames(run_dir / "trajectory.txt", run_dir / "final.data")
+                else read_kernel_frames(run_dir / "trajectory.txt", run_dir / "final.data")
             )
         except Exception as e:  # noqa: BLE001
             point.diverged(f"no readable trajectory ({e})")

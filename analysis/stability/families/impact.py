@@ -11,8 +11,8 @@ import numpy as np
 
 from analysis import contact_physics as physics
 from analysis import parameters
-from analysis.stability.kinds.base import Kind
-from analysis.stability.kinds.bodies import BOX_X, D_BASE, ROW, run_bodies
+from analysis.stability.families.base import Family
+from analysis.stability.families.bodies import BOX_X, D_BASE, ROW, run_bodies
 from analysis.stability.outcome import record_ending
 
 D_GRAIN = parameters.defaults()["dmax"]
@@ -35,7 +35,7 @@ def impact_layout(v, dt, phases):
     return (0.0, BOX_X, 0.0, ROW * phases), atoms
 
 
-class Impact(Kind):
+class Impact(Family):
     name = "impact"
     tolerance = 0.03
     measure = "|<e> - e_ode| / e_ode, restitution on a base disk (entry-phase mean)"

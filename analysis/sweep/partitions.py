@@ -1,59 +1,76 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Multi-partition mode of the sweep (`python3 -m analysis sweep ... --partitions P`): the pending
-points as one MPI job of LAMMPS's multi-partition mode running inputs/in.partitions, each
-partition taking the next point from a uloop counter. A LAMMPS ERROR ends the whole job (see
-analysis/sweep.py, Multi-partition mode): the point with the ERROR is recorded as failed and only
+"""The multi-partition backend of the sweep (`python3 -m analysis sweep ... --partitions P`): the
+pending points as one MPI job of LAMMPS's multi-partition mode running inputs/in.partitions, each
+partition taking the next point from a uloop counter. A LAMMPS ERROR ends the whole job
+(docs/cluster.md, Multi-partition mode): the point with the ERROR is recorded as failed and only
 the points without a marker run again, in a new job."""
 
 import math
 import os
 import re
 import shlex
+import sys
 import time
 from pathlib import Path
 
 from analysis import engines
-from analysis import sweep as sw
+from analysis.paths import INPUTS, SCENE_DECK
+from analysis.sweep import core, local, store
+from analysis.sweep.grid import UsageError
 
-PARTITION_DECK = engines.INPUTS / "in.partitions"
+PARTITION_DECK = INPUTS / "in.partitions"
+
+
+def check(engine: engines.Engine):
+    """UsageError unless the engine can run the multi-partition deck (a LAMMPS engine, the plugin
+    built: the deck loads it)."""
+    if not engine.is_lammps:
+        raise UsageError(
+            "--partitions runs LAMMPS's multi-partition mode: engine launcher or plugin"
+        )
+    try:
+        plugin = engines.paths().get("plugin") or ""
+    except FileNotFoundError as e:
+        raise UsageError(str(e))
+    if not Path(plugin).is_file():
+        raise UsageError(f"engine {engine.name}: the plugin {plugin!r} is not built")
 
 
 def deck_variable_names() -> list:
     """Every variable the scene decks define (to delete between points: clear keeps them)."""
     names = set()
-    for f in sorted(engines.INPUTS.glob("*.lmp")) + [engines.SCENE_DECK]:
+    for f in sorted(INPUTS.glob("*.lmp")) + [SCENE_DECK]:
         names.update(re.findall(r"\bvariable\s+([A-Za-z_]\w*)\s+\w+", f.read_text()))
     return sorted(names - {"inputs", "plugin", "task", "ntasks", "tasks", "point_timeout"})
 
 
-def prepare_job(sweep: sw.Sweep, points, partitions, jobdir: Path, timeout=None):
+def prepare_job(sweep: core.Sweep, points, partitions, jobdir: Path, timeout=None):
     """Point directories, task list and the mpirun command of one multi-partition job."""
     tasks = jobdir / "tasks"
     (jobdir / "logs").mkdir(parents=True)
     tasks.mkdir()
     for i, p in enumerate(points, 1):
-        pdir = sw.prepare_point(sweep, p, command=f"multi-partition job {jobdir.name}, task {i}")
-        sw.atomic_write(
+        pdir = local.prepare_point(sweep, p, command=f"multi-partition job {jobdir.name}, task {i}")
+        store.atomic_write(
             tasks / f"task{i}.lmp",
             f"variable pointdir string {pdir}\ninclude {pdir}/point.lmp\n",
         )
-    sw.atomic_write(
+    store.atomic_write(
         tasks / "reset.lmp", "".join(f"variable {n} delete\n" for n in deck_variable_names())
     )
     p = engines.paths()
     nparts = min(partitions, len(points))
-    engine = engines.get(sweep.engine)
-    lmp = engine.command()
-    if engine.family == "launcher":
+    lmp = sweep.engine.command()
+    if sweep.engine.family == "launcher":
         lmp += ["-var", "plugin", p["plugin"]]
     cmd = [
         p.get("mpirun") or "mpirun",
         "-np",
-        str(nparts * sweep.np),
+        str(nparts * sweep.ranks),
         *lmp,
         "-partition",
-        f"{nparts}x{sweep.np}",
+        f"{nparts}x{sweep.ranks}",
         "-in",
         str(PARTITION_DECK),
         "-nocite",
@@ -71,11 +88,11 @@ def prepare_job(sweep: sw.Sweep, points, partitions, jobdir: Path, timeout=None)
         str(len(points)),
         "-var",
         "inputs",
-        str(engines.INPUTS),
+        str(INPUTS),
     ]
     if timeout is not None:
         cmd += ["-var", "point_timeout", str(max(1, int(math.ceil(timeout))))]
-    sw.atomic_write(
+    store.atomic_write(
         jobdir / "job.sh",
         "#!/bin/sh\n# multi-partition sweep job (python3 -m "
         "analysis sweep); uloop keeps its counter in this directory\ncd "
@@ -91,7 +108,40 @@ def prepare_job(sweep: sw.Sweep, points, partitions, jobdir: Path, timeout=None)
 def said_error(path: Path):
     """The ending an ERROR line in the last lines of a file says (engines.error_ending), or
     None."""
-    return engines.error_ending("\n".join(sw.tail(path, 400)))
+    return engines.error_ending("\n".join(store.tail(path, 400)))
+
+
+def print_command(
+    sweep: core.Sweep, table: store.Table, pending, partitions, timeout, rerun
+) -> int:
+    """--print-cluster-command: prepares the job of the pending points in DIR/cluster/jobN and
+    prints its command, with the sweep command (the words of rerun) that collects it after."""
+    if not pending:
+        print("nothing to run: every point is finished", file=sys.stderr)
+        return core.report(sweep, table)
+    jobdir = store.next_job_dir(sweep.out / "cluster")
+    cmd, nparts = prepare_job(sweep, pending, partitions, jobdir, timeout)
+    print(
+        f"# {len(pending)} points on {nparts} partitions of {sweep.ranks} rank(s); "
+        f"task list in {jobdir / 'tasks'}; the same in {jobdir / 'job.sh'}"
+    )
+    print(f"cd {shlex.quote(str(jobdir))} && rm -f tmp.lammps.variable tmp.lammps.variable.lock")
+    print(shlex.join(cmd))
+    print(f"# afterwards: python3 -m analysis sweep {shlex.join(rerun)} --collect")
+    return 0
+
+
+def run(sweep: core.Sweep, table: store.Table, pending, partitions, timeout=None, quiet=False):
+    """The pending points as multi-partition jobs on this machine (local.supervised: its exit
+    status)."""
+    return local.supervised(
+        sweep,
+        table,
+        lambda progress, signals: run_partitions(
+            sweep, pending, table, partitions, timeout, progress, signals
+        ),
+        quiet,
+    )
 
 
 def run_partitions(sweep, pending, table, partitions, timeout, progress, signals):
@@ -102,7 +152,7 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
     suspects = []
     while pending:
         batch, nparts = ([suspects.pop(0)], 1) if suspects else (pending, partitions)
-        jobdir = sw.next_job_dir(sweep.out / "partitions")
+        jobdir = store.next_job_dir(sweep.out / "partitions")
         cmd, nparts = prepare_job(sweep, batch, nparts, jobdir, timeout)
         progress.message(
             f"multi-partition job {jobdir.name}: {len(batch)} points on {nparts} partitions"
@@ -113,7 +163,7 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
         def collect():
             for idx in list(left):
                 p = left[idx]
-                rec = sw.harvest(p, sweep.point_dir(p))
+                rec = store.harvest(p, sweep.point_dir(p))
                 if rec is not None:
                     del left[idx]
                     table.record(p, rec)
@@ -156,7 +206,7 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
                     or said_error(jobdir / "output.txt")
                     or engines.classify(proc.returncode, "")
                 )
-                rec = sw.failed_record(
+                rec = store.failed_record(
                     p,
                     pdir,
                     f"LAMMPS error in multi-partition "
@@ -167,7 +217,7 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
                 table.record(p, rec)
                 progress.message(f"failed: {p.name}: {rec['error']}")
         if len(left) == len(batch) and not suspects:
-            out = "\n".join(sw.tail(jobdir / "output.txt", 20))
+            out = "\n".join(store.tail(jobdir / "output.txt", 20))
             raise RuntimeError(
                 f"multi-partition job {jobdir} finished no point (exit status "
                 f"{proc.returncode}):\n{out}"

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""What every kind of case provides to the dt search: how a requested dt becomes the step that
-runs, the reference its runs are judged against, one run judged, and the predicted limits."""
+"""What every case family provides to the dt search: how a requested dt becomes the step that
+runs, the baseline its runs are judged against, one run judged, and the predicted limits."""
 
 import shutil
 from pathlib import Path
@@ -21,8 +21,8 @@ def fresh(run_dir):
     return run_dir
 
 
-class Kind:
-    """One case of one kind on one engine (a name of engines.get). Subclasses set `name`,
+class Family:
+    """One case of one family on one engine (an engines.Engine). Subclasses set `name`,
     `tolerance` (of the error, for the safe dt) and `measure` (what the error is), and implement
     run_point."""
 
@@ -31,9 +31,8 @@ class Kind:
     measure = ""
 
     def __init__(self, case, engine, settings, log=print):
-        self.case, self.settings, self.log = case, settings, log
-        self.engine = engines.get(engine)
-        self.reference_point = None  # a run of the case's own, reported beside the ladder
+        self.case, self.engine, self.settings, self.log = case, engine, settings, log
+        self.baseline_point = None  # a run of the case's own, reported beside the ladder
 
     def dt_used(self, dt):
         """The step a requested dt becomes."""

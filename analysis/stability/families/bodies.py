@@ -5,10 +5,8 @@ and fixed base disks (type 2), no gravity, no base motion (inputs/stability/bodi
 sawtooth-ref --from_data); each body pair sits on its own row of the box."""
 
 from analysis import engines, parameters
-from analysis.lammps_files import write_sphere_data
-from analysis.lammps_files import read_sphere_data
-from analysis.stability.frames import read_frames
-from analysis.stability.kinds.base import DECKS, fresh
+from analysis.lammps_files import read_dump, read_sphere_data, write_sphere_data
+from analysis.stability.families.base import DECKS, fresh
 
 D_BASE = parameters.defaults()["base_d"]
 ROW = 3.0  # vertical spacing of the pairs (interaction range is < 1.5)
@@ -32,7 +30,7 @@ def run_bodies(engine, run_dir, dt, steps, atoms, box, coeffs, timeout):
             timeout=timeout,
         )
         final = run_dir / "final.dump"
-        state = read_frames(final)[-1][1] if run.returncode == 0 and final.exists() else None
+        state = read_dump(final) if run.returncode == 0 and final.exists() else None
     else:
         run = engine.run_scene(
             dict(

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Scene cases: the sawtooth scene itself (inputs/in.sawtooth, or sawtooth-ref), judged by how far
-its grains drift from a run at half the smallest dt after one base cycle."""
+its grains drift after one base cycle from a baseline run at half the smallest dt."""
 
 import math
 from pathlib import Path
@@ -10,10 +10,11 @@ import numpy as np
 
 from analysis import contact_physics as physics
 from analysis import parameters
+from analysis.kernel_files import read_kernel_frames
+from analysis.lammps_files import iter_dump_frames
 from analysis.stability.cases import WIDTH
-from analysis.stability.frames import read_frames, read_reference_frames
-from analysis.stability.kinds.base import Kind, fresh
-from analysis.stability.outcome import record_ending
+from analysis.stability.families.base import Family, fresh
+from analysis.stability.outcome import BASELINE, record_ending
 
 MAX_SPEED = 1.0e3  # sigma/tau: a "finished" run with a faster grain is garbage
 # Whole cycles are the only instants on a step at every dt; frame 1 is the end of the first
@@ -25,8 +26,8 @@ COMPARE_FRAME = 1
 M_EFF_NOMINAL = {"pair": 0.45, "base": 0.8}
 
 
-class WholeScene(Kind):
-    """A kind that runs the scene's base and grains: the case's deck variables at width WIDTH,
+class WholeScene(Family):
+    """A family that runs the scene's base and grains: the case's deck variables at width WIDTH,
     the step rounded as the deck does (a base cycle is whole steps)."""
 
     def __init__(self, *args, **kwargs):
@@ -49,30 +50,30 @@ class Scene(WholeScene):
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        self.ref_frames = None
+        self.baseline_frames = None
 
     def prepare(self, case_dir, dts):
-        dt_ref = min(dts) / 2.0
-        point, frames = self.run(dt_ref, Path(case_dir) / "reference")
-        point.role = "reference"
-        self.reference_point = point
+        dt_baseline = min(dts) / 2.0
+        point, frames = self.run(dt_baseline, Path(case_dir) / BASELINE)
+        point.role = BASELINE
+        self.baseline_point = point
         if not point.stable:
             self.log(
-                f"  {self.case.name}: reference run at dt {dt_ref:g} did not finish: "
+                f"  {self.case.name}: baseline run at dt {dt_baseline:g} did not finish: "
                 f"{point.message}"
             )
-        self.ref_frames = frames
+        self.baseline_frames = frames
 
     def run_point(self, dt, run_dir):
         point, frames = self.run(dt, run_dir)
         k = COMPARE_FRAME
         if (
             point.stable
-            and self.ref_frames is not None
+            and self.baseline_frames is not None
             and k < len(frames)
-            and k < len(self.ref_frames)
+            and k < len(self.baseline_frames)
         ):
-            point.error, point.error2 = trajectory_difference(frames, self.ref_frames, k)
+            point.error, point.error2 = trajectory_difference(frames, self.baseline_frames, k)
         return point
 
     def run(self, dt, run_dir):
@@ -110,8 +111,8 @@ class Scene(WholeScene):
 
     def frames(self, run_dir):
         if self.engine.is_lammps:
-            return read_frames(run_dir / "trajectory.dump")
-        return read_reference_frames(run_dir / "trajectory.txt", run_dir / "final.data")
+            return list(iter_dump_frames(run_dir / "trajectory.dump"))
+        return read_kernel_frames(run_dir / "trajectory.txt", run_dir / "final.data")
 
     def predictions(self):
         gamma_n = self.value("gamma_n")
@@ -119,9 +120,9 @@ class Scene(WholeScene):
             "two_body_pair": 2.0 * M_EFF_NOMINAL["pair"] / gamma_n,
             "two_body_base": 2.0 * M_EFF_NOMINAL["base"] / gamma_n,
         }
-        if self.ref_frames:
+        if self.baseline_frames:
             limits = []
-            for step, fr in self.ref_frames:
+            for step, fr in self.baseline_frames:
                 lam_d, lam_k = physics.network_rates(fr, WIDTH, gamma_n)
                 limits.append((physics.linear_limit(lam_d, lam_k), step, lam_d, lam_k))
             best = min(limits)
@@ -159,9 +160,9 @@ def check_finished_scene(frames, run, nsteps):
     return ""
 
 
-def trajectory_difference(frames, ref_frames, k, width=WIDTH):
+def trajectory_difference(frames, baseline_frames, k, width=WIDTH):
     """(rms position difference, rms velocity difference) of the grains at frame k."""
-    a, b = frames[k][1], ref_frames[k][1]
+    a, b = frames[k][1], baseline_frames[k][1]
     ga, gb = a["type"] == 1, b["type"] == 1
     if not np.array_equal(a["id"][ga], b["id"][gb]):
         raise ValueError("different grains in the two runs")

@@ -9,8 +9,8 @@ import numpy as np
 
 from analysis import contact_physics as physics
 from analysis import parameters
-from analysis.stability.kinds.base import Kind
-from analysis.stability.kinds.bodies import BOX_X, D_BASE, ROW, run_bodies
+from analysis.stability.families.base import Family
+from analysis.stability.families.bodies import BOX_X, D_BASE, ROW, run_bodies
 from analysis.stability.outcome import record_ending
 
 D_PAIR = (parameters.defaults()["dmax"], parameters.defaults()["dmin"])
@@ -40,7 +40,7 @@ def creep_atoms(body):
     ]
 
 
-class Creep(Kind):
+class Creep(Family):
     name = "creep"
     tolerance = 1e-3
     measure = "|r(T) - r_ode(T)| / sigma_ij, damped contact creeping open, T = 2 tau"

@@ -1,23 +1,18 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Configurations of the suite's runs as frames, dicts of arrays sorted by id (id, type, radius,
-x, y, vx, vy, omegaz): LAMMPS dumps, and the reference kernel's trajectory and data files."""
+"""Readers of the kernel's own output files (sawtooth-ref --trajectory), as frames in the layout
+of lammps_files: dicts of arrays sorted by id (id, type, radius, x, y, vx, vy, omegaz)."""
 
 import numpy as np
 
-from analysis.lammps_files import iter_dump_frames, read_sphere_data
+from analysis.lammps_files import read_sphere_data
 
 
-def read_frames(path):
-    """Every snapshot of a LAMMPS text dump: list of (step, frame)."""
-    return list(iter_dump_frames(path))
-
-
-def read_reference_frames(traj_path, data_path):
+def read_kernel_frames(traj_path, data_path):
     """Frames of a sawtooth-ref --trajectory file (grains only: step id x y vx vy omega), with
     type and radius from its --write_data file; base disks are added at their data-file
     positions (the frames used here are taken at whole cycles, where the base is at rest
-    position, or with A = 0)."""
+    position, or with A = 0). A list of (step, frame)."""
     data = read_sphere_data(data_path)
     by_id = {int(i): k for k, i in enumerate(data["id"])}
     rows = np.loadtxt(traj_path, ndmin=2)

@@ -16,4 +16,4 @@
 @SBATCH@
 @SETUP@
 @ENVIRONMENT@
-cd @REPO@ && exec @PYTHON@ -m analysis.slurm run @JOBDIR@ "$SLURM_ARRAY_TASK_ID"
+cd @REPO@ && exec @PYTHON@ -m analysis.sweep.slurm run @JOBDIR@ "$SLURM_ARRAY_TASK_ID"

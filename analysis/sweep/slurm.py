@@ -1,13 +1,14 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Slurm backend of the sweep (`python3 -m analysis sweep ... --slurm`): one array job per
+"""The Slurm backend of the sweep (`python3 -m analysis sweep ... --slurm`): one array job per
 submission whose tasks each run a batch of points, status from the points' markers and the
 scheduler, resubmission of failed and missing points; and the array task itself,
-`python3 -m analysis.slurm run JOBDIR TASK` (run by the job script, not by hand).
+`python3 -m analysis.sweep.slurm run JOBDIR TASK` (run by the job script, not by hand), which
+runs its points on the local backend's runner.
 
-Layout: DIR/slurm/jobN/ holds job.sh (from slurm_array.sh.in), batches.json (per array task the
-points, their estimated seconds, timeouts and engine commands), job_id once submitted, and
-logs/task-K.out. Locks in DIR/slurm/locks/ keep two tasks from running one point at once."""
+Layout: DIR/slurm/jobN/ holds job.sh (from templates/slurm_array.sh), batches.json (per array
+task the points, their estimated seconds, timeouts and engine commands), job_id once submitted,
+and logs/task-K.out. Locks in DIR/slurm/locks/ keep two tasks from running one point at once."""
 
 import fcntl
 import math
@@ -21,11 +22,14 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from analysis import engines
-from analysis import sweep as sw
+from analysis.paths import REPO
 from analysis.progress import Progress
+from analysis.sweep import core, local, store
+from analysis.sweep.grid import UsageError
 
-TEMPLATE = Path(__file__).with_name("slurm_array.sh.in")
+TEMPLATE = Path(__file__).parent / "templates" / "slurm_array.sh"
+# the sweep command's modes that this backend runs
+MODES = ("write", "submit", "status", "resubmit")
 # A point may run SLACK times its estimate, plus POINT_MARGIN seconds, before its own timeout
 # stops it; a task's time limit is the sum of its points' timeouts plus TASK_MARGIN, so that the
 # tool, not Slurm, ends a slow point and records it.
@@ -107,8 +111,8 @@ def array_spec(ntasks: int, max_running=None) -> str:
 # Writing and submitting a job
 
 
-def srun_prefix(opts: Options, np: int) -> list:
-    return [*opts.srun, f"--ntasks={np}", "--cpus-per-task=1", "--kill-on-bad-exit=1"]
+def srun_prefix(opts: Options, ranks: int) -> list:
+    return [*opts.srun, f"--ntasks={ranks}", "--cpus-per-task=1", "--kill-on-bad-exit=1"]
 
 
 def render(template: str, fields: dict) -> str:
@@ -126,9 +130,9 @@ def write_job(sweep, points, opts: Options, timeout=None, retry_failed=False, ra
     estimates = {p.index: sweep.estimate(p, rate) for p in points}
     by_index = {p.index: p for p in points}
     batches = make_batches(estimates, opts.task_work)
-    jobdir = sw.next_job_dir(sweep.out / "slurm")
+    jobdir = store.next_job_dir(sweep.out / "slurm")
     (jobdir / "logs").mkdir(parents=True)
-    srun = srun_prefix(opts, sweep.np)
+    srun = srun_prefix(opts, sweep.ranks)
     tasks, limits = [], []
     for batch in batches:
         entries = []
@@ -140,12 +144,12 @@ def write_job(sweep, points, opts: Options, timeout=None, retry_failed=False, ra
                     "dir": p.name,
                     "estimate": round(estimates[i], 1),
                     "timeout": round(point_timeout(estimates[i], timeout), 1),
-                    "command": sw.point_command(sweep, p, sweep.point_dir(p), srun),
+                    "command": local.point_command(sweep, p, sweep.point_dir(p), srun),
                 }
             )
         tasks.append(entries)
         limits.append(sum(e["timeout"] for e in entries) + TASK_MARGIN)
-    sw.atomic_json(
+    store.atomic_json(
         jobdir / "batches.json",
         {
             "sweep": str(sweep.out),
@@ -170,18 +174,18 @@ def write_job(sweep, points, opts: Options, timeout=None, retry_failed=False, ra
         {
             "NAME": f"sawtooth-{sweep.out.name}",
             "ARRAY": array_spec(len(tasks), opts.max_running),
-            "NTASKS": str(sweep.np),
+            "NTASKS": str(sweep.ranks),
             "TIME": opts.time_limit or slurm_time(max(limits)),
             "LOGS": str(jobdir / "logs"),
             "SBATCH": "\n".join(f"#SBATCH {o}" for o in [*sbatch, *opts.sbatch]),
             "SETUP": "\n".join(opts.setup),
             "ENVIRONMENT": "\n".join(environment),
-            "REPO": shlex.quote(str(engines.REPO)),
+            "REPO": shlex.quote(str(REPO)),
             "PYTHON": shlex.quote(sys.executable),
             "JOBDIR": shlex.quote(str(jobdir)),
         },
     )
-    sw.atomic_write(jobdir / "job.sh", script)
+    store.atomic_write(jobdir / "job.sh", script)
     os.chmod(jobdir / "job.sh", 0o755)
     return jobdir
 
@@ -210,7 +214,7 @@ def submit(jobdir: Path) -> str:
     job_id = proc.stdout.strip().split(";")[0]
     if not job_id.isdigit():
         raise SlurmError(f"sbatch --parsable printed {proc.stdout.strip()!r}, not a job id")
-    sw.atomic_write(jobdir / "job_id", job_id + "\n")
+    store.atomic_write(jobdir / "job_id", job_id + "\n")
     return job_id
 
 
@@ -233,7 +237,7 @@ def jobs_of(out: Path) -> list:
     """The sweep's array jobs, oldest first."""
     found = []
     for d in (out / "slurm").glob("job*"):
-        meta = sw.read_json(d / "batches.json")
+        meta = store.read_json(d / "batches.json")
         if meta is None or not d.name[3:].isdigit():
             continue
         jid = (d / "job_id").read_text().strip() if (d / "job_id").exists() else None
@@ -301,7 +305,7 @@ def point_states(sweep, records: dict, jobs: list, states: dict) -> dict:
             rec["status"] == "failed" and job.retry_failed and rec.get("slurm_job") != tag
         )
         if live and will_run:
-            info = sw.read_json(sweep.point_dir(p) / "point.json") or {}
+            info = store.read_json(sweep.point_dir(p) / "point.json") or {}
             running = states[job.id, k] == "RUNNING" and info.get("slurm_job") == tag
             result[p.index] = ("running" if running else "pending", job, k)
         elif rec is not None:
@@ -322,8 +326,7 @@ def current_states(sweep, records, need_scheduler=True):
 
 
 def live_jobs(out: Path) -> list:
-    """Job ids of the sweep's array jobs with tasks still queued or running (for the local
-    path, which must not wipe points such a job is running)."""
+    """Job ids of the sweep's array jobs with tasks still queued or running."""
     jobs = [j for j in jobs_of(out) if j.id]
     if not jobs or shutil.which("squeue") is None:
         return []
@@ -331,32 +334,57 @@ def live_jobs(out: Path) -> list:
     return sorted({jid for (jid, _), s in states.items() if s in LIVE})
 
 
+def refuse_live(out: Path):
+    """UsageError while an array job of the sweep in out is queued or running: a run elsewhere
+    (the local path) would wipe the points it runs. Without a scheduler to ask, none is."""
+    try:
+        live = live_jobs(out)
+    except SlurmError:
+        live = []
+    if live:
+        raise UsageError(
+            f"Slurm job(s) {', '.join(live)} of this sweep are still queued or running: wait "
+            "for them (--status) or scancel them before running it here"
+        )
+
+
 # ---------------------------------------------------------------------------------------------
 # The sweep command's Slurm modes
 
 
-def options_from(args) -> Options:
-    if not args.task_work > 0:
-        raise sw.UsageError("--task-work must be positive (seconds of work per array task)")
-    if args.max_running is not None and args.max_running < 1:
-        raise sw.UsageError("--max-running must be at least 1")
-    if args.time_limit is not None and not re.fullmatch(r"(\d+-)?\d+(:\d+){0,2}", args.time_limit):
-        raise sw.UsageError(
-            f"--time-limit {args.time_limit}: a Slurm time (MINUTES, HH:MM:SS or D-HH:MM:SS)"
+def options(
+    task_work=1800.0,
+    max_running=None,
+    time_limit=None,
+    partition=None,
+    account=None,
+    qos=None,
+    sbatch=(),
+    setup=(),
+    srun="srun",
+) -> Options:
+    """The Options of the job from the sweep command's values (UsageError if one is bad)."""
+    if not task_work > 0:
+        raise UsageError("--task-work must be positive (seconds of work per array task)")
+    if max_running is not None and max_running < 1:
+        raise UsageError("--max-running must be at least 1")
+    if time_limit is not None and not re.fullmatch(r"(\d+-)?\d+(:\d+){0,2}", time_limit):
+        raise UsageError(
+            f"--time-limit {time_limit}: a Slurm time (MINUTES, HH:MM:SS or D-HH:MM:SS)"
         )
-    for line in args.sbatch:
+    for line in sbatch:
         if not line.startswith("-") or "\n" in line:
-            raise sw.UsageError(f"--sbatch {line!r}: one sbatch option such as --mem=2G")
+            raise UsageError(f"--sbatch {line!r}: one sbatch option such as --mem=2G")
     return Options(
-        task_work=args.task_work,
-        max_running=args.max_running,
-        time_limit=args.time_limit,
-        partition=args.partition,
-        account=args.account,
-        qos=args.qos,
-        sbatch=tuple(args.sbatch),
-        setup=tuple(args.setup),
-        srun=tuple(shlex.split(args.srun)),
+        task_work=task_work,
+        max_running=max_running,
+        time_limit=time_limit,
+        partition=partition,
+        account=account,
+        qos=qos,
+        sbatch=tuple(sbatch),
+        setup=tuple(setup),
+        srun=tuple(shlex.split(srun)),
     )
 
 
@@ -389,17 +417,17 @@ def print_status(sweep, jobs, states, points, stream=sys.stdout) -> int:
     return 0 if counts["done"] == len(sweep.points) else 3
 
 
-def command(args, sweep, table) -> int:
-    """--slurm [--submit] | --status | --resubmit (the table of markers is already loaded)."""
+def command(sweep, table, mode, opts: Options, timeout=None, retry_failed=False) -> int:
+    """The sweep command's Slurm mode, one of MODES: --slurm (write), --slurm --submit (submit),
+    --status, --resubmit; the table of markers is already loaded."""
     try:
-        opts = options_from(args)
-        if args.status:
+        if mode == "status":
             jobs, states, points = current_states(sweep, table.records)
             return print_status(sweep, jobs, states, points)
-        submit_now = args.submit or args.resubmit
+        submit_now = mode in ("submit", "resubmit")
         jobs, states, points = current_states(sweep, table.records, need_scheduler=submit_now)
-        wanted = {"missing", "failed"} if args.resubmit else {"missing"}
-        if args.retry_failed:
+        wanted = {"missing", "failed"} if mode == "resubmit" else {"missing"}
+        if retry_failed:
             wanted.add("failed")
         todo = [p for p in sweep.points if points[p.index][0] in wanted]
         if not todo:
@@ -410,12 +438,10 @@ def command(args, sweep, table) -> int:
                 + (f" ({busy} still queued or running)" if busy else ""),
                 file=sys.stderr,
             )
-            return sw.report(sweep, table)
+            return core.report(sweep, table)
         rate = sweep.measured_rate(table.records)
-        jobdir = write_job(
-            sweep, todo, opts, args.timeout, retry_failed="failed" in wanted, rate=rate
-        )
-        batches = sw.read_json(jobdir / "batches.json")["batches"]
+        jobdir = write_job(sweep, todo, opts, timeout, retry_failed="failed" in wanted, rate=rate)
+        batches = store.read_json(jobdir / "batches.json")["batches"]
         work = max(sum(e["estimate"] for e in b) for b in batches)
         print(
             f"{jobdir / 'job.sh'}: {len(todo)} points in {len(batches)} array tasks of at "
@@ -440,29 +466,16 @@ def command(args, sweep, table) -> int:
 # The array task
 
 
-def load_sweep(out: Path):
-    """The Sweep recorded in DIR/sweep.json."""
-    meta = sw.read_json(out / "sweep.json")
-    if meta is None:
-        raise RuntimeError(f"{out / 'sweep.json'} is missing or unreadable")
-    d = meta["definition"]
-    s = sw.Sweep(
-        out, d["engine"], d["np"], [(n, v) for n, v in d["grid"]], [(n, v) for n, v in d["set"]]
-    )
-    s.make_points()
-    return s
-
-
 def run_task(jobdir: Path, task: int) -> int:
     """Runs the points of one batch one after another: each is skipped if it has a marker (or
     another task holds its lock), else run exactly as the local path runs it, with its own
     timeout and marker. Exit status 0 if every point ran ok, 1 if one failed, 128 + signal when
     scancel (or the time limit) stopped the task: the point it was running gets no marker."""
-    job = sw.read_json(jobdir / "batches.json")
+    job = store.read_json(jobdir / "batches.json")
     if job is None or not 0 <= task < len(job["batches"]):
         print(f"{jobdir}: no batch {task}", file=sys.stderr)
         return 2
-    sweep = load_sweep(Path(job["sweep"]))
+    sweep = core.Sweep.load(Path(job["sweep"]))
     tag = f"{os.environ.get('SLURM_ARRAY_JOB_ID', 'local')}_{task}"
     by_index = {p.index: p for p in sweep.points}
     locks = sweep.out / "slurm" / "locks"
@@ -481,7 +494,7 @@ def run_task(jobdir: Path, task: int) -> int:
             continue
         held.append(lock)
         pdir = sweep.point_dir(p)
-        rec = sw.load_marker(p, pdir) if pdir.exists() else None
+        rec = store.load_marker(p, pdir) if pdir.exists() else None
         if rec is not None and (
             rec["status"] == "ok" or not job["retry_failed"] or rec.get("slurm_job") == tag
         ):
@@ -492,11 +505,11 @@ def run_task(jobdir: Path, task: int) -> int:
         f"task {tag} on {os.uname().nodename}: {len(todo)} of {len(entries)} points to run",
         flush=True,
     )
-    table = sw.Table(sweep, tables=False, stamp={"slurm_job": tag})
+    table = sweep.table(tables=False, stamp={"slurm_job": tag})
     progress = Progress(len(todo), stream=sys.stdout, label=f"task {task}", tty=False)
-    with sw.Signals() as signals:
+    with local.Signals() as signals:
         try:
-            sw.run_local(
+            local.run_local(
                 sweep,
                 todo,
                 table,
@@ -507,7 +520,7 @@ def run_task(jobdir: Path, task: int) -> int:
                 commands={i: entries[i]["command"] for i in entries},
                 point_info={"slurm_job": tag},
             )
-        except sw.Interrupted as e:
+        except local.Interrupted as e:
             print(
                 f"task {tag}: stopped by signal {e.signum}; the point it ran has no marker "
                 "(--resubmit runs it again)",
@@ -527,7 +540,7 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 3 or argv[0] != "run" or not argv[2].isdigit():
         print(
-            "usage: python3 -m analysis.slurm run JOBDIR TASK (run by the job script of "
+            "usage: python3 -m analysis.sweep.slurm run JOBDIR TASK (run by the job script of "
             "python3 -m analysis sweep --slurm)",
             file=sys.stderr,
         )

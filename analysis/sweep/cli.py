@@ -1,0 +1,247 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""python3 -m analysis sweep: the command line of the sweep. It reads the options, makes the
+sweep through the core with plain values and hands it to one backend (local, partitions, slurm);
+the whole manual is docs/cluster.md."""
+
+import argparse
+import sys
+
+from analysis import engines
+from analysis.sweep import core, grid, local, partitions, slurm
+from analysis.sweep.grid import EXIT_BAD_INPUT, UsageError
+
+DESCRIPTION = """\
+A grid of scene runs over any deck variables (inputs/parameters.lmp), resumable, on N workers,
+as one multi-partition LAMMPS job, or as Slurm array jobs. The points are the Cartesian product
+of the --grid variables (NAME=START:STOP:STEP inclusive, or NAME=a,b,c); --set gives values
+common to every point. Rerunning the same command resumes; bad input stops with exit status 2
+before anything starts; the exit status is 1 if a point failed or is left unfinished.
+
+    python3 -m analysis sweep --grid f=0.3:0.7:0.1 s=5,10,20,40 \\
+        --set h=4 cycles=200 equilibrate=20 blocks=10 --workers 2 --out runs/fs-h4
+
+The manual (the layout of --out, resuming, failures, the multi-partition and Slurm modes):
+docs/cluster.md."""
+
+
+def add_parser(sub):
+    d = sub.add_parser(
+        "sweep",
+        help="run a resumable grid of scenes over deck variables",
+        description=DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    d.add_argument(
+        "--grid",
+        nargs="+",
+        action="append",
+        default=[],
+        metavar="NAME=SPEC",
+        help="grid variables: NAME=START:STOP:STEP (inclusive) or NAME=a,b,c",
+    )
+    d.add_argument(
+        "--set",
+        nargs="+",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="values common to all points",
+    )
+    d.add_argument(
+        "--engine",
+        type=engines.argument,
+        default="launcher",
+        help="launcher | plugin | plugin:YEAR | reference",
+    )
+    d.add_argument("--np", type=int, default=1, help="MPI ranks per point (LAMMPS engines)")
+    d.add_argument("--workers", type=int, default=1, help="points run side by side")
+    d.add_argument("--timeout", type=float, default=None, help="seconds allowed per point")
+    d.add_argument("--out", required=True, help="sweep directory (runs/NAME)")
+    d.add_argument("--retry-failed", action="store_true", help="run failed points again")
+    d.add_argument(
+        "--partitions",
+        type=int,
+        default=None,
+        metavar="P",
+        help="run as one LAMMPS multi-partition job with P partitions",
+    )
+    d.add_argument(
+        "--print-cluster-command",
+        action="store_true",
+        help="with --partitions: prepare the job, print its command, run nothing",
+    )
+    d.add_argument(
+        "--collect", action="store_true", help="gather finished points into the tables; run nothing"
+    )
+    d.add_argument("--quiet", action="store_true", help="no progress bar")
+    c = d.add_argument_group("Slurm array jobs (docs/cluster.md, On a Slurm cluster)")
+    c.add_argument(
+        "--slurm",
+        action="store_true",
+        help="write a Slurm array job for the points not yet run (DIR/slurm/jobN)",
+    )
+    c.add_argument("--submit", action="store_true", help="with --slurm: sbatch it as well")
+    c.add_argument(
+        "--status",
+        action="store_true",
+        help="done/failed/running/pending/missing points and the jobs' tasks",
+    )
+    c.add_argument(
+        "--resubmit",
+        action="store_true",
+        help="submit a new array job for the failed and missing points only",
+    )
+    c.add_argument(
+        "--task-work",
+        type=float,
+        default=1800.0,
+        metavar="SECONDS",
+        help="estimated work per array task: points are batched to about this (default 1800)",
+    )
+    c.add_argument(
+        "--max-running",
+        type=int,
+        default=None,
+        metavar="M",
+        help="at most M array tasks at once (--array=0-N%%M)",
+    )
+    c.add_argument(
+        "--time-limit",
+        default=None,
+        metavar="TIME",
+        help="per-task time limit (default: from the estimated cost)",
+    )
+    c.add_argument("--partition", default=None, help="sbatch --partition")
+    c.add_argument("--account", default=None, help="sbatch --account")
+    c.add_argument("--qos", default=None, help="sbatch --qos")
+    c.add_argument(
+        "--sbatch",
+        action="append",
+        default=[],
+        metavar="OPTION",
+        help="a further sbatch option for the job script, e.g. --sbatch=--mem=2G (repeatable)",
+    )
+    c.add_argument(
+        "--setup",
+        action="append",
+        default=[],
+        metavar="LINE",
+        help="a shell line the job runs first, e.g. --setup 'module load openmpi' (repeatable)",
+    )
+    c.add_argument(
+        "--srun",
+        default="srun",
+        metavar="COMMAND",
+        help="launcher of --np R > 1 ranks inside a task (default srun; e.g. 'srun --mpi=pmix')",
+    )
+    d.set_defaults(run=run)
+
+
+def slurm_mode(args):
+    """The Slurm backend's mode the options ask for (one of slurm.MODES), or None."""
+    if args.status:
+        return "status"
+    if args.resubmit:
+        return "resubmit"
+    if args.submit:
+        return "submit"
+    return "write" if args.slurm else None
+
+
+def check_modes(args, engine: engines.Engine):
+    """UsageError unless the backend options fit together (and the chosen backend can run)."""
+    if args.workers < 1:
+        raise UsageError("--workers must be at least 1")
+    if args.timeout is not None and not args.timeout > 0:
+        raise UsageError("--timeout must be positive (seconds)")
+    modes = [
+        m
+        for m, on in (
+            ("--slurm", args.slurm or args.submit),
+            ("--status", args.status),
+            ("--resubmit", args.resubmit),
+            ("--partitions", args.partitions),
+            ("--collect", args.collect),
+        )
+        if on
+    ]
+    if len(modes) > 1:
+        raise UsageError(f"{' and '.join(modes)} exclude each other")
+    if args.partitions is not None and args.partitions < 1:
+        raise UsageError("--partitions must be at least 1")
+    if args.print_cluster_command and args.partitions is None:
+        raise UsageError("--print-cluster-command needs --partitions P")
+    if args.partitions is not None:
+        partitions.check(engine)
+
+
+def slurm_options(args) -> slurm.Options:
+    return slurm.options(
+        task_work=args.task_work,
+        max_running=args.max_running,
+        time_limit=args.time_limit,
+        partition=args.partition,
+        account=args.account,
+        qos=args.qos,
+        sbatch=args.sbatch,
+        setup=args.setup,
+        srun=args.srun,
+    )
+
+
+def run(args):
+    engine = engines.get(args.engine)
+    mode = slurm_mode(args)
+    try:
+        check_modes(args, engine)
+        opts = slurm_options(args) if mode else None
+        sweep = core.build_sweep(
+            args.out,
+            engine,
+            grid.assignments([x for group in args.grid for x in group], "--grid"),
+            grid.assignments([x for group in args.set for x in group], "--set"),
+            args.np,
+        )
+        with core.opened(sweep, args.retry_failed) as (table, pending):
+            if args.collect:
+                return core.report(sweep, table)
+            if mode:
+                return slurm.command(sweep, table, mode, opts, args.timeout, args.retry_failed)
+            slurm.refuse_live(sweep.out)
+            if args.print_cluster_command:
+                return partitions.print_command(
+                    sweep, table, pending, args.partitions, args.timeout, rerun_words()
+                )
+            if args.partitions is not None:
+                status = partitions.run(
+                    sweep, table, pending, args.partitions, args.timeout, args.quiet
+                )
+            else:
+                status = local.run(sweep, table, pending, args.workers, args.timeout, args.quiet)
+            code = core.report(sweep, table)
+            return status if status is not None else code
+    except UsageError as e:
+        print(f"sweep: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+def rerun_words():
+    """The sweep's own arguments, without the cluster-only options (for the printed hint)."""
+    argv = sys.argv[1:]
+    if argv and argv[0] == "sweep":
+        argv = argv[1:]
+    out, skip = [], False
+    for a in argv:
+        if skip:
+            skip = False
+            continue
+        if a == "--print-cluster-command":
+            continue
+        if a == "--partitions":
+            skip = True
+            continue
+        if a.startswith("--partitions="):
+            continue
+        out.append(a)
+    return out
