@@ -5,6 +5,7 @@ sweep through the core with plain values and hands it to one backend (local, par
 the whole manual is docs/cluster.md."""
 
 import argparse
+import shlex
 import sys
 
 from analysis import engines
@@ -177,16 +178,16 @@ def check_modes(args, engine: engines.Engine):
 
 
 def slurm_options(args) -> slurm.Options:
-    return slurm.options(
+    return slurm.Options(
         task_work=args.task_work,
         max_running=args.max_running,
         time_limit=args.time_limit,
         partition=args.partition,
         account=args.account,
         qos=args.qos,
-        sbatch=args.sbatch,
-        setup=args.setup,
-        srun=args.srun,
+        sbatch=tuple(args.sbatch),
+        setup=tuple(args.setup),
+        srun=tuple(shlex.split(args.srun)),
     )
 
 

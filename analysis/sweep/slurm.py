@@ -58,8 +58,11 @@ class SlurmError(Exception):
     """Slurm is not there or refused a command: reported with its message, exit status 1."""
 
 
-@dataclass
+@dataclass(frozen=True)
 class Options:
+    """How the array job is written; a bad value is a UsageError naming the sweep command's
+    option it comes from."""
+
     task_work: float = 1800.0  # target seconds of work per array task
     max_running: int = None  # the %M of --array=0-N%M
     time_limit: str = None  # overrides the estimated per-task limit (Slurm syntax)
@@ -69,6 +72,21 @@ class Options:
     sbatch: tuple = ()  # further #SBATCH options, e.g. --mem=2G
     setup: tuple = ()  # shell lines before the run, e.g. module load openmpi
     srun: tuple = ("srun",)  # launcher of R > 1 ranks inside a task
+
+    def __post_init__(self):
+        if not self.task_work > 0:
+            raise UsageError("--task-work must be positive (seconds of work per array task)")
+        if self.max_running is not None and self.max_running < 1:
+            raise UsageError("--max-running must be at least 1")
+        if self.time_limit is not None and not re.fullmatch(
+            r"(\d+-)?\d+(:\d+){0,2}", self.time_limit
+        ):
+            raise UsageError(
+                f"--time-limit {self.time_limit}: a Slurm time (MINUTES, HH:MM:SS or D-HH:MM:SS)"
+            )
+        for line in self.sbatch:
+            if not line.startswith("-") or "\n" in line:
+                raise UsageError(f"--sbatch {line!r}: one sbatch option such as --mem=2G")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -350,42 +368,6 @@ def refuse_live(out: Path):
 
 # ---------------------------------------------------------------------------------------------
 # The sweep command's Slurm modes
-
-
-def options(
-    task_work=1800.0,
-    max_running=None,
-    time_limit=None,
-    partition=None,
-    account=None,
-    qos=None,
-    sbatch=(),
-    setup=(),
-    srun="srun",
-) -> Options:
-    """The Options of the job from the sweep command's values (UsageError if one is bad)."""
-    if not task_work > 0:
-        raise UsageError("--task-work must be positive (seconds of work per array task)")
-    if max_running is not None and max_running < 1:
-        raise UsageError("--max-running must be at least 1")
-    if time_limit is not None and not re.fullmatch(r"(\d+-)?\d+(:\d+){0,2}", time_limit):
-        raise UsageError(
-            f"--time-limit {time_limit}: a Slurm time (MINUTES, HH:MM:SS or D-HH:MM:SS)"
-        )
-    for line in sbatch:
-        if not line.startswith("-") or "\n" in line:
-            raise UsageError(f"--sbatch {line!r}: one sbatch option such as --mem=2G")
-    return Options(
-        task_work=task_work,
-        max_running=max_running,
-        time_limit=time_limit,
-        partition=partition,
-        account=account,
-        qos=qos,
-        sbatch=tuple(sbatch),
-        setup=tuple(setup),
-        srun=tuple(shlex.split(srun)),
-    )
 
 
 def print_status(sweep, jobs, states, points, stream=sys.stdout) -> int:
