@@ -59,7 +59,7 @@ def run_scene(cwd, deck=DECK, engine="launcher", np=1, timeout=600, **variables)
     cwd.mkdir(parents=True, exist_ok=True)
     v = {"inputs": str(INPUTS), "out": str(cwd.resolve())}
     v.update({k: str(x) for k, x in variables.items()})
-    return engines.get(engine).run_deck(deck, cwd, variables=v, np=np, timeout=timeout)
+    return engines.get(engine).run_deck(deck, cwd, variables=v, ranks=np, timeout=timeout)
 
 
 def summary(path) -> dict:
@@ -103,11 +103,11 @@ class ShortRun:
 
     @functools.cached_property
     def grains(self):
-        return lammps_files.read_frames(self.cwd / "grains.dump")
+        return lammps_files.read_dump_frames(self.cwd / "grains.dump")
 
     @functools.cached_property
     def base(self):
-        return lammps_files.read_frames(self.cwd / "base.dump")
+        return lammps_files.read_dump_frames(self.cwd / "base.dump")
 
 
 def block_stat(values):
