@@ -11,12 +11,15 @@ include(${CMAKE_SOURCE_DIR}/cmake/Provenance.cmake)
 # sawtooth_ref_kernel(<library> <program>): the kernel library and its command-line driver.
 function(sawtooth_ref_kernel library program)
   add_library(${library} STATIC
+    src/files.cpp
     src/params.cpp
     src/sawtooth_base.cpp
     src/scene.cpp
     src/cell_list.cpp
     src/integrator.cpp
+    src/diagnostics.cpp
     src/strata.cpp
+    src/measurement.cpp
     src/data_file.cpp
     src/output.cpp
     src/run.cpp)
@@ -48,6 +51,8 @@ add_executable(reference_unit_tests
   tests/test_sawtooth_base.cpp
   tests/test_strata.cpp
   tests/test_integrator.cpp
+  tests/test_diagnostics.cpp
+  tests/test_measurement.cpp
   tests/test_params.cpp
   tests/test_data_file.cpp)
 target_link_libraries(reference_unit_tests PRIVATE sawtooth_ref GTest::gtest_main)

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "sawtooth_ref/output.h"
+#include "sawtooth_ref/files.h"
 
 namespace sawtooth_ref {
 
@@ -247,7 +247,7 @@ void writeDataFile(const std::string &path, const Simulation &sim)
   const BaseDisks &base = sim.base();
   const Box &box = sim.box();
 
-  const std::vector<AtomRef> order = atomsInIdOrder(sim);
+  const std::vector<AtomRef> order = atomsInIdOrder(grains, base);
 
   std::ostringstream out;
   out.precision(17);

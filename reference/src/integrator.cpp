@@ -2,12 +2,13 @@
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 // Velocity Verlet over the moving base, with the force law specialised once per run.
 #include "sawtooth_ref/integrator.h"
-#include "sawtooth_ref/dispatch.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
+
+#include "sawtooth_ref/diagnostics.h"
+#include "sawtooth_ref/dispatch.h"
 
 namespace sawtooth_ref {
 
@@ -37,6 +38,51 @@ double largest(const std::vector<double> &values)
     m = std::max(m, v);
   return m;
 }
+
+// The partners a grain meets in the two lists, for Simulation::contactPass. Each says where
+// partner j is, the velocity of grain i relative to it, its spin and diameter, and takes its
+// share of a contact: the reaction -f on it and the torque t on it.
+
+// Another grain: its share goes to its own sums of the contact's parity (see computeForces).
+struct GrainPartner {
+  const Eigen::Vector2d *x, *v;
+  const double *omega, *d;
+  Eigen::Vector2d *force, *forceOdd;
+  double *torque, *torqueOdd;
+
+  double xOf(int j) const { return x[j].x(); }
+  double yOf(int j) const { return x[j].y(); }
+  double relativeVx(const Eigen::Vector2d &vi, int j) const { return vi.x() - v[j].x(); }
+  double relativeVy(const Eigen::Vector2d &vi, int j) const { return vi.y() - v[j].y(); }
+  double spin(int j) const { return omega[j]; }
+  double diameter(int j) const { return d[j]; }
+  template <bool Tangential> void react(bool odd, int j, const Eigen::Vector2d &f, double t) const
+  {
+    (odd ? forceOdd : force)[j] += -f;
+    if constexpr (Tangential) (odd ? torqueOdd : torque)[j] += t;
+  }
+};
+
+// A base disk: at rest + (0, shift), moving with (0, velocity), not spinning; one sum per disk.
+struct BaseDiskPartner {
+  const Eigen::Vector2d *rest;
+  const double *d;
+  double shift, velocity;
+  Eigen::Vector2d *force;
+  double *torque;
+
+  double xOf(int b) const { return rest[b].x(); }
+  double yOf(int b) const { return rest[b].y() + shift; }
+  double relativeVx(const Eigen::Vector2d &vi, int) const { return vi.x(); }
+  double relativeVy(const Eigen::Vector2d &vi, int) const { return vi.y() - velocity; }
+  double spin(int) const { return 0.0; }
+  double diameter(int b) const { return d[b]; }
+  template <bool Tangential> void react(bool, int b, const Eigen::Vector2d &f, double t) const
+  {
+    force[b] -= f;
+    if constexpr (Tangential) torque[b] += t;
+  }
+};
 
 } // namespace
 
@@ -150,7 +196,7 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
     lost |= !(x[2 * i + 1] >= ylo) | !(x[2 * i + 1] <= yhi) | !(std::abs(x[2 * i]) <= huge);
     outside |= !(x[2 * i] >= xlo) | !(x[2 * i] < xhi);
   }
-  if (lost) reportLost(firstLost());
+  if (lost) reportLostGrain(*this, step_ + 1);
   for (std::size_t i = 0; outside && i < n; ++i) {
     if (!(x[2 * i] >= xlo && x[2 * i] < xhi)) {
       // any number of box lengths: an unstable step can carry a grain further than one
@@ -175,7 +221,7 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
     if constexpr (V::tangential) omega[i] += spin[i] * torque[i];
     finite &= std::abs(v[2 * i] + v[2 * i + 1] + omega[i]) <= huge;
   }
-  if (!finite) reportNonFinite(firstNonFinite());
+  if (!finite) reportNonFinite(*this);
 }
 
 // Forces in four passes over flat arrays, because the contact arithmetic is what costs:
@@ -186,30 +232,12 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
 //  3. evaluate: the pair law and the overlap and step-limit tests on those arrays, a loop
 //     without branches that vectorises;
 //  4. scatter: forces and torques back onto the grains (and the base disks' reactions).
+// The four run once over the grain-grain list and once over the grain-base list (contactPass).
 // The scatter sends the even and the odd contacts to two separate sums per grain, added at the
 // end: the list holds each grain's pairs one after another, and with one sum every addition to
 // a grain waited for the store of the previous one.
 template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
 {
-  const double length = box_.length;
-  // Raw pointers in locals: Eigen's vector stores may alias anything, so through the
-  // std::vector members every store would force a reload of every data pointer and bound.
-  const Eigen::Vector2d *x = grains_.x.data();
-  const Eigen::Vector2d *v = grains_.v.data();
-  const double *omega = grains_.omega.data();
-  const double *d = grains_.diameter.data();
-  const Eigen::Vector2d *baseRest = base_.rest.data();
-  const double *baseD = base_.diameter.data();
-  const double baseShift = baseOffset_;
-  const double baseVy = baseVelocity_;
-  Eigen::Vector2d *force = force_.data();
-  double *torque = torque_.data();
-  Eigen::Vector2d *forceOdd = forceOdd_.data();
-  double *torqueOdd = torqueOdd_.data();
-  Eigen::Vector2d *baseForce = baseForce_.data();
-  double *baseTorque = baseTorque_.data();
-  ContactBuffer &cb = contacts_;
-
   std::fill(force_.begin(), force_.end(), Eigen::Vector2d::Zero());
   std::fill(forceOdd_.begin(), forceOdd_.end(), Eigen::Vector2d::Zero());
   std::fill(baseForce_.begin(), baseForce_.end(), Eigen::Vector2d::Zero());
@@ -218,81 +246,26 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
     std::fill(torqueOdd_.begin(), torqueOdd_.end(), 0.0);
     std::fill(baseTorque_.begin(), baseTorque_.end(), 0.0);
   }
-  // One contact's share: force on grain i into the sums of parity `odd`.
-  const auto addToGrain = [&](bool odd, int i, const Eigen::Vector2d &f, double t) {
-    Eigen::Vector2d *fs = odd ? forceOdd : force;
-    fs[i] += f;
-    if constexpr (V::tangential) (odd ? torqueOdd : torque)[i] += t;
-  };
   bool tooClose = false, tooFast = false;
-
-  // Grain-grain pairs.
-  std::size_t m = 0;
-  const double *cutoffSq = grainPairs_.cutoffSq.data();
-  for (std::size_t k = 0; k < grainPairs_.count; ++k) {
-    const PairIndex p = grainPairs_.pairs[k];
-    const double dx = minimumImage(x[p.i].x() - x[p.j].x(), length);
-    const double dy = x[p.i].y() - x[p.j].y();
-    cb.pair[m] = p;
-    cb.rx[m] = dx;
-    cb.ry[m] = dy;
-    m += dx * dx + dy * dy < cutoffSq[k];
-  }
-  for (std::size_t c = 0; c < m; ++c) {
-    const int i = cb.pair[c].i, j = cb.pair[c].j;
-    cb.vx[c] = v[i].x() - v[j].x();
-    cb.vy[c] = v[i].y() - v[j].y();
-    cb.wi[c] = omega[i];
-    cb.wj[c] = omega[j];
-    cb.di[c] = d[i];
-    cb.dj[c] = d[j];
-  }
-  evaluateContacts<V>(m, tooClose, tooFast);
-  for (std::size_t c = 0; c < m; ++c) {
-    const int i = cb.pair[c].i, j = cb.pair[c].j;
-    const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
-    const bool odd = c & 1;
-    addToGrain(odd, i, f, cb.ti[c]);
-    addToGrain(odd, j, -f, cb.tj[c]);
-  }
-
-  // Grain-base pairs: the partner is a base disk at rest + (0, offset), moving with (0, v_base).
-  m = 0;
-  const double *baseCutoffSq = basePairs_.cutoffSq.data();
-  for (std::size_t k = 0; k < basePairs_.count; ++k) {
-    const PairIndex p = basePairs_.pairs[k];
-    const double dx = minimumImage(x[p.i].x() - baseRest[p.j].x(), length);
-    const double dy = x[p.i].y() - (baseRest[p.j].y() + baseShift);
-    cb.pair[m] = p;
-    cb.rx[m] = dx;
-    cb.ry[m] = dy;
-    m += dx * dx + dy * dy < baseCutoffSq[k];
-  }
-  for (std::size_t c = 0; c < m; ++c) {
-    const int i = cb.pair[c].i, b = cb.pair[c].j;
-    cb.vx[c] = v[i].x();
-    cb.vy[c] = v[i].y() - baseVy;
-    cb.wi[c] = omega[i];
-    cb.wj[c] = 0.0;
-    cb.di[c] = d[i];
-    cb.dj[c] = baseD[b];
-  }
-  evaluateContacts<V>(m, tooClose, tooFast);
-  for (std::size_t c = 0; c < m; ++c) {
-    const int i = cb.pair[c].i, b = cb.pair[c].j;
-    const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
-    addToGrain(c & 1, i, f, cb.ti[c]);
-    baseForce[b] -= f;
-    if constexpr (V::tangential) baseTorque[b] += cb.tj[c];
-  }
+  contactPass<V>(grainPairs_,
+                 GrainPartner{grains_.x.data(), grains_.v.data(), grains_.omega.data(),
+                              grains_.diameter.data(), force_.data(), forceOdd_.data(),
+                              torque_.data(), torqueOdd_.data()},
+                 tooClose, tooFast);
+  contactPass<V>(basePairs_,
+                 BaseDiskPartner{base_.rest.data(), base_.diameter.data(), baseOffset_,
+                                 baseVelocity_, baseForce_.data(), baseTorque_.data()},
+                 tooClose, tooFast);
 
   // The two sums, then gravity after the pair forces, as LAMMPS adds it (fix gravity,
   // post_force).
   // Over plain doubles, so that it vectorises (see stepWith).
   const double g = forceField_.gravity;
   const double *mass = grains_.mass.data();
-  double *f = force->data();
-  const double *fOdd = forceOdd->data();
+  double *f = force_.data()->data();
+  const double *fOdd = forceOdd_.data()->data();
+  double *torque = torque_.data();
+  const double *torqueOdd = torqueOdd_.data();
   const std::size_t n = grains_.size();
 #pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
@@ -302,8 +275,56 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
     if constexpr (V::tangential) torque[i] += torqueOdd[i];
   }
 
-  if (tooClose) reportOverlap();
-  if (tooFast) reportStepLimit();
+  if (tooClose) reportOverlap(*this);
+  if (tooFast) reportStepLimit(*this);
+}
+
+template <class V, class Partner>
+SAWTOOTH_REF_HOT void Simulation::contactPass(const NeighbourList &list, Partner partner,
+                                              bool &tooClose, bool &tooFast)
+{
+  const double length = box_.length;
+  // Raw pointers in locals: Eigen's vector stores may alias anything, so through the
+  // std::vector members every store would force a reload of every data pointer and bound.
+  const Eigen::Vector2d *x = grains_.x.data();
+  const Eigen::Vector2d *v = grains_.v.data();
+  const double *omega = grains_.omega.data();
+  const double *d = grains_.diameter.data();
+  Eigen::Vector2d *force = force_.data();
+  double *torque = torque_.data();
+  Eigen::Vector2d *forceOdd = forceOdd_.data();
+  double *torqueOdd = torqueOdd_.data();
+  ContactBuffer &cb = contacts_;
+
+  std::size_t m = 0;
+  const double *cutoffSq = list.cutoffSq.data();
+  for (std::size_t k = 0; k < list.count; ++k) {
+    const PairIndex p = list.pairs[k];
+    const double dx = minimumImage(x[p.i].x() - partner.xOf(p.j), length);
+    const double dy = x[p.i].y() - partner.yOf(p.j);
+    cb.pair[m] = p;
+    cb.rx[m] = dx;
+    cb.ry[m] = dy;
+    m += dx * dx + dy * dy < cutoffSq[k];
+  }
+  for (std::size_t c = 0; c < m; ++c) {
+    const int i = cb.pair[c].i, j = cb.pair[c].j;
+    cb.vx[c] = partner.relativeVx(v[i], j);
+    cb.vy[c] = partner.relativeVy(v[i], j);
+    cb.wi[c] = omega[i];
+    cb.wj[c] = partner.spin(j);
+    cb.di[c] = d[i];
+    cb.dj[c] = partner.diameter(j);
+  }
+  evaluateContacts<V>(m, tooClose, tooFast);
+  for (std::size_t c = 0; c < m; ++c) {
+    const int i = cb.pair[c].i, j = cb.pair[c].j;
+    const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
+    const bool odd = c & 1;
+    (odd ? forceOdd : force)[i] += f;
+    if constexpr (V::tangential) (odd ? torqueOdd : torque)[i] += cb.ti[c];
+    partner.template react<V::tangential>(odd, j, f, cb.tj[c]);
+  }
 }
 
 template <class V>
@@ -417,169 +438,6 @@ void Simulation::reserveContacts(const NeighbourList &list)
   for (std::vector<double> *a : {&cb.rx, &cb.ry, &cb.vx, &cb.vy, &cb.wi, &cb.wj, &cb.di, &cb.dj,
                                  &cb.fx, &cb.fy, &cb.ti, &cb.tj})
     a->resize(list.count);
-}
-
-double Simulation::kineticEnergy() const
-{
-  double e = 0.0;
-  for (std::size_t i = 0; i < grains_.size(); ++i) {
-    const double m = grains_.mass[i];
-    const double d = grains_.diameter[i];
-    e += 0.5 * m * grains_.v[i].squaredNorm();
-    e += 0.5 * (m * d * d / 8.0) * grains_.omega[i] * grains_.omega[i];
-  }
-  return e;
-}
-
-double Simulation::potentialEnergy() const
-{
-  const double eps = forceField_.law.eps;
-  double e = 0.0;
-  for (std::size_t k = 0; k < grainPairs_.count; ++k) {
-    const PairIndex p = grainPairs_.pairs[k];
-    Eigen::Vector2d rij = grains_.x[p.i] - grains_.x[p.j];
-    rij.x() = minimumImage(rij.x(), box_.length);
-    const double sigma = 0.5 * (grains_.diameter[p.i] + grains_.diameter[p.j]);
-    e += ljEnergy(sigma * sigma, rij.squaredNorm(), eps);
-  }
-  for (std::size_t k = 0; k < basePairs_.count; ++k) {
-    const PairIndex p = basePairs_.pairs[k];
-    Eigen::Vector2d rib = grains_.x[p.i] - basePosition(p.j);
-    rib.x() = minimumImage(rib.x(), box_.length);
-    const double sigma = 0.5 * (grains_.diameter[p.i] + base_.diameter[p.j]);
-    e += ljEnergy(sigma * sigma, rib.squaredNorm(), eps);
-  }
-  for (std::size_t i = 0; i < grains_.size(); ++i)
-    e += grains_.mass[i] * forceField_.gravity * grains_.x[i].y();
-  return e;
-}
-
-Eigen::Vector2d Simulation::momentum() const
-{
-  Eigen::Vector2d p = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < grains_.size(); ++i)
-    p += grains_.mass[i] * grains_.v[i];
-  return p;
-}
-
-void Simulation::reportOverlap() const
-{
-  // Rare path: find the closest pair relative to its sigma_ij and describe it.
-  double worst = 1e300, r = 0.0, sigma = 0.0;
-  std::size_t gi = 0;
-  long partner = 0;
-  bool withBase = false;
-  const auto consider = [&](std::size_t i, long id, bool base, const Eigen::Vector2d &other,
-                            double dOther) {
-    Eigen::Vector2d rij = grains_.x[i] - other;
-    rij.x() = minimumImage(rij.x(), box_.length);
-    const double s = 0.5 * (grains_.diameter[i] + dOther);
-    if (rij.norm() / s < worst) {
-      worst = rij.norm() / s;
-      r = rij.norm();
-      sigma = s;
-      gi = i;
-      partner = id;
-      withBase = base;
-    }
-  };
-  for (std::size_t k = 0; k < grainPairs_.count; ++k) {
-    const PairIndex p = grainPairs_.pairs[k];
-    consider(p.i, grains_.id[p.j], false, grains_.x[p.j], grains_.diameter[p.j]);
-  }
-  for (std::size_t k = 0; k < basePairs_.count; ++k) {
-    const PairIndex p = basePairs_.pairs[k];
-    consider(p.i, base_.id[p.j], true, basePosition(p.j), base_.diameter[p.j]);
-  }
-  std::ostringstream msg;
-  msg.precision(10);
-  msg << "step " << step_ << ": grain " << grains_.id[gi] << " and "
-      << (withBase ? "base disk " : "grain ") << partner << " at r = " << r
-      << " < overlap_limit * sigma_ij = " << settings_.overlapLimit << " * " << sigma
-      << " (grain at x = " << grains_.x[gi].x() << ", y = " << grains_.x[gi].y()
-      << ", v = " << grains_.v[gi].x() << ", " << grains_.v[gi].y()
-      << "): the time step no longer resolves the contact";
-  throw InstabilityError("overlap_limit", msg.str());
-}
-
-void Simulation::reportStepLimit() const
-{
-  // Rare path: the pair in contact that one step moves furthest along its normal, in sigma_ij.
-  double worst = -1.0, speed = 0.0;
-  long a = 0, b = 0;
-  bool withBase = false;
-  const auto consider = [&](std::size_t i, long id, bool base, const Eigen::Vector2d &other,
-                            const Eigen::Vector2d &vOther, double dOther) {
-    Eigen::Vector2d rij = grains_.x[i] - other;
-    rij.x() = minimumImage(rij.x(), box_.length);
-    const double sigma = 0.5 * (grains_.diameter[i] + dOther);
-    if (rij.squaredNorm() >= cutoffFactorSq * sigma * sigma) return;
-    const double vn = (grains_.v[i] - vOther).dot(rij) / rij.norm();
-    if (std::fabs(vn) * settings_.dt / sigma > worst) {
-      worst = std::fabs(vn) * settings_.dt / sigma;
-      speed = std::fabs(vn);
-      a = grains_.id[i];
-      b = id;
-      withBase = base;
-    }
-  };
-  for (std::size_t k = 0; k < grainPairs_.count; ++k) {
-    const PairIndex p = grainPairs_.pairs[k];
-    consider(p.i, grains_.id[p.j], false, grains_.x[p.j], grains_.v[p.j], grains_.diameter[p.j]);
-  }
-  for (std::size_t k = 0; k < basePairs_.count; ++k) {
-    const PairIndex p = basePairs_.pairs[k];
-    consider(p.i, base_.id[p.j], true, basePosition(p.j), Eigen::Vector2d(0.0, baseVelocity_),
-             base_.diameter[p.j]);
-  }
-  std::ostringstream msg;
-  msg.precision(6);
-  msg << "step " << step_ << ": grain " << a << " and " << (withBase ? "base disk " : "grain ") << b
-      << " approach or separate at normal speed " << speed << ": one step (dt = " << settings_.dt
-      << ") moves them by " << worst << " sigma_ij, more than step_limit " << settings_.stepLimit
-      << "; the contact is not resolved and its restitution would be "
-      << "wrong: reduce dt";
-  throw InstabilityError("step_limit", msg.str());
-}
-
-std::size_t Simulation::firstLost() const
-{
-  std::size_t i = 0;
-  while (i + 1 < grains_.size() && grains_.x[i].y() >= box_.yLow &&
-         grains_.x[i].y() <= box_.yHigh && std::isfinite(grains_.x[i].x()))
-    ++i;
-  return i;
-}
-
-std::size_t Simulation::firstNonFinite() const
-{
-  std::size_t i = 0;
-  while (i + 1 < grains_.size() &&
-         std::isfinite(grains_.v[i].x() + grains_.v[i].y() + grains_.omega[i]))
-    ++i;
-  return i;
-}
-
-void Simulation::reportLost(std::size_t i) const
-{
-  std::ostringstream msg;
-  msg.precision(10);
-  msg << "step " << step_ + 1 << ": grain " << grains_.id[i]
-      << " left the box: x = " << grains_.x[i].x() << ", y = " << grains_.x[i].y() << " (allowed "
-      << box_.yLow << " <= y <= " << box_.yHigh << "), v = " << grains_.v[i].x() << ", "
-      << grains_.v[i].y();
-  throw InstabilityError("lost_grains", msg.str());
-}
-
-void Simulation::reportNonFinite(std::size_t i) const
-{
-  std::ostringstream msg;
-  msg.precision(10);
-  msg << "step " << step_ << ": grain " << grains_.id[i]
-      << " has a non-finite state: x = " << grains_.x[i].x() << ", y = " << grains_.x[i].y()
-      << ", v = " << grains_.v[i].x() << ", " << grains_.v[i].y()
-      << ", omega = " << grains_.omega[i] << ", f = " << force_[i].x() << ", " << force_[i].y();
-  throw InstabilityError("non_finite", msg.str());
 }
 
 } // namespace sawtooth_ref

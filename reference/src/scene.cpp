@@ -30,6 +30,17 @@ void Grains::add(long atomId, const Eigen::Vector2d &position, const Eigen::Vect
   image.push_back(ix);
 }
 
+std::vector<AtomRef> atomsInIdOrder(const Grains &grains, const BaseDisks &base)
+{
+  std::vector<AtomRef> order;
+  for (std::size_t i = 0; i < grains.size(); ++i)
+    order.push_back({grains.id[i], false, i});
+  for (std::size_t b = 0; b < base.size(); ++b)
+    order.push_back({base.id[b], true, b});
+  std::sort(order.begin(), order.end());
+  return order;
+}
+
 double unitUniform(std::uint64_t bits)
 {
   return static_cast<double>(bits >> 11) * 0x1.0p-53;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <random>
 
+#include "sawtooth_ref/diagnostics.h"
 #include "sawtooth_ref/integrator.h"
 #include "sawtooth_ref/scene.h"
 
@@ -72,12 +73,12 @@ double maxEnergyDeviation(double dt, double duration)
 {
   Simulation sim(cluster(5), noForceField(0.0), stillBase, IntegratorSettings{dt, 0.3, 0.5});
   sim.setup();
-  const double e0 = sim.kineticEnergy() + sim.potentialEnergy();
+  const double e0 = kineticEnergy(sim) + potentialEnergy(sim);
   double worst = 0.0;
   const long steps = std::lround(duration / dt);
   for (long k = 0; k < steps; ++k) {
     sim.step();
-    worst = std::max(worst, std::abs(sim.kineticEnergy() + sim.potentialEnergy() - e0));
+    worst = std::max(worst, std::abs(kineticEnergy(sim) + potentialEnergy(sim) - e0));
   }
   return worst;
 }
@@ -108,14 +109,14 @@ TEST(Integrator, EnergyConservedWithoutDissipation)
   Simulation sim(ring(5), noForceField(0.0), stillBase, IntegratorSettings{0.002, 0.3, 0.5});
   EXPECT_FALSE(sim.rotates()) << "mu = gamma_s = 0 must select the variant without rotation";
   sim.setup();
-  const double e0 = sim.kineticEnergy() + sim.potentialEnergy();
+  const double e0 = kineticEnergy(sim) + potentialEnergy(sim);
   double worst = 0.0, early = 0.0, late = 0.0;
   long lateContacts = 0;
   const long steps = 5000;
   for (long k = 0; k < steps; ++k) {
     sim.step();
-    const double pe = sim.potentialEnergy();
-    const double e = sim.kineticEnergy() + pe;
+    const double pe = potentialEnergy(sim);
+    const double e = kineticEnergy(sim) + pe;
     worst = std::max(worst, std::abs(e - e0));
     if (k < 1000) early += e / 1000;
     if (k >= steps - 1000) late += e / 1000;
@@ -134,14 +135,14 @@ TEST(Integrator, EnergyConservedOnAStillSawtoothUnderGravity)
   Simulation sim(buildScene(p), noForceField(p.gravity), stillBase,
                  IntegratorSettings{0.002, 0.3, 0.5});
   sim.setup();
-  const double e0 = sim.kineticEnergy() + sim.potentialEnergy();
+  const double e0 = kineticEnergy(sim) + potentialEnergy(sim);
   double worst = 0.0;
   for (int k = 0; k < 5000; ++k) {
     sim.step();
-    worst = std::max(worst, std::abs(sim.kineticEnergy() + sim.potentialEnergy() - e0));
+    worst = std::max(worst, std::abs(kineticEnergy(sim) + potentialEnergy(sim) - e0));
   }
   EXPECT_LT(worst, 1e-4 * e0);
-  EXPECT_GT(sim.kineticEnergy(), 0.1 * sim.grains().size()) << "grains keep bouncing";
+  EXPECT_GT(kineticEnergy(sim), 0.1 * sim.grains().size()) << "grains keep bouncing";
 }
 
 TEST(Integrator, EnergyFluctuationScalesAsDtSquared)
@@ -160,12 +161,12 @@ TEST(Integrator, MomentumConservedWithDampingAndFriction)
   Simulation sim(cluster(9), ff, stillBase, IntegratorSettings{0.005, 0.3, 0.5});
   EXPECT_TRUE(sim.rotates());
   sim.setup();
-  const Vector2d p0 = sim.momentum();
-  const double e0 = sim.kineticEnergy() + sim.potentialEnergy();
+  const Vector2d p0 = momentum(sim);
+  const double e0 = kineticEnergy(sim) + potentialEnergy(sim);
   for (int k = 0; k < 2000; ++k)
     sim.step();
-  EXPECT_NEAR((sim.momentum() - p0).norm(), 0.0, 1e-13 * 16);
-  EXPECT_LT(sim.kineticEnergy() + sim.potentialEnergy(), 0.9 * e0)
+  EXPECT_NEAR((momentum(sim) - p0).norm(), 0.0, 1e-13 * 16);
+  EXPECT_LT(kineticEnergy(sim) + potentialEnergy(sim), 0.9 * e0)
       << "damping and friction must have dissipated energy";
 }
 

@@ -71,14 +71,16 @@ public:
   const std::vector<Eigen::Vector2d> &baseForces() const { return baseForce_; }
   const std::vector<double> &baseTorques() const { return baseTorque_; }
 
+  const ForceField &forceField() const { return forceField_; }
+  const IntegratorSettings &settings() const { return settings_; }
   // Which compile-time variant runs, e.g. "friction (contact arms) + normal damping".
   std::string variantName() const { return variantName_; }
   bool rotates() const { return rotates_; }
 
-  // Diagnostics (not used while stepping).
-  double kineticEnergy() const;   // translational + rotational, grains only
-  double potentialEnergy() const; // pair energies + m g y
-  Eigen::Vector2d momentum() const;
+  // The neighbour lists (grain-grain; grain-base with the base disks' indices) and how often
+  // each was built.
+  const NeighbourList &grainPairs() const { return grainPairs_; }
+  const NeighbourList &basePairs() const { return basePairs_; }
   long grainListBuilds() const { return grainListBuilds_; }
   long baseListBuilds() const { return baseListBuilds_; }
 
@@ -86,6 +88,10 @@ private:
   template <class V> void useVariant();
   template <class V> void stepWith();
   template <class V> void computeForces();
+  // The four passes of computeForces over one list; Partner says what the grains meet in it.
+  template <class V, class Partner>
+  void contactPass(const NeighbourList &list, Partner partner, bool &tooClose,
+                   bool &tooFast);
   // Forces of the first count contacts of contacts_; sets the flags if one is too close or too
   // fast.
   template <class V> void evaluateContacts(std::size_t count, bool &tooClose, bool &tooFast);
@@ -94,12 +100,6 @@ private:
   void buildGrainList();
   void buildBaseList();
   void reserveContacts(const NeighbourList &list);
-  [[noreturn]] void reportOverlap() const;
-  [[noreturn]] void reportStepLimit() const;
-  std::size_t firstLost() const;      // the first grain outside the box (or not finite)
-  std::size_t firstNonFinite() const; // the first grain with a non-finite v or omega
-  [[noreturn]] void reportLost(std::size_t i) const;
-  [[noreturn]] void reportNonFinite(std::size_t i) const;
 
   Grains grains_;
   BaseDisks base_;

@@ -51,6 +51,16 @@ struct Scene {
   double valleyY = 0.0; // lowest base-disk centre at the base's lowest point: z = 0 of the levels
 };
 
+// Every atom as (id, is a base disk, index in its array), sorted by id: the order of the
+// LAMMPS-style files.
+struct AtomRef {
+  long id;
+  bool isBase;
+  std::size_t index;
+  bool operator<(const AtomRef &o) const { return id < o.id; }
+};
+std::vector<AtomRef> atomsInIdOrder(const Grains &grains, const BaseDisks &base);
+
 // Base from --base/--mirror; grains on the h x width grid, first row at
 // top of base + base_d/2 + dmax/2 + 0.01; diameters and velocity directions from mt19937_64(seed).
 Scene buildScene(const Params &params);
