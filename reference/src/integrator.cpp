@@ -39,27 +39,37 @@ double largest(const std::vector<double> &values)
   return m;
 }
 
-// The partners a grain meets in the two lists, for Simulation::contactPass. Each says where
-// partner j is, the velocity of grain i relative to it, its spin and diameter, and takes its
-// share of a contact: the reaction -f on it and the torque t on it.
-
-// Another grain: its share goes to its own sums of the contact's parity (see computeForces).
-struct GrainPartner {
+// The grains' state and force sums as raw pointers (see contactPass), for one contact pass.
+struct GrainArrays {
   const Eigen::Vector2d *x, *v;
   const double *omega, *d;
-  Eigen::Vector2d *force, *forceOdd;
+  Eigen::Vector2d *force, *forceOdd; // the sums of the even and the odd contacts
   double *torque, *torqueOdd;
 
-  double xOf(int j) const { return x[j].x(); }
-  double yOf(int j) const { return x[j].y(); }
-  double relativeVx(const Eigen::Vector2d &vi, int j) const { return vi.x() - v[j].x(); }
-  double relativeVy(const Eigen::Vector2d &vi, int j) const { return vi.y() - v[j].y(); }
-  double spin(int j) const { return omega[j]; }
-  double diameter(int j) const { return d[j]; }
-  template <bool Tangential> void react(bool odd, int j, const Eigen::Vector2d &f, double t) const
+  // One contact's share: force f and torque t on grain i, into the sums of parity `odd`.
+  template <bool Tangential> void add(bool odd, int i, const Eigen::Vector2d &f, double t) const
   {
-    (odd ? forceOdd : force)[j] += -f;
-    if constexpr (Tangential) (odd ? torqueOdd : torque)[j] += t;
+    (odd ? forceOdd : force)[i] += f;
+    if constexpr (Tangential) (odd ? torqueOdd : torque)[i] += t;
+  }
+};
+
+// The partners a grain meets in the two lists, for Simulation::contactPass. Each says where
+// partner j is, the velocity of grain i relative to it, its spin and diameter, and takes its
+// share of a contact: the reaction -f and the torque t on it.
+
+// Another grain: found in the grains' own arrays, its share going into its sums.
+struct GrainPartner {
+  static double xOf(const GrainArrays &g, int j) { return g.x[j].x(); }
+  static double yOf(const GrainArrays &g, int j) { return g.x[j].y(); }
+  static double relativeVx(const GrainArrays &g, int i, int j) { return g.v[i].x() - g.v[j].x(); }
+  static double relativeVy(const GrainArrays &g, int i, int j) { return g.v[i].y() - g.v[j].y(); }
+  static double spin(const GrainArrays &g, int j) { return g.omega[j]; }
+  static double diameter(const GrainArrays &g, int j) { return g.d[j]; }
+  template <bool Tangential>
+  static void react(const GrainArrays &g, bool odd, int j, const Eigen::Vector2d &f, double t)
+  {
+    g.add<Tangential>(odd, j, -f, t);
   }
 };
 
@@ -71,13 +81,14 @@ struct BaseDiskPartner {
   Eigen::Vector2d *force;
   double *torque;
 
-  double xOf(int b) const { return rest[b].x(); }
-  double yOf(int b) const { return rest[b].y() + shift; }
-  double relativeVx(const Eigen::Vector2d &vi, int) const { return vi.x(); }
-  double relativeVy(const Eigen::Vector2d &vi, int) const { return vi.y() - velocity; }
-  double spin(int) const { return 0.0; }
-  double diameter(int b) const { return d[b]; }
-  template <bool Tangential> void react(bool, int b, const Eigen::Vector2d &f, double t) const
+  double xOf(const GrainArrays &, int b) const { return rest[b].x(); }
+  double yOf(const GrainArrays &, int b) const { return rest[b].y() + shift; }
+  double relativeVx(const GrainArrays &g, int i, int) const { return g.v[i].x(); }
+  double relativeVy(const GrainArrays &g, int i, int) const { return g.v[i].y() - velocity; }
+  double spin(const GrainArrays &, int) const { return 0.0; }
+  double diameter(const GrainArrays &, int b) const { return d[b]; }
+  template <bool Tangential>
+  void react(const GrainArrays &, bool, int b, const Eigen::Vector2d &f, double t) const
   {
     force[b] -= f;
     if constexpr (Tangential) torque[b] += t;
@@ -247,11 +258,7 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
     std::fill(baseTorque_.begin(), baseTorque_.end(), 0.0);
   }
   bool tooClose = false, tooFast = false;
-  contactPass<V>(grainPairs_,
-                 GrainPartner{grains_.x.data(), grains_.v.data(), grains_.omega.data(),
-                              grains_.diameter.data(), force_.data(), forceOdd_.data(),
-                              torque_.data(), torqueOdd_.data()},
-                 tooClose, tooFast);
+  contactPass<V>(grainPairs_, GrainPartner{}, tooClose, tooFast);
   contactPass<V>(basePairs_,
                  BaseDiskPartner{base_.rest.data(), base_.diameter.data(), baseOffset_,
                                  baseVelocity_, baseForce_.data(), baseTorque_.data()},
@@ -286,22 +293,17 @@ SAWTOOTH_REF_HOT void Simulation::contactPass(const NeighbourList &list, Partner
   const double length = box_.length;
   // Raw pointers in locals: Eigen's vector stores may alias anything, so through the
   // std::vector members every store would force a reload of every data pointer and bound.
-  const Eigen::Vector2d *x = grains_.x.data();
-  const Eigen::Vector2d *v = grains_.v.data();
-  const double *omega = grains_.omega.data();
-  const double *d = grains_.diameter.data();
-  Eigen::Vector2d *force = force_.data();
-  double *torque = torque_.data();
-  Eigen::Vector2d *forceOdd = forceOdd_.data();
-  double *torqueOdd = torqueOdd_.data();
+  const GrainArrays g{grains_.x.data(),        grains_.v.data(), grains_.omega.data(),
+                      grains_.diameter.data(), force_.data(),    forceOdd_.data(),
+                      torque_.data(),          torqueOdd_.data()};
   ContactBuffer &cb = contacts_;
 
   std::size_t m = 0;
   const double *cutoffSq = list.cutoffSq.data();
   for (std::size_t k = 0; k < list.count; ++k) {
     const PairIndex p = list.pairs[k];
-    const double dx = minimumImage(x[p.i].x() - partner.xOf(p.j), length);
-    const double dy = x[p.i].y() - partner.yOf(p.j);
+    const double dx = minimumImage(g.x[p.i].x() - partner.xOf(g, p.j), length);
+    const double dy = g.x[p.i].y() - partner.yOf(g, p.j);
     cb.pair[m] = p;
     cb.rx[m] = dx;
     cb.ry[m] = dy;
@@ -309,21 +311,20 @@ SAWTOOTH_REF_HOT void Simulation::contactPass(const NeighbourList &list, Partner
   }
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, j = cb.pair[c].j;
-    cb.vx[c] = partner.relativeVx(v[i], j);
-    cb.vy[c] = partner.relativeVy(v[i], j);
-    cb.wi[c] = omega[i];
-    cb.wj[c] = partner.spin(j);
-    cb.di[c] = d[i];
-    cb.dj[c] = partner.diameter(j);
+    cb.vx[c] = partner.relativeVx(g, i, j);
+    cb.vy[c] = partner.relativeVy(g, i, j);
+    cb.wi[c] = g.omega[i];
+    cb.wj[c] = partner.spin(g, j);
+    cb.di[c] = g.d[i];
+    cb.dj[c] = partner.diameter(g, j);
   }
   evaluateContacts<V>(m, tooClose, tooFast);
   for (std::size_t c = 0; c < m; ++c) {
     const int i = cb.pair[c].i, j = cb.pair[c].j;
     const Eigen::Vector2d f(cb.fx[c], cb.fy[c]);
     const bool odd = c & 1;
-    (odd ? forceOdd : force)[i] += f;
-    if constexpr (V::tangential) (odd ? torqueOdd : torque)[i] += cb.ti[c];
-    partner.template react<V::tangential>(odd, j, f, cb.tj[c]);
+    g.add<V::tangential>(odd, i, f, cb.ti[c]);
+    partner.template react<V::tangential>(g, odd, j, f, cb.tj[c]);
   }
 }
 

@@ -165,8 +165,8 @@ void Measurement::writeBlockRecord(const BlockRecord &block)
     total += block.ncount(l);
   std::string text = formatText("%ld %d %.12g\n", block.endStep, block.levels(), total);
   for (int l = 0; l < block.levels(); ++l)
-    text += formatText("%d %.12g %.12g %.12g %.12g\n", l + 1, (l + 0.5) * block.dz,
-                       block.ncount(l), block.velocity(l).value_or(0.0), block.density(l));
+    text += formatText("%d %.12g %.12g %.12g %.12g\n", l + 1, (l + 0.5) * block.dz, block.ncount(l),
+                       block.velocity(l).value_or(0.0), block.density(l));
   strataFile_->write(text);
 }
 

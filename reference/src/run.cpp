@@ -98,7 +98,7 @@ int runSimulation(const Params &p)
   if (p.image) writeSnapshot((std::filesystem::path(p.out) / "snapshot.dump").string(), sim);
   if (!p.dumpForces.empty() && p.steps) writeForceDump(p.dumpForces, sim);
   if (!p.writeData.empty()) writeDataFile(p.writeData, sim);
-  printCost(sim, steps,measurement.wallTime(),
+  printCost(sim, steps, measurement.wallTime(),
             std::chrono::duration<double>(Clock::now() - start).count());
   measurement.finish();
   return 0;

@@ -122,7 +122,6 @@ TEST(Diagnostics, ANonFiniteReportNamesTheGrain)
   Simulation sim(scene, law(1.0, 0.0), stillBase, settings);
   const InstabilityError e = stopOf(sim, false);
   EXPECT_EQ(e.tag(), "non_finite");
-  EXPECT_NE(std::string(e.what()).find("step 1: grain 3 has a non-finite state"),
-            std::string::npos)
+  EXPECT_NE(std::string(e.what()).find("step 1: grain 3 has a non-finite state"), std::string::npos)
       << e.what();
 }

@@ -71,8 +71,10 @@ struct State {
   double vx[3];
 };
 const State states[12] = {
-    {{1.5, 1.5, 1.5}, {100, 100, 100}}, {{1.5, 1.5, 1.5}, {100, 100, 100}},
-    {{1.5, 1.5, 1.5}, {100, 100, 100}}, {{0.5, 0.7, 1.5}, {100, 100, 100}},
+    {{1.5, 1.5, 1.5}, {100, 100, 100}},
+    {{1.5, 1.5, 1.5}, {100, 100, 100}},
+    {{1.5, 1.5, 1.5}, {100, 100, 100}},
+    {{0.5, 0.7, 1.5}, {100, 100, 100}},
     // block 1: grain 1 sums 8, grain 2 12, grain 3 -4
     {{1.5, 1.5, 1.5}, {1, 3, -1}},
     {{1.5, 1.5, 1.5}, {2, 3, -1}},
@@ -147,8 +149,8 @@ TEST(Measurement, BlocksOfAHandBuiltRun)
   // grain 2 above (20 over 4 grain-steps); overall 32/12.
   const std::vector<std::vector<double>> rows = strataRows(dir);
   const std::vector<std::vector<double>> expectedRows = {
-      {8, 3, 3},          {1, 0.5, 2, 2.5, 0.2}, {2, 1.5, 1, -1, 0.1}, {3, 2.5, 0, 0, 0},
-      {12, 3, 2},         {1, 0.5, 1, 2, 0.1},   {2, 1.5, 1, 1, 0.1},  {3, 2.5, 0, 0, 0},
+      {8, 3, 3},  {1, 0.5, 2, 2.5, 0.2}, {2, 1.5, 1, -1, 0.1}, {3, 2.5, 0, 0, 0},
+      {12, 3, 2}, {1, 0.5, 1, 2, 0.1},   {2, 1.5, 1, 1, 0.1},  {3, 2.5, 0, 0, 0},
   };
   ASSERT_EQ(rows.size(), expectedRows.size());
   for (std::size_t r = 0; r < rows.size(); ++r) {
@@ -248,8 +250,7 @@ TEST(Measurement, AnEarlierRunsSummaryGoesAtOnceAndAPlainRunWritesNothing)
   std::ofstream(dir + "/summary.json") << "{\"status\": \"finished\"}\n";
   const Params p = protocol(dir);
   Measurement measurement(p);
-  EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json"))
-      << "removed before the run can fail";
+  EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json")) << "removed before the run can fail";
 
   const std::string plainDir = freshDirectory("plain");
   Params plain = protocol(plainDir);

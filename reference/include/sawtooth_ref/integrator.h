@@ -90,8 +90,7 @@ private:
   template <class V> void computeForces();
   // The four passes of computeForces over one list; Partner says what the grains meet in it.
   template <class V, class Partner>
-  void contactPass(const NeighbourList &list, Partner partner, bool &tooClose,
-                   bool &tooFast);
+  void contactPass(const NeighbourList &list, Partner partner, bool &tooClose, bool &tooFast);
   // Forces of the first count contacts of contacts_; sets the flags if one is too close or too
   // fast.
   template <class V> void evaluateContacts(std::size_t count, bool &tooClose, bool &tooFast);
