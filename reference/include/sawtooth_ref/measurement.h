@@ -71,8 +71,8 @@ private:
   const bool measuring_;
   const std::string summaryPath_;
   const long stepsPerCycle_;
-  const long
-      firstMeasured_; // the measured steps since the start: firstMeasured_+1 .. lastMeasured_
+  // the measured steps, counted from the start: firstMeasured_ + 1 .. lastMeasured_
+  const long firstMeasured_;
   const long lastMeasured_;
   const long blockSteps_;
   RunInfo info_;
