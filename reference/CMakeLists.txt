@@ -46,6 +46,14 @@ install(TARGETS sawtooth-ref RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 sawtooth_ref_kernel(sawtooth_ref_undispatched sawtooth-ref-undispatched)
 target_compile_definitions(sawtooth_ref_undispatched PUBLIC SAWTOOTH_REF_NO_DISPATCH)
 
+# The floor of a step on this processor (bench/kernel_floor.py); not installed. Fused
+# multiply-adds allowed: the floor need not be bit for bit the kernel's.
+add_executable(sawtooth-ref-floor bench/kernel_floor.cpp)
+target_link_libraries(sawtooth-ref-floor PRIVATE sawtooth_ref)
+target_compile_options(sawtooth-ref-floor PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno
+                       -fno-trapping-math -ffp-contract=fast)
+set_target_properties(sawtooth-ref-floor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 add_executable(reference_unit_tests
   tests/test_contact.cpp
   tests/test_sawtooth_base.cpp
