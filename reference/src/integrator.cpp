@@ -73,13 +73,12 @@ struct GrainPartner {
   }
 };
 
-// A base disk: at rest + (0, shift), moving with (0, velocity), not spinning; one sum per disk.
+// A base disk: at rest + (0, shift), moving with (0, velocity), not spinning. Its reaction is
+// summed only when asked for (Simulation::baseForces).
 struct BaseDiskPartner {
   const Eigen::Vector2d *rest;
   const double *d;
   double shift, velocity;
-  Eigen::Vector2d *force;
-  double *torque;
 
   double xOf(const GrainArrays &, int b) const { return rest[b].x(); }
   double yOf(const GrainArrays &, int b) const { return rest[b].y() + shift; }
@@ -88,10 +87,8 @@ struct BaseDiskPartner {
   double spin(const GrainArrays &, int) const { return 0.0; }
   double diameter(const GrainArrays &, int b) const { return d[b]; }
   template <bool Tangential>
-  void react(const GrainArrays &, bool, int b, const Eigen::Vector2d &f, double t) const
+  void react(const GrainArrays &, bool, int, const Eigen::Vector2d &, double) const
   {
-    force[b] -= f;
-    if constexpr (Tangential) torque[b] += t;
   }
 };
 
@@ -249,20 +246,16 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::stepWith()
 // a grain waited for the store of the previous one.
 template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
 {
+  // The odd sums are zero here: the last evaluation cleared them as it added them in.
   std::fill(force_.begin(), force_.end(), Eigen::Vector2d::Zero());
-  std::fill(forceOdd_.begin(), forceOdd_.end(), Eigen::Vector2d::Zero());
-  std::fill(baseForce_.begin(), baseForce_.end(), Eigen::Vector2d::Zero());
-  if constexpr (V::tangential) {
-    std::fill(torque_.begin(), torque_.end(), 0.0);
-    std::fill(torqueOdd_.begin(), torqueOdd_.end(), 0.0);
-    std::fill(baseTorque_.begin(), baseTorque_.end(), 0.0);
-  }
+  if constexpr (V::tangential) std::fill(torque_.begin(), torque_.end(), 0.0);
   bool tooClose = false, tooFast = false;
   contactPass<V>(grainPairs_, GrainPartner{}, tooClose, tooFast);
-  contactPass<V>(basePairs_,
-                 BaseDiskPartner{base_.rest.data(), base_.diameter.data(), baseOffset_,
-                                 baseVelocity_, baseForce_.data(), baseTorque_.data()},
-                 tooClose, tooFast);
+  baseContacts_ = contactPass<V>(basePairs_,
+                                 BaseDiskPartner{base_.rest.data(), base_.diameter.data(),
+                                                 baseOffset_, baseVelocity_},
+                                 tooClose, tooFast);
+  baseReactionsSummed_ = false;
 
   // The two sums, then gravity after the pair forces, as LAMMPS adds it (fix gravity,
   // post_force).
@@ -270,16 +263,20 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
   const double g = forceField_.gravity;
   const double *mass = grains_.mass.data();
   double *f = force_.data()->data();
-  const double *fOdd = forceOdd_.data()->data();
+  double *fOdd = forceOdd_.data()->data();
   double *torque = torque_.data();
-  const double *torqueOdd = torqueOdd_.data();
+  double *torqueOdd = torqueOdd_.data();
   const std::size_t n = grains_.size();
 #pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
     f[2 * i] += fOdd[2 * i];
     f[2 * i + 1] += fOdd[2 * i + 1];
     f[2 * i + 1] -= mass[i] * g;
-    if constexpr (V::tangential) torque[i] += torqueOdd[i];
+    fOdd[2 * i] = fOdd[2 * i + 1] = 0.0;
+    if constexpr (V::tangential) {
+      torque[i] += torqueOdd[i];
+      torqueOdd[i] = 0.0;
+    }
   }
 
   if (tooClose) reportOverlap(*this);
@@ -287,8 +284,8 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
 }
 
 template <class V, class Partner>
-SAWTOOTH_REF_HOT void Simulation::contactPass(const NeighbourList &list, Partner partner,
-                                              bool &tooClose, bool &tooFast)
+SAWTOOTH_REF_HOT std::size_t Simulation::contactPass(const NeighbourList &list, Partner partner,
+                                                     bool &tooClose, bool &tooFast)
 {
   const double length = box_.length;
   // Raw pointers in locals: Eigen's vector stores may alias anything, so through the
@@ -326,6 +323,35 @@ SAWTOOTH_REF_HOT void Simulation::contactPass(const NeighbourList &list, Partner
     g.add<V::tangential>(odd, i, f, cb.ti[c]);
     partner.template react<V::tangential>(g, odd, j, f, cb.tj[c]);
   }
+  return m;
+}
+
+const std::vector<Eigen::Vector2d> &Simulation::baseForces() const
+{
+  sumBaseReactions();
+  return baseForce_;
+}
+
+const std::vector<double> &Simulation::baseTorques() const
+{
+  sumBaseReactions();
+  return baseTorque_;
+}
+
+// The reactions -f and the torques on the base disks of the grain-base contacts, in the order of
+// the pass that computed them.
+void Simulation::sumBaseReactions() const
+{
+  if (baseReactionsSummed_) return;
+  std::fill(baseForce_.begin(), baseForce_.end(), Eigen::Vector2d::Zero());
+  std::fill(baseTorque_.begin(), baseTorque_.end(), 0.0);
+  const ContactBuffer &cb = contacts_;
+  for (std::size_t c = 0; c < baseContacts_; ++c) {
+    const int b = cb.pair[c].j;
+    baseForce_[b] -= Eigen::Vector2d(cb.fx[c], cb.fy[c]);
+    if (rotates_) baseTorque_[b] += cb.tj[c];
+  }
+  baseReactionsSummed_ = true;
 }
 
 template <class V>

@@ -65,11 +65,11 @@ public:
   Eigen::Vector2d basePosition(std::size_t b) const;
 
   // Total force (pair + gravity) and torque on grains from the latest force evaluation; on
-  // base disks the pair reactions only.
+  // base disks the pair reactions only (summed when asked for: nothing in a step needs them).
   const std::vector<Eigen::Vector2d> &grainForces() const { return force_; }
   const std::vector<double> &grainTorques() const { return torque_; }
-  const std::vector<Eigen::Vector2d> &baseForces() const { return baseForce_; }
-  const std::vector<double> &baseTorques() const { return baseTorque_; }
+  const std::vector<Eigen::Vector2d> &baseForces() const;
+  const std::vector<double> &baseTorques() const;
 
   const ForceField &forceField() const { return forceField_; }
   const IntegratorSettings &settings() const { return settings_; }
@@ -89,11 +89,13 @@ private:
   template <class V> void stepWith();
   template <class V> void computeForces();
   // The four passes of computeForces over one list; Partner says what the grains meet in it.
+  // Returns the number of contacts, left in contacts_.
   template <class V, class Partner>
-  void contactPass(const NeighbourList &list, Partner partner, bool &tooClose, bool &tooFast);
+  std::size_t contactPass(const NeighbourList &list, Partner partner, bool &tooClose, bool &tooFast);
   // Forces of the first count contacts of contacts_; sets the flags if one is too close or too
   // fast.
   template <class V> void evaluateContacts(std::size_t count, bool &tooClose, bool &tooFast);
+  void sumBaseReactions() const;
   void moveBaseTo(long step);
   void updateListsIfNeeded();
   void buildGrainList();
@@ -118,8 +120,12 @@ private:
   std::vector<double> torque_;
   std::vector<Eigen::Vector2d> forceOdd_; // the odd contacts' sums, see computeForces
   std::vector<double> torqueOdd_;
-  std::vector<Eigen::Vector2d> baseForce_;
-  std::vector<double> baseTorque_;
+  // The base disks' reactions, summed from the grain-base pass's contacts (left in contacts_)
+  // when first asked for after a force evaluation.
+  mutable std::vector<Eigen::Vector2d> baseForce_;
+  mutable std::vector<double> baseTorque_;
+  mutable bool baseReactionsSummed_ = false;
+  std::size_t baseContacts_ = 0;
 
   CellGrid grainGrid_;
   CellGrid baseGrid_;
