@@ -7,10 +7,12 @@
 #include <string>
 
 #include "sawtooth_ref/contact.h"
+#include "sawtooth_ref/dispatch.h"
 
 namespace sawtooth_ref {
 
-void CellGrid::build(const std::vector<Eigen::Vector2d> &points, double yShift, double xlo,
+void CellGrid::build(const std::vector<Eigen::Vector2d> &points,
+                     const std::vector<double> &diameters, double yShift, double xlo,
                      double length, double ylo, double yhi, double minCell)
 {
   xlo_ = xlo;
@@ -48,77 +50,193 @@ void CellGrid::build(const std::vector<Eigen::Vector2d> &points, double yShift, 
   items_.resize(points.size());
   for (std::size_t k = 0; k < points.size(); ++k)
     items_[cursor_[cellOf_[k]]++] = static_cast<int>(k);
+  binnedX_.resize(points.size());
+  binnedY_.resize(points.size());
+  binnedD_.resize(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    binnedX_[k] = points[items_[k]].x();
+    binnedY_[k] = points[items_[k]].y();
+    binnedD_[k] = diameters[items_[k]];
+  }
 }
 
 namespace {
 
-// Room for `room` more entries after the first count.
+// Room for `room` more entries after the first count, and for a vector's width of scratch
+// beyond them (appendWithin writes whole vectors).
+constexpr std::size_t scratch = 8;
 void reserve(NeighbourList &list, std::size_t room)
 {
-  if (list.pairs.size() >= list.count + room) return;
-  list.pairs.resize(2 * (list.count + room));
+  if (list.pairs.size() >= list.count + room + scratch) return;
+  list.pairs.resize(2 * (list.count + room + scratch));
   list.cutoffSq.resize(list.pairs.size());
 }
 
+// The binned partners of a list build, side by side: partner items[k] at (bx[k], by[k]), of
+// diameter bd[k].
+struct Candidates {
+  const int *items;
+  const double *bx, *by, *bd;
+  double length, reachFactor, skin; // reachFactor = 2^(1/6) / 2
+};
+
+Candidates candidates(const CellGrid &grid, double length, double skin)
+{
+  return {grid.items(), grid.binnedX(), grid.binnedY(), grid.binnedD(),
+          length,       cutoffFactor() * 0.5, skin};
+}
+
+// One point a at (xa, ya) of diameter da against the partners [k0, k1): appends (a, partner)
+// and 2^(1/3) sigma^2 to pairs and cutoffSq from index n for each partner within 2^(1/6) sigma
+// + skin; returns the new count. Every candidate is written and kept by advancing the count
+// only when it qualifies: the tests are unpredictable, and branch-free appends are several
+// times faster.
+struct ScalarAppend {
+  std::size_t operator()(const Candidates &cand, int a, double xa, double ya, double da, int k0,
+                         int k1, PairIndex *pairs, double *cutoffSq, std::size_t n) const
+  {
+    for (int k = k0; k < k1; ++k) {
+      const double dx = minimumImage(xa - cand.bx[k], cand.length);
+      const double dy = ya - cand.by[k];
+      const double range = cand.reachFactor * (da + cand.bd[k]) + cand.skin;
+      const double sigma = 0.5 * (da + cand.bd[k]);
+      pairs[n] = {a, cand.items[k]};
+      cutoffSq[n] = cutoffFactorSq * sigma * sigma;
+      n += dx * dx + dy * dy < range * range;
+    }
+    return n;
+  }
+};
+
+// The list of one build: grain-grain (each pair once) or one grain's grain-base pairs.
+template <class Append>
+std::size_t appendGrainPairs(const CellGrid &grid, const Candidates &cand, PairIndex *pairs,
+                             double *cutoffSq)
+{
+  std::size_t n = 0;
+  grid.forEachNearbyRange([&](int ka, int k0, int k1) {
+    n = Append{}(cand, cand.items[ka], cand.bx[ka], cand.by[ka], cand.bd[ka], k0, k1, pairs,
+                 cutoffSq, n);
+  });
+  return n;
+}
+template <class Append>
+std::size_t appendBasePairs(const CellGrid &baseGrid, const Candidates &cand, int i,
+                            const Eigen::Vector2d &p, double d, PairIndex *pairs,
+                            double *cutoffSq, std::size_t n)
+{
+  baseGrid.forNeighbourRanges(p, [&](int k0, int k1) {
+    n = Append{}(cand, i, p.x(), p.y(), d, k0, k1, pairs, cutoffSq, n);
+  });
+  return n;
+}
+
+// Each build in one function with everything inlined (flatten), once per version.
+[[gnu::flatten]] std::size_t grainPairsScalar(const CellGrid &grid, const Candidates &cand,
+                                              PairIndex *pairs, double *cutoffSq)
+{
+  return appendGrainPairs<ScalarAppend>(grid, cand, pairs, cutoffSq);
+}
+[[gnu::flatten]] std::size_t basePairsScalar(const CellGrid &baseGrid, const Candidates &cand,
+                                             int i, const Eigen::Vector2d &p, double d,
+                                             PairIndex *pairs, double *cutoffSq, std::size_t n)
+{
+  return appendBasePairs<ScalarAppend>(baseGrid, cand, i, p, d, pairs, cutoffSq, n);
+}
+
+#ifdef SAWTOOTH_REF_AVX512
+// ScalarAppend eight candidates at a time, with the same IEEE operations in the same order (no
+// fused multiply-add: the kernel is compiled with -ffp-contract=off), so the same list. It
+// writes whole vectors: up to 7 entries of scratch past the count.
+struct Avx512Append {
+  SAWTOOTH_REF_AVX512 std::size_t operator()(const Candidates &cand, int a, double xa, double ya,
+                                             double da, int k0, int k1, PairIndex *pairs,
+                                             double *cutoffSq, std::size_t n) const
+  {
+    const __m512d x = _mm512_set1_pd(xa), y = _mm512_set1_pd(ya), d = _mm512_set1_pd(da);
+    const __m512d length = _mm512_set1_pd(cand.length);
+    const __m512d half = _mm512_set1_pd(0.5 * cand.length);
+    const __m512d minusHalf = _mm512_set1_pd(-0.5 * cand.length);
+    const __m512d reach = _mm512_set1_pd(cand.reachFactor), skin = _mm512_set1_pd(cand.skin);
+    const __m512d pointFive = _mm512_set1_pd(0.5), factor = _mm512_set1_pd(cutoffFactorSq);
+    const __m512i first = _mm512_set1_epi64(static_cast<unsigned>(a)); // PairIndex{i, j}: i low
+    const __m512i spread = _mm512_set_epi32(7, 7, 6, 6, 5, 5, 4, 4, 3, 3, 2, 2, 1, 1, 0, 0);
+    for (int k = k0; k < k1; k += 8) {
+      const __mmask8 live = k1 - k >= 8 ? 0xff : static_cast<__mmask8>((1u << (k1 - k)) - 1);
+      __m512d dx = _mm512_sub_pd(x, _mm512_maskz_loadu_pd(live, cand.bx + k));
+      const __mmask8 above = _mm512_cmp_pd_mask(dx, half, _CMP_GT_OQ); // minimumImage
+      const __mmask8 below = _mm512_cmp_pd_mask(dx, minusHalf, _CMP_LT_OQ);
+      dx = _mm512_mask_sub_pd(dx, above, dx, length);
+      dx = _mm512_mask_add_pd(dx, below, dx, length);
+      const __m512d dy = _mm512_sub_pd(y, _mm512_maskz_loadu_pd(live, cand.by + k));
+      const __m512d sum = _mm512_add_pd(d, _mm512_maskz_loadu_pd(live, cand.bd + k));
+      const __m512d range = _mm512_add_pd(_mm512_mul_pd(reach, sum), skin);
+      const __m512d sigma = _mm512_mul_pd(pointFive, sum);
+      const __m512d rsq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+      const __mmask8 keep =
+          _mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(range, range), _CMP_LT_OQ);
+      // partner c into the upper half of 64-bit lane c, beside a (AVX-512F only)
+      const __m512i pair = _mm512_mask_permutexvar_epi32(
+          first, 0xaaaa, spread, _mm512_maskz_loadu_epi32(live, cand.items + k));
+      const __m512d cutSq = _mm512_mul_pd(_mm512_mul_pd(factor, sigma), sigma);
+      _mm512_storeu_si512(pairs + n, _mm512_maskz_compress_epi64(keep, pair));
+      _mm512_storeu_pd(cutoffSq + n, _mm512_maskz_compress_pd(keep, cutSq));
+      n += static_cast<std::size_t>(__builtin_popcount(keep));
+    }
+    return n;
+  }
+};
+
+SAWTOOTH_REF_AVX512 [[gnu::flatten]] std::size_t grainPairsAvx512(const CellGrid &grid,
+                                                                  const Candidates &cand,
+                                                                  PairIndex *pairs,
+                                                                  double *cutoffSq)
+{
+  return appendGrainPairs<Avx512Append>(grid, cand, pairs, cutoffSq);
+}
+SAWTOOTH_REF_AVX512 [[gnu::flatten]] std::size_t
+basePairsAvx512(const CellGrid &baseGrid, const Candidates &cand, int i, const Eigen::Vector2d &p,
+                double d, PairIndex *pairs, double *cutoffSq, std::size_t n)
+{
+  return appendBasePairs<Avx512Append>(baseGrid, cand, i, p, d, pairs, cutoffSq, n);
+}
+#endif
+
 } // namespace
 
-// Candidates are written unconditionally and kept by advancing the output only when they
-// qualify: the tests are unpredictable, and branch-free appends are several times faster.
-void buildGrainPairs(const CellGrid &grid, const std::vector<Eigen::Vector2d> &x,
-                     const std::vector<double> &diameter, double length, double skin,
-                     NeighbourList &list)
+void buildGrainPairs(const CellGrid &grid, double length, double skin, NeighbourList &list)
 {
-  const double cut = cutoffFactor();
   // Each point meets at most the points of 5 cells (own, right, three above).
   const std::size_t room = static_cast<std::size_t>(grid.points()) * 5 * grid.maxOccupancy();
   list.count = 0;
   reserve(list, room);
-  PairIndex *pairs = list.pairs.data();
-  double *cutoffSq = list.cutoffSq.data();
-  std::size_t n = 0;
-  const Eigen::Vector2d *xs = x.data();
-  const double *ds = diameter.data();
-  grid.forEachNearbyPair([&](int a, int b) {
-    const double dx = minimumImage(xs[a].x() - xs[b].x(), length);
-    const double dy = xs[a].y() - xs[b].y();
-    const double range = cut * 0.5 * (ds[a] + ds[b]) + skin;
-    const double sigma = 0.5 * (ds[a] + ds[b]);
-    pairs[n] = {a, b};
-    cutoffSq[n] = cutoffFactorSq * sigma * sigma;
-    n += dx * dx + dy * dy < range * range;
-  });
-  list.count = n;
+  const Candidates cand = candidates(grid, length, skin);
+#ifdef SAWTOOTH_REF_AVX512
+  if (hasAvx512()) {
+    list.count = grainPairsAvx512(grid, cand, list.pairs.data(), list.cutoffSq.data());
+    return;
+  }
+#endif
+  list.count = grainPairsScalar(grid, cand, list.pairs.data(), list.cutoffSq.data());
 }
 
 void buildGrainBasePairs(const CellGrid &baseGrid, const std::vector<Eigen::Vector2d> &x,
-                         const std::vector<double> &diameter, double baseOffset,
-                         const std::vector<Eigen::Vector2d> &baseRest,
-                         const std::vector<double> &baseDiameter, double length, double skin,
-                         NeighbourList &list)
+                         const std::vector<double> &diameter, double baseOffset, double length,
+                         double skin, NeighbourList &list)
 {
-  const double cut = cutoffFactor();
   const std::size_t room = 9 * static_cast<std::size_t>(baseGrid.maxOccupancy());
+  const Candidates cand = candidates(baseGrid, length, skin);
+#ifdef SAWTOOTH_REF_AVX512
+  const auto append = hasAvx512() ? basePairsAvx512 : basePairsScalar;
+#else
+  const auto append = basePairsScalar;
+#endif
   list.count = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     reserve(list, room);
-    PairIndex *pairs = list.pairs.data();
-    double *cutoffSq = list.cutoffSq.data();
-    std::size_t n = list.count;
     const Eigen::Vector2d p(x[i].x(), x[i].y() - baseOffset);
-    const double di = diameter[i];
-    const int self = static_cast<int>(i);
-    const Eigen::Vector2d *rest = baseRest.data();
-    const double *ds = baseDiameter.data();
-    baseGrid.forNeighbourCells(p, [&](int b) {
-      const double dx = minimumImage(p.x() - rest[b].x(), length);
-      const double dy = p.y() - rest[b].y();
-      const double range = cut * 0.5 * (di + ds[b]) + skin;
-      const double sigma = 0.5 * (di + ds[b]);
-      pairs[n] = {self, b};
-      cutoffSq[n] = cutoffFactorSq * sigma * sigma;
-      n += dx * dx + dy * dy < range * range;
-    });
-    list.count = n;
+    list.count = append(baseGrid, cand, static_cast<int>(i), p, diameter[i], list.pairs.data(),
+                        list.cutoffSq.data(), list.count);
   }
 }
 

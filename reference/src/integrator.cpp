@@ -137,7 +137,7 @@ Simulation::Simulation(Scene scene, const ForceField &forceField, const BaseMoti
     const double range =
         cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter)) +
         baseSkinFactor * settings_.skin;
-    baseGrid_.build(base_.rest, 0.0, box_.xlo, box_.length, ylo, yhi, range);
+    baseGrid_.build(base_.rest, base_.diameter, 0.0, box_.xlo, box_.length, ylo, yhi, range);
     baseTop_ = yhi;
   }
 }
@@ -423,10 +423,9 @@ void Simulation::buildGrainList()
       yhi = std::max(yhi, r.y());
     }
     const double range = cutoffFactor() * largest(grains_.diameter) + settings_.skin;
-    grainGrid_.build(grains_.x, 0.0, box_.xlo, box_.length, ylo, yhi, range);
+    grainGrid_.build(grains_.x, grains_.diameter, 0.0, box_.xlo, box_.length, ylo, yhi, range);
   }
-  buildGrainPairs(grainGrid_, grains_.x, grains_.diameter, box_.length, settings_.skin,
-                  grainPairs_);
+  buildGrainPairs(grainGrid_, box_.length, settings_.skin, grainPairs_);
   xAtGrainBuild_ = grains_.x;
   ++grainListBuilds_;
   reserveContacts(grainPairs_);
@@ -435,8 +434,8 @@ void Simulation::buildGrainList()
 void Simulation::buildBaseList()
 {
   if (base_.size() > 0) {
-    buildGrainBasePairs(baseGrid_, grains_.x, grains_.diameter, baseOffset_, base_.rest,
-                        base_.diameter, box_.length, baseSkinFactor * settings_.skin, basePairs_);
+    buildGrainBasePairs(baseGrid_, grains_.x, grains_.diameter, baseOffset_, box_.length,
+                        baseSkinFactor * settings_.skin, basePairs_);
   } else {
     basePairs_.count = 0;
   }

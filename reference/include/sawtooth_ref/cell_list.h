@@ -20,61 +20,37 @@ inline double minimumImage(double dx, double length)
 
 class CellGrid {
 public:
-  // Bins points (offset by (0, -yShift)) into cells of side >= minCell covering [ylo, yhi].
-  void build(const std::vector<Eigen::Vector2d> &points, double yShift, double xlo, double length,
-             double ylo, double yhi, double minCell);
+  // Bins points of the given diameters (offset by (0, -yShift)) into cells of side >= minCell
+  // covering [ylo, yhi].
+  void build(const std::vector<Eigen::Vector2d> &points, const std::vector<double> &diameters,
+             double yShift, double xlo, double length, double ylo, double yhi, double minCell);
 
-  // Calls visit(index) for every point binned in the 3 x 3 cells around p (p in the grid's frame).
-  // Cells of a row are contiguous in the binned order, so away from the periodic seam the
-  // three cells of a row are one range.
-  template <class Visit> void forNeighbourCells(const Eigen::Vector2d &p, Visit &&visit) const
+  // Calls visit(k0, k1) for the binned points [k0, k1) of the 3 x 3 cells around p (p in the
+  // grid's frame), row by row, each row's columns from left to right. Cells of a row are
+  // contiguous in the binned order, so away from the periodic seam a row is one range.
+  template <class Visit> void forNeighbourRanges(const Eigen::Vector2d &p, Visit &&visit) const
   {
     const int cy = static_cast<int>(std::floor((p.y() - ylo_) / cellH_));
     if (cy < -1 || cy > ny_) return;
     const int cx = cellX(p.x());
-    const int *start = start_.data();
-    const int *items = items_.data();
-    for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ny_ - 1); ++yy) {
-      const int row = yy * nx_;
-      if (cx > 0 && cx < nx_ - 1) {
-        for (int k = start[row + cx - 1]; k < start[row + cx + 2]; ++k)
-          visit(items[k]);
-      } else {
-        const int columns[3] = {cx == 0 ? nx_ - 1 : cx - 1, cx, cx == nx_ - 1 ? 0 : cx + 1};
-        for (const int xx : columns)
-          for (int k = start[row + xx]; k < start[row + xx + 1]; ++k)
-            visit(items[k]);
-      }
-    }
+    for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ny_ - 1); ++yy)
+      visitRow(yy * nx_, cx, visit);
   }
 
-  // Calls visit(a, b) once for every pair of binned points in the same or adjacent cells: each
-  // cell meets itself, its right neighbour and the three cells of the row above.
-  template <class Visit> void forEachNearbyPair(Visit &&visit) const
+  // Calls visit(ka, k0, k1) for every binned point ka and the binned points [k0, k1) it meets,
+  // so that every pair of points in the same or adjacent cells is met once: each cell meets
+  // itself, its right neighbour and the three cells of the row above.
+  template <class Visit> void forEachNearbyRange(Visit &&visit) const
   {
     const int *start = start_.data();
-    const int *items = items_.data();
     for (int cy = 0; cy < ny_; ++cy) {
       for (int cx = 0; cx < nx_; ++cx) {
         const int c = cy * nx_ + cx;
         const int right = cy * nx_ + (cx == nx_ - 1 ? 0 : cx + 1);
         for (int ka = start[c]; ka < start[c + 1]; ++ka) {
-          const int a = items[ka];
-          for (int kb = ka + 1; kb < start[c + 1]; ++kb)
-            visit(a, items[kb]);
-          for (int kb = start[right]; kb < start[right + 1]; ++kb)
-            visit(a, items[kb]);
-          if (cy + 1 == ny_) continue;
-          const int above = (cy + 1) * nx_;
-          if (cx > 0 && cx < nx_ - 1) {
-            for (int kb = start[above + cx - 1]; kb < start[above + cx + 2]; ++kb)
-              visit(a, items[kb]);
-          } else {
-            const int columns[3] = {cx == 0 ? nx_ - 1 : cx - 1, cx, cx == nx_ - 1 ? 0 : cx + 1};
-            for (const int xx : columns)
-              for (int kb = start[above + xx]; kb < start[above + xx + 1]; ++kb)
-                visit(a, items[kb]);
-          }
+          visit(ka, ka + 1, start[c + 1]);
+          visit(ka, start[right], start[right + 1]);
+          if (cy + 1 < ny_) visitRow((cy + 1) * nx_, cx, [&](int k0, int k1) { visit(ka, k0, k1); });
         }
       }
     }
@@ -82,6 +58,13 @@ public:
 
   int points() const { return static_cast<int>(items_.size()); }
   int maxOccupancy() const { return maxOccupancy_; } // most points in one cell
+  // The binned points, side by side: binned k is point items()[k], at (binnedX()[k],
+  // binnedY()[k]) as given to build (not shifted), of diameter binnedD()[k]; each cell is a
+  // contiguous range of k.
+  const int *items() const { return items_.data(); }
+  const double *binnedX() const { return binnedX_.data(); }
+  const double *binnedY() const { return binnedY_.data(); }
+  const double *binnedD() const { return binnedD_.data(); }
 
 private:
   // Column of x, folded into [0, nx) (x may sit a little outside the box between wraps).
@@ -91,11 +74,25 @@ private:
     return cx < 0 ? cx + nx_ : cx;
   }
 
+  // visit(k0, k1) for columns cx - 1, cx and cx + 1 (periodic) of the row starting at cell row.
+  template <class Visit> void visitRow(int row, int cx, Visit &&visit) const
+  {
+    const int *start = start_.data();
+    if (cx > 0 && cx < nx_ - 1) {
+      visit(start[row + cx - 1], start[row + cx + 2]);
+    } else {
+      const int columns[3] = {cx == 0 ? nx_ - 1 : cx - 1, cx, cx == nx_ - 1 ? 0 : cx + 1};
+      for (const int xx : columns)
+        visit(start[row + xx], start[row + xx + 1]);
+    }
+  }
+
   double xlo_ = 0.0, ylo_ = 0.0, cellW_ = 1.0, cellH_ = 1.0;
   int nx_ = 0, ny_ = 0;
   int maxOccupancy_ = 0;
   std::vector<int> start_; // CSR over cells
   std::vector<int> items_;
+  std::vector<double> binnedX_, binnedY_, binnedD_;
   std::vector<int> cellOf_;
   std::vector<int> cursor_;
 };
@@ -111,16 +108,13 @@ struct NeighbourList {
   std::size_t count = 0;
 };
 
-// Grain-grain pairs, each once, within 2^(1/6) sigma_ij + skin.
-void buildGrainPairs(const CellGrid &grid, const std::vector<Eigen::Vector2d> &x,
-                     const std::vector<double> &diameter, double length, double skin,
-                     NeighbourList &list);
+// Grain-grain pairs of the grains binned in grid, each once, within 2^(1/6) sigma_ij + skin.
+void buildGrainPairs(const CellGrid &grid, double length, double skin, NeighbourList &list);
 
-// Grain-base pairs, in the base's rest frame (grain y shifted down by the base offset).
+// Grain-base pairs, with the base disks binned at rest in baseGrid (grain y shifted down by the
+// base offset).
 void buildGrainBasePairs(const CellGrid &baseGrid, const std::vector<Eigen::Vector2d> &x,
-                         const std::vector<double> &diameter, double baseOffset,
-                         const std::vector<Eigen::Vector2d> &baseRest,
-                         const std::vector<double> &baseDiameter, double length, double skin,
-                         NeighbourList &list);
+                         const std::vector<double> &diameter, double baseOffset, double length,
+                         double skin, NeighbourList &list);
 
 } // namespace sawtooth_ref

@@ -10,6 +10,18 @@
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__gnu_linux__) &&   \
     !defined(SAWTOOTH_REF_NO_DISPATCH)
 #define SAWTOOTH_REF_HOT __attribute__((target_clones("avx512f", "avx2", "default")))
+// SAWTOOTH_REF_AVX512 marks loops written with AVX-512 intrinsics, for what GCC does not
+// vectorise by itself (appending the candidates that pass a test). They run where hasAvx512();
+// elsewhere scalar loops with the same IEEE operations in the same order give the same results.
+#include <immintrin.h>
+#define SAWTOOTH_REF_AVX512 __attribute__((target("avx512f,popcnt")))
+namespace sawtooth_ref {
+inline bool hasAvx512()
+{
+  static const bool yes = __builtin_cpu_supports("avx512f");
+  return yes;
+}
+} // namespace sawtooth_ref
 #else
 #define SAWTOOTH_REF_HOT
 #endif
