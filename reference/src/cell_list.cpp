@@ -86,49 +86,67 @@ Candidates candidates(const CellGrid &grid, double length, double skin)
           length,       cutoffFactor() * 0.5, skin};
 }
 
-// One point a at (xa, ya) of diameter da against the partners [k0, k1): appends (a, partner)
-// and 2^(1/3) sigma^2 to pairs and cutoffSq from index n for each partner within 2^(1/6) sigma
-// + skin; returns the new count. Every candidate is written and kept by advancing the count
-// only when it qualifies: the tests are unpredictable, and branch-free appends are several
-// times faster.
-struct ScalarAppend {
-  std::size_t operator()(const Candidates &cand, int a, double xa, double ya, double da, int k0,
-                         int k1, PairIndex *pairs, double *cutoffSq, std::size_t n) const
+// Appends to a list's arrays from index n: point(a, ...) sets the point a at (xa, ya) of
+// diameter da, range(k0, k1) appends (a, partner) and 2^(1/3) sigma^2 for each partner of
+// [k0, k1) within 2^(1/6) sigma + skin. Every candidate is written and kept by advancing the
+// count only when it qualifies: the tests are unpredictable, and branch-free appends are
+// several times faster.
+class ScalarAppend {
+public:
+  ScalarAppend(const Candidates &cand, PairIndex *pairs, double *cutoffSq, std::size_t n)
+      : cand_(cand), pairs_(pairs), cutoffSq_(cutoffSq), n_(n)
+  {
+  }
+  void point(int a, double xa, double ya, double da)
+  {
+    a_ = a;
+    xa_ = xa;
+    ya_ = ya;
+    da_ = da;
+  }
+  void range(int k0, int k1)
   {
     for (int k = k0; k < k1; ++k) {
-      const double dx = minimumImage(xa - cand.bx[k], cand.length);
-      const double dy = ya - cand.by[k];
-      const double range = cand.reachFactor * (da + cand.bd[k]) + cand.skin;
-      const double sigma = 0.5 * (da + cand.bd[k]);
-      pairs[n] = {a, cand.items[k]};
-      cutoffSq[n] = cutoffFactorSq * sigma * sigma;
-      n += dx * dx + dy * dy < range * range;
+      const double dx = minimumImage(xa_ - cand_.bx[k], cand_.length);
+      const double dy = ya_ - cand_.by[k];
+      const double range = cand_.reachFactor * (da_ + cand_.bd[k]) + cand_.skin;
+      const double sigma = 0.5 * (da_ + cand_.bd[k]);
+      pairs_[n_] = {a_, cand_.items[k]};
+      cutoffSq_[n_] = cutoffFactorSq * sigma * sigma;
+      n_ += dx * dx + dy * dy < range * range;
     }
-    return n;
   }
+  std::size_t count() const { return n_; }
+
+private:
+  const Candidates cand_;
+  PairIndex *const pairs_;
+  double *const cutoffSq_;
+  std::size_t n_;
+  int a_ = 0;
+  double xa_ = 0.0, ya_ = 0.0, da_ = 0.0;
 };
 
-// The list of one build: grain-grain (each pair once) or one grain's grain-base pairs.
+// The grain-grain list of one build, or one grain's grain-base pairs, through Append.
 template <class Append>
 std::size_t appendGrainPairs(const CellGrid &grid, const Candidates &cand, PairIndex *pairs,
                              double *cutoffSq)
 {
-  std::size_t n = 0;
-  grid.forEachNearbyRange([&](int ka, int k0, int k1) {
-    n = Append{}(cand, cand.items[ka], cand.bx[ka], cand.by[ka], cand.bd[ka], k0, k1, pairs,
-                 cutoffSq, n);
-  });
-  return n;
+  Append append(cand, pairs, cutoffSq, 0);
+  grid.forEachNearbyRange(
+      [&](int ka) { append.point(cand.items[ka], cand.bx[ka], cand.by[ka], cand.bd[ka]); },
+      [&](int k0, int k1) { append.range(k0, k1); });
+  return append.count();
 }
 template <class Append>
 std::size_t appendBasePairs(const CellGrid &baseGrid, const Candidates &cand, int i,
                             const Eigen::Vector2d &p, double d, PairIndex *pairs,
                             double *cutoffSq, std::size_t n)
 {
-  baseGrid.forNeighbourRanges(p, [&](int k0, int k1) {
-    n = Append{}(cand, i, p.x(), p.y(), d, k0, k1, pairs, cutoffSq, n);
-  });
-  return n;
+  Append append(cand, pairs, cutoffSq, n);
+  append.point(i, p.x(), p.y(), d);
+  baseGrid.forNeighbourRanges(p, [&](int k0, int k1) { append.range(k0, k1); });
+  return append.count();
 }
 
 // Each build in one function with everything inlined (flatten), once per version.
@@ -148,43 +166,62 @@ std::size_t appendBasePairs(const CellGrid &baseGrid, const Candidates &cand, in
 // ScalarAppend eight candidates at a time, with the same IEEE operations in the same order (no
 // fused multiply-add: the kernel is compiled with -ffp-contract=off), so the same list. It
 // writes whole vectors: up to 7 entries of scratch past the count.
-struct Avx512Append {
-  SAWTOOTH_REF_AVX512 std::size_t operator()(const Candidates &cand, int a, double xa, double ya,
-                                             double da, int k0, int k1, PairIndex *pairs,
-                                             double *cutoffSq, std::size_t n) const
+class Avx512Append {
+public:
+  SAWTOOTH_REF_AVX512 Avx512Append(const Candidates &cand, PairIndex *pairs, double *cutoffSq,
+                                   std::size_t n)
+      : items_(cand.items), bx_(cand.bx), by_(cand.by), bd_(cand.bd), pairs_(pairs),
+        cutoffSq_(cutoffSq), n_(n), length_(_mm512_set1_pd(cand.length)),
+        half_(_mm512_set1_pd(0.5 * cand.length)), minusHalf_(_mm512_set1_pd(-0.5 * cand.length)),
+        reach_(_mm512_set1_pd(cand.reachFactor)), skin_(_mm512_set1_pd(cand.skin)),
+        pointFive_(_mm512_set1_pd(0.5)), factor_(_mm512_set1_pd(cutoffFactorSq)),
+        spread_(_mm512_set_epi32(7, 7, 6, 6, 5, 5, 4, 4, 3, 3, 2, 2, 1, 1, 0, 0))
   {
-    const __m512d x = _mm512_set1_pd(xa), y = _mm512_set1_pd(ya), d = _mm512_set1_pd(da);
-    const __m512d length = _mm512_set1_pd(cand.length);
-    const __m512d half = _mm512_set1_pd(0.5 * cand.length);
-    const __m512d minusHalf = _mm512_set1_pd(-0.5 * cand.length);
-    const __m512d reach = _mm512_set1_pd(cand.reachFactor), skin = _mm512_set1_pd(cand.skin);
-    const __m512d pointFive = _mm512_set1_pd(0.5), factor = _mm512_set1_pd(cutoffFactorSq);
-    const __m512i first = _mm512_set1_epi64(static_cast<unsigned>(a)); // PairIndex{i, j}: i low
-    const __m512i spread = _mm512_set_epi32(7, 7, 6, 6, 5, 5, 4, 4, 3, 3, 2, 2, 1, 1, 0, 0);
+  }
+  SAWTOOTH_REF_AVX512 void point(int a, double xa, double ya, double da)
+  {
+    first_ = _mm512_set1_epi64(static_cast<unsigned>(a)); // PairIndex{i, j}: i in the low half
+    x_ = _mm512_set1_pd(xa);
+    y_ = _mm512_set1_pd(ya);
+    d_ = _mm512_set1_pd(da);
+  }
+  SAWTOOTH_REF_AVX512 void range(int k0, int k1)
+  {
     for (int k = k0; k < k1; k += 8) {
       const __mmask8 live = k1 - k >= 8 ? 0xff : static_cast<__mmask8>((1u << (k1 - k)) - 1);
-      __m512d dx = _mm512_sub_pd(x, _mm512_maskz_loadu_pd(live, cand.bx + k));
-      const __mmask8 above = _mm512_cmp_pd_mask(dx, half, _CMP_GT_OQ); // minimumImage
-      const __mmask8 below = _mm512_cmp_pd_mask(dx, minusHalf, _CMP_LT_OQ);
-      dx = _mm512_mask_sub_pd(dx, above, dx, length);
-      dx = _mm512_mask_add_pd(dx, below, dx, length);
-      const __m512d dy = _mm512_sub_pd(y, _mm512_maskz_loadu_pd(live, cand.by + k));
-      const __m512d sum = _mm512_add_pd(d, _mm512_maskz_loadu_pd(live, cand.bd + k));
-      const __m512d range = _mm512_add_pd(_mm512_mul_pd(reach, sum), skin);
-      const __m512d sigma = _mm512_mul_pd(pointFive, sum);
+      __m512d dx = _mm512_sub_pd(x_, _mm512_maskz_loadu_pd(live, bx_ + k));
+      const __mmask8 above = _mm512_cmp_pd_mask(dx, half_, _CMP_GT_OQ); // minimumImage
+      const __mmask8 below = _mm512_cmp_pd_mask(dx, minusHalf_, _CMP_LT_OQ);
+      dx = _mm512_mask_sub_pd(dx, above, dx, length_);
+      dx = _mm512_mask_add_pd(dx, below, dx, length_);
+      const __m512d dy = _mm512_sub_pd(y_, _mm512_maskz_loadu_pd(live, by_ + k));
+      const __m512d sum = _mm512_add_pd(d_, _mm512_maskz_loadu_pd(live, bd_ + k));
+      const __m512d range = _mm512_add_pd(_mm512_mul_pd(reach_, sum), skin_);
+      const __m512d sigma = _mm512_mul_pd(pointFive_, sum);
       const __m512d rsq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
       const __mmask8 keep =
           _mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(range, range), _CMP_LT_OQ);
       // partner c into the upper half of 64-bit lane c, beside a (AVX-512F only)
-      const __m512i pair = _mm512_mask_permutexvar_epi32(
-          first, 0xaaaa, spread, _mm512_maskz_loadu_epi32(live, cand.items + k));
-      const __m512d cutSq = _mm512_mul_pd(_mm512_mul_pd(factor, sigma), sigma);
-      _mm512_storeu_si512(pairs + n, _mm512_maskz_compress_epi64(keep, pair));
-      _mm512_storeu_pd(cutoffSq + n, _mm512_maskz_compress_pd(keep, cutSq));
-      n += static_cast<std::size_t>(__builtin_popcount(keep));
+      const __m512i pair = _mm512_mask_permutexvar_epi32(first_, 0xaaaa, spread_,
+                                                         _mm512_maskz_loadu_epi32(live, items_ + k));
+      const __m512d cutSq = _mm512_mul_pd(_mm512_mul_pd(factor_, sigma), sigma);
+      _mm512_storeu_si512(pairs_ + n_, _mm512_maskz_compress_epi64(keep, pair));
+      _mm512_storeu_pd(cutoffSq_ + n_, _mm512_maskz_compress_pd(keep, cutSq));
+      n_ += static_cast<std::size_t>(__builtin_popcount(keep));
     }
-    return n;
   }
+  std::size_t count() const { return n_; }
+
+private:
+  const int *const items_;
+  const double *const bx_, *const by_, *const bd_;
+  PairIndex *const pairs_;
+  double *const cutoffSq_;
+  std::size_t n_;
+  const __m512d length_, half_, minusHalf_, reach_, skin_, pointFive_, factor_;
+  const __m512i spread_;
+  __m512i first_{};
+  __m512d x_{}, y_{}, d_{};
 };
 
 SAWTOOTH_REF_AVX512 [[gnu::flatten]] std::size_t grainPairsAvx512(const CellGrid &grid,

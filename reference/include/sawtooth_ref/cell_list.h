@@ -37,20 +37,26 @@ public:
       visitRow(yy * nx_, cx, visit);
   }
 
-  // Calls visit(ka, k0, k1) for every binned point ka and the binned points [k0, k1) it meets,
-  // so that every pair of points in the same or adjacent cells is met once: each cell meets
-  // itself, its right neighbour and the three cells of the row above.
-  template <class Visit> void forEachNearbyRange(Visit &&visit) const
+  // For every binned point ka, calls point(ka) and then range(k0, k1) for the binned points
+  // [k0, k1) it meets, so that every pair of points in the same or adjacent cells is met once:
+  // each cell meets itself, its right neighbour and the three cells of the row above, in that
+  // order (a cell and its right neighbour are one range away from the seam).
+  template <class Point, class Range>
+  void forEachNearbyRange(Point &&point, Range &&range) const
   {
     const int *start = start_.data();
     for (int cy = 0; cy < ny_; ++cy) {
       for (int cx = 0; cx < nx_; ++cx) {
         const int c = cy * nx_ + cx;
-        const int right = cy * nx_ + (cx == nx_ - 1 ? 0 : cx + 1);
         for (int ka = start[c]; ka < start[c + 1]; ++ka) {
-          visit(ka, ka + 1, start[c + 1]);
-          visit(ka, start[right], start[right + 1]);
-          if (cy + 1 < ny_) visitRow((cy + 1) * nx_, cx, [&](int k0, int k1) { visit(ka, k0, k1); });
+          point(ka);
+          if (cx < nx_ - 1) {
+            range(ka + 1, start[c + 2]);
+          } else {
+            range(ka + 1, start[c + 1]);
+            range(start[cy * nx_], start[cy * nx_ + 1]);
+          }
+          if (cy + 1 < ny_) visitRow((cy + 1) * nx_, cx, range);
         }
       }
     }
