@@ -63,13 +63,14 @@ void CellGrid::build(const std::vector<Eigen::Vector2d> &points,
 namespace {
 
 // Room for `room` more entries after the first count, and for a vector's width of scratch
-// beyond them (appendWithin writes whole vectors).
+// beyond them (Avx512Append writes whole vectors).
 constexpr std::size_t scratch = 8;
 void reserve(NeighbourList &list, std::size_t room)
 {
   if (list.pairs.size() >= list.count + room + scratch) return;
   list.pairs.resize(2 * (list.count + room + scratch));
   list.cutoffSq.resize(list.pairs.size());
+  list.innerSq.resize(list.pairs.size());
 }
 
 // The binned partners of a list build, side by side: partner items[k] at (bx[k], by[k]), of
@@ -77,26 +78,37 @@ void reserve(NeighbourList &list, std::size_t room)
 struct Candidates {
   const int *items;
   const double *bx, *by, *bd;
-  double length, reachFactor, skin; // reachFactor = 2^(1/6) / 2
+  double length, reachFactor, skin, shell; // reachFactor = 2^(1/6) / 2; shell: the inner one
 };
 
-Candidates candidates(const CellGrid &grid, double length, double skin)
+Candidates candidates(const CellGrid &grid, double length, double skin, double shell)
 {
   return {grid.items(), grid.binnedX(), grid.binnedY(), grid.binnedD(),
-          length,       cutoffFactor() * 0.5, skin};
+          length,       cutoffFactor() * 0.5, skin,     shell};
 }
 
-// Appends to a list's arrays from index n: point(a, ...) sets the point a at (xa, ya) of
-// diameter da, range(k0, k1) appends (a, partner) and 2^(1/3) sigma^2 for each partner of
-// [k0, k1) within 2^(1/6) sigma + skin. Every candidate is written and kept by advancing the
-// count only when it qualifies: the tests are unpredictable, and branch-free appends are
+// Where a build writes, from the lists' counts on: the list and its inner list.
+struct Output {
+  PairIndex *pairs, *innerPairs;
+  double *cutoffSq, *innerSq, *innerCutoffSq;
+  std::size_t n, innerN;
+};
+Output output(NeighbourList &list, NeighbourList &inner)
+{
+  return {list.pairs.data(),   inner.pairs.data(), list.cutoffSq.data(), list.innerSq.data(),
+          inner.cutoffSq.data(), list.count,       inner.count};
+}
+
+// Appends to a list and its inner list: point(a, ...) sets the point a at (xa, ya) of diameter
+// da, range(k0, k1) appends (a, partner), 2^(1/3) sigma^2 and (2^(1/6) sigma + shell)^2 for
+// each partner of [k0, k1) within 2^(1/6) sigma + skin, and (a, partner) and 2^(1/3) sigma^2
+// to the inner list for each within 2^(1/6) sigma + shell (innerSq only with Refreshed: for a
+// list whose inner list is refreshed from it). Every candidate is written and kept by advancing
+// the counts only when it qualifies: the tests are unpredictable, and branch-free appends are
 // several times faster.
-class ScalarAppend {
+template <bool Refreshed> class ScalarAppend {
 public:
-  ScalarAppend(const Candidates &cand, PairIndex *pairs, double *cutoffSq, std::size_t n)
-      : cand_(cand), pairs_(pairs), cutoffSq_(cutoffSq), n_(n)
-  {
-  }
+  ScalarAppend(const Candidates &cand, const Output &out) : cand_(cand), out_(out) {}
   void point(int a, double xa, double ya, double da)
   {
     a_ = a;
@@ -106,74 +118,74 @@ public:
   }
   void range(int k0, int k1)
   {
+    Output &o = out_;
     for (int k = k0; k < k1; ++k) {
       const double dx = minimumImage(xa_ - cand_.bx[k], cand_.length);
       const double dy = ya_ - cand_.by[k];
-      const double range = cand_.reachFactor * (da_ + cand_.bd[k]) + cand_.skin;
+      const double reach = cand_.reachFactor * (da_ + cand_.bd[k]);
+      const double range = reach + cand_.skin, inner = reach + cand_.shell;
       const double sigma = 0.5 * (da_ + cand_.bd[k]);
-      pairs_[n_] = {a_, cand_.items[k]};
-      cutoffSq_[n_] = cutoffFactorSq * sigma * sigma;
-      n_ += dx * dx + dy * dy < range * range;
+      const double rsq = dx * dx + dy * dy, cutoffSq = cutoffFactorSq * sigma * sigma;
+      const PairIndex pair{a_, cand_.items[k]};
+      o.pairs[o.n] = o.innerPairs[o.innerN] = pair;
+      o.cutoffSq[o.n] = o.innerCutoffSq[o.innerN] = cutoffSq;
+      if constexpr (Refreshed) o.innerSq[o.n] = inner * inner;
+      o.n += rsq < range * range;
+      o.innerN += rsq < inner * inner;
     }
   }
-  std::size_t count() const { return n_; }
+  const Output &output() const { return out_; }
 
 private:
   const Candidates cand_;
-  PairIndex *const pairs_;
-  double *const cutoffSq_;
-  std::size_t n_;
+  Output out_;
   int a_ = 0;
   double xa_ = 0.0, ya_ = 0.0, da_ = 0.0;
 };
 
-// The grain-grain list of one build, or one grain's grain-base pairs, through Append.
+// The grain-grain lists of one build, or one grain's grain-base pairs, through Append.
 template <class Append>
-std::size_t appendGrainPairs(const CellGrid &grid, const Candidates &cand, PairIndex *pairs,
-                             double *cutoffSq)
+Output appendGrainPairs(const CellGrid &grid, const Candidates &cand, const Output &out)
 {
-  Append append(cand, pairs, cutoffSq, 0);
+  Append append(cand, out);
   grid.forEachNearbyRange(
       [&](int ka) { append.point(cand.items[ka], cand.bx[ka], cand.by[ka], cand.bd[ka]); },
       [&](int k0, int k1) { append.range(k0, k1); });
-  return append.count();
+  return append.output();
 }
 template <class Append>
-std::size_t appendBasePairs(const CellGrid &baseGrid, const Candidates &cand, int i,
-                            const Eigen::Vector2d &p, double d, PairIndex *pairs,
-                            double *cutoffSq, std::size_t n)
+Output appendBasePairs(const CellGrid &baseGrid, const Candidates &cand, int i,
+                       const Eigen::Vector2d &p, double d, const Output &out)
 {
-  Append append(cand, pairs, cutoffSq, n);
+  Append append(cand, out);
   append.point(i, p.x(), p.y(), d);
   baseGrid.forNeighbourRanges(p, [&](int k0, int k1) { append.range(k0, k1); });
-  return append.count();
+  return append.output();
 }
 
 // Each build in one function with everything inlined (flatten), once per version.
-[[gnu::flatten]] std::size_t grainPairsScalar(const CellGrid &grid, const Candidates &cand,
-                                              PairIndex *pairs, double *cutoffSq)
+[[gnu::flatten]] Output grainPairsScalar(const CellGrid &grid, const Candidates &cand,
+                                         const Output &out)
 {
-  return appendGrainPairs<ScalarAppend>(grid, cand, pairs, cutoffSq);
+  return appendGrainPairs<ScalarAppend<false>>(grid, cand, out);
 }
-[[gnu::flatten]] std::size_t basePairsScalar(const CellGrid &baseGrid, const Candidates &cand,
-                                             int i, const Eigen::Vector2d &p, double d,
-                                             PairIndex *pairs, double *cutoffSq, std::size_t n)
+[[gnu::flatten]] Output basePairsScalar(const CellGrid &baseGrid, const Candidates &cand, int i,
+                                        const Eigen::Vector2d &p, double d, const Output &out)
 {
-  return appendBasePairs<ScalarAppend>(baseGrid, cand, i, p, d, pairs, cutoffSq, n);
+  return appendBasePairs<ScalarAppend<true>>(baseGrid, cand, i, p, d, out);
 }
 
 #ifdef SAWTOOTH_REF_AVX512
 // ScalarAppend eight candidates at a time, with the same IEEE operations in the same order (no
-// fused multiply-add: the kernel is compiled with -ffp-contract=off), so the same list. It
-// writes whole vectors: up to 7 entries of scratch past the count.
-class Avx512Append {
+// fused multiply-add: the kernel is compiled with -ffp-contract=off), so the same lists. It
+// writes whole vectors: up to 7 entries of scratch past the counts.
+template <bool Refreshed> class Avx512Append {
 public:
-  SAWTOOTH_REF_AVX512 Avx512Append(const Candidates &cand, PairIndex *pairs, double *cutoffSq,
-                                   std::size_t n)
-      : items_(cand.items), bx_(cand.bx), by_(cand.by), bd_(cand.bd), pairs_(pairs),
-        cutoffSq_(cutoffSq), n_(n), length_(_mm512_set1_pd(cand.length)),
-        half_(_mm512_set1_pd(0.5 * cand.length)), minusHalf_(_mm512_set1_pd(-0.5 * cand.length)),
-        reach_(_mm512_set1_pd(cand.reachFactor)), skin_(_mm512_set1_pd(cand.skin)),
+  SAWTOOTH_REF_AVX512 Avx512Append(const Candidates &cand, const Output &out)
+      : items_(cand.items), bx_(cand.bx), by_(cand.by), bd_(cand.bd), out_(out),
+        length_(_mm512_set1_pd(cand.length)), half_(_mm512_set1_pd(0.5 * cand.length)),
+        minusHalf_(_mm512_set1_pd(-0.5 * cand.length)), reach_(_mm512_set1_pd(cand.reachFactor)),
+        skin_(_mm512_set1_pd(cand.skin)), shell_(_mm512_set1_pd(cand.shell)),
         pointFive_(_mm512_set1_pd(0.5)), factor_(_mm512_set1_pd(cutoffFactorSq)),
         spread_(_mm512_set_epi32(7, 7, 6, 6, 5, 5, 4, 4, 3, 3, 2, 2, 1, 1, 0, 0))
   {
@@ -187,6 +199,7 @@ public:
   }
   SAWTOOTH_REF_AVX512 void range(int k0, int k1)
   {
+    Output &o = out_;
     for (int k = k0; k < k1; k += 8) {
       const __mmask8 live = k1 - k >= 8 ? 0xff : static_cast<__mmask8>((1u << (k1 - k)) - 1);
       __m512d dx = _mm512_sub_pd(x_, _mm512_maskz_loadu_pd(live, bx_ + k));
@@ -196,84 +209,99 @@ public:
       dx = _mm512_mask_add_pd(dx, below, dx, length_);
       const __m512d dy = _mm512_sub_pd(y_, _mm512_maskz_loadu_pd(live, by_ + k));
       const __m512d sum = _mm512_add_pd(d_, _mm512_maskz_loadu_pd(live, bd_ + k));
-      const __m512d range = _mm512_add_pd(_mm512_mul_pd(reach_, sum), skin_);
+      const __m512d reach = _mm512_mul_pd(reach_, sum);
+      const __m512d range = _mm512_add_pd(reach, skin_), inner = _mm512_add_pd(reach, shell_);
       const __m512d sigma = _mm512_mul_pd(pointFive_, sum);
       const __m512d rsq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+      const __m512d innerSq = _mm512_mul_pd(inner, inner);
       const __mmask8 keep =
           _mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(range, range), _CMP_LT_OQ);
+      const __mmask8 keepInner = _mm512_mask_cmp_pd_mask(live, rsq, innerSq, _CMP_LT_OQ);
       // partner c into the upper half of 64-bit lane c, beside a (AVX-512F only)
       const __m512i pair = _mm512_mask_permutexvar_epi32(first_, 0xaaaa, spread_,
                                                          _mm512_maskz_loadu_epi32(live, items_ + k));
-      const __m512d cutSq = _mm512_mul_pd(_mm512_mul_pd(factor_, sigma), sigma);
-      _mm512_storeu_si512(pairs_ + n_, _mm512_maskz_compress_epi64(keep, pair));
-      _mm512_storeu_pd(cutoffSq_ + n_, _mm512_maskz_compress_pd(keep, cutSq));
-      n_ += static_cast<std::size_t>(__builtin_popcount(keep));
+      const __m512d cutoffSq = _mm512_mul_pd(_mm512_mul_pd(factor_, sigma), sigma);
+      _mm512_storeu_si512(o.pairs + o.n, _mm512_maskz_compress_epi64(keep, pair));
+      _mm512_storeu_pd(o.cutoffSq + o.n, _mm512_maskz_compress_pd(keep, cutoffSq));
+      if constexpr (Refreshed)
+        _mm512_storeu_pd(o.innerSq + o.n, _mm512_maskz_compress_pd(keep, innerSq));
+      _mm512_storeu_si512(o.innerPairs + o.innerN, _mm512_maskz_compress_epi64(keepInner, pair));
+      _mm512_storeu_pd(o.innerCutoffSq + o.innerN, _mm512_maskz_compress_pd(keepInner, cutoffSq));
+      o.n += static_cast<std::size_t>(__builtin_popcount(keep));
+      o.innerN += static_cast<std::size_t>(__builtin_popcount(keepInner));
     }
   }
-  std::size_t count() const { return n_; }
+  const Output &output() const { return out_; }
 
 private:
   const int *const items_;
   const double *const bx_, *const by_, *const bd_;
-  PairIndex *const pairs_;
-  double *const cutoffSq_;
-  std::size_t n_;
-  const __m512d length_, half_, minusHalf_, reach_, skin_, pointFive_, factor_;
+  Output out_;
+  const __m512d length_, half_, minusHalf_, reach_, skin_, shell_, pointFive_, factor_;
   const __m512i spread_;
   __m512i first_{};
   __m512d x_{}, y_{}, d_{};
 };
 
-SAWTOOTH_REF_AVX512 [[gnu::flatten]] std::size_t grainPairsAvx512(const CellGrid &grid,
-                                                                  const Candidates &cand,
-                                                                  PairIndex *pairs,
-                                                                  double *cutoffSq)
+SAWTOOTH_REF_AVX512 [[gnu::flatten]] Output grainPairsAvx512(const CellGrid &grid,
+                                                             const Candidates &cand,
+                                                             const Output &out)
 {
-  return appendGrainPairs<Avx512Append>(grid, cand, pairs, cutoffSq);
+  return appendGrainPairs<Avx512Append<false>>(grid, cand, out);
 }
-SAWTOOTH_REF_AVX512 [[gnu::flatten]] std::size_t
-basePairsAvx512(const CellGrid &baseGrid, const Candidates &cand, int i, const Eigen::Vector2d &p,
-                double d, PairIndex *pairs, double *cutoffSq, std::size_t n)
+SAWTOOTH_REF_AVX512 [[gnu::flatten]] Output basePairsAvx512(const CellGrid &baseGrid,
+                                                            const Candidates &cand, int i,
+                                                            const Eigen::Vector2d &p, double d,
+                                                            const Output &out)
 {
-  return appendBasePairs<Avx512Append>(baseGrid, cand, i, p, d, pairs, cutoffSq, n);
+  return appendBasePairs<Avx512Append<true>>(baseGrid, cand, i, p, d, out);
 }
 #endif
+
+void setCounts(const Output &out, NeighbourList &list, NeighbourList &inner)
+{
+  list.count = out.n;
+  inner.count = out.innerN;
+}
 
 } // namespace
 
-void buildGrainPairs(const CellGrid &grid, double length, double skin, NeighbourList &list)
+void buildGrainPairs(const CellGrid &grid, double length, double skin, double shell,
+                     NeighbourList &list, NeighbourList &inner)
 {
   // Each point meets at most the points of 5 cells (own, right, three above).
   const std::size_t room = static_cast<std::size_t>(grid.points()) * 5 * grid.maxOccupancy();
-  list.count = 0;
+  list.count = inner.count = 0;
   reserve(list, room);
-  const Candidates cand = candidates(grid, length, skin);
+  reserve(inner, room);
+  const Candidates cand = candidates(grid, length, skin, shell);
 #ifdef SAWTOOTH_REF_AVX512
   if (hasAvx512()) {
-    list.count = grainPairsAvx512(grid, cand, list.pairs.data(), list.cutoffSq.data());
+    setCounts(grainPairsAvx512(grid, cand, output(list, inner)), list, inner);
     return;
   }
 #endif
-  list.count = grainPairsScalar(grid, cand, list.pairs.data(), list.cutoffSq.data());
+  setCounts(grainPairsScalar(grid, cand, output(list, inner)), list, inner);
 }
 
 void buildGrainBasePairs(const CellGrid &baseGrid, const std::vector<Eigen::Vector2d> &x,
                          const std::vector<double> &diameter, double baseOffset, double length,
-                         double skin, NeighbourList &list)
+                         double skin, double shell, NeighbourList &list, NeighbourList &inner)
 {
   const std::size_t room = 9 * static_cast<std::size_t>(baseGrid.maxOccupancy());
-  const Candidates cand = candidates(baseGrid, length, skin);
+  const Candidates cand = candidates(baseGrid, length, skin, shell);
 #ifdef SAWTOOTH_REF_AVX512
   const auto append = hasAvx512() ? basePairsAvx512 : basePairsScalar;
 #else
   const auto append = basePairsScalar;
 #endif
-  list.count = 0;
+  list.count = inner.count = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     reserve(list, room);
+    reserve(inner, room);
     const Eigen::Vector2d p(x[i].x(), x[i].y() - baseOffset);
-    list.count = append(baseGrid, cand, static_cast<int>(i), p, diameter[i], list.pairs.data(),
-                        list.cutoffSq.data(), list.count);
+    setCounts(append(baseGrid, cand, static_cast<int>(i), p, diameter[i], output(list, inner)),
+              list, inner);
   }
 }
 

@@ -31,6 +31,12 @@ std::string describeVariant(bool tangential, bool damping, ArmRule arms)
 // cost (measured: 1.09x at h = 4, 1.02-1.04x at h = 8-32).
 constexpr double baseSkinFactor = 0.5;
 
+// The inner lists' shells, as fractions of each list's skin: see updateListsIfNeeded.
+constexpr double grainInnerFactor = 0.5;
+constexpr double baseInnerFactor = 1.0 / 3.0;
+// What the inner tests leave of a shell, against round-off in the distances they compare.
+constexpr double innerRoundOff = 1e-6;
+
 double largest(const std::vector<double> &values)
 {
   double m = 0.0;
@@ -250,8 +256,9 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
   std::fill(force_.begin(), force_.end(), Eigen::Vector2d::Zero());
   if constexpr (V::tangential) std::fill(torque_.begin(), torque_.end(), 0.0);
   bool tooClose = false, tooFast = false;
-  contactPass<V>(grainPairs_, GrainPartner{}, tooClose, tooFast);
-  baseContacts_ = contactPass<V>(basePairs_,
+  contactPass<V>(grainInnerValid_ ? grainInner_ : grainPairs_, GrainPartner{}, tooClose,
+                 tooFast);
+  baseContacts_ = contactPass<V>(baseInner_,
                                  BaseDiskPartner{base_.rest.data(), base_.diameter.data(),
                                                  baseOffset_, baseVelocity_},
                                  tooClose, tooFast);
@@ -382,6 +389,14 @@ SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_t count, bool &tooC
   tooFast |= fast != 0;
 }
 
+// Each list comes with an inner one: its pairs closer than 2^(1/6) sigma_ij + the inner shell
+// when last built or refreshed, in the same order. While no pair of the list outside the inner
+// one can have closed that shell, both give the same contacts in the same order, and the force
+// passes test only the inner one's pairs. The grain-grain inner list serves from each build
+// until a grain has moved half its shell; the grain-base one is refreshed from its list when a
+// grain with grain-base pairs has moved the shell relative to the base. At the default skin
+// the force passes then test 80-86 % of the grain-grain pairs and 55-60 % of the grain-base
+// ones (h = 4-16).
 SAWTOOTH_REF_HOT void Simulation::updateListsIfNeeded()
 {
   // A grain-grain pair can close by the sum of both displacements (<= skin when each is <=
@@ -390,16 +405,23 @@ SAWTOOTH_REF_HOT void Simulation::updateListsIfNeeded()
   // exit: a loop without branches vectorises, and a rebuild is due in one step of several.
   const double length = box_.length;
   const double halfSkinSq = 0.25 * settings_.skin * settings_.skin;
+  const double halfShell = 0.5 * (grainInnerFactor * settings_.skin - innerRoundOff);
+  const double halfShellSq = halfShell * halfShell;
   const std::size_t n = grains_.size();
   const double *x = grains_.x.data()->data(); // plain doubles: see stepWith
   const double *x0 = xAtGrainBuild_.data()->data();
-  int moved = 0;
+  int moved = 0, closed = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = minimumImage(x[2 * i] - x0[2 * i], length);
     const double dy = x[2 * i + 1] - x0[2 * i + 1];
-    moved |= dx * dx + dy * dy > halfSkinSq;
+    const double dsq = dx * dx + dy * dy;
+    moved |= dsq > halfSkinSq;
+    closed |= dsq >= halfShellSq;
   }
-  if (moved) buildGrainList();
+  if (moved)
+    buildGrainList();
+  else if (closed)
+    grainInnerValid_ = false;
   if (base_.size() == 0) return;
   const double baseMove = baseOffset_ - offsetAtBaseBuild_;
   const double *slackSq = baseSlackSq_.data();
@@ -410,7 +432,46 @@ SAWTOOTH_REF_HOT void Simulation::updateListsIfNeeded()
     const double dy = x[2 * i + 1] - xb[2 * i + 1] - baseMove;
     moved |= dx * dx + dy * dy > slackSq[i];
   }
-  if (moved) buildBaseList();
+  if (moved) {
+    buildBaseList();
+    return;
+  }
+  const double innerMove = baseOffset_ - offsetAtBaseInner_;
+  const double shell = baseInnerFactor * baseSkinFactor * settings_.skin - innerRoundOff;
+  const double shellSq = shell * shell;
+  const double *xi = xAtBaseInner_.data()->data();
+  closed = 0;
+  for (std::size_t k = 0; k < baseListed_.size(); ++k) {
+    const int i = baseListed_[k];
+    const double ex = minimumImage(x[2 * i] - xi[2 * k], length);
+    const double ey = x[2 * i + 1] - xi[2 * k + 1] - innerMove;
+    closed |= ex * ex + ey * ey >= shellSq;
+  }
+  if (closed) refreshBaseInner();
+}
+
+// The pairs of the grain-base list closer than their innerSq now, in its order.
+void Simulation::refreshBaseInner()
+{
+  const double length = box_.length, shift = baseOffset_;
+  const NeighbourList &list = basePairs_;
+  NeighbourList &inner = baseInner_;
+  const Eigen::Vector2d *x = grains_.x.data(), *rest = base_.rest.data();
+  PairIndex *pairs = inner.pairs.data();
+  double *cutoffSq = inner.cutoffSq.data();
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < list.count; ++k) {
+    const PairIndex p = list.pairs[k];
+    const double dx = minimumImage(x[p.i].x() - rest[p.j].x(), length);
+    const double dy = x[p.i].y() - (rest[p.j].y() + shift);
+    pairs[m] = p;
+    cutoffSq[m] = list.cutoffSq[k];
+    m += dx * dx + dy * dy < list.innerSq[k];
+  }
+  inner.count = m;
+  for (std::size_t k = 0; k < baseListed_.size(); ++k)
+    xAtBaseInner_[k] = grains_.x[baseListed_[k]];
+  offsetAtBaseInner_ = baseOffset_;
 }
 
 void Simulation::buildGrainList()
@@ -425,7 +486,9 @@ void Simulation::buildGrainList()
     const double range = cutoffFactor() * largest(grains_.diameter) + settings_.skin;
     grainGrid_.build(grains_.x, grains_.diameter, 0.0, box_.xlo, box_.length, ylo, yhi, range);
   }
-  buildGrainPairs(grainGrid_, box_.length, settings_.skin, grainPairs_);
+  buildGrainPairs(grainGrid_, box_.length, settings_.skin, grainInnerFactor * settings_.skin,
+                  grainPairs_, grainInner_);
+  grainInnerValid_ = true;
   xAtGrainBuild_ = grains_.x;
   ++grainListBuilds_;
   reserveContacts(grainPairs_);
@@ -433,18 +496,18 @@ void Simulation::buildGrainList()
 
 void Simulation::buildBaseList()
 {
+  const double skin = baseSkinFactor * settings_.skin;
   if (base_.size() > 0) {
-    buildGrainBasePairs(baseGrid_, grains_.x, grains_.diameter, baseOffset_, box_.length,
-                        baseSkinFactor * settings_.skin, basePairs_);
+    buildGrainBasePairs(baseGrid_, grains_.x, grains_.diameter, baseOffset_, box_.length, skin,
+                        baseInnerFactor * skin, basePairs_, baseInner_);
   } else {
-    basePairs_.count = 0;
+    basePairs_.count = baseInner_.count = 0;
   }
   xAtBaseBuild_ = grains_.x;
   offsetAtBaseBuild_ = baseOffset_;
   // How far each grain may move relative to the base before the list can miss a pair: the skin,
   // or, for a grain higher above the base than its reach, the height it would have to fall to
   // touch any base disk (the grains in the gas above the bed move fast but are far from it).
-  const double skin = baseSkinFactor * settings_.skin;
   const double reachTop =
       baseTop_ + cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter));
   baseSlackSq_.resize(grains_.size());
@@ -452,6 +515,17 @@ void Simulation::buildBaseList()
     const double slack = std::max(skin, grains_.x[i].y() - baseOffset_ - reachTop);
     baseSlackSq_[i] = slack * slack;
   }
+  // The grains with grain-base pairs (the list holds each grain's pairs one after another).
+  baseListed_.clear();
+  xAtBaseInner_.clear();
+  for (std::size_t k = 0; k < basePairs_.count; ++k) {
+    const int i = basePairs_.pairs[k].i;
+    if (baseListed_.empty() || baseListed_.back() != i) {
+      baseListed_.push_back(i);
+      xAtBaseInner_.push_back(grains_.x[i]);
+    }
+  }
+  offsetAtBaseInner_ = baseOffset_;
   ++baseListBuilds_;
   reserveContacts(basePairs_);
 }

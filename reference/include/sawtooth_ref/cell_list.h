@@ -111,16 +111,21 @@ struct PairIndex {
 struct NeighbourList {
   std::vector<PairIndex> pairs;
   std::vector<double> cutoffSq; // 2^(1/3) sigma_ij^2 of each pair: the force loop's test
+  std::vector<double> innerSq;  // (2^(1/6) sigma_ij + the inner shell)^2: grain-base list only
   std::size_t count = 0;
 };
 
+// The builds write a list and its inner list: the pairs of the list closer than 2^(1/6)
+// sigma_ij + shell, in the same order (see Simulation::updateListsIfNeeded).
+
 // Grain-grain pairs of the grains binned in grid, each once, within 2^(1/6) sigma_ij + skin.
-void buildGrainPairs(const CellGrid &grid, double length, double skin, NeighbourList &list);
+void buildGrainPairs(const CellGrid &grid, double length, double skin, double shell,
+                     NeighbourList &list, NeighbourList &inner);
 
 // Grain-base pairs, with the base disks binned at rest in baseGrid (grain y shifted down by the
 // base offset).
 void buildGrainBasePairs(const CellGrid &baseGrid, const std::vector<Eigen::Vector2d> &x,
                          const std::vector<double> &diameter, double baseOffset, double length,
-                         double skin, NeighbourList &list);
+                         double skin, double shell, NeighbourList &list, NeighbourList &inner);
 
 } // namespace sawtooth_ref

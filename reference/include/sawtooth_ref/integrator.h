@@ -96,6 +96,7 @@ private:
   // fast.
   template <class V> void evaluateContacts(std::size_t count, bool &tooClose, bool &tooFast);
   void sumBaseReactions() const;
+  void refreshBaseInner();
   void moveBaseTo(long step);
   void updateListsIfNeeded();
   void buildGrainList();
@@ -134,6 +135,15 @@ private:
   std::vector<Eigen::Vector2d> xAtGrainBuild_;
   std::vector<Eigen::Vector2d> xAtBaseBuild_;
   double offsetAtBaseBuild_ = 0.0;
+  // The inner lists, which the force passes run over while they hold every contact (see
+  // updateListsIfNeeded); where the grains with grain-base pairs (baseListed_) were when the
+  // grain-base one was last refreshed.
+  NeighbourList grainInner_;
+  NeighbourList baseInner_;
+  bool grainInnerValid_ = false;
+  std::vector<int> baseListed_;
+  std::vector<Eigen::Vector2d> xAtBaseInner_; // by the grains' place in baseListed_
+  double offsetAtBaseInner_ = 0.0;
   double baseTop_ = 0.0;            // highest base-disk centre at rest
   std::vector<double> baseSlackSq_; // squared displacement each grain may make, see buildBaseList
   // Scratch for the pairs in contact during one force evaluation, one array per quantity.
