@@ -347,6 +347,66 @@ TEST(Integrator, TwoGrainsClosingInOnEachOtherAreListedOnTime)
   EXPECT_GT(touching, 10) << "the two grains must have collided";
 }
 
+// The force passes test only the pairs of the inner lists (see updateListsIfNeeded). Two grains
+// listed but just outside the grain-grain inner shell (skin/2) close in on each other head-on:
+// they reach their cutoff when each has moved by more than half the shell, long before a
+// rebuild. The force passes must test the pair from then on (a rule twice as lax fails).
+TEST(Integrator, APairOutsideTheInnerShellIsTestedBeforeItCloses)
+{
+  const double skin = 0.3, dt = 0.005, w = 1.0;
+  const double cutoff = std::sqrt(cutoffFactorSq); // sigma = 1
+  Scene scene = freeScene(40.0);
+  scene.grains.add(1, Vector2d(20.0, 20.0), Vector2d(w, 0.0), 0.0, 1.0, 1.0);
+  scene.grains.add(2, Vector2d(20.0 + cutoff + 0.5 * skin + 0.01, 20.0), Vector2d(-w, 0.0), 0.0,
+                   1.0, 1.0);
+  ForceField ff;
+  ff.gravity = 0.0;
+  Simulation sim(scene, ff, stillBase, IntegratorSettings{dt, skin, 0.5});
+  sim.setup();
+  ASSERT_EQ(sim.grainPairs().count, 1u);
+  int touching = 0;
+  for (int k = 0; k < 40; ++k) {
+    sim.step();
+    const BruteForce expected = bruteForceAfterStep(sim, dt, ff);
+    touching += expected.f[0].norm() > 0.0;
+    expectSameForces(sim, expected);
+    if (HasFailure()) FAIL() << "step " << sim.stepIndex();
+  }
+  EXPECT_GT(touching, 10) << "the two grains must have collided";
+  EXPECT_EQ(sim.grainListBuilds(), 1) << "the contact must come before a rebuild";
+}
+
+// The same for the grain-base inner list: a grain listed with a base disk but just outside the
+// inner shell (a third of the grain-base skin, skin/6) falls onto it; the inner list must be
+// refreshed before they touch, long before the grain-base list is rebuilt.
+TEST(Integrator, AGrainOutsideTheBaseInnerShellFeelsTheBaseOnTime)
+{
+  const double skin = 0.3, dt = 0.005, w = 1.0, dBase = 0.33;
+  const double cutoff = std::sqrt(cutoffFactorSq) * 0.5 * (1.0 + dBase);
+  Scene scene = freeScene(40.0);
+  scene.base.id = {2};
+  scene.base.rest = {Vector2d(20.0, 0.0)};
+  scene.base.diameter = {dBase};
+  scene.base.mass = {1.0};
+  scene.grains.add(1, Vector2d(20.0, cutoff + skin / 6.0 + 0.01), Vector2d(0.0, -w), 0.0, 1.0,
+                   1.0);
+  ForceField ff;
+  ff.gravity = 0.0;
+  Simulation sim(scene, ff, stillBase, IntegratorSettings{dt, skin, 0.5});
+  sim.setup();
+  ASSERT_EQ(sim.basePairs().count, 1u);
+  int touching = 0;
+  for (int k = 0; k < 20; ++k) {
+    sim.step();
+    const BruteForce expected = bruteForceAfterStep(sim, dt, ff);
+    touching += expected.f[0].norm() > 0.0;
+    expectSameForces(sim, expected);
+    if (HasFailure()) FAIL() << "step " << sim.stepIndex();
+  }
+  EXPECT_GT(touching, 5) << "the grain must have reached the base disk";
+  EXPECT_EQ(sim.baseListBuilds(), 1) << "the contact must come before a rebuild";
+}
+
 TEST(Integrator, OverlapIsALoudError)
 {
   Scene scene = freeScene(20.0);
