@@ -12,7 +12,8 @@ the kernel (and --baseline, another kernel build) and LAMMPS (the launcher, and 
 where built) run --cycles measured cycles from the settled state, the deck's measurement on,
 one core each, interleaved over --rounds rounds (the order reversed every other round).
 Printed per h: the floor's parts, and for each engine its CPU time per step and that time as a
-multiple of the floor (median [min, max] over rounds)."""
+multiple of the floor (median [min, max] over rounds), and the kernel's speed-up over the
+baseline round by round."""
 
 import argparse
 import json
@@ -163,11 +164,15 @@ def main():
             )
             for e in order:
                 times = runs[e]
-                print(
+                line = (
                     f"  {e:9s} {1e6 * statistics.median(times):8.2f} us per step "
                     f"{fl['grains'] / statistics.median(times):9.3g} grain-steps/s   "
                     f"x floor {spread([t / per_step for t in times])}"
                 )
+                if e == "baseline":
+                    speedup = [b / k for b, k in zip(times, runs["kernel"])]
+                    line += f"; kernel speed-up over it {spread(speedup)}"
+                print(line)
 
 
 if __name__ == "__main__":

@@ -340,10 +340,14 @@ int main(int argc, char **argv)
   const double grains = static_cast<double>(states.front().grains);
 
   if (json) {
-    nlohmann::json report = {{"rounds", rounds},          {"law", law},
-                             {"update", update},          {"floor", floorTime},
-                             {"gathered", gathered},      {"contacts", contacts},
-                             {"grains", states.front().grains}, {"states", nlohmann::json::array()}};
+    nlohmann::json report = {{"rounds", rounds},
+                             {"law", law},
+                             {"update", update},
+                             {"floor", floorTime},
+                             {"gathered", gathered},
+                             {"contacts", contacts},
+                             {"grains", states.front().grains},
+                             {"states", nlohmann::json::array()}};
     for (std::size_t k = 0; k < states.size(); ++k) {
       const StateFloor &s = states[k];
       report["states"].push_back({{"data", paths[k]},
@@ -373,7 +377,7 @@ int main(int argc, char **argv)
   }
   std::printf("mean over %zu states: %.0f contacts; law %.3f us + update %.3f us = floor %.3f us "
               "per step (%.3g grain-steps/s); gathered and scattered %.3f us\n",
-              states.size(), contacts, 1e6 * law, 1e6 * update, 1e6 * floorTime,
-              grains / floorTime, 1e6 * gathered);
+              states.size(), contacts, 1e6 * law, 1e6 * update, 1e6 * floorTime, grains / floorTime,
+              1e6 * gathered);
   return 0;
 }

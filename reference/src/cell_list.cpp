@@ -12,8 +12,8 @@
 namespace sawtooth_ref {
 
 void CellGrid::build(const std::vector<Eigen::Vector2d> &points,
-                     const std::vector<double> &diameters, double yShift, double xlo,
-                     double length, double ylo, double yhi, double minCell)
+                     const std::vector<double> &diameters, double yShift, double xlo, double length,
+                     double ylo, double yhi, double minCell)
 {
   xlo_ = xlo;
   ylo_ = ylo;
@@ -83,8 +83,8 @@ struct Candidates {
 
 Candidates candidates(const CellGrid &grid, double length, double skin, double shell)
 {
-  return {grid.items(), grid.binnedX(), grid.binnedY(), grid.binnedD(),
-          length,       cutoffFactor() * 0.5, skin,     shell};
+  return {grid.items(), grid.binnedX(),       grid.binnedY(), grid.binnedD(),
+          length,       cutoffFactor() * 0.5, skin,           shell};
 }
 
 // Where a build writes, from the lists' counts on: the list and its inner list.
@@ -95,8 +95,8 @@ struct Output {
 };
 Output output(NeighbourList &list, NeighbourList &inner)
 {
-  return {list.pairs.data(),   inner.pairs.data(), list.cutoffSq.data(), list.innerSq.data(),
-          inner.cutoffSq.data(), list.count,       inner.count};
+  return {list.pairs.data(),     inner.pairs.data(), list.cutoffSq.data(), list.innerSq.data(),
+          inner.cutoffSq.data(), list.count,         inner.count};
 }
 
 // Appends to a list and its inner list: point(a, ...) sets the point a at (xa, ya) of diameter
@@ -218,8 +218,8 @@ public:
           _mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(range, range), _CMP_LT_OQ);
       const __mmask8 keepInner = _mm512_mask_cmp_pd_mask(live, rsq, innerSq, _CMP_LT_OQ);
       // partner c into the upper half of 64-bit lane c, beside a (AVX-512F only)
-      const __m512i pair = _mm512_mask_permutexvar_epi32(first_, 0xaaaa, spread_,
-                                                         _mm512_maskz_loadu_epi32(live, items_ + k));
+      const __m512i pair = _mm512_mask_permutexvar_epi32(
+          first_, 0xaaaa, spread_, _mm512_maskz_loadu_epi32(live, items_ + k));
       const __m512d cutoffSq = _mm512_mul_pd(_mm512_mul_pd(factor_, sigma), sigma);
       _mm512_storeu_si512(o.pairs + o.n, _mm512_maskz_compress_epi64(keep, pair));
       _mm512_storeu_pd(o.cutoffSq + o.n, _mm512_maskz_compress_pd(keep, cutoffSq));
@@ -243,9 +243,8 @@ private:
   __m512d x_{}, y_{}, d_{};
 };
 
-SAWTOOTH_REF_AVX512 [[gnu::flatten]] Output grainPairsAvx512(const CellGrid &grid,
-                                                             const Candidates &cand,
-                                                             const Output &out)
+SAWTOOTH_REF_AVX512 [[gnu::flatten]] Output
+grainPairsAvx512(const CellGrid &grid, const Candidates &cand, const Output &out)
 {
   return appendGrainPairs<Avx512Append<false>>(grid, cand, out);
 }

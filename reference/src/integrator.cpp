@@ -256,12 +256,11 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
   std::fill(force_.begin(), force_.end(), Eigen::Vector2d::Zero());
   if constexpr (V::tangential) std::fill(torque_.begin(), torque_.end(), 0.0);
   bool tooClose = false, tooFast = false;
-  contactPass<V>(grainInnerValid_ ? grainInner_ : grainPairs_, GrainPartner{}, tooClose,
-                 tooFast);
-  baseContacts_ = contactPass<V>(baseInner_,
-                                 BaseDiskPartner{base_.rest.data(), base_.diameter.data(),
-                                                 baseOffset_, baseVelocity_},
-                                 tooClose, tooFast);
+  contactPass<V>(grainInnerValid_ ? grainInner_ : grainPairs_, GrainPartner{}, tooClose, tooFast);
+  baseContacts_ = contactPass<V>(
+      baseInner_,
+      BaseDiskPartner{base_.rest.data(), base_.diameter.data(), baseOffset_, baseVelocity_},
+      tooClose, tooFast);
   baseReactionsSummed_ = false;
 
   // The two sums, then gravity after the pair forces, as LAMMPS adds it (fix gravity,

@@ -388,8 +388,7 @@ TEST(Integrator, AGrainOutsideTheBaseInnerShellFeelsTheBaseOnTime)
   scene.base.rest = {Vector2d(20.0, 0.0)};
   scene.base.diameter = {dBase};
   scene.base.mass = {1.0};
-  scene.grains.add(1, Vector2d(20.0, cutoff + skin / 6.0 + 0.01), Vector2d(0.0, -w), 0.0, 1.0,
-                   1.0);
+  scene.grains.add(1, Vector2d(20.0, cutoff + skin / 6.0 + 0.01), Vector2d(0.0, -w), 0.0, 1.0, 1.0);
   ForceField ff;
   ff.gravity = 0.0;
   Simulation sim(scene, ff, stillBase, IntegratorSettings{dt, skin, 0.5});

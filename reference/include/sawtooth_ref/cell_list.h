@@ -41,8 +41,7 @@ public:
   // [k0, k1) it meets, so that every pair of points in the same or adjacent cells is met once:
   // each cell meets itself, its right neighbour and the three cells of the row above, in that
   // order (a cell and its right neighbour are one range away from the seam).
-  template <class Point, class Range>
-  void forEachNearbyRange(Point &&point, Range &&range) const
+  template <class Point, class Range> void forEachNearbyRange(Point &&point, Range &&range) const
   {
     const int *start = start_.data();
     for (int cy = 0; cy < ny_; ++cy) {

@@ -91,7 +91,8 @@ private:
   // The four passes of computeForces over one list; Partner says what the grains meet in it.
   // Returns the number of contacts, left in contacts_.
   template <class V, class Partner>
-  std::size_t contactPass(const NeighbourList &list, Partner partner, bool &tooClose, bool &tooFast);
+  std::size_t contactPass(const NeighbourList &list, Partner partner, bool &tooClose,
+                          bool &tooFast);
   // Forces of the first count contacts of contacts_; sets the flags if one is too close or too
   // fast.
   template <class V> void evaluateContacts(std::size_t count, bool &tooClose, bool &tooFast);
