@@ -394,7 +394,7 @@ SAWTOOTH_REF_HOT void Simulation::evaluateContacts(std::size_t count, bool &tooC
 // passes test only the inner one's pairs. The grain-grain inner list serves from each build
 // until a grain has moved half its shell; the grain-base one is refreshed from its list when a
 // grain with grain-base pairs has moved the shell relative to the base. At the default skin
-// the force passes then test 80-86 % of the grain-grain pairs and 55-60 % of the grain-base
+// the force passes then test 85-86 % of the grain-grain pairs and 49-58 % of the grain-base
 // ones (h = 4-16).
 SAWTOOTH_REF_HOT void Simulation::updateListsIfNeeded()
 {
