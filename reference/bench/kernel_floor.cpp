@@ -8,10 +8,10 @@
 // Each state is a LAMMPS data file as sawtooth-ref --write_data writes it, the base disks where
 // they are; the floor printed is the mean over the states given (states through a cycle: a
 // run's steps see them all). The contact set is every pair closer than its interaction cutoff
-// 2^(1/6) sigma_ij, found once, untimed, by testing all pairs. The timed work gets every input side by side in
-// contiguous arrays, one array per quantity, contacts ordered by their first grain; its loops
-// have no branches and are compiled for AVX-512, AVX2 or baseline x86-64 (the loader picks the
-// widest this processor runs) with fused multiply-adds allowed: nothing here needs to be bit
+// 2^(1/6) sigma_ij, found once, untimed, by testing all pairs. The timed work gets every input side
+// by side in contiguous arrays, one array per quantity, contacts ordered by their first grain; its
+// loops have no branches and are compiled for AVX-512, AVX2 or baseline x86-64 (the loader picks
+// the widest this processor runs) with fused multiply-adds allowed: nothing here needs to be bit
 // for bit the kernel's. Also timed, and printed beside the floor: the same law with its inputs
 // gathered from the grains' arrays and its forces summed onto the grains, the work of any
 // kernel that is given the contact list.
