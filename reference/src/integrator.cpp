@@ -456,6 +456,10 @@ void Simulation::refreshBaseInner()
   const NeighbourList &list = basePairs_;
   NeighbourList &inner = baseInner_;
   const Eigen::Vector2d *x = grains_.x.data(), *rest = base_.rest.data();
+  if (inner.pairs.size() < list.count) { // every pair is written, the inner ones kept
+    inner.pairs.resize(list.count);
+    inner.cutoffSq.resize(list.count);
+  }
   PairIndex *pairs = inner.pairs.data();
   double *cutoffSq = inner.cutoffSq.data();
   std::size_t m = 0;
