@@ -7,11 +7,12 @@
 #  - the full build (top-level CMakeLists.txt): the lmp_sawtooth launcher on the system liblammps,
 #    its plugin, and one plugin per LAMMPS host in SAWTOOTH_LAMMPS_HOSTS, for the tests.
 
-# The pair style's contact loop has AVX-512, AVX2 and baseline versions (pair_gran_lj.cpp):
-# without fused multiply-add all do the same IEEE operations and give the same forces bit for
-# bit. Set here, before either build below creates its targets, for every build of the styles.
-set_source_files_properties(pair_gran_lj.cpp fix_base_contact.cpp PROPERTIES COMPILE_OPTIONS
-                            -ffp-contract=off)
+# The contact law's loop has AVX-512, AVX2 and baseline versions (contact_batch.cpp): without
+# fused multiply-add all do the same IEEE operations and give the same forces bit for bit, and
+# single() and fix base/contact's distances those of the batches. Set here, before either build
+# below creates its targets, for every build of the styles.
+set_source_files_properties(contact_batch.cpp pair_gran_lj.cpp fix_base_contact.cpp PROPERTIES
+                            COMPILE_OPTIONS -ffp-contract=off)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.16)

@@ -140,7 +140,7 @@ void FixBaseContact::init()
     }
   one_law = same ? first_law : nullptr;
   contact_arms = pair->contact_point_arms();
-  pair->limits(overlap_sq, step_sq);
+  limits = pair->limits();
 }
 
 void FixBaseContact::setup(int vflag)
@@ -372,7 +372,7 @@ void FixBaseContact::post_force(int vflag)
 }
 
 // Each grain's partners inside their contact range are selected into a batch (branch-free, as
-// in the pair style), the batch is evaluated by the pair style's vectorised law, and each
+// in the pair style), the batch is evaluated by the contact engine's vectorised law, and each
 // grain's contacts are summed into its force and torque in partner order.
 template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
 {
@@ -396,7 +396,7 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
         local_state.push_back(by_tag[t]);
       }
   }
-  if (batch.capacity == 0) batch.reserve(PairGranLJ::BATCH_CONTACTS);
+  if (batch.capacity == 0) batch.reserve(Sawtooth::BATCH_CONTACTS);
 
   using Triple = double[3];
   const Triple *x = (const Triple *) atom->x[0], *v = (const Triple *) atom->v[0];
@@ -478,9 +478,9 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
 template <bool CONTACT_ARMS> void FixBaseContact::flush(int contacts, int runs)
 {
   if (contacts == 0) return;
-  const PairGranLJ::ContactBatch &b = batch;
-  if (PairGranLJ::evaluate<true, true, CONTACT_ARMS>(batch, contacts, one_law, overlap_sq, step_sq))
-    pair->limit_stop(CMD, batch, runs, overlap_sq, step_sq, base_tags.data());
+  const Sawtooth::ContactBatch &b = batch;
+  if (batch.evaluate<true, true, CONTACT_ARMS>(contacts, one_law, limits))
+    batch.limit_stop(error, CMD, runs, limits, atom->tag, base_tags.data(), update->ntimestep);
   double **f = atom->f, **torque = atom->torque;
   int c = 0;
   for (int k = 0; k < runs; k++) {

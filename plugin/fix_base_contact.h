@@ -9,8 +9,8 @@
 
 #include "fix.h"
 
+#include "contact_batch.h"
 #include "contact_law.h"
-#include "pair_gran_lj.h"
 
 #include <limits>
 #include <string>
@@ -33,7 +33,7 @@ class FixBaseContact : public Fix {
   std::string vibrate_id;
   double skin;    // a grain's base partners are those within contact range + skin
   class FixVibrate *vibrate = nullptr;
-  PairGranLJ *pair = nullptr;
+  class PairGranLJ *pair = nullptr;
 
   // The base on every rank, in tag order: rest positions (phase 0) and radii.
   struct Disk {
@@ -80,9 +80,9 @@ class FixBaseContact : public Fix {
 
   std::vector<Sawtooth::ContactCoeffs> law;            // [grain type][base type], (ntypes+1)^2
   const Sawtooth::ContactCoeffs *one_law = nullptr;    // &law[...] if every pair has it
-  PairGranLJ::ContactBatch batch;
+  Sawtooth::ContactBatch batch;
   bool contact_arms = true;
-  double overlap_sq = 0.0, step_sq = 0.0;
+  Sawtooth::ContactLimits limits;
   double energy = 0.0;
   bigint forces_step = -1, energy_step = -1;    // the steps of the last forces and energy
   double contact_energy() const;

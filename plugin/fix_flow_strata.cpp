@@ -23,8 +23,11 @@
 
 #include "fmt/format.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -34,6 +37,8 @@
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
+// Keys stay in the order they are written.
+using Json = nlohmann::ordered_json;
 
 static const char *const CMD = "fix flow/strata";
 static const char *const USAGE =
@@ -416,102 +421,27 @@ void FixFlowStrata::write_block_file() const
     error->one(FLERR, "{}: cannot write block file {}: {}", CMD, block_file, strerror(errno));
 }
 
-// The shortest of %.15g, %.16g, %.17g that reads back as the same double; null if not finite.
-static std::string json_number(double x)
+// null for NaN or infinity; a whole number as the integer it is (90, not 90.0: as the deck's
+// values read back, and as sawtooth-ref writes them); any other value in nlohmann's shortest form
+// that reads back as the same double.
+static Json json_number(double x)
 {
-  if (!std::isfinite(x)) return "null";
-  char buf[40];
-  for (int digits = 15; digits <= 17; digits++) {
-    snprintf(buf, sizeof(buf), "%.*g", digits, x);
-    if (strtod(buf, nullptr) == x) break;
-  }
-  return buf;
+  constexpr double EXACT_INTEGERS = 9007199254740992.0;    // 2^53: every integer below is a double
+  if (!std::isfinite(x)) return nullptr;
+  const bool negative_zero = x == 0.0 && std::signbit(x);
+  if (x == std::trunc(x) && std::fabs(x) < EXACT_INTEGERS && !negative_zero) return (int64_t) x;
+  return x;
 }
 
-// One UTF-8 sequence at s[k]: its code point and length, or length 0 if the bytes are not UTF-8.
-static int utf8_code_point(const std::string &s, size_t k, unsigned &cp)
+// A meta value that spells a finite JSON number (nothing around it) is written as that number,
+// an integer as the integer and any other as the double it spells; everything else as a string.
+static Json meta_value(const std::string &text)
 {
-  const auto byte = [&](size_t i) {
-    return (unsigned char) s[i];
-  };
-  const unsigned c = byte(k);
-  const int n = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 ? 2 : 0;
-  if (c < 0xC2 || c > 0xF4 || k + n > s.size()) return 0;
-  cp = c & (0x3F >> (n - 1));
-  for (int i = 1; i < n; i++) {
-    if ((byte(k + i) & 0xC0) != 0x80) return 0;
-    cp = (cp << 6) | (byte(k + i) & 0x3F);
-  }
-  const unsigned least[5] = {0, 0, 0x80, 0x800, 0x10000};
-  if (cp < least[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
-  return n;
-}
-
-// A JSON string of pure ASCII: quotes, backslashes and control characters escaped, every other
-// character as \uXXXX (UTF-16 pairs above U+FFFF); bytes that are not UTF-8 become U+FFFD.
-static std::string json_string(const std::string &s)
-{
-  std::string out = "\"";
-  const auto escape = [&out](unsigned u) {
-    out += fmt::format("\\u{:04x}", u);
-  };
-  for (size_t k = 0; k < s.size();) {
-    const unsigned char c = s[k];
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += (char) c;
-    } else if (c >= 0x20 && c < 0x7F) {
-      out += (char) c;
-    } else if (c < 0x80) {
-      escape(c);
-    } else {
-      unsigned cp = 0;
-      const int n = utf8_code_point(s, k, cp);
-      if (n == 0) {
-        escape(0xFFFD);
-      } else if (cp > 0xFFFF) {
-        escape(0xD800 + ((cp - 0x10000) >> 10));
-        escape(0xDC00 + ((cp - 0x10000) & 0x3FF));
-      } else {
-        escape(cp);
-      }
-      k += n ? n : 1;
-      continue;
-    }
-    k++;
-  }
-  return out + "\"";
-}
-
-// True when s is a JSON number literal (-?(0|[1-9][0-9]*)(.[0-9]+)?([eE][+-]?[0-9]+)?).
-static bool is_json_number(const std::string &s)
-{
-  size_t k = 0;
-  const auto digits = [&]() {
-    const size_t start = k;
-    while (k < s.size() && s[k] >= '0' && s[k] <= '9') k++;
-    return k > start;
-  };
-  if (k < s.size() && s[k] == '-') k++;
-  if (k < s.size() && s[k] == '0')
-    k++;
-  else if (!digits())
-    return false;
-  if (k < s.size() && s[k] == '.' && (++k, !digits())) return false;
-  if (k < s.size() && (s[k] == 'e' || s[k] == 'E')) {
-    k++;
-    if (k < s.size() && (s[k] == '+' || s[k] == '-')) k++;
-    if (!digits()) return false;
-  }
-  return k == s.size();
-}
-
-// A meta value is written as the JSON number it spells (verbatim, so it reads back exactly) when
-// it spells a finite one, else as a string.
-static std::string json_value(const std::string &s)
-{
-  if (is_json_number(s) && std::isfinite(strtod(s.c_str(), nullptr))) return s;
-  return json_string(s);
+  const Json number = Json::parse(text, nullptr, false);    // discarded if it is no JSON
+  if (number.is_number() && text.find_first_of(" \t\n\r") == std::string::npos &&
+      std::isfinite(number.get<double>()))
+    return number;
+  return text;
 }
 
 void FixFlowStrata::write_summary() const
@@ -519,71 +449,70 @@ void FixFlowStrata::write_summary() const
   static const char *const STATUS[] = {"running", "finished", "stopped"};
   char host[256] = "";
   gethostname(host, sizeof host - 1);
-  std::string j = "{\n  \"engine\": \"lammps\",\n  \"status\": \"" +
-      std::string(STATUS[(int) status]) +
-      "\",\n  \"finished\": " + (status == Status::FINISHED ? "true" : "false") +
-      ",\n  \"stop\": " +
-      (status == Status::STOPPED ? "{\"tag\": " + json_string(stop_tag) +
-               ", \"message\": " + json_string(stop_message) + "}"
-                                 : std::string("null")) +
-      ",\n  \"run_id\": " + json_string(run_id) + ",\n  \"resumed_from_run\": " +
-      (resumed_from.empty() ? std::string("null") : json_string(resumed_from)) +
-      ",\n  \"first_step\": " + std::to_string(first_step) +
-      ",\n  \"step\": " + std::to_string(update->ntimestep) +
-      ",\n  \"provenance\": {\"version\": \"" SAWTOOTH_VERSION
-      "\", \"commit\": \"" SAWTOOTH_GIT_COMMIT "\", \"dirty\": " +
-      std::string(SAWTOOTH_GIT_DIRTY ? "true" : "false") +
-      ", \"lammps_version\": " + json_string(lmp->version) + ", \"host\": " + json_string(host) +
-      "},\n  \"parameters\": {";
-  bool skin_given = false;
-  for (size_t k = 0; k < meta.size(); k++) {
-    j += (k ? ", " : "") + json_string(meta[k].first) + ": " + json_value(meta[k].second);
-    skin_given = skin_given || meta[k].first == "skin";
-  }
+  Json j;
+  j["engine"] = "lammps";
+  j["status"] = STATUS[(int) status];
+  j["finished"] = status == Status::FINISHED;
+  j["stop"] = status == Status::STOPPED ? Json{{"tag", stop_tag}, {"message", stop_message}}
+                                        : Json(nullptr);
+  j["run_id"] = run_id;
+  j["resumed_from_run"] = resumed_from.empty() ? Json(nullptr) : Json(resumed_from);
+  j["first_step"] = first_step;
+  j["step"] = update->ntimestep;
+  j["provenance"] = {{"version", SAWTOOTH_VERSION},
+                     {"commit", SAWTOOTH_GIT_COMMIT},
+                     {"dirty", SAWTOOTH_GIT_DIRTY != 0},
+                     {"lammps_version", lmp->version},
+                     {"host", host}};
+  Json &parameters = j["parameters"] = Json::object();
+  for (const auto &m : meta) parameters[m.first] = meta_value(m.second);
   // the skin changes no physics (a continued run may use another), so it is no meta value
-  if (!skin_given)
-    j += std::string(meta.empty() ? "" : ", ") + "\"skin\": " + json_number(neighbor->skin);
+  if (!parameters.contains("skin")) parameters["skin"] = json_number(neighbor->skin);
+  j["steps_per_cycle"] = steps_per_cycle;
+  j["dt_used"] = json_number(update->dt);
+  j["grains"] = ngrains;
+  j["base_disks"] = atom->natoms - ngrains;
+  j["blocks_done"] = block_overall.size();
+  j["blocks"] = blocks;
+  j["block_cycles"] = block_cycles;
+  j["equilibrate"] = equilibrate;
+  j["cycles"] = cycles;
   const Sawtooth::BlockStat overall = Sawtooth::block_stat(block_overall);
-  j += "},\n  \"steps_per_cycle\": " + std::to_string(steps_per_cycle) +
-      ",\n  \"dt_used\": " + json_number(update->dt) +
-      ",\n  \"grains\": " + std::to_string(ngrains) +
-      ",\n  \"base_disks\": " + std::to_string(atom->natoms - ngrains) +
-      ",\n  \"blocks_done\": " + std::to_string(block_overall.size()) +
-      ",\n  \"blocks\": " + std::to_string(blocks) +
-      ",\n  \"block_cycles\": " + std::to_string(block_cycles) +
-      ",\n  \"equilibrate\": " + std::to_string(equilibrate) +
-      ",\n  \"cycles\": " + std::to_string(cycles) +
-      ",\n  \"overall\": {\"v\": " + json_number(overall.mean) +
-      ", \"err\": " + json_number(overall.err) + ", \"block_values\": [";
-  for (size_t b = 0; b < block_overall.size(); b++)
-    j += (b ? ", " : "") + json_number(block_overall[b]);
-  j += "]},\n  \"levels\": [";
+  Json block_values = Json::array();
+  for (double v : block_overall) block_values.push_back(json_number(v));
+  j["overall"] = {{"v", json_number(overall.mean)},
+                  {"err", json_number(overall.err)},
+                  {"block_values", block_values}};
+  Json levels = Json::array();
   int used = 0;
-  if (strata) {
-    for (int l = 0; l < nlevels; l++) {
-      const Sawtooth::BlockStat s = level_stat(block_v, l);
-      const double n = mean_ncount(block_ncount, l);
-      if (s.n > 0) used++;
-      j += std::string(l ? ",\n    " : "\n    ") + "{\"level\": " + std::to_string(l) +
-          ", \"z\": " + json_number(level_centre(l)) + ", \"count\": " + json_number(n) +
-          ", \"density\": " + json_number(density(n)) +
-          ", \"v\": " + (s.n ? json_number(s.mean) : "null") +
-          ", \"err\": " + (s.n ? json_number(s.err) : "null") +
-          ", \"blocks_used\": " + std::to_string(s.n) + "}";
-    }
+  for (int l = 0; strata && l < nlevels; l++) {
+    const Sawtooth::BlockStat s = level_stat(block_v, l);
+    const double n = mean_ncount(block_ncount, l);
+    if (s.n > 0) used++;
+    levels.push_back({{"level", l},
+                      {"z", json_number(level_centre(l))},
+                      {"count", json_number(n)},
+                      {"density", json_number(density(n))},
+                      {"v", s.n ? json_number(s.mean) : Json(nullptr)},
+                      {"err", s.n ? json_number(s.err) : Json(nullptr)},
+                      {"blocks_used", s.n}});
   }
-  j += "],\n  \"levels_used\": " + std::to_string(used) + ",\n  \"above_fraction\": " +
-      json_number(finished_count > 0 ? finished_above / finished_count : 0.0);
-  // the cost of this process's run commands, as the kernel reports it
+  j["levels"] = levels;
+  j["levels_used"] = used;
+  j["above_fraction"] = json_number(finished_count > 0 ? finished_above / finished_count : 0.0);
+  // the cost of this process's run commands, as sawtooth-ref reports it
   const bigint steps_done = update->ntimestep - first_step;
   const double wall_time = wall_done + (in_run ? MPI_Wtime() - run_start : 0.0);
   const double step_rate = wall_time > 0.0 ? steps_done / wall_time : 0.0;
-  j += ",\n  \"steps_done\": " + std::to_string(steps_done) +
-      ",\n  \"wall_time\": " + json_number(wall_time) +
-      ",\n  \"steps_per_second\": " + json_number(step_rate) +
-      ",\n  \"grain_steps_per_second\": " + json_number(step_rate * ngrains) + "\n}\n";
+  j["steps_done"] = steps_done;
+  j["wall_time"] = json_number(wall_time);
+  j["steps_per_second"] = json_number(step_rate);
+  j["grain_steps_per_second"] = json_number(step_rate * ngrains);
 
-  if (!write_atomically(summary_file, j))
+  // pure ASCII: every other character as \uXXXX (UTF-16 pairs above U+FFFF), bytes that are not
+  // UTF-8 as U+FFFD, so that any meta value, path or host name gives valid JSON
+  const std::string text = j.dump(2, ' ', true, Json::error_handler_t::replace) + "\n";
+  if (!write_atomically(summary_file, text))
     error->one(FLERR, "{}: cannot write summary {}: {}", CMD, summary_file, strerror(errno));
 }
 

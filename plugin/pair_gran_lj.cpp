@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-/* pair_style gran/lj: inner loop, coefficients, init checks, restart and data output.
-   The contact itself lives in contact_law.h; this file only feeds it and tallies. */
+/* pair_style gran/lj: settings, coefficients, init checks, the list the contacts come from,
+   single(), restart and data output. The law is contact_law.h; the batches that evaluate it over
+   the list are contact_batch.h's, and this file tallies their energy and virial. */
 
 #include "pair_gran_lj.h"
 
@@ -41,19 +42,7 @@ static const double DEFAULT_OVERLAP_LIMIT = 0.7;
 // crossed in a few steps and restitution comes out wrong (even above 1)
 static const double DEFAULT_STEP_LIMIT = 0.15;
 
-// On x86-64 Linux with GCC the contact-law loop is compiled three times, for the baseline
-// instruction set, for AVX2 and for AVX-512, and the loader picks the widest the processor runs:
-// one binary, 4- or 8-wide vectors where there are any. All do the same IEEE operations (this
-// file is compiled with -ffp-contract=off: no fused multiply-add), so they give the same forces
-// bit for bit.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__gnu_linux__) && \
-    !defined(SAWTOOTH_NO_DISPATCH)
-#define SAWTOOTH_HOT __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define SAWTOOTH_HOT
-#endif
-
-PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp)
+PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp), contacts(lmp, STYLE)
 {
   if (lmp->citeme) lmp->citeme->add(Sawtooth::CITATION);
   single_enable = 1;
@@ -68,7 +57,6 @@ PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp)
   list_mode = LIST_AUTO;
   eps = gamma_n = gamma_s = mu = cut_user = nullptr;
   maxrad_type = nullptr;
-  select_kernels<true, true, true>();
 }
 
 PairGranLJ::~PairGranLJ()
@@ -130,292 +118,31 @@ void PairGranLJ::compute(int eflag, int vflag)
                                      STYLE, update->ntimestep));
     if (fresh || neighbor->ago == 0) build_own_list();
   }
-  (this->*kernel[evflag ? 1 : 0][force->newton_pair ? 1 : 0])();
+  const Sawtooth::HalfList pairs = own_list
+      ? Sawtooth::HalfList{own.inum(), own.ilist(), own.numneigh(), own.firstneigh()}
+      : Sawtooth::HalfList{list->inum, list->ilist, list->numneigh, list->firstneigh};
+  const Sawtooth::ContactLaws laws{table.data(), atom->ntypes + 1, one_law ? &common_law : nullptr};
+  const Sawtooth::ContactTally tallies{&PairGranLJ::tally, this, eflag_either != 0};
+  contacts.compute(pairs, laws, limits(), evflag ? &tallies : nullptr);
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+// A contact's energy and virial, through the Pair tallies (protected: the batches call this).
+void PairGranLJ::tally(void *self, int i, int j, int nlocal, int newton, double evdwl, double fx,
+                       double fy, double dx, double dy)
+{
+  static_cast<PairGranLJ *>(self)->ev_tally_xyz(i, j, nlocal, newton, evdwl, 0.0, fx, fy, 0.0, dx,
+                                                dy, 0.0);
+}
+
+Sawtooth::ContactLimits PairGranLJ::limits() const
+{
+  return Sawtooth::contact_limits(overlap_limit, step_limit, update->dt);
 }
 
 static bool same_law(const ContactCoeffs &a, const ContactCoeffs &b)
 {
   return a.eps == b.eps && a.gamma_n == b.gamma_n && a.gamma_s == b.gamma_s && a.mu == b.mu;
-}
-
-// The contact law is evaluated in four passes over batches of contacts, as in the reference
-// kernel's design (written again here: plugin/ shares no code with it): select the listed pairs
-// inside their cutoff (branch-free), gather what the law needs into flat arrays, evaluate the law
-// and the limit checks in one loop without branches, which the compiler vectorises, and scatter
-// the forces. Every contact does the same IEEE operations as in a pair-by-pair loop, and the
-// scatter adds them in the same order, so the forces are those of such a loop bit for bit.
-template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
-void PairGranLJ::eval()
-{
-  // per-atom arrays are contiguous: index them as flat triples, saving a pointer load per use
-  using Triple = double[3];
-  const Triple *x = (const Triple *) atom->x[0];
-  const double *radius = atom->radius;
-  const int inum = own_list ? own.inum() : list->inum;
-  const int *ilist = own_list ? own.ilist() : list->ilist;
-  const int *numneigh = own_list ? own.numneigh() : list->numneigh;
-  int *const *firstneigh = own_list ? own.firstneigh() : list->firstneigh;
-
-  if (batch.capacity == 0) batch.reserve(BATCH_CONTACTS);
-  int *cj = batch.j.data(), *run_atom = batch.run_atom.data(), *run_end = batch.run_end.data();
-  double *cdx = batch.dx.data(), *cdy = batch.dy.data(), *crsq = batch.rsq.data();
-  double *cradius = batch.radius_j.data();
-  int m = 0, runs = 0;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    if (m + jnum > batch.capacity) {
-      flush<EVFLAG, NEWTON, DAMPING, TANGENTIAL, CONTACT_ARMS>(m, runs);
-      m = runs = 0;
-      if (jnum > batch.capacity) {
-        batch.reserve(jnum);
-        cj = batch.j.data(), run_atom = batch.run_atom.data(), run_end = batch.run_end.data();
-        cdx = batch.dx.data(), cdy = batch.dy.data(), crsq = batch.rsq.data();
-        cradius = batch.radius_j.data();
-      }
-    }
-    const double xi = x[i][0], yi = x[i][1], radi = radius[i];
-    const int first = m;
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = xi - x[j][0];
-      const double dy = yi - x[j][1];
-      const double rsq = dx * dx + dy * dy;
-      const double radj = radius[j];
-      const double sigma = radi + radj;
-      const double sigma_sq = sigma * sigma;
-      cj[m] = j;
-      cradius[m] = radj;
-      cdx[m] = dx;
-      cdy[m] = dy;
-      crsq[m] = rsq;
-      // written as 'not outside' so that a NaN distance is kept, and the overlap check stops it
-      m += !(rsq >= CUTOFF_SQ_FACTOR * sigma_sq);
-    }
-    if (m > first) {
-      run_atom[runs] = i;
-      run_end[runs] = m;
-      runs++;
-    }
-  }
-  flush<EVFLAG, NEWTON, DAMPING, TANGENTIAL, CONTACT_ARMS>(m, runs);
-}
-
-template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
-void PairGranLJ::flush(int contacts, int runs)
-{
-  if (contacts == 0) return;
-  gather<TANGENTIAL>(runs);
-  double overlap_sq, step_sq;
-  limits(overlap_sq, step_sq);
-  const ContactCoeffs *law = one_law ? &common_law : nullptr;
-  if (evaluate<DAMPING, TANGENTIAL, CONTACT_ARMS>(batch, contacts, law, overlap_sq, step_sq))
-    limit_stop(STYLE, batch, runs, overlap_sq, step_sq, atom->tag);
-  scatter<EVFLAG, NEWTON, TANGENTIAL>(runs);
-}
-
-void PairGranLJ::limits(double &overlap_sq, double &step_sq) const
-{
-  overlap_sq = overlap_limit * overlap_limit;
-  // |v_n| dt > step_limit sigma  <=>  (v_ij . r_ij)^2 > step_limit^2 sigma^2 r^2 / dt^2
-  step_sq = step_limit > 0.0 ? step_limit * step_limit / (update->dt * update->dt)
-                             : std::numeric_limits<double>::infinity();
-}
-
-void PairGranLJ::ContactBatch::reserve(int contacts)
-{
-  capacity = contacts;
-  j.resize(contacts);
-  run_atom.resize(contacts);
-  run_end.resize(contacts);
-  for (std::vector<double> *a :
-       {&dx, &dy, &rsq, &dvx, &dvy, &omega_i, &omega_j, &radius_i, &radius_j, &eps, &gamma_n,
-        &gamma_s, &mu, &fx, &fy, &torque_i, &torque_j})
-    a->resize(contacts);
-}
-
-// Velocities, spins and atom i's radius for each selected contact (select wrote j's radius, which
-// it had loaded), and its coefficients unless every type pair has the same.
-template <bool TANGENTIAL> void PairGranLJ::gather(int runs)
-{
-  using Triple = double[3];
-  const Triple *v = (const Triple *) atom->v[0];
-  const Triple *omega = (const Triple *) atom->omega[0];
-  const double *radius = atom->radius;
-  const int *type = atom->type;
-  const int stride = atom->ntypes + 1;
-  const int *cj = batch.j.data(), *run_atom = batch.run_atom.data();
-  const int *run_end = batch.run_end.data();
-  double *dvx = batch.dvx.data(), *dvy = batch.dvy.data();
-  double *omega_i = batch.omega_i.data(), *omega_j = batch.omega_j.data();
-  double *radius_i = batch.radius_i.data();
-  double *eps = batch.eps.data(), *gamma_n = batch.gamma_n.data();
-  double *gamma_s = batch.gamma_s.data(), *mu = batch.mu.data();
-  int c = 0;
-  for (int k = 0; k < runs; k++) {
-    const int i = run_atom[k];
-    const ContactCoeffs *coeffs_i = &table[type[i] * stride];
-    const double vxi = v[i][0], vyi = v[i][1], radi = radius[i];
-    const double omegai = TANGENTIAL ? omega[i][2] : 0.0;
-    for (const int end = run_end[k]; c < end; c++) {
-      const int j = cj[c];
-      dvx[c] = vxi - v[j][0];
-      dvy[c] = vyi - v[j][1];
-      omega_i[c] = omegai;
-      omega_j[c] = TANGENTIAL ? omega[j][2] : 0.0;
-      radius_i[c] = radi;
-      if (!one_law) {
-        const ContactCoeffs &coeffs = coeffs_i[type[j]];
-        eps[c] = coeffs.eps;
-        gamma_n[c] = coeffs.gamma_n;
-        gamma_s[c] = coeffs.gamma_s;
-        mu[c] = coeffs.mu;
-      }
-    }
-  }
-}
-
-// The contact law over the batch, with its coefficients per contact or the one law of every
-// pair; true if a contact breaks a limit. The loop the time goes into, compiled for AVX2 where
-// it can.
-template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
-SAWTOOTH_HOT bool PairGranLJ::evaluate(ContactBatch &b, int contacts, const ContactCoeffs *law,
-                                       double overlap_sq, double step_sq)
-{
-  const double *dx = b.dx.data(), *dy = b.dy.data(), *rsq = b.rsq.data();
-  const double *dvx = b.dvx.data(), *dvy = b.dvy.data();
-  const double *omega_i = b.omega_i.data(), *omega_j = b.omega_j.data();
-  const double *radius_i = b.radius_i.data(), *radius_j = b.radius_j.data();
-  const double *eps = b.eps.data(), *gamma_n = b.gamma_n.data(), *gamma_s = b.gamma_s.data();
-  const double *mu = b.mu.data();
-  double *fx = b.fx.data(), *fy = b.fy.data(), *torque_i = b.torque_i.data();
-  double *torque_j = b.torque_j.data();
-  int broken = 0;
-  const auto contact = [&](int c, const ContactCoeffs &coeffs) {
-    const ContactState state{dx[c],      dy[c],      rsq[c],      dvx[c],     dvy[c],
-                             omega_i[c], omega_j[c], radius_i[c], radius_j[c]};
-    const ContactForce f =
-        Sawtooth::contact_force<DAMPING, TANGENTIAL, CONTACT_ARMS>(state, coeffs);
-    fx[c] = f.fx;
-    fy[c] = f.fy;
-    torque_i[c] = f.torque_i;
-    torque_j[c] = f.torque_j;
-    const double sigma = radius_i[c] + radius_j[c];
-    broken |= Sawtooth::overlaps(rsq[c], sigma, overlap_sq) |
-        Sawtooth::too_fast(dx[c], dy[c], rsq[c], dvx[c], dvy[c], sigma, step_sq);
-  };
-  // The arrays are distinct; saying so lets GCC vectorise (too many to check at run time).
-  if (law) {
-    const ContactCoeffs coeffs = *law;
-#pragma GCC ivdep
-    for (int c = 0; c < contacts; c++) contact(c, coeffs);
-  } else {
-#pragma GCC ivdep
-    for (int c = 0; c < contacts; c++)
-      contact(c, ContactCoeffs{eps[c], gamma_n[c], gamma_s[c], mu[c]});
-  }
-  return broken != 0;
-}
-
-// fix base/contact evaluates its batches with the full law (zero coefficients give the same
-// forces as the variants without their terms)
-template bool PairGranLJ::evaluate<true, true, true>(ContactBatch &, int, const ContactCoeffs *,
-                                                     double, double);
-template bool PairGranLJ::evaluate<true, true, false>(ContactBatch &, int, const ContactCoeffs *,
-                                                      double, double);
-
-// The error of the first contact of the batch, in run order, that breaks a limit: atom i of its
-// run and its partner, named by partner_tag[j] (atom tags here; fix base/contact passes the base
-// disks' tags).
-void PairGranLJ::limit_stop(const char *who, const ContactBatch &b, int runs, double overlap_sq,
-                            double step_sq, const tagint *partner_tag) const
-{
-  int c = 0;
-  for (int k = 0; k < runs; k++)
-    for (const int i = b.run_atom[k]; c < b.run_end[k]; c++) {
-      const double sigma = b.radius_i[c] + b.radius_j[c];
-      if (Sawtooth::overlaps(b.rsq[c], sigma, overlap_sq))
-        overlap_stop(who, atom->tag[i], partner_tag[b.j[c]], std::sqrt(b.rsq[c]), sigma);
-      if (Sawtooth::too_fast(b.dx[c], b.dy[c], b.rsq[c], b.dvx[c], b.dvy[c], sigma, step_sq)) {
-        const double vdot = b.dvx[c] * b.dx[c] + b.dvy[c] * b.dy[c];
-        step_stop(who, atom->tag[i], partner_tag[b.j[c]], vdot / std::sqrt(b.rsq[c]), sigma);
-      }
-    }
-}
-
-// Each run's forces summed into its atom i after its partners, as a pair-by-pair loop adds them.
-template <int EVFLAG, int NEWTON, bool TANGENTIAL> void PairGranLJ::scatter(int runs)
-{
-  using Triple = double[3];
-  Triple *f = (Triple *) atom->f[0];
-  Triple *torque = (Triple *) atom->torque[0];
-  const int nlocal = atom->nlocal;
-  const int *cj = batch.j.data(), *run_atom = batch.run_atom.data();
-  const int *run_end = batch.run_end.data();
-  const double *fx = batch.fx.data(), *fy = batch.fy.data();
-  const double *torque_i = batch.torque_i.data(), *torque_j = batch.torque_j.data();
-  int c = 0;
-  for (int k = 0; k < runs; k++) {
-    const int i = run_atom[k];
-    double fxi = 0.0, fyi = 0.0, tzi = 0.0;
-    for (const int end = run_end[k]; c < end; c++) {
-      const int j = cj[c];
-      fxi += fx[c];
-      fyi += fy[c];
-      if (TANGENTIAL) tzi += torque_i[c];
-      if (NEWTON || j < nlocal) {
-        f[j][0] -= fx[c];
-        f[j][1] -= fy[c];
-        if (TANGENTIAL) torque[j][2] += torque_j[c];
-      }
-      if (EVFLAG) {
-        const double sigma = batch.radius_i[c] + batch.radius_j[c];
-        const double eps = one_law ? common_law.eps : batch.eps[c];
-        const double evdwl = eflag_either ? Sawtooth::lj_energy(sigma * sigma, batch.rsq[c], eps)
-                                          : 0.0;
-        ev_tally_xyz(i, j, nlocal, NEWTON, evdwl, 0.0, fx[c], fy[c], 0.0, batch.dx[c], batch.dy[c],
-                     0.0);
-      }
-    }
-    f[i][0] += fxi;
-    f[i][1] += fyi;
-    if (TANGENTIAL) torque[i][2] += tzi;
-  }
-}
-
-template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void PairGranLJ::select_kernels()
-{
-  kernel[0][0] = &PairGranLJ::eval<0, 0, DAMPING, TANGENTIAL, CONTACT_ARMS>;
-  kernel[0][1] = &PairGranLJ::eval<0, 1, DAMPING, TANGENTIAL, CONTACT_ARMS>;
-  kernel[1][0] = &PairGranLJ::eval<1, 0, DAMPING, TANGENTIAL, CONTACT_ARMS>;
-  kernel[1][1] = &PairGranLJ::eval<1, 1, DAMPING, TANGENTIAL, CONTACT_ARMS>;
-}
-
-void PairGranLJ::overlap_stop(const char *who, tagint a, tagint b, double r, double sigma) const
-{
-  Sawtooth::stop_one(
-      error, FLERR,
-      fmt::format(
-          "[overlap_limit] {}: atoms {} and {} at distance {:.6g} = {:.4g} sigma_ij (sigma_ij = "
-          "{:.6g}) on step {}: "
-          "closer than overlap_limit {} sigma_ij; the time step is too large for this impact, or "
-          "the state is corrupt (NaN)",
-          who, a, b, r, r / sigma, sigma, update->ntimestep, overlap_limit));
-}
-
-void PairGranLJ::step_stop(const char *who, tagint a, tagint b, double vn, double sigma) const
-{
-  Sawtooth::stop_one(
-      error, FLERR,
-      fmt::format(
-          "[step_limit] {}: atoms {} and {} approach or separate at normal speed {:.6g} on step "
-          "{}: one step "
-          "(dt = {}) moves them by {:.3g} sigma_ij, more than step_limit {}; the contact is not "
-          "resolved and its restitution would be wrong: reduce dt",
-          who, a, b, std::fabs(vn), update->ntimestep, update->dt,
-          std::fabs(vn) * update->dt / sigma, step_limit));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -548,7 +275,7 @@ void PairGranLJ::init_style()
 
   damping_stability_warnings();
 
-  // the kernel carries only the terms some type pair needs
+  // the variant carries only the terms some type pair needs
   bool damping = false, tangential = false;
   common_law = pair_coeffs(1, 1);
   one_law = true;
@@ -559,21 +286,9 @@ void PairGranLJ::init_style()
       if (k.gamma_s > 0.0 && k.mu > 0.0) tangential = true;
       one_law = one_law && same_law(k, common_law);
     }
-  if (damping && tangential && contact_arms)
-    select_kernels<true, true, true>();
-  else if (damping && tangential)
-    select_kernels<true, true, false>();
-  else if (damping)
-    select_kernels<true, false, true>();
-  else if (tangential && contact_arms)
-    select_kernels<false, true, true>();
-  else if (tangential)
-    select_kernels<false, true, false>();
-  else
-    select_kernels<false, false, true>();
-
+  contacts.select({damping, tangential, contact_arms != 0});
   if (comm->me == 0)
-    utils::logmesg(lmp, "{} kernel: LJ repulsion{}{}{}\n", STYLE,
+    utils::logmesg(lmp, "{} variant: LJ repulsion{}{}{}\n", STYLE,
                    damping ? " + normal damping" : " (no normal damping)",
                    tangential ? " + tangential friction and torque"
                               : " (no tangential force, no torque)",
@@ -787,7 +502,7 @@ double PairGranLJ::single(int i, int j, int itype, int jtype, double rsq, double
                            omega[j][2],       radius[i],         radius[j]};
   const ContactCoeffs coeffs{eps[itype][jtype], gamma_n[itype][jtype], gamma_s[itype][jtype],
                              mu[itype][jtype]};
-  // the general kernel: single() is for analysis, not speed
+  // the general variant: single() is for analysis, not speed
   const ContactForce c = contact_arms ? Sawtooth::contact_force<true, true, true>(state, coeffs)
                                       : Sawtooth::contact_force<true, true, false>(state, coeffs);
   fforce = c.f_normal / std::sqrt(rsq);

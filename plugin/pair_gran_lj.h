@@ -8,6 +8,7 @@
 
 #include "pair.h"
 
+#include "contact_batch.h"
 #include "contact_law.h"
 #include "pair_list.h"
 
@@ -39,41 +40,18 @@ class PairGranLJ : public Pair {
   double memory_usage() override;
 
   // For fix base/contact, which computes the contacts of a rigid base with this law: the
-  // coefficients of a type pair, whether the arms are the contact point's, the two limits as
-  // the squares the contact checks take, and whether a type pair is left out of the lists.
+  // coefficients of a type pair, whether the arms are the contact point's, the limits at the
+  // current time step, and whether a type pair is left out of the lists.
   Sawtooth::ContactCoeffs pair_coeffs(int i, int j) const;
   bool contact_point_arms() const { return contact_arms != 0; }
-  void limits(double &overlap_sq, double &step_sq) const;
+  Sawtooth::ContactLimits limits() const;
   bool type_pair_excluded(int i, int j) const;
-
-  // The contacts of one batch, one array per quantity, so that the contact law runs as a
-  // vectorised loop over them. A run is the contacts of one atom i, in neighbour-list order.
-  struct ContactBatch {
-    std::vector<int> j;
-    std::vector<double> dx, dy, rsq, dvx, dvy, omega_i, omega_j, radius_i, radius_j;
-    std::vector<double> eps, gamma_n, gamma_s, mu;
-    std::vector<double> fx, fy, torque_i, torque_j;
-    std::vector<int> run_atom, run_end;    // atom i of each run, and one past its last contact
-    int capacity = 0;
-    void reserve(int contacts);
-  };
-  // The law over a batch (its coefficients per contact, or law for all); true if a contact
-  // breaks a limit. Compiled for the law variants the pair style and fix base/contact use.
-  template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
-  static bool evaluate(ContactBatch &b, int contacts, const Sawtooth::ContactCoeffs *law,
-                       double overlap_sq, double step_sq);
-  // Contacts per batch: its arrays (about 40 kB) stay in the near caches; 64 to 1024 run alike.
-  static constexpr int BATCH_CONTACTS = 256;
-  // The stop for the batch's first contact that breaks a limit (after evaluate said one does),
-  // naming who found it, atom i's tag and its partner's, partner_tag[j].
-  void limit_stop(const char *who, const ContactBatch &b, int runs, double overlap_sq,
-                  double step_sq, const tagint *partner_tag) const;
 
  private:
   double **eps, **gamma_n, **gamma_s, **mu;
   double **cut_user;      // explicit cutoff from pair_coeff, or -1 (automatic)
   double *maxrad_type;    // largest radius per type over all ranks, set in init_style
-  std::vector<Sawtooth::ContactCoeffs> table;    // (ntypes+1)^2 packed copy for the kernel
+  std::vector<Sawtooth::ContactCoeffs> table;    // (ntypes+1)^2 packed copy for the batches
   int contact_arms;        // 1: arms a_i = r sigma_i/(sigma_i+sigma_j); 0: the radii (Rapaport)
   double overlap_limit;    // error when r < overlap_limit * sigma_ij (0 = no check)
   double step_limit;       // error when a step moves a pair by more than step_limit sigma_ij
@@ -90,21 +68,11 @@ class PairGranLJ : public Pair {
   const char *own_list_obstacle() const;
   void build_own_list();
 
-  using Kernel = void (PairGranLJ::*)();
-  Kernel kernel[2][2];    // [evflag][newton_pair]
-
-  ContactBatch batch;
+  Sawtooth::ListContacts contacts;         // the law's variant and its batches
   Sawtooth::ContactCoeffs common_law{};    // the coefficients of type pair 1 1, and
   bool one_law = false;                    // whether every type pair has them: none gathered
-
-  template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void eval();
-  template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
-  void flush(int contacts, int runs);
-  template <bool TANGENTIAL> void gather(int runs);
-  [[noreturn]] void overlap_stop(const char *who, tagint a, tagint b, double r, double sigma) const;
-  [[noreturn]] void step_stop(const char *who, tagint a, tagint b, double vn, double sigma) const;
-  template <int EVFLAG, int NEWTON, bool TANGENTIAL> void scatter(int runs);
-  template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void select_kernels();
+  static void tally(void *self, int i, int j, int nlocal, int newton, double evdwl, double fx,
+                    double fy, double dx, double dy);
 
   void allocate();
   void multi_binning_warning();
