@@ -109,7 +109,14 @@ function(sawtooth_add_styles target lammps)
   set(dir ${SAWTOOTH_PLUGIN_SOURCE_DIR})
   add_library(${target} OBJECT ${dir}/pair_gran_lj.cpp ${dir}/contact_batch.cpp ${dir}/pair_list.cpp ${dir}/fix_flow_strata.cpp ${dir}/fix_nve_disc.cpp ${dir}/fix_vibrate.cpp ${dir}/fix_base_contact.cpp
               ${dir}/check_variable.cpp ${dir}/style_args.cpp ${dir}/sawtoothplugin.cpp)
-  target_link_libraries(${target} PUBLIC ${lammps})
+  # fix flow/strata writes its summary with nlohmann-json (header only; ordered_json: 3.9 on)
+  find_package(nlohmann_json 3.9 CONFIG QUIET)
+  if(NOT nlohmann_json_FOUND)
+    message(FATAL_ERROR "nlohmann-json 3.9 or later was not found: fix flow/strata writes its "
+                        "summary with it. Install it (Debian/Ubuntu: nlohmann-json3-dev), or give "
+                        "-Dnlohmann_json_DIR=<the directory of its nlohmann_jsonConfig.cmake>")
+  endif()
+  target_link_libraries(${target} PUBLIC ${lammps} PRIVATE nlohmann_json::nlohmann_json)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   # no errno from sqrt: lets it inline in the pair kernel (3 % faster); nothing reads errno
   target_compile_options(${target} PRIVATE -Wall -Wextra -fno-math-errno)

@@ -3,7 +3,8 @@
 # The sawtooth LAMMPS styles. Two ways in:
 #  - plugin-only build, this directory on its own, against any LAMMPS (29 Sep 2021 or later) with
 #    the PLUGIN package: cmake -S plugin -B build-plugin -DLAMMPS_BUILD_DIR=<its build directory>
-#    (or -DLAMMPS_SOURCE_DIR=<its source> -DLAMMPS_SIZES=<its sizes>); no GTest, Python or Eigen;
+#    (or -DLAMMPS_SOURCE_DIR=<its source> -DLAMMPS_SIZES=<its sizes>); needs nlohmann-json (header
+#    only), no GTest, Python or Eigen;
 #  - the full build (top-level CMakeLists.txt): the lmp_sawtooth launcher on the system liblammps,
 #    its plugin, and one plugin per LAMMPS host in SAWTOOTH_LAMMPS_HOSTS, for the tests.
 

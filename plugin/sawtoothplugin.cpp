@@ -102,19 +102,22 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 
   plugin.style = "fix";
   plugin.name = "vibrate";
-  plugin.info = "Rigid vibration A(1 - cos 2 pi f t) of a group along one axis, exact velocity";
+  plugin.info = "Rigid vibration A(1 - cos 2 pi f t) of a group along one axis, exact velocity "
+                "(sawtooth " SAWTOOTH_VERSION ")";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &vibrate_creator;
   (*register_style)(&plugin, lmp);
 
   plugin.style = "fix";
   plugin.name = "base/contact";
-  plugin.info = "Contacts of grains with a rigid fix vibrate base, from its rest positions";
+  plugin.info = "Contacts of grains with a rigid fix vibrate base, from its rest positions "
+                "(sawtooth " SAWTOOTH_VERSION ")";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &base_contact_creator;
   (*register_style)(&plugin, lmp);
 
   plugin.style = "fix";
   plugin.name = "nve/disc";
-  plugin.info = "Velocity Verlet for 2D disks with optional gravity, in two passes";
+  plugin.info = "Velocity Verlet for 2D disks with optional gravity, in two passes "
+                "(sawtooth " SAWTOOTH_VERSION ")";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &nve_disc_creator;
   (*register_style)(&plugin, lmp);
 

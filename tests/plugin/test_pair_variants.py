@@ -46,4 +46,4 @@ def test_variant_is_selected_and_logged(lammps, tmp_path, variant):
         f"pair_coeff * * {' '.join(map(str, coeffs))}\nrun 0\n",
         variables={"newton": "on"},
     ).check()
-    assert f"Pair gran/lj kernel: {log_line}" in res.stdout
+    assert f"Pair gran/lj variant: {log_line}" in res.stdout
