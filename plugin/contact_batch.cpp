@@ -252,8 +252,10 @@ void ListContacts::run()
   flush<EVFLAG, NEWTON, DAMPING, TANGENTIAL, CONTACT_ARMS>(m, runs);
 }
 
+// Not inlined into the first pass: there it takes registers the list loop needs (callgrind:
+// 1.5 % more instructions in the pair style's forces).
 template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
-void ListContacts::flush(int contacts, int runs)
+__attribute__((noinline)) void ListContacts::flush(int contacts, int runs)
 {
   if (contacts == 0) return;
   gather<TANGENTIAL>(runs);
