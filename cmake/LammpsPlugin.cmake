@@ -118,7 +118,7 @@ function(sawtooth_add_styles target lammps)
   endif()
   target_link_libraries(${target} PUBLIC ${lammps} PRIVATE nlohmann_json::nlohmann_json)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  # no errno from sqrt: lets it inline in the pair kernel (3 % faster); nothing reads errno
+  # no errno from sqrt: lets it inline in the contact law's loop (3 % faster); nothing reads errno
   target_compile_options(${target} PRIVATE -Wall -Wextra -fno-math-errno)
   sawtooth_provenance(${target})
 endfunction()

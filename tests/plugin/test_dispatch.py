@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The styles' hot loops have AVX-512, AVX2 and baseline versions, picked at load time for the
-processor (SAWTOOTH_HOT in plugin/pair_gran_lj.cpp). They must do the same IEEE operations: the
+processor (SAWTOOTH_HOT in plugin/contact_batch.cpp). They must do the same IEEE operations: the
 scene deck settling a fresh grid, where any difference grows, runs to the same state bit for bit
 in lmp_sawtooth and in its twin built with the dispatch off (the baseline only). On a processor
 without AVX2 both run the baseline and the test says nothing more."""
