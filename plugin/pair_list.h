@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-/* The pair style's own half neighbour list on one rank (docs/performance.md, "The fifth round"):
+/* The pair style's own half neighbour list on one rank (docs/performance.md, "The LAMMPS path"):
    the pairs within their type pair's neighbour cutoff, from cells of the atoms' own bounding
    box, with branch-free appends. Plain arrays in, plain arrays out: no LAMMPS class is read. */
 

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""gran/lj evaluates its contacts in batches (docs/performance.md, "The pair loop"): a dense
+"""gran/lj evaluates its contacts in batches (docs/performance.md, "The LAMMPS path"): a dense
 packing with many more contacts than one batch holds gives the forces, torques and energy of the
 independent model summed over every pair, from the style's own list and from LAMMPS's (newton on
 and off), with one law for every type pair and with a law per type pair, and with LAMMPS's lists
