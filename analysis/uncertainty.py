@@ -1,0 +1,420 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""Honest errors of means of correlated per-cycle series, of ratios of per-cycle sums, of replica
+sets, and the run length a target error needs: small pure functions on numpy arrays.
+
+Which library does what, and why (docs/errors.md derives and measures every rule):
+
+* emcee.autocorr.integrated_time: the integrated autocorrelation time tau_int (the statistical
+  inefficiency, var(mean) = tau_int var(x) / n) from the FFT autocorrelation with Sokal's
+  automatic window (the smallest W >= c tau_int(W), c = 5). It is the standard estimator and
+  emcee's is small and well kept. Its tau is biased low by the subtraction of the sample mean,
+  by a factor of about 1 - (2W + 1)/n (Wolff, Comput. Phys. Commun. 156, 143 (2004), eq. 49),
+  which this module corrects; the error of tau is Madras and Sokal's, 2 (2W + 1)/n relative
+  variance. emcee's own tol test (n >= 50 tau_int) is the first half of the convergence rule.
+* Flyvbjerg-Petersen reblocking with the automatic plateau of Lee, Drummond and Needs (Phys. Rev.
+  B 83, 245124 (2011)): written here, since none of Debian's packages (pymbar, emcee,
+  statsmodels, scipy) has it; pyblock, which does, is not in Debian. It is the second half of
+  the convergence rule: a series whose blocked error still grows at the longest blocks it can
+  afford has a memory the window cannot see.
+* pymbar.timeseries.detectEquilibration (Chodera, J. Chem. Theory Comput. 12, 1799 (2016)): the
+  start that maximises the number of uncorrelated samples left; the discard is the larger of it
+  and a floor (the paper's 100 cycles).
+* scipy.stats: chi-square and Student t quantiles for the replica combination.
+statsmodels' acf would duplicate emcee's autocorrelation and is not used.
+
+A mean whose estimate is not converged carries an error that is a lower bound (the run is too
+short to see its own memory), with a reason; such an error is never to be drawn as an error bar.
+"""
+
+import functools
+import math
+from dataclasses import dataclass
+
+import emcee.autocorr
+import numpy as np
+from pymbar import timeseries
+from scipy import stats
+
+WINDOW_C = 5.0  # Sokal's window constant, emcee's default
+TOL = 50.0  # a converged series is at least TOL tau_int long (emcee's default tol)
+MIN_BLOCKS = 8  # the reblocking plateau must leave this many blocks
+FLOOR = 100  # cycles always discarded: the paper's protocol
+ALPHA = 0.01  # replicas are inconsistent when their chi-square has a p-value below this
+MIN_SCATTER_REPLICAS = 4  # fewest replicas whose scatter alone is an error estimate
+ONE_SIGMA = stats.norm.cdf(1.0)  # 0.8413: the quantile of a one-sigma half-width
+
+emcee.autocorr.logger.disabled = True  # its warning is our converged flag and reason
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """The mean of a (per-cycle) series and its error. tau is the integrated autocorrelation
+    time in samples (var(mean) = tau var / n), n_eff = n / tau; error_error is the standard error
+    of error. converged is False, with a reason, when error is only a lower bound. start is the
+    number of samples discarded before n (0 unless equilibration chose it), settled False when
+    the series had not settled by its end. block_error is the reblocked error at the plateau
+    block plateau_block (or at the longest block with two or more blocks, plateau_block None)."""
+
+    mean: float
+    error: float
+    tau: float
+    n: int
+    n_eff: float
+    error_error: float
+    converged: bool
+    reason: str
+    block_error: float
+    plateau_block: int = None
+    start: int = 0
+    settled: bool = True
+
+
+@dataclass(frozen=True)
+class Reblocking:
+    """Flyvbjerg-Petersen reblocking: for each block length (1, 2, 4, ... samples) the number
+    of blocks, the naive error of the mean of their means and its standard error."""
+
+    lengths: np.ndarray
+    blocks: np.ndarray
+    errors: np.ndarray
+    error_errors: np.ndarray
+
+
+def _series(x, name="x") -> np.ndarray:
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1:
+        raise ValueError(f"{name}: a one-dimensional series is needed, got shape {x.shape}")
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"{name}: the series holds non-finite values")
+    return x
+
+
+def reblocking(x) -> Reblocking:
+    """Block the series into pairs, pairs of pairs, ... (a trailing odd sample dropped at each
+    level) while two or more blocks remain, and give the error of the mean at each level."""
+    y = _series(x)
+    lengths, blocks, errors = [], [], []
+    length = 1
+    while y.size >= 2:
+        lengths.append(length)
+        blocks.append(y.size)
+        errors.append(math.sqrt(y.var(ddof=1) / y.size))
+        pairs = y.size // 2
+        y = 0.5 * (y[0 : 2 * pairs : 2] + y[1 : 2 * pairs : 2])
+        length *= 2
+    blocks = np.array(blocks)
+    errors = np.array(errors)
+    return Reblocking(np.array(lengths), blocks, errors, errors / np.sqrt(2.0 * (blocks - 1)))
+
+
+def plateau_block(rb: Reblocking, n: int, min_blocks=MIN_BLOCKS):
+    """The shortest block length B at which the reblocked error has reached its plateau by the
+    criterion of Lee, Drummond and Needs, B^3 > 2 n g_B^2 with g_B = (error_B / error_1)^2 the
+    inefficiency the blocks see, among levels with at least min_blocks blocks; None if none."""
+    if rb.errors.size == 0 or rb.errors[0] == 0.0:
+        return None
+    g = (rb.errors / rb.errors[0]) ** 2
+    ok = (rb.lengths.astype(float) ** 3 > 2.0 * n * g**2) & (rb.blocks >= min_blocks)
+    return int(rb.lengths[np.argmax(ok)]) if ok.any() else None
+
+
+def integrated_time(x, c=WINDOW_C) -> float:
+    """tau_int of the series (emcee's windowed estimate) corrected for the bias of the subtracted
+    mean, tau (1 + (2W + 1)/n) with the window W = c tau."""
+    x = _series(x)
+    tau = float(emcee.autocorr.integrated_time(x, c=c, tol=0)[0])
+    return tau * (1.0 + (2.0 * c * tau + 1.0) / x.size)
+
+
+def mean_error(x, tol=TOL, min_blocks=MIN_BLOCKS, c=WINDOW_C) -> Estimate:
+    """The mean of a correlated series and its error sqrt(tau var / n). Converged when the series
+    is at least tol tau long and its reblocked error reaches a plateau with min_blocks blocks
+    or more; otherwise the error is a lower bound and reason says why."""
+    x = _series(x)
+    n = x.size
+    if n < 2:
+        raise ValueError(f"x: at least 2 samples are needed, got {n}")
+    mean = float(x.mean())
+    var = float(x.var(ddof=1))
+    if var == 0.0:
+        return Estimate(mean, 0.0, 1.0, n, float(n), 0.0, True, "", 0.0, 1)
+    rb = reblocking(x)
+    plateau = plateau_block(rb, n, min_blocks)
+    level = list(rb.lengths).index(plateau) if plateau else len(rb.lengths) - 1
+    tau = integrated_time(x, c)
+    if not tau > 0.0:
+        # a window that sums to nothing: too few samples for an autocorrelation
+        tau = 1.0
+        reasons = [f"no autocorrelation time from {n} samples"]
+    else:
+        reasons = []
+    window = c * tau
+    if n < tol * tau:
+        reasons.append(f"{n} samples are {n / tau:.0f} tau_int (tau_int = {tau:.3g}), need {tol:g}")
+    if plateau is None:
+        reasons.append(
+            f"no reblocking plateau with {min_blocks} or more blocks (error still "
+            f"{rb.errors[level] / rb.errors[0]:.2f}x the naive one at blocks of "
+            f"{rb.lengths[level]})"
+        )
+    error = math.sqrt(tau * var / n)
+    error_error = error * 0.5 * math.sqrt(2.0 * (2.0 * window + 1.0) / n)
+    return Estimate(
+        mean,
+        error,
+        tau,
+        n,
+        n / tau,
+        error_error,
+        not reasons,
+        "; ".join(reasons),
+        float(rb.errors[level]),
+        plateau,
+    )
+
+
+def ratio_error(sums, counts, **kw) -> Estimate:
+    """The ratio v = sum(sums) / sum(counts) of two per-cycle series (a level's flow: the sum of
+    vx over its grains and the number of them, per cycle) and its error by the delta method:
+    the error of the mean of z_t = s_t - v c_t, itself correlated, over mean(c). Convergence as
+    mean_error's, on z."""
+    s = _series(sums, "sums")
+    c = _series(counts, "counts")
+    if s.shape != c.shape:
+        raise ValueError(f"sums and counts differ in length ({s.size} and {c.size})")
+    total = c.sum()
+    if not total > 0.0:
+        raise ValueError("counts: the series sums to no count, the ratio is undefined")
+    v = float(s.sum() / total)
+    z = mean_error(s - v * c, **kw)
+    scale = float(c.mean())
+    return Estimate(
+        v,
+        z.error / scale,
+        z.tau,
+        z.n,
+        z.n_eff,
+        z.error_error / scale,
+        z.converged,
+        z.reason,
+        z.block_error / scale,
+        z.plateau_block,
+    )
+
+
+@dataclass(frozen=True)
+class Equilibration:
+    """Where the settled part of a series starts: start = max(floor, detected), detected by
+    pymbar; settled False (with reason) when the detected start lies in the last half of the
+    series, where the series keeps drifting to its end."""
+
+    start: int
+    detected: int
+    floor: int
+    settled: bool
+    reason: str
+
+
+def equilibration(x, floor=FLOOR, samples=500) -> Equilibration:
+    """The start of the settled part of a series: pymbar's detectEquilibration (the start that
+    maximises n_eff of what remains), tried at about `samples` starts, and never before floor."""
+    x = _series(x)
+    n = x.size
+    if floor < 0 or floor > n - 2:
+        raise ValueError(f"floor: {floor} cycles cannot be discarded from a series of {n}")
+    detected = int(timeseries.detectEquilibration(x, fast=True, nskip=max(1, n // samples))[0])
+    start = max(floor, detected)
+    if detected > n // 2:
+        return Equilibration(
+            start,
+            detected,
+            floor,
+            False,
+            f"not settled: the series drifts until sample {detected} of {n}",
+        )
+    return Equilibration(start, detected, floor, True, "")
+
+
+def settled_mean(x, floor=FLOOR, **kw) -> Estimate:
+    """The mean of a run's per-cycle series after the discard equilibration chooses, with its
+    error; a series that has not settled is not converged."""
+    eq = equilibration(x, floor)
+    est = mean_error(np.asarray(x, dtype=float)[eq.start :], **kw)
+    reason = "; ".join(r for r in (eq.reason, est.reason) if r)
+    return Estimate(
+        **{
+            **est.__dict__,
+            "start": eq.start,
+            "settled": eq.settled,
+            "converged": est.converged and eq.settled,
+            "reason": reason,
+        }
+    )
+
+
+@dataclass(frozen=True)
+class Combined:
+    """The value of a point from R replicas and its one-sigma error (the half-width of a 68 %
+    interval). weighted: the inverse-variance mean of converged replicas (else the plain mean);
+    chi2 on dof = R - 1 with its p-value and the Birge ratio sqrt(chi2 / dof) of the replicas
+    about it; consistent False when p < ALPHA (reason says so: the within-run errors miss a
+    memory the replicas show). converged False, with reason, when error is a lower bound."""
+
+    value: float
+    error: float
+    replicas: int
+    weighted: bool
+    chi2: float
+    dof: int
+    p_value: float
+    birge: float
+    consistent: bool
+    converged: bool
+    reason: str
+
+
+@functools.lru_cache(maxsize=None)
+def student_factor(dof: int) -> float:
+    """How much wider a one-sigma (68.3 %) interval is when the sigma is estimated on dof
+    degrees of freedom: the Student t quantile over the normal one (1.08 for 7)."""
+    return float(stats.t.ppf(ONE_SIGMA, dof))
+
+
+def combine_replicas(estimates, alpha=ALPHA, min_scatter=MIN_SCATTER_REPLICAS) -> Combined:
+    """One point from independent replicas (Estimates of runs with different seeds).
+
+    All converged: the inverse-variance mean, its error 1/sqrt(sum w) multiplied by the Birge
+    ratio when that exceeds 1 (the replicas scatter more than their errors say: the common
+    factor k of x_i ~ N(mu, k^2 sigma_i^2) estimated by chi2/dof) and then by the Student t
+    quantile on R - 1 degrees of freedom over the normal one (the factor is itself estimated from
+    R replicas). Some not converged (their errors are lower bounds, no weights): the plain mean,
+    its error the larger of the scatter's, t s / sqrt(R), and the within-run bound,
+    sqrt(sum sigma_i^2) / R; converged only with min_scatter replicas or more, all settled."""
+    est = list(estimates)
+    r = len(est)
+    if r == 0:
+        raise ValueError("estimates: no replicas to combine")
+    x = np.array([e.mean for e in est])
+    sig = np.array([e.error for e in est])
+    if r == 1:
+        e = est[0]
+        return Combined(
+            e.mean, e.error, 1, False, 0.0, 0, 1.0, math.nan, True, e.converged, e.reason
+        )
+    dof = r - 1
+    t = student_factor(dof)
+    all_converged = all(e.converged for e in est)
+    reasons = []
+    if all_converged and np.all(sig > 0.0):
+        w = 1.0 / sig**2
+        value = float(np.sum(w * x) / np.sum(w))
+        chi2 = float(np.sum(w * (x - value) ** 2))
+        birge = math.sqrt(chi2 / dof)
+        error = 1.0 / math.sqrt(np.sum(w))
+        if birge > 1.0:
+            error *= birge * t
+        weighted = True
+        converged = True
+    else:
+        value = float(x.mean())
+        scatter = t * float(x.std(ddof=1)) / math.sqrt(r)
+        error = max(scatter, math.sqrt(float(np.sum(sig**2))) / r)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            chi2 = float(np.sum(((x - value) / sig) ** 2)) if np.all(sig > 0.0) else math.inf
+        birge = math.sqrt(chi2 / dof)
+        weighted = False
+        unconverged = sum(not e.converged for e in est)
+        converged = r >= min_scatter and all(e.settled for e in est)
+        if unconverged:
+            reasons.append(f"{unconverged} of {r} replicas not converged: error from their scatter")
+        if r < min_scatter:
+            reasons.append(f"{r} replicas, {min_scatter} needed for an error from their scatter")
+        if not all(e.settled for e in est):
+            reasons.append("a replica has not settled: the scatter cannot show the common drift")
+    p = float(stats.chi2.sf(chi2, dof))
+    consistent = p >= alpha
+    if not consistent:
+        reasons.insert(
+            0,
+            f"replicas disagree: chi2/dof = {chi2 / dof:.2f} on {dof} dof (p = {p:.2g}), "
+            f"error inflated by the Birge ratio {birge:.2f}",
+        )
+    return Combined(
+        value, error, r, weighted, chi2, dof, p, birge, consistent, converged, "; ".join(reasons)
+    )
+
+
+def cycles_for_error(estimate: Estimate, target: float) -> float:
+    """The length of run (in samples, the discarded start included) whose error would be target,
+    from error ~ n^-1/2 at fixed tau and variance: start + n (error / target)^2. For an estimate
+    that is not converged this is a lower bound, as its error is."""
+    _check_target(target)
+    return estimate.start + estimate.n * (estimate.error / target) ** 2
+
+
+@dataclass(frozen=True)
+class Plan:
+    """What a point needs next to reach a target error: action 'done', 'continue' (the run to
+    `cycles` in all), 'replicas' (`replicas` runs in all, each of `cycles`) or 'cap' (the target
+    is out of reach within the caps); reason says why."""
+
+    action: str
+    cycles: int
+    replicas: int
+    reason: str
+
+
+def _check_target(target):
+    if not (isinstance(target, (int, float)) and math.isfinite(target) and target > 0):
+        raise ValueError(f"target error: a positive finite number is needed, got {target!r}")
+
+
+def plan(estimate: Estimate, target: float, cap: int, replicas=1, max_replicas=16) -> Plan:
+    """The next step of a run whose estimate (of one run, settled_mean) misses a target error.
+
+    Continue the run while it is converged and the length it needs is within the cap per run:
+    continuing costs only the new cycles, a replica pays its own transient and is no better
+    estimate. Once the run is not converged, its tau is comparable to its length: continue to
+    the length convergence needs (TOL tau, at least twice the present one, as tau may be
+    underestimated) while that is within the cap; beyond it, only the scatter of replicas can
+    tell the error: run replicas of the capped length, MIN_SCATTER_REPLICAS at first, then as
+    many as the scatter's error needs. 'cap' when even max_replicas cannot reach the target."""
+    _check_target(target)
+    if cap < 2:
+        raise ValueError(f"cap: at least 2 cycles per run are needed, got {cap}")
+    total = estimate.start + estimate.n
+    if estimate.converged and estimate.error <= target:
+        return Plan("done", total, replicas, f"error {estimate.error:.3g} <= target {target:.3g}")
+    if estimate.converged:
+        need = math.ceil(cycles_for_error(estimate, target))
+        if need <= cap:
+            return Plan("continue", need, replicas, f"converged; {need} cycles reach {target:.3g}")
+        runs = math.ceil(replicas * (need - estimate.start) / (cap - estimate.start))
+        return _replicas(max(runs, MIN_SCATTER_REPLICAS), cap, max_replicas, f"{need} > cap {cap}")
+    need = math.ceil(max(estimate.start + TOL * estimate.tau, 2 * total))
+    if need <= cap and estimate.settled:
+        return Plan("continue", need, replicas, f"not converged ({estimate.reason}); run to {need}")
+    runs = math.ceil(replicas * (estimate.error / target) ** 2)
+    why = f"not converged within cap {cap} ({estimate.reason})"
+    return _replicas(max(runs, MIN_SCATTER_REPLICAS, replicas), cap, max_replicas, why)
+
+
+def _replicas(runs, cap, max_replicas, why) -> Plan:
+    if runs > max_replicas:
+        return Plan("cap", cap, max_replicas, f"{why}; {runs} replicas needed > {max_replicas}")
+    return Plan("replicas", cap, runs, f"{why}; {runs} replicas of {cap} cycles")
+
+
+def plan_replicas(combined: Combined, target: float, cap: int, max_replicas=16) -> Plan:
+    """The next step of a point measured as replicas of cap cycles: done when the combined
+    error is converged and at most target, else replicas in proportion to (error / target)^2."""
+    _check_target(target)
+    if combined.converged and combined.error <= target:
+        return Plan("done", cap, combined.replicas, f"error {combined.error:.3g} <= {target:.3g}")
+    runs = max(
+        math.ceil(combined.replicas * (combined.error / target) ** 2),
+        MIN_SCATTER_REPLICAS,
+        combined.replicas + 1,
+    )
+    return _replicas(runs, cap, max_replicas, f"replica error {combined.error:.3g} > {target:.3g}")
