@@ -3,23 +3,28 @@
 """Honest errors of means of correlated per-cycle series, of ratios of per-cycle sums, of replica
 sets, and the run length a target error needs: small pure functions on numpy arrays.
 
-Which library does what, and why (docs/errors.md derives and measures every rule):
+Which method and library does what, and why (docs/errors.md derives and measures every rule):
 
-* emcee.autocorr.integrated_time: the integrated autocorrelation time tau_int (the statistical
-  inefficiency, var(mean) = tau_int var(x) / n) from the FFT autocorrelation with Sokal's
-  automatic window (the smallest W >= c tau_int(W), c = 5). It is the standard estimator and
-  emcee's is small and well kept. Its tau is biased low by the subtraction of the sample mean,
-  by a factor of about 1 - (2W + 1)/n (Wolff, Comput. Phys. Commun. 156, 143 (2004), eq. 49),
-  which this module corrects; the error of tau is Madras and Sokal's, 2 (2W + 1)/n relative
-  variance. emcee's own tol test (n >= 50 tau_int) is the first half of the convergence rule.
-* Flyvbjerg-Petersen reblocking with the automatic plateau of Lee, Drummond and Needs (Phys. Rev.
-  B 83, 245124 (2011)): written here, since none of Debian's packages (pymbar, emcee,
-  statsmodels, scipy) has it; pyblock, which does, is not in Debian. It is the second half of
-  the convergence rule: a series whose blocked error still grows at the longest blocks it can
-  afford has a memory the window cannot see.
-* pymbar.timeseries.detectEquilibration (Chodera, J. Chem. Theory Comput. 12, 1799 (2016)): the
-  start that maximises the number of uncorrelated samples left; the discard is the larger of it
-  and a floor (the paper's 100 cycles).
+* The error of a mean is Flyvbjerg-Petersen reblocking (J. Chem. Phys. 91, 461 (1989)) read at
+  its plateau, chosen by the criterion of Lee, Drummond and Needs (Phys. Rev. B 83, 245124
+  (2011)) together with block means that no longer correlate with their neighbours. Written
+  here: none of Debian's packages (pymbar, emcee, statsmodels, scipy) has it, and pyblock, which
+  does, is not in Debian. Reblocking is the estimator because the flow of one cycle is the
+  increment of the centre of mass over that cycle: its autocorrelation has a large negative
+  lobe (-0.7 at lag 1 at take-off) and sums to nearly nothing, where an autocorrelation window
+  stops at the first lag and returns a negative time (emcee) or clips the inefficiency to 1
+  (pymbar's statisticalInefficiency, four times the true error there). Block means of the
+  increments are what the flow over a block is, and their variance is measured directly.
+* emcee.autocorr.integrated_time (Sokal's automatic window, c = 5), with the bias of the
+  subtracted mean corrected (Wolff, Comput. Phys. Commun. 156, 143 (2004), eq. 49), gives the
+  positive memory a window sees; emcee's own test, a series at least 50 of those times long,
+  is the second half of the convergence rule. emcee is small, well kept and in Debian.
+* The discarded start: the marginal standard error rule (MSER, White 1997; the standard of
+  simulation output analysis) on block means at the reblocking plateau, with a floor (the
+  paper's 100 cycles). pymbar.timeseries.detectEquilibration (Chodera 2016) maximises the
+  uncorrelated samples left, judged by pymbar's statisticalInefficiency; on these series that
+  is clipped to 1 everywhere, so it sees no transient (measured: a step of ten errors over the
+  first 300 cycles of a take-off run found at cycle 0-11), and pymbar is not used.
 * scipy.stats: chi-square and Student t quantiles for the replica combination.
 statsmodels' acf would duplicate emcee's autocorrelation and is not used.
 
@@ -33,7 +38,6 @@ from dataclasses import dataclass
 
 import emcee.autocorr
 import numpy as np
-from pymbar import timeseries
 from scipy import stats
 
 WINDOW_C = 5.0  # Sokal's window constant, emcee's default
@@ -49,12 +53,14 @@ emcee.autocorr.logger.disabled = True  # its warning is our converged flag and r
 
 @dataclass(frozen=True)
 class Estimate:
-    """The mean of a (per-cycle) series and its error. tau is the integrated autocorrelation
-    time in samples (var(mean) = tau var / n), n_eff = n / tau; error_error is the standard error
-    of error. converged is False, with a reason, when error is only a lower bound. start is the
-    number of samples discarded before n (0 unless equilibration chose it), settled False when
-    the series had not settled by its end. block_error is the reblocked error at the plateau
-    block plateau_block (or at the longest block with two or more blocks, plateau_block None)."""
+    """The mean of a (per-cycle) series and its error. tau is the statistical inefficiency in
+    samples, var(mean) = tau var / n (below 1 for an anticorrelated series), n_eff = n / tau;
+    error_error is the standard error of error. tau_window is emcee's windowed integrated
+    autocorrelation time (nan where the window sums to no positive time). converged is False,
+    with a reason, when error is only a lower bound. plateau_block is the block length of the
+    reblocking plateau (None: none reached). start is the number of samples discarded before
+    the n (0 unless equilibration chose it), settled False when the series had not settled by
+    its end."""
 
     mean: float
     error: float
@@ -64,7 +70,7 @@ class Estimate:
     error_error: float
     converged: bool
     reason: str
-    block_error: float
+    tau_window: float
     plateau_block: int = None
     start: int = 0
     settled: bool = True
@@ -73,12 +79,14 @@ class Estimate:
 @dataclass(frozen=True)
 class Reblocking:
     """Flyvbjerg-Petersen reblocking: for each block length (1, 2, 4, ... samples) the number
-    of blocks, the naive error of the mean of their means and its standard error."""
+    of blocks, the naive error of the mean of their means, its standard error, and the lag-1
+    autocorrelation of the block means (nan with fewer than 3 blocks)."""
 
     lengths: np.ndarray
     blocks: np.ndarray
     errors: np.ndarray
     error_errors: np.ndarray
+    lag1: np.ndarray
 
 
 def _series(x, name="x") -> np.ndarray:
@@ -90,86 +98,110 @@ def _series(x, name="x") -> np.ndarray:
     return x
 
 
+def _lag1(y) -> float:
+    if y.size < 3:
+        return math.nan
+    d = y - y.mean()
+    den = float(np.dot(d, d))
+    return float(np.dot(d[:-1], d[1:]) / den) if den > 0.0 else 0.0
+
+
 def reblocking(x) -> Reblocking:
     """Block the series into pairs, pairs of pairs, ... (a trailing odd sample dropped at each
     level) while two or more blocks remain, and give the error of the mean at each level."""
     y = _series(x)
-    lengths, blocks, errors = [], [], []
+    lengths, blocks, errors, lag1 = [], [], [], []
     length = 1
     while y.size >= 2:
         lengths.append(length)
         blocks.append(y.size)
         errors.append(math.sqrt(y.var(ddof=1) / y.size))
+        lag1.append(_lag1(y))
         pairs = y.size // 2
         y = 0.5 * (y[0 : 2 * pairs : 2] + y[1 : 2 * pairs : 2])
         length *= 2
     blocks = np.array(blocks)
     errors = np.array(errors)
-    return Reblocking(np.array(lengths), blocks, errors, errors / np.sqrt(2.0 * (blocks - 1)))
+    return Reblocking(
+        np.array(lengths),
+        blocks,
+        errors,
+        errors / np.sqrt(2.0 * (blocks - 1)),
+        np.array(lag1),
+    )
 
 
 def plateau_block(rb: Reblocking, n: int, min_blocks=MIN_BLOCKS):
-    """The shortest block length B at which the reblocked error has reached its plateau by the
-    criterion of Lee, Drummond and Needs, B^3 > 2 n g_B^2 with g_B = (error_B / error_1)^2 the
-    inefficiency the blocks see, among levels with at least min_blocks blocks; None if none."""
+    """The shortest block length B at which the reblocked error has reached its plateau, among
+    levels with at least min_blocks blocks: the criterion of Lee, Drummond and Needs,
+    B^3 > 2 n g_B^2 with g_B = (error_B / error_1)^2 the inefficiency the blocks see, and block
+    means uncorrelated with their neighbours (|lag-1 autocorrelation| < 2 / sqrt(blocks)), which
+    a series of increments (a falling curve) needs as well. None if no level qualifies."""
     if rb.errors.size == 0 or rb.errors[0] == 0.0:
         return None
     g = (rb.errors / rb.errors[0]) ** 2
-    ok = (rb.lengths.astype(float) ** 3 > 2.0 * n * g**2) & (rb.blocks >= min_blocks)
+    ok = (
+        (rb.lengths.astype(float) ** 3 > 2.0 * n * g**2)
+        & (rb.blocks >= min_blocks)
+        & (np.abs(rb.lag1) < 2.0 / np.sqrt(rb.blocks))
+    )
     return int(rb.lengths[np.argmax(ok)]) if ok.any() else None
 
 
 def integrated_time(x, c=WINDOW_C) -> float:
     """tau_int of the series (emcee's windowed estimate) corrected for the bias of the subtracted
-    mean, tau (1 + (2W + 1)/n) with the window W = c tau."""
+    mean, tau (1 + (2W + 1)/n) with the window W = c tau; nan when the window sums to no
+    positive time (an anticorrelated series: the flow per cycle is the increment of a position)."""
     x = _series(x)
     tau = float(emcee.autocorr.integrated_time(x, c=c, tol=0)[0])
+    if not tau > 0.0:
+        return math.nan
     return tau * (1.0 + (2.0 * c * tau + 1.0) / x.size)
 
 
 def mean_error(x, tol=TOL, min_blocks=MIN_BLOCKS, c=WINDOW_C) -> Estimate:
-    """The mean of a correlated series and its error sqrt(tau var / n). Converged when the series
-    is at least tol tau long and its reblocked error reaches a plateau with min_blocks blocks
-    or more; otherwise the error is a lower bound and reason says why."""
+    """The mean of a correlated series and its error: the reblocked error at the plateau.
+    Converged when the plateau is reached (plateau_block) and the series is at least tol
+    tau_window long (emcee's test; void when the window sees no positive memory); otherwise the
+    error, at the longest blocks that leave min_blocks, is a lower bound and reason says why."""
     x = _series(x)
     n = x.size
     if n < 2:
         raise ValueError(f"x: at least 2 samples are needed, got {n}")
     mean = float(x.mean())
-    var = float(x.var(ddof=1))
-    if var == 0.0:
-        return Estimate(mean, 0.0, 1.0, n, float(n), 0.0, True, "", 0.0, 1)
+    if float(x.var()) == 0.0:
+        return Estimate(mean, 0.0, 1.0, n, float(n), 0.0, True, "", 1.0, 1)
     rb = reblocking(x)
     plateau = plateau_block(rb, n, min_blocks)
-    level = list(rb.lengths).index(plateau) if plateau else len(rb.lengths) - 1
-    tau = integrated_time(x, c)
-    if not tau > 0.0:
-        # a window that sums to nothing: too few samples for an autocorrelation
-        tau = 1.0
-        reasons = [f"no autocorrelation time from {n} samples"]
-    else:
-        reasons = []
-    window = c * tau
-    if n < tol * tau:
-        reasons.append(f"{n} samples are {n / tau:.0f} tau_int (tau_int = {tau:.3g}), need {tol:g}")
+    reasons = []
     if plateau is None:
+        enough = np.nonzero(rb.blocks >= min(min_blocks, rb.blocks[0]))[0]
+        level = int(enough[-1])
         reasons.append(
-            f"no reblocking plateau with {min_blocks} or more blocks (error still "
-            f"{rb.errors[level] / rb.errors[0]:.2f}x the naive one at blocks of "
-            f"{rb.lengths[level]})"
+            f"no reblocking plateau with {min_blocks} or more blocks (at blocks of "
+            f"{rb.lengths[level]} the error is {rb.errors[level] / rb.errors[0]:.2f}x the naive "
+            f"one, block means correlated {rb.lag1[level]:+.2f})"
         )
-    error = math.sqrt(tau * var / n)
-    error_error = error * 0.5 * math.sqrt(2.0 * (2.0 * window + 1.0) / n)
+    else:
+        level = list(rb.lengths).index(plateau)
+    error = float(rb.errors[level])
+    tau = (error / rb.errors[0]) ** 2
+    tau_window = integrated_time(x, c)
+    if n < tol * tau_window:
+        reasons.append(
+            f"{n} samples are {n / tau_window:.0f} windowed tau_int ({tau_window:.3g}), "
+            f"need {tol:g}"
+        )
     return Estimate(
         mean,
         error,
         tau,
         n,
         n / tau,
-        error_error,
+        float(rb.error_errors[level]),
         not reasons,
         "; ".join(reasons),
-        float(rb.errors[level]),
+        tau_window,
         plateau,
     )
 
@@ -198,7 +230,7 @@ def ratio_error(sums, counts, **kw) -> Estimate:
         z.error_error / scale,
         z.converged,
         z.reason,
-        z.block_error / scale,
+        z.tau_window,
         z.plateau_block,
     )
 
@@ -206,34 +238,61 @@ def ratio_error(sums, counts, **kw) -> Estimate:
 @dataclass(frozen=True)
 class Equilibration:
     """Where the settled part of a series starts: start = max(floor, detected), detected by
-    pymbar; settled False (with reason) when the detected start lies in the last half of the
-    series, where the series keeps drifting to its end."""
+    MSER on block means of `batch` samples; settled False (with reason) when MSER's statistic
+    still falls at half the series (its bound): the series drifts on to its end."""
 
     start: int
     detected: int
     floor: int
+    batch: int
     settled: bool
     reason: str
 
 
-def equilibration(x, floor=FLOOR, samples=500) -> Equilibration:
-    """The start of the settled part of a series: pymbar's detectEquilibration (the start that
-    maximises n_eff of what remains), tried at about `samples` starts, and never before floor."""
+MIN_BATCHES = 20  # MSER needs this many block means to weigh a transient against the rest
+
+
+def mser_start(y) -> int:
+    """The truncation d of the marginal standard error rule (MSER: White, Simulation 69, 323
+    (1997)): the d that minimises sum_(j >= d) (y_j - mean(y[d:]))^2 / (m - d)^2, the squared
+    standard error of what remains, over the first half (d <= m / 2: beyond, the few means left
+    cannot judge themselves, the rule's usual bound)."""
+    y = np.asarray(y, dtype=float)
+    m = y.size
+    tail = np.cumsum(y[::-1])[::-1]
+    tail2 = np.cumsum((y * y)[::-1])[::-1]
+    left = np.arange(m, 0, -1, dtype=float)
+    stat = (tail2 - tail * tail / left) / left**2
+    return int(np.argmin(stat[: m // 2 + 1]))
+
+
+def equilibration(x, floor=FLOOR, min_batches=MIN_BATCHES) -> Equilibration:
+    """The start of the settled part of a series, never before floor: MSER on block means whose
+    length is the reblocking plateau of the series (block means uncorrelated, as MSER assumes;
+    the per-cycle flow is anticorrelated), or the longest blocks that leave min_batches."""
     x = _series(x)
     n = x.size
     if floor < 0 or floor > n - 2:
         raise ValueError(f"floor: {floor} cycles cannot be discarded from a series of {n}")
-    detected = int(timeseries.detectEquilibration(x, fast=True, nskip=max(1, n // samples))[0])
+    rb = reblocking(x)
+    affordable = rb.lengths[rb.blocks >= min_batches]
+    if affordable.size == 0:
+        return Equilibration(floor, 0, floor, 1, False, f"not settled: {n} samples are too few")
+    batch = min(plateau_block(rb, n) or affordable[-1], affordable[-1])
+    m = n // batch
+    d = mser_start(x[: m * batch].reshape(m, batch).mean(axis=1))
+    detected = int(batch * d)
     start = max(floor, detected)
-    if detected > n // 2:
+    if d >= m // 2:
         return Equilibration(
             start,
             detected,
             floor,
+            int(batch),
             False,
             f"not settled: the series drifts until sample {detected} of {n}",
         )
-    return Equilibration(start, detected, floor, True, "")
+    return Equilibration(start, detected, floor, int(batch), True, "")
 
 
 def settled_mean(x, floor=FLOOR, **kw) -> Estimate:
@@ -375,11 +434,12 @@ def plan(estimate: Estimate, target: float, cap: int, replicas=1, max_replicas=1
 
     Continue the run while it is converged and the length it needs is within the cap per run:
     continuing costs only the new cycles, a replica pays its own transient and is no better
-    estimate. Once the run is not converged, its tau is comparable to its length: continue to
-    the length convergence needs (TOL tau, at least twice the present one, as tau may be
-    underestimated) while that is within the cap; beyond it, only the scatter of replicas can
-    tell the error: run replicas of the capped length, MIN_SCATTER_REPLICAS at first, then as
-    many as the scatter's error needs. 'cap' when even max_replicas cannot reach the target."""
+    estimate. A run that is not converged has a memory comparable to its length: continue to
+    the length convergence needs (TOL tau_window, and at least twice the present length, as
+    the memory may be longer than it shows) while that is within the cap and the run has
+    settled; beyond it, only the scatter of replicas can tell the error: run replicas of the
+    capped length, MIN_SCATTER_REPLICAS at first, then as many as the scatter's error needs.
+    'cap' when even max_replicas cannot reach the target."""
     _check_target(target)
     if cap < 2:
         raise ValueError(f"cap: at least 2 cycles per run are needed, got {cap}")
@@ -392,7 +452,8 @@ def plan(estimate: Estimate, target: float, cap: int, replicas=1, max_replicas=1
             return Plan("continue", need, replicas, f"converged; {need} cycles reach {target:.3g}")
         runs = math.ceil(replicas * (need - estimate.start) / (cap - estimate.start))
         return _replicas(max(runs, MIN_SCATTER_REPLICAS), cap, max_replicas, f"{need} > cap {cap}")
-    need = math.ceil(max(estimate.start + TOL * estimate.tau, 2 * total))
+    window = estimate.tau_window if math.isfinite(estimate.tau_window) else 0.0
+    need = math.ceil(max(estimate.start + TOL * window, 2 * total))
     if need <= cap and estimate.settled:
         return Plan("continue", need, replicas, f"not converged ({estimate.reason}); run to {need}")
     runs = math.ceil(replicas * (estimate.error / target) ** 2)

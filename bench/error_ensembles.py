@@ -5,7 +5,7 @@
 the paper's protocol length, each run's per-cycle series (one block per cycle, nothing
 discarded by the engine), and for every point the seed-to-seed scatter of the run values against
 the errors each run reports, by the new estimator and by the old 10-block error (the mean of 10
-block means after 100 discarded cycles); then one long run against the ensemble. Prints the
+block means after 100 discarded cycles); then long runs at take-off against their ensembles. Prints the
 tables of docs/errors.md. Runs are kept in --work and reused (a finished summary of the same
 command is not run again)."""
 
@@ -26,6 +26,7 @@ from analysis import engines, results, uncertainty  # noqa: E402
 
 POINTS = {
     "take-off": dict(h=4, f=0.4, s=20),
+    "take-off, s = 40": dict(h=4, f=0.4, s=40),
     "above take-off": dict(h=4, f=0.45, s=20),
     "thick layer": dict(h=10, f=0.5, s=20),
     "strong flow": dict(h=6, f=0.6, s=20),
@@ -44,7 +45,7 @@ def command(params, cycles, seed, width, out):
 def run(cmd, out: Path):
     """Run cmd into out unless a finished run of the same command is there; its summary."""
     stamp = out / "command.json"
-    if stamp.exists() and json.loads(stamp.read_text()) == cmd[3:]:
+    if stamp.exists() and json.loads(stamp.read_text()) == cmd[3:-1]:
         s = results.Summary.load(out)
         if s.finished:
             return s
@@ -53,7 +54,7 @@ def run(cmd, out: Path):
         done = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
     if done.returncode != 0:
         sys.exit(f"{' '.join(map(str, cmd))} failed (exit {done.returncode}), see {out}/stdout")
-    stamp.write_text(json.dumps(cmd[3:]))
+    stamp.write_text(json.dumps(cmd[3:-1]))
     return results.Summary.load(out)
 
 
@@ -99,7 +100,7 @@ def scatter_row(name, values, errors, flags=None):
 
 
 def ensemble(name, params, seeds, cycles, width, work, pool):
-    outs = [work / name.replace(" ", "_") / f"seed{seed}" for seed in seeds]
+    outs = [work / name.replace(" ", "_").replace(",", "") / f"seed{seed}" for seed in seeds]
     cmds = [command(params, cycles, seed, width, out) for seed, out in zip(seeds, outs)]
     summaries = list(pool.map(run, cmds, outs))
     series = [np.array(s.block_values) for s in summaries]
@@ -151,13 +152,14 @@ def ensemble(name, params, seeds, cycles, width, work, pool):
     return series, new, comb
 
 
-def long_run(params, seed, cycles, width, work, pool):
-    """The long run, started at once (a future of its summary): it takes the longest."""
-    out = work / f"long_{cycles}" / f"seed{seed}"
-    return pool.submit(run, command(params, cycles, seed, width, out), out)
+def long_run(name, seed, cycles, width, work, pool):
+    """A long run, started at once (a future of its summary): it takes the longest."""
+    out = work / name.replace(" ", "_").replace(",", "") / f"long{cycles}_seed{seed}"
+    return pool.submit(run, command(POINTS[name], cycles, seed, width, out), out)
 
 
-def long_report(params, seed, cycles, width, summary, ensemble_comb):
+def long_report(name, seed, cycles, width, summary, ensemble_comb):
+    params = POINTS[name]
     x = np.array(summary.block_values)
     full = uncertainty.settled_mean(x)
     first = uncertainty.settled_mean(x[:1000])
@@ -184,7 +186,8 @@ def main():
     ap.add_argument("--seeds", type=int, default=8, help="seeds per point (1..N)")
     ap.add_argument("--cycles", type=int, default=1000)
     ap.add_argument("--width", type=float, default=90)
-    ap.add_argument("--long", type=int, default=20000, help="cycles of the long run (0: none)")
+    ap.add_argument("--long", type=int, default=10000, help="cycles of the long runs (0: none)")
+    ap.add_argument("--long-points", nargs="*", default=["take-off", "take-off, s = 40"])
     ap.add_argument("--points", nargs="*", default=list(POINTS), choices=list(POINTS))
     ap.add_argument("--work", type=Path, default=Path("runs/error_ensembles"))
     ap.add_argument("--jobs", type=int, default=2, help="kernel processes at once")
@@ -192,15 +195,17 @@ def main():
     seeds = list(range(1, args.seeds + 1))
     os.makedirs(args.work, exist_ok=True)
     with ThreadPoolExecutor(args.jobs) as pool:
-        if args.long:
-            long = long_run(POINTS["take-off"], LONG_SEED, args.long, args.width, args.work, pool)
+        longs = {
+            n: long_run(n, LONG_SEED, args.long, args.width, args.work, pool)
+            for n in (args.long_points if args.long else [])
+        }
         found = {
             n: ensemble(n, POINTS[n], seeds, args.cycles, args.width, args.work, pool)
             for n in args.points
         }
-        if args.long:
-            comb = found["take-off"][2] if "take-off" in found else None
-            long_report(POINTS["take-off"], LONG_SEED, args.long, args.width, long.result(), comb)
+        for n, future in longs.items():
+            comb = found[n][2] if n in found else None
+            long_report(n, LONG_SEED, args.long, args.width, future.result(), comb)
 
 
 if __name__ == "__main__":

@@ -39,7 +39,7 @@ sudo_cmd=()
 packages=(lammps liblammps-dev python3-lammps libopenmpi-dev openmpi-bin libeigen3-dev cmake g++
           make libgtest-dev python3-numpy python3-scipy python3-pytest python3-matplotlib
           python3-mpi4py dpkg-dev pkg-config git xz-utils slurm-wlm munge ffmpeg
-          nlohmann-json3-dev clang-format black pyflakes3 python3-pymbar python3-emcee)
+          nlohmann-json3-dev clang-format black pyflakes3 python3-emcee)
 # wanted, not needed: analysis/api.py returns a pandas DataFrame with it, plain rows without
 optional=(python3-pandas)
 

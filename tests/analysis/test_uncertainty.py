@@ -144,8 +144,9 @@ def test_a_drift_to_the_end_is_not_settled():
     assert not eq.settled and "not settled" in eq.reason
     e = u.settled_mean(x)
     assert not e.converged and "not settled" in e.reason
-    # a late step, too: the series settles only in its last half
-    assert not u.equilibration(step_series(800, seed=8)).settled
+    # a late step: MSER cannot place it (it ends in the last half), the reblocking sees memory
+    late = u.settled_mean(step_series(800, seed=8))
+    assert not late.converged and "plateau" in late.reason
 
 
 def level_series(m, n, v, seed):
