@@ -33,6 +33,7 @@ POINTS = {
 }
 OLD_DISCARD, OLD_BLOCKS = 100, 10
 LONG_SEED = 101  # apart from the ensembles' seeds
+LONG_RUNS = {"take-off": 10000, "take-off, s = 40": 20000}  # cycles
 
 
 def command(params, cycles, seed, width, out):
@@ -186,8 +187,7 @@ def main():
     ap.add_argument("--seeds", type=int, default=8, help="seeds per point (1..N)")
     ap.add_argument("--cycles", type=int, default=1000)
     ap.add_argument("--width", type=float, default=90)
-    ap.add_argument("--long", type=int, default=10000, help="cycles of the long runs (0: none)")
-    ap.add_argument("--long-points", nargs="*", default=["take-off", "take-off, s = 40"])
+    ap.add_argument("--no-long", action="store_true", help=f"without the long runs {LONG_RUNS}")
     ap.add_argument("--points", nargs="*", default=list(POINTS), choices=list(POINTS))
     ap.add_argument("--work", type=Path, default=Path("runs/error_ensembles"))
     ap.add_argument("--jobs", type=int, default=2, help="kernel processes at once")
@@ -196,8 +196,8 @@ def main():
     os.makedirs(args.work, exist_ok=True)
     with ThreadPoolExecutor(args.jobs) as pool:
         longs = {
-            n: long_run(n, LONG_SEED, args.long, args.width, args.work, pool)
-            for n in (args.long_points if args.long else [])
+            n: long_run(n, LONG_SEED, cycles, args.width, args.work, pool)
+            for n, cycles in ({} if args.no_long else LONG_RUNS).items()
         }
         found = {
             n: ensemble(n, POINTS[n], seeds, args.cycles, args.width, args.work, pool)
@@ -205,7 +205,7 @@ def main():
         }
         for n, future in longs.items():
             comb = found[n][2] if n in found else None
-            long_report(n, LONG_SEED, args.long, args.width, future.result(), comb)
+            long_report(n, LONG_SEED, LONG_RUNS[n], args.width, future.result(), comb)
 
 
 if __name__ == "__main__":

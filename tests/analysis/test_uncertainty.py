@@ -74,6 +74,29 @@ def test_series_only_a_few_tau_long_are_not_converged(lengths):
     assert np.sqrt(np.mean([e.error**2 for e in est])) < ar1_mean_sd(phi, n)
 
 
+def test_increments_of_a_bounded_position():
+    """The flow of a cycle is the increment of the centre of mass: v_t = xi_(t+1) - xi_t + eta_t,
+    a bounded jiggle xi (AR(1), phi = 0.5) and a small diffusive part eta (sd 0.3). The mean is
+    (xi_n - xi_0) / n + mean(eta): its error is ~ 4 times below the naive one, and the lag-1
+    autocorrelation of the series is strongly negative."""
+    m, n = 300, 1000
+    xi = ar1(0.5, n + 1, m, seed=21)
+    eta = 0.3 * np.random.default_rng(22).standard_normal((m, n))
+    v = np.diff(xi, axis=1) + eta
+    var_xi = 1.0 / (1.0 - 0.25)
+    truth = math.sqrt(2.0 * var_xi * (1.0 - 0.5**n) / n**2 + 0.09 / n)
+    realised = v.mean(axis=1).std(ddof=1)
+    assert abs(realised / truth - 1.0) < 3.0 / math.sqrt(2 * (m - 1))
+    est = estimates(v)
+    rms = math.sqrt(np.mean([e.error**2 for e in est]))
+    naive = math.sqrt(np.mean(v.var(axis=1, ddof=1) / n))
+    assert naive > 3.5 * truth
+    # blocks of increments approach the plateau from above (the jiggle's share falls as 1 / B):
+    # the estimate stays a little high at the blocks 1000 samples afford, never low
+    assert 0.95 < rms / truth < 1.5
+    assert np.mean([e.converged for e in est]) >= 0.9
+
+
 def test_white_noise():
     x = np.random.default_rng(5).normal(2.0, 3.0, size=(200, 1000))
     est = estimates(x)
@@ -252,6 +275,20 @@ def test_unconverged_replicas_take_their_error_from_the_scatter(r, converged):
     assert all(not c.weighted and c.converged == converged for c in sets)
     assert all("not converged" in c.reason for c in sets)
     assert abs(coverage(sets) - 0.683) < 0.03
+
+
+def test_a_memory_longer_than_the_runs_shows_in_the_replicas():
+    """White noise plus a slow, faint component (AR(1), tau = 2000) that each 1000-sample run sees
+    only as a constant offset: one run cannot know it, its replicas scatter by it."""
+    m, r, n = 40, 8, 1000
+    rng = np.random.default_rng(31)
+    slow = 0.2 * ar1(0.999, n, m * r, seed=32) * math.sqrt(1 - 0.999**2)
+    x = (rng.standard_normal((m * r, n)) + slow).reshape(m, r, n)
+    sets = [u.combine_replicas(estimates(reps)) for reps in x]
+    assert np.mean([not c.consistent for c in sets]) > 0.8
+    assert all("disagree" in c.reason for c in sets if not c.consistent)
+    # the point's error follows the scatter: the true value (0) within it about 68 % of sets
+    assert 0.5 < np.mean([abs(c.value) < c.error for c in sets]) < 0.9
 
 
 def test_unsettled_replicas_are_not_converged():
