@@ -44,6 +44,7 @@ WINDOW_C = 5.0  # Sokal's window constant, emcee's default
 TOL = 50.0  # a converged series is at least TOL tau_int long (emcee's default tol)
 MIN_BLOCKS = 8  # the reblocking plateau must leave this many blocks
 FLOOR = 100  # cycles always discarded: the paper's protocol
+MIN_BATCHES = 20  # MSER needs this many block means to weigh a transient against the rest
 ALPHA = 0.01  # replicas are inconsistent when their chi-square has a p-value below this
 MIN_SCATTER_REPLICAS = 4  # fewest replicas whose scatter alone is an error estimate
 ONE_SIGMA = stats.norm.cdf(1.0)  # 0.8413: the quantile of a one-sigma half-width
@@ -247,9 +248,6 @@ class Equilibration:
     batch: int
     settled: bool
     reason: str
-
-
-MIN_BATCHES = 20  # MSER needs this many block means to weigh a transient against the rest
 
 
 def mser_start(y) -> int:
@@ -467,15 +465,29 @@ def _replicas(runs, cap, max_replicas, why) -> Plan:
     return Plan("replicas", cap, runs, f"{why}; {runs} replicas of {cap} cycles")
 
 
-def plan_replicas(combined: Combined, target: float, cap: int, max_replicas=16) -> Plan:
-    """The next step of a point measured as replicas of cap cycles: done when the combined
-    error is converged and at most target, else replicas in proportion to (error / target)^2."""
+def plan_replicas(
+    combined: Combined, target: float, cycles: int, cap: int, max_replicas=16
+) -> Plan:
+    """The next step of a point measured as replicas of `cycles` cycles each (the rule the
+    docs recommend): done when the combined error is converged and at most target. While the
+    replicas agree (each converged, chi-square consistent), continue every one of them, to
+    cycles (error / target)^2 in all, if that is within the cap: the same cycles buy the same
+    error, and no new transient is paid. Where they disagree, or a replica is not converged, the
+    memory is longer than the runs and only more replicas shrink the error (as 1/sqrt(R)): add
+    them, at the capped length, in proportion to (error / target)^2."""
     _check_target(target)
+    r = combined.replicas
     if combined.converged and combined.error <= target:
-        return Plan("done", cap, combined.replicas, f"error {combined.error:.3g} <= {target:.3g}")
-    runs = max(
-        math.ceil(combined.replicas * (combined.error / target) ** 2),
-        MIN_SCATTER_REPLICAS,
-        combined.replicas + 1,
+        return Plan("done", cycles, r, f"error {combined.error:.3g} <= {target:.3g}")
+    grow = (combined.error / target) ** 2
+    if combined.weighted and combined.consistent:
+        need = math.ceil(cycles * grow)
+        if need <= cap:
+            return Plan(
+                "continue", need, r, f"replicas agree; {need} cycles each reach {target:.3g}"
+            )
+    runs = max(math.ceil(r * grow), MIN_SCATTER_REPLICAS, r + 1)
+    why = f"replica error {combined.error:.3g} > {target:.3g}" + (
+        "" if combined.consistent else " (replicas disagree)"
     )
-    return _replicas(runs, cap, max_replicas, f"replica error {combined.error:.3g} > {target:.3g}")
+    return _replicas(runs, cap, max_replicas, why)

@@ -347,8 +347,17 @@ def test_plan_rules():
 
 
 def test_plan_replicas():
-    sets = replica_sets(8, 1, 1.0, seed=7)[0]
-    assert u.plan_replicas(sets, 1.0, cap=1000).action == "done"
-    p = u.plan_replicas(sets, sets.error / 2, cap=1000, max_replicas=64)
-    assert p.action == "replicas" and p.replicas == 4 * 8
-    assert u.plan_replicas(sets, sets.error / 2, cap=1000, max_replicas=16).action == "cap"
+    agree = replica_sets(8, 1, 1.0, seed=7)[0]
+    assert agree.consistent and agree.weighted
+    assert u.plan_replicas(agree, 1.0, cycles=1000, cap=10000).action == "done"
+    # replicas that agree continue, to four times the length for half the error
+    p = u.plan_replicas(agree, agree.error / 2, cycles=1000, cap=10000)
+    assert (p.action, p.cycles, p.replicas) == ("continue", 4000, 8)
+    # beyond the cap: four times the replicas instead
+    p = u.plan_replicas(agree, agree.error / 2, cycles=1000, cap=2000, max_replicas=64)
+    assert (p.action, p.replicas) == ("replicas", 32)
+    assert u.plan_replicas(agree, agree.error / 2, 1000, 2000, max_replicas=16).action == "cap"
+    # replicas that disagree: more replicas, never a longer run
+    disagree = next(c for c in replica_sets(8, 50, 3.0, seed=8) if not c.consistent)
+    p = u.plan_replicas(disagree, disagree.error / 2, cycles=1000, cap=100000, max_replicas=64)
+    assert p.action == "replicas" and p.replicas == 32 and "disagree" in p.reason
