@@ -13,7 +13,7 @@ Which method and library does what, and why (docs/errors.md derives and measures
   increment of the centre of mass over that cycle: its autocorrelation has a large negative
   lobe (-0.7 at lag 1 at take-off) and sums to nearly nothing, where an autocorrelation window
   stops at the first lag and returns a negative time (emcee) or clips the inefficiency to 1
-  (pymbar's statisticalInefficiency, four times the true error there). Block means of the
+  (pymbar's statisticalInefficiency: 3.5-3.9 times the true error there). Block means of the
   increments are what the flow over a block is, and their variance is measured directly.
 * emcee.autocorr.integrated_time (Sokal's automatic window, c = 5), with the bias of the
   subtracted mean corrected (Wolff, Comput. Phys. Commun. 156, 143 (2004), eq. 49), gives the
@@ -448,7 +448,7 @@ def plan(estimate: Estimate, target: float, cap: int, replicas=1, max_replicas=1
         need = math.ceil(cycles_for_error(estimate, target))
         if need <= cap:
             return Plan("continue", need, replicas, f"converged; {need} cycles reach {target:.3g}")
-        runs = math.ceil(replicas * (need - estimate.start) / (cap - estimate.start))
+        runs = math.ceil(replicas * (need - estimate.start) / max(cap - estimate.start, 1))
         return _replicas(max(runs, MIN_SCATTER_REPLICAS), cap, max_replicas, f"{need} > cap {cap}")
     window = estimate.tau_window if math.isfinite(estimate.tau_window) else 0.0
     need = math.ceil(max(estimate.start + TOL * window, 2 * total))
