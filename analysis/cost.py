@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Estimated cost of a scene point, grains x steps, and the wall time it implies on each engine:
-the sweep runs the longest points first and sizes its Slurm tasks and time limits from it."""
+the sweep runs the longest points first, gives each point a timeout and sizes its Slurm tasks
+from it, and reproduce estimates the cost of --full from it."""
 
 import math
 import statistics
@@ -9,12 +10,20 @@ import statistics
 from analysis import engines
 from analysis.parameters import steps_per_cycle
 
-# Grain-steps per second on one core (README, Performance: kernel 1.8e7 to 2.7e7, LAMMPS
-# 4.5e6 to 8.2e6 on this machine), rounded down so that estimates err on the long side. Keyed by
-# engine family: every plugin:YEAR host runs the same styles at the plugin's rate.
-RATE = {"reference": 1.5e7, "launcher": 4.5e6, "plugin": 4.5e6}
+# Steady-state grain-steps per second on one core (docs/performance.md, What a step costs: the
+# kernel 3.3e7 to 4.1e7, LAMMPS 2.1e7 to 2.5e7 for h = 4 to 32), rounded down so that estimates
+# err on the long side (a whole point also settles and keeps its books: docs/performance.md,
+# What a point costs). Keyed by engine family: every plugin:YEAR host runs the same styles at
+# the plugin's rate.
+RATE = {"reference": 3.0e7, "launcher": 1.8e7, "plugin": 1.8e7}
 # Seconds to start an engine and build the scene (LAMMPS parses the decks and loads the styles).
 STARTUP = {"reference": 0.5, "launcher": 2.0, "plugin": 2.0}
+# A point's run is timed at steady state when its integration took at least this long (seconds
+# beyond the start-up): a shorter run measures the start-up, not the rate.
+STEADY = 5.0
+# A point may run SLACK times its estimate plus MARGIN seconds before its timeout stops it.
+SLACK = 3.0
+MARGIN = 60.0
 
 
 def grains(values: dict) -> int:
@@ -33,15 +42,25 @@ def grain_steps(values: dict) -> float:
 
 def seconds(values: dict, engine: engines.Engine, ranks: int = 1, rate: float = None) -> float:
     """Estimated wall time of one point on ranks MPI ranks: start-up plus grain-steps at `rate`
-    per rank (the engine's default rate unless a measured one is given)."""
+    per rank (the engine's steady-state rate unless a measured one is given)."""
     family = engine.family
     return STARTUP[family] + grain_steps(values) / ((rate or RATE[family]) * ranks)
 
 
-def measured_rate(finished) -> float:
-    """Grain-steps per second per rank from finished points, [(values, ranks, wall_time)]: the
-    median over points whose run took long enough to measure (None if there is none)."""
+def timeout(estimate: float) -> float:
+    """The time a point of this estimate may run before it is stopped: SLACK x estimate +
+    MARGIN (a point that has not ended by then hangs, or runs far slower than it should)."""
+    return SLACK * estimate + MARGIN
+
+
+def measured_rate(finished, engine: engines.Engine) -> float:
+    """Grain-steps per second per rank at steady state, from finished points [(values, ranks,
+    wall_time)] on the engine: the median over the points whose integration, the wall time less
+    the engine's start-up, took at least STEADY seconds (None if there is none)."""
+    startup = STARTUP[engine.family]
     rates = [
-        grain_steps(v) * 1.0 / (ranks * wall) for v, ranks, wall in finished if wall and wall > 5.0
+        grain_steps(v) / (ranks * (wall - startup))
+        for v, ranks, wall in finished
+        if wall and wall - startup >= STEADY
     ]
     return statistics.median(rates) if rates else None

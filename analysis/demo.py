@@ -3,9 +3,8 @@
 """python3 -m analysis demo: one scene, its flow table, profile plot and snapshot."""
 
 import sys
-from pathlib import Path
 
-from analysis import engines, parameters, plots
+from analysis import engines, parameters, paths, plots
 
 DEFAULTS = parameters.defaults()
 
@@ -18,7 +17,9 @@ def add_parser(sub):
         d.add_argument(f"--{name}", type=int, default=DEFAULTS[name])
     d.add_argument("--engine", type=engines.argument, default="launcher")
     d.add_argument("--np", type=int, default=1)
-    d.add_argument("--out", default="runs/demo")
+    d.add_argument(
+        "--out", default="runs/demo", type=paths.caller_path, help="output directory (runs/demo)"
+    )
     d.set_defaults(run=run)
 
 
@@ -32,7 +33,7 @@ def run(args):
         blocks=args.blocks,
         image="yes",
     )
-    out = Path(args.out)
+    out = args.out
     engine = engines.get(args.engine)
     print(
         f"running the sawtooth scene {params} with the {engine.name} engine into {out} ...",
@@ -45,11 +46,7 @@ def run(args):
     summary = res.summary()
     print(f"done in {res.wall_time:.0f} s\n")
     print(summary.table())
-    plots.profile_plot(
-        [(f"s={args.s} f={args.f} h={args.h}", summary)],
-        out / "profile.png",
-        title="stratified flow v(z)",
-    )
+    plots.profile_plot([summary], out / "profile.png", title=f"stratified flow v(z), h = {args.h}")
     plots.snapshot_plot(out / "snapshot.dump", summary, out / "snapshot.png")
     print(f"\nwrote {out / 'profile.png'} and {out / 'snapshot.png'}")
     return 0

@@ -33,18 +33,20 @@ DECK_HEAD = (
 PATHS_FILE = "sawtooth_paths.json"
 NAMES = ("launcher", "plugin", "plugin:<year>", "reference")
 
-# how a run can end; the first four after "finished" are the tags the engines print
-KINDS = (
-    "finished",
+# how a run can end: finished, a stop tag the engines print (ENGINE_CONTRACT.md section 4), or
+# what the harness saw
+STOP_TAGS = (
     "overlap_limit",
     "step_limit",
     "non_finite",
     "lost_grains",
-    "error",
-    "killed",
-    "timeout",
+    "incomplete",
+    "signal",
+    "io_error",
+    "busy",
+    "control",
 )
-STOP_TAGS = KINDS[1:5]
+KINDS = ("finished", *STOP_TAGS, "error", "killed", "timeout")
 
 
 # ---------------------------------------------------------------------------------------------

@@ -8,11 +8,11 @@ A run of L measured cycles is its first L cycles (the same seed gives exactly th
 is the mean of the first L/5 block values, its error the standard error of 10 equal groups of
 them (docs/model.md's 10 blocks), and its wall time the measured one scaled by (equilibrate + L) /
 (equilibrate + max L). The 'difference' is |flow - flow(finest dt, longest run)|, whose own error
-is the combination of both block errors. Output: error_vs_runtime.csv and .png in --out."""
+is the combination of both block errors; the reference run itself (difference 0) has no point
+on the logarithmic axis. Output: error_vs_runtime.csv (units in its header) and .png in --out;
+--redraw draws the .png again from the CSV there, running nothing."""
 
-import csv
 import sys
-from pathlib import Path
 
 import matplotlib
 
@@ -20,7 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from analysis import engines, parameters  # noqa: E402
+from analysis import engines, figures, parameters, paths  # noqa: E402
 from analysis.figures import CONTOUR_INTERVAL  # noqa: E402
 
 DEFAULTS = parameters.defaults()
@@ -47,7 +47,7 @@ def run_one(engine: engines.Engine, scene, dt, cycles, equilibrate, out):
         blocks=cycles // SMALL_BLOCK,
         strata="no",
     )
-    res = engine.run_scene(params, out)
+    res = engine.run_scene({**params, **parameters.no_restarts(engine)}, out)
     summary = res.summary()
     if res.returncode != 0 or summary is None:
         tail = " | ".join(l for l in res.output.splitlines()[-3:] if l.strip())
@@ -71,8 +71,35 @@ def add_parser(sub):
     )
     p.add_argument("--lengths", type=int, nargs="+", default=[50, 100, 200, 500, 1000])
     p.add_argument("--equilibrate", type=int, default=DEFAULTS["equilibrate"])
-    p.add_argument("--out", default="runs/error_vs_runtime")
+    p.add_argument(
+        "--out",
+        default="runs/error_vs_runtime",
+        type=paths.caller_path,
+        help="output directory (runs/error_vs_runtime)",
+    )
+    p.add_argument(
+        "--redraw",
+        action="store_true",
+        help="draw error_vs_runtime.png again from the error_vs_runtime.csv in --out",
+    )
     p.set_defaults(run=run)
+
+
+FIELDS = [
+    "engine",
+    "f",
+    "s",
+    "h",
+    "dt",
+    "cycles",
+    "status",
+    "flow",
+    "err",
+    "difference",
+    "difference_err",
+    "wall_time",
+    "message",
+]
 
 
 def run(args):
@@ -87,7 +114,16 @@ def run(args):
     if any(dt <= 0 for dt in args.dts):
         print("error_vs_runtime: --dts must be positive", file=sys.stderr)
         return 2
-    out = Path(args.out)
+    out = args.out
+    if args.redraw:
+        table = out / "error_vs_runtime.csv"
+        if not table.exists():
+            print(f"error_vs_runtime: {table} is missing: nothing to redraw", file=sys.stderr)
+            return 2
+        rows = figures.read_table(table)
+        figures.save(plot(rows), out / "error_vs_runtime.png")
+        print(f"drew {out / 'error_vs_runtime.png'}")
+        return 0
     out.mkdir(parents=True, exist_ok=True)
     scene = dict(f=args.f, s=args.s, h=args.h)
     longest = max(args.lengths)
@@ -112,6 +148,7 @@ def run(args):
             for length in sorted(args.lengths):
                 row = dict(
                     engine=engine.name,
+                    **scene,
                     dt=dt,
                     cycles=length,
                     status="ok" if values else "failed",
@@ -127,23 +164,8 @@ def run(args):
                         wall_time=wall * (args.equilibrate + length) / (args.equilibrate + longest),
                     )
                 rows.append(row)
-    fields = [
-        "engine",
-        "dt",
-        "cycles",
-        "status",
-        "flow",
-        "err",
-        "difference",
-        "difference_err",
-        "wall_time",
-        "message",
-    ]
-    with open(out / "error_vs_runtime.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=fields)
-        w.writeheader()
-        w.writerows(rows)
-    plot(rows, out / "error_vs_runtime.png", scene)
+    figures.write_table(out / "error_vs_runtime.csv", rows, FIELDS)
+    figures.save(plot(rows), out / "error_vs_runtime.png")
     print_table(rows)
     print(f"\nwrote {out / 'error_vs_runtime.csv'} and {out / 'error_vs_runtime.png'}")
     return 0
@@ -164,8 +186,11 @@ def print_table(rows):
         )
 
 
-def plot(rows, path, scene):
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+def plot(rows):
+    """The block error (solid) and the distance from the reference run (dotted, open markers)
+    against wall time, per engine and dt; a difference of exactly 0 (the reference run itself)
+    has no place on the logarithmic axis and is left out."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.8), layout="constrained")
     markers = {"launcher": "o", "plugin": "s", "reference": "^"}
     for engine in sorted({r["engine"] for r in rows}):
         for dt in sorted({r["dt"] for r in rows}):
@@ -174,16 +199,16 @@ def plot(rows, path, scene):
             ]
             if not sel:
                 continue
-            t = [r["wall_time"] for r in sel]
             (line,) = ax.loglog(
-                t,
+                [r["wall_time"] for r in sel],
                 [r["err"] for r in sel],
                 marker=markers.get(engine, "o"),
-                label=f"{engine}, dt={dt:g}: block error",
+                label=f"{engine}, dt = {dt:g} τ",
             )
+            apart = [r for r in sel if r["difference"] > 0]
             ax.loglog(
-                t,
-                [max(r["difference"], 1e-5) for r in sel],
+                [r["wall_time"] for r in apart],
+                [r["difference"] for r in apart],
                 ls=":",
                 marker=markers.get(engine, "o"),
                 mfc="none",
@@ -191,19 +216,20 @@ def plot(rows, path, scene):
             )
     ax.axhline(CONTOUR_INTERVAL, color="k", lw=0.8, ls="--")
     ax.text(
-        ax.get_xlim()[0] * 1.1,
-        CONTOUR_INTERVAL + 0.0007,
-        f"paper's contour interval {CONTOUR_INTERVAL:g}",
+        0.02,
+        CONTOUR_INTERVAL * 1.06,
+        f"the paper's contour interval, {CONTOUR_INTERVAL:g} σ/τ",
         fontsize=7,
+        transform=ax.get_yaxis_transform(),
     )
-    ax.set_xlabel("wall time (s, one core)")
-    ax.set_ylabel("error of the overall flow")
+    scene = rows[0] if rows else {}
+    ax.set_xlabel("wall time of the run (s, one core)")
+    ax.set_ylabel("error of the overall flow (σ/τ)")
     ax.set_title(
-        f"f = {scene['f']}, s = {scene['s']}, h = {scene['h']}: solid = block error, "
-        f"dotted = |difference from finest dt, longest run|",
+        f"f = {scene.get('f', 0):g}/τ, s = {scene.get('s', 0):g}, h = {scene.get('h', 0):g}; "
+        "solid: the block error (one standard error of 10 block means)\n"
+        "dotted, open markers: |difference from the run at the finest dt and longest length|",
         fontsize=8,
     )
     ax.legend(fontsize=6)
-    fig.tight_layout()
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
+    return fig

@@ -44,14 +44,20 @@ def read_dump_frames(path):
     return np.array(steps), {name: np.stack([f[name] for f in frames]) for name in frames[0]}
 
 
+def read_dump_step(path):
+    """Last snapshot of a text 'dump custom' / write_dump file, as (timestep, column arrays
+    sorted by id)."""
+    last = None
+    for last in iter_dump_frames(path):
+        pass
+    if last is None:
+        raise ValueError(f"{path} holds no snapshot")
+    return last
+
+
 def read_dump(path) -> dict:
     """Last snapshot of a text 'dump custom' / write_dump file, as column arrays sorted by id."""
-    frame = None
-    for _, frame in iter_dump_frames(path):
-        pass
-    if frame is None:
-        raise ValueError(f"{path} holds no snapshot")
-    return frame
+    return read_dump_step(path)[1]
 
 
 def read_sphere_data(path) -> dict:

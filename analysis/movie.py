@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """python3 -m analysis movie: a few base cycles of a scene as an animation (MP4 through ffmpeg,
-GIF where ffmpeg is missing): base disks, grains coloured by the level they hold for the cycle,
-the measured level flows as arrows, and the phase of the base."""
+GIF where ffmpeg is missing): grains coloured by the level they hold for the cycle (with their
+colour key), the base drawn at its phase from its geometry (the dump need not hold it), the
+measured level flows as arrows with their key, on axes in grain diameters."""
 
 import shutil
 import sys
@@ -12,15 +13,16 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 from matplotlib import animation  # noqa: E402
-from matplotlib.collections import PatchCollection  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
+from matplotlib.cm import ScalarMappable  # noqa: E402
+from matplotlib.colors import BoundaryNorm  # noqa: E402
 
-from analysis import engines, parameters  # noqa: E402
+from analysis import engines, figures, model, parameters, paths, plots  # noqa: E402
 from analysis.lammps_files import iter_dump_frames  # noqa: E402
 from analysis.model import base_height, base_phase, levels_at_minimum  # noqa: E402
 
-GRAIN_TYPE, BASE_TYPE = 1, 2
+GRAIN_TYPE = plots.GRAIN_TYPE
 ARROW_REACH = 0.25  # the longest arrow spans this fraction of the window shown
 MIN_COUNT = 2.0  # levels holding fewer grains on average get no arrow (as in Figs. 5, 6)
 DEFAULTS = parameters.defaults()
@@ -61,71 +63,73 @@ def assign_levels(frames, steps_per_cycle, y0, dz):
     return out
 
 
-def render(frames, levels, summary, path, steps_per_cycle, amplitude, x_range, fps=20, dpi=100):
-    """Draws the frames into path (.mp4 through ffmpeg, .gif through Pillow)."""
+def level_key(nlevels):
+    """The colour map and norm of the levels 0 .. nlevels-1, one colour each."""
+    cmap = plt.get_cmap("viridis", max(nlevels, 2))
+    return cmap, BoundaryNorm(np.arange(-0.5, max(nlevels, 2) + 0.5), cmap.N)
+
+
+def frame_figure(frames, levels, summary, x_range):
+    """The movie's figure and its draw(k), which draws frame k: the grains in the window x_range
+    coloured by their level (a colour bar names the levels), the base drawn at its phase from its
+    geometry, the level flows as arrows carried with the base and their key, axes in sigma."""
     lo, hi = x_range
+    values = plots.run_values(summary)
+    steps_per_cycle = int(summary.data["steps_per_cycle"])
+    amplitude = float(values["A"])
     nlev = max(max(lv.values(), default=0) for lv in levels) + 1
-    cmap = plt.get_cmap("viridis", max(nlev, 2))
+    cmap, norm = level_key(nlev)
     flows = [(l.z, l.v) for l in summary.levels(min_count=MIN_COUNT)]
     reach = ARROW_REACH * (hi - lo)
     scale = reach / max([abs(v) for _, v in flows] + [1e-3])
     x_arrow = hi + 1.0 + reach
-    ymax = max(float(fr["y"][fr["type"] == GRAIN_TYPE].max()) for fr in frames) + 1.0
+    top = max(float(fr["y"][fr["type"] == GRAIN_TYPE].max()) for fr in frames) + 0.5
+    top = max([top] + [z + 2 * amplitude for z, _ in flows]) + 1.0
     span = x_arrow + reach + 0.5 - lo
-    fig, ax = plt.subplots(figsize=(10, 10 * (ymax + 0.5) / span + 0.5))
+    fig, ax = plt.subplots(figsize=(10, 10 * (top + 2.0) / span + 1.8), layout="constrained")
+    bar = fig.colorbar(
+        ScalarMappable(norm=norm, cmap=cmap),
+        ax=ax,
+        ticks=range(nlev),
+        location="bottom",
+        shrink=0.5,
+        aspect=40,
+    )
+    bar.set_label(f"level held this cycle (dz = {float(values['dz']):g} σ)", fontsize=8)
+    bar.ax.tick_params(labelsize=6)
+    disks = model.base_disks(values)
+    disks = disks[(disks[:, 0] >= lo - 1) & (disks[:, 0] <= hi + 1)]
 
     def draw(k):
         ax.clear()
         fr, lv = frames[k], levels[k]
-        sel = (fr["x"] >= lo - 1) & (fr["x"] <= hi + 1)
-        base = sel & (fr["type"] == BASE_TYPE)
-        grains = sel & (fr["type"] == GRAIN_TYPE)
-        ax.add_collection(
-            PatchCollection(
-                [
-                    Circle((x, y), r)
-                    for x, y, r in zip(fr["x"][base], fr["y"][base], fr["radius"][base])
-                ],
-                facecolor="#555555",
-                edgecolor="none",
-            )
-        )
-        colours = [cmap(lv.get(int(i), 0)) for i in fr["id"][grains]]
-        ax.add_collection(
-            PatchCollection(
-                [
-                    Circle((x, y), r)
-                    for x, y, r in zip(fr["x"][grains], fr["y"][grains], fr["radius"][grains])
-                ],
-                facecolor=colours,
-                edgecolor="k",
-                lw=0.2,
-            )
-        )
+        sel = (fr["x"] >= lo - 1) & (fr["x"] <= hi + 1) & (fr["type"] == GRAIN_TYPE)
+        grains = {c: fr[c][sel] for c in ("x", "y", "radius")}
+        colours = [cmap(norm(lv.get(int(i), 0))) for i in fr["id"][sel]]
         phase = base_phase(fr["step"], steps_per_cycle)
         y_base = base_height(phase, amplitude)
-        for z, v in flows:
-            # arrows at the level centres, carried with the base (levels are measured from it)
-            ax.annotate(
-                "",
-                xy=(x_arrow + scale * v, z + y_base),
-                xytext=(x_arrow, z + y_base),
-                arrowprops=dict(arrowstyle="->", color="tab:blue" if v > 0 else "tab:red", lw=1.5),
-            )
+        figures.draw_scene(ax, grains, disks + [0.0, y_base], float(values["base_d"]), colours)
+        # arrows at the level centres, carried with the base (levels are measured from it)
+        figures.arrows(ax, flows, x_arrow, scale, y_shift=y_base, key_y=top - 0.5)
         ax.axvline(hi + 0.5, color="0.7", lw=0.5)
         ax.set_xlim(lo, x_arrow + reach + 0.5)
-        ax.set_ylim(-0.5, ymax)
+        ax.set_ylim(-0.6, top + 0.6)
         ax.set_aspect("equal")
-        ax.set_xticks([])
-        ax.set_yticks([])
-        cycle = fr["step"] // steps_per_cycle
+        ax.set_xlabel(figures.LABELS["x"], fontsize=8)
+        ax.set_ylabel(figures.LABELS["y"], fontsize=8)
+        ax.tick_params(labelsize=7)
         ax.set_title(
-            f"cycle {cycle}, base phase {phase:.2f} (y_base = {y_base:.2f}); colour = "
-            f"level held this cycle; arrows = level flow x{scale:.3g}",
+            f"cycle {fr['step'] // steps_per_cycle}, base phase {phase:.2f} (y_base = "
+            f"{y_base:.2f} σ); arrows: level flow, carried with the base",
             fontsize=8,
         )
 
-    fig.subplots_adjust(left=0.01, right=0.99, bottom=0.01, top=0.92)
+    return fig, draw
+
+
+def render(frames, levels, summary, path, x_range, fps=20, dpi=100):
+    """Draws the frames into path (.mp4 through ffmpeg, .gif through Pillow)."""
+    fig, draw = frame_figure(frames, levels, summary, x_range)
     anim = animation.FuncAnimation(fig, draw, frames=len(frames))
     path = Path(path)
     if path.suffix == ".mp4":
@@ -165,7 +169,9 @@ def add_parser(sub):
         help="auto: MP4 where ffmpeg is installed, GIF otherwise",
     )
     p.add_argument("--dpi", type=int, default=100, help="pixels per inch (the frame is 10 in wide)")
-    p.add_argument("--out", default="runs/movie")
+    p.add_argument(
+        "--out", default="runs/movie", type=paths.caller_path, help="output directory (runs/movie)"
+    )
     p.set_defaults(run=run)
 
 
@@ -202,7 +208,7 @@ def run(args):
     except ValueError as e:
         print(f"movie: {e}", file=sys.stderr)
         return 2
-    out = Path(args.out)
+    out = args.out
     cycles = args.equilibrate + args.measure
     steps_per_cycle = parameters.steps_per_cycle(args.f, DEFAULTS["dt"])
     every = frame_interval(steps_per_cycle, args.frames_per_cycle)
@@ -219,7 +225,7 @@ def run(args):
     )
     engine = engines.get(args.engine)
     print(f"running {params} ({engine.name}) into {out} ...", flush=True)
-    res = engine.run_scene(params, out)
+    res = engine.run_scene({**params, **parameters.no_restarts(engine)}, out)
     if res.returncode != 0:
         print("\n".join(res.output.splitlines()[-20:]), file=sys.stderr)
         return 1
@@ -234,15 +240,12 @@ def run(args):
     frames = [
         dict(columns, step=step) for step, columns in iter_dump_frames(out / "trajectory.dump")
     ]
-    p = summary.parameters
-    levels = assign_levels(frames, steps_per_cycle, y0=0.0, dz=float(p["dz"]))
+    levels = assign_levels(frames, steps_per_cycle, y0=0.0, dz=float(summary.parameters["dz"]))
     path = render(
         frames,
         levels,
         summary,
         out / f"movie.{fmt}",
-        steps_per_cycle,
-        amplitude=float(p["A"]),
         x_range=(0.0, min(args.window, args.width)),
         dpi=args.dpi,
     )

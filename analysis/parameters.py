@@ -124,8 +124,20 @@ def read_specs(path=PARAMETERS) -> dict:
 
 
 SPECS = read_specs()
+# The deck variable, and its value, by which a run writes no restart files: the sweeps, the API
+# and the movie ask for it (nothing resumes their runs). This is the one place that names it;
+# it is passed once inputs/parameters.lmp defines it, and to the LAMMPS engines only (the
+# kernel writes no restart files).
+NO_RESTARTS = ("restarts", "none")
 # the scene of the demo and of error_vs_runtime: fewer, wider teeth than the deck's default
 DEMO_TEETH = 10
+
+
+def no_restarts(engine) -> dict:
+    """{NAME: VALUE} asking an engine (an engines.Engine) for no restart files, or {} where the
+    engine writes none or the deck has no such variable yet."""
+    name, value = NO_RESTARTS
+    return {name: value} if engine.is_lammps and name in SPECS else {}
 
 
 def defaults() -> dict:
@@ -133,12 +145,29 @@ def defaults() -> dict:
     return {name: spec.default for name, spec in SPECS.items()}
 
 
+def cycle_steps(f, dt) -> float:
+    """round(1/(f dt)) as the deck computes it, before any check: a float, inf where f dt
+    underflows to zero. Halves round up, as LAMMPS's round()."""
+    product = float(f) * float(dt)
+    return math.floor(1.0 / product + 0.5) if product > 0 else math.inf
+
+
 def steps_per_cycle(f, dt) -> int:
     """Steps of one base cycle, N = round(1/(f dt)) and at least 1: the deck (and the kernel)
-    adjust the step so that a cycle is whole steps. Halves round up, as LAMMPS's round()."""
-    return max(1, int(math.floor(1.0 / (float(f) * float(dt)) + 0.5)))
+    adjust the step so that a cycle is whole steps."""
+    return max(1, int(cycle_steps(f, dt)))
 
 
 def dt_used(f, dt) -> float:
     """The step a run actually takes: 1/(f N)."""
     return 1.0 / (float(f) * steps_per_cycle(f, dt))
+
+
+def box_height(values: dict) -> float:
+    """Height of the scene's box (inputs/scene.lmp): from below the base disks to the teeth, the
+    base's stroke, the layer, twice its throw at the base's top speed and a margin."""
+    v = {k: float(values[k]) for k in ("tooth_height", "A", "h", "f", "g", "base_d")}
+    speed = 2 * math.pi * v["f"] * v["A"]  # products, not powers: an overflow is inf, no error
+    throw = 2 * speed * speed / v["g"] if v["g"] > 0 else math.inf
+    top = v["tooth_height"] + 2 * v["A"] + 3 * v["h"] + throw + 20
+    return top + v["base_d"] + 0.5

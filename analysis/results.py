@@ -77,6 +77,12 @@ class Summary:
         """{"tag", "message"} of a stopped run, else None."""
         return self.data.get("stop")
 
+    @property
+    def process(self) -> dict:
+        """{"host", "pid", "started", "updated"} of the process writing the run ({} where the
+        engine does not record it): tells a live run from a dead one."""
+        return dict(self.data.get("process") or {})
+
     def incomplete_reason(self):
         """Why this summary is not a complete result (None when it is): a block not done, an
         overall flow that is no finite number, or a key missing."""

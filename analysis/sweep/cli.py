@@ -8,7 +8,7 @@ import argparse
 import shlex
 import sys
 
-from analysis import engines
+from analysis import engines, paths
 from analysis.sweep import core, grid, local, partitions, slurm
 from analysis.sweep.grid import EXIT_BAD_INPUT, UsageError
 
@@ -57,9 +57,25 @@ def add_parser(sub):
     )
     d.add_argument("--np", type=int, default=1, help="MPI ranks per point (LAMMPS engines)")
     d.add_argument("--workers", type=int, default=1, help="points run side by side")
-    d.add_argument("--timeout", type=float, default=None, help="seconds allowed per point")
-    d.add_argument("--out", required=True, help="sweep directory (runs/NAME)")
+    d.add_argument(
+        "--timeout",
+        type=float,
+        default=None,
+        help="seconds allowed per point (default: 3 x its estimated cost + 60 s, analysis/cost.py)",
+    )
+    d.add_argument(
+        "--out",
+        required=True,
+        type=paths.caller_path,
+        help="sweep directory (runs/NAME; relative to the current directory)",
+    )
     d.add_argument("--retry-failed", action="store_true", help="run failed points again")
+    d.add_argument(
+        "--retry-step-limit",
+        action="store_true",
+        help=f"a point that stops with [step_limit] runs again at half its dt (up to "
+        f"{core.RETRIES} times); results.csv gives the dt used and why (column retry)",
+    )
     d.add_argument(
         "--partitions",
         type=int,
@@ -175,6 +191,10 @@ def check_modes(args, engine: engines.Engine):
         raise UsageError("--print-cluster-command needs --partitions P")
     if args.partitions is not None:
         partitions.check(engine)
+        if args.retry_step_limit:
+            raise UsageError(
+                "--retry-step-limit runs on the local and Slurm backends, not with --partitions"
+            )
 
 
 def slurm_options(args) -> slurm.Options:
@@ -204,22 +224,45 @@ def run(args):
             grid.assignments([x for group in args.set for x in group], "--set"),
             args.np,
         )
-        with core.opened(sweep, args.retry_failed) as (table, pending):
+        reads_only = args.collect or mode in ("status", "resubmit")
+        with core.opened(sweep, args.retry_failed, args.retry_step_limit, existing=reads_only) as (
+            table,
+            pending,
+        ):
             if args.collect:
                 return core.report(sweep, table)
             if mode:
-                return slurm.command(sweep, table, mode, opts, args.timeout, args.retry_failed)
+                return slurm.command(
+                    sweep,
+                    table,
+                    mode,
+                    opts,
+                    args.timeout,
+                    args.retry_failed,
+                    args.retry_step_limit,
+                )
             slurm.refuse_live(sweep.out)
-            if args.print_cluster_command:
-                return partitions.print_command(
-                    sweep, table, pending, args.partitions, args.timeout, rerun_words()
-                )
             if args.partitions is not None:
-                status = partitions.run(
-                    sweep, table, pending, args.partitions, args.timeout, args.quiet
+                # one timeout for every point of the job: the longest point's
+                timeout = args.timeout or max(
+                    sweep.timeouts(pending, sweep.measured_rate(table.records)).values(),
+                    default=None,
                 )
+                if args.print_cluster_command:
+                    return partitions.print_command(
+                        sweep, table, pending, args.partitions, timeout, rerun_words()
+                    )
+                status = partitions.run(sweep, table, pending, args.partitions, timeout, args.quiet)
             else:
-                status = local.run(sweep, table, pending, args.workers, args.timeout, args.quiet)
+                status = local.run(
+                    sweep,
+                    table,
+                    pending,
+                    args.workers,
+                    args.timeout,
+                    args.quiet,
+                    args.retry_step_limit,
+                )
             code = core.report(sweep, table)
             return status if status is not None else code
     except UsageError as e:

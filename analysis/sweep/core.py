@@ -1,9 +1,10 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The sweep itself: its points (the Cartesian product of the grid, each with its directory), its
-definition as sweep.json records it, the cost of its points, and the plan of a run: which points
-are finished (their markers) and which run, longest first. Every backend (local, partitions,
-slurm) runs the points this module plans; this module knows none of them."""
+definition as sweep.json records it, the cost of its points and their timeouts, the retry of a
+stiff point at a smaller step, and the plan of a run: which points are finished (their markers)
+and which run, longest first. Every backend (local, partitions, slurm) runs the points this
+module plans; this module knows none of them."""
 
 import itertools
 import re
@@ -14,6 +15,10 @@ from pathlib import Path
 
 from analysis import cost, engines, parameters
 from analysis.sweep import grid, store
+
+# A point that stops with [step_limit] may run again at half the step, up to RETRIES times, when
+# the user allows it (sweep --retry-step-limit; reproduce unless --no-retry-step-limit).
+RETRIES = 2
 
 
 @dataclass
@@ -81,13 +86,43 @@ class Sweep:
         """An empty store.Table of this sweep (kw: its tables and stamp)."""
         return store.Table(self.out, self.points, self.param_names, **kw)
 
-    def values(self, p: Point) -> dict:
-        """Every deck variable of the point: its parameters over the deck's defaults."""
-        return {**parameters.defaults(), **p.params}
+    def values(self, p: Point, run_params=None) -> dict:
+        """Every deck variable of the point: its parameters (and those of one run of it, a retry
+        at a smaller dt) over the deck's defaults."""
+        return {**parameters.defaults(), **p.params, **(run_params or {})}
 
-    def estimate(self, p: Point, rate=None) -> float:
-        """Estimated wall time of the point in seconds (analysis/cost.py)."""
-        return cost.seconds(self.values(p), self.engine, self.ranks, rate)
+    def estimate(self, p: Point, rate=None, run_params=None) -> float:
+        """Estimated wall time of the point (of one run of it) in seconds (analysis/cost.py)."""
+        return cost.seconds(self.values(p, run_params), self.engine, self.ranks, rate)
+
+    def dt_of(self, p: Point, run_params=None) -> str:
+        """The time step one run of the point asks for, in canonical form."""
+        return grid.canonical(parameters.SPECS["dt"], str(self.values(p, run_params)["dt"]))
+
+    def timeouts(self, points, rate=None, given=None) -> dict:
+        """{point index: seconds} the points may run: `given` (--timeout) for every point, else
+        the cost model's timeout of each point's estimate."""
+        return {
+            p.index: given if given is not None else cost.timeout(self.estimate(p, rate))
+            for p in points
+        }
+
+    def retry_params(self, p: Point, rec: dict):
+        """The run parameters of the next run of a point whose last run ended as rec, a retry at
+        half that run's dt: only after a [step_limit] stop, fewer than RETRIES retries so far, and
+        when the engines take the smaller step (grid.check_point); else None."""
+        if rec["status"] != "failed" or rec.get("ending", {}).get("kind") != "step_limit":
+            return None
+        tried = rec.get("retries", [])
+        if len(tried) >= RETRIES:
+            return None
+        dt = float(self.dt_of(p, rec.get("run_params")))
+        run_params = {"dt": grid.canonical(parameters.SPECS["dt"], repr(dt / 2))}
+        try:
+            grid.check_point({**p.params, **run_params})
+        except grid.UsageError:
+            return None
+        return run_params
 
     def longest_first(self, points, rate=None) -> list:
         """The points by estimated cost, longest first (grid order among equal costs): the
@@ -95,14 +130,16 @@ class Sweep:
         return sorted(points, key=lambda p: -self.estimate(p, rate))
 
     def measured_rate(self, records) -> float:
-        """Grain-steps per second per rank measured on this sweep's finished points, or None."""
+        """Steady-state grain-steps per second per rank measured on this sweep's finished points
+        (cost.measured_rate), or None."""
         pts = {p.index: p for p in self.points}
         return cost.measured_rate(
             [
-                (self.values(pts[i]), self.ranks, r.get("wall_time"))
+                (self.values(pts[i], r.get("run_params")), self.ranks, r.get("wall_time"))
                 for i, r in records.items()
                 if r["status"] == "ok" and i in pts
-            ]
+            ],
+            self.engine,
         )
 
 
@@ -133,18 +170,23 @@ def build_sweep(out, engine: engines.Engine, grid_items, set_items=(), ranks=1) 
     grid.check_engine(engine, names)
     sweep = Sweep(Path(out).resolve(), engine, ranks, values, fixed)
     sweep.make_points()
+    defaults = parameters.defaults()
     for point in sweep.points:
-        grid.check_protocol(point.params, specs)
+        grid.check_point(point.params, defaults)
     return sweep
 
 
 @contextmanager
-def opened(sweep: Sweep, retry_failed=False):
+def opened(sweep: Sweep, retry_failed=False, retry_step_limit=False, existing=False):
     """The sweep's directory for one run: checked against sweep.json (UsageError if it holds
-    another sweep), locked, the definition recorded, the points finished by earlier runs (their
-    markers, or a multi-partition job's) in the tables. Yields (table, pending): the store.Table
-    and the points to run, longest first (failed ones too with retry_failed)."""
+    another sweep, or with existing=True if it holds none: nothing is created then), locked, the
+    definition recorded, the points finished by earlier runs (their markers, or a multi-partition
+    job's) in the tables. Yields (table, pending): the store.Table and the points to run, longest
+    first: failed ones too with retry_failed, and with retry_step_limit those that stopped with
+    [step_limit] and were not retried at a smaller dt yet."""
     out, definition = sweep.out, sweep.definition()
+    if existing:
+        store.check_is_sweep(out)
     store.check_existing(out, definition)
     out.mkdir(parents=True, exist_ok=True)
     with store.locked(out):
@@ -161,8 +203,11 @@ def opened(sweep: Sweep, retry_failed=False):
                 if rec is not None:
                     table.record(p, rec)
                     continue
-            if rec is not None and rec["status"] == "failed" and retry_failed:
-                rec = None
+            if rec is not None and rec["status"] == "failed":
+                # a stiff point's first run (its retries, if any, ended the same way)
+                stiff = retry_step_limit and not rec.get("retries")
+                if retry_failed or (stiff and sweep.retry_params(p, rec) is not None):
+                    rec = None
             if rec is None:
                 pending.append(p)
             else:
@@ -172,8 +217,10 @@ def opened(sweep: Sweep, retry_failed=False):
 
 
 def report(sweep: Sweep, table: store.Table, stream=None) -> int:
-    """Prints (to stdout by default) how many points are ok, failed and pending, and the
-    failures; the exit status: 1 if any point failed or is left unfinished, else 0."""
+    """Prints (to stdout by default) how many points are ok, failed and pending, the points run
+    again at a smaller dt, the failures, and for each pending point whose run left a summary
+    whether that run still lives; the exit status: 1 if any point failed or is left unfinished,
+    else 0."""
     stream = stream or sys.stdout
     ok, failed = table.counts()
     pending = len(sweep.points) - ok - failed
@@ -182,6 +229,11 @@ def report(sweep: Sweep, table: store.Table, stream=None) -> int:
         f"{pending} pending   ({sweep.out / 'results.csv'}, {sweep.out / 'profiles.csv'})",
         file=stream,
     )
+    retried = [r for _, r in sorted(table.records.items()) if r.get("retry")]
+    if retried:
+        print("run again at a smaller dt (results.csv: dt_used, retry):", file=stream)
+        for r in retried:
+            print(f"  {r['dir']}: {r['retry']}", file=stream)
     fails = [r for i, r in sorted(table.records.items()) if r["status"] != "ok"]
     if fails:
         print("failed points:", file=stream)
@@ -191,4 +243,12 @@ def report(sweep: Sweep, table: store.Table, stream=None) -> int:
                 file=stream,
             )
             print(f"    log: {sweep.out / 'points' / r['dir'] / 'failed.json'}", file=stream)
+    states = [
+        (p.name, store.run_state(sweep.point_dir(p)))
+        for p in sweep.points
+        if p.index not in table.records
+    ]
+    for name, state in states:
+        if state:
+            print(f"  {name}: {state}", file=stream)
     return 1 if failed or pending else 0

@@ -9,7 +9,7 @@ import signal
 import time
 from pathlib import Path
 
-from analysis import engines
+from analysis import engines, parameters
 from analysis.progress import Progress
 from analysis.sweep import store
 from analysis.sweep.core import Point, Sweep
@@ -45,15 +45,16 @@ class Signals:
         return False
 
 
-def prepare_point(sweep: Sweep, point: Point, command=None, info=None) -> Path:
-    """Wipes the point's directory and writes point.json (with the fields of info, if any) and
-    point.lmp (before the run)."""
+def prepare_point(sweep: Sweep, point: Point, command=None, info=None, run_params=None) -> Path:
+    """Wipes the point's directory and writes point.json (with the fields of info, if any, and
+    the run_params of a retry) and point.lmp (before the run)."""
     pdir = sweep.point_dir(point)
     if pdir.exists():
         shutil.rmtree(pdir)
     pdir.mkdir(parents=True)
     lines = ["# deck variables of this point (index variables keep their first value)"]
-    lines += [f"variable {k} index {v}" for k, v in point.params.items()]
+    run = {**point.params, **(run_params or {}), **parameters.no_restarts(sweep.engine)}
+    lines += [f"variable {k} index {v}" for k, v in run.items()]
     lines.append(f"variable out index {pdir}")
     store.atomic_write(pdir / "point.lmp", "\n".join(lines) + "\n")
     store.atomic_json(
@@ -62,6 +63,7 @@ def prepare_point(sweep: Sweep, point: Point, command=None, info=None) -> Path:
             "point": point.index,
             "dir": point.name,
             "params": point.params,
+            **({"run_params": run_params} if run_params else {}),
             "engine": sweep.engine.name,
             "np": sweep.ranks,
             "command": command,
@@ -72,40 +74,63 @@ def prepare_point(sweep: Sweep, point: Point, command=None, info=None) -> Path:
     return pdir
 
 
-def point_command(sweep: Sweep, point: Point, pdir: Path, mpi=None) -> list:
-    """The engine command of one point (its screen output off: log.lammps has it). mpi: the
-    launcher of R > 1 ranks in place of the build's mpirun (srun inside a Slurm allocation),
-    given as the words before the program."""
-    return sweep.engine.scene_command(point.params, pdir, sweep.ranks, mpi=mpi, screen=False)
+def point_command(sweep: Sweep, point: Point, pdir: Path, mpi=None, run_params=None) -> list:
+    """The engine command of one point (of one run of it: run_params, a retry at a smaller dt),
+    its screen output off (log.lammps has it), asking for no restart files (nothing resumes a
+    point: an unfinished one runs again from the start). mpi: the launcher of R > 1 ranks in
+    place of the build's mpirun (srun inside a Slurm allocation), given as the words before the
+    program."""
+    params = {**point.params, **(run_params or {}), **parameters.no_restarts(sweep.engine)}
+    return sweep.engine.scene_command(params, pdir, sweep.ranks, mpi=mpi, screen=False)
 
 
 def run_local(
-    sweep, pending, table, workers, timeout, progress, signals, commands=None, point_info=None
+    sweep,
+    pending,
+    table,
+    workers,
+    timeouts,
+    progress,
+    signals,
+    commands=None,
+    point_info=None,
+    retry_step_limit=False,
+    mpi=None,
 ):
     """Runs the pending points in their order, up to `workers` at a time, each as its own engine
-    process. timeout: seconds per point, None, or {point index: seconds or None}; commands:
-    {point index: command} in place of point_command; point_info: extra fields of point.json."""
-    queue = list(pending)
-    running = {}  # index -> (point, proc, start)
+    process. timeouts: {point index: seconds} (Sweep.timeouts); commands: {point index:
+    command} in place of point_command for a point's first run; point_info: extra fields of
+    point.json. With retry_step_limit a point that stops with [step_limit] runs again at once at
+    a smaller dt (Sweep.retry_params; its timeout grows with its steps), and its record says so;
+    mpi: the launcher words of such a run (point_command)."""
+    queue = [(p, None) for p in pending]
+    retries = {}  # index -> the records of its earlier runs
+    running = {}  # index -> (point, run_params, proc, start, limit)
     try:
         while queue or running:
             signals.check()
             while queue and len(running) < workers:
-                p = queue.pop(0)
+                p, run_params = queue.pop(0)
                 pdir = sweep.point_dir(p)
-                cmd = commands[p.index] if commands else point_command(sweep, p, pdir)
-                prepare_point(sweep, p, cmd, point_info)
-                running[p.index] = (p, engines.start(cmd, pdir, pdir / "output.txt"), time.time())
+                if run_params is None and commands:
+                    cmd = commands[p.index]
+                else:
+                    cmd = point_command(sweep, p, pdir, mpi, run_params)
+                prepare_point(sweep, p, cmd, point_info, run_params)
+                limit = timeouts[p.index]
+                if run_params:
+                    limit *= sweep.estimate(p, run_params=run_params) / sweep.estimate(p)
+                proc = engines.start(cmd, pdir, pdir / "output.txt")
+                running[p.index] = (p, run_params, proc, time.time(), limit)
             progress.update(*table.counts(), running=len(running))
             time.sleep(0.05)
             for idx in list(running):
-                p, proc, t0 = running[idx]
+                p, run_params, proc, t0, limit = running[idx]
                 pdir = sweep.point_dir(p)
                 rc = proc.poll()
                 wall = time.time() - t0
-                limit = timeout.get(idx) if isinstance(timeout, dict) else timeout
                 if rc is None:
-                    if limit is not None and wall > limit:
+                    if wall > limit:
                         engines.stop(proc)
                         del running[idx]
                         rec = store.failed_record(
@@ -116,7 +141,7 @@ def run_local(
                             wall,
                             ending=engines.classify(proc.returncode, "", timed_out=True),
                         )
-                        table.record(p, rec)
+                        table.record(p, store.with_retries(rec, run_params, retries.get(idx)))
                         progress.message(f"failed: {p.name}: {rec['reason']}")
                     continue
                 signals.check()  # an engine killed by our own stop signal did not fail
@@ -128,12 +153,30 @@ def run_local(
                         rec = store.done_record(p, store.read_result(pdir), wall)
                     except ValueError as e:
                         rec = store.failed_record(p, pdir, str(e), rc, wall)
+                earlier = retries.get(idx, [])
+                again = None
+                if retry_step_limit:
+                    so_far = {**rec, "run_params": run_params or {}, "retries": earlier}
+                    again = sweep.retry_params(p, so_far)
+                if again is not None:
+                    earlier.append(
+                        {
+                            "dt": sweep.dt_of(p, run_params),
+                            "run_params": run_params or {},
+                            "ending": rec["ending"],
+                        }
+                    )
+                    retries[idx] = earlier
+                    queue.insert(0, (p, again))
+                    progress.message(f"{p.name}: {rec['error']}: runs again at dt = {again['dt']}")
+                    continue
+                rec = store.with_retries(rec, run_params, retries.get(idx))
                 table.record(p, rec)
                 if rec["status"] != "ok":
                     progress.message(f"failed: {p.name}: {rec['reason']}: {rec['error']}")
                 progress.update(*table.counts(), running=len(running))
     finally:
-        for p, proc, _ in running.values():
+        for _, _, proc, _, _ in running.values():
             engines.stop(proc)
 
 
@@ -161,13 +204,30 @@ def supervised(sweep: Sweep, table: store.Table, work, quiet=False):
     return status
 
 
-def run(sweep: Sweep, table: store.Table, pending, workers=1, timeout=None, quiet=False):
-    """The pending points on this machine, `workers` at a time (supervised: its exit status)."""
+def run(
+    sweep: Sweep,
+    table: store.Table,
+    pending,
+    workers=1,
+    timeout=None,
+    quiet=False,
+    retry_step_limit=False,
+):
+    """The pending points on this machine, `workers` at a time, each stopped after `timeout`
+    seconds (None: the cost model's timeout of its estimate); supervised: its exit status."""
+    timeouts = sweep.timeouts(pending, sweep.measured_rate(table.records), timeout)
     return supervised(
         sweep,
         table,
         lambda progress, signals: run_local(
-            sweep, pending, table, workers, timeout, progress, signals
+            sweep,
+            pending,
+            table,
+            workers,
+            timeouts,
+            progress,
+            signals,
+            retry_step_limit=retry_step_limit,
         ),
         quiet,
     )

@@ -22,6 +22,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from analysis import cost
 from analysis.paths import REPO
 from analysis.progress import Progress
 from analysis.sweep import core, local, store
@@ -30,11 +31,10 @@ from analysis.sweep.grid import UsageError
 TEMPLATE = Path(__file__).parent / "templates" / "slurm_array.sh"
 # the sweep command's modes that this backend runs
 MODES = ("write", "submit", "status", "resubmit")
-# A point may run SLACK times its estimate, plus POINT_MARGIN seconds, before its own timeout
-# stops it; a task's time limit is the sum of its points' timeouts plus TASK_MARGIN, so that the
-# tool, not Slurm, ends a slow point and records it.
-SLACK = 3.0
-POINT_MARGIN = 60.0
+# A task's time limit is the sum of its points' timeouts (cost.timeout, or --timeout) plus
+# TASK_MARGIN, so that the tool, not Slurm, ends a slow point and records it; with
+# --retry-step-limit each point's timeout counts for every run it may need (its retries run at
+# a half, a quarter ... of the step: twice, four times ... the steps).
 TASK_MARGIN = 300.0
 # Job states in which a task may still run its points (squeue / scontrol / sacct names).
 LIVE = {
@@ -110,8 +110,14 @@ def make_batches(estimates: dict, target: float) -> list:
 
 
 def point_timeout(estimate: float, timeout=None) -> float:
-    """The point's own timeout: --timeout if given, else SLACK times the estimate plus a margin."""
-    return timeout if timeout is not None else SLACK * estimate + POINT_MARGIN
+    """The point's own timeout: --timeout if given, else cost.timeout of its estimate."""
+    return timeout if timeout is not None else cost.timeout(estimate)
+
+
+def runs_factor(retry_step_limit: bool) -> int:
+    """How many first runs' worth of time a point may take: 1, or with the retries at a smaller
+    dt 1 + 2 + 4 + ... (core.RETRIES of them)."""
+    return 2 ** (core.RETRIES + 1) - 1 if retry_step_limit else 1
 
 
 def slurm_time(seconds: float) -> str:
@@ -143,7 +149,15 @@ def render(template: str, fields: dict) -> str:
     return re.sub(r"\n{2,}", "\n", text)
 
 
-def write_job(sweep, points, opts: Options, timeout=None, retry_failed=False, rate=None) -> Path:
+def write_job(
+    sweep,
+    points,
+    opts: Options,
+    timeout=None,
+    retry_failed=False,
+    rate=None,
+    retry_step_limit=False,
+) -> Path:
     """DIR/slurm/jobN with batches.json and job.sh for the given points (not submitted)."""
     estimates = {p.index: sweep.estimate(p, rate) for p in points}
     by_index = {p.index: p for p in points}
@@ -166,12 +180,15 @@ def write_job(sweep, points, opts: Options, timeout=None, retry_failed=False, ra
                 }
             )
         tasks.append(entries)
-        limits.append(sum(e["timeout"] for e in entries) + TASK_MARGIN)
+        runs = runs_factor(retry_step_limit)
+        limits.append(sum(e["timeout"] for e in entries) * runs + TASK_MARGIN)
     store.atomic_json(
         jobdir / "batches.json",
         {
             "sweep": str(sweep.out),
             "retry_failed": retry_failed,
+            "retry_step_limit": retry_step_limit,
+            "srun": srun,
             "rate": rate,
             "created": time.strftime("%Y-%m-%dT%H:%M:%S"),
             "batches": tasks,
@@ -392,6 +409,11 @@ def print_status(sweep, jobs, states, points, stream=sys.stdout) -> int:
         names = [by_name[i].name for i, v in sorted(points.items()) if v[0] == state]
         if names:
             print(f"{state}: {' '.join(names)}", file=stream)
+    # what the summaries of unfinished points say of their engine processes
+    for i, v in sorted(points.items()):
+        run = store.run_state(sweep.point_dir(by_name[i])) if v[0] != "done" else None
+        if run:
+            print(f"  {by_name[i].name}: {run}", file=stream)
     if counts["failed"] or counts["missing"]:
         print("rerun them with the same sweep command and --resubmit", file=stream)
     if counts["failed"] or counts["missing"]:
@@ -399,7 +421,9 @@ def print_status(sweep, jobs, states, points, stream=sys.stdout) -> int:
     return 0 if counts["done"] == len(sweep.points) else 3
 
 
-def command(sweep, table, mode, opts: Options, timeout=None, retry_failed=False) -> int:
+def command(
+    sweep, table, mode, opts: Options, timeout=None, retry_failed=False, retry_step_limit=False
+) -> int:
     """The sweep command's Slurm mode, one of MODES: --slurm (write), --slurm --submit (submit),
     --status, --resubmit; the table of markers is already loaded."""
     try:
@@ -422,7 +446,15 @@ def command(sweep, table, mode, opts: Options, timeout=None, retry_failed=False)
             )
             return core.report(sweep, table)
         rate = sweep.measured_rate(table.records)
-        jobdir = write_job(sweep, todo, opts, timeout, retry_failed="failed" in wanted, rate=rate)
+        jobdir = write_job(
+            sweep,
+            todo,
+            opts,
+            timeout,
+            retry_failed="failed" in wanted,
+            rate=rate,
+            retry_step_limit=retry_step_limit,
+        )
         batches = store.read_json(jobdir / "batches.json")["batches"]
         work = max(sum(e["estimate"] for e in b) for b in batches)
         print(
@@ -477,9 +509,14 @@ def run_task(jobdir: Path, task: int) -> int:
         held.append(lock)
         pdir = sweep.point_dir(p)
         rec = store.load_marker(p, pdir) if pdir.exists() else None
-        if rec is not None and (
-            rec["status"] == "ok" or not job["retry_failed"] or rec.get("slurm_job") == tag
-        ):
+        stiff = (
+            rec is not None
+            and job.get("retry_step_limit")
+            and not rec.get("retries")
+            and sweep.retry_params(p, rec) is not None
+        )
+        again = job["retry_failed"] or stiff
+        if rec is not None and (rec["status"] == "ok" or not again or rec.get("slurm_job") == tag):
             print(f"{p.name}: skipped (already {rec['status']})", flush=True)
             continue
         todo.append(p)
@@ -501,6 +538,8 @@ def run_task(jobdir: Path, task: int) -> int:
                 signals,
                 commands={i: entries[i]["command"] for i in entries},
                 point_info={"slurm_job": tag},
+                retry_step_limit=job.get("retry_step_limit", False),
+                mpi=job.get("srun"),
             )
         except local.Interrupted as e:
             print(

@@ -11,8 +11,11 @@ import csv
 import fcntl
 import io
 import json
+import math
 import os
+import socket
 import time
+from datetime import datetime, timezone
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -20,9 +23,24 @@ from analysis import engines, results
 from analysis.paths import REPO, SCENE_DECK
 from analysis.sweep.grid import UsageError
 
-RESULT_FIELDS = ["flow", "err", "blocks_done", "levels_used", "wall_time", "status", "error"]
+RESULT_FIELDS = [
+    "flow",
+    "err",
+    "blocks_done",
+    "levels_used",
+    "dt_used",
+    "wall_time",
+    "status",
+    "retry",
+    "error",
+]
+# the fields of a finished point's record that results.csv shows
+MEASURED = ["flow", "err", "blocks_done", "levels_used", "dt_used"]
 PROFILE_FIELDS = ["level", "z", "v", "err", "count", "density", "blocks_used"]
 LOG_TAIL = 40
+# A running engine rewrites its summary at least every 60 s (ENGINE_CONTRACT.md section 4): one
+# not updated for this long is no longer running, or hangs.
+STALE = 180.0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -46,8 +64,20 @@ def atomic_write(path, text: str):
         os.close(fd)
 
 
+def finite(data):
+    """data with every non-finite number (an error estimate of one block: nan) as None, so that
+    it is JSON (which has no NaN) and reads back as 'no value'."""
+    if isinstance(data, float) and not math.isfinite(data):
+        return None
+    if isinstance(data, dict):
+        return {k: finite(v) for k, v in data.items()}
+    if isinstance(data, (list, tuple)):
+        return [finite(v) for v in data]
+    return data
+
+
 def atomic_json(path, data):
-    atomic_write(path, json.dumps(data, indent=1) + "\n")
+    atomic_write(path, json.dumps(finite(data), indent=1, allow_nan=False) + "\n")
 
 
 def read_json(path):
@@ -85,6 +115,16 @@ def next_job_dir(base: Path) -> Path:
 
 # ---------------------------------------------------------------------------------------------
 # The directory and its definition
+
+
+def check_is_sweep(out: Path):
+    """UsageError unless out holds a sweep (its sweep.json): the modes that read a sweep
+    (--collect, --status, --resubmit) create nothing at a mistyped path."""
+    if not (out / "sweep.json").is_file():
+        raise UsageError(
+            f"--out {out}: no sweep there (no {out / 'sweep.json'}): --collect, --status and "
+            "--resubmit read an existing sweep directory; check the path"
+        )
 
 
 def check_existing(out: Path, definition: dict):
@@ -181,6 +221,7 @@ def read_result(pdir: Path):
         "err": err,
         "blocks_done": s.blocks_done,
         "levels_used": levels_used,
+        "dt_used": s.protocol["dt_used"],
         "levels": levels,
     }
 
@@ -218,6 +259,50 @@ def failed_record(point, pdir: Path, reason: str, returncode=None, wall_time=Non
         "log_tail": tail(pdir / "log.lammps"),
         "output_tail": tail(pdir / "output.txt", 15),
     }
+
+
+def with_retries(rec: dict, run_params: dict, retries: list) -> dict:
+    """A point's record with the runs that came before it: run_params (what its last run
+    changed: a smaller dt), retries (the earlier runs' {dt, run_params, ending}) and retry, what
+    results.csv says of them ('' when the point ran once)."""
+    if not retries:
+        return rec
+    tried = ", ".join(r["dt"] for r in retries)
+    note = f"stopped [step_limit] at dt = {tried}; run again at dt = {run_params['dt']}"
+    return {**rec, "run_params": run_params, "retries": retries, "retry": note}
+
+
+def run_state(pdir: Path, now=None, host=None):
+    """What the summary of a point without a marker says of its run: None when there is no
+    summary or its run is over; else "running (...)" while the process that writes it lives (on
+    this host: its pid exists; elsewhere: the summary was updated within STALE seconds), or
+    "dead (...)" when it is gone or silent."""
+    try:
+        s = results.Summary.load(pdir)
+    except ValueError:
+        return None
+    if s.status != "running":
+        return None
+    proc = s.process
+    if not proc:
+        return "unknown (a running summary without its process: an engine that does not record it)"
+    now = time.time() if now is None else now
+    try:
+        updated = datetime.fromisoformat(proc["updated"].replace("Z", "+00:00"))
+        age = now - updated.replace(tzinfo=updated.tzinfo or timezone.utc).timestamp()
+    except (KeyError, TypeError, ValueError):
+        age = math.inf
+    where = f"pid {proc.get('pid')} on {proc.get('host')}, last update {age:.0f} s ago"
+    if proc.get("host") == (host or socket.gethostname()):
+        try:
+            os.kill(int(proc["pid"]), 0)
+        except ProcessLookupError:
+            return f"dead ({where}: the process is gone)"
+        except (PermissionError, KeyError, TypeError, ValueError):
+            pass
+    if age > STALE:
+        return f"dead ({where}: no update for more than {STALE:g} s)"
+    return f"running ({where})"
 
 
 def load_marker(point, pdir: Path):
@@ -261,17 +346,23 @@ def harvest(point, pdir: Path):
 
 def result_row(point, rec) -> dict:
     """The row of results.csv of a point with its record (None: pending), with typed values:
-    point, dir, the parameters (canonical strings), then RESULT_FIELDS (None where empty)."""
-    row = {"point": point.index, "dir": point.name, **point.params}
+    point, dir, the parameters (canonical strings), then RESULT_FIELDS (None where empty; the
+    measured ones only for a finished point)."""
+    row = {"point": point.index, "dir": point.name, **point.params, **dict.fromkeys(MEASURED)}
     if rec is None:
-        return {**row, **dict.fromkeys(RESULT_FIELDS[:5]), "status": "pending", "error": ""}
+        return {**row, "wall_time": None, "status": "pending", "retry": "", "error": ""}
+    error = ""
     if rec["status"] == "ok":
-        return {**row, **{k: rec[k] for k in RESULT_FIELDS[:5]}, "status": "ok", "error": ""}
-    error = rec.get("reason", "")
-    if rec.get("error"):
-        error += ": " + rec["error"]
-    row.update(dict.fromkeys(RESULT_FIELDS[:4]))
-    return {**row, "wall_time": rec.get("wall_time"), "status": "failed", "error": error}
+        row.update({k: rec.get(k) for k in MEASURED})
+    else:
+        error = rec.get("reason", "") + (": " + rec["error"] if rec.get("error") else "")
+    return {
+        **row,
+        "wall_time": rec.get("wall_time"),
+        "status": "ok" if rec["status"] == "ok" else "failed",
+        "retry": rec.get("retry", ""),
+        "error": error,
+    }
 
 
 def _fmt(x):
@@ -301,7 +392,7 @@ class Table:
 
     def record(self, point, rec: dict, write_marker=True):
         pdir = point_dir(self.out, point)
-        rec = {**rec, **self.stamp}
+        rec = finite({**rec, **self.stamp})  # as its marker reads back: no estimate is None
         if write_marker:
             atomic_json(pdir / ("done.json" if rec["status"] == "ok" else "failed.json"), rec)
         self.records[point.index] = rec

@@ -1,17 +1,19 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The Python API (analysis/api.py): the example of docs/python_api.md runs as written, the
-tables it loads hold what the sweep's points measured, and everything works without pandas."""
+tables it loads hold what the sweep's points measured (its own points only), everything works
+without pandas, and a run is stopped at the cost model's timeout."""
 
 import builtins
 import os
 import re
+import shutil
 import subprocess
 import sys
 
 import pytest
 
-from analysis import api, engines, results
+from analysis import api, cost, engines, results
 
 DOC = engines.REPO / "docs" / "python_api.md"
 TINY = dict(s=10, h=2, width=20, cycles=4, equilibrate=2, blocks=2)
@@ -92,3 +94,21 @@ def test_run_names_a_stop_and_an_unknown_variable(tmp_path):
     with pytest.raises(ValueError, match="cylces"):
         api.run(tmp_path / "typo", cylces=4)
     assert not (tmp_path / "typo").exists()
+
+
+def test_sweep_summaries_holds_the_sweeps_points_only(example, tmp_path):
+    """A directory under points/ that is no point of the sweep (a stray copy), or a point whose
+    marker is another point's, is not one of its summaries."""
+    sweep = tmp_path / "api-sweep"
+    shutil.copytree(example[0] / "runs" / "api-sweep", sweep)
+    points = sorted((sweep / "points").glob("p*"))
+    shutil.copytree(points[0], sweep / "points" / "p9999_stray")
+    shutil.copy(points[0] / "done.json", points[1] / "done.json")  # the other point's marker
+    assert sorted(api.sweep_summaries(sweep)) == [points[0].name]
+
+
+def test_run_is_stopped_at_the_cost_models_timeout(tmp_path, monkeypatch):
+    """api.run without a timeout stops a run at cost.timeout of its estimate (made tiny here)."""
+    monkeypatch.setattr(cost, "timeout", lambda estimate: 0.01)
+    with pytest.raises(RuntimeError, match="ended timeout"):
+        api.run(tmp_path / "slow", **TINY)

@@ -105,6 +105,24 @@ def test_only_the_tag_decides_never_the_wording():
     assert engines.classify(None, "", timed_out=True).kind == "timeout"
 
 
+# the stop tags of ENGINE_CONTRACT.md section 4 beyond the physical stops: a caught signal, a
+# failed write, a second run into a busy directory, a bad control file
+CONTRACT_STOPS = [
+    ("signal", "ERROR: [signal] fix flow/strata: SIGTERM at step 1200: the run stops here"),
+    ("io_error", "ERROR: [io_error] sawtooth-ref: cannot write out/series.npy: No space left"),
+    ("busy", "ERROR: [busy] another run (pid 41 on host n1) is writing into out"),
+    ("control", "ERROR on proc 0: [control] out/control holds 'halt', not 'stop'"),
+    ("incomplete", "ERROR: [incomplete] the run ended after 1 of 2 blocks"),
+]
+
+
+@pytest.mark.parametrize("tag, line", CONTRACT_STOPS)
+def test_the_contract_stop_tags_are_endings_of_their_own(tag, line):
+    ending = engines.classify(1, "output\n" + line + "\n")
+    assert ending.kind == tag and tag in engines.KINDS
+    assert ending.message.startswith("ERROR")
+
+
 def test_names():
     for name in ENGINES:
         eng = engines.get(name)

@@ -1,16 +1,22 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""The figure commands on tiny sweeps: every figure is drawn on every engine, and the numbers it
-plots (the CSV written beside each picture) are those of the sweep tables and point summaries."""
+"""The figure commands on tiny sweeps: every figure is drawn on every engine, the numbers it
+plots (the CSV written beside each picture, units in its header) are those of the sweep tables
+and point summaries, and the picture is what --redraw draws from that CSV alone; a relative --out
+is the caller's directory; the --full estimates come from steady-state rates, and the help text
+quotes no timing (docs/timings.md holds them)."""
 
 import csv
+import os
+import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
-from analysis import engines
+from analysis import engines, figures, reproduce
 from analysis.results import Summary
 from analysis.reproduce import FIGURES
 
@@ -18,8 +24,9 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 def rows(path):
+    """The rows of a CSV, keyed by column name (a figure's header without its unit)."""
     with open(path, newline="") as fh:
-        return list(csv.DictReader(fh))
+        return [{k.split(" (")[0]: v for k, v in r.items()} for r in csv.DictReader(fh)]
 
 
 ENGINES = ("launcher", "plugin", "reference")
@@ -47,6 +54,7 @@ def reproduce_tiny(engine, out):
         timeout=900,
     )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    (out / "tiny" / "stdout.txt").write_text(proc.stdout)
     return out / "tiny"
 
 
@@ -141,3 +149,106 @@ def test_unknown_figure_is_refused(tmp_path):
     )
     assert proc.returncode == 2 and "invalid choice" in proc.stderr
     assert not (tmp_path / "x").exists()
+
+
+def test_the_picture_is_what_its_csv_redraws(tiny, tmp_path):
+    copy = tmp_path / "figures"
+    shutil.copytree(tiny / "figures", copy)
+    for png in copy.glob("*.png"):
+        png.unlink()
+    proc = subprocess.run(
+        [sys.executable, "-m", "analysis", "reproduce", "--redraw", str(copy)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    for name in FIGURES:
+        assert (copy / f"{name}.png").read_bytes() == (
+            tiny / "figures" / f"{name}.png"
+        ).read_bytes()
+    (copy / "fig2.csv").unlink()
+    proc = subprocess.run(
+        [sys.executable, "-m", "analysis", "figure", "fig2", "--redraw", str(copy)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 1 and "fig2.csv is missing" in proc.stderr
+
+
+def test_figure_tables_give_units_and_how_each_point_ran(tiny):
+    header = (tiny / "figures" / "fig2.csv").read_text().splitlines()[0]
+    assert header == (
+        "f (1/tau),s (teeth),flow (sigma/tau),err (sigma/tau),blocks,dt_used (tau),status,"
+        "retry,flag"
+    )
+    for name in ("fig2", "gamma", "controls", "fig5"):
+        for r in rows(tiny / "figures" / f"{name}.csv"):
+            assert float(r["dt_used"]) == 0.005 and r["retry"] == "" and r["status"] == "ok"
+
+
+def test_full_estimates_come_from_steady_state_rates(tiny):
+    """The tiny runs are far too short to time a rate: the estimates are the cost model's at the
+    engine's steady-state rate, never the tiny runs' start-up-bound cost per grain-step."""
+    stdout = (tiny / "stdout.txt").read_text()
+    assert "steady-state rate in analysis/cost.py: no point here ran long enough" in stdout
+    launcher = engines.get("launcher")
+    for name, fig in FIGURES.items():
+        (line,) = [l for l in stdout.splitlines() if l.startswith(f"{name} ")]
+        printed = float(line.split()[-1])
+        assert printed == pytest.approx(
+            reproduce.full_cost_estimate(fig, launcher) / 3600, abs=0.051
+        )
+
+
+def test_a_relative_out_from_outside_the_repository(tmp_path):
+    """Run from another directory, a relative --out (the default too) is that directory's: the
+    sweep and the figure both, and nothing lands in the repository."""
+    if engines.get("reference").missing():
+        pytest.skip(engines.get("reference").missing())
+    before = sorted((REPO / "runs").rglob("controls.csv")) if (REPO / "runs").exists() else []
+    env = {**os.environ, "PYTHONPATH": str(REPO), "SAWTOOTH_BUILD": str(engines.build_dir())}
+    for out in (["--out", "rel"], []):
+        proc = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "analysis",
+                "figure",
+                "controls",
+                "--tiny",
+                "--engine",
+                "reference",
+                *out,
+            ],
+            cwd=tmp_path,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+        where = tmp_path / (out[1] if out else "runs/reproduce") / "tiny"
+        assert (where / "figures" / "controls.png").exists()
+        assert (where / "sweeps" / "controls" / "results.csv").exists()
+    after = sorted((REPO / "runs").rglob("controls.csv")) if (REPO / "runs").exists() else []
+    assert after == before
+
+
+def test_help_points_at_the_timing_table():
+    proc = subprocess.run(
+        [sys.executable, "-m", "analysis", "reproduce", "--help"],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+    )
+    assert "docs/timings.md" in proc.stdout
+    duration = r"\b(\d+(\.\d+)?\s*(s|sec|seconds?|min|minutes?|h|hours?)\b|half an hour|an hour)"
+    assert not re.search(duration, proc.stdout.replace("--full", "")), proc.stdout
+
+
+def test_figures_header_helpers():
+    assert figures.header("flow") == "flow (sigma/tau)" and figures.header("status") == "status"

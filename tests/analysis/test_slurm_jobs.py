@@ -69,11 +69,12 @@ def test_estimate_scales_with_the_work():
     assert cost.seconds(base, engines.get("plugin:2025")) == cost.seconds(
         base, engines.get("plugin")
     )
-    # a measured speed: wall time includes the start-up, so short runs do not count
-    assert cost.measured_rate([(base, 1, 10.0), (base, 2, 4.0), (base, 1, 1.0)]) == pytest.approx(
-        360 * 400000 / 10.0
-    )
-    assert cost.measured_rate([(base, 1, 1.0)]) is None
+    # a measured speed at steady state: the start-up is taken off the wall time, and a run whose
+    # integration took less than cost.STEADY seconds does not count (it measures the start-up)
+    startup = cost.STARTUP["reference"]
+    steady = [(base, 1, 10.0), (base, 2, 4.0), (base, 1, startup + cost.STEADY - 0.1)]
+    assert cost.measured_rate(steady, kernel) == pytest.approx(360 * 400000 / (10.0 - startup))
+    assert cost.measured_rate([(base, 1, 1.0)], kernel) is None
 
 
 def test_batches_hold_the_target_work_longest_first():
@@ -108,7 +109,8 @@ def test_time_limits():
     assert slurm.slurm_time(61) == "0-00:02:00"
     assert slurm.slurm_time(86400) == "1-00:00:00"
     assert slurm.slurm_time(90061) == "1-01:02:00"
-    assert slurm.point_timeout(100.0) == 360.0 and slurm.point_timeout(100.0, 50) == 50
+    assert slurm.point_timeout(100.0) == cost.timeout(100.0) == 360.0
+    assert slurm.point_timeout(100.0, 50) == 50
     assert slurm.array_spec(6) == "0-5" and slurm.array_spec(6, 2) == "0-5%2"
 
 

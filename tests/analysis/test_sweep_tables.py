@@ -5,14 +5,13 @@ level with grains, both exactly as in the point's summary.json; the same on the 
 on 2 ranks per point, and on the reference kernel (skipped while it is not built)."""
 
 import json
-import math
 import sys
 from pathlib import Path
 
 import pytest
 
 from analysis import engines
-from analysis.results import Summary, estimate
+from analysis.results import Summary
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
 from test_sweep import TINY, point_dirs, read_csv, run_sweep, without  # noqa: E402
@@ -34,6 +33,7 @@ def check_tables(out, grid_names, set_values):
         assert {k: r[k] for k in set_values} == set_values
         assert float(r["flow"]) == summary["overall"]["v"]
         assert float(r["err"]) == summary["overall"]["err"]
+        assert float(r["dt_used"]) == summary["dt_used"] and r["retry"] == ""
         assert int(r["blocks_done"]) == summary["blocks_done"] == summary["blocks"]
         assert int(r["levels_used"]) == summary["levels_used"]
         assert float(r["wall_time"]) > 0
@@ -49,9 +49,11 @@ def check_tables(out, grid_names, set_values):
             assert {k: p[k] for k in point["params"]} == point["params"]
             assert int(p["level"]) == l["level"] and int(p["blocks_used"]) == l["blocks_used"]
             for k in ("z", "v", "err", "count", "density"):
-                # a level with one block of values has no error estimate: null, nan in the table
-                got, want = float(p[k]), estimate(l[k])
-                assert got == want or (math.isnan(got) and math.isnan(want)), (r["dir"], k)
+                # a level with one block of values has no error estimate: null, empty in the table
+                if l[k] is None:
+                    assert p[k] == "", (r["dir"], k)
+                else:
+                    assert float(p[k]) == l[k], (r["dir"], k)
         n_levels += len(levels)
     assert len(profiles) == n_levels
 
