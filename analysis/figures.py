@@ -368,7 +368,7 @@ def profiles_figure(rows, title):
     fig, axes = plt.subplots(
         1,
         len(fs),
-        figsize=(4.6 * len(fs) + 0.8, 4.4),
+        figsize=(max(6.4, 4.6 * len(fs) + 0.8), 4.6),
         sharey=True,
         squeeze=False,
         layout="constrained",
@@ -403,7 +403,7 @@ def profiles_figure(rows, title):
             ax.set_title(f"f = {f:g}/τ", fontsize=9)
         _legend(ax, handles, loc="lower left")
     axes[0][0].set_ylabel(LABELS["v"])
-    fig.suptitle(f"{title}; {error_note(_blocks(rows))}", fontsize=10)
+    fig.suptitle(f"{title}\n{error_note(_blocks(rows))}", fontsize=10)
     return fig
 
 

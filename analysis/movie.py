@@ -86,7 +86,7 @@ def frame_figure(frames, levels, summary, x_range):
     top = max(float(fr["y"][fr["type"] == GRAIN_TYPE].max()) for fr in frames) + 0.5
     top = max([top] + [z + 2 * amplitude for z, _ in flows]) + 1.0
     span = x_arrow + reach + 0.5 - lo
-    fig, ax = plt.subplots(figsize=(10, 10 * (top + 2.0) / span + 1.8), layout="constrained")
+    fig, ax = plt.subplots(figsize=(10, 10 * (top + 1.2) / span + 1.4), layout="constrained")
     bar = fig.colorbar(
         ScalarMappable(norm=norm, cmap=cmap),
         ax=ax,

@@ -124,20 +124,22 @@ def read_specs(path=PARAMETERS) -> dict:
 
 
 SPECS = read_specs()
-# The deck variable, and its value, by which a run writes no restart files: the sweeps, the API
-# and the movie ask for it (nothing resumes their runs). This is the one place that names it;
-# it is passed once inputs/parameters.lmp defines it, and to the LAMMPS engines only (the
-# kernel writes no restart files).
-NO_RESTARTS = ("restarts", "none")
+# The deck variable and the value by which a run writes no restart files, (NAME, VALUE): the
+# sweeps, the API and the movie pass it to the LAMMPS engines (nothing resumes their runs; the
+# kernel writes no restart files). The one place that names it; None while the decks have no
+# such variable (their runs then write restart files as the deck's default says).
+NO_RESTARTS = None
 # the scene of the demo and of error_vs_runtime: fewer, wider teeth than the deck's default
 DEMO_TEETH = 10
 
 
 def no_restarts(engine) -> dict:
     """{NAME: VALUE} asking an engine (an engines.Engine) for no restart files, or {} where the
-    engine writes none or the deck has no such variable yet."""
+    engine writes none or the decks have no such variable (NO_RESTARTS)."""
+    if NO_RESTARTS is None or not engine.is_lammps:
+        return {}
     name, value = NO_RESTARTS
-    return {name: value} if engine.is_lammps and name in SPECS else {}
+    return {name: value}
 
 
 def defaults() -> dict:

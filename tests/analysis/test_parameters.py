@@ -8,6 +8,7 @@ import re
 import pytest
 
 from analysis import engines, parameters
+from analysis.sweep import grid
 
 
 def test_defaults_are_what_the_deck_uses(tmp_path):
@@ -64,3 +65,17 @@ def test_specs_of_a_deck(tmp_path):
     assert specs["c"].choices == ("yes", "no") and specs["c"].describe() == "one of yes, no"
     assert specs["d"].default == "auto" and specs["d"].type == "int"
     assert specs["e"].type is None and specs["e"].describe() == "any value"
+
+
+def test_the_request_for_no_restart_files_is_a_value_the_deck_takes():
+    """parameters.NO_RESTARTS, once set, names a deck variable and a value its rule allows; the
+    kernel, which writes no restart files, is never given it."""
+    kernel = engines.get("reference")
+    assert parameters.no_restarts(kernel) == {}
+    if parameters.NO_RESTARTS is None:
+        assert parameters.no_restarts(engines.get("launcher")) == {}
+        return
+    name, value = parameters.NO_RESTARTS
+    assert name in parameters.SPECS, f"{name} is no variable of inputs/parameters.lmp"
+    assert grid.canonical(parameters.SPECS[name], value) == value
+    assert parameters.no_restarts(engines.get("launcher")) == {name: value}

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis import engines, figures, reproduce
+from analysis import engines, figures, parameters, reproduce
 from analysis.results import Summary
 from analysis.reproduce import FIGURES
 
@@ -187,7 +187,9 @@ def test_figure_tables_give_units_and_how_each_point_ran(tiny):
     )
     for name in ("fig2", "gamma", "controls", "fig5"):
         for r in rows(tiny / "figures" / f"{name}.csv"):
-            assert float(r["dt_used"]) == 0.005 and r["retry"] == "" and r["status"] == "ok"
+            f = float(r.get("f") or FIGURES[name].fixed["f"])
+            assert float(r["dt_used"]) == parameters.dt_used(f, 0.005)
+            assert r["retry"] == "" and r["status"] == "ok"
 
 
 def test_full_estimates_come_from_steady_state_rates(tiny):

@@ -183,6 +183,7 @@ BAD = [
     (["--grid", "s=5", "--workers", "0"], "at least 1"),
     (["--grid", "s=5", "--print-cluster-command"], "needs --partitions"),
     (["--grid", "s=5", "--partitions", "2", "--engine", "reference"], "launcher or plugin"),
+    (["--grid", "s=5", "--partitions", "2", "--retry-step-limit"], "not with --partitions"),
     (["--grid", "s=5", "--workers", "two"], "invalid int value"),  # argparse
 ]
 
