@@ -260,7 +260,7 @@ def plotted_rows(fig: Figure, sweep_dir: Path, table_rows):
                 {"x": x, "y": y, "radius": rad, "base_phase": phase}
                 for x, y, rad in zip(grains["x"], grains["y"], grains["radius"])
             ]
-    return rows, keys + plots.LEVEL_COLUMNS + POINT_COLUMNS[1:], grains
+    return rows, keys + plots.LEVEL_COLUMNS + POINT_COLUMNS[1:], grains  # blocks: a level's
 
 
 GRAIN_COLUMNS = ["x", "y", "radius", "base_phase"]
@@ -298,8 +298,8 @@ def picture(fig: Figure, rows, grains=None):
     if fig.style == "profiles":
         return figures.profiles_figure(rows, fig.title)
     ok = [r for r in rows if r.get("status", "ok") == "ok" and r.get("z") is not None]
-    values = figure_values(fig, **{k: ok[0][k] for k in fig.grids["reduced"]} if ok else {})
-    values = {k: (f"{v:g}" if isinstance(v, float) else v) for k, v in values.items()}
+    values = figure_values(fig, **({k: ok[0][k] for k in fig.grids["reduced"]} if ok else {}))
+    values = {k: (f"{v:.12g}" if isinstance(v, float) else v) for k, v in values.items()}
     phase = grains[0]["base_phase"] if grains else 0.0
     arrays = {k: np.array([g[k] for g in grains or []]) for k in ("x", "y", "radius")}
     return figures.snapshot_figure(

@@ -292,7 +292,8 @@ def run_state(pdir: Path, now=None, host=None):
         age = now - updated.replace(tzinfo=updated.tzinfo or timezone.utc).timestamp()
     except (KeyError, TypeError, ValueError):
         age = math.inf
-    where = f"pid {proc.get('pid')} on {proc.get('host')}, last update {age:.0f} s ago"
+    update = f"last update {age:.0f} s ago" if math.isfinite(age) else "no readable update time"
+    where = f"pid {proc.get('pid')} on {proc.get('host')}, {update}"
     if proc.get("host") == (host or socket.gethostname()):
         try:
             os.kill(int(proc["pid"]), 0)

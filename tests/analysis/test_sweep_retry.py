@@ -10,16 +10,18 @@ grain-base pair by 0.10 sigma_ij in one step at dt = 0.005, by 0.05 at dt = 0.00
 engines), so the point stops at the protocol's dt and finishes at half of it. With step_limit
 0.02 it stops at dt / 4 too: it is given up after two retries."""
 
+import json
+import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
 from analysis import cost, engines, parameters
-from analysis.sweep import core, local
+from analysis.sweep import core, local, slurm
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
-from test_sweep import read_csv, run_sweep  # noqa: E402
+from test_sweep import REPO, read_csv, run_sweep  # noqa: E402
 
 STIFF = ["f=1.0", "width=20", "h=2", "cycles=4", "equilibrate=2", "blocks=2"]
 
@@ -139,3 +141,29 @@ def test_a_sweep_without_timeout_stops_a_point_at_the_cost_models(tmp_path, monk
     rec = table.records[0]
     assert rec["status"] == "failed" and rec["reason"] == "timeout after 0.05 s"
     assert rec["ending"]["kind"] == "timeout"
+
+
+def test_an_array_task_retries_as_the_local_path_does(tmp_path):
+    """--slurm --retry-step-limit: the job records the flag and its srun words, gives each point
+    time for its retries (7 first runs' worth), and its task runs the stiff point again."""
+    needs("reference")
+    out = tmp_path / "sweep"
+    stiff_sweep(
+        out, "reference", "0.08", "--retry-step-limit", "--slurm", "--timeout", "100", check=0
+    )
+    job = out / "slurm" / "job1"
+    meta = json.loads((job / "batches.json").read_text())
+    assert meta["retry_step_limit"] is True and meta["srun"][0] == "srun"
+    assert slurm.runs_factor(True) == 7 and slurm.runs_factor(False) == 1
+    assert "#SBATCH --time=0-00:17:00\n" in (job / "job.sh").read_text()  # 7 x 100 s + 300 s
+    task = subprocess.run(
+        [sys.executable, "-m", "analysis.sweep.slurm", "run", str(job), "0"],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert task.returncode == 0, task.stdout + task.stderr
+    stiff_sweep(out, "reference", "0.08", "--retry-step-limit", "--collect", check=0)
+    (row,) = read_csv(out / "results.csv")
+    assert row["status"] == "ok" and float(row["dt_used"]) == 0.0025 and row["retry"]
