@@ -14,9 +14,9 @@ from analysis.sweep import core, store
 def run(out, engine="launcher", ranks=1, timeout=None, **params) -> results.Summary:
     """Runs the scene with the given deck variables (the deck's defaults for the others) into
     directory out (relative to the current directory) on an engine (launcher, plugin,
-    plugin:YEAR, reference), on ranks MPI ranks, and returns its Summary. The run writes no
-    restart files, and is stopped after `timeout` seconds (default: cost.timeout of its
-    estimated cost). A run that did not finish raises RuntimeError saying how it ended (the tag
+    plugin:YEAR, reference), on ranks MPI ranks, and returns its Summary. The run asks for no
+    restart files (parameters.no_restarts), and is stopped after `timeout` seconds (default:
+    cost.timeout of its estimated cost). A run that did not finish raises RuntimeError saying how it ended (the tag
     of its stop and the engine's message); its summary, if any, stays in out."""
     unknown = sorted(set(params) - set(parameters.SPECS))
     if unknown:

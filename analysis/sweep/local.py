@@ -76,8 +76,9 @@ def prepare_point(sweep: Sweep, point: Point, command=None, info=None, run_param
 
 def point_command(sweep: Sweep, point: Point, pdir: Path, mpi=None, run_params=None) -> list:
     """The engine command of one point (of one run of it: run_params, a retry at a smaller dt),
-    its screen output off (log.lammps has it), asking for no restart files (nothing resumes a
-    point: an unfinished one runs again from the start). mpi: the launcher of R > 1 ranks in
+    its screen output off (log.lammps has it), asking for no restart files where the decks can
+    be asked (parameters.no_restarts: nothing resumes a point, an unfinished one runs again from
+    the start). mpi: the launcher of R > 1 ranks in
     place of the build's mpirun (srun inside a Slurm allocation), given as the words before the
     program."""
     params = {**point.params, **(run_params or {}), **parameters.no_restarts(sweep.engine)}
