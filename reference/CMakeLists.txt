@@ -19,6 +19,7 @@ function(sawtooth_ref_kernel library program)
     src/integrator.cpp
     src/diagnostics.cpp
     src/strata.cpp
+    src/series.cpp
     src/measurement.cpp
     src/data_file.cpp
     src/output.cpp

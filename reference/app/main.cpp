@@ -9,6 +9,7 @@
 #include "sawtooth_ref/integrator.h"
 #include "sawtooth_ref/params.h"
 #include "sawtooth_ref/run.h"
+#include "sawtooth_ref/stop.h"
 #include "sawtooth_provenance.h"
 
 int main(int argc, char **argv)
@@ -21,6 +22,8 @@ int main(int argc, char **argv)
   }
   try {
     const Params params = parseCommandLine(std::vector<std::string>(argv + 1, argv + argc));
+    for (const std::string &warning : params.warnings)
+      std::cerr << "WARNING: sawtooth-ref: " << warning << "\n";
     if (params.help) {
       std::cout << usageText();
       return 0;
@@ -34,6 +37,9 @@ int main(int argc, char **argv)
     std::cerr << "ERROR: [" << e.tag() << "] sawtooth-ref: UNSTABLE, run aborted: " << e.what()
               << "\n";
     return 3;
+  } catch (const RunStop &e) {
+    std::cerr << "ERROR: [" << e.tag() << "] sawtooth-ref: " << e.what() << "\n";
+    return e.exitStatus();
   } catch (const std::exception &e) {
     std::cerr << "sawtooth-ref: error: " << e.what() << "\n";
     return 1;

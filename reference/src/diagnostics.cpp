@@ -4,6 +4,7 @@
 // step is stable.
 #include "sawtooth_ref/diagnostics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -89,18 +90,52 @@ std::size_t firstLost(const Grains &g, const Box &box)
   return i;
 }
 
-std::size_t firstNonFinite(const Grains &g)
+bool finiteState(const Simulation &sim, std::size_t i)
+{
+  const Grains &g = sim.grains();
+  const Eigen::Vector2d &f = sim.grainForces()[i];
+  for (const double q : {g.x[i].x(), g.x[i].y(), g.v[i].x(), g.v[i].y(), g.omega[i], f.x(), f.y(),
+                         sim.grainTorques()[i]})
+    if (!std::isfinite(q)) return false;
+  return true;
+}
+
+// The first grain whose position, velocity, spin, force or torque is not finite, or the number
+// of grains.
+std::size_t firstNonFinite(const Simulation &sim)
 {
   std::size_t i = 0;
-  while (i + 1 < g.size() && std::isfinite(g.v[i].x() + g.v[i].y() + g.omega[i]))
+  while (i < sim.grains().size() && finiteState(sim, i))
     ++i;
   return i;
+}
+
+// non_finite at step `step`, naming grain i.
+[[noreturn]] void nonFiniteStop(const Simulation &sim, std::size_t i, long step)
+{
+  const Grains &g = sim.grains();
+  const Eigen::Vector2d &f = sim.grainForces()[i];
+  std::ostringstream msg;
+  msg.precision(10);
+  msg << "step " << step << ": grain " << g.id[i] << " has a non-finite state: x = " << g.x[i].x()
+      << ", y = " << g.x[i].y() << ", v = " << g.v[i].x() << ", " << g.v[i].y()
+      << ", omega = " << g.omega[i] << ", f = " << f.x() << ", " << f.y();
+  throw InstabilityError("non_finite", msg.str());
+}
+
+// A state that is not finite fails the other tests too (a NaN is outside every box, an
+// infinite force moves a pair too far): it is named for what it is, before them.
+void stopIfNotFinite(const Simulation &sim, long step)
+{
+  const std::size_t i = firstNonFinite(sim);
+  if (i < sim.grains().size()) nonFiniteStop(sim, i, step);
 }
 
 } // namespace
 
 void reportOverlap(const Simulation &sim)
 {
+  stopIfNotFinite(sim, sim.stepIndex());
   const Grains &g = sim.grains();
   double worst = 1e300, r = 0.0, sigma = 0.0;
   std::size_t gi = 0;
@@ -132,6 +167,7 @@ void reportOverlap(const Simulation &sim)
 
 void reportStepLimit(const Simulation &sim)
 {
+  stopIfNotFinite(sim, sim.stepIndex());
   const Grains &g = sim.grains();
   const double dt = sim.settings().dt;
   double worst = -1.0, speed = 0.0;
@@ -164,6 +200,7 @@ void reportStepLimit(const Simulation &sim)
 
 void reportLostGrain(const Simulation &sim, long step)
 {
+  stopIfNotFinite(sim, step);
   const Grains &g = sim.grains();
   const Box &box = sim.box();
   const std::size_t i = firstLost(g, box);
@@ -177,16 +214,8 @@ void reportLostGrain(const Simulation &sim, long step)
 
 void reportNonFinite(const Simulation &sim)
 {
-  const Grains &g = sim.grains();
-  const std::size_t i = firstNonFinite(g);
-  const Eigen::Vector2d &f = sim.grainForces()[i];
-  std::ostringstream msg;
-  msg.precision(10);
-  msg << "step " << sim.stepIndex() << ": grain " << g.id[i]
-      << " has a non-finite state: x = " << g.x[i].x() << ", y = " << g.x[i].y()
-      << ", v = " << g.v[i].x() << ", " << g.v[i].y() << ", omega = " << g.omega[i]
-      << ", f = " << f.x() << ", " << f.y();
-  throw InstabilityError("non_finite", msg.str());
+  // the integrator's test saw one, so there is a grain to name
+  nonFiniteStop(sim, std::min(firstNonFinite(sim), sim.grains().size() - 1), sim.stepIndex());
 }
 
 } // namespace sawtooth_ref

@@ -1,13 +1,17 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// The flow measurement's life cycle (start, end of each step, a block's end, the run's end) and
-// its two files, in the layouts of fix flow/strata and fix ave/chunk, so one analysis reads both.
+// The flow measurement's life cycle (start, end of each step, a cycle's and a block's end, the
+// run's end) and its files, in the layouts of fix flow/strata and fix ave/chunk, so one analysis
+// reads both.
 #include "sawtooth_ref/measurement.h"
 
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <unistd.h>
 #include <vector>
 
@@ -41,15 +45,45 @@ std::string inOut(const Params &p, const char *name)
   return (std::filesystem::path(p.out) / name).string();
 }
 
+std::string utcNow()
+{
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+// The first `most` bytes of text, other bytes than printable ASCII as \xNN.
+std::string printable(const std::string &text, std::size_t most)
+{
+  std::string out;
+  for (std::size_t k = 0; k < text.size() && k < most; ++k) {
+    const unsigned char c = static_cast<unsigned char>(text[k]);
+    out += c >= 0x20 && c < 0x7f ? std::string(1, static_cast<char>(c)) : formatText("\\x%02x", c);
+  }
+  return text.size() > most ? out + "..." : out;
+}
+
+// A time left, in the unit that reads best.
+std::string duration(double seconds)
+{
+  if (!std::isfinite(seconds)) return "an unknown time";
+  if (seconds < 120.0) return formatText("about %.0f s", seconds);
+  if (seconds < 7200.0) return formatText("about %.0f min", seconds / 60.0);
+  return formatText("about %.1f h", seconds / 3600.0);
+}
+
 } // namespace
 
-Measurement::Measurement(const Params &params)
+Measurement::Measurement(const Params &params, Seconds heartbeat)
     : params_(params), measuring_(params.measuring()), summaryPath_(inOut(params, "summary.json")),
       stepsPerCycle_(params.stepsPerCycle()), firstMeasured_(params.equilibrate * stepsPerCycle_),
       lastMeasured_(params.cycles * stepsPerCycle_),
-      blockSteps_(params.blockCycles() * stepsPerCycle_)
+      blockSteps_(params.blockCycles() * stepsPerCycle_), totalSteps_(params.totalSteps()),
+      heartbeat_(heartbeat), cycles_(seriesColumns(params.levelCount(), params.strata))
 {
-  if (measuring_) std::filesystem::remove(summaryPath_);
 }
 
 void Measurement::start(const Simulation &sim)
@@ -65,59 +99,122 @@ void Measurement::start(const Simulation &sim)
   info_.runId = newRunId();
   info_.firstStep = sim.stepIndex();
   info_.step = sim.stepIndex();
+  info_.host = hostName();
+  info_.pid = static_cast<long>(getpid());
+  info_.started = utcNow();
   recorder_.emplace(p.levelCount(), sim.valleyY(), p.dz, sim.box().length, p.strata);
-  if (measuring_) {
-    std::filesystem::create_directories(p.out);
-    if (p.strata)
-      strataFile_.emplace(inOut(p, "strata.dat"),
-                          "# Chunk-averaged data for fix strata and group grains\n"
-                          "# Timestep Number-of-chunks Total-count\n"
-                          "# Chunk Coord1 Ncount vx density\n");
-    writeSummary();
-    std::printf("measuring: %ld cycles, first %ld discarded, %ld blocks of %ld cycles; ", p.cycles,
-                p.equilibrate, p.blocks, p.blockCycles());
-    if (p.strata)
-      std::printf("%d levels of dz = %g above the valley line y0 = %g\n", p.levelCount(), p.dz,
-                  sim.valleyY());
-    else
-      std::printf("overall flow only (--strata no)\n");
-    std::fflush(stdout);
-    if (opensMeasuredCycle(0)) recorder_->assignLevels(sim.grains().x);
-  }
   stepping_ = std::chrono::steady_clock::now();
-}
-
-bool Measurement::opensMeasuredCycle(long since) const
-{
-  return since % stepsPerCycle_ == 0 && since >= firstMeasured_ && since < lastMeasured_;
-}
-
-void Measurement::endOfStep(long step, const Grains &grains)
-{
+  lastBeat_ = stepping_;
   if (!measuring_) return;
-  const long since = step - info_.firstStep;
-  if (since > firstMeasured_ && since <= lastMeasured_) {
-    recorder_->accumulate(grains.v);
-    if ((since - firstMeasured_) % blockSteps_ == 0) finishBlock(step);
+  if (p.strata) {
+    strataText_ = "# Chunk-averaged data for fix strata and group grains\n"
+                  "# Timestep Number-of-chunks Total-count\n"
+                  "# Chunk Coord1 Ncount vx density\n";
+    writeFileAtomically(inOut(p, "strata.dat"), strataText_);
   }
-  if (opensMeasuredCycle(since)) recorder_->assignLevels(grains.x);
+  writeSeries();
+  writeSummary();
+  std::printf("measuring: %ld cycles, first %ld discarded, %ld blocks of %ld cycles; ", p.cycles,
+              p.equilibrate, p.blocks, p.blockCycles());
+  if (p.strata)
+    std::printf("%d levels of dz = %g above the valley line y0 = %g\n", p.levelCount(), p.dz,
+                sim.valleyY());
+  else
+    std::printf("overall flow only (--strata no)\n");
+  if (p.controlled())
+    std::printf("control file: %s, read at every block end ('stop' ends the run there)\n",
+                p.control.c_str());
+  std::fflush(stdout);
+  recorder_->assignLevels(sim.grains().x);
 }
 
-void Measurement::finishBlock(long step)
+bool Measurement::opensCycle(long since) const
+{
+  return since % stepsPerCycle_ == 0 && since < lastMeasured_;
+}
+
+bool Measurement::endOfStep(long step, const Grains &grains)
+{
+  const long since = step - info_.firstStep;
+  if (measuring_ && since <= lastMeasured_) recorder_->accumulate(grains.v, since > firstMeasured_);
+  bool stop = false;
+  if (since % stepsPerCycle_ == 0) stop = endOfCycle(step, since);
+  if (measuring_ && opensCycle(since)) recorder_->assignLevels(grains.x);
+  return stop;
+}
+
+bool Measurement::endOfCycle(long step, long since)
+{
+  if (measuring_ && since <= lastMeasured_) {
+    cycles_.add(recorder_->closeCycle());
+    info_.cyclesDone = since / stepsPerCycle_;
+    if (since > firstMeasured_ && (since - firstMeasured_) % blockSteps_ == 0)
+      return finishBlock(step);
+    if (since == firstMeasured_) writeSeries();
+  }
+  if (std::chrono::steady_clock::now() - lastBeat_ >= heartbeat_) beat(step);
+  return false;
+}
+
+bool Measurement::finishBlock(long step)
 {
   const long since = step - info_.firstStep;
   BlockRecord block = recorder_->closeBlock(step);
-  if (strataFile_) writeBlockRecord(block);
+  if (params_.strata) writeBlockRecord(block);
   const double blockValue = block.overall;
-  series_.add(std::move(block));
+  blocks_.add(std::move(block));
   info_.stepsDone = since;
   info_.step = step;
   info_.wallTime = secondsStepping();
+  writeSeries();
   writeSummary();
+  lastBeat_ = std::chrono::steady_clock::now();
   std::fprintf(stderr,
                "[sawtooth-ref] block %d/%ld done at step %ld (cycle %ld): v = %.6g, %.0f steps/s\n",
-               series_.blocksDone(), params_.blocks, step, since / stepsPerCycle_, blockValue,
+               blocks_.blocksDone(), params_.blocks, step, since / stepsPerCycle_, blockValue,
                since / info_.wallTime);
+  controlStop_ = params_.controlled() && controlSaysStop();
+  return controlStop_;
+}
+
+bool Measurement::controlSaysStop() const
+{
+  const std::string &path = params_.control;
+  std::error_code missing;
+  if (!std::filesystem::exists(path, missing)) return false;
+  std::ifstream in(path, std::ios::binary);
+  std::string text;
+  if (in && !std::filesystem::is_directory(path, missing)) {
+    std::ostringstream content;
+    content << in.rdbuf();
+    text = content.str();
+  } else {
+    throw RunStop("control", "cannot read the control file '" + path + "'", fileErrorStatus);
+  }
+  const std::size_t end = text.find_last_not_of(" \t\r\n");
+  text.erase(end == std::string::npos ? 0 : end + 1);
+  if (text.empty()) return false;
+  if (text == "stop") return true;
+  throw RunStop("control",
+                "the control file '" + path + "' holds '" + printable(text, 80) +
+                    "'; allowed: stop (the run ends at this block end), or nothing",
+                fileErrorStatus);
+}
+
+void Measurement::beat(long step)
+{
+  const long since = step - info_.firstStep;
+  lastBeat_ = std::chrono::steady_clock::now();
+  info_.step = step;
+  info_.stepsDone = since;
+  info_.wallTime = secondsStepping();
+  if (measuring_) writeSummary();
+  const double rate = since / info_.wallTime;
+  std::fprintf(stderr, "[sawtooth-ref] step %ld of %ld", since, totalSteps_);
+  if (measuring_)
+    std::fprintf(stderr, " (cycle %ld of %ld)", since / stepsPerCycle_, params_.cycles);
+  std::fprintf(stderr, ": %.0f steps/s, %s left\n", rate,
+               duration((totalSteps_ - since) / rate).c_str());
 }
 
 void Measurement::stopped(long step, const std::string &tag, const std::string &message)
@@ -126,29 +223,50 @@ void Measurement::stopped(long step, const std::string &tag, const std::string &
   info_.stopTag = tag;
   info_.stopMessage = message;
   info_.step = step;
+  info_.stepsDone = step - info_.firstStep;
   info_.wallTime = secondsStepping();
-  if (measuring_) writeSummary();
+  if (!measuring_) return;
+  // the stop is what the run reports; a file that fails now (the disk is full) is told besides
+  const auto tell = [](const IoError &e) {
+    std::fprintf(stderr, "sawtooth-ref: stopped, and then: %s\n", e.what());
+  };
+  try {
+    writeSeries();
+  } catch (const IoError &e) {
+    tell(e);
+  }
+  try {
+    writeSummary();
+  } catch (const IoError &e) {
+    tell(e);
+  }
 }
 
 void Measurement::postRun(long step)
 {
-  info_.stepsDone = step - info_.firstStep;
+  const long since = step - info_.firstStep;
+  info_.stepsDone = since;
   info_.step = step;
   info_.wallTime = secondsStepping();
   info_.status = "finished";
+  info_.endedBy = controlStop_ ? "control" : since < lastMeasured_ ? "steps" : "cycles";
 }
 
 void Measurement::finish()
 {
   if (!measuring_) return;
   const Params &p = params_;
+  writeSeries();
   writeSummary();
-  const BlockStat overall = series_.overall();
+  const BlockStat overall = blocks_.overall();
   std::printf("overall flow: v = %.6g +- %.2g (%d blocks of %ld cycles)\n", overall.mean,
-              overall.err, series_.blocksDone(), p.blockCycles());
+              overall.err, blocks_.blocksDone(), p.blockCycles());
   if (p.strata)
     std::printf("levels used: %d of %d; fraction of grain-steps above the top level: %.3g\n",
-                series_.levelsUsed(), p.levelCount(), series_.aboveFraction());
+                blocks_.levelsUsed(), p.levelCount(), blocks_.aboveFraction());
+  if (controlStop_)
+    std::printf("ended by the control file %s after %ld of %ld cycles\n", p.control.c_str(),
+                info_.cyclesDone, p.cycles);
   std::printf("results in %s\n", p.out.c_str());
 }
 
@@ -157,17 +275,23 @@ double Measurement::secondsStepping() const
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - stepping_).count();
 }
 
-// One "fix ave/chunk" record per finished block.
+// One "fix ave/chunk" record per finished block; the file is replaced whole, so that a reader
+// sees the blocks done, never a part of one.
 void Measurement::writeBlockRecord(const BlockRecord &block)
 {
   double total = 0.0;
   for (int l = 0; l < block.levels(); ++l)
     total += block.ncount(l);
-  std::string text = formatText("%ld %d %.12g\n", block.endStep, block.levels(), total);
+  strataText_ += formatText("%ld %d %.12g\n", block.endStep, block.levels(), total);
   for (int l = 0; l < block.levels(); ++l)
-    text += formatText("%d %.12g %.12g %.12g %.12g\n", l + 1, (l + 0.5) * block.dz, block.ncount(l),
-                       block.velocity(l).value_or(0.0), block.density(l));
-  strataFile_->write(text);
+    strataText_ += formatText("%d %.12g %.12g %.12g %.12g\n", l + 1, (l + 0.5) * block.dz,
+                              block.ncount(l), block.velocity(l).value_or(0.0), block.density(l));
+  writeFileAtomically(inOut(params_, "strata.dat"), strataText_);
+}
+
+void Measurement::writeSeries() const
+{
+  writeFileAtomically(inOut(params_, "series.npy"), cycles_.npy());
 }
 
 // summary.json with fix flow/strata's keys (and the kernel's variant, box and valley_y),
@@ -176,9 +300,9 @@ void Measurement::writeSummary() const
 {
   const Params &p = params_;
   const RunInfo &info = info_;
-  const BlockStat overall = series_.overall();
+  const BlockStat overall = blocks_.overall();
   Json levels = Json::array();
-  for (const LevelSummary &s : series_.levels())
+  for (const LevelSummary &s : blocks_.levels())
     levels.push_back({{"level", s.level},
                       {"z", jsonNumber(s.z)},
                       {"count", jsonNumber(s.count)},
@@ -187,9 +311,6 @@ void Measurement::writeSummary() const
                       {"err", jsonNumber(s.err)},
                       {"blocks_used", s.blocksUsed}});
   const double stepRate = info.wallTime > 0.0 ? info.stepsDone / info.wallTime : 0.0;
-  char hostName[256] = "";
-  gethostname(hostName, sizeof hostName - 1);
-
   Json json = Json::object();
   json["engine"] = "reference";
   json["status"] = info.status;
@@ -197,6 +318,7 @@ void Measurement::writeSummary() const
   json["stop"] = info.status == "stopped"
                      ? Json{{"tag", info.stopTag}, {"message", info.stopMessage}}
                      : Json(nullptr);
+  json["ended_by"] = info.status == "finished" ? Json(info.endedBy) : Json(nullptr);
   json["run_id"] = info.runId;
   json["resumed_from_run"] = nullptr; // the kernel has no restart files
   json["first_step"] = info.firstStep;
@@ -205,7 +327,9 @@ void Measurement::writeSummary() const
                         {"commit", SAWTOOTH_GIT_COMMIT},
                         {"dirty", static_cast<bool>(SAWTOOTH_GIT_DIRTY)},
                         {"lammps_version", nullptr},
-                        {"host", hostName}};
+                        {"host", info.host}};
+  json["process"] = {
+      {"host", info.host}, {"pid", info.pid}, {"started", info.started}, {"updated", utcNow()}};
   json["parameters"] = parametersJson(p);
   json["variant"] = info.variant;
   json["steps_per_cycle"] = info.stepsPerCycle;
@@ -217,17 +341,20 @@ void Measurement::writeSummary() const
                  {"ylo", jsonNumber(info.box.yLow)},
                  {"yhi", jsonNumber(info.box.yHigh)}};
   json["valley_y"] = jsonNumber(info.valleyY);
-  json["blocks_done"] = series_.blocksDone();
+  json["blocks_done"] = blocks_.blocksDone();
   json["blocks"] = p.blocks;
   json["block_cycles"] = p.blockCycles();
   json["equilibrate"] = p.equilibrate;
   json["cycles"] = p.cycles;
+  json["cycles_done"] = info.cyclesDone;
   json["overall"] = {{"v", jsonNumber(overall.mean)},
                      {"err", jsonNumber(overall.err)},
-                     {"block_values", numberList(series_.overallValues())}};
+                     {"block_values", numberList(blocks_.overallValues())}};
   json["levels"] = levels;
-  json["levels_used"] = series_.levelsUsed();
-  json["above_fraction"] = jsonNumber(series_.aboveFraction());
+  json["levels_used"] = blocks_.levelsUsed();
+  json["above_fraction"] = jsonNumber(blocks_.aboveFraction());
+  json["series"] = {
+      {"file", "series.npy"}, {"columns", cycles_.columns()}, {"cycles", cycles_.cycles()}};
   json["steps_done"] = info.stepsDone;
   json["wall_time"] = jsonNumber(info.wallTime);
   json["steps_per_second"] = jsonNumber(stepRate);

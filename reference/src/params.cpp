@@ -8,7 +8,9 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <map>
 #include <sstream>
+#include <utility>
 
 #include "sawtooth_ref/json.h"
 
@@ -64,25 +66,67 @@ struct Option {
   throw UsageError("option --" + name + ": value '" + value + "' " + why + "; allowed: " + allowed);
 }
 
+bool isDigit(char c)
+{
+  return c >= '0' && c <= '9';
+}
+
+// The digits from text[k] on; k moves past them.
+std::size_t skipDigits(const std::string &text, std::size_t &k)
+{
+  const std::size_t first = k;
+  while (k < text.size() && isDigit(text[k]))
+    ++k;
+  return k - first;
+}
+
+void skipSign(const std::string &text, std::size_t &k)
+{
+  if (k < text.size() && (text[k] == '+' || text[k] == '-')) ++k;
+}
+
+// [+-]?[0-9]+: no hexadecimal, no fraction or exponent, no blanks or separators, as the deck
+// takes an integer.
+bool isDecimalInteger(const std::string &text)
+{
+  std::size_t k = 0;
+  skipSign(text, k);
+  return skipDigits(text, k) > 0 && k == text.size();
+}
+
+// [+-]?(digits[.digits] | .digits)([eE][+-]?digits)?: the numbers a LAMMPS deck can compute
+// with (no hexadecimal, inf or nan).
+bool isDecimalReal(const std::string &text)
+{
+  std::size_t k = 0;
+  skipSign(text, k);
+  std::size_t digits = skipDigits(text, k);
+  if (k < text.size() && text[k] == '.') digits += skipDigits(text, ++k);
+  if (digits == 0) return false;
+  if (k < text.size() && (text[k] == 'e' || text[k] == 'E')) {
+    skipSign(text, ++k);
+    if (skipDigits(text, k) == 0) return false;
+  }
+  return k == text.size();
+}
+
 double toReal(const std::string &name, const std::string &value, const std::string &allowed)
 {
-  const char *begin = value.c_str();
-  char *end = nullptr;
+  if (!isDecimalReal(value)) reject(name, value, "is not a decimal number", allowed);
   errno = 0;
-  const double x = std::strtod(begin, &end);
-  if (value.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(x))
+  const double x = std::strtod(value.c_str(), nullptr);
+  // a value too small for a double reads as 0 or a subnormal: the range decides
+  if (!std::isfinite(x) || (errno == ERANGE && std::fabs(x) >= 1.0))
     reject(name, value, "is not a finite number", allowed);
   return x;
 }
 
 long long toInteger(const std::string &name, const std::string &value, const std::string &allowed)
 {
-  const char *begin = value.c_str();
-  char *end = nullptr;
+  if (!isDecimalInteger(value)) reject(name, value, "is not a decimal integer", allowed);
   errno = 0;
-  const long long k = std::strtoll(begin, &end, 10);
-  if (value.empty() || *end != '\0' || errno == ERANGE)
-    reject(name, value, "is not an integer", allowed);
+  const long long k = std::strtoll(value.c_str(), nullptr, 10);
+  if (errno == ERANGE) reject(name, value, "is out of range", allowed);
   return k;
 }
 
@@ -268,10 +312,12 @@ std::vector<Option> optionTable(Params &p)
                          {"flat", BaseShape::Flat},
                          {"symmetric", BaseShape::Symmetric}}),
       choice<bool>("mirror", p.mirror, {{"no", false}, {"yes", true}}),
-      optionalInteger("steps", p.steps, 0, inf, false),
+      optionalInteger("steps", p.steps, 0, maxRunSteps, false),
       optionalReal("y_top", p.yTop, positive),
       real("skin", p.skin, positive, "neighbour-list skin; speed only"),
       text("out", p.out, "a directory (created if missing)"),
+      text("control", p.control,
+           "a file read at every block end: 'stop' ends the run there; none: no such file"),
       text("from_data", p.fromData, "a LAMMPS data file (atom_style sphere)"),
       text("write_data", p.writeData, "a file name"),
       text("dump_forces", p.dumpForces, "a file name"),
@@ -297,9 +343,22 @@ void checkConsistency(const Params &p)
     msg << "options --dmin " << p.dmin << " and --dmax " << p.dmax << ": need dmin <= dmax";
     throw UsageError(msg.str());
   }
-  if (p.stepsPerCycle() < 1) {
+  // in doubles first: 1/(f dt) can be far beyond any integer
+  const double stepsPerCycle = std::round(1.0 / (p.frequency * p.dt));
+  if (!(stepsPerCycle >= minStepsPerCycle && stepsPerCycle <= maxStepsPerCycle)) {
+    // round(1/(f dt)) >= 2 <=> dt <= 1/(1.5 f); <= 1e9 <=> dt > 1/((1e9 + 0.5) f)
     msg << "options --f " << p.frequency << " and --dt " << p.dt
-        << ": steps per cycle round(1/(f dt)) = " << p.stepsPerCycle() << "; need >= 1";
+        << ": steps per cycle round(1/(f dt)) = " << stepsPerCycle
+        << "; allowed: an integer in [" << minStepsPerCycle << ", " << maxStepsPerCycle
+        << "], that is dt in (" << 1.0 / ((maxStepsPerCycle + 0.5) * p.frequency) << ", "
+        << 1.0 / (1.5 * p.frequency) << "] for f = " << p.frequency;
+    throw UsageError(msg.str());
+  }
+  if (p.measuring() && p.cycles * stepsPerCycle > maxRunSteps) {
+    msg << "options --cycles " << p.cycles << ", --f " << p.frequency << " and --dt " << p.dt
+        << ": the run takes cycles x steps per cycle = " << p.cycles << " x " << stepsPerCycle
+        << " = " << p.cycles * stepsPerCycle << " steps; allowed: at most " << maxRunSteps
+        << " = 2^31 - 1, the longest run LAMMPS takes (both engines keep it)";
     throw UsageError(msg.str());
   }
   if (p.measuring()) {
@@ -323,6 +382,10 @@ Params parseCommandLine(const std::vector<std::string> &args)
 {
   Params p;
   std::vector<Option> table = optionTable(p);
+  // an option given more than once: the first value wins and a warning says so, as LAMMPS
+  // does with -var
+  std::vector<std::pair<std::string, std::string>> kept; // name, value, in the order given
+  std::map<std::string, int> times;
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string &arg = args[k];
     if (arg == "--help" || arg == "-h") {
@@ -349,8 +412,15 @@ Params parseCommandLine(const std::vector<std::string> &args)
         throw UsageError("option --" + name + " needs a value; allowed: " + option->allowed);
       value = args[++k];
     }
+    if (times[name]++ > 0) continue;
     option->set(value);
+    kept.emplace_back(name, value);
   }
+  for (const auto &[name, value] : kept)
+    if (times[name] > 1)
+      p.warnings.push_back("option --" + name + " is given " + std::to_string(times[name]) +
+                           " times: the first value (" + value +
+                           ") is kept, as LAMMPS keeps the first -var");
   if (!p.help) checkConsistency(p);
   return p;
 }

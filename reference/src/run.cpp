@@ -4,16 +4,21 @@
 #include "sawtooth_ref/run.h"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <signal.h>
 #include <string>
+#include <vector>
 
 #include "sawtooth_ref/data_file.h"
+#include "sawtooth_ref/files.h"
 #include "sawtooth_ref/integrator.h"
 #include "sawtooth_ref/measurement.h"
 #include "sawtooth_ref/output.h"
 #include "sawtooth_ref/scene.h"
+#include "sawtooth_ref/stop.h"
 
 namespace sawtooth_ref {
 
@@ -53,6 +58,89 @@ void printScene(const Params &p, const Simulation &sim)
   std::fflush(stdout);
 }
 
+// The signals that end a run from outside (a Slurm time limit sends SIGTERM first): caught, so
+// that the run stops at the next step boundary with its summary and series written.
+constexpr int stopSignalNumbers[] = {SIGTERM, SIGINT, SIGHUP, SIGUSR1};
+constexpr const char *stopSignalNames[] = {"SIGTERM", "SIGINT", "SIGHUP", "SIGUSR1"};
+constexpr int stopSignalCount = 4;
+
+volatile std::sig_atomic_t caughtSignal = 0;
+
+extern "C" void catchSignal(int signal)
+{
+  if (caughtSignal != 0) { // a second one: no more waiting for the step to end
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+  }
+  caughtSignal = signal;
+}
+
+// The handlers for the life of the run; the ones before are put back after it.
+class StopSignals {
+public:
+  StopSignals()
+  {
+    caughtSignal = 0;
+    struct sigaction action {};
+    action.sa_handler = catchSignal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;
+    for (int k = 0; k < stopSignalCount; ++k)
+      sigaction(stopSignalNumbers[k], &action, &before_[k]);
+    // past a file-size limit (ulimit -f) a write then fails, an io_error, instead of the
+    // signal killing the run without a word
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    sigaction(SIGXFSZ, &ignore, &before_[stopSignalCount]);
+  }
+  ~StopSignals()
+  {
+    for (int k = 0; k < stopSignalCount; ++k)
+      sigaction(stopSignalNumbers[k], &before_[k], nullptr);
+    sigaction(SIGXFSZ, &before_[stopSignalCount], nullptr);
+  }
+  StopSignals(const StopSignals &) = delete;
+  StopSignals &operator=(const StopSignals &) = delete;
+
+  int caught() const { return caughtSignal; }
+
+private:
+  struct sigaction before_[stopSignalCount + 1];
+};
+
+void stopOnSignal(const StopSignals &signals, long step)
+{
+  const int signal = signals.caught();
+  if (signal == 0) return;
+  const char *name = "a signal";
+  for (int k = 0; k < stopSignalCount; ++k)
+    if (stopSignalNumbers[k] == signal) name = stopSignalNames[k];
+  throw RunStop("signal", std::string("stopped by ") + name + " at step " + std::to_string(step),
+                signalStatusBase + signal);
+}
+
+// A new run into a used directory starts clean: before it writes anything, the files an earlier
+// run left there that this one would write, or that would look like its own, are removed, and
+// the log says which; never the control file or the data file the run starts from.
+void startClean(const Params &p)
+{
+  const std::vector<std::string> earlierRun = {
+      "summary.json",     "strata.dat",     "series.npy",     "snapshot.dump",
+      "trajectory.dump",  "restart.*",      "summary.json.tmp", "strata.dat.tmp",
+      "series.npy.tmp",   "snapshot.dump.tmp"};
+  std::vector<std::string> keep = {p.fromData};
+  if (p.controlled()) keep.push_back(p.control);
+  const std::vector<std::string> removed =
+      removeFiles(p.out, earlierRun, {p.trajectory, p.writeData, p.dumpForces}, keep);
+  if (removed.empty()) return;
+  std::string list;
+  for (const std::string &file : removed)
+    list += (list.empty() ? "" : ", ") + file;
+  std::printf("sawtooth-ref: a new run into %s: removed what an earlier run left: %s\n",
+              p.out.c_str(), list.c_str());
+}
+
 void printCost(const Simulation &sim, long steps, double stepping, double inAll)
 {
   const double stepRate = stepping > 0.0 ? steps / stepping : 0.0;
@@ -67,40 +155,48 @@ void printCost(const Simulation &sim, long steps, double stepping, double inAll)
 int runSimulation(const Params &p)
 {
   const Clock::time_point start = Clock::now();
-  Measurement measurement(p);
+  // the scene first: every value is checked before a file is touched
   Simulation sim = simulation(p);
+  const StopSignals signals;
+  const DirectoryLock lock(p.out);
+  startClean(p);
   printScene(p, sim);
-  sim.setup();
+  Measurement measurement(p);
   std::unique_ptr<TrajectoryFile> trajectory;
-  if (!p.trajectory.empty()) {
-    trajectory = std::make_unique<TrajectoryFile>(p.trajectory);
-    trajectory->write(sim);
-  }
-  if (!p.dumpForces.empty() && !p.steps) writeForceDump(p.dumpForces, sim);
-
-  measurement.start(sim);
   const long steps = p.totalSteps();
   try {
-    for (long s = 1; s <= steps; ++s) {
-      sim.step();
-      measurement.endOfStep(sim.stepIndex(), sim.grains());
-      if (trajectory && s % p.every == 0) trajectory->write(sim);
+    measurement.start(sim);
+    sim.setup();
+    if (!p.trajectory.empty()) {
+      trajectory = std::make_unique<TrajectoryFile>(p.trajectory);
+      trajectory->write(sim);
     }
+    if (!p.dumpForces.empty() && !p.steps) writeForceDump(p.dumpForces, sim);
+    for (long s = 1; s <= steps; ++s) {
+      stopOnSignal(signals, sim.stepIndex());
+      sim.step();
+      const bool controlStop = measurement.endOfStep(sim.stepIndex(), sim.grains());
+      if (trajectory && s % p.every == 0) trajectory->write(sim);
+      if (controlStop) break;
+    }
+    if (trajectory) trajectory->close();
+    if (p.image) writeSnapshot((std::filesystem::path(p.out) / "snapshot.dump").string(), sim);
+    if (!p.dumpForces.empty() && p.steps) writeForceDump(p.dumpForces, sim);
+    if (!p.writeData.empty()) writeDataFile(p.writeData, sim);
+    measurement.postRun(sim.stepIndex());
+    measurement.finish();
   } catch (const InstabilityError &e) {
+    measurement.stopped(sim.stepIndex(), e.tag(), e.what());
+    throw;
+  } catch (const RunStop &e) {
     measurement.stopped(sim.stepIndex(), e.tag(), e.what());
     throw;
   } catch (const std::exception &e) {
     measurement.stopped(sim.stepIndex(), "error", e.what());
     throw;
   }
-  measurement.postRun(sim.stepIndex());
-
-  if (p.image) writeSnapshot((std::filesystem::path(p.out) / "snapshot.dump").string(), sim);
-  if (!p.dumpForces.empty() && p.steps) writeForceDump(p.dumpForces, sim);
-  if (!p.writeData.empty()) writeDataFile(p.writeData, sim);
-  printCost(sim, steps, measurement.wallTime(),
+  printCost(sim, sim.stepIndex(), measurement.wallTime(),
             std::chrono::duration<double>(Clock::now() - start).count());
-  measurement.finish();
   return 0;
 }
 

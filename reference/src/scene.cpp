@@ -16,7 +16,11 @@ namespace sawtooth_ref {
 
 namespace {
 constexpr double pi = 3.14159265358979323846;
-}
+// the box's bottom, below the valley line: no grain goes below the base
+constexpr double boxBottom = -5.0;
+constexpr double maxBaseDisks = 1e7;
+constexpr double maxBoxHeight = 1e9;
+} // namespace
 
 void Grains::add(long atomId, const Eigen::Vector2d &position, const Eigen::Vector2d &velocity,
                  double angularVelocity, double d, double m, int ix)
@@ -59,6 +63,51 @@ ToothProfile toothProfile(const Params &p)
   return profile;
 }
 
+// The base's disk count, in doubles: a huge width or a tiny spacing asks for more disks than any
+// integer holds, and the count is checked before any disk is placed.
+double baseDiskCount(const Params &p)
+{
+  const auto intervals = [&](double length) {
+    return std::max(1.0, std::round(length / p.baseSpacing));
+  };
+  if (p.base == BaseShape::Flat) return intervals(p.width);
+  const ToothProfile profile = toothProfile(p);
+  const double w = profile.width / profile.teeth;
+  const auto edge = [&](double run) { return std::sqrt(run * run + profile.height * profile.height); };
+  return profile.teeth * (intervals(edge(profile.gentle * w)) + intervals(edge((1.0 - profile.gentle) * w)));
+}
+
+// The sizes the scene would have, refused before anything is made when a parameter makes them
+// absurd (the same limits as inputs/parameters.lmp), naming the parameters they come from.
+void checkSizes(const Params &p)
+{
+  std::ostringstream msg;
+  const double disks = baseDiskCount(p);
+  if (!(disks < maxBaseDisks)) {
+    msg << "options --width " << p.width
+        << (p.base == BaseShape::Flat ? "" : ", --s " + std::to_string(p.teeth))
+        << " and --base_spacing " << p.baseSpacing << ": the base would have " << disks
+        << " disks; allowed: fewer than " << maxBaseDisks;
+    throw UsageError(msg.str());
+  }
+  if (!p.yTop && !(p.gravity > 0.0))
+    throw UsageError("option --g: value '0': a scene built on the grid needs g > 0 for the top "
+                     "of its box (without gravity a grain thrown up never comes back); allowed: "
+                     "g > 0, or --y_top, or --from_data");
+  const double height = (p.yTop ? *p.yTop : p.defaultTop()) - boxBottom;
+  if (!(height < maxBoxHeight)) {
+    if (p.yTop)
+      msg << "option --y_top: value '" << *p.yTop << "': a box " << height << " high";
+    else
+      msg << "options --h " << p.layers << ", --A " << p.amplitude << ", --f " << p.frequency
+          << ", --g " << p.gravity << " and --tooth_height " << p.toothHeight
+          << ": the box's top tooth_height + 2 A + 3 h + 2 (2 pi f A)^2/g + 20 makes it "
+          << height << " high";
+    msg << "; allowed: below " << maxBoxHeight;
+    throw UsageError(msg.str());
+  }
+}
+
 // Degenerate bases: refused when they are no sawtooth of disks, warned about when the grains
 // cannot follow the teeth (the same rules as inputs/parameters.lmp).
 void checkBase(const Params &p)
@@ -93,6 +142,7 @@ void checkBase(const Params &p)
 
 Scene buildScene(const Params &p)
 {
+  checkSizes(p);
   checkBase(p);
   Scene scene;
   std::vector<Eigen::Vector2d> centres = p.base == BaseShape::Flat
@@ -132,11 +182,7 @@ Scene buildScene(const Params &p)
   scene.box.xlo = 0.0;
   scene.box.length = p.width;
   scene.valleyY = 0.0;
-  scene.box.yLow = scene.valleyY - 5.0;
-  if (!p.yTop && !(p.gravity > 0.0))
-    throw UsageError("option --g: value '0': a scene built on the grid needs g > 0 for the top "
-                     "of its box (without gravity a grain thrown up never comes back); allowed: "
-                     "g > 0, or --y_top, or --from_data");
+  scene.box.yLow = scene.valleyY + boxBottom;
   scene.box.yHigh = p.yTop ? *p.yTop : p.defaultTop();
   if (scene.box.yHigh <= yRow0 + p.layers)
     throw UsageError("option --y_top: value '" + std::to_string(scene.box.yHigh) +

@@ -32,7 +32,8 @@ std::optional<double> BlockRecord::velocity(int l) const
 
 FlowRecorder::FlowRecorder(int nlevels, double y0, double dz, double width, bool stratified)
     : nlevels_(stratified ? nlevels : 0), y0_(y0), dz_(dz), width_(width), stratified_(stratified),
-      sumVx_(nlevels_ + 1, 0.0), count_(nlevels_ + 1, 0)
+      sumVx_(nlevels_ + 1, 0.0), count_(nlevels_ + 1, 0), cycleSumVx_(nlevels_ + 1, 0.0),
+      cycleCount_(nlevels_ + 1, 0)
 {
 }
 
@@ -73,12 +74,18 @@ void FlowRecorder::assignLevels(const std::vector<Eigen::Vector2d> &x)
     byLevel_[cursor[level_[i]]++] = static_cast<int>(i);
 }
 
-void FlowRecorder::accumulate(const std::vector<Eigen::Vector2d> &v)
+void FlowRecorder::accumulate(const std::vector<Eigen::Vector2d> &v, bool inBlock)
 {
-  totalCount_ += static_cast<long long>(v.size());
-  ++steps_;
+  const long long grains = static_cast<long long>(v.size());
+  cycleTotalCount_ += grains;
+  if (inBlock) {
+    totalCount_ += grains;
+    ++steps_;
+  }
   if (!stratified_) {
-    totalSumVx_ += sum4(v.size(), [&](std::size_t i) { return v[i].x(); });
+    const double step = sum4(v.size(), [&](std::size_t i) { return v[i].x(); });
+    cycleTotalSumVx_ += step;
+    if (inBlock) totalSumVx_ += step;
     return;
   }
   double step = 0.0;
@@ -87,11 +94,33 @@ void FlowRecorder::accumulate(const std::vector<Eigen::Vector2d> &v)
     const int *members = byLevel_.data() + first;
     const double s = sum4(static_cast<std::size_t>(last - first),
                           [&](std::size_t k) { return v[members[k]].x(); });
-    sumVx_[l] += s;
-    count_[l] += last - first;
+    cycleSumVx_[l] += s;
+    cycleCount_[l] += last - first;
+    if (inBlock) {
+      sumVx_[l] += s;
+      count_[l] += last - first;
+    }
     step += s;
   }
-  totalSumVx_ += step;
+  cycleTotalSumVx_ += step;
+  if (inBlock) totalSumVx_ += step;
+}
+
+std::vector<double> FlowRecorder::closeCycle()
+{
+  std::vector<double> row = {cycleTotalSumVx_, static_cast<double>(cycleTotalCount_)};
+  if (stratified_) {
+    for (int l = 0; l < nlevels_; ++l) {
+      row.push_back(cycleSumVx_[l]);
+      row.push_back(static_cast<double>(cycleCount_[l]));
+    }
+    row.push_back(static_cast<double>(cycleCount_[nlevels_]));
+  }
+  std::fill(cycleSumVx_.begin(), cycleSumVx_.end(), 0.0);
+  std::fill(cycleCount_.begin(), cycleCount_.end(), 0);
+  cycleTotalSumVx_ = 0.0;
+  cycleTotalCount_ = 0;
+  return row;
 }
 
 BlockRecord FlowRecorder::closeBlock(long endStep)

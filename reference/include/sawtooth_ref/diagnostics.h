@@ -19,14 +19,15 @@ Eigen::Vector2d momentum(const Simulation &sim);
 
 // The stops of the integrator, each an InstabilityError with its tag and a message naming the
 // step, the atoms and their values. They search the state for the culprit, so they are only
-// called once a step's branch-free test has seen that one exists.
+// called once a step's branch-free test has seen that one exists. A state that is not finite
+// is always reported as non_finite, whichever test saw it first.
 // overlap_limit: the listed pair closest relative to its sigma_ij.
 [[noreturn]] void reportOverlap(const Simulation &sim);
 // step_limit: the pair in contact that one step moves furthest along its normal, in sigma_ij.
 [[noreturn]] void reportStepLimit(const Simulation &sim);
 // lost_grains: the first grain outside the box (or not finite) during the drift of step `step`.
 [[noreturn]] void reportLostGrain(const Simulation &sim, long step);
-// non_finite: the first grain with a non-finite v or omega.
+// non_finite: the first grain with a non-finite x, v, omega, force or torque.
 [[noreturn]] void reportNonFinite(const Simulation &sim);
 
 } // namespace sawtooth_ref

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// The flow measurement of one run and its files, strata.dat and summary.json: what fix
-// flow/strata does in LAMMPS.
+// The flow measurement of one run and its files, strata.dat, series.npy and summary.json: what
+// fix flow/strata does in LAMMPS.
 #pragma once
 
 #include <chrono>
@@ -11,6 +11,8 @@
 #include "sawtooth_ref/files.h"
 #include "sawtooth_ref/integrator.h"
 #include "sawtooth_ref/params.h"
+#include "sawtooth_ref/series.h"
+#include "sawtooth_ref/stop.h"
 #include "sawtooth_ref/strata.h"
 
 namespace sawtooth_ref {
@@ -27,43 +29,61 @@ struct RunInfo {
   long firstStep = 0;   // the step the run starts from
   long step = 0;        // the step of the summary
   long stepsDone = 0;
+  long cyclesDone = 0; // whole cycles run
   double wallTime = 0.0;
   std::string runId;              // no other run shares it
   std::string status = "running"; // running | finished | stopped
   std::string stopTag; // when stopped: step_limit, overlap_limit, non_finite, ... or error
   std::string stopMessage;
+  std::string endedBy; // when finished: cycles, control, or steps (--steps cut it short)
+  // the process, so that a reader tells a live run from a dead one
+  std::string host;
+  long pid = 0;
+  std::string started; // UTC, ISO 8601
 };
 
 // The protocol of docs/model.md: the first `equilibrate` cycles are discarded; then every
 // grain's vx is summed at the end of each step, by the level the grain was given at the base
 // minimum that opens the cycle; every block_cycles cycles a block closes, its record goes to
-// strata.dat and the summary is replaced. Without measuring (--steps alone) it writes nothing.
+// strata.dat and the summary is replaced. Every cycle from step 0 on gives a row of the series
+// (series.npy), written at the end of the equilibration, at every block end and when the run
+// ends. Without measuring (--steps alone) it writes nothing and only reports progress.
 class Measurement {
 public:
-  // Removes a summary an earlier run left in params.out: it must not pass for this run's, even
-  // if this one fails before it writes its own.
-  explicit Measurement(const Params &params);
+  using Seconds = std::chrono::duration<double>;
+  // The summary is rewritten (and progress reported) at least this often, at a cycle's end.
+  static constexpr Seconds defaultHeartbeat{60.0};
 
-  // After the set-up forces: the run's description, strata.dat, the first summary ("running"),
-  // the levels of a first cycle that is measured; the wall clock starts.
+  explicit Measurement(const Params &params, Seconds heartbeat = defaultHeartbeat);
+
+  // Before the set-up forces: the run's description, the first summary ("running"), the
+  // levels of the first cycle; the wall clock starts.
   void start(const Simulation &sim);
-  // After each step: the sums, a block that ends, the levels for the cycle that begins.
-  void endOfStep(long step, const Grains &grains);
-  // The run stops at `step` (an InstabilityError's tag, or "error"): the summary says so.
+  // After each step: the sums, a cycle or block that ends, the levels for the cycle that
+  // begins. True when the control file ends the run at this block's end.
+  bool endOfStep(long step, const Grains &grains);
+  // The run stops at `step` (a tag of InstabilityError or RunStop, or "error"): the summary and
+  // the series say so; a file that cannot be written then is reported, the stop kept.
   void stopped(long step, const std::string &tag, const std::string &message);
   // After the last step: the run finished, its steps and their wall time.
   void postRun(long step);
-  // The final summary, and the results on standard output.
+  // The final series and summary, and the results on standard output.
   void finish();
 
   double wallTime() const { return info_.wallTime; }
 
 private:
-  // Levels are assigned at the base minimum that opens each measured cycle, before its first
-  // step: at the end of the step `since` steps after the start.
-  bool opensMeasuredCycle(long since) const;
-  void finishBlock(long step);
+  // Levels are assigned at the base minimum that opens each cycle, before its first step: at
+  // the end of the step `since` steps after the start.
+  bool opensCycle(long since) const;
+  // True when the control file ends the run here.
+  bool endOfCycle(long step, long since);
+  // True when the control file says stop.
+  bool finishBlock(long step);
+  bool controlSaysStop() const;
   void writeBlockRecord(const BlockRecord &block);
+  void beat(long step);
+  void writeSeries() const;
   void writeSummary() const;
   double secondsStepping() const;
 
@@ -75,11 +95,16 @@ private:
   const long firstMeasured_;
   const long lastMeasured_;
   const long blockSteps_;
+  const long totalSteps_;
+  const Seconds heartbeat_;
   RunInfo info_;
   std::optional<FlowRecorder> recorder_;
-  BlockSeries series_;
-  std::optional<RecordFile> strataFile_;
+  BlockSeries blocks_;
+  CycleSeries cycles_;
+  std::string strataText_; // strata.dat as it stands: replaced whole at each block end
+  bool controlStop_ = false;
   std::chrono::steady_clock::time_point stepping_;
+  std::chrono::steady_clock::time_point lastBeat_;
 };
 
 } // namespace sawtooth_ref

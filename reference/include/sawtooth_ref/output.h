@@ -18,10 +18,12 @@ void writeSnapshot(const std::string &path, const Simulation &sim);
 void writeForceDump(const std::string &path, const Simulation &sim);
 
 // "step id x y vx vy omega" for grains, x wrapped into the box like LAMMPS' x.
+// Each frame is written whole or not at all (RecordFile).
 class TrajectoryFile {
 public:
   explicit TrajectoryFile(const std::string &path);
   void write(const Simulation &sim);
+  void close() { file_.close(); }
 
 private:
   RecordFile file_;

@@ -62,6 +62,7 @@ struct Params {
 
   // Files.
   std::string out = ".";
+  std::string control = "none"; // read at every block end: "stop" ends the run there
   std::string fromData;
   std::string writeData;
   std::string dumpForces;
@@ -70,6 +71,8 @@ struct Params {
   bool image = false; // snapshot.dump of every atom at the end (the Fig. 1 picture)
 
   bool help = false;
+  // What parsing the command line warns about (an option given more than once).
+  std::vector<std::string> warnings;
 
   // N = round(1/(f dt)): the base is at its lowest exactly every N steps.
   long stepsPerCycle() const;
@@ -81,10 +84,18 @@ struct Params {
   bool measuring() const { return !steps || cyclesGiven; }
   long totalSteps() const;
   long blockCycles() const { return (cycles - equilibrate) / blocks; }
+  bool controlled() const { return control != "none"; }
   // Top of the box for the built scene, the deck's formula: valley + tooth_height + 2A + 3 h
   // + 2 (2 pi f A)^2/g + 20, the highest a grain thrown up by the base flies. Needs g > 0.
   double defaultTop() const;
 };
+
+// The longest run, in steps: LAMMPS's `run` takes at most 2^31 - 1, and the kernel keeps the
+// same limit so that both engines accept the same runs.
+inline constexpr long maxRunSteps = 2147483647;
+// Steps per cycle round(1/(f dt)): at least 2, as the deck asks, and at most 1e9.
+inline constexpr long minStepsPerCycle = 2;
+inline constexpr long maxStepsPerCycle = 1000000000;
 
 // A bad command line; the message names the option, the value and the allowed range.
 class UsageError : public std::runtime_error {

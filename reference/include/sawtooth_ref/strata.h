@@ -50,14 +50,18 @@ struct BlockRecord {
 };
 
 // Accumulates vx of every grain each step; with levels, also per level, the level being fixed
-// at the latest assignment (made at the base minimum that opens each cycle).
+// at the latest assignment (made at the base minimum that opens each cycle). Two sets of sums:
+// the cycle's, for the series (every step), and the block's (the measured steps only).
 class FlowRecorder {
 public:
   FlowRecorder(int nlevels, double y0, double dz, double width, bool stratified);
 
   void assignLevels(const std::vector<Eigen::Vector2d> &x);
-  void accumulate(const std::vector<Eigen::Vector2d> &v);
+  // One step's velocities; inBlock: the step is measured, its sums go to the block as well.
+  void accumulate(const std::vector<Eigen::Vector2d> &v, bool inBlock);
   BlockRecord closeBlock(long endStep);
+  // The cycle's row of the series (seriesColumns' order), and a new cycle.
+  std::vector<double> closeCycle();
 
 private:
   int nlevels_;
@@ -71,6 +75,10 @@ private:
   double totalSumVx_ = 0.0;
   long long totalCount_ = 0;
   long steps_ = 0;
+  std::vector<double> cycleSumVx_; // the cycle's, as the block's above
+  std::vector<long long> cycleCount_;
+  double cycleTotalSumVx_ = 0.0;
+  long long cycleTotalCount_ = 0;
 };
 
 struct LevelSummary {
