@@ -48,6 +48,7 @@ sawtooth_ref_kernel(sawtooth_ref_undispatched sawtooth-ref-undispatched)
 target_compile_definitions(sawtooth_ref_undispatched PUBLIC SAWTOOTH_REF_NO_DISPATCH)
 
 add_executable(reference_unit_tests
+  tests/test_files.cpp
   tests/test_contact.cpp
   tests/test_sawtooth_base.cpp
   tests/test_strata.cpp
@@ -55,6 +56,7 @@ add_executable(reference_unit_tests
   tests/test_diagnostics.cpp
   tests/test_measurement.cpp
   tests/test_params.cpp
+  tests/test_scene.cpp
   tests/test_data_file.cpp)
 target_link_libraries(reference_unit_tests PRIVATE sawtooth_ref GTest::gtest_main)
 target_compile_options(reference_unit_tests PRIVATE -Wall -Wextra)

@@ -125,3 +125,29 @@ TEST(Diagnostics, ANonFiniteReportNamesTheGrain)
   EXPECT_NE(std::string(e.what()).find("step 1: grain 3 has a non-finite state"), std::string::npos)
       << e.what();
 }
+
+TEST(Diagnostics, ANaNVelocityIsNonFiniteThoughTheGrainAlsoLeavesTheBox)
+{
+  // the drift takes the grain to y = NaN, outside every box: the lost-grain test sees it first
+  Scene scene = strip();
+  scene.grains.add(1, Vector2d(2.0, 5.0), Vector2d::Zero(), 0.0, 1.0, 1.0);
+  scene.grains.add(4, Vector2d(8.0, 5.0), Vector2d(0.0, std::nan("")), 0.0, 1.0, 1.0);
+  Simulation sim(scene, law(1.0, 0.0), stillBase, settings);
+  const InstabilityError e = stopOf(sim, false);
+  EXPECT_EQ(e.tag(), "non_finite") << e.what();
+  EXPECT_NE(std::string(e.what()).find("step 1: grain 4 has a non-finite state"), std::string::npos)
+      << e.what();
+}
+
+TEST(Diagnostics, GrainsOnOneSpotAreNonFiniteThoughTheyAlsoOverlap)
+{
+  // r = 0: the pair's force is 0/0, and the pair is closer than overlap_limit sigma too
+  Scene scene = strip();
+  scene.grains.add(1, Vector2d(2.0, 5.0), Vector2d::Zero(), 0.0, 1.0, 1.0);
+  scene.grains.add(2, Vector2d(2.0, 5.0), Vector2d::Zero(), 0.0, 1.0, 1.0);
+  Simulation sim(scene, law(1.0, 0.0), stillBase, IntegratorSettings{0.005, 0.3, 0.7});
+  const InstabilityError e = stopOf(sim, true);
+  EXPECT_EQ(e.tag(), "non_finite") << e.what();
+  EXPECT_NE(std::string(e.what()).find("step 0: grain 1 has a non-finite state"), std::string::npos)
+      << e.what();
+}

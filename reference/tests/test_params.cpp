@@ -119,6 +119,87 @@ TEST(CommandLine, InconsistentCombinationsAreRejected)
   EXPECT_EQ(failure({"--cycles", "60", "--equilibrate", "10", "--blocks", "5"}), "");
 }
 
+TEST(CommandLine, IntegersAreDecimalIntegersOnly)
+{
+  // as the deck takes them: [+-]?[0-9]+, each refusal naming the allowed range
+  for (const char *bad : {"0x10", "2.0", "2e1", "1_000", " 10", "10 ", "", "+", "1,000"}) {
+    const std::string m = failure({"--s", bad});
+    EXPECT_TRUE(mentions(m, "--s") && mentions(m, std::string("'") + bad + "'") &&
+                mentions(m, "an integer in [1, 100000]"))
+        << bad << ": " << m;
+  }
+  EXPECT_EQ(parse({"--s", "+16"}).teeth, 16);
+  EXPECT_EQ(parse({"--s", "016"}).teeth, 16) << "decimal, not octal";
+  const std::string m = failure({"--cycles", "99999999999999999999999"});
+  EXPECT_TRUE(mentions(m, "out of range") && mentions(m, "[1, 100000000]")) << m;
+}
+
+TEST(CommandLine, RealsAreDecimalNumbersOnly)
+{
+  for (const char *bad : {"0x1p-1", "0x10", "inf", "nan", "1e", ".", "5e+", "1e999", "0.5f"}) {
+    const std::string m = failure({"--f", bad});
+    EXPECT_TRUE(mentions(m, "--f") && mentions(m, "(0, inf)")) << bad << ": " << m;
+  }
+  EXPECT_EQ(parse({"--f", "5e-1"}).frequency, 0.5);
+  EXPECT_EQ(parse({"--f", ".5"}).frequency, 0.5);
+  EXPECT_EQ(parse({"--f", "+0.5"}).frequency, 0.5);
+  EXPECT_EQ(parse({"--A", "2."}).amplitude, 2.0);
+}
+
+TEST(CommandLine, StepsPerCycleBetweenTwoAndABillionNamingFAndDt)
+{
+  // round(1/(f dt)) >= 2 <=> dt <= 1/(1.5 f); <= 1e9 <=> dt > 1/((1e9 + 0.5) f)
+  for (const char *dt : {"1e-12", "1.9", "1.34", "1e-300"}) {
+    const std::string m = failure({"--f", "0.5", "--dt", dt});
+    EXPECT_TRUE(mentions(m, "--f 0.5") && mentions(m, "--dt") &&
+                mentions(m, "round(1/(f dt))") && mentions(m, "[2, 1000000000]"))
+        << dt << ": " << m;
+  }
+  EXPECT_EQ(parse({"--f", "0.5", "--dt", "1.33"}).stepsPerCycle(), 2);
+  EXPECT_EQ(parse({"--f", "0.5", "--dt", "2.1e-9", "--cycles", "1", "--equilibrate", "0",
+                   "--blocks", "1"})
+                .stepsPerCycle(),
+            952380952);
+}
+
+TEST(CommandLine, AMeasuredRunHasAtMostLammpsRunLimitOfSteps)
+{
+  // cycles x round(1/(f dt)) <= 2^31 - 1, LAMMPS's `run` limit, kept by both engines
+  const std::string m = failure({"--cycles", "100000000", "--equilibrate", "0", "--blocks", "1"});
+  EXPECT_TRUE(mentions(m, "--cycles 100000000") && mentions(m, "--f 0.5") &&
+              mentions(m, "--dt 0.005") && mentions(m, "4e+10") && mentions(m, "2147483647"))
+      << m;
+  EXPECT_EQ(failure({"--cycles", "5368709", "--equilibrate", "0", "--blocks", "1"}), "")
+      << "5368709 x 400 = 2147483600 steps";
+  EXPECT_NE(failure({"--cycles", "5368710", "--equilibrate", "0", "--blocks", "1"}), "");
+  EXPECT_EQ(failure({"--steps", "10", "--dt", "1e-7"}), "")
+      << "a plain run's length is its --steps, not cycles x steps per cycle";
+  EXPECT_TRUE(mentions(failure({"--steps", "2147483648"}), "--steps"));
+}
+
+TEST(CommandLine, ARepeatedOptionIsWarnedAboutAndTheFirstValueKept)
+{
+  const Params p = parse({"--s", "10", "--h", "3", "--s=5", "--tooth-height", "1",
+                          "--tooth_height", "2", "--s", "abc"});
+  EXPECT_EQ(p.teeth, 10) << "the first value wins, as LAMMPS keeps the first -var";
+  EXPECT_EQ(p.toothHeight, 1.0) << "- and _ name the same option";
+  ASSERT_EQ(p.warnings.size(), 2u);
+  EXPECT_TRUE(mentions(p.warnings[0], "--s is given 3 times") &&
+              mentions(p.warnings[0], "first value (10)"))
+      << p.warnings[0];
+  EXPECT_TRUE(mentions(p.warnings[1], "--tooth_height is given 2 times")) << p.warnings[1];
+  EXPECT_TRUE(parse({"--s", "10", "--h", "3"}).warnings.empty());
+}
+
+TEST(CommandLine, TheControlFileIsNoneUnlessGiven)
+{
+  EXPECT_FALSE(parse({}).controlled());
+  EXPECT_EQ(parametersJson(parse({}))["control"], "none");
+  const Params p = parse({"--control", "runs/x/control"});
+  EXPECT_TRUE(p.controlled());
+  EXPECT_EQ(parametersJson(p)["control"], "runs/x/control");
+}
+
 TEST(CommandLine, UnknownOrIncompleteOptions)
 {
   EXPECT_TRUE(mentions(failure({"--frequency", "1"}), "unknown option --frequency"));
