@@ -348,10 +348,10 @@ void checkConsistency(const Params &p)
   if (!(stepsPerCycle >= minStepsPerCycle && stepsPerCycle <= maxStepsPerCycle)) {
     // round(1/(f dt)) >= 2 <=> dt <= 1/(1.5 f); <= 1e9 <=> dt > 1/((1e9 + 0.5) f)
     msg << "options --f " << p.frequency << " and --dt " << p.dt
-        << ": steps per cycle round(1/(f dt)) = " << stepsPerCycle
-        << "; allowed: an integer in [" << minStepsPerCycle << ", " << maxStepsPerCycle
-        << "], that is dt in (" << 1.0 / ((maxStepsPerCycle + 0.5) * p.frequency) << ", "
-        << 1.0 / (1.5 * p.frequency) << "] for f = " << p.frequency;
+        << ": steps per cycle round(1/(f dt)) = " << stepsPerCycle << "; allowed: an integer in ["
+        << minStepsPerCycle << ", " << maxStepsPerCycle << "], that is dt in ("
+        << 1.0 / ((maxStepsPerCycle + 0.5) * p.frequency) << ", " << 1.0 / (1.5 * p.frequency)
+        << "] for f = " << p.frequency;
     throw UsageError(msg.str());
   }
   if (p.measuring() && p.cycles * stepsPerCycle > maxRunSteps) {

@@ -73,8 +73,11 @@ double baseDiskCount(const Params &p)
   if (p.base == BaseShape::Flat) return intervals(p.width);
   const ToothProfile profile = toothProfile(p);
   const double w = profile.width / profile.teeth;
-  const auto edge = [&](double run) { return std::sqrt(run * run + profile.height * profile.height); };
-  return profile.teeth * (intervals(edge(profile.gentle * w)) + intervals(edge((1.0 - profile.gentle) * w)));
+  const auto edge = [&](double run) {
+    return std::sqrt(run * run + profile.height * profile.height);
+  };
+  return profile.teeth *
+         (intervals(edge(profile.gentle * w)) + intervals(edge((1.0 - profile.gentle) * w)));
 }
 
 // The sizes the scene would have, refused before anything is made when a parameter makes them
@@ -101,8 +104,8 @@ void checkSizes(const Params &p)
     else
       msg << "options --h " << p.layers << ", --A " << p.amplitude << ", --f " << p.frequency
           << ", --g " << p.gravity << " and --tooth_height " << p.toothHeight
-          << ": the box's top tooth_height + 2 A + 3 h + 2 (2 pi f A)^2/g + 20 makes it "
-          << height << " high";
+          << ": the box's top tooth_height + 2 A + 3 h + 2 (2 pi f A)^2/g + 20 makes it " << height
+          << " high";
     msg << "; allowed: below " << maxBoxHeight;
     throw UsageError(msg.str());
   }

@@ -98,9 +98,9 @@ TEST(Files, TheFilesOfAnEarlierRunAreRemovedAndNothingElse)
   const std::vector<std::string> removed =
       removeFiles(dir, {"summary.json", "strata.dat", "restart.*", "control"},
                   {elsewhere, dir + "/missing.data", dir + "/own.data", ""}, {dir + "/control"});
-  EXPECT_EQ(removed, (std::vector<std::string>{dir + "/restart.400", dir + "/restart.800",
-                                               dir + "/summary.json", elsewhere,
-                                               dir + "/own.data"}));
+  EXPECT_EQ(removed,
+            (std::vector<std::string>{dir + "/restart.400", dir + "/restart.800",
+                                      dir + "/summary.json", elsewhere, dir + "/own.data"}));
   for (const char *name : {"control", "notes.txt", "restarts.txt", "restart.dir"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + name)) << name;
   EXPECT_FALSE(std::filesystem::exists(elsewhere));

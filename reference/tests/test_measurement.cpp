@@ -340,9 +340,9 @@ TEST(Measurement, TheSeriesHoldsEveryCycleFromStepZero)
       EXPECT_NEAR(series.at(r, c), expected[r][c], 1e-12) << "cycle " << r << ", column " << c;
 
   const Json summary = readSummary(dir);
-  const std::vector<std::string> columns = {"sum_vx",  "count",   "sum_vx_0",
-                                            "count_0", "sum_vx_1", "count_1",
-                                            "sum_vx_2", "count_2", "count_above"};
+  const std::vector<std::string> columns = {"sum_vx",   "count",    "sum_vx_0",
+                                            "count_0",  "sum_vx_1", "count_1",
+                                            "sum_vx_2", "count_2",  "count_above"};
   EXPECT_EQ(summary["series"]["file"], "series.npy");
   EXPECT_EQ(summary["series"]["columns"].get<std::vector<std::string>>(), columns);
   EXPECT_EQ(summary["series"]["cycles"], 3);

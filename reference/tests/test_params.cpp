@@ -151,8 +151,8 @@ TEST(CommandLine, StepsPerCycleBetweenTwoAndABillionNamingFAndDt)
   // round(1/(f dt)) >= 2 <=> dt <= 1/(1.5 f); <= 1e9 <=> dt > 1/((1e9 + 0.5) f)
   for (const char *dt : {"1e-12", "1.9", "1.34", "1e-300"}) {
     const std::string m = failure({"--f", "0.5", "--dt", dt});
-    EXPECT_TRUE(mentions(m, "--f 0.5") && mentions(m, "--dt") &&
-                mentions(m, "round(1/(f dt))") && mentions(m, "[2, 1000000000]"))
+    EXPECT_TRUE(mentions(m, "--f 0.5") && mentions(m, "--dt") && mentions(m, "round(1/(f dt))") &&
+                mentions(m, "[2, 1000000000]"))
         << dt << ": " << m;
   }
   EXPECT_EQ(parse({"--f", "0.5", "--dt", "1.33"}).stepsPerCycle(), 2);
@@ -179,8 +179,8 @@ TEST(CommandLine, AMeasuredRunHasAtMostLammpsRunLimitOfSteps)
 
 TEST(CommandLine, ARepeatedOptionIsWarnedAboutAndTheFirstValueKept)
 {
-  const Params p = parse({"--s", "10", "--h", "3", "--s=5", "--tooth-height", "1",
-                          "--tooth_height", "2", "--s", "abc"});
+  const Params p = parse({"--s", "10", "--h", "3", "--s=5", "--tooth-height", "1", "--tooth_height",
+                          "2", "--s", "abc"});
   EXPECT_EQ(p.teeth, 10) << "the first value wins, as LAMMPS keeps the first -var";
   EXPECT_EQ(p.toothHeight, 1.0) << "- and _ name the same option";
   ASSERT_EQ(p.warnings.size(), 2u);
