@@ -4,7 +4,10 @@
 #include "sawtooth_ref/data_file.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -51,7 +54,11 @@ class Reader {
 public:
   explicit Reader(const std::string &path) : path_(path), in_(path)
   {
-    if (!in_) throw std::runtime_error("cannot open data file '" + path + "'");
+    // a directory opens as a stream that reads nothing: named for what it is
+    if (std::filesystem::is_directory(path))
+      throw std::runtime_error("data file '" + path + "' is a directory");
+    if (!in_)
+      throw std::runtime_error("cannot open data file '" + path + "': " + std::strerror(errno));
   }
 
   // Next non-blank line with its comment removed; the raw text is kept for "Atoms # sphere".
@@ -158,6 +165,7 @@ Scene readDataFile(const std::string &path)
     }
   }
   if (natoms < 0 || !haveX || !haveY) reader.fail("header lacks 'atoms', 'xlo xhi' or 'ylo yhi'");
+  if (!(xhi > xlo && yhi > ylo)) reader.fail("the box is empty: need xlo < xhi and ylo < yhi");
 
   for (; more; more = reader.next(line, raw)) {
     if (line == "Atoms") {
@@ -210,11 +218,16 @@ Scene readDataFile(const std::string &path)
   for (const AtomLine &a : atoms) {
     Eigen::Vector2d x(a.x, a.y);
     int image = a.ix;
-    while (x.x() < xlo) {
-      x.x() += length;
-      --image;
+    // into the box, by whole box lengths at once: a far atom would take a loop forever
+    const double shift = std::floor((x.x() - xlo) / length);
+    if (!(std::fabs(shift) < 1e9))
+      throw std::runtime_error(path + ": atom " + std::to_string(a.id) + " at x = " +
+                               std::to_string(a.x) + " lies 1e9 box lengths or more outside");
+    if (shift != 0.0) {
+      x.x() -= shift * length;
+      image += static_cast<int>(shift);
     }
-    while (x.x() >= xhi) {
+    if (x.x() >= xhi) { // round-off at the upper edge
       x.x() -= length;
       ++image;
     }

@@ -66,7 +66,7 @@ constexpr int stopSignalCount = 4;
 
 volatile std::sig_atomic_t caughtSignal = 0;
 
-extern "C" void catchSignal(int signal)
+void catchSignal(int signal)
 {
   if (caughtSignal != 0) { // a second one: no more waiting for the step to end
     std::signal(signal, SIG_DFL);

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// LAMMPS data files: a hand-written file is read with LAMMPS' conventions, and writing then
-// reading a state gives it back.
+// LAMMPS data files: a hand-written file is read with LAMMPS' conventions, a path that is no
+// data file is named, and writing then reading a state gives it back.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "sawtooth_ref/data_file.h"
@@ -72,7 +73,38 @@ TEST(DataFile, RejectsWhatItCannotRepresent)
   }
   writeText(path, "title\n\n1 atoms\n0 10 xlo xhi\n0 10 ylo yhi\n\nAtoms # atomic\n\n1 1 1 1\n");
   EXPECT_THROW(readDataFile(path), std::runtime_error);
+  // an atom 1e299 box lengths away: refused at once (wrapping it a box length at a time never
+  // ends), and an empty box
+  const std::string far = "title\n\n1 atoms\n0 10 xlo xhi\n0 10 ylo yhi\n\nAtoms # sphere\n\n"
+                          "1 1 1.0 1.0 1e300 1 0\n";
+  writeText(path, far);
+  try {
+    readDataFile(path);
+    FAIL() << "a far atom must be rejected";
+  } catch (const std::runtime_error &e) {
+    EXPECT_NE(std::string(e.what()).find("atom 1 at x = "), std::string::npos) << e.what();
+  }
+  writeText(path, "title\n\n1 atoms\n0 0 xlo xhi\n0 10 ylo yhi\n\nAtoms # sphere\n\n"
+                  "1 1 1.0 1.0 0 1 0\n");
+  EXPECT_THROW(readDataFile(path), std::runtime_error);
   std::remove(path.c_str());
+}
+
+TEST(DataFile, ADirectoryOrAMissingFileIsNamedForWhatItIs)
+{
+  const std::string dir = temporaryPath("a_directory");
+  std::filesystem::create_directories(dir);
+  const auto message = [](const std::string &path) {
+    try {
+      readDataFile(path);
+    } catch (const std::runtime_error &e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(dir), "data file '" + dir + "' is a directory");
+  EXPECT_EQ(message(dir + "/missing.data"),
+            "cannot open data file '" + dir + "/missing.data': No such file or directory");
 }
 
 TEST(DataFile, WriteThenReadGivesTheStateBack)
