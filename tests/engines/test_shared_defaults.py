@@ -31,7 +31,7 @@ DECK_ONLY = {
     "restart_every": "LAMMPS restart files; the kernel does not restart",
     "resume": "continue a LAMMPS run from a restart file; the kernel does not restart",
     "restart_file": "the restart file resume reads",
-    "thermo_cycles": "LAMMPS progress lines; the kernel prints none",
+    "thermo_cycles": "LAMMPS progress lines; the kernel reports its progress at a fixed heartbeat",
 }
 
 
