@@ -353,11 +353,14 @@ class Lammps(Engine):
         return self.program()
 
     def scene_command(self, params, out, ranks=1, mpi=None, screen=True):
-        """-var inputs and out first (params may name other ones), then the deck variables."""
+        """-var inputs, out and restarts none first (params may name other ones: the harness
+        never resumes a run, so it asks for restart files only where params do), then the deck
+        variables."""
         cmd = self.command(ranks, mpi) + ["-in", str(SCENE_DECK), "-log", "log.lammps"]
         cmd += [] if screen else ["-screen", "none"]
         cmd.append("-nocite")
-        for k, v in {"inputs": str(INPUTS), "out": str(out), **params}.items():
+        defaults = {"inputs": str(INPUTS), "out": str(out), "restarts": "none"}
+        for k, v in {**defaults, **params}.items():
             cmd += ["-var", k, str(v)]
         return cmd
 

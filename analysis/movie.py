@@ -216,6 +216,7 @@ def run(args):
         blocks=1,
         dump_every=every,
         dump_start=cycles - args.shown,
+        dump_base="yes",  # render() draws the base disks of the frames
     )
     engine = engines.get(args.engine)
     print(f"running {params} ({engine.name}) into {out} ...", flush=True)

@@ -108,7 +108,7 @@ endfunction()
 function(sawtooth_add_styles target lammps)
   set(dir ${SAWTOOTH_PLUGIN_SOURCE_DIR})
   add_library(${target} OBJECT ${dir}/pair_gran_lj.cpp ${dir}/contact_batch.cpp ${dir}/pair_list.cpp ${dir}/fix_flow_strata.cpp ${dir}/fix_nve_disc.cpp ${dir}/fix_vibrate.cpp ${dir}/fix_base_contact.cpp
-              ${dir}/check_variable.cpp ${dir}/style_args.cpp ${dir}/sawtoothplugin.cpp)
+              ${dir}/check_variable.cpp ${dir}/citation.cpp ${dir}/default_log.cpp ${dir}/style_args.cpp ${dir}/styles.cpp)
   # fix flow/strata writes its summary with nlohmann-json (header only; ordered_json: 3.9 on)
   find_package(nlohmann_json 3.9 CONFIG QUIET)
   if(NOT nlohmann_json_FOUND)
@@ -123,13 +123,22 @@ function(sawtooth_add_styles target lammps)
   sawtooth_provenance(${target})
 endfunction()
 
-# sawtooth_add_plugin(<target> OBJECTS <objects> LAMMPS <interface> OUTPUT_DIR <dir>):
-# sawtoothplugin.so from those objects. It is resolved against the host process at load time, so
-# it links no liblammps.
+# sawtooth_add_plugin(<target> OBJECTS <objects> LAMMPS <interface> OUTPUT_DIR <dir>): the plugin,
+# two files side by side: sawtoothplugin.so, a loader that uses only LAMMPS's C interface, so that
+# it opens in any LAMMPS and can refuse one of another version (plugin/sawtoothplugin.cpp), and
+# sawtoothstyles.so, the styles from those objects (target <target>_styles), which it opens once
+# the version is right. Both are resolved against the host process at load time, so they link no
+# liblammps. LAMMPS_PLUGIN_PATH autoloads only files ending in plugin.so: the loader.
 function(sawtooth_add_plugin target)
   cmake_parse_arguments(arg "" "OBJECTS;LAMMPS;OUTPUT_DIR" "" ${ARGN})
-  add_library(${target} MODULE $<TARGET_OBJECTS:${arg_OBJECTS}>)
-  target_link_libraries(${target} PRIVATE ${arg_LAMMPS})
+  add_library(${target}_styles MODULE $<TARGET_OBJECTS:${arg_OBJECTS}>)
+  target_link_libraries(${target}_styles PRIVATE ${arg_LAMMPS})
+  set_target_properties(${target}_styles PROPERTIES PREFIX "" OUTPUT_NAME sawtoothstyles
+                        SUFFIX ".so" LIBRARY_OUTPUT_DIRECTORY ${arg_OUTPUT_DIR})
+  add_library(${target} MODULE ${SAWTOOTH_PLUGIN_SOURCE_DIR}/sawtoothplugin.cpp)
+  target_link_libraries(${target} PRIVATE ${arg_LAMMPS} ${CMAKE_DL_LIBS})
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME sawtoothplugin SUFFIX ".so"
                         LIBRARY_OUTPUT_DIRECTORY ${arg_OUTPUT_DIR})
+  add_dependencies(${target} ${target}_styles)
 endfunction()

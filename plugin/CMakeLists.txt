@@ -61,7 +61,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   sawtooth_add_styles(sawtooth_styles lammps_target)
   sawtooth_add_plugin(sawtoothplugin OBJECTS sawtooth_styles LAMMPS lammps_target
                       OUTPUT_DIR ${CMAKE_BINARY_DIR})
-  install(TARGETS sawtoothplugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sawtooth)
+  install(TARGETS sawtoothplugin sawtoothplugin_styles LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sawtooth)
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../inputs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sawtooth/inputs)
   return()
 endif()
@@ -70,7 +70,7 @@ endif()
 sawtooth_add_styles(sawtooth_styles lammps_system)
 sawtooth_add_plugin(sawtoothplugin OBJECTS sawtooth_styles LAMMPS lammps_system
                     OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugin)
-install(TARGETS sawtoothplugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sawtooth)
+install(TARGETS sawtoothplugin sawtoothplugin_styles LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sawtooth)
 
 # sawtooth_launcher(<program> <objects>): the system LAMMPS with those styles built in.
 function(sawtooth_launcher program objects)

@@ -1,18 +1,10 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-/* The paper whose model the sawtooth styles implement, for LAMMPS's citation reminder (log.cite):
-   one text for every style, so that LAMMPS lists it once. */
+/* What a run with the sawtooth styles cites through LAMMPS's citation reminder: the software (its
+   version) and the paper whose model it implements, one text for every style, so that LAMMPS
+   lists it once (on the screen its first line; the BibTeX in the log, or in the file of -cite). */
 #pragma once
 
 namespace Sawtooth {
-constexpr const char *CITATION =
-    "pair gran/lj and fix flow/strata (sawtooth): doi:10.1103/PhysRevE.64.011304\n\n"
-    "@Article{Levanon01,\n"
-    " author = {M. Levanon and D. C. Rapaport},\n"
-    " title = {Stratified horizontal flow in vertically vibrated granular layers},\n"
-    " journal = {Phys.\\ Rev.\\ E},\n"
-    " year = 2001,\n"
-    " volume = 64,\n"
-    " pages = {011304}\n"
-    "}\n\n";
+extern const char *const CITATION;
 }

@@ -48,6 +48,11 @@ PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp), contacts(lmp, STYLE)
   single_enable = 1;
   single_extra = 4;    // f_normal, f_tangential, slip, torque on i
   svector = new double[single_extra];
+  // compute pair's one value: the pairs in the list the contacts come from (own or LAMMPS's),
+  // which LAMMPS's closing "Neighs" statistics cannot count for the own list
+  nextra = 1;
+  pvector = new double[nextra];
+  pvector[0] = 0.0;
   restartinfo = 1;
   writedata = 1;
   finitecutflag = 1;
@@ -62,6 +67,7 @@ PairGranLJ::PairGranLJ(LAMMPS *lmp) : Pair(lmp), contacts(lmp, STYLE)
 PairGranLJ::~PairGranLJ()
 {
   delete[] svector;
+  delete[] pvector;
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -125,6 +131,11 @@ void PairGranLJ::compute(int eflag, int vflag)
   const Sawtooth::ContactTally tallies{&PairGranLJ::tally, this, eflag_either != 0};
   contacts.compute(pairs, laws, limits(), evflag ? &tallies : nullptr);
   if (vflag_fdotr) virial_fdotr_compute();
+  if (eflag_global) {
+    bigint listed = 0;
+    for (int k = 0; k < pairs.inum; k++) listed += pairs.numneigh[pairs.ilist[k]];
+    pvector[0] = (double) listed;
+  }
 }
 
 // A contact's energy and virial, through the Pair tallies (protected: the batches call this).

@@ -1,129 +1,116 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-/* Registers every sawtooth style with LAMMPS: called by 'plugin load' in a PLUGIN-enabled LAMMPS,
-   and directly by the lmp_sawtooth launcher, so both modes register the same list. Refuses a
-   LAMMPS whose version or integer sizes differ from the headers it was compiled against. */
+/* sawtoothplugin.so, what 'plugin load' opens: a loader that links no C++ symbol of LAMMPS (the
+   dynamic loader resolves only functions of LAMMPS's C library interface in it), so that it opens
+   in any LAMMPS version. It asks the running LAMMPS for its version and integer sizes through
+   that interface, and only if they are those it was compiled for opens the styles,
+   sawtoothstyles.so beside it (compiled with the same headers), and lets them register.
+   Otherwise it stops with one ERROR naming both versions: the styles themselves would fail in the
+   dynamic loader with a mangled "undefined symbol", or corrupt memory. */
 
+#include "lammps.h"
 #include "lammpsplugin.h"
+#include "library.h"
+#include "lmptype.h"
 #include "version.h"
 
-#include "check_variable.h"
-#include "fix_base_contact.h"
-#include "fix_flow_strata.h"
-#include "fix_nve_disc.h"
-#include "fix_vibrate.h"
-#include "pair_gran_lj.h"
-#include "sawtooth_provenance.h"
-
-#include "error.h"
-#include "library.h"
-
+#include <cstdio>
+#include <cstdlib>
+#include <dlfcn.h>
 #include <string>
 
-using namespace LAMMPS_NS;
+namespace {
 
-static Pair *gran_lj_creator(LAMMPS *lmp)
+constexpr const char *STYLES = "sawtoothstyles.so";
+constexpr const char *REGISTER = "sawtooth_register_styles";
+
+// LAMMPS's version number (YYYYMMDD) as LAMMPS writes its version, "4 Feb 2025".
+std::string version_date(int number)
 {
-  return new PairGranLJ(lmp);
+  static const char *months[] = {"Jan", "Feb", "Mar", "Apr", "May", "Jun",
+                                 "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"};
+  const int day = number % 100, month = number / 100 % 100, year = number / 10000;
+  if (month < 1 || month > 12) return std::to_string(number);
+  return std::to_string(day) + " " + months[month - 1] + " " + std::to_string(year);
 }
 
-static Fix *flow_strata_creator(LAMMPS *lmp, int argc, char **argv)
+// This file's path, for the messages and to find the styles beside it (beside the file itself:
+// a symbolic link to it, in a LAMMPS_PLUGIN_PATH directory say, is followed).
+std::string own_path()
 {
-  return new FixFlowStrata(lmp, argc, argv);
+  Dl_info info;
+  if (!dladdr((void *) &version_date, &info) || !info.dli_fname) return "sawtoothplugin.so";
+  char *real = realpath(info.dli_fname, nullptr);
+  const std::string path = real ? real : info.dli_fname;
+  free(real);
+  return path;
 }
 
-static Fix *vibrate_creator(LAMMPS *lmp, int argc, char **argv)
+// Why this LAMMPS is not the one the styles were compiled for ("" if it is).
+std::string mismatch(void *lmp)
 {
-  return new FixVibrate(lmp, argc, argv);
-}
-
-static Fix *base_contact_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixBaseContact(lmp, argc, argv);
-}
-
-static Fix *nve_disc_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixNVEDisc(lmp, argc, argv);
-}
-
-static Command *check_variable_creator(LAMMPS *lmp)
-{
-  return new CheckVariable(lmp);
-}
-
-// Most mismatches stop dlopen already (undefined symbols: mangled names differ); this catches the
-// silent ones, same symbols but other class layouts or integer sizes, which would corrupt memory.
-// Only the C library interface and lmp->error (the second member of LAMMPS in every version)
-// are used before the host is known to match; Error::all resolved, or dlopen would have failed.
-static void check_host(LAMMPS *lmp)
-{
-  std::string problem;
-  if (lammps_version(lmp) != LAMMPS_VERSION_NUMBER)
-    problem = "it was compiled for LAMMPS " LAMMPS_VERSION " (" +
-        std::to_string(LAMMPS_VERSION_NUMBER) + ") but this LAMMPS is " +
-        std::to_string(lammps_version(lmp));
+  const int version = lammps_version(lmp);
+  if (version != LAMMPS_VERSION_NUMBER)
+    return "it was built for LAMMPS " LAMMPS_VERSION " (" + std::to_string(LAMMPS_VERSION_NUMBER) +
+        "), but this LAMMPS is " + version_date(version) + " (" + std::to_string(version) + ")";
   const char *types[] = {"bigint", "tagint", "imageint"};
-  const int sizes[] = {(int) sizeof(bigint), (int) sizeof(tagint), (int) sizeof(imageint)};
-  for (int k = 0; k < 3 && problem.empty(); k++)
+  const int sizes[] = {(int) sizeof(LAMMPS_NS::bigint), (int) sizeof(LAMMPS_NS::tagint),
+                       (int) sizeof(LAMMPS_NS::imageint)};
+  for (int k = 0; k < 3; k++)
     if (lammps_extract_setting(lmp, types[k]) != sizes[k])
-      problem = "it was compiled with " + std::to_string(sizes[k]) + "-byte " + types[k] +
-          " but this LAMMPS has " + std::to_string(lammps_extract_setting(lmp, types[k])) +
-          " (LAMMPS_SIZES differ)";
-  if (!problem.empty())
-    lmp->error->all(__FILE__, __LINE__,
-                    "sawtoothplugin.so cannot be loaded: " + problem +
-                        ". Rebuild it against this LAMMPS: cmake -S plugin -B build-plugin "
-                        "-DLAMMPS_BUILD_DIR=<its build directory>");
+      return "it was built with " + std::to_string(sizes[k]) + "-byte " + types[k] +
+          ", but this LAMMPS has " + std::to_string(lammps_extract_setting(lmp, types[k])) +
+          "-byte ones (its LAMMPS_SIZES differ)";
+  return "";
 }
+
+// Stops with LAMMPS's Error::all(file, line, message) of lmp->error (the second member of class
+// LAMMPS in every version since 29 Sep 2021), found by name at run time in the library that
+// holds the C interface: the signature every such version has, else the one later versions
+// forward it to (with the argument index NOPOINTER = -2). A LAMMPS with neither gets the message
+// on stderr and no styles; the deck then says that they are missing.
+using ErrorAll3 = void (*)(void *, const std::string &, int, const std::string &);
+using ErrorAll4 = void (*)(void *, const std::string &, int, int, const std::string &);
+
+void fail(void *lmp, const std::string &message)
+{
+  void *library = nullptr;
+  Dl_info info;
+  if (dladdr((void *) &lammps_version, &info) && info.dli_fname)
+    library = dlopen(info.dli_fname, RTLD_LAZY | RTLD_NOLOAD);
+  void *error = ((LAMMPS_NS::LAMMPS *) lmp)->error;
+  if (library) {
+    if (auto all = (ErrorAll3) dlsym(library,
+                                     "_ZN9LAMMPS_NS5Error3allERKNSt7__cxx1112basic_"
+                                     "stringIcSt11char_traitsIcESaIcEEEiS8_"))
+      all(error, __FILE__, __LINE__, message);
+    if (auto all = (ErrorAll4) dlsym(library,
+                                     "_ZN9LAMMPS_NS5Error3allERKNSt7__cxx1112basic_"
+                                     "stringIcSt11char_traitsIcESaIcEEEiiS8_"))
+      all(error, __FILE__, __LINE__, -2, message);
+  }
+  std::fprintf(stderr, "sawtoothplugin.so: %s\n", message.c_str());
+}
+
+}    // namespace
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
-  check_host((LAMMPS *) lmp);
-  auto register_style = (lammpsplugin_regfunc) regfunc;
-  lammpsplugin_t plugin;
-  plugin.version = LAMMPS_VERSION;
-  plugin.author = "sawtooth project";
-  plugin.handle = handle;
-
-  plugin.style = "pair";
-  plugin.name = "gran/lj";
-  plugin.info = "Levanon-Rapaport grain contact: LJ repulsion, normal damping, capped friction "
-                "(sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &gran_lj_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "flow/strata";
-  plugin.info = "Stratified horizontal flow of a vibrated granular layer, in blocks "
-                "(sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &flow_strata_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "vibrate";
-  plugin.info = "Rigid vibration A(1 - cos 2 pi f t) of a group along one axis, exact velocity "
-                "(sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &vibrate_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "base/contact";
-  plugin.info = "Contacts of grains with a rigid fix vibrate base, from its rest positions "
-                "(sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &base_contact_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "nve/disc";
-  plugin.info = "Velocity Verlet for 2D disks with optional gravity, in two passes "
-                "(sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &nve_disc_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "command";
-  plugin.name = "check_variable";
-  plugin.info = "Range check of deck variables with a named error (sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &check_variable_creator;
-  (*register_style)(&plugin, lmp);
+  const std::string self = own_path();
+  const std::string problem = mismatch(lmp);
+  if (!problem.empty())
+    return fail(lmp,
+                self + " cannot be loaded: " + problem +
+                    ". Load the plugin built for this LAMMPS, or build one: cmake -S plugin -B "
+                    "build-plugin -DLAMMPS_BUILD_DIR=<the build directory of this LAMMPS> "
+                    "(docs/install.md)");
+  const std::string styles = self.substr(0, self.rfind('/') + 1) + STYLES;
+  void *library = dlopen(styles.c_str(), RTLD_NOW | RTLD_GLOBAL);
+  if (!library)
+    return fail(lmp,
+                self + " cannot open the sawtooth styles: " + dlerror() +
+                    " (the plugin is two files, sawtoothplugin.so and " + STYLES + " beside it)");
+  auto register_styles = (lammpsplugin_initfunc) dlsym(library, REGISTER);
+  if (!register_styles) return fail(lmp, styles + " has no " + REGISTER + "()");
+  register_styles(lmp, handle, regfunc);
 }

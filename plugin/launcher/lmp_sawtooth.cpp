@@ -6,7 +6,8 @@
    'clear' rebuilds LAMMPS's style tables without our styles: 'plugin load builtin' (which
    inputs/styles.lmp issues) registers them again. 'lmp_sawtooth --version' prints the sawtooth
    version and commit and the LAMMPS version, and exits (LAMMPS itself has no such option, so it
-   is answered before LAMMPS parses the command line). */
+   is answered before LAMMPS parses the command line). The launcher also sets -var plugin builtin
+   and -var inputs (the directory of a sawtooth -in deck) unless the command line sets them. */
 
 #include "command.h"
 #include "error.h"
@@ -23,15 +24,17 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <dlfcn.h>
 #include <mpi.h>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 using namespace LAMMPS_NS;
 
-extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc);
+extern "C" void sawtooth_register_styles(void *lmp, void *handle, void *regfunc);
 
 namespace {
 
@@ -75,7 +78,7 @@ class PluginCommand : public Command {
       if (narg < 2) error->all(FLERR, "Illegal plugin load command: no file given; {}", usage);
       for (int i = 1; i < narg; i++) {
         if (std::string(arg[i]) == "builtin")
-          lammpsplugin_init(lmp, nullptr, (void *) &register_style);
+          sawtooth_register_styles(lmp, nullptr, (void *) &register_style);
         else
           load(arg[i]);
       }
@@ -108,6 +111,35 @@ Command *plugin_command_creator(LAMMPS *lmp)
   return new PluginCommand(lmp);
 }
 
+// The -var NAME VALUE the launcher adds to its command line, each unless the command line sets
+// NAME itself: plugin builtin (the decks' styles.lmp then registers the built-in styles again,
+// as it must after a 'clear'), and inputs, the directory of the -in deck if it is a directory of
+// sawtooth decks (it holds setup.lmp, which they include as ${inputs}/setup.lmp), so that a deck
+// finds its includes wherever it is started from.
+std::vector<std::string> default_variables(const std::vector<std::string> &words)
+{
+  std::string deck;
+  std::vector<std::string> given;
+  for (size_t k = 1; k + 1 < words.size(); k++) {
+    if (words[k] == "-in" || words[k] == "-i") deck = words[k + 1];
+    if (words[k] == "-var" || words[k] == "-v") given.push_back(words[k + 1]);
+  }
+  auto unset = [&](const char *name) {
+    return std::find(given.begin(), given.end(), name) == given.end();
+  };
+  std::vector<std::string> extra;
+  if (unset("plugin")) extra.insert(extra.end(), {"-var", "plugin", "builtin"});
+  char *real = deck.empty() ? nullptr : realpath(deck.c_str(), nullptr);
+  if (real && unset("inputs")) {
+    std::string dir = real;
+    dir = dir.substr(0, dir.rfind('/'));
+    if (access((dir + "/setup.lmp").c_str(), R_OK) == 0)
+      extra.insert(extra.end(), {"-var", "inputs", dir});
+  }
+  free(real);
+  return extra;
+}
+
 std::string version_line()
 {
   return std::string("sawtooth " SAWTOOTH_VERSION " (commit " SAWTOOTH_GIT_COMMIT) +
@@ -126,8 +158,14 @@ int main(int argc, char **argv)
     MPI_Finalize();
     return 0;
   }
-  LAMMPS *lammps = new LAMMPS(argc, argv, MPI_COMM_WORLD);
-  lammpsplugin_init(lammps, nullptr, (void *) &register_style);
+  std::vector<std::string> words(argv, argv + argc);
+  const std::vector<std::string> extra = default_variables(words);
+  words.insert(words.begin() + 1, extra.begin(), extra.end());
+  std::vector<char *> args;
+  for (auto &w : words) args.push_back(&w[0]);
+  args.push_back(nullptr);
+  LAMMPS *lammps = new LAMMPS((int) words.size(), args.data(), MPI_COMM_WORLD);
+  sawtooth_register_styles(lammps, nullptr, (void *) &register_style);
   (*lammps->input->command_map)["plugin"] = &plugin_command_creator;
   utils::logmesg(lammps, "lmp_sawtooth: {}\n", version_line());
   utils::logmesg(lammps, "lmp_sawtooth: styles built in:");

@@ -28,7 +28,9 @@ KERNEL_ONLY = {
 DECK_ONLY = {
     "dump_every": "LAMMPS trajectory dumps (the kernel: --trajectory and --every)",
     "dump_start": "first cycle of the LAMMPS trajectory dumps",
+    "dump_base": "the base disks in the LAMMPS trajectory dumps too",
     "restart_every": "LAMMPS restart files; the kernel does not restart",
+    "restarts": "which LAMMPS restart files are written and kept",
     "resume": "continue a LAMMPS run from a restart file; the kernel does not restart",
     "restart_file": "the restart file resume reads",
     "thermo_cycles": "LAMMPS progress lines; the kernel prints none",

@@ -76,7 +76,9 @@ def test_nlevels_override(tmp_path):
 def test_restart_every_and_thermo_cycles_overrides(tmp_path):
     """restart_every 1: a restart file at the end of every measured cycle (at least), evenly
     spaced, the last at the end of the run; thermo_cycles 1: a progress line every cycle."""
-    scene.run_scene(tmp_path, **dict(SMALL, cycles=6, restart_every=1, thermo_cycles=1)).check()
+    scene.run_scene(
+        tmp_path, **dict(SMALL, cycles=6, restart_every=1, restarts="all", thermo_cycles=1)
+    ).check()
     steps = sorted(int(p.suffix[1:]) for p in tmp_path.glob("restart.*"))
     assert {1200, 1600, 2000, 2400} <= set(steps) and steps[-1] == 2400
     assert np.all(np.diff(steps) == 400)
@@ -153,7 +155,7 @@ def test_resume_with_other_protocol_stops(tmp_path):
     """A continued run must keep the measurement protocol (the fix checks the parameters recorded
     in its restart state, the deck's protocol among them)."""
     first = tmp_path / "first"
-    scene.run_scene(first, **SMALL).check()
+    scene.run_scene(first, **SMALL, restarts="all").check()
     res = scene.run_scene(
         tmp_path / "second",
         **dict(SMALL, cycles=6, resume="yes", restart_file=str(first / "restart.1200")),

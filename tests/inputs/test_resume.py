@@ -13,7 +13,7 @@ from tests.support.scene import TINY
 @pytest.fixture(scope="module")
 def first_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("first")
-    scene.run_on("launcher", out, **TINY).check()
+    scene.run_on("launcher", out, restarts="last", **TINY).check()
     return out
 
 
@@ -73,6 +73,8 @@ def test_default_restart_files_at_block_ends(tmp_path):
     1 and blocks of 2 cycles the blocks end at cycles 3, 5, 7 (steps 1200, 2000, 2800, the last
     one the end of the run), which is not every 2 cycles from step 0. (The default protocol,
     1000 cycles, equilibrate 100, blocks of 90, is such a case.)"""
-    scene.run_scene(tmp_path, s=10, h=1, width=30, cycles=7, equilibrate=1, blocks=3).check()
+    scene.run_scene(
+        tmp_path, s=10, h=1, width=30, cycles=7, equilibrate=1, blocks=3, restarts="all"
+    ).check()
     names = sorted(p.name for p in tmp_path.glob("restart.*"))
     assert names == ["restart.1200", "restart.2000", "restart.2800"], names

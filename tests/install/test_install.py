@@ -1,9 +1,11 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Installs and runs as a user would, outside the repository: the full build's `cmake --install`
-into a prefix that is then moved (relocatable), its deck, plugin and harness; and, as an
-unprivileged user, a plugin-only build against a copy of a LAMMPS host (source headers, library,
-lmp), installed into a prefix in a temporary directory and run from there."""
+into a prefix that is then moved (relocatable), its deck (which the installed launcher runs from
+any directory with no -var inputs, its outputs in ./runs/scene), plugin (both of its files) and
+harness; and, as an unprivileged user, a plugin-only build against a copy of a LAMMPS host
+(source headers, library, lmp), installed into a prefix in a temporary directory and run from
+there."""
 
 import json
 import os
@@ -85,6 +87,7 @@ def installed_scene(lmp, prefix, cwd, env=None):
         env,
     )
     assert "Loading plugin: Levanon-Rapaport grain contact" in out, out[-1500:]
+    assert (prefix / libdirs[0] / "sawtooth" / "sawtoothstyles.so").is_file()
     return results.Summary.load(cwd).data
 
 
@@ -105,6 +108,13 @@ def test_full_install_is_relocatable_and_runs_from_anywhere(tmp_path):
     assert run([prefix / "bin" / "sawtooth-ref", "--version"], elsewhere).startswith(
         f"sawtooth-ref {version}"
     )
+    # the installed deck and launcher, as typed: no -var inputs, outputs in ./runs/scene
+    deck = prefix / "share" / "sawtooth" / "inputs" / "in.sawtooth"
+    run([prefix / "bin" / "lmp_sawtooth", "-in", deck, *SCENE], elsewhere)
+    assert sorted(p.name for p in elsewhere.iterdir()) == ["runs"]
+    typed = results.Summary.load(elsewhere / "runs" / "scene").data
+    assert typed["blocks_done"] == 2 and (elsewhere / "runs" / "scene" / "log.lammps").is_file()
+    shutil.rmtree(elsewhere / "runs")
     # the installed plugin in the PLUGIN host of the system LAMMPS version, in plugin mode
     host = next(iter(engines.paths()["hosts"].values()))
     summary = installed_scene([host["lmp"]], prefix, elsewhere, engines.mpi_env())

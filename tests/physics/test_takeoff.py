@@ -28,6 +28,7 @@ def contact_history(tmp_path, f, cycles):
         dmin=0.8,
         dmax=0.8,
         dump_every=1,
+        dump_base="yes",
         strata="no",
     )
     out = tmp_path / f"f{f}"

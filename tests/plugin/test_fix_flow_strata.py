@@ -128,12 +128,12 @@ def test_overall_flow_equals_net_displacement(short_run):
 
 
 def test_progress_columns(short_run):
-    """thermo columns f_strata[4] (running mean flow) and f_strata[3] (blocks done)."""
+    """thermo columns v_flow (f_strata[4], running mean flow) and v_blocks_done (f_strata[3])."""
     last = {k: v[-1] for k, v in lammps_files.read_thermo(short_run.cwd / "log.lammps").items()}
     steps, g = short_run.grains
     N, E, C = short_run.N, SHORT["equilibrate"], SHORT["cycles"]
-    assert last["Step"] == C * N and last["f_strata[3]"] == SHORT["blocks"]
-    assert last["f_strata[4]"] == pytest.approx(g["vx"][E * N + 1 : C * N + 1].mean(), rel=1e-6)
+    assert last["Step"] == C * N and last["v_blocks_done"] == SHORT["blocks"]
+    assert last["v_flow"] == pytest.approx(g["vx"][E * N + 1 : C * N + 1].mean(), rel=1e-6)
     assert (
         f"overall flow = {short_run.summary['overall']['v']:.5f} +- "
         f"{short_run.summary['overall']['err']:.5f}"
@@ -233,7 +233,9 @@ def test_one_and_two_ranks_agree_statistically(tmp_path):
 # restart
 
 # blocks of 2 cycles (steps 800-1600, 1600-2400), a restart file every cycle
-RESTART_SCENE = dict(s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2, restart_every=1)
+RESTART_SCENE = dict(
+    s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2, restart_every=1, restarts="all"
+)
 SPLITS = {"block_end": 1600, "mid_block": 2000}
 
 
@@ -321,7 +323,9 @@ def test_resumed_mid_block_on_two_ranks(restart_runs):
 def test_resumed_summary_keeps_the_parameters_symmetric_base(tmp_path):
     """A resumed run records the parameters of the scene it continues: for base symmetric the
     profile has gentle = 0.5, also when the scene comes from a restart file."""
-    v = dict(s=10, h=1, width=30, cycles=2, equilibrate=0, blocks=2, base="symmetric")
+    v = dict(
+        s=10, h=1, width=30, cycles=2, equilibrate=0, blocks=2, base="symmetric", restarts="all"
+    )
     scene.run_scene(tmp_path / "first", **v).check()
     assert scene.summary(tmp_path / "first")["parameters"]["gentle"] == 0.5
     res = scene.run_scene(

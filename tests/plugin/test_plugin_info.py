@@ -10,7 +10,8 @@ import pytest
 from analysis import engines
 from tests.support import hosts
 
-STYLES = 6  # pair gran/lj; fix flow/strata, vibrate, base/contact, nve/disc; check_variable
+# pair gran/lj; fix flow/strata, vibrate, base/contact, nve/disc; check_variable, default_log
+STYLES = 7
 
 
 @pytest.mark.parametrize("engine", hosts.PLUGIN_MODES)

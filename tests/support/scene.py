@@ -30,7 +30,9 @@ STATE_DUMP = (
 # the small scene of the shared `ShortRun` (the fixture short_run of tests/conftest.py) and the
 # full-precision dumps spliced into its deck: every grain at every step, the base every BASE_EVERY
 # steps
-SHORT = dict(s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2, dump_every=100)
+SHORT = dict(
+    s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2, dump_every=100, dump_base="yes"
+)
 BASE_EVERY = 25
 
 DUMPS = f"""dump pp_grains grains custom 1 ${{out}}/grains.dump id x y xu vx vy fx fy omegaz tqz &
@@ -89,7 +91,7 @@ def run_on(engine, out, args=(), **params):
 class ShortRun:
     """inputs/in.sawtooth run once on the SHORT scene (L = 30, s = 10, h = 2: 60 grains, 6 cycles
     of 400 steps) with the DUMPS spliced in before its run; the deck's own trajectory dump is
-    switched on too (-var dump_every 100)."""
+    switched on too, with the base (-var dump_every 100 -var dump_base yes)."""
 
     def __init__(self, cwd):
         self.cwd = Path(cwd)

@@ -61,7 +61,7 @@ struct Params {
   bool strata = true;
 
   // Files.
-  std::string out = ".";
+  std::string out = "runs/scene";
   std::string fromData;
   std::string writeData;
   std::string dumpForces;
