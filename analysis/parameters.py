@@ -126,9 +126,8 @@ def read_specs(path=PARAMETERS) -> dict:
 SPECS = read_specs()
 # The deck variable and the value by which a run writes no restart files, (NAME, VALUE): the
 # sweeps, the API and the movie pass it to the LAMMPS engines (nothing resumes their runs; the
-# kernel writes no restart files). The one place that names it; None while the decks have no
-# such variable (their runs then write restart files as the deck's default says).
-NO_RESTARTS = None
+# kernel writes no restart files). The one place that names it.
+NO_RESTARTS = ("restarts", "none")
 # the scene of the demo and of error_vs_runtime: fewer, wider teeth than the deck's default
 DEMO_TEETH = 10
 

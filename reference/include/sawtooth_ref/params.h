@@ -61,7 +61,7 @@ struct Params {
   bool strata = true;
 
   // Files.
-  std::string out = ".";
+  std::string out = "runs/scene";
   std::string control = "none"; // read at every block end: "stop" ends the run there
   std::string fromData;
   std::string writeData;
