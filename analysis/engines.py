@@ -33,18 +33,20 @@ DECK_HEAD = (
 PATHS_FILE = "sawtooth_paths.json"
 NAMES = ("launcher", "plugin", "plugin:<year>", "reference")
 
-# how a run can end; the first four after "finished" are the tags the engines print
-KINDS = (
-    "finished",
+# how a run can end: finished, a stop tag the engines print (ENGINE_CONTRACT.md section 4), or
+# what the harness saw
+STOP_TAGS = (
     "overlap_limit",
     "step_limit",
     "non_finite",
     "lost_grains",
-    "error",
-    "killed",
-    "timeout",
+    "incomplete",
+    "signal",
+    "io_error",
+    "busy",
+    "control",
 )
-STOP_TAGS = KINDS[1:5]
+KINDS = ("finished", *STOP_TAGS, "error", "killed", "timeout")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -353,11 +355,12 @@ class Lammps(Engine):
         return self.program()
 
     def scene_command(self, params, out, ranks=1, mpi=None, screen=True):
-        """-var inputs and out first (params may name other ones), then the deck variables."""
+        """-var inputs and out first, then the deck variables (params)."""
         cmd = self.command(ranks, mpi) + ["-in", str(SCENE_DECK), "-log", "log.lammps"]
         cmd += [] if screen else ["-screen", "none"]
         cmd.append("-nocite")
-        for k, v in {"inputs": str(INPUTS), "out": str(out), **params}.items():
+        defaults = {"inputs": str(INPUTS), "out": str(out)}
+        for k, v in {**defaults, **params}.items():
             cmd += ["-var", k, str(v)]
         return cmd
 

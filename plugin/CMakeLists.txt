@@ -3,15 +3,17 @@
 # The sawtooth LAMMPS styles. Two ways in:
 #  - plugin-only build, this directory on its own, against any LAMMPS (29 Sep 2021 or later) with
 #    the PLUGIN package: cmake -S plugin -B build-plugin -DLAMMPS_BUILD_DIR=<its build directory>
-#    (or -DLAMMPS_SOURCE_DIR=<its source> -DLAMMPS_SIZES=<its sizes>); no GTest, Python or Eigen;
+#    (or -DLAMMPS_SOURCE_DIR=<its source> -DLAMMPS_SIZES=<its sizes>); needs nlohmann-json (header
+#    only), no GTest, Python or Eigen;
 #  - the full build (top-level CMakeLists.txt): the lmp_sawtooth launcher on the system liblammps,
 #    its plugin, and one plugin per LAMMPS host in SAWTOOTH_LAMMPS_HOSTS, for the tests.
 
-# The pair style's contact loop has AVX-512, AVX2 and baseline versions (pair_gran_lj.cpp):
-# without fused multiply-add all do the same IEEE operations and give the same forces bit for
-# bit. Set here, before either build below creates its targets, for every build of the styles.
-set_source_files_properties(pair_gran_lj.cpp fix_base_contact.cpp PROPERTIES COMPILE_OPTIONS
-                            -ffp-contract=off)
+# The contact law's loop has AVX-512, AVX2 and baseline versions (contact_batch.cpp): without
+# fused multiply-add all do the same IEEE operations and give the same forces bit for bit, and
+# single() and fix base/contact's distances those of the batches. Set here, before either build
+# below creates its targets, for every build of the styles.
+set_source_files_properties(contact_batch.cpp pair_gran_lj.cpp fix_base_contact.cpp PROPERTIES
+                            COMPILE_OPTIONS -ffp-contract=off)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.16)
@@ -59,7 +61,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   sawtooth_add_styles(sawtooth_styles lammps_target)
   sawtooth_add_plugin(sawtoothplugin OBJECTS sawtooth_styles LAMMPS lammps_target
                       OUTPUT_DIR ${CMAKE_BINARY_DIR})
-  install(TARGETS sawtoothplugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sawtooth)
+  install(TARGETS sawtoothplugin sawtoothplugin_styles LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sawtooth)
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../inputs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sawtooth/inputs)
   return()
 endif()
@@ -68,7 +70,7 @@ endif()
 sawtooth_add_styles(sawtooth_styles lammps_system)
 sawtooth_add_plugin(sawtoothplugin OBJECTS sawtooth_styles LAMMPS lammps_system
                     OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugin)
-install(TARGETS sawtoothplugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sawtooth)
+install(TARGETS sawtoothplugin sawtoothplugin_styles LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sawtooth)
 
 # sawtooth_launcher(<program> <objects>): the system LAMMPS with those styles built in.
 function(sawtooth_launcher program objects)

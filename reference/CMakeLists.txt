@@ -19,6 +19,7 @@ function(sawtooth_ref_kernel library program)
     src/integrator.cpp
     src/diagnostics.cpp
     src/strata.cpp
+    src/series.cpp
     src/measurement.cpp
     src/data_file.cpp
     src/output.cpp
@@ -55,6 +56,7 @@ target_compile_options(sawtooth-ref-floor PRIVATE -Wall -Wextra -Wpedantic -fno-
 set_target_properties(sawtooth-ref-floor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_executable(reference_unit_tests
+  tests/test_files.cpp
   tests/test_contact.cpp
   tests/test_sawtooth_base.cpp
   tests/test_strata.cpp
@@ -62,6 +64,7 @@ add_executable(reference_unit_tests
   tests/test_diagnostics.cpp
   tests/test_measurement.cpp
   tests/test_params.cpp
+  tests/test_scene.cpp
   tests/test_data_file.cpp)
 target_link_libraries(reference_unit_tests PRIVATE sawtooth_ref GTest::gtest_main)
 target_compile_options(reference_unit_tests PRIVATE -Wall -Wextra)

@@ -120,8 +120,16 @@ def test_ranges_inclusive_with_tolerance(specs):
         ("f", "0.7:0.3:0.1", "empty range"),
         ("f", "0.3:0.7:0", "step"),
         ("f", "0.3:0.7", "START:STOP:STEP"),
-        ("s", "abc", "not a number"),
+        ("s", "abc", "not a decimal integer"),
         ("s", "2.5", "integer"),
+        ("s", "0x10", "not a decimal integer"),
+        ("s", "2.0", "not a decimal integer"),
+        ("s", "2e1", "not a decimal integer"),
+        ("s", "1_000", "not a decimal integer"),
+        ("s", "5:4e1:5", "not a decimal integer"),
+        ("f", "1_000", "not a number"),
+        ("f", "0x1", "not a number"),
+        ("f", "inf", "not a number"),
         ("s", "0", "integer in [1, 100000]"),
         ("f", "0", "(0, inf)"),
         ("overlap_limit", "1", "[0, 1)"),
@@ -162,7 +170,7 @@ def reference_built():
 BAD = [
     (["--grid", "foo=1,2"], "unknown deck variable"),
     (["--grid", "f=0.7:0.3:0.1"], "empty range"),
-    (["--grid", "s=abc"], "not a number"),
+    (["--grid", "s=abc"], "not a decimal integer"),
     (["--grid", "f=0.3:x:0.1"], "not a number"),
     (["--grid", "s=5", "--engine", "nope"], "unknown engine"),
     (["--grid", "s=2.5,5"], "integer"),
@@ -175,6 +183,7 @@ BAD = [
     (["--grid", "s=5", "--workers", "0"], "at least 1"),
     (["--grid", "s=5", "--print-cluster-command"], "needs --partitions"),
     (["--grid", "s=5", "--partitions", "2", "--engine", "reference"], "launcher or plugin"),
+    (["--grid", "s=5", "--partitions", "2", "--retry-step-limit"], "not with --partitions"),
     (["--grid", "s=5", "--workers", "two"], "invalid int value"),  # argparse
 ]
 
