@@ -12,7 +12,6 @@ the kernel, median [min, max] over rounds."""
 
 import argparse
 import resource
-import statistics
 import sys
 import tempfile
 import time
