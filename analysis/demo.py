@@ -4,7 +4,7 @@
 
 import sys
 
-from analysis import engines, parameters, paths, plots
+from analysis import engines, parameters, paths, plots, replicas
 
 DEFAULTS = parameters.defaults()
 
@@ -44,9 +44,16 @@ def run(args):
         print("\n".join(res.output.splitlines()[-20:]), file=sys.stderr)
         return 1
     summary = res.summary()
+    values = plots.run_values(summary)
+    record = replicas.point_result(out, values, replicas.Plan())
     print(f"done in {res.wall_time:.0f} s\n")
     print(summary.table())
-    plots.profile_plot([summary], out / "profile.png", title=f"stratified flow v(z), h = {args.h}")
-    plots.snapshot_plot(out / "snapshot.dump", summary, out / "snapshot.png")
+    print(
+        f"from its per-cycle series: {record['flow']:+.5f} +- {record['err']:.5f} "
+        f"({record['error_from']}, {'converged' if record['converged'] else record['reason']})"
+    )
+    title = f"stratified flow v(z), h = {args.h}"
+    plots.profile_plot([(values, record)], out / "profile.png", title=title)
+    plots.snapshot_plot(out / "snapshot.dump", summary, record, out / "snapshot.png")
     print(f"\nwrote {out / 'profile.png'} and {out / 'snapshot.png'}")
     return 0

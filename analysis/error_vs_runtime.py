@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from analysis import engines, figures, parameters, paths  # noqa: E402
-from analysis.figures import CONTOUR_INTERVAL  # noqa: E402
+from analysis.precision import CONTOUR_INTERVAL  # noqa: E402
 
 DEFAULTS = parameters.defaults()
 

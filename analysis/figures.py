@@ -5,9 +5,10 @@ written beside the picture, so that a figure is redrawn from its CSV without run
 contour maps of the overall flow (Figs. 2-4), velocity profiles v(z) (Figs. 5, 6), a snapshot
 of grains on the base with the level flows as arrows (Fig. 1), the flow against Gamma and the
 control bases. Every axis names its unit (docs/model.md: lengths in grain diameters sigma,
-times in tau), every error bar says it is one block standard error, a point that failed, was
-flagged or ran at a smaller dt has a marker of its own, and a map too sparse to contour says
-so."""
+times in tau), every caption says what its error bars are (error_note: the replicas' combined
+error, or one run's, which no replica has checked), a point that failed, was flagged (an error
+that is a lower bound, replicas that disagree, a cap reached) or ran at a smaller dt has a marker
+of its own, and a map too sparse to contour says so."""
 
 import csv
 import math
@@ -23,7 +24,8 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-CONTOUR_INTERVAL = 0.013  # the paper's
+from analysis.precision import CONTOUR_INTERVAL  # noqa: E402
+
 STILL = 1e-9  # |flow| below this is no flow at all (round-off of zero)
 DPI = 150
 
@@ -48,6 +50,10 @@ UNITS = {
     "difference": "sigma/tau",
     "difference_err": "sigma/tau",
     "wall_time": "s",
+    "tau": "cycles",
+    "start": "cycles",
+    "cycles_needed": "cycles",
+    "needed_for": "sigma/tau",
 }
 LABELS = {
     "f": "f (1/τ)",
@@ -61,16 +67,34 @@ LABELS = {
     "y": "y (σ)",
 }
 TEXT_COLUMNS = {"status", "flag", "retry", "label", "base", "mirror", "engine", "message"}
+TEXT_COLUMNS |= {"error_from", "converged", "stopped_by", "reason"}
 # The markers of points that are not plain good ones, the same in every figure.
 FAILED = dict(marker="X", color="tab:red", ls="none", ms=7)
 FLAGGED = dict(marker="o", mfc="none", mec="k", ls="none", ms=7)
 RETRIED = dict(marker="^", mfc="none", mec="tab:purple", ls="none", ms=7)
 
 
-def error_note(blocks) -> str:
-    """What an error bar of the figures is."""
-    n = f"{blocks:g} " if blocks else ""
-    return f"error bars: ±1 standard error of the {n}block means of one run"
+def error_note(rows) -> str:
+    """What the error bars of a figure of these rows are: the combination of R replicas (their
+    per-cycle series reblocked, their scatter checked), one run's reblocked error (no replica has
+    checked it: a lower bound where the layer's memory is as long as the run), or, where the
+    engine wrote no series, one run's block error; and what an open circle means."""
+    kinds = {r.get("error_from") or "" for r in rows if _status(r) == "ok"} - {""}
+    reps = sorted({int(r["replicas"]) for r in rows if r.get("replicas") and _status(r) == "ok"})
+    open_circle = "open circles: not converged (a lower bound), replicas disagree or cap reached"
+    if kinds == {"replicas"}:
+        n = f"{reps[0]}" if len(reps) == 1 else f"{reps[0]}-{reps[-1]}"
+        return f"error bars: ±1 standard error of {n} replicas combined; {open_circle}"
+    if kinds == {"one run"}:
+        return (
+            "error bars: ±1 standard error of one run (unchecked by replicas: a lower bound "
+            f"where the layer's memory is long); {open_circle}"
+        )
+    if kinds == {"blocks of one run"}:
+        n = _blocks(rows)
+        n = f"{n:g} " if n else ""
+        return f"error bars: ±1 standard error of the {n}block means of one run (no series)"
+    return "error bars: ±1 standard error (see each point's error_from in the CSV); " + open_circle
 
 
 # ---------------------------------------------------------------------------------------------
@@ -147,7 +171,7 @@ def _special_handles(rows):
     if any(_status(r) == "pending" for r in rows):
         handles.append(Line2D([], [], marker="+", color="0.3", ls="none", label="not run"))
     if any(r.get("flag") for r in rows):
-        handles.append(Line2D([], [], label="flagged (CSV column flag)", **FLAGGED))
+        handles.append(Line2D([], [], label="flagged: error doubtful (CSV column flag)", **FLAGGED))
     if any(r.get("retry") for r in rows):
         handles.append(Line2D([], [], label="run at a smaller dt (column retry)", **RETRIED))
     return handles
@@ -313,7 +337,7 @@ def flow_vs_gamma_figure(rows, title):
     ax.text(1.02, 0.02, "take-off, Γ = 1", transform=ax.get_xaxis_transform(), fontsize=7)
     ax.set_xlabel(LABELS["Gamma"])
     ax.set_ylabel(LABELS["flow"])
-    ax.set_title(f"{title}\n{error_note(_blocks(rows))}", fontsize=9)
+    ax.set_title(f"{title}\n{error_note(rows)}", fontsize=9)
     handles = ax.get_legend_handles_labels()[0] + _special_handles(rows)
     _legend(ax, handles)
     return fig
@@ -351,7 +375,7 @@ def controls_figure(rows, title):
     ax.set_yticks(y, [r["label"] for r in rows], fontsize=8)
     ax.axvline(0.0, color="k", lw=0.6)
     ax.set_xlabel(LABELS["flow"])
-    ax.set_title(f"{title}\n{error_note(_blocks(rows))}", fontsize=9, wrap=True)
+    ax.set_title(f"{title}\n{error_note(rows)}", fontsize=9, wrap=True)
     _legend(ax, _special_handles(rows), loc="lower right")
     return fig
 
@@ -403,7 +427,7 @@ def profiles_figure(rows, title):
             ax.set_title(f"f = {f:g}/τ", fontsize=9)
         _legend(ax, handles, loc="lower left")
     axes[0][0].set_ylabel(LABELS["v"])
-    fig.suptitle(f"{title}\n{error_note(_blocks(rows))}", fontsize=10)
+    fig.suptitle(f"{title}\n{error_note(rows)}", fontsize=10)
     return fig
 
 

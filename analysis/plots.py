@@ -1,9 +1,10 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""The pictures of single runs: velocity profiles v(z) of run summaries (Figs. 5, 6, the demo)
+"""The pictures of single points: velocity profiles v(z) of their levels (Figs. 5, 6, the demo)
 and a snapshot of a run's grains on its base with the level flows as arrows (Fig. 1, the demo),
 as the rows and arrays figures.py draws; the base is drawn from its geometry and phase
-(analysis/model.py), not read from the dump."""
+(analysis/model.py), not read from the dump. The level flows are a point's honest ones
+(analysis/replicas.py: its replicas' series), with what their errors are."""
 
 import numpy as np
 
@@ -15,14 +16,30 @@ GRAIN_TYPE = 1
 LEVEL_COLUMNS = ["z", "v", "err", "count", "blocks"]
 
 
-def level_rows(summary, min_count, **fields) -> list:
-    """One row per level of a run holding at least min_count grains on average: z, v, err,
-    count, blocks (the run's blocks) and the given fields."""
-    blocks = summary.data.get("blocks_done")
-    return [
-        {**fields, "z": l.z, "v": l.v, "err": l.err, "count": l.count, "blocks": blocks}
-        for l in summary.levels(min_count=min_count)
-    ]
+def level_rows(record, min_count, **fields) -> list:
+    """One row per level of a point's measured record (replicas.point_result) holding at least
+    min_count grains on average: z, v, err, count, blocks (its first replica's blocks), its flag
+    (the point's, and 'level not converged' where the level's error is a lower bound), where its
+    error comes from, and the given fields."""
+    rows = []
+    for l in record["levels"]:
+        if l.get("v") is None or not l["count"] > min_count or not l.get("blocks_used"):
+            continue
+        flag = [record.get("flag") or ""] + ([] if l.get("converged") else ["level not converged"])
+        rows.append(
+            {
+                **fields,
+                "z": l["z"],
+                "v": l["v"],
+                "err": l["err"],
+                "count": l["count"],
+                "blocks": record.get("blocks_done"),
+                "flag": ", ".join(f for f in flag if f),
+                "error_from": record.get("error_from", ""),
+                "replicas": record.get("replicas"),
+            }
+        )
+    return rows
 
 
 def run_values(summary) -> dict:
@@ -30,13 +47,13 @@ def run_values(summary) -> dict:
     return {**parameters.defaults(), **summary.parameters}
 
 
-def profile_plot(summaries, path, title="stratified flow v(z)", min_count=0.5):
-    """v(z) of each run (one curve per s, one panel per f) with block standard errors, over the
-    levels holding at least min_count grains on average."""
+def profile_plot(records, path, title="stratified flow v(z)", min_count=0.5):
+    """v(z) of each point ((values, record) pairs: its deck variables and measured record; one
+    curve per s, one panel per f) with its honest errors, over the levels holding at least
+    min_count grains on average."""
     rows = []
-    for summary in summaries:
-        p = run_values(summary)
-        rows += level_rows(summary, min_count, f=float(p["f"]), s=float(p["s"]))
+    for values, record in records:
+        rows += level_rows(record, min_count, f=float(values["f"]), s=float(values["s"]))
     return figures.save(figures.profiles_figure(rows, title), path)
 
 
@@ -60,14 +77,14 @@ def snapshot_title(values, phase) -> str:
     )
 
 
-def snapshot_plot(dump_path, summary, path, x_range=(0.0, 30.0)):
-    """Grains and base disks of a run's snapshot in a window, with one arrow per level (length ~
-    its flow) and the arrows' key."""
+def snapshot_plot(dump_path, summary, record, path, x_range=(0.0, 30.0)):
+    """Grains and base disks of a run's snapshot in a window, with one arrow per level of its
+    point's measured record (length ~ its flow) and the arrows' key."""
     grains, step = snapshot_grains(dump_path)
     values = run_values(summary)
     phase = model.base_phase(step, int(summary.data["steps_per_cycle"]))
     fig = figures.snapshot_figure(
-        level_rows(summary, SNAPSHOT_MIN_COUNT),
+        level_rows(record, SNAPSHOT_MIN_COUNT),
         grains,
         base_at(values, phase),
         float(values["base_d"]),

@@ -39,7 +39,7 @@ import numpy as np
 
 from analysis import cost, engines, figures, model, parameters, paths, plots
 from analysis.results import Summary
-from analysis.sweep import core, local, slurm
+from analysis.sweep import cli, core, local, slurm, store
 from analysis.sweep.grid import EXIT_BAD_INPUT, UsageError, parse_values
 
 PROTOCOLS = {
@@ -174,15 +174,18 @@ FIGURES = {
 }
 
 
-def run_sweep(fig: Figure, fidelity, out: Path, engine: engines.Engine, workers, retry=True):
+def run_sweep(
+    fig: Figure, fidelity, out: Path, engine: engines.Engine, workers, retry=True, plan=None
+):
     """Runs (or resumes) the figure's sweep into out on this machine, as the sweep command does
-    (retry: a point that stops with [step_limit] runs again at a smaller dt): its exit status,
+    (retry: a point that stops with [step_limit] runs again at a smaller dt; plan: its replicas
+    and target, replicas.Plan): its exit status,
     the rows of its results table (store.result_row: the parameters as canonical strings, the
     numbers as numbers) and the steady-state rate measured on its points (None if none ran long
     enough)."""
     fixed = {**fig.fixed, **fig.protocol(fidelity)}
     try:
-        sweep = core.build_sweep(out, engine, fig.grids[fidelity].items(), fixed.items())
+        sweep = core.build_sweep(out, engine, fig.grids[fidelity].items(), fixed.items(), plan=plan)
         with core.opened(sweep, retry_step_limit=retry) as (table, pending):
             slurm.refuse_live(sweep.out)
             status = local.run(sweep, table, pending, workers, retry_step_limit=retry)
@@ -196,18 +199,23 @@ def run_sweep(fig: Figure, fidelity, out: Path, engine: engines.Engine, workers,
 
 # the columns of every point row of a figure's CSV after its own: how the point ran
 POINT_COLUMNS = ["blocks", "dt_used", "status", "retry", "flag"]
+POINT_COLUMNS += ["error_from", "replicas", "cycles_used"]
 
 
 def point_fields(r) -> dict:
     """How a point of the results table ran, as the figure's CSV gives it: its blocks, the step
-    it took, its status, why it ran at a smaller dt, and its flag (a column of the results table
-    where one marks doubtful points, '' otherwise)."""
+    it took, its status, why it ran at a smaller dt, its flag (what is doubtful about its error,
+    '' when nothing is), where its error comes from (replicas, or one run no replica has
+    checked), its replicas and the cycles they ran."""
     return {
         "blocks": r.get("blocks_done"),
         "dt_used": r.get("dt_used"),
         "status": r["status"],
         "retry": r.get("retry") or "",
         "flag": r.get("flag") or "",
+        "error_from": r.get("error_from") or "",
+        "replicas": r.get("replicas"),
+        "cycles_used": r.get("cycles_used"),
     }
 
 
@@ -219,8 +227,8 @@ def figure_values(fig: Figure, **grid_values) -> dict:
 
 def plotted_rows(fig: Figure, sweep_dir: Path, table_rows):
     """The rows a figure plots from its sweep's results table (and, for profiles and the
-    snapshot, its points' summaries), and its columns, as its CSV holds them; the snapshot's
-    grains too (None for the other styles)."""
+    snapshot, its points' records and the snapshot's summary), and its columns, as its CSV holds
+    them; the snapshot's grains too (None for the other styles)."""
     keys = list(fig.grids["reduced"])
     if fig.style in ("contour", "gamma", "controls"):
         rows = []
@@ -250,10 +258,10 @@ def plotted_rows(fig: Figure, sweep_dir: Path, table_rows):
             rows.append({**where, **run})
             continue
         pdir = sweep_dir / "points" / r["dir"]
-        summary = Summary.load(pdir)
-        levels = plots.level_rows(summary, min_count, **where)
-        rows += [{**level, **run} for level in levels]
+        levels = plots.level_rows(store.read_json(pdir / "done.json"), min_count, **where)
+        rows += [{**run, **level} for level in levels]
         if fig.style == "snapshot" and grains is None:
+            summary = Summary.load(pdir)
             grains, step = plots.snapshot_grains(pdir / "snapshot.dump")
             phase = model.base_phase(step, int(summary.data["steps_per_cycle"]))
             grains = [
@@ -370,7 +378,18 @@ def add_parser(sub):
             metavar="DIR",
             help="draw the pictures again from the CSVs in DIR (NAME.csv), running nothing",
         )
+        cli.add_precision_options(p)
         p.set_defaults(run=run)
+
+
+def run_label(plan) -> str:
+    """What a fidelity's directory name adds for a plan: nothing for one run per point, else its
+    target error or its replicas (a run of another plan is another sweep)."""
+    if plan.plain:
+        return ""
+    if plan.target is not None:
+        return f"_target{plan.target.error:g}"
+    return f"_replicas{plan.replicas}"
 
 
 def run_redraw(names, directory: Path) -> int:
@@ -393,7 +412,12 @@ def run(args):
             return EXIT_BAD_INPUT
         return run_redraw(names, args.redraw)
     engine = engines.get(args.engine)
-    out_fidelity = args.out / fidelity
+    try:
+        plan = cli.precision_plan(args)
+    except UsageError as e:
+        print(f"reproduce: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    out_fidelity = args.out / (fidelity + run_label(plan))
     fig_dir = out_fidelity / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
     status, report, measured = 0, [], False
@@ -403,7 +427,7 @@ def run(args):
         sweep_dir = out_fidelity / "sweeps" / name
         print(f"== {name}: {fig.title}", flush=True)
         t0 = time.time()
-        rc, rows, rate = run_sweep(fig, fidelity, sweep_dir, engine, args.workers, args.retry)
+        rc, rows, rate = run_sweep(fig, fidelity, sweep_dir, engine, args.workers, args.retry, plan)
         if rc == EXIT_BAD_INPUT or rc > 128:  # bad input, or stopped by a signal
             return rc
         if rc != 0:

@@ -1,17 +1,19 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The result of one scene run: the summary.json that fix flow/strata and the reference kernel
-both write, read here and nowhere else."""
+both write, and the per-cycle series.npy beside it, read here and nowhere else."""
 
 import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 FILE = "summary.json"
 PROTOCOL_KEYS = ("steps_per_cycle", "dt_used", "cycles", "equilibrate", "blocks", "block_cycles")
 # what differs between two runs of the same physics: the run's identity and how fast it ran
-RUN_SPECIFIC = ("run_id", "wall_time", "steps_per_second", "grain_steps_per_second")
+RUN_SPECIFIC = ("run_id", "wall_time", "steps_per_second", "grain_steps_per_second", "process")
 
 
 def estimate(err):
@@ -115,6 +117,39 @@ class Summary:
         (no estimate: the engines write null)."""
         overall = self.data["overall"]
         return overall["v"], estimate(overall["err"])
+
+    @property
+    def ended_by(self):
+        """Why a finished run ended: 'cycles' (its planned length), 'control' (its control file
+        said stop: a target-error run), or None (not finished, or an engine that does not say)."""
+        return self.data.get("ended_by")
+
+    @property
+    def cycles_done(self) -> int:
+        """Whole cycles run (the engine's count; else, for a finished run, its planned cycles)."""
+        if self.data.get("cycles_done") is not None:
+            return int(self.data["cycles_done"])
+        return int(self.data["cycles"]) if self.finished else 0
+
+    def series(self):
+        """The run's per-cycle series (ENGINE_CONTRACT.md section 1) as (table, column names):
+        rows are cycles from step 0, columns as the summary names them; None when the run wrote
+        none (an engine without it). ValueError naming the file when it does not match its
+        summary."""
+        meta = self.data.get("series")
+        if not meta or self.path is None:
+            return None
+        path = Path(self.path).parent / meta["file"]
+        try:
+            table = np.load(path, allow_pickle=False)
+        except (OSError, ValueError) as e:
+            raise ValueError(f"{path}: no readable series ({e})") from e
+        columns = list(meta["columns"])
+        if table.ndim != 2 or table.shape[1] != len(columns):
+            raise ValueError(
+                f"{path}: shape {table.shape}, but the summary names {len(columns)} columns"
+            )
+        return table, columns
 
     @property
     def block_values(self) -> list:

@@ -338,8 +338,22 @@ def student_factor(dof: int) -> float:
     return float(stats.t.ppf(ONE_SIGMA, dof))
 
 
-def combine_replicas(estimates, alpha=ALPHA, min_scatter=MIN_SCATTER_REPLICAS) -> Combined:
-    """One point from independent replicas (Estimates of runs with different seeds).
+def pooled_errors(estimates) -> np.ndarray:
+    """The errors of replicas of one point (runs of the same physics with different seeds, so
+    the same per-sample variance and memory: error_i^2 n_i estimates one quantity s^2) pooled:
+    s / sqrt(n_i), s^2 the n-weighted mean of error_i^2 n_i. Each replica's own error is noisy
+    (a reblocking plateau of few blocks), and on a correlated series it is smallest where the
+    run has wandered furthest from the truth: weights from it would favour those runs."""
+    n = np.array([e.n for e in estimates], dtype=float)
+    s2 = np.sum(n * np.array([e.error for e in estimates]) ** 2 * n) / np.sum(n)
+    return np.sqrt(s2 / n)
+
+
+def combine_replicas(
+    estimates, alpha=ALPHA, min_scatter=MIN_SCATTER_REPLICAS, pool=False
+) -> Combined:
+    """One point from independent replicas (Estimates of runs with different seeds). pool: the
+    replicas are of one point, their errors pooled (pooled_errors) before they are combined.
 
     All converged: the inverse-variance mean, its error 1/sqrt(sum w) multiplied by the Birge
     ratio when that exceeds 1 (the replicas scatter more than their errors say: the common
@@ -353,7 +367,7 @@ def combine_replicas(estimates, alpha=ALPHA, min_scatter=MIN_SCATTER_REPLICAS) -
     if r == 0:
         raise ValueError("estimates: no replicas to combine")
     x = np.array([e.mean for e in est])
-    sig = np.array([e.error for e in est])
+    sig = pooled_errors(est) if pool and r > 1 else np.array([e.error for e in est])
     if r == 1:
         e = est[0]
         return Combined(
@@ -406,7 +420,7 @@ def cycles_for_error(estimate: Estimate, target: float) -> float:
     """The length of run (in samples, the discarded start included) whose error would be target,
     from error ~ n^-1/2 at fixed tau and variance: start + n (error / target)^2. For an estimate
     that is not converged this is a lower bound, as its error is."""
-    _check_target(target)
+    check_target(target)
     return estimate.start + estimate.n * (estimate.error / target) ** 2
 
 
@@ -422,7 +436,8 @@ class Plan:
     reason: str
 
 
-def _check_target(target):
+def check_target(target):
+    """ValueError unless a target error is a positive finite number."""
     if not (isinstance(target, (int, float)) and math.isfinite(target) and target > 0):
         raise ValueError(f"target error: a positive finite number is needed, got {target!r}")
 
@@ -438,7 +453,7 @@ def plan(estimate: Estimate, target: float, cap: int, replicas=1, max_replicas=1
     settled; beyond it, only the scatter of replicas can tell the error: run replicas of the
     capped length, MIN_SCATTER_REPLICAS at first, then as many as the scatter's error needs.
     'cap' when even max_replicas cannot reach the target."""
-    _check_target(target)
+    check_target(target)
     if cap < 2:
         raise ValueError(f"cap: at least 2 cycles per run are needed, got {cap}")
     total = estimate.start + estimate.n
@@ -475,7 +490,7 @@ def plan_replicas(
     error, and no new transient is paid. Where they disagree, or a replica is not converged, the
     memory is longer than the runs and only more replicas shrink the error (as 1/sqrt(R)): add
     them, at the capped length, in proportion to (error / target)^2."""
-    _check_target(target)
+    check_target(target)
     r = combined.replicas
     if combined.converged and combined.error <= target:
         return Plan("done", cycles, r, f"error {combined.error:.3g} <= {target:.3g}")

@@ -8,7 +8,7 @@ import argparse
 import shlex
 import sys
 
-from analysis import engines, paths
+from analysis import engines, paths, precision, replicas
 from analysis.sweep import core, grid, local, partitions, slurm
 from analysis.sweep.grid import EXIT_BAD_INPUT, UsageError
 
@@ -69,6 +69,7 @@ def add_parser(sub):
         type=paths.caller_path,
         help="sweep directory (runs/NAME; relative to the current directory)",
     )
+    add_precision_options(d)
     d.add_argument("--retry-failed", action="store_true", help="run failed points again")
     d.add_argument(
         "--retry-step-limit",
@@ -155,6 +156,76 @@ def add_parser(sub):
     d.set_defaults(run=run)
 
 
+def add_precision_options(parser, replicas_default=None):
+    """The options of replicas and of runs that stop at a target error (the sweep's, reproduce's
+    and the point command's; docs/errors.md, Runs that stop at a target)."""
+    g = parser.add_argument_group(
+        "replicas and target errors (docs/errors.md: how the point's error is made)"
+    )
+    g.add_argument(
+        "--replicas",
+        type=int,
+        default=replicas_default,
+        metavar="R",
+        help="run each point as R replicas (seeds derived from its seed), its value and error "
+        f"from their combination (default 1; {precision.REPLICAS} with --target-error)",
+    )
+    g.add_argument(
+        "--target-error",
+        type=float,
+        default=None,
+        metavar="E",
+        help="run each point until the error of its overall flow is at most E (sigma/tau), "
+        "its replicas continued or more of them added, each at most --max-cycles",
+    )
+    g.add_argument(
+        "--target-level-error",
+        type=float,
+        default=None,
+        metavar="E",
+        help=f"with --target-error: also each level's flow (levels of {precision.LEVEL_MIN_GRAINS:g} "
+        "or more grains) to an error of at most E",
+    )
+    g.add_argument(
+        "--max-cycles",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"with --target-error: cycles per replica at most (default {precision.MAX_CYCLES})",
+    )
+    g.add_argument(
+        "--max-replicas",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"with --target-error: replicas per point at most (default {precision.MAX_REPLICAS})",
+    )
+
+
+def precision_plan(args) -> replicas.Plan:
+    """The replicas.Plan of the precision options (UsageError when they do not fit together;
+    the values themselves are checked against each point by core.build_sweep)."""
+    lone = [
+        f"--{n.replace('_', '-')}"
+        for n in ("target_level_error", "max_cycles", "max_replicas")
+        if getattr(args, n) is not None
+    ]
+    if args.target_error is None:
+        if lone:
+            raise UsageError(f"{', '.join(lone)} need --target-error")
+        if args.replicas is not None and args.replicas < 1:
+            raise UsageError(f"--replicas {args.replicas}: must be at least 1")
+        return replicas.Plan(replicas=args.replicas or 1)
+    target = precision.Target(
+        args.target_error,
+        args.target_level_error,
+        precision.MAX_CYCLES if args.max_cycles is None else args.max_cycles,
+        precision.REPLICAS if args.replicas is None else args.replicas,
+        precision.MAX_REPLICAS if args.max_replicas is None else args.max_replicas,
+    )
+    return replicas.Plan(target=target)
+
+
 def slurm_mode(args):
     """The Slurm backend's mode the options ask for (one of slurm.MODES), or None."""
     if args.status:
@@ -223,6 +294,7 @@ def run(args):
             grid.assignments([x for group in args.grid for x in group], "--grid"),
             grid.assignments([x for group in args.set for x in group], "--set"),
             args.np,
+            precision_plan(args),
         )
         reads_only = args.collect or mode in ("status", "resubmit")
         with core.opened(sweep, args.retry_failed, args.retry_step_limit, existing=reads_only) as (

@@ -13,7 +13,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from analysis import cost, engines, parameters
+from analysis import cost, engines, parameters, replicas
 from analysis.sweep import grid, store
 
 # A point that stops with [step_limit] may run again at half the step, up to RETRIES times, when
@@ -36,14 +36,17 @@ class Sweep:
     grid: list  # [(name, [values])]
     fixed: list  # [(name, value)]
     points: list = field(default_factory=list)
+    plan: replicas.Plan = field(default_factory=replicas.Plan)  # how each point's replicas run
 
     def definition(self) -> dict:
-        """What sweep.json records and a rerun must match ("np": the ranks per point)."""
+        """What sweep.json records and a rerun must match ("np": the ranks per point; the
+        replicas and the target, where not the plain one run per point)."""
         return {
             "engine": self.engine.name,
             "np": self.ranks,
             "grid": [[n, list(v)] for n, v in self.grid],
             "set": [[n, v] for n, v in self.fixed],
+            **self.plan.definition(),
         }
 
     @classmethod
@@ -59,6 +62,7 @@ class Sweep:
             d["np"],
             [(n, v) for n, v in d["grid"]],
             [(n, v) for n, v in d["set"]],
+            plan=replicas.Plan.from_definition(d),
         )
         sweep.make_points()
         return sweep
@@ -92,18 +96,27 @@ class Sweep:
         return {**parameters.defaults(), **p.params, **(run_params or {})}
 
     def estimate(self, p: Point, rate=None, run_params=None) -> float:
-        """Estimated wall time of the point (of one run of it) in seconds (analysis/cost.py)."""
-        return cost.seconds(self.values(p, run_params), self.engine, self.ranks, rate)
+        """Estimated wall time of the point in seconds (analysis/cost.py): its replicas, each of
+        the protocol's length (a target-error point's replicas may stop sooner or go longer)."""
+        return self.plan.initial * self.replica_estimate(p, rate, run_params, longest=False)
+
+    def replica_estimate(self, p: Point, rate=None, run_params=None, longest=True) -> float:
+        """Estimated wall time of one replica of the point: at the protocol's length, or with
+        longest (its timeout's measure) at its cap."""
+        values = self.values(p, run_params)
+        if longest:
+            values["cycles"] = replicas.run_cycles(values, self.plan)[0]
+        return cost.seconds(values, self.engine, self.ranks, rate)
 
     def dt_of(self, p: Point, run_params=None) -> str:
         """The time step one run of the point asks for, in canonical form."""
         return grid.canonical(parameters.SPECS["dt"], str(self.values(p, run_params)["dt"]))
 
     def timeouts(self, points, rate=None, given=None) -> dict:
-        """{point index: seconds} the points may run: `given` (--timeout) for every point, else
-        the cost model's timeout of each point's estimate."""
+        """{point index: seconds} each replica of the points may run: `given` (--timeout) for
+        every point, else the cost model's timeout of one replica's longest run."""
         return {
-            p.index: given if given is not None else cost.timeout(self.estimate(p, rate))
+            p.index: given if given is not None else cost.timeout(self.replica_estimate(p, rate))
             for p in points
         }
 
@@ -131,22 +144,28 @@ class Sweep:
 
     def measured_rate(self, records) -> float:
         """Steady-state grain-steps per second per rank measured on this sweep's finished points
-        (cost.measured_rate), or None."""
+        (cost.measured_rate), or None: each point's run, or where it ran replicas each replica's
+        cycles and the engine's own wall time of it."""
         pts = {p.index: p for p in self.points}
-        return cost.measured_rate(
-            [
-                (self.values(pts[i], r.get("run_params")), self.ranks, r.get("wall_time"))
-                for i, r in records.items()
-                if r["status"] == "ok" and i in pts
-            ],
-            self.engine,
-        )
+        timed = []
+        for i, r in records.items():
+            if r["status"] != "ok" or i not in pts:
+                continue
+            values = self.values(pts[i], r.get("run_params"))
+            if self.plan.plain or not r.get("runs"):
+                timed.append((values, self.ranks, r.get("wall_time")))
+                continue
+            for run in r["runs"]:
+                timed.append(
+                    ({**values, "cycles": run["cycles"]}, self.ranks, run.get("wall_time"))
+                )
+        return cost.measured_rate(timed, self.engine)
 
 
-def build_sweep(out, engine: engines.Engine, grid_items, set_items=(), ranks=1) -> Sweep:
+def build_sweep(out, engine: engines.Engine, grid_items, set_items=(), ranks=1, plan=None) -> Sweep:
     """The sweep of grid_items [(name, START:STOP:STEP or a comma list)] and set_items [(name,
-    value)] on an engine into out, every value checked (UsageError on any problem; creates
-    nothing)."""
+    value)] on an engine into out, its points run as plan says (replicas.Plan: one run each by
+    default), every value checked (UsageError on any problem; creates nothing)."""
     if ranks < 1:
         raise grid.UsageError("--np must be at least 1")
     if not engine.is_lammps and ranks != 1:
@@ -168,11 +187,19 @@ def build_sweep(out, engine: engines.Engine, grid_items, set_items=(), ranks=1) 
             raise grid.UsageError(f"--set {n}={t}: one value only (ranges and lists go in --grid)")
         fixed.append((n, grid.canonical(specs[n], t)))
     grid.check_engine(engine, names)
-    sweep = Sweep(Path(out).resolve(), engine, ranks, values, fixed)
+    sweep = Sweep(Path(out).resolve(), engine, ranks, values, fixed, plan=plan or replicas.Plan())
     sweep.make_points()
     defaults = parameters.defaults()
     for point in sweep.points:
         grid.check_point(point.params, defaults)
+        values = sweep.values(point)
+        try:
+            replicas.check(values, sweep.plan, engine)
+        except ValueError as e:
+            raise grid.UsageError(str(e))
+        if not sweep.plan.plain:
+            cycles, blocks = replicas.run_cycles(values, sweep.plan)
+            grid.check_point({**point.params, "cycles": cycles, "blocks": blocks}, defaults)
     return sweep
 
 
@@ -199,7 +226,8 @@ def opened(sweep: Sweep, retry_failed=False, retry_step_limit=False, existing=Fa
             pdir = sweep.point_dir(p)
             rec = store.load_marker(p, pdir) if pdir.exists() else None
             if rec is None and pdir.exists():
-                rec = store.harvest(p, pdir)  # finished by a multi-partition (cluster) job
+                # finished by a multi-partition (cluster) job
+                rec = store.harvest(p, pdir, sweep.values(p), sweep.plan)
                 if rec is not None:
                     table.record(p, rec)
                     continue

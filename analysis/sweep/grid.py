@@ -12,6 +12,7 @@ from analysis import engines, model, parameters
 
 RESERVED = {
     "out": "every point gets its own directory under --out",
+    "control": "the sweep writes each replica's control file itself (--target-error)",
     "resume": "points are restarted by the sweep itself",
     "restart_file": "points are restarted by the sweep itself",
 }

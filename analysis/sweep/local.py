@@ -1,15 +1,16 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""The local backend of the sweep: each point as its own engine process, up to N side by side,
-with its own timeout and marker; SIGTERM and SIGINT stop the running points. A Slurm array task
-runs its batch on the same runner."""
+"""The local backend of the sweep: each point as its replicas (analysis/replicas.py: one engine
+process each, a point's replicas side by side), points started while fewer than N processes run,
+each replica with its own timeout, each point with its marker; SIGTERM and SIGINT stop the running
+points. A Slurm array task runs its batch on the same runner."""
 
 import shutil
 import signal
 import time
 from pathlib import Path
 
-from analysis import engines, parameters
+from analysis import parameters, replicas
 from analysis.progress import Progress
 from analysis.sweep import store
 from analysis.sweep.core import Point, Sweep
@@ -47,13 +48,15 @@ class Signals:
 
 def prepare_point(sweep: Sweep, point: Point, command=None, info=None, run_params=None) -> Path:
     """Wipes the point's directory and writes point.json (with the fields of info, if any, and
-    the run_params of a retry) and point.lmp (before the run)."""
+    the run_params of a retry) and point.lmp (before the run: replica 0's deck variables)."""
     pdir = sweep.point_dir(point)
     if pdir.exists():
         shutil.rmtree(pdir)
     pdir.mkdir(parents=True)
     lines = ["# deck variables of this point (index variables keep their first value)"]
-    run = {**point.params, **(run_params or {}), **parameters.no_restarts(sweep.engine)}
+    run = replicas.replica_params(
+        point_params(sweep, point, run_params), sweep.values(point, run_params), pdir, 0, sweep.plan
+    )
     lines += [f"variable {k} index {v}" for k, v in run.items()]
     lines.append(f"variable out index {pdir}")
     store.atomic_write(pdir / "point.lmp", "\n".join(lines) + "\n")
@@ -68,21 +71,35 @@ def prepare_point(sweep: Sweep, point: Point, command=None, info=None, run_param
             "np": sweep.ranks,
             "command": command,
             "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
+            **sweep.plan.definition(),
             **(info or {}),
         },
     )
     return pdir
 
 
-def point_command(sweep: Sweep, point: Point, pdir: Path, mpi=None, run_params=None) -> list:
-    """The engine command of one point (of one run of it: run_params, a retry at a smaller dt),
-    its screen output off (log.lammps has it), asking for no restart files where the decks can
-    be asked (parameters.no_restarts: nothing resumes a point, an unfinished one runs again from
-    the start). mpi: the launcher of R > 1 ranks in
+def point_params(sweep: Sweep, point: Point, run_params=None) -> dict:
+    """The deck variables a point's runs are given: its parameters (and those of one run of it, a
+    retry at a smaller dt), asking for no restart files where the decks can be asked
+    (parameters.no_restarts: nothing resumes a point, an unfinished one runs again from the
+    start)."""
+    return {**point.params, **(run_params or {}), **parameters.no_restarts(sweep.engine)}
+
+
+def point_command(sweep: Sweep, point: Point, pdir: Path, mpi=None, run_params=None, k=0) -> list:
+    """The engine command of replica k of a point (of one run of it: run_params, a retry at a
+    smaller dt), its screen output off (log.lammps has it). mpi: the launcher of R > 1 ranks in
     place of the build's mpirun (srun inside a Slurm allocation), given as the words before the
     program."""
-    params = {**point.params, **(run_params or {}), **parameters.no_restarts(sweep.engine)}
-    return sweep.engine.scene_command(params, pdir, sweep.ranks, mpi=mpi, screen=False)
+    params = point_params(sweep, point, run_params)
+    return replicas.replica_command(sweep.engine, params, pdir, k, sweep.plan, sweep.ranks, mpi)
+
+
+def crowd(sweep: Sweep, workers: int) -> float:
+    """How much slower than alone a replica may run here: a point's replicas start together and
+    share the workers' cores (up to workers - 1 other processes beside them)."""
+    most = sweep.plan.target.max_replicas if sweep.plan.target else sweep.plan.replicas
+    return max(1.0, (workers - 1 + most) / workers)
 
 
 def run_local(
@@ -93,67 +110,65 @@ def run_local(
     timeouts,
     progress,
     signals,
-    commands=None,
     point_info=None,
     retry_step_limit=False,
     mpi=None,
+    own=None,
+    prepared=False,
+    slots=None,
+    owner=None,
 ):
-    """Runs the pending points in their order, up to `workers` at a time, each as its own engine
-    process. timeouts: {point index: seconds} (Sweep.timeouts); commands: {point index:
-    command} in place of point_command for a point's first run; point_info: extra fields of
-    point.json. With retry_step_limit a point that stops with [step_limit] runs again at once at
-    a smaller dt (Sweep.retry_params; its timeout grows with its steps), and its record says so;
-    mpi: the launcher words of such a run (point_command)."""
+    """Runs the pending points in their order, each as its replicas (replicas.PointRun: one
+    engine process per replica, a point's replicas started together), a new point once fewer
+    than `workers` processes run. timeouts: {point index: seconds} each replica may run
+    (Sweep.timeouts); point_info: extra fields of point.json. With retry_step_limit a point that
+    stops with [step_limit] runs again at once at a smaller dt (Sweep.retry_params; its timeout
+    grows with its steps), and its record says so; mpi: the launcher words of R > 1 ranks
+    (point_command). A Slurm array task gives own ({point index: [replica]}: the replicas it
+    runs, the others run in other tasks), prepared (the job prepared the point directories at
+    submission), slots (processes at once per point) and owner (its tag, in the replicas'
+    claims); a point whose replicas still run elsewhere gets no record here."""
     queue = [(p, None) for p in pending]
     retries = {}  # index -> the records of its earlier runs
-    running = {}  # index -> (point, run_params, proc, start, limit)
+    running = {}  # index -> (point, run_params, PointRun)
+    factor = crowd(sweep, workers) if slots is None else 1.0
     try:
         while queue or running:
             signals.check()
-            while queue and len(running) < workers:
+            while queue and sum(r[2].running() for r in running.values()) < workers:
                 p, run_params = queue.pop(0)
                 pdir = sweep.point_dir(p)
-                if run_params is None and commands:
-                    cmd = commands[p.index]
-                else:
-                    cmd = point_command(sweep, p, pdir, mpi, run_params)
-                prepare_point(sweep, p, cmd, point_info, run_params)
-                limit = timeouts[p.index]
+                cmd = point_command(sweep, p, pdir, mpi, run_params)
+                if run_params is not None or not prepared:
+                    prepare_point(sweep, p, cmd, point_info, run_params)
+                limit = timeouts[p.index] * factor
                 if run_params:
                     limit *= sweep.estimate(p, run_params=run_params) / sweep.estimate(p)
-                proc = engines.start(cmd, pdir, pdir / "output.txt")
-                running[p.index] = (p, run_params, proc, time.time(), limit)
+                run = replicas.PointRun(
+                    sweep.engine,
+                    point_params(sweep, p, run_params),
+                    pdir,
+                    sweep.plan,
+                    sweep.ranks,
+                    mpi,
+                    slots=slots,
+                    timeout=limit,
+                    owner=owner,
+                    wanted=None if own is None else own[p.index],
+                )
+                run.start()
+                running[p.index] = (p, run_params, run)
             progress.update(*table.counts(), running=len(running))
             time.sleep(0.05)
             for idx in list(running):
-                p, run_params, proc, t0, limit = running[idx]
-                pdir = sweep.point_dir(p)
-                rc = proc.poll()
-                wall = time.time() - t0
-                if rc is None:
-                    if wall > limit:
-                        engines.stop(proc)
-                        del running[idx]
-                        rec = store.failed_record(
-                            p,
-                            pdir,
-                            f"timeout after {limit:g} s",
-                            proc.returncode,
-                            wall,
-                            ending=engines.classify(proc.returncode, "", timed_out=True),
-                        )
-                        table.record(p, store.with_retries(rec, run_params, retries.get(idx)))
-                        progress.message(f"failed: {p.name}: {rec['reason']}")
+                p, run_params, run = running[idx]
+                if not run.poll():
                     continue
                 signals.check()  # an engine killed by our own stop signal did not fail
                 del running[idx]
-                if rc != 0:
-                    rec = store.failed_record(p, pdir, f"exit status {rc}", rc, wall)
-                else:
-                    try:
-                        rec = store.done_record(p, store.read_result(pdir), wall)
-                    except ValueError as e:
-                        rec = store.failed_record(p, pdir, str(e), rc, wall)
+                rec = point_record(p, sweep.point_dir(p), run)
+                if rec is None:
+                    continue
                 earlier = retries.get(idx, [])
                 again = None
                 if retry_step_limit:
@@ -177,8 +192,23 @@ def run_local(
                     progress.message(f"failed: {p.name}: {rec['reason']}: {rec['error']}")
                 progress.update(*table.counts(), running=len(running))
     finally:
-        for _, _, proc, _, _ in running.values():
-            engines.stop(proc)
+        for _, _, run in running.values():
+            run.stop()
+
+
+def point_record(p: Point, pdir: Path, run: replicas.PointRun):
+    """The record of a point whose run here is over: done (its measured result), failed (a
+    replica did not finish: its reason, exit status and ending), or None when replicas of the
+    point still run elsewhere."""
+    try:
+        result = run.result()
+    except replicas.Failed as f:
+        return store.failed_record(p, f.rdir, f.reason, f.returncode, f.wall_time, ending=f.ending)
+    except ValueError as e:
+        return store.failed_record(p, pdir, str(e), 0, time.time() - run.t0)
+    if result is None:
+        return None
+    return store.done_record(p, result, result.pop("wall_time"))
 
 
 def supervised(sweep: Sweep, table: store.Table, work, quiet=False):

@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from analysis import engines
+from analysis import engines, precision, replicas, results
 from analysis.paths import INPUTS, SCENE_DECK
 from analysis.sweep import core, local, store
 from analysis.sweep.grid import UsageError
@@ -45,22 +45,54 @@ def deck_variable_names() -> list:
     return sorted(names - {"inputs", "plugin", "task", "ntasks", "tasks", "point_timeout"})
 
 
-def prepare_job(sweep: core.Sweep, points, partitions, jobdir: Path, timeout=None):
-    """Point directories, task list and the mpirun command of one multi-partition job."""
+def prepare_job(sweep: core.Sweep, points, partitions, jobdir: Path, timeout=None, added=None):
+    """Point directories, task list and the mpirun command of one multi-partition job: one task
+    per replica of each point (the point's directory prepared first), or for the points in
+    added ({point index: [replica]}) only those replicas, the target rule having asked for them
+    (their point already prepared)."""
     tasks = jobdir / "tasks"
     (jobdir / "logs").mkdir(parents=True)
     tasks.mkdir()
-    for i, p in enumerate(points, 1):
-        pdir = local.prepare_point(sweep, p, command=f"multi-partition job {jobdir.name}, task {i}")
-        store.atomic_write(
-            tasks / f"task{i}.lmp",
-            f"variable pointdir string {pdir}\ninclude {pdir}/point.lmp\n",
-        )
+    added = added or {}
+    n = 0
+    for p in points:
+        where = f"multi-partition job {jobdir.name}"
+        if p.index in added:
+            pdir, ks = sweep.point_dir(p), added[p.index]
+        else:
+            pdir, ks = local.prepare_point(sweep, p, command=where), range(sweep.plan.initial)
+        params = local.point_params(sweep, p)
+        values = sweep.values(p)
+        for k in ks:
+            n += 1
+            rdir = replicas.replica_dir(pdir, k)
+            run = replicas.replica_params(params, values, pdir, k, sweep.plan)
+            claimed = replicas.claim(
+                pdir,
+                k,
+                {
+                    "replica": k,
+                    "seed": replicas.seed_of(values, k),
+                    "params": run,
+                    "command": f"{where}, task {n}",
+                    "owner": jobdir.name,
+                },
+            )
+            if not claimed:
+                raise RuntimeError(f"{rdir}: replica {k} of {p.name} is claimed already")
+            if k:
+                lines = [f"variable {name} index {v}" for name, v in run.items()]
+                lines.append(f"variable out index {rdir}")
+                store.atomic_write(rdir / "point.lmp", "\n".join(lines) + "\n")
+            store.atomic_write(
+                tasks / f"task{n}.lmp",
+                f"variable pointdir string {rdir}\ninclude {rdir}/point.lmp\n",
+            )
     store.atomic_write(
         tasks / "reset.lmp", "".join(f"variable {n} delete\n" for n in deck_variable_names())
     )
     p = engines.paths()
-    nparts = min(partitions, len(points))
+    nparts = min(partitions, n)
     lmp = sweep.engine.command()
     if sweep.engine.family == "launcher":
         lmp += ["-var", "plugin", p["plugin"]]
@@ -85,7 +117,7 @@ def prepare_job(sweep: core.Sweep, points, partitions, jobdir: Path, timeout=Non
         str(tasks),
         "-var",
         "ntasks",
-        str(len(points)),
+        str(n),
         "-var",
         "inputs",
         str(INPUTS),
@@ -144,35 +176,74 @@ def run(sweep: core.Sweep, table: store.Table, pending, partitions, timeout=None
     )
 
 
+def replica_dirs(sweep: core.Sweep, p) -> list:
+    """The directories of a point's replicas (claimed by a job), replica 0's first."""
+    pdir = sweep.point_dir(p)
+    return [replicas.replica_dir(pdir, k) for k in replicas.claims(pdir)] or [pdir]
+
+
+def added_replicas(sweep: core.Sweep, p) -> list:
+    """The replicas the target rule asks a point for after its job (every replica ended, no
+    last word yet), or []: they run in the next job."""
+    pdir, values = sweep.point_dir(p), sweep.values(p)
+    found = replicas.claims(pdir)
+    if not replicas.wanted_more(pdir, values, sweep.plan, found):
+        return []
+    summaries = {k: results.Summary.load(replicas.replica_dir(pdir, k)) for k in found}
+    point = replicas.estimate(pdir, values, found, summaries)
+    decision = precision.decide(
+        point, [True] * point.replicas, sweep.plan.target, replicas.floor(values)
+    )
+    return list(range(max(found) + 1, decision.replicas))
+
+
 def run_partitions(sweep, pending, table, partitions, timeout, progress, signals):
-    """Runs the pending points as multi-partition jobs until each is done or failed. A job that
-    ends in an ERROR is blamed on the point whose log has the ERROR line; when no log has it (a
-    LAMMPS built with exceptions aborts before flushing the log) and several points were in
-    flight, each of those runs again alone, in a job of its own, which tells which one fails."""
-    suspects = []
+    """Runs the pending points as multi-partition jobs until each is done or failed, every
+    replica a task of its own; with a target, the rule watches the replicas of the points in
+    flight (stopping them through their control files) and the replicas it adds run in the
+    next job. A job that ends in an ERROR is blamed on the point whose log has the ERROR line;
+    when no log has it (a LAMMPS built with exceptions aborts before flushing the log) and
+    several points were in flight, each of those runs again alone, in a job of its own, which
+    tells which one fails."""
+    suspects, added = [], {}
     while pending:
         batch, nparts = ([suspects.pop(0)], 1) if suspects else (pending, partitions)
         jobdir = store.next_job_dir(sweep.out / "partitions")
-        cmd, nparts = prepare_job(sweep, batch, nparts, jobdir, timeout)
+        mine = {i: ks for i, ks in added.items() if i in {p.index for p in batch}}
+        cmd, nparts = prepare_job(sweep, batch, nparts, jobdir, timeout, mine)
+        added = {i: ks for i, ks in added.items() if i not in mine}
         progress.message(
             f"multi-partition job {jobdir.name}: {len(batch)} points on {nparts} partitions"
         )
+        watchers = {}
+        if sweep.plan.target is not None:
+            for p in batch:
+                watchers[p.index] = replicas.PointRun(
+                    sweep.engine,
+                    local.point_params(sweep, p),
+                    sweep.point_dir(p),
+                    sweep.plan,
+                    wanted=[],
+                    launch=False,
+                )
         proc = engines.start(cmd, jobdir, jobdir / "output.txt")
         left = {p.index: p for p in batch}
+
+        def started(p):
+            return any((d / "lammps.started").exists() for d in replica_dirs(sweep, p))
 
         def collect():
             for idx in list(left):
                 p = left[idx]
-                rec = store.harvest(p, sweep.point_dir(p))
+                if idx in watchers:
+                    watchers[idx].poll()
+                rec = store.harvest(p, sweep.point_dir(p), sweep.values(p), sweep.plan)
                 if rec is not None:
                     del left[idx]
                     table.record(p, rec)
                     if rec["status"] != "ok":
                         progress.message(f"failed: {p.name}: {rec['reason']}")
-            started = sum(
-                1 for p in left.values() if (sweep.point_dir(p) / "lammps.started").exists()
-            )
-            progress.update(*table.counts(), running=started)
+            progress.update(*table.counts(), running=sum(1 for p in left.values() if started(p)))
 
         try:
             while proc.poll() is None:
@@ -184,10 +255,9 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
         collect()
         if proc.returncode != 0:
             # MPI_Abort: the point with the ERROR failed; the others in flight were killed
-            in_flight = [
-                p for p in left.values() if (sweep.point_dir(p) / "lammps.started").exists()
-            ]
-            blamed = [p for p in in_flight if said_error(sweep.point_dir(p) / "log.lammps")]
+            in_flight = [p for p in left.values() if started(p)]
+            logs = {p.index: [d / "log.lammps" for d in replica_dirs(sweep, p)] for p in in_flight}
+            blamed = [p for p in in_flight if any(said_error(f) for f in logs[p.index])]
             if not blamed and len(in_flight) == 1:
                 blamed = in_flight
             elif not blamed:
@@ -198,17 +268,18 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
                 )
             for p in blamed:
                 del left[p.index]
-                pdir = sweep.point_dir(p)
-                # the point's own ERROR line, else the job's (mpirun's output), else its exit
+                dirs = replica_dirs(sweep, p)
+                rdir = next((d for d in dirs if said_error(d / "log.lammps")), dirs[0])
+                # the replica's own ERROR line, else the job's (mpirun's output), else its exit
                 ending = (
-                    said_error(pdir / "log.lammps")
-                    or said_error(pdir / "output.txt")
+                    said_error(rdir / "log.lammps")
+                    or said_error(rdir / "output.txt")
                     or said_error(jobdir / "output.txt")
                     or engines.classify(proc.returncode, "")
                 )
                 rec = store.failed_record(
                     p,
-                    pdir,
+                    rdir,
                     f"LAMMPS error in multi-partition "
                     f"job {jobdir.name} (exit status {proc.returncode})",
                     proc.returncode,
@@ -216,7 +287,12 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
                 )
                 table.record(p, rec)
                 progress.message(f"failed: {p.name}: {rec['error']}")
-        if len(left) == len(batch) and not suspects:
+        if proc.returncode == 0 and sweep.plan.target is not None:
+            for p in left.values():
+                more = added_replicas(sweep, p)
+                if more:
+                    added[p.index] = more
+        if len(left) == len(batch) and not suspects and not added:
             out = "\n".join(store.tail(jobdir / "output.txt", 20))
             raise RuntimeError(
                 f"multi-partition job {jobdir} finished no point (exit status "

@@ -7,8 +7,12 @@ scheduler, resubmission of failed and missing points; and the array task itself,
 runs its points on the local backend's runner.
 
 Layout: DIR/slurm/jobN/ holds job.sh (from templates/slurm_array.sh), batches.json (per array
-task the points, their estimated seconds, timeouts and engine commands), job_id once submitted,
-and logs/task-K.out. Locks in DIR/slurm/locks/ keep two tasks from running one point at once."""
+task the points, their replica, estimated seconds, timeouts and engine commands), job_id once
+submitted, and logs/task-K.out. Locks in DIR/slurm/locks/ keep two tasks from running one replica
+of a point at once. A point of R replicas has each replica in its own array task (R sets of
+batches, replica k of a batch's points in set k), so that they run side by side; the job's points
+are prepared (their directories wiped) when the job is written, and the replicas' tasks only add
+their own directories."""
 
 import fcntl
 import math
@@ -22,7 +26,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from analysis import cost
+from analysis import cost, replicas
 from analysis.paths import REPO
 from analysis.progress import Progress
 from analysis.sweep import core, local, store
@@ -114,9 +118,12 @@ def point_timeout(estimate: float, timeout=None) -> float:
     return timeout if timeout is not None else cost.timeout(estimate)
 
 
-def runs_factor(retry_step_limit: bool) -> int:
-    """How many first runs' worth of time a point may take: 1, or with the retries at a smaller
-    dt 1 + 2 + 4 + ... (core.RETRIES of them)."""
+def runs_factor(retry_step_limit: bool, plan=None) -> int:
+    """How many first runs' worth of time a task's replica of a point may take: 1, or with the
+    retries at a smaller dt 1 + 2 + 4 + ... (core.RETRIES of them); with a target the replicas
+    the rule may add, spread over the point's tasks (max_replicas / replicas each)."""
+    if plan is not None and plan.target is not None:
+        return math.ceil(plan.target.max_replicas / plan.target.replicas)
     return 2 ** (core.RETRIES + 1) - 1 if retry_step_limit else 1
 
 
@@ -158,30 +165,38 @@ def write_job(
     rate=None,
     retry_step_limit=False,
 ) -> Path:
-    """DIR/slurm/jobN with batches.json and job.sh for the given points (not submitted)."""
-    estimates = {p.index: sweep.estimate(p, rate) for p in points}
+    """DIR/slurm/jobN with batches.json and job.sh for the given points (not submitted), their
+    directories prepared for it (wiped, point.json and point.lmp written)."""
+    plan = sweep.plan
+    estimates = {p.index: sweep.replica_estimate(p, rate, longest=False) for p in points}
     by_index = {p.index: p for p in points}
     batches = make_batches(estimates, opts.task_work)
     jobdir = store.next_job_dir(sweep.out / "slurm")
     (jobdir / "logs").mkdir(parents=True)
     srun = srun_prefix(opts, sweep.ranks)
+    retry_step_limit = retry_step_limit and plan.plain
     tasks, limits = [], []
-    for batch in batches:
-        entries = []
-        for i in batch:
-            p = by_index[i]
-            entries.append(
-                {
-                    "point": i,
-                    "dir": p.name,
-                    "estimate": round(estimates[i], 1),
-                    "timeout": round(point_timeout(estimates[i], timeout), 1),
-                    "command": local.point_command(sweep, p, sweep.point_dir(p), srun),
-                }
-            )
-        tasks.append(entries)
-        runs = runs_factor(retry_step_limit)
-        limits.append(sum(e["timeout"] for e in entries) * runs + TASK_MARGIN)
+    for k in range(plan.initial):
+        for batch in batches:
+            entries = []
+            for i in batch:
+                p = by_index[i]
+                timeout_i = point_timeout(sweep.replica_estimate(p, rate), timeout)
+                entries.append(
+                    {
+                        "point": i,
+                        "replica": k,
+                        "dir": p.name,
+                        "estimate": round(estimates[i], 1),
+                        "timeout": round(timeout_i, 1),
+                        "command": local.point_command(sweep, p, sweep.point_dir(p), srun, k=k),
+                    }
+                )
+            tasks.append(entries)
+            runs = runs_factor(retry_step_limit, plan)
+            limits.append(sum(e["timeout"] for e in entries) * runs + TASK_MARGIN)
+    for p in points:
+        local.prepare_point(sweep, p, f"Slurm array job {jobdir.name}", {"slurm_job": None})
     store.atomic_json(
         jobdir / "batches.json",
         {
@@ -264,8 +279,17 @@ class Job:
     retry_failed: bool
     batches: list
 
+    def tasks_of(self) -> dict:
+        """{point: [array tasks running a replica of it]}."""
+        found = {}
+        for k, b in enumerate(self.batches):
+            for e in b:
+                found.setdefault(e["point"], []).append(k)
+        return found
+
     def task_of(self) -> dict:
-        return {e["point"]: k for k, b in enumerate(self.batches) for e in b}
+        """{point: the array task of its first replica}."""
+        return {i: ks[0] for i, ks in self.tasks_of().items()}
 
 
 def jobs_of(out: Path) -> list:
@@ -324,29 +348,37 @@ def scheduler_states(job_ids) -> dict:
 
 def point_states(sweep, records: dict, jobs: list, states: dict) -> dict:
     """{point index: (state, job, task)}, state one of STATES. A point queued in a live task is
-    pending (or running, once the task has started it); otherwise its marker decides; a point
-    with neither is missing (never submitted, or its task was cancelled, timed out or lost)."""
+    pending (or running, once a task of it has started it: its point.json or a replica's claim
+    carries the task's tag); otherwise its marker decides; a point with neither is missing (never
+    submitted, or its tasks were cancelled, timed out or lost)."""
     last = {}
     for job in jobs:
-        for i, k in job.task_of().items():
-            last[i] = (job, k)
+        for i, ks in job.tasks_of().items():
+            last[i] = (job, ks)
     result = {}
     for p in sweep.points:
         rec = records.get(p.index)
-        job, k = last.get(p.index, (None, None))
-        live = job is not None and states.get((job.id, k)) in LIVE
-        tag = f"{job.id}_{k}" if job is not None else None
+        job, ks = last.get(p.index, (None, []))
+        live = [k for k in ks if job is not None and states.get((job.id, k)) in LIVE]
+        tags = {f"{job.id}_{k}" for k in ks} if job is not None else set()
+        k0 = ks[0] if ks else None
         will_run = rec is None or (
-            rec["status"] == "failed" and job.retry_failed and rec.get("slurm_job") != tag
+            rec["status"] == "failed" and job.retry_failed and rec.get("slurm_job") not in tags
         )
         if live and will_run:
-            info = store.read_json(sweep.point_dir(p) / "point.json") or {}
-            running = states[job.id, k] == "RUNNING" and info.get("slurm_job") == tag
-            result[p.index] = ("running" if running else "pending", job, k)
+            pdir = sweep.point_dir(p)
+            info = store.read_json(pdir / "point.json") or {}
+            owners = {info.get("slurm_job")} | {
+                c.get("owner") for c in replicas.claims(pdir).values()
+            }
+            running = [
+                k for k in live if states[job.id, k] == "RUNNING" and f"{job.id}_{k}" in owners
+            ]
+            result[p.index] = ("running" if running else "pending", job, (running or live)[0])
         elif rec is not None:
-            result[p.index] = ("done" if rec["status"] == "ok" else "failed", job, k)
+            result[p.index] = ("done" if rec["status"] == "ok" else "failed", job, k0)
         else:
-            result[p.index] = ("missing", job, k)
+            result[p.index] = ("missing", job, k0)
     return result
 
 
@@ -481,10 +513,12 @@ def command(
 
 
 def run_task(jobdir: Path, task: int) -> int:
-    """Runs the points of one batch one after another: each is skipped if it has a marker (or
-    another task holds its lock), else run exactly as the local path runs it, with its own
-    timeout and marker. Exit status 0 if every point ran ok, 1 if one failed, 128 + signal when
-    scancel (or the time limit) stopped the task: the point it was running gets no marker."""
+    """Runs the points of one batch one after another, each its replica of this task (and those
+    the target rule has this task add): each is skipped if the point has a marker (or another
+    task holds the replica's lock), else run as the local path runs it, with its own timeout; the
+    task whose replica ends last writes the point's marker. Exit status 0 if every point ran ok,
+    1 if one failed, 128 + signal when scancel (or the time limit) stopped the task: the point it
+    was running gets no marker."""
     job = store.read_json(jobdir / "batches.json")
     if job is None or not 0 <= task < len(job["batches"]):
         print(f"{jobdir}: no batch {task}", file=sys.stderr)
@@ -500,7 +534,8 @@ def run_task(jobdir: Path, task: int) -> int:
         p = by_index[i]
         if p.name != e["dir"]:
             raise RuntimeError(f"{jobdir}: point {i} is {p.name} in the sweep, {e['dir']} here")
-        lock = open(locks / f"{p.name}.lock", "w")
+        k = e.get("replica", 0)
+        lock = open(locks / f"{p.name}{'' if k == 0 else f'.replica{k}'}.lock", "w")
         try:
             fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
@@ -519,6 +554,9 @@ def run_task(jobdir: Path, task: int) -> int:
         if rec is not None and (rec["status"] == "ok" or not again or rec.get("slurm_job") == tag):
             print(f"{p.name}: skipped (already {rec['status']})", flush=True)
             continue
+        info = store.read_json(pdir / "point.json")
+        if info is not None:
+            store.atomic_json(pdir / "point.json", {**info, "slurm_job": tag})
         todo.append(p)
     print(
         f"task {tag} on {os.uname().nodename}: {len(todo)} of {len(entries)} points to run",
@@ -536,10 +574,13 @@ def run_task(jobdir: Path, task: int) -> int:
                 {i: entries[i]["timeout"] for i in entries},
                 progress,
                 signals,
-                commands={i: entries[i]["command"] for i in entries},
                 point_info={"slurm_job": tag},
                 retry_step_limit=job.get("retry_step_limit", False),
                 mpi=job.get("srun"),
+                own={i: [entries[i].get("replica", 0)] for i in entries},
+                prepared=True,
+                slots=1,
+                owner=tag,
             )
         except local.Interrupted as e:
             print(
@@ -550,10 +591,16 @@ def run_task(jobdir: Path, task: int) -> int:
             return 128 + e.signum
         finally:
             progress.close()
-    failed = [table.records[p.index] for p in todo if table.records[p.index]["status"] != "ok"]
+    mine = [table.records[p.index] for p in todo if p.index in table.records]
+    failed = [r for r in mine if r["status"] != "ok"]
     for r in failed:
         print(f"failed: {r['dir']}: {r['reason']}: {r.get('error', '')}", flush=True)
-    print(f"task {tag}: {len(todo) - len(failed)} ok, {len(failed)} failed", flush=True)
+    elsewhere = len(todo) - len(mine)
+    print(
+        f"task {tag}: {len(mine) - len(failed)} ok, {len(failed)} failed"
+        + (f", {elsewhere} with replicas still running in other tasks" if elsewhere else ""),
+        flush=True,
+    )
     return 1 if failed else 0
 
 

@@ -19,24 +19,35 @@ from datetime import datetime, timezone
 from contextlib import contextmanager
 from pathlib import Path
 
-from analysis import engines, results
+from analysis import engines, replicas, results
 from analysis.paths import REPO, SCENE_DECK
 from analysis.sweep.grid import UsageError
 
-RESULT_FIELDS = [
+# the fields of a finished point's record that results.csv shows (docs/cluster.md, The sweep
+# directory, says what each is)
+MEASURED = [
     "flow",
     "err",
+    "converged",
+    "reason",
+    "flag",
+    "error_from",
+    "stopped_by",
+    "replicas",
+    "cycles_used",
+    "start",
+    "tau",
+    "cycles_needed",
+    "needed_for",
+    "chi2_dof",
+    "block_flow",
+    "block_err",
     "blocks_done",
     "levels_used",
     "dt_used",
-    "wall_time",
-    "status",
-    "retry",
-    "error",
 ]
-# the fields of a finished point's record that results.csv shows
-MEASURED = ["flow", "err", "blocks_done", "levels_used", "dt_used"]
-PROFILE_FIELDS = ["level", "z", "v", "err", "count", "density", "blocks_used"]
+RESULT_FIELDS = MEASURED + ["wall_time", "status", "retry", "error"]
+PROFILE_FIELDS = replicas.LEVEL_FIELDS
 LOG_TAIL = 40
 # A running engine rewrites its summary at least every 60 s (ENGINE_CONTRACT.md section 4): one
 # not updated for this long is no longer running, or hangs.
@@ -201,31 +212,6 @@ def point_ending(pdir: Path, returncode) -> engines.Ending:
     return engines.Run(returncode, output, "", pdir).ending
 
 
-def read_result(pdir: Path):
-    """The summary of a finished run as a result dict; ValueError(reason) if it is not complete."""
-    try:
-        s = results.Summary.load(pdir)
-    except ValueError:
-        raise ValueError("no readable summary.json")
-    why = s.incomplete_reason()
-    if why:
-        raise ValueError(why)
-    try:
-        flow, err = s.flow
-        levels = [{k: getattr(l, k) for k in PROFILE_FIELDS} for l in s.levels()]
-        levels_used = s.data.get("levels_used", len(levels))
-    except (KeyError, TypeError, ValueError) as e:
-        raise ValueError(f"summary.json lacks {e}")
-    return {
-        "flow": flow,
-        "err": err,
-        "blocks_done": s.blocks_done,
-        "levels_used": levels_used,
-        "dt_used": s.protocol["dt_used"],
-        "levels": levels,
-    }
-
-
 def done_record(point, result: dict, wall_time: float) -> dict:
     return {
         "status": "ok",
@@ -315,30 +301,47 @@ def load_marker(point, pdir: Path):
     return None
 
 
-def harvest(point, pdir: Path):
-    """A record for a point finished by a multi-partition job (lammps.done / lammps.incomplete
-    written by inputs/in.partitions), or None."""
+def harvest(point, pdir: Path, values: dict, plan):
+    """A record for a point finished by multi-partition jobs (lammps.done / lammps.incomplete
+    that inputs/in.partitions writes into each replica's directory), or None while a replica is
+    unfinished (or, with a target, while the rule asks for more replicas). values: the point's
+    deck variables; plan: its replicas.Plan. A replica its control file stopped is finished
+    whatever the deck's marker says (it stopped before its planned blocks)."""
     meta = read_json(pdir / "point.json")
     if not meta or meta.get("params") != point.params:
         return None
-    started = pdir / "lammps.started"
-    t0 = started.stat().st_mtime if started.exists() else None
-    for marker in ("lammps.done", "lammps.incomplete"):
-        m = pdir / marker
-        if m.exists():
-            wall = m.stat().st_mtime - t0 if t0 is not None else None
-            if marker == "lammps.incomplete":
-                reason = "timeout: the run stopped before all blocks (timer timeout)"
-                return failed_record(
-                    point, pdir, reason, wall_time=wall, ending=engines.Ending("timeout", reason)
-                )
-            try:
-                return done_record(point, read_result(pdir), wall)
-            except ValueError as e:  # the deck finished the point, its summary is incomplete
-                return failed_record(
-                    point, pdir, str(e), wall_time=wall, ending=engines.Ending("finished")
-                )
-    return None
+    found = replicas.claims(pdir) or {0: {"replica": 0, "seed": int(values["seed"])}}
+    walls = []
+    for k in found:
+        rdir = replicas.replica_dir(pdir, k)
+        started = rdir / "lammps.started"
+        t0 = started.stat().st_mtime if started.exists() else None
+        done, incomplete = rdir / "lammps.done", rdir / "lammps.incomplete"
+        if not done.exists() and not incomplete.exists():
+            return None
+        marker = done if done.exists() else incomplete
+        walls.append(marker.stat().st_mtime - t0 if t0 is not None else None)
+        if marker is incomplete and not _control_stopped(rdir):
+            reason = "timeout: the run stopped before all blocks (timer timeout)"
+            return failed_record(
+                point, rdir, reason, wall_time=walls[-1], ending=engines.Ending("timeout", reason)
+            )
+    wall = max((w for w in walls if w is not None), default=None)
+    try:
+        result = replicas.point_result(pdir, values, plan, found)
+    except ValueError as e:  # the deck finished the point, its summary is incomplete
+        return failed_record(point, pdir, str(e), wall_time=wall, ending=engines.Ending("finished"))
+    if plan.target is not None and replicas.wanted_more(pdir, values, plan, found):
+        return None
+    return done_record(point, result, wall)
+
+
+def _control_stopped(rdir: Path) -> bool:
+    try:
+        s = results.Summary.load(rdir)
+    except ValueError:
+        return False
+    return s.finished and s.ended_by == "control"
 
 
 # ---------------------------------------------------------------------------------------------
