@@ -1,18 +1,22 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""python3 -m analysis error_vs_runtime: how the measured flow converges with time step and run
-length, against wall time, for each engine.
+"""python3 -m analysis error_vs_runtime: the honest error of a point's overall flow against the
+run time it costs, in cycles and in wall seconds, for each engine and time step.
 
-For each engine and dt one run of equilibrate + max(lengths) cycles is made with 5-cycle blocks.
-A run of L measured cycles is its first L cycles (the same seed gives exactly that run): its flow
-is the mean of the first L/5 block values, its error the standard error of 10 equal groups of
-them (docs/model.md's 10 blocks), and its wall time the measured one scaled by (equilibrate + L) /
-(equilibrate + max L). The 'difference' is |flow - flow(finest dt, longest run)|, whose own error
-is the combination of both block errors; the reference run itself (difference 0) has no point
-on the logarithmic axis. Output: error_vs_runtime.csv (units in its header) and .png in --out;
---redraw draws the .png again from the CSV there, running nothing."""
+For each engine, point and dt, R replicas (different seeds) run `--cycles` cycles each; their
+per-cycle series give, for every shorter length, the error that length would have had (the
+engines guarantee it: a run stopped at cycle C is, up to C, the run of any length). Two curves per
+point against the cycles of all replicas together and the wall seconds of one core they took:
+the replicas combined (analysis/precision.py, the point's honest error) and one run alone (its
+own reblocked error, which no replica checks: a lower bound where the layer's memory is long).
+A star marks where the target rule stops at --target (half the contour interval by default),
+replayed on the same series. Output: error_vs_runtime.csv (units in its header) and .png in
+--out; --redraw draws the .png again from the CSV there, running nothing. An engine that writes
+no per-cycle series yet is reported and left out."""
 
+import math
 import sys
+import time
 
 import matplotlib
 
@@ -20,57 +24,42 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from analysis import engines, figures, parameters, paths  # noqa: E402
-from analysis.precision import CONTOUR_INTERVAL  # noqa: E402
+from analysis import engines, figures, parameters, paths, precision, replicas  # noqa: E402
+from analysis.precision import CONTOUR_INTERVAL, REFERENCE_ERROR  # noqa: E402
 
 DEFAULTS = parameters.defaults()
-
-SMALL_BLOCK = 5  # cycles
-GROUPS = 10  # blocks of the error estimate
-
-
-def prefix_stats(block_values, length):
-    """Flow and block error of the first `length` measured cycles (5-cycle block values)."""
-    n = length // SMALL_BLOCK
-    if n < GROUPS or n % GROUPS:
-        raise ValueError(f"length {length} must be a multiple of {SMALL_BLOCK * GROUPS} cycles")
-    groups = np.asarray(block_values[:n]).reshape(GROUPS, -1).mean(axis=1)
-    return groups.mean(), groups.std(ddof=1) / np.sqrt(GROUPS)
-
-
-def run_one(engine: engines.Engine, scene, dt, cycles, equilibrate, out):
-    params = dict(
-        scene,
-        dt=dt,
-        cycles=equilibrate + cycles,
-        equilibrate=equilibrate,
-        blocks=cycles // SMALL_BLOCK,
-        strata="no",
-    )
-    res = engine.run_scene({**params, **parameters.no_restarts(engine)}, out)
-    summary = res.summary()
-    if res.returncode != 0 or summary is None:
-        tail = " | ".join(l for l in res.output.splitlines()[-3:] if l.strip())
-        return None, res.wall_time, tail
-    return summary.block_values, res.wall_time, ""
+# the points of the plot: the demo's, and the point of Fig. 2 at the paper's protocol whose
+# cycles_needed for the contour interval is the largest (docs/errors.md, Error against run time)
+POINTS = {
+    "demo": dict(h=4, s=parameters.DEMO_TEETH, f=0.5),
+    "hardest": dict(h=4, s=5, f=0.7),
+}
+LENGTHS = 24  # lengths per curve, spaced geometrically
 
 
 def add_parser(sub):
-    p = sub.add_parser("error_vs_runtime", help="flow error against run time, per dt and engine")
-    p.add_argument("--f", type=float, default=DEFAULTS["f"])
-    p.add_argument("--s", type=int, default=parameters.DEMO_TEETH)
-    p.add_argument("--h", type=int, default=DEFAULTS["h"])
+    p = sub.add_parser(
+        "error_vs_runtime", help="the honest error of a point against its run time, per engine"
+    )
+    p.add_argument(
+        "--points",
+        nargs="+",
+        default=list(POINTS),
+        choices=sorted(POINTS),
+        help="the points to run (demo: h = 4, s = 10, f = 0.5; hardest: Fig. 2's)",
+    )
     p.add_argument(
         "--engines",
         nargs="+",
         default=["launcher", "reference"],
         type=engines.argument,
     )
-    p.add_argument(
-        "--dts", type=float, nargs="+", default=[DEFAULTS["dt"] * k for k in (2, 1, 0.5, 0.25)]
-    )
-    p.add_argument("--lengths", type=int, nargs="+", default=[50, 100, 200, 500, 1000])
+    p.add_argument("--dts", type=float, nargs="+", default=[DEFAULTS["dt"]])
+    p.add_argument("--replicas", type=int, default=precision.REPLICAS)
+    p.add_argument("--cycles", type=int, default=2000, help="cycles per replica")
     p.add_argument("--equilibrate", type=int, default=DEFAULTS["equilibrate"])
+    p.add_argument("--target", type=float, default=REFERENCE_ERROR)
+    p.add_argument("--workers", type=int, default=2, help="replicas run side by side")
     p.add_argument(
         "--out",
         default="runs/error_vs_runtime",
@@ -87,32 +76,46 @@ def add_parser(sub):
 
 FIELDS = [
     "engine",
-    "f",
-    "s",
+    "point",
     "h",
+    "s",
+    "f",
     "dt",
+    "estimate",
+    "replicas",
     "cycles",
-    "status",
+    "wall_time",
     "flow",
     "err",
-    "difference",
-    "difference_err",
-    "wall_time",
+    "converged",
+    "status",
     "message",
 ]
 
 
+def check(args) -> str:
+    """What is wrong with the arguments ('' when nothing)."""
+    if args.replicas < 2:
+        return f"--replicas {args.replicas}: at least 2 (one run alone is the other curve)"
+    if any(not dt > 0 for dt in args.dts):
+        return "--dts must be positive"
+    if not (math.isfinite(args.target) and args.target > 0):
+        return f"--target {args.target}: a positive error (sigma/tau)"
+    if args.workers < 1:
+        return "--workers must be at least 1"
+    least = args.equilibrate + precision.MIN_MEASURED
+    if args.cycles < least or (args.cycles - args.equilibrate) % precision.BLOCK_CYCLES:
+        return (
+            f"--cycles {args.cycles}: at least --equilibrate + {precision.MIN_MEASURED} = {least}, "
+            f"and --equilibrate plus a multiple of {precision.BLOCK_CYCLES}"
+        )
+    return ""
+
+
 def run(args):
-    for length in args.lengths:
-        if length <= 0 or length % (SMALL_BLOCK * GROUPS):
-            print(
-                f"error_vs_runtime: --lengths {length}: each length must be a positive multiple "
-                f"of {SMALL_BLOCK * GROUPS} cycles",
-                file=sys.stderr,
-            )
-            return 2
-    if any(dt <= 0 for dt in args.dts):
-        print("error_vs_runtime: --dts must be positive", file=sys.stderr)
+    why = check(args)
+    if why:
+        print(f"error_vs_runtime: {why}", file=sys.stderr)
         return 2
     out = args.out
     if args.redraw:
@@ -121,115 +124,180 @@ def run(args):
             print(f"error_vs_runtime: {table} is missing: nothing to redraw", file=sys.stderr)
             return 2
         rows = figures.read_table(table)
-        figures.save(plot(rows), out / "error_vs_runtime.png")
+        figures.save(plot(rows, args.target), out / "error_vs_runtime.png")
         print(f"drew {out / 'error_vs_runtime.png'}")
         return 0
     out.mkdir(parents=True, exist_ok=True)
-    scene = dict(f=args.f, s=args.s, h=args.h)
-    longest = max(args.lengths)
     rows = []
     for engine in [engines.get(name) for name in args.engines]:
-        runs = {}
-        for dt in sorted(args.dts):
-            print(
-                f"{engine.name}: dt = {dt}, {args.equilibrate} + {longest} cycles ...", flush=True
-            )
-            values, wall, failure = run_one(
-                engine, scene, dt, longest, args.equilibrate, out / f"{engine.name}_dt{dt}"
-            )
-            runs[dt] = (values, wall, failure)
-        finest = (
-            min(dt for dt in runs if runs[dt][0] is not None)
-            if any(r[0] is not None for r in runs.values())
-            else None
-        )
-        best = prefix_stats(runs[finest][0], longest) if finest else (np.nan, np.nan)
-        for dt, (values, wall, failure) in runs.items():
-            for length in sorted(args.lengths):
-                row = dict(
-                    engine=engine.name,
-                    **scene,
-                    dt=dt,
-                    cycles=length,
-                    status="ok" if values else "failed",
-                    message=failure,
-                )
-                if values:
-                    v, e = prefix_stats(values, length)
-                    row.update(
-                        flow=v,
-                        err=e,
-                        difference=abs(v - best[0]),
-                        difference_err=float(np.hypot(e, best[1])),
-                        wall_time=wall * (args.equilibrate + length) / (args.equilibrate + longest),
-                    )
-                rows.append(row)
+        if not engine.series_and_control():
+            print(f"{engine.name}: writes no per-cycle series yet: left out", flush=True)
+            continue
+        for name in args.points:
+            for dt in args.dts:
+                scene = dict(POINTS[name], dt=dt)
+                print(f"{engine.name}, {name} {scene}: {args.replicas} x {args.cycles} cycles ...")
+                rows += point_rows(engine, name, scene, args, out / engine.name / f"{name}_dt{dt}")
     figures.write_table(out / "error_vs_runtime.csv", rows, FIELDS)
-    figures.save(plot(rows), out / "error_vs_runtime.png")
+    figures.save(plot(rows, args.target), out / "error_vs_runtime.png")
     print_table(rows)
     print(f"\nwrote {out / 'error_vs_runtime.csv'} and {out / 'error_vs_runtime.png'}")
     return 0
 
 
+def run_point(engine, scene, args, pdir):
+    """The replicas of one point, side by side: their summaries (None and the reason if one
+    failed)."""
+    params = dict(
+        scene,
+        cycles=args.cycles,
+        equilibrate=args.equilibrate,
+        blocks=(args.cycles - args.equilibrate) // precision.BLOCK_CYCLES,
+        strata="no",
+        **parameters.no_restarts(engine),
+    )
+    pdir.mkdir(parents=True, exist_ok=True)
+    for k in range(args.replicas):
+        replicas.release(pdir, k)
+    plan = replicas.Plan(replicas=args.replicas)
+    point = replicas.PointRun(engine, params, pdir, plan, slots=args.workers)
+    point.start()
+    while not point.poll():
+        time.sleep(0.2)
+    try:
+        point.result()
+    except replicas.Failed as e:
+        return None, f"replica in {e.rdir}: {e.reason}: {e.ending.message if e.ending else ''}"
+    except ValueError as e:
+        return None, str(e)
+    found = replicas.claims(pdir)
+    return [replicas.Summary.load(replicas.replica_dir(pdir, k)) for k in found], ""
+
+
+def point_rows(engine, name, scene, args, pdir) -> list:
+    """The rows of one point: for lengths from the shortest the estimate takes to the whole
+    runs, the replicas combined and one run alone, and where the target rule stops."""
+    base = dict(engine=engine.name, point=name, **scene)
+    summaries, failure = run_point(engine, scene, args, pdir)
+    if summaries is None:
+        return [dict(base, status="failed", message=failure)]
+    series = [replicas.series_of(s) for s in summaries]
+    wall = [float(s.data["wall_time"]) / s.cycles_done for s in summaries]  # seconds per cycle
+    floor = args.equilibrate
+    rows = []
+    lengths = np.unique(
+        np.geomspace(floor + precision.MIN_MEASURED, args.cycles, LENGTHS).round().astype(int)
+    )
+    for n in lengths:
+        one = precision.run_estimate(series[0].head(n), floor)
+        both = precision.combine(precision.run_estimate(x.head(n), floor) for x in series)
+        for label, est, r in (("one run", one.overall, 1), ("replicas", both.overall, len(series))):
+            rows.append(
+                dict(
+                    base,
+                    estimate=label,
+                    replicas=r,
+                    cycles=int(n) * r,
+                    wall_time=float(n) * sum(wall[:r]),
+                    flow=est.mean if label == "one run" else est.value,
+                    err=est.error,
+                    converged=str(est.converged),
+                    status="ok",
+                    message=est.reason,
+                )
+            )
+    target = precision.Target(args.target, max_cycles=args.cycles, replicas=len(series))
+    stop = precision.replay(series, target, floor)
+    c = stop.point.overall
+    rows.append(
+        dict(
+            base,
+            estimate="target rule",
+            replicas=stop.point.replicas,
+            cycles=sum(stop.lengths),
+            wall_time=sum(n * w for n, w in zip(stop.lengths, wall)),
+            flow=c.value,
+            err=c.error,
+            converged=str(c.converged),
+            status="ok",
+            message=f"stopped by {stop.stopped_by} at {args.target:g}",
+        )
+    )
+    return rows
+
+
 def print_table(rows):
     print(
-        f"\n{'engine':9s} {'dt':>8s} {'cycles':>6s} {'flow':>9s} {'err':>8s} {'|diff|':>8s} "
-        f"{'wall s':>7s}"
+        f"\n{'engine':9s} {'point':8s} {'estimate':12s} {'cycles':>7s} {'wall s':>8s} "
+        f"{'flow':>9s} {'err':>8s} converged"
     )
     for r in rows:
         if r["status"] != "ok":
-            print(f"{r['engine']:9s} {r['dt']:8g} {r['cycles']:6d}   failed: {r['message']}")
+            print(f"{r['engine']:9s} {r['point']:8s} failed: {r['message']}")
             continue
         print(
-            f"{r['engine']:9s} {r['dt']:8g} {r['cycles']:6d} {r['flow']:+9.5f} {r['err']:8.5f} "
-            f"{r['difference']:8.5f} {r['wall_time']:7.1f}"
+            f"{r['engine']:9s} {r['point']:8s} {r['estimate']:12s} {r['cycles']:7d} "
+            f"{r['wall_time']:8.1f} {r['flow']:+9.5f} {r['err']:8.5f} {r['converged']}"
         )
 
 
-def plot(rows):
-    """The block error (solid) and the distance from the reference run (dotted, open markers)
-    against wall time, per engine and dt; a difference of exactly 0 (the reference run itself)
-    has no place on the logarithmic axis and is left out."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.8), layout="constrained")
+def plot(rows, target=REFERENCE_ERROR):
+    """The honest error against the cycles (left) and the wall seconds of one core (right) of
+    all replicas together, per engine, point and dt: the replicas combined (solid) and one run
+    alone (dashed, open markers: no replica checks it); a star where the target rule stopped;
+    the contour interval and the target as horizontal lines."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), sharey=True, layout="constrained")
     markers = {"launcher": "o", "plugin": "s", "reference": "^"}
-    for engine in sorted({r["engine"] for r in rows}):
-        for dt in sorted({r["dt"] for r in rows}):
-            sel = [
-                r for r in rows if r["engine"] == engine and r["dt"] == dt and r["status"] == "ok"
-            ]
-            if not sel:
-                continue
-            (line,) = ax.loglog(
-                [r["wall_time"] for r in sel],
-                [r["err"] for r in sel],
-                marker=markers.get(engine, "o"),
-                label=f"{engine}, dt = {dt:g} τ",
+    ok = [r for r in rows if r["status"] == "ok"]
+    keys = sorted({(r["engine"], r["point"], r["dt"]) for r in ok})
+    for k, (engine, point, dt) in enumerate(keys):
+        mine = [r for r in ok if (r["engine"], r["point"], r["dt"]) == (engine, point, dt)]
+        colour = f"C{k}"
+        label = (
+            f"{engine}, {point} (h = {mine[0]['h']:g}, s = {mine[0]['s']:g}, f = {mine[0]['f']:g})"
+        )
+        if len({r["dt"] for r in ok}) > 1:
+            label += f", dt = {dt:g} τ"
+        for ax, x in zip(axes, ("cycles", "wall_time")):
+            for estimate, style in (("replicas", "-"), ("one run", "--")):
+                curve = sorted((r for r in mine if r["estimate"] == estimate), key=lambda r: r[x])
+                if not curve:
+                    continue
+                n = int(curve[0]["replicas"])
+                ax.loglog(
+                    [r[x] for r in curve],
+                    [r["err"] for r in curve],
+                    ls=style,
+                    marker=markers.get(engine.split(":")[0], "o"),
+                    ms=3,
+                    mfc=colour if estimate == "replicas" else "none",
+                    color=colour,
+                    label=f"{label}: {n} replicas"
+                    if estimate == "replicas"
+                    else f"{label}: one run",
+                )
+            for r in mine:
+                if r["estimate"] == "target rule":
+                    ax.loglog(r[x], r["err"], marker="*", ms=12, color=colour, mec="k", ls="none")
+    for ax in axes:
+        for level, text in ((CONTOUR_INTERVAL, "contour interval"), (target, "target")):
+            ax.axhline(level, color="k", lw=0.8, ls=":" if text == "target" else "--")
+            ax.text(
+                0.01,
+                level * 1.06,
+                f"{text}, {level:g} σ/τ",
+                fontsize=7,
+                transform=ax.get_yaxis_transform(),
             )
-            apart = [r for r in sel if r["difference"] > 0]
-            ax.loglog(
-                [r["wall_time"] for r in apart],
-                [r["difference"] for r in apart],
-                ls=":",
-                marker=markers.get(engine, "o"),
-                mfc="none",
-                color=line.get_color(),
-            )
-    ax.axhline(CONTOUR_INTERVAL, color="k", lw=0.8, ls="--")
-    ax.text(
-        0.02,
-        CONTOUR_INTERVAL * 1.06,
-        f"the paper's contour interval, {CONTOUR_INTERVAL:g} σ/τ",
-        fontsize=7,
-        transform=ax.get_yaxis_transform(),
-    )
-    scene = rows[0] if rows else {}
-    ax.set_xlabel("wall time of the run (s, one core)")
-    ax.set_ylabel("error of the overall flow (σ/τ)")
-    ax.set_title(
-        f"f = {scene.get('f', 0):g}/τ, s = {scene.get('s', 0):g}, h = {scene.get('h', 0):g}; "
-        "solid: the block error (one standard error of 10 block means)\n"
-        "dotted, open markers: |difference from the run at the finest dt and longest length|",
+    axes[0].set_xlabel("cycles run, all replicas together")
+    axes[1].set_xlabel("wall time of one core, all replicas together (s)")
+    axes[0].set_ylabel("error of the overall flow (σ/τ)")
+    fig.suptitle(
+        "honest error against run time. solid: the replicas combined (their scatter checks "
+        "their errors); dashed, open markers: one run alone (no replica checks it: a lower "
+        "bound where the memory is long); star: where the target rule stops",
         fontsize=8,
+        wrap=True,
     )
-    ax.legend(fontsize=6)
+    axes[1].legend(fontsize=6, loc="lower left")
     return fig

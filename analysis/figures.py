@@ -75,12 +75,14 @@ RETRIED = dict(marker="^", mfc="none", mec="tab:purple", ls="none", ms=7)
 
 
 def error_note(rows) -> str:
-    """What the error bars of a figure of these rows are: the combination of R replicas (their
-    per-cycle series reblocked, their scatter checked), one run's reblocked error (no replica has
-    checked it: a lower bound where the layer's memory is as long as the run), or, where the
-    engine wrote no series, one run's block error; and what an open circle means."""
-    kinds = {r.get("error_from") or "" for r in rows if _status(r) == "ok"} - {""}
-    reps = sorted({int(r["replicas"]) for r in rows if r.get("replicas") and _status(r) == "ok"})
+    """What the error bars of a figure of these rows are (their column error_from): the
+    combination of R replicas (their per-cycle series reblocked, their scatter checked), one
+    run's reblocked error (no replica has checked it: a lower bound where the layer's memory is as
+    long as the run), or one run's block error (an engine without the per-cycle series, or a
+    table from before the column); and what an open circle means."""
+    ok = [r for r in rows if _status(r) == "ok"]
+    kinds = {r.get("error_from") or "blocks of one run" for r in ok}
+    reps = sorted({int(r["replicas"]) for r in ok if r.get("replicas")})
     open_circle = "open circles: not converged (a lower bound), replicas disagree or cap reached"
     if kinds == {"replicas"}:
         n = f"{reps[0]}" if len(reps) == 1 else f"{reps[0]}-{reps[-1]}"
@@ -90,11 +92,11 @@ def error_note(rows) -> str:
             "error bars: ±1 standard error of one run (unchecked by replicas: a lower bound "
             f"where the layer's memory is long); {open_circle}"
         )
-    if kinds == {"blocks of one run"}:
+    if kinds <= {"blocks of one run"}:
         n = _blocks(rows)
         n = f"{n:g} " if n else ""
-        return f"error bars: ±1 standard error of the {n}block means of one run (no series)"
-    return "error bars: ±1 standard error (see each point's error_from in the CSV); " + open_circle
+        return f"error bars: ±1 standard error of the {n}block means of one run"
+    return f"error bars: ±1 standard error of the kind each point's error_from says; {open_circle}"
 
 
 # ---------------------------------------------------------------------------------------------

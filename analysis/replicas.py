@@ -169,6 +169,16 @@ def claim(pdir: Path, k: int, info: dict) -> bool:
     return True
 
 
+def release(pdir: Path, k: int):
+    """Removes replica k's claim and control file (its own run's files the engine's clean start
+    removes): the replica is run anew."""
+    for name in (CLAIM, CONTROL):
+        try:
+            (replica_dir(pdir, k) / name).unlink()
+        except FileNotFoundError:
+            pass
+
+
 @dataclass
 class Replica:
     k: int
@@ -239,12 +249,13 @@ class PointRun:
         )
 
     def start(self):
-        """Claims and starts this process's first replicas."""
+        """Claims and starts this process's first replicas (given to it: their claims are taken
+        over, an earlier run of them in the directory removed)."""
         for k in self.wanted:
-            self._claim(k)
+            self._claim(k, given=True)
         self._fill()
 
-    def _claim(self, k: int) -> bool:
+    def _claim(self, k: int, given=False) -> bool:
         cmd = self.command(k)
         info = {
             "replica": k,
@@ -254,6 +265,8 @@ class PointRun:
             "owner": self.owner,
             "claimed": time.strftime("%Y-%m-%dT%H:%M:%S"),
         }
+        if given:
+            release(self.pdir, k)
         if not claim(self.pdir, k, info):
             return False
         rep = Replica(k, replica_dir(self.pdir, k), info["seed"], cmd, limit=self.timeout)

@@ -114,7 +114,7 @@ def run_local(
     retry_step_limit=False,
     mpi=None,
     own=None,
-    prepared=False,
+    prepare=None,
     slots=None,
     owner=None,
 ):
@@ -125,9 +125,10 @@ def run_local(
     stops with [step_limit] runs again at once at a smaller dt (Sweep.retry_params; its timeout
     grows with its steps), and its record says so; mpi: the launcher words of R > 1 ranks
     (point_command). A Slurm array task gives own ({point index: [replica]}: the replicas it
-    runs, the others run in other tasks), prepared (the job prepared the point directories at
-    submission), slots (processes at once per point) and owner (its tag, in the replicas'
-    claims); a point whose replicas still run elsewhere gets no record here."""
+    runs, the others run in other tasks), prepare (prepare(point, command) in place of
+    prepare_point for a point's first run: the first of its tasks prepares it), slots (processes
+    at once per point) and owner (its tag, in the replicas' claims); a point whose replicas still
+    run elsewhere gets no record here."""
     queue = [(p, None) for p in pending]
     retries = {}  # index -> the records of its earlier runs
     running = {}  # index -> (point, run_params, PointRun)
@@ -139,7 +140,9 @@ def run_local(
                 p, run_params = queue.pop(0)
                 pdir = sweep.point_dir(p)
                 cmd = point_command(sweep, p, pdir, mpi, run_params)
-                if run_params is not None or not prepared:
+                if run_params is None and prepare is not None:
+                    prepare(p, cmd)
+                else:
                     prepare_point(sweep, p, cmd, point_info, run_params)
                 limit = timeouts[p.index] * factor
                 if run_params:

@@ -10,9 +10,9 @@ Layout: DIR/slurm/jobN/ holds job.sh (from templates/slurm_array.sh), batches.js
 task the points, their replica, estimated seconds, timeouts and engine commands), job_id once
 submitted, and logs/task-K.out. Locks in DIR/slurm/locks/ keep two tasks from running one replica
 of a point at once. A point of R replicas has each replica in its own array task (R sets of
-batches, replica k of a batch's points in set k), so that they run side by side; the job's points
-are prepared (their directories wiped) when the job is written, and the replicas' tasks only add
-their own directories."""
+batches, replica k of a batch's points in set k), so that they run side by side; the first of a
+point's tasks to start it prepares its directory for the job (prepare_once), the others add
+their replicas' directories to it."""
 
 import fcntl
 import math
@@ -165,8 +165,7 @@ def write_job(
     rate=None,
     retry_step_limit=False,
 ) -> Path:
-    """DIR/slurm/jobN with batches.json and job.sh for the given points (not submitted), their
-    directories prepared for it (wiped, point.json and point.lmp written)."""
+    """DIR/slurm/jobN with batches.json and job.sh for the given points (not submitted)."""
     plan = sweep.plan
     estimates = {p.index: sweep.replica_estimate(p, rate, longest=False) for p in points}
     by_index = {p.index: p for p in points}
@@ -195,8 +194,6 @@ def write_job(
             tasks.append(entries)
             runs = runs_factor(retry_step_limit, plan)
             limits.append(sum(e["timeout"] for e in entries) * runs + TASK_MARGIN)
-    for p in points:
-        local.prepare_point(sweep, p, f"Slurm array job {jobdir.name}", {"slurm_job": None})
     store.atomic_json(
         jobdir / "batches.json",
         {
@@ -512,6 +509,22 @@ def command(
 # The array task
 
 
+def prepare_once(sweep, p, command, job: str, tag: str):
+    """Prepares a point's directory for this job (local.prepare_point: wiped, point.json and
+    point.lmp) unless another task of the job has (its replicas run there already): under the
+    point's lock, point.json says which job prepared it. Either way point.json names this task
+    (slurm_job) as one that runs the point."""
+    locks = sweep.out / "slurm" / "locks"
+    with open(locks / f"{p.name}.prepare.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        pdir = sweep.point_dir(p)
+        info = store.read_json(pdir / "point.json")
+        if info is None or info.get("params") != p.params or info.get("slurm_prepared") != job:
+            local.prepare_point(sweep, p, command, {"slurm_job": tag, "slurm_prepared": job})
+        else:
+            store.atomic_json(pdir / "point.json", {**info, "slurm_job": tag})
+
+
 def run_task(jobdir: Path, task: int) -> int:
     """Runs the points of one batch one after another, each its replica of this task (and those
     the target rule has this task add): each is skipped if the point has a marker (or another
@@ -554,9 +567,6 @@ def run_task(jobdir: Path, task: int) -> int:
         if rec is not None and (rec["status"] == "ok" or not again or rec.get("slurm_job") == tag):
             print(f"{p.name}: skipped (already {rec['status']})", flush=True)
             continue
-        info = store.read_json(pdir / "point.json")
-        if info is not None:
-            store.atomic_json(pdir / "point.json", {**info, "slurm_job": tag})
         todo.append(p)
     print(
         f"task {tag} on {os.uname().nodename}: {len(todo)} of {len(entries)} points to run",
@@ -578,7 +588,7 @@ def run_task(jobdir: Path, task: int) -> int:
                 retry_step_limit=job.get("retry_step_limit", False),
                 mpi=job.get("srun"),
                 own={i: [entries[i].get("replica", 0)] for i in entries},
-                prepared=True,
+                prepare=lambda p, cmd: prepare_once(sweep, p, cmd, jobdir.name, tag),
                 slots=1,
                 owner=tag,
             )

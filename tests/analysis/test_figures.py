@@ -131,7 +131,7 @@ def check_readable(fig, style=None):
         assert UNIT.search(bars[0].get_ylabel() or bars[0].get_xlabel())
         assert contour_labels(fig.axes[0]), "contours without labels"
     if style in ("profiles", "gamma", "controls"):
-        assert "error bars: ±1 standard error of the" in said
+        assert "error bars: ±1 standard error of" in said
     if style in ("snapshot", "movie"):
         assert re.search(r"key: [\d.]+ σ/τ", said), "arrows without a scale key"
 
@@ -255,7 +255,7 @@ def test_a_map_marks_failed_flagged_retried_and_missing_points():
     assert legend == [
         "failed (results.csv: error)",
         "not run",
-        "flagged (CSV column flag)",
+        "flagged: error doubtful (CSV column flag)",
         "run at a smaller dt (column retry)",
     ]
     plt.close(fig)
@@ -304,6 +304,27 @@ def test_curves_and_bars_mark_failed_and_flagged_points():
     legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert legend == ["s = 10", "s = 20", "s = 40: failed, no profile"]
     plt.close(fig)
+
+
+@pytest.mark.parametrize(
+    "kind, replicas, said",
+    [
+        ("replicas", 4, "error bars: ±1 standard error of 4 replicas combined"),
+        ("one run", 1, "of one run (unchecked by replicas: a lower bound"),
+        ("blocks of one run", 1, "of the 10 block means of one run"),
+        ("", None, "of the 10 block means of one run"),  # a table from before the column
+    ],
+)
+def test_a_caption_says_what_its_error_bars_are(kind, replicas, said):
+    rows = [
+        dict(point(0.5, 10, -0.05), Gamma=4.0, blocks=10, error_from=kind, replicas=replicas),
+        dict(point(0.6, 10, -0.06), Gamma=5.0, blocks=10, error_from=kind, replicas=replicas),
+    ]
+    fig = figures.flow_vs_gamma_figure(rows, "gamma")
+    assert said in fig.axes[0].get_title()
+    plt.close(fig)
+    mixed = [dict(rows[0], error_from="replicas"), dict(rows[1], error_from="one run")]
+    assert "the kind each point's error_from says" in figures.error_note(mixed)
 
 
 def test_error_vs_runtime_draws_no_fake_point_for_a_zero_difference():

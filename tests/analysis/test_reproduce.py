@@ -183,7 +183,7 @@ def test_figure_tables_give_units_and_how_each_point_ran(tiny):
     header = (tiny / "figures" / "fig2.csv").read_text().splitlines()[0]
     assert header == (
         "f (1/tau),s (teeth),flow (sigma/tau),err (sigma/tau),blocks,dt_used (tau),status,"
-        "retry,flag"
+        "retry,flag,error_from,replicas,cycles_used"
     )
     for name in ("fig2", "gamma", "controls", "fig5"):
         for r in rows(tiny / "figures" / f"{name}.csv"):

@@ -1,16 +1,20 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The tables: results.csv holds each point's parameters and overall results, profiles.csv each
-level with grains, both exactly as in the point's summary.json; the same on the plugin engine,
-on 2 ranks per point, and on the reference kernel (skipped while it is not built)."""
+level with grains: the engine's own block values and errors exactly as in the point's
+summary.json (block_flow, block_err; block_v, block_err), and the honest value, error and
+discarded start from the per-cycle series.npy where the engine writes one (else the block values
+again, labelled as such); the same on the plugin engine, on 2 ranks per point, and on the
+reference kernel (skipped while it is not built)."""
 
 import json
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from analysis import engines
+from analysis import engines, uncertainty
 from analysis.results import Summary
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
@@ -31,8 +35,29 @@ def check_tables(out, grid_names, set_values):
         assert r["status"] == "ok" and r["error"] == ""
         assert {k: r[k] for k in point["params"]} == point["params"]
         assert {k: r[k] for k in set_values} == set_values
-        assert float(r["flow"]) == summary["overall"]["v"]
-        assert float(r["err"]) == summary["overall"]["err"]
+        assert float(r["block_flow"]) == summary["overall"]["v"]
+        assert float(r["block_err"]) == summary["overall"]["err"]
+        assert (r["replicas"], r["stopped_by"]) == ("1", "cycles")
+        assert int(r["cycles_used"]) == summary.get("cycles_done", summary["cycles"])
+        assert int(r["cycles_used"]) == summary["cycles"]
+        series = honest_series(d, summary)
+        if series is None:  # an engine without the per-cycle series: its block values, so named
+            assert (r["flow"], r["err"]) == (r["block_flow"], r["block_err"])
+            assert (r["error_from"], r["converged"], r["start"]) == (
+                "blocks of one run",
+                "False",
+                "",
+            )
+        else:
+            start = int(r["start"])
+            assert start >= summary["equilibrate"]
+            sums, counts = series
+            assert float(r["flow"]) == pytest.approx(
+                sums[start:].sum() / counts[start:].sum(), rel=1e-12, abs=1e-15
+            )
+            est = uncertainty.settled_mean(sums / counts, floor=summary["equilibrate"])
+            assert float(r["err"]) == pytest.approx(est.error, rel=1e-12, abs=1e-15)
+            assert r["error_from"] == "one run" and r["converged"] == str(est.converged)
         assert float(r["dt_used"]) == summary["dt_used"] and r["retry"] == ""
         assert int(r["blocks_done"]) == summary["blocks_done"] == summary["blocks"]
         assert int(r["levels_used"]) == summary["levels_used"]
@@ -48,14 +73,26 @@ def check_tables(out, grid_names, set_values):
         for p, l in zip(mine, levels):
             assert {k: p[k] for k in point["params"]} == point["params"]
             assert int(p["level"]) == l["level"] and int(p["blocks_used"]) == l["blocks_used"]
-            for k in ("z", "v", "err", "count", "density"):
+            for k, name in (("z", "z"), ("v", "block_v"), ("err", "block_err"), ("count", "count")):
                 # a level with one block of values has no error estimate: null, empty in the table
                 if l[k] is None:
-                    assert p[k] == "", (r["dir"], k)
+                    assert p[name] == "", (r["dir"], k)
                 else:
-                    assert float(p[k]) == l[k], (r["dir"], k)
+                    assert float(p[name]) == l[k], (r["dir"], k)
+            assert float(p["density"]) == l["density"]
+            if series is None:
+                assert (p["v"], p["err"]) == (p["block_v"], p["block_err"])
         n_levels += len(levels)
     assert len(profiles) == n_levels
+
+
+def honest_series(pdir, summary):
+    """(sum of vx, grain-steps) of the overall flow per cycle from series.npy, None without one."""
+    if not summary.get("series"):
+        return None
+    table = np.load(pdir / "series.npy")
+    columns = summary["series"]["columns"]
+    return table[:, columns.index("sum_vx")], table[:, columns.index("count")]
 
 
 def test_tables_match_summaries(tmp_path):
