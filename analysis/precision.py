@@ -33,6 +33,9 @@ MAX_CYCLES = 5000  # cycles per replica at most (five times the paper's protocol
 # LOOK_GROWTH since its last look.
 MIN_MEASURED = 200
 LOOK_GROWTH = 1.2
+# 'cap' before the replicas reach their cap only when the projection needs this many times the
+# replicas allowed (a projection from the first cycles is rough)
+HOPELESS = 4
 BLOCK_CYCLES = 20  # the block length of a target-error run: the engine reads its control file then
 # levels holding fewer grains on average are not held to a level target (their flow is noise)
 LEVEL_MIN_GRAINS = 2.0
@@ -345,8 +348,10 @@ def decide(point: PointEstimate, ended, target: Target, floor: int) -> Decision:
     the cap's length are added, as many as carry the same cycles. While they are not converged
     or disagree, the memory is as long as the runs: they go on (the rule looks again at
     LOOK_GROWTH times their length) while they can still double within the cap, then replicas are
-    added as their scatter needs, R (error / target)^2 (uncertainty.plan_replicas' rule). Never
-    more than max_replicas: beyond, 'cap'."""
+    added as their scatter needs, R (error / target)^2 (uncertainty.plan_replicas' rule). Added
+    replicas at most double them at a time (a projection from short runs is rough). Never more
+    than max_replicas: beyond, 'cap', once every replica has reached its cap, or at once where
+    HOPELESS times that many would be needed."""
     r = point.replicas
     ended = list(ended)
     cap = target.max_cycles
@@ -401,21 +406,26 @@ def decide(point: PointEstimate, ended, target: Target, floor: int) -> Decision:
         wanted = math.ceil(r * grow)
         why = f"{what}: {comb.reason or 'not converged'} at {longest} cycles"
     wanted = max(wanted, r + 1)
-    if wanted > target.max_replicas:
+    clearly = wanted > HOPELESS * target.max_replicas
+    if wanted > target.max_replicas and (everyone_ended or clearly or r >= target.max_replicas):
         return Decision(
             "cap",
             r,
             f"unreachable within the caps: {what} error {comb.error:.3g} > target {goal:.3g}; "
             f"{why}; {wanted} replicas of {cap} cycles needed > --max-replicas {target.max_replicas}",
         )
-    return Decision("add", wanted, f"{why}: {wanted} replicas", first)
+    # a projection from short runs is rough: at most double the replicas at a time, and look
+    # again once the new ones have run their first cycles
+    more = min(wanted, 2 * r, target.max_replicas)
+    return Decision("add", more, f"{why}: {wanted} replicas projected, {more} now", first)
 
 
 @dataclass(frozen=True)
 class Replay:
-    """What a target-error point did on series recorded in advance: its estimate at the end, the
-    cycles each replica ran, the decisions it took at its looks (cycles of the point, Decision),
-    and how it ended ('target', 'cap')."""
+    """What a target-error point did on series recorded in advance: its estimate as the rule
+    judged it when it stopped the replicas (or at their caps), the cycles each replica ran (the
+    block after a stop included), the decisions it took at its looks (the replicas' lengths,
+    Decision), and how it ended ('target', 'cap')."""
 
     point: PointEstimate
     lengths: tuple
@@ -433,7 +443,7 @@ def replay(pool, target: Target, floor: int, block=BLOCK_CYCLES) -> Replay:
     pool = list(pool)
     lengths = [0] * target.replicas
     ended = [False] * target.replicas
-    decisions, look, stopped_by = [], target.min_cycles(floor), ""
+    decisions, look = [], target.min_cycles(floor)
     while True:
         for k in range(len(lengths)):
             if not ended[k]:
@@ -448,15 +458,13 @@ def replay(pool, target: Target, floor: int, block=BLOCK_CYCLES) -> Replay:
         decisions.append((tuple(lengths), decision))
         look = decision.look
         if decision.action in ("stop", "cap"):
-            stopped_by = "target" if decision.action == "stop" else "cap"
             for k in range(len(lengths)):
                 if not ended[k]:
                     lengths[k] = min(lengths[k] + block, target.max_cycles)
-            break
+            stopped_by = "target" if decision.action == "stop" else "cap"
+            return Replay(point, tuple(lengths), tuple(decisions), stopped_by)
         if decision.action == "add":
             if decision.replicas > len(pool):
                 raise ValueError(f"pool: {decision.replicas} replicas asked, {len(pool)} recorded")
             lengths += [0] * (decision.replicas - len(lengths))
             ended += [False] * (decision.replicas - len(ended))
-    point = combine(run_estimate(pool[k].head(n), floor) for k, n in enumerate(lengths))
-    return Replay(point, tuple(lengths), tuple(decisions), stopped_by)

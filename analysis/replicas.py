@@ -376,7 +376,11 @@ class PointRun:
         self.decision = decision
         self.look = decision.look or self.look
         if decision.action in ("stop", "cap"):
-            write_json(self.pdir / DECISION, {"action": decision.action, "reason": decision.reason})
+            judged = {str(k): run.cycles for k, run in zip(found, point.runs)}
+            write_json(
+                self.pdir / DECISION,
+                {"action": decision.action, "reason": decision.reason, "lengths": judged},
+            )
             for k in found:
                 if not ended[k]:
                     write_stop(replica_dir(self.pdir, k))
@@ -420,7 +424,8 @@ def _tail(path, n=400):
 
 
 def final_decision(pdir: Path):
-    """The rule's last word on a point ({action: stop | cap, reason}), None before it."""
+    """The rule's last word on a point ({action: stop | cap, reason, lengths: the cycles of each
+    replica's series it judged}), None before it."""
     try:
         return json.loads((Path(pdir) / DECISION).read_text())
     except (OSError, ValueError):
@@ -470,18 +475,22 @@ def series_of(summary: Summary):
     return precision.Series.from_table(table[0], table[1], summary.grains)
 
 
-def estimate(pdir, values, found, summaries) -> precision.PointEstimate:
+def estimate(pdir, values, found, summaries, lengths=None) -> precision.PointEstimate:
     """The point's estimate from the series of its replicas (found: their claims; a replica
-    without a summary yet counts with no cycles)."""
+    without a summary yet counts with no cycles), each up to lengths[k] cycles where given (the
+    lengths the rule judged when it stopped them)."""
     runs = []
     fl = floor(values)
+    lengths = lengths or {}
     for k in found:
         s = summaries.get(k)
         series = series_of(s) if s is not None else None
         if series is None:
             runs.append(precision.RunEstimate(0, None, {}, {}, "no series yet"))
-        else:
-            runs.append(precision.run_estimate(series, fl))
+            continue
+        if str(k) in lengths:
+            series = series.head(int(lengths[str(k)]))
+        runs.append(precision.run_estimate(series, fl))
     return precision.combine(runs)
 
 
@@ -491,7 +500,8 @@ LEVEL_FIELDS += ["block_v", "block_err"]
 
 def point_result(pdir, values, plan: Plan, found=None, summaries=None) -> dict:
     """The measured record of a point whose replicas have all ended: the honest value and error
-    of the overall flow (flow, err) and of each level, whether they converged (reason when not),
+    of the overall flow (flow, err) and of each level (as the target rule judged them when it
+    stopped the replicas, if it did), whether they converged (reason when not),
     what is doubtful (flag), how it stopped (stopped_by: target, cap, cycles), where its error
     comes from (error_from), its replicas, cycles, discarded start, correlation time, the cycles
     the target error (or precision.REFERENCE_ERROR) needs, the replicas' chi-square, and the
@@ -563,7 +573,10 @@ def point_result(pdir, values, plan: Plan, found=None, summaries=None) -> dict:
             for l in engine_levels
         ]
         return {**rec, "levels": levels, "runs": runs}
-    point = estimate(pdir, values, summaries, summaries)
+    last = final_decision(pdir) if plan.target is not None else None
+    # the value and error the rule judged: the block each engine ran before it read its control
+    # file is run (in cycles_used), not counted
+    point = estimate(pdir, values, summaries, summaries, last and last.get("lengths"))
     for run, est in zip(runs, point.runs):
         if est.overall is not None:
             run.update(
@@ -574,7 +587,6 @@ def point_result(pdir, values, plan: Plan, found=None, summaries=None) -> dict:
                 tau=est.overall.tau,
             )
     c = point.overall
-    last = final_decision(pdir) if plan.target is not None else None
     if plan.target is None:
         stopped_by = "cycles"
     elif last is not None:

@@ -356,10 +356,10 @@ def combine_replicas(
     replicas are of one point, their errors pooled (pooled_errors) before they are combined.
 
     All converged: the inverse-variance mean, its error 1/sqrt(sum w) multiplied by the Birge
-    ratio when that exceeds 1 (the replicas scatter more than their errors say: the common
-    factor k of x_i ~ N(mu, k^2 sigma_i^2) estimated by chi2/dof) and then by the Student t
-    quantile on R - 1 degrees of freedom over the normal one (the factor is itself estimated from
-    R replicas). Some not converged (their errors are lower bounds, no weights): the plain mean,
+    ratio (the common factor k of x_i ~ N(mu, k^2 sigma_i^2), estimated by chi2/dof) times the
+    Student t quantile on R - 1 degrees of freedom over the normal one (k is itself estimated
+    from R replicas), where that product exceeds 1: never below the within-run error, and
+    continuous in the scatter (a rule that stops on the error must not see it jump). Some not converged (their errors are lower bounds, no weights): the plain mean,
     its error the larger of the scatter's, t s / sqrt(R), and the within-run bound,
     sqrt(sum sigma_i^2) / R; converged only with min_scatter replicas or more, all settled."""
     est = list(estimates)
@@ -382,9 +382,7 @@ def combine_replicas(
         value = float(np.sum(w * x) / np.sum(w))
         chi2 = float(np.sum(w * (x - value) ** 2))
         birge = math.sqrt(chi2 / dof)
-        error = 1.0 / math.sqrt(np.sum(w))
-        if birge > 1.0:
-            error *= birge * t
+        error = max(1.0, birge * t) / math.sqrt(np.sum(w))
         weighted = True
         converged = True
     else:
