@@ -361,11 +361,12 @@ class Lammps(Engine):
         return self.program()
 
     def scene_command(self, params, out, ranks=1, mpi=None, screen=True):
-        """-var inputs and out first (params may name other ones), then the deck variables."""
+        """-var inputs and out first, then the deck variables (params)."""
         cmd = self.command(ranks, mpi) + ["-in", str(SCENE_DECK), "-log", "log.lammps"]
         cmd += [] if screen else ["-screen", "none"]
         cmd.append("-nocite")
-        for k, v in {"inputs": str(INPUTS), "out": str(out), **params}.items():
+        defaults = {"inputs": str(INPUTS), "out": str(out)}
+        for k, v in {**defaults, **params}.items():
             cmd += ["-var", k, str(v)]
         return cmd
 
