@@ -182,7 +182,9 @@ def point_rows(engine, name, scene, args, pdir) -> list:
     if summaries is None:
         return [dict(base, status="failed", message=failure)]
     series = [replicas.series_of(s) for s in summaries]
-    wall = [float(s.data["wall_time"]) / s.cycles_done for s in summaries]  # seconds per cycle
+    wall = [
+        float(s.data["wall_time"]) / replicas.cycles_run(s) for s in summaries
+    ]  # seconds per cycle
     floor = args.equilibrate
     rows = []
     lengths = np.unique(

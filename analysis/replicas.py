@@ -21,6 +21,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from analysis import engines, parameters, precision, results
 from analysis.results import Summary
 
@@ -362,7 +364,7 @@ class PointRun:
                 if not ended[k]:
                     write_stop(replica_dir(self.pdir, k))
             return
-        lengths = {k: (s.cycles_done if s is not None else 0) for k, s in summaries.items()}
+        lengths = {k: cycles_run(s) for k, s in summaries.items()}
         due = all(ended[k] or lengths[k] >= self.look for k in found)
         if not (due or final):
             return
@@ -467,12 +469,24 @@ def write_stop(rdir: Path):
     os.replace(tmp, path)
 
 
+def cycles_run(summary) -> int:
+    """Whole cycles a run has run: the engine's count (cycles_done), else, for a finished run of
+    an engine that does not count them, its planned cycles; 0 without a summary."""
+    if summary is None:
+        return 0
+    if summary.cycles_done is not None:
+        return summary.cycles_done
+    return int(summary.data["cycles"]) if summary.finished else 0
+
+
 def series_of(summary: Summary):
     """The precision.Series of a run, or None when its engine wrote none."""
-    table = summary.series()
-    if table is None:
+    columns = summary.series()
+    if columns is None:
         return None
-    return precision.Series.from_table(table[0], table[1], summary.grains)
+    names = list(columns)
+    table = np.stack([columns[c] for c in names], axis=1)
+    return precision.Series.from_table(table, names, summary.grains)
 
 
 def estimate(pdir, values, found, summaries, lengths=None) -> precision.PointEstimate:
@@ -539,7 +553,7 @@ def point_result(pdir, values, plan: Plan, found=None, summaries=None) -> dict:
         "levels_used": first.data.get("levels_used", len(engine_levels)),
         "dt_used": first.protocol["dt_used"],
         "replicas": len(summaries),
-        "cycles_used": sum(s.cycles_done for s in summaries.values()),
+        "cycles_used": sum(cycles_run(s) for s in summaries.values()),
         "needed_for": needed_for,
     }
     runs = [
@@ -547,7 +561,7 @@ def point_result(pdir, values, plan: Plan, found=None, summaries=None) -> dict:
             "replica": k,
             "seed": found[k].get("seed"),
             "dir": str(replica_dir(pdir, k).relative_to(pdir)),
-            "cycles": summaries[k].cycles_done,
+            "cycles": cycles_run(summaries[k]),
             "ended_by": summaries[k].ended_by,
             "wall_time": summaries[k].data.get("wall_time"),
         }

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The result of one scene run: the summary.json that fix flow/strata and the reference kernel
-both write, and the per-cycle series.npy beside it, read here and nowhere else."""
+both write, read here and nowhere else."""
 
 import json
 import math
@@ -12,8 +12,9 @@ import numpy as np
 
 FILE = "summary.json"
 PROTOCOL_KEYS = ("steps_per_cycle", "dt_used", "cycles", "equilibrate", "blocks", "block_cycles")
-# what differs between two runs of the same physics: the run's identity and how fast it ran
-RUN_SPECIFIC = ("run_id", "wall_time", "steps_per_second", "grain_steps_per_second", "process")
+# what differs between two runs of the same physics: the run's identity, its process and how
+# fast it ran
+RUN_SPECIFIC = ("run_id", "process", "wall_time", "steps_per_second", "grain_steps_per_second")
 
 
 def estimate(err):
@@ -80,10 +81,43 @@ class Summary:
         return self.data.get("stop")
 
     @property
+    def ended_by(self):
+        """What ended a finished run: "cycles" (all its blocks), "control" (its control file said
+        stop at a block end), "steps" (the kernel's --steps); None for a run not finished (or a
+        summary that predates the key)."""
+        return self.data.get("ended_by")
+
+    @property
+    def cycles_done(self):
+        """Base cycles run from step 0 (the rows of the series); None where the summary lacks
+        it."""
+        done = self.data.get("cycles_done")
+        return None if done is None else int(done)
+
+    @property
     def process(self) -> dict:
-        """{"host", "pid", "started", "updated"} of the process writing the run ({} where the
-        engine does not record it): tells a live run from a dead one."""
+        """host, pid, started and updated (UTC ISO 8601) of the process that writes the run: with
+        the status, what tells a live run from a dead one."""
         return dict(self.data.get("process") or {})
+
+    def series(self):
+        """The per-cycle series (series.npy beside the summary) as {column: array over cycles};
+        None when the summary names no series. Row k is cycle k from step 0, equilibration
+        included; a block's value is sum(sum_vx)/sum(count) over its cycles."""
+        named = self.data.get("series")
+        if not named:
+            return None
+        f = Path(named["file"])
+        if not f.is_absolute() and self.path is not None:
+            f = Path(self.path).parent / f
+        try:
+            table = np.load(f, allow_pickle=False)
+        except (OSError, ValueError) as e:
+            raise ValueError(f"{f}: no readable series ({e})") from e
+        columns = list(named["columns"])
+        if table.ndim != 2 or table.shape[1] != len(columns):
+            raise ValueError(f"{f}: shape {table.shape}, not (cycles, {len(columns)} columns)")
+        return {c: table[:, k] for k, c in enumerate(columns)}
 
     def incomplete_reason(self):
         """Why this summary is not a complete result (None when it is): a block not done, an
@@ -117,39 +151,6 @@ class Summary:
         (no estimate: the engines write null)."""
         overall = self.data["overall"]
         return overall["v"], estimate(overall["err"])
-
-    @property
-    def ended_by(self):
-        """Why a finished run ended: 'cycles' (its planned length), 'control' (its control file
-        said stop: a target-error run), or None (not finished, or an engine that does not say)."""
-        return self.data.get("ended_by")
-
-    @property
-    def cycles_done(self) -> int:
-        """Whole cycles run (the engine's count; else, for a finished run, its planned cycles)."""
-        if self.data.get("cycles_done") is not None:
-            return int(self.data["cycles_done"])
-        return int(self.data["cycles"]) if self.finished else 0
-
-    def series(self):
-        """The run's per-cycle series (ENGINE_CONTRACT.md section 1) as (table, column names):
-        rows are cycles from step 0, columns as the summary names them; None when the run wrote
-        none (an engine without it). ValueError naming the file when it does not match its
-        summary."""
-        meta = self.data.get("series")
-        if not meta or self.path is None:
-            return None
-        path = Path(self.path).parent / meta["file"]
-        try:
-            table = np.load(path, allow_pickle=False)
-        except (OSError, ValueError) as e:
-            raise ValueError(f"{path}: no readable series ({e})") from e
-        columns = list(meta["columns"])
-        if table.ndim != 2 or table.shape[1] != len(columns):
-            raise ValueError(
-                f"{path}: shape {table.shape}, but the summary names {len(columns)} columns"
-            )
-        return table, columns
 
     @property
     def block_values(self) -> list:

@@ -132,7 +132,8 @@ def test_a_point_of_one_replica_is_the_plain_run(tmp_path):
     b = results.Summary.load(tmp_path / "point")
     assert a.physics()["overall"] == b.physics()["overall"]
     assert (rec["block_flow"], rec["block_err"]) == a.flow
-    flow = a.series()[0][:, 0] / a.series()[0][:, 1]
+    series = a.series()
+    flow = series["sum_vx"] / series["count"]
     est = uncertainty.settled_mean(flow, floor=2)
     assert (rec["flow"], rec["err"], rec["start"]) == (est.mean, est.error, est.start)
     assert (rec["error_from"], rec["replicas"], rec["stopped_by"]) == ("one run", 1, "cycles")
