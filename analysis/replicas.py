@@ -251,13 +251,15 @@ class PointRun:
         )
 
     def start(self):
-        """Claims and starts this process's first replicas (given to it: their claims are taken
-        over, an earlier run of them in the directory removed)."""
+        """Claims and starts this process's first replicas, those not claimed already (the
+        backends wipe a point's directory before its first run, so a claim there is of this run:
+        in a Slurm job, a sibling task's rule may have added the replica before this task
+        started)."""
         for k in self.wanted:
-            self._claim(k, given=True)
+            self._claim(k)
         self._fill()
 
-    def _claim(self, k: int, given=False) -> bool:
+    def _claim(self, k: int) -> bool:
         cmd = self.command(k)
         info = {
             "replica": k,
@@ -267,8 +269,6 @@ class PointRun:
             "owner": self.owner,
             "claimed": time.strftime("%Y-%m-%dT%H:%M:%S"),
         }
-        if given:
-            release(self.pdir, k)
         if not claim(self.pdir, k, info):
             return False
         rep = Replica(k, replica_dir(self.pdir, k), info["seed"], cmd, limit=self.timeout)
@@ -367,6 +367,7 @@ class PointRun:
         lengths = {k: cycles_run(s) for k, s in summaries.items()}
         due = all(ended[k] or lengths[k] >= self.look for k in found)
         if not (due or final):
+            self._unblock(found, summaries, lengths)
             return
         try:
             point = estimate(self.pdir, self.values, found, summaries)
@@ -394,6 +395,25 @@ class PointRun:
                 if k not in found and self._claim(k):
                     free -= 1
             self._fill()
+            self._unblock(claims(self.pdir), summaries, lengths, decision.replicas)
+
+    def _unblock(self, found, summaries, lengths, wanted=None):
+        """Ends this process's replicas at the length the rule waits for when siblings of them
+        have not started (a Slurm array task whose siblings wait for a free node, or fewer than
+        the first replicas claimed) and this process has no slot to start them: waiting for them
+        would run these to their cap unjudged. Ended, the replicas keep the length the rule can
+        judge; it then adds replicas where it would have continued them (precision.decide).
+        wanted: the replicas the rule asks for (default: the first ones)."""
+        mine = [r for r in self.mine.values() if r.proc is not None and r.ending is None]
+        judged = max(self.look, self.plan.target.min_cycles(floor(self.values)))
+        if not mine or any(lengths.get(r.k, 0) < judged for r in mine):
+            return
+        free = self.slots is None or self.running() + len(self.queue) < self.slots
+        unstarted = [k for k in found if summaries.get(k) is None and k not in self.mine]
+        missing = len(found) < (wanted or self.plan.target.replicas)
+        if (unstarted or missing) and not free:
+            for r in mine:
+                write_stop(r.dir)
 
     def stop(self):
         for rep in self.mine.values():

@@ -6,7 +6,8 @@ with one point failing on purpose (dt = 0.5: accepted by the option checks, then
 loudly on its step_limit check) finishes the five others with tables identical to the local
 path's and records the failure with its output tail; --resubmit runs only that point; a task
 cancelled (scancel) mid-run loses nothing, and its resubmission duplicates nothing; one LAMMPS
-point on 2 ranks through srun gives the local path's summary.json. If the daemons cannot start
+point on 2 ranks through srun gives the local path's summary.json; a target-error point runs its
+replicas as separate array tasks, stopped through their control files. If the daemons cannot start
 here the tests are skipped with the reason, never passed."""
 
 import json
@@ -19,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis import engines, results
+from analysis import engines, replicas, results
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
 from test_sweep import TINY, read_csv, run_sweep, without  # noqa: E402
@@ -307,3 +308,31 @@ def test_lammps_point_on_two_ranks_through_srun(cluster, tmp_path):
     assert "1 done" in run_sweep(*args, "--out", out, "--status", check=0).stdout
     run_sweep(*args, "--out", out, "--collect", check=0)
     assert_same_tables(out, local)
+
+
+def test_a_target_points_replicas_run_as_separate_array_tasks(cluster, tmp_path):
+    # one point to a target error: its 4 first replicas are 4 array tasks (2 run at once on this
+    # node); the rule each task applies to all of them on disk stops them through their control
+    # files, and a task whose siblings wait for the node ends its replica where the rule judges
+    # (it would run to its cap unjudged) and runs the missing ones itself
+    args = [*KERNEL, "--set", "s=10", *TINY, "--target-error", "0.05", "--max-cycles", "3000"]
+    out = tmp_path / "slurm"
+    run_sweep(*args, "--out", out, "--slurm", "--submit", check=0)
+    tasks = batches(out, 1)
+    assert [[e["replica"] for e in b] for b in tasks] == [[0], [1], [2], [3]]
+    jid = job_id(out, 1)
+    wait_gone(jid)
+    assert task_states(jid) == {k: "COMPLETED" for k in range(4)}
+    assert "1 done" in run_sweep(*args, "--out", out, "--status", check=0).stdout
+    run_sweep(*args, "--out", out, "--collect", check=0)
+    (r,) = read_csv(out / "results.csv")
+    assert r["stopped_by"] == "target" and float(r["err"]) <= 0.05 and r["flag"] == ""
+    assert r["error_from"] == "replicas" and int(r["replicas"]) >= 4
+    pdir = out / "points" / r["dir"]
+    judged = json.loads((pdir / "decision.json").read_text())["lengths"]
+    assert len(judged) == int(r["replicas"]) and min(judged.values()) >= 2 + 200  # the minimum
+    owners = {c["owner"] for c in replicas.claims(pdir).values()}
+    assert owners <= {f"{jid}_{k}" for k in range(4)} and len(owners) >= 2
+    for k in range(int(r["replicas"])):
+        s = results.Summary.load(replicas.replica_dir(pdir, k))
+        assert s.ended_by == "control" and s.cycles_done < 3000 // 2, k
