@@ -291,15 +291,14 @@ def plot(rows, target=REFERENCE_ERROR):
                 fontsize=7,
                 transform=ax.get_yaxis_transform(),
             )
-    axes[0].set_xlabel("cycles run, all replicas together")
+    axes[0].set_xlabel("run length, all replicas together (cycles)")
     axes[1].set_xlabel("wall time of one core, all replicas together (s)")
     axes[0].set_ylabel("error of the overall flow (σ/τ)")
     fig.suptitle(
-        "honest error against run time. solid: the replicas combined (their scatter checks "
-        "their errors); dashed, open markers: one run alone (no replica checks it: a lower "
+        "honest error against run time\nsolid: the replicas combined (their scatter checks "
+        "their errors); dashed, open markers: one run alone\n(no replica checks it: a lower "
         "bound where the memory is long); star: where the target rule stops",
         fontsize=8,
-        wrap=True,
     )
     axes[1].legend(fontsize=6, loc="lower left")
     return fig

@@ -24,9 +24,8 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from analysis.precision import CONTOUR_INTERVAL  # noqa: E402
+from analysis.precision import CONTOUR_INTERVAL, STILL  # noqa: E402
 
-STILL = 1e-9  # |flow| below this is no flow at all (round-off of zero)
 DPI = 150
 
 # The quantities of the tables: the unit a CSV header gives in parentheses, "NAME (UNIT)"
@@ -67,7 +66,7 @@ LABELS = {
     "y": "y (σ)",
 }
 TEXT_COLUMNS = {"status", "flag", "retry", "label", "base", "mirror", "engine", "message"}
-TEXT_COLUMNS |= {"error_from", "converged", "stopped_by", "reason"}
+TEXT_COLUMNS |= {"error_from", "converged", "stopped_by", "reason", "point", "estimate"}
 # The markers of points that are not plain good ones, the same in every figure.
 FAILED = dict(marker="X", color="tab:red", ls="none", ms=7)
 FLAGGED = dict(marker="o", mfc="none", mec="k", ls="none", ms=7)
@@ -263,9 +262,18 @@ def contour_figure(rows, x, y, title, interval=CONTOUR_INTERVAL):
     ax.set_xlabel(LABELS[x])
     ax.set_ylabel(LABELS[y])
     ax.set_title(
-        f"{title}\ncontours every {interval:g} σ/τ: solid > 0, dashed < 0, thick = 0", fontsize=9
+        f"{title}\ncontours every {interval:g} σ/τ: solid > 0, dashed < 0, thick = 0\n"
+        f"{map_error_note(rows)}",
+        fontsize=9,
     )
     return fig
+
+
+def map_error_note(rows) -> str:
+    """What a map says of its values' errors: a map draws no error bars, its CSV holds each
+    point's (err), of the kind error_note names."""
+    note = error_note(rows).split(";")[0].removeprefix("error bars: ±1 standard error of ")
+    return f"no error bars on a map; each point's err (its CSV) is that of\n{note}"
 
 
 def _mark_points(ax, rows, x, y, still, xs, ys):

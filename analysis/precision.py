@@ -21,6 +21,7 @@ import numpy as np
 from analysis import uncertainty
 
 CONTOUR_INTERVAL = 0.013  # sigma/tau: the contour interval of the paper's Figs. 2-4
+STILL = 1e-9  # |flow| below this is no flow at all (round-off of zero)
 # The error the cycles a point needs are given for when no target is set (results.csv's
 # cycles_needed): half the contour interval, so that neighbouring contours are two errors apart.
 REFERENCE_ERROR = CONTOUR_INTERVAL / 2
@@ -249,7 +250,10 @@ def flag(point: PointEstimate, stopped_by="") -> str:
     words = []
     if not c.converged:
         words.append("not converged")
-    if not c.consistent:
+    # replicas that all have no flow (round-off zeros below take-off) agree, whatever their
+    # round-off errors' chi-square says
+    still = all(abs(r.overall.mean) < STILL for r in point.estimated)
+    if not c.consistent and not still:
         words.append("replicas disagree")
     if stopped_by == "cap":
         words.append("cap reached")

@@ -206,7 +206,8 @@ def test_every_csv_header_names_its_units():
             if name in figures.UNITS:
                 assert column == f"{name} ({figures.UNITS[name]})", (table, column)
             else:
-                assert name in figures.TEXT_COLUMNS | {"blocks", "cycles"}, (table, column)
+                counts = {"blocks", "cycles", "replicas", "cycles_used"}
+                assert name in figures.TEXT_COLUMNS | counts, (table, column)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -327,28 +328,40 @@ def test_a_caption_says_what_its_error_bars_are(kind, replicas, said):
     assert "the kind each point's error_from says" in figures.error_note(mixed)
 
 
-def test_error_vs_runtime_draws_no_fake_point_for_a_zero_difference():
-    rows = [
-        dict(
-            engine="launcher",
+def test_error_vs_runtime_draws_both_curves_and_the_target_rules_star():
+    def row(estimate, c, err, replicas=4):
+        return dict(
+            engine="reference",
+            point="demo",
             f=0.5,
             s=10,
             h=4,
             dt=0.005,
+            estimate=estimate,
+            replicas=replicas,
             cycles=c,
-            status="ok",
+            wall_time=c / 100,
             flow=-0.04,
-            err=0.01 / math.sqrt(c),
-            difference=d,
-            difference_err=0.01,
-            wall_time=c / 10,
+            err=err,
+            converged="True",
+            status="ok",
+            message="",
         )
-        for c, d in ((50, 0.004), (100, 0.002), (1000, 0.0))
-    ]
-    fig = error_vs_runtime.plot(rows)
+
+    rows = [row("replicas", c, 1 / math.sqrt(c)) for c in (1000, 10000, 100000)]
+    rows += [row("one run", c, 0.3 / math.sqrt(c), 1) for c in (300, 3000, 30000)]
+    rows += [row("target rule", 12000, 0.0029), row("replicas", 99, 1.0) | {"status": "error"}]
+    fig = error_vs_runtime.plot(rows, target=0.003)
     check_readable(fig)
-    dotted = [l for l in fig.axes[0].get_lines() if l.get_linestyle() == ":"]
-    assert [list(l.get_ydata()) for l in dotted] == [[0.004, 0.002]]
+    lines = fig.axes[0].get_lines()
+    solid = [list(l.get_ydata()) for l in lines if l.get_linestyle() == "-"]
+    dashed = [
+        list(l.get_ydata()) for l in lines if l.get_linestyle() == "--" and len(l.get_xdata()) > 2
+    ]
+    stars = [l for l in lines if l.get_marker() == "*"]
+    assert solid == [[1 / math.sqrt(c) for c in (1000, 10000, 100000)]]  # the failed row left out
+    assert dashed == [[0.3 / math.sqrt(c) for c in (300, 3000, 30000)]]
+    assert len(stars) == 1 and list(stars[0].get_xdata()) == [12000]
     plt.close(fig)
 
 

@@ -117,6 +117,10 @@ def test_the_flag_says_what_is_doubtful():
     short = p.combine([p.run_estimate(white(130, 1), floor=100)])
     assert "not converged" in p.flag(short)
     assert p.flag(p.combine([p.RunEstimate(0, None, {}, {}, "none")])) == "no estimate"
+    # no flow below take-off: round-off zeros of different seeds scatter beyond their round-off
+    # errors, yet they agree (the layer stays down in every replica)
+    zeros = [p.run_estimate(white(1100, k, sd=1e-12, mean=3e-10 * k), floor=100) for k in range(4)]
+    assert not p.combine(zeros).overall.consistent and p.flag(p.combine(zeros)) == ""
 
 
 # ---------------------------------------------------------------------------------------------
