@@ -28,11 +28,12 @@ from analysis import engines, figures, parameters, paths, precision, replicas  #
 from analysis.precision import CONTOUR_INTERVAL, REFERENCE_ERROR  # noqa: E402
 
 DEFAULTS = parameters.defaults()
-# the points of the plot: the demo's, and the point of Fig. 2 at the paper's protocol whose
-# cycles_needed for the contour interval is the largest (docs/errors.md, Error against run time)
+# the points of the plot: the demo's, and the point of Fig. 2 whose cycles_needed for half the
+# contour interval is the largest in `reproduce --full --target-error 0.0065` (4 replicas per
+# point; docs/reproduction.md, Error against run time)
 POINTS = {
     "demo": dict(h=4, s=parameters.DEMO_TEETH, f=0.5),
-    "hardest": dict(h=4, s=5, f=0.7),
+    "hardest": dict(h=4, s=25, f=0.7),
 }
 LENGTHS = 24  # lengths per curve, spaced geometrically
 
