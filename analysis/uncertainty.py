@@ -338,14 +338,28 @@ def student_factor(dof: int) -> float:
     return float(stats.t.ppf(ONE_SIGMA, dof))
 
 
-def combine_replicas(estimates, alpha=ALPHA, min_scatter=MIN_SCATTER_REPLICAS) -> Combined:
-    """One point from independent replicas (Estimates of runs with different seeds).
+def pooled_errors(estimates) -> np.ndarray:
+    """The errors of replicas of one point (runs of the same physics with different seeds, so
+    the same per-sample variance and memory: error_i^2 n_i estimates one quantity s^2) pooled:
+    s / sqrt(n_i), s^2 the n-weighted mean of error_i^2 n_i. Each replica's own error is noisy
+    (a reblocking plateau of few blocks), and on a correlated series it is smallest where the
+    run has wandered furthest from the truth: weights from it would favour those runs."""
+    n = np.array([e.n for e in estimates], dtype=float)
+    s2 = np.sum(n * np.array([e.error for e in estimates]) ** 2 * n) / np.sum(n)
+    return np.sqrt(s2 / n)
+
+
+def combine_replicas(
+    estimates, alpha=ALPHA, min_scatter=MIN_SCATTER_REPLICAS, pool=False
+) -> Combined:
+    """One point from independent replicas (Estimates of runs with different seeds). pool: the
+    replicas are of one point, their errors pooled (pooled_errors) before they are combined.
 
     All converged: the inverse-variance mean, its error 1/sqrt(sum w) multiplied by the Birge
-    ratio when that exceeds 1 (the replicas scatter more than their errors say: the common
-    factor k of x_i ~ N(mu, k^2 sigma_i^2) estimated by chi2/dof) and then by the Student t
-    quantile on R - 1 degrees of freedom over the normal one (the factor is itself estimated from
-    R replicas). Some not converged (their errors are lower bounds, no weights): the plain mean,
+    ratio (the common factor k of x_i ~ N(mu, k^2 sigma_i^2), estimated by chi2/dof) times the
+    Student t quantile on R - 1 degrees of freedom over the normal one (k is itself estimated
+    from R replicas), where that product exceeds 1: never below the within-run error, and
+    continuous in the scatter (a rule that stops on the error must not see it jump). Some not converged (their errors are lower bounds, no weights): the plain mean,
     its error the larger of the scatter's, t s / sqrt(R), and the within-run bound,
     sqrt(sum sigma_i^2) / R; converged only with min_scatter replicas or more, all settled."""
     est = list(estimates)
@@ -353,7 +367,7 @@ def combine_replicas(estimates, alpha=ALPHA, min_scatter=MIN_SCATTER_REPLICAS) -
     if r == 0:
         raise ValueError("estimates: no replicas to combine")
     x = np.array([e.mean for e in est])
-    sig = np.array([e.error for e in est])
+    sig = pooled_errors(est) if pool and r > 1 else np.array([e.error for e in est])
     if r == 1:
         e = est[0]
         return Combined(
@@ -368,9 +382,7 @@ def combine_replicas(estimates, alpha=ALPHA, min_scatter=MIN_SCATTER_REPLICAS) -
         value = float(np.sum(w * x) / np.sum(w))
         chi2 = float(np.sum(w * (x - value) ** 2))
         birge = math.sqrt(chi2 / dof)
-        error = 1.0 / math.sqrt(np.sum(w))
-        if birge > 1.0:
-            error *= birge * t
+        error = max(1.0, birge * t) / math.sqrt(np.sum(w))
         weighted = True
         converged = True
     else:
@@ -406,7 +418,7 @@ def cycles_for_error(estimate: Estimate, target: float) -> float:
     """The length of run (in samples, the discarded start included) whose error would be target,
     from error ~ n^-1/2 at fixed tau and variance: start + n (error / target)^2. For an estimate
     that is not converged this is a lower bound, as its error is."""
-    _check_target(target)
+    check_target(target)
     return estimate.start + estimate.n * (estimate.error / target) ** 2
 
 
@@ -422,7 +434,8 @@ class Plan:
     reason: str
 
 
-def _check_target(target):
+def check_target(target):
+    """ValueError unless a target error is a positive finite number."""
     if not (isinstance(target, (int, float)) and math.isfinite(target) and target > 0):
         raise ValueError(f"target error: a positive finite number is needed, got {target!r}")
 
@@ -438,7 +451,7 @@ def plan(estimate: Estimate, target: float, cap: int, replicas=1, max_replicas=1
     settled; beyond it, only the scatter of replicas can tell the error: run replicas of the
     capped length, MIN_SCATTER_REPLICAS at first, then as many as the scatter's error needs.
     'cap' when even max_replicas cannot reach the target."""
-    _check_target(target)
+    check_target(target)
     if cap < 2:
         raise ValueError(f"cap: at least 2 cycles per run are needed, got {cap}")
     total = estimate.start + estimate.n
@@ -475,7 +488,7 @@ def plan_replicas(
     error, and no new transient is paid. Where they disagree, or a replica is not converged, the
     memory is longer than the runs and only more replicas shrink the error (as 1/sqrt(R)): add
     them, at the capped length, in proportion to (error / target)^2."""
-    _check_target(target)
+    check_target(target)
     r = combined.replicas
     if combined.converged and combined.error <= target:
         return Plan("done", cycles, r, f"error {combined.error:.3g} <= {target:.3g}")

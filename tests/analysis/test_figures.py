@@ -131,7 +131,7 @@ def check_readable(fig, style=None):
         assert UNIT.search(bars[0].get_ylabel() or bars[0].get_xlabel())
         assert contour_labels(fig.axes[0]), "contours without labels"
     if style in ("profiles", "gamma", "controls"):
-        assert "error bars: ±1 standard error of the" in said
+        assert "error bars: ±1 standard error of" in said
     if style in ("snapshot", "movie"):
         assert re.search(r"key: [\d.]+ σ/τ", said), "arrows without a scale key"
 
@@ -206,7 +206,8 @@ def test_every_csv_header_names_its_units():
             if name in figures.UNITS:
                 assert column == f"{name} ({figures.UNITS[name]})", (table, column)
             else:
-                assert name in figures.TEXT_COLUMNS | {"blocks", "cycles"}, (table, column)
+                counts = {"blocks", "cycles", "replicas", "cycles_used"}
+                assert name in figures.TEXT_COLUMNS | counts, (table, column)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -255,7 +256,7 @@ def test_a_map_marks_failed_flagged_retried_and_missing_points():
     assert legend == [
         "failed (results.csv: error)",
         "not run",
-        "flagged (CSV column flag)",
+        "flagged: error doubtful (CSV column flag)",
         "run at a smaller dt (column retry)",
     ]
     plt.close(fig)
@@ -306,28 +307,61 @@ def test_curves_and_bars_mark_failed_and_flagged_points():
     plt.close(fig)
 
 
-def test_error_vs_runtime_draws_no_fake_point_for_a_zero_difference():
+@pytest.mark.parametrize(
+    "kind, replicas, said",
+    [
+        ("replicas", 4, "error bars: ±1 standard error of 4 replicas combined"),
+        ("one run", 1, "of one run (unchecked by replicas: a lower bound"),
+        ("blocks of one run", 1, "of the 10 block means of one run"),
+        ("", None, "of the 10 block means of one run"),  # a table from before the column
+    ],
+)
+def test_a_caption_says_what_its_error_bars_are(kind, replicas, said):
     rows = [
-        dict(
-            engine="launcher",
+        dict(point(0.5, 10, -0.05), Gamma=4.0, blocks=10, error_from=kind, replicas=replicas),
+        dict(point(0.6, 10, -0.06), Gamma=5.0, blocks=10, error_from=kind, replicas=replicas),
+    ]
+    fig = figures.flow_vs_gamma_figure(rows, "gamma")
+    assert said in fig.axes[0].get_title()
+    plt.close(fig)
+    mixed = [dict(rows[0], error_from="replicas"), dict(rows[1], error_from="one run")]
+    assert "the kind each point's error_from says" in figures.error_note(mixed)
+
+
+def test_error_vs_runtime_draws_both_curves_and_the_target_rules_star():
+    def row(estimate, c, err, replicas=4):
+        return dict(
+            engine="reference",
+            point="demo",
             f=0.5,
             s=10,
             h=4,
             dt=0.005,
+            estimate=estimate,
+            replicas=replicas,
             cycles=c,
-            status="ok",
+            wall_time=c / 100,
             flow=-0.04,
-            err=0.01 / math.sqrt(c),
-            difference=d,
-            difference_err=0.01,
-            wall_time=c / 10,
+            err=err,
+            converged="True",
+            status="ok",
+            message="",
         )
-        for c, d in ((50, 0.004), (100, 0.002), (1000, 0.0))
-    ]
-    fig = error_vs_runtime.plot(rows)
+
+    rows = [row("replicas", c, 1 / math.sqrt(c)) for c in (1000, 10000, 100000)]
+    rows += [row("one run", c, 0.3 / math.sqrt(c), 1) for c in (300, 3000, 30000)]
+    rows += [row("target rule", 12000, 0.0029), row("replicas", 99, 1.0) | {"status": "error"}]
+    fig = error_vs_runtime.plot(rows, target=0.003)
     check_readable(fig)
-    dotted = [l for l in fig.axes[0].get_lines() if l.get_linestyle() == ":"]
-    assert [list(l.get_ydata()) for l in dotted] == [[0.004, 0.002]]
+    lines = fig.axes[0].get_lines()
+    solid = [list(l.get_ydata()) for l in lines if l.get_linestyle() == "-"]
+    dashed = [
+        list(l.get_ydata()) for l in lines if l.get_linestyle() == "--" and len(l.get_xdata()) > 2
+    ]
+    stars = [l for l in lines if l.get_marker() == "*"]
+    assert solid == [[1 / math.sqrt(c) for c in (1000, 10000, 100000)]]  # the failed row left out
+    assert dashed == [[0.3 / math.sqrt(c) for c in (300, 3000, 30000)]]
+    assert len(stars) == 1 and list(stars[0].get_xdata()) == [12000]
     plt.close(fig)
 
 
