@@ -33,18 +33,24 @@ DECK_HEAD = (
 PATHS_FILE = "sawtooth_paths.json"
 NAMES = ("launcher", "plugin", "plugin:<year>", "reference")
 
-# how a run can end; the first four after "finished" are the tags the engines print
+# how a run can end; the eight after "finished" are the tags the engines print: the physics'
+# stops, then the ends from outside (a caught signal, a file that could not be written, another
+# run in the output directory, a control file that says neither stop nor nothing)
 KINDS = (
     "finished",
     "overlap_limit",
     "step_limit",
     "non_finite",
     "lost_grains",
+    "signal",
+    "io_error",
+    "busy",
+    "control",
     "error",
     "killed",
     "timeout",
 )
-STOP_TAGS = KINDS[1:5]
+STOP_TAGS = KINDS[1:9]
 
 
 # ---------------------------------------------------------------------------------------------

@@ -8,6 +8,8 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 FILE = "summary.json"
 PROTOCOL_KEYS = ("steps_per_cycle", "dt_used", "cycles", "equilibrate", "blocks", "block_cycles")
 # what differs between two runs of the same physics: the run's identity and how fast it ran
@@ -76,6 +78,45 @@ class Summary:
     def stop(self):
         """{"tag", "message"} of a stopped run, else None."""
         return self.data.get("stop")
+
+    @property
+    def ended_by(self):
+        """What ended a finished run: "cycles" (all its blocks), "control" (its control file said
+        stop at a block end), "steps" (the kernel's --steps); None for a run not finished (or a
+        summary that predates the key)."""
+        return self.data.get("ended_by")
+
+    @property
+    def cycles_done(self):
+        """Base cycles run from step 0 (the rows of the series); None where the summary lacks
+        it."""
+        done = self.data.get("cycles_done")
+        return None if done is None else int(done)
+
+    @property
+    def process(self) -> dict:
+        """host, pid, started and updated (UTC ISO 8601) of the process that writes the run: with
+        the status, what tells a live run from a dead one."""
+        return dict(self.data.get("process") or {})
+
+    def series(self):
+        """The per-cycle series (series.npy beside the summary) as {column: array over cycles};
+        None when the summary names no series. Row k is cycle k from step 0, equilibration
+        included; a block's value is sum(sum_vx)/sum(count) over its cycles."""
+        named = self.data.get("series")
+        if not named:
+            return None
+        f = Path(named["file"])
+        if not f.is_absolute() and self.path is not None:
+            f = Path(self.path).parent / f
+        try:
+            table = np.load(f, allow_pickle=False)
+        except (OSError, ValueError) as e:
+            raise ValueError(f"{f}: no readable series ({e})") from e
+        columns = list(named["columns"])
+        if table.ndim != 2 or table.shape[1] != len(columns):
+            raise ValueError(f"{f}: shape {table.shape}, not (cycles, {len(columns)} columns)")
+        return {c: table[:, k] for k, c in enumerate(columns)}
 
     def incomplete_reason(self):
         """Why this summary is not a complete result (None when it is): a block not done, an

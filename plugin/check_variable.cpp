@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-/* check_variable NAME KIND [RULE] [NAME KIND [RULE] ...]
-     int|real RANGE   a number (an integer) in RANGE, an interval such as [1,1000], (0,inf), [0,1)
+/* check_variable NAME KIND [RULE] [from NAMES] [because TEXT] [NAME KIND [RULE] ...]
+     int|real RANGE   a decimal integer (a decimal number) in RANGE, an interval such as [1,1000],
+                      (0,inf), [0,1)
      choice a,b,c     one of the words
      path             a path LAMMPS can take as one word (no spaces, quotes, $, &, #, braces)
-     file             a path to a readable file
+     file             a path to a readable file (not a directory)
      directory        a path to a directory for outputs: created with its parents if missing
-   A kind may be followed by 'because TEXT' (the reason, quoted, shown in the message); with a
-   leading 'warn' every failed int, real or choice rule is a warning instead of an error.
+   A kind may be followed by 'from a,b' (a derived value: the message names the variables it
+   comes from, with their values) and 'because TEXT' (the reason, quoted, shown in the message);
+   with a leading 'warn' every failed int, real or choice rule is a warning instead of an
+   error.
    check_variable command_line [NAME ...]
      every variable set with -var on the command line must have been checked before (in this
      process) or be one of the NAMEs; a name given twice is warned about. */
@@ -87,18 +90,22 @@ void CheckVariable::command(int narg, char **arg)
     const std::string name = arg[k], kind = arg[k + 1];
     const char *value = input->variable->retrieve(name.c_str());
     if (!value) error->all(FLERR, "check_variable: deck variable {} is not defined", name);
-    // derived quantities (equal-style) are checked too, but -var cannot set them
-    if (!input->variable->equalstyle(input->variable->find(name.c_str())))
-      checked_names().insert(name);
     const bool is_path = kind == "path" || kind == "file" || kind == "directory";
     if (!is_path && k + 2 >= narg) error->all(FLERR, "Illegal check_variable command: {}", USAGE);
     const std::string rule = is_path ? "" : arg[k + 2];
     k += is_path ? 2 : 3;
-    std::string reason;
-    if (k + 1 < narg && strcmp(arg[k], "because") == 0) {
-      reason = std::string(" (") + arg[k + 1] + ")";
+    std::string reason, origin;
+    while (k + 1 < narg && (strcmp(arg[k], "because") == 0 || strcmp(arg[k], "from") == 0)) {
+      if (strcmp(arg[k], "because") == 0)
+        reason = std::string(" (") + arg[k + 1] + ")";
+      else
+        origin = derived_from(arg[k + 1]);
       k += 2;
     }
+    // derived quantities (equal-style, or checked 'from' others) are checked too, but they are
+    // no variables for -var to set
+    if (origin.empty() && !input->variable->equalstyle(input->variable->find(name.c_str())))
+      checked_names().insert(name);
     if (is_path) {
       check_path(name, value, reason);
       if (kind == "file") check_file(name, value, reason);
@@ -106,8 +113,9 @@ void CheckVariable::command(int narg, char **arg)
       continue;
     }
     const auto fail = [&](const std::string &must) {
-      const std::string message = fmt::format(
-          "Deck variable: {} = {} is not allowed{}; it must be {}", name, value, reason, must);
+      const std::string message =
+          fmt::format("Deck variable: {} = {}{} is not allowed{}; it must be {}", name, value,
+                      origin, reason, must);
       if (!warn) error->all(FLERR, message);
       error->warning(FLERR,
                      message.substr(0, message.find(" is not allowed")) + " is doubtful" + reason +
@@ -127,12 +135,33 @@ void CheckVariable::command(int narg, char **arg)
     if (!parse_range(rule, range))
       error->all(FLERR, "check_variable: range {} for {} is not an interval like [1,10] or (0,inf)",
                  rule, name);
-    char *end = nullptr;
-    const double x = strtod(value, &end);
-    const bool number = *value && *end == '\0' && std::isfinite(x);
-    if (!number || !range.contains(x) || (kind == "int" && x != std::floor(x)))
+    bool number = false;
+    double x = 0.0;
+    if (kind == "int") {
+      long long n = 0;
+      number = Sawtooth::decimal_integer(value, n);
+      x = (double) n;
+    } else
+      number = Sawtooth::decimal_real(value, x) && std::isfinite(x);
+    if (!number || !range.contains(x))
       fail((kind == "int" ? "an integer in " : "a finite number in ") + range.str());
   }
+}
+
+// " (from a = 1, b = 2)": the variables a derived value comes from, as they are now.
+std::string CheckVariable::derived_from(const std::string &names)
+{
+  std::string text;
+  for (size_t start = 0; start <= names.size();) {
+    size_t end = names.find(',', start);
+    if (end == std::string::npos) end = names.size();
+    const std::string name = names.substr(start, end - start);
+    const char *value = input->variable->retrieve(name.c_str());
+    if (!value) error->all(FLERR, "check_variable: 'from' names {}, which is not defined", name);
+    text += fmt::format("{}{} = {}", text.empty() ? " (from " : ", ", name, value);
+    start = end + 1;
+  }
+  return text + ")";
 }
 
 // LAMMPS splits a command at spaces and substitutes $ before it sees a file name.
@@ -154,12 +183,14 @@ void CheckVariable::check_file(const std::string &name, const std::string &value
   int ok = 1;
   std::string why;
   if (comm->me == 0) {
+    std::error_code ec;
     FILE *fp = fopen(value.c_str(), "rb");
-    if (fp)
-      fclose(fp);
-    else
+    if (!fp)
       why = strerror(errno);
-    ok = fp != nullptr;
+    else if (std::filesystem::is_directory(value, ec))
+      why = "it is a directory";
+    if (fp) fclose(fp);
+    ok = why.empty();
   }
   MPI_Bcast(&ok, 1, MPI_INT, 0, world);
   if (!ok)

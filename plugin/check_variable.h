@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* check_variable: stops a deck with a LAMMPS ERROR when an input variable is not of the required
-   kind (a number in a range, a choice, a path LAMMPS can take, a readable file, a usable output
-   directory), naming the variable, its value and the rule; and stops it when the command line
+   kind (a decimal number in a range, a choice, a path LAMMPS can take, a readable file, a usable
+   output directory), naming the variable, its value (and for a derived value the variables it
+   comes from) and the rule; and stops it when the command line
    sets a variable (-var) that the deck does not know. */
 
 #ifndef SAWTOOTH_CHECK_VARIABLE_H
@@ -26,6 +27,7 @@ class CheckVariable : public Command {
   void check_directory(const std::string &name, const std::string &value,
                        const std::string &reason);
   void check_command_line(int narg, char **arg);
+  std::string derived_from(const std::string &names);
 };
 
 }    // namespace LAMMPS_NS

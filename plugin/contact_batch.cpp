@@ -119,7 +119,7 @@ template bool ContactBatch::evaluate<false, false, true>(int, const ContactCoeff
   stop_one(error, FLERR,
            fmt::format("[overlap_limit] {}: atoms {} and {} at distance {:.6g} = {:.4g} sigma_ij "
                        "(sigma_ij = {:.6g}) on step {}: closer than overlap_limit {} sigma_ij; the "
-                       "time step is too large for this impact, or the state is corrupt (NaN)",
+                       "time step is too large for this impact",
                        who, a, b, r, r / sigma, sigma, step, limits.overlap_limit));
 }
 
@@ -135,10 +135,26 @@ template bool ContactBatch::evaluate<false, false, true>(int, const ContactCoeff
                        limits.step_limit));
 }
 
+// A state that is not finite breaks the limits too (a NaN distance is no distance): it is named
+// for what it is, before any limit.
+[[noreturn]] static void non_finite_stop(Error *error, const char *who, tagint a, tagint b,
+                                         double rsq, double dvx, double dvy, bigint step)
+{
+  stop_one(error, FLERR,
+           fmt::format("[non_finite] {}: atoms {} and {} on step {}: squared distance {}, "
+                       "relative velocity ({}, {}): the state is not finite (the run is unstable)",
+                       who, a, b, step, rsq, dvx, dvy));
+}
+
 void ContactBatch::limit_stop(Error *error, const char *who, int runs, const ContactLimits &limits,
                               const tagint *tag, const tagint *partner_tag, bigint step) const
 {
   int c = 0;
+  for (int k = 0; k < runs; k++)
+    for (const int i = run_atom[k]; c < run_end[k]; c++)
+      if (!std::isfinite(rsq[c]) || !std::isfinite(dvx[c]) || !std::isfinite(dvy[c]))
+        non_finite_stop(error, who, tag[i], partner_tag[j[c]], rsq[c], dvx[c], dvy[c], step);
+  c = 0;
   for (int k = 0; k < runs; k++)
     for (const int i = run_atom[k]; c < run_end[k]; c++) {
       const double sigma = radius_i[c] + radius_j[c];

@@ -43,8 +43,9 @@ struct ContactBatch {
   template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
   bool evaluate(int contacts, const ContactCoeffs *law, const ContactLimits &limits);
 
-  // The stop for the first contact, in run order, that breaks a limit (after evaluate said one
-  // does), naming who found it, atom i's tag[i] and its partner's partner_tag[j].
+  // The stop for the first contact, in run order, that is not finite or else breaks a limit
+  // (after evaluate said one does), naming who found it, atom i's tag[i] and its partner's
+  // partner_tag[j].
   void limit_stop(LAMMPS_NS::Error *error, const char *who, int runs, const ContactLimits &limits,
                   const LAMMPS_NS::tagint *tag, const LAMMPS_NS::tagint *partner_tag,
                   LAMMPS_NS::bigint step) const;

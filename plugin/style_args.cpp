@@ -21,7 +21,7 @@ static std::string bound(double x)
 {
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   char buf[32];
-  snprintf(buf, sizeof(buf), "%.10g", x);
+  snprintf(buf, sizeof(buf), "%.15g", x);
   return buf;
 }
 
@@ -37,14 +37,51 @@ bool Range::contains(double x) const
   return true;
 }
 
+static size_t digits(const char *text, size_t &k)
+{
+  const size_t first = k;
+  while (text[k] >= '0' && text[k] <= '9') k++;
+  return k - first;
+}
+
+static void sign(const char *text, size_t &k)
+{
+  if (text[k] == '+' || text[k] == '-') k++;
+}
+
+bool decimal_integer(const char *text, long long &value)
+{
+  if (!text) return false;
+  size_t k = 0;
+  sign(text, k);
+  if (digits(text, k) == 0 || text[k] != '\0') return false;
+  errno = 0;
+  value = std::strtoll(text, nullptr, 10);
+  return errno == 0;
+}
+
+bool decimal_real(const char *text, double &value)
+{
+  if (!text) return false;
+  size_t k = 0;
+  sign(text, k);
+  size_t n = digits(text, k);
+  if (text[k] == '.') n += digits(text, ++k);
+  if (n == 0) return false;
+  if (text[k] == 'e' || text[k] == 'E') {
+    sign(text, ++k);
+    if (digits(text, k) == 0) return false;
+  }
+  if (text[k] != '\0') return false;
+  value = std::strtod(text, nullptr);
+  return true;
+}
+
 double real_arg(Error *error, const std::string &command, const std::string &name, const char *text,
                 const Range &range)
 {
-  char *end = nullptr;
-  errno = 0;
-  const double x = text ? std::strtod(text, &end) : 0.0;
-  const bool parsed = text && *text && end && *end == '\0' && errno == 0;
-  if (!parsed || !std::isfinite(x) || !range.contains(x))
+  double x = 0.0;
+  if (!decimal_real(text, x) || !std::isfinite(x) || !range.contains(x))
     error->all(FLERR,
                command + ": " + name + " = " + (text ? text : "(missing)") +
                    " is not allowed; it must be a finite number in " + range.str());
@@ -77,15 +114,15 @@ void remove_stop_listener(void *owner)
     if (list[k].second == owner) list.erase(list.begin() + (long) k);
 }
 
-static void tell_listeners(const std::string &message)
+static void tell_listeners(const std::string &message, bool collective)
 {
   const auto list = listeners();    // a listener may remove itself
-  for (const auto &l : list) l.first(l.second, message);
+  for (const auto &l : list) l.first(l.second, message, collective);
 }
 
 void stop_one(Error *error, const std::string &file, int line, const std::string &message)
 {
-  tell_listeners(message);
+  tell_listeners(message, false);
   fprintf(stderr, "ERROR: %s\n", message.c_str());
   fflush(stderr);
   error->one(file, line, message);
@@ -93,23 +130,20 @@ void stop_one(Error *error, const std::string &file, int line, const std::string
 
 void stop_all(Error *error, const std::string &file, int line, const std::string &message)
 {
-  tell_listeners(message);
+  tell_listeners(message, true);
   error->all(file, line, message);
 }
 
 long integer_arg(Error *error, const std::string &command, const std::string &name,
                  const char *text, long lo, long hi)
 {
-  char *end = nullptr;
-  errno = 0;
-  const long n = text ? std::strtol(text, &end, 10) : 0;
-  const bool parsed = text && *text && end && *end == '\0' && errno == 0;
-  if (!parsed || n < lo || n > hi)
+  long long n = 0;
+  if (!decimal_integer(text, n) || n < lo || n > hi)
     error->all(FLERR,
                command + ": " + name + " = " + (text ? text : "(missing)") +
                    " is not allowed; it must be an integer in [" + std::to_string(lo) + ", " +
                    std::to_string(hi) + "]");
-  return n;
+  return (long) n;
 }
 
 }    // namespace Sawtooth

@@ -32,6 +32,13 @@ inline Range positive()
   return {0.0, INF, true, true};
 }
 
+// Text that spells a decimal integer, [+-]?[0-9]+ (no hexadecimal, fraction, exponent, blank or
+// separator), and its value; false for any other text or one beyond the range of long long.
+bool decimal_integer(const char *text, long long &value);
+// Text that spells a decimal number, [+-]?(digits[.digits] | .digits)([eE][+-]?digits)? (no
+// hexadecimal, inf or nan), and its value (infinite when it overflows a double).
+bool decimal_real(const char *text, double &value);
+
 // A finite real in range, or error->all("<command>: <name> = <text> ...").
 double real_arg(LAMMPS_NS::Error *error, const std::string &command, const std::string &name,
                 const char *text, const Range &range);
@@ -39,13 +46,15 @@ double real_arg(LAMMPS_NS::Error *error, const std::string &command, const std::
 // A run stops on a physics fault with a message that starts with a machine-readable tag in
 // brackets, e.g. "[step_limit] pair gran/lj: ...", so that a harness can classify the stop from
 // the ERROR line or the summary without guessing from the wording. The tags both engines use:
-//   step_limit, overlap_limit, non_finite, lost_grains.
+//   step_limit, overlap_limit, non_finite, lost_grains (physics); signal, io_error, busy, control
+//   (the run's end from outside: fix flow/strata).
 // "error" is the tag of a message that carries none.
 std::string stop_tag(const std::string &message);
 
 // Called with the message just before a run is stopped (e.g. fix flow/strata marks its summary
-// as stopped); remove_stop_listener drops every listener of that owner.
-using StopListener = void (*)(void *owner, const std::string &message);
+// as stopped): on the one rank that stops it, or on every rank (collective); remove_stop_listener
+// drops every listener of that owner.
+using StopListener = void (*)(void *owner, const std::string &message, bool collective);
 void add_stop_listener(StopListener listener, void *owner);
 void remove_stop_listener(void *owner);
 
@@ -58,7 +67,7 @@ void remove_stop_listener(void *owner);
 [[noreturn]] void stop_all(LAMMPS_NS::Error *error, const std::string &file, int line,
                            const std::string &message);
 
-// An integer in [lo, hi], or error->all naming it.
+// A decimal integer in [lo, hi], or error->all naming it.
 long integer_arg(LAMMPS_NS::Error *error, const std::string &command, const std::string &name,
                  const char *text, long lo, long hi);
 

@@ -92,6 +92,17 @@ def test_non_finite(line):
     assert not ending.message.endswith(":256)")
 
 
+@pytest.mark.parametrize("tag", ["signal", "io_error", "busy", "control"])
+def test_the_ends_from_outside_are_classified_by_their_tags(tag):
+    """A run ended from outside (a signal, a file it could not write, another run in its output
+    directory, a bad control file) carries its own tag, as the physics' stops do."""
+    line = f"ERROR: [{tag}] fix flow/strata: what happened (/src/plugin/fix_flow_strata.cpp:12)"
+    ending = engines.classify(1, "some output\n" + line + "\nmore\n")
+    assert ending.kind == tag and not ending.ok
+    assert ending.message == f"ERROR: [{tag}] fix flow/strata: what happened"
+    assert tag in engines.STOP_TAGS and tag in engines.KINDS
+
+
 def test_only_the_tag_decides_never_the_wording():
     # prose that names a stop is not a stop; an unknown tag is an error; exit 0 is finished
     assert engines.classify(1, "ERROR: atoms closer than overlap_limit (lost, nan)").kind == "error"

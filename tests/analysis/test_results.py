@@ -87,6 +87,28 @@ def test_a_summary_without_a_finite_flow_is_incomplete(finished, tmp_path):
     assert results.Summary(data).incomplete_reason() == "summary.json lacks 'blocks_done'"
 
 
+def test_how_it_ended_its_process_and_its_series(tmp_path):
+    """The run contract's fields, on a LAMMPS run (the kernel's own tests cover its side):
+    ended_by, cycles_done, the process, and the series the blocks are made of."""
+    eng = engines.get("launcher")
+    eng.run_scene(TINY, tmp_path).check()
+    s = results.Summary.load(tmp_path)
+    assert s.ended_by == "cycles" and s.cycles_done == TINY["cycles"]
+    assert set(s.process) == {"host", "pid", "started", "updated"}
+    series = s.series()
+    assert list(series) == s.data["series"]["columns"]
+    assert all(len(c) == TINY["cycles"] for c in series.values())
+    per = (TINY["cycles"] - TINY["equilibrate"]) // TINY["blocks"]
+    for b, value in enumerate(s.block_values):
+        k = slice(TINY["equilibrate"] + b * per, TINY["equilibrate"] + (b + 1) * per)
+        assert value == pytest.approx(series["sum_vx"][k].sum() / series["count"][k].sum())
+    # no series named, or a file that is gone
+    assert results.Summary({**s.data, "series": None}).series() is None
+    (tmp_path / "series.npy").unlink()
+    with pytest.raises(ValueError, match="series.npy: no readable series"):
+        s.series()
+
+
 def test_unreadable_summaries_are_named(tmp_path):
     with pytest.raises(ValueError, match=str(tmp_path / "summary.json")):
         results.Summary.load(tmp_path)

@@ -129,17 +129,63 @@ BAD = [
     ("skin", "0", "skin = 0"),
     ("nlevels", "0", "nlevels = 0"),
     ("nlevels", "abc", "nlevels = abc"),
-    ("f", "150", "steps_per_cycle"),  # f dt so large that a cycle is < 2 steps
+    # integers are decimal integers only
+    ("s", "0x10", "s = 0x10 is not allowed; it must be an integer in"),
+    ("cycles", "4.0", "cycles = 4.0 is not allowed; it must be an integer in"),
+    ("cycles", "2e1", "cycles = 2e1 is not allowed; it must be an integer in"),
+    ("seed", "1_000", "seed = 1_000 is not allowed; it must be an integer in"),
+    ("f", "0x1p-1", "f = 0x1p-1 is not allowed; it must be a finite number in"),
+    # derived quantities, with the variables that cause them named
+    ("f", "150", "one_over_f_dt = 1.3333333333333334814 (from f = 150, dt = 0.005) is not"),
+    ("dt", "1e-12", "one_over_f_dt = 2000000000000 (from f = 0.5, dt = 1e-12) is not allowed"),
+    ("width", "1e308", "base_disk_count = inf (from width = 1e308, s = 10, base_spacing = 0.165)"),
+    ("base_spacing", "1e-300", "(from width = 30, s = 10, base_spacing = 1e-300) is not allowed"),
+    ("A", "1e300", "box_height = inf (from h = 1, A = 1e300, f = 0.5, g = 5.0, tooth_height"),
+    ("g", "1e-300", "(from h = 1, A = 1.0, f = 0.5, g = 1e-300, tooth_height = 2.0) is not"),
+    ("tooth_height", "1e9", "box_height = "),
+    ("dz", "1e-300", "auto_levels = 1.5"),
+    ("blocks", "3", "block_cycles = 0.66666666666666662966 (from cycles = 4, equilibrate = 2, "),
 ]
 
 
 @pytest.mark.parametrize("name,value,message", BAD, ids=[f"{b[0]}={b[1]}" for b in BAD])
 def test_invalid_value_stops_with_named_error(tmp_path, name, value, message):
+    """Before anything is built or written: no box, no atom, no file in the output directory."""
     res = scene.run_scene(tmp_path, **{**SMALL, name: value})
     assert res.returncode != 0, f"-var {name} {value}: exit code 0"
     assert "ERROR" in res.output, res.output[-1500:]
     assert message in res.output, res.output[-1500:]
-    assert not (tmp_path / "summary.json").exists()
+    assert "Created orthogonal box" not in res.output and "Created 1 atoms" not in res.output
+    assert {p.name for p in tmp_path.iterdir()} <= {"log.lammps"}
+
+
+def test_cycles_times_steps_past_lammps_s_run_limit_stops_naming_them(tmp_path):
+    """LAMMPS runs at most 2^31 - 1 steps: cycles x round(1/(f dt)) beyond it is refused with the
+    variables named, before anything is built (not as "Invalid run command upto value")."""
+    res = scene.run_scene(tmp_path, **dict(SMALL, cycles=100000000, equilibrate=0, blocks=1))
+    assert res.returncode != 0
+    assert (
+        "nsteps = 40000000000 (from cycles = 100000000, f = 0.5, dt = 0.005) is not allowed"
+        in res.output
+    ), res.output[-1500:]
+    assert "at most 2^31 - 1 steps" in res.output and "Created orthogonal box" not in res.output
+
+
+def test_integers_are_recorded_as_numbers(tmp_path):
+    """A decimal integer with a sign or leading zeros is the integer it spells, in the summary
+    too (a JSON number, never the text)."""
+    scene.run_scene(tmp_path, **dict(SMALL, s="+10", seed="0012345", h="01")).check()
+    p = scene.summary(tmp_path)["parameters"]
+    assert (p["s"], p["seed"], p["h"]) == (10, 12345, 1)
+    assert all(type(p[k]) is int for k in ("s", "seed", "h", "cycles", "blocks", "nlevels"))
+
+
+def test_the_measurement_line_is_echoed_once(tmp_path):
+    """LAMMPS echoes a command line once more for each $ substitution in it: fix strata takes
+    its values from the deck variables by name."""
+    scene.run_scene(tmp_path, **SMALL).check()
+    log = (tmp_path / "log.lammps").read_text()
+    assert sum(l.startswith("fix strata grains flow/strata") for l in log.splitlines()) == 1
 
 
 def test_resume_without_restart_file_stops(tmp_path):
@@ -151,13 +197,23 @@ def test_resume_without_restart_file_stops(tmp_path):
 
 def test_resume_with_other_protocol_stops(tmp_path):
     """A continued run must keep the measurement protocol (the fix checks the parameters recorded
-    in its restart state, the deck's protocol among them)."""
+    in its restart state, the deck's protocol among them): a longer run with blocks of another
+    length is no extension of it."""
     first = tmp_path / "first"
     scene.run_scene(first, **SMALL).check()
     res = scene.run_scene(
         tmp_path / "second",
         **dict(SMALL, cycles=6, resume="yes", restart_file=str(first / "restart.1200")),
     )
-    assert res.returncode != 0, "resumed with cycles 6 from a cycles-4 restart: exit code 0"
-    assert "cycles = 4 in the restart, 6 now" in res.output, res.output[-1500:]
+    assert res.returncode != 0, "resumed with blocks of 2 from a restart with blocks of 1"
+    assert (
+        "the restart file was written with blocks of 1 cycles (cycles 4, equilibrate 2, blocks "
+        "2), but the fix now has blocks of 2 (cycles 6, blocks 2); a continued run keeps the "
+        "block length: cycles 6 needs blocks 4"
+    ) in res.output, res.output[-1500:]
     assert not (tmp_path / "second" / "summary.json").exists()
+    res = scene.run_scene(
+        tmp_path / "third",
+        **dict(SMALL, equilibrate=1, blocks=3, resume="yes", restart_file=first / "restart.1200"),
+    )
+    assert "equilibrate = 2 in the restart, 1 now" in res.output, res.output[-1500:]

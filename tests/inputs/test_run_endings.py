@@ -1,15 +1,16 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """How a scene run ended, as its summary says, on both engines alike: finished, with an id of
-its own; stopped with the tag of the stop rule that fired (step_limit, which 0 switches off);
-incomplete when the deck ends before the last block; never another run's summary left behind."""
+its own; stopped with the tag of the stop rule that fired (step_limit, which 0 switches off;
+non_finite for a state that is not finite, before any other rule); incomplete when the deck ends
+before the last block; never another run's summary left behind."""
 
 import json
 
 import pytest
 
 from analysis import engines
-from tests.support import scene
+from tests.support import hosts, scene
 from tests.support.scene import ENGINES, TINY
 
 # the default scene at f = 2.0, dt = 0.005: an impact no step of 0.005 resolves
@@ -69,3 +70,27 @@ def test_deck_that_ends_before_the_last_block_says_incomplete(tmp_path):
     s = scene.summary(tmp_path / "summary.json")
     assert s["status"] == "stopped" and s["stop"]["tag"] == "incomplete"
     assert s["blocks_done"] == 1 and s["finished"] is False
+
+
+# eps 1e308: the first contact's force overflows, and the state is infinite, then NaN
+NON_FINITE = {
+    # a grain that meets the base: the fix sees its infinite velocity at the end of that step
+    "velocity": (dict(h=1, dmin=0.5, dmax=0.5), "fix flow/strata: atom "),
+    # touching grains from the start: the pair style meets the NaN distance first
+    "distance": (dict(h=2), "Pair gran/lj: atoms "),
+}
+
+
+@pytest.mark.parametrize("where", list(NON_FINITE))
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_a_state_that_is_not_finite_is_tagged_non_finite(engine, where, tmp_path):
+    """Never overlap_limit (a NaN distance is no distance), lost_grains or LAMMPS's untagged
+    'Non-numeric atom coords': the non_finite check comes first, during the equilibration too."""
+    scene.needs(engine)
+    extra, who = NON_FINITE[where]
+    v = dict(TINY, equilibrate=3, cycles=5, blocks=2, eps=1e308, **extra)
+    res = scene.run_scene(tmp_path, engine=engine, **v)
+    assert res.returncode != 0 and res.ending.kind == "non_finite", res.output[-2000:]
+    assert f"[non_finite] {who}" in res.ending.message, res.ending.message
+    s = scene.summary(tmp_path)
+    assert s["status"] == "stopped" and s["stop"]["tag"] == "non_finite"

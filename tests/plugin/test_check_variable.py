@@ -1,11 +1,12 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The check_variable command (docs/check_variable.md): every rule (int and real in closed, open
-and infinite ranges, choice, path, file, directory, the -var names of the command line) lets its
-valid values through and stops the deck on any other with a non-zero exit and an ERROR naming the
-variable, its value and what is allowed, before the next command runs; 'because' puts the reason
-in the message, 'warn' turns a failed number or choice rule into a warning and the deck goes on;
-a malformed check stops naming what is wrong. The values come with -var, as a deck's do."""
+and infinite ranges, decimal only; choice, path, file, directory, the -var names of the command
+line) lets its valid values through and stops the deck on any other with a non-zero exit and an
+ERROR naming the variable, its value and what is allowed, before the next command runs; 'from'
+names the variables a derived value comes from, 'because' puts the reason in the message, 'warn'
+turns a failed number or choice rule into a warning and the deck goes on; a malformed check stops
+naming what is wrong. The values come with -var, as a deck's do."""
 
 import pytest
 
@@ -49,12 +50,25 @@ NUMBER_RULES = {
     "int open": ("int (0,10)", ["1", "9"], ["0", "10"], "(0, 10)"),
     "int to inf": ("int [0,inf)", ["0", "2000000000"], ["-1"], "[0, inf)"),
     "int words": ("int [1,100]", [], ["abc", "nan", "inf", "5x"], "[1, 100]"),
+    # decimal digits only, with an optional sign: no hexadecimal, fraction, exponent or separator
+    "int decimal": (
+        "int [1,100]",
+        ["+5", "007"],
+        ["0x10", "2.0", "4.0", "2e1", "1_000", " 5", "5 ", "1e400"],
+        "[1, 100]",
+    ),
     "real closed": ("real [0,1]", ["0", "0.5", "1"], ["-0.001", "1.001"], "[0, 1]"),
     "real half open": ("real (0,1]", ["0.000001", "1"], ["0", "-1"], "(0, 1]"),
     "real right open": ("real [0,1)", ["0", "0.999999"], ["1"], "[0, 1)"),
     "real to inf": ("real (0,inf)", ["0.25", "1000000000000"], ["0", "-0.5", "inf"], "(0, inf)"),
     "real from -inf": ("real (-inf,0]", ["-1000000000000", "0"], ["0.1", "-inf"], "(-inf, 0]"),
     "real words": ("real (-inf,inf)", ["-2.5", "7"], ["nan", "abc", "1.5.2"], "(-inf, inf)"),
+    "real decimal": (
+        "real (-inf,inf)",
+        ["2e1", ".5", "5.", "-1E-3"],
+        ["0x10", "0x1p3", "1_000", "1e400", "e5", "1e"],
+        "(-inf, inf)",
+    ),
 }
 FAILING = [(r, v) for r, (_, _, bad, _) in NUMBER_RULES.items() for v in bad]
 
@@ -115,6 +129,15 @@ def test_file_stops_on_a_missing_file(lammps, tmp_path):
     error = refused(lammps(deck("check_variable f file"), variables={"f": missing}))
     assert f"f = {missing} is not allowed; it must name a readable file: " in error, error
     assert "No such file or directory" in error, error
+
+
+def test_file_stops_on_a_directory(lammps, tmp_path):
+    """fopen takes a directory on Linux: the file rule must not (read_restart then fails without
+    naming it)."""
+    error = refused(lammps(deck("check_variable f file"), variables={"f": tmp_path}))
+    assert f"f = {tmp_path} is not allowed; it must name a readable file: it is a directory" in (
+        error
+    ), error
 
 
 def test_file_is_checked_as_a_path_first(lammps, tmp_path):
@@ -201,6 +224,40 @@ def test_warn_turns_a_failed_rule_into_a_warning(lammps, check, value, should):
     warning = f"WARNING: Deck variable: {name} = {value} is doubtful (too narrow); {should}"
     assert warning in res.output, res.output[-1500:]
     assert not any(l.startswith("ERROR") for l in res.output.splitlines())
+
+
+def test_from_names_the_variables_a_derived_value_comes_from(lammps):
+    """A derived quantity is checked with the variables that caused it named, with their values,
+    and (being no input) is not among the names -var may set."""
+    line = "check_variable n real [2,10] from f,dt because 'steps per cycle'"
+    res = lammps(
+        deck(
+            "variable f index 0.5",
+            "variable dt index 1e-12",
+            "variable n string $(1/v_f/v_dt)",
+            line,
+        )
+    )
+    error = refused(res)
+    assert (
+        "Deck variable: n = 2000000000000 (from f = 0.5, dt = 1e-12) is not allowed (steps per "
+        "cycle); it must be a finite number in [2, 10]"
+    ) in error, error
+    checks = (
+        "check_variable x int [0,9]",
+        "variable n string 5",
+        "check_variable n real [2,10] from x",
+    )
+    res = lammps(
+        deck(*checks, "check_variable command_line"), name="known", variables={"x": "1", "zz": "2"}
+    )
+    known = refused(res).split("the deck's variables are: ")[1].split()
+    assert "x" in known and "n" not in known, known
+
+
+def test_from_names_a_defined_variable(lammps):
+    error = refused(lammps(deck("check_variable x int [1,2] from nothing"), variables={"x": "1"}))
+    assert "check_variable: 'from' names nothing, which is not defined" in error, error
 
 
 def test_warn_is_silent_for_a_good_value(lammps):

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from lammps.formats import AvgChunkFile
 
-from analysis import engines, lammps_files, parameters
+from analysis import engines, lammps_files, parameters, results
 from analysis.results import Summary
 from tests.support import hosts, scene
 from tests.support.decks import HEADER_2D, LOAD_STYLES
@@ -73,6 +73,55 @@ def test_fix_matches_postprocessing(short_run):
     assert summ["levels_used"] >= 4
     assert any(0 < lev["blocks_used"] < SHORT["blocks"] for lev in summ["levels"])
     assert np.abs(pp["overall"]).max() > 1e-3
+
+
+def cycle_sums(steps, y, vx, N, cycles, dz, nlevels):
+    """The series of docs/fix_flow_strata.md redone from a per-step dump: per cycle k (from step 0,
+    equilibration included) sum vx and count over the grains and the steps k N + 1 .. (k+1) N,
+    then per level (assigned at step k N) sum vx and count, then the count above the top level."""
+    assert np.array_equal(steps, np.arange(cycles * N + 1)), "need every step from 0"
+    rows = []
+    for k in range(cycles):
+        level = np.floor(y[k * N] / dz)
+        level = np.where(level >= 0, level, 0).astype(int)
+        v = vx[k * N + 1 : (k + 1) * N + 1]
+        row = [v.sum(), v.size]
+        for l in range(nlevels):
+            row += [v[:, level == l].sum(), (level == l).sum() * N]
+        rows.append(row + [(level >= nlevels).sum() * N])
+    return np.array(rows)
+
+
+def test_series_matches_postprocessing(short_run):
+    """series.npy: NumPy 1.0, '<f8', one row per cycle from step 0 (the equilibration's too), the
+    columns the summary names, the sums of the dump's velocities; each block's value is
+    sum(sum_vx)/sum(count) over its cycles."""
+    steps, g = short_run.grains
+    summ = results.Summary.load(short_run.cwd)
+    nl, C, E = summ.data["parameters"]["nlevels"], SHORT["cycles"], SHORT["equilibrate"]
+    raw = (short_run.cwd / "series.npy").read_bytes()
+    assert raw[:8] == b"\x93NUMPY\x01\x00" and (10 + raw[8] + 256 * raw[9]) % 64 == 0
+    table = np.load(short_run.cwd / "series.npy")
+    assert table.dtype == np.dtype("<f8") and table.flags["C_CONTIGUOUS"]
+    columns = ["sum_vx", "count"] + [f"{w}_{l}" for l in range(nl) for w in ("sum_vx", "count")]
+    assert summ.data["series"] == {
+        "file": "series.npy",
+        "columns": columns + ["count_above"],
+        "cycles": C,
+    }
+    assert summ.cycles_done == C and table.shape == (C, 2 * nl + 3)
+    expected = cycle_sums(steps, g["y"], g["vx"], short_run.N, C, 1.2, nl)
+    assert close(table, expected, rtol=1e-11, atol=1e-9)
+    series = summ.series()
+    per = (C - E) // SHORT["blocks"]
+    for b, value in enumerate(summ.block_values):
+        cycles = slice(E + b * per, E + (b + 1) * per)
+        assert value == pytest.approx(
+            series["sum_vx"][cycles].sum() / series["count"][cycles].sum(), rel=1e-14
+        )
+    # the level columns add up to the grains' steps, above the top level included
+    counts = table[:, 3 : 2 * nl + 2 : 2].sum(axis=1) + table[:, -1]
+    assert np.array_equal(counts, table[:, 1])
 
 
 def test_block_file_matches_postprocessing(short_run):
@@ -148,6 +197,9 @@ def test_strata_no_keeps_the_overall_flow(short_run, tmp_path):
     assert summ["overall"]["block_values"] == short_run.summary["overall"]["block_values"]
     assert summ["levels"] == [] and summ["levels_used"] == 0
     assert not (tmp_path / "strata.dat").exists()
+    assert summ["series"]["columns"] == ["sum_vx", "count"]
+    mine, theirs = np.load(tmp_path / "series.npy"), np.load(short_run.cwd / "series.npy")
+    assert np.array_equal(mine, theirs[:, :2])
 
 
 def test_levels_above_nlevels_and_other_dz(tmp_path):
@@ -359,7 +411,7 @@ FLOW_FIXES = (
 RESUME = (
     LOAD_STYLES + "read_restart ../a/state.restart\ncomm_modify vel yes\n" + FLOW_FIXES + "run 20\n"
 )
-FORMAT_MARK = -2.0  # the first double of the fix's restart data (format 2)
+FORMAT_MARK = -3.0  # the first double of the fix's restart data (format 3)
 
 
 @pytest.fixture
@@ -387,13 +439,19 @@ def test_flow_strata_restart_continues_the_run(lammps, tmp_path, flow_restart, e
 
 @pytest.mark.parametrize("engine", hosts.MODES)
 @pytest.mark.parametrize(
-    "mark, words", [(-3.0, "format 3, but this version"), (10.0, "older fix flow/strata")]
+    "mark, words",
+    [
+        (-4.0, "format 4, but this version"),
+        (-2.0, "format 2, but this version"),
+        (10.0, "older fix flow/strata"),
+    ],
 )
 def test_flow_strata_restart_of_another_layout_is_refused(
     lammps, tmp_path, flow_restart, engine, mark, words
 ):
-    """A file of another layout (a later format, or format 1 that began with N = 10) stops the
-    continued run with an error that says so, before it writes anything."""
+    """A file of another layout (a later format, format 2 of the version before the series, or
+    format 1 that began with N = 10) stops the continued run with an error that says so, before
+    it writes anything."""
     data = flow_restart.read_bytes()
     written = struct.pack("<dd", FORMAT_MARK, 10.0)
     assert data.count(written) == 1
@@ -504,6 +562,12 @@ BAD_ARGUMENTS = {
     "keyword without value": ("10 0.0 1.0 2 summary s.json cycles", "keyword cycles needs a value"),
     "unknown keyword": ("10 0.0 1.0 2 summary s.json every 5", "unknown keyword every"),
     "meta pairs": (GOOD + " meta f", "meta needs key value pairs up to the end of the command"),
+    "hexadecimal N": ("0x10 0.0 1.0 2 summary s.json", "N (steps per base cycle) = 0x10 is not"),
+    "N with a fraction": ("10.0 0.0 1.0 2 summary s.json", "N (steps per base cycle) = 10.0 is"),
+    "a variable not defined": ("v_nothing 0.0 1.0 2 summary s.json", "v_nothing names variable"),
+    "parameters not defined": (GOOD + " parameters nothing", "parameters names nothing, which"),
+    "clean without directory": (GOOD + " clean restart.*", "'clean' removes an earlier run's"),
+    "heartbeat": (GOOD + " heartbeat 0", "heartbeat (seconds) = 0 is not allowed"),
 }
 
 
@@ -537,3 +601,22 @@ def test_good_arguments_run(lammps, tmp_path):
     res = lammps(flow_deck(GOOD)).check()
     assert "AFTER THE RUN" in res.stdout
     assert scene.summary(tmp_path / "run" / "s.json")["finished"] is True
+
+
+def test_values_come_from_deck_variables(lammps, tmp_path):
+    """v_NAME is the deck variable's value, so that a deck passes its values without a $
+    substitution (LAMMPS echoes a line once more for each); parameters NAME ... records deck
+    variables by name, an integer (007, +3) as the JSON number it is."""
+    fix = (
+        "variable n index 10\nvariable c index 2\nvariable s index 007\nvariable k index +3\n"
+        "variable w index 0.50\nvariable label index sawtooth\n"
+        "fix flow grains flow/strata v_n 0.0 1.0 2 equilibrate 0 cycles v_c blocks 1 "
+        "summary s.json parameters s k w label"
+    )
+    res = lammps(FLOW_DECK.format(inputs=scene.INPUTS, fix=fix)).check()
+    assert "AFTER THE RUN" in res.stdout
+    summ = scene.summary(tmp_path / "run" / "s.json")
+    assert summ["steps_per_cycle"] == 10 and summ["cycles"] == 2
+    p = summ["parameters"]
+    assert (p["s"], p["k"], p["w"], p["label"]) == (7, 3, 0.5, "sawtooth"), p
+    assert type(p["s"]) is int and type(p["k"]) is int
