@@ -443,10 +443,15 @@ void FixFlowStrata::assign_levels()
 
 // Every step from the first base minimum on: the sums of the cycle (equilibration included, for
 // the series); at a cycle end its row, and the block's. Then what ends a run from outside, at
-// this step boundary: a file that could not be written, a signal.
+// this step boundary: a file that could not be written, a signal. On more than one rank the
+// ranks agree on those every AGREE_EVERY steps and at cycle ends (as LAMMPS's timer checks its
+// timeout every 10 steps): a reduction at every step would cost several per cent of a step.
+static constexpr bigint AGREE_EVERY = 10;
+
 void FixFlowStrata::end_of_step()
 {
   const bigint since = update->ntimestep - origin;
+  bool cycle_end = false;
   if (since > 0) {
     const bigint cycle = (since - 1) / steps_per_cycle;
     if (cycle < cycles) {
@@ -455,14 +460,18 @@ void FixFlowStrata::end_of_step()
       else
         accumulate<false>();
     }
-    if (since % steps_per_cycle == 0) {
+    cycle_end = since % steps_per_cycle == 0;
+    if (cycle_end) {
       end_of_cycle(cycle);
       assign_levels();
     }
   }
   if (comm->me == 0 && restart_written.pending) check_restart_written();
   int flags[2] = {Sawtooth::StopSignals::signal(), comm->me == 0 && !io_failure.empty()};
-  if (comm->nprocs > 1) MPI_Allreduce(MPI_IN_PLACE, flags, 2, MPI_INT, MPI_MAX, world);
+  if (comm->nprocs > 1) {
+    if (!cycle_end && update->ntimestep % AGREE_EVERY) return;
+    MPI_Allreduce(MPI_IN_PLACE, flags, 2, MPI_INT, MPI_MAX, world);
+  }
   if (flags[1]) stop_on_io_failure(true);
   if (flags[0]) stop_on_signal(flags[0]);
 }

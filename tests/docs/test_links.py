@@ -163,6 +163,8 @@ def deck_variables(text: str) -> dict:
             has_rule = kind not in ("path", "file", "directory")
             rules.setdefault(name, f"{kind} {words[k + 2]}" if has_rule else kind)
             k += 3 if has_rule else 2
+            if k + 1 < len(words) and words[k] == "from":
+                k += 2  # the variables a derived value comes from
             if k < len(words) and words[k] == "because":
                 break  # a quoted reason follows: the deck checks one variable per such line
     return {name: (value, rules.get(name)) for name, value in defaults.items()}

@@ -11,7 +11,7 @@ import pytest
 
 from analysis import lammps_files, parameters
 from analysis.lammps_files import read_dump
-from tests.support import scene
+from tests.support import hosts, scene
 from tests.support.scene import Profile
 
 SMALL = dict(s=10, h=1, width=30, cycles=4, equilibrate=2, blocks=2)
@@ -99,7 +99,6 @@ BAD = [
     ("dt", "-0.005", "dt = -0.005"),
     ("blocks", "0", "blocks = 0"),
     ("blocks", "1.5", "blocks = 1.5"),
-    ("blocks", "3", "blocks = 3"),  # does not divide cycles - equilibrate = 2
     ("dz", "0", "dz = 0"),
     ("dz", "-1.2", "dz = -1.2"),
     ("cycles", "0", "cycles = 0"),
@@ -156,6 +155,25 @@ def test_invalid_value_stops_with_named_error(tmp_path, name, value, message):
     assert "ERROR" in res.output, res.output[-1500:]
     assert message in res.output, res.output[-1500:]
     assert "Created orthogonal box" not in res.output and "Created 1 atoms" not in res.output
+    assert {p.name for p in tmp_path.iterdir()} <= {"log.lammps"}
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+@pytest.mark.parametrize("engine", hosts.MODES)
+@pytest.mark.parametrize(
+    "name, value, message",
+    [
+        ("s", "0x10", "s = 0x10 is not allowed; it must be an integer in [1, 100000]"),
+        ("dt", "1e-12", "one_over_f_dt = 2000000000000 (from f = 0.5, dt = 1e-12) is not"),
+        ("blocks", "3", "block_cycles = 0.66666666666666662966 (from cycles = 4, "),
+    ],
+    ids=["integer", "derived", "blocks"],
+)
+def test_values_are_checked_alike_on_every_host(engine, ranks, name, value, message, tmp_path):
+    scene.needs(engine)
+    res = scene.run_scene(tmp_path, engine=engine, np=ranks, **{**SMALL, name: value})
+    assert res.returncode != 0 and message in res.output, res.output[-1500:]
+    assert "Created orthogonal box" not in res.output
     assert {p.name for p in tmp_path.iterdir()} <= {"log.lammps"}
 
 

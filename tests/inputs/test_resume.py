@@ -90,7 +90,8 @@ def test_default_restart_files_at_block_ends(tmp_path):
 # a restart file of another deck, a path that is no file
 
 
-def test_resume_from_a_restart_of_another_deck_is_refused(tmp_path):
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_resume_from_a_restart_of_another_deck_is_refused(engine, tmp_path):
     """A restart file without a fix flow/strata record (another deck wrote it: here the scene of
     s = 5 without the measurement) would run its own base and coefficients under the command
     line's labels: refused, naming the file, before anything is written."""
@@ -98,10 +99,12 @@ def test_resume_from_a_restart_of_another_deck_is_refused(tmp_path):
     other.write_text(
         engines.DECK_HEAD + "include ${inputs}/scene.lmp\nwrite_restart ${out}/other.restart\n"
     )
-    engines.run_lammps(other, tmp_path, variables={"s": 5, "h": 2, "out": tmp_path}).check()
+    scene.needs(engine)
+    v = {"s": 5, "h": 2, "out": tmp_path}
+    engines.run_lammps(other, tmp_path, variables=v, engine=engine).check()
     restart = tmp_path / "other.restart"
     out = tmp_path / "resumed"
-    res = scene.run_on("launcher", out, **dict(TINY, gamma_n=5, resume="yes", restart_file=restart))
+    res = scene.run_on(engine, out, **dict(TINY, gamma_n=5, resume="yes", restart_file=restart))
     assert res.returncode != 0
     error = next(l for l in res.output.splitlines() if l.startswith("ERROR"))
     assert (

@@ -255,6 +255,12 @@ def test_one_and_two_ranks_agree_on_a_short_run(tmp_path):
     fb = AvgChunkFile(str(tmp_path / "np2" / "strata.dat"))
     for ca, cb in zip(fa.chunks, fb.chunks):
         assert ca["ncount"] == cb["ncount"]
+    # the series: every count the same (levels travel with their grains), the sums to round-off
+    sa, sb = np.load(tmp_path / "np1" / "series.npy"), np.load(tmp_path / "np2" / "series.npy")
+    assert sa.shape == sb.shape == (MPI_SCENE["cycles"], 2 * len(a["levels"]) + 3)
+    counts = [1] + list(range(3, sa.shape[1], 2)) + [sa.shape[1] - 1]
+    assert np.array_equal(sa[:, counts], sb[:, counts])
+    assert np.allclose(sa, sb, rtol=0, atol=1e-7 * np.abs(sa).max())
 
 
 def test_one_and_two_ranks_agree_statistically(tmp_path):

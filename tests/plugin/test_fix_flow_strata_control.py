@@ -16,7 +16,6 @@ import pytest
 
 from analysis import engines, lammps_files, results
 from tests.support import hosts, scene
-from tests.support.scene import LAMMPS_ENGINES
 
 # blocks of 2 cycles after 2 of equilibration: the first block ends at cycle 4
 PLANNED = dict(s=10, h=2, width=20, cycles=8, equilibrate=2, blocks=3)
@@ -73,7 +72,7 @@ def test_no_control_file_or_an_empty_one_lets_the_run_go_on(content, tmp_path):
     assert (control.read_text() == content) if content is not None else not control.exists()
 
 
-@pytest.mark.parametrize("engine", LAMMPS_ENGINES)
+@pytest.mark.parametrize("engine", hosts.MODES)
 @pytest.mark.parametrize(
     "content, shown", [("stop now\n", "stop now"), ("STOP", "STOP"), ("go\x01", "go\\x01")]
 )

@@ -233,12 +233,15 @@ def test_a_summary_that_cannot_be_written_is_an_io_error(tmp_path):
 # one run per output directory, and a clean start
 
 
-def test_a_second_run_into_a_held_directory_stops_busy_and_touches_nothing(tmp_path):
+@pytest.mark.parametrize("ranks", [1, 2])
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_a_second_run_into_a_held_directory_stops_busy_and_touches_nothing(engine, ranks, tmp_path):
     out = tmp_path / "run"
     first = start("launcher", out, **LONG)
     held = summary_when(out, lambda s: s["blocks_done"] >= 1, first)
-    before = {p.name: p.stat().st_mtime_ns for p in out.iterdir() if p.name != "screen"}
-    second = scene.run_scene(out, **TINY)
+    # (the first run's temporary files come and go as it writes its summary)
+    before = {p.name for p in out.iterdir() if ".tmp" not in p.name}
+    second = scene.run_scene(out, engine=engine, np=ranks, **TINY)
     assert second.returncode != 0
     line = error_line(second.output)
     host = socket.gethostname()
@@ -249,9 +252,8 @@ def test_a_second_run_into_a_held_directory_stops_busy_and_touches_nothing(tmp_p
     assert second.ending.kind == "busy"
     # the first run's files are its own (the second one's log aside, which LAMMPS opens first)
     assert scene.summary(out)["run_id"] == held["run_id"]
-    # (a temporary file of the first run's next summary aside)
     files = {p.name for p in out.iterdir() if ".tmp" not in p.name}
-    assert files <= set(before) | {"screen", "log.lammps"}, files - set(before)
+    assert files <= before | {"log.lammps"}, files - before
     # the lock goes with the process, however it ends
     first.kill()
     first.wait()
@@ -264,9 +266,11 @@ def test_a_second_run_into_a_held_directory_stops_busy_and_touches_nothing(tmp_p
     assert scene.summary(out)["status"] == "finished"
 
 
-def test_a_new_run_into_a_used_directory_starts_clean(tmp_path):
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_a_new_run_into_a_used_directory_starts_clean(engine, tmp_path):
     """A new run that stops before its first block leaves nothing of the earlier run's looking
     like its own; the control file and other files stay."""
+    scene.needs(engine)
     out = tmp_path / "run"
     out.mkdir()
     stale = ["strata.dat", "series.npy", "restart.400", "restart.800", "snapshot.dump"]
@@ -279,7 +283,7 @@ def test_a_new_run_into_a_used_directory_starts_clean(tmp_path):
         (out / name).write_text(text)
     # f = 2: [step_limit] at step 623, before the first block ends (step 900)
     v = dict(s=20, h=4, width=90, f=2.0, cycles=10, equilibrate=8, blocks=2)
-    res = scene.run_scene(out, control=out / "control", **v)
+    res = scene.run_scene(out, engine=engine, control=out / "control", **v)
     assert res.ending.kind == "step_limit", res.output[-2000:]
     s = scene.summary(out)
     assert s["status"] == "stopped" and s["blocks_done"] == 0 and s["run_id"] != "old"
