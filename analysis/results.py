@@ -12,8 +12,9 @@ import numpy as np
 
 FILE = "summary.json"
 PROTOCOL_KEYS = ("steps_per_cycle", "dt_used", "cycles", "equilibrate", "blocks", "block_cycles")
-# what differs between two runs of the same physics: the run's identity and how fast it ran
-RUN_SPECIFIC = ("run_id", "wall_time", "steps_per_second", "grain_steps_per_second")
+# what differs between two runs of the same physics: the run's identity, its process and how
+# fast it ran
+RUN_SPECIFIC = ("run_id", "process", "wall_time", "steps_per_second", "grain_steps_per_second")
 
 
 def estimate(err):

@@ -284,19 +284,15 @@ void FixFlowStrata::start_clean()
       std::vector<std::string> patterns = clean_patterns;
       for (const std::string &f : {summary_file, block_file, series_file})
         if (!f.empty()) patterns.push_back(std::filesystem::path(f).filename().string() + ".tmp*");
-      try {
-        const std::vector<std::string> removed =
-            Sawtooth::remove_files(directory, patterns, {summary_file, block_file, series_file},
-                                   {control_file, resume_file});
-        std::string list;
-        for (const std::string &f : removed) list += (list.empty() ? "" : ", ") + f;
-        if (!list.empty())
-          utils::logmesg(lmp, "{}: a new run into {}: removed what an earlier run left: {}\n", CMD,
-                         directory, list);
-      } catch (const std::string &e) {
-        said = e;
-        failed = 1;
-      }
+      std::vector<std::string> removed;
+      said = Sawtooth::remove_files(directory, patterns, {summary_file, block_file, series_file},
+                                    {control_file, resume_file}, removed);
+      failed = !said.empty();
+      std::string list;
+      for (const std::string &f : removed) list += (list.empty() ? "" : ", ") + f;
+      if (!list.empty())
+        utils::logmesg(lmp, "{}: a {} run into {}: removed what an earlier run left: {}\n", CMD,
+                       resumed ? "resumed" : "new", directory, list);
     }
   }
   MPI_Bcast(&failed, 1, MPI_INT, 0, world);

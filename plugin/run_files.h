@@ -159,12 +159,12 @@ class DirectoryLock {
 };
 
 // Removes the files of dir whose names match one of the patterns (fnmatch: restart.*) and the
-// files named in paths, never one of keep; returns the files removed, or throws the io_error's
-// message (a std::string) for a file that cannot be removed.
-inline std::vector<std::string> remove_files(const std::string &dir,
-                                             const std::vector<std::string> &patterns,
-                                             const std::vector<std::string> &paths,
-                                             const std::vector<std::string> &keep)
+// files named in paths, never one of keep, and lists them in removed; returns "" or the
+// io_error's message for a file that cannot be removed (those before it are gone).
+inline std::string remove_files(const std::string &dir, const std::vector<std::string> &patterns,
+                                const std::vector<std::string> &paths,
+                                const std::vector<std::string> &keep,
+                                std::vector<std::string> &removed)
 {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -186,13 +186,12 @@ inline std::vector<std::string> remove_files(const std::string &dir,
   for (const std::string &p : paths)
     if (!p.empty() && fs::is_regular_file(p, ec)) candidates.emplace_back(p);
   std::sort(candidates.begin(), candidates.end());
-  std::vector<std::string> removed;
   for (const fs::path &file : candidates) {
     if (kept(file) || !fs::exists(file, ec)) continue;
-    if (::unlink(file.c_str()) != 0) throw io_failure("remove", file.string(), errno);
+    if (::unlink(file.c_str()) != 0) return io_failure("remove", file.string(), errno);
     removed.push_back(file.string());
   }
-  return removed;
+  return "";
 }
 
 // A restart file LAMMPS wrote is whole when it ends with the magic string LAMMPS writes last

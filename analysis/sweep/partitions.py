@@ -111,6 +111,12 @@ def said_error(path: Path):
     return engines.error_ending("\n".join(store.tail(path, 400)))
 
 
+def own_error(path: Path):
+    """said_error, unless the ending is a caught signal (the abort of the job sent it)."""
+    ending = said_error(path)
+    return ending if ending is not None and ending.kind != "signal" else None
+
+
 def print_command(
     sweep: core.Sweep, table: store.Table, pending, partitions, timeout, rerun
 ) -> int:
@@ -183,11 +189,12 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
             engines.stop(proc)
         collect()
         if proc.returncode != 0:
-            # MPI_Abort: the point with the ERROR failed; the others in flight were killed
+            # MPI_Abort: the point with the ERROR failed; the others in flight were killed (the
+            # SIGTERM of the abort stops them with a [signal] ERROR of their own: not theirs)
             in_flight = [
                 p for p in left.values() if (sweep.point_dir(p) / "lammps.started").exists()
             ]
-            blamed = [p for p in in_flight if said_error(sweep.point_dir(p) / "log.lammps")]
+            blamed = [p for p in in_flight if own_error(sweep.point_dir(p) / "log.lammps")]
             if not blamed and len(in_flight) == 1:
                 blamed = in_flight
             elif not blamed:

@@ -6,6 +6,8 @@ header of, the other, so that a bug in one shows up as a disagreement."""
 import re
 from pathlib import Path
 
+from analysis import engines
+
 REPO = Path(__file__).resolve().parents[2]
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
 
@@ -29,8 +31,14 @@ def test_reference_includes_nothing_of_the_plugin():
             assert "plugin/" not in inc and Path(inc).name not in plugin_headers, (f, inc)
 
 
+def lammps_headers():
+    """The headers of LAMMPS's own src/ (the plugin's includes of LAMMPS, whatever their names)."""
+    source = Path(engines.paths()["lammps_source"]) / "src"
+    return {p.name for p in source.glob("*.h")}
+
+
 def test_plugin_includes_nothing_of_the_reference():
-    reference_headers = headers("reference")
+    reference_headers = headers("reference") - lammps_headers()
     for f in sources("plugin"):
         for inc in INCLUDE.findall(f.read_text()):
             assert "sawtooth_ref" not in inc and "reference/" not in inc, (f, inc)

@@ -230,7 +230,10 @@ def test_deck_refuses_outside_the_range(tmp_path, name, value, accepted):
         assert run.returncode != 0 and f"{name} = " in run.ending.message, run.ending.message
         assert SCENE_REFUSES[(name, value)] in run.ending.message, run.ending.message
     elif accepted:
-        assert run.ending.ok, run.ending.message
+        # the variable's own rule lets it through; a derived quantity (checked 'from' the
+        # variables that make it, with the other defaults) may still refuse the combination
+        assert run.ending.ok or " (from " in run.ending.message, run.ending.message
+        assert f"Deck variable: {name} = " not in run.ending.message, run.ending.message
     else:
         assert run.returncode != 0
         message = run.ending.message
