@@ -27,9 +27,9 @@ from analysis import engines, results
 from tests.support import hosts, scene
 from tests.support.decks import LOAD_STYLES
 
-# a run long enough to be caught mid-way (blocks of one cycle: a summary every cycle); restart
-# files only where the signal asks for the last one
-LONG = dict(s=10, h=2, width=20, cycles=2000, equilibrate=0, blocks=2000, restart_every=100000)
+# a run long enough to be caught mid-way on a busy machine (blocks of 10 cycles: a summary
+# every 10 cycles); restart files only where the signal asks for the last one
+LONG = dict(s=10, h=2, width=20, cycles=20000, equilibrate=0, blocks=2000, restart_every=100000)
 TINY = dict(s=10, h=2, width=20, cycles=6, equilibrate=2, blocks=2)
 
 
@@ -147,7 +147,9 @@ def test_a_resumed_run_goes_on_from_the_signal_s_restart(tmp_path):
     first = scene.summary(out)
     restart = out / f"restart.{first['step']}"
     done = first["cycles_done"]
-    v = dict(LONG, cycles=done + 2, blocks=done + 2, resume="yes", restart_file=restart)
+    # the same blocks of 10 cycles, one more than the signal's cycle began
+    cycles = (done // 10 + 1) * 10
+    v = dict(LONG, cycles=cycles, blocks=cycles // 10, resume="yes", restart_file=restart)
     scene.run_scene(tmp_path / "resumed", **v).check()
     again = scene.summary(tmp_path / "resumed")
     assert again["status"] == "finished" and again["resumed_from_run"] == first["run_id"]
