@@ -84,7 +84,7 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
   read_arguments(narg, arg);
 
   vector_flag = 1;
-  size_vector = 4;
+  size_vector = 5;
   extvector = 0;
   if (strata) {
     array_flag = 1;
@@ -706,8 +706,10 @@ double FixFlowStrata::compute_vector(int i)
       return overall.err;
     case 2:
       return (double) block_overall.size();
-    default:
+    case 3:
       return running_flow;
+    default:
+      return status == Status::FINISHED ? 1.0 : 0.0;
   }
 }
 

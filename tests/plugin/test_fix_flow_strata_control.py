@@ -59,6 +59,18 @@ def test_a_control_stop_is_the_run_of_that_length_bit_for_bit(engine, ranks, tmp
     assert "(1 of 3 blocks)" in stopped.stdout
 
 
+def test_a_control_stop_keeps_only_its_last_restart_file(tmp_path):
+    """restarts last: a run its control file ends is finished, and keeps the restart file of the
+    block end it stopped at (cycle 4), not the one of cycle 3 it wrote before (restart_every 1)."""
+    control = tmp_path / "control"
+    control.write_text("stop\n")
+    out = tmp_path / "run"
+    scene.run_scene(out, control=control, restarts="last", restart_every=1, **PLANNED).check()
+    s = scene.summary(out)
+    assert s["ended_by"] == "control" and s["cycles_done"] == 4
+    assert sorted(p.name for p in out.glob("restart.*")) == [f"restart.{4 * s['steps_per_cycle']}"]
+
+
 @pytest.mark.parametrize(
     "content", [None, "", " \n\n", "\t"], ids=["none", "empty", "blank", "tab"]
 )

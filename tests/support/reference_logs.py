@@ -23,9 +23,18 @@ INPUTS = engines.INPUTS
 
 # the golden scene, one progress line per cycle
 SCENE = dict(golden_run.SCENE, thermo_cycles=1)
-# the stability suite's energy run on the same scene: no dissipation, the base at rest
+# the stability suite's energy run on the same scene: no dissipation, the base at rest (one cycle
+# of one block: the deck checks the scene's protocol too)
 ENERGY = dict(
-    golden_run.SCENE, run_steps=80, sample_every=8, A=0, gamma_n=0, gamma_s=0, mu=0, cycles=1
+    golden_run.SCENE,
+    run_steps=80,
+    sample_every=8,
+    A=0,
+    gamma_n=0,
+    gamma_s=0,
+    mu=0,
+    cycles=1,
+    blocks=1,
 )
 # the stability suite's isolated contact: two grains meeting head-on, a base disk held fixed
 BODIES = dict(run_steps=400, dt=0.005)
