@@ -217,12 +217,14 @@ def test_an_extension_has_the_statistics_of_the_run_made_that_long(extensions):
 
 def test_a_resume_into_its_own_directory_keeps_its_files(first_run, tmp_path):
     """The run's own directory (its summary names the run the restart continues): nothing is
-    removed, the extension goes on beside the files it continues."""
+    removed, the extension goes on beside the files it continues (restarts all: a finished run
+    with restarts last keeps only its last restart file)."""
     own = tmp_path / "own"
     shutil.copytree(first_run, own)
     before = {p.name for p in own.iterdir()}
     final = own / "restart.1600"
-    res = scene.run_on("launcher", own, **dict(EXTENDED, resume="yes", restart_file=final)).check()
+    extension = dict(EXTENDED, resume="yes", restart_file=final, restarts="all")
+    res = scene.run_on("launcher", own, **extension).check()
     assert "removed what an earlier run left" not in res.output
     assert before <= {p.name for p in own.iterdir()}
     s = scene.summary(own)

@@ -221,7 +221,13 @@ def test_a_restart_file_lammps_cannot_write_is_an_io_error(engine, tmp_path):
 
 
 def test_a_summary_that_cannot_be_written_is_an_io_error(tmp_path):
-    code, text = run_limited("launcher", tmp_path / "run", 3000, **TINY)
+    """The summary is the first file the fix writes; a resumed run, which builds no scene (the
+    deck's base data file would meet the limit first), has it fail."""
+    scene.run_scene(tmp_path / "whole", restarts="all", **TINY).check()
+    restart = tmp_path / "whole" / "restart.1600"
+    code, text = run_limited(
+        "launcher", tmp_path / "run", 3000, resume="yes", restart_file=restart, **TINY
+    )
     line = error_line(text)
     assert code != 0 and line.startswith("ERROR: [io_error] fix flow/strata: cannot write"), text
     assert "summary.json': File too large" in line
