@@ -143,6 +143,12 @@ def said_error(path: Path):
     return engines.error_ending("\n".join(store.tail(path, 400)))
 
 
+def own_error(path: Path):
+    """said_error, unless the ending is a caught signal (the abort of the job sent it)."""
+    ending = said_error(path)
+    return ending if ending is not None and ending.kind != "signal" else None
+
+
 def print_command(
     sweep: core.Sweep, table: store.Table, pending, partitions, timeout, rerun
 ) -> int:
@@ -254,10 +260,11 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
             engines.stop(proc)
         collect()
         if proc.returncode != 0:
-            # MPI_Abort: the point with the ERROR failed; the others in flight were killed
+            # MPI_Abort: the point with the ERROR failed; the others in flight were killed (the
+            # SIGTERM of the abort stops them with a [signal] ERROR of their own: not theirs)
             in_flight = [p for p in left.values() if started(p)]
             logs = {p.index: [d / "log.lammps" for d in replica_dirs(sweep, p)] for p in in_flight}
-            blamed = [p for p in in_flight if any(said_error(f) for f in logs[p.index])]
+            blamed = [p for p in in_flight if any(own_error(f) for f in logs[p.index])]
             if not blamed and len(in_flight) == 1:
                 blamed = in_flight
             elif not blamed:
@@ -269,7 +276,7 @@ def run_partitions(sweep, pending, table, partitions, timeout, progress, signals
             for p in blamed:
                 del left[p.index]
                 dirs = replica_dirs(sweep, p)
-                rdir = next((d for d in dirs if said_error(d / "log.lammps")), dirs[0])
+                rdir = next((d for d in dirs if own_error(d / "log.lammps")), dirs[0])
                 # the replica's own ERROR line, else the job's (mpirun's output), else its exit
                 ending = (
                     said_error(rdir / "log.lammps")
