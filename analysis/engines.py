@@ -22,7 +22,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from analysis import parameters, results
+from analysis import results
 from analysis.paths import INPUTS, REPO, SCENE_DECK
 
 # the start of a deck built from the scene's pieces (inputs/*.lmp): styles, settings, parameters
@@ -288,12 +288,6 @@ class Engine:
         """Why this engine cannot run here ('' when it can)."""
         raise NotImplementedError
 
-    def series_and_control(self) -> bool:
-        """Does a run write its per-cycle series and read a control file (ENGINE_CONTRACT.md
-        sections 1 and 2)? The LAMMPS decks do once inputs/parameters.lmp has the `control`
-        variable; the kernel always."""
-        return "control" in parameters.SPECS
-
     def scene_command(self, params: dict, out, ranks=1, mpi=None, screen=True) -> list:
         """The argv of a scene run with the given deck variables into directory out, on ranks MPI
         ranks."""
@@ -465,9 +459,6 @@ class Kernel(Engine):
 
     def __init__(self):
         self.name = "reference"
-
-    def series_and_control(self) -> bool:
-        return True
 
     def executable(self) -> str:
         exe = paths().get("reference") or ""

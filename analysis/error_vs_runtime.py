@@ -131,9 +131,6 @@ def run(args):
     out.mkdir(parents=True, exist_ok=True)
     rows = []
     for engine in [engines.get(name) for name in args.engines]:
-        if not engine.series_and_control():
-            print(f"{engine.name}: writes no per-cycle series yet: left out", flush=True)
-            continue
         for name in args.points:
             for dt in args.dts:
                 scene = dict(POINTS[name], dt=dt)

@@ -97,16 +97,10 @@ def run_cycles(values: dict, plan: Plan):
 
 
 def check(values: dict, plan: Plan, engine: engines.Engine):
-    """ValueError unless the plan can run on the engine at these deck values: replicas and
-    targets need the engine's per-cycle series (and a target its control file)."""
+    """ValueError unless the plan can run at these deck values (replicas within their bounds, a
+    target its rule can reach)."""
     if plan.plain:
         return
-    if not engine.series_and_control():
-        raise ValueError(
-            f"engine {engine.name}: --replicas and --target-error need the per-cycle series and "
-            "the control file of the run contract, which this engine's decks do not have yet "
-            "(inputs/parameters.lmp has no `control` variable): run them with --engine reference"
-        )
     if plan.replicas < 1 or plan.replicas > precision.MAX_REPLICAS:
         raise ValueError(
             f"--replicas {plan.replicas}: must be between 1 and {precision.MAX_REPLICAS}"

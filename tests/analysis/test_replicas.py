@@ -4,7 +4,7 @@
 claims, and points run on the kernel: a target-error point's replicas run side by side and end
 through their control files (ended_by control) once the rule is met, its record holding what the
 rule judged; a replica that fails fails its point; a point of one replica is the plain run; and
-the same on a LAMMPS engine once its decks have the control file (skipped until then)."""
+the same on a LAMMPS engine."""
 
 import json
 import time
@@ -79,15 +79,6 @@ def test_a_claim_is_taken_once(tmp_path):
     assert list(replicas.claims(tmp_path)) == [0]
 
 
-def test_replicas_and_targets_need_an_engine_with_series_and_control():
-    launcher = engines.get("launcher")
-    if launcher.series_and_control():
-        pytest.skip("the LAMMPS decks have the control file: nothing to refuse")
-    with pytest.raises(ValueError, match="need the per-cycle series and the control file"):
-        replicas.check(values(), replicas.Plan(replicas=2), launcher)
-    replicas.check(values(), replicas.Plan(), launcher)  # one plain run: nothing needed
-
-
 def test_a_target_point_stops_its_replicas_through_their_control_files(tmp_path):
     target = precision.Target(0.03, max_cycles=2000)
     plan = replicas.Plan(target=target)
@@ -146,10 +137,8 @@ def test_a_point_of_one_replica_is_the_plain_run(tmp_path):
     assert np.isfinite([l["v"] for l in rec["levels"]]).all()
 
 
-def test_on_a_lammps_engine_once_its_decks_have_the_control_file(tmp_path):
+def test_a_target_point_on_a_lammps_engine(tmp_path):
     launcher = engines.get("launcher")
-    if not launcher.series_and_control():
-        pytest.skip("the LAMMPS decks have no control variable yet (inputs/parameters.lmp)")
     plan = replicas.Plan(target=precision.Target(0.03, max_cycles=2000))
     rec = run_point(launcher, TINY, tmp_path, plan).result()
     assert rec["stopped_by"] == "target" and rec["replicas"] == 4 and rec["err"] <= 0.03

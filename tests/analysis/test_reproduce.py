@@ -114,7 +114,14 @@ def test_contour_data_match_the_sweep_table(tiny):
 
 
 def test_profile_data_match_the_point_summaries(tiny):
+    """The profile figure plots the points' measured levels (profiles.csv: the honest values and
+    errors of each level), and those agree with the engine's own block values in the summaries
+    (two estimators of the same mean: within their errors)."""
     table = {r["s"]: r for r in rows(tiny / "sweeps" / "fig5" / "results.csv")}
+    measured = {
+        (r["s"], round(float(r["z"]), 6)): r
+        for r in rows(tiny / "sweeps" / "fig5" / "profiles.csv")
+    }
     plotted = rows(tiny / "figures" / "fig5.csv")
     assert {p["s"] for p in plotted} == set(table)
     for s, r in table.items():
@@ -123,9 +130,13 @@ def test_profile_data_match_the_point_summaries(tiny):
         mine = [p for p in plotted if p["s"] == s]
         assert mine
         for p in mine:
-            level = levels[round(float(p["z"]), 6)]
-            assert float(p["v"]) == pytest.approx(level["v"], rel=1e-9)
-            assert float(p["err"]) == pytest.approx(level["err"], rel=1e-9, abs=1e-15)
+            z = round(float(p["z"]), 6)
+            level, point = levels[z], measured[s, z]
+            assert float(p["v"]) == pytest.approx(float(point["v"]), rel=1e-9)
+            assert float(p["err"]) == pytest.approx(float(point["err"]), rel=1e-9, abs=1e-15)
+            if level["err"] is not None:
+                spread = 4 * (float(point["err"]) + level["err"])
+                assert abs(float(p["v"]) - level["v"]) <= spread, (s, z, p["v"], level["v"])
             assert level["count"] >= 2.0  # sparse levels are left out of profiles
 
 

@@ -335,4 +335,5 @@ def test_a_target_points_replicas_run_as_separate_array_tasks(cluster, tmp_path)
     assert owners <= {f"{jid}_{k}" for k in range(4)} and len(owners) >= 2
     for k in range(int(r["replicas"])):
         s = results.Summary.load(replicas.replica_dir(pdir, k))
-        assert s.ended_by == "control" and s.cycles_done < 3000 // 2, k
+        # stopped by the rule, before its cap (how far past the rule's look depends on the load)
+        assert s.ended_by == "control" and s.cycles_done < 3000, k

@@ -41,15 +41,17 @@ def strict_json(path):
 
 
 def test_a_marker_without_an_error_estimate_is_json(tmp_path):
-    """One block: the engines write err null; done.json says null too, results.csv ''."""
+    """One block: the engines write their block error as null; done.json says null too (JSON,
+    never NaN), and results.csv leaves the engine's block error empty. The honest error, from the
+    run's per-cycle series, exists but says it is no error bar: the run is far too short."""
     out = tmp_path / "sweep"
     one_block = [x for x in TINY if not x.startswith("blocks=")] + ["blocks=1"]
     run_sweep("--grid", "s=5", "--set", *one_block, "--out", out, "--quiet", check=0)
     (row,) = read_csv(out / "results.csv")
     done = strict_json(out / "points" / row["dir"] / "done.json")
-    assert done["err"] is None and row["err"] == ""
-    assert all(level["err"] is None for level in done["levels"])
-    assert all(r["err"] == "" for r in read_csv(out / "profiles.csv"))
+    assert done["block_err"] is None and row["block_err"] == ""
+    assert all(level["block_err"] is None for level in done["levels"])
+    assert done["converged"] is False and row["converged"] in ("False", "false", "0")
 
 
 def now_iso(offset=0.0):

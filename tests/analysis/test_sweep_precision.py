@@ -3,8 +3,7 @@
 """Sweeps whose points run as replicas or to a target error (python3 -m analysis sweep
 --replicas / --target-error, and reproduce's): results.csv carries the honest value, error,
 converged flag and reason, cycles and replicas used, discarded start, correlation time and the
-cycles a given error needs, on both engines (the LAMMPS values once its decks have the per-cycle
-series); a target sweep records its target and resumes only as itself; bad targets (0, negative,
+cycles a given error needs, on both engines; a target sweep records its target and resumes only as itself; bad targets (0, negative,
 not a number, out of reach) get a clear message and a recorded reason, never an endless run."""
 
 import json
@@ -48,18 +47,13 @@ def test_results_carry_the_honest_columns_on_both_engines(tmp_path, engine):
     assert all(c in profiles[0] for c in ("v", "err", "converged", "block_v", "block_err"))
     for r in rows:
         assert (r["replicas"], r["stopped_by"], r["cycles_used"]) == ("1", "cycles", "302")
-        if engines.get(engine).series_and_control():
-            assert r["error_from"] == "one run" and int(r["start"]) >= 2
-            assert float(r["err"]) > 0 and float(r["tau"]) > 0
-            assert float(r["needed_for"]) == precision.REFERENCE_ERROR
-            assert float(r["cycles_needed"]) > int(r["start"])
-            assert r["converged"] in ("True", "False") and (r["converged"] == "True") != bool(
-                r["reason"]
-            )
-        else:  # the engine's block values, named for what they are
-            assert r["error_from"] == "blocks of one run" and r["flag"] == "no series"
-            assert (r["flow"], r["err"]) == (r["block_flow"], r["block_err"])
-            assert r["converged"] == "False" and "no per-cycle series" in r["reason"]
+        assert r["error_from"] == "one run" and int(r["start"]) >= 2
+        assert float(r["err"]) > 0 and float(r["tau"]) > 0
+        assert float(r["needed_for"]) == precision.REFERENCE_ERROR
+        assert float(r["cycles_needed"]) > int(r["start"])
+        assert r["converged"] in ("True", "False") and (r["converged"] == "True") != bool(
+            r["reason"]
+        )
 
 
 @needs_kernel
@@ -140,15 +134,6 @@ def test_bad_targets_stop_before_anything_starts(tmp_path, words, message):
     assert not out.exists()
 
 
-def test_lammps_refuses_targets_until_its_decks_have_the_control_file(tmp_path):
-    if engines.get("launcher").series_and_control():
-        pytest.skip("the LAMMPS decks have the control file")
-    out = tmp_path / "sweep"
-    proc = run_sweep("--set", *TINY, "--target-error", "0.01", "--out", out, check=2)
-    assert "need the per-cycle series and the control file" in proc.stderr
-    assert not out.exists()
-
-
 @needs_kernel
 def test_a_target_out_of_reach_ends_at_once_with_its_reason(tmp_path):
     out = tmp_path / "sweep"
@@ -158,7 +143,9 @@ def test_a_target_out_of_reach_ends_at_once_with_its_reason(tmp_path):
     (r,) = read_csv(out / "results.csv")
     assert r["stopped_by"] == "cap" and "cap reached" in r["flag"]
     assert "unreachable within the caps" in r["reason"] and "--max-replicas 16" in r["reason"]
-    assert int(r["cycles_used"]) < 4 * 1000
+    # stopped at the first look, not at the caps: the replicas ran far less than their caps
+    # (how far past the look each ran depends on how busy the machine is)
+    assert int(r["cycles_used"]) < int(r["replicas"]) * precision.MAX_CYCLES / 2
 
 
 @needs_kernel

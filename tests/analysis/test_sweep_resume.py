@@ -91,7 +91,8 @@ def test_resume_after_kill(tmp_path, uninterrupted, sig):
         if d.name in before:
             rec = json.loads((d / "done.json").read_text())
             summary = Summary.load(d).data
-            assert rec["flow"] == summary["overall"]["v"]
+            # the record keeps the engine's own block value of the run that finished
+            assert rec["block_flow"] == summary["overall"]["v"]
             assert summary["blocks_done"] == summary["blocks"]
         elif (d / "point.json").exists():
             (d / "leftover.txt").write_text("must be wiped before the point is redone\n")

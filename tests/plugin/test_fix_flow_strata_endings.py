@@ -333,15 +333,16 @@ velocity all set 0.5 0.0 0.0
 fix nve all nve
 fix two all enforce2d
 group grains type 1
-fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 100000 blocks 1 &
+fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 10000000 blocks 1 &
     summary summary.json heartbeat 0.2
-run 1000000
+run 100000000
 """
 
 
 def test_the_summary_is_refreshed_between_block_ends(tmp_path):
-    """One block of 100000 cycles: without block ends the summary is rewritten every heartbeat
-    (0.2 s here, 60 s by default) with the step reached."""
+    """One block of 10^7 cycles (far longer than the test waits on any machine): without block
+    ends the summary is rewritten every heartbeat (0.2 s here, 60 s by default) with the step
+    reached."""
     (tmp_path / "in.deck").write_text(HEARTBEAT_DECK.format(inputs=scene.INPUTS))
     proc = engines.start(
         engines.get("launcher").command() + ["-in", "in.deck", "-log", "none"],
