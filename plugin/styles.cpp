@@ -10,6 +10,7 @@
 #include "check_variable.h"
 #include "default_log.h"
 #include "fix_base_contact.h"
+#include "fix_flow_field.h"
 #include "fix_flow_strata.h"
 #include "fix_nve_disc.h"
 #include "fix_vibrate.h"
@@ -26,6 +27,11 @@ static Pair *gran_lj_creator(LAMMPS *lmp)
 static Fix *flow_strata_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixFlowStrata(lmp, argc, argv);
+}
+
+static Fix *flow_field_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixFlowField(lmp, argc, argv);
 }
 
 static Fix *vibrate_creator(LAMMPS *lmp, int argc, char **argv)
@@ -73,6 +79,13 @@ extern "C" void sawtooth_register_styles(void *lmp, void *handle, void *regfunc)
   plugin.info = "Stratified horizontal flow of a vibrated granular layer, in blocks "
                 "(sawtooth " SAWTOOTH_VERSION ")";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &flow_strata_creator;
+  (*register_style)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "flow/field";
+  plugin.info = "Flow field of a vibrated granular layer over one tooth and one base cycle, in "
+                "blocks (sawtooth " SAWTOOTH_VERSION ")";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &flow_field_creator;
   (*register_style)(&plugin, lmp);
 
   plugin.style = "fix";

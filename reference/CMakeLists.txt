@@ -21,6 +21,7 @@ function(sawtooth_ref_kernel library program)
     src/strata.cpp
     src/series.cpp
     src/measurement.cpp
+    src/flow_field.cpp
     src/data_file.cpp
     src/output.cpp
     src/run.cpp)

@@ -81,7 +81,8 @@ Measurement::Measurement(const Params &params, Seconds heartbeat)
     : params_(params), measuring_(params.measuring()), summaryPath_(inOut(params, "summary.json")),
       stepsPerCycle_(params.stepsPerCycle()), firstMeasured_(params.equilibrate * stepsPerCycle_),
       lastMeasured_(params.cycles * stepsPerCycle_),
-      blockSteps_(params.blockCycles() * stepsPerCycle_), totalSteps_(params.totalSteps()),
+      blockSteps_(params.blockCycles() * stepsPerCycle_),
+      fieldBlockSteps_(params.fieldBlockCycles() * stepsPerCycle_), totalSteps_(params.totalSteps()),
       heartbeat_(heartbeat), cycles_(seriesColumns(params.levelCount(), params.strata))
 {
 }
@@ -112,6 +113,22 @@ void Measurement::start(const Simulation &sim)
                   "# Chunk Coord1 Ncount vx density\n";
     writeFileAtomically(inOut(p, "strata.dat"), strataText_);
   }
+  if (p.field) {
+    FieldGrid grid;
+    grid.nx = p.fieldNx;
+    grid.nz = p.fieldNz;
+    grid.nphase = p.fieldNphase;
+    grid.toothWidth = sim.box().length / p.teeth;
+    grid.x0 = 0.0; // the base's valleys are at x = k w
+    grid.y0 = sim.valleyY();
+    grid.dz = p.dz;
+    grid.moving = p.fieldMoving;
+    grid.amplitude = p.amplitude;
+    grid.stepsPerCycle = stepsPerCycle_;
+    field_.emplace(grid);
+    field_->assignHeights(sim.grains().x);
+    writeField(sim.stepIndex());
+  }
   writeSeries();
   writeSummary();
   std::printf("measuring: %ld cycles, first %ld discarded, %ld blocks of %ld cycles; ", p.cycles,
@@ -137,9 +154,17 @@ bool Measurement::endOfStep(long step, const Grains &grains)
 {
   const long since = step - info_.firstStep;
   if (measuring_ && since <= lastMeasured_) recorder_->accumulate(grains.v, since > firstMeasured_);
+  if (field_ && since > firstMeasured_ && since <= lastMeasured_) {
+    field_->accumulate(since % stepsPerCycle_, grains);
+    if ((since - firstMeasured_) % fieldBlockSteps_ == 0) {
+      field_->closeBlock();
+      writeField(step);
+    }
+  }
   bool stop = false;
   if (since % stepsPerCycle_ == 0) stop = endOfCycle(step, since);
   if (measuring_ && opensCycle(since)) recorder_->assignLevels(grains.x);
+  if (field_ && opensCycle(since)) field_->assignHeights(grains.x);
   return stop;
 }
 
@@ -237,6 +262,7 @@ void Measurement::stopped(long step, const std::string &tag, const std::string &
   }
   try {
     writeSummary();
+    if (field_) writeField(step);
   } catch (const IoError &e) {
     tell(e);
   }
@@ -258,6 +284,7 @@ void Measurement::finish()
   const Params &p = params_;
   writeSeries();
   writeSummary();
+  if (field_) writeField(info_.step);
   const BlockStat overall = blocks_.overall();
   std::printf("overall flow: v = %.6g +- %.2g (%d blocks of %ld cycles)\n", overall.mean,
               overall.err, blocks_.blocksDone(), p.blockCycles());
@@ -360,6 +387,43 @@ void Measurement::writeSummary() const
   json["steps_per_second"] = jsonNumber(stepRate);
   json["grain_steps_per_second"] = jsonNumber(stepRate * info.grains);
   writeFileAtomically(summaryPath_, jsonText(json, 2) + "\n");
+}
+
+// field.json with fix flow/field's keys, and the sums in field.npy beside it.
+void Measurement::writeField(long step) const
+{
+  const Params &p = params_;
+  const RunInfo &info = info_;
+  writeFileAtomically(inOut(p, "field.npy"), field_->npy());
+  const Json described = field_->describe();
+  Json json = Json::object();
+  json["engine"] = "reference";
+  json["status"] = info.status;
+  json["finished"] = info.status == "finished";
+  json["stop"] = info.status == "stopped"
+                     ? Json{{"tag", info.stopTag}, {"message", info.stopMessage}}
+                     : Json(nullptr);
+  json["step"] = step;
+  json["steps_per_cycle"] = info.stepsPerCycle;
+  json["dt_used"] = jsonNumber(info.dtUsed);
+  json["origin"] = info.firstStep;
+  json["grains"] = info.grains;
+  json["box_length"] = jsonNumber(info.box.length);
+  json["grid"] = described["grid"];
+  json["phase_steps"] = described["phase_steps"];
+  json["equilibrate"] = p.equilibrate;
+  json["cycles"] = p.cycles;
+  json["blocks"] = p.fieldBlockCount();
+  json["block_cycles"] = p.fieldBlockCycles();
+  json["blocks_done"] = field_->blocksDone();
+  json["data"] = described["data"];
+  Json ends = Json::array();
+  for (long b = 1; b <= field_->blocksDone(); ++b)
+    ends.push_back(info.firstStep + (p.equilibrate + b * p.fieldBlockCycles()) * stepsPerCycle_);
+  json["block_end_steps"] = ends;
+  json["above"] = described["above"];
+  json["total"] = described["total"];
+  writeFileAtomically(inOut(p, "field.json"), jsonText(json, 2) + "\n");
 }
 
 } // namespace sawtooth_ref

@@ -302,6 +302,12 @@ std::vector<Option> optionTable(Params &p)
       optionalInteger("nlevels", p.nlevels, 1, 1e5, true),
       integer("seed", p.seed, 1, 9e8, "LAMMPS's generator takes no other"),
       choice<bool>("strata", p.strata, {{"yes", true}, {"no", false}}),
+      choice<bool>("field", p.field, {{"no", false}, {"yes", true}}),
+      integer("field_nx", p.fieldNx, 1, 10000, "field bins across a tooth"),
+      integer("field_nz", p.fieldNz, 1, 10000, "field bins of height dz"),
+      integer("field_nphase", p.fieldNphase, 1, 10000, "field phase bins, at most steps per cycle"),
+      choice<bool>("field_height", p.fieldMoving, {{"cycle", false}, {"moving", true}}),
+      optionalInteger("field_blocks", p.fieldBlocks, 1, 1e5, true),
       choice<ArmRule>("arms", p.arms, {{"contact", ArmRule::Contact}, {"radius", ArmRule::Radius}}),
       real("overlap_limit", p.overlapLimit, belowOne, "0 disables the check"),
       real("step_limit", p.stepLimit, belowOne,
@@ -373,6 +379,17 @@ void checkConsistency(const Params &p)
           << " = " << p.cycles - p.equilibrate << "; allowed: a divisor of cycles - equilibrate";
       throw UsageError(msg.str());
     }
+    if (p.field && (p.cycles - p.equilibrate) % p.fieldBlockCount() != 0) {
+      msg << "option --field_blocks: value '" << p.fieldBlockCount()
+          << "' does not divide cycles - equilibrate = " << p.cycles - p.equilibrate
+          << "; allowed: a divisor of cycles - equilibrate";
+      throw UsageError(msg.str());
+    }
+  }
+  if (p.field && p.fieldNphase > stepsPerCycle) {
+    msg << "option --field_nphase: value '" << p.fieldNphase
+        << "' is out of range; allowed: at most the steps per cycle, " << stepsPerCycle;
+    throw UsageError(msg.str());
   }
 }
 

@@ -23,9 +23,19 @@ std::vector<std::string> seriesColumns(int nlevels, bool stratified)
 
 std::string npyMatrix(const std::vector<double> &values, std::size_t columns)
 {
-  const std::size_t rows = columns > 0 ? values.size() / columns : 0;
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" +
-                       std::to_string(rows) + ", " + std::to_string(columns) + "), }";
+  return npyArray(values, {columns > 0 ? values.size() / columns : 0, columns});
+}
+
+std::string npyArray(const std::vector<double> &values, const std::vector<std::size_t> &shape)
+{
+  std::size_t size = 1;
+  std::string dims;
+  for (const std::size_t n : shape) {
+    size *= n;
+    dims += std::to_string(n) + ", ";
+  }
+  if (shape.size() > 1) dims.erase(dims.size() - 2); // (n,) for one axis, else (a, b, ...)
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + dims + "), }";
   // magic (6) + version (2) + header length (2) + header, padded with spaces and ended by a
   // newline to a multiple of 64 bytes, as NumPy aligns it
   const std::size_t prefix = 10;
@@ -35,8 +45,8 @@ std::string npyMatrix(const std::vector<double> &values, std::size_t columns)
   out += static_cast<char>(header.size() & 0xff);
   out += static_cast<char>(header.size() >> 8);
   out += header;
-  out.reserve(out.size() + 8 * rows * columns);
-  for (std::size_t k = 0; k < rows * columns; ++k) {
+  out.reserve(out.size() + 8 * size);
+  for (std::size_t k = 0; k < size; ++k) {
     std::uint64_t bits;
     std::memcpy(&bits, &values[k], sizeof bits);
     for (int b = 0; b < 8; ++b) // little-endian, whatever the machine's order

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "sawtooth_ref/files.h"
+#include "sawtooth_ref/flow_field.h"
 #include "sawtooth_ref/integrator.h"
 #include "sawtooth_ref/params.h"
 #include "sawtooth_ref/series.h"
@@ -47,7 +48,8 @@ struct RunInfo {
 // minimum that opens the cycle; every block_cycles cycles a block closes, its record goes to
 // strata.dat and the summary is replaced. Every cycle from step 0 on gives a row of the series
 // (series.npy), written at the end of the equilibration, at every block end and when the run
-// ends. Without measuring (--steps alone) it writes nothing and only reports progress.
+// ends. With --field yes the flow field's sums go to their own blocks (field.npy, field.json,
+// written at the start, at each of its block ends and when the run ends). Without measuring (--steps alone) it writes nothing and only reports progress.
 class Measurement {
 public:
   using Seconds = std::chrono::duration<double>;
@@ -85,6 +87,8 @@ private:
   void beat(long step);
   void writeSeries() const;
   void writeSummary() const;
+  // field.npy and field.json (--field yes), replaced atomically.
+  void writeField(long step) const;
   double secondsStepping() const;
 
   const Params &params_;
@@ -95,10 +99,12 @@ private:
   const long firstMeasured_;
   const long lastMeasured_;
   const long blockSteps_;
+  const long fieldBlockSteps_;
   const long totalSteps_;
   const Seconds heartbeat_;
   RunInfo info_;
   std::optional<FlowRecorder> recorder_;
+  std::optional<FieldRecorder> field_; // --field yes
   BlockSeries blocks_;
   CycleSeries cycles_;
   std::string strataText_; // strata.dat as it stands: replaced whole at each block end

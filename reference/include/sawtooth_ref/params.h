@@ -59,6 +59,13 @@ struct Params {
   std::optional<int> nlevels;
   std::uint64_t seed = 12345;
   bool strata = true;
+  // The flow field (field.json, field.npy): bins across a tooth, of height dz, of the phase.
+  bool field = false;
+  int fieldNx = 20;
+  int fieldNz = 20;
+  int fieldNphase = 8;
+  bool fieldMoving = false; // height above the base where it is now, else at the cycle's start
+  std::optional<long> fieldBlocks; // auto: blocks
 
   // Files.
   std::string out = "runs/scene";
@@ -84,6 +91,8 @@ struct Params {
   bool measuring() const { return !steps || cyclesGiven; }
   long totalSteps() const;
   long blockCycles() const { return (cycles - equilibrate) / blocks; }
+  long fieldBlockCount() const { return fieldBlocks.value_or(blocks); }
+  long fieldBlockCycles() const { return (cycles - equilibrate) / fieldBlockCount(); }
   bool controlled() const { return control != "none"; }
   // Top of the box for the built scene, the deck's formula: valley + tooth_height + 2A + 3 h
   // + 2 (2 pi f A)^2/g + 20, the highest a grain thrown up by the base flies. Needs g > 0.

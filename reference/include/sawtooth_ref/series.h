@@ -17,6 +17,8 @@ std::vector<std::string> seriesColumns(int nlevels, bool stratified);
 // A matrix of doubles (rows x columns, row after row) in NumPy's .npy format version 1.0:
 // dtype '<f8', C order.
 std::string npyMatrix(const std::vector<double> &values, std::size_t columns);
+// An array of any shape (C order: the last axis varies fastest) in the same format.
+std::string npyArray(const std::vector<double> &values, const std::vector<std::size_t> &shape);
 
 class CycleSeries {
 public:

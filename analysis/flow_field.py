@@ -1,0 +1,165 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""The flow field of a run (field.json and field.npy, written alike by fix flow/field and by
+sawtooth-ref --field yes): the per-block sums per bin of (phase, height, x across one tooth), and
+the fields made from them (density, velocity, temperature) with errors from the block series
+(analysis/uncertainty.py: reblocking of the block values)."""
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from analysis import uncertainty
+
+QUANTITIES = ("count", "sum_vx", "sum_vy", "sum_m", "sum_mvx", "sum_mvy", "sum_mv2")
+
+
+@dataclass(frozen=True)
+class Field:
+    """A run's field: meta is field.json, sums the array of shape (block, quantity, phase, z,
+    x) of field.npy."""
+
+    meta: dict
+    sums: np.ndarray
+
+    @classmethod
+    def load(cls, path) -> "Field":
+        """From field.json (or the run directory holding it) and the .npy it names."""
+        path = Path(path)
+        if path.is_dir():
+            path = path / "field.json"
+        meta = json.loads(path.read_text())
+        sums = np.load(path.parent / meta["data"]["file"])
+        if tuple(meta["data"]["quantities"]) != QUANTITIES:
+            raise ValueError(f"{path}: quantities {meta['data']['quantities']}, not {QUANTITIES}")
+        if list(sums.shape) != list(meta["data"]["shape"]):
+            raise ValueError(
+                f"{path}: the data has shape {sums.shape}, the description says "
+                f"{meta['data']['shape']} (a file of another write?)"
+            )
+        return cls(meta, sums)
+
+    def __getitem__(self, name) -> np.ndarray:
+        """The per-block sums of one quantity, shape (block, phase, z, x)."""
+        return self.sums[:, QUANTITIES.index(name)]
+
+    @property
+    def grid(self) -> dict:
+        return self.meta["grid"]
+
+    @property
+    def blocks_done(self) -> int:
+        return self.sums.shape[0]
+
+    def z_centres(self) -> np.ndarray:
+        g = self.grid
+        return (np.arange(g["nz"]) + 0.5) * g["dz"]
+
+    def x_centres(self) -> np.ndarray:
+        g = self.grid
+        return (np.arange(g["nx"]) + 0.5) * g["tooth_width"] / g["nx"]
+
+    def phase_centres(self) -> np.ndarray:
+        """Phase bin p holds the steps k of a cycle with floor(nphase (k mod N) / N) = p."""
+        return (np.arange(self.grid["nphase"]) + 0.5) / self.grid["nphase"]
+
+    def steps(self) -> np.ndarray:
+        """Steps per block in each phase bin, shape (phase,)."""
+        return self.meta["block_cycles"] * np.asarray(self.meta["phase_steps"], float)
+
+
+def level_flows(field: Field) -> np.ndarray:
+    """Per block and height bin, sum vx / count over x and phase, shape (block, z): with height
+    cycle and the levels' y0 and dz, fix flow/strata's level velocities (nan for an empty bin)."""
+    s = field["sum_vx"].sum(axis=(1, 3))
+    c = field["count"].sum(axis=(1, 3))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(c > 0, s / np.where(c > 0, c, 1.0), np.nan)
+
+
+def level_counts(field: Field) -> np.ndarray:
+    """Mean grain number per block and height bin (fix flow/strata's Ncount), shape (block, z)."""
+    steps = field.meta["block_cycles"] * field.meta["steps_per_cycle"]
+    return field["count"].sum(axis=(1, 3)) / steps
+
+
+def density(field: Field) -> np.ndarray:
+    """Mean number of grains per unit area in each bin, per block: count / (steps of the bin's
+    phase x bin area x teeth), shape (block, phase, z, x)."""
+    g = field.grid
+    teeth = field.meta["box_length"] / g["tooth_width"]
+    area = g["tooth_width"] / g["nx"] * g["dz"] * teeth
+    return field["count"] / (field.steps()[None, :, None, None] * area)
+
+
+@dataclass(frozen=True)
+class Mapped:
+    """A field's mean per bin (phase, z, x) over the blocks, its error and whether the error is
+    converged (uncertainty.Estimate.converged); nan where a bin held no grain."""
+
+    mean: np.ndarray
+    err: np.ndarray
+    converged: np.ndarray
+
+
+def _per_bin(field, estimate) -> Mapped:
+    shape = field.sums.shape[2:]
+    mean, err, conv = np.full(shape, np.nan), np.full(shape, np.nan), np.zeros(shape, bool)
+    counts = field["count"]
+    for idx in np.ndindex(*shape):
+        c = counts[(slice(None),) + idx]
+        if field.blocks_done < 2 or not c.sum() > 0:
+            continue
+        e = estimate((slice(None),) + idx)
+        if e is not None:
+            mean[idx], err[idx], conv[idx] = e.mean, e.error, e.converged
+    return Mapped(mean, err, conv)
+
+
+def velocity(field: Field, component="vx") -> Mapped:
+    """The number-weighted mean velocity sum v / count per bin (the levels' convention) and its
+    error: the delta-method error of the ratio of the block sums (uncertainty.ratio_error)."""
+    s = field["sum_" + component]
+    c = field["count"]
+    return _per_bin(field, lambda i: uncertainty.ratio_error(s[i], c[i]))
+
+
+def block_temperature(field: Field) -> np.ndarray:
+    """Per block and bin, the kinetic temperature in the frame of the bin's centre of mass,
+    T = (sum m v^2 - |sum m v|^2 / sum m) / (2 count) (two degrees of freedom), nan where empty."""
+    m = field["sum_m"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        internal = field["sum_mv2"] - (field["sum_mvx"] ** 2 + field["sum_mvy"] ** 2) / m
+        return np.where(field["count"] > 0, internal / (2.0 * field["count"]), np.nan)
+
+
+def temperature(field: Field) -> Mapped:
+    """The temperature per bin, mean of the block values (blocks in which the bin held grains)
+    and its reblocked error (uncertainty.mean_error)."""
+    t = block_temperature(field)
+
+    def estimate(i):
+        x = t[i][np.isfinite(t[i])]
+        return uncertainty.mean_error(x) if x.size >= 2 else None
+
+    return _per_bin(field, estimate)
+
+
+def summary_line(field: Field) -> str:
+    """What the file holds, in one line."""
+    g = field.grid
+    return (
+        f"{field.meta['engine']} field, {field.meta['status']}: {field.blocks_done} of "
+        f"{field.meta['blocks']} blocks of {field.meta['block_cycles']} cycles; "
+        f"{g['nx']} x {g['nz']} x {g['nphase']} bins (x, z, phase), w = {g['tooth_width']:g}, "
+        f"dz = {g['dz']:g}, height {g['height']}; "
+        f"{_fraction(field):.3g} of the grain-steps above the top bin"
+    )
+
+
+def _fraction(field: Field) -> float:
+    total = float(np.sum(field.meta["total"]))
+    return float(np.sum(field.meta["above"])) / total if total > 0 else math.nan

@@ -1,0 +1,476 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
+/* fix flow/field: per-bin sums of (x mod tooth width, height, phase) over the measured cycles,
+   in blocks reduced over the ranks at each block end; the per-block sums as a .npy array and the
+   run's description and status as JSON beside it; restart state (protocol checked). */
+
+#include "fix_flow_field.h"
+
+#include "output_files.h"
+#include "strata_stats.h"
+#include "style_args.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "group.h"
+#include "memory.h"
+#include "update.h"
+
+#include "fmt/format.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using Sawtooth::Json;
+using Sawtooth::json_number;
+
+static const char *const CMD = "fix flow/field";
+static const char *const USAGE =
+    "fix ID group flow/field N y0 w nx dz nz nphase [origin step] [equilibrate M] [cycles C] "
+    "[blocks B] [height cycle|moving] [amplitude A] [xorigin x0] [file path.json]";
+static const char *const QUANTITY_NAMES[FixFlowField::QUANTITIES] = {
+    "count", "sum_vx", "sum_vy", "sum_m", "sum_mvx", "sum_mvy", "sum_mv2"};
+
+FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), origin(0), x0(0.0), amplitude(0.0), equilibrate(100), cycles(1000),
+    blocks(10), moving(false), zbin(nullptr), blocks_done(0), restored(false), ngrains(0),
+    status(Status::RUNNING), file_started(false)
+{
+  if (narg < 10) error->all(FLERR, "Illegal {} command: expected {}", CMD, USAGE);
+  using Sawtooth::integer_arg;
+  using Sawtooth::real_arg;
+  steps_per_cycle = integer_arg(error, CMD, "N (steps per base cycle)", arg[3], 1, 1000000000);
+  y0 = real_arg(error, CMD, "y0", arg[4], {-Sawtooth::INF, Sawtooth::INF, true, true});
+  tooth_width = real_arg(error, CMD, "w (tooth width)", arg[5], Sawtooth::positive());
+  nx = integer_arg(error, CMD, "nx (bins across a tooth)", arg[6], 1, 10000);
+  dz = real_arg(error, CMD, "dz (bin height)", arg[7], Sawtooth::positive());
+  nz = integer_arg(error, CMD, "nz (height bins)", arg[8], 1, 10000);
+  nphase = integer_arg(error, CMD, "nphase (phase bins)", arg[9], 1, 10000);
+
+  bool amplitude_given = false;
+  for (int iarg = 10; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg) error->all(FLERR, "{}: keyword {} needs a value; {}", CMD, key, USAGE);
+    const char *value = arg[iarg + 1];
+    if (key == "origin")
+      origin = integer_arg(error, CMD, "origin", value, 0, 1000000000000L);
+    else if (key == "equilibrate")
+      equilibrate = integer_arg(error, CMD, "equilibrate", value, 0, 100000000);
+    else if (key == "cycles")
+      cycles = integer_arg(error, CMD, "cycles", value, 1, 100000000);
+    else if (key == "blocks")
+      blocks = integer_arg(error, CMD, "blocks", value, 1, 100000);
+    else if (key == "height") {
+      if (strcmp(value, "cycle") && strcmp(value, "moving"))
+        error->all(FLERR, "{}: height = {} is not allowed; it must be cycle or moving", CMD, value);
+      moving = strcmp(value, "moving") == 0;
+    } else if (key == "amplitude") {
+      amplitude = real_arg(error, CMD, "amplitude", value, Sawtooth::non_negative());
+      amplitude_given = true;
+    } else if (key == "xorigin")
+      x0 = real_arg(error, CMD, "xorigin", value, {-Sawtooth::INF, Sawtooth::INF, true, true});
+    else if (key == "file")
+      file = value;
+    else
+      error->all(FLERR, "{}: unknown keyword {}; {}", CMD, key, USAGE);
+  }
+  if (nphase > steps_per_cycle)
+    error->all(FLERR, "{}: nphase = {} must not exceed N = {}: a phase bin needs a step", CMD,
+               nphase, steps_per_cycle);
+  if (equilibrate >= cycles)
+    error->all(FLERR, "{}: equilibrate = {} must be smaller than cycles = {}", CMD, equilibrate,
+               cycles);
+  if ((cycles - equilibrate) % blocks)
+    error->all(FLERR,
+               "{}: blocks = {} does not divide the {} measured cycles (cycles {} - "
+               "equilibrate {}); choose blocks among the divisors",
+               CMD, blocks, cycles - equilibrate, cycles, equilibrate);
+  block_cycles = (cycles - equilibrate) / blocks;
+  if (moving != amplitude_given)
+    error->all(FLERR, "{}: {}", CMD,
+               moving ? "height moving needs the base's amplitude (keyword amplitude A)"
+                      : "amplitude is the moving base's: it needs height moving");
+  const std::string suffix = ".json";
+  if (file.size() <= suffix.size() || file.compare(file.size() - suffix.size(), suffix.size(), suffix))
+    error->all(FLERR, "{}: file = '{}' must be given and end in .json (the sums go beside it, in "
+               "the same name ending in .npy)", CMD, file);
+
+  // steps of a cycle in each phase bin: a cycle's steps are 1..N after its base minimum, step N
+  // being the next minimum (phase 0)
+  phase_steps.assign(nphase, 0);
+  for (bigint k = 1; k <= steps_per_cycle; k++)
+    phase_steps[(k % steps_per_cycle) * nphase / steps_per_cycle]++;
+
+  nevery = 1;
+  restart_global = 1;
+  restart_peratom = 1;
+  acc.assign(acc_size(), 0.0);
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; i++) zbin[i] = -1.0;
+  Sawtooth::add_stop_listener(&FixFlowField::on_stop, this);
+}
+
+FixFlowField::~FixFlowField()
+{
+  Sawtooth::remove_stop_listener(this);
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(zbin);
+}
+
+int FixFlowField::setmask()
+{
+  return END_OF_STEP;
+}
+
+void FixFlowField::on_stop(void *self, const std::string &message)
+{
+  static_cast<FixFlowField *>(self)->stopped(message);
+}
+
+// The finished blocks live on rank 0: only there can the file say that the run stopped.
+void FixFlowField::stopped(const std::string &message)
+{
+  if (status != Status::RUNNING) return;
+  status = Status::STOPPED;
+  stop_tag = Sawtooth::stop_tag(message);
+  stop_message = message;
+  if (comm->me == 0 && file_started) write_files();
+}
+
+void FixFlowField::init()
+{
+  ngrains = group->count(igroup);
+  if (ngrains == 0)
+    error->all(FLERR, "{}: group {} has no atoms: the fix needs the grains", CMD,
+               group->names[igroup]);
+  if (!file_started) {
+    if (blocks_done == blocks) status = Status::FINISHED;
+    file_started = true;
+    if (comm->me == 0) write_files();
+  }
+}
+
+void FixFlowField::setup(int)
+{
+  const bigint since = update->ntimestep - origin;
+  // without its sums from a restart file, a fix defined after the measurement began would give
+  // a first block that lacks steps
+  if (!restored && since > equilibrate * steps_per_cycle && since < cycles * steps_per_cycle)
+    error->all(FLERR,
+               "{}: defined at step {}, after the measurement began (step {}), and not "
+               "continued from a restart file of this fix: its block would lack steps",
+               CMD, update->ntimestep, origin + equilibrate * steps_per_cycle);
+  if (since >= 0 && since % steps_per_cycle == 0) assign_heights();
+  if (status == Status::STOPPED && stop_tag == "incomplete") {
+    status = Status::RUNNING;
+    stop_tag.clear();
+    stop_message.clear();
+  }
+  if (blocks_done == blocks) status = Status::FINISHED;
+  if (comm->me == 0) write_files();
+}
+
+void FixFlowField::post_run()
+{
+  if (status != Status::RUNNING) return;
+  status = Status::STOPPED;
+  stop_tag = "incomplete";
+  stop_message = fmt::format("the run command ended on step {} after {} of {} blocks",
+                             update->ntimestep, blocks_done, blocks);
+  if (comm->me == 0) write_files();
+}
+
+// 'height cycle': the height bin at the base minimum, kept for the cycle (the levels of fix
+// flow/strata when dz and y0 are theirs)
+void FixFlowField::assign_heights()
+{
+  if (moving) return;
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++)
+    zbin[i] = (mask[i] & groupbit) ? Sawtooth::level_of(x[i][1], y0, dz, nz) : -1;
+}
+
+void FixFlowField::end_of_step()
+{
+  const bigint since = update->ntimestep - origin;
+  if (since <= 0) return;
+  const bigint cycle = (since - 1) / steps_per_cycle;
+  const bool cycle_end = since % steps_per_cycle == 0;
+  if (cycle >= equilibrate && cycle < cycles) {
+    accumulate(since - cycle * steps_per_cycle);
+    if (cycle_end && (cycle + 1 - equilibrate) % block_cycles == 0) finish_block();
+  }
+  if (cycle_end) assign_heights();
+}
+
+// One step, k = 1..N steps after the cycle's base minimum.
+void FixFlowField::accumulate(bigint k)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const int *mask = atom->mask;
+  const double *rmass = atom->rmass;
+  const double *mass = atom->mass;
+  const int *type = atom->type;
+  const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
+  const bigint in_cycle = k % steps_per_cycle;
+  const int phase = (int) (in_cycle * nphase / steps_per_cycle);
+  // the valley line now: the base is at A (1 - cos 2 pi t/T) above its lowest position
+  const double valley =
+      y0 + (moving ? amplitude * (1.0 - std::cos(2.0 * M_PI * (double) in_cycle /
+                                                 (double) steps_per_cycle))
+                   : 0.0);
+  double *sums = acc.data() + (size_t) QUANTITIES * phase * nz * nx;
+  double above = 0.0, total = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    total += 1.0;
+    const int iz = moving ? Sawtooth::level_of(x[i][1], valley, dz, nz) : (int) zbin[i];
+    if (iz < 0 || iz >= nz) {
+      above += 1.0;
+      continue;
+    }
+    const double u = (x[i][0] - x0) / tooth_width;
+    int ix = (int) ((u - std::floor(u)) * nx);
+    if (ix >= nx) ix = nx - 1;    // u - floor(u) rounds to 1 for u just below a whole number
+    const double vx = v[i][0], vy = v[i][1];
+    const double m = rmass ? rmass[i] : mass[type[i]];
+    double *b = sums + (size_t) QUANTITIES * (iz * nx + ix);
+    b[0] += 1.0;
+    b[1] += vx;
+    b[2] += vy;
+    b[3] += m;
+    b[4] += m * vx;
+    b[5] += m * vy;
+    b[6] += m * (vx * vx + vy * vy);
+  }
+  acc[acc.size() - 2] += above;
+  acc[acc.size() - 1] += total;
+}
+
+void FixFlowField::finish_block()
+{
+  std::vector<double> global(acc.size());
+  MPI_Reduce(acc.data(), global.data(), (int) acc.size(), MPI_DOUBLE, MPI_SUM, 0, world);
+  std::fill(acc.begin(), acc.end(), 0.0);
+  blocks_done++;
+  if (blocks_done == blocks) status = Status::FINISHED;
+  if (comm->me != 0) return;
+  block_sums.push_back(std::move(global));
+  write_files();
+}
+
+/* ---------------------------------------------------------------------- */
+
+// The sums as a little-endian float64 array of shape (blocks done, quantity, phase, z, x).
+static std::string npy(const std::vector<std::vector<double>> &blocks, int quantities,
+                       int nphase, int nz, int nx)
+{
+  std::string header = fmt::format(
+      "{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}, {}, {}, {}), }}",
+      blocks.size(), quantities, nphase, nz, nx);
+  // magic (6) + version (2) + header length (2) + header, padded with spaces to 64 bytes, '\n'
+  const size_t unpadded = 10 + header.size() + 1;
+  header.append((64 - unpadded % 64) % 64, ' ');
+  header += '\n';
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out += (char) (header.size() & 0xff);
+  out += (char) (header.size() >> 8);
+  out += header;
+  // accumulated bin after bin, each bin's quantities together; written quantity after quantity
+  const size_t bins = (size_t) nphase * nz * nx;
+  for (const auto &b : blocks)
+    for (int q = 0; q < quantities; q++)
+      for (size_t bin = 0; bin < bins; bin++) {
+        uint64_t bits;
+        std::memcpy(&bits, &b[bin * quantities + q], sizeof bits);
+        for (int byte = 0; byte < 8; byte++) out += (char) ((bits >> (8 * byte)) & 0xff);
+      }
+  return out;
+}
+
+void FixFlowField::write_files() const
+{
+  static const char *const STATUS[] = {"running", "finished", "stopped"};
+  const std::string data = file.substr(0, file.size() - 5) + ".npy";
+  if (!Sawtooth::write_atomically(data, npy(block_sums, QUANTITIES, nphase, nz, nx)))
+    error->one(FLERR, "{}: cannot write {}: {}", CMD, data, strerror(errno));
+  Json j;
+  j["engine"] = "lammps";
+  j["status"] = STATUS[(int) status];
+  j["finished"] = status == Status::FINISHED;
+  j["stop"] = status == Status::STOPPED ? Json{{"tag", stop_tag}, {"message", stop_message}}
+                                        : Json(nullptr);
+  j["step"] = update->ntimestep;
+  j["steps_per_cycle"] = steps_per_cycle;
+  j["dt_used"] = json_number(update->dt);
+  j["origin"] = origin;
+  j["grains"] = ngrains;
+  j["box_length"] = json_number(domain->xprd);
+  j["grid"] = {{"nx", nx},
+               {"nz", nz},
+               {"nphase", nphase},
+               {"tooth_width", json_number(tooth_width)},
+               {"xorigin", json_number(x0)},
+               {"y0", json_number(y0)},
+               {"dz", json_number(dz)},
+               {"height", moving ? "moving" : "cycle"},
+               {"amplitude", json_number(amplitude)}};
+  j["phase_steps"] = phase_steps;
+  j["equilibrate"] = equilibrate;
+  j["cycles"] = cycles;
+  j["blocks"] = blocks;
+  j["block_cycles"] = block_cycles;
+  j["blocks_done"] = block_sums.size();
+  Json names = Json::array();
+  for (const char *name : QUANTITY_NAMES) names.push_back(name);
+  const size_t slash = data.find_last_of('/');
+  j["data"] = {{"file", slash == std::string::npos ? data : data.substr(slash + 1)},
+               {"shape", {block_sums.size(), QUANTITIES, nphase, nz, nx}},
+               {"axes", {"block", "quantity", "phase", "z", "x"}},
+               {"quantities", names}};
+  Json above = Json::array(), total = Json::array(), end_step = Json::array();
+  for (size_t b = 0; b < block_sums.size(); b++) {
+    above.push_back(json_number(block_sums[b][block_sums[b].size() - 2]));
+    total.push_back(json_number(block_sums[b][block_sums[b].size() - 1]));
+    end_step.push_back(origin +
+                       (equilibrate + (bigint) (b + 1) * block_cycles) * steps_per_cycle);
+  }
+  j["block_end_steps"] = end_step;
+  j["above"] = above;
+  j["total"] = total;
+  const std::string text = j.dump(2, ' ', true, Json::error_handler_t::replace) + "\n";
+  if (!Sawtooth::write_atomically(file, text))
+    error->one(FLERR, "{}: cannot write {}: {}", CMD, file, strerror(errno));
+}
+
+/* ----------------------------------------------------------------------
+   restart: format mark, protocol (checked on reading), blocks done, the partial block's sums
+   (reduced), the finished blocks' sums
+------------------------------------------------------------------------- */
+
+static constexpr double RESTART_FORMAT = -1.0;
+
+// What a continued run must keep, in restart order.
+std::vector<std::pair<const char *, double>> FixFlowField::protocol() const
+{
+  return {{"N", (double) steps_per_cycle},
+          {"origin", (double) origin},
+          {"y0", y0},
+          {"w", tooth_width},
+          {"nx", (double) nx},
+          {"dz", dz},
+          {"nz", (double) nz},
+          {"nphase", (double) nphase},
+          {"height moving", moving ? 1.0 : 0.0},
+          {"amplitude", amplitude},
+          {"xorigin", x0},
+          {"equilibrate", (double) equilibrate},
+          {"cycles", (double) cycles},
+          {"blocks", (double) blocks}};
+}
+
+void FixFlowField::write_restart(FILE *fp)
+{
+  std::vector<double> partial(acc.size());
+  MPI_Reduce(acc.data(), partial.data(), (int) acc.size(), MPI_DOUBLE, MPI_SUM, 0, world);
+  if (comm->me != 0) return;
+  std::vector<double> list = {RESTART_FORMAT};
+  for (const auto &p : protocol()) list.push_back(p.second);
+  list.push_back((double) block_sums.size());
+  list.insert(list.end(), partial.begin(), partial.end());
+  for (const auto &b : block_sums) list.insert(list.end(), b.begin(), b.end());
+  const int size = (int) (list.size() * sizeof(double));
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list.data(), sizeof(double), list.size(), fp);
+}
+
+void FixFlowField::restart(char *buf)
+{
+  const double *list = (const double *) buf;
+  int n = 0;
+  const double format = list[n++];
+  if (format != RESTART_FORMAT)
+    error->all(FLERR,
+               "{}: the restart file has fix flow/field data of format {}, but this version "
+               "reads format {} only: start a new run",
+               CMD, -format, -RESTART_FORMAT);
+  for (const auto &p : protocol()) {
+    const double then = list[n++];
+    if (then != p.second)
+      error->all(FLERR,
+                 "{}: the restart file was written with {} = {}, but the fix now has {}; a "
+                 "continued run must keep the field's grid and protocol",
+                 CMD, p.first, then, p.second);
+  }
+  blocks_done = (int) list[n++];
+  // the partial sums are counted once, on rank 0; the finished blocks are kept there
+  for (size_t k = 0; k < acc.size(); k++) acc[k] = comm->me == 0 ? list[n + k] : 0.0;
+  n += (int) acc.size();
+  block_sums.clear();
+  for (int b = 0; b < blocks_done && comm->me == 0; b++)
+    block_sums.emplace_back(list + n + (size_t) b * acc.size(),
+                            list + n + (size_t) (b + 1) * acc.size());
+  restored = true;
+}
+
+/* ----------------------------------------------------------------------
+   per-atom height bin: follows its atom through exchange, sorting and restart
+------------------------------------------------------------------------- */
+
+void FixFlowField::grow_arrays(int nmax)
+{
+  memory->grow(zbin, nmax, "flow/field:zbin");
+}
+
+void FixFlowField::copy_arrays(int i, int j, int)
+{
+  zbin[j] = zbin[i];
+}
+
+void FixFlowField::set_arrays(int i)
+{
+  zbin[i] = -1.0;
+}
+
+int FixFlowField::pack_exchange(int i, double *buf)
+{
+  buf[0] = zbin[i];
+  return 1;
+}
+
+int FixFlowField::unpack_exchange(int nlocal, double *buf)
+{
+  zbin[nlocal] = buf[0];
+  return 1;
+}
+
+int FixFlowField::pack_restart(int i, double *buf)
+{
+  buf[0] = 2;
+  buf[1] = zbin[i];
+  return 2;
+}
+
+void FixFlowField::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int k = 0; k < nth; k++) m += (int) extra[nlocal][m];
+  zbin[nlocal] = extra[nlocal][m + 1];
+}
+
+double FixFlowField::memory_usage()
+{
+  return (double) atom->nmax * sizeof(double) +
+         (double) (block_sums.size() + 1) * acc.size() * sizeof(double);
+}

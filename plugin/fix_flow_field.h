@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Copyright (C) 2026 the sawtooth authors; see LICENSE
+/* fix flow/field: the phase- and space-resolved flow field of a vibrated granular layer. Every
+   step of the measured cycles each grain adds its count, velocity, mass and kinetic energy to
+   the bin of (x folded onto one tooth, height above the valley line, phase of the base cycle);
+   the sums are kept per block, so that errors come from block values. */
+
+#ifndef SAWTOOTH_FIX_FLOW_FIELD_H
+#define SAWTOOTH_FIX_FLOW_FIELD_H
+
+#include "fix.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixFlowField : public Fix {
+ public:
+  FixFlowField(class LAMMPS *, int, char **);
+  ~FixFlowField() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void end_of_step() override;
+  void post_run() override;
+
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override { return 2; }
+  int maxsize_restart() override { return 2; }
+  double memory_usage() override;
+
+  // the sums kept per bin, in this order (also the names in the file)
+  static constexpr int QUANTITIES = 7;
+
+ private:
+  // parameters
+  bigint steps_per_cycle, origin;
+  double y0, tooth_width, dz, x0, amplitude;
+  int nx, nz, nphase, equilibrate, cycles, blocks, block_cycles;
+  bool moving;    // height above the moving base at each step, else at the cycle's start
+  std::string file;
+
+  // per-atom height bin of the current cycle ('height cycle'; as double for exchange buffers)
+  double *zbin;
+  // this rank's sums of the current block: QUANTITIES per bin, then the grain-steps above the
+  // top bin and all grain-steps
+  std::vector<double> acc;
+  // finished blocks, reduced (rank 0 only): the bins' sums, the above and total grain-steps
+  std::vector<std::vector<double>> block_sums;
+  int blocks_done;
+  std::vector<bigint> phase_steps;    // steps of one cycle in each phase bin
+  bool restored;                      // the sums come from a restart file
+  bigint ngrains;
+
+  enum class Status { RUNNING, FINISHED, STOPPED } status;
+  std::string stop_tag, stop_message;
+  bool file_started;
+
+  int bins() const { return nx * nz * nphase; }
+  int acc_size() const { return QUANTITIES * bins() + 2; }
+  void assign_heights();
+  void accumulate(bigint step_in_cycle);
+  void finish_block();
+  void write_files() const;
+  void stopped(const std::string &message);
+  static void on_stop(void *self, const std::string &message);
+  std::vector<std::pair<const char *, double>> protocol() const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

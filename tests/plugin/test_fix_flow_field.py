@@ -1,0 +1,256 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""fix flow/field: every sum of every bin against an independent binning of a per-step,
+full-precision dump of the same run (both height modes); summed over x and phase with the
+levels' bins, fix flow/strata's level flows and counts of the same run; 1 and 2 MPI ranks; a run
+continued from a restart file equal to the unsplit run; and its bad arguments."""
+
+import math
+
+import numpy as np
+import pytest
+from lammps.formats import AvgChunkFile
+
+from analysis import flow_field, lammps_files, parameters
+from tests.support import scene
+from tests.support.scene import DUMPS
+
+# 60 grains, 6 cycles of 400 steps, blocks of 2 cycles
+FIELD_SCENE = dict(s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2)
+N = parameters.steps_per_cycle(0.5, scene.DEFAULTS["dt"])
+
+# the levels' grid (dz, nlevels of the deck), 5 bins across a tooth, 8 phases; and a grid of
+# heights above the moving base
+FIELD_FIXES = """fix levels_field grains flow/field ${steps_per_cycle} 0.0 $(v_width/v_s) 5 &
+    ${dz} ${nlevels} 8 equilibrate ${equilibrate} cycles ${cycles} blocks ${blocks} &
+    file ${out}/field.json
+fix moving_field grains flow/field ${steps_per_cycle} 0.0 $(v_width/v_s) 3 0.7 9 5 &
+    equilibrate ${equilibrate} cycles ${cycles} blocks 4 height moving amplitude ${A} &
+    file ${out}/moving.json
+"""
+
+
+def bin_dump(frames, w, nx, dz, nz, nphase, equilibrate, cycles, blocks, amplitude=None):
+    """The field redone from a dump of every step (docs/fix_flow_field.md): for the steps
+    k N + j, j = 1..N, of the measured cycles, the phase bin floor(nphase (j mod N)/N); the
+    height bin floor(y/dz) at step k N (height cycle) or of y - A (1 - cos 2 pi j/N) at the
+    step (moving), clamped below at 0, >= nz not binned; x bin floor(nx frac(x/w))."""
+    steps, g = frames
+    assert np.array_equal(steps, np.arange(cycles * N + 1)), "need every step from 0"
+    per = (cycles - equilibrate) // blocks
+    out = np.zeros((blocks, 7, nphase, nz, nx))
+    for b in range(blocks):
+        for k in range(equilibrate + b * per, equilibrate + (b + 1) * per):
+            start = np.floor(g["y"][k * N] / dz)
+            for j in range(1, N + 1):
+                n = k * N + j
+                x, y, vx, vy, m = (g[c][n] for c in ("x", "y", "vx", "vy", "mass"))
+                if amplitude is None:
+                    iz = start
+                else:
+                    iz = np.floor((y - amplitude * (1 - math.cos(2 * math.pi * j / N))) / dz)
+                iz = np.maximum(iz, 0).astype(int)
+                u = x / w
+                ix = np.minimum(((u - np.floor(u)) * nx).astype(int), nx - 1)
+                p = (j % N) * nphase // N
+                sel = iz < nz
+                values = (np.ones_like(vx), vx, vy, m, m * vx, m * vy, m * (vx**2 + vy**2))
+                for q, val in enumerate(values):
+                    np.add.at(out[b, q, p], (iz[sel], ix[sel]), val[sel])
+    return out
+
+
+@pytest.fixture(scope="module")
+def field_run(tmp_path_factory):
+    cwd = tmp_path_factory.mktemp("field_run")
+    scene.run_scene(cwd, scene.deck_text(before_run=DUMPS + FIELD_FIXES), **FIELD_SCENE).check()
+    return cwd
+
+
+def test_field_matches_binning_of_the_dump(field_run):
+    frames = lammps_files.read_dump_frames(field_run / "grains.dump")
+    v = FIELD_SCENE
+    w = v["width"] / v["s"]
+    field = flow_field.Field.load(field_run / "field.json")
+    meta = field.meta
+    assert meta["status"] == "finished" and meta["finished"] is True
+    assert meta["blocks_done"] == v["blocks"] and meta["grains"] == 60
+    nl = scene.summary(field_run)["parameters"]["nlevels"]
+    assert field.sums.shape == (v["blocks"], 7, 8, nl, 5)
+    expected = bin_dump(frames, w, 5, 1.2, nl, 8, v["equilibrate"], v["cycles"], v["blocks"])
+    assert np.allclose(field.sums, expected, rtol=1e-12, atol=1e-10)
+    # the scene exercises what is compared: grains in many bins, of every phase
+    assert (field["count"].sum(axis=0) > 0).sum() > 100
+    assert np.all(field["count"].sum(axis=(0, 2, 3)) > 0)
+    assert meta["phase_steps"] == [50] * 8
+    per_block = (v["cycles"] - v["equilibrate"]) // v["blocks"] * N * 60
+    assert meta["total"] == [per_block] * v["blocks"]
+    assert np.allclose(field["count"].sum(axis=(1, 2, 3)) + meta["above"], per_block)
+
+
+def test_moving_height_matches_binning_of_the_dump(field_run):
+    frames = lammps_files.read_dump_frames(field_run / "grains.dump")
+    v = FIELD_SCENE
+    field = flow_field.Field.load(field_run / "moving.json")
+    assert field.meta["grid"]["height"] == "moving" and field.sums.shape == (4, 7, 5, 9, 3)
+    expected = bin_dump(
+        frames, v["width"] / v["s"], 3, 0.7, 9, 5, v["equilibrate"], v["cycles"], 4, amplitude=1.0
+    )
+    assert np.allclose(field.sums, expected, rtol=1e-12, atol=1e-10)
+    assert field.meta["above"] and min(field.meta["above"]) > 0  # the top bin is exceeded
+
+
+def test_summed_field_gives_the_level_flows_of_flow_strata(field_run):
+    """The same run's fix flow/strata block file: per block and level the field summed over x
+    and phase has its mean vx and grain number."""
+    field = flow_field.Field.load(field_run / "field.json")
+    strata = AvgChunkFile(str(field_run / "strata.dat"))
+    v = flow_field.level_flows(field)
+    n = flow_field.level_counts(field)
+    compared = 0
+    for l, chunk in enumerate(strata.chunks):
+        assert np.allclose(n[:, l], chunk["ncount"], rtol=1e-9, atol=1e-12), l
+        occupied = np.asarray(chunk["ncount"]) > 0
+        assert np.allclose(v[occupied, l], np.asarray(chunk["vx"])[occupied], rtol=1e-9, atol=1e-12)
+        compared += occupied.sum()
+    assert compared >= 8
+
+
+def test_one_and_two_ranks_agree(tmp_path):
+    """Over 4 cycles the 1- and 2-rank trajectories differ by round-off only (grains cross
+    between the ranks within a cycle: tests/plugin/test_fix_flow_strata.py shows it on this
+    scene), so every sum agrees closely and every count exactly."""
+    v = dict(s=20, h=2, width=60, cycles=4, equilibrate=0, blocks=4)
+    deck = scene.deck_text(before_run=FIELD_FIXES)
+    scene.run_scene(tmp_path / "np1", deck, **v).check()
+    two = scene.run_scene(tmp_path / "np2", deck, np=2, **v).check()
+    assert "2 by 1 by 1 MPI processor grid" in two.stdout
+    for name in ("field.json", "moving.json"):
+        a = flow_field.Field.load(tmp_path / "np1" / name)
+        b = flow_field.Field.load(tmp_path / "np2" / name)
+        assert np.array_equal(a["count"], b["count"]), name
+        assert np.allclose(a.sums, b.sums, rtol=0, atol=1e-7), name
+        assert a["count"].sum() > 0
+
+
+# restart: a restart file every cycle; a run continued from the one mid-block (step 2000)
+RESTART_SCENE = dict(FIELD_SCENE, restart_every=1, restarts="all")
+
+
+def test_resumed_run_continues_exactly(tmp_path):
+    """The resumed run reproduces, to round-off, the run split at the same step in one process
+    (a run boundary recomputes the forces: tests/plugin/test_fix_flow_strata.py says why the
+    unsplit run differs after it); the block finished before the restart is the unsplit run's,
+    exactly: the finished blocks and the partial sums come from the restart file, the height
+    bins of the current cycle from its per-atom data."""
+    scene.run_scene(tmp_path / "full", scene.deck_text(FIELD_FIXES), **RESTART_SCENE).check()
+    split = scene.deck_text(FIELD_FIXES + "run 2000\n")
+    scene.run_scene(tmp_path / "split", split, **RESTART_SCENE).check()
+    restart = tmp_path / "full" / "restart.2000"
+    assert restart.exists()
+    scene.run_scene(
+        tmp_path / "resumed",
+        scene.deck_text(FIELD_FIXES),
+        resume="yes",
+        restart_file=restart,
+        **RESTART_SCENE,
+    ).check()
+    for name in ("field.json", "moving.json"):
+        full, s, r = (
+            flow_field.Field.load(tmp_path / run / name) for run in ("full", "split", "resumed")
+        )
+        assert r.meta["finished"] is True and r.blocks_done == s.blocks_done
+        assert np.array_equal(r.sums[0], full.sums[0]), name  # finished before the restart
+        assert np.array_equal(r["count"], s["count"]), name
+        assert np.allclose(r.sums, s.sums, rtol=1e-10, atol=1e-10), name
+        assert not np.array_equal(r.sums[-1], full.sums[-1])  # the run boundary is seen
+
+
+def test_a_fix_defined_mid_measurement_is_refused(tmp_path):
+    """Without its restart data the fix would miss the block's first steps: it stops."""
+    deck = scene.deck_text(before_run="run 1000\n" + FIELD_FIXES)
+    res = scene.run_scene(tmp_path, deck, **FIELD_SCENE)
+    assert res.returncode != 0
+    assert "after the measurement began (step 800)" in res.output
+
+
+# ---------------------------------------------------------------------------------------------
+# bad arguments: an ERROR naming the argument, its value and what is allowed, before any output
+
+DECK = """variable inputs index {inputs}
+include ${{inputs}}/setup.lmp
+region box block 0 10 0 10 -0.5 0.5
+create_box 1 box
+create_atoms 1 single 5 5 0
+set type 1 diameter 1.0
+pair_style gran/lj
+pair_coeff * * 1.0 0.0 0.0 0.0
+velocity all set 0.5 0.0 0.0
+fix nve all nve
+fix two all enforce2d
+group grains type 1
+group none empty
+fix field {group} flow/field {args}
+run 20
+print "AFTER THE RUN"
+"""
+GOOD = "10 0.0 2.5 4 1.0 6 2 equilibrate 0 cycles 2 blocks 1 file f.json"
+BAD_ARGUMENTS = {
+    "too few": ("10 0.0 2.5 4 1.0 5", "Illegal fix flow/field command: expected fix ID group"),
+    "N": (
+        "0 0.0 2.5 4 1.0 5 2 file f.json",
+        "N (steps per base cycle) = 0 is not allowed; it must be an integer in [1, 1000000000]",
+    ),
+    "y0": ("10 inf 2.5 4 1.0 5 2 file f.json", "y0 = inf is not allowed"),
+    "w": (
+        "10 0.0 0 4 1.0 5 2 file f.json",
+        "w (tooth width) = 0 is not allowed; it must be a finite number in (0, inf)",
+    ),
+    "nx": (
+        "10 0.0 2.5 0 1.0 5 2 file f.json",
+        "nx (bins across a tooth) = 0 is not allowed; it must be an integer in [1, 10000]",
+    ),
+    "dz": ("10 0.0 2.5 4 -1 5 2 file f.json", "dz (bin height) = -1 is not allowed"),
+    "nz": ("10 0.0 2.5 4 1.0 1.5 2 file f.json", "nz (height bins) = 1.5 is not allowed"),
+    "nphase": ("10 0.0 2.5 4 1.0 5 11 file f.json", "nphase = 11 must not exceed N = 10"),
+    "equilibrate": (
+        "10 0.0 2.5 4 1.0 5 2 file f.json cycles 2 equilibrate 2",
+        "equilibrate = 2 must be smaller than cycles = 2",
+    ),
+    "blocks": (
+        "10 0.0 2.5 4 1.0 5 2 file f.json cycles 5 equilibrate 0 blocks 2",
+        "blocks = 2 does not divide the 5 measured cycles",
+    ),
+    "height": (GOOD + " height top", "height = top is not allowed; it must be cycle or moving"),
+    "moving without amplitude": (GOOD + " height moving", "height moving needs the base's amplitude"),
+    "amplitude without moving": (GOOD + " amplitude 1", "amplitude is the moving base's"),
+    "amplitude": (GOOD + " height moving amplitude -1", "amplitude = -1 is not allowed"),
+    "no file": ("10 0.0 2.5 4 1.0 5 2", "file = '' must be given and end in .json"),
+    "file suffix": ("10 0.0 2.5 4 1.0 5 2 file f.npy", "file = 'f.npy' must be given and end"),
+    "keyword without value": (GOOD + " cycles", "keyword cycles needs a value"),
+    "unknown keyword": (GOOD + " every 5", "unknown keyword every"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_ARGUMENTS))
+def test_bad_arguments(lammps, case):
+    args, message = BAD_ARGUMENTS[case]
+    res = lammps(DECK.format(inputs=scene.INPUTS, group="grains", args=args))
+    assert res.returncode != 0
+    error = next(l for l in res.output.splitlines() if l.startswith("ERROR"))
+    assert "fix flow/field" in error and message in error, error
+    assert "AFTER THE RUN" not in res.stdout and not (res.cwd / "f.json").exists()
+
+
+def test_group_without_atoms_is_refused(lammps):
+    res = lammps(DECK.format(inputs=scene.INPUTS, group="none", args=GOOD))
+    assert res.returncode != 0 and "group none has no atoms" in res.output
+
+
+def test_good_arguments_run(lammps, tmp_path):
+    """The deck of the refusals with good arguments runs and writes a finished field."""
+    res = lammps(DECK.format(inputs=scene.INPUTS, group="grains", args=GOOD)).check()
+    assert "AFTER THE RUN" in res.stdout
+    field = flow_field.Field.load(tmp_path / "run" / "f.json")
+    assert field.meta["finished"] is True and field.sums.shape == (1, 7, 2, 6, 4)
+    assert field["count"].sum() == 20  # one grain, steps 1..20 (it stays at y = 5, below z = 6)
