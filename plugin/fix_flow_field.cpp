@@ -114,6 +114,7 @@ FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nlocal; i++) zbin[i] = -1.0;
+  first_step = update->ntimestep;
   Sawtooth::add_stop_listener(&FixFlowField::on_stop, this);
 }
 
@@ -163,11 +164,12 @@ void FixFlowField::setup(int)
   const bigint since = update->ntimestep - origin;
   // without its sums from a restart file, a fix defined after the measurement began would give
   // a first block that lacks steps
-  if (!restored && since > equilibrate * steps_per_cycle && since < cycles * steps_per_cycle)
+  const bigint defined = first_step - origin;
+  if (!restored && defined > equilibrate * steps_per_cycle && defined < cycles * steps_per_cycle)
     error->all(FLERR,
                "{}: defined at step {}, after the measurement began (step {}), and not "
                "continued from a restart file of this fix: its block would lack steps",
-               CMD, update->ntimestep, origin + equilibrate * steps_per_cycle);
+               CMD, first_step, origin + equilibrate * steps_per_cycle);
   if (since >= 0 && since % steps_per_cycle == 0) assign_heights();
   if (status == Status::STOPPED && stop_tag == "incomplete") {
     status = Status::RUNNING;

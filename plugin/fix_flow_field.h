@@ -60,6 +60,7 @@ class FixFlowField : public Fix {
   int blocks_done;
   std::vector<bigint> phase_steps;    // steps of one cycle in each phase bin
   bool restored;                      // the sums come from a restart file
+  bigint first_step;                  // the step at which the fix was defined
   bigint ngrains;
 
   enum class Status { RUNNING, FINISHED, STOPPED } status;

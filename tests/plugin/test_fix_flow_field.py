@@ -119,7 +119,8 @@ def test_summed_field_gives_the_level_flows_of_flow_strata(field_run):
 def test_one_and_two_ranks_agree(tmp_path):
     """Over 4 cycles the 1- and 2-rank trajectories differ by round-off only (grains cross
     between the ranks within a cycle: tests/plugin/test_fix_flow_strata.py shows it on this
-    scene), so every sum agrees closely and every count exactly."""
+    scene), so every count agrees exactly and every sum to 1e-8 of the quantity's largest sum
+    (measured: 4e-10 .. 1e-9; the trajectories part by ~1e-10 a step and chaos grows it)."""
     v = dict(s=20, h=2, width=60, cycles=4, equilibrate=0, blocks=4)
     deck = scene.deck_text(before_run=FIELD_FIXES)
     scene.run_scene(tmp_path / "np1", deck, **v).check()
@@ -129,7 +130,9 @@ def test_one_and_two_ranks_agree(tmp_path):
         a = flow_field.Field.load(tmp_path / "np1" / name)
         b = flow_field.Field.load(tmp_path / "np2" / name)
         assert np.array_equal(a["count"], b["count"]), name
-        assert np.allclose(a.sums, b.sums, rtol=0, atol=1e-7), name
+        for q in range(7):
+            scale = np.abs(a.sums[:, q]).max()
+            assert np.allclose(a.sums[:, q], b.sums[:, q], rtol=0, atol=1e-8 * scale), (name, q)
         assert a["count"].sum() > 0
 
 
