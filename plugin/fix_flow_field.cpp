@@ -32,13 +32,13 @@ using Sawtooth::json_number;
 static const char *const CMD = "fix flow/field";
 static const char *const USAGE =
     "fix ID group flow/field N y0 w nx dz nz nphase [origin step] [equilibrate M] [cycles C] "
-    "[blocks B] [height cycle|moving] [amplitude A] [xorigin x0] [file path.json]";
+    "[blocks B] [every n] [height cycle|moving] [amplitude A] [xorigin x0] [file path.json]";
 static const char *const QUANTITY_NAMES[FixFlowField::QUANTITIES] = {
     "count", "sum_vx", "sum_vy", "sum_m", "sum_mvx", "sum_mvy", "sum_mv2"};
 
 FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), origin(0), x0(0.0), amplitude(0.0), equilibrate(100), cycles(1000),
-    blocks(10), moving(false), zbin(nullptr), blocks_done(0), restored(false), ngrains(0),
+    blocks(10), every(10), moving(false), zbin(nullptr), blocks_done(0), restored(false), ngrains(0),
     status(Status::RUNNING), file_started(false)
 {
   if (narg < 10) error->all(FLERR, "Illegal {} command: expected {}", CMD, USAGE);
@@ -65,6 +65,8 @@ FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
       cycles = integer_arg(error, CMD, "cycles", value, 1, 100000000);
     else if (key == "blocks")
       blocks = integer_arg(error, CMD, "blocks", value, 1, 100000);
+    else if (key == "every")
+      every = integer_arg(error, CMD, "every", value, 1, 1000000000);
     else if (key == "height") {
       if (strcmp(value, "cycle") && strcmp(value, "moving"))
         error->all(FLERR, "{}: height = {} is not allowed; it must be cycle or moving", CMD, value);
@@ -79,9 +81,16 @@ FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
     else
       error->all(FLERR, "{}: unknown keyword {}; {}", CMD, key, USAGE);
   }
-  if (nphase > steps_per_cycle)
-    error->all(FLERR, "{}: nphase = {} must not exceed N = {}: a phase bin needs a step", CMD,
-               nphase, steps_per_cycle);
+  if (steps_per_cycle % every)
+    error->all(FLERR,
+               "{}: every = {} does not divide N = {}: the sampled steps must fall on the same "
+               "phases in every cycle",
+               CMD, every, steps_per_cycle);
+  if (nphase > steps_per_cycle / every)
+    error->all(FLERR,
+               "{}: nphase = {} must not exceed the {} steps sampled per cycle (N / every): a "
+               "phase bin needs a step",
+               CMD, nphase, steps_per_cycle / every);
   if (equilibrate >= cycles)
     error->all(FLERR, "{}: equilibrate = {} must be smaller than cycles = {}", CMD, equilibrate,
                cycles);
@@ -100,10 +109,10 @@ FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "{}: file = '{}' must be given and end in .json (the sums go beside it, in "
                "the same name ending in .npy)", CMD, file);
 
-  // steps of a cycle in each phase bin: a cycle's steps are 1..N after its base minimum, step N
-  // being the next minimum (phase 0)
+  // sampled steps of a cycle in each phase bin: a cycle's steps are 1..N after its base minimum,
+  // step N being the next minimum (phase 0)
   phase_steps.assign(nphase, 0);
-  for (bigint k = 1; k <= steps_per_cycle; k++)
+  for (bigint k = every; k <= steps_per_cycle; k += every)
     phase_steps[(k % steps_per_cycle) * nphase / steps_per_cycle]++;
 
   nevery = 1;
@@ -208,7 +217,7 @@ void FixFlowField::end_of_step()
   const bigint cycle = (since - 1) / steps_per_cycle;
   const bool cycle_end = since % steps_per_cycle == 0;
   if (cycle >= equilibrate && cycle < cycles) {
-    accumulate(since - cycle * steps_per_cycle);
+    if (since % every == 0) accumulate(since - cycle * steps_per_cycle);
     if (cycle_end && (cycle + 1 - equilibrate) % block_cycles == 0) finish_block();
   }
   if (cycle_end) assign_heights();
@@ -232,6 +241,7 @@ void FixFlowField::accumulate(bigint k)
                                                  (double) steps_per_cycle))
                    : 0.0);
   double *sums = acc.data() + (size_t) QUANTITIES * phase * nz * nx;
+  const double per_width = 1.0 / tooth_width;
   double above = 0.0, total = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
@@ -241,7 +251,7 @@ void FixFlowField::accumulate(bigint k)
       above += 1.0;
       continue;
     }
-    const double u = (x[i][0] - x0) / tooth_width;
+    const double u = (x[i][0] - x0) * per_width;
     int ix = (int) ((u - std::floor(u)) * nx);
     if (ix >= nx) ix = nx - 1;    // u - floor(u) rounds to 1 for u just below a whole number
     const double vx = v[i][0], vy = v[i][1];
@@ -327,6 +337,7 @@ void FixFlowField::write_files() const
                {"dz", json_number(dz)},
                {"height", moving ? "moving" : "cycle"},
                {"amplitude", json_number(amplitude)}};
+  j["every"] = every;
   j["phase_steps"] = phase_steps;
   j["equilibrate"] = equilibrate;
   j["cycles"] = cycles;
@@ -378,7 +389,8 @@ std::vector<std::pair<const char *, double>> FixFlowField::protocol() const
           {"xorigin", x0},
           {"equilibrate", (double) equilibrate},
           {"cycles", (double) cycles},
-          {"blocks", (double) blocks}};
+          {"blocks", (double) blocks},
+          {"every", (double) every}};
 }
 
 void FixFlowField::write_restart(FILE *fp)

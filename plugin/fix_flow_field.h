@@ -47,6 +47,7 @@ class FixFlowField : public Fix {
   bigint steps_per_cycle, origin;
   double y0, tooth_width, dz, x0, amplitude;
   int nx, nz, nphase, equilibrate, cycles, blocks, block_cycles;
+  bigint every;    // steps between samples
   bool moving;    // height above the moving base at each step, else at the cycle's start
   std::string file;
 

@@ -14,9 +14,10 @@ namespace sawtooth_ref {
 FieldRecorder::FieldRecorder(const FieldGrid &grid)
     : grid_(grid), phaseSteps_(grid.nphase, 0), sums_(fieldQuantities * bins(), 0.0)
 {
-  // a cycle's steps are 1..N after its base minimum; step N is the next minimum, phase 0
+  // the sampled steps of a cycle, among 1..N after its base minimum; step N is the next
+  // minimum, phase 0
   const long n = grid_.stepsPerCycle;
-  for (long k = 1; k <= n; ++k)
+  for (long k = grid_.every; k <= n; k += grid_.every)
     ++phaseSteps_[static_cast<std::size_t>((k % n) * grid_.nphase / n)];
 }
 
@@ -37,6 +38,7 @@ void FieldRecorder::accumulate(long inCycle, const Grains &grains)
                                                static_cast<double>(g.stepsPerCycle)))
                : 0.0;
   double *phaseSums = sums_.data() + static_cast<std::size_t>(fieldQuantities) * phase * g.nz * g.nx;
+  const double perWidth = 1.0 / g.toothWidth;
   for (std::size_t i = 0; i < grains.size(); ++i) {
     const Eigen::Vector2d &x = grains.x[i];
     total_ += 1.0;
@@ -45,7 +47,7 @@ void FieldRecorder::accumulate(long inCycle, const Grains &grains)
       above_ += 1.0;
       continue;
     }
-    const double u = (x.x() - g.x0) / g.toothWidth;
+    const double u = (x.x() - g.x0) * perWidth;
     const int ix = std::min(static_cast<int>((u - std::floor(u)) * g.nx), g.nx - 1);
     const Eigen::Vector2d &v = grains.v[i];
     const double m = grains.mass[i];
@@ -101,6 +103,7 @@ Json FieldRecorder::describe() const
                   {"dz", jsonNumber(g.dz)},
                   {"height", g.moving ? "moving" : "cycle"},
                   {"amplitude", jsonNumber(g.amplitude)}};
+  json["every"] = g.every;
   json["phase_steps"] = phaseSteps_;
   json["data"] = {{"file", "field.npy"},
                   {"shape", {blocks_.size(), fieldQuantities, g.nphase, g.nz, g.nx}},

@@ -123,8 +123,9 @@ void Measurement::start(const Simulation &sim)
     grid.y0 = sim.valleyY();
     grid.dz = p.dz;
     grid.moving = p.fieldMoving;
-    grid.amplitude = p.amplitude;
+    grid.amplitude = p.fieldMoving ? p.amplitude : 0.0;
     grid.stepsPerCycle = stepsPerCycle_;
+    grid.every = p.fieldEvery;
     field_.emplace(grid);
     field_->assignHeights(sim.grains().x);
     writeField(sim.stepIndex());
@@ -155,7 +156,7 @@ bool Measurement::endOfStep(long step, const Grains &grains)
   const long since = step - info_.firstStep;
   if (measuring_ && since <= lastMeasured_) recorder_->accumulate(grains.v, since > firstMeasured_);
   if (field_ && since > firstMeasured_ && since <= lastMeasured_) {
-    field_->accumulate(since % stepsPerCycle_, grains);
+    if (since % params_.fieldEvery == 0) field_->accumulate(since % stepsPerCycle_, grains);
     if ((since - firstMeasured_) % fieldBlockSteps_ == 0) {
       field_->closeBlock();
       writeField(step);
@@ -410,6 +411,7 @@ void Measurement::writeField(long step) const
   json["grains"] = info.grains;
   json["box_length"] = jsonNumber(info.box.length);
   json["grid"] = described["grid"];
+  json["every"] = described["every"];
   json["phase_steps"] = described["phase_steps"];
   json["equilibrate"] = p.equilibrate;
   json["cycles"] = p.cycles;

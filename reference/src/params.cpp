@@ -305,7 +305,10 @@ std::vector<Option> optionTable(Params &p)
       choice<bool>("field", p.field, {{"no", false}, {"yes", true}}),
       integer("field_nx", p.fieldNx, 1, 10000, "field bins across a tooth"),
       integer("field_nz", p.fieldNz, 1, 10000, "field bins of height dz"),
-      integer("field_nphase", p.fieldNphase, 1, 10000, "field phase bins, at most steps per cycle"),
+      integer("field_nphase", p.fieldNphase, 1, 10000,
+              "field phase bins, at most the steps sampled per cycle"),
+      integer("field_every", p.fieldEvery, 1, 1e9, "steps between field samples, dividing the "
+              "steps per cycle"),
       choice<bool>("field_height", p.fieldMoving, {{"cycle", false}, {"moving", true}}),
       optionalInteger("field_blocks", p.fieldBlocks, 1, 1e5, true),
       choice<ArmRule>("arms", p.arms, {{"contact", ArmRule::Contact}, {"radius", ArmRule::Radius}}),
@@ -386,9 +389,18 @@ void checkConsistency(const Params &p)
       throw UsageError(msg.str());
     }
   }
-  if (p.field && p.fieldNphase > stepsPerCycle) {
+  if (p.field && std::fmod(stepsPerCycle, static_cast<double>(p.fieldEvery)) != 0.0) {
+    msg << "option --field_every: value '" << p.fieldEvery
+        << "' does not divide the steps per cycle, " << stepsPerCycle
+        << "; allowed: a divisor of the steps per cycle (the samples fall on the same phases in "
+           "every cycle)";
+    throw UsageError(msg.str());
+  }
+  if (p.field && p.fieldNphase > stepsPerCycle / static_cast<double>(p.fieldEvery)) {
     msg << "option --field_nphase: value '" << p.fieldNphase
-        << "' is out of range; allowed: at most the steps per cycle, " << stepsPerCycle;
+        << "' is out of range; allowed: at most the steps sampled per cycle (steps per cycle / "
+           "field_every), "
+        << stepsPerCycle / static_cast<double>(p.fieldEvery);
     throw UsageError(msg.str());
   }
 }

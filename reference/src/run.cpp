@@ -127,7 +127,8 @@ void startClean(const Params &p)
 {
   const std::vector<std::string> earlierRun = {
       "summary.json", "strata.dat",       "series.npy",     "snapshot.dump",  "trajectory.dump",
-      "restart.*",    "summary.json.tmp", "strata.dat.tmp", "series.npy.tmp", "snapshot.dump.tmp"};
+      "restart.*",    "summary.json.tmp", "strata.dat.tmp", "series.npy.tmp", "snapshot.dump.tmp",
+      "field.json",   "field.npy",        "field.json.tmp", "field.npy.tmp"};
   std::vector<std::string> keep = {p.fromData};
   if (p.controlled()) keep.push_back(p.control);
   const std::vector<std::string> removed =

@@ -5,59 +5,28 @@ full-precision dump of the same run (both height modes); summed over x and phase
 levels' bins, fix flow/strata's level flows and counts of the same run; 1 and 2 MPI ranks; a run
 continued from a restart file equal to the unsplit run; and its bad arguments."""
 
-import math
-
 import numpy as np
 import pytest
 from lammps.formats import AvgChunkFile
 
 from analysis import flow_field, lammps_files, parameters
 from tests.support import scene
+from tests.support.field import bin_frames
 from tests.support.scene import DUMPS
 
 # 60 grains, 6 cycles of 400 steps, blocks of 2 cycles
 FIELD_SCENE = dict(s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2)
 N = parameters.steps_per_cycle(0.5, scene.DEFAULTS["dt"])
 
-# the levels' grid (dz, nlevels of the deck), 5 bins across a tooth, 8 phases; and a grid of
-# heights above the moving base
+# the levels' grid (dz, nlevels of the deck), 5 bins across a tooth, 8 phases, every step; and
+# a grid of heights above the moving base, every 4th step
 FIELD_FIXES = """fix levels_field grains flow/field ${steps_per_cycle} 0.0 $(v_width/v_s) 5 &
-    ${dz} ${nlevels} 8 equilibrate ${equilibrate} cycles ${cycles} blocks ${blocks} &
+    ${dz} ${nlevels} 8 equilibrate ${equilibrate} cycles ${cycles} blocks ${blocks} every 1 &
     file ${out}/field.json
 fix moving_field grains flow/field ${steps_per_cycle} 0.0 $(v_width/v_s) 3 0.7 9 5 &
-    equilibrate ${equilibrate} cycles ${cycles} blocks 4 height moving amplitude ${A} &
+    equilibrate ${equilibrate} cycles ${cycles} blocks 4 every 4 height moving amplitude ${A} &
     file ${out}/moving.json
 """
-
-
-def bin_dump(frames, w, nx, dz, nz, nphase, equilibrate, cycles, blocks, amplitude=None):
-    """The field redone from a dump of every step (docs/fix_flow_field.md): for the steps
-    k N + j, j = 1..N, of the measured cycles, the phase bin floor(nphase (j mod N)/N); the
-    height bin floor(y/dz) at step k N (height cycle) or of y - A (1 - cos 2 pi j/N) at the
-    step (moving), clamped below at 0, >= nz not binned; x bin floor(nx frac(x/w))."""
-    steps, g = frames
-    assert np.array_equal(steps, np.arange(cycles * N + 1)), "need every step from 0"
-    per = (cycles - equilibrate) // blocks
-    out = np.zeros((blocks, 7, nphase, nz, nx))
-    for b in range(blocks):
-        for k in range(equilibrate + b * per, equilibrate + (b + 1) * per):
-            start = np.floor(g["y"][k * N] / dz)
-            for j in range(1, N + 1):
-                n = k * N + j
-                x, y, vx, vy, m = (g[c][n] for c in ("x", "y", "vx", "vy", "mass"))
-                if amplitude is None:
-                    iz = start
-                else:
-                    iz = np.floor((y - amplitude * (1 - math.cos(2 * math.pi * j / N))) / dz)
-                iz = np.maximum(iz, 0).astype(int)
-                u = x / w
-                ix = np.minimum(((u - np.floor(u)) * nx).astype(int), nx - 1)
-                p = (j % N) * nphase // N
-                sel = iz < nz
-                values = (np.ones_like(vx), vx, vy, m, m * vx, m * vy, m * (vx**2 + vy**2))
-                for q, val in enumerate(values):
-                    np.add.at(out[b, q, p], (iz[sel], ix[sel]), val[sel])
-    return out
 
 
 @pytest.fixture(scope="module")
@@ -77,7 +46,7 @@ def test_field_matches_binning_of_the_dump(field_run):
     assert meta["blocks_done"] == v["blocks"] and meta["grains"] == 60
     nl = scene.summary(field_run)["parameters"]["nlevels"]
     assert field.sums.shape == (v["blocks"], 7, 8, nl, 5)
-    expected = bin_dump(frames, w, 5, 1.2, nl, 8, v["equilibrate"], v["cycles"], v["blocks"])
+    expected = bin_frames(frames, N, w, 5, 1.2, nl, 8, v["equilibrate"], v["cycles"], v["blocks"])
     assert np.allclose(field.sums, expected, rtol=1e-12, atol=1e-10)
     # the scene exercises what is compared: grains in many bins, of every phase
     assert (field["count"].sum(axis=0) > 0).sum() > 100
@@ -93,8 +62,9 @@ def test_moving_height_matches_binning_of_the_dump(field_run):
     v = FIELD_SCENE
     field = flow_field.Field.load(field_run / "moving.json")
     assert field.meta["grid"]["height"] == "moving" and field.sums.shape == (4, 7, 5, 9, 3)
-    expected = bin_dump(
-        frames, v["width"] / v["s"], 3, 0.7, 9, 5, v["equilibrate"], v["cycles"], 4, amplitude=1.0
+    w = v["width"] / v["s"]
+    expected = bin_frames(
+        frames, N, w, 3, 0.7, 9, 5, v["equilibrate"], v["cycles"], 4, every=4, amplitude=1.0
     )
     assert np.allclose(field.sums, expected, rtol=1e-12, atol=1e-10)
     assert field.meta["above"] and min(field.meta["above"]) > 0  # the top bin is exceeded
@@ -197,7 +167,7 @@ fix field {group} flow/field {args}
 run 20
 print "AFTER THE RUN"
 """
-GOOD = "10 0.0 2.5 4 1.0 6 2 equilibrate 0 cycles 2 blocks 1 file f.json"
+GOOD = "10 0.0 2.5 4 1.0 6 2 equilibrate 0 cycles 2 blocks 1 every 1 file f.json"
 BAD_ARGUMENTS = {
     "too few": ("10 0.0 2.5 4 1.0 5", "Illegal fix flow/field command: expected fix ID group"),
     "N": (
@@ -215,23 +185,28 @@ BAD_ARGUMENTS = {
     ),
     "dz": ("10 0.0 2.5 4 -1 5 2 file f.json", "dz (bin height) = -1 is not allowed"),
     "nz": ("10 0.0 2.5 4 1.0 1.5 2 file f.json", "nz (height bins) = 1.5 is not allowed"),
-    "nphase": ("10 0.0 2.5 4 1.0 5 11 file f.json", "nphase = 11 must not exceed N = 10"),
+    "nphase": (
+        "10 0.0 2.5 4 1.0 5 6 every 2 file f.json",
+        "nphase = 6 must not exceed the 5 steps sampled per cycle",
+    ),
+    "every": ("10 0.0 2.5 4 1.0 5 1 every 3 file f.json", "every = 3 does not divide N = 10"),
+    "every range": ("10 0.0 2.5 4 1.0 5 1 every 0 file f.json", "every = 0 is not allowed"),
     "equilibrate": (
-        "10 0.0 2.5 4 1.0 5 2 file f.json cycles 2 equilibrate 2",
+        "10 0.0 2.5 4 1.0 5 2 every 1 file f.json cycles 2 equilibrate 2",
         "equilibrate = 2 must be smaller than cycles = 2",
     ),
     "blocks": (
-        "10 0.0 2.5 4 1.0 5 2 file f.json cycles 5 equilibrate 0 blocks 2",
+        "10 0.0 2.5 4 1.0 5 2 every 1 file f.json cycles 5 equilibrate 0 blocks 2",
         "blocks = 2 does not divide the 5 measured cycles",
     ),
     "height": (GOOD + " height top", "height = top is not allowed; it must be cycle or moving"),
     "moving without amplitude": (GOOD + " height moving", "height moving needs the base's amplitude"),
     "amplitude without moving": (GOOD + " amplitude 1", "amplitude is the moving base's"),
     "amplitude": (GOOD + " height moving amplitude -1", "amplitude = -1 is not allowed"),
-    "no file": ("10 0.0 2.5 4 1.0 5 2", "file = '' must be given and end in .json"),
-    "file suffix": ("10 0.0 2.5 4 1.0 5 2 file f.npy", "file = 'f.npy' must be given and end"),
+    "no file": ("10 0.0 2.5 4 1.0 5 2 every 1", "file = '' must be given and end in .json"),
+    "file suffix": ("10 0.0 2.5 4 1.0 5 2 every 1 file f.npy", "file = 'f.npy' must be given and end"),
     "keyword without value": (GOOD + " cycles", "keyword cycles needs a value"),
-    "unknown keyword": (GOOD + " every 5", "unknown keyword every"),
+    "unknown keyword": (GOOD + " sample 5", "unknown keyword sample"),
 }
 
 

@@ -24,6 +24,7 @@ struct FieldGrid {
   bool moving = false;    // height above the base where it is now, else at the cycle's start
   double amplitude = 0.0; // of the base, for moving
   long stepsPerCycle = 1;
+  long every = 1; // steps between samples, dividing stepsPerCycle
 };
 
 // The sums kept per bin, in this order (the names of the file).
@@ -37,7 +38,7 @@ public:
 
   // At a base minimum: each grain's height bin for the cycle (height cycle).
   void assignHeights(const std::vector<Eigen::Vector2d> &x);
-  // One measured step, inCycle = steps since the cycle's base minimum modulo N.
+  // One sampled step, inCycle = steps since the cycle's base minimum modulo N.
   void accumulate(long inCycle, const Grains &grains);
   void closeBlock();
   int blocksDone() const { return static_cast<int>(blocks_.size()); }

@@ -1,0 +1,40 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""The flow field of docs/fix_flow_field.md redone from a trajectory of every step, for the
+tests of both engines' fields."""
+
+import math
+
+import numpy as np
+
+
+def bin_frames(
+    frames, N, w, nx, dz, nz, nphase, equilibrate, cycles, blocks, every=1, amplitude=None
+):
+    """The field redone from a dump of every step (docs/fix_flow_field.md): for the steps
+    k N + j, j = every, 2 every, .. N, of the measured cycles, the phase bin floor(nphase (j mod N)/N); the
+    height bin floor(y/dz) at step k N (height cycle) or of y - A (1 - cos 2 pi j/N) at the
+    step (moving), clamped below at 0, >= nz not binned; x bin floor(nx frac(x/w))."""
+    steps, g = frames  # g: name -> array (step, grain), the grains in one order
+    assert np.array_equal(steps, np.arange(cycles * N + 1)), "need every step from 0"
+    per = (cycles - equilibrate) // blocks
+    out = np.zeros((blocks, 7, nphase, nz, nx))
+    for b in range(blocks):
+        for k in range(equilibrate + b * per, equilibrate + (b + 1) * per):
+            start = np.floor(g["y"][k * N] / dz)
+            for j in range(every, N + 1, every):
+                n = k * N + j
+                x, y, vx, vy, m = (g[c][n] for c in ("x", "y", "vx", "vy", "mass"))
+                if amplitude is None:
+                    iz = start
+                else:
+                    iz = np.floor((y - amplitude * (1 - math.cos(2 * math.pi * j / N))) / dz)
+                iz = np.maximum(iz, 0).astype(int)
+                u = x / w
+                ix = np.minimum(((u - np.floor(u)) * nx).astype(int), nx - 1)
+                p = (j % N) * nphase // N
+                sel = iz < nz
+                values = (np.ones_like(vx), vx, vy, m, m * vx, m * vy, m * (vx**2 + vy**2))
+                for q, val in enumerate(values):
+                    np.add.at(out[b, q, p], (iz[sel], ix[sel]), val[sel])
+    return out
