@@ -16,6 +16,7 @@ REPO = Path(__file__).resolve().parents[2]
 PAGES = [
     "pair_gran_lj.md",
     "fix_flow_strata.md",
+    "fix_flow_field.md",
     "fix_vibrate.md",
     "fix_base_contact.md",
     "fix_nve_disc.md",

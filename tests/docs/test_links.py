@@ -17,6 +17,7 @@ PAGES = [REPO / "README.md"] + sorted((REPO / "docs").glob("*.md"))
 STYLE_PAGES = {
     "pair_gran_lj.md": "PairGranLJ",
     "fix_flow_strata.md": "FixFlowStrata",
+    "fix_flow_field.md": "FixFlowField",
     "fix_vibrate.md": "FixVibrate",
     "fix_base_contact.md": "FixBaseContact",
     "fix_nve_disc.md": "FixNVEDisc",

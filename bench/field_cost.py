@@ -1,0 +1,86 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""The cost of the flow field on both engines, side by side: the same point without the field,
+with it sampled every 10 steps (the default) and every step, in interleaved rounds; the CPU time
+(user + system) of each run, which a shared machine disturbs less than the wall time. Prints one
+line per engine and setting: the median CPU time and the overhead against no field."""
+
+import argparse
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis import engines, parameters  # noqa: E402
+from tests.support import scene  # noqa: E402
+
+GRID = dict(nx=20, nphase=8)  # the height bins are the levels (dz, nlevels)
+NO_RESTARTS = parameters.no_restarts(engines.get("launcher"))
+
+
+def lammps_deck(every):
+    fix = (
+        "fix field grains flow/field ${steps_per_cycle} 0.0 $(v_width/v_s) "
+        f"{GRID['nx']} ${{dz}} ${{nlevels}} {GRID['nphase']} equilibrate ${{equilibrate}} "
+        f"cycles ${{cycles}} blocks ${{blocks}} every {every} file ${{out}}/field.json\n"
+    )
+    return scene.deck_text(before_run=fix)
+
+
+def kernel_args(every, nz):
+    return [
+        "--field=yes",
+        f"--field_nx={GRID['nx']}",
+        f"--field_nz={nz}",
+        f"--field_nphase={GRID['nphase']}",
+        f"--field_every={every}",
+    ]
+
+
+def cpu_seconds(run):
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    run()
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--s", type=int, default=40)
+    ap.add_argument("--h", type=int, default=8)
+    ap.add_argument("--cycles", type=int, default=60)
+    ap.add_argument("--rounds", type=int, default=3)
+    a = ap.parse_args()
+    point = dict(s=a.s, h=a.h, cycles=a.cycles, equilibrate=10, blocks=10)
+    nz = int(-(-(2.0 + 3 * a.h + 10) // 1.2))  # the deck's nlevels (auto)
+    times = {}
+    with tempfile.TemporaryDirectory() as work:
+        work = Path(work)
+        for r in range(a.rounds):
+            for setting in ("off", 10, 1):
+                out = work / f"lammps_{setting}_{r}"
+                deck = scene.DECK if setting == "off" else lammps_deck(setting)
+                times.setdefault(("lammps", setting), []).append(
+                    cpu_seconds(lambda: scene.run_scene(out, deck, **point, **NO_RESTARTS).check())
+                )
+                out = work / f"reference_{setting}_{r}"
+                args = [] if setting == "off" else kernel_args(setting, nz)
+                run = engines.get("reference").run_scene
+                times.setdefault(("reference", setting), []).append(
+                    cpu_seconds(lambda: run(point, out, args=args).check())
+                )
+    print(f"s = {a.s}, h = {a.h}, {a.cycles} cycles (10 discarded), {a.rounds} rounds")
+    for engine in ("lammps", "reference"):
+        base = statistics.median(times[(engine, "off")])
+        for setting in ("off", 10, 1):
+            t = statistics.median(times[(engine, setting)])
+            label = "no field" if setting == "off" else f"field every {setting}"
+            print(f"{engine:9s} {label:15s} {t:7.2f} s CPU  overhead {100 * (t / base - 1):+6.1f} %")
+
+
+if __name__ == "__main__":
+    main()

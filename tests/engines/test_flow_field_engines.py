@@ -1,0 +1,75 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""The flow fields of the two engines (fix flow/field and sawtooth-ref --field yes) agree within
+errors on a small point: per bin of (x across a tooth, height, phase) the mean vx and the grain
+number, with errors from independent replicas (seeds), the same seeds on both engines."""
+
+import numpy as np
+import pytest
+
+from analysis import flow_field
+from tests.support import scene
+
+POINT = dict(f=0.5, s=10, h=2, width=30, cycles=60, equilibrate=10, blocks=5)
+SEEDS = (11, 22, 33, 44, 55, 66)
+NX, NZ, NPHASE, EVERY = 2, 3, 2, 10
+FIX = (
+    f"fix field grains flow/field ${{steps_per_cycle}} 0.0 $(v_width/v_s) {NX} ${{dz}} {NZ} "
+    f"{NPHASE} equilibrate ${{equilibrate}} cycles ${{cycles}} blocks ${{blocks}} every {EVERY} "
+    "file ${out}/field.json\n"
+)
+KERNEL = [
+    "--field=yes",
+    f"--field_nx={NX}",
+    f"--field_nz={NZ}",
+    f"--field_nphase={NPHASE}",
+    f"--field_every={EVERY}",
+]
+MIN_GRAINS = 1.0  # bins holding fewer grains on average are not compared
+
+
+def replica_values(fields):
+    """Per replica and bin: the run's mean vx (sum over blocks) and its mean grain number."""
+    vx, n = [], []
+    for f in fields:
+        count = f["count"].sum(axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            vx.append(f["sum_vx"].sum(axis=0) / count)
+        n.append(count / (f.blocks_done * f.steps()[:, None, None]))
+    return np.array(vx), np.array(n)
+
+
+def mean_err(values):
+    return values.mean(axis=0), values.std(axis=0, ddof=1) / np.sqrt(values.shape[0])
+
+
+@pytest.fixture(scope="module")
+def fields(tmp_path_factory):
+    root = tmp_path_factory.mktemp("engines")
+    out = {"lammps": [], "reference": []}
+    for seed in SEEDS:
+        lmp = root / f"lammps_{seed}"
+        scene.run_scene(lmp, scene.deck_text(before_run=FIX), seed=seed, **POINT).check()
+        out["lammps"].append(flow_field.Field.load(lmp))
+        ref = root / f"reference_{seed}"
+        scene.run_on("reference", ref, args=KERNEL, seed=seed, **POINT).check()
+        out["reference"].append(flow_field.Field.load(ref))
+    return out
+
+
+def test_fields_agree_within_replica_errors(fields):
+    (va, na), (vb, nb) = (replica_values(fields[e]) for e in ("lammps", "reference"))
+    assert np.array_equal(fields["lammps"][0]["count"].shape, fields["reference"][0]["count"].shape)
+    (ma, ea), (mb, eb) = mean_err(na), mean_err(nb)
+    z_count = (ma - mb) / np.hypot(ea, eb)
+    used = (ma >= MIN_GRAINS) & (mb >= MIN_GRAINS)
+    assert used.sum() >= 8, "too few occupied bins: the point tests nothing"
+    (wa, fa), (wb, fb) = mean_err(va), mean_err(vb)
+    z_v = (wa - wb) / np.hypot(fa, fb)
+    z = np.concatenate([z_count[used], z_v[used]])
+    print(f"deviations in replica sigma: {np.round(z, 2).tolist()}")
+    assert np.all(np.abs(z) < 5.0)
+    assert np.mean(np.abs(z) < 3.0) >= 0.85
+    # the comparison can fail: the field varies from bin to bin by many errors
+    assert np.abs((ma - ma[used].mean()) / ea)[used].max() > 10
+    assert np.abs((wa - wa[used].mean()) / fa)[used].max() > 5
