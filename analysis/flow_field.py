@@ -14,7 +14,16 @@ import numpy as np
 
 from analysis import uncertainty
 
-QUANTITIES = ("count", "sum_vx", "sum_vy", "sum_m", "sum_mvx", "sum_mvy", "sum_mv2")
+QUANTITIES = (
+    "count",
+    "sum_vx",
+    "sum_vy",
+    "sum_m",
+    "sum_mvx",
+    "sum_mvy",
+    "sum_mv2",
+    "sum_mvxvy",
+)
 
 
 @dataclass(frozen=True)
@@ -146,6 +155,19 @@ def temperature(field: Field) -> Mapped:
         return uncertainty.mean_error(x) if x.size >= 2 else None
 
     return _per_bin(field, estimate)
+
+
+def level_kinetic_stress(field: Field) -> np.ndarray:
+    """Per block and height bin, the kinetic part of the xy stress over the whole width,
+    -sum m (vx - Ux)(vy - Uy) / (samples x L dz) with U the bin's mass-weighted velocity over
+    the block (x and phase summed), shape (block, z): the horizontal momentum carried across
+    heights by streaming grains. The contact part (forces across a height) is not in the field."""
+    s = {q: field[q].sum(axis=(1, 3)) for q in ("sum_m", "sum_mvx", "sum_mvy", "sum_mvxvy")}
+    samples = field.meta["block_cycles"] * sum(field.meta["phase_steps"])
+    area = field.meta["box_length"] * field.grid["dz"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        flux = s["sum_mvxvy"] - s["sum_mvx"] * s["sum_mvy"] / s["sum_m"]
+        return np.where(s["sum_m"] > 0, -flux / (samples * area), np.nan)
 
 
 def summary_line(field: Field) -> str:

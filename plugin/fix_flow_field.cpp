@@ -34,7 +34,7 @@ static const char *const USAGE =
     "fix ID group flow/field N y0 w nx dz nz nphase [origin step] [equilibrate M] [cycles C] "
     "[blocks B] [every n] [height cycle|moving] [amplitude A] [xorigin x0] [file path.json]";
 static const char *const QUANTITY_NAMES[FixFlowField::QUANTITIES] = {
-    "count", "sum_vx", "sum_vy", "sum_m", "sum_mvx", "sum_mvy", "sum_mv2"};
+    "count", "sum_vx", "sum_vy", "sum_m", "sum_mvx", "sum_mvy", "sum_mv2", "sum_mvxvy"};
 
 FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), origin(0), x0(0.0), amplitude(0.0), equilibrate(100), cycles(1000),
@@ -264,6 +264,7 @@ void FixFlowField::accumulate(bigint k)
     b[4] += m * vx;
     b[5] += m * vy;
     b[6] += m * (vx * vx + vy * vy);
+    b[7] += m * vx * vy;
   }
   acc[acc.size() - 2] += above;
   acc[acc.size() - 1] += total;

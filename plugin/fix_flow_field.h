@@ -40,7 +40,7 @@ class FixFlowField : public Fix {
   double memory_usage() override;
 
   // the sums kept per bin, in this order (also the names in the file)
-  static constexpr int QUANTITIES = 7;
+  static constexpr int QUANTITIES = 8;
 
  private:
   // parameters

@@ -59,6 +59,7 @@ void FieldRecorder::accumulate(long inCycle, const Grains &grains)
     b[4] += m * v.x();
     b[5] += m * v.y();
     b[6] += m * v.squaredNorm();
+    b[7] += m * v.x() * v.y();
   }
 }
 

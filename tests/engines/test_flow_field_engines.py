@@ -57,19 +57,29 @@ def fields(tmp_path_factory):
     return out
 
 
-def test_fields_agree_within_replica_errors(fields):
-    (va, na), (vb, nb) = (replica_values(fields[e]) for e in ("lammps", "reference"))
-    assert np.array_equal(fields["lammps"][0]["count"].shape, fields["reference"][0]["count"].shape)
+def deviations(a, b):
+    """Per occupied bin, the differences of the grain numbers and of the mean vx of two
+    replica sets in combined replica errors; and the bins used."""
+    (va, na), (vb, nb) = replica_values(a), replica_values(b)
     (ma, ea), (mb, eb) = mean_err(na), mean_err(nb)
-    z_count = (ma - mb) / np.hypot(ea, eb)
     used = (ma >= MIN_GRAINS) & (mb >= MIN_GRAINS)
-    assert used.sum() >= 8, "too few occupied bins: the point tests nothing"
     (wa, fa), (wb, fb) = mean_err(va), mean_err(vb)
-    z_v = (wa - wb) / np.hypot(fa, fb)
-    z = np.concatenate([z_count[used], z_v[used]])
+    z_count = (ma - mb)[used] / np.hypot(ea, eb)[used]
+    z_v = (wa - wb)[used] / np.hypot(fa, fb)[used]
+    return np.concatenate([z_count, z_v]), used
+
+
+def test_fields_agree_within_replica_errors(fields):
+    z, used = deviations(fields["lammps"], fields["reference"])
+    assert used.sum() >= 8, "too few occupied bins: the point tests nothing"
     print(f"deviations in replica sigma: {np.round(z, 2).tolist()}")
     assert np.all(np.abs(z) < 5.0)
     assert np.mean(np.abs(z) < 3.0) >= 0.85
-    # the comparison can fail: the field varies from bin to bin by many errors
-    assert np.abs((ma - ma[used].mean()) / ea)[used].max() > 10
-    assert np.abs((wa - wa[used].mean()) / fa)[used].max() > 5
+
+
+def test_the_comparison_can_fail(fields):
+    """The field varies from bin to bin by many errors: a kernel field read with its phase
+    bins swapped (the base's lowest and highest half-cycle) is told apart."""
+    swapped = [flow_field.Field(f.meta, f.sums[:, :, ::-1]) for f in fields["reference"]]
+    z, _ = deviations(fields["lammps"], swapped)
+    assert np.abs(z).max() > 10

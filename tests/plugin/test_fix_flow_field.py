@@ -45,7 +45,7 @@ def test_field_matches_binning_of_the_dump(field_run):
     assert meta["status"] == "finished" and meta["finished"] is True
     assert meta["blocks_done"] == v["blocks"] and meta["grains"] == 60
     nl = scene.summary(field_run)["parameters"]["nlevels"]
-    assert field.sums.shape == (v["blocks"], 7, 8, nl, 5)
+    assert field.sums.shape == (v["blocks"], 8, 8, nl, 5)
     expected = bin_frames(frames, N, w, 5, 1.2, nl, 8, v["equilibrate"], v["cycles"], v["blocks"])
     assert np.allclose(field.sums, expected, rtol=1e-12, atol=1e-10)
     # the scene exercises what is compared: grains in many bins, of every phase
@@ -61,7 +61,7 @@ def test_moving_height_matches_binning_of_the_dump(field_run):
     frames = lammps_files.read_dump_frames(field_run / "grains.dump")
     v = FIELD_SCENE
     field = flow_field.Field.load(field_run / "moving.json")
-    assert field.meta["grid"]["height"] == "moving" and field.sums.shape == (4, 7, 5, 9, 3)
+    assert field.meta["grid"]["height"] == "moving" and field.sums.shape == (4, 8, 5, 9, 3)
     w = v["width"] / v["s"]
     expected = bin_frames(
         frames, N, w, 3, 0.7, 9, 5, v["equilibrate"], v["cycles"], 4, every=4, amplitude=1.0
@@ -100,7 +100,7 @@ def test_one_and_two_ranks_agree(tmp_path):
         a = flow_field.Field.load(tmp_path / "np1" / name)
         b = flow_field.Field.load(tmp_path / "np2" / name)
         assert np.array_equal(a["count"], b["count"]), name
-        for q in range(7):
+        for q in range(8):
             scale = np.abs(a.sums[:, q]).max()
             assert np.allclose(a.sums[:, q], b.sums[:, q], rtol=0, atol=1e-8 * scale), (name, q)
         assert a["count"].sum() > 0
@@ -230,5 +230,5 @@ def test_good_arguments_run(lammps, tmp_path):
     res = lammps(DECK.format(inputs=scene.INPUTS, group="grains", args=GOOD)).check()
     assert "AFTER THE RUN" in res.stdout
     field = flow_field.Field.load(tmp_path / "run" / "f.json")
-    assert field.meta["finished"] is True and field.sums.shape == (1, 7, 2, 6, 4)
+    assert field.meta["finished"] is True and field.sums.shape == (1, 8, 2, 6, 4)
     assert field["count"].sum() == 20  # one grain, steps 1..20 (it stays at y = 5, below z = 6)

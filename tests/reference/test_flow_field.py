@@ -57,7 +57,7 @@ def test_field_matches_binning_of_the_trajectory(field_runs, height):
     field = flow_field.Field.load(out)
     assert field.meta["engine"] == "reference" and field.meta["finished"] is True
     assert field.meta["grid"]["height"] == height
-    assert field.sums.shape == (2, 7, 8, 14, 5)
+    assert field.sums.shape == (2, 8, 8, 14, 5)
     expected = bin_frames(
         frames_of(out),
         N,

@@ -18,7 +18,7 @@ def bin_frames(
     steps, g = frames  # g: name -> array (step, grain), the grains in one order
     assert np.array_equal(steps, np.arange(cycles * N + 1)), "need every step from 0"
     per = (cycles - equilibrate) // blocks
-    out = np.zeros((blocks, 7, nphase, nz, nx))
+    out = np.zeros((blocks, 8, nphase, nz, nx))
     for b in range(blocks):
         for k in range(equilibrate + b * per, equilibrate + (b + 1) * per):
             start = np.floor(g["y"][k * N] / dz)
@@ -34,7 +34,7 @@ def bin_frames(
                 ix = np.minimum(((u - np.floor(u)) * nx).astype(int), nx - 1)
                 p = (j % N) * nphase // N
                 sel = iz < nz
-                values = (np.ones_like(vx), vx, vy, m, m * vx, m * vy, m * (vx**2 + vy**2))
+                values = (np.ones_like(vx), vx, vy, m, m * vx, m * vy, m * (vx**2 + vy**2), m * vx * vy)
                 for q, val in enumerate(values):
                     np.add.at(out[b, q, p], (iz[sel], ix[sel]), val[sel])
     return out

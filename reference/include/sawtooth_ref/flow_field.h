@@ -28,9 +28,9 @@ struct FieldGrid {
 };
 
 // The sums kept per bin, in this order (the names of the file).
-inline constexpr int fieldQuantities = 7;
+inline constexpr int fieldQuantities = 8;
 inline const char *const fieldQuantityNames[fieldQuantities] = {
-    "count", "sum_vx", "sum_vy", "sum_m", "sum_mvx", "sum_mvy", "sum_mv2"};
+    "count", "sum_vx", "sum_vy", "sum_m", "sum_mvx", "sum_mvy", "sum_mv2", "sum_mvxvy"};
 
 class FieldRecorder {
 public:
