@@ -9,7 +9,6 @@ line per engine and setting: the median CPU time and the overhead against no fie
 import argparse
 import resource
 import statistics
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -79,7 +78,9 @@ def main():
         for setting in ("off", 10, 1):
             t = statistics.median(times[(engine, setting)])
             label = "no field" if setting == "off" else f"field every {setting}"
-            print(f"{engine:9s} {label:15s} {t:7.2f} s CPU  overhead {100 * (t / base - 1):+6.1f} %")
+            print(
+                f"{engine:9s} {label:15s} {t:7.2f} s CPU  overhead {100 * (t / base - 1):+6.1f} %"
+            )
 
 
 if __name__ == "__main__":

@@ -38,8 +38,8 @@ static const char *const QUANTITY_NAMES[FixFlowField::QUANTITIES] = {
 
 FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), origin(0), x0(0.0), amplitude(0.0), equilibrate(100), cycles(1000),
-    blocks(10), every(10), moving(false), zbin(nullptr), blocks_done(0), restored(false), ngrains(0),
-    status(Status::RUNNING), file_started(false)
+    blocks(10), every(10), moving(false), zbin(nullptr), blocks_done(0), restored(false),
+    ngrains(0), status(Status::RUNNING), file_started(false)
 {
   if (narg < 10) error->all(FLERR, "Illegal {} command: expected {}", CMD, USAGE);
   using Sawtooth::integer_arg;
@@ -105,9 +105,12 @@ FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
                moving ? "height moving needs the base's amplitude (keyword amplitude A)"
                       : "amplitude is the moving base's: it needs height moving");
   const std::string suffix = ".json";
-  if (file.size() <= suffix.size() || file.compare(file.size() - suffix.size(), suffix.size(), suffix))
-    error->all(FLERR, "{}: file = '{}' must be given and end in .json (the sums go beside it, in "
-               "the same name ending in .npy)", CMD, file);
+  if (file.size() <= suffix.size() ||
+      file.compare(file.size() - suffix.size(), suffix.size(), suffix))
+    error->all(FLERR,
+               "{}: file = '{}' must be given and end in .json (the sums go beside it, in "
+               "the same name ending in .npy)",
+               CMD, file);
 
   // sampled steps of a cycle in each phase bin: a cycle's steps are 1..N after its base minimum,
   // step N being the next minimum (phase 0)
@@ -236,10 +239,10 @@ void FixFlowField::accumulate(bigint k)
   const bigint in_cycle = k % steps_per_cycle;
   const int phase = (int) (in_cycle * nphase / steps_per_cycle);
   // the valley line now: the base is at A (1 - cos 2 pi t/T) above its lowest position
-  const double valley =
-      y0 + (moving ? amplitude * (1.0 - std::cos(2.0 * M_PI * (double) in_cycle /
-                                                 (double) steps_per_cycle))
-                   : 0.0);
+  const double valley = y0 +
+      (moving
+           ? amplitude * (1.0 - std::cos(2.0 * M_PI * (double) in_cycle / (double) steps_per_cycle))
+           : 0.0);
   double *sums = acc.data() + (size_t) QUANTITIES * phase * nz * nx;
   const double per_width = 1.0 / tooth_width;
   double above = 0.0, total = 0.0;
@@ -285,12 +288,12 @@ void FixFlowField::finish_block()
 /* ---------------------------------------------------------------------- */
 
 // The sums as a little-endian float64 array of shape (blocks done, quantity, phase, z, x).
-static std::string npy(const std::vector<std::vector<double>> &blocks, int quantities,
-                       int nphase, int nz, int nx)
+static std::string npy(const std::vector<std::vector<double>> &blocks, int quantities, int nphase,
+                       int nz, int nx)
 {
-  std::string header = fmt::format(
-      "{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}, {}, {}, {}), }}",
-      blocks.size(), quantities, nphase, nz, nx);
+  std::string header =
+      fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}, {}, {}, {}), }}",
+                  blocks.size(), quantities, nphase, nz, nx);
   // magic (6) + version (2) + header length (2) + header, padded with spaces to 64 bytes, '\n'
   const size_t unpadded = 10 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
@@ -356,8 +359,7 @@ void FixFlowField::write_files() const
   for (size_t b = 0; b < block_sums.size(); b++) {
     above.push_back(json_number(block_sums[b][block_sums[b].size() - 2]));
     total.push_back(json_number(block_sums[b][block_sums[b].size() - 1]));
-    end_step.push_back(origin +
-                       (equilibrate + (bigint) (b + 1) * block_cycles) * steps_per_cycle);
+    end_step.push_back(origin + (equilibrate + (bigint) (b + 1) * block_cycles) * steps_per_cycle);
   }
   j["block_end_steps"] = end_step;
   j["above"] = above;
@@ -487,5 +489,5 @@ void FixFlowField::unpack_restart(int nlocal, int nth)
 double FixFlowField::memory_usage()
 {
   return (double) atom->nmax * sizeof(double) +
-         (double) (block_sums.size() + 1) * acc.size() * sizeof(double);
+      (double) (block_sums.size() + 1) * acc.size() * sizeof(double);
 }

@@ -48,7 +48,7 @@ class FixFlowField : public Fix {
   double y0, tooth_width, dz, x0, amplitude;
   int nx, nz, nphase, equilibrate, cycles, blocks, block_cycles;
   bigint every;    // steps between samples
-  bool moving;    // height above the moving base at each step, else at the cycle's start
+  bool moving;     // height above the moving base at each step, else at the cycle's start
   std::string file;
 
   // per-atom height bin of the current cycle ('height cycle'; as double for exchange buffers)

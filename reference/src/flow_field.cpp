@@ -33,11 +33,12 @@ void FieldRecorder::accumulate(long inCycle, const Grains &grains)
   const FieldGrid &g = grid_;
   const int phase = static_cast<int>(inCycle * g.nphase / g.stepsPerCycle);
   const double pi = 3.14159265358979323846;
-  const double base =
-      g.moving ? g.amplitude * (1.0 - std::cos(2.0 * pi * static_cast<double>(inCycle) /
-                                               static_cast<double>(g.stepsPerCycle)))
-               : 0.0;
-  double *phaseSums = sums_.data() + static_cast<std::size_t>(fieldQuantities) * phase * g.nz * g.nx;
+  const double base = g.moving
+                          ? g.amplitude * (1.0 - std::cos(2.0 * pi * static_cast<double>(inCycle) /
+                                                          static_cast<double>(g.stepsPerCycle)))
+                          : 0.0;
+  double *phaseSums =
+      sums_.data() + static_cast<std::size_t>(fieldQuantities) * phase * g.nz * g.nx;
   const double perWidth = 1.0 / g.toothWidth;
   for (std::size_t i = 0; i < grains.size(); ++i) {
     const Eigen::Vector2d &x = grains.x[i];

@@ -82,8 +82,9 @@ Measurement::Measurement(const Params &params, Seconds heartbeat)
       stepsPerCycle_(params.stepsPerCycle()), firstMeasured_(params.equilibrate * stepsPerCycle_),
       lastMeasured_(params.cycles * stepsPerCycle_),
       blockSteps_(params.blockCycles() * stepsPerCycle_),
-      fieldBlockSteps_(params.fieldBlockCycles() * stepsPerCycle_), totalSteps_(params.totalSteps()),
-      heartbeat_(heartbeat), cycles_(seriesColumns(params.levelCount(), params.strata))
+      fieldBlockSteps_(params.fieldBlockCycles() * stepsPerCycle_),
+      totalSteps_(params.totalSteps()), heartbeat_(heartbeat),
+      cycles_(seriesColumns(params.levelCount(), params.strata))
 {
 }
 

@@ -307,7 +307,8 @@ std::vector<Option> optionTable(Params &p)
       integer("field_nz", p.fieldNz, 1, 10000, "field bins of height dz"),
       integer("field_nphase", p.fieldNphase, 1, 10000,
               "field phase bins, at most the steps sampled per cycle"),
-      integer("field_every", p.fieldEvery, 1, 1e9, "steps between field samples, dividing the "
+      integer("field_every", p.fieldEvery, 1, 1e9,
+              "steps between field samples, dividing the "
               "steps per cycle"),
       choice<bool>("field_height", p.fieldMoving, {{"cycle", false}, {"moving", true}}),
       optionalInteger("field_blocks", p.fieldBlocks, 1, 1e5, true),

@@ -200,11 +200,17 @@ BAD_ARGUMENTS = {
         "blocks = 2 does not divide the 5 measured cycles",
     ),
     "height": (GOOD + " height top", "height = top is not allowed; it must be cycle or moving"),
-    "moving without amplitude": (GOOD + " height moving", "height moving needs the base's amplitude"),
+    "moving without amplitude": (
+        GOOD + " height moving",
+        "height moving needs the base's amplitude",
+    ),
     "amplitude without moving": (GOOD + " amplitude 1", "amplitude is the moving base's"),
     "amplitude": (GOOD + " height moving amplitude -1", "amplitude = -1 is not allowed"),
     "no file": ("10 0.0 2.5 4 1.0 5 2 every 1", "file = '' must be given and end in .json"),
-    "file suffix": ("10 0.0 2.5 4 1.0 5 2 every 1 file f.npy", "file = 'f.npy' must be given and end"),
+    "file suffix": (
+        "10 0.0 2.5 4 1.0 5 2 every 1 file f.npy",
+        "file = 'f.npy' must be given and end",
+    ),
     "keyword without value": (GOOD + " cycles", "keyword cycles needs a value"),
     "unknown keyword": (GOOD + " sample 5", "unknown keyword sample"),
 }

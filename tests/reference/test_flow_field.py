@@ -25,7 +25,9 @@ def frames_of(out):
     frames = read_kernel_frames(out / "trajectory.txt", out / "final.data")
     steps = np.array([s for s, _ in frames])
     grains = [f["type"] == 1 for _, f in frames]
-    g = {c: np.array([f[c][k] for (_, f), k in zip(frames, grains)]) for c in ("x", "y", "vx", "vy")}
+    g = {
+        c: np.array([f[c][k] for (_, f), k in zip(frames, grains)]) for c in ("x", "y", "vx", "vy")
+    }
     g["mass"] = np.array([(2.0 * f["radius"][k]) ** 2 for (_, f), k in zip(frames, grains)])
     return steps, g
 

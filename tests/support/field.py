@@ -34,7 +34,16 @@ def bin_frames(
                 ix = np.minimum(((u - np.floor(u)) * nx).astype(int), nx - 1)
                 p = (j % N) * nphase // N
                 sel = iz < nz
-                values = (np.ones_like(vx), vx, vy, m, m * vx, m * vy, m * (vx**2 + vy**2), m * vx * vy)
+                values = (
+                    np.ones_like(vx),
+                    vx,
+                    vy,
+                    m,
+                    m * vx,
+                    m * vy,
+                    m * (vx**2 + vy**2),
+                    m * vx * vy,
+                )
                 for q, val in enumerate(values):
                     np.add.at(out[b, q, p], (iz[sel], ix[sel]), val[sel])
     return out

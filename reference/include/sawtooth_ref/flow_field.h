@@ -51,8 +51,8 @@ private:
   int bins() const { return grid_.nx * grid_.nz * grid_.nphase; }
   FieldGrid grid_;
   std::vector<long> phaseSteps_;
-  std::vector<int> zbin_;          // per grain, height cycle
-  std::vector<double> sums_;       // the current block, fieldQuantities per bin
+  std::vector<int> zbin_;            // per grain, height cycle
+  std::vector<double> sums_;         // the current block, fieldQuantities per bin
   double above_ = 0.0, total_ = 0.0; // grain-steps above the top bin, all grain-steps
   std::vector<std::vector<double>> blocks_;
   std::vector<double> blockAbove_, blockTotal_;

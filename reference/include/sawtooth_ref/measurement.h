@@ -49,7 +49,8 @@ struct RunInfo {
 // strata.dat and the summary is replaced. Every cycle from step 0 on gives a row of the series
 // (series.npy), written at the end of the equilibration, at every block end and when the run
 // ends. With --field yes the flow field's sums go to their own blocks (field.npy, field.json,
-// written at the start, at each of its block ends and when the run ends). Without measuring (--steps alone) it writes nothing and only reports progress.
+// written at the start, at each of its block ends and when the run ends). Without measuring
+// (--steps alone) it writes nothing and only reports progress.
 class Measurement {
 public:
   using Seconds = std::chrono::duration<double>;

@@ -64,7 +64,7 @@ struct Params {
   int fieldNx = 20;
   int fieldNz = 20;
   int fieldNphase = 8;
-  long fieldEvery = 10; // steps between samples, dividing the steps per cycle
+  long fieldEvery = 10;     // steps between samples, dividing the steps per cycle
   bool fieldMoving = false; // height above the base where it is now, else at the cycle's start
   std::optional<long> fieldBlocks; // auto: blocks
 
