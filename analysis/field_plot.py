@@ -10,6 +10,7 @@ stress side by side, with errors from the block series.
 
 import argparse
 import math
+import textwrap
 
 import numpy as np
 
@@ -98,7 +99,7 @@ def field_maps(field, path, tooth_height, gentle, phases=None, title=None):
     for ax in list(axes.flat)[len(phases) :]:
         ax.axis("off")
     fig.colorbar(image, ax=axes, shrink=0.8, label="grains per unit area")
-    fig.suptitle(title or flow_field.summary_line(field), fontsize=8)
+    fig.suptitle(textwrap.fill(title or flow_field.summary_line(field), 100), fontsize=7)
     return figures.save(fig, path)
 
 
@@ -133,7 +134,7 @@ def profile_plot(field, path, title=None, min_count=0.5):
     b.errorbar([r["stress"] for r in rows], z, xerr=[r["stress_err"] for r in rows], fmt="o-", ms=3)
     b.axvline(0, color="grey", lw=0.5)
     b.set_xlabel("kinetic xy stress")
-    fig.suptitle(title or flow_field.summary_line(field), fontsize=8)
+    fig.suptitle(textwrap.fill(title or flow_field.summary_line(field), 100), fontsize=7)
     return figures.save(fig, path)
 
 
