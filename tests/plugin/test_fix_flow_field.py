@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from lammps.formats import AvgChunkFile
 
-from analysis import flow_field, lammps_files, parameters
+from analysis import engines, flow_field, lammps_files, parameters
 from tests.support import scene
 from tests.support.field import bin_frames
-from tests.support.scene import DUMPS
+from tests.support.scene import DUMPS, LAMMPS_ENGINES
 
 # 60 grains, 6 cycles of 400 steps, blocks of 2 cycles
 FIELD_SCENE = dict(s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2)
@@ -214,6 +214,16 @@ BAD_ARGUMENTS = {
     "keyword without value": (GOOD + " cycles", "keyword cycles needs a value"),
     "unknown keyword": (GOOD + " sample 5", "unknown keyword sample"),
 }
+
+
+@pytest.mark.parametrize("engine", LAMMPS_ENGINES)
+def test_good_arguments_run_on_every_lammps_engine(engine, tmp_path):
+    """The launcher's built-in styles and the plugin loaded into its PLUGIN host."""
+    scene.needs(engine)
+    deck = DECK.format(inputs=scene.INPUTS, group="grains", args=GOOD)
+    engines.run_lammps(deck, tmp_path, engine=engine).check()
+    field = flow_field.Field.load(tmp_path / "f.json")
+    assert field.meta["finished"] is True and field["count"].sum() == 20
 
 
 @pytest.mark.parametrize("case", list(BAD_ARGUMENTS))
