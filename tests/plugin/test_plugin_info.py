@@ -10,8 +10,9 @@ import pytest
 from analysis import engines
 from tests.support import hosts
 
-# pair gran/lj; fix flow/strata, vibrate, base/contact, nve/disc; check_variable, default_log
-STYLES = 7
+# pair gran/lj; fix flow/strata, flow/field, vibrate, base/contact, nve/disc; check_variable,
+# default_log
+STYLES = 8
 
 
 @pytest.mark.parametrize("engine", hosts.PLUGIN_MODES)
