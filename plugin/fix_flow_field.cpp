@@ -143,7 +143,8 @@ int FixFlowField::setmask()
   return END_OF_STEP;
 }
 
-void FixFlowField::on_stop(void *self, const std::string &message)
+// Whichever ranks are told (one or all), the file is rank 0's to write.
+void FixFlowField::on_stop(void *self, const std::string &message, bool /*collective*/)
 {
   static_cast<FixFlowField *>(self)->stopped(message);
 }

@@ -75,7 +75,7 @@ class FixFlowField : public Fix {
   void finish_block();
   void write_files() const;
   void stopped(const std::string &message);
-  static void on_stop(void *self, const std::string &message);
+  static void on_stop(void *self, const std::string &message, bool collective);
   std::vector<std::pair<const char *, double>> protocol() const;
 };
 
