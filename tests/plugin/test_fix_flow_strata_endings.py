@@ -5,10 +5,11 @@ flow/strata keeps the run contract (docs/fix_flow_strata.md), on the launcher an
 host, serial and on 2 MPI ranks: a caught signal stops the run at a step boundary with its
 summary, series and a whole last restart file, and a non-zero exit; a restart file cut short by a
 full disk (a file-size limit), or a summary that cannot be written, is an io_error, never a
-finished run; a second run into a directory another run holds stops [busy] and touches nothing;
-a new run into a used directory first removes what an earlier run left there (never the control
-file or other files); the summary names the process (host, pid, start, last update) and is
-refreshed at least every heartbeat."""
+finished run, and so is the base's data file a full disk cuts short (before LAMMPS reads it); a
+second run into a directory another run holds stops [busy] and touches nothing; a new run into a
+used directory first removes what an earlier run left there (never the control file or other
+files); the summary names the process (host, pid, start, last update) and is refreshed at least
+every heartbeat."""
 
 import json
 import os
@@ -33,10 +34,11 @@ LONG = dict(s=10, h=2, width=20, cycles=20000, equilibrate=0, blocks=2000, resta
 TINY = dict(s=10, h=2, width=20, cycles=6, equilibrate=2, blocks=2)
 
 
-def command(engine, out, ranks=1, log="log.lammps", **params):
-    """The scene deck's command line on an engine, with its log where asked ('none': no log)."""
+def command(engine, out, ranks=1, log="log.lammps", mpi=None, **params):
+    """The scene deck's command line on an engine, with its log where asked ('none': no log);
+    mpi: the words that start the ranks, when not the build's mpirun."""
     eng = engines.get(engine)
-    cmd = eng.command(ranks) + ["-in", str(scene.DECK), "-log", log, "-nocite"]
+    cmd = eng.command(ranks, mpi) + ["-in", str(scene.DECK), "-log", log, "-nocite"]
     for k, v in {"inputs": str(scene.INPUTS), "out": str(out), **params}.items():
         cmd += ["-var", k, str(v)]
     return cmd
@@ -172,26 +174,58 @@ def limited(limit):
     return setup
 
 
-def run_limited(engine, out, limit, **params):
+# an MPI rank limited on its own: Open MPI starts its ranks with SIGXFSZ's default action (the
+# first write past the limit would kill the rank) and mpirun's own files stay unlimited
+LIMITED_RANK = (
+    "import os, resource, signal, sys; n = int(sys.argv[1]); "
+    "signal.signal(signal.SIGXFSZ, signal.SIG_IGN); "
+    "resource.setrlimit(resource.RLIMIT_FSIZE, (n, n)); os.execv(sys.argv[2], sys.argv[2:])"
+)
+
+
+def run_limited(engine, out, limit, ranks=1, **params):
     """The scene with every file it writes limited to `limit` bytes; no log (LAMMPS's log would
     hit the limit first), the screen through a pipe (no limit)."""
     scene.needs(engine)
     out.mkdir(parents=True, exist_ok=True)
     env = engines.mpi_env()
-    # Open MPI's shared-memory files would hit the limit too: the serial run needs none
-    env.update(OMPI_MCA_gds="hash", PMIX_MCA_gds="hash", OMPI_MCA_btl="self")
+    # Open MPI's shared-memory files would hit the limit too: the serial run needs none, ranks
+    # talk through TCP
+    env.update(
+        OMPI_MCA_gds="hash", PMIX_MCA_gds="hash", OMPI_MCA_btl="self,tcp" if ranks > 1 else "self"
+    )
+    mpi = [engines.paths()["mpirun"], "-np", str(ranks), "/usr/bin/python3", "-c", LIMITED_RANK]
     proc = subprocess.run(
-        command(engine, out, log="none", **params),
+        command(engine, out, ranks, log="none", mpi=mpi + [str(limit)], **params),
         cwd=out,
         capture_output=True,
         text=True,
         errors="replace",
         env=env,
-        preexec_fn=limited(limit),
+        preexec_fn=limited(limit) if ranks == 1 else None,
         stdin=subprocess.DEVNULL,
         timeout=600,
     )
     return proc.returncode, proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_a_base_data_file_cut_short_by_a_full_disk_is_an_io_error(engine, ranks, tmp_path):
+    """The deck writes the base's disks into a data file with LAMMPS's print, which does not
+    check its writes: a file cut short stops the deck before read_data, naming it, and goes."""
+    out = tmp_path / "cut"
+    code, text = run_limited(engine, out, 2000, ranks, **TINY)
+    assert code != 0, text[-2000:]
+    data = out / "base.data"
+    line = error_line(text)
+    assert line.startswith(
+        f"ERROR: [io_error] check_variable: the file '{data}' is incomplete"
+    ), text[-2000:]
+    assert engines.classify(code, text).kind == "io_error"
+    assert "Reading data file" not in text
+    # written completely or not at all; nothing of the run yet
+    assert not data.exists() and not (out / "summary.json").exists()
 
 
 @pytest.mark.parametrize("engine", hosts.MODES)
