@@ -7,6 +7,8 @@
      path             a path LAMMPS can take as one word (no spaces, quotes, $, &, #, braces)
      file             a path to a readable file (not a directory)
      directory        a path to a directory for outputs: created with its parents if missing
+     lines N          a file the deck wrote (with print, which does not check its writes) holds
+                      N whole lines; one cut short is removed and the deck stops [io_error]
    A kind may be followed by 'from a,b' (a derived value: the message names the variables it
    comes from, with their values) and 'because TEXT' (the reason, quoted, shown in the message);
    with a leading 'warn' every failed int, real or choice rule is a warning instead of an
@@ -17,6 +19,7 @@
 
 #include "check_variable.h"
 
+#include "run_files.h"
 #include "style_args.h"
 
 #include "comm.h"
@@ -40,9 +43,9 @@
 using namespace LAMMPS_NS;
 
 static const char *const USAGE =
-    "check_variable NAME int|real RANGE | NAME choice LIST | NAME path|file|directory ..., e.g. "
-    "check_variable s int [1,1000] strata choice yes,no out directory; or check_variable "
-    "command_line [NAME ...]";
+    "check_variable NAME int|real RANGE | NAME choice LIST | NAME path|file|directory | NAME "
+    "lines N ..., e.g. check_variable s int [1,1000] strata choice yes,no out directory; or "
+    "check_variable command_line [NAME ...]";
 
 // The variables checked so far in this process: the deck's own, for 'command_line'.
 static std::set<std::string> &checked_names()
@@ -126,11 +129,16 @@ void CheckVariable::command(int narg, char **arg)
         fail("one of " + rule);
       continue;
     }
+    if (kind == "lines") {
+      check_path(name, value, reason);
+      check_lines(name, value, rule, reason);
+      continue;
+    }
     Sawtooth::Range range;
     if (kind != "int" && kind != "real")
       error->all(FLERR,
-                 "check_variable: kind {} for {} must be int, real, choice, path, file or "
-                 "directory",
+                 "check_variable: kind {} for {} must be int, real, choice, path, file, "
+                 "directory or lines",
                  kind, name);
     if (!parse_range(rule, range))
       error->all(FLERR, "check_variable: range {} for {} is not an interval like [1,10] or (0,inf)",
@@ -218,6 +226,65 @@ void CheckVariable::check_directory(const std::string &name, const std::string &
                "Deck variable: {} = {} is not allowed{}; it must be a directory for the "
                "outputs (created with its parents if missing){}",
                name, value, reason, why.empty() ? "" : ": " + why);
+}
+
+// The newlines of a file (its whole lines) and whether text follows the last one (a line cut
+// short); "" or the io_error's message when it cannot be read.
+static std::string count_lines(const std::string &path, long long &lines, bool &cut)
+{
+  FILE *fp = fopen(path.c_str(), "rb");
+  if (!fp) return Sawtooth::io_failure("read", path, errno);
+  std::vector<char> buffer(1 << 16);
+  char last = '\n';
+  size_t n = 0;
+  lines = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), fp)) > 0) {
+    lines += std::count(buffer.data(), buffer.data() + n, '\n');
+    last = buffer[n - 1];
+  }
+  const int failed = ferror(fp) ? errno : 0;
+  fclose(fp);
+  cut = last != '\n';
+  return failed ? Sawtooth::io_failure("read", path, failed) : "";
+}
+
+// LAMMPS's print writes on rank 0 and lets a failed write pass: the file it left must hold
+// what the deck printed into it, or the deck stops [io_error] (as a stop of the run, like a run's
+// other files) before anything reads it, the cut file removed (a run's file is whole or none).
+void CheckVariable::check_lines(const std::string &name, const std::string &value,
+                                const std::string &rule, const std::string &reason)
+{
+  long long expected = 0;
+  if (!Sawtooth::decimal_integer(rule.c_str(), expected) || expected < 0)
+    error->all(FLERR, "check_variable: line count {} for {} is not a decimal integer >= 0", rule,
+               name);
+  enum { WHOLE, INCOMPLETE, LONGER };
+  int state = WHOLE;
+  std::string said;
+  if (comm->me == 0) {
+    long long lines = 0;
+    bool cut = false;
+    said = count_lines(value, lines, cut);
+    if (!said.empty() || lines < expected) {
+      state = INCOMPLETE;
+      if (said.empty()) {
+        std::error_code ec;
+        std::filesystem::remove(value, ec);
+        said = fmt::format("the file '{}' is incomplete{}: it holds {} of the {} lines the deck "
+                           "printed into it{} (a write failed: the disk is full?); {}",
+                           value, reason, lines, expected, cut ? ", and part of the next" : "",
+                           ec ? "it cannot be removed: " + ec.message() : "removed");
+      }
+    } else if (lines > expected || cut) {
+      state = LONGER;
+      said = fmt::format("Deck variable: {} = {}{}: the file holds more than the {} lines the "
+                         "deck wrote into it ({} lines{})",
+                         name, value, reason, expected, lines, cut ? " and a part of one" : "");
+    }
+  }
+  MPI_Bcast(&state, 1, MPI_INT, 0, world);
+  if (state == INCOMPLETE) Sawtooth::stop_all(error, FLERR, "[io_error] check_variable: " + said);
+  if (state == LONGER) error->all(FLERR, said);
 }
 
 // The names after -var / -v on this process's command line, in order (Linux: /proc/self/cmdline;

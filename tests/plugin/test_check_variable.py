@@ -6,10 +6,13 @@ line) lets its valid values through and stops the deck on any other with a non-z
 ERROR naming the variable, its value and what is allowed, before the next command runs; 'from'
 names the variables a derived value comes from, 'because' puts the reason in the message, 'warn'
 turns a failed number or choice rule into a warning and the deck goes on; a malformed check stops
-naming what is wrong. The values come with -var, as a deck's do."""
+naming what is wrong. The values come with -var, as a deck's do. A file the deck wrote passes
+'lines N' when whole; cut short (a full disk) it stops the deck [io_error], naming it, and is
+removed, serial and on 2 ranks on every host."""
 
 import pytest
 
+from analysis import engines
 from tests.support import hosts
 from tests.support.decks import LOAD_STYLES
 
@@ -351,3 +354,101 @@ def test_checks_pass_and_stop_on_every_host(lammps, engine):
         lammps(deck(line), name="bad", variables={"x": "11", "p": "a/b"}, engine=engine)
     )
     assert "x = 11 is not allowed; it must be an integer in [1, 10]" in error, error
+
+
+# ---------------------------------------------------------------------------------------------
+# lines N: a file the deck wrote, checked whole
+
+
+def test_lines_passes_the_file_print_wrote(lammps, tmp_path):
+    """What print writes, a line per print and a blank one after a triple-quoted text, is what
+    the rule counts."""
+    out = tmp_path / "f.data"
+    prints = [f'print """head\n""" file {out} screen no']
+    prints += [f'print "line {k}" append {out} screen no' for k in range(3)]
+    passes(lammps(deck(*prints, "check_variable f lines 5"), variables={"f": out}))
+    assert out.read_text() == "head\n\nline 0\nline 1\nline 2\n"
+    empty = tmp_path / "empty.data"
+    empty.write_text("")
+    passes(lammps(deck("check_variable f lines 0"), name="empty", variables={"f": empty}))
+
+
+@pytest.mark.parametrize(
+    "text, held",
+    [
+        ("a\nb\n", "it holds 2 of the 3 lines"),
+        ("a\nb\nc", "it holds 2 of the 3 lines"),
+        ("a\nb", "it holds 1 of the 3 lines the deck printed into it, and part of the next"),
+        ("", "it holds 0 of the 3 lines"),
+    ],
+    ids=["a line short", "the last newline lost", "cut in a line", "empty"],
+)
+def test_lines_stops_io_error_on_a_file_cut_short_and_removes_it(lammps, tmp_path, text, held):
+    cut = tmp_path / "f.data"
+    cut.write_text(text)
+    res = lammps(deck("check_variable f lines 3"), variables={"f": cut})
+    error = refused(res)
+    assert error.startswith(
+        f"ERROR: [io_error] check_variable: the file '{cut}' is incomplete: "
+    ), error
+    assert held in error and res.ending.message.endswith("; removed"), error
+    assert res.ending.kind == "io_error"
+    assert not cut.exists()
+
+
+def test_lines_stops_io_error_on_a_missing_file(lammps, tmp_path):
+    missing = tmp_path / "none.data"
+    res = lammps(deck("check_variable f lines 3"), variables={"f": missing})
+    error = refused(res)
+    assert error.startswith(
+        f"ERROR: [io_error] check_variable: cannot read '{missing}': No such file or directory"
+    ), error
+    assert res.ending.kind == "io_error"
+
+
+@pytest.mark.parametrize("text", ["a\nb\nc\nd\n", "a\nb\nc\nd"], ids=["a line", "a part"])
+def test_lines_stops_on_more_than_the_deck_wrote_and_keeps_the_file(lammps, tmp_path, text):
+    """More lines than the deck printed is the deck's own count gone wrong, no failed write."""
+    f = tmp_path / "f.data"
+    f.write_text(text)
+    res = lammps(deck("check_variable f lines 3"), variables={"f": f})
+    error = refused(res)
+    assert f"Deck variable: f = {f}: the file holds more than the 3 lines the deck wrote" in error
+    assert res.ending.kind == "error" and f.read_text() == text
+
+
+@pytest.mark.parametrize("count", ["2.0", "-1", "0x3", "many"])
+def test_lines_needs_a_decimal_count(lammps, tmp_path, count):
+    f = tmp_path / "f.data"
+    f.write_text("a\n")
+    error = refused(lammps(deck(f"check_variable f lines {count}"), variables={"f": f}))
+    assert f"check_variable: line count {count} for f is not a decimal integer >= 0" in error
+    assert f.exists()
+
+
+def test_lines_is_checked_as_a_path_first(lammps, tmp_path):
+    spaced = tmp_path / "a b.data"
+    spaced.write_text("a\n")
+    error = refused(lammps(deck("check_variable f lines 1"), variables={"f": spaced}))
+    assert f"f = '{spaced}' is not allowed; it must be a path without spaces" in error, error
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+@pytest.mark.parametrize("engine", hosts.MODES)
+def test_lines_on_every_host(lammps, tmp_path, engine, ranks):
+    """Rank 0 reads the file (print writes it there); every rank stops alike."""
+    whole = tmp_path / "whole.data"
+    whole.write_text("a\nb\n")
+    good = lammps(
+        deck("check_variable f lines 2"), "good", variables={"f": whole}, engine=engine, ranks=ranks
+    )
+    passes(good)
+    cut = tmp_path / "cut.data"
+    cut.write_text("a\nb")
+    res = lammps(
+        deck("check_variable f lines 2"), "bad", variables={"f": cut}, engine=engine, ranks=ranks
+    )
+    error = refused(res)
+    assert error.startswith(f"ERROR: [io_error] check_variable: the file '{cut}' is incomplete")
+    assert engines.classify(res.returncode, res.output).kind == "io_error"
+    assert not cut.exists()
