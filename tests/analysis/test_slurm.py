@@ -238,7 +238,8 @@ def test_array_sweep_isolates_a_failure_and_resubmits_it(cluster, tmp_path):
 
 
 def test_cancelled_task_loses_and_duplicates_nothing(cluster, tmp_path):
-    # four points of a few seconds each in one task, run one after the other
+    # four points of a few seconds each in one task, run one after the other (long enough for
+    # the checks below to see the task still running, on a fast machine too)
     grid = [
         "--grid",
         "s=5,10,20,40",
@@ -246,7 +247,7 @@ def test_cancelled_task_loses_and_duplicates_nothing(cluster, tmp_path):
         "f=1.0",
         "h=4",
         "width=90",
-        "cycles=500",
+        "cycles=4000",
         "equilibrate=100",
         "blocks=2",
     ]
@@ -262,7 +263,8 @@ def test_cancelled_task_loses_and_duplicates_nothing(cluster, tmp_path):
         assert time.time() - t0 < WAIT
         time.sleep(0.2)
     running = run_sweep(*KERNEL, *grid, "--out", out, "--status", check=3)
-    assert "1 running" in running.stdout
+    # one engine at a time (the point before it may still be writing its record: running too)
+    assert running.stdout.count(": running (pid ") == 1, running.stdout
     # a local run would wipe the point the task is running: refused
     refused = run_sweep(*KERNEL, *grid, "--out", out, check=2)
     assert f"Slurm job(s) {jid} of this sweep are still queued or running" in refused.stderr
