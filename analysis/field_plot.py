@@ -3,14 +3,18 @@
 """Pictures of a run's flow field (analysis/flow_field.py): maps over one tooth at several
 phases of the base cycle (the density as colour, the mean velocity as arrows, the tooth's
 profile drawn from its geometry), and the level profiles of the flow and of the kinetic xy
-stress side by side, with errors from the block series.
+stress side by side, with errors from the block series; each picture is drawn from a table
+(CSV) written beside it, from which redraw draws it again.
 
-    /usr/bin/python3 -m analysis.field_plot RUN_DIR/field.json --out maps.png [--profiles p.png]
+    /usr/bin/python3 -m analysis.field_plot RUN_DIR/field.json [--out maps.png] [--profiles p.png]
+
+Each picture's table goes beside it (the same name ending in .csv).
 """
 
 import argparse
 import math
 import textwrap
+from pathlib import Path
 
 import numpy as np
 
@@ -35,45 +39,97 @@ def tooth(width, height, gentle):
     return np.array([0.0, gentle * width, width]), np.array([0.0, height, 0.0])
 
 
-def field_maps(field, path, tooth_height, gentle, phases=None, title=None):
-    """One panel per phase bin (all, or those given): density in grains per unit area and the
-    arrows (vx, vy) of the bins holding at least MIN_GRAINS grains (per tooth) on average."""
+def map_rows(field, phases=None):
+    """The maps' table: per phase bin drawn (all, or those given), height bin up to two above
+    the layer's top (the highest holding MIN_DENSITY at one of those phases) and x bin, the
+    bin's centre, its density in grains per unit area, its grain-samples and mean velocity
+    (sum v / count, None where empty), the height mode; the field's summary line in the first
+    row."""
     g = field.grid
     phases = list(range(g["nphase"])) if phases is None else list(phases)
     density = flow_field.density(field).mean(axis=0)
-    # the arrows on coarser bins: the mean velocity of groups of bins
-    fx = math.ceil(g["nx"] / ARROWS_ACROSS)
-    fz = max(1, math.ceil(1.0 / g["dz"]))
-    count = coarse(field["count"].sum(axis=0), fz, fx)
+    count = field["count"].sum(axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
-        vx = coarse(field["sum_vx"].sum(axis=0), fz, fx) / count
-        vy = coarse(field["sum_vy"].sum(axis=0), fz, fx) / count
-    dense = coarse(density, fz, fx) / (fz * fx) >= MIN_DENSITY
-    x = (np.arange(count.shape[-1]) + 0.5) * fx * g["tooth_width"] / g["nx"]
-    z = (np.arange(count.shape[-2]) + 0.5) * fz * g["dz"]
+        vx = field["sum_vx"].sum(axis=0) / count
+        vy = field["sum_vy"].sum(axis=0) / count
     occupied = np.nonzero((density[phases] >= MIN_DENSITY).any(axis=(0, 2)))[0]
-    top = min(g["nz"], (occupied.max() + 3) if occupied.size else g["nz"]) * g["dz"]
-    cols = min(4, len(phases))
-    rows = math.ceil(len(phases) / cols)
+    top = min(g["nz"], occupied.max() + 3) if occupied.size else g["nz"]
+    rows = []
+    for p in phases:
+        for iz, z in enumerate(field.z_centres()[:top]):
+            for ix, x in enumerate(field.x_centres()):
+                empty = count[p, iz, ix] == 0
+                rows.append(
+                    dict(
+                        phase=field.phase_centres()[p],
+                        z=z,
+                        x=x,
+                        density=density[p, iz, ix],
+                        samples=count[p, iz, ix],
+                        vx=None if empty else vx[p, iz, ix],
+                        vy=None if empty else vy[p, iz, ix],
+                        height=g["height"],
+                    )
+                )
+    rows[0]["title"] = flow_field.summary_line(field)
+    return rows
+
+
+MAP_COLUMNS = ["phase", "z", "x", "density", "samples", "vx", "vy", "height", "title"]
+
+
+def _grid(rows, name):
+    values = np.array(sorted({r[name] for r in rows}))
+    return values, {v: k for k, v in enumerate(values)}
+
+
+def maps_figure(rows, tooth_height, gentle, title=None):
+    """One panel per phase of the table (map_rows): density as grey, the mean velocity of
+    groups of bins as arrows where the density is at least MIN_DENSITY, the tooth's profile."""
+    phase, pi = _grid(rows, "phase")
+    zs, zi = _grid(rows, "z")
+    xs, xi = _grid(rows, "x")
+    nx, nz = len(xs), len(zs)
+    width, dz = 2 * xs[0] * nx, 2 * zs[0]
+    moving = rows[0]["height"] == "moving"
+    density = np.full((len(phase), nz, nx), np.nan)
+    count = np.zeros_like(density)
+    mx, mz = np.zeros_like(density), np.zeros_like(density)
+    for r in rows:
+        k = (pi[r["phase"]], zi[r["z"]], xi[r["x"]])
+        density[k], count[k] = r["density"], r["samples"]
+        if r["samples"]:
+            mx[k], mz[k] = r["samples"] * r["vx"], r["samples"] * r["vy"]
+    # the arrows on coarser bins: the mean velocity of groups of bins
+    fx = math.ceil(nx / ARROWS_ACROSS)
+    fz = max(1, math.ceil(1.0 / dz))
+    c = coarse(count, fz, fx)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        vx, vy = coarse(mx, fz, fx) / c, coarse(mz, fz, fx) / c
+    dense = coarse(density, fz, fx) / (fz * fx) >= MIN_DENSITY
+    x = (np.arange(c.shape[-1]) + 0.5) * fx * width / nx
+    z = (np.arange(c.shape[-2]) + 0.5) * fz * dz
+    cols = min(4, len(phase))
+    nrows = math.ceil(len(phase) / cols)
     fig, axes = plt.subplots(
-        rows, cols, figsize=(3.4 * cols, 3.4 * rows), squeeze=False, layout="constrained"
+        nrows, cols, figsize=(3.4 * cols, 3.4 * nrows + 0.6), squeeze=False, layout="constrained"
     )
     # colour and arrow scales from the bulk: a few bins where grains sit in the valleys would
     # otherwise set them
-    vmax = np.nanpercentile(density[phases], 98)
-    speed = np.nanpercentile(np.hypot(vx, vy)[phases][dense[phases]], 90)
-    for ax, p in zip(axes.flat, phases):
+    vmax = np.nanpercentile(density, 98)
+    speed = np.nanpercentile(np.hypot(vx, vy)[dense], 90) if dense.any() else 0.0
+    X, Z = np.meshgrid(x, z)
+    for p, ax in enumerate(axes.flat[: len(phase)]):
         image = ax.imshow(
             density[p],
             origin="lower",
-            extent=(0, g["tooth_width"], 0, g["nz"] * g["dz"]),
+            extent=(0, width, 0, nz * dz),
             aspect="auto",
             cmap="Greys",
             vmin=0,
             vmax=vmax,
         )
         shown = dense[p]
-        X, Z = np.meshgrid(x, z)
         ax.quiver(
             X[shown],
             Z[shown],
@@ -82,25 +138,31 @@ def field_maps(field, path, tooth_height, gentle, phases=None, title=None):
             color="tab:red",
             angles="xy",
             scale_units="xy",
-            scale=speed / (0.9 * fx * g["tooth_width"] / g["nx"]) if speed > 0 else 1.0,
+            scale=speed / (0.9 * fx * width / nx) if speed > 0 else 1.0,
             width=0.006,
         )
-        if g["height"] == "moving" or p == 0:
-            tx, ty = tooth(g["tooth_width"], tooth_height, gentle)
+        if moving or p == 0:
+            tx, ty = tooth(width, tooth_height, gentle)
             ax.plot(tx, ty, color="tab:blue", lw=1.2)
-        phase = field.phase_centres()[p]
-        lift = 0.5 * (1 - math.cos(2 * math.pi * phase))
-        ax.set_title(f"phase {phase:.3f}, base at {lift:.2f} x 2A", fontsize=8)
-        ax.set_ylim(0, top)
-        ax.set_xlabel("x mod w", fontsize=8)
+        lift = 0.5 * (1 - math.cos(2 * math.pi * phase[p]))
+        ax.set_title(f"phase {phase[p]:.3f} cycles, base at {lift:.2f} x 2A", fontsize=8)
+        ax.set_xlabel("x mod w (σ)", fontsize=8)
         ax.set_ylabel(
-            "z above the valley" if g["height"] == "moving" else "z at cycle start", fontsize=8
+            "z above the valley (σ)" if moving else "z at the cycle's start (σ)", fontsize=8
         )
-    for ax in list(axes.flat)[len(phases) :]:
+    for ax in list(axes.flat)[len(phase) :]:
         ax.axis("off")
-    fig.colorbar(image, ax=axes, shrink=0.8, label="grains per unit area")
-    fig.suptitle(textwrap.fill(title or flow_field.summary_line(field), 100), fontsize=7)
-    return figures.save(fig, path)
+    fig.colorbar(image, ax=axes, shrink=0.8, label="density (grains/σ²)")
+    key = f"arrows: mean (vx, vy); an arrow of 0.9 x bin group width = {speed:.3g} σ/τ"
+    fig.suptitle(textwrap.fill(f"{title or rows[0]['title']}; {key}", 90), fontsize=7)
+    return fig
+
+
+def field_maps(field, path, tooth_height, gentle, phases=None, title=None):
+    """The maps of a field's phases (all, or those given) to path, their table beside it."""
+    rows = map_rows(field, phases)
+    figures.write_table(Path(path).with_suffix(".csv"), rows, MAP_COLUMNS)
+    return figures.save(maps_figure(rows, tooth_height, gentle, title), path)
 
 
 def level_profiles(field):
@@ -118,24 +180,60 @@ def level_profiles(field):
         v = uncertainty.ratio_error(s[:, l], c[:, l])
         t = uncertainty.mean_error(stress[:, l])
         rows.append(
-            dict(z=z, v=v.mean, v_err=v.error, stress=t.mean, stress_err=t.error, count=counts[l])
+            dict(z=z, v=v.mean, err=v.error, stress=t.mean, stress_err=t.error, count=counts[l])
         )
     return rows
 
 
-def profile_plot(field, path, title=None, min_count=0.5):
-    rows = [r for r in level_profiles(field) if r["count"] >= min_count]
-    fig, (a, b) = plt.subplots(1, 2, figsize=(8, 4), sharey=True)
+PROFILE_COLUMNS = ["z", "v", "err", "stress", "stress_err", "count", "blocks", "title"]
+
+
+def profiles_figure(rows, title=None):
+    """The level profiles of the flow and of the kinetic xy stress side by side, from their table (profile_rows)."""
+    blocks = int(rows[0]["blocks"]) if rows else 0
+    fig, (a, b) = plt.subplots(1, 2, figsize=(8, 4.4), sharey=True, layout="constrained")
     z = [r["z"] for r in rows]
-    a.errorbar([r["v"] for r in rows], z, xerr=[r["v_err"] for r in rows], fmt="o-", ms=3)
+    a.errorbar([r["v"] for r in rows], z, xerr=[r["err"] for r in rows], fmt="o-", ms=3)
     a.axvline(0, color="grey", lw=0.5)
-    a.set_xlabel("flow vx")
-    a.set_ylabel("z (height bin centre)")
+    a.set_xlabel("v, level flow (σ/τ)")
+    a.set_ylabel("z, height bin centre (σ)")
     b.errorbar([r["stress"] for r in rows], z, xerr=[r["stress_err"] for r in rows], fmt="o-", ms=3)
     b.axvline(0, color="grey", lw=0.5)
-    b.set_xlabel("kinetic xy stress")
-    fig.suptitle(textwrap.fill(title or flow_field.summary_line(field), 100), fontsize=7)
-    return figures.save(fig, path)
+    b.set_xlabel("kinetic xy stress (m/τ²)")
+    note = (
+        f"error bars: ±1 standard error of the {blocks} block values of one run (reblocked; "
+        "unchecked by replicas: a lower bound)"
+    )
+    head = title or (rows[0]["title"] if rows else "")
+    fig.suptitle(textwrap.fill(f"{head}; {note}", 110), fontsize=7)
+    return fig
+
+
+def profile_rows(field, min_count=0.5):
+    """The profiles' table: the levels holding at least min_count grains on average."""
+    title = flow_field.summary_line(field)
+    return [
+        dict(r, blocks=field.blocks_done, title=title)
+        for r in level_profiles(field)
+        if r["count"] >= min_count
+    ]
+
+
+def profile_plot(field, path, title=None, min_count=0.5):
+    """The level profiles of a field to path, their table beside it."""
+    rows = profile_rows(field, min_count)
+    figures.write_table(Path(path).with_suffix(".csv"), rows, PROFILE_COLUMNS)
+    return figures.save(profiles_figure(rows, title), path)
+
+
+def redraw(png):
+    """The figure of a picture this module drew, from the table beside it, and its style
+    (profiles or maps)."""
+    rows = figures.read_table(Path(png).with_suffix(".csv"))
+    if rows and "stress" in rows[0]:
+        return profiles_figure(rows), "profiles"
+    d = parameters.defaults()
+    return maps_figure(rows, float(d["tooth_height"]), float(d["gentle"])), "maps"
 
 
 def main(argv=None):
@@ -145,8 +243,8 @@ def main(argv=None):
     ap.add_argument(
         "field", help="field.json of a run (fix flow/field or sawtooth-ref --field yes)"
     )
-    ap.add_argument("--out", required=True, help="the maps' picture (png, pdf, svg)")
-    ap.add_argument("--profiles", help="the level profiles' picture")
+    ap.add_argument("--out", help="the maps' picture (png, pdf, svg), its table beside it")
+    ap.add_argument("--profiles", help="the level profiles' picture, its table beside it")
     ap.add_argument("--phases", help="phase bins to draw, e.g. 0,2,4,6 (default all)")
     d = parameters.defaults()
     ap.add_argument("--tooth_height", type=float, default=float(d["tooth_height"]))
@@ -154,7 +252,10 @@ def main(argv=None):
     a = ap.parse_args(argv)
     field = flow_field.Field.load(a.field)
     phases = [int(p) for p in a.phases.split(",")] if a.phases else None
-    print(field_maps(field, a.out, a.tooth_height, a.gentle, phases))
+    if not (a.out or a.profiles):
+        ap.error("nothing to draw: give --out (the maps) or --profiles (the level profiles)")
+    if a.out:
+        print(field_maps(field, a.out, a.tooth_height, a.gentle, phases))
     if a.profiles:
         print(profile_plot(field, a.profiles))
 

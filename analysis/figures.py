@@ -53,6 +53,13 @@ UNITS = {
     "start": "cycles",
     "cycles_needed": "cycles",
     "needed_for": "sigma/tau",
+    "phase": "cycles",
+    "density": "1/sigma^2",
+    "samples": "grain-steps",
+    "vx": "sigma/tau",
+    "vy": "sigma/tau",
+    "stress": "m/tau^2",
+    "stress_err": "m/tau^2",
 }
 LABELS = {
     "f": "f (1/τ)",
@@ -67,6 +74,7 @@ LABELS = {
 }
 TEXT_COLUMNS = {"status", "flag", "retry", "label", "base", "mirror", "engine", "message"}
 TEXT_COLUMNS |= {"error_from", "converged", "stopped_by", "reason", "point", "estimate"}
+TEXT_COLUMNS |= {"height", "title"}
 # The markers of points that are not plain good ones, the same in every figure.
 FAILED = dict(marker="X", color="tab:red", ls="none", ms=7)
 FLAGGED = dict(marker="o", mfc="none", mec="k", ls="none", ms=7)

@@ -21,7 +21,8 @@ import pytest  # noqa: E402
 from matplotlib.text import Text  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from analysis import error_vs_runtime, figures, movie, parameters, reproduce  # noqa: E402
+from analysis import error_vs_runtime, field_plot, figures, movie, parameters  # noqa: E402
+from analysis import reproduce  # noqa: E402
 from analysis.results import Summary  # noqa: E402
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "figures"
@@ -175,6 +176,8 @@ def redrawn(png: Path):
     """The figure of a committed picture, drawn again from the CSV(s) beside it, and its style."""
     if png.stem == "error_vs_runtime":
         return error_vs_runtime.plot(figures.read_table(png.with_suffix(".csv"))), "curves"
+    if png.stem.startswith("field_"):  # drawn from a run's flow field by analysis/field_plot.py
+        return field_plot.redraw(png)
     fig = reproduce.FIGURES[png.stem]
     table, grain_table = reproduce.csv_paths(fig, png.parent)
     rows = figures.read_table(table)
