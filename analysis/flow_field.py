@@ -3,7 +3,9 @@
 """The flow field of a run (field.json and field.npy, written alike by fix flow/field and by
 sawtooth-ref --field yes): the per-block sums per bin of (phase, height, x across one tooth), and
 the fields made from them (density, velocity, temperature) with errors from the block series
-(analysis/uncertainty.py: reblocking of the block values)."""
+(analysis/uncertainty.py: reblocking of the block values); and, where the run measured them
+(fix flow/field's forces), the levels' horizontal momentum balance and the xy stress across
+the planes between levels."""
 
 import json
 import math
@@ -24,15 +26,18 @@ QUANTITIES = (
     "sum_mv2",
     "sum_mvxvy",
 )
+FORCE_QUANTITIES = ("impulse_x", "base_impulse_x", "transfer_x")
 
 
 @dataclass(frozen=True)
 class Field:
     """A run's field: meta is field.json, sums the array of shape (block, quantity, phase, z,
-    x) of field.npy."""
+    x) of field.npy; forces the array (block, quantity, phase, level) of the levels' balance
+    sums (FORCE_QUANTITIES; the levels are the nz height bins and 'above'), or None."""
 
     meta: dict
     sums: np.ndarray
+    forces: np.ndarray = None
 
     @classmethod
     def load(cls, path) -> "Field":
@@ -49,7 +54,17 @@ class Field:
                 f"{path}: the data has shape {sums.shape}, the description says "
                 f"{meta['data']['shape']} (a file of another write?)"
             )
-        return cls(meta, sums)
+        forces = None
+        if meta.get("forces"):
+            forces = np.load(path.parent / meta["forces"]["file"])
+            if tuple(meta["forces"]["quantities"]) != FORCE_QUANTITIES:
+                raise ValueError(f"{path}: force quantities {meta['forces']['quantities']}")
+            if list(forces.shape) != list(meta["forces"]["shape"]):
+                raise ValueError(
+                    f"{path}: the forces have shape {forces.shape}, the description says "
+                    f"{meta['forces']['shape']} (a file of another write?)"
+                )
+        return cls(meta, sums, forces)
 
     def __getitem__(self, name) -> np.ndarray:
         """The per-block sums of one quantity, shape (block, phase, z, x)."""
@@ -168,6 +183,39 @@ def level_kinetic_stress(field: Field) -> np.ndarray:
     with np.errstate(invalid="ignore", divide="ignore"):
         flux = s["sum_mvxvy"] - s["sum_mvx"] * s["sum_mvy"] / s["sum_m"]
         return np.where(s["sum_m"] > 0, -flux / (samples * area), np.nan)
+
+
+def level_balance(field: Field) -> dict:
+    """Per block and level (the nz height bins, then 'above'), the mean horizontal force on the
+    level's grains, shape (block, nz + 1) each: `contact` from the grains of the other levels
+    (all forces less the base's: contacts within a level cancel), `base` of the base's contacts,
+    `transfer` the momentum its grains bring in (less that they take out) when the levels are
+    reassigned at the base minima, per unit time. Their sum is the level's horizontal momentum's
+    change per unit time: in a steady state it averages to zero."""
+    if field.forces is None:
+        raise ValueError("the run did not measure the forces (fix flow/field keyword forces)")
+    time = field.meta["block_cycles"] * field.meta["steps_per_cycle"] * field.meta["dt_used"]
+    f = field.forces.sum(axis=2) / time
+    impulse, base, transfer = (f[:, FORCE_QUANTITIES.index(q)] for q in FORCE_QUANTITIES)
+    return dict(contact=impulse - base, base=base, transfer=transfer)
+
+
+def plane_stress(field: Field) -> dict:
+    """Per block, the xy stress across the plane below each level 1 .. nz (at height y0 + l dz),
+    shape (block, nz) each: minus the upward flux of horizontal momentum per unit length, by the
+    contacts of grains below with grains above (`contact`) and by grains changing sides at the
+    reassignments (`transfer`); and the base's force on the levels above the plane per unit
+    length (`base_above`). The contact between levels a < b is counted at every plane between
+    them (the assignment of a contact to the planes its branch crosses, in levels). In a steady
+    state contact + transfer averages to base_above."""
+    b = level_balance(field)
+    above = {k: np.cumsum(v[:, ::-1], axis=1)[:, ::-1][:, 1:] for k, v in b.items()}
+    length = field.meta["box_length"]
+    return dict(
+        contact=-above["contact"] / length,
+        transfer=-above["transfer"] / length,
+        base_above=above["base"] / length,
+    )
 
 
 def summary_line(field: Field) -> str:

@@ -379,6 +379,7 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
   v_init(vflag);
   on_base[0] = on_base[1] = 0.0;
   on_base_step = -1;
+  on_grain_x.clear();
   double d, vb;
   vibrate->motion_now(d, vb);
   if (neighbor->lastcall != seen_build) {    // atoms were sorted, exchanged, maybe new
@@ -500,6 +501,7 @@ template <bool CONTACT_ARMS> void FixBaseContact::flush(int contacts, int runs)
     torque[i][2] += tzi;
     on_base[0] -= fxi;
     on_base[1] -= fyi;
+    on_grain_x.emplace_back(i, fxi);
   }
 }
 

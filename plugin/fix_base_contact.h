@@ -14,6 +14,7 @@
 
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -28,6 +29,14 @@ class FixBaseContact : public Fix {
   double compute_scalar() override;
   double compute_vector(int) override;
   double memory_usage() override;
+
+  // The base's horizontal force on each grain it touched on the step of its last forces:
+  // (local index, fx), valid until the atoms move to another rank or are sorted (nullptr for
+  // another step).
+  const std::vector<std::pair<int, double>> *horizontal_forces(bigint step) const
+  {
+    return step == forces_step ? &on_grain_x : nullptr;
+  }
 
  private:
   std::string vibrate_id;
@@ -88,6 +97,7 @@ class FixBaseContact : public Fix {
   double contact_energy() const;
   double on_base[2] = {0.0, 0.0}, on_base_all[2] = {0.0, 0.0};    // force of the grains on it
   bigint on_base_step = -1;
+  std::vector<std::pair<int, double>> on_grain_x;    // this step's, for horizontal_forces
 
   void gather_base();
   void bin_base();

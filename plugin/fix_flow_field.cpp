@@ -2,10 +2,13 @@
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* fix flow/field: per-bin sums of (x mod tooth width, height, phase) over the measured cycles,
    in blocks reduced over the ranks at each block end; the per-block sums as a .npy array and the
-   run's description and status as JSON beside it; restart state (protocol checked). */
+   run's description and status as JSON beside it; with 'forces', the levels' horizontal
+   impulses and momentum transfers per block in a second .npy; restart state (protocol
+   checked). */
 
 #include "fix_flow_field.h"
 
+#include "fix_base_contact.h"
 #include "output_files.h"
 #include "strata_stats.h"
 #include "style_args.h"
@@ -16,6 +19,7 @@
 #include "error.h"
 #include "group.h"
 #include "memory.h"
+#include "modify.h"
 #include "update.h"
 
 #include "fmt/format.h"
@@ -32,14 +36,17 @@ using Sawtooth::json_number;
 static const char *const CMD = "fix flow/field";
 static const char *const USAGE =
     "fix ID group flow/field N y0 w nx dz nz nphase [origin step] [equilibrate M] [cycles C] "
-    "[blocks B] [every n] [height cycle|moving] [amplitude A] [xorigin x0] [file path.json]";
+    "[blocks B] [every n] [height cycle|moving] [amplitude A] [xorigin x0] [forces base-fix-ID] "
+    "[file path.json]";
 static const char *const QUANTITY_NAMES[FixFlowField::QUANTITIES] = {
     "count", "sum_vx", "sum_vy", "sum_m", "sum_mvx", "sum_mvy", "sum_mv2", "sum_mvxvy"};
+static const char *const FORCE_NAMES[FixFlowField::FORCE_QUANTITIES] = {
+    "impulse_x", "base_impulse_x", "transfer_x"};
 
 FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), origin(0), x0(0.0), amplitude(0.0), equilibrate(100), cycles(1000),
-    blocks(10), every(10), moving(false), zbin(nullptr), blocks_done(0), restored(false),
-    ngrains(0), status(Status::RUNNING), file_started(false)
+    blocks(10), every(10), moving(false), base_fix(nullptr), zbin(nullptr), blocks_done(0),
+    restored(false), ngrains(0), status(Status::RUNNING), file_started(false)
 {
   if (narg < 10) error->all(FLERR, "Illegal {} command: expected {}", CMD, USAGE);
   using Sawtooth::integer_arg;
@@ -76,6 +83,8 @@ FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
       amplitude_given = true;
     } else if (key == "xorigin")
       x0 = real_arg(error, CMD, "xorigin", value, {-Sawtooth::INF, Sawtooth::INF, true, true});
+    else if (key == "forces")
+      base_id = value;
     else if (key == "file")
       file = value;
     else
@@ -104,6 +113,11 @@ FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "{}: {}", CMD,
                moving ? "height moving needs the base's amplitude (keyword amplitude A)"
                       : "amplitude is the moving base's: it needs height moving");
+  if (moving && !base_id.empty())
+    error->all(FLERR,
+               "{}: forces needs height cycle: a level's momentum balance needs its grains to "
+               "stay in it through the cycle",
+               CMD);
   const std::string suffix = ".json";
   if (file.size() <= suffix.size() ||
       file.compare(file.size() - suffix.size(), suffix.size(), suffix))
@@ -122,6 +136,7 @@ FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
   restart_global = 1;
   restart_peratom = 1;
   acc.assign(acc_size(), 0.0);
+  force_acc.assign(force_size(), 0.0);
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
@@ -161,6 +176,17 @@ void FixFlowField::stopped(const std::string &message)
 
 void FixFlowField::init()
 {
+  if (!base_id.empty()) {
+    const int k = modify->find_fix(base_id.c_str());
+    base_fix = k < 0 ? nullptr : dynamic_cast<FixBaseContact *>(modify->fix[k]);
+    if (!base_fix)
+      error->all(FLERR, "{}: forces = {} is not the ID of a fix base/contact", CMD, base_id);
+    if (modify->find_fix(id) < k)
+      error->all(FLERR,
+                 "{}: fix {} must be defined after fix base/contact {}: the base's forces of a "
+                 "step are read at its end",
+                 CMD, id, base_id);
+  }
   ngrains = group->count(igroup);
   if (ngrains == 0)
     error->all(FLERR, "{}: group {} has no atoms: the fix needs the grains", CMD,
@@ -183,7 +209,7 @@ void FixFlowField::setup(int)
                "{}: defined at step {}, after the measurement began (step {}), and not "
                "continued from a restart file of this fix: its block would lack steps",
                CMD, first_step, origin + equilibrate * steps_per_cycle);
-  if (since >= 0 && since % steps_per_cycle == 0) assign_heights();
+  if (since >= 0 && since % steps_per_cycle == 0) assign_heights(false);
   if (status == Status::STOPPED && stop_tag == "incomplete") {
     status = Status::RUNNING;
     stop_tag.clear();
@@ -204,14 +230,28 @@ void FixFlowField::post_run()
 }
 
 // 'height cycle': the height bin at the base minimum, kept for the cycle (the levels of fix
-// flow/strata when dz and y0 are theirs)
-void FixFlowField::assign_heights()
+// flow/strata when dz and y0 are theirs). With transfer, the horizontal momentum of each grain
+// that changes level leaves its old level and enters its new one (phase 0: at the minimum).
+void FixFlowField::assign_heights(bool transfer)
 {
   if (moving) return;
   double **x = atom->x;
+  double **v = atom->v;
   const int *mask = atom->mask;
-  for (int i = 0; i < atom->nlocal; i++)
-    zbin[i] = (mask[i] & groupbit) ? Sawtooth::level_of(x[i][1], y0, dz, nz) : -1;
+  const double *rmass = atom->rmass;
+  const double *mass = atom->mass;
+  const int *type = atom->type;
+  double *moved = force_acc.data() + (size_t) 2 * nphase * (nz + 1);
+  for (int i = 0; i < atom->nlocal; i++) {
+    const int level = (mask[i] & groupbit) ? Sawtooth::level_of(x[i][1], y0, dz, nz) : -1;
+    const int before = (int) zbin[i];
+    if (transfer && level >= 0 && before >= 0 && level != before) {
+      const double p = (rmass ? rmass[i] : mass[type[i]]) * v[i][0];
+      moved[level] += p;
+      moved[before] -= p;
+    }
+    zbin[i] = level;
+  }
 }
 
 void FixFlowField::end_of_step()
@@ -220,11 +260,38 @@ void FixFlowField::end_of_step()
   if (since <= 0) return;
   const bigint cycle = (since - 1) / steps_per_cycle;
   const bool cycle_end = since % steps_per_cycle == 0;
-  if (cycle >= equilibrate && cycle < cycles) {
+  const bool measured = cycle >= equilibrate && cycle < cycles;
+  if (measured) {
     if (since % every == 0) accumulate(since - cycle * steps_per_cycle);
-    if (cycle_end && (cycle + 1 - equilibrate) % block_cycles == 0) finish_block();
+    if (base_fix) accumulate_forces(since - cycle * steps_per_cycle);
   }
-  if (cycle_end) assign_heights();
+  // the transfers at the minimum that ends a block are that block's
+  if (cycle_end) assign_heights(measured && base_fix);
+  if (measured && cycle_end && (cycle + 1 - equilibrate) % block_cycles == 0) finish_block();
+}
+
+// One step, k = 1..N steps after the cycle's base minimum: each level's impulse f_x dt of all
+// forces on its grains (the force at the step's end; the contacts within a level cancel) and of
+// the base's contacts; the level 'above' (nz) included, so that the levels hold every grain.
+void FixFlowField::accumulate_forces(bigint k)
+{
+  const auto *on_grains = base_fix->horizontal_forces(update->ntimestep);
+  if (!on_grains)
+    error->one(FLERR, "{}: fix base/contact {} has no forces of step {}", CMD, base_id,
+               update->ntimestep);
+  double **f = atom->f;
+  const int *mask = atom->mask;
+  const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
+  const int phase = (int) ((k % steps_per_cycle) * nphase / steps_per_cycle);
+  const int levels = nz + 1;
+  double *all = force_acc.data() + (size_t) phase * levels;
+  double *base = force_acc.data() + (size_t) (nphase + phase) * levels;
+  const double dt = update->dt;
+  for (int i = 0; i < nlocal; i++)
+    if ((mask[i] & groupbit) && zbin[i] >= 0) all[(int) zbin[i]] += dt * f[i][0];
+  for (const auto &c : *on_grains)
+    if ((mask[c.first] & groupbit) && zbin[c.first] >= 0)
+      base[(int) zbin[c.first]] += dt * c.second;
 }
 
 // One step, k = 1..N steps after the cycle's base minimum.
@@ -279,22 +346,27 @@ void FixFlowField::finish_block()
   std::vector<double> global(acc.size());
   MPI_Reduce(acc.data(), global.data(), (int) acc.size(), MPI_DOUBLE, MPI_SUM, 0, world);
   std::fill(acc.begin(), acc.end(), 0.0);
+  std::vector<double> forces(force_acc.size());
+  MPI_Reduce(force_acc.data(), forces.data(), (int) force_acc.size(), MPI_DOUBLE, MPI_SUM, 0,
+             world);
+  std::fill(force_acc.begin(), force_acc.end(), 0.0);
   blocks_done++;
   if (blocks_done == blocks) status = Status::FINISHED;
   if (comm->me != 0) return;
   block_sums.push_back(std::move(global));
+  force_blocks.push_back(std::move(forces));
   write_files();
 }
 
 /* ---------------------------------------------------------------------- */
 
-// The sums as a little-endian float64 array of shape (blocks done, quantity, phase, z, x).
-static std::string npy(const std::vector<std::vector<double>> &blocks, int quantities, int nphase,
-                       int nz, int nx)
+// A little-endian float64 array of the given shape, the values in C order.
+static std::string npy(const std::vector<size_t> &shape, const std::vector<double> &values)
 {
+  std::string dims;
+  for (size_t d : shape) dims += fmt::format("{}, ", d);
   std::string header =
-      fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}, {}, {}, {}), }}",
-                  blocks.size(), quantities, nphase, nz, nx);
+      fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}), }}", dims);
   // magic (6) + version (2) + header length (2) + header, padded with spaces to 64 bytes, '\n'
   const size_t unpadded = 10 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
@@ -303,24 +375,43 @@ static std::string npy(const std::vector<std::vector<double>> &blocks, int quant
   out += (char) (header.size() & 0xff);
   out += (char) (header.size() >> 8);
   out += header;
-  // accumulated bin after bin, each bin's quantities together; written quantity after quantity
-  const size_t bins = (size_t) nphase * nz * nx;
+  for (double value : values) {
+    uint64_t bits;
+    std::memcpy(&bits, &value, sizeof bits);
+    for (int byte = 0; byte < 8; byte++) out += (char) ((bits >> (8 * byte)) & 0xff);
+  }
+  return out;
+}
+
+// The bins' sums of the blocks, shape (block, quantity, phase, z, x): accumulated bin after bin,
+// each bin's quantities together; written quantity after quantity.
+static std::vector<double> by_quantity(const std::vector<std::vector<double>> &blocks,
+                                       int quantities, size_t bins)
+{
+  std::vector<double> values;
+  values.reserve(blocks.size() * quantities * bins);
   for (const auto &b : blocks)
     for (int q = 0; q < quantities; q++)
-      for (size_t bin = 0; bin < bins; bin++) {
-        uint64_t bits;
-        std::memcpy(&bits, &b[bin * quantities + q], sizeof bits);
-        for (int byte = 0; byte < 8; byte++) out += (char) ((bits >> (8 * byte)) & 0xff);
-      }
-  return out;
+      for (size_t bin = 0; bin < bins; bin++) values.push_back(b[bin * quantities + q]);
+  return values;
 }
 
 void FixFlowField::write_files() const
 {
   static const char *const STATUS[] = {"running", "finished", "stopped"};
-  const std::string data = file.substr(0, file.size() - 5) + ".npy";
-  if (!Sawtooth::write_atomically(data, npy(block_sums, QUANTITIES, nphase, nz, nx)))
+  const std::string stem = file.substr(0, file.size() - 5);
+  const std::string data = stem + ".npy";
+  const std::vector<size_t> shape = {block_sums.size(), (size_t) QUANTITIES, (size_t) nphase,
+                                     (size_t) nz, (size_t) nx};
+  if (!Sawtooth::write_atomically(data, npy(shape, by_quantity(block_sums, QUANTITIES, bins()))))
     error->one(FLERR, "{}: cannot write {}: {}", CMD, data, strerror(errno));
+  const std::string forces = stem + ".forces.npy";
+  const std::vector<size_t> force_shape = {force_blocks.size(), (size_t) FORCE_QUANTITIES,
+                                           (size_t) nphase, (size_t) nz + 1};
+  std::vector<double> force_values;
+  for (const auto &b : force_blocks) force_values.insert(force_values.end(), b.begin(), b.end());
+  if (!base_id.empty() && !Sawtooth::write_atomically(forces, npy(force_shape, force_values)))
+    error->one(FLERR, "{}: cannot write {}: {}", CMD, forces, strerror(errno));
   Json j;
   j["engine"] = "lammps";
   j["status"] = STATUS[(int) status];
@@ -353,9 +444,18 @@ void FixFlowField::write_files() const
   for (const char *name : QUANTITY_NAMES) names.push_back(name);
   const size_t slash = data.find_last_of('/');
   j["data"] = {{"file", slash == std::string::npos ? data : data.substr(slash + 1)},
-               {"shape", {block_sums.size(), QUANTITIES, nphase, nz, nx}},
+               {"shape", shape},
                {"axes", {"block", "quantity", "phase", "z", "x"}},
                {"quantities", names}};
+  Json force_names = Json::array();
+  for (const char *name : FORCE_NAMES) force_names.push_back(name);
+  j["forces"] = base_id.empty()
+      ? Json(nullptr)
+      : Json{{"file", slash == std::string::npos ? forces : forces.substr(slash + 1)},
+             {"fix", base_id},
+             {"shape", force_shape},
+             {"axes", {"block", "quantity", "phase", "level"}},
+             {"quantities", force_names}};
   Json above = Json::array(), total = Json::array(), end_step = Json::array();
   for (size_t b = 0; b < block_sums.size(); b++) {
     above.push_back(json_number(block_sums[b][block_sums[b].size() - 2]));
@@ -375,7 +475,7 @@ void FixFlowField::write_files() const
    (reduced), the finished blocks' sums
 ------------------------------------------------------------------------- */
 
-static constexpr double RESTART_FORMAT = -1.0;
+static constexpr double RESTART_FORMAT = -2.0;
 
 // What a continued run must keep, in restart order.
 std::vector<std::pair<const char *, double>> FixFlowField::protocol() const
@@ -394,19 +494,25 @@ std::vector<std::pair<const char *, double>> FixFlowField::protocol() const
           {"equilibrate", (double) equilibrate},
           {"cycles", (double) cycles},
           {"blocks", (double) blocks},
-          {"every", (double) every}};
+          {"every", (double) every},
+          {"forces", base_id.empty() ? 0.0 : 1.0}};
 }
 
 void FixFlowField::write_restart(FILE *fp)
 {
   std::vector<double> partial(acc.size());
   MPI_Reduce(acc.data(), partial.data(), (int) acc.size(), MPI_DOUBLE, MPI_SUM, 0, world);
+  std::vector<double> force_partial(force_acc.size());
+  MPI_Reduce(force_acc.data(), force_partial.data(), (int) force_acc.size(), MPI_DOUBLE, MPI_SUM, 0,
+             world);
   if (comm->me != 0) return;
   std::vector<double> list = {RESTART_FORMAT};
   for (const auto &p : protocol()) list.push_back(p.second);
   list.push_back((double) block_sums.size());
   list.insert(list.end(), partial.begin(), partial.end());
   for (const auto &b : block_sums) list.insert(list.end(), b.begin(), b.end());
+  list.insert(list.end(), force_partial.begin(), force_partial.end());
+  for (const auto &b : force_blocks) list.insert(list.end(), b.begin(), b.end());
   const int size = (int) (list.size() * sizeof(double));
   fwrite(&size, sizeof(int), 1, fp);
   fwrite(list.data(), sizeof(double), list.size(), fp);
@@ -438,6 +544,13 @@ void FixFlowField::restart(char *buf)
   for (int b = 0; b < blocks_done && comm->me == 0; b++)
     block_sums.emplace_back(list + n + (size_t) b * acc.size(),
                             list + n + (size_t) (b + 1) * acc.size());
+  n += blocks_done * (int) acc.size();
+  const size_t nf = force_acc.size();
+  for (size_t k = 0; k < nf; k++) force_acc[k] = comm->me == 0 ? list[n + k] : 0.0;
+  n += (int) nf;
+  force_blocks.clear();
+  for (int b = 0; b < blocks_done && comm->me == 0; b++)
+    force_blocks.emplace_back(list + n + b * nf, list + n + (b + 1) * nf);
   restored = true;
 }
 
@@ -490,5 +603,5 @@ void FixFlowField::unpack_restart(int nlocal, int nth)
 double FixFlowField::memory_usage()
 {
   return (double) atom->nmax * sizeof(double) +
-      (double) (block_sums.size() + 1) * acc.size() * sizeof(double);
+      (double) (block_sums.size() + 1) * (acc.size() + force_acc.size()) * sizeof(double);
 }

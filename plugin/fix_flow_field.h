@@ -3,7 +3,9 @@
 /* fix flow/field: the phase- and space-resolved flow field of a vibrated granular layer. Every
    step of the measured cycles each grain adds its count, velocity, mass and kinetic energy to
    the bin of (x folded onto one tooth, height above the valley line, phase of the base cycle);
-   the sums are kept per block, so that errors come from block values. */
+   the sums are kept per block, so that errors come from block values. With a fix base/contact
+   named, every step also adds each level's horizontal impulse (all forces, and the base's part)
+   and each base minimum the horizontal momentum its grains carry between levels. */
 
 #ifndef SAWTOOTH_FIX_FLOW_FIELD_H
 #define SAWTOOTH_FIX_FLOW_FIELD_H
@@ -41,6 +43,8 @@ class FixFlowField : public Fix {
 
   // the sums kept per bin, in this order (also the names in the file)
   static constexpr int QUANTITIES = 8;
+  // the per-level sums of the horizontal momentum balance ('forces'), in this order
+  static constexpr int FORCE_QUANTITIES = 3;
 
  private:
   // parameters
@@ -50,6 +54,8 @@ class FixFlowField : public Fix {
   bigint every;    // steps between samples
   bool moving;     // height above the moving base at each step, else at the cycle's start
   std::string file;
+  std::string base_id;    // the fix base/contact whose forces are split off ('forces'), or ""
+  class FixBaseContact *base_fix;
 
   // per-atom height bin of the current cycle ('height cycle'; as double for exchange buffers)
   double *zbin;
@@ -59,6 +65,9 @@ class FixFlowField : public Fix {
   // finished blocks, reduced (rank 0 only): the bins' sums, the above and total grain-steps
   std::vector<std::vector<double>> block_sums;
   int blocks_done;
+  // the same for the balance sums: FORCE_QUANTITIES x phase x (levels + 'above'), or empty
+  std::vector<double> force_acc;
+  std::vector<std::vector<double>> force_blocks;
   std::vector<bigint> phase_steps;    // steps of one cycle in each phase bin
   bool restored;                      // the sums come from a restart file
   bigint first_step;                  // the step at which the fix was defined
@@ -70,8 +79,10 @@ class FixFlowField : public Fix {
 
   int bins() const { return nx * nz * nphase; }
   int acc_size() const { return QUANTITIES * bins() + 2; }
-  void assign_heights();
+  int force_size() const { return base_id.empty() ? 0 : FORCE_QUANTITIES * nphase * (nz + 1); }
+  void assign_heights(bool transfer);
   void accumulate(bigint step_in_cycle);
+  void accumulate_forces(bigint step_in_cycle);
   void finish_block();
   void write_files() const;
   void stopped(const std::string &message);

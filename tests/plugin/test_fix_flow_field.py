@@ -2,7 +2,9 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """fix flow/field: every sum of every bin against an independent binning of a per-step,
 full-precision dump of the same run (both height modes); summed over x and phase with the
-levels' bins, fix flow/strata's level flows and counts of the same run; 1 and 2 MPI ranks; a run
+levels' bins, fix flow/strata's level flows and counts of the same run; the levels' impulses and
+transfers against the dump, and their momentum balance closing in a steady state (and not
+without one of its parts); 1 and 2 MPI ranks; a run
 continued from a restart file equal to the unsplit run; and its bad arguments."""
 
 import numpy as np
@@ -11,18 +13,19 @@ from lammps.formats import AvgChunkFile
 
 from analysis import engines, flow_field, lammps_files, parameters
 from tests.support import scene
-from tests.support.field import bin_frames
+from tests.support.field import balance_frames, bin_frames
 from tests.support.scene import DUMPS, LAMMPS_ENGINES
 
 # 60 grains, 6 cycles of 400 steps, blocks of 2 cycles
 FIELD_SCENE = dict(s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2)
 N = parameters.steps_per_cycle(0.5, scene.DEFAULTS["dt"])
 
-# the levels' grid (dz, nlevels of the deck), 5 bins across a tooth, 8 phases, every step; and
+# the levels' grid (dz, nlevels of the deck), 5 bins across a tooth, 8 phases, every step, with
+# the balance's forces; and
 # a grid of heights above the moving base, every 4th step
 FIELD_FIXES = """fix levels_field grains flow/field ${steps_per_cycle} 0.0 $(v_width/v_s) 5 &
     ${dz} ${nlevels} 8 equilibrate ${equilibrate} cycles ${cycles} blocks ${blocks} every 1 &
-    file ${out}/field.json
+    forces base_contact file ${out}/field.json
 fix moving_field grains flow/field ${steps_per_cycle} 0.0 $(v_width/v_s) 3 0.7 9 5 &
     equilibrate ${equilibrate} cycles ${cycles} blocks 4 every 4 height moving amplitude ${A} &
     file ${out}/moving.json
@@ -86,6 +89,71 @@ def test_summed_field_gives_the_level_flows_of_flow_strata(field_run):
     assert compared >= 8
 
 
+def test_forces_match_the_dump(field_run):
+    """The levels' impulses (fx dt at every step) and momentum transfers redone from the dump;
+    the base's impulse summed over the levels is the grains' total (the contacts between grains
+    cancel in the sum), while level by level the contacts between levels are not negligible."""
+    frames = lammps_files.read_dump_frames(field_run / "grains.dump")
+    v = FIELD_SCENE
+    field = flow_field.Field.load(field_run / "field.json")
+    nl = field.grid["nz"]
+    assert field.forces.shape == (v["blocks"], 3, 8, nl + 1)
+    assert field.meta["forces"]["fix"] == "base_contact"
+    assert flow_field.Field.load(field_run / "moving.json").forces is None
+    dt = field.meta["dt_used"]
+    expected = balance_frames(frames, N, dt, 1.2, nl, 8, v["equilibrate"], v["cycles"], v["blocks"])
+    impulse, base, transfer = (field.forces[:, k] for k in range(3))
+    scale = np.abs(impulse).max()
+    assert np.allclose(impulse, expected[:, 0], rtol=0, atol=1e-10 * scale)
+    assert np.allclose(transfer, expected[:, 1], rtol=1e-12, atol=1e-12)
+    assert np.allclose(base.sum(axis=-1), impulse.sum(axis=-1), rtol=0, atol=1e-10 * scale)
+    # the scene exercises it: grains change level, the base pushes several levels, and the
+    # contacts between levels carry force
+    assert (transfer != 0).sum() > 4
+    assert (np.abs(base.sum(axis=(0, 1))) > 1e-3 * scale).sum() >= 2
+    assert np.abs(impulse - base).max() > 0.01 * scale
+
+
+# 60 grains, 80 measured cycles in 40 blocks: a steady state (the first 20 cycles discarded)
+BALANCE_SCENE = dict(s=10, h=2, width=30, cycles=100, equilibrate=20, blocks=40)
+
+
+def test_the_momentum_balance_of_every_level_closes(tmp_path):
+    """In a steady state each level's horizontal momentum does not grow: the mean over blocks of
+    the force on its grains from the other levels' contacts, the base's contacts and the
+    transfers at the reassignments is zero within 3 standard errors of the block means (the
+    sum of a block is the level's momentum change over it, bounded), in every level holding
+    grains. Left out, each of the three parts breaks it by more than 5 errors in some level
+    (measured: 7.7 without the transfers, 14.7 without the base, 13.5 without the contacts).
+    The plane stresses say the same: contact + transfer stress across the plane below a level
+    is the base's force on the levels above it, per unit length."""
+    deck = scene.deck_text(before_run=FIELD_FIXES.split("fix moving_field")[0])
+    scene.run_scene(tmp_path, deck, **BALANCE_SCENE).check()
+    field = flow_field.Field.load(tmp_path / "field.json")
+    parts = flow_field.level_balance(field)
+    n = field.blocks_done
+    assert n == BALANCE_SCENE["blocks"]
+    total = sum(parts.values())
+    err = total.std(axis=0, ddof=1) / np.sqrt(n)
+    held = flow_field.level_counts(field).mean(axis=0) > 0.1
+    held = np.append(held, False)  # the grains above the levels' grid: none in this scene
+    assert held.sum() >= 6
+
+    def deviations(series):
+        e = series.std(axis=0, ddof=1)[held] / np.sqrt(n)
+        return np.abs(series.mean(axis=0)[held]) / e
+
+    assert deviations(total).max() < 3.0
+    for part in parts:
+        assert deviations(total - parts[part]).max() > 5.0, part
+    assert np.all(err[held] > 0)
+    stress = flow_field.plane_stress(field)
+    gap = stress["contact"] + stress["transfer"] - stress["base_above"]
+    scale = np.abs(stress["contact"]).mean(axis=0)
+    assert np.all(np.abs(gap.mean(axis=0)) <= 3 * gap.std(axis=0, ddof=1) / np.sqrt(n) + 1e-12)
+    assert scale.max() > 0.1 and np.abs(stress["base_above"].mean(axis=0)).max() > 0.1
+
+
 def test_one_and_two_ranks_agree(tmp_path):
     """Over 4 cycles the 1- and 2-rank trajectories differ by round-off only (grains cross
     between the ranks within a cycle: tests/plugin/test_fix_flow_strata.py shows it on this
@@ -104,6 +172,9 @@ def test_one_and_two_ranks_agree(tmp_path):
             scale = np.abs(a.sums[:, q]).max()
             assert np.allclose(a.sums[:, q], b.sums[:, q], rtol=0, atol=1e-8 * scale), (name, q)
         assert a["count"].sum() > 0
+        if a.forces is not None:
+            scale = np.abs(a.forces).max()
+            assert np.allclose(a.forces, b.forces, rtol=0, atol=1e-8 * scale), name
 
 
 # restart: a restart file every cycle; a run continued from the one mid-block (step 2000)
@@ -136,7 +207,19 @@ def test_resumed_run_continues_exactly(tmp_path):
         assert np.array_equal(r.sums[0], full.sums[0]), name  # finished before the restart
         assert np.array_equal(r["count"], s["count"]), name
         assert np.allclose(r.sums, s.sums, rtol=1e-10, atol=1e-10), name
+        if r.forces is not None:
+            assert np.array_equal(r.forces[0], full.forces[0]), name
+            assert np.allclose(r.forces, s.forces, rtol=1e-10, atol=1e-10), name
         assert not np.array_equal(r.sums[-1], full.sums[-1])  # the run boundary is seen
+
+
+def test_forces_read_before_the_base_computes_them_are_refused(tmp_path):
+    """A fix base/contact defined after the field's would compute the base's forces after the
+    field has read them: an ERROR."""
+    again = "unfix base_contact\nfix base_contact grains base/contact base_motion\n"
+    res = scene.run_scene(tmp_path, scene.deck_text(before_run=FIELD_FIXES + again), **FIELD_SCENE)
+    assert res.returncode != 0
+    assert "must be defined after fix base/contact base_contact" in res.output
 
 
 def test_a_fix_defined_mid_measurement_is_refused(tmp_path):
@@ -210,6 +293,11 @@ BAD_ARGUMENTS = {
     "file suffix": (
         "10 0.0 2.5 4 1.0 5 2 every 1 file f.npy",
         "file = 'f.npy' must be given and end",
+    ),
+    "forces of another fix": (GOOD + " forces nve", "forces = nve is not the ID of a fix base/c"),
+    "forces moving": (
+        GOOD + " height moving amplitude 1 forces nve",
+        "forces needs height cycle",
     ),
     "keyword without value": (GOOD + " cycles", "keyword cycles needs a value"),
     "unknown keyword": (GOOD + " sample 5", "unknown keyword sample"),
