@@ -113,6 +113,11 @@ FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "{}: {}", CMD,
                moving ? "height moving needs the base's amplitude (keyword amplitude A)"
                       : "amplitude is the moving base's: it needs height moving");
+  if (!base_id.empty() && equilibrate == 0)
+    error->all(FLERR,
+               "{}: forces needs equilibrate >= 1: the measurement's first step, which counts "
+               "half, must be the end of a step the fix sees",
+               CMD);
   if (moving && !base_id.empty())
     error->all(FLERR,
                "{}: forces needs height cycle: a level's momentum balance needs its grains to "
@@ -204,7 +209,9 @@ void FixFlowField::setup(int)
   // without its sums from a restart file, a fix defined after the measurement began would give
   // a first block that lacks steps
   const bigint defined = first_step - origin;
-  if (!restored && defined > equilibrate * steps_per_cycle && defined < cycles * steps_per_cycle)
+  // the forces' first half step is the end of step origin + M N
+  const bigint begun = equilibrate * steps_per_cycle - (base_id.empty() ? 0 : 1);
+  if (!restored && defined > begun && defined < cycles * steps_per_cycle)
     error->all(FLERR,
                "{}: defined at step {}, after the measurement began (step {}), and not "
                "continued from a restart file of this fix: its block would lack steps",
@@ -263,17 +270,23 @@ void FixFlowField::end_of_step()
   const bool measured = cycle >= equilibrate && cycle < cycles;
   if (measured) {
     if (since % every == 0) accumulate(since - cycle * steps_per_cycle);
-    if (base_fix) accumulate_forces(since - cycle * steps_per_cycle);
+    if (base_fix) accumulate_forces(since - cycle * steps_per_cycle, cycle_end ? 0.5 : 1.0);
   }
   // the transfers at the minimum that ends a block are that block's
   if (cycle_end) assign_heights(measured && base_fix);
   if (measured && cycle_end && (cycle + 1 - equilibrate) % block_cycles == 0) finish_block();
+  // the minimum's other half step opens the next cycle, with its levels
+  if (cycle_end && base_fix && cycle + 1 >= equilibrate && cycle + 1 < cycles)
+    accumulate_forces(steps_per_cycle, 0.5);
 }
 
 // One step, k = 1..N steps after the cycle's base minimum: each level's impulse f_x dt of all
 // forces on its grains (the force at the step's end; the contacts within a level cancel) and of
 // the base's contacts; the level 'above' (nz) included, so that the levels hold every grain.
-void FixFlowField::accumulate_forces(bigint k)
+// The weight is the trapezoid rule's of velocity Verlet, v(n) = v(n-1) + dt (f(n-1) + f(n))/2m:
+// a minimum's step counts half to the cycle it ends (old levels) and half to the one it opens,
+// so that a level's impulses and transfers over a block are its momentum change exactly.
+void FixFlowField::accumulate_forces(bigint k, double weight)
 {
   const auto *on_grains = base_fix->horizontal_forces(update->ntimestep);
   if (!on_grains)
@@ -286,7 +299,7 @@ void FixFlowField::accumulate_forces(bigint k)
   const int levels = nz + 1;
   double *all = force_acc.data() + (size_t) phase * levels;
   double *base = force_acc.data() + (size_t) (nphase + phase) * levels;
-  const double dt = update->dt;
+  const double dt = weight * update->dt;
   for (int i = 0; i < nlocal; i++)
     if ((mask[i] & groupbit) && zbin[i] >= 0) all[(int) zbin[i]] += dt * f[i][0];
   for (const auto &c : *on_grains)

@@ -82,7 +82,7 @@ class FixFlowField : public Fix {
   int force_size() const { return base_id.empty() ? 0 : FORCE_QUANTITIES * nphase * (nz + 1); }
   void assign_heights(bool transfer);
   void accumulate(bigint step_in_cycle);
-  void accumulate_forces(bigint step_in_cycle);
+  void accumulate_forces(bigint step_in_cycle, double weight);
   void finish_block();
   void write_files() const;
   void stopped(const std::string &message);

@@ -92,7 +92,8 @@ def test_summed_field_gives_the_level_flows_of_flow_strata(field_run):
 def test_forces_match_the_dump(field_run):
     """The levels' impulses (fx dt at every step) and momentum transfers redone from the dump;
     the base's impulse summed over the levels is the grains' total (the contacts between grains
-    cancel in the sum), while level by level the contacts between levels are not negligible."""
+    cancel in the sum), while level by level the contacts between levels are not negligible;
+    and per block and level they are the change of the level's momentum."""
     frames = lammps_files.read_dump_frames(field_run / "grains.dump")
     v = FIELD_SCENE
     field = flow_field.Field.load(field_run / "field.json")
@@ -107,6 +108,23 @@ def test_forces_match_the_dump(field_run):
     assert np.allclose(impulse, expected[:, 0], rtol=0, atol=1e-10 * scale)
     assert np.allclose(transfer, expected[:, 1], rtol=1e-12, atol=1e-12)
     assert np.allclose(base.sum(axis=-1), impulse.sum(axis=-1), rtol=0, atol=1e-10 * scale)
+    # Newton's second law, level by level: over a block, impulses and transfers are the change
+    # of the level's horizontal momentum between the block's first and last minima (levels
+    # assigned there), to round-off
+    g = frames[1]
+    per = (v["cycles"] - v["equilibrate"]) // v["blocks"]
+
+    def momentum(cycle):
+        n = cycle * N
+        iz = np.clip(np.floor(g["y"][n] / 1.2), 0, nl).astype(int)
+        return np.bincount(iz, g["mass"][n] * g["vx"][n], minlength=nl + 1)
+
+    for b in range(v["blocks"]):
+        start = v["equilibrate"] + b * per
+        change = momentum(start + per) - momentum(start)
+        measured = (impulse[b] + transfer[b]).sum(axis=0)
+        assert np.allclose(measured, change, rtol=0, atol=1e-9 * np.abs(change).max()), b
+        assert np.abs(change).max() > 0.1
     # the scene exercises it: grains change level, the base pushes several levels, and the
     # contacts between levels carry force
     assert (transfer != 0).sum() > 4
@@ -159,8 +177,8 @@ def test_one_and_two_ranks_agree(tmp_path):
     between the ranks within a cycle: tests/plugin/test_fix_flow_strata.py shows it on this
     scene), so every count agrees exactly and every sum to 1e-8 of the quantity's largest sum
     (measured: 4e-10 .. 1e-9; the trajectories part by ~1e-10 a step and chaos grows it)."""
-    v = dict(s=20, h=2, width=60, cycles=4, equilibrate=0, blocks=4)
-    deck = scene.deck_text(before_run=FIELD_FIXES)
+    v = dict(s=20, h=2, width=60, cycles=4, equilibrate=1, blocks=3)
+    deck = scene.deck_text(before_run=FIELD_FIXES.replace("blocks 4", "blocks 3"))
     scene.run_scene(tmp_path / "np1", deck, **v).check()
     two = scene.run_scene(tmp_path / "np2", deck, np=2, **v).check()
     assert "2 by 1 by 1 MPI processor grid" in two.stdout
@@ -251,6 +269,7 @@ run 20
 print "AFTER THE RUN"
 """
 GOOD = "10 0.0 2.5 4 1.0 6 2 equilibrate 0 cycles 2 blocks 1 every 1 file f.json"
+MEASURED = "10 0.0 2.5 4 1.0 6 2 equilibrate 1 cycles 2 blocks 1 every 1 file f.json"
 BAD_ARGUMENTS = {
     "too few": ("10 0.0 2.5 4 1.0 5", "Illegal fix flow/field command: expected fix ID group"),
     "N": (
@@ -294,9 +313,10 @@ BAD_ARGUMENTS = {
         "10 0.0 2.5 4 1.0 5 2 every 1 file f.npy",
         "file = 'f.npy' must be given and end",
     ),
-    "forces of another fix": (GOOD + " forces nve", "forces = nve is not the ID of a fix base/c"),
+    "forces of another fix": (MEASURED + " forces nve", "forces = nve is not the ID of a fix base"),
+    "forces from the first step": (GOOD + " forces nve", "forces needs equilibrate >= 1"),
     "forces moving": (
-        GOOD + " height moving amplitude 1 forces nve",
+        MEASURED + " height moving amplitude 1 forces nve",
         "forces needs height cycle",
     ),
     "keyword without value": (GOOD + " cycles", "keyword cycles needs a value"),

@@ -53,7 +53,8 @@ def balance_frames(frames, N, dt, dz, nz, nphase, equilibrate, cycles, blocks):
     """The levels' impulse and transfer sums of fix flow/field's forces redone from a dump of
     every step (docs/fix_flow_field.md), shape (block, 2, phase, nz + 1): the level of a grain in
     cycle k is floor(y/dz) at step k N (clamped below at 0, nz for the grains above); the steps
-    k N + j, j = 1 .. N, add fx dt to its level in phase bin floor(nphase (j mod N)/N); at the
+    k N + j, j = 0 .. N, add fx dt to its level in phase bin floor(nphase (j mod N)/N), the two
+    minima (j = 0, N) fx dt/2 (velocity Verlet's trapezoid rule); at the
     minimum (k + 1) N that ends a measured cycle a grain changing level carries m vx (at that
     step) out of its old level into its new one, in phase bin 0."""
     steps, g = frames
@@ -67,8 +68,9 @@ def balance_frames(frames, N, dt, dz, nz, nphase, equilibrate, cycles, blocks):
     for b in range(blocks):
         for k in range(equilibrate + b * per, equilibrate + (b + 1) * per):
             iz = level(k * N)
-            for j in range(1, N + 1):
-                np.add.at(out[b, 0, (j % N) * nphase // N], iz, dt * g["fx"][k * N + j])
+            for j in range(N + 1):
+                w = dt / 2 if j in (0, N) else dt
+                np.add.at(out[b, 0, (j % N) * nphase // N], iz, w * g["fx"][k * N + j])
             after = level((k + 1) * N)
             p = g["mass"][(k + 1) * N] * g["vx"][(k + 1) * N]
             moved = after != iz
