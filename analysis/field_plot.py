@@ -2,8 +2,8 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Pictures of a run's flow field (analysis/flow_field.py): maps over one tooth at several
 phases of the base cycle (the density as colour, the mean velocity as arrows, the tooth's
-profile drawn from its geometry), and the level profiles of the flow and of the kinetic xy
-stress side by side, with errors from the block series; each picture is drawn from a table
+profile drawn from its geometry), and the level profiles of the flow and of the xy stress
+(kinetic; contact and transfer where the run measured the forces) side by side, with errors from the block series; each picture is drawn from a table
 (CSV) written beside it, from which redraw draws it again.
 
     /usr/bin/python3 -m analysis.field_plot RUN_DIR/field.json [--out maps.png] [--profiles p.png]
@@ -168,28 +168,45 @@ def field_maps(field, path, tooth_height, gentle, phases=None, title=None):
 def level_profiles(field):
     """Per height bin (x and phase summed): z, the flow vx and its error (ratio of the block
     sums, uncertainty.ratio_error), the kinetic xy stress and its error (mean_error of the block
-    values), the mean grain number; bins holding no grain in some block are left out."""
+    values), the mean grain number; where the run measured the forces, at the plane below the
+    bin (plane_z; not for the lowest bin, whose plane is the base's) the contact and transfer
+    stresses with errors and the base's force on the levels above per unit length
+    (flow_field.plane_stress); bins holding no grain in some block are left out."""
     s = field["sum_vx"].sum(axis=(1, 3))
     c = field["count"].sum(axis=(1, 3))
     stress = flow_field.level_kinetic_stress(field)
     counts = flow_field.level_counts(field).mean(axis=0)
+    planes = flow_field.plane_stress(field) if field.forces is not None else None
     rows = []
     for l, z in enumerate(field.z_centres()):
         if not np.all(c[:, l] > 0):
             continue
         v = uncertainty.ratio_error(s[:, l], c[:, l])
         t = uncertainty.mean_error(stress[:, l])
-        rows.append(
-            dict(z=z, v=v.mean, err=v.error, stress=t.mean, stress_err=t.error, count=counts[l])
-        )
+        row = dict(z=z, v=v.mean, err=v.error, stress=t.mean, stress_err=t.error, count=counts[l])
+        if planes is not None and l > 0:
+            contact = uncertainty.mean_error(planes["contact"][:, l - 1])
+            transfer = uncertainty.mean_error(planes["transfer"][:, l - 1])
+            row.update(
+                plane_z=l * field.grid["dz"],
+                contact=contact.mean,
+                contact_err=contact.error,
+                transfer=transfer.mean,
+                transfer_err=transfer.error,
+                base_above=planes["base_above"][:, l - 1].mean(),
+            )
+        rows.append(row)
     return rows
 
 
 PROFILE_COLUMNS = ["z", "v", "err", "stress", "stress_err", "count", "blocks", "title"]
+PLANE_COLUMNS = ["plane_z", "contact", "contact_err", "transfer", "transfer_err", "base_above"]
 
 
 def profiles_figure(rows, title=None):
-    """The level profiles of the flow and of the kinetic xy stress side by side, from their table (profile_rows)."""
+    """The level profiles of the flow and of the xy stress side by side, from their table
+    (profile_rows): the kinetic stress, and where measured the contact and transfer stresses
+    across the planes between levels with the base's force on the levels above."""
     blocks = int(rows[0]["blocks"]) if rows else 0
     fig, (a, b) = plt.subplots(1, 2, figsize=(8, 4.4), sharey=True, layout="constrained")
     z = [r["z"] for r in rows]
@@ -197,9 +214,39 @@ def profiles_figure(rows, title=None):
     a.axvline(0, color="grey", lw=0.5)
     a.set_xlabel("v, level flow (σ/τ)")
     a.set_ylabel("z, height bin centre (σ)")
-    b.errorbar([r["stress"] for r in rows], z, xerr=[r["stress_err"] for r in rows], fmt="o-", ms=3)
+    b.errorbar(
+        [r["stress"] for r in rows],
+        z,
+        xerr=[r["stress_err"] for r in rows],
+        fmt="o-",
+        ms=3,
+        label="kinetic (bin mean of -m vx vy)",
+    )
+    planes = [r for r in rows if r.get("plane_z") is not None]
+    if planes:
+        pz = [r["plane_z"] for r in planes]
+        for name, label in (
+            ("contact", "contact, across the plane"),
+            ("transfer", "transfer at the minima, across the plane"),
+        ):
+            b.errorbar(
+                [r[name] for r in planes],
+                pz,
+                xerr=[r[name + "_err"] for r in planes],
+                fmt="s-",
+                ms=3,
+                label=label,
+            )
+        b.plot(
+            [r["base_above"] for r in planes],
+            pz,
+            "k--",
+            lw=1,
+            label="base's force on the levels above / L",
+        )
+        b.legend(fontsize=7, loc="best")
     b.axvline(0, color="grey", lw=0.5)
-    b.set_xlabel("kinetic xy stress (m/τ²)")
+    b.set_xlabel("xy stress (m/τ²)")
     note = (
         f"error bars: ±1 standard error of the {blocks} block values of one run (reblocked; "
         "unchecked by replicas: a lower bound)"
@@ -222,7 +269,8 @@ def profile_rows(field, min_count=0.5):
 def profile_plot(field, path, title=None, min_count=0.5):
     """The level profiles of a field to path, their table beside it."""
     rows = profile_rows(field, min_count)
-    figures.write_table(Path(path).with_suffix(".csv"), rows, PROFILE_COLUMNS)
+    columns = PROFILE_COLUMNS + (PLANE_COLUMNS if field.forces is not None else [])
+    figures.write_table(Path(path).with_suffix(".csv"), rows, columns)
     return figures.save(profiles_figure(rows, title), path)
 
 

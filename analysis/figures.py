@@ -60,6 +60,12 @@ UNITS = {
     "vy": "sigma/tau",
     "stress": "m/tau^2",
     "stress_err": "m/tau^2",
+    "plane_z": "sigma",
+    "contact": "m/tau^2",
+    "contact_err": "m/tau^2",
+    "transfer": "m/tau^2",
+    "transfer_err": "m/tau^2",
+    "base_above": "m/tau^2",
 }
 LABELS = {
     "f": "f (1/τ)",

@@ -176,7 +176,8 @@ def level_kinetic_stress(field: Field) -> np.ndarray:
     """Per block and height bin, the kinetic part of the xy stress over the whole width,
     -sum m (vx - Ux)(vy - Uy) / (samples x L dz) with U the bin's mass-weighted velocity over
     the block (x and phase summed), shape (block, z): the horizontal momentum carried across
-    heights by streaming grains. The contact part (forces across a height) is not in the field."""
+    heights by streaming grains (the bins' volume average; the balance of the levels' momentum,
+    plane_stress, counts the streaming as the transfers at the minima instead)."""
     s = {q: field[q].sum(axis=(1, 3)) for q in ("sum_m", "sum_mvx", "sum_mvy", "sum_mvxvy")}
     samples = field.meta["block_cycles"] * sum(field.meta["phase_steps"])
     area = field.meta["box_length"] * field.grid["dz"]

@@ -94,3 +94,38 @@ def test_pictures_are_drawn(tmp_path):
     maps = field_plot.field_maps(field, tmp_path / "maps.png", tooth_height=2.0, gentle=0.99)
     profiles = field_plot.profile_plot(field, tmp_path / "profiles.png", min_count=0.0)
     assert maps.stat().st_size > 1000 and profiles.stat().st_size > 1000
+
+
+def test_the_balance_assigns_a_contact_to_every_plane_between_its_grains(tmp_path):
+    """Two grains in contact, one in level 0, one in level 2 (of 3 and 'above'), the force F on
+    the upper one, its reaction on the lower, and a base force B on the lower grain, over one
+    block of 4 steps of dt = 0.5 (time 2): the contact crosses the planes below levels 1 and 2
+    and no other, so its stress there is -F / L; the base's force on the levels above them is
+    B's share above the plane, none; a transfer T from level 0 into 'above' crosses all
+    three planes."""
+    F, B, T, dt, time, L = 3.0, 0.7, 0.4, 0.5, 2.0, 8.0
+    forces = np.zeros((1, 3, 2, 4))
+    forces[0, 0, 0, 2] = F * time  # impulse_x on level 2: the contact
+    forces[0, 0, 0, 0] = (B - F) * time  # on level 0: the reaction and the base
+    forces[0, 1, 0, 0] = B * time  # base_impulse_x on level 0
+    forces[0, 2, 0, 3], forces[0, 2, 0, 0] = T, -T  # transfer_x
+    np.save(tmp_path / "field.forces.npy", forces)
+    description = dict(
+        file="field.forces.npy",
+        fix="base",
+        shape=[1, 3, 2, 4],
+        axes=["block", "quantity", "phase", "level"],
+        quantities=list(flow_field.FORCE_QUANTITIES),
+    )
+    path = write_field(tmp_path, grains_sums(1, GRAINS[:1]), forces=description, dt_used=dt)
+    field = flow_field.Field.load(path)
+    b = flow_field.level_balance(field)
+    assert np.allclose(b["contact"], [[-F, 0, F, 0]])
+    assert np.allclose(b["base"], [[B, 0, 0, 0]])
+    assert np.allclose(b["transfer"], [[-T / time, 0, 0, T / time]])
+    s = flow_field.plane_stress(field)
+    assert np.allclose(s["contact"], [[-F / L, -F / L, 0.0]])
+    assert np.allclose(s["transfer"], [[-T / time / L] * 3])
+    assert np.allclose(s["base_above"], 0.0)
+    with pytest.raises(ValueError, match="did not measure the forces"):
+        flow_field.level_balance(flow_field.Field.load(write_field(tmp_path, grains_sums(1, []))))
