@@ -15,29 +15,16 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis import engines, parameters  # noqa: E402
-from tests.support import scene  # noqa: E402
 
-GRID = dict(nx=20, nphase=8)  # the height bins are the levels (dz, nlevels)
-NO_RESTARTS = parameters.no_restarts(engines.get("launcher"))
+GRID = dict(field_nx=20, field_nphase=8)  # the height bins are the levels (dz, nlevels)
 
 
-def lammps_deck(every):
-    fix = (
-        "fix field grains flow/field ${steps_per_cycle} 0.0 $(v_width/v_s) "
-        f"{GRID['nx']} ${{dz}} ${{nlevels}} {GRID['nphase']} equilibrate ${{equilibrate}} "
-        f"cycles ${{cycles}} blocks ${{blocks}} every {every} file ${{out}}/field.json\n"
-    )
-    return scene.deck_text(before_run=fix)
-
-
-def kernel_args(every, nz):
-    return [
-        "--field=yes",
-        f"--field_nx={GRID['nx']}",
-        f"--field_nz={nz}",
-        f"--field_nphase={GRID['nphase']}",
-        f"--field_every={every}",
-    ]
+def field_params(setting, nz) -> dict:
+    """The deck variables (the kernel's options alike) of a run without the field ('off') or with
+    it sampled every `setting` steps."""
+    if setting == "off":
+        return {}
+    return dict(GRID, field="yes", field_nz=nz, field_every=setting)
 
 
 def cpu_seconds(run):
@@ -56,22 +43,22 @@ def main():
     a = ap.parse_args()
     point = dict(s=a.s, h=a.h, cycles=a.cycles, equilibrate=10, blocks=10)
     nz = int(-(-(2.0 + 3 * a.h + 10) // 1.2))  # the deck's nlevels (auto)
+    chosen = {"lammps": engines.get("launcher"), "reference": engines.get("reference")}
     times = {}
     with tempfile.TemporaryDirectory() as work:
         work = Path(work)
         for r in range(a.rounds):
             for setting in ("off", 10, 1):
-                out = work / f"lammps_{setting}_{r}"
-                deck = scene.DECK if setting == "off" else lammps_deck(setting)
-                times.setdefault(("lammps", setting), []).append(
-                    cpu_seconds(lambda: scene.run_scene(out, deck, **point, **NO_RESTARTS).check())
-                )
-                out = work / f"reference_{setting}_{r}"
-                args = [] if setting == "off" else kernel_args(setting, nz)
-                run = engines.get("reference").run_scene
-                times.setdefault(("reference", setting), []).append(
-                    cpu_seconds(lambda: run(point, out, args=args).check())
-                )
+                for name, engine in chosen.items():
+                    out = work / f"{name}_{setting}_{r}"
+                    params = {
+                        **point,
+                        **field_params(setting, nz),
+                        **parameters.no_restarts(engine),
+                    }
+                    times.setdefault((name, setting), []).append(
+                        cpu_seconds(lambda: engine.run_scene(params, out, screen=False).check())
+                    )
     print(f"s = {a.s}, h = {a.h}, {a.cycles} cycles (10 discarded), {a.rounds} rounds")
     for engine in ("lammps", "reference"):
         base = statistics.median(times[(engine, "off")])

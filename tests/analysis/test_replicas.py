@@ -86,11 +86,13 @@ def test_a_target_point_stops_its_replicas_through_their_control_files(tmp_path)
     rec = point.result()
     decision = json.loads((tmp_path / "decision.json").read_text())
     assert decision["action"] == "stop" and rec["stopped_by"] == "target"
-    assert rec["replicas"] == 4 and rec["error_from"] == "replicas"
+    # 4 to start with; the rule may add some, judging the lengths reached when it looks
+    n = rec["replicas"]
+    assert n >= 4 and rec["error_from"] == "replicas"
     assert rec["converged"] and rec["err"] <= 0.03 and rec["flag"] == ""
-    seeds = [precision.replica_seed(parameters.defaults()["seed"], k) for k in range(4)]
+    seeds = [precision.replica_seed(parameters.defaults()["seed"], k) for k in range(n)]
     assert [r["seed"] for r in rec["runs"]] == seeds
-    summaries = [results.Summary.load(replicas.replica_dir(tmp_path, k)) for k in range(4)]
+    summaries = [results.Summary.load(replicas.replica_dir(tmp_path, k)) for k in range(n)]
     for k, s in enumerate(summaries):
         assert s.ended_by == "control" and s.finished, k
         assert s.parameters["seed"] == seeds[k]
@@ -141,6 +143,8 @@ def test_a_target_point_on_a_lammps_engine(tmp_path):
     launcher = engines.get("launcher")
     plan = replicas.Plan(target=precision.Target(0.03, max_cycles=2000))
     rec = run_point(launcher, TINY, tmp_path, plan).result()
-    assert rec["stopped_by"] == "target" and rec["replicas"] == 4 and rec["err"] <= 0.03
-    for k in range(4):
-        assert results.Summary.load(replicas.replica_dir(tmp_path, k)).ended_by == "control"
+    # the rule judges the replicas at the lengths they have reached when it looks (a busy machine
+    # moves them), so it may add replicas to the first 4; every one ends through its control file
+    assert rec["stopped_by"] == "target" and rec["replicas"] >= 4 and rec["err"] <= 0.03
+    for k in range(rec["replicas"]):
+        assert results.Summary.load(replicas.replica_dir(tmp_path, k)).ended_by == "control", k

@@ -24,13 +24,6 @@ KERNEL_ONLY = {
     "dump_forces": "write forces and torques (LAMMPS: write_dump ... fx fy tqz)",
     "trajectory": "a trajectory file of the kernel's own layout (the deck: dump_every)",
     "every": "steps between trajectory frames of --trajectory",
-    "field": "the flow field (LAMMPS: fix flow/field, spliced into a deck of its own)",
-    "field_nx": "the flow field's x bins (LAMMPS: fix flow/field's nx)",
-    "field_nz": "the flow field's height bins (LAMMPS: fix flow/field's nz)",
-    "field_nphase": "the flow field's phase bins (LAMMPS: fix flow/field's nphase)",
-    "field_every": "steps between flow field samples (LAMMPS: fix flow/field's every)",
-    "field_height": "the flow field's height mode (LAMMPS: fix flow/field's height)",
-    "field_blocks": "the flow field's blocks (LAMMPS: fix flow/field's blocks)",
 }
 DECK_ONLY = {
     "dump_every": "LAMMPS trajectory dumps (the kernel: --trajectory and --every)",
