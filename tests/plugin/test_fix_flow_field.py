@@ -136,7 +136,8 @@ def test_forces_match_the_dump(field_run):
 BALANCE_SCENE = dict(s=10, h=2, width=30, cycles=100, equilibrate=20, blocks=40)
 
 
-def test_the_momentum_balance_of_every_level_closes(tmp_path):
+@pytest.mark.parametrize("engine", LAMMPS_ENGINES)
+def test_the_momentum_balance_of_every_level_closes(engine, tmp_path):
     """In a steady state each level's horizontal momentum does not grow: the mean over blocks of
     the force on its grains from the other levels' contacts, the base's contacts and the
     transfers at the reassignments is zero within 3 standard errors of the block means (the
@@ -144,9 +145,11 @@ def test_the_momentum_balance_of_every_level_closes(tmp_path):
     grains. Left out, each of the three parts breaks it by more than 5 errors in some level
     (measured: 7.7 without the transfers, 14.7 without the base, 13.5 without the contacts).
     The plane stresses say the same: contact + transfer stress across the plane below a level
-    is the base's force on the levels above it, per unit length."""
+    is the base's force on the levels above it, per unit length. On the launcher and in the
+    PLUGIN host (fix base/contact found and read inside the loaded plugin)."""
+    scene.needs(engine)
     deck = scene.deck_text(before_run=FIELD_FIXES.split("fix moving_field")[0])
-    scene.run_scene(tmp_path, deck, **BALANCE_SCENE).check()
+    scene.run_scene(tmp_path, deck, engine=engine, **BALANCE_SCENE).check()
     field = flow_field.Field.load(tmp_path / "field.json")
     parts = flow_field.level_balance(field)
     n = field.blocks_done
