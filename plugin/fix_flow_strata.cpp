@@ -627,6 +627,11 @@ void FixFlowStrata::stop_on_signal(int signal)
 {
   std::string note;
   if (output->restart_flag && output->last_restart != update->ntimestep) {
+    // A restart file LAMMPS writes in a run comes at a step it reneighbours, the atoms inside
+    // the periodic box; this step is any step, so the atoms are put back into the box first
+    // (the same state, image flags counted) or a read_restart on other ranks loses those that
+    // crossed a periodic boundary since the last reneighbouring. The run stops after this.
+    domain->pbc();
     try {
       output->write_restart(update->ntimestep);
     } catch (const std::exception &e) {
