@@ -235,13 +235,18 @@ class Summary:
 
     def table(self) -> str:
         rows = [f"{'level':>5s} {'z':>6s} {'grains':>8s} {'density':>8s} {'v':>10s} {'error':>9s}"]
+        unmeasured = False
         for l in self._all_levels():
             if l.blocks_used == 0:
                 continue
+            known = math.isfinite(l.err)
+            unmeasured |= not known
+            err = f"{l.err:9.5f}" if known else "-".rjust(9)
             rows.append(
-                f"{l.level:5d} {l.z:6.2f} {l.count:8.2f} {l.density:8.4f} "
-                f"{l.v:+10.5f} {l.err:9.5f}"
+                f"{l.level:5d} {l.z:6.2f} {l.count:8.2f} {l.density:8.4f} {l.v:+10.5f} {err}"
             )
+        if unmeasured:
+            rows.append("(-: the level held grains in fewer than two blocks: no error estimate)")
         v, e = self.flow
         rows.append(
             f"overall flow v = {v:+.5f} +- {e:.5f}  ({self.data['blocks_done']} blocks, "

@@ -70,6 +70,19 @@ def test_cost_per_grain_step(finished):
     assert finished.table().splitlines()[-1].startswith("overall flow v = ")
 
 
+def test_the_table_shows_a_missing_error_as_such_never_as_nan(finished):
+    """A level held in fewer than two blocks has no error (null in the summary): the table says
+    so with '-' and a note, and prints no 'nan'."""
+    data = json.loads(json.dumps(finished.data))
+    occupied = [l for l in data["levels"] if l["blocks_used"]]
+    occupied[-1]["err"] = None
+    table = type(finished)(data=data, path=finished.path).table()
+    assert "nan" not in table.lower()
+    row = next(r for r in table.splitlines() if r.split()[:1] == [str(occupied[-1]["level"])])
+    assert row.split()[-1] == "-"
+    assert "fewer than two blocks" in table
+
+
 def test_a_stopped_run(tmp_path):
     eng = engines.get("launcher")
     run = eng.run_scene(dict(overlap_limit=0.99, **TINY), tmp_path)
