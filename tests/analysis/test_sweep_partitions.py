@@ -155,11 +155,12 @@ def test_error_ends_the_job_and_only_lost_points_run_again(tmp_path, engine):
         pytest.skip(engines.get(engine).missing())
     out = tmp_path / "sweep"
     set_ = [t for t in TINY if not t.startswith("cycles=")] + ["h=2", "cycles=200"]
-    # longest first: dt = 0.0005 (10 times the steps of dt = 0.005) on one partition; on the
-    # other dt = 0.005, then dt = 0.5, which stops at its first impact while the long one runs
+    # longest first: dt = 0.0002 (25 times the steps of dt = 0.005: in flight at the abort on a
+    # busy machine too) on one partition; on the other dt = 0.005, then dt = 0.5, which stops at
+    # its first impact while the long one runs
     proc = run_sweep(
         "--grid",
-        "dt=0.005,0.5,0.0005",
+        "dt=0.005,0.5,0.0002",
         "--set",
         *set_,
         "--partitions",
@@ -173,7 +174,7 @@ def test_error_ends_the_job_and_only_lost_points_run_again(tmp_path, engine):
     )
     assert "2 ok, 1 failed, 0 pending" in proc.stdout
     rows = {r["dt"]: r for r in read_csv(out / "results.csv")}
-    assert [rows[dt]["status"] for dt in ("0.0005", "0.005", "0.5")] == ["ok", "ok", "failed"]
+    assert [rows[dt]["status"] for dt in ("0.0002", "0.005", "0.5")] == ["ok", "ok", "failed"]
     jobs = out / "partitions"
     # the whole job ended: Open MPI reports the abort as MPI_ABORT or, when it catches the other
     # partition mid-message, as an ORTE error
@@ -189,8 +190,8 @@ def test_error_ends_the_job_and_only_lost_points_run_again(tmp_path, engine):
             if rows[dt]["dir"] in (jobs / job / "tasks" / t).read_text()
         ]
 
-    assert points_of("job1") == ["0.0005", "0.005", "0.5"]
-    assert points_of("job2") == ["0.0005"], "only the lost point runs again"
+    assert points_of("job1") == ["0.0002", "0.005", "0.5"]
+    assert points_of("job2") == ["0.0002"], "only the lost point runs again"
     blamed_in = "job1" if engine == "launcher" else "job3"
     assert sorted(p.name for p in jobs.iterdir()) == sorted({"job1", "job2", blamed_in})
     if engine == "plugin":
@@ -199,7 +200,7 @@ def test_error_ends_the_job_and_only_lost_points_run_again(tmp_path, engine):
         dt: json.loads((out / "points" / rows[dt]["dir"] / "point.json").read_text())["command"]
         for dt in rows
     }
-    assert made_by["0.0005"].startswith("multi-partition job job2")
+    assert made_by["0.0002"].startswith("multi-partition job job2")
     assert made_by["0.005"].startswith("multi-partition job job1")
     rec = json.loads((out / "points" / rows["0.5"]["dir"] / "failed.json").read_text())
     assert f"LAMMPS error in multi-partition job {blamed_in}" in rec["reason"]
