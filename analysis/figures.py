@@ -99,17 +99,17 @@ def error_note(rows) -> str:
     open_circle = "open circles: not converged (a lower bound), replicas disagree or cap reached"
     if kinds == {"replicas"}:
         n = f"{reps[0]}" if len(reps) == 1 else f"{reps[0]}-{reps[-1]}"
-        return f"error bars: ±1 standard error of {n} replicas combined; {open_circle}"
+        return f"error bars: ±1 standard error of {n} replicas combined;\n{open_circle}"
     if kinds == {"one run"}:
         return (
-            "error bars: ±1 standard error of one run (unchecked by replicas: a lower bound "
-            f"where the layer's memory is long); {open_circle}"
+            "error bars: ±1 standard error of one run (unchecked by replicas: a lower bound\n"
+            f"where the layer's memory is long);\n{open_circle}"
         )
     if kinds <= {"blocks of one run"}:
         n = _blocks(rows)
         n = f"{n:g} " if n else ""
         return f"error bars: ±1 standard error of the {n}block means of one run"
-    return f"error bars: ±1 standard error of the kind each point's error_from says; {open_circle}"
+    return f"error bars: ±1 standard error of the kind each point's error_from says;\n{open_circle}"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -358,7 +358,7 @@ def flow_vs_gamma_figure(rows, title):
             ax.plot([r["Gamma"] for r in bad], [0.0] * len(bad), **FAILED)
     ax.axhline(0.0, color="k", lw=0.6)
     ax.axvline(1.0, color="0.5", lw=0.6, ls=":")
-    ax.text(1.02, 0.02, "take-off, Γ = 1", transform=ax.get_xaxis_transform(), fontsize=7)
+    ax.text(1.02, 0.97, "take-off, Γ = 1", transform=ax.get_xaxis_transform(), fontsize=7, va="top")
     ax.set_xlabel(LABELS["Gamma"])
     ax.set_ylabel(LABELS["flow"])
     ax.set_title(f"{title}\n{error_note(rows)}", fontsize=9)
