@@ -12,7 +12,7 @@ import pytest
 from lammps.formats import AvgChunkFile
 
 from analysis import engines, flow_field, lammps_files, parameters
-from tests.support import scene
+from tests.support import decks, scene
 from tests.support.field import balance_frames, bin_frames
 from tests.support.scene import DUMPS, LAMMPS_ENGINES
 
@@ -254,23 +254,12 @@ def test_a_fix_defined_mid_measurement_is_refused(tmp_path):
 # ---------------------------------------------------------------------------------------------
 # bad arguments: an ERROR naming the argument, its value and what is allowed, before any output
 
-DECK = """variable inputs index {inputs}
-include ${{inputs}}/setup.lmp
-region box block 0 10 0 10 -0.5 0.5
-create_box 1 box
-create_atoms 1 single 5 5 0
-set type 1 diameter 1.0
-pair_style gran/lj
-pair_coeff * * 1.0 0.0 0.0 0.0
-velocity all set 0.5 0.0 0.0
-fix nve all nve
-fix two all enforce2d
-group grains type 1
-group none empty
-fix field {group} flow/field {args}
-run 20
-print "AFTER THE RUN"
-"""
+
+def deck(args, group="grains"):
+    """One grain under the fix 'flow/field ARGS' on a group (grains, or none: empty)."""
+    return decks.one_grain_deck(f"group none empty\nfix field {group} flow/field {args}\n")
+
+
 GOOD = "10 0.0 2.5 4 1.0 6 2 equilibrate 0 cycles 2 blocks 1 every 1 file f.json"
 MEASURED = "10 0.0 2.5 4 1.0 6 2 equilibrate 1 cycles 2 blocks 1 every 1 file f.json"
 BAD_ARGUMENTS = {
@@ -331,8 +320,7 @@ BAD_ARGUMENTS = {
 def test_good_arguments_run_on_every_lammps_engine(engine, tmp_path):
     """The launcher's built-in styles and the plugin loaded into its PLUGIN host."""
     scene.needs(engine)
-    deck = DECK.format(inputs=scene.INPUTS, group="grains", args=GOOD)
-    engines.run_lammps(deck, tmp_path, engine=engine).check()
+    engines.run_lammps(deck(GOOD), tmp_path, engine=engine).check()
     field = flow_field.Field.load(tmp_path / "f.json")
     assert field.meta["finished"] is True and field["count"].sum() == 20
 
@@ -340,7 +328,7 @@ def test_good_arguments_run_on_every_lammps_engine(engine, tmp_path):
 @pytest.mark.parametrize("case", list(BAD_ARGUMENTS))
 def test_bad_arguments(lammps, case):
     args, message = BAD_ARGUMENTS[case]
-    res = lammps(DECK.format(inputs=scene.INPUTS, group="grains", args=args))
+    res = lammps(deck(args))
     assert res.returncode != 0
     error = next(l for l in res.output.splitlines() if l.startswith("ERROR"))
     assert "fix flow/field" in error and message in error, error
@@ -348,13 +336,13 @@ def test_bad_arguments(lammps, case):
 
 
 def test_group_without_atoms_is_refused(lammps):
-    res = lammps(DECK.format(inputs=scene.INPUTS, group="none", args=GOOD))
+    res = lammps(deck(GOOD, group="none"))
     assert res.returncode != 0 and "group none has no atoms" in res.output
 
 
 def test_good_arguments_run(lammps, tmp_path):
     """The deck of the refusals with good arguments runs and writes a finished field."""
-    res = lammps(DECK.format(inputs=scene.INPUTS, group="grains", args=GOOD)).check()
+    res = lammps(deck(GOOD)).check()
     assert "AFTER THE RUN" in res.stdout
     field = flow_field.Field.load(tmp_path / "run" / "f.json")
     assert field.meta["finished"] is True and field.sums.shape == (1, 8, 2, 6, 4)

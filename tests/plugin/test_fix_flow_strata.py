@@ -16,8 +16,8 @@ from lammps.formats import AvgChunkFile
 
 from analysis import engines, lammps_files, parameters, results
 from analysis.results import Summary
-from tests.support import hosts, scene
-from tests.support.decks import HEADER_2D, LOAD_STYLES
+from tests.support import decks, hosts, scene
+from tests.support.decks import HEADER_2D, LOAD_STYLES, ONE_GRAIN
 from tests.support.scene import DUMPS, LAMMPS_ENGINES, SHORT
 
 RTOL = 1e-9  # summary.json and strata.dat print 12 significant digits
@@ -408,11 +408,6 @@ def test_split_run_differs_from_unsplit_only_after_the_split(restart_runs):
 # ---------------------------------------------------------------------------------------------
 # restart data: read back in the layout it was written in, or refused by name
 
-FLOW = (
-    "region box block 0 10 0 10 -0.5 0.5\ncreate_box 1 box\ncreate_atoms 1 single 5 5 0\n"
-    "set type 1 diameter 1.0\npair_style gran/lj\npair_coeff * * 1.0 0.0 0.0 0.0\n"
-    "velocity all set 0.5 0.0 0.0\n"
-)
 FLOW_FIXES = (
     "thermo_style custom step\nfix nve all nve\nfix two all enforce2d\n"
     "fix flow all flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 4 blocks 2 "
@@ -427,7 +422,7 @@ FORMAT_MARK = -3.0  # the first double of the fix's restart data (format 3)
 @pytest.fixture
 def flow_restart(lammps, tmp_path, engine):
     lammps(
-        HEADER_2D + FLOW + FLOW_FIXES + "run 20\nwrite_restart state.restart\n",
+        HEADER_2D + ONE_GRAIN + FLOW_FIXES + "run 20\nwrite_restart state.restart\n",
         name="a",
         engine=engine,
         variables={"newton": "on"},
@@ -479,23 +474,6 @@ def test_flow_strata_restart_of_another_layout_is_refused(
 AWKWARD = ["tab\there", 'quote"back\\slash', "ctrl\x01"]
 # LAMMPS mangles non-ASCII characters of input lines, not those of -var values
 NON_ASCII = "caf\u00e9_\u03c3_\U0001F600"
-# one grain crossing a small box, measured by the fix of the line {fix}; a line printed at the end
-FLOW_DECK = """variable inputs index {inputs}
-include ${{inputs}}/setup.lmp
-region box block 0 10 0 10 -0.5 0.5
-create_box 1 box
-create_atoms 1 single 5 5 0
-set type 1 diameter 1.0
-pair_style gran/lj
-pair_coeff * * 1.0 0.0 0.0 0.0
-velocity all set 0.5 0.0 0.0
-fix nve all nve
-fix two all enforce2d
-group grains type 1
-{fix}
-run 20
-print "AFTER THE RUN"
-"""
 META_FIX = (
     "fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 2 blocks 1 &\n"
     "    summary summary.json meta {meta}"
@@ -509,7 +487,7 @@ def test_summary_json_is_valid_for_any_meta_value(engine, tmp_path):
     meta += " note ${note}"
     # a byte that is not UTF-8, a 17-digit number, and words that only look like numbers
     meta += ' bad "x\udcffy" exact 0.10000000000000001 big 1e400 hex 0x10 octal 007'
-    deck = FLOW_DECK.format(inputs=scene.INPUTS, fix=META_FIX.format(meta=meta))
+    deck = decks.one_grain_deck(META_FIX.format(meta=meta) + "\n")
     (tmp_path / "in.deck").write_bytes(deck.encode("utf-8", "surrogateescape"))
     # the log echoes the raw byte: read it leniently
     proc = engines.execute(
@@ -582,9 +560,9 @@ BAD_ARGUMENTS = {
 
 
 def flow_deck(args, group="grains"):
-    """FLOW_DECK with the fix 'flow/strata ARGS' on a group."""
+    """One grain under the fix 'flow/strata ARGS' on a group (grains, or none: empty)."""
     fix = f"group none empty\nfix flow {group} flow/strata {args}"
-    return FLOW_DECK.format(inputs=scene.INPUTS, fix=fix)
+    return decks.one_grain_deck(fix + "\n")
 
 
 def assert_refused(res, message):
@@ -623,7 +601,7 @@ def test_values_come_from_deck_variables(lammps, tmp_path):
         "fix flow grains flow/strata v_n 0.0 1.0 2 equilibrate 0 cycles v_c blocks 1 "
         "summary s.json parameters s k w label"
     )
-    res = lammps(FLOW_DECK.format(inputs=scene.INPUTS, fix=fix)).check()
+    res = lammps(decks.one_grain_deck(fix + "\n")).check()
     assert "AFTER THE RUN" in res.stdout
     summ = scene.summary(tmp_path / "run" / "s.json")
     assert summ["steps_per_cycle"] == 10 and summ["cycles"] == 2

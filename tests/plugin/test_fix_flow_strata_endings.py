@@ -25,7 +25,7 @@ from pathlib import Path
 import pytest
 
 from analysis import engines, results
-from tests.support import hosts, scene
+from tests.support import decks, hosts, scene
 from tests.support.decks import LOAD_STYLES
 
 # a run long enough to be caught mid-way on a busy machine (blocks of 10 cycles: a summary
@@ -355,29 +355,19 @@ def test_the_summary_names_its_process(tmp_path):
     assert res.returncode == 0
 
 
-HEARTBEAT_DECK = """variable inputs index {inputs}
-include ${{inputs}}/setup.lmp
-region box block 0 10 0 10 -0.5 0.5
-create_box 1 box
-create_atoms 1 single 5 5 0
-set type 1 diameter 1.0
-pair_style gran/lj
-pair_coeff * * 1.0 0.0 0.0 0.0
-velocity all set 0.5 0.0 0.0
-fix nve all nve
-fix two all enforce2d
-group grains type 1
-fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 10000000 blocks 1 &
-    summary summary.json heartbeat 0.2
-run 100000000
-"""
+HEARTBEAT_DECK = decks.one_grain_deck(
+    "fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 10000000 blocks 1 &\n"
+    "    summary summary.json heartbeat 0.2\n",
+    steps=100000000,
+    end="",
+)
 
 
 def test_the_summary_is_refreshed_between_block_ends(tmp_path):
     """One block of 10^7 cycles (far longer than the test waits on any machine): without block
     ends the summary is rewritten every heartbeat (0.2 s here, 60 s by default) with the step
     reached."""
-    (tmp_path / "in.deck").write_text(HEARTBEAT_DECK.format(inputs=scene.INPUTS))
+    (tmp_path / "in.deck").write_text(HEARTBEAT_DECK)
     proc = engines.start(
         engines.get("launcher").command() + ["-in", "in.deck", "-log", "none"],
         tmp_path,
