@@ -29,9 +29,7 @@ def add_parser(sub):
         description=DESCRIPTION,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument(
-        "--set", nargs="+", action="append", default=[], metavar="NAME=VALUE", help="deck values"
-    )
+    cli.add_assignments(p, "--set", "deck values")
     p.add_argument("--engine", type=engines.argument, default="reference")
     p.add_argument("--np", type=int, default=1, help="MPI ranks per replica (LAMMPS engines)")
     p.add_argument("--timeout", type=float, default=None, help="seconds per replica")
@@ -46,7 +44,7 @@ def run(args):
     try:
         plan = cli.precision_plan(args)
         values = {}
-        for name, text in grid.assignments([x for g in args.set for x in g], "--set"):
+        for name, text in cli.assigned(args.set, "--set"):
             values[name] = grid.canonical(parameters.SPECS[name], text)
         grid.check_point(values)
         t = plan.target

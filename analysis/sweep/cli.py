@@ -33,22 +33,10 @@ def add_parser(sub):
         description=DESCRIPTION,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    d.add_argument(
-        "--grid",
-        nargs="+",
-        action="append",
-        default=[],
-        metavar="NAME=SPEC",
-        help="grid variables: NAME=START:STOP:STEP (inclusive) or NAME=a,b,c",
+    add_assignments(
+        d, "--grid", "grid variables: NAME=START:STOP:STEP (inclusive) or NAME=a,b,c", "NAME=SPEC"
     )
-    d.add_argument(
-        "--set",
-        nargs="+",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="values common to all points",
-    )
+    add_assignments(d, "--set", "values common to all points")
     d.add_argument(
         "--engine",
         type=engines.argument,
@@ -154,6 +142,18 @@ def add_parser(sub):
         help="launcher of --np R > 1 ranks inside a task (default srun; e.g. 'srun --mpi=pmix')",
     )
     d.set_defaults(run=run)
+
+
+def add_assignments(parser, flag, help, metavar="NAME=VALUE"):
+    """An option of deck variables, NAME=VALUE words (the sweep's --grid and --set, the point
+    command's --set), given once or more, each time with one or more words; read by assigned."""
+    parser.add_argument(flag, nargs="+", action="append", default=[], metavar=metavar, help=help)
+
+
+def assigned(groups, flag) -> list:
+    """The words of an add_assignments option (its groups, one per use) as [(name, value text)]
+    (grid.assignments: UsageError for a word that is no deck variable's NAME=VALUE)."""
+    return grid.assignments([word for group in groups for word in group], flag)
 
 
 def add_precision_options(parser, replicas_default=None):
@@ -291,8 +291,8 @@ def run(args):
         sweep = core.build_sweep(
             args.out,
             engine,
-            grid.assignments([x for group in args.grid for x in group], "--grid"),
-            grid.assignments([x for group in args.set for x in group], "--set"),
+            assigned(args.grid, "--grid"),
+            assigned(args.set, "--set"),
             args.np,
             precision_plan(args),
         )
