@@ -18,7 +18,6 @@
 #include "domain.h"
 #include "error.h"
 #include "group.h"
-#include "memory.h"
 #include "modify.h"
 #include "update.h"
 
@@ -44,8 +43,8 @@ static const char *const FORCE_NAMES[FixFlowField::FORCE_QUANTITIES] = {
     "impulse_x", "base_impulse_x", "transfer_x"};
 
 FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), origin(0), x0(0.0), amplitude(0.0), equilibrate(100), cycles(1000),
-    blocks(10), every(10), moving(false), base_fix(nullptr), zbin(nullptr), blocks_done(0),
+    FixAtomLevels(lmp, narg, arg), origin(0), x0(0.0), amplitude(0.0), equilibrate(100),
+    cycles(1000), blocks(10), every(10), moving(false), base_fix(nullptr), blocks_done(0),
     restored(false), ngrains(0), status(Status::RUNNING), file_started(false)
 {
   if (narg < 10) error->all(FLERR, "Illegal {} command: expected {}", CMD, USAGE);
@@ -139,23 +138,16 @@ FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
 
   nevery = 1;
   restart_global = 1;
-  restart_peratom = 1;
   acc.assign(acc_size(), 0.0);
   force_acc.assign(force_size(), 0.0);
-  grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) zbin[i] = -1.0;
   first_step = update->ntimestep;
+  keep_levels();
   Sawtooth::add_stop_listener(&FixFlowField::on_stop, this);
 }
 
 FixFlowField::~FixFlowField()
 {
   Sawtooth::remove_stop_listener(this);
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(zbin);
 }
 
 int FixFlowField::setmask()
@@ -250,14 +242,14 @@ void FixFlowField::assign_heights(bool transfer)
   const int *type = atom->type;
   double *moved = force_acc.data() + (size_t) 2 * nphase * (nz + 1);
   for (int i = 0; i < atom->nlocal; i++) {
-    const int level = (mask[i] & groupbit) ? Sawtooth::level_of(x[i][1], y0, dz, nz) : -1;
-    const int before = (int) zbin[i];
-    if (transfer && level >= 0 && before >= 0 && level != before) {
+    const int now = (mask[i] & groupbit) ? Sawtooth::level_of(x[i][1], y0, dz, nz) : -1;
+    const int before = (int) level[i];
+    if (transfer && now >= 0 && before >= 0 && now != before) {
       const double p = (rmass ? rmass[i] : mass[type[i]]) * v[i][0];
-      moved[level] += p;
+      moved[now] += p;
       moved[before] -= p;
     }
-    zbin[i] = level;
+    level[i] = now;
   }
 }
 
@@ -301,10 +293,10 @@ void FixFlowField::accumulate_forces(bigint k, double weight)
   double *base = force_acc.data() + (size_t) (nphase + phase) * levels;
   const double dt = weight * update->dt;
   for (int i = 0; i < nlocal; i++)
-    if ((mask[i] & groupbit) && zbin[i] >= 0) all[(int) zbin[i]] += dt * f[i][0];
+    if ((mask[i] & groupbit) && level[i] >= 0) all[(int) level[i]] += dt * f[i][0];
   for (const auto &c : *on_grains)
-    if ((mask[c.first] & groupbit) && zbin[c.first] >= 0)
-      base[(int) zbin[c.first]] += dt * c.second;
+    if ((mask[c.first] & groupbit) && level[c.first] >= 0)
+      base[(int) level[c.first]] += dt * c.second;
 }
 
 // One step, k = 1..N steps after the cycle's base minimum.
@@ -330,7 +322,7 @@ void FixFlowField::accumulate(bigint k)
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     total += 1.0;
-    const int iz = moving ? Sawtooth::level_of(x[i][1], valley, dz, nz) : (int) zbin[i];
+    const int iz = moving ? Sawtooth::level_of(x[i][1], valley, dz, nz) : (int) level[i];
     if (iz < 0 || iz >= nz) {
       above += 1.0;
       continue;
@@ -567,54 +559,8 @@ void FixFlowField::restart(char *buf)
   restored = true;
 }
 
-/* ----------------------------------------------------------------------
-   per-atom height bin: follows its atom through exchange, sorting and restart
-------------------------------------------------------------------------- */
-
-void FixFlowField::grow_arrays(int nmax)
-{
-  memory->grow(zbin, nmax, "flow/field:zbin");
-}
-
-void FixFlowField::copy_arrays(int i, int j, int)
-{
-  zbin[j] = zbin[i];
-}
-
-void FixFlowField::set_arrays(int i)
-{
-  zbin[i] = -1.0;
-}
-
-int FixFlowField::pack_exchange(int i, double *buf)
-{
-  buf[0] = zbin[i];
-  return 1;
-}
-
-int FixFlowField::unpack_exchange(int nlocal, double *buf)
-{
-  zbin[nlocal] = buf[0];
-  return 1;
-}
-
-int FixFlowField::pack_restart(int i, double *buf)
-{
-  buf[0] = 2;
-  buf[1] = zbin[i];
-  return 2;
-}
-
-void FixFlowField::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += (int) extra[nlocal][m];
-  zbin[nlocal] = extra[nlocal][m + 1];
-}
-
 double FixFlowField::memory_usage()
 {
-  return (double) atom->nmax * sizeof(double) +
+  return levels_memory() +
       (double) (block_sums.size() + 1) * (acc.size() + force_acc.size()) * sizeof(double);
 }

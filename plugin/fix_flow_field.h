@@ -10,7 +10,7 @@
 #ifndef SAWTOOTH_FIX_FLOW_FIELD_H
 #define SAWTOOTH_FIX_FLOW_FIELD_H
 
-#include "fix.h"
+#include "fix_atom_levels.h"
 
 #include <string>
 #include <utility>
@@ -18,7 +18,7 @@
 
 namespace LAMMPS_NS {
 
-class FixFlowField : public Fix {
+class FixFlowField : public FixAtomLevels {
  public:
   FixFlowField(class LAMMPS *, int, char **);
   ~FixFlowField() override;
@@ -30,15 +30,6 @@ class FixFlowField : public Fix {
 
   void write_restart(FILE *) override;
   void restart(char *) override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override { return 2; }
-  int maxsize_restart() override { return 2; }
   double memory_usage() override;
 
   // the sums kept per bin, in this order (also the names in the file)
@@ -57,8 +48,7 @@ class FixFlowField : public Fix {
   std::string base_id;    // the fix base/contact whose forces are split off ('forces'), or ""
   class FixBaseContact *base_fix;
 
-  // per-atom height bin of the current cycle ('height cycle'; as double for exchange buffers)
-  double *zbin;
+  // FixAtomLevels::level: each atom's height bin of the current cycle ('height cycle')
   // this rank's sums of the current block: QUANTITIES per bin, then the grain-steps above the
   // top bin and all grain-steps
   std::vector<double> acc;

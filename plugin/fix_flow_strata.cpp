@@ -21,7 +21,6 @@
 #include "error.h"
 #include "group.h"
 #include "input.h"
-#include "memory.h"
 #include "neighbor.h"
 #include "output.h"
 #include "timer.h"
@@ -73,8 +72,8 @@ static std::vector<FixFlowStrata *> &live_fixes()
 }
 
 FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), origin(0), heartbeat(60.0), equilibrate(100), cycles(1000), blocks(10),
-    strata(true), level(nullptr), finished_sum(0.0), finished_count(0.0), finished_above(0.0),
+    FixAtomLevels(lmp, narg, arg), origin(0), heartbeat(60.0), equilibrate(100), cycles(1000),
+    blocks(10), strata(true), finished_sum(0.0), finished_count(0.0), finished_above(0.0),
     running_flow(0.0), ngrains(0), resumed(false), first_step(0), wall_done(0.0), run_start(0.0),
     last_summary(0.0), in_run(false), status(Status::RUNNING), summary_started(false),
     timeout_forced(false)
@@ -95,14 +94,9 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   nevery = 1;
   restart_global = 1;
-  restart_peratom = 1;
 
   acc.assign(acc_size(), 0.0);
   block_acc.assign(acc_size(), 0.0);
-  grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) level[i] = -1.0;
 
   // A run id that no other run shares (time, process, random bits), the same on every rank.
   char text[40] = {0};
@@ -117,6 +111,7 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
   started = Sawtooth::utc_now();
   first_step = update->ntimestep;
   claim_directory();
+  keep_levels();
   signals = std::make_unique<Sawtooth::StopSignals>();
   Sawtooth::add_stop_listener(&FixFlowStrata::on_stop, this);
   live_fixes().push_back(this);
@@ -130,9 +125,6 @@ FixFlowStrata::~FixFlowStrata()
   auto &fixes = live_fixes();
   fixes.erase(std::remove(fixes.begin(), fixes.end(), this), fixes.end());
   Sawtooth::remove_stop_listener(this);
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(level);
 }
 
 // An argument as given, or the value of deck variable NAME for v_NAME (so that a deck passes
@@ -1127,53 +1119,7 @@ void FixFlowStrata::check_restart_meta(const std::string &blob)
                CMD, diffs);
 }
 
-/* ----------------------------------------------------------------------
-   per-atom level: follows its atom through exchange, sorting and restart
-------------------------------------------------------------------------- */
-
-void FixFlowStrata::grow_arrays(int nmax)
-{
-  memory->grow(level, nmax, "flow/strata:level");
-}
-
-void FixFlowStrata::copy_arrays(int i, int j, int)
-{
-  level[j] = level[i];
-}
-
-void FixFlowStrata::set_arrays(int i)
-{
-  level[i] = -1.0;
-}
-
-int FixFlowStrata::pack_exchange(int i, double *buf)
-{
-  buf[0] = level[i];
-  return 1;
-}
-
-int FixFlowStrata::unpack_exchange(int nlocal, double *buf)
-{
-  level[nlocal] = buf[0];
-  return 1;
-}
-
-int FixFlowStrata::pack_restart(int i, double *buf)
-{
-  buf[0] = 2;
-  buf[1] = level[i];
-  return 2;
-}
-
-void FixFlowStrata::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += (int) extra[nlocal][m];
-  level[nlocal] = extra[nlocal][m + 1];
-}
-
 double FixFlowStrata::memory_usage()
 {
-  return (double) atom->nmax * sizeof(double) + (double) series.capacity() * sizeof(double);
+  return levels_memory() + (double) series.capacity() * sizeof(double);
 }

@@ -9,7 +9,7 @@
 #ifndef SAWTOOTH_FIX_FLOW_STRATA_H
 #define SAWTOOTH_FIX_FLOW_STRATA_H
 
-#include "fix.h"
+#include "fix_atom_levels.h"
 
 #include <memory>
 #include <string>
@@ -23,7 +23,7 @@ class StopSignals;
 
 namespace LAMMPS_NS {
 
-class FixFlowStrata : public Fix {
+class FixFlowStrata : public FixAtomLevels {
  public:
   FixFlowStrata(class LAMMPS *, int, char **);
   ~FixFlowStrata() override;
@@ -38,15 +38,6 @@ class FixFlowStrata : public Fix {
 
   void write_restart(FILE *) override;
   void restart(char *) override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override { return 2; }
-  int maxsize_restart() override { return 2; }
   double memory_usage() override;
 
  private:
@@ -59,9 +50,6 @@ class FixFlowStrata : public Fix {
   std::string directory, block_file, summary_file, series_file, control_file, resume_file;
   std::vector<std::string> clean_patterns;
   std::vector<std::pair<std::string, std::string>> meta;
-
-  // per-atom level of the current cycle (as double so it travels in exchange buffers)
-  double *level;
 
   // Sums in the series' column order: sum vx and count over all grains, then per level sum vx
   // and count, then the count above the top level. acc: this rank's, of the current cycle;
