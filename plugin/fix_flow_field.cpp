@@ -9,7 +9,7 @@
 #include "fix_flow_field.h"
 
 #include "fix_base_contact.h"
-#include "output_files.h"
+#include "run_files.h"
 #include "strata_stats.h"
 #include "style_args.h"
 
@@ -23,7 +23,6 @@
 
 #include "fmt/format.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 
@@ -365,27 +364,20 @@ void FixFlowField::finish_block()
 
 /* ---------------------------------------------------------------------- */
 
-// A little-endian float64 array of the given shape, the values in C order.
+// A float64 array of the given shape, the values in C order; the shape's tuple written with a
+// comma after every dimension.
 static std::string npy(const std::vector<size_t> &shape, const std::vector<double> &values)
 {
   std::string dims;
   for (size_t d : shape) dims += fmt::format("{}, ", d);
-  std::string header =
-      fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}), }}", dims);
-  // magic (6) + version (2) + header length (2) + header, padded with spaces to 64 bytes, '\n'
-  const size_t unpadded = 10 + header.size() + 1;
-  header.append((64 - unpadded % 64) % 64, ' ');
-  header += '\n';
-  std::string out("\x93NUMPY\x01\x00", 8);
-  out += (char) (header.size() & 0xff);
-  out += (char) (header.size() >> 8);
-  out += header;
-  for (double value : values) {
-    uint64_t bits;
-    std::memcpy(&bits, &value, sizeof bits);
-    for (int byte = 0; byte < 8; byte++) out += (char) ((bits >> (8 * byte)) & 0xff);
-  }
-  return out;
+  return Sawtooth::npy(dims, values.data(), values.size());
+}
+
+// Rank 0: the file replaced by its new content, or the run stopped.
+void FixFlowField::write_file(const std::string &path, const std::string &content) const
+{
+  const std::string failed = Sawtooth::write_file_atomically(path, content);
+  if (!failed.empty()) error->one(FLERR, "{}: {}", CMD, failed);
 }
 
 // The bins' sums of the blocks, shape (block, quantity, phase, z, x): accumulated bin after bin,
@@ -408,15 +400,13 @@ void FixFlowField::write_files() const
   const std::string data = stem + ".npy";
   const std::vector<size_t> shape = {block_sums.size(), (size_t) QUANTITIES, (size_t) nphase,
                                      (size_t) nz, (size_t) nx};
-  if (!Sawtooth::write_atomically(data, npy(shape, by_quantity(block_sums, QUANTITIES, bins()))))
-    error->one(FLERR, "{}: cannot write {}: {}", CMD, data, strerror(errno));
+  write_file(data, npy(shape, by_quantity(block_sums, QUANTITIES, bins())));
   const std::string forces = stem + ".forces.npy";
   const std::vector<size_t> force_shape = {force_blocks.size(), (size_t) FORCE_QUANTITIES,
                                            (size_t) nphase, (size_t) nz + 1};
   std::vector<double> force_values;
   for (const auto &b : force_blocks) force_values.insert(force_values.end(), b.begin(), b.end());
-  if (!base_id.empty() && !Sawtooth::write_atomically(forces, npy(force_shape, force_values)))
-    error->one(FLERR, "{}: cannot write {}: {}", CMD, forces, strerror(errno));
+  if (!base_id.empty()) write_file(forces, npy(force_shape, force_values));
   Json j;
   j["engine"] = "lammps";
   j["status"] = STATUS[(int) status];
@@ -471,8 +461,7 @@ void FixFlowField::write_files() const
   j["above"] = above;
   j["total"] = total;
   const std::string text = j.dump(2, ' ', true, Json::error_handler_t::replace) + "\n";
-  if (!Sawtooth::write_atomically(file, text))
-    error->one(FLERR, "{}: cannot write {}: {}", CMD, file, strerror(errno));
+  write_file(file, text);
 }
 
 /* ----------------------------------------------------------------------

@@ -75,6 +75,7 @@ class FixFlowField : public FixAtomLevels {
   void accumulate_forces(bigint step_in_cycle, double weight);
   void finish_block();
   void write_files() const;
+  void write_file(const std::string &path, const std::string &content) const;
   void stopped(const std::string &message);
   static void on_stop(void *self, const std::string &message, bool collective);
   std::vector<std::pair<const char *, double>> protocol() const;

@@ -30,8 +30,6 @@
 
 #include "fmt/format.h"
 
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -47,8 +45,8 @@
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
-// Keys stay in the order they are written.
-using Json = nlohmann::ordered_json;
+using Sawtooth::Json;
+using Sawtooth::json_number;
 
 static const char *const CMD = "fix flow/strata";
 static const char *const USAGE =
@@ -777,18 +775,6 @@ std::string FixFlowStrata::write_series() const
 {
   if (series_file.empty()) return "";
   return Sawtooth::write_file_atomically(series_file, Sawtooth::npy_matrix(series, acc_size()));
-}
-
-// null for NaN or infinity; a whole number as the integer it is (90, not 90.0: as the deck's
-// values read back, and as sawtooth-ref writes them); any other value in nlohmann's shortest form
-// that reads back as the same double.
-static Json json_number(double x)
-{
-  constexpr double EXACT_INTEGERS = 9007199254740992.0;    // 2^53: every integer below is a double
-  if (!std::isfinite(x)) return nullptr;
-  const bool negative_zero = x == 0.0 && std::signbit(x);
-  if (x == std::trunc(x) && std::fabs(x) < EXACT_INTEGERS && !negative_zero) return (int64_t) x;
-  return x;
 }
 
 // A meta value that spells a finite JSON number (nothing around it) is written as that number,

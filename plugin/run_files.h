@@ -1,15 +1,19 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* The files of one run and its claim on its output directory (docs/fix_flow_strata.md): files
-   written completely or not at all, the per-cycle series in NumPy's .npy layout, the directory's
-   lock, the removal of what an earlier run left there, the check that a restart file LAMMPS
-   wrote is whole, and the signals that end a run from outside. No LAMMPS in here. */
+   written completely or not at all, JSON numbers that read back as the doubles they are, arrays
+   in NumPy's .npy layout, the directory's lock, the removal of what an earlier run left there,
+   the check that a restart file LAMMPS wrote is whole, and the signals that end a run from
+   outside. No LAMMPS in here. */
 
 #ifndef SAWTOOTH_RUN_FILES_H
 #define SAWTOOTH_RUN_FILES_H
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -27,6 +31,9 @@
 #include <vector>
 
 namespace Sawtooth {
+
+// Keys stay in the order they are written.
+using Json = nlohmann::ordered_json;
 
 // "cannot WHAT 'PATH': the system's words", the message of an io_error
 inline std::string io_failure(const std::string &what, const std::string &path, int error)
@@ -69,13 +76,24 @@ inline std::string write_file_atomically(const std::string &path, const std::str
   return failure;
 }
 
-// A matrix of doubles (rows x columns, row after row) in NumPy's .npy format version 1.0: dtype
-// '<f8', C order, the header padded with spaces and a newline to a multiple of 64 bytes.
-inline std::string npy_matrix(const std::vector<double> &values, size_t columns)
+// null for NaN or infinity; a whole number as the integer it is (90, not 90.0: as the deck's
+// values read back, and as sawtooth-ref writes them); any other value in nlohmann's shortest form
+// that reads back as the same double.
+inline Json json_number(double x)
 {
-  const size_t rows = columns ? values.size() / columns : 0;
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" +
-      std::to_string(rows) + ", " + std::to_string(columns) + "), }";
+  constexpr double EXACT_INTEGERS = 9007199254740992.0;    // 2^53: every integer below is a double
+  if (!std::isfinite(x)) return nullptr;
+  const bool negative_zero = x == 0.0 && std::signbit(x);
+  if (x == std::trunc(x) && std::fabs(x) < EXACT_INTEGERS && !negative_zero) return (int64_t) x;
+  return x;
+}
+
+// count doubles in NumPy's .npy format version 1.0: dtype '<f8', C order, the shape as the text
+// inside its tuple's parentheses, the header padded with spaces and a newline to a multiple of 64
+// bytes.
+inline std::string npy(const std::string &shape, const double *values, size_t count)
+{
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + shape + "), }";
   const size_t prefix = 10;    // magic (6), version (2), header length (2)
   header.append(63 - (prefix + header.size()) % 64, ' ');
   header += '\n';
@@ -83,13 +101,20 @@ inline std::string npy_matrix(const std::vector<double> &values, size_t columns)
   out += (char) (header.size() & 0xff);
   out += (char) (header.size() >> 8);
   out += header;
-  out.reserve(out.size() + 8 * rows * columns);
-  for (size_t k = 0; k < rows * columns; k++) {
+  out.reserve(out.size() + 8 * count);
+  for (size_t k = 0; k < count; k++) {
     uint64_t bits;
     std::memcpy(&bits, &values[k], sizeof bits);
     for (int b = 0; b < 8; b++) out += (char) ((bits >> (8 * b)) & 0xff);    // little-endian
   }
   return out;
+}
+
+// A matrix of doubles, rows x columns, row after row, as NumPy writes one: shape (rows, columns).
+inline std::string npy_matrix(const std::vector<double> &values, size_t columns)
+{
+  const size_t rows = columns ? values.size() / columns : 0;
+  return npy(std::to_string(rows) + ", " + std::to_string(columns), values.data(), rows * columns);
 }
 
 // The current time in UTC, ISO 8601 to the second: 2026-01-31T12:00:00Z
