@@ -19,105 +19,80 @@
 
 using namespace LAMMPS_NS;
 
-static Pair *gran_lj_creator(LAMMPS *lmp)
+// One creator per kind of style, as LAMMPS's own style tables make them (modify.cpp's
+// fix_creator): a pair and a command take the LAMMPS instance, a fix its arguments too.
+template <class T> static Pair *pair_creator(LAMMPS *lmp)
 {
-  return new PairGranLJ(lmp);
+  return new T(lmp);
 }
 
-static Fix *flow_strata_creator(LAMMPS *lmp, int argc, char **argv)
+template <class T> static Fix *fix_creator(LAMMPS *lmp, int argc, char **argv)
 {
-  return new FixFlowStrata(lmp, argc, argv);
+  return new T(lmp, argc, argv);
 }
 
-static Fix *flow_field_creator(LAMMPS *lmp, int argc, char **argv)
+template <class T> static Command *command_creator(LAMMPS *lmp)
 {
-  return new FixFlowField(lmp, argc, argv);
+  return new T(lmp);
 }
 
-static Fix *vibrate_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixVibrate(lmp, argc, argv);
-}
+namespace {
+struct Style {
+  const char *style, *name, *info;
+  lammpsplugin_factory1 *v1;    // a pair's or a command's creator, or
+  lammpsplugin_factory2 *v2;    // a fix's
+};
+}    // namespace
 
-static Fix *base_contact_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixBaseContact(lmp, argc, argv);
-}
-
-static Fix *nve_disc_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixNVEDisc(lmp, argc, argv);
-}
-
-static Command *check_variable_creator(LAMMPS *lmp)
-{
-  return new CheckVariable(lmp);
-}
-
-static Command *default_log_creator(LAMMPS *lmp)
-{
-  return new DefaultLog(lmp);
-}
+// in the order LAMMPS lists them; every info ends with the sawtooth version
+static const Style STYLES[] = {
+    {"pair", "gran/lj",
+     "Levanon-Rapaport grain contact: LJ repulsion, normal damping, capped friction "
+     "(sawtooth " SAWTOOTH_VERSION ")",
+     (lammpsplugin_factory1 *) &pair_creator<PairGranLJ>, nullptr},
+    {"fix", "flow/strata",
+     "Stratified horizontal flow of a vibrated granular layer, in blocks "
+     "(sawtooth " SAWTOOTH_VERSION ")",
+     nullptr, (lammpsplugin_factory2 *) &fix_creator<FixFlowStrata>},
+    {"fix", "flow/field",
+     "Flow field of a vibrated granular layer over one tooth and one base cycle, in "
+     "blocks (sawtooth " SAWTOOTH_VERSION ")",
+     nullptr, (lammpsplugin_factory2 *) &fix_creator<FixFlowField>},
+    {"fix", "vibrate",
+     "Rigid vibration A(1 - cos 2 pi f t) of a group along one axis, exact velocity "
+     "(sawtooth " SAWTOOTH_VERSION ")",
+     nullptr, (lammpsplugin_factory2 *) &fix_creator<FixVibrate>},
+    {"fix", "base/contact",
+     "Contacts of grains with a rigid fix vibrate base, from its rest positions "
+     "(sawtooth " SAWTOOTH_VERSION ")",
+     nullptr, (lammpsplugin_factory2 *) &fix_creator<FixBaseContact>},
+    {"fix", "nve/disc",
+     "Velocity Verlet for 2D disks with optional gravity, in two passes "
+     "(sawtooth " SAWTOOTH_VERSION ")",
+     nullptr, (lammpsplugin_factory2 *) &fix_creator<FixNVEDisc>},
+    {"command", "check_variable",
+     "Range check of deck variables with a named error (sawtooth " SAWTOOTH_VERSION ")",
+     (lammpsplugin_factory1 *) &command_creator<CheckVariable>, nullptr},
+    {"command", "default_log",
+     "The log into a run's directory when no -log was given (sawtooth " SAWTOOTH_VERSION ")",
+     (lammpsplugin_factory1 *) &command_creator<DefaultLog>, nullptr},
+};
 
 extern "C" void sawtooth_register_styles(void *lmp, void *handle, void *regfunc)
 {
   auto register_style = (lammpsplugin_regfunc) regfunc;
-  lammpsplugin_t plugin;
-  plugin.version = LAMMPS_VERSION;
-  plugin.author = "sawtooth project";
-  plugin.handle = handle;
-
-  plugin.style = "pair";
-  plugin.name = "gran/lj";
-  plugin.info = "Levanon-Rapaport grain contact: LJ repulsion, normal damping, capped friction "
-                "(sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &gran_lj_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "flow/strata";
-  plugin.info = "Stratified horizontal flow of a vibrated granular layer, in blocks "
-                "(sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &flow_strata_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "flow/field";
-  plugin.info = "Flow field of a vibrated granular layer over one tooth and one base cycle, in "
-                "blocks (sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &flow_field_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "vibrate";
-  plugin.info = "Rigid vibration A(1 - cos 2 pi f t) of a group along one axis, exact velocity "
-                "(sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &vibrate_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "base/contact";
-  plugin.info = "Contacts of grains with a rigid fix vibrate base, from its rest positions "
-                "(sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &base_contact_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "nve/disc";
-  plugin.info = "Velocity Verlet for 2D disks with optional gravity, in two passes "
-                "(sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &nve_disc_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "command";
-  plugin.name = "check_variable";
-  plugin.info = "Range check of deck variables with a named error (sawtooth " SAWTOOTH_VERSION ")";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &check_variable_creator;
-  (*register_style)(&plugin, lmp);
-
-  plugin.name = "default_log";
-  plugin.info = "The log into a run's directory when no -log was given (sawtooth " SAWTOOTH_VERSION
-                ")";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &default_log_creator;
-  (*register_style)(&plugin, lmp);
+  for (const Style &s : STYLES) {
+    lammpsplugin_t plugin;
+    plugin.version = LAMMPS_VERSION;
+    plugin.style = s.style;
+    plugin.name = s.name;
+    plugin.info = s.info;
+    plugin.author = "sawtooth project";
+    if (s.v1)
+      plugin.creator.v1 = s.v1;
+    else
+      plugin.creator.v2 = s.v2;
+    plugin.handle = handle;
+    (*register_style)(&plugin, lmp);
+  }
 }
