@@ -7,6 +7,9 @@
      path             a path LAMMPS can take as one word (no spaces, quotes, $, &, #, braces)
      file             a path to a readable file (not a directory)
      directory        a path to a directory for outputs: created with its parents if missing
+     output           a path to a file the deck writes next (with print, which fails with
+                      LAMMPS's own untagged ERROR): opened for writing now, or the deck stops
+                      [io_error]
      lines N          a file the deck wrote (with print, which does not check its writes) holds
                       N whole lines; one cut short is removed and the deck stops [io_error]
    A kind may be followed by 'from a,b' (a derived value: the message names the variables it
@@ -34,18 +37,21 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sys/stat.h>
 #include <system_error>
+#include <unistd.h>
 #include <vector>
 
 using namespace LAMMPS_NS;
 
 static const char *const USAGE =
-    "check_variable NAME int|real RANGE | NAME choice LIST | NAME path|file|directory | NAME "
-    "lines N ..., e.g. check_variable s int [1,1000] strata choice yes,no out directory; or "
-    "check_variable command_line [NAME ...]";
+    "check_variable NAME int|real RANGE | NAME choice LIST | NAME path|file|directory|output | "
+    "NAME lines N ..., e.g. check_variable s int [1,1000] strata choice yes,no out directory; "
+    "or check_variable command_line [NAME ...]";
 
 // The variables checked so far in this process: the deck's own, for 'command_line'.
 static std::set<std::string> &checked_names()
@@ -93,7 +99,8 @@ void CheckVariable::command(int narg, char **arg)
     const std::string name = arg[k], kind = arg[k + 1];
     const char *value = input->variable->retrieve(name.c_str());
     if (!value) error->all(FLERR, "check_variable: deck variable {} is not defined", name);
-    const bool is_path = kind == "path" || kind == "file" || kind == "directory";
+    const bool is_path = kind == "path" || kind == "file" || kind == "directory" ||
+        kind == "output";
     if (!is_path && k + 2 >= narg) error->all(FLERR, "Illegal check_variable command: {}", USAGE);
     const std::string rule = is_path ? "" : arg[k + 2];
     k += is_path ? 2 : 3;
@@ -113,6 +120,7 @@ void CheckVariable::command(int narg, char **arg)
       check_path(name, value, reason);
       if (kind == "file") check_file(name, value, reason);
       if (kind == "directory") check_directory(name, value, reason);
+      if (kind == "output") check_output(name, value, reason);
       continue;
     }
     const auto fail = [&](const std::string &must) {
@@ -138,7 +146,7 @@ void CheckVariable::command(int narg, char **arg)
     if (kind != "int" && kind != "real")
       error->all(FLERR,
                  "check_variable: kind {} for {} must be int, real, choice, path, file, "
-                 "directory or lines",
+                 "directory, output or lines",
                  kind, name);
     if (!parse_range(rule, range))
       error->all(FLERR, "check_variable: range {} for {} is not an interval like [1,10] or (0,inf)",
@@ -226,6 +234,33 @@ void CheckVariable::check_directory(const std::string &name, const std::string &
                "Deck variable: {} = {} is not allowed{}; it must be a directory for the "
                "outputs (created with its parents if missing){}",
                name, value, reason, why.empty() ? "" : ": " + why);
+}
+
+// A file the deck is about to write: opened for writing without truncating it (a file this
+// check creates is removed again), so that a file that cannot be written stops the deck
+// [io_error] here, naming the variable, rather than with the writer's own untagged ERROR.
+void CheckVariable::check_output(const std::string &name, const std::string &value,
+                                 const std::string &reason)
+{
+  int ok = 1;
+  std::string why;
+  if (comm->me == 0) {
+    struct stat before;
+    const bool existed = ::lstat(value.c_str(), &before) == 0;
+    const int fd = ::open(value.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0)
+      why = Sawtooth::io_failure("open for writing", value, errno);
+    else {
+      ::close(fd);
+      if (!existed) ::unlink(value.c_str());
+    }
+    ok = why.empty();
+  }
+  MPI_Bcast(&ok, 1, MPI_INT, 0, world);
+  if (!ok)
+    Sawtooth::stop_all(
+        error, FLERR,
+        fmt::format("[io_error] check_variable: {} = {}{}: {}", name, value, reason, why));
 }
 
 // The newlines of a file (its whole lines) and whether text follows the last one (a line cut

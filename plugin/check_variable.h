@@ -3,7 +3,8 @@
 /* check_variable: stops a deck with a LAMMPS ERROR when an input variable is not of the required
    kind (a decimal number in a range, a choice, a path LAMMPS can take, a readable file, a usable
    output directory), naming the variable, its value (and for a derived value the variables it
-   comes from) and the rule; stops it [io_error] when a file the deck wrote is cut short; and
+   comes from) and the rule; stops it [io_error] when a file the deck writes next cannot be
+   opened for writing, or one it wrote is cut short; and
    stops it when the command line sets a variable (-var) that the deck does not know. */
 
 #ifndef SAWTOOTH_CHECK_VARIABLE_H
@@ -26,6 +27,7 @@ class CheckVariable : public Command {
   void check_file(const std::string &name, const std::string &value, const std::string &reason);
   void check_directory(const std::string &name, const std::string &value,
                        const std::string &reason);
+  void check_output(const std::string &name, const std::string &value, const std::string &reason);
   void check_lines(const std::string &name, const std::string &value, const std::string &rule,
                    const std::string &reason);
   void check_command_line(int narg, char **arg);

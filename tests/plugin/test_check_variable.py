@@ -6,14 +6,16 @@ line) lets its valid values through and stops the deck on any other with a non-z
 ERROR naming the variable, its value and what is allowed, before the next command runs; 'from'
 names the variables a derived value comes from, 'because' puts the reason in the message, 'warn'
 turns a failed number or choice rule into a warning and the deck goes on; a malformed check stops
-naming what is wrong. The values come with -var, as a deck's do. A file the deck wrote passes
-'lines N' when whole; cut short (a full disk) it stops the deck [io_error], naming it, and is
-removed, serial and on 2 ranks on every host."""
+naming what is wrong. The values come with -var, as a deck's do. A file the deck writes next
+passes 'output' when it can be opened for writing, and stops the deck [io_error] otherwise (the
+scene's base data file too). A file the deck wrote passes 'lines N' when whole; cut short (a full
+disk) it stops the deck [io_error], naming it, and is removed, serial and on 2 ranks on every
+host."""
 
 import pytest
 
 from analysis import engines
-from tests.support import hosts
+from tests.support import hosts, scene
 from tests.support.decks import LOAD_STYLES
 
 AFTER = "AFTER THE CHECKS"
@@ -357,6 +359,57 @@ def test_checks_pass_and_stop_on_every_host(lammps, engine):
 
 
 # ---------------------------------------------------------------------------------------------
+# output: a file the deck writes next, checked writable
+
+
+def test_output_passes_a_writable_file_and_leaves_it_as_it_was(lammps, tmp_path):
+    """The check creates no file and truncates none."""
+    new = tmp_path / "new.data"
+    passes(lammps(deck("check_variable f output"), variables={"f": new}))
+    assert not new.exists()
+    old = tmp_path / "old.data"
+    old.write_text("kept\n")
+    passes(lammps(deck("check_variable f output"), name="old", variables={"f": old}))
+    assert old.read_text() == "kept\n"
+
+
+@pytest.mark.parametrize(
+    "where, why",
+    [("dir", "Is a directory"), ("none/f.data", "No such file or directory")],
+    ids=["a directory", "in no directory"],
+)
+def test_output_stops_io_error_on_a_file_that_cannot_be_opened(lammps, tmp_path, where, why):
+    (tmp_path / "dir").mkdir()
+    f = tmp_path / where
+    res = lammps(deck("check_variable f output"), variables={"f": f})
+    error = refused(res)
+    assert error.startswith(
+        f"ERROR: [io_error] check_variable: f = {f}: cannot open for writing '{f}': {why}"
+    ), error
+    assert res.ending.kind == "io_error"
+
+
+def test_output_is_checked_as_a_path_first(lammps, tmp_path):
+    spaced = tmp_path / "a b.data"
+    error = refused(lammps(deck("check_variable f output"), variables={"f": spaced}))
+    assert f"f = '{spaced}' is not allowed; it must be a path without spaces" in error, error
+    assert not spaced.exists()
+
+
+def test_a_base_data_file_the_scene_cannot_write_stops_it_io_error(tmp_path):
+    """in.sawtooth writes the base's data file with print, whose own ERROR on a file it cannot
+    open has no tag: the deck stops [io_error] naming the file before print tries."""
+    out = (tmp_path / "run").resolve()
+    (out / "base.data").mkdir(parents=True)
+    res = scene.run_scene(out, **scene.TINY)
+    assert res.returncode != 0 and res.ending.kind == "io_error", res.output[-1500:]
+    assert (
+        f"[io_error] check_variable: base_data = {out}/base.data: cannot open for writing "
+        f"'{out}/base.data': Is a directory" in res.ending.message
+    ), res.ending.message
+    assert "Cannot open print file" not in res.output
+
+
 # lines N: a file the deck wrote, checked whole
 
 
