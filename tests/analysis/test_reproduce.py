@@ -10,8 +10,6 @@ import csv
 import os
 import re
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -19,6 +17,7 @@ import pytest
 from analysis import engines, figures, parameters, reproduce
 from analysis.results import Summary
 from analysis.reproduce import FIGURES
+from tests.support import commands
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -36,23 +35,7 @@ def reproduce_tiny(engine, out):
     """Every figure at the smallest fidelity on one engine; the tiny output directory."""
     if engines.get(engine).missing():
         pytest.skip(engines.get(engine).missing())
-    proc = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "analysis",
-            "reproduce",
-            "--tiny",
-            "--engine",
-            engine,
-            "--out",
-            str(out),
-        ],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
+    proc = commands.analysis("reproduce", "--tiny", "--engine", engine, "--out", out)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     (out / "tiny" / "stdout.txt").write_text(proc.stdout)
     return out / "tiny"
@@ -152,12 +135,7 @@ def test_gamma_and_control_data_match_the_tables(tiny):
 
 
 def test_unknown_figure_is_refused(tmp_path):
-    proc = subprocess.run(
-        [sys.executable, "-m", "analysis", "figure", "fig9", "--out", str(tmp_path / "x")],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-    )
+    proc = commands.analysis("figure", "fig9", "--out", tmp_path / "x")
     assert proc.returncode == 2 and "invalid choice" in proc.stderr
     assert not (tmp_path / "x").exists()
 
@@ -167,26 +145,14 @@ def test_the_picture_is_what_its_csv_redraws(tiny, tmp_path):
     shutil.copytree(tiny / "figures", copy)
     for png in copy.glob("*.png"):
         png.unlink()
-    proc = subprocess.run(
-        [sys.executable, "-m", "analysis", "reproduce", "--redraw", str(copy)],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    proc = commands.analysis("reproduce", "--redraw", copy, timeout=300)
     assert proc.returncode == 0, proc.stderr
     for name in FIGURES:
         assert (copy / f"{name}.png").read_bytes() == (
             tiny / "figures" / f"{name}.png"
         ).read_bytes()
     (copy / "fig2.csv").unlink()
-    proc = subprocess.run(
-        [sys.executable, "-m", "analysis", "figure", "fig2", "--redraw", str(copy)],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    proc = commands.analysis("figure", "fig2", "--redraw", copy, timeout=300)
     assert proc.returncode == 1 and "fig2.csv is missing" in proc.stderr
 
 
@@ -225,22 +191,15 @@ def test_a_relative_out_from_outside_the_repository(tmp_path):
     before = sorted((REPO / "runs").rglob("controls.csv")) if (REPO / "runs").exists() else []
     env = {**os.environ, "PYTHONPATH": str(REPO), "SAWTOOTH_BUILD": str(engines.build_dir())}
     for out in (["--out", "rel"], []):
-        proc = subprocess.run(
-            [
-                sys.executable,
-                "-m",
-                "analysis",
-                "figure",
-                "controls",
-                "--tiny",
-                "--engine",
-                "reference",
-                *out,
-            ],
+        proc = commands.analysis(
+            "figure",
+            "controls",
+            "--tiny",
+            "--engine",
+            "reference",
+            *out,
             cwd=tmp_path,
             env=env,
-            capture_output=True,
-            text=True,
             timeout=600,
         )
         assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
@@ -252,12 +211,7 @@ def test_a_relative_out_from_outside_the_repository(tmp_path):
 
 
 def test_help_points_at_the_timing_table():
-    proc = subprocess.run(
-        [sys.executable, "-m", "analysis", "reproduce", "--help"],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-    )
+    proc = commands.analysis("reproduce", "--help")
     assert "docs/timings.md" in proc.stdout
     duration = r"\b(\d+(\.\d+)?\s*(s|sec|seconds?|min|minutes?|h|hours?)\b|half an hour|an hour)"
     assert not re.search(duration, proc.stdout.replace("--full", "")), proc.stdout

@@ -7,7 +7,6 @@ cycles a given error needs, on both engines; a target sweep records its target a
 not a number, out of reach) get a clear message and a recorded reason, never an endless run."""
 
 import json
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -15,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from analysis import engines, precision, replicas
+from tests.support import commands
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # helpers, any import mode
 from test_sweep import TINY, read_csv, run_sweep  # noqa: E402
@@ -151,24 +151,8 @@ def test_a_target_out_of_reach_ends_at_once_with_its_reason(tmp_path):
 @needs_kernel
 def test_reproduce_draws_a_target_figure_with_what_its_error_bars_are(tmp_path):
     out = tmp_path / "rep"
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "analysis",
-            "figure",
-            "controls",
-            "--tiny",
-            *KERNEL,
-            "--target-error",
-            "0.05",
-            "--out",
-            str(out),
-        ],
-        cwd=engines.REPO,
-        capture_output=True,
-        text=True,
-        timeout=600,
+    done = commands.analysis(
+        "figure", "controls", "--tiny", *KERNEL, "--target-error", "0.05", "--out", out, timeout=600
     )
     assert done.returncode == 0, done.stderr[-2000:]
     table = out / "tiny_target0.05" / "figures" / "controls.csv"

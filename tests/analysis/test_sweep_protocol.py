@@ -5,36 +5,14 @@ refuse (ENGINE_CONTRACT.md section 6), naming the variables that cause it: block
 cycles - equilibrate, equilibrate < cycles, steps per cycle round(1/(f dt)) in [2, 1e9],
 cycles x steps per cycle below 2^31 - 1, the box below 1e9 high, the base below 1e7 disks."""
 
-import subprocess
-import sys
-from pathlib import Path
-
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
+from tests.support import commands
 
 
 def sweep(out, *items, engine="launcher"):
-    return subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "analysis",
-            "sweep",
-            "--grid",
-            "s=10,20",
-            "--set",
-            *items,
-            "--engine",
-            engine,
-            "--out",
-            str(out),
-        ],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=120,
-        stdin=subprocess.DEVNULL,
+    return commands.analysis(
+        "sweep", "--grid", "s=10,20", "--set", *items, "--engine", engine, "--out", out, timeout=120
     )
 
 

@@ -1,0 +1,23 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""The harness's command line as the tests start it: python3 -m analysis COMMAND ..., with its
+output as text."""
+
+import subprocess
+import sys
+
+from analysis import engines
+
+
+def analysis(*args, cwd=engines.REPO, timeout=900, env=None) -> subprocess.CompletedProcess:
+    """python3 -m analysis ARGS (each as its string) in cwd, with no input; stdout and stderr as
+    text."""
+    return subprocess.run(
+        [sys.executable, "-m", "analysis", *map(str, args)],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        stdin=subprocess.DEVNULL,
+    )
