@@ -160,10 +160,11 @@ void FixFlowField::on_stop(void *self, const std::string &message, bool /*collec
   static_cast<FixFlowField *>(self)->stopped(message);
 }
 
-// The finished blocks live on rank 0: only there can the file say that the run stopped.
+// The finished blocks live on rank 0: only there can the file say that the run stopped. A run
+// command that ended 'incomplete' is no stop yet: a stop between run commands replaces it.
 void FixFlowField::stopped(const std::string &message)
 {
-  if (status != Status::RUNNING) return;
+  if (status == Status::FINISHED || (status == Status::STOPPED && stop_tag != "incomplete")) return;
   status = Status::STOPPED;
   stop_tag = Sawtooth::stop_tag(message);
   stop_message = message;

@@ -319,11 +319,15 @@ void FixFlowStrata::on_stop(void *self, const std::string &message, bool collect
 
 // The summary and series of a stopped run: written by rank 0 for a stop of every rank, else by
 // the rank that stops it (the finished blocks and the series are the same on every rank). A
-// file that fails now does not change the stop: the stop is what the run reports.
+// file that fails now does not change the stop: the stop is what the run reports. A run command
+// that ended 'incomplete' is no stop yet (the next run command goes on): a stop between run
+// commands (a check_variable io_error) replaces it.
 void FixFlowStrata::stopped(const std::string &message, bool collective)
 {
   const std::string tag = Sawtooth::stop_tag(message);
-  if (status == Status::STOPPED || (status == Status::FINISHED && tag != "io_error")) return;
+  if ((status == Status::STOPPED && stop_tag != "incomplete") ||
+      (status == Status::FINISHED && tag != "io_error"))
+    return;
   status = Status::STOPPED;
   stop_tag = tag;
   stop_message = message;

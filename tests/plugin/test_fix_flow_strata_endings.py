@@ -228,6 +228,29 @@ def test_a_base_data_file_cut_short_by_a_full_disk_is_an_io_error(engine, ranks,
     assert not data.exists() and not (out / "summary.json").exists()
 
 
+# a file the deck printed, cut short, between two run commands of one grain's measurement
+BETWEEN_RUNS = decks.one_grain_deck(
+    "fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 4 blocks 1 summary s.json\n"
+    "fix field grains flow/field 10 0.0 2.5 4 1.0 6 2 equilibrate 0 cycles 4 blocks 1 every 1 "
+    "file f.json\n",
+    end="print 'a' file cut.txt screen no\nvariable cut string cut.txt\n"
+    "check_variable cut lines 3\nrun 20\n",
+)
+
+
+def test_an_io_error_between_run_commands_is_the_stop_the_files_report(tmp_path):
+    """The first run command ends before the block ('incomplete', which the next one would
+    resume); the io_error of a check between them stops the deck, and the summary and the field
+    say so."""
+    res = engines.run_lammps(BETWEEN_RUNS, tmp_path)
+    assert res.ending.kind == "io_error", res.output[-1500:]
+    for name in ("s.json", "f.json"):
+        data = json.loads((tmp_path / name).read_text())
+        assert data["status"] == "stopped" and data["step"] == 20, (name, data)
+        assert data["stop"]["tag"] == "io_error", (name, data["stop"])
+        assert "the file 'cut.txt' is incomplete" in data["stop"]["message"], (name, data)
+
+
 @pytest.mark.parametrize("engine", hosts.MODES)
 def test_a_restart_file_cut_short_by_a_full_disk_is_an_io_error(engine, tmp_path):
     """LAMMPS loses the last buffer of a restart file without a word when the disk is full (it
