@@ -86,6 +86,12 @@ def check_tables(out, grid_names, set_values):
     assert len(profiles) == n_levels
 
 
+def tiny_sweep(out, *args):
+    """A sweep of the TINY scene into out (the sweep command's ARGS besides), which must
+    succeed."""
+    return run_sweep(*args, "--set", *TINY, "--out", out, "--quiet", check=0)
+
+
 def honest_series(pdir, summary):
     """(sum of vx, grain-steps) of the overall flow per cycle from series.npy, None without one."""
     if not summary.get("series"):
@@ -97,19 +103,7 @@ def honest_series(pdir, summary):
 
 def test_tables_match_summaries(tmp_path):
     out = tmp_path / "sweep"
-    run_sweep(
-        "--grid",
-        "s=5,20",
-        "gamma_s=0,5",
-        "--set",
-        *TINY,
-        "--workers",
-        "2",
-        "--out",
-        out,
-        "--quiet",
-        check=0,
-    )
+    tiny_sweep(out, "--grid", "s=5,20", "gamma_s=0,5", "--workers", "2")
     check_tables(out, ["s", "gamma_s"], {"width": "20", "h": "2", "cycles": "4", "f": "1"})
     flows = {r["dir"]: r["flow"] for r in read_csv(out / "results.csv")}
     assert len(set(flows.values())) == 4, "different parameters, different flows"
@@ -117,31 +111,16 @@ def test_tables_match_summaries(tmp_path):
 
 def test_plugin_engine_and_two_ranks(tmp_path):
     ref = tmp_path / "launcher"
-    run_sweep(
-        "--grid", "s=5,10", "--set", *TINY, "--workers", "2", "--out", ref, "--quiet", check=0
-    )
+    tiny_sweep(ref, "--grid", "s=5,10", "--workers", "2")
     plugin = tmp_path / "plugin"
-    run_sweep(
-        "--grid",
-        "s=5,10",
-        "--set",
-        *TINY,
-        "--engine",
-        "plugin",
-        "--workers",
-        "2",
-        "--out",
-        plugin,
-        "--quiet",
-        check=0,
-    )
+    tiny_sweep(plugin, "--grid", "s=5,10", "--engine", "plugin", "--workers", "2")
     check_tables(plugin, ["s"], {"h": "2"})
     # launcher and plugin host run the same styles: identical results
     assert without(read_csv(plugin / "results.csv"), "wall_time") == without(
         read_csv(ref / "results.csv"), "wall_time"
     )
     two = tmp_path / "np2"
-    run_sweep("--grid", "s=5", "--set", *TINY, "--np", "2", "--out", two, "--quiet", check=0)
+    tiny_sweep(two, "--grid", "s=5", "--np", "2")
     check_tables(two, ["s"], {"h": "2"})
     # another decomposition sums forces in another order: the same scene to round-off growth
     # only, so only the grain count and the protocol must agree exactly
@@ -159,18 +138,5 @@ def test_reference_engine(tmp_path):
     if not exe or not Path(exe).is_file():
         pytest.skip("reference kernel not built (engines.paths()['reference'] is empty or missing)")
     out = tmp_path / "sweep"
-    run_sweep(
-        "--grid",
-        "s=5,10",
-        "--set",
-        *TINY,
-        "--engine",
-        "reference",
-        "--workers",
-        "2",
-        "--out",
-        out,
-        "--quiet",
-        check=0,
-    )
+    tiny_sweep(out, "--grid", "s=5,10", "--engine", "reference", "--workers", "2")
     check_tables(out, ["s"], {"h": "2"})
