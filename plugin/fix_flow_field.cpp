@@ -9,7 +9,7 @@
 #include "fix_flow_field.h"
 
 #include "fix_base_contact.h"
-#include "output_files.h"
+#include "run_files.h"
 #include "strata_stats.h"
 #include "style_args.h"
 
@@ -18,13 +18,11 @@
 #include "domain.h"
 #include "error.h"
 #include "group.h"
-#include "memory.h"
 #include "modify.h"
 #include "update.h"
 
 #include "fmt/format.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 
@@ -44,8 +42,8 @@ static const char *const FORCE_NAMES[FixFlowField::FORCE_QUANTITIES] = {
     "impulse_x", "base_impulse_x", "transfer_x"};
 
 FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), origin(0), x0(0.0), amplitude(0.0), equilibrate(100), cycles(1000),
-    blocks(10), every(10), moving(false), base_fix(nullptr), zbin(nullptr), blocks_done(0),
+    FixAtomLevels(lmp, narg, arg), origin(0), x0(0.0), amplitude(0.0), equilibrate(100),
+    cycles(1000), blocks(10), every(10), moving(false), base_fix(nullptr), blocks_done(0),
     restored(false), ngrains(0), status(Status::RUNNING), file_started(false)
 {
   if (narg < 10) error->all(FLERR, "Illegal {} command: expected {}", CMD, USAGE);
@@ -139,23 +137,16 @@ FixFlowField::FixFlowField(LAMMPS *lmp, int narg, char **arg) :
 
   nevery = 1;
   restart_global = 1;
-  restart_peratom = 1;
   acc.assign(acc_size(), 0.0);
   force_acc.assign(force_size(), 0.0);
-  grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) zbin[i] = -1.0;
   first_step = update->ntimestep;
+  keep_levels();
   Sawtooth::add_stop_listener(&FixFlowField::on_stop, this);
 }
 
 FixFlowField::~FixFlowField()
 {
   Sawtooth::remove_stop_listener(this);
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(zbin);
 }
 
 int FixFlowField::setmask()
@@ -169,10 +160,11 @@ void FixFlowField::on_stop(void *self, const std::string &message, bool /*collec
   static_cast<FixFlowField *>(self)->stopped(message);
 }
 
-// The finished blocks live on rank 0: only there can the file say that the run stopped.
+// The finished blocks live on rank 0: only there can the file say that the run stopped. A run
+// command that ended 'incomplete' is no stop yet: a stop between run commands replaces it.
 void FixFlowField::stopped(const std::string &message)
 {
-  if (status != Status::RUNNING) return;
+  if (status == Status::FINISHED || (status == Status::STOPPED && stop_tag != "incomplete")) return;
   status = Status::STOPPED;
   stop_tag = Sawtooth::stop_tag(message);
   stop_message = message;
@@ -250,14 +242,14 @@ void FixFlowField::assign_heights(bool transfer)
   const int *type = atom->type;
   double *moved = force_acc.data() + (size_t) 2 * nphase * (nz + 1);
   for (int i = 0; i < atom->nlocal; i++) {
-    const int level = (mask[i] & groupbit) ? Sawtooth::level_of(x[i][1], y0, dz, nz) : -1;
-    const int before = (int) zbin[i];
-    if (transfer && level >= 0 && before >= 0 && level != before) {
+    const int now = (mask[i] & groupbit) ? Sawtooth::level_of(x[i][1], y0, dz, nz) : -1;
+    const int before = (int) level[i];
+    if (transfer && now >= 0 && before >= 0 && now != before) {
       const double p = (rmass ? rmass[i] : mass[type[i]]) * v[i][0];
-      moved[level] += p;
+      moved[now] += p;
       moved[before] -= p;
     }
-    zbin[i] = level;
+    level[i] = now;
   }
 }
 
@@ -301,10 +293,10 @@ void FixFlowField::accumulate_forces(bigint k, double weight)
   double *base = force_acc.data() + (size_t) (nphase + phase) * levels;
   const double dt = weight * update->dt;
   for (int i = 0; i < nlocal; i++)
-    if ((mask[i] & groupbit) && zbin[i] >= 0) all[(int) zbin[i]] += dt * f[i][0];
+    if ((mask[i] & groupbit) && level[i] >= 0) all[(int) level[i]] += dt * f[i][0];
   for (const auto &c : *on_grains)
-    if ((mask[c.first] & groupbit) && zbin[c.first] >= 0)
-      base[(int) zbin[c.first]] += dt * c.second;
+    if ((mask[c.first] & groupbit) && level[c.first] >= 0)
+      base[(int) level[c.first]] += dt * c.second;
 }
 
 // One step, k = 1..N steps after the cycle's base minimum.
@@ -330,7 +322,7 @@ void FixFlowField::accumulate(bigint k)
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     total += 1.0;
-    const int iz = moving ? Sawtooth::level_of(x[i][1], valley, dz, nz) : (int) zbin[i];
+    const int iz = moving ? Sawtooth::level_of(x[i][1], valley, dz, nz) : (int) level[i];
     if (iz < 0 || iz >= nz) {
       above += 1.0;
       continue;
@@ -373,27 +365,20 @@ void FixFlowField::finish_block()
 
 /* ---------------------------------------------------------------------- */
 
-// A little-endian float64 array of the given shape, the values in C order.
+// A float64 array of the given shape, the values in C order; the shape's tuple written with a
+// comma after every dimension.
 static std::string npy(const std::vector<size_t> &shape, const std::vector<double> &values)
 {
   std::string dims;
   for (size_t d : shape) dims += fmt::format("{}, ", d);
-  std::string header =
-      fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}), }}", dims);
-  // magic (6) + version (2) + header length (2) + header, padded with spaces to 64 bytes, '\n'
-  const size_t unpadded = 10 + header.size() + 1;
-  header.append((64 - unpadded % 64) % 64, ' ');
-  header += '\n';
-  std::string out("\x93NUMPY\x01\x00", 8);
-  out += (char) (header.size() & 0xff);
-  out += (char) (header.size() >> 8);
-  out += header;
-  for (double value : values) {
-    uint64_t bits;
-    std::memcpy(&bits, &value, sizeof bits);
-    for (int byte = 0; byte < 8; byte++) out += (char) ((bits >> (8 * byte)) & 0xff);
-  }
-  return out;
+  return Sawtooth::npy(dims, values.data(), values.size());
+}
+
+// Rank 0: the file replaced by its new content, or the run stopped.
+void FixFlowField::write_file(const std::string &path, const std::string &content) const
+{
+  const std::string failed = Sawtooth::write_file_atomically(path, content);
+  if (!failed.empty()) error->one(FLERR, "{}: {}", CMD, failed);
 }
 
 // The bins' sums of the blocks, shape (block, quantity, phase, z, x): accumulated bin after bin,
@@ -416,15 +401,13 @@ void FixFlowField::write_files() const
   const std::string data = stem + ".npy";
   const std::vector<size_t> shape = {block_sums.size(), (size_t) QUANTITIES, (size_t) nphase,
                                      (size_t) nz, (size_t) nx};
-  if (!Sawtooth::write_atomically(data, npy(shape, by_quantity(block_sums, QUANTITIES, bins()))))
-    error->one(FLERR, "{}: cannot write {}: {}", CMD, data, strerror(errno));
+  write_file(data, npy(shape, by_quantity(block_sums, QUANTITIES, bins())));
   const std::string forces = stem + ".forces.npy";
   const std::vector<size_t> force_shape = {force_blocks.size(), (size_t) FORCE_QUANTITIES,
                                            (size_t) nphase, (size_t) nz + 1};
   std::vector<double> force_values;
   for (const auto &b : force_blocks) force_values.insert(force_values.end(), b.begin(), b.end());
-  if (!base_id.empty() && !Sawtooth::write_atomically(forces, npy(force_shape, force_values)))
-    error->one(FLERR, "{}: cannot write {}: {}", CMD, forces, strerror(errno));
+  if (!base_id.empty()) write_file(forces, npy(force_shape, force_values));
   Json j;
   j["engine"] = "lammps";
   j["status"] = STATUS[(int) status];
@@ -479,8 +462,7 @@ void FixFlowField::write_files() const
   j["above"] = above;
   j["total"] = total;
   const std::string text = j.dump(2, ' ', true, Json::error_handler_t::replace) + "\n";
-  if (!Sawtooth::write_atomically(file, text))
-    error->one(FLERR, "{}: cannot write {}: {}", CMD, file, strerror(errno));
+  write_file(file, text);
 }
 
 /* ----------------------------------------------------------------------
@@ -567,54 +549,8 @@ void FixFlowField::restart(char *buf)
   restored = true;
 }
 
-/* ----------------------------------------------------------------------
-   per-atom height bin: follows its atom through exchange, sorting and restart
-------------------------------------------------------------------------- */
-
-void FixFlowField::grow_arrays(int nmax)
-{
-  memory->grow(zbin, nmax, "flow/field:zbin");
-}
-
-void FixFlowField::copy_arrays(int i, int j, int)
-{
-  zbin[j] = zbin[i];
-}
-
-void FixFlowField::set_arrays(int i)
-{
-  zbin[i] = -1.0;
-}
-
-int FixFlowField::pack_exchange(int i, double *buf)
-{
-  buf[0] = zbin[i];
-  return 1;
-}
-
-int FixFlowField::unpack_exchange(int nlocal, double *buf)
-{
-  zbin[nlocal] = buf[0];
-  return 1;
-}
-
-int FixFlowField::pack_restart(int i, double *buf)
-{
-  buf[0] = 2;
-  buf[1] = zbin[i];
-  return 2;
-}
-
-void FixFlowField::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += (int) extra[nlocal][m];
-  zbin[nlocal] = extra[nlocal][m + 1];
-}
-
 double FixFlowField::memory_usage()
 {
-  return (double) atom->nmax * sizeof(double) +
+  return levels_memory() +
       (double) (block_sums.size() + 1) * (acc.size() + force_acc.size()) * sizeof(double);
 }

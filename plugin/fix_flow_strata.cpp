@@ -21,7 +21,6 @@
 #include "error.h"
 #include "group.h"
 #include "input.h"
-#include "memory.h"
 #include "neighbor.h"
 #include "output.h"
 #include "timer.h"
@@ -30,8 +29,6 @@
 #include "variable.h"
 
 #include "fmt/format.h"
-
-#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -48,8 +45,8 @@
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
-// Keys stay in the order they are written.
-using Json = nlohmann::ordered_json;
+using Sawtooth::Json;
+using Sawtooth::json_number;
 
 static const char *const CMD = "fix flow/strata";
 static const char *const USAGE =
@@ -73,8 +70,8 @@ static std::vector<FixFlowStrata *> &live_fixes()
 }
 
 FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), origin(0), heartbeat(60.0), equilibrate(100), cycles(1000), blocks(10),
-    strata(true), level(nullptr), finished_sum(0.0), finished_count(0.0), finished_above(0.0),
+    FixAtomLevels(lmp, narg, arg), origin(0), heartbeat(60.0), equilibrate(100), cycles(1000),
+    blocks(10), strata(true), finished_sum(0.0), finished_count(0.0), finished_above(0.0),
     running_flow(0.0), ngrains(0), resumed(false), first_step(0), wall_done(0.0), run_start(0.0),
     last_summary(0.0), in_run(false), status(Status::RUNNING), summary_started(false),
     timeout_forced(false)
@@ -95,14 +92,9 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   nevery = 1;
   restart_global = 1;
-  restart_peratom = 1;
 
   acc.assign(acc_size(), 0.0);
   block_acc.assign(acc_size(), 0.0);
-  grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) level[i] = -1.0;
 
   // A run id that no other run shares (time, process, random bits), the same on every rank.
   char text[40] = {0};
@@ -117,6 +109,7 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
   started = Sawtooth::utc_now();
   first_step = update->ntimestep;
   claim_directory();
+  keep_levels();
   signals = std::make_unique<Sawtooth::StopSignals>();
   Sawtooth::add_stop_listener(&FixFlowStrata::on_stop, this);
   live_fixes().push_back(this);
@@ -130,9 +123,6 @@ FixFlowStrata::~FixFlowStrata()
   auto &fixes = live_fixes();
   fixes.erase(std::remove(fixes.begin(), fixes.end(), this), fixes.end());
   Sawtooth::remove_stop_listener(this);
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(level);
 }
 
 // An argument as given, or the value of deck variable NAME for v_NAME (so that a deck passes
@@ -329,11 +319,15 @@ void FixFlowStrata::on_stop(void *self, const std::string &message, bool collect
 
 // The summary and series of a stopped run: written by rank 0 for a stop of every rank, else by
 // the rank that stops it (the finished blocks and the series are the same on every rank). A
-// file that fails now does not change the stop: the stop is what the run reports.
+// file that fails now does not change the stop: the stop is what the run reports. A run command
+// that ended 'incomplete' is no stop yet (the next run command goes on): a stop between run
+// commands (a check_variable io_error) replaces it.
 void FixFlowStrata::stopped(const std::string &message, bool collective)
 {
   const std::string tag = Sawtooth::stop_tag(message);
-  if (status == Status::STOPPED || (status == Status::FINISHED && tag != "io_error")) return;
+  if ((status == Status::STOPPED && stop_tag != "incomplete") ||
+      (status == Status::FINISHED && tag != "io_error"))
+    return;
   status = Status::STOPPED;
   stop_tag = tag;
   stop_message = message;
@@ -787,18 +781,6 @@ std::string FixFlowStrata::write_series() const
   return Sawtooth::write_file_atomically(series_file, Sawtooth::npy_matrix(series, acc_size()));
 }
 
-// null for NaN or infinity; a whole number as the integer it is (90, not 90.0: as the deck's
-// values read back, and as sawtooth-ref writes them); any other value in nlohmann's shortest form
-// that reads back as the same double.
-static Json json_number(double x)
-{
-  constexpr double EXACT_INTEGERS = 9007199254740992.0;    // 2^53: every integer below is a double
-  if (!std::isfinite(x)) return nullptr;
-  const bool negative_zero = x == 0.0 && std::signbit(x);
-  if (x == std::trunc(x) && std::fabs(x) < EXACT_INTEGERS && !negative_zero) return (int64_t) x;
-  return x;
-}
-
 // A meta value that spells a finite JSON number (nothing around it) is written as that number,
 // an integer as the integer and any other as the double it spells; everything else as a string.
 static Json meta_value(const std::string &text)
@@ -1127,53 +1109,7 @@ void FixFlowStrata::check_restart_meta(const std::string &blob)
                CMD, diffs);
 }
 
-/* ----------------------------------------------------------------------
-   per-atom level: follows its atom through exchange, sorting and restart
-------------------------------------------------------------------------- */
-
-void FixFlowStrata::grow_arrays(int nmax)
-{
-  memory->grow(level, nmax, "flow/strata:level");
-}
-
-void FixFlowStrata::copy_arrays(int i, int j, int)
-{
-  level[j] = level[i];
-}
-
-void FixFlowStrata::set_arrays(int i)
-{
-  level[i] = -1.0;
-}
-
-int FixFlowStrata::pack_exchange(int i, double *buf)
-{
-  buf[0] = level[i];
-  return 1;
-}
-
-int FixFlowStrata::unpack_exchange(int nlocal, double *buf)
-{
-  level[nlocal] = buf[0];
-  return 1;
-}
-
-int FixFlowStrata::pack_restart(int i, double *buf)
-{
-  buf[0] = 2;
-  buf[1] = level[i];
-  return 2;
-}
-
-void FixFlowStrata::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += (int) extra[nlocal][m];
-  level[nlocal] = extra[nlocal][m + 1];
-}
-
 double FixFlowStrata::memory_usage()
 {
-  return (double) atom->nmax * sizeof(double) + (double) series.capacity() * sizeof(double);
+  return levels_memory() + (double) series.capacity() * sizeof(double);
 }

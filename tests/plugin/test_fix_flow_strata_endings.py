@@ -25,7 +25,7 @@ from pathlib import Path
 import pytest
 
 from analysis import engines, results
-from tests.support import hosts, scene
+from tests.support import decks, hosts, scene
 from tests.support.decks import LOAD_STYLES
 
 # a run long enough to be caught mid-way on a busy machine (blocks of 10 cycles: a summary
@@ -228,6 +228,29 @@ def test_a_base_data_file_cut_short_by_a_full_disk_is_an_io_error(engine, ranks,
     assert not data.exists() and not (out / "summary.json").exists()
 
 
+# a file the deck printed, cut short, between two run commands of one grain's measurement
+BETWEEN_RUNS = decks.one_grain_deck(
+    "fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 4 blocks 1 summary s.json\n"
+    "fix field grains flow/field 10 0.0 2.5 4 1.0 6 2 equilibrate 0 cycles 4 blocks 1 every 1 "
+    "file f.json\n",
+    end="print 'a' file cut.txt screen no\nvariable cut string cut.txt\n"
+    "check_variable cut lines 3\nrun 20\n",
+)
+
+
+def test_an_io_error_between_run_commands_is_the_stop_the_files_report(tmp_path):
+    """The first run command ends before the block ('incomplete', which the next one would
+    resume); the io_error of a check between them stops the deck, and the summary and the field
+    say so."""
+    res = engines.run_lammps(BETWEEN_RUNS, tmp_path)
+    assert res.ending.kind == "io_error", res.output[-1500:]
+    for name in ("s.json", "f.json"):
+        data = json.loads((tmp_path / name).read_text())
+        assert data["status"] == "stopped" and data["step"] == 20, (name, data)
+        assert data["stop"]["tag"] == "io_error", (name, data["stop"])
+        assert "the file 'cut.txt' is incomplete" in data["stop"]["message"], (name, data)
+
+
 @pytest.mark.parametrize("engine", hosts.MODES)
 def test_a_restart_file_cut_short_by_a_full_disk_is_an_io_error(engine, tmp_path):
     """LAMMPS loses the last buffer of a restart file without a word when the disk is full (it
@@ -355,29 +378,19 @@ def test_the_summary_names_its_process(tmp_path):
     assert res.returncode == 0
 
 
-HEARTBEAT_DECK = """variable inputs index {inputs}
-include ${{inputs}}/setup.lmp
-region box block 0 10 0 10 -0.5 0.5
-create_box 1 box
-create_atoms 1 single 5 5 0
-set type 1 diameter 1.0
-pair_style gran/lj
-pair_coeff * * 1.0 0.0 0.0 0.0
-velocity all set 0.5 0.0 0.0
-fix nve all nve
-fix two all enforce2d
-group grains type 1
-fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 10000000 blocks 1 &
-    summary summary.json heartbeat 0.2
-run 100000000
-"""
+HEARTBEAT_DECK = decks.one_grain_deck(
+    "fix flow grains flow/strata 10 0.0 1.0 2 equilibrate 0 cycles 10000000 blocks 1 &\n"
+    "    summary summary.json heartbeat 0.2\n",
+    steps=100000000,
+    end="",
+)
 
 
 def test_the_summary_is_refreshed_between_block_ends(tmp_path):
     """One block of 10^7 cycles (far longer than the test waits on any machine): without block
     ends the summary is rewritten every heartbeat (0.2 s here, 60 s by default) with the step
     reached."""
-    (tmp_path / "in.deck").write_text(HEARTBEAT_DECK.format(inputs=scene.INPUTS))
+    (tmp_path / "in.deck").write_text(HEARTBEAT_DECK)
     proc = engines.start(
         engines.get("launcher").command() + ["-in", "in.deck", "-log", "none"],
         tmp_path,
