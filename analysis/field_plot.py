@@ -2,11 +2,15 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """Pictures of a run's flow field (analysis/flow_field.py): maps over one tooth at several
 phases of the base cycle (the density as colour, the mean velocity as arrows, the tooth's
-profile drawn from its geometry), and the level profiles of the flow and of the xy stress
-(kinetic; contact and transfer where the run measured the forces) side by side, with errors from the block series; each picture is drawn from a table
-(CSV) written beside it, from which redraw draws it again.
+profile drawn from its geometry); the level profiles of the flow and of the xy stress
+(kinetic; contact and transfer where the run measured the forces) side by side, with errors
+from the block series, and another engine's run of the same point beside them; and where the
+run measured the forces, the contact stress across the planes between levels at each phase of
+the cycle (profiles and a phase x height map). Each picture is drawn from a table (CSV)
+written beside it, from which redraw draws it again.
 
-    /usr/bin/python3 -m analysis.field_plot RUN_DIR/field.json [--out maps.png] [--profiles p.png]
+    /usr/bin/python3 -m analysis.field_plot RUN_DIR/field.json [--out maps.png] \
+        [--profiles p.png [--beside OTHER_RUN/field.json]] [--phase_stress s.png]
 
 Each picture's table goes beside it (the same name ending in .csv).
 """
@@ -203,48 +207,73 @@ PROFILE_COLUMNS = ["z", "v", "err", "stress", "stress_err", "count", "blocks", "
 PLANE_COLUMNS = ["plane_z", "contact", "contact_err", "transfer", "transfer_err", "base_above"]
 
 
+ENGINE_NAMES = {"lammps": "LAMMPS", "reference": "kernel"}
+
+
 def profiles_figure(rows, title=None):
     """The level profiles of the flow and of the xy stress side by side, from their table
     (profile_rows): the kinetic stress, and where measured the contact and transfer stresses
-    across the planes between levels with the base's force on the levels above."""
+    across the planes between levels with the base's force on the levels above; rows of a
+    second engine (profile_rows' beside) as open markers over the first's."""
     blocks = int(rows[0]["blocks"]) if rows else 0
     fig, (a, b) = plt.subplots(1, 2, figsize=(8, 4.4), sharey=True, layout="constrained")
-    z = [r["z"] for r in rows]
-    a.errorbar([r["v"] for r in rows], z, xerr=[r["err"] for r in rows], fmt="o-", ms=3)
+    engines = list(dict.fromkeys(r.get("engine") for r in rows))
+    main = [r for r in rows if r.get("engine") == engines[0]] if rows else []
+    z = [r["z"] for r in main]
+    a.errorbar([r["v"] for r in main], z, xerr=[r["err"] for r in main], fmt="o-", ms=3)
     a.axvline(0, color="grey", lw=0.5)
     a.set_xlabel("v, level flow (σ/τ)")
     a.set_ylabel("z, height bin centre (σ)")
     b.errorbar(
-        [r["stress"] for r in rows],
+        [r["stress"] for r in main],
         z,
-        xerr=[r["stress_err"] for r in rows],
+        xerr=[r["stress_err"] for r in main],
         fmt="o-",
         ms=3,
         label="kinetic (bin mean of -m vx vy)",
     )
-    planes = [r for r in rows if r.get("plane_z") is not None]
-    if planes:
+    for k, engine in enumerate(engines):
+        mine = [r for r in rows if r.get("engine") == engine]
+        planes = [r for r in mine if r.get("plane_z") is not None]
+        if not planes:
+            continue
+        who = f" ({ENGINE_NAMES.get(engine, engine)})" if len(engines) > 1 else ""
+        if k > 0:
+            a.errorbar(
+                [r["v"] for r in mine],
+                [r["z"] for r in mine],
+                xerr=[r["err"] for r in mine],
+                fmt="o",
+                mfc="none",
+                ms=5,
+                color="tab:purple",
+                label="level flow" + who,
+            )
+            a.legend(fontsize=7, loc="best")
         pz = [r["plane_z"] for r in planes]
-        for name, label in (
-            ("contact", "contact, across the plane"),
-            ("transfer", "transfer at the minima, across the plane"),
+        for name, label, colour in (
+            ("contact", "contact, across the plane", "tab:orange"),
+            ("transfer", "transfer at the minima, across the plane", "tab:green"),
         ):
             b.errorbar(
                 [r[name] for r in planes],
                 pz,
                 xerr=[r[name + "_err"] for r in planes],
-                fmt="s-",
-                ms=3,
-                label=label,
+                fmt="s-" if k == 0 else "D",
+                mfc=None if k == 0 else "none",
+                ms=3 if k == 0 else 5,
+                color=colour,
+                label=label + who,
             )
         b.plot(
             [r["base_above"] for r in planes],
             pz,
-            "k--",
+            "k--" if k == 0 else "k:",
             lw=1,
-            label="base's force on the levels above / L",
+            label="base's force on the levels above / L" + who,
         )
-        b.legend(fontsize=7, loc="best")
+    if any(r.get("plane_z") is not None for r in rows):
+        b.legend(fontsize=6 if len(engines) > 1 else 7, loc="best")
     b.axvline(0, color="grey", lw=0.5)
     b.set_xlabel("xy stress (m/τ²)")
     note = (
@@ -256,22 +285,132 @@ def profiles_figure(rows, title=None):
     return fig
 
 
-def profile_rows(field, min_count=0.5):
-    """The profiles' table: the levels holding at least min_count grains on average."""
+def profile_rows(field, min_count=0.5, beside=None):
+    """The profiles' table: the levels holding at least min_count grains on average, of the
+    field and then of beside (another engine's run of the same point, or None)."""
     title = flow_field.summary_line(field)
+    if beside is not None:
+        title += "; beside it " + flow_field.summary_line(beside)
     return [
-        dict(r, blocks=field.blocks_done, title=title)
-        for r in level_profiles(field)
+        dict(r, blocks=f.blocks_done, title=title, engine=f.meta["engine"])
+        for f in ([field] if beside is None else [field, beside])
+        for r in level_profiles(f)
         if r["count"] >= min_count
     ]
 
 
-def profile_plot(field, path, title=None, min_count=0.5):
-    """The level profiles of a field to path, their table beside it."""
-    rows = profile_rows(field, min_count)
-    columns = PROFILE_COLUMNS + (PLANE_COLUMNS if field.forces is not None else [])
+def profile_plot(field, path, title=None, min_count=0.5, beside=None):
+    """The level profiles of a field (and of beside, another engine's run of the same point)
+    to path, their table beside it."""
+    rows = profile_rows(field, min_count, beside)
+    columns = PROFILE_COLUMNS + ["engine"]
+    columns += PLANE_COLUMNS if field.forces is not None else []
     figures.write_table(Path(path).with_suffix(".csv"), rows, columns)
     return figures.save(profiles_figure(rows, title), path)
+
+
+def phase_stress_rows(field, min_count=0.5):
+    """The per-phase stresses' table (flow_field.phase_plane_stress): per phase bin and plane
+    below a level holding at least min_count grains on average (not the lowest level's, which
+    is the base's), the phase bin's centre, the plane's height, the contact stress and the
+    base's force on the levels above per unit length in that phase with errors (reblocked
+    block values), and the transfer stress, which acts at the minima only, as its mean over
+    the cycle."""
+    stress = flow_field.phase_plane_stress(field)
+    contact, base = (flow_field.block_mean(stress[k]) for k in ("contact", "base_above"))
+    transfer = flow_field.block_mean(stress["transfer"])
+    counts = flow_field.level_counts(field).mean(axis=0)
+    title = flow_field.summary_line(field)
+    rows = []
+    for p, phase in enumerate(field.phase_centres()):
+        for l in range(1, field.grid["nz"]):
+            if counts[l] < min_count:
+                continue
+            rows.append(
+                dict(
+                    phase=phase,
+                    plane_z=l * field.grid["dz"],
+                    contact=contact.mean[p, l - 1],
+                    contact_err=contact.err[p, l - 1],
+                    base_above=base.mean[p, l - 1],
+                    base_above_err=base.err[p, l - 1],
+                    transfer=transfer.mean[l - 1],
+                    transfer_err=transfer.err[l - 1],
+                    blocks=field.blocks_done,
+                    title=title,
+                )
+            )
+    return rows
+
+
+PHASE_COLUMNS = [
+    "phase",
+    "plane_z",
+    "contact",
+    "contact_err",
+    "base_above",
+    "base_above_err",
+    "transfer",
+    "transfer_err",
+    "blocks",
+    "title",
+]
+
+
+def phase_stress_figure(rows, title=None):
+    """From the per-phase table (phase_stress_rows): the contact stress across the planes at
+    each phase as profiles, with the cycle's mean and the transfer stress (its mean over the
+    cycle), and as a phase x height map; the colour scale is clipped at the 95th percentile of
+    |stress| (the planes next to the base take more), and says so."""
+    phase, pi = _grid(rows, "phase")
+    zs, zi = _grid(rows, "plane_z")
+    contact = np.full((len(zs), len(phase)), np.nan)
+    err = np.full_like(contact, np.nan)
+    transfer = np.full(len(zs), np.nan)
+    for r in rows:
+        contact[zi[r["plane_z"]], pi[r["phase"]]] = r["contact"]
+        err[zi[r["plane_z"]], pi[r["phase"]]] = r["contact_err"]
+        transfer[zi[r["plane_z"]]] = r["transfer"]
+    fig, (a, b) = plt.subplots(1, 2, figsize=(9, 4.4), sharey=True, layout="constrained")
+    colours = plt.get_cmap("twilight")(np.linspace(0.0, 1.0, len(phase), endpoint=False))
+    for p, ph in enumerate(phase):
+        a.errorbar(
+            contact[:, p], zs, xerr=err[:, p], fmt=".-", ms=3, lw=0.8, color=colours[p],
+            label=f"phase {ph:.3f}",
+        )
+    a.plot(np.nanmean(contact, axis=1), zs, "k-", lw=1.6, label="contact, mean over the phases")
+    a.plot(transfer, zs, "k--", lw=1.2, label="transfer at the minima, mean over the cycle")
+    a.axvline(0, color="grey", lw=0.5)
+    a.set_xlabel("contact xy stress across the plane (m/τ²)")
+    a.set_ylabel("plane height above the valley line (σ)")
+    a.legend(fontsize=6, loc="best", ncol=2)
+    finite = np.abs(contact[np.isfinite(contact)])
+    limit = float(np.percentile(finite, 95)) if finite.size else 1.0
+    dz = zs[1] - zs[0] if len(zs) > 1 else 1.0
+    edges_z = np.append(zs - dz / 2, zs[-1] + dz / 2)
+    edges_p = np.linspace(0.0, 1.0, len(phase) + 1)
+    image = b.pcolormesh(
+        edges_p, edges_z, contact, cmap="RdBu_r", vmin=-limit, vmax=limit, shading="flat"
+    )
+    b.set_xlabel("phase of the base cycle (cycles; 0: base lowest)")
+    fig.colorbar(
+        image, ax=b, label=f"contact xy stress (m/τ²), clipped at ±{limit:.2g}", shrink=0.9
+    )
+    blocks = int(rows[0]["blocks"]) if rows else 0
+    note = (
+        f"error bars: ±1 standard error of the {blocks} block values of one run (reblocked; "
+        "unchecked by replicas: a lower bound)"
+    )
+    head = title or (rows[0]["title"] if rows else "")
+    fig.suptitle(textwrap.fill(f"{head}; {note}", 120), fontsize=7)
+    return fig
+
+
+def phase_stress_plot(field, path, title=None, min_count=0.5):
+    """The per-phase contact stresses of a field to path, their table beside it."""
+    rows = phase_stress_rows(field, min_count)
+    figures.write_table(Path(path).with_suffix(".csv"), rows, PHASE_COLUMNS)
+    return figures.save(phase_stress_figure(rows, title), path)
 
 
 def redraw(png):
@@ -280,6 +419,8 @@ def redraw(png):
     rows = figures.read_table(Path(png).with_suffix(".csv"))
     if rows and "stress" in rows[0]:
         return profiles_figure(rows), "profiles"
+    if rows and "plane_z" in rows[0]:
+        return phase_stress_figure(rows), "profiles"
     d = parameters.defaults()
     return maps_figure(rows, float(d["tooth_height"]), float(d["gentle"])), "maps"
 
@@ -293,6 +434,13 @@ def main(argv=None):
     )
     ap.add_argument("--out", help="the maps' picture (png, pdf, svg), its table beside it")
     ap.add_argument("--profiles", help="the level profiles' picture, its table beside it")
+    ap.add_argument(
+        "--beside", help="field.json of another engine's run of the same point, for --profiles"
+    )
+    ap.add_argument(
+        "--phase_stress",
+        help="the contact stresses per phase (a run with the forces), its table beside it",
+    )
     ap.add_argument("--phases", help="phase bins to draw, e.g. 0,2,4,6 (default all)")
     d = parameters.defaults()
     ap.add_argument("--tooth_height", type=float, default=float(d["tooth_height"]))
@@ -300,12 +448,20 @@ def main(argv=None):
     a = ap.parse_args(argv)
     field = flow_field.Field.load(a.field)
     phases = [int(p) for p in a.phases.split(",")] if a.phases else None
-    if not (a.out or a.profiles):
-        ap.error("nothing to draw: give --out (the maps) or --profiles (the level profiles)")
+    if not (a.out or a.profiles or a.phase_stress):
+        ap.error(
+            "nothing to draw: give --out (the maps), --profiles (the level profiles) or "
+            "--phase_stress (the stresses per phase)"
+        )
+    if a.beside and not a.profiles:
+        ap.error("--beside goes with --profiles")
     if a.out:
         print(field_maps(field, a.out, a.tooth_height, a.gentle, phases))
     if a.profiles:
-        print(profile_plot(field, a.profiles))
+        beside = flow_field.Field.load(a.beside) if a.beside else None
+        print(profile_plot(field, a.profiles, beside=beside))
+    if a.phase_stress:
+        print(phase_stress_plot(field, a.phase_stress))
 
 
 if __name__ == "__main__":

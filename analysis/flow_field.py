@@ -4,8 +4,8 @@
 sawtooth-ref --field yes): the per-block sums per bin of (phase, height, x across one tooth), and
 the fields made from them (density, velocity, temperature) with errors from the block series
 (analysis/uncertainty.py: reblocking of the block values); and, where the run measured them
-(fix flow/field's forces), the levels' horizontal momentum balance and the xy stress across
-the planes between levels."""
+(fix flow/field's forces, sawtooth-ref --field_forces yes), the levels' horizontal momentum
+balance and the xy stress across the planes between levels, over the cycle and per phase."""
 
 import json
 import math
@@ -186,6 +186,15 @@ def level_kinetic_stress(field: Field) -> np.ndarray:
         return np.where(s["sum_m"] > 0, -flux / (samples * area), np.nan)
 
 
+def _forces(field: Field) -> np.ndarray:
+    if field.forces is None:
+        raise ValueError(
+            "the run did not measure the forces (fix flow/field keyword forces, "
+            "sawtooth-ref --field_forces yes)"
+        )
+    return field.forces
+
+
 def level_balance(field: Field) -> dict:
     """Per block and level (the nz height bins, then 'above'), the mean horizontal force on the
     level's grains, shape (block, nz + 1) each: `contact` from the grains of the other levels
@@ -193,10 +202,9 @@ def level_balance(field: Field) -> dict:
     `transfer` the momentum its grains bring in (less that they take out) when the levels are
     reassigned at the base minima, per unit time. Their sum is the level's horizontal momentum's
     change per unit time: in a steady state it averages to zero."""
-    if field.forces is None:
-        raise ValueError("the run did not measure the forces (fix flow/field keyword forces)")
+    forces = _forces(field)
     time = field.meta["block_cycles"] * field.meta["steps_per_cycle"] * field.meta["dt_used"]
-    f = field.forces.sum(axis=2) / time
+    f = forces.sum(axis=2) / time
     impulse, base, transfer = (f[:, FORCE_QUANTITIES.index(q)] for q in FORCE_QUANTITIES)
     return dict(contact=impulse - base, base=base, transfer=transfer)
 
@@ -217,6 +225,55 @@ def plane_stress(field: Field) -> dict:
         transfer=-above["transfer"] / length,
         base_above=above["base"] / length,
     )
+
+
+def phase_times(field: Field) -> np.ndarray:
+    """Time per block in each phase bin, shape (phase,): of the steps k = 1 .. N of a cycle each
+    counts dt to the phase bin of k mod N (the minimum's step N counts half to the cycle it ends
+    and half to the one it opens, both in phase bin 0), so bin p holds the steps j = 0 .. N - 1
+    with floor(nphase j / N) = p."""
+    n, nphase = field.meta["steps_per_cycle"], field.grid["nphase"]
+    steps = np.bincount(np.arange(n) * nphase // n, minlength=nphase)
+    return field.meta["block_cycles"] * field.meta["dt_used"] * steps
+
+
+def phase_plane_stress(field: Field) -> dict:
+    """Per block and phase bin, the xy stress across the plane below each level 1 .. nz while
+    the base is in that phase, shape (block, phase, nz): `contact` and `base_above` as in
+    plane_stress, from the impulses of that phase bin per unit time spent in it; averaged over
+    the phases with the weights of phase_times they are plane_stress's. The transfers happen at
+    the base minima only (all in phase bin 0): an impulse at one instant, not a rate, so
+    `transfer` is given once per plane, shape (block, nz), as its mean over the cycle (plane_
+    stress's). Per phase, base_above - contact is the rate at which the levels above the plane
+    gain horizontal momentum per unit length in that phase: in a steady state it averages to
+    minus the transfer stress over the cycle, and it swings through the cycle as the layer
+    lands and lifts off."""
+    forces = _forces(field)
+    f = forces / phase_times(field)[None, None, :, None]
+    impulse, base = (f[:, FORCE_QUANTITIES.index(q)] for q in ("impulse_x", "base_impulse_x"))
+
+    def above(v):
+        return np.cumsum(v[..., ::-1], axis=-1)[..., ::-1][..., 1:]
+
+    length = field.meta["box_length"]
+    return dict(
+        contact=-above(impulse - base) / length,
+        base_above=above(base) / length,
+        transfer=plane_stress(field)["transfer"],
+    )
+
+
+def block_mean(values: np.ndarray) -> Mapped:
+    """Per element of values (block, ...), the mean over the blocks and its reblocked error
+    (uncertainty.mean_error on the block values; nan from fewer than 2 blocks)."""
+    shape = values.shape[1:]
+    mean, err, conv = values.mean(axis=0), np.full(shape, np.nan), np.zeros(shape, bool)
+    for idx in np.ndindex(*shape):
+        x = values[(slice(None),) + idx]
+        if x.size >= 2 and np.all(np.isfinite(x)):
+            e = uncertainty.mean_error(x)
+            err[idx], conv[idx] = e.error, e.converged
+    return Mapped(mean, err, conv)
 
 
 def summary_line(field: Field) -> str:

@@ -4,6 +4,7 @@
 #include "sawtooth_ref/flow_field.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "sawtooth_ref/scene.h"
 #include "sawtooth_ref/series.h"
@@ -12,7 +13,8 @@
 namespace sawtooth_ref {
 
 FieldRecorder::FieldRecorder(const FieldGrid &grid)
-    : grid_(grid), phaseSteps_(grid.nphase, 0), sums_(fieldQuantities * bins(), 0.0)
+    : grid_(grid), phaseSteps_(grid.nphase, 0), sums_(fieldQuantities * bins(), 0.0),
+      forceSums_(grid.forces ? forceQuantities * grid.nphase * (grid.nz + 1) : 0, 0.0)
 {
   // the sampled steps of a cycle, among 1..N after its base minimum; step N is the next
   // minimum, phase 0
@@ -21,17 +23,41 @@ FieldRecorder::FieldRecorder(const FieldGrid &grid)
     ++phaseSteps_[static_cast<std::size_t>((k % n) * grid_.nphase / n)];
 }
 
-void FieldRecorder::assignHeights(const std::vector<Eigen::Vector2d> &x)
+void FieldRecorder::assignHeights(const Grains &grains, bool transfer)
 {
-  zbin_.resize(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i)
-    zbin_[i] = levelOf(x[i].y(), grid_.y0, grid_.dz, grid_.nz);
+  const bool first = zbin_.size() != grains.size();
+  zbin_.resize(grains.size());
+  double *moved = forceSums_.data() + forceIndex(2, 0, 0);
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    const int level = levelOf(grains.x[i].y(), grid_.y0, grid_.dz, grid_.nz);
+    if (transfer && !first && level != zbin_[i]) {
+      const double p = grains.mass[i] * grains.v[i].x();
+      moved[level] += p;
+      moved[zbin_[i]] -= p;
+    }
+    zbin_[i] = level;
+  }
+}
+
+void FieldRecorder::accumulateForces(long inCycle, double weight, const StepForces &forces)
+{
+  if (!forces.total || !forces.base)
+    throw std::logic_error("the field's balance needs the step's forces");
+  const int phase = phaseOf(inCycle);
+  double *all = forceSums_.data() + forceIndex(0, phase, 0);
+  double *base = forceSums_.data() + forceIndex(1, phase, 0);
+  const std::vector<Eigen::Vector2d> &f = *forces.total;
+  const std::vector<double> &fb = *forces.base;
+  for (std::size_t i = 0; i < zbin_.size(); ++i) {
+    all[zbin_[i]] += weight * f[i].x();
+    base[zbin_[i]] += weight * fb[i];
+  }
 }
 
 void FieldRecorder::accumulate(long inCycle, const Grains &grains)
 {
   const FieldGrid &g = grid_;
-  const int phase = static_cast<int>(inCycle * g.nphase / g.stepsPerCycle);
+  const int phase = phaseOf(inCycle);
   const double pi = 3.14159265358979323846;
   const double base = g.moving
                           ? g.amplitude * (1.0 - std::cos(2.0 * pi * static_cast<double>(inCycle) /
@@ -69,6 +95,8 @@ void FieldRecorder::closeBlock()
   blocks_.push_back(sums_);
   blockAbove_.push_back(above_);
   blockTotal_.push_back(total_);
+  if (grid_.forces) forceBlocks_.push_back(forceSums_);
+  std::fill(forceSums_.begin(), forceSums_.end(), 0.0);
   std::fill(sums_.begin(), sums_.end(), 0.0);
   above_ = total_ = 0.0;
 }
@@ -87,6 +115,16 @@ std::string FieldRecorder::npy() const
   return npyArray(values, {blocks_.size(), static_cast<std::size_t>(fieldQuantities),
                            static_cast<std::size_t>(grid_.nphase),
                            static_cast<std::size_t>(grid_.nz), static_cast<std::size_t>(grid_.nx)});
+}
+
+std::string FieldRecorder::forcesNpy() const
+{
+  std::vector<double> values;
+  for (const std::vector<double> &block : forceBlocks_)
+    values.insert(values.end(), block.begin(), block.end());
+  return npyArray(values, {forceBlocks_.size(), static_cast<std::size_t>(forceQuantities),
+                           static_cast<std::size_t>(grid_.nphase),
+                           static_cast<std::size_t>(grid_.nz + 1)});
 }
 
 Json FieldRecorder::describe() const
@@ -111,6 +149,19 @@ Json FieldRecorder::describe() const
                   {"shape", {blocks_.size(), fieldQuantities, g.nphase, g.nz, g.nx}},
                   {"axes", {"block", "quantity", "phase", "z", "x"}},
                   {"quantities", names}};
+  if (g.forces) {
+    Json forceNames = Json::array();
+    for (const char *name : forceQuantityNames)
+      forceNames.push_back(name);
+    // the kernel's base is no fix: "fix" is null
+    json["forces"] = {{"file", "field.forces.npy"},
+                      {"fix", Json(nullptr)},
+                      {"shape", {forceBlocks_.size(), forceQuantities, g.nphase, g.nz + 1}},
+                      {"axes", {"block", "quantity", "phase", "level"}},
+                      {"quantities", forceNames}};
+  } else {
+    json["forces"] = Json(nullptr);
+  }
   Json above = Json::array(), total = Json::array();
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     above.push_back(jsonNumber(blockAbove_[b]));

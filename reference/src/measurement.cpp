@@ -127,8 +127,9 @@ void Measurement::start(const Simulation &sim)
     grid.amplitude = p.fieldMoving ? p.amplitude : 0.0;
     grid.stepsPerCycle = stepsPerCycle_;
     grid.every = p.fieldEvery;
+    grid.forces = p.fieldForces;
     field_.emplace(grid);
-    field_->assignHeights(sim.grains().x);
+    field_->assignHeights(sim.grains());
     writeField(sim.stepIndex());
   }
   writeSeries();
@@ -152,22 +153,37 @@ bool Measurement::opensCycle(long since) const
   return since % stepsPerCycle_ == 0 && since < lastMeasured_;
 }
 
-bool Measurement::endOfStep(long step, const Grains &grains)
+bool Measurement::endOfStep(long step, const Grains &grains, const StepForces &forces)
 {
   const long since = step - info_.firstStep;
   if (measuring_ && since <= lastMeasured_) recorder_->accumulate(grains.v, since > firstMeasured_);
-  if (field_ && since > firstMeasured_ && since <= lastMeasured_) {
-    if (since % params_.fieldEvery == 0) field_->accumulate(since % stepsPerCycle_, grains);
-    if ((since - firstMeasured_) % fieldBlockSteps_ == 0) {
-      field_->closeBlock();
-      writeField(step);
-    }
-  }
+  if (field_) fieldEndOfStep(step, since, grains, forces);
   bool stop = false;
   if (since % stepsPerCycle_ == 0) stop = endOfCycle(step, since);
   if (measuring_ && opensCycle(since)) recorder_->assignLevels(grains.x);
-  if (field_ && opensCycle(since)) field_->assignHeights(grains.x);
   return stop;
+}
+
+// The order at a base minimum: the step's sums with the old heights (its forces half), the new
+// heights (and the momentum of the grains that change level, a measured cycle's last act), the
+// block's end, then the minimum's other half of the forces for the cycle it opens.
+void Measurement::fieldEndOfStep(long step, long since, const Grains &grains,
+                                 const StepForces &forces)
+{
+  const bool measured = since > firstMeasured_ && since <= lastMeasured_;
+  const bool minimum = since % stepsPerCycle_ == 0;
+  const bool balance = params_.fieldForces;
+  if (measured) {
+    if (since % params_.fieldEvery == 0) field_->accumulate(since % stepsPerCycle_, grains);
+    if (balance) field_->accumulateForces(since, (minimum ? 0.5 : 1.0) * info_.dtUsed, forces);
+  }
+  if (minimum && since <= lastMeasured_) field_->assignHeights(grains, measured && balance);
+  if (measured && (since - firstMeasured_) % fieldBlockSteps_ == 0) {
+    field_->closeBlock();
+    writeField(step);
+  }
+  if (balance && minimum && since >= firstMeasured_ && since < lastMeasured_)
+    field_->accumulateForces(since, 0.5 * info_.dtUsed, forces);
 }
 
 bool Measurement::endOfCycle(long step, long since)
@@ -391,12 +407,14 @@ void Measurement::writeSummary() const
   writeFileAtomically(summaryPath_, jsonText(json, 2) + "\n");
 }
 
-// field.json with fix flow/field's keys, and the sums in field.npy beside it.
+// field.json with fix flow/field's keys, and the sums in field.npy (and field.forces.npy)
+// beside it.
 void Measurement::writeField(long step) const
 {
   const Params &p = params_;
   const RunInfo &info = info_;
   writeFileAtomically(inOut(p, "field.npy"), field_->npy());
+  if (p.fieldForces) writeFileAtomically(inOut(p, "field.forces.npy"), field_->forcesNpy());
   const Json described = field_->describe();
   Json json = Json::object();
   json["engine"] = "reference";
@@ -420,6 +438,7 @@ void Measurement::writeField(long step) const
   json["block_cycles"] = p.fieldBlockCycles();
   json["blocks_done"] = field_->blocksDone();
   json["data"] = described["data"];
+  json["forces"] = described["forces"];
   Json ends = Json::array();
   for (long b = 1; b <= field_->blocksDone(); ++b)
     ends.push_back(info.firstStep + (p.equilibrate + b * p.fieldBlockCycles()) * stepsPerCycle_);

@@ -312,6 +312,7 @@ std::vector<Option> optionTable(Params &p)
               "steps per cycle"),
       choice<bool>("field_height", p.fieldMoving, {{"cycle", false}, {"moving", true}}),
       optionalInteger("field_blocks", p.fieldBlocks, 1, 1e5, true),
+      choice<bool>("field_forces", p.fieldForces, {{"no", false}, {"yes", true}}),
       choice<ArmRule>("arms", p.arms, {{"contact", ArmRule::Contact}, {"radius", ArmRule::Radius}}),
       real("overlap_limit", p.overlapLimit, belowOne, "0 disables the check"),
       real("step_limit", p.stepLimit, belowOne,
@@ -389,6 +390,18 @@ void checkConsistency(const Params &p)
           << "; allowed: a divisor of cycles - equilibrate";
       throw UsageError(msg.str());
     }
+  }
+  if (p.fieldForces) {
+    if (!p.field)
+      msg << "option --field_forces: value 'yes' needs --field yes: the balance is of the "
+             "field's levels";
+    else if (p.fieldMoving)
+      msg << "option --field_forces: value 'yes' needs --field_height cycle: a level's momentum "
+             "balance needs its grains to stay in it through the cycle";
+    else if (p.equilibrate == 0)
+      msg << "option --field_forces: value 'yes' needs --equilibrate >= 1: the measurement's "
+             "first step, which counts half, must be the end of a step";
+    if (!msg.str().empty()) throw UsageError(msg.str());
   }
   if (p.field && std::fmod(stepsPerCycle, static_cast<double>(p.fieldEvery)) != 0.0) {
     msg << "option --field_every: value '" << p.fieldEvery

@@ -174,6 +174,7 @@ TEST(Integrator, MomentumConservedWithDampingAndFriction)
 struct BruteForce {
   std::vector<Vector2d> f;
   std::vector<double> t;
+  std::vector<Vector2d> fromBase; // the base's contacts' part of f
 };
 
 BruteForce bruteForce(const Simulation &sim, const std::vector<Vector2d> &v,
@@ -183,7 +184,8 @@ BruteForce bruteForce(const Simulation &sim, const std::vector<Vector2d> &v,
   const Grains &g = sim.grains();
   const double L = sim.box().length;
   const std::size_t n = g.size();
-  BruteForce out{std::vector<Vector2d>(n, Vector2d::Zero()), std::vector<double>(n, 0.0)};
+  BruteForce out{std::vector<Vector2d>(n, Vector2d::Zero()), std::vector<double>(n, 0.0),
+                 std::vector<Vector2d>(n, Vector2d::Zero())};
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       Vector2d rij = g.x[i] - g.x[j];
@@ -202,6 +204,7 @@ BruteForce bruteForce(const Simulation &sim, const std::vector<Vector2d> &v,
                                            g.diameter[i], sim.base().diameter[b], ff.law);
       out.f[i] += pf.onI;
       out.t[i] += pf.torqueI;
+      out.fromBase[i] += pf.onI;
     }
     out.f[i].y() -= g.mass[i] * ff.gravity;
   }
@@ -255,7 +258,24 @@ TEST(Integrator, ForcesMatchBruteForcePairSumInThePaperScene)
     sim.step();
   ASSERT_GT(baseContacts(), 40);
 
-  expectSameForces(sim, bruteForceAfterStep(sim, dt, ff));
+  const BruteForce expected = bruteForceAfterStep(sim, dt, ff);
+  expectSameForces(sim, expected);
+  // the base's horizontal force on each grain (the field's base_impulse_x), and its sum over
+  // the grains the opposite of the base disks' reactions
+  double onGrains = 0.0, onDisks = 0.0, scale = 0.0;
+  int pushed = 0;
+  for (std::size_t i = 0; i < sim.grains().size(); ++i) {
+    const double fx = sim.baseForceXOnGrains()[i];
+    EXPECT_NEAR(fx, expected.fromBase[i].x(), 1e-9 * (1.0 + expected.fromBase[i].norm()))
+        << "grain " << i;
+    onGrains += fx;
+    scale += std::abs(fx);
+    pushed += fx != 0.0;
+  }
+  for (const Vector2d &f : sim.baseForces())
+    onDisks += f.x();
+  EXPECT_GT(pushed, 20);
+  EXPECT_NEAR(onGrains, -onDisks, 1e-12 * scale);
 }
 
 TEST(Integrator, ForcesMatchBruteForceInTheNarrowestPeriodicStrip)

@@ -94,6 +94,10 @@ def test_pictures_are_drawn(tmp_path):
     maps = field_plot.field_maps(field, tmp_path / "maps.png", tooth_height=2.0, gentle=0.99)
     profiles = field_plot.profile_plot(field, tmp_path / "profiles.png", min_count=0.0)
     assert maps.stat().st_size > 1000 and profiles.stat().st_size > 1000
+    other = flow_field.Field(dict(field.meta, engine="reference"), field.sums)
+    both = field_plot.profile_plot(field, tmp_path / "both.png", min_count=0.0, beside=other)
+    rows = field_plot.figures.read_table(both.with_suffix(".csv"))
+    assert {r["engine"] for r in rows} == {"test", "reference"}
 
 
 def test_the_balance_assigns_a_contact_to_every_plane_between_its_grains(tmp_path):
@@ -127,5 +131,35 @@ def test_the_balance_assigns_a_contact_to_every_plane_between_its_grains(tmp_pat
     assert np.allclose(s["contact"], [[-F / L, -F / L, 0.0]])
     assert np.allclose(s["transfer"], [[-T / time / L] * 3])
     assert np.allclose(s["base_above"], 0.0)
+    # per phase: the 2 phase bins of the 4 steps of a cycle take dt x 2 = 1 each; all the
+    # impulses fell in phase 0, so there the contact stress is twice the cycle's, in phase 1
+    # none; the transfer is the cycle's
+    assert np.allclose(flow_field.phase_times(field), [1.0, 1.0])
+    per_phase = flow_field.phase_plane_stress(field)
+    assert np.allclose(per_phase["contact"], [[[-2 * F / L, -2 * F / L, 0.0], [0.0, 0.0, 0.0]]])
+    assert np.allclose(per_phase["contact"].mean(axis=1), s["contact"])
+    assert np.allclose(per_phase["base_above"], 0.0)
+    assert np.allclose(per_phase["transfer"], s["transfer"])
+    assert field_plot.phase_stress_plot(field, tmp_path / "phases.png", min_count=0.0).exists()
     with pytest.raises(ValueError, match="did not measure the forces"):
         flow_field.level_balance(flow_field.Field.load(write_field(tmp_path, grains_sums(1, []))))
+    with pytest.raises(ValueError, match="did not measure the forces"):
+        flow_field.phase_plane_stress(
+            flow_field.Field.load(write_field(tmp_path, grains_sums(1, [])))
+        )
+
+
+@pytest.mark.parametrize(
+    "steps, nphase, expected",
+    [(4, 2, [2, 2]), (5, 2, [3, 2]), (400, 8, [50] * 8), (10, 3, [4, 3, 3])],
+)
+def test_phase_times_count_the_steps_of_each_phase_bin(tmp_path, steps, nphase, expected):
+    """Steps k = 1 .. N of a cycle go to phase bin floor(nphase (k mod N) / N), step N (half to
+    each cycle it bounds) to bin 0: counted by hand."""
+    meta = dict(steps_per_cycle=steps, block_cycles=3, dt_used=0.25)
+    field = flow_field.Field(dict(meta, grid=dict(GRID, nphase=nphase)), np.zeros((1, 8)))
+    by_hand = np.zeros(nphase)
+    for k in range(1, steps + 1):
+        by_hand[(k % steps) * nphase // steps] += 1
+    assert np.array_equal(by_hand, expected)
+    assert np.allclose(flow_field.phase_times(field), 3 * 0.25 * np.array(expected))

@@ -4,8 +4,9 @@
 bins, the same grid as the kernel's `--field yes` with options of the same names; summed over
 x and phase with the levels as height bins and every step sampled, the field is the run's own
 level flow (fix flow/strata beside it); a field value that cannot work is refused before
-anything is built, with the variable named; `field no` (the default) writes no field and leaves
-none of an earlier run."""
+anything is built, with the variable named; `field_forces yes` measures the levels' balance on
+both engines, in the same layout; `field no` (the default) writes no field and leaves none of an
+earlier run."""
 
 import json
 
@@ -64,6 +65,10 @@ def test_the_field_summed_over_x_and_phase_is_the_level_flow(tmp_path):
         (dict(field_nx=0), "field_nx = 0"),
         (dict(field_height="up"), "field_height = up"),
         (dict(field="maybe"), "field = maybe"),
+        (dict(field_forces="maybe"), "field_forces = maybe"),
+        (dict(field_forces="yes", field="no"), "field_forces = yes"),
+        (dict(field_forces="yes", field_height="moving"), "field_forces = yes"),
+        (dict(field_forces="yes", equilibrate=0, blocks=4), "field_forces = yes"),
     ],
 )
 def test_a_field_that_cannot_work_is_refused_before_building(tmp_path, variables, named):
@@ -71,6 +76,23 @@ def test_a_field_that_cannot_work_is_refused_before_building(tmp_path, variables
     assert run.returncode != 0
     assert f"Deck variable: {named}" in run.output
     assert not (tmp_path / "run" / "summary.json").exists()
+
+
+def test_the_deck_and_the_kernel_measure_the_same_balance(tmp_path):
+    """field_forces yes: fix flow/field's forces keyword on the deck's fix base/contact, the
+    kernel's --field_forces yes; both write field.forces.npy of the same shape, axes and
+    quantities, each closing Newton's third law (the base's impulse summed over the levels is
+    the grains' total)."""
+    params = dict(POINT, **FIELD, field_forces="yes")
+    scene.run_on("launcher", tmp_path / "lammps", **params).check()
+    scene.run_on("reference", tmp_path / "kernel", **params).check()
+    lammps, kernel = (flow_field.Field.load(tmp_path / e) for e in ("lammps", "kernel"))
+    assert lammps.meta["forces"]["fix"] == "base_contact" and kernel.meta["forces"]["fix"] is None
+    for key in ("shape", "axes", "quantities", "file"):
+        assert lammps.meta["forces"][key] == kernel.meta["forces"][key], key
+    for f in (lammps, kernel):
+        impulse, base = f.forces[:, 0], f.forces[:, 1]
+        assert np.allclose(base.sum(axis=-1), impulse.sum(axis=-1), atol=1e-10 * abs(impulse).max())
 
 
 def test_no_field_by_default_and_none_left_of_an_earlier_run(tmp_path):

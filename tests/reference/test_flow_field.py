@@ -2,8 +2,10 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """sawtooth-ref --field yes: every sum of every bin against an independent binning of the run's
 own trajectory of every step (both height modes); summed over x and phase with the levels'
-bins, the run's level flows and counts (strata.dat); no field files without the option; bad
-field options refused."""
+bins, the run's level flows and counts (strata.dat); with --field_forces yes the levels'
+impulses and transfers against the trajectory, Newton's second law per level and block and
+his third over the levels, and the balance closing in a steady state; no field files without
+the option; bad field options refused."""
 
 import numpy as np
 import pytest
@@ -12,7 +14,7 @@ from lammps.formats import AvgChunkFile
 from analysis import flow_field
 from analysis.kernel_files import read_kernel_frames
 from tests.reference import kernel
-from tests.support.field import bin_frames
+from tests.support.field import balance_frames, bin_frames
 
 N = kernel.STEPS_PER_CYCLE
 SCENE = dict(s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2)
@@ -38,6 +40,8 @@ def field_runs(tmp_path_factory):
     runs = {}
     for height, every in EVERY.items():
         out = runs[height] = tmp_path_factory.mktemp(f"field_{height}")
+        # the levels' field measures the balance too, with the forces of step 0 written
+        balance = dict(field_forces="yes", dump_forces=out / "forces0.txt")
         res = kernel.run(
             out,
             field="yes",
@@ -46,6 +50,7 @@ def field_runs(tmp_path_factory):
             trajectory=out / "trajectory.txt",
             every=1,
             write_data=out / "final.data",
+            **(balance if height == "cycle" else {}),
             **SCENE,
             **GRID,
         )
@@ -92,10 +97,117 @@ def test_summed_field_gives_the_level_flows(field_runs):
     assert compared >= 8
 
 
+def with_forces(out, steps, g):
+    """The trajectory's grains with fx at every step: f(0) from the --dump_forces file of step
+    0, then velocity Verlet undone, f(n) = 2 m (vx(n) - vx(n-1)) / dt - f(n-1)."""
+    dump = np.loadtxt(out / "forces0.txt", ndmin=2)
+    ids = read_kernel_frames(out / "trajectory.txt", out / "final.data")[0][1]
+    grain_ids = ids["id"][ids["type"] == 1]
+    f0 = dict(zip(dump[:, 0].astype(int), dump[:, 1]))
+    dt = flow_field.Field.load(out).meta["dt_used"]
+    fx = np.empty_like(g["vx"])
+    fx[0] = [f0[int(i)] for i in grain_ids]
+    for n in range(1, len(steps)):
+        fx[n] = 2.0 * g["mass"][n] * (g["vx"][n] - g["vx"][n - 1]) / dt - fx[n - 1]
+    return dict(g, fx=fx)
+
+
+def test_forces_match_the_trajectory(field_runs):
+    """The levels' impulses (fx dt at every step, the minima's steps half to each cycle) and the
+    momentum transfers at the minima redone from the trajectory; Newton's third law: the base's
+    impulse summed over the levels is the grains' total (contacts within the layer cancel),
+    while level by level the contacts between levels carry force; Newton's second law per
+    level and block: impulse plus transfer is the change of the level's horizontal momentum
+    between the block's first and last minima (the levels assigned there), from the positions
+    and velocities of the trajectory at those two steps alone."""
+    out = field_runs["cycle"]
+    field = flow_field.Field.load(out)
+    nz = GRID["field_nz"]
+    assert field.forces.shape == (SCENE["blocks"], 3, 8, nz + 1)
+    assert field.meta["forces"]["fix"] is None
+    assert field.meta["forces"]["axes"] == ["block", "quantity", "phase", "level"]
+    assert flow_field.Field.load(field_runs["moving"]).forces is None
+    steps, g = frames_of(out)
+    impulse, base, transfer = (field.forces[:, k] for k in range(3))
+    scale = np.abs(impulse).max()
+    # Newton's second law, level by level, from the trajectory's minima
+    per = (SCENE["cycles"] - SCENE["equilibrate"]) // SCENE["blocks"]
+
+    def momentum(cycle):
+        n = cycle * N
+        iz = np.clip(np.floor(g["y"][n] / 1.2), 0, nz).astype(int)
+        return np.bincount(iz, g["mass"][n] * g["vx"][n], minlength=nz + 1)
+
+    for b in range(SCENE["blocks"]):
+        start = SCENE["equilibrate"] + b * per
+        change = momentum(start + per) - momentum(start)
+        measured = (impulse[b] + transfer[b]).sum(axis=0)
+        assert np.abs(change).max() > 0.1
+        assert np.allclose(measured, change, rtol=0, atol=1e-12 * np.abs(change).max()), b
+    # Newton's third law: the contacts between grains cancel over the levels
+    assert np.allclose(base.sum(axis=-1), impulse.sum(axis=-1), rtol=0, atol=1e-12 * scale)
+    # per phase bin, the sums redone from the forces of every step
+    expected = balance_frames(
+        (steps, with_forces(out, steps, g)),
+        N,
+        field.meta["dt_used"],
+        1.2,
+        nz,
+        8,
+        SCENE["equilibrate"],
+        SCENE["cycles"],
+        SCENE["blocks"],
+    )
+    assert np.allclose(impulse, expected[:, 0], rtol=0, atol=1e-9 * scale)
+    assert np.allclose(transfer, expected[:, 1], rtol=1e-12, atol=1e-12)
+    # the scene exercises it: grains change level, the base pushes several levels, and the
+    # contacts between levels carry force
+    assert (transfer != 0).sum() > 4
+    assert (np.abs(base.sum(axis=(0, 1))) > 1e-3 * scale).sum() >= 2
+    assert np.abs(impulse - base).max() > 0.01 * scale
+
+
+# 60 grains, 80 measured cycles in 40 blocks: a steady state (the first 20 cycles discarded)
+BALANCE_SCENE = dict(s=10, h=2, width=30, cycles=100, equilibrate=20, blocks=40)
+
+
+def test_the_momentum_balance_of_every_level_closes(tmp_path):
+    """In a steady state the mean over blocks of each level's force from the other levels'
+    contacts, the base's contacts and the transfers is zero within 3 standard errors of the
+    block means in every level holding grains, and leaving out any one part breaks it by more
+    than 5 errors; the plane stresses: contact + transfer is the base's force on the levels
+    above per unit length, within 3 errors."""
+    res = kernel.run(tmp_path, field="yes", field_forces="yes", field_nz=14, **BALANCE_SCENE)
+    assert res.returncode == 0, res.stderr[-2000:]
+    field = flow_field.Field.load(tmp_path)
+    parts = flow_field.level_balance(field)
+    n = field.blocks_done
+    assert n == BALANCE_SCENE["blocks"]
+    total = sum(parts.values())
+    held = np.append(flow_field.level_counts(field).mean(axis=0) > 0.1, False)
+    assert held.sum() >= 6
+
+    def deviations(series):
+        e = series.std(axis=0, ddof=1)[held] / np.sqrt(n)
+        return np.abs(series.mean(axis=0)[held]) / e
+
+    assert deviations(total).max() < 3.0
+    for part in parts:
+        assert deviations(total - parts[part]).max() > 5.0, part
+    stress = flow_field.plane_stress(field)
+    gap = stress["contact"] + stress["transfer"] - stress["base_above"]
+    assert np.all(np.abs(gap.mean(axis=0)) <= 3 * gap.std(axis=0, ddof=1) / np.sqrt(n) + 1e-12)
+    assert np.abs(stress["base_above"].mean(axis=0)).max() > 0.1
+
+
 def test_no_field_files_without_the_option(tmp_path):
     res = kernel.run(tmp_path, **SCENE)
     assert res.returncode == 0
     assert not (tmp_path / "field.json").exists() and not (tmp_path / "field.npy").exists()
+    res = kernel.run(tmp_path, field="yes", **SCENE)
+    assert res.returncode == 0
+    assert flow_field.Field.load(tmp_path).meta["forces"] is None
+    assert not (tmp_path / "field.forces.npy").exists()
 
 
 BAD = {
@@ -111,13 +223,29 @@ BAD = {
         dict(field_blocks=3),
         "option --field_blocks: value '3' does not divide cycles - equilibrate = 4",
     ),
+    "field_forces moving": (
+        dict(field_forces="yes", field_height="moving"),
+        "option --field_forces: value 'yes' needs --field_height cycle",
+    ),
+    "field_forces from the first step": (
+        dict(field_forces="yes", equilibrate=0, blocks=1),
+        "option --field_forces: value 'yes' needs --equilibrate >= 1",
+    ),
+    "field_forces": (dict(field_forces="maybe"), "option --field_forces: value 'maybe'"),
 }
 
 
 @pytest.mark.parametrize("case", list(BAD))
 def test_bad_field_options_are_refused(tmp_path, case):
     options, message = BAD[case]
-    res = kernel.run(tmp_path / "out", field="yes", **SCENE, **options)
+    res = kernel.run(tmp_path / "out", field="yes", **dict(SCENE, **options))
     assert res.returncode != 0
     assert message in res.stderr, res.stderr
     assert not (tmp_path / "out" / "field.json").exists()
+
+
+def test_forces_without_the_field_are_refused(tmp_path):
+    res = kernel.run(tmp_path / "out", field_forces="yes", **SCENE)
+    assert res.returncode != 0
+    assert "option --field_forces: value 'yes' needs --field yes" in res.stderr, res.stderr
+    assert not (tmp_path / "out" / "summary.json").exists()

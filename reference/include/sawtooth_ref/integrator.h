@@ -70,6 +70,9 @@ public:
   const std::vector<double> &grainTorques() const { return torque_; }
   const std::vector<Eigen::Vector2d> &baseForces() const;
   const std::vector<double> &baseTorques() const;
+  // The horizontal force of the base's contacts on each grain, from the latest force
+  // evaluation (summed when asked for, like the base disks' reactions).
+  const std::vector<double> &baseForceXOnGrains() const;
 
   const ForceField &forceField() const { return forceField_; }
   const IntegratorSettings &settings() const { return settings_; }
@@ -127,6 +130,8 @@ private:
   mutable std::vector<Eigen::Vector2d> baseForce_;
   mutable std::vector<double> baseTorque_;
   mutable bool baseReactionsSummed_ = false;
+  mutable std::vector<double> baseOnGrainX_;
+  mutable bool baseOnGrainsSummed_ = false;
   std::size_t baseContacts_ = 0;
 
   CellGrid grainGrid_;

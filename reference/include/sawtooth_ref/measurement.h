@@ -50,7 +50,8 @@ struct RunInfo {
 // (series.npy), written at the end of the equilibration, at every block end and when the run
 // ends. With --field yes the flow field's sums go to their own blocks (field.npy, field.json,
 // written at the start, at each of its block ends and when the run ends). Without measuring
-// (--steps alone) it writes nothing and only reports progress.
+// (--steps alone) it writes nothing and only reports progress. With --field_forces yes the
+// field's levels also sum their horizontal momentum balance (field.forces.npy).
 class Measurement {
 public:
   using Seconds = std::chrono::duration<double>;
@@ -63,8 +64,9 @@ public:
   // levels of the first cycle; the wall clock starts.
   void start(const Simulation &sim);
   // After each step: the sums, a cycle or block that ends, the levels for the cycle that
-  // begins. True when the control file ends the run at this block's end.
-  bool endOfStep(long step, const Grains &grains);
+  // begins; forces are the step's, for the field's balance (--field_forces yes). True when the
+  // control file ends the run at this block's end.
+  bool endOfStep(long step, const Grains &grains, const StepForces &forces = {});
   // The run stops at `step` (a tag of InstabilityError or RunStop, or "error"): the summary and
   // the series say so; a file that cannot be written then is reported, the stop kept.
   void stopped(long step, const std::string &tag, const std::string &message);
@@ -79,6 +81,8 @@ private:
   // Levels are assigned at the base minimum that opens each cycle, before its first step: at
   // the end of the step `since` steps after the start.
   bool opensCycle(long since) const;
+  // The field's part of endOfStep (--field yes).
+  void fieldEndOfStep(long step, long since, const Grains &grains, const StepForces &forces);
   // True when the control file ends the run here.
   bool endOfCycle(long step, long since);
   // True when the control file says stop.
