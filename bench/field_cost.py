@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The cost of the flow field on both engines, side by side: the same point without the field,
-with it sampled every 10 steps (the default) and every step, in interleaved rounds; the CPU time
-(user + system) of each run, which a shared machine disturbs less than the wall time. Prints one
-line per engine and setting: the median CPU time and the overhead against no field."""
+with it sampled every 10 steps (the default), every step, and every 10 steps with the levels'
+momentum balance (field_forces yes), in interleaved rounds; the CPU time (user + system) of
+each run, which a shared machine disturbs less than the wall time. Prints one line per engine
+and setting: the median CPU time and the overhead against no field."""
 
 import argparse
 import resource
@@ -19,11 +20,17 @@ from analysis import engines, parameters  # noqa: E402
 GRID = dict(field_nx=20, field_nphase=8)  # the height bins are the levels (dz, nlevels)
 
 
+SETTINGS = ("off", 10, 1, "forces")
+LABELS = {"off": "no field", 10: "field every 10", 1: "field every 1", "forces": "every 10 + forces"}
+
+
 def field_params(setting, nz) -> dict:
-    """The deck variables (the kernel's options alike) of a run without the field ('off') or with
-    it sampled every `setting` steps."""
+    """The deck variables (the kernel's options alike) of a run without the field ('off'), with
+    it sampled every `setting` steps, or every 10 with the balance ('forces')."""
     if setting == "off":
         return {}
+    if setting == "forces":
+        return dict(GRID, field="yes", field_nz=nz, field_every=10, field_forces="yes")
     return dict(GRID, field="yes", field_nz=nz, field_every=setting)
 
 
@@ -48,7 +55,7 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         work = Path(work)
         for r in range(a.rounds):
-            for setting in ("off", 10, 1):
+            for setting in SETTINGS:
                 for name, engine in chosen.items():
                     out = work / f"{name}_{setting}_{r}"
                     params = {
@@ -62,11 +69,11 @@ def main():
     print(f"s = {a.s}, h = {a.h}, {a.cycles} cycles (10 discarded), {a.rounds} rounds")
     for engine in ("lammps", "reference"):
         base = statistics.median(times[(engine, "off")])
-        for setting in ("off", 10, 1):
+        for setting in SETTINGS:
             t = statistics.median(times[(engine, setting)])
-            label = "no field" if setting == "off" else f"field every {setting}"
             print(
-                f"{engine:9s} {label:15s} {t:7.2f} s CPU  overhead {100 * (t / base - 1):+6.1f} %"
+                f"{engine:9s} {LABELS[setting]:17s} {t:7.2f} s CPU  "
+                f"overhead {100 * (t / base - 1):+6.1f} %"
             )
 
 
