@@ -375,7 +375,13 @@ def phase_stress_figure(rows, title=None):
     colours = plt.get_cmap("twilight")(np.linspace(0.0, 1.0, len(phase), endpoint=False))
     for p, ph in enumerate(phase):
         a.errorbar(
-            contact[:, p], zs, xerr=err[:, p], fmt=".-", ms=3, lw=0.8, color=colours[p],
+            contact[:, p],
+            zs,
+            xerr=err[:, p],
+            fmt=".-",
+            ms=3,
+            lw=0.8,
+            color=colours[p],
             label=f"phase {ph:.3f}",
         )
     a.plot(np.nanmean(contact, axis=1), zs, "k-", lw=1.6, label="contact, mean over the phases")

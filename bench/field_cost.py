@@ -21,7 +21,12 @@ GRID = dict(field_nx=20, field_nphase=8)  # the height bins are the levels (dz, 
 
 
 SETTINGS = ("off", 10, 1, "forces")
-LABELS = {"off": "no field", 10: "field every 10", 1: "field every 1", "forces": "every 10 + forces"}
+LABELS = {
+    "off": "no field",
+    10: "field every 10",
+    1: "field every 1",
+    "forces": "every 10 + forces",
+}
 
 
 def field_params(setting, nz) -> dict:

@@ -122,9 +122,9 @@ std::string FieldRecorder::forcesNpy() const
   std::vector<double> values;
   for (const std::vector<double> &block : forceBlocks_)
     values.insert(values.end(), block.begin(), block.end());
-  return npyArray(values, {forceBlocks_.size(), static_cast<std::size_t>(forceQuantities),
-                           static_cast<std::size_t>(grid_.nphase),
-                           static_cast<std::size_t>(grid_.nz + 1)});
+  return npyArray(values,
+                  {forceBlocks_.size(), static_cast<std::size_t>(forceQuantities),
+                   static_cast<std::size_t>(grid_.nphase), static_cast<std::size_t>(grid_.nz + 1)});
 }
 
 Json FieldRecorder::describe() const

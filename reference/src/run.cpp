@@ -126,10 +126,10 @@ void stopOnSignal(const StopSignals &signals, long step)
 void startClean(const Params &p)
 {
   const std::vector<std::string> earlierRun = {
-      "summary.json", "strata.dat",       "series.npy",     "snapshot.dump",  "trajectory.dump",
-      "restart.*",    "summary.json.tmp", "strata.dat.tmp", "series.npy.tmp", "snapshot.dump.tmp",
-      "field.json",   "field.npy",        "field.json.tmp", "field.npy.tmp",
-      "field.forces.npy", "field.forces.npy.tmp"};
+      "summary.json",    "strata.dat",        "series.npy",       "snapshot.dump",
+      "trajectory.dump", "restart.*",         "summary.json.tmp", "strata.dat.tmp",
+      "series.npy.tmp",  "snapshot.dump.tmp", "field.json",       "field.npy",
+      "field.json.tmp",  "field.npy.tmp",     "field.forces.npy", "field.forces.npy.tmp"};
   std::vector<std::string> keep = {p.fromData};
   if (p.controlled()) keep.push_back(p.control);
   const std::vector<std::string> removed =
@@ -178,8 +178,7 @@ int runSimulation(const Params &p)
       sim.step();
       const bool controlStop = measurement.endOfStep(
           sim.stepIndex(), sim.grains(),
-          p.fieldForces ? StepForces{&sim.grainForces(), &sim.baseForceXOnGrains()}
-                        : StepForces{});
+          p.fieldForces ? StepForces{&sim.grainForces(), &sim.baseForceXOnGrains()} : StepForces{});
       if (trajectory && s % p.every == 0) trajectory->write(sim);
       if (controlStop) break;
     }

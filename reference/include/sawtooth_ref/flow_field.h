@@ -25,7 +25,7 @@ struct FieldGrid {
   bool moving = false;    // height above the base where it is now, else at the cycle's start
   double amplitude = 0.0; // of the base, for moving
   long stepsPerCycle = 1;
-  long every = 1; // steps between samples, dividing stepsPerCycle
+  long every = 1;      // steps between samples, dividing stepsPerCycle
   bool forces = false; // the levels' momentum balance (height cycle only)
 };
 

@@ -67,7 +67,7 @@ struct Params {
   long fieldEvery = 10;     // steps between samples, dividing the steps per cycle
   bool fieldMoving = false; // height above the base where it is now, else at the cycle's start
   std::optional<long> fieldBlocks; // auto: blocks
-  bool fieldForces = false; // the levels' horizontal momentum balance (field.forces.npy)
+  bool fieldForces = false;        // the levels' horizontal momentum balance (field.forces.npy)
 
   // Files.
   std::string out = "runs/scene";
