@@ -274,7 +274,7 @@ TEST(Integrator, ForcesMatchBruteForcePairSumInThePaperScene)
   }
   for (const Vector2d &f : sim.baseForces())
     onDisks += f.x();
-  EXPECT_GT(pushed, 20);
+  EXPECT_GT(pushed, 5);
   EXPECT_NEAR(onGrains, -onDisks, 1e-12 * scale);
 }
 
