@@ -72,7 +72,7 @@ def test_the_field_summed_over_x_and_phase_is_the_level_flow(tmp_path):
     ],
 )
 def test_a_field_that_cannot_work_is_refused_before_building(tmp_path, variables, named):
-    run = scene.run_on("launcher", tmp_path / "run", **POINT, **dict(FIELD, **variables))
+    run = scene.run_on("launcher", tmp_path / "run", **{**POINT, **FIELD, **variables})
     assert run.returncode != 0
     assert f"Deck variable: {named}" in run.output
     assert not (tmp_path / "run" / "summary.json").exists()
