@@ -220,7 +220,10 @@ def profiles_figure(rows, title=None):
     engines = list(dict.fromkeys(r.get("engine") for r in rows))
     main = [r for r in rows if r.get("engine") == engines[0]] if rows else []
     z = [r["z"] for r in main]
-    a.errorbar([r["v"] for r in main], z, xerr=[r["err"] for r in main], fmt="o-", ms=3)
+    first = f"level flow ({ENGINE_NAMES.get(engines[0], engines[0])})" if len(engines) > 1 else None
+    a.errorbar(
+        [r["v"] for r in main], z, xerr=[r["err"] for r in main], fmt="o-", ms=3, label=first
+    )
     a.axvline(0, color="grey", lw=0.5)
     a.set_xlabel("v, level flow (σ/τ)")
     a.set_ylabel("z, height bin centre (σ)")
@@ -357,11 +360,15 @@ PHASE_COLUMNS = [
 ]
 
 
+PROFILE_PHASES = 4  # phases drawn as profiles (evenly spaced); the map shows them all
+
+
 def phase_stress_figure(rows, title=None):
     """From the per-phase table (phase_stress_rows): the contact stress across the planes at
-    each phase as profiles, with the cycle's mean and the transfer stress (its mean over the
-    cycle), and as a phase x height map; the colour scale is clipped at the 95th percentile of
-    |stress| (the planes next to the base take more), and says so."""
+    PROFILE_PHASES evenly spaced phases as profiles, with the cycle's mean and the transfer
+    stress (its mean over the cycle), and at every phase as a phase x height map; the colour
+    scale is clipped at the 95th percentile of |stress| (the planes next to the base take
+    more), and says so."""
     phase, pi = _grid(rows, "phase")
     zs, zi = _grid(rows, "plane_z")
     contact = np.full((len(zs), len(phase)), np.nan)
@@ -372,8 +379,10 @@ def phase_stress_figure(rows, title=None):
         err[zi[r["plane_z"]], pi[r["phase"]]] = r["contact_err"]
         transfer[zi[r["plane_z"]]] = r["transfer"]
     fig, (a, b) = plt.subplots(1, 2, figsize=(9, 4.4), sharey=True, layout="constrained")
-    colours = plt.get_cmap("twilight")(np.linspace(0.0, 1.0, len(phase), endpoint=False))
-    for p, ph in enumerate(phase):
+    drawn = range(0, len(phase), max(1, len(phase) // PROFILE_PHASES))
+    colours = plt.get_cmap("hsv")(np.linspace(0.0, 1.0, len(phase), endpoint=False))
+    for p in drawn:
+        ph = phase[p]
         a.errorbar(
             contact[:, p],
             zs,
@@ -389,7 +398,7 @@ def phase_stress_figure(rows, title=None):
     a.axvline(0, color="grey", lw=0.5)
     a.set_xlabel("contact xy stress across the plane (m/τ²)")
     a.set_ylabel("plane height above the valley line (σ)")
-    a.legend(fontsize=6, loc="best", ncol=2)
+    a.legend(fontsize=6, loc="upper right")
     finite = np.abs(contact[np.isfinite(contact)])
     limit = float(np.percentile(finite, 95)) if finite.size else 1.0
     dz = zs[1] - zs[0] if len(zs) > 1 else 1.0
@@ -400,7 +409,7 @@ def phase_stress_figure(rows, title=None):
     )
     b.set_xlabel("phase of the base cycle (cycles; 0: base lowest)")
     fig.colorbar(
-        image, ax=b, label=f"contact xy stress (m/τ²), clipped at ±{limit:.2g}", shrink=0.9
+        image, ax=b, label=f"contact xy stress, clipped at ±{limit:.2g} (m/τ²)", shrink=0.9
     )
     blocks = int(rows[0]["blocks"]) if rows else 0
     note = (
