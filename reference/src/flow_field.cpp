@@ -25,6 +25,7 @@ FieldRecorder::FieldRecorder(const FieldGrid &grid)
 
 void FieldRecorder::assignHeights(const Grains &grains, bool transfer)
 {
+  flushForces(); // the pending impulses are the old levels'
   const bool first = zbin_.size() != grains.size();
   zbin_.resize(grains.size());
   double *moved = forceSums_.data() + forceIndex(2, 0, 0);
@@ -39,19 +40,39 @@ void FieldRecorder::assignHeights(const Grains &grains, bool transfer)
   }
 }
 
+// Each grain's impulses are summed apart while the phase bin lasts (a contiguous pass that
+// vectorises), and go to its level when the bin ends, the levels change or the block closes:
+// one scatter per grain and phase bin instead of one per grain and step.
 void FieldRecorder::accumulateForces(long inCycle, double weight, const StepForces &forces)
 {
-  if (!forces.total || !forces.base)
-    throw std::logic_error("the field's balance needs the step's forces");
+  if (!forces.total) throw std::logic_error("the field's balance needs the step's forces");
   const int phase = phaseOf(inCycle);
-  double *all = forceSums_.data() + forceIndex(0, phase, 0);
-  double *base = forceSums_.data() + forceIndex(1, phase, 0);
-  const std::vector<Eigen::Vector2d> &f = *forces.total;
-  const std::vector<double> &fb = *forces.base;
+  if (phase != pendingPhase_) flushForces();
+  pendingPhase_ = phase;
+  const std::size_t n = zbin_.size();
+  grainImpulse_.resize(n, 0.0);
+  grainBaseImpulse_.resize(n, 0.0);
+  const double *f = forces.total->data()->data(); // f[2 i]: grain i's fx
+  double *all = grainImpulse_.data();
+  for (std::size_t i = 0; i < n; ++i)
+    all[i] += weight * f[2 * i];
+  double *base = grainBaseImpulse_.data();
+  for (std::size_t c = 0; c < forces.baseContacts; ++c)
+    base[forces.basePair[c].i] += weight * forces.baseFx[c];
+}
+
+void FieldRecorder::flushForces()
+{
+  if (pendingPhase_ < 0) return;
+  double *all = forceSums_.data() + forceIndex(0, pendingPhase_, 0);
+  double *base = forceSums_.data() + forceIndex(1, pendingPhase_, 0);
   for (std::size_t i = 0; i < zbin_.size(); ++i) {
-    all[zbin_[i]] += weight * f[i].x();
-    base[zbin_[i]] += weight * fb[i];
+    all[zbin_[i]] += grainImpulse_[i];
+    base[zbin_[i]] += grainBaseImpulse_[i];
   }
+  std::fill(grainImpulse_.begin(), grainImpulse_.end(), 0.0);
+  std::fill(grainBaseImpulse_.begin(), grainBaseImpulse_.end(), 0.0);
+  pendingPhase_ = -1;
 }
 
 void FieldRecorder::accumulate(long inCycle, const Grains &grains)
@@ -92,38 +113,36 @@ void FieldRecorder::accumulate(long inCycle, const Grains &grains)
 
 void FieldRecorder::closeBlock()
 {
-  blocks_.push_back(sums_);
+  flushForces();
+  // the file's layout, quantity-major, kept for the writes to come
+  const std::size_t n = static_cast<std::size_t>(bins());
+  for (int q = 0; q < fieldQuantities; ++q)
+    for (std::size_t bin = 0; bin < n; ++bin)
+      fileValues_.push_back(sums_[bin * fieldQuantities + q]);
+  ++blocksDone_;
   blockAbove_.push_back(above_);
   blockTotal_.push_back(total_);
-  if (grid_.forces) forceBlocks_.push_back(forceSums_);
+  forceValues_.insert(forceValues_.end(), forceSums_.begin(), forceSums_.end());
   std::fill(forceSums_.begin(), forceSums_.end(), 0.0);
   std::fill(sums_.begin(), sums_.end(), 0.0);
   above_ = total_ = 0.0;
 }
 
 // The sums are kept bin-major (quantity fastest) while accumulating; the file is
-// quantity-major, as fix flow/field writes it.
+// quantity-major, as fix flow/field writes it (closeBlock turns each block over once).
 std::string FieldRecorder::npy() const
 {
-  const std::size_t n = static_cast<std::size_t>(bins());
-  std::vector<double> values;
-  values.reserve(blocks_.size() * fieldQuantities * n);
-  for (const std::vector<double> &block : blocks_)
-    for (int q = 0; q < fieldQuantities; ++q)
-      for (std::size_t bin = 0; bin < n; ++bin)
-        values.push_back(block[bin * fieldQuantities + q]);
-  return npyArray(values, {blocks_.size(), static_cast<std::size_t>(fieldQuantities),
-                           static_cast<std::size_t>(grid_.nphase),
-                           static_cast<std::size_t>(grid_.nz), static_cast<std::size_t>(grid_.nx)});
+  const std::size_t blocks = static_cast<std::size_t>(blocksDone_);
+  return npyArray(fileValues_,
+                  {blocks, static_cast<std::size_t>(fieldQuantities),
+                   static_cast<std::size_t>(grid_.nphase), static_cast<std::size_t>(grid_.nz),
+                   static_cast<std::size_t>(grid_.nx)});
 }
 
 std::string FieldRecorder::forcesNpy() const
 {
-  std::vector<double> values;
-  for (const std::vector<double> &block : forceBlocks_)
-    values.insert(values.end(), block.begin(), block.end());
-  return npyArray(values,
-                  {forceBlocks_.size(), static_cast<std::size_t>(forceQuantities),
+  return npyArray(forceValues_,
+                  {static_cast<std::size_t>(blocksDone_), static_cast<std::size_t>(forceQuantities),
                    static_cast<std::size_t>(grid_.nphase), static_cast<std::size_t>(grid_.nz + 1)});
 }
 
@@ -145,25 +164,27 @@ Json FieldRecorder::describe() const
                   {"amplitude", jsonNumber(g.amplitude)}};
   json["every"] = g.every;
   json["phase_steps"] = phaseSteps_;
-  json["data"] = {{"file", "field.npy"},
-                  {"shape", {blocks_.size(), fieldQuantities, g.nphase, g.nz, g.nx}},
-                  {"axes", {"block", "quantity", "phase", "z", "x"}},
-                  {"quantities", names}};
+  json["data"] = {
+      {"file", "field.npy"},
+      {"shape", {static_cast<std::size_t>(blocksDone_), fieldQuantities, g.nphase, g.nz, g.nx}},
+      {"axes", {"block", "quantity", "phase", "z", "x"}},
+      {"quantities", names}};
   if (g.forces) {
     Json forceNames = Json::array();
     for (const char *name : forceQuantityNames)
       forceNames.push_back(name);
     // the kernel's base is no fix: "fix" is null
-    json["forces"] = {{"file", "field.forces.npy"},
-                      {"fix", Json(nullptr)},
-                      {"shape", {forceBlocks_.size(), forceQuantities, g.nphase, g.nz + 1}},
-                      {"axes", {"block", "quantity", "phase", "level"}},
-                      {"quantities", forceNames}};
+    json["forces"] = {
+        {"file", "field.forces.npy"},
+        {"fix", Json(nullptr)},
+        {"shape", {static_cast<std::size_t>(blocksDone_), forceQuantities, g.nphase, g.nz + 1}},
+        {"axes", {"block", "quantity", "phase", "level"}},
+        {"quantities", forceNames}};
   } else {
     json["forces"] = Json(nullptr);
   }
   Json above = Json::array(), total = Json::array();
-  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+  for (std::size_t b = 0; b < static_cast<std::size_t>(blocksDone_); ++b) {
     above.push_back(jsonNumber(blockAbove_[b]));
     total.push_back(jsonNumber(blockTotal_[b]));
   }

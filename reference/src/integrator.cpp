@@ -261,7 +261,7 @@ template <class V> SAWTOOTH_REF_HOT void Simulation::computeForces()
       baseInner_,
       BaseDiskPartner{base_.rest.data(), base_.diameter.data(), baseOffset_, baseVelocity_},
       tooClose, tooFast);
-  baseReactionsSummed_ = baseOnGrainsSummed_ = false;
+  baseReactionsSummed_ = false;
 
   // The two sums, then gravity after the pair forces, as LAMMPS adds it (fix gravity,
   // post_force).
@@ -342,17 +342,6 @@ const std::vector<double> &Simulation::baseTorques() const
 {
   sumBaseReactions();
   return baseTorque_;
-}
-
-const std::vector<double> &Simulation::baseForceXOnGrains() const
-{
-  if (baseOnGrainsSummed_) return baseOnGrainX_;
-  baseOnGrainX_.assign(grains_.size(), 0.0);
-  const ContactBuffer &cb = contacts_;
-  for (std::size_t c = 0; c < baseContacts_; ++c)
-    baseOnGrainX_[cb.pair[c].i] += cb.fx[c];
-  baseOnGrainsSummed_ = true;
-  return baseOnGrainX_;
 }
 
 // The reactions -f and the torques on the base disks of the grain-base contacts, in the order of

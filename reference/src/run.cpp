@@ -142,6 +142,13 @@ void startClean(const Params &p)
               p.out.c_str(), list.c_str());
 }
 
+// The step's forces, for the field's balance (--field_forces yes).
+StepForces stepForces(const Simulation &sim)
+{
+  const Simulation::BaseContactsX base = sim.baseContactsX();
+  return {&sim.grainForces(), base.pair, base.fx, base.count};
+}
+
 void printCost(const Simulation &sim, long steps, double stepping, double inAll)
 {
   const double stepRate = stepping > 0.0 ? steps / stepping : 0.0;
@@ -177,8 +184,7 @@ int runSimulation(const Params &p)
       stopOnSignal(signals, sim.stepIndex());
       sim.step();
       const bool controlStop = measurement.endOfStep(
-          sim.stepIndex(), sim.grains(),
-          p.fieldForces ? StepForces{&sim.grainForces(), &sim.baseForceXOnGrains()} : StepForces{});
+          sim.stepIndex(), sim.grains(), p.fieldForces ? stepForces(sim) : StepForces{});
       if (trajectory && s % p.every == 0) trajectory->write(sim);
       if (controlStop) break;
     }

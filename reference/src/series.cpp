@@ -46,6 +46,13 @@ std::string npyArray(const std::vector<double> &values, const std::vector<std::s
   out += static_cast<char>(header.size() >> 8);
   out += header;
   out.reserve(out.size() + 8 * size);
+  const std::uint64_t one = 1;
+  unsigned char first;
+  std::memcpy(&first, &one, 1);
+  if (first == 1) { // a little-endian machine: the values' bytes as they are
+    out.append(reinterpret_cast<const char *>(values.data()), 8 * size);
+    return out;
+  }
   for (std::size_t k = 0; k < size; ++k) {
     std::uint64_t bits;
     std::memcpy(&bits, &values[k], sizeof bits);

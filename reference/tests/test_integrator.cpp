@@ -262,10 +262,14 @@ TEST(Integrator, ForcesMatchBruteForcePairSumInThePaperScene)
   expectSameForces(sim, expected);
   // the base's horizontal force on each grain (the field's base_impulse_x), and its sum over
   // the grains the opposite of the base disks' reactions
+  std::vector<double> fromBase(sim.grains().size(), 0.0);
+  const Simulation::BaseContactsX contacts = sim.baseContactsX();
+  for (std::size_t c = 0; c < contacts.count; ++c)
+    fromBase[contacts.pair[c].i] += contacts.fx[c];
   double onGrains = 0.0, onDisks = 0.0, scale = 0.0;
   int pushed = 0;
   for (std::size_t i = 0; i < sim.grains().size(); ++i) {
-    const double fx = sim.baseForceXOnGrains()[i];
+    const double fx = fromBase[i];
     EXPECT_NEAR(fx, expected.fromBase[i].x(), 1e-9 * (1.0 + expected.fromBase[i].norm()))
         << "grain " << i;
     onGrains += fx;

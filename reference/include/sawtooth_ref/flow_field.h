@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sawtooth_ref/cell_list.h"
 #include "sawtooth_ref/json.h"
 
 namespace sawtooth_ref {
@@ -40,10 +41,12 @@ inline const char *const forceQuantityNames[forceQuantities] = {"impulse_x", "ba
                                                                 "transfer_x"};
 
 // The horizontal forces on the grains at the end of a step: all of them (the pair forces of
-// grains and base; gravity is vertical), and the base's contacts' alone.
+// grains and base; gravity is vertical), and the base's contacts', each (grain, fx).
 struct StepForces {
   const std::vector<Eigen::Vector2d> *total = nullptr;
-  const std::vector<double> *base = nullptr;
+  const PairIndex *basePair = nullptr; // basePair[c].i: the grain of contact c
+  const double *baseFx = nullptr;
+  std::size_t baseContacts = 0;
 };
 
 class FieldRecorder {
@@ -62,7 +65,7 @@ public:
   // counts half to the cycle it ends and half to the one it opens).
   void accumulateForces(long inCycle, double weight, const StepForces &forces);
   void closeBlock();
-  int blocksDone() const { return static_cast<int>(blocks_.size()); }
+  int blocksDone() const { return blocksDone_; }
   // The finished blocks' sums, shape (blocks, quantity, phase, z, x), as .npy.
   std::string npy() const;
   // The finished blocks' balance, shape (blocks, 3, phase, nz + 1), as .npy (forces on).
@@ -86,10 +89,15 @@ private:
   std::vector<int> zbin_;            // per grain, height cycle
   std::vector<double> sums_;         // the current block, fieldQuantities per bin
   double above_ = 0.0, total_ = 0.0; // grain-steps above the top bin, all grain-steps
-  std::vector<std::vector<double>> blocks_;
+  int blocksDone_ = 0;
+  std::vector<double> fileValues_; // the finished blocks in the file's layout
   std::vector<double> blockAbove_, blockTotal_;
-  std::vector<double> forceSums_; // the current block's balance (forces on)
-  std::vector<std::vector<double>> forceBlocks_;
+  std::vector<double> forceSums_;   // the current block's balance (forces on)
+  std::vector<double> forceValues_; // the finished blocks' balance, in the file's layout
+  // each grain's impulses in the pending phase bin (see accumulateForces), and that bin
+  std::vector<double> grainImpulse_, grainBaseImpulse_;
+  int pendingPhase_ = -1;
+  void flushForces();
 };
 
 } // namespace sawtooth_ref

@@ -70,9 +70,17 @@ public:
   const std::vector<double> &grainTorques() const { return torque_; }
   const std::vector<Eigen::Vector2d> &baseForces() const;
   const std::vector<double> &baseTorques() const;
-  // The horizontal force of the base's contacts on each grain, from the latest force
-  // evaluation (summed when asked for, like the base disks' reactions).
-  const std::vector<double> &baseForceXOnGrains() const;
+  // The grain-base contacts of the latest force evaluation: of each, the grain (pair[c].i) and
+  // the horizontal force on it (fx[c]), c < count.
+  struct BaseContactsX {
+    const PairIndex *pair;
+    const double *fx;
+    std::size_t count;
+  };
+  BaseContactsX baseContactsX() const
+  {
+    return {contacts_.pair.data(), contacts_.fx.data(), baseContacts_};
+  }
 
   const ForceField &forceField() const { return forceField_; }
   const IntegratorSettings &settings() const { return settings_; }
@@ -130,8 +138,6 @@ private:
   mutable std::vector<Eigen::Vector2d> baseForce_;
   mutable std::vector<double> baseTorque_;
   mutable bool baseReactionsSummed_ = false;
-  mutable std::vector<double> baseOnGrainX_;
-  mutable bool baseOnGrainsSummed_ = false;
   std::size_t baseContacts_ = 0;
 
   CellGrid grainGrid_;
