@@ -87,12 +87,14 @@ void FieldRecorder::accumulate(long inCycle, const Grains &grains)
   double *phaseSums =
       sums_.data() + static_cast<std::size_t>(fieldQuantities) * phase * g.nz * g.nx;
   const double perWidth = 1.0 / g.toothWidth;
+  // a local tally: the stores into the bins could alias a member, which would then be
+  // reloaded every grain
+  double above = 0.0;
   for (std::size_t i = 0; i < grains.size(); ++i) {
     const Eigen::Vector2d &x = grains.x[i];
-    total_ += 1.0;
     const int iz = g.moving ? levelOf(x.y(), g.y0 + base, g.dz, g.nz) : zbin_[i];
     if (iz >= g.nz) {
-      above_ += 1.0;
+      above += 1.0;
       continue;
     }
     const double u = (x.x() - g.x0) * perWidth;
@@ -109,6 +111,8 @@ void FieldRecorder::accumulate(long inCycle, const Grains &grains)
     b[6] += m * v.squaredNorm();
     b[7] += m * v.x() * v.y();
   }
+  above_ += above;
+  total_ += static_cast<double>(grains.size());
 }
 
 void FieldRecorder::closeBlock()
