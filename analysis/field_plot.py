@@ -315,12 +315,13 @@ def profile_plot(field, path, title=None, min_count=0.5, beside=None):
 def phase_stress_rows(field, min_count=0.5):
     """The per-phase stresses' table (flow_field.phase_plane_stress): per phase bin and plane
     below a level holding at least min_count grains on average (not the lowest level's, which
-    is the base's), the phase bin's centre, the plane's height, the contact stress and the
-    base's force on the levels above per unit length in that phase with errors (reblocked
-    block values), and the transfer stress, which acts at the minima only, as its mean over
-    the cycle."""
+    is the base's), the phase bin's centre, the plane's height, the contact stress in that
+    phase with its error (reblocked block values), the base's force on the levels above per
+    unit length in that phase, and the transfer stress, which acts at the minima only, as its
+    mean over the cycle, with its error."""
     stress = flow_field.phase_plane_stress(field)
-    contact, base = (flow_field.block_mean(stress[k]) for k in ("contact", "base_above"))
+    contact = flow_field.block_mean(stress["contact"])
+    base = stress["base_above"].mean(axis=0)
     transfer = flow_field.block_mean(stress["transfer"])
     counts = flow_field.level_counts(field).mean(axis=0)
     title = flow_field.summary_line(field)
@@ -335,8 +336,7 @@ def phase_stress_rows(field, min_count=0.5):
                     plane_z=l * field.grid["dz"],
                     contact=contact.mean[p, l - 1],
                     contact_err=contact.err[p, l - 1],
-                    base_above=base.mean[p, l - 1],
-                    base_above_err=base.err[p, l - 1],
+                    base_above=base[p, l - 1],
                     transfer=transfer.mean[l - 1],
                     transfer_err=transfer.err[l - 1],
                     blocks=field.blocks_done,
@@ -352,7 +352,6 @@ PHASE_COLUMNS = [
     "contact",
     "contact_err",
     "base_above",
-    "base_above_err",
     "transfer",
     "transfer_err",
     "blocks",
