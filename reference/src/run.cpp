@@ -126,9 +126,10 @@ void stopOnSignal(const StopSignals &signals, long step)
 void startClean(const Params &p)
 {
   const std::vector<std::string> earlierRun = {
-      "summary.json", "strata.dat",       "series.npy",     "snapshot.dump",  "trajectory.dump",
-      "restart.*",    "summary.json.tmp", "strata.dat.tmp", "series.npy.tmp", "snapshot.dump.tmp",
-      "field.json",   "field.npy",        "field.json.tmp", "field.npy.tmp"};
+      "summary.json",    "strata.dat",        "series.npy",       "snapshot.dump",
+      "trajectory.dump", "restart.*",         "summary.json.tmp", "strata.dat.tmp",
+      "series.npy.tmp",  "snapshot.dump.tmp", "field.json",       "field.npy",
+      "field.json.tmp",  "field.npy.tmp",     "field.forces.npy", "field.forces.npy.tmp"};
   std::vector<std::string> keep = {p.fromData};
   if (p.controlled()) keep.push_back(p.control);
   const std::vector<std::string> removed =
@@ -139,6 +140,13 @@ void startClean(const Params &p)
     list += (list.empty() ? "" : ", ") + file;
   std::printf("sawtooth-ref: a new run into %s: removed what an earlier run left: %s\n",
               p.out.c_str(), list.c_str());
+}
+
+// The step's forces, for the field's balance (--field_forces yes).
+StepForces stepForces(const Simulation &sim)
+{
+  const Simulation::BaseContactsX base = sim.baseContactsX();
+  return {&sim.grainForces(), base.pair, base.fx, base.count};
 }
 
 void printCost(const Simulation &sim, long steps, double stepping, double inAll)
@@ -175,7 +183,8 @@ int runSimulation(const Params &p)
     for (long s = 1; s <= steps; ++s) {
       stopOnSignal(signals, sim.stepIndex());
       sim.step();
-      const bool controlStop = measurement.endOfStep(sim.stepIndex(), sim.grains());
+      const bool controlStop = measurement.endOfStep(
+          sim.stepIndex(), sim.grains(), p.fieldForces ? stepForces(sim) : StepForces{});
       if (trajectory && s % p.every == 0) trajectory->write(sim);
       if (controlStop) break;
     }

@@ -70,6 +70,17 @@ public:
   const std::vector<double> &grainTorques() const { return torque_; }
   const std::vector<Eigen::Vector2d> &baseForces() const;
   const std::vector<double> &baseTorques() const;
+  // The grain-base contacts of the latest force evaluation: of each, the grain (pair[c].i) and
+  // the horizontal force on it (fx[c]), c < count.
+  struct BaseContactsX {
+    const PairIndex *pair;
+    const double *fx;
+    std::size_t count;
+  };
+  BaseContactsX baseContactsX() const
+  {
+    return {contacts_.pair.data(), contacts_.fx.data(), baseContacts_};
+  }
 
   const ForceField &forceField() const { return forceField_; }
   const IntegratorSettings &settings() const { return settings_; }
