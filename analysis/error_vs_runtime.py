@@ -1,12 +1,13 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """python3 -m analysis error_vs_runtime: the honest error of a point's overall flow against the
-run time it costs, in cycles and in wall seconds, for each engine and time step.
+run time it costs, in cycles and in CPU seconds, for each engine and time step.
 
 For each engine, point and dt, R replicas (different seeds) run `--cycles` cycles each; their
 per-cycle series give, for every shorter length, the error that length would have had (the
 engines guarantee it: a run stopped at cycle C is, up to C, the run of any length). Two curves per
-point against the cycles of all replicas together and the wall seconds of one core they took:
+point against the cycles of all replicas together and the CPU seconds they took (the processes'
+own CPU time, which other work on the machine does not inflate as it does wall time):
 the replicas combined (analysis/precision.py, the point's honest error) and one run alone (its
 own reblocked error, which no replica checks: a lower bound where the layer's memory is long).
 A star marks where the target rule stops at --target (half the contour interval by default),
@@ -15,6 +16,7 @@ replayed on the same series. Output: error_vs_runtime.csv (units in its header) 
 no per-cycle series yet is reported and left out."""
 
 import math
+import resource
 import sys
 import time
 
@@ -85,7 +87,7 @@ FIELDS = [
     "estimate",
     "replicas",
     "cycles",
-    "wall_time",
+    "cpu_time",
     "flow",
     "err",
     "converged",
@@ -143,9 +145,16 @@ def run(args):
     return 0
 
 
+def cpu_seconds() -> float:
+    """The CPU time (user and system) of this process's ended child processes so far."""
+    used = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return used.ru_utime + used.ru_stime
+
+
 def run_point(engine, scene, args, pdir):
-    """The replicas of one point, side by side: their summaries (None and the reason if one
-    failed)."""
+    """The replicas of one point, side by side: their summaries and the CPU seconds per cycle
+    they took (each replica is one engine process of this process, and all have the same
+    physics), or None and the reason if one failed."""
     params = dict(
         scene,
         cycles=args.cycles,
@@ -159,6 +168,7 @@ def run_point(engine, scene, args, pdir):
         replicas.release(pdir, k)
     plan = replicas.Plan(replicas=args.replicas)
     point = replicas.PointRun(engine, params, pdir, plan, slots=args.workers)
+    before = cpu_seconds()
     point.start()
     while not point.poll():
         time.sleep(0.2)
@@ -169,20 +179,20 @@ def run_point(engine, scene, args, pdir):
     except ValueError as e:
         return None, str(e)
     found = replicas.claims(pdir)
-    return [replicas.Summary.load(replicas.replica_dir(pdir, k)) for k in found], ""
+    summaries = [replicas.Summary.load(replicas.replica_dir(pdir, k)) for k in found]
+    per_cycle = (cpu_seconds() - before) / sum(replicas.cycles_run(s) for s in summaries)
+    return (summaries, per_cycle), ""
 
 
 def point_rows(engine, name, scene, args, pdir) -> list:
     """The rows of one point: for lengths from the shortest the estimate takes to the whole
     runs, the replicas combined and one run alone, and where the target rule stops."""
     base = dict(engine=engine.name, point=name, **scene)
-    summaries, failure = run_point(engine, scene, args, pdir)
-    if summaries is None:
+    done, failure = run_point(engine, scene, args, pdir)
+    if done is None:
         return [dict(base, status="failed", message=failure)]
+    summaries, per_cycle = done
     series = [replicas.series_of(s) for s in summaries]
-    wall = [
-        float(s.data["wall_time"]) / replicas.cycles_run(s) for s in summaries
-    ]  # seconds per cycle
     floor = args.equilibrate
     rows = []
     lengths = np.unique(
@@ -198,7 +208,7 @@ def point_rows(engine, name, scene, args, pdir) -> list:
                     estimate=label,
                     replicas=r,
                     cycles=int(n) * r,
-                    wall_time=float(n) * sum(wall[:r]),
+                    cpu_time=float(n) * r * per_cycle,
                     flow=est.mean if label == "one run" else est.value,
                     err=est.error,
                     converged=str(est.converged),
@@ -215,7 +225,7 @@ def point_rows(engine, name, scene, args, pdir) -> list:
             estimate="target rule",
             replicas=stop.point.replicas,
             cycles=sum(stop.lengths),
-            wall_time=sum(n * w for n, w in zip(stop.lengths, wall)),
+            cpu_time=sum(stop.lengths) * per_cycle,
             flow=c.value,
             err=c.error,
             converged=str(c.converged),
@@ -228,7 +238,7 @@ def point_rows(engine, name, scene, args, pdir) -> list:
 
 def print_table(rows):
     print(
-        f"\n{'engine':9s} {'point':8s} {'estimate':12s} {'cycles':>7s} {'wall s':>8s} "
+        f"\n{'engine':9s} {'point':8s} {'estimate':12s} {'cycles':>7s} {'CPU s':>8s} "
         f"{'flow':>9s} {'err':>8s} converged"
     )
     for r in rows:
@@ -237,13 +247,13 @@ def print_table(rows):
             continue
         print(
             f"{r['engine']:9s} {r['point']:8s} {r['estimate']:12s} {r['cycles']:7d} "
-            f"{r['wall_time']:8.1f} {r['flow']:+9.5f} {r['err']:8.5f} {r['converged']}"
+            f"{r['cpu_time']:8.1f} {r['flow']:+9.5f} {r['err']:8.5f} {r['converged']}"
         )
 
 
 def plot(rows, target=REFERENCE_ERROR):
-    """The honest error against the cycles (left) and the wall seconds of one core (right) of
-    all replicas together, per engine, point and dt: the replicas combined (solid) and one run
+    """The honest error against the cycles (left) and the CPU seconds (right) of all replicas
+    together, per engine, point and dt: the replicas combined (solid) and one run
     alone (dashed, open markers: no replica checks it); a star where the target rule stopped;
     the contour interval and the target as horizontal lines."""
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), sharey=True, layout="constrained")
@@ -258,7 +268,7 @@ def plot(rows, target=REFERENCE_ERROR):
         )
         if len({r["dt"] for r in ok}) > 1:
             label += f", dt = {dt:g} τ"
-        for ax, x in zip(axes, ("cycles", "wall_time")):
+        for ax, x in zip(axes, ("cycles", "cpu_time")):
             for estimate, style in (("replicas", "-"), ("one run", "--")):
                 curve = sorted((r for r in mine if r["estimate"] == estimate), key=lambda r: r[x])
                 if not curve:
@@ -290,7 +300,7 @@ def plot(rows, target=REFERENCE_ERROR):
                 transform=ax.get_yaxis_transform(),
             )
     axes[0].set_xlabel("run length, all replicas together (cycles)")
-    axes[1].set_xlabel("wall time of one core, all replicas together (s)")
+    axes[1].set_xlabel("CPU time, all replicas together (s)")
     axes[0].set_ylabel("error of the overall flow (σ/τ)")
     fig.suptitle(
         "honest error against run time\nsolid: the replicas combined (their scatter checks "

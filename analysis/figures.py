@@ -49,6 +49,7 @@ UNITS = {
     "difference": "sigma/tau",
     "difference_err": "sigma/tau",
     "wall_time": "s",
+    "cpu_time": "s",
     "tau": "cycles",
     "start": "cycles",
     "cycles_needed": "cycles",

@@ -343,7 +343,7 @@ def test_error_vs_runtime_draws_both_curves_and_the_target_rules_star():
             estimate=estimate,
             replicas=replicas,
             cycles=c,
-            wall_time=c / 100,
+            cpu_time=c / 100,
             flow=-0.04,
             err=err,
             converged="True",
