@@ -256,7 +256,7 @@ def plot(rows, target=REFERENCE_ERROR):
     together, per engine, point and dt: the replicas combined (solid) and one run
     alone (dashed, open markers: no replica checks it); a star where the target rule stopped;
     the contour interval and the target as horizontal lines."""
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), sharey=True, layout="constrained")
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharey=True, layout="constrained")
     markers = {"launcher": "o", "plugin": "s", "reference": "^"}
     ok = [r for r in rows if r["status"] == "ok"]
     keys = sorted({(r["engine"], r["point"], r["dt"]) for r in ok})
@@ -308,5 +308,6 @@ def plot(rows, target=REFERENCE_ERROR):
         "bound where the memory is long); star: where the target rule stops",
         fontsize=8,
     )
-    axes[1].legend(fontsize=6, loc="lower left")
+    # beside the panels: inside, it would hide the slowest curves' ends
+    axes[1].legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return fig
