@@ -99,6 +99,7 @@ def check_rule(pool, target, floor, orders=40, seed=1):
     sets = replays(pool, target, floor, [rng.permutation(len(pool)) for _ in range(orders)])
     stops = [s for per in sets for s in per]
     m = min(len(per) for per in sets)
+    assert m >= 2, f"an order holds {m} judged sets: too few seeds for target {target.error:g}"
     z = np.array([s.z for s in stops])
     rms = math.sqrt(np.mean(z**2))
     lo, hi = (math.sqrt(stats.chi2.ppf(q, m) / m) for q in (0.005, 0.995))
@@ -140,7 +141,7 @@ def test_on_a_thin_layer_the_rule_stops_at_honest_errors(tmp_path):
     "point, target, seeds, cap",
     [
         (dict(h=4, f=0.4, s=40), 0.001, 24, 2500),
-        (dict(h=6, f=0.6, s=20), 0.003, 16, 2000),
+        (dict(h=6, f=0.6, s=20), 0.004, 16, 2000),
     ],
     ids=["take-off-narrow-gaps", "strong-flow"],
 )
