@@ -84,12 +84,21 @@ def paths() -> dict:
     return p
 
 
-def mpi_env() -> dict:
+# the words that start a program on several MPI ranks
+MPI_LAUNCHERS = ("mpirun", "mpiexec", "orterun", "srun")
+
+
+def mpi_env(cmd=None) -> dict:
+    """The environment of an engine's process; for cmd, a command that starts one rank without an
+    MPI launcher (an Open MPI singleton), also ess_singleton_isolated: no helper daemon (orted),
+    which only MPI_Comm_spawn would use, is forked for it (about 0.1 s of CPU per process)."""
     env = dict(os.environ)
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
     env.setdefault("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
+    if cmd and Path(str(cmd[0])).name not in MPI_LAUNCHERS:
+        env.setdefault("OMPI_MCA_ess_singleton_isolated", "1")
     return env
 
 
@@ -204,7 +213,7 @@ def execute(cmd, cwd, timeout=None, env=None) -> Run:
             capture_output=True,
             text=True,
             timeout=timeout,
-            env=env or mpi_env(),
+            env=env or mpi_env(cmd),
             stdin=subprocess.DEVNULL,
             errors="replace",
         )
@@ -251,7 +260,7 @@ def start(cmd, cwd: Path, output: Path) -> subprocess.Popen:
             stdout=out,
             stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL,
-            env=mpi_env(),
+            env=mpi_env(cmd),
             start_new_session=True,
             preexec_fn=_death_signal(os.getpid()),
         )
@@ -315,7 +324,7 @@ class Engine:
             capture_output=True,
             text=True,
             timeout=60,
-            env=mpi_env(),
+            env=mpi_env([exe]),
             stdin=subprocess.DEVNULL,
         ).stdout
         m = re.search(

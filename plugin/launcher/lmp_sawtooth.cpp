@@ -146,11 +146,29 @@ std::string version_line()
       (SAWTOOTH_GIT_DIRTY ? ", with uncommitted changes" : "") + "), LAMMPS " LAMMPS_VERSION;
 }
 
+const char *const SINGLETON_ISOLATED = "OMPI_MCA_ess_singleton_isolated";
+
+// Started without mpirun (one rank), Open MPI's singleton start-up forks a helper daemon (orted)
+// that only MPI_Comm_spawn would use: ess_singleton_isolated leaves it out (about 0.1 s of CPU and
+// more of wall time per process). Not when an MPI launcher started the process, nor when the
+// environment already says; the setting is taken back after MPI_Init, so that the deck's shell
+// commands do not inherit it. Other MPI libraries do not read it.
+bool isolate_singleton()
+{
+  const char *launched[] = {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"};
+  for (const char *name : launched)
+    if (getenv(name)) return false;
+  if (getenv(SINGLETON_ISOLATED)) return false;
+  return setenv(SINGLETON_ISOLATED, "1", 0) == 0;
+}
+
 }    // namespace
 
 int main(int argc, char **argv)
 {
+  const bool isolated = isolate_singleton();
   MPI_Init(&argc, &argv);
+  if (isolated) unsetenv(SINGLETON_ISOLATED);
   if (argc == 2 && strcmp(argv[1], "--version") == 0) {
     int rank = 0;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
