@@ -43,6 +43,10 @@ using Sawtooth::CUTOFF_SQ_FACTOR;
 static const char *const CMD = "fix base/contact";
 static const double CUTOFF_FACTOR = 1.122462048309373;    // 2^(1/6)
 static const double DEFAULT_SKIN = 0.3;
+// The inner shell as a fraction of the skin, and what its test leaves of it against round-off in
+// the distances it compares.
+static const double INNER_FRACTION = 1.0 / 3.0;
+static const double INNER_ROUND_OFF = 1e-6;
 
 FixBaseContact::FixBaseContact(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
 {
@@ -57,6 +61,9 @@ FixBaseContact::FixBaseContact(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, nar
       error->all(FLERR, "{}: unknown keyword {}; allowed: skin", CMD, arg[4]);
     skin = Sawtooth::real_arg(error, CMD, "skin", arg[5], Sawtooth::positive());
   }
+  inner_shell = INNER_FRACTION * skin;
+  const double inner_slack = std::max(0.0, inner_shell - INNER_ROUND_OFF);
+  inner_slack_sq = inner_slack * inner_slack;
   if (domain->dimension != 2)
     error->all(FLERR, "{} is for 2D layers on a base vibrating along y: use 'dimension 2'", CMD);
   scalar_flag = 1;
@@ -260,6 +267,7 @@ void FixBaseContact::forget_all()
   local_state.clear();
   seen_build = -1;
   partners.clear();
+  inner.clear();
   free_slots.clear();
   nslots = 0;
 }
@@ -268,11 +276,13 @@ void FixBaseContact::forget_all()
 void FixBaseContact::widen()
 {
   const int wider = 2 * capacity;
-  std::vector<Partner> laid(partners.size() / capacity * wider);
-  for (int s = 0; s < nslots; s++)
-    std::copy(partners.begin() + (size_t) s * capacity,
-              partners.begin() + (size_t) (s + 1) * capacity, laid.begin() + (size_t) s * wider);
-  partners.swap(laid);
+  for (std::vector<Partner> *slots : {&partners, &inner}) {
+    std::vector<Partner> laid(slots->size() / capacity * wider);
+    for (int s = 0; s < nslots; s++)
+      std::copy(slots->begin() + (size_t) s * capacity, slots->begin() + (size_t) (s + 1) * capacity,
+                laid.begin() + (size_t) s * wider);
+    slots->swap(laid);
+  }
   capacity = wider;
 }
 
@@ -303,7 +313,7 @@ void FixBaseContact::list(int i, Grain &g, double d)
   g.ref_y = py;
   g.radius = ri;
   g.type = atom->type[i];
-  g.npartners = 0;
+  g.npartners = g.ninner = 0;
   const double range = CUTOFF_FACTOR * (ri + base_rmax);
   const double gap = std::max(py - base_yhi, base_ylo - py) - range;
   if (gap > skin) {    // farther from the base's band than its range + skin: none for a while
@@ -355,12 +365,32 @@ void FixBaseContact::list(int i, Grain &g, double d)
     if (free_slots.empty()) {
       free_slots.push_back(nslots++);
       partners.resize((size_t) nslots * capacity);
+      inner.resize((size_t) nslots * capacity);
     }
     g.slot = free_slots.back();
     free_slots.pop_back();
   }
   std::copy(found.begin(), found.end(), partners.begin() + (size_t) g.slot * capacity);
   g.npartners = (int) found.size();
+  select_inner(g, px, py);
+}
+
+// The grain's inner partners at its position (px, py) in the base's frame.
+void FixBaseContact::select_inner(Grain &g, double px, double py)
+{
+  g.inner_x = px;
+  g.inner_y = py;
+  const Partner *mine = &partners[(size_t) g.slot * capacity];
+  Partner *in = &inner[(size_t) g.slot * capacity];
+  int n = 0;
+  for (int p = 0; p < g.npartners; p++) {
+    const Partner &b = mine[p];
+    const double dx = px - b.x, dy = py - b.y;
+    const double reach = CUTOFF_FACTOR * (g.radius + b.radius) + inner_shell;
+    in[n] = b;
+    n += dx * dx + dy * dy < reach * reach;
+  }
+  g.ninner = n;
 }
 
 void FixBaseContact::post_force(int vflag)
@@ -416,23 +446,27 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
     const double mx = x[i][0] - g.ref_x, my = (x[i][1] - d) - g.ref_y;
     // NaN: never listed; a new radius or type (a fix, or a command between runs without setup)
     // needs new partners and a new law
-    if (!(mx * mx + my * my <= g.slack_sq) || radius[i] != g.radius || type[i] != g.type)
+    if (!(mx * mx + my * my <= g.slack_sq) || radius[i] != g.radius || type[i] != g.type) {
       list(i, g, d);
+    } else if (g.npartners > 0) {
+      const double ex = x[i][0] - g.inner_x, ey = (x[i][1] - d) - g.inner_y;
+      if (!(ex * ex + ey * ey < inner_slack_sq)) select_inner(g, x[i][0], x[i][1] - d);
+    }
     near_k[nnear] = k;
-    nnear += g.npartners > 0;
+    nnear += g.ninner > 0;
   }
   int m = 0, runs = 0;
   for (int q = 0; q < nnear; q++) {
     const int k = near_k[q];
     const int i = local_grains[k];
     const Grain &g = local_state[k];
-    const int n = g.npartners;
+    const int n = g.ninner;
     if (m + n > batch.capacity) {
       flush<CONTACT_ARMS>(m, runs);
       m = runs = 0;
       if (n > batch.capacity) batch.reserve(n);
     }
-    const Partner *mine = &partners[(size_t) g.slot * capacity];
+    const Partner *mine = &inner[(size_t) g.slot * capacity];
     const double xi = x[i][0], yi = x[i][1], ri = radius[i];
     const ContactCoeffs *law_i = &law[type[i] * stride];
     int *cj = batch.j.data();
@@ -559,6 +593,7 @@ double FixBaseContact::compute_vector(int n)
 
 double FixBaseContact::memory_usage()
 {
-  return (double) base.size() * sizeof(Disk) + (double) partners.size() * sizeof(Partner) +
+  return (double) base.size() * sizeof(Disk) +
+      (double) (partners.size() + inner.size()) * sizeof(Partner) +
       (double) by_tag.size() * sizeof(Grain) + (double) near.size() * sizeof(int);
 }

@@ -41,6 +41,7 @@ class FixBaseContact : public Fix {
  private:
   std::string vibrate_id;
   double skin;    // a grain's base partners are those within contact range + skin
+  double inner_shell, inner_slack_sq;
   class FixVibrate *vibrate = nullptr;
   class PairGranLJ *pair = nullptr;
 
@@ -70,17 +71,23 @@ class FixBaseContact : public Fix {
     double x, y, radius;
     int disk;
   };
+  // Its inner partners (`inner`, same slot): those within contact range + inner_shell of its
+  // position when they were last selected (inner_x, inner_y), in partner order. While the grain
+  // is within the shell of that position no other partner can touch it, so the force pass tests
+  // only those, and finds the same contacts in the same order.
   struct Grain {    // as made: never listed (a NaN reference fails every test)
     double ref_x = std::numeric_limits<double>::quiet_NaN(), ref_y = 0.0, slack_sq = 0.0;
+    double inner_x = 0.0, inner_y = 0.0;
     double radius = 0.0;    // its radius and type when listed: listed again if they change
-    int type = 0, npartners = 0, slot = -1;
+    int type = 0, npartners = 0, ninner = 0, slot = -1;
   };
   std::vector<Grain> by_tag;         // kept between LAMMPS's builds, when local order changes
   std::vector<int> local_grains;     // local indices of the group's atoms, since the last build
   std::vector<tagint> local_tags;    // and their tags
   std::vector<Grain> local_state;    // and their state, in that order
   std::vector<int> near;             // this step: those with partners (indices into the three)
-  std::vector<Partner> partners;
+  std::vector<Partner> partners;    // per slot: the grain's partners, `capacity` of them
+  std::vector<Partner> inner;       // per slot: its partners within the inner shell
   std::vector<int> free_slots;
   int nslots = 0;
   int capacity = 16;
@@ -104,6 +111,7 @@ class FixBaseContact : public Fix {
   void forget_all();
   void widen();
   void list(int i, Grain &g, double displacement);
+  void select_inner(Grain &g, double px, double py);
   void release(Grain &g);
   template <bool CONTACT_ARMS> void compute(int vflag);
   template <bool CONTACT_ARMS> void flush(int contacts, int runs);
