@@ -64,6 +64,7 @@ FixBaseContact::FixBaseContact(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, nar
   inner_shell = INNER_FRACTION * skin;
   const double inner_slack = std::max(0.0, inner_shell - INNER_ROUND_OFF);
   inner_slack_sq = inner_slack * inner_slack;
+  reselect_sq = (skin - inner_shell) * (skin - inner_shell);
   if (domain->dimension != 2)
     error->all(FLERR, "{} is for 2D layers on a base vibrating along y: use 'dimension 2'", CMD);
   scalar_flag = 1;
@@ -316,12 +317,14 @@ void FixBaseContact::list(int i, Grain &g, double d)
   g.npartners = g.ninner = 0;
   const double range = CUTOFF_FACTOR * (ri + base_rmax);
   const double gap = std::max(py - base_yhi, base_ylo - py) - range;
+  g.test_x = px;
+  g.test_y = py;
   if (gap > skin) {    // farther from the base's band than its range + skin: none for a while
-    g.slack_sq = gap * gap;
+    g.test_sq = gap * gap;
     release(g);
     return;
   }
-  g.slack_sq = skin * skin;
+  g.test_sq = skin * skin;
   found.clear();
   const int iy0 = (int) std::floor((py - cell_ylo) / cell_wy);
   const int ix0 = (int) std::floor((px - cell_xlo) / cell_wx);
@@ -378,8 +381,9 @@ void FixBaseContact::list(int i, Grain &g, double d)
 // The grain's inner partners at its position (px, py) in the base's frame.
 void FixBaseContact::select_inner(Grain &g, double px, double py)
 {
-  g.inner_x = px;
-  g.inner_y = py;
+  g.test_x = px;
+  g.test_y = py;
+  g.test_sq = inner_slack_sq;
   const Partner *mine = &partners[(size_t) g.slot * capacity];
   Partner *in = &inner[(size_t) g.slot * capacity];
   int n = 0;
@@ -391,6 +395,21 @@ void FixBaseContact::select_inner(Grain &g, double px, double py)
     n += dx * dx + dy * dy < reach * reach;
   }
   g.ninner = n;
+}
+
+// Grain i has left the range of its test, or changed its radius or type: its inner partners
+// selected again if it may be, else its partners listed again.
+void FixBaseContact::moved(int i, Grain &g, double d)
+{
+  const double px = atom->x[i][0], py = atom->x[i][1] - d;
+  if (g.npartners > 0 && atom->radius[i] == g.radius && atom->type[i] == g.type) {
+    const double rx = px - g.ref_x, ry = py - g.ref_y;
+    if (rx * rx + ry * ry <= reselect_sq) {
+      select_inner(g, px, py);
+      return;
+    }
+  }
+  list(i, g, d);
 }
 
 void FixBaseContact::post_force(int vflag)
@@ -435,23 +454,20 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
   const double *radius = atom->radius;
   const int *type = atom->type;
   const int stride = atom->ntypes + 1;
-  // First every grain: listed again if it has moved by its slack, and noted if it has partners
-  // (branch-free: most grains are far from the base, in no order). Then those grains only.
+  // First every grain: its partners brought up to date if it has moved out of its test's range,
+  // and noted if it has inner partners (branch-free: most grains are far from the base, in no
+  // order). Then those grains only.
   const int ngrains = (int) local_grains.size();
   near.resize(ngrains);
   int *near_k = near.data(), nnear = 0;
   for (int k = 0; k < ngrains; k++) {
     const int i = local_grains[k];
     Grain &g = local_state[k];
-    const double mx = x[i][0] - g.ref_x, my = (x[i][1] - d) - g.ref_y;
+    const double mx = x[i][0] - g.test_x, my = (x[i][1] - d) - g.test_y;
     // NaN: never listed; a new radius or type (a fix, or a command between runs without setup)
     // needs new partners and a new law
-    if (!(mx * mx + my * my <= g.slack_sq) || radius[i] != g.radius || type[i] != g.type) {
-      list(i, g, d);
-    } else if (g.npartners > 0) {
-      const double ex = x[i][0] - g.inner_x, ey = (x[i][1] - d) - g.inner_y;
-      if (!(ex * ex + ey * ey < inner_slack_sq)) select_inner(g, x[i][0], x[i][1] - d);
-    }
+    if (!(mx * mx + my * my < g.test_sq) | (radius[i] != g.radius) | (type[i] != g.type))
+      moved(i, g, d);
     near_k[nnear] = k;
     nnear += g.ninner > 0;
   }

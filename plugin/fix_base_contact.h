@@ -41,7 +41,7 @@ class FixBaseContact : public Fix {
  private:
   std::string vibrate_id;
   double skin;    // a grain's base partners are those within contact range + skin
-  double inner_shell, inner_slack_sq;
+  double inner_shell, inner_slack_sq, reselect_sq;
   class FixVibrate *vibrate = nullptr;
   class PairGranLJ *pair = nullptr;
 
@@ -63,21 +63,25 @@ class FixBaseContact : public Fix {
   std::vector<int> cell_first, cell_disks;
 
   // Per grain, by tag (so that a grain keeps its partners through LAMMPS's sorting and
-  // migration): its reference position in the base's frame when its partners were listed (NaN:
-  // never), how far it may move from there before they are listed again (squared), and the slot
-  // of its partners, if it has any: the disks' image positions at rest (periodic shift
+  // migration): its reference position in the base's frame when its partners were listed, and
+  // the slot of its partners, if it has any: the disks' image positions at rest (periodic shift
   // included), radii and indices in base, `capacity` per slot.
   struct Partner {
     double x, y, radius;
     int disk;
   };
-  // Its inner partners (`inner`, same slot): those within contact range + inner_shell of its
-  // position when they were last selected (inner_x, inner_y), in partner order. While the grain
-  // is within the shell of that position no other partner can touch it, so the force pass tests
-  // only those, and finds the same contacts in the same order.
-  struct Grain {    // as made: never listed (a NaN reference fails every test)
-    double ref_x = std::numeric_limits<double>::quiet_NaN(), ref_y = 0.0, slack_sq = 0.0;
-    double inner_x = 0.0, inner_y = 0.0;
+  // Of those, its inner partners (`inner`, same slot): the ones within contact range +
+  // inner_shell of its position when they were selected, in partner order. While the grain is
+  // within the shell of that position no other partner can touch it: the force pass tests only
+  // those, and finds the same contacts in the same order. They are selected again from its
+  // partners while that position is within skin - inner_shell of the reference, so that a grain
+  // within the shell of it is within the skin of the reference; else it is listed again.
+  // The one test of each step is against (test_x, test_y): the inner partners' position and
+  // the shell, or, for a grain without partners, its reference and how far it may move from it
+  // before it could touch a disk or a disk could come within its skin.
+  struct Grain {    // as made: never listed (a NaN position fails every test)
+    double test_x = std::numeric_limits<double>::quiet_NaN(), test_y = 0.0, test_sq = 0.0;
+    double ref_x = 0.0, ref_y = 0.0;
     double radius = 0.0;    // its radius and type when listed: listed again if they change
     int type = 0, npartners = 0, ninner = 0, slot = -1;
   };
@@ -112,6 +116,7 @@ class FixBaseContact : public Fix {
   void widen();
   void list(int i, Grain &g, double displacement);
   void select_inner(Grain &g, double px, double py);
+  void moved(int i, Grain &g, double displacement);
   void release(Grain &g);
   template <bool CONTACT_ARMS> void compute(int vflag);
   template <bool CONTACT_ARMS> void flush(int contacts, int runs);
