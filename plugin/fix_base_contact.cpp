@@ -280,8 +280,8 @@ void FixBaseContact::widen()
   for (std::vector<Partner> *slots : {&partners, &inner}) {
     std::vector<Partner> laid(slots->size() / capacity * wider);
     for (int s = 0; s < nslots; s++)
-      std::copy(slots->begin() + (size_t) s * capacity, slots->begin() + (size_t) (s + 1) * capacity,
-                laid.begin() + (size_t) s * wider);
+      std::copy(slots->begin() + (size_t) s * capacity,
+                slots->begin() + (size_t) (s + 1) * capacity, laid.begin() + (size_t) s * wider);
     slots->swap(laid);
   }
   capacity = wider;

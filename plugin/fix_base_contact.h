@@ -90,8 +90,8 @@ class FixBaseContact : public Fix {
   std::vector<tagint> local_tags;    // and their tags
   std::vector<Grain> local_state;    // and their state, in that order
   std::vector<int> near;             // this step: those with partners (indices into the three)
-  std::vector<Partner> partners;    // per slot: the grain's partners, `capacity` of them
-  std::vector<Partner> inner;       // per slot: its partners within the inner shell
+  std::vector<Partner> partners;     // per slot: the grain's partners, `capacity` of them
+  std::vector<Partner> inner;        // per slot: its partners within the inner shell
   std::vector<int> free_slots;
   int nslots = 0;
   int capacity = 16;
