@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 
 from analysis import engines, results
+from tests.support import commands
 
 SCENE = [
     "-var",
@@ -43,15 +44,7 @@ USER = "sawtooth-nonroot"
 
 
 def run(cmd, cwd, env=None, timeout=600):
-    proc = subprocess.run(
-        [str(c) for c in cmd],
-        cwd=cwd,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        stdin=subprocess.DEVNULL,
-    )
+    proc = commands.run(cmd, cwd=cwd, env=env, timeout=timeout)
     assert (
         proc.returncode == 0
     ), f"{cmd} failed ({proc.returncode}):\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}"

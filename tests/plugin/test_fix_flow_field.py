@@ -13,7 +13,7 @@ from lammps.formats import AvgChunkFile
 
 from analysis import engines, flow_field, lammps_files, parameters
 from tests.support import decks, scene
-from tests.support.field import balance_frames, bin_frames
+from tests.support.field import balance_frames, bin_frames, block_momentum_changes
 from tests.support.scene import DUMPS, LAMMPS_ENGINES
 
 # 60 grains, 6 cycles of 400 steps, blocks of 2 cycles
@@ -111,17 +111,10 @@ def test_forces_match_the_dump(field_run):
     # Newton's second law, level by level: over a block, impulses and transfers are the change
     # of the level's horizontal momentum between the block's first and last minima (levels
     # assigned there), to round-off
-    g = frames[1]
-    per = (v["cycles"] - v["equilibrate"]) // v["blocks"]
-
-    def momentum(cycle):
-        n = cycle * N
-        iz = np.clip(np.floor(g["y"][n] / 1.2), 0, nl).astype(int)
-        return np.bincount(iz, g["mass"][n] * g["vx"][n], minlength=nl + 1)
-
-    for b in range(v["blocks"]):
-        start = v["equilibrate"] + b * per
-        change = momentum(start + per) - momentum(start)
+    changes = block_momentum_changes(
+        frames[1], N, 1.2, nl, v["equilibrate"], v["cycles"], v["blocks"]
+    )
+    for b, change in enumerate(changes):
         measured = (impulse[b] + transfer[b]).sum(axis=0)
         assert np.allclose(measured, change, rtol=0, atol=1e-9 * np.abs(change).max()), b
         assert np.abs(change).max() > 0.1

@@ -14,7 +14,7 @@ from lammps.formats import AvgChunkFile
 from analysis import flow_field
 from analysis.kernel_files import read_kernel_frames
 from tests.reference import kernel
-from tests.support.field import balance_frames, bin_frames
+from tests.support.field import balance_frames, bin_frames, block_momentum_changes
 
 N = kernel.STEPS_PER_CYCLE
 SCENE = dict(s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2)
@@ -131,16 +131,10 @@ def test_forces_match_the_trajectory(field_runs):
     impulse, base, transfer = (field.forces[:, k] for k in range(3))
     scale = np.abs(impulse).max()
     # Newton's second law, level by level, from the trajectory's minima
-    per = (SCENE["cycles"] - SCENE["equilibrate"]) // SCENE["blocks"]
-
-    def momentum(cycle):
-        n = cycle * N
-        iz = np.clip(np.floor(g["y"][n] / 1.2), 0, nz).astype(int)
-        return np.bincount(iz, g["mass"][n] * g["vx"][n], minlength=nz + 1)
-
-    for b in range(SCENE["blocks"]):
-        start = SCENE["equilibrate"] + b * per
-        change = momentum(start + per) - momentum(start)
+    changes = block_momentum_changes(
+        g, N, 1.2, nz, SCENE["equilibrate"], SCENE["cycles"], SCENE["blocks"]
+    )
+    for b, change in enumerate(changes):
         measured = (impulse[b] + transfer[b]).sum(axis=0)
         assert np.abs(change).max() > 0.1
         assert np.allclose(measured, change, rtol=0, atol=1e-12 * np.abs(change).max()), b

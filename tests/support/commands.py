@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The harness's command line as the tests start it: python3 -m analysis COMMAND ..., with its
-output as text."""
+output as text (and any other command the same way)."""
 
 import subprocess
 import sys
@@ -9,11 +9,10 @@ import sys
 from analysis import engines
 
 
-def analysis(*args, cwd=engines.REPO, timeout=900, env=None) -> subprocess.CompletedProcess:
-    """python3 -m analysis ARGS (each as its string) in cwd, with no input; stdout and stderr as
-    text."""
+def run(cmd, cwd=engines.REPO, timeout=900, env=None) -> subprocess.CompletedProcess:
+    """cmd (each part as its string) in cwd, with no input; stdout and stderr as text."""
     return subprocess.run(
-        [sys.executable, "-m", "analysis", *map(str, args)],
+        [str(c) for c in cmd],
         cwd=cwd,
         env=env,
         capture_output=True,
@@ -21,3 +20,8 @@ def analysis(*args, cwd=engines.REPO, timeout=900, env=None) -> subprocess.Compl
         timeout=timeout,
         stdin=subprocess.DEVNULL,
     )
+
+
+def analysis(*args, cwd=engines.REPO, timeout=900, env=None) -> subprocess.CompletedProcess:
+    """python3 -m analysis ARGS, as run() starts a command."""
+    return run([sys.executable, "-m", "analysis", *args], cwd=cwd, timeout=timeout, env=env)

@@ -77,3 +77,19 @@ def balance_frames(frames, N, dt, dz, nz, nphase, equilibrate, cycles, blocks):
             np.add.at(out[b, 1, 0], after[moved], p[moved])
             np.add.at(out[b, 1, 0], iz[moved], -p[moved])
     return out
+
+
+def block_momentum_changes(frames, N, dz, nz, equilibrate, cycles, blocks):
+    """Newton's second law's side of the balance, from a trajectory alone: per block (rows) and
+    level (columns: nz, then the grains above), the change of the level's horizontal momentum
+    sum m vx between the block's first and last base minimum, the levels assigned at each from
+    y / dz (clamped at 0 and nz) as fix flow/field does."""
+    per = (cycles - equilibrate) // blocks
+
+    def momentum(cycle):
+        n = cycle * N
+        iz = np.clip(np.floor(frames["y"][n] / dz), 0, nz).astype(int)
+        return np.bincount(iz, frames["mass"][n] * frames["vx"][n], minlength=nz + 1)
+
+    starts = [equilibrate + b * per for b in range(blocks)]
+    return np.array([momentum(s + per) - momentum(s) for s in starts])
