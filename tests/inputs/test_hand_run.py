@@ -12,6 +12,7 @@ import subprocess
 import pytest
 
 from analysis import engines, results
+from tests.support import commands
 
 REPO = engines.REPO
 
@@ -51,15 +52,7 @@ def copy(tmp_path):
 
 
 def run(words, cwd, timeout=600):
-    return subprocess.run(
-        [str(w) for w in words],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=engines.mpi_env(),
-        stdin=subprocess.DEVNULL,
-    )
+    return commands.run(words, cwd=cwd, timeout=timeout, env=engines.mpi_env())
 
 
 def test_readme_command_leaves_nothing_but_its_run_directory(copy):

@@ -13,7 +13,12 @@ from lammps.formats import AvgChunkFile
 
 from analysis import engines, flow_field, lammps_files, parameters
 from tests.support import decks, scene
-from tests.support.field import balance_frames, bin_frames, block_momentum_changes
+from tests.support.field import (
+    balance_frames,
+    bin_frames,
+    block_momentum_changes,
+    check_steady_balance,
+)
 from tests.support.scene import DUMPS, LAMMPS_ENGINES
 
 # 60 grains, 6 cycles of 400 steps, blocks of 2 cycles
@@ -143,29 +148,7 @@ def test_the_momentum_balance_of_every_level_closes(engine, tmp_path):
     scene.needs(engine)
     deck = scene.deck_text(before_run=FIELD_FIXES.split("fix moving_field")[0])
     scene.run_scene(tmp_path, deck, engine=engine, **BALANCE_SCENE).check()
-    field = flow_field.Field.load(tmp_path / "field.json")
-    parts = flow_field.level_balance(field)
-    n = field.blocks_done
-    assert n == BALANCE_SCENE["blocks"]
-    total = sum(parts.values())
-    err = total.std(axis=0, ddof=1) / np.sqrt(n)
-    held = flow_field.level_counts(field).mean(axis=0) > 0.1
-    held = np.append(held, False)  # the grains above the levels' grid: none in this scene
-    assert held.sum() >= 6
-
-    def deviations(series):
-        e = series.std(axis=0, ddof=1)[held] / np.sqrt(n)
-        return np.abs(series.mean(axis=0)[held]) / e
-
-    assert deviations(total).max() < 3.0
-    for part in parts:
-        assert deviations(total - parts[part]).max() > 5.0, part
-    assert np.all(err[held] > 0)
-    stress = flow_field.plane_stress(field)
-    gap = stress["contact"] + stress["transfer"] - stress["base_above"]
-    scale = np.abs(stress["contact"]).mean(axis=0)
-    assert np.all(np.abs(gap.mean(axis=0)) <= 3 * gap.std(axis=0, ddof=1) / np.sqrt(n) + 1e-12)
-    assert scale.max() > 0.1 and np.abs(stress["base_above"].mean(axis=0)).max() > 0.1
+    check_steady_balance(flow_field.Field.load(tmp_path / "field.json"), BALANCE_SCENE["blocks"])
 
 
 def test_one_and_two_ranks_agree(tmp_path):

@@ -14,7 +14,12 @@ from lammps.formats import AvgChunkFile
 from analysis import flow_field
 from analysis.kernel_files import read_kernel_frames
 from tests.reference import kernel
-from tests.support.field import balance_frames, bin_frames, block_momentum_changes
+from tests.support.field import (
+    balance_frames,
+    bin_frames,
+    block_momentum_changes,
+    check_steady_balance,
+)
 
 N = kernel.STEPS_PER_CYCLE
 SCENE = dict(s=10, h=2, width=30, cycles=6, equilibrate=2, blocks=2)
@@ -173,25 +178,7 @@ def test_the_momentum_balance_of_every_level_closes(tmp_path):
     above per unit length, within 3 errors."""
     res = kernel.run(tmp_path, field="yes", field_forces="yes", field_nz=14, **BALANCE_SCENE)
     assert res.returncode == 0, res.stderr[-2000:]
-    field = flow_field.Field.load(tmp_path)
-    parts = flow_field.level_balance(field)
-    n = field.blocks_done
-    assert n == BALANCE_SCENE["blocks"]
-    total = sum(parts.values())
-    held = np.append(flow_field.level_counts(field).mean(axis=0) > 0.1, False)
-    assert held.sum() >= 6
-
-    def deviations(series):
-        e = series.std(axis=0, ddof=1)[held] / np.sqrt(n)
-        return np.abs(series.mean(axis=0)[held]) / e
-
-    assert deviations(total).max() < 3.0
-    for part in parts:
-        assert deviations(total - parts[part]).max() > 5.0, part
-    stress = flow_field.plane_stress(field)
-    gap = stress["contact"] + stress["transfer"] - stress["base_above"]
-    assert np.all(np.abs(gap.mean(axis=0)) <= 3 * gap.std(axis=0, ddof=1) / np.sqrt(n) + 1e-12)
-    assert np.abs(stress["base_above"].mean(axis=0)).max() > 0.1
+    check_steady_balance(flow_field.Field.load(tmp_path), BALANCE_SCENE["blocks"])
 
 
 def test_no_field_files_without_the_option(tmp_path):

@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 
+from analysis import flow_field
+
 
 def bin_frames(
     frames, N, w, nx, dz, nz, nphase, equilibrate, cycles, blocks, every=1, amplitude=None
@@ -93,3 +95,32 @@ def block_momentum_changes(frames, N, dz, nz, equilibrate, cycles, blocks):
 
     starts = [equilibrate + b * per for b in range(blocks)]
     return np.array([momentum(s + per) - momentum(s) for s in starts])
+
+
+def check_steady_balance(field, blocks):
+    """A steady state's momentum balance as analysis.flow_field reads it: in every level holding
+    grains the contact, base and transfer parts sum to zero within 3 block errors, and leaving
+    out any one of them misses by more than 5; across every plane the contact and transfer
+    stresses equal the base's force on the levels above, within 3 block errors, and the contacts
+    and the base carry force (the check has teeth)."""
+    parts = flow_field.level_balance(field)
+    n = field.blocks_done
+    assert n == blocks
+    total = sum(parts.values())
+    # the grains above the levels' grid: none in these scenes
+    held = np.append(flow_field.level_counts(field).mean(axis=0) > 0.1, False)
+    assert held.sum() >= 6
+
+    def deviations(series):
+        e = series.std(axis=0, ddof=1)[held] / np.sqrt(n)
+        assert np.all(e > 0)
+        return np.abs(series.mean(axis=0)[held]) / e
+
+    assert deviations(total).max() < 3.0
+    for part in parts:
+        assert deviations(total - parts[part]).max() > 5.0, part
+    stress = flow_field.plane_stress(field)
+    gap = stress["contact"] + stress["transfer"] - stress["base_above"]
+    assert np.all(np.abs(gap.mean(axis=0)) <= 3 * gap.std(axis=0, ddof=1) / np.sqrt(n) + 1e-12)
+    assert np.abs(stress["contact"]).mean(axis=0).max() > 0.1
+    assert np.abs(stress["base_above"].mean(axis=0)).max() > 0.1
