@@ -279,13 +279,18 @@ def profiles_figure(rows, title=None):
         b.legend(fontsize=6 if len(engines) > 1 else 7, loc="best")
     b.axvline(0, color="grey", lw=0.5)
     b.set_xlabel("xy stress (m/τ²)")
+    _block_note(fig, rows, blocks, title, 110)
+    return fig
+
+
+def _block_note(fig, rows, blocks, title, width):
+    """The figure's title: its run's (or the given one) and what its error bars are."""
     note = (
         f"error bars: ±1 standard error of the {blocks} block values of one run (reblocked; "
         "unchecked by replicas: a lower bound)"
     )
     head = title or (rows[0]["title"] if rows else "")
-    fig.suptitle(textwrap.fill(f"{head}; {note}", 110), fontsize=7)
-    return fig
+    fig.suptitle(textwrap.fill(f"{head}; {note}", width), fontsize=7)
 
 
 def profile_rows(field, min_count=0.5, beside=None):
@@ -411,12 +416,7 @@ def phase_stress_figure(rows, title=None):
         image, ax=b, label=f"contact xy stress, clipped at ±{limit:.2g} (m/τ²)", shrink=0.9
     )
     blocks = int(rows[0]["blocks"]) if rows else 0
-    note = (
-        f"error bars: ±1 standard error of the {blocks} block values of one run (reblocked; "
-        "unchecked by replicas: a lower bound)"
-    )
-    head = title or (rows[0]["title"] if rows else "")
-    fig.suptitle(textwrap.fill(f"{head}; {note}", 120), fontsize=7)
+    _block_note(fig, rows, blocks, title, 120)
     return fig
 
 
