@@ -46,24 +46,12 @@ class Field:
         if path.is_dir():
             path = path / "field.json"
         meta = json.loads(path.read_text())
-        sums = np.load(path.parent / meta["data"]["file"])
-        if tuple(meta["data"]["quantities"]) != QUANTITIES:
-            raise ValueError(f"{path}: quantities {meta['data']['quantities']}, not {QUANTITIES}")
-        if list(sums.shape) != list(meta["data"]["shape"]):
-            raise ValueError(
-                f"{path}: the data has shape {sums.shape}, the description says "
-                f"{meta['data']['shape']} (a file of another write?)"
-            )
+        sums = _described_array(path, meta["data"], QUANTITIES, "the data has", "quantities")
         forces = None
         if meta.get("forces"):
-            forces = np.load(path.parent / meta["forces"]["file"])
-            if tuple(meta["forces"]["quantities"]) != FORCE_QUANTITIES:
-                raise ValueError(f"{path}: force quantities {meta['forces']['quantities']}")
-            if list(forces.shape) != list(meta["forces"]["shape"]):
-                raise ValueError(
-                    f"{path}: the forces have shape {forces.shape}, the description says "
-                    f"{meta['forces']['shape']} (a file of another write?)"
-                )
+            forces = _described_array(
+                path, meta["forces"], FORCE_QUANTITIES, "the forces have", "force quantities"
+            )
         return cls(meta, sums, forces)
 
     def __getitem__(self, name) -> np.ndarray:
@@ -93,6 +81,20 @@ class Field:
     def steps(self) -> np.ndarray:
         """Steps per block in each phase bin, shape (phase,)."""
         return self.meta["block_cycles"] * np.asarray(self.meta["phase_steps"], float)
+
+
+def _described_array(path, entry, quantities, what, label) -> np.ndarray:
+    """The .npy beside field.json (path) that its entry (file, quantities, shape) describes;
+    ValueError if its quantities or its shape are not the description's."""
+    array = np.load(path.parent / entry["file"])
+    if tuple(entry["quantities"]) != quantities:
+        raise ValueError(f"{path}: {label} {entry['quantities']}, not {quantities}")
+    if list(array.shape) != list(entry["shape"]):
+        raise ValueError(
+            f"{path}: {what} shape {array.shape}, the description says "
+            f"{entry['shape']} (a file of another write?)"
+        )
+    return array
 
 
 def level_flows(field: Field) -> np.ndarray:
