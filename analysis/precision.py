@@ -354,8 +354,10 @@ def decide(point: PointEstimate, ended, target: Target, floor: int) -> Decision:
     LOOK_GROWTH times their length) while they can still double within the cap, then replicas are
     added as their scatter needs, R (error / target)^2 (uncertainty.plan_replicas' rule). Added
     replicas at most double them at a time (a projection from short runs is rough). Never more
-    than max_replicas: beyond, 'cap', once every replica has reached its cap, or at once where
-    HOPELESS times that many would be needed."""
+    than max_replicas: beyond, 'cap', once every replica has ended where it could not go on (its
+    cap, or near it), or at once where HOPELESS times that many would be needed. Replicas that all
+    ended short of that (a Slurm task ends its replica where the rule judges while its siblings
+    wait for the node) are followed by new replicas, never judged as if at their cap."""
     r = point.replicas
     ended = list(ended)
     cap = target.max_cycles
@@ -386,9 +388,13 @@ def decide(point: PointEstimate, ended, target: Target, floor: int) -> Decision:
     start = float(np.mean([run.overall.start for run in runs]))
     measured = float(np.mean([run.overall.n for run in runs]))
     grow = (comb.error / goal) ** 2
+    longest = max(run.cycles for run in point.runs)
     if comb.converged and comb.consistent:
         need = start + measured * grow
-        if need <= cap and not everyone_ended:
+        # replicas that all ended before the length they need (a Slurm task ends its replica
+        # where the rule judges while its siblings wait for the node) cannot go on: new ones can
+        early = need <= cap
+        if early and not everyone_ended:
             look = min(cap, max(again, math.ceil(need)))
             return Decision(
                 "wait",
@@ -396,27 +402,32 @@ def decide(point: PointEstimate, ended, target: Target, floor: int) -> Decision:
                 f"{what}: error {comb.error:.3g}; {look} cycles each reach {goal:.3g}",
                 look,
             )
-        wanted = math.ceil(r * (need - start) / max(cap - start, 1.0))
-        why = f"{what}: {need:.0f} cycles each would be needed, above the cap {cap}"
+        wanted, per = math.ceil(r * (need - start) / max(cap - start, 1.0)), cap
+        why = f"{what}: {need:.0f} cycles each would be needed, " + (
+            f"the replicas ended at {longest}" if early else f"above the cap {cap}"
+        )
     else:
-        longest = max(run.cycles for run in point.runs)
-        if 2 * longest <= cap and not everyone_ended:
+        early = 2 * longest <= cap
+        if early and not everyone_ended:
             return Decision(
                 "wait",
                 r,
                 f"{what}: {comb.reason or 'not converged'}; the replicas go on ({longest} cycles)",
                 again,
             )
-        wanted = math.ceil(r * grow)
+        wanted, per = math.ceil(r * grow), longest
         why = f"{what}: {comb.reason or 'not converged'} at {longest} cycles"
     wanted = max(wanted, r + 1)
     clearly = wanted > HOPELESS * target.max_replicas
-    if wanted > target.max_replicas and (everyone_ended or clearly or r >= target.max_replicas):
+    # every replica ended where it could not go on (at or near its cap): more of the same length
+    # are all that is left
+    stuck = everyone_ended and not early
+    if wanted > target.max_replicas and (stuck or clearly or r >= target.max_replicas):
         return Decision(
             "cap",
             r,
             f"unreachable within the caps: {what} error {comb.error:.3g} > target {goal:.3g}; "
-            f"{why}; {wanted} replicas of {cap} cycles needed > --max-replicas {target.max_replicas}",
+            f"{why}; {wanted} replicas of {per} cycles needed > --max-replicas {target.max_replicas}",
         )
     # a projection from short runs is rough: at most double the replicas at a time, and look
     # again once the new ones have run their first cycles

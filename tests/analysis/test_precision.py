@@ -231,6 +231,24 @@ def test_replicas_that_disagree_go_on_while_they_can_double_then_more_are_added(
     assert d.action == "add" and d.replicas == min(max(math.ceil(4 * grow), 5), 8)
 
 
+def test_replicas_that_all_ended_early_are_followed_by_new_ones_not_capped():
+    # 4 replicas ended at their first look (202 cycles; a Slurm task ends its own there while its
+    # siblings wait for the node), disagreeing: 22 replicas of that length would be needed, more
+    # than 16, but longer ones can still run, so the rule adds replicas; at their cap it gives up
+    t = p.Target(0.05, max_cycles=3000)
+    runs = [run(m, error=0.01, measured=102) for m in (0.0, 0.15, 0.3, -0.15)]
+    d = p.decide(point_of(*runs), [True] * 4, t, floor=100)
+    assert (d.action, d.replicas) == ("add", 8) and "22 replicas projected" in d.reason
+    late = [run(r.overall.mean, error=0.01, measured=2900) for r in runs]
+    d = p.decide(point_of(*late), [True] * 4, t, floor=100)
+    assert d.action == "cap" and "replicas of 3000 cycles needed > --max-replicas 16" in d.reason
+    # converged and agreeing, ended before the length the error needs: more replicas, and the
+    # reason says where they ended
+    short = [run(error=0.12, measured=102)] * 4  # combined 0.06
+    d = p.decide(point_of(*short), [True] * 4, t, floor=100)
+    assert d.action == "add" and "the replicas ended at 202" in d.reason
+
+
 def test_every_replica_at_its_cap_without_the_target_adds_replicas():
     pt = point_of(*[run(error=0.01, measured=600)] * 4)
     d = p.decide(pt, [True] * 4, p.Target(0.004, max_cycles=700), floor=100)
