@@ -15,10 +15,13 @@ import ctypes
 import json
 import os
 import re
+import shutil
 import signal as signals
 import socket
 import subprocess
+import tempfile
 import time
+import weakref
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -88,18 +91,31 @@ def paths() -> dict:
 MPI_LAUNCHERS = ("mpirun", "mpiexec", "orterun", "srun")
 
 
-def mpi_env(cmd=None) -> dict:
+def mpi_env(cmd=None, session=None) -> dict:
     """The environment of an engine's process; for cmd, a command that starts one rank without an
     MPI launcher (an Open MPI singleton), also ess_singleton_isolated: no helper daemon (orted),
-    which only MPI_Comm_spawn would use, is forked for it (about 0.1 s of CPU per process)."""
+    which only MPI_Comm_spawn would use, is forked for it (about 0.1 s of CPU per process).
+    session: a directory of the process's own for Open MPI's session files (orte_tmpdir_base).
+    Processes that share one (/tmp by default) race on its top directory, which each removes at
+    its end when it looks empty: one starting just then fails in MPI_Init ("A call to mkdir was
+    unable to create the desired directory"), as replicas and tests started side by side on a
+    busy machine do."""
     env = dict(os.environ)
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
     env.setdefault("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
+    if session is not None:
+        env.setdefault("OMPI_MCA_orte_tmpdir_base", str(session))
     if cmd and Path(str(cmd[0])).name not in MPI_LAUNCHERS:
         env.setdefault("OMPI_MCA_ess_singleton_isolated", "1")
     return env
+
+
+def session_dir() -> str:
+    """A new directory for one process's Open MPI session files (mpi_env), in the system's
+    temporary directory (shared-memory files belong on a local disk, not beside the outputs)."""
+    return tempfile.mkdtemp(prefix="sawtooth-mpi-")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -206,6 +222,7 @@ def execute(cmd, cwd, timeout=None, env=None) -> Run:
     comes back with timed_out set."""
     cwd = Path(cwd)
     start = time.time()
+    session = session_dir()
     try:
         proc = subprocess.run(
             [str(c) for c in cmd],
@@ -213,7 +230,7 @@ def execute(cmd, cwd, timeout=None, env=None) -> Run:
             capture_output=True,
             text=True,
             timeout=timeout,
-            env=env or mpi_env(cmd),
+            env=env or mpi_env(cmd, session),
             stdin=subprocess.DEVNULL,
             errors="replace",
         )
@@ -229,6 +246,8 @@ def execute(cmd, cwd, timeout=None, env=None) -> Run:
             time.time() - start,
             timed_out=True,
         )
+    finally:
+        shutil.rmtree(session, ignore_errors=True)
 
 
 try:
@@ -252,18 +271,26 @@ def _death_signal(parent):
 
 def start(cmd, cwd: Path, output: Path) -> subprocess.Popen:
     """Starts cmd in the background, stdout and stderr into the file output, in its own process
-    group (stop() ends mpirun and its ranks together) that dies with this process."""
+    group (stop() ends mpirun and its ranks together) that dies with this process. Its Open MPI
+    session directory (mpi_env) goes with the Popen object, or at this process's exit."""
+    session = session_dir()
     with open(output, "wb") as out:
-        return subprocess.Popen(
-            [str(c) for c in cmd],
-            cwd=cwd,
-            stdout=out,
-            stderr=subprocess.STDOUT,
-            stdin=subprocess.DEVNULL,
-            env=mpi_env(cmd),
-            start_new_session=True,
-            preexec_fn=_death_signal(os.getpid()),
-        )
+        try:
+            proc = subprocess.Popen(
+                [str(c) for c in cmd],
+                cwd=cwd,
+                stdout=out,
+                stderr=subprocess.STDOUT,
+                stdin=subprocess.DEVNULL,
+                env=mpi_env(cmd, session),
+                start_new_session=True,
+                preexec_fn=_death_signal(os.getpid()),
+            )
+        except OSError:
+            shutil.rmtree(session, ignore_errors=True)
+            raise
+    weakref.finalize(proc, shutil.rmtree, session, True)
+    return proc
 
 
 def stop(proc, grace=5.0):

@@ -7,6 +7,7 @@ and timed out; non_finite, which no short scene reaches before another check sto
 message formats both engines print."""
 
 import argparse
+from pathlib import Path
 
 import pytest
 
@@ -72,6 +73,27 @@ def test_a_killed_and_a_timed_out_process(tmp_path):
     assert killed.ending.kind == "killed" and "signal 9" in killed.ending.message
     slow = engine("launcher").run_scene({**TINY, "cycles": 100000}, tmp_path / "slow", timeout=2)
     assert slow.timed_out and slow.ending.kind == "timeout"
+
+
+def test_every_process_has_its_own_mpi_session_directory_removed_after_it(tmp_path):
+    # side by side, processes sharing Open MPI's session directory race on its top directory
+    # (one fails in MPI_Init): each gets one of its own, gone once the process is
+    show = 'test -d "$OMPI_MCA_orte_tmpdir_base" && echo "$OMPI_MCA_orte_tmpdir_base"'
+    runs = [engines.execute(["sh", "-c", show], tmp_path) for _ in range(2)]
+    dirs = [r.stdout.strip() for r in runs]
+    assert all(r.returncode == 0 for r in runs) and len(set(dirs)) == 2
+    procs = [engines.start(["sh", "-c", show], tmp_path, tmp_path / f"out{k}") for k in range(2)]
+    for p in procs:
+        p.wait()
+    dirs += [(tmp_path / f"out{k}").read_text().strip() for k in range(2)]
+    assert len(set(dirs)) == 4 and all(d for d in dirs)
+    del p, procs
+    assert not any(Path(d).exists() for d in dirs)
+
+
+def test_a_users_own_mpi_session_directory_stands(monkeypatch):
+    monkeypatch.setenv("OMPI_MCA_orte_tmpdir_base", "/scratch/mine")
+    assert engines.mpi_env(["lmp"], "/tmp/x")["OMPI_MCA_orte_tmpdir_base"] == "/scratch/mine"
 
 
 # the formats of the non_finite stops (plugin/fix_flow_strata.cpp, reference/src/integrator.cpp)
