@@ -94,27 +94,31 @@ def read_sphere_data(path) -> dict:
     return out
 
 
-def write_sphere_data(path, box, atoms, ntypes=2):
-    """Writes a 2D atom_style sphere data file.
+def write_sphere_data(path, box, atoms, ntypes=2, zbox=(-0.5, 0.5)):
+    """Writes an atom_style sphere data file, 2D (z = 0) unless the atoms say otherwise.
 
-    box = (xlo, xhi, ylo, yhi); atoms = list of dicts with id, type, d (diameter), x, y and
-    optional m (mass, default d^2 as in docs/model.md), vx, vy, omega."""
+    box = (xlo, xhi, ylo, yhi), zbox = (zlo, zhi); atoms = list of dicts with id, type,
+    d (diameter), x, y and optional z, m (mass, default d^2 as in docs/model.md), vx, vy, vz,
+    omega (about z, or a 3-vector)."""
     xlo, xhi, ylo, yhi = box
+    zlo, zhi = zbox
     out = [
         f"sawtooth test configuration\n\n{len(atoms)} atoms\n{ntypes} atom types\n",
-        f"{xlo!r} {xhi!r} xlo xhi\n{ylo!r} {yhi!r} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n",
+        f"{xlo!r} {xhi!r} xlo xhi\n{ylo!r} {yhi!r} ylo yhi\n{zlo!r} {zhi!r} zlo zhi\n\n"
+        "Atoms # sphere\n\n",
     ]
     for a in atoms:
         d = a["d"]
         m = a.get("m", d * d)
         density = m / (4.0 / 3.0 * np.pi * (d / 2) ** 3)  # LAMMPS converts with the 3D volume
-        out.append(f"{a['id']} {a['type']} {d!r} {density!r} {a['x']!r} {a['y']!r} 0.0\n")
+        z = float(a.get("z", 0.0))
+        out.append(f"{a['id']} {a['type']} {d!r} {density!r} {a['x']!r} {a['y']!r} {z!r}\n")
     out.append("\nVelocities\n\n")
     for a in atoms:
-        out.append(
-            f"{a['id']} {a.get('vx', 0.0)!r} {a.get('vy', 0.0)!r} 0.0 0.0 0.0 "
-            f"{a.get('omega', 0.0)!r}\n"
-        )
+        w = a.get("omega", 0.0)
+        w = (0.0, 0.0, w) if np.ndim(w) == 0 else tuple(w)
+        v = (a.get("vx", 0.0), a.get("vy", 0.0), a.get("vz", 0.0))
+        out.append(f"{a['id']} " + " ".join(repr(float(c)) for c in (*v, *w)) + "\n")
     Path(path).write_text("".join(out))
 
 

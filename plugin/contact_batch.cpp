@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* The contact engine (contact_batch.h): batches, the law's vectorised loop with its limit checks,
-   the limit stops, and the pair style's pass over a half neighbour list. */
+   the limit stops, and the pair style's passes over a half neighbour list (2D batched, 3D pair
+   by pair). */
 
 #include "contact_batch.h"
 
@@ -16,6 +17,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 using namespace LAMMPS_NS;
 
@@ -138,12 +140,12 @@ template bool ContactBatch::evaluate<false, false, true>(int, const ContactCoeff
 // A state that is not finite breaks the limits too (a NaN distance is no distance): it is named
 // for what it is, before any limit.
 [[noreturn]] static void non_finite_stop(Error *error, const char *who, tagint a, tagint b,
-                                         double rsq, double dvx, double dvy, bigint step)
+                                         double rsq, const std::string &dv, bigint step)
 {
   stop_one(error, FLERR,
            fmt::format("[non_finite] {}: atoms {} and {} on step {}: squared distance {}, "
-                       "relative velocity ({}, {}): the state is not finite (the run is unstable)",
-                       who, a, b, step, rsq, dvx, dvy));
+                       "relative velocity ({}): the state is not finite (the run is unstable)",
+                       who, a, b, step, rsq, dv));
 }
 
 void ContactBatch::limit_stop(Error *error, const char *who, int runs, const ContactLimits &limits,
@@ -153,7 +155,8 @@ void ContactBatch::limit_stop(Error *error, const char *who, int runs, const Con
   for (int k = 0; k < runs; k++)
     for (const int i = run_atom[k]; c < run_end[k]; c++)
       if (!std::isfinite(rsq[c]) || !std::isfinite(dvx[c]) || !std::isfinite(dvy[c]))
-        non_finite_stop(error, who, tag[i], partner_tag[j[c]], rsq[c], dvx[c], dvy[c], step);
+        non_finite_stop(error, who, tag[i], partner_tag[j[c]], rsq[c],
+                        fmt::format("{}, {}", dvx[c], dvy[c]), step);
   c = 0;
   for (int k = 0; k < runs; k++)
     for (const int i = run_atom[k]; c < run_end[k]; c++) {
@@ -197,6 +200,10 @@ template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void ListContacts::s
   pass[0][1] = &ListContacts::run<0, 1, DAMPING, TANGENTIAL, CONTACT_ARMS>;
   pass[1][0] = &ListContacts::run<1, 0, DAMPING, TANGENTIAL, CONTACT_ARMS>;
   pass[1][1] = &ListContacts::run<1, 1, DAMPING, TANGENTIAL, CONTACT_ARMS>;
+  pass_3d[0][0] = &ListContacts::run_3d<0, 0, DAMPING, TANGENTIAL, CONTACT_ARMS>;
+  pass_3d[0][1] = &ListContacts::run_3d<0, 1, DAMPING, TANGENTIAL, CONTACT_ARMS>;
+  pass_3d[1][0] = &ListContacts::run_3d<1, 0, DAMPING, TANGENTIAL, CONTACT_ARMS>;
+  pass_3d[1][1] = &ListContacts::run_3d<1, 1, DAMPING, TANGENTIAL, CONTACT_ARMS>;
 }
 
 void ListContacts::compute(const HalfList &pairs, const ContactLaws &coefficients,
@@ -207,6 +214,106 @@ void ListContacts::compute(const HalfList &pairs, const ContactLaws &coefficient
   limits = checks;
   tally = tallies;
   (this->*pass[tally ? 1 : 0][force->newton_pair ? 1 : 0])();
+}
+
+void ListContacts::compute_3d(const HalfList &pairs, const ContactLaws &coefficients,
+                              const ContactLimits &checks, const ContactTally *tallies)
+{
+  list = pairs;
+  laws = coefficients;
+  limits = checks;
+  tally = tallies;
+  (this->*pass_3d[tally ? 1 : 0][force->newton_pair ? 1 : 0])();
+}
+
+// The 3D pass, pair by pair: each contact inside its cutoff through the law, its limits checked
+// as it is met (a state that is not finite first), its forces and torques added at once.
+template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+void ListContacts::run_3d()
+{
+  using Triple = double[3];
+  const Triple *x = (const Triple *) atom->x[0];
+  const Triple *v = (const Triple *) atom->v[0];
+  const Triple *omega = (const Triple *) atom->omega[0];
+  Triple *f = (Triple *) atom->f[0];
+  Triple *torque = (Triple *) atom->torque[0];
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const double overlap_sq = limits.overlap_sq, step_sq = limits.step_sq;
+  for (int ii = 0; ii < list.inum; ii++) {
+    const int i = list.ilist[ii];
+    const int *jlist = list.firstneigh[i];
+    const int jnum = list.numneigh[i];
+    const ContactCoeffs *coeffs_i = laws.one ? nullptr : &laws.table[type[i] * laws.stride];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], radi = radius[i];
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0, txi = 0.0, tyi = 0.0, tzi = 0.0;
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      const double sigma = radi + radius[j];
+      if (rsq >= CUTOFF_SQ_FACTOR * sigma * sigma) continue;
+      const ContactState3 state{dx,
+                                dy,
+                                dz,
+                                rsq,
+                                v[i][0] - v[j][0],
+                                v[i][1] - v[j][1],
+                                v[i][2] - v[j][2],
+                                TANGENTIAL ? omega[i][0] : 0.0,
+                                TANGENTIAL ? omega[i][1] : 0.0,
+                                TANGENTIAL ? omega[i][2] : 0.0,
+                                TANGENTIAL ? omega[j][0] : 0.0,
+                                TANGENTIAL ? omega[j][1] : 0.0,
+                                TANGENTIAL ? omega[j][2] : 0.0,
+                                radi,
+                                radius[j]};
+      const double vdot = state.dvx * dx + state.dvy * dy + state.dvz * dz;
+      if (!std::isfinite(rsq) || !std::isfinite(vdot))
+        non_finite_stop(error, who, tag[i], tag[j], rsq,
+                        fmt::format("{}, {}, {}", state.dvx, state.dvy, state.dvz),
+                        update->ntimestep);
+      if (overlaps(rsq, sigma, overlap_sq))
+        overlap_stop(error, who, tag[i], tag[j], std::sqrt(rsq), sigma, limits, update->ntimestep);
+      if (too_fast_vdot(vdot, rsq, sigma, step_sq))
+        step_stop(error, who, tag[i], tag[j], vdot / std::sqrt(rsq), sigma, limits,
+                  update->ntimestep);
+      const ContactCoeffs &coeffs = laws.one ? *laws.one : coeffs_i[type[j]];
+      const ContactForce3 c = contact_force_3d<DAMPING, TANGENTIAL, CONTACT_ARMS>(state, coeffs);
+      fxi += c.fx;
+      fyi += c.fy;
+      fzi += c.fz;
+      if (TANGENTIAL) {
+        txi += c.tix;
+        tyi += c.tiy;
+        tzi += c.tiz;
+      }
+      if (NEWTON || j < nlocal) {
+        f[j][0] -= c.fx;
+        f[j][1] -= c.fy;
+        f[j][2] -= c.fz;
+        if (TANGENTIAL) {
+          torque[j][0] += c.tjx;
+          torque[j][1] += c.tjy;
+          torque[j][2] += c.tjz;
+        }
+      }
+      if (EVFLAG) {
+        const double evdwl = tally->energy ? lj_energy(sigma * sigma, rsq, coeffs.eps) : 0.0;
+        tally->add(tally->owner, i, j, nlocal, NEWTON, evdwl, c.fx, c.fy, c.fz, dx, dy, dz);
+      }
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    f[i][2] += fzi;
+    if (TANGENTIAL) {
+      torque[i][0] += txi;
+      torque[i][1] += tyi;
+      torque[i][2] += tzi;
+    }
+  }
 }
 
 // The first pass, over the list: each atom's partners inside their cutoff, into the batch.
@@ -351,8 +458,8 @@ template <int EVFLAG, int NEWTON, bool TANGENTIAL> void ListContacts::scatter(in
         const double sigma = batch.radius_i[c] + batch.radius_j[c];
         const double eps = laws.one ? laws.one->eps : batch.eps[c];
         const double evdwl = tally->energy ? lj_energy(sigma * sigma, batch.rsq[c], eps) : 0.0;
-        tally->add(tally->owner, i, j, nlocal, NEWTON, evdwl, fx[c], fy[c], batch.dx[c],
-                   batch.dy[c]);
+        tally->add(tally->owner, i, j, nlocal, NEWTON, evdwl, fx[c], fy[c], 0.0, batch.dx[c],
+                   batch.dy[c], 0.0);
       }
     }
     f[i][0] += fxi;

@@ -74,7 +74,7 @@ struct HalfList {
 // Where each contact's energy and virial go: the pair style's tallies (owner is the style).
 struct ContactTally {
   void (*add)(void *owner, int i, int j, int nlocal, int newton, double evdwl, double fx, double fy,
-              double dx, double dy);
+              double fz, double dx, double dy, double dz);
   void *owner;
   bool energy;    // evdwl computed (else 0)
 };
@@ -85,6 +85,8 @@ struct ContactTally {
 // and scatter the forces into atom->f and atom->torque. Every contact does the IEEE operations
 // of a pair-by-pair loop, and the scatter adds them in its order, so the forces are that loop's
 // bit for bit.
+// In 3D (compute_3d) the contacts are evaluated pair by pair, with the 3D law of contact_law.h:
+// the 2D passes are left as they are.
 class ListContacts : protected LAMMPS_NS::Pointers {
  public:
   ListContacts(LAMMPS_NS::LAMMPS *lmp, const char *who);
@@ -92,6 +94,9 @@ class ListContacts : protected LAMMPS_NS::Pointers {
   // tally: nullptr on a step without energy or virial per contact
   void compute(const HalfList &list, const ContactLaws &laws, const ContactLimits &limits,
                const ContactTally *tally);
+  // the same for spheres in 3D (omega and torque 3-vectors)
+  void compute_3d(const HalfList &list, const ContactLaws &laws, const ContactLimits &limits,
+                  const ContactTally *tally);
 
  private:
   const char *who;    // the style, named in its stops
@@ -102,11 +107,13 @@ class ListContacts : protected LAMMPS_NS::Pointers {
   const ContactTally *tally = nullptr;
 
   using Pass = void (ListContacts::*)();
-  Pass pass[2][2];    // [tally][newton]
+  Pass pass[2][2];       // [tally][newton]
+  Pass pass_3d[2][2];    // the same in 3D
   template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void select();
   template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void run();
   template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
   void flush(int contacts, int runs);
+  template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void run_3d();
   template <bool TANGENTIAL> void gather(int runs);
   template <int EVFLAG, int NEWTON, bool TANGENTIAL> void scatter(int runs);
 };

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* The grain contact law of Levanon & Rapaport (2001) as a pure function: LJ repulsion cut at
-   2^(1/6) sigma_ij, normal viscous damping, Coulomb-capped viscous tangential force with rotation.
-   Shared by the pair style's inner loop and its single(); see docs/model.md for every sign. */
+   2^(1/6) sigma_ij, normal viscous damping, Coulomb-capped viscous tangential force with rotation,
+   for disks in the xy plane and for spheres in 3D. Shared by the pair style's inner loops and its
+   single(); see docs/model.md for every sign. */
 
 #ifndef SAWTOOTH_CONTACT_LAW_H
 #define SAWTOOTH_CONTACT_LAW_H
@@ -104,6 +105,83 @@ inline ContactForce contact_force(const ContactState &s, const ContactCoeffs &c)
   return out;
 }
 
+// The same law for spheres in 3D (dimension 3): the relative geometry and kinematics of one
+// pair, i minus j, with the angular velocities as 3-vectors.
+struct ContactState3 {
+  double dx, dy, dz, rsq;                 // r_ij = r_i - r_j and its square
+  double dvx, dvy, dvz;                   // v_ij = v_i - v_j
+  double wix, wiy, wiz, wjx, wjy, wjz;    // omega_i, omega_j
+  double radius_i, radius_j;              // sigma_i/2, sigma_j/2
+};
+
+struct ContactForce3 {
+  double fx, fy, fz;                      // force on i (on j: the opposite)
+  double tix, tiy, tiz, tjx, tjy, tjz;    // torques on i and on j
+  double f_normal;                        // f_r + f_n along n, positive = repulsive
+  double f_tangential;                    // |f_t|
+  double slip;                            // |v_t|
+};
+
+// The full contact in 3D. Caller guarantees rsq < CUTOFF_SQ_FACTOR sigma_ij^2. The slip is the
+// relative velocity of the contact points, v_t = v_ij - (v_ij . n) n - (a_i omega_i + a_j omega_j)
+// x n; f_t = -min(mu |f_normal|, gamma_s |v_t|) v_t / |v_t| (0 at v_t = 0); the torques are
+// -a_i n x f_t on i and -a_j n x f_t on j. With omega along z and everything in the xy plane it
+// is the 2D law (docs/model.md).
+template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+inline ContactForce3 contact_force_3d(const ContactState3 &s, const ContactCoeffs &c)
+{
+  ContactForce3 out{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const double sigma = s.radius_i + s.radius_j;
+  const double r = std::sqrt(s.rsq);
+  const double rinv = 1.0 / r;
+  const double nx = s.dx * rinv, ny = s.dy * rinv, nz = s.dz * rinv;
+  const double vn = s.dvx * nx + s.dvy * ny + s.dvz * nz;
+
+  double f_normal = lj_force(sigma * sigma, rinv, c.eps);
+  if (DAMPING) f_normal -= c.gamma_n * vn;
+  out.f_normal = f_normal;
+  out.fx = f_normal * nx;
+  out.fy = f_normal * ny;
+  out.fz = f_normal * nz;
+
+  if (TANGENTIAL) {
+    double arm_i, arm_j;
+    if (CONTACT_ARMS) {
+      arm_i = r * s.radius_i / sigma;
+      arm_j = r - arm_i;
+    } else {
+      arm_i = s.radius_i;
+      arm_j = s.radius_j;
+    }
+    // w = a_i omega_i + a_j omega_j; v_t = v_ij - vn n - w x n
+    const double wx = arm_i * s.wix + arm_j * s.wjx;
+    const double wy = arm_i * s.wiy + arm_j * s.wjy;
+    const double wz = arm_i * s.wiz + arm_j * s.wjz;
+    const double vtx = s.dvx - vn * nx - (wy * nz - wz * ny);
+    const double vty = s.dvy - vn * ny - (wz * nx - wx * nz);
+    const double vtz = s.dvz - vn * nz - (wx * ny - wy * nx);
+    const double slip = std::sqrt(vtx * vtx + vty * vty + vtz * vtz);
+    // -min(mu |f_normal|, gamma_s |v_t|) along v_t / |v_t|
+    const double ft = capped_tangential(slip, f_normal, c.gamma_s, c.mu);
+    const double scale = slip > 0.0 ? ft / slip : 0.0;    // f_t = scale v_t
+    const double ftx = scale * vtx, fty = scale * vty, ftz = scale * vtz;
+    out.slip = slip;
+    out.f_tangential = -ft;
+    out.fx += ftx;
+    out.fy += fty;
+    out.fz += ftz;
+    // n x f_t, then the arms
+    const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+    out.tix = -arm_i * cx;
+    out.tiy = -arm_i * cy;
+    out.tiz = -arm_i * cz;
+    out.tjx = -arm_j * cx;
+    out.tjy = -arm_j * cy;
+    out.tjz = -arm_j * cz;
+  }
+  return out;
+}
+
 // The two limits of a contact: closer than overlap_limit sigma_ij (written as 'not at least' so
 // that a NaN distance breaks it), and moved by more than step_limit sigma_ij in one step.
 inline bool overlaps(double rsq, double sigma, double overlap_sq)
@@ -111,11 +189,16 @@ inline bool overlaps(double rsq, double sigma, double overlap_sq)
   return !(rsq >= overlap_sq * (sigma * sigma));
 }
 
+// the step limit from vdot = v_ij . r_ij, in 2D or 3D
+inline bool too_fast_vdot(double vdot, double rsq, double sigma, double step_sq)
+{
+  return vdot * vdot > step_sq * (sigma * sigma) * rsq;
+}
+
 inline bool too_fast(double dx, double dy, double rsq, double dvx, double dvy, double sigma,
                      double step_sq)
 {
-  const double vdot = dvx * dx + dvy * dy;
-  return vdot * vdot > step_sq * (sigma * sigma) * rsq;
+  return too_fast_vdot(dvx * dx + dvy * dy, rsq, sigma, step_sq);
 }
 
 }    // namespace Sawtooth

@@ -129,7 +129,11 @@ void PairGranLJ::compute(int eflag, int vflag)
       : Sawtooth::HalfList{list->inum, list->ilist, list->numneigh, list->firstneigh};
   const Sawtooth::ContactLaws laws{table.data(), atom->ntypes + 1, one_law ? &common_law : nullptr};
   const Sawtooth::ContactTally tallies{&PairGranLJ::tally, this, eflag_either != 0};
-  contacts.compute(pairs, laws, limits(), evflag ? &tallies : nullptr);
+  // one branch per step, outside the pair loops: the 2D pass is as it was
+  if (three_d)
+    contacts.compute_3d(pairs, laws, limits(), evflag ? &tallies : nullptr);
+  else
+    contacts.compute(pairs, laws, limits(), evflag ? &tallies : nullptr);
   if (vflag_fdotr) virial_fdotr_compute();
   if (eflag_global) {
     bigint listed = 0;
@@ -140,10 +144,10 @@ void PairGranLJ::compute(int eflag, int vflag)
 
 // A contact's energy and virial, through the Pair tallies (protected: the batches call this).
 void PairGranLJ::tally(void *self, int i, int j, int nlocal, int newton, double evdwl, double fx,
-                       double fy, double dx, double dy)
+                       double fy, double fz, double dx, double dy, double dz)
 {
-  static_cast<PairGranLJ *>(self)->ev_tally_xyz(i, j, nlocal, newton, evdwl, 0.0, fx, fy, 0.0, dx,
-                                                dy, 0.0);
+  static_cast<PairGranLJ *>(self)->ev_tally_xyz(i, j, nlocal, newton, evdwl, 0.0, fx, fy, fz, dx,
+                                                dy, dz);
 }
 
 Sawtooth::ContactLimits PairGranLJ::limits() const
@@ -251,12 +255,14 @@ void PairGranLJ::coeff(int narg, char **arg)
 
 void PairGranLJ::init_style()
 {
-  if (domain->dimension != 2)
-    error->all(FLERR, "{} is for 2D granular layers: use 'dimension 2' (and fix enforce2d)", STYLE);
+  three_d = domain->dimension == 3;
   // per-atom attributes, not Atom::sphere_flag (gone after 2021): works on every LAMMPS version
   if (!(atom->radius_flag && atom->rmass_flag && atom->omega_flag && atom->torque_flag))
-    error->all(FLERR, "{} needs per-atom radius, rmass, omega and torque: use 'atom_style sphere'",
-               STYLE);
+    error->all(FLERR,
+               "{} needs per-atom radius, rmass, omega and torque (dimension {}: {}): use "
+               "'atom_style sphere'",
+               STYLE, domain->dimension,
+               three_d ? "omega and torque as 3-vectors" : "omega and torque about z");
   if (comm->ghost_velocity == 0)
     error->all(FLERR,
                "{} needs ghost velocities for damping and friction: add 'comm_modify vel "
@@ -299,11 +305,12 @@ void PairGranLJ::init_style()
     }
   contacts.select({damping, tangential, contact_arms != 0});
   if (comm->me == 0)
-    utils::logmesg(lmp, "{} variant: LJ repulsion{}{}{}\n", STYLE,
+    utils::logmesg(lmp, "{} variant: LJ repulsion{}{}{}{}\n", STYLE,
                    damping ? " + normal damping" : " (no normal damping)",
                    tangential ? " + tangential friction and torque"
                               : " (no tangential force, no torque)",
-                   tangential ? (contact_arms ? ", contact-point arms" : ", radius arms") : "");
+                   tangential ? (contact_arms ? ", contact-point arms" : ", radius arms") : "",
+                   three_d ? "; spheres in 3D" : "");
 
   const char *obstacle = list_mode == LIST_LAMMPS ? "neigh lammps" : own_list_obstacle();
   if (list_mode == LIST_OWN && obstacle)
@@ -330,6 +337,7 @@ void PairGranLJ::init_style()
 // and the outer level's forces).
 const char *PairGranLJ::own_list_obstacle() const
 {
+  if (domain->dimension == 3) return "dimension 3 (its own list is of the xy plane)";
   if (force->pair != this) return "pair_style hybrid (gran/lj as one of its styles)";
   if (!force->newton_pair) return "newton off for pairs";
   if (atom->molecular) return "a molecular atom style (special bonds)";
@@ -506,6 +514,7 @@ double PairGranLJ::single(int i, int j, int itype, int jtype, double rsq, double
   for (int k = 0; k < single_extra; k++) svector[k] = 0.0;
   fforce = 0.0;
   if (rsq >= CUTOFF_SQ_FACTOR * sigma * sigma) return 0.0;
+  if (three_d) return single_3d(i, j, itype, jtype, rsq, fforce);
 
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   const ContactState state{x[i][0] - x[j][0], x[i][1] - x[j][1], rsq,
@@ -521,6 +530,29 @@ double PairGranLJ::single(int i, int j, int itype, int jtype, double rsq, double
   svector[1] = c.f_tangential;
   svector[2] = c.slip;
   svector[3] = c.torque_i;
+  return Sawtooth::lj_energy(sigma * sigma, rsq, coeffs.eps);
+}
+
+// single() in 3D: svector holds f_normal, |f_t|, |v_t| and |torque on i|.
+double PairGranLJ::single_3d(int i, int j, int itype, int jtype, double rsq, double &fforce)
+{
+  const double *radius = atom->radius;
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  const Sawtooth::ContactState3 state{
+      x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2], rsq,         v[i][0] - v[j][0],
+      v[i][1] - v[j][1], v[i][2] - v[j][2], omega[i][0],       omega[i][1], omega[i][2],
+      omega[j][0],       omega[j][1],       omega[j][2],       radius[i],   radius[j]};
+  const ContactCoeffs coeffs{eps[itype][jtype], gamma_n[itype][jtype], gamma_s[itype][jtype],
+                             mu[itype][jtype]};
+  const Sawtooth::ContactForce3 c = contact_arms
+      ? Sawtooth::contact_force_3d<true, true, true>(state, coeffs)
+      : Sawtooth::contact_force_3d<true, true, false>(state, coeffs);
+  fforce = c.f_normal / std::sqrt(rsq);
+  svector[0] = c.f_normal;
+  svector[1] = c.f_tangential;
+  svector[2] = c.slip;
+  svector[3] = std::sqrt(c.tix * c.tix + c.tiy * c.tiy + c.tiz * c.tiz);
+  const double sigma = radius[i] + radius[j];
   return Sawtooth::lj_energy(sigma * sigma, rsq, coeffs.eps);
 }
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* pair_style gran/lj: the Levanon-Rapaport grain contact (LJ repulsion with per-atom diameters,
-   normal damping, Coulomb-capped tangential damping with rotation) for 2D granular layers. */
+   normal damping, Coulomb-capped tangential damping with rotation) for granular layers of disks
+   in 2D and of spheres in 3D. */
 
 #ifndef SAWTOOTH_PAIR_GRAN_LJ_H
 #define SAWTOOTH_PAIR_GRAN_LJ_H
@@ -71,8 +72,10 @@ class PairGranLJ : public Pair {
   Sawtooth::ListContacts contacts;         // the law's variant and its batches
   Sawtooth::ContactCoeffs common_law{};    // the coefficients of type pair 1 1, and
   bool one_law = false;                    // whether every type pair has them: none gathered
+  bool three_d = false;                    // dimension 3: the 3D law, omega and torque as 3-vectors
   static void tally(void *self, int i, int j, int nlocal, int newton, double evdwl, double fx,
-                    double fy, double dx, double dy);
+                    double fy, double fz, double dx, double dy, double dz);
+  double single_3d(int i, int j, int itype, int jtype, double rsq, double &fforce);
 
   void allocate();
   void multi_binning_warning();

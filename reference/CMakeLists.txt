@@ -23,6 +23,7 @@ function(sawtooth_ref_kernel library program)
     src/measurement.cpp
     src/flow_field.cpp
     src/data_file.cpp
+    src/contacts3d.cpp
     src/output.cpp
     src/run.cpp)
   target_include_directories(${library} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -59,6 +60,7 @@ set_target_properties(sawtooth-ref-floor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${C
 add_executable(reference_unit_tests
   tests/test_files.cpp
   tests/test_contact.cpp
+  tests/test_contact3d.cpp
   tests/test_sawtooth_base.cpp
   tests/test_strata.cpp
   tests/test_integrator.cpp

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
-// Reading and writing LAMMPS data files of atom_style sphere (the 2D scene with z = 0).
+// Reading and writing LAMMPS data files of atom_style sphere (the 2D scene with z = 0; a 3D
+// file's spheres as they are).
 #include "sawtooth_ref/data_file.h"
 
 #include <algorithm>
@@ -38,17 +39,6 @@ std::vector<std::string> words(const std::string &s)
     out.push_back(w);
   return out;
 }
-
-struct AtomLine {
-  long id;
-  int type;
-  double diameter, density, x, y;
-  int ix;
-};
-
-struct VelocityLine {
-  double vx, vy, wz;
-};
 
 class Reader {
 public:
@@ -128,17 +118,17 @@ double sphereMass(double density, double diameter)
   return 4.0 * pi / 3.0 * std::pow(0.5 * diameter, 3) * density;
 }
 
-Scene readDataFile(const std::string &path)
+DataSpheres readDataSpheres(const std::string &path)
 {
   Reader reader(path);
   std::string line, raw;
   reader.nextRaw(raw); // title line
 
   long natoms = -1;
-  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
+  double xlo = 0, xhi = 0, ylo = 0, yhi = 0, zlo = -0.5, zhi = 0.5;
   bool haveX = false, haveY = false;
-  std::vector<AtomLine> atoms;
-  std::map<long, VelocityLine> velocities;
+  std::vector<DataSphere> atoms;
+  std::map<long, std::pair<Eigen::Vector3d, Eigen::Vector3d>> velocities; // v, omega
 
   bool more = reader.next(line, raw);
   for (; more && !isSectionName(line); more = reader.next(line, raw)) {
@@ -156,6 +146,8 @@ Scene readDataFile(const std::string &path)
       yhi = reader.number(w[1]);
       haveY = true;
     } else if (w.size() == 4 && w[2] == "zlo" && w[3] == "zhi") {
+      zlo = reader.number(w[0]);
+      zhi = reader.number(w[1]);
     } else if (line.find("xy xz yz") != std::string::npos) {
       reader.fail("triclinic boxes are not supported");
     } else if (w.size() >= 2 && w[0] == "0") {
@@ -177,17 +169,18 @@ Scene readDataFile(const std::string &path)
         const std::vector<std::string> w = words(line);
         if (w.size() != 7 && w.size() != 10)
           reader.fail("Atoms line needs 'id type diameter density x y z [ix iy iz]'");
-        AtomLine a{reader.integer(w[0]),
-                   static_cast<int>(reader.integer(w[1])),
-                   reader.number(w[2]),
-                   reader.number(w[3]),
-                   reader.number(w[4]),
-                   reader.number(w[5]),
-                   w.size() == 10 ? static_cast<int>(reader.integer(w[7])) : 0};
+        DataSphere a;
+        a.id = reader.integer(w[0]);
+        a.type = static_cast<int>(reader.integer(w[1]));
+        a.diameter = reader.number(w[2]);
+        const double density = reader.number(w[3]);
+        a.x = Eigen::Vector3d(reader.number(w[4]), reader.number(w[5]), reader.number(w[6]));
+        a.ix = w.size() == 10 ? static_cast<int>(reader.integer(w[7])) : 0;
         if (a.type != 1 && a.type != 2)
           reader.fail("atom type " + w[1] + ": only 1 (grain) and 2 (base disk) are known");
-        if (!(a.diameter > 0.0) || !(a.density > 0.0))
+        if (!(a.diameter > 0.0) || !(density > 0.0))
           reader.fail("atom " + w[0] + " needs diameter > 0 and density > 0");
+        a.mass = sphereMass(density, a.diameter);
         atoms.push_back(a);
       }
     } else if (line == "Velocities") {
@@ -195,8 +188,9 @@ Scene readDataFile(const std::string &path)
         if (!reader.next(line, raw)) reader.fail("file ends inside the Velocities section");
         const std::vector<std::string> w = words(line);
         if (w.size() != 7) reader.fail("Velocities line needs 'id vx vy vz wx wy wz'");
-        velocities[reader.integer(w[0])] = {reader.number(w[1]), reader.number(w[2]),
-                                            reader.number(w[6])};
+        velocities[reader.integer(w[0])] = {
+            Eigen::Vector3d(reader.number(w[1]), reader.number(w[2]), reader.number(w[3])),
+            Eigen::Vector3d(reader.number(w[4]), reader.number(w[5]), reader.number(w[6]))};
       }
     } else {
       reader.fail("unsupported section '" + line + "'");
@@ -205,24 +199,34 @@ Scene readDataFile(const std::string &path)
   if (static_cast<long>(atoms.size()) != natoms) reader.fail("no Atoms section");
 
   std::sort(atoms.begin(), atoms.end(),
-            [](const AtomLine &a, const AtomLine &b) { return a.id < b.id; });
+            [](const DataSphere &a, const DataSphere &b) { return a.id < b.id; });
   for (std::size_t k = 1; k < atoms.size(); ++k)
     if (atoms[k].id == atoms[k - 1].id)
       throw std::runtime_error(path + ": atom id " + std::to_string(atoms[k].id) +
                                " appears twice");
+  for (DataSphere &a : atoms) {
+    const auto v = velocities.find(a.id);
+    if (v != velocities.end()) std::tie(a.v, a.omega) = v->second;
+  }
+  return DataSpheres{xlo, xhi, ylo, yhi, zlo, zhi, atoms};
+}
 
+Scene readDataFile(const std::string &path)
+{
+  const DataSpheres data = readDataSpheres(path);
+  const double xlo = data.xlo, xhi = data.xhi;
   Scene scene;
   scene.box.xlo = xlo;
   scene.box.length = xhi - xlo;
   const double length = xhi - xlo;
-  for (const AtomLine &a : atoms) {
-    Eigen::Vector2d x(a.x, a.y);
+  for (const DataSphere &a : data.atoms) {
+    Eigen::Vector2d x(a.x.x(), a.x.y());
     int image = a.ix;
     // into the box, by whole box lengths at once: a far atom would take a loop forever
     const double shift = std::floor((x.x() - xlo) / length);
     if (!(std::fabs(shift) < 1e9))
       throw std::runtime_error(path + ": atom " + std::to_string(a.id) + " at x = " +
-                               std::to_string(a.x) + " lies 1e9 box lengths or more outside");
+                               std::to_string(a.x.x()) + " lies 1e9 box lengths or more outside");
     if (shift != 0.0) {
       x.x() -= shift * length;
       image += static_cast<int>(shift);
@@ -231,16 +235,14 @@ Scene readDataFile(const std::string &path)
       x.x() -= length;
       ++image;
     }
-    const double mass = sphereMass(a.density, a.diameter);
     if (a.type == 1) {
-      const auto v = velocities.find(a.id);
-      const VelocityLine vel = v == velocities.end() ? VelocityLine{0.0, 0.0, 0.0} : v->second;
-      scene.grains.add(a.id, x, Eigen::Vector2d(vel.vx, vel.vy), vel.wz, a.diameter, mass, image);
+      scene.grains.add(a.id, x, Eigen::Vector2d(a.v.x(), a.v.y()), a.omega.z(), a.diameter, a.mass,
+                       image);
     } else {
       scene.base.id.push_back(a.id);
       scene.base.rest.push_back(x);
       scene.base.diameter.push_back(a.diameter);
-      scene.base.mass.push_back(mass);
+      scene.base.mass.push_back(a.mass);
     }
   }
   scene.valleyY = 0.0;
@@ -249,8 +251,8 @@ Scene readDataFile(const std::string &path)
     for (const Eigen::Vector2d &r : scene.base.rest)
       scene.valleyY = std::min(scene.valleyY, r.y());
   }
-  scene.box.yLow = std::max(ylo, scene.valleyY - 5.0);
-  scene.box.yHigh = yhi;
+  scene.box.yLow = std::max(data.ylo, scene.valleyY - 5.0);
+  scene.box.yHigh = data.yhi;
   return scene;
 }
 

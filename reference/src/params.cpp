@@ -330,6 +330,7 @@ std::vector<Option> optionTable(Params &p)
       text("control", p.control,
            "a file read at every block end: 'stop' ends the run there; none: no such file"),
       text("from_data", p.fromData, "a LAMMPS data file (atom_style sphere)"),
+      choice<int>("dimension", p.dimension, {{"2", 2}, {"3", 3}}),
       text("write_data", p.writeData, "a file name"),
       text("dump_forces", p.dumpForces, "a file name"),
       text("trajectory", p.trajectory, "a file name"),
@@ -401,6 +402,26 @@ void checkConsistency(const Params &p)
     else if (p.equilibrate == 0)
       msg << "option --field_forces: value 'yes' needs --equilibrate >= 1: the measurement's "
              "first step, which counts half, must be the end of a step";
+    if (!msg.str().empty()) throw UsageError(msg.str());
+  }
+  if (p.dimension == 3) {
+    // the kernel's scene is 2D: in 3D it evaluates the contacts of a data file, nothing more
+    const char *missing = p.fromData.empty()         ? "--from_data"
+                          : p.steps.value_or(1) != 0 ? "--steps 0"
+                          : p.dumpForces.empty()     ? "--dump_forces"
+                                                     : nullptr;
+    const char *twoD = !p.trajectory.empty()  ? "--trajectory"
+                       : !p.writeData.empty() ? "--write_data"
+                       : p.image              ? "--image"
+                       : p.field              ? "--field"
+                                              : nullptr;
+    if (missing)
+      msg << "option --dimension: value '3' needs " << missing
+          << ": the kernel's scene is 2D; in 3D it writes the contact forces and torques of a "
+             "data file (--from_data FILE --steps 0 --dump_forces FILE)";
+    else if (twoD)
+      msg << "option --dimension: value '3' does not take " << twoD
+          << ", an output of the 2D scene; in 3D the kernel writes only --dump_forces";
     if (!msg.str().empty()) throw UsageError(msg.str());
   }
   if (p.field && std::fmod(stepsPerCycle, static_cast<double>(p.fieldEvery)) != 0.0) {

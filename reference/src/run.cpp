@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sawtooth_ref/contacts3d.h"
 #include "sawtooth_ref/data_file.h"
 #include "sawtooth_ref/files.h"
 #include "sawtooth_ref/integrator.h"
@@ -162,6 +163,7 @@ void printCost(const Simulation &sim, long steps, double stepping, double inAll)
 
 int runSimulation(const Params &p)
 {
+  if (p.dimension == 3) return writeContacts3d(p);
   const Clock::time_point start = Clock::now();
   // the scene first: every value is checked before a file is touched
   Simulation sim = simulation(p);

@@ -22,6 +22,7 @@ KERNEL_ONLY = {
     "from_data": "start from a LAMMPS data file (LAMMPS: read_data in a deck of its own)",
     "write_data": "write the final state as a LAMMPS data file (LAMMPS: write_data)",
     "dump_forces": "write forces and torques (LAMMPS: write_dump ... fx fy tqz)",
+    "dimension": "3: the contacts of a 3D data file only (LAMMPS: dimension 3 in a deck of its own)",
     "trajectory": "a trajectory file of the kernel's own layout (the deck: dump_every)",
     "every": "steps between trajectory frames of --trajectory",
 }

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""The contact law of docs/model.md written again, independently of plugin/, in plain numpy: the
-expected values of the golden-contact tests."""
+"""The contact law of docs/model.md written again, independently of plugin/ and reference/, in
+plain numpy, for disks in the plane and for spheres in 3D: the expected values of the
+golden-contact tests."""
 
 import numpy as np
 
@@ -29,6 +30,35 @@ def contact(xi, xj, vi, vj, wi, wj, di, dj, eps, gamma_n, gamma_s, mu, arms="con
     vs = vij.dot(s) - (ai * wi + aj * wj)
     F = -np.sign(vs) * min(mu * abs(f_normal), gamma_s * abs(vs))
     return f_normal * n + F * s, -ai * F, -aj * F
+
+
+def contact3d(xi, xj, vi, vj, wi, wj, di, dj, eps, gamma_n, gamma_s, mu, arms="contact"):
+    """Force on i, torque on i, torque on j (3-vectors) for one pair of spheres: the normal law
+    of contact(), and a tangential force against the slip of the two spheres' material points at
+    the contact point, capped at mu |f_normal|; each torque is (contact point - centre) x the
+    force on that sphere. Zero beyond the cutoff."""
+    xi, xj, vi, vj, wi, wj = (np.asarray(a, float) for a in (xi, xj, vi, vj, wi, wj))
+    rij = xi - xj
+    r = np.sqrt(rij @ rij)
+    sigma = 0.5 * (di + dj)
+    zero = np.zeros(3)
+    if r >= CUT * sigma:
+        return zero, zero, zero
+    n = rij / r
+    f_normal = 48.0 * eps / r * ((sigma / r) ** 12 - 0.5 * (sigma / r) ** 6) - gamma_n * (
+        (vi - vj) @ n
+    )
+    if arms == "contact":
+        ai = r * di / (di + dj)
+        aj = r - ai
+    else:
+        ai, aj = di / 2, dj / 2
+    lever_i, lever_j = -ai * n, aj * n  # contact point minus each centre
+    u = (vi + np.cross(wi, lever_i)) - (vj + np.cross(wj, lever_j))
+    slip = u - (u @ n) * n
+    speed = np.sqrt(slip @ slip)
+    f_t = zero if speed == 0 else -min(mu * abs(f_normal), gamma_s * speed) * slip / speed
+    return f_normal * n + f_t, np.cross(lever_i, f_t), np.cross(lever_j, -f_t)
 
 
 def energy(r, di, dj, eps):

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Deck fragments shared by the plugin and engine tests: the styles loaded, a 2D granular header,
+"""Deck fragments shared by the plugin and engine tests: the styles loaded, a granular header,
 a lone grain crossing a box, a full-precision force dump, and what gran/lj logs about its
 neighbour list."""
 
@@ -10,10 +10,10 @@ from analysis import engines
 LOAD_STYLES = f"include {engines.INPUTS}/styles.lmp\n"
 
 
-def header(boundary="p p p", newton="${newton}"):
-    """The start of a 2D granular test deck (the styles loaded in either mode)."""
+def header(boundary="p p p", newton="${newton}", dimension=2):
+    """The start of a granular test deck, 2D unless told (the styles loaded in either mode)."""
     return LOAD_STYLES + (
-        "dimension 2\nunits lj\natom_style sphere\n"
+        f"dimension {dimension}\nunits lj\natom_style sphere\n"
         f"boundary {boundary}\ncomm_modify vel yes\nnewton {newton}\n"
     )
 
@@ -42,8 +42,13 @@ def one_grain_deck(fixes, steps=20, end='print "AFTER THE RUN"\n') -> str:
     )
 
 
+HEADER_3D = header(dimension=3)
 FORCE_DUMP = (
     "write_dump all custom forces.dump id x y vx vy omegaz fx fy tqz "
+    "modify format float %.17g sort id\n"
+)
+FORCE_DUMP_3D = (
+    "write_dump all custom forces.dump id x y z fx fy fz tqx tqy tqz "
     "modify format float %.17g sort id\n"
 )
 

@@ -91,3 +91,84 @@ def expected(configs, pairs, law_of, arms="contact"):
         elif ft > 0:
             regimes["viscous"] += 1
     return f, t, regimes
+
+
+# ------------------------------------------------------------------------------------------
+# spheres in 3D: the same pairs in space, in a box BOX x BOX x DEPTH (the pairs at mid-depth)
+
+DEPTH = 12.0
+
+
+def pair_configurations_3d(seed=20011305, type_pairs=((1, 1), (1, 2)), diameters=DIAMETERS):
+    """36 pairs of spheres along random directions in space: overlaps from deep to grazing,
+    grain-grain and grain-base (unequal radii), angular velocities about every axis, relative
+    speeds from slow (the viscous branch: sticking) to fast (the Coulomb cap: sliding), and one
+    pair across x = 0. Type 2 stands for a base sphere: it neither moves nor spins."""
+    rng = np.random.default_rng(seed)
+    ratios = [0.84, 0.88, 0.92, 0.96, 1.0, 1.04, 1.08, 1.11, 1.12, 1.1224]
+    configs = []
+    for k in range(36):
+        types = type_pairs[k % len(type_pairs)]
+        di = rng.uniform(*diameters[types[0]])
+        dj = rng.uniform(*diameters[types[1]])
+        r = ratios[k % len(ratios)] * 0.5 * (di + dj)
+        n = rng.normal(size=3)
+        speed = 0.02 if k % 3 == 0 else (0.5 if k % 3 == 1 else 4.0)
+        v = [rng.normal(0, speed, 3) if t != 2 else np.zeros(3) for t in types]
+        w = [rng.normal(0, speed, 3) if t != 2 else np.zeros(3) for t in types]
+        configs.append(
+            dict(types=types, d=(di, dj), r=r, n=n / np.linalg.norm(n), v=tuple(v), w=tuple(w))
+        )
+    return configs
+
+
+def place_3d(configs):
+    """Atoms (wrapped positions) and, per pair, the positions of i and of the image of j."""
+    atoms, pairs = [], []
+    per_row = int(BOX // SPACING) - 1
+    for k, c in enumerate(configs):
+        centre = np.array([SPACING * (1 + k % per_row), SPACING * (1 + k // per_row), 0.5 * DEPTH])
+        if k == len(configs) - 4:
+            centre[0] = 0.0  # straddles the periodic boundary
+        xi = centre + 0.5 * c["r"] * c["n"]
+        xj = centre - 0.5 * c["r"] * c["n"]
+        xi[0], xj[0] = xi[0] % BOX, xj[0] % BOX
+        for a, (x, t, d, v, w) in enumerate(zip((xi, xj), c["types"], c["d"], c["v"], c["w"])):
+            atoms.append(
+                dict(
+                    id=2 * k + a + 1,
+                    type=t,
+                    d=d,
+                    x=x[0],
+                    y=x[1],
+                    z=x[2],
+                    vx=v[0],
+                    vy=v[1],
+                    vz=v[2],
+                    omega=tuple(w),
+                )
+            )
+        xj_image = xj + np.array([BOX * np.round((xi[0] - xj[0]) / BOX), 0.0, 0.0])
+        pairs.append((xi, xj_image))
+    return atoms, pairs
+
+
+def expected_3d(configs, pairs, law_of, arms="contact"):
+    """Forces (3-vectors, 2 per pair), torques (3-vectors) and how many pairs sit in each
+    friction regime, from the independent model."""
+    f = np.zeros((2 * len(configs), 3))
+    t = np.zeros((2 * len(configs), 3))
+    regimes = {"viscous": 0, "coulomb": 0}
+    for k, (c, (xi, xj)) in enumerate(zip(configs, pairs)):
+        law = law_of(tuple(sorted(c["types"])))
+        fi, ti, tj = contact_model.contact3d(xi, xj, *c["v"], *c["w"], *c["d"], *law, arms)
+        f[2 * k], f[2 * k + 1] = fi, -fi
+        t[2 * k], t[2 * k + 1] = ti, tj
+        n = (xi - xj) / np.linalg.norm(xi - xj)
+        fn = abs(fi @ n)
+        ft = np.linalg.norm(fi - (fi @ n) * n)
+        if ft > 0 and np.isclose(ft, law[3] * fn, rtol=1e-12):
+            regimes["coulomb"] += 1
+        elif ft > 0:
+            regimes["viscous"] += 1
+    return f, t, regimes

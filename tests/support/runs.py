@@ -12,7 +12,7 @@ import pytest
 from analysis import engines
 from analysis.lammps_files import read_dump
 from tests.support import hosts
-from tests.support.decks import FORCE_DUMP, HEADER_2D
+from tests.support.decks import FORCE_DUMP, FORCE_DUMP_3D, HEADER_2D, HEADER_3D
 
 ENGINES = hosts.MODES + [pytest.param("reference", id="reference")]
 
@@ -21,28 +21,29 @@ def is_lammps(engine: str) -> bool:
     return engine != "reference"
 
 
-def forces_deck(data, law_of_types, arms="contact") -> str:
+def forces_deck(data, law_of_types, arms="contact", dimension=2) -> str:
     """A LAMMPS deck writing forces.dump after 'run 0' on the state in a data file."""
     coeffs = "".join(
         f"pair_coeff {i} {j} {' '.join(map(str, law))}\n" for (i, j), law in law_of_types.items()
     )
     return (
-        HEADER_2D
+        (HEADER_3D if dimension == 3 else HEADER_2D)
         + f"read_data {data}\npair_style gran/lj arms {arms}\n"
         + coeffs
         + "run 0\n"
-        + FORCE_DUMP
+        + (FORCE_DUMP_3D if dimension == 3 else FORCE_DUMP)
     )
 
 
-def forces(engine, run_dir, data, law_of_types, arms="contact", newton="on"):
-    """Forces and torques ('id', 'fx', 'fy', 'tqz', sorted by id) of the state in a data file
-    after 'run 0' (LAMMPS) or --steps=0 (the kernel), without gravity. law_of_types maps type
-    pairs to (eps, gamma_n, gamma_s, mu); the kernel has one law for every pair (docs/model.md)."""
+def forces(engine, run_dir, data, law_of_types, arms="contact", newton="on", dimension=2):
+    """Forces and torques ('id', 'fx', 'fy', 'tqz', sorted by id; in 3D also 'fz', 'tqx', 'tqy')
+    of the state in a data file after 'run 0' (LAMMPS) or --steps=0 (the kernel), without
+    gravity. law_of_types maps type pairs to (eps, gamma_n, gamma_s, mu); the kernel has one law
+    for every pair (docs/model.md)."""
     run_dir = Path(run_dir)
     if is_lammps(engine):
         engines.run_lammps(
-            forces_deck(Path(data).resolve(), law_of_types, arms),
+            forces_deck(Path(data).resolve(), law_of_types, arms, dimension),
             run_dir,
             variables={"newton": newton},
             engine=engine,
@@ -52,8 +53,11 @@ def forces(engine, run_dir, data, law_of_types, arms="contact", newton="on"):
     eps, gamma_n, gamma_s, mu = law
     params = dict(eps=eps, gamma_n=gamma_n, gamma_s=gamma_s, mu=mu, arms=arms, g=0.0, steps=0)
     files = {"from_data": Path(data).resolve(), "dump_forces": "forces.txt"}
+    if dimension == 3:
+        files["dimension"] = 3
     engines.get("reference").run_scene(params, run_dir, extra=files).check()
-    return read_kernel_table(run_dir / "forces.txt", rename={"tz": "tqz"})
+    rename = {"tx": "tqx", "ty": "tqy", "tz": "tqz"}
+    return read_kernel_table(run_dir / "forces.txt", rename=rename)
 
 
 def read_kernel_table(path, rename=None):

@@ -73,6 +73,9 @@ struct Params {
   std::string out = "runs/scene";
   std::string control = "none"; // read at every block end: "stop" ends the run there
   std::string fromData;
+  // 3: the contacts of a 3D data file (--from_data, --steps 0, --dump_forces) through the 3D law;
+  // the scene itself is 2D
+  int dimension = 2;
   std::string writeData;
   std::string dumpForces;
   std::string trajectory;
