@@ -88,7 +88,16 @@ CASES = [
         dict(pair_coeff="pair_coeff * * 1 5 5 0.5 0.9"),
         "is smaller than 2^(1/6)",
     ),
-    ("three_d", dict(dimension="dimension 3"), "use 'dimension 2'"),
+    (
+        "three_d_neigh_own",
+        dict(dimension="dimension 3", pair_style="pair_style gran/lj neigh own"),
+        "neigh own is not possible with dimension 3",
+    ),
+    (
+        "three_d_not_sphere",
+        dict(dimension="dimension 3", atom_style="atom_style atomic", diameter=""),
+        "(dimension 3: omega and torque as 3-vectors): use 'atom_style sphere'",
+    ),
     ("no_ghost_velocity", dict(comm="comm_modify vel no"), "add 'comm_modify vel yes'"),
     ("not_sphere", dict(atom_style="atom_style atomic", diameter=""), "use 'atom_style sphere'"),
     ("zero_diameter", dict(diameter="set atom 1 diameter 0.0"), "1 atoms have a diameter <= 0"),
@@ -108,8 +117,19 @@ def test_good_deck_runs(lammps):
     assert lammps(deck()).returncode == 0
 
 
+def test_good_3d_deck_runs_on_lammps_list(lammps):
+    res = lammps(deck(dimension="dimension 3"), name="three_d")
+    assert res.returncode == 0, res.output[-1500:]
+    assert "spheres in 3D" in res.output
+    assert "neighbour list: LAMMPS's (dimension 3" in res.output
+
+
 @pytest.mark.parametrize("engine", hosts.PLUGIN_MODES)
-@pytest.mark.parametrize("name,change,message", [CASES[7], CASES[16]], ids=["eps", "ghost"])
+@pytest.mark.parametrize(
+    "name,change,message",
+    [c for c in CASES if c[0] in ("negative_eps", "no_ghost_velocity", "three_d_neigh_own")],
+    ids=["eps", "three_d", "ghost"],
+)
 def test_bad_input_in_plugin_mode(lammps, name, change, message, engine):
     res = lammps(deck(**change), name=name, engine=engine)
     assert res.returncode != 0 and message in res.output
