@@ -148,9 +148,10 @@ def step_time(scene: Scene, grains: float, ranks: int, network: Network, grid=No
         a, b = network.latency, network.bandwidth
         forward = swaps * a + load["ghosts"] * FORWARD_BYTES / b
         reverse = swaps * a + load["ghosts"] * REVERSE_BYTES / b
-        # a reneighbouring: exchange (counts and atoms, each way) and borders (counts and ghosts)
-        # instead of a forward
-        rebuild = 2 * swaps * a + load["ghosts"] * BORDER_BYTES / b + 2 * swaps * a - forward
+        # a reneighbouring: exchange with the next neighbours (counts and atoms, each way, per
+        # cut dimension) and borders through every hop (counts and ghosts) instead of a forward
+        exchange = 4 * dims * a
+        rebuild = exchange + 2 * swaps * a + load["ghosts"] * BORDER_BYTES / b - forward
         messages = forward + reverse + rebuild / scene.steps_per_build
         per_step = REDUCTIONS_PER_STEP + REDUCTIONS_PER_CYCLE / scene.steps_per_cycle
         reductions = per_step * a * math.ceil(math.log2(ranks))

@@ -197,3 +197,39 @@ def test_predict_prints_from_a_measurement(tmp_path):
     assert "strong scaling: 46080 grains" in res.stdout
     assert "at least 50 % efficient up to P = " in res.stdout
     assert "weak scaling: 23040 grains per rank" in res.stdout
+
+
+LOG = """  orthogonal box = (0.0000000 -0.83000000 -0.50000000) to (90.000000 123.94784 0.50000000)
+  1 by 2 by 1 MPI processor grid
+  3720 atoms
+Per MPI rank memory allocation (min/avg/max) = 3.931 | 4.241 | 4.550 Mbytes
+Loop time of 0.0242742 on 2 procs for 0 steps with 3720 atoms
+Nlocal:        1860.00 ave        3720 max           0 min
+Nghost:        54.5000 ave         109 max           0 min
+Communication cutoff = 1.7223774930783415
+"""
+DUMP = """ITEM: TIMESTEP
+0
+ITEM: NUMBER OF ATOMS
+3
+ITEM: BOX BOUNDS pp ff pp
+0 90
+-0.83 123.94784
+-0.5 0.5
+ITEM: ATOMS proc y
+0 11.6
+0 -0.83
+1 70.0
+"""
+
+
+def test_a_set_up_run_is_read_from_its_log_and_dump():
+    p = sm.parse_run(LOG, DUMP)
+    assert p["grid"] == [1, 2] and p["atoms"] == 3720
+    assert p["cutoff"] == pytest.approx(1.7223774930783415)
+    assert p["ghosts"] == [54.5, 109.0]
+    assert p["owned"] == [2, 1]
+    assert p["box"] == pytest.approx([90.0, 124.77784])
+    assert p["heights"] == pytest.approx([0.0, 12.43 / 124.77784, 70.83 / 124.77784])
+    assert p["memory_mb"] == pytest.approx(4.241)
+    assert "steps" not in p
