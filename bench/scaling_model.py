@@ -14,6 +14,7 @@ import argparse
 import bisect
 import json
 import math
+import os
 import re
 import statistics
 import sys
@@ -261,7 +262,14 @@ def measure(args) -> dict:
     launcher = engines.get("launcher")
     if launcher.missing():
         sys.exit(launcher.missing())
-    found = dict(settle_cycles=args.settle, steps=args.steps, rounds=args.rounds, points=[])
+    found = dict(
+        engine=launcher.provenance(),
+        load_average=os.getloadavg()[0],
+        settle_cycles=args.settle,
+        steps=args.steps,
+        rounds=args.rounds,
+        points=[],
+    )
     work = args.work.resolve()
     work.mkdir(parents=True, exist_ok=True)
     states = {}
@@ -567,21 +575,12 @@ def main():
         found = measure(args)
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(json.dumps(found, indent=1) + "\n")
-        scene = scene_from(found)
         print(f"wrote {args.out}")
+    elif not args.source.is_file():
+        sys.exit(f"--from {args.source}: no such file (write it with `measure`)")
     else:
-        if not args.source.is_file():
-            sys.exit(f"--from {args.source}: no such file (write it with `measure`)")
         found = json.loads(args.source.read_text())
-        scene = scene_from(found)
-    net = NETWORKS[getattr(args, "network", "infiniband")]
-    net = Network(
-        getattr(args, "latency", None) or net.latency,
-        getattr(args, "bandwidth", None) or net.bandwidth,
-        net.what
-        if not (getattr(args, "latency", None) or getattr(args, "bandwidth", None))
-        else "given",
-    )
+    scene = scene_from(found)
     print(
         f"measured: {scene.grains_per_width:.1f} grains per unit width, ghost cutoff "
         f"{scene.cutoff:.4f}, {scene.steps_per_build:.1f} steps per list build, "
@@ -591,6 +590,9 @@ def main():
     print_check(check_rows(scene, found), two_ranks(scene, found))
     if args.command == "measure":
         return
+    net = NETWORKS[args.network]
+    if args.latency or args.bandwidth:
+        net = Network(args.latency or net.latency, args.bandwidth or net.bandwidth, "given")
     print(f"network: latency {net.latency:.2g} s, bandwidth {net.bandwidth:.3g} B/s ({net.what})")
     one = next(p for p in found["points"] if p["kind"] == "one rank")
     print_strong(scene, args.grains or sum(one["owned"]), net)
