@@ -343,3 +343,31 @@ def test_the_values_the_rule_stops_at_scatter_as_their_errors_say():
     lo, hi = (math.sqrt(stats.chi2.ppf(q, m) / m) for q in (0.005, 0.995))
     print(f"rms of value / error over {m} points: {rms:.3f}, allowed [{lo:.3f}, {hi:.3f}]")
     assert 0.9 * lo < rms < 1.1 * hi, (rms, lo, hi)
+
+
+def hidden(n, seed, tau=300.0, amplitude=0.096):
+    """A Series of white noise (sd 1) plus a faint AR(1) memory of tau cycles that runs of a few
+    hundred to a few thousand cycles cannot see in their own blocks: their errors are 1.8 (300
+    cycles) to 2.4 (2500) times too small, as at take-off with narrow gaps (docs/errors.md)."""
+    rng = np.random.default_rng(seed)
+    phi = math.exp(-1.0 / tau)
+    a = amplitude * math.sqrt(1.0 - phi**2) * rng.standard_normal(n + 2000)
+    flow = rng.standard_normal(n) + signal.lfilter([1.0], [1.0, -phi], a)[2000:]
+    return p.Series(flow, np.zeros((n, 0)), np.zeros((n, 0)), np.ones(n), grains=10)
+
+
+def test_replicas_that_agree_by_chance_do_not_stop_a_point_with_a_hidden_memory():
+    """60 points of series whose errors are about twice too small: the rule that trusts 4
+    replicas agreeing stops at errors whose rms of value / error is 1.40 on these seeds (7 % of
+    points beyond 2.58 errors); bringing every point that its 4 replicas' bound does not stop to 8
+    replicas takes it to 1.19 at fewer cycles (docs/errors.md, Runs that stop at a target)."""
+    z, replicas = [], []
+    for j in range(60):
+        pool = [hidden(2500, 1000 * j + k) for k in range(16)]
+        r = p.replay(pool, p.Target(0.03, max_cycles=2500), floor=100)
+        assert r.stopped_by == "target" and r.point.overall.error <= 0.03
+        z.append(r.point.overall.value / r.point.overall.error)
+        replicas.append(len(r.lengths))
+    rms = math.sqrt(np.mean(np.square(z)))
+    print(f"rms of value / error over 60 points: {rms:.3f}; replicas {sorted(set(replicas))}")
+    assert rms < 1.3 and min(replicas) >= p.CERTIFYING_REPLICAS
