@@ -398,9 +398,7 @@ def decide(point: PointEstimate, ended, target: Target, floor: int) -> Decision:
         return Decision("wait", r, "a replica has no estimate yet", again)
     checks = _checks(point, target)
     if all(c.converged and judged(c) <= t for c, t, _ in checks):
-        return Decision(
-            "stop", r, f"{_said(point.overall)} <= target {target.error:.3g}", 0
-        )
+        return Decision("stop", r, f"{_said(point.overall)} <= target {target.error:.3g}", 0)
     comb, goal, what = max(checks, key=lambda x: judged(x[0]) / x[1])
     if not math.isfinite(judged(comb)):
         return Decision("cap", r, f"{what}: one run, and no replica may check its error")

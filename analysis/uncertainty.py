@@ -354,8 +354,8 @@ def student_factor(dof: int) -> float:
 @functools.lru_cache(maxsize=None)
 def scatter_bound(dof: int) -> float:
     """The one-sided upper confidence bound (one sigma: 84.13 %) of a scatter's variance over its
-    estimate, on dof degrees of freedom: dof / chi2_dof quantile at 15.87 % (2.83 for 3, 1.83 for
-    7, 1.50 for 15). Its square root times the Birge ratio bounds the factor k by which the
+    estimate, on dof degrees of freedom: dof / chi2_dof quantile at 15.87 % (3.60 for 3, 2.03 for
+    7, 1.55 for 15). Its square root times the Birge ratio bounds the factor k by which the
     within-run errors are too small: what a few replicas that happen to agree can still hide."""
     return float(dof / stats.chi2.ppf(1.0 - ONE_SIGMA, dof))
 

@@ -195,7 +195,7 @@ def test_fewer_replicas_than_certify_stop_only_on_their_bound():
     """Four replicas that agree exactly have nothing to hide: their bound is their within-run
     error and they stop on it. Four that agree by chance as well as their errors say (chi2/dof
     1) stop on their error alone in the rule of error <= target, but their scatter's upper bound
-    (3 dof) is 1.68 times it: they are brought to 8 replicas, whose Birge test (7 dof) may
+    (3 dof) is 1.90 times their within-run error: they are brought to 8 replicas, whose Birge test (7 dof) may
     certify the errors."""
     same = point_of(*[run(error=0.01)] * 4)  # combined 0.005, no scatter
     assert same.overall.bound == same.overall.error
@@ -223,7 +223,9 @@ def test_fewer_replicas_than_certify_stop_only_on_their_bound():
 def test_the_rule_waits_for_the_length_the_error_needs_then_looks_again():
     pt = point_of(*[run(error=0.02)] * 8)  # 0.00707 after 500 measured cycles each
     d = p.decide(pt, [False] * 8, p.Target(0.00354, max_cycles=3000), floor=100)
-    assert d.action == "wait" and d.look == 100 + math.ceil(500 * (0.02 / math.sqrt(8) / 0.00354) ** 2)
+    assert d.action == "wait" and d.look == 100 + math.ceil(
+        500 * (0.02 / math.sqrt(8) / 0.00354) ** 2
+    )
 
 
 def test_the_rule_adds_replicas_when_the_cap_is_too_short_and_gives_up_beyond_its_caps():

@@ -274,7 +274,7 @@ def test_the_bound_bounds_errors_too_small_by_a_common_factor(r):
     2.3 x within): chi2 = 2.3^2 X with X a chi-square on r - 1 dof, so the bound is at least the
     real error exactly when X is above its 15.87 % quantile, in 84.13 % of sets. The Student-widened
     error, which a stop on the error alone trusts, reaches it in far fewer (P(X > dof / t^2): 55 %
-    for 4 replicas, 64 % for 8); with honest errors the bound is never below them."""
+    for 4 replicas, 54 % for 8); with honest errors the bound is never below them."""
     m = 4000
     sets = replica_sets(r, m, 2.3, seed=40 + r)
     real = np.array([2.3 * c.within for c in sets])
