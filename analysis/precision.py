@@ -26,9 +26,6 @@ STILL = 1e-9  # |flow| below this is no flow at all (round-off of zero)
 # cycles_needed): half the contour interval, so that neighbouring contours are two errors apart.
 REFERENCE_ERROR = CONTOUR_INTERVAL / 2
 REPLICAS = uncertainty.MIN_SCATTER_REPLICAS  # replicas of a target-error point by default
-# Fewer replicas than this cannot certify their within-run errors by agreeing (docs/errors.md,
-# Runs that stop at a target): a point of fewer stops only on its bound (uncertainty.Combined)
-CERTIFYING_REPLICAS = 8
 MAX_REPLICAS = 16  # at most this many replicas per point
 MAX_CYCLES = 5000  # cycles per replica at most (five times the paper's protocol)
 # Guards against the optimism of stopping when an estimate first looks good (docs/errors.md,
@@ -342,19 +339,6 @@ def _checks(point: PointEstimate, target: Target):
     return checks
 
 
-def judged(c: uncertainty.Combined) -> float:
-    """The error a target is held to: the combined error once CERTIFYING_REPLICAS replicas or
-    more have checked it, their bound below that (a few replicas that agree by chance do not
-    certify errors that miss the layer's memory)."""
-    return c.error if c.replicas >= CERTIFYING_REPLICAS else c.bound
-
-
-def _said(c: uncertainty.Combined) -> str:
-    return f"error {c.error:.3g}" + (
-        "" if c.replicas >= CERTIFYING_REPLICAS else f", bound {c.bound:.3g}"
-    )
-
-
 def decide(point: PointEstimate, ended, target: Target, floor: int) -> Decision:
     """The next step of a point toward a target error, from its replicas' estimates now and
     which of them have ended (their cap reached, or stopped).
@@ -397,24 +381,13 @@ def decide(point: PointEstimate, ended, target: Target, floor: int) -> Decision:
             return Decision("cap", r, "a replica ended without an estimate")
         return Decision("wait", r, "a replica has no estimate yet", again)
     checks = _checks(point, target)
-    if all(c.converged and judged(c) <= t for c, t, _ in checks):
-        return Decision("stop", r, f"{_said(point.overall)} <= target {target.error:.3g}", 0)
-    comb, goal, what = max(checks, key=lambda x: judged(x[0]) / x[1])
-    if not math.isfinite(judged(comb)):
-        return Decision("cap", r, f"{what}: one run, and no replica may check its error")
-    if r < min(CERTIFYING_REPLICAS, target.max_replicas):
-        more = min(CERTIFYING_REPLICAS, 2 * r, target.max_replicas)
-        return Decision(
-            "add",
-            more,
-            f"{what}: {_said(comb)} > target {goal:.3g}; {r} replicas cannot certify their "
-            f"errors, {more} now",
-            first,
-        )
+    if all(c.converged and c.error <= t for c, t, _ in checks):
+        return Decision("stop", r, f"error {point.overall.error:.3g} <= target {target.error:.3g}")
+    comb, goal, what = max(checks, key=lambda x: x[0].error / x[1])
     runs = point.estimated
     start = float(np.mean([run.overall.start for run in runs]))
     measured = float(np.mean([run.overall.n for run in runs]))
-    grow = (judged(comb) / goal) ** 2
+    grow = (comb.error / goal) ** 2
     longest = max(run.cycles for run in point.runs)
     if comb.converged and comb.consistent:
         need = start + measured * grow
@@ -426,7 +399,7 @@ def decide(point: PointEstimate, ended, target: Target, floor: int) -> Decision:
             return Decision(
                 "wait",
                 r,
-                f"{what}: {_said(comb)}; {look} cycles each reach {goal:.3g}",
+                f"{what}: error {comb.error:.3g}; {look} cycles each reach {goal:.3g}",
                 look,
             )
         wanted, per = math.ceil(r * (need - start) / max(cap - start, 1.0)), cap
@@ -453,7 +426,7 @@ def decide(point: PointEstimate, ended, target: Target, floor: int) -> Decision:
         return Decision(
             "cap",
             r,
-            f"unreachable within the caps: {what} {_said(comb)} > target {goal:.3g}; "
+            f"unreachable within the caps: {what} error {comb.error:.3g} > target {goal:.3g}; "
             f"{why}; {wanted} replicas of {per} cycles needed > --max-replicas {target.max_replicas}",
         )
     # a projection from short runs is rough: at most double the replicas at a time, and look

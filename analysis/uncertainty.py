@@ -316,12 +316,7 @@ class Combined:
     interval). weighted: the inverse-variance mean of converged replicas (else the plain mean);
     chi2 on dof = R - 1 with its p-value and the Birge ratio sqrt(chi2 / dof) of the replicas
     about it; consistent False when p < ALPHA (reason says so: the within-run errors miss a
-    memory the replicas show). converged False, with reason, when error is a lower bound.
-    within: the error the within-run errors give; spread: the error the replicas' scatter gives
-    (its point estimate, unweighted s / sqrt(R) or weighted Birge / sqrt(sum w)). error is
-    max(within, t spread); bound, max(within, sqrt(scatter_bound) spread), the error with the
-    scatter at its one-sigma upper confidence bound: what a target rule may stop on (inf for one
-    run, whose error no scatter checks)."""
+    memory the replicas show). converged False, with reason, when error is a lower bound."""
 
     value: float
     error: float
@@ -334,14 +329,6 @@ class Combined:
     consistent: bool
     converged: bool
     reason: str
-    within: float = math.nan
-    spread: float = math.nan
-
-    @property
-    def bound(self) -> float:
-        if self.replicas < 2:
-            return math.inf
-        return max(self.within, math.sqrt(scatter_bound(self.dof)) * self.spread)
 
 
 @functools.lru_cache(maxsize=None)
@@ -349,15 +336,6 @@ def student_factor(dof: int) -> float:
     """How much wider a one-sigma (68.3 %) interval is when the sigma is estimated on dof
     degrees of freedom: the Student t quantile over the normal one (1.08 for 7)."""
     return float(stats.t.ppf(ONE_SIGMA, dof))
-
-
-@functools.lru_cache(maxsize=None)
-def scatter_bound(dof: int) -> float:
-    """The one-sided upper confidence bound (one sigma: 84.13 %) of a scatter's variance over its
-    estimate, on dof degrees of freedom: dof / chi2_dof quantile at 15.87 % (3.60 for 3, 2.03 for
-    7, 1.55 for 15). Its square root times the Birge ratio bounds the factor k by which the
-    within-run errors are too small: what a few replicas that happen to agree can still hide."""
-    return float(dof / stats.chi2.ppf(1.0 - ONE_SIGMA, dof))
 
 
 def pooled_errors(estimates) -> np.ndarray:
@@ -383,9 +361,7 @@ def combine_replicas(
     from R replicas), where that product exceeds 1: never below the within-run error, and
     continuous in the scatter (a rule that stops on the error must not see it jump). Some not converged (their errors are lower bounds, no weights): the plain mean,
     its error the larger of the scatter's, t s / sqrt(R), and the within-run bound,
-    sqrt(sum sigma_i^2) / R; converged only with min_scatter replicas or more, all settled.
-    Either way the bound (Combined.bound) takes the scatter at its upper confidence bound
-    instead of its Student-widened estimate: what a few replicas that agree by chance may hide."""
+    sqrt(sum sigma_i^2) / R; converged only with min_scatter replicas or more, all settled."""
     est = list(estimates)
     r = len(est)
     if r == 0:
@@ -406,14 +382,13 @@ def combine_replicas(
         value = float(np.sum(w * x) / np.sum(w))
         chi2 = float(np.sum(w * (x - value) ** 2))
         birge = math.sqrt(chi2 / dof)
-        within = 1.0 / math.sqrt(np.sum(w))
-        spread = birge * within
+        error = max(1.0, birge * t) / math.sqrt(np.sum(w))
         weighted = True
         converged = True
     else:
         value = float(x.mean())
-        within = math.sqrt(float(np.sum(sig**2))) / r
-        spread = float(x.std(ddof=1)) / math.sqrt(r)
+        scatter = t * float(x.std(ddof=1)) / math.sqrt(r)
+        error = max(scatter, math.sqrt(float(np.sum(sig**2))) / r)
         with np.errstate(divide="ignore", invalid="ignore"):
             chi2 = float(np.sum(((x - value) / sig) ** 2)) if np.all(sig > 0.0) else math.inf
         birge = math.sqrt(chi2 / dof)
@@ -426,7 +401,6 @@ def combine_replicas(
             reasons.append(f"{r} replicas, {min_scatter} needed for an error from their scatter")
         if not all(e.settled for e in est):
             reasons.append("a replica has not settled: the scatter cannot show the common drift")
-    error = max(within, t * spread)
     p = float(stats.chi2.sf(chi2, dof))
     consistent = p >= alpha
     if not consistent:
@@ -436,19 +410,7 @@ def combine_replicas(
             f"error inflated by the Birge ratio {birge:.2f}",
         )
     return Combined(
-        value,
-        error,
-        r,
-        weighted,
-        chi2,
-        dof,
-        p,
-        birge,
-        consistent,
-        converged,
-        "; ".join(reasons),
-        within,
-        spread,
+        value, error, r, weighted, chi2, dof, p, birge, consistent, converged, "; ".join(reasons)
     )
 
 

@@ -186,112 +186,83 @@ def test_the_rule_starts_its_replicas_and_waits_for_their_first_cycles():
 
 
 def test_the_rule_stops_once_the_error_is_reached():
-    pt = point_of(*[run(error=0.02)] * 8)  # combined: 0.00707
-    assert p.decide(pt, [False] * 8, p.Target(0.0071, max_cycles=3000), floor=100).action == "stop"
-    assert p.decide(pt, [False] * 8, p.Target(0.007, max_cycles=3000), floor=100).action == "wait"
-
-
-def test_fewer_replicas_than_certify_stop_only_on_their_bound():
-    """Four replicas that agree exactly have nothing to hide: their bound is their within-run
-    error and they stop on it. Four that agree by chance as well as their errors say (chi2/dof
-    1) stop on their error alone in the rule of error <= target, but their scatter's upper bound
-    (3 dof) is 1.90 times their within-run error: they are brought to 8 replicas, whose Birge test (7 dof) may
-    certify the errors."""
-    same = point_of(*[run(error=0.01)] * 4)  # combined 0.005, no scatter
-    assert same.overall.bound == same.overall.error
-    assert p.decide(same, [False] * 4, p.Target(0.0051, max_cycles=3000), 100).action == "stop"
-    # chi2 = 3 on 3 dof about the mean 0: Birge ratio 1, error 1.197 x 0.005 by Student's factor
-    h = 0.01 * math.sqrt(0.75)
-    spread = [run(m, error=0.01) for m in (h, -h, h, -h)]
-    pt = point_of(*spread)
-    c = pt.overall
-    assert c.birge == pytest.approx(1.0) and c.error == pytest.approx(0.005 * 1.1968, rel=1e-3)
-    assert c.bound == pytest.approx(0.005 * math.sqrt(3 / stats.chi2.ppf(1 - u.ONE_SIGMA, 3)))
-    d = p.decide(pt, [False] * 4, p.Target(0.0065, max_cycles=3000), floor=100)
-    assert (d.action, d.replicas) == ("add", 8) and "cannot certify" in d.reason
-    assert d.look == 300
-    # 8 such replicas stop on their error
-    pt8 = point_of(*(spread * 2))
-    assert p.decide(pt8, [False] * 8, p.Target(0.0045, max_cycles=3000), 100).action == "stop"
-    # allowed fewer than 8 replicas, the point goes on to its bound
-    few = p.Target(0.0065, max_cycles=3000, max_replicas=4)
-    d = p.decide(pt, [False] * 4, few, floor=100)
-    assert d.action == "wait" and "bound" in d.reason
-    assert d.look == 100 + math.ceil(500 * (c.bound / 0.0065) ** 2)
+    pt = point_of(*[run(error=0.01)] * 4)  # combined: 0.005
+    assert p.decide(pt, [False] * 4, p.Target(0.0051, max_cycles=3000), floor=100).action == "stop"
+    assert p.decide(pt, [False] * 4, p.Target(0.0049, max_cycles=3000), floor=100).action == "wait"
 
 
 def test_the_rule_waits_for_the_length_the_error_needs_then_looks_again():
-    pt = point_of(*[run(error=0.02)] * 8)  # 0.00707 after 500 measured cycles each
-    d = p.decide(pt, [False] * 8, p.Target(0.00354, max_cycles=3000), floor=100)
-    assert d.action == "wait" and d.look == 100 + math.ceil(
-        500 * (0.02 / math.sqrt(8) / 0.00354) ** 2
-    )
+    pt = point_of(*[run(error=0.01)] * 4)  # 0.005 after 500 measured cycles each
+    d = p.decide(pt, [False] * 4, p.Target(0.0025, max_cycles=3000), floor=100)
+    assert d.action == "wait" and d.look == 100 + 500 * 4  # (0.005 / 0.0025)^2 = 4
 
 
 def test_the_rule_adds_replicas_when_the_cap_is_too_short_and_gives_up_beyond_its_caps():
-    e = 0.01 * math.sqrt(2)  # 8 replicas: combined 0.005
-    pt = point_of(*[run(error=e)] * 8)
-    # 2100 cycles each needed, the cap leaves 900: 8 x 2000 / 900 = 17.8 replicas of the cap,
-    # at most the allowed 16 now
-    d = p.decide(pt, [False] * 8, p.Target(0.0025, max_cycles=1000), floor=100)
-    assert (d.action, d.replicas) == ("add", 16) and "18 replicas projected, 16 now" in d.reason
+    pt = point_of(*[run(error=0.01)] * 4)
+    # 2000 cycles each needed, the cap leaves 900: 4 x 2000 / 900 = 8.9 replicas of the cap,
+    # doubled at most at a time
+    d = p.decide(pt, [False] * 4, p.Target(0.0025, max_cycles=1000), floor=100)
+    assert (d.action, d.replicas) == ("add", 8) and "9 replicas projected, 8 now" in d.reason
+    d = p.decide(
+        point_of(*[run(error=0.01)] * 8), [False] * 8, p.Target(0.0025, max_cycles=1000), 100
+    )
+    assert (d.action, d.replicas) == ("add", 9)  # 8 replicas: 4.4 needed, one more at least
     # more than the allowed replicas: they go on to their cap first, unless far more are needed
-    over = p.decide(pt, [False] * 8, p.Target(0.002, max_cycles=1000), floor=100)
-    assert over.action == "add"  # 27 projected > 16, not 4 x 16: wait for the cap
-    assert p.decide(pt, [True] * 8, p.Target(0.002, max_cycles=1000), floor=100).action == "cap"
-    far = p.decide(pt, [False] * 8, p.Target(0.0008, max_cycles=1000), floor=100)
+    short = p.decide(pt, [False] * 4, p.Target(0.002, max_cycles=1000), floor=100)
+    assert (short.action, short.replicas) == ("add", 8)  # 14 projected: allowed, doubled
+    over = p.decide(pt, [False] * 4, p.Target(0.0016, max_cycles=1000), floor=100)
+    assert over.action == "add"  # 22 projected > 16, not 4 x 16: wait for the cap
+    assert p.decide(pt, [True] * 4, p.Target(0.0016, max_cycles=1000), floor=100).action == "cap"
+    far = p.decide(pt, [False] * 4, p.Target(0.0008, max_cycles=1000), floor=100)
     assert far.action == "cap" and "unreachable within the caps" in far.reason
-    assert "174 replicas of 1000 cycles needed > --max-replicas 16" in far.reason
+    assert "87 replicas of 1000 cycles needed > --max-replicas 16" in far.reason
 
 
 def test_replicas_that_disagree_go_on_while_they_can_double_then_more_are_added():
-    t = p.Target(0.01, max_cycles=3000)
-    runs = [run(0.0)] * 7 + [run(0.1)]  # 10 errors apart
+    t = p.Target(0.02, max_cycles=3000)
+    runs = [run(0.0), run(0.0), run(0.0), run(0.1)]  # 10 errors apart
     pt = point_of(*runs)
     assert not pt.overall.consistent
-    d = p.decide(pt, [False] * 8, t, floor=100)
+    d = p.decide(pt, [False] * 4, t, floor=100)
     assert d.action == "wait" and d.look == 720  # LOOK_GROWTH x 600 cycles
     late = point_of(*[run(r.overall.mean, measured=1500) for r in runs])
-    d = p.decide(late, [False] * 8, t, floor=100)
-    grow = (late.overall.error / 0.01) ** 2
-    assert d.action == "add" and d.replicas == min(max(math.ceil(8 * grow), 9), 16)
+    d = p.decide(late, [False] * 4, t, floor=100)
+    grow = (late.overall.error / 0.02) ** 2
+    assert d.action == "add" and d.replicas == min(max(math.ceil(4 * grow), 5), 8)
 
 
 def test_replicas_that_all_ended_early_are_followed_by_new_ones_not_capped():
-    # 8 replicas ended at their first look (202 cycles; a Slurm task ends its own there while its
-    # siblings wait for the node), disagreeing: more replicas of that length would be needed than
-    # 16, but longer ones can still run, so the rule adds replicas; at their cap it gives up
+    # 4 replicas ended at their first look (202 cycles; a Slurm task ends its own there while its
+    # siblings wait for the node), disagreeing: 22 replicas of that length would be needed, more
+    # than 16, but longer ones can still run, so the rule adds replicas; at their cap it gives up
     t = p.Target(0.05, max_cycles=3000)
-    runs = [run(m, error=0.01, measured=102) for m in (0.0, 0.3, 0.6, -0.3) * 2]
-    d = p.decide(point_of(*runs), [True] * 8, t, floor=100)
-    assert d.action == "add" and d.replicas > 8 and "replicas projected" in d.reason
+    runs = [run(m, error=0.01, measured=102) for m in (0.0, 0.15, 0.3, -0.15)]
+    d = p.decide(point_of(*runs), [True] * 4, t, floor=100)
+    assert (d.action, d.replicas) == ("add", 8) and "22 replicas projected" in d.reason
     late = [run(r.overall.mean, error=0.01, measured=2900) for r in runs]
-    d = p.decide(point_of(*late), [True] * 8, t, floor=100)
+    d = p.decide(point_of(*late), [True] * 4, t, floor=100)
     assert d.action == "cap" and "replicas of 3000 cycles needed > --max-replicas 16" in d.reason
     # converged and agreeing, ended before the length the error needs: more replicas, and the
     # reason says where they ended
-    short = [run(error=0.12 * math.sqrt(2), measured=102)] * 8  # combined 0.06
-    d = p.decide(point_of(*short), [True] * 8, t, floor=100)
+    short = [run(error=0.12, measured=102)] * 4  # combined 0.06
+    d = p.decide(point_of(*short), [True] * 4, t, floor=100)
     assert d.action == "add" and "the replicas ended at 202" in d.reason
-    # fewer than 8 that all ended: brought to 8 first
-    d = p.decide(point_of(*runs[:4]), [True] * 4, t, floor=100)
-    assert (d.action, d.replicas) == ("add", 8)
 
 
 def test_every_replica_at_its_cap_without_the_target_adds_replicas():
-    pt = point_of(*[run(error=0.01 * math.sqrt(2), measured=600)] * 8)
-    d = p.decide(pt, [True] * 8, p.Target(0.004, max_cycles=700), floor=100)
-    assert (d.action, d.replicas) == ("add", math.ceil(8 * (0.005 / 0.004) ** 2))  # 13
+    pt = point_of(*[run(error=0.01, measured=600)] * 4)
+    d = p.decide(pt, [True] * 4, p.Target(0.004, max_cycles=700), floor=100)
+    assert (d.action, d.replicas) == ("add", math.ceil(4 * (0.005 / 0.004) ** 2))  # 7
 
 
 def test_a_level_target_holds_the_levels_with_grains():
-    levels = {0: (0.1, 0.014, 20.0), 1: (0.2, 0.5, 1.0)}  # level 1: one grain, not held
-    pt = point_of(*[run(error=0.014, levels=levels)] * 8)  # combined 0.00495 each
-    assert p.decide(pt, [False] * 8, p.Target(0.006, max_cycles=3000), floor=100).action == "stop"
+    levels = {0: (0.1, 0.01, 20.0), 1: (0.2, 0.5, 1.0)}  # level 1: one grain, not held
+    pt = point_of(*[run(error=0.01, levels=levels)] * 4)
+    assert p.decide(pt, [False] * 4, p.Target(0.006, max_cycles=3000), floor=100).action == "stop"
     held = p.Target(0.006, level_error=0.004, max_cycles=9000)
-    d = p.decide(pt, [False] * 8, held, floor=100)
+    d = p.decide(pt, [False] * 4, held, floor=100)
     assert d.action == "wait" and "level 0" in d.reason
-    assert p.decide(pt, [False] * 8, p.Target(0.006, level_error=0.006), floor=100).action == "stop"
+    assert p.decide(pt, [False] * 4, p.Target(0.006, level_error=0.006), floor=100).action == "stop"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -345,31 +316,3 @@ def test_the_values_the_rule_stops_at_scatter_as_their_errors_say():
     lo, hi = (math.sqrt(stats.chi2.ppf(q, m) / m) for q in (0.005, 0.995))
     print(f"rms of value / error over {m} points: {rms:.3f}, allowed [{lo:.3f}, {hi:.3f}]")
     assert 0.9 * lo < rms < 1.1 * hi, (rms, lo, hi)
-
-
-def hidden(n, seed, tau=300.0, amplitude=0.096):
-    """A Series of white noise (sd 1) plus a faint AR(1) memory of tau cycles that runs of a few
-    hundred to a few thousand cycles cannot see in their own blocks: their errors are 1.8 (300
-    cycles) to 2.4 (2500) times too small, as at take-off with narrow gaps (docs/errors.md)."""
-    rng = np.random.default_rng(seed)
-    phi = math.exp(-1.0 / tau)
-    a = amplitude * math.sqrt(1.0 - phi**2) * rng.standard_normal(n + 2000)
-    flow = rng.standard_normal(n) + signal.lfilter([1.0], [1.0, -phi], a)[2000:]
-    return p.Series(flow, np.zeros((n, 0)), np.zeros((n, 0)), np.ones(n), grains=10)
-
-
-def test_replicas_that_agree_by_chance_do_not_stop_a_point_with_a_hidden_memory():
-    """60 points of series whose errors are about twice too small: the rule that trusts 4
-    replicas agreeing stops at errors whose rms of value / error is 1.40 on these seeds (7 % of
-    points beyond 2.58 errors); bringing every point that its 4 replicas' bound does not stop to 8
-    replicas takes it to 1.19 at fewer cycles (docs/errors.md, Runs that stop at a target)."""
-    z, replicas = [], []
-    for j in range(60):
-        pool = [hidden(2500, 1000 * j + k) for k in range(16)]
-        r = p.replay(pool, p.Target(0.03, max_cycles=2500), floor=100)
-        assert r.stopped_by == "target" and r.point.overall.error <= 0.03
-        z.append(r.point.overall.value / r.point.overall.error)
-        replicas.append(len(r.lengths))
-    rms = math.sqrt(np.mean(np.square(z)))
-    print(f"rms of value / error over 60 points: {rms:.3f}; replicas {sorted(set(replicas))}")
-    assert rms < 1.3 and min(replicas) >= p.CERTIFYING_REPLICAS

@@ -268,26 +268,6 @@ def test_inconsistent_replicas_are_reported_and_inflated():
     assert plain < 0.4
 
 
-@pytest.mark.parametrize("r", [4, 8])
-def test_the_bound_bounds_errors_too_small_by_a_common_factor(r):
-    """Replicas whose errors are 2.3 times too small (the real error of their mean is
-    2.3 x within): chi2 = 2.3^2 X with X a chi-square on r - 1 dof, so the bound is at least the
-    real error exactly when X is above its 15.87 % quantile, in 84.13 % of sets. The Student-widened
-    error, which a stop on the error alone trusts, reaches it in far fewer (P(X > dof / t^2): 55 %
-    for 4 replicas, 54 % for 8); with honest errors the bound is never below them."""
-    m = 4000
-    sets = replica_sets(r, m, 2.3, seed=40 + r)
-    real = np.array([2.3 * c.within for c in sets])
-    bounded = np.mean([c.bound >= e for c, e in zip(sets, real)])
-    assert abs(bounded - u.ONE_SIGMA) < 4 * math.sqrt(u.ONE_SIGMA * (1 - u.ONE_SIGMA) / m)
-    assert np.mean([c.error >= e for c, e in zip(sets, real)]) < 0.68
-    honest = replica_sets(r, 500, 1.0, seed=50 + r)
-    assert all(c.bound >= c.within and c.bound >= c.error for c in honest)
-    # with more replicas the scatter's bound narrows toward its estimate
-    assert u.scatter_bound(3) > u.scatter_bound(7) > u.scatter_bound(15) > 1.0
-    assert u.combine_replicas([fake(0.5, 0.01)]).bound == math.inf
-
-
 @pytest.mark.parametrize("r, converged", [(8, True), (3, False)])
 def test_unconverged_replicas_take_their_error_from_the_scatter(r, converged):
     # their reported errors are lower bounds, a third of the real scatter
