@@ -22,8 +22,12 @@ HEAD = engines.DECK_HEAD + "include ${inputs}/scene.lmp\n"
 DEFAULTS = parameters.defaults()  # s = 20, f = 0.5, the deck's scene
 
 # stock contact styles of the same class: LJ with type-averaged sigma plus Hookean friction
-# (after the deck's dynamics, which gives gran/lj's base pair cutoff 0: stock says 'none')
-STOCK_PAIR = """pair_style hybrid/overlay lj/cut 1.0664 gran/hooke 2000 NULL 50 NULL 0.5 1
+# (after the deck's dynamics, which gives gran/lj's base pair cutoff 0 and the grain-base
+# contacts to fix base/contact, its lists to the grains: stock's pair style takes every
+# contact, 'none' between base disks)
+STOCK_PAIR = """unfix base_contact
+neigh_modify include all
+pair_style hybrid/overlay lj/cut 1.0664 gran/hooke 2000 NULL 50 NULL 0.5 1
 pair_coeff * * gran/hooke
 pair_coeff 1 1 lj/cut 1 0.95
 pair_coeff 1 2 lj/cut 1 0.6400
