@@ -207,23 +207,14 @@ template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void ListContacts::s
 }
 
 void ListContacts::compute(const HalfList &pairs, const ContactLaws &coefficients,
-                           const ContactLimits &checks, const ContactTally *tallies)
+                           const ContactLimits &checks, const ContactTally *tallies, bool spheres)
 {
   list = pairs;
   laws = coefficients;
   limits = checks;
   tally = tallies;
-  (this->*pass[tally ? 1 : 0][force->newton_pair ? 1 : 0])();
-}
-
-void ListContacts::compute_3d(const HalfList &pairs, const ContactLaws &coefficients,
-                              const ContactLimits &checks, const ContactTally *tallies)
-{
-  list = pairs;
-  laws = coefficients;
-  limits = checks;
-  tally = tallies;
-  (this->*pass_3d[tally ? 1 : 0][force->newton_pair ? 1 : 0])();
+  const Pass(&passes)[2][2] = spheres ? pass_3d : pass;
+  (this->*passes[tally ? 1 : 0][force->newton_pair ? 1 : 0])();
 }
 
 // The 3D pass, pair by pair: each contact inside its cutoff through the law, its limits checked

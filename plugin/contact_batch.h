@@ -85,18 +85,16 @@ struct ContactTally {
 // and scatter the forces into atom->f and atom->torque. Every contact does the IEEE operations
 // of a pair-by-pair loop, and the scatter adds them in its order, so the forces are that loop's
 // bit for bit.
-// In 3D (compute_3d) the contacts are evaluated pair by pair, with the 3D law of contact_law.h:
+// For spheres in 3D the contacts are evaluated pair by pair, with the 3D law of contact_law.h:
 // the 2D passes are left as they are.
 class ListContacts : protected LAMMPS_NS::Pointers {
  public:
   ListContacts(LAMMPS_NS::LAMMPS *lmp, const char *who);
   void select(const LawVariant &variant);
-  // tally: nullptr on a step without energy or virial per contact
+  // tally: nullptr on a step without energy or virial per contact; spheres: 3D (omega and
+  // torque 3-vectors)
   void compute(const HalfList &list, const ContactLaws &laws, const ContactLimits &limits,
-               const ContactTally *tally);
-  // the same for spheres in 3D (omega and torque 3-vectors)
-  void compute_3d(const HalfList &list, const ContactLaws &laws, const ContactLimits &limits,
-                  const ContactTally *tally);
+               const ContactTally *tally, bool spheres);
 
  private:
   const char *who;    // the style, named in its stops

@@ -54,6 +54,21 @@ inline double lj_energy(double sigma_sq, double rsq, double eps)
   return 4.0 * eps * sr6 * (sr6 - 1.0) + eps;
 }
 
+// The lever arms of a contact from the two centres: the radii, or (CONTACT_ARMS) the distance r
+// split in proportion to them.
+template <bool CONTACT_ARMS>
+inline void lever_arms(double r, double radius_i, double radius_j, double sigma, double &arm_i,
+                       double &arm_j)
+{
+  if (CONTACT_ARMS) {
+    arm_i = r * radius_i / sigma;
+    arm_j = r - arm_i;
+  } else {
+    arm_i = radius_i;
+    arm_j = radius_j;
+  }
+}
+
 // Tangential force F along s for slip v_s: -sign(v_s) min(mu |f_normal|, gamma_s |v_s|).
 inline double capped_tangential(double slip, double f_normal, double gamma_s, double mu)
 {
@@ -85,13 +100,7 @@ inline ContactForce contact_force(const ContactState &s, const ContactCoeffs &c)
 
   if (TANGENTIAL) {
     double arm_i, arm_j;
-    if (CONTACT_ARMS) {
-      arm_i = r * s.radius_i / sigma;
-      arm_j = r - arm_i;
-    } else {
-      arm_i = s.radius_i;
-      arm_j = s.radius_j;
-    }
+    lever_arms<CONTACT_ARMS>(r, s.radius_i, s.radius_j, sigma, arm_i, arm_j);
     // s = z x n = (-ny, nx); the physical slip has a minus before the rotation (docs/model.md).
     const double slip = -s.dvx * ny + s.dvy * nx - (arm_i * s.omega_i + arm_j * s.omega_j);
     const double ft = capped_tangential(slip, f_normal, c.gamma_s, c.mu);
@@ -146,13 +155,7 @@ inline ContactForce3 contact_force_3d(const ContactState3 &s, const ContactCoeff
 
   if (TANGENTIAL) {
     double arm_i, arm_j;
-    if (CONTACT_ARMS) {
-      arm_i = r * s.radius_i / sigma;
-      arm_j = r - arm_i;
-    } else {
-      arm_i = s.radius_i;
-      arm_j = s.radius_j;
-    }
+    lever_arms<CONTACT_ARMS>(r, s.radius_i, s.radius_j, sigma, arm_i, arm_j);
     // w = a_i omega_i + a_j omega_j; v_t = v_ij - vn n - w x n
     const double wx = arm_i * s.wix + arm_j * s.wjx;
     const double wy = arm_i * s.wiy + arm_j * s.wjy;

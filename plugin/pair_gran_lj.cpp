@@ -130,10 +130,7 @@ void PairGranLJ::compute(int eflag, int vflag)
   const Sawtooth::ContactLaws laws{table.data(), atom->ntypes + 1, one_law ? &common_law : nullptr};
   const Sawtooth::ContactTally tallies{&PairGranLJ::tally, this, eflag_either != 0};
   // one branch per step, outside the pair loops: the 2D pass is as it was
-  if (three_d)
-    contacts.compute_3d(pairs, laws, limits(), evflag ? &tallies : nullptr);
-  else
-    contacts.compute(pairs, laws, limits(), evflag ? &tallies : nullptr);
+  contacts.compute(pairs, laws, limits(), evflag ? &tallies : nullptr, three_d);
   if (vflag_fdotr) virial_fdotr_compute();
   if (eflag_global) {
     bigint listed = 0;
