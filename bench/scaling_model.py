@@ -189,10 +189,11 @@ SETTLE = (
     HEAD + "include ${inputs}/scene.lmp\ninclude ${inputs}/dynamics.lmp\n"
     "thermo ${nsteps}\nrun ${nsteps}\nwrite_restart settled.restart\n"
 )
-# from the settled state: processors (the grid, or LAMMPS's choice), the deck's dynamics, a run
+# from the settled state: processors (the grid, or LAMMPS's own choice in place of the deck's
+# columns), the deck's dynamics, a run
 # (0 steps: only set up), its ghost cutoff, and which rank owns each grain at its end
 RUN = (
-    HEAD + 'if "${px} > 0" then "processors ${px} ${py} 1"\n'
+    HEAD + 'if "${px} > 0" then "processors ${px} ${py} 1" else "processors * * 1"\n'
     "read_restart ${state}\nreset_timestep 0\ninclude ${inputs}/dynamics.lmp\n"
     'if "${cutoff} > 0" then "comm_modify cutoff ${cutoff}"\n'
     'if "${steps} > 0" then "include ${inputs}/measure.lmp"\n'
