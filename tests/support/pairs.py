@@ -26,18 +26,22 @@ TYPE_PAIRS = ((1, 1), (1, 2), (1, 3), (3, 3), (2, 3))
 TYPE_DIAMETERS = DIAMETERS | {3: (0.9, 1.0)}
 
 
+# centre distances of the test pairs in units of their contact distance: deep to grazing, up to
+# the cutoff 2^(1/6)
+OVERLAPS = (0.84, 0.88, 0.92, 0.96, 1.0, 1.04, 1.08, 1.11, 1.12, 1.1224)
+
+
 def pair_configurations(seed=20011304, type_pairs=((1, 1), (1, 2)), diameters=DIAMETERS):
     """30 pairs: overlaps from deep to grazing, grain-grain and grain-base, spins, viscous and
     Coulomb-capped friction, and one pair across x = 0. Type 2 stands for a base disk: it neither
     moves nor spins."""
     rng = np.random.default_rng(seed)
-    ratios = [0.84, 0.88, 0.92, 0.96, 1.0, 1.04, 1.08, 1.11, 1.12, 1.1224]
     configs = []
     for k in range(30):
         types = type_pairs[k % len(type_pairs)]
         di = rng.uniform(*diameters[types[0]])
         dj = rng.uniform(*diameters[types[1]])
-        r = ratios[k % len(ratios)] * 0.5 * (di + dj)
+        r = OVERLAPS[k % len(OVERLAPS)] * 0.5 * (di + dj)
         angle = rng.uniform(0, 2 * np.pi)
         # small relative speeds give the viscous branch, large ones the Coulomb cap
         speed = 0.02 if k % 3 == 0 else (0.5 if k % 3 == 1 else 4.0)
@@ -105,13 +109,12 @@ def pair_configurations_3d(seed=20011305, type_pairs=((1, 1), (1, 2)), diameters
     speeds from slow (the viscous branch: sticking) to fast (the Coulomb cap: sliding), and one
     pair across x = 0. Type 2 stands for a base sphere: it neither moves nor spins."""
     rng = np.random.default_rng(seed)
-    ratios = [0.84, 0.88, 0.92, 0.96, 1.0, 1.04, 1.08, 1.11, 1.12, 1.1224]
     configs = []
     for k in range(36):
         types = type_pairs[k % len(type_pairs)]
         di = rng.uniform(*diameters[types[0]])
         dj = rng.uniform(*diameters[types[1]])
-        r = ratios[k % len(ratios)] * 0.5 * (di + dj)
+        r = OVERLAPS[k % len(OVERLAPS)] * 0.5 * (di + dj)
         n = rng.normal(size=3)
         speed = 0.02 if k % 3 == 0 else (0.5 if k % 3 == 1 else 4.0)
         v = [rng.normal(0, speed, 3) if t != 2 else np.zeros(3) for t in types]
