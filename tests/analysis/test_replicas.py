@@ -141,7 +141,9 @@ def test_a_point_of_one_replica_is_the_plain_run(tmp_path):
 
 def test_a_target_point_on_a_lammps_engine(tmp_path):
     launcher = engines.get("launcher")
-    plan = replicas.Plan(target=precision.Target(0.03, max_cycles=2000))
+    # a cap far beyond the target's length: a tiny scene runs 2000 cycles in about a second, so a
+    # replica could reach that cap before a busy machine lets the rule look
+    plan = replicas.Plan(target=precision.Target(0.03, max_cycles=50000))
     rec = run_point(launcher, TINY, tmp_path, plan).result()
     # the rule judges the replicas at the lengths they have reached when it looks (a busy machine
     # moves them), so it may add replicas to the first 4; every one ends through its control file
