@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The contact law of docs/model.md written again, independently of plugin/ and reference/, in
-plain numpy, for disks in the plane and for spheres in 3D: the expected values of the
-golden-contact tests."""
+plain numpy, for disks in the plane and for spheres in 3D (with the cell's walls and base rods):
+the expected values of the golden-contact tests."""
 
 import numpy as np
 
@@ -59,6 +59,28 @@ def contact3d(xi, xj, vi, vj, wi, wj, di, dj, eps, gamma_n, gamma_s, mu, arms="c
     speed = np.sqrt(slip @ slip)
     f_t = zero if speed == 0 else -min(mu * abs(f_normal), gamma_s * speed) * slip / speed
     return f_normal * n + f_t, np.cross(lever_i, f_t), np.cross(lever_j, -f_t)
+
+
+def wall3d(xi, vi, wi, di, z_wall, v_wall, eps, gamma_n, gamma_s_w, mu_w, arms="contact"):
+    """Force and torque on a sphere from the flat wall z = z_wall of the cell: the law of
+    contact3d() with a grain of diameter 0 at the foot of the sphere's perpendicular on the wall,
+    moving with v_wall and not rotating."""
+    foot = np.array([xi[0], xi[1], z_wall], float)
+    f, tau_i, _ = contact3d(
+        xi, foot, vi, v_wall, wi, np.zeros(3), di, 0.0, eps, gamma_n, gamma_s_w, mu_w, arms
+    )
+    return f, tau_i
+
+
+def rod3d(xi, vi, wi, di, rod_xy, v_rod, d_rod, eps, gamma_n, gamma_s, mu, arms="contact"):
+    """Force and torque on a sphere from a base rod (a cylinder along z through rod_xy, diameter
+    d_rod): the law of contact3d() with a base disk at the closest point of the rod's axis, moving
+    with v_rod and not rotating."""
+    axis = np.array([rod_xy[0], rod_xy[1], xi[2]], float)
+    f, tau_i, _ = contact3d(
+        xi, axis, vi, v_rod, wi, np.zeros(3), di, d_rod, eps, gamma_n, gamma_s, mu, arms
+    )
+    return f, tau_i
 
 
 def energy(r, di, dj, eps):
