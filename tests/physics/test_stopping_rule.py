@@ -141,9 +141,10 @@ def test_on_a_thin_layer_the_rule_stops_at_honest_errors(tmp_path):
     "point, target, seeds, cap",
     [
         (dict(h=4, f=0.4, s=40), 0.001, 24, 2500),
+        (dict(h=4, f=0.4, s=40), 0.0065, 40, 3000),
         (dict(h=6, f=0.6, s=20), 0.004, 16, 2000),
     ],
-    ids=["take-off-narrow-gaps", "strong-flow"],
+    ids=["take-off-narrow-gaps", "take-off-narrow-gaps-figures-target", "strong-flow"],
 )
 def test_at_the_papers_width_the_rule_stops_at_honest_errors(tmp_path, point, target, seeds, cap):
     """Width 90, the paper's discard (100 cycles)."""
