@@ -107,7 +107,7 @@ endfunction()
 # one LAMMPS, as an object library that plugins and the launcher link.
 function(sawtooth_add_styles target lammps)
   set(dir ${SAWTOOTH_PLUGIN_SOURCE_DIR})
-  add_library(${target} OBJECT ${dir}/pair_gran_lj.cpp ${dir}/contact_batch.cpp ${dir}/pair_list.cpp ${dir}/fix_flow_strata.cpp ${dir}/fix_flow_field.cpp ${dir}/fix_nve_disc.cpp ${dir}/fix_vibrate.cpp ${dir}/fix_base_contact.cpp
+  add_library(${target} OBJECT ${dir}/pair_gran_lj.cpp ${dir}/contact_batch.cpp ${dir}/pair_list.cpp ${dir}/fix_flow_strata.cpp ${dir}/fix_flow_field.cpp ${dir}/fix_nve_disc.cpp ${dir}/fix_vibrate.cpp ${dir}/fix_base_contact.cpp ${dir}/fix_wall_cell.cpp
               ${dir}/check_variable.cpp ${dir}/citation.cpp ${dir}/default_log.cpp ${dir}/style_args.cpp ${dir}/styles.cpp)
   # fix flow/strata writes its summary with nlohmann-json (header only; ordered_json: 3.9 on)
   find_package(nlohmann_json 3.9 CONFIG QUIET)

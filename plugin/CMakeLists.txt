@@ -12,7 +12,8 @@
 # fused multiply-add all do the same IEEE operations and give the same forces bit for bit, and
 # single() and fix base/contact's distances those of the batches. Set here, before either build
 # below creates its targets, for every build of the styles.
-set_source_files_properties(contact_batch.cpp pair_gran_lj.cpp fix_base_contact.cpp PROPERTIES
+set_source_files_properties(contact_batch.cpp pair_gran_lj.cpp fix_base_contact.cpp fix_wall_cell.cpp
+                            PROPERTIES
                             COMPILE_OPTIONS -ffp-contract=off)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)

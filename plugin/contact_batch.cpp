@@ -148,6 +148,19 @@ template bool ContactBatch::evaluate<false, false, true>(int, const ContactCoeff
                        who, a, b, step, rsq, dv));
 }
 
+void check_contact_3d(Error *error, const char *who, tagint a, tagint b, double dx, double dy,
+                      double dz, double rsq, double dvx, double dvy, double dvz, double sigma,
+                      const ContactLimits &limits, bigint step)
+{
+  const double vdot = dvx * dx + dvy * dy + dvz * dz;
+  if (!std::isfinite(rsq) || !std::isfinite(vdot))
+    non_finite_stop(error, who, a, b, rsq, fmt::format("{}, {}, {}", dvx, dvy, dvz), step);
+  if (overlaps(rsq, sigma, limits.overlap_sq))
+    overlap_stop(error, who, a, b, std::sqrt(rsq), sigma, limits, step);
+  if (too_fast_vdot(vdot, rsq, sigma, limits.step_sq))
+    step_stop(error, who, a, b, vdot / std::sqrt(rsq), sigma, limits, step);
+}
+
 void ContactBatch::limit_stop(Error *error, const char *who, int runs, const ContactLimits &limits,
                               const tagint *tag, const tagint *partner_tag, bigint step) const
 {
@@ -232,7 +245,6 @@ void ListContacts::run_3d()
   const int *type = atom->type;
   const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal;
-  const double overlap_sq = limits.overlap_sq, step_sq = limits.step_sq;
   for (int ii = 0; ii < list.inum; ii++) {
     const int i = list.ilist[ii];
     const int *jlist = list.firstneigh[i];
@@ -261,16 +273,8 @@ void ListContacts::run_3d()
                                 TANGENTIAL ? omega[j][2] : 0.0,
                                 radi,
                                 radius[j]};
-      const double vdot = state.dvx * dx + state.dvy * dy + state.dvz * dz;
-      if (!std::isfinite(rsq) || !std::isfinite(vdot))
-        non_finite_stop(error, who, tag[i], tag[j], rsq,
-                        fmt::format("{}, {}, {}", state.dvx, state.dvy, state.dvz),
-                        update->ntimestep);
-      if (overlaps(rsq, sigma, overlap_sq))
-        overlap_stop(error, who, tag[i], tag[j], std::sqrt(rsq), sigma, limits, update->ntimestep);
-      if (too_fast_vdot(vdot, rsq, sigma, step_sq))
-        step_stop(error, who, tag[i], tag[j], vdot / std::sqrt(rsq), sigma, limits,
-                  update->ntimestep);
+      check_contact_3d(error, who, tag[i], tag[j], dx, dy, dz, rsq, state.dvx, state.dvy,
+                       state.dvz, sigma, limits, update->ntimestep);
       const ContactCoeffs &coeffs = laws.one ? *laws.one : coeffs_i[type[j]];
       const ContactForce3 c = contact_force_3d<DAMPING, TANGENTIAL, CONTACT_ARMS>(state, coeffs);
       fxi += c.fx;

@@ -51,6 +51,15 @@ struct ContactBatch {
                   LAMMPS_NS::bigint step) const;
 };
 
+// The limits of one 3D contact of atom a with partner b (r_ab, v_ab), checked as it is met: the
+// stop of the first broken (a state that is not finite first), naming who found it, or nothing.
+// fix base/contact's rods and fix wall/cell's walls check theirs with it, as the pair style's 3D
+// pass does.
+void check_contact_3d(LAMMPS_NS::Error *error, const char *who, LAMMPS_NS::tagint a,
+                      LAMMPS_NS::tagint b, double dx, double dy, double dz, double rsq,
+                      double dvx, double dvy, double dvz, double sigma, const ContactLimits &limits,
+                      LAMMPS_NS::bigint step);
+
 // Which terms of the law run: chosen once per run from the coefficients of every type pair.
 struct LawVariant {
   bool damping, tangential, contact_arms;

@@ -10,7 +10,12 @@
    survive LAMMPS's sorting and migration. A grain farther from the base's band than its
    contact range plus the skin has no partners until it has moved by that distance. The pair style must leave
    the grain-base type pairs out of its lists (cutoff 0 in pair_coeff), or they would count
-   twice; the law, its coefficients and its limits are the pair style's. */
+   twice; the law, its coefficients and its limits are the pair style's.
+
+   In 3D (the cell of docs/model.md) each disk stands for a rod along z through it, spanning the
+   depth: a grain meets it at the closest point of its axis, so the separation, the partners and
+   the cells are those of the xy plane, as in 2D, and only the law is the 3D one, with the rod
+   moving at (0, v_base, 0) and not spinning. */
 
 #include "fix_base_contact.h"
 
@@ -65,8 +70,7 @@ FixBaseContact::FixBaseContact(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, nar
   const double inner_slack = std::max(0.0, inner_shell - INNER_ROUND_OFF);
   inner_slack_sq = inner_slack * inner_slack;
   reselect_sq = (skin - inner_shell) * (skin - inner_shell);
-  if (domain->dimension != 2)
-    error->all(FLERR, "{} is for 2D layers on a base vibrating along y: use 'dimension 2'", CMD);
+  three_d = domain->dimension == 3;
   scalar_flag = 1;
   vector_flag = 1;
   size_vector = 2;
@@ -414,16 +418,21 @@ void FixBaseContact::moved(int i, Grain &g, double d)
 
 void FixBaseContact::post_force(int vflag)
 {
-  if (contact_arms)
-    compute<true>(vflag);
+  if (three_d) {
+    if (contact_arms)
+      compute<true, true>(vflag);
+    else
+      compute<false, true>(vflag);
+  } else if (contact_arms)
+    compute<true, false>(vflag);
   else
-    compute<false>(vflag);
+    compute<false, false>(vflag);
 }
 
 // Each grain's partners inside their contact range are selected into a batch (branch-free, as
 // in the pair style), the batch is evaluated by the contact engine's vectorised law, and each
 // grain's contacts are summed into its force and torque in partner order.
-template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
+template <bool CONTACT_ARMS, bool THREE_D> void FixBaseContact::compute(int vflag)
 {
   v_init(vflag);
   on_base[0] = on_base[1] = 0.0;
@@ -478,7 +487,10 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
     const Grain &g = local_state[k];
     const int n = g.ninner;
     if (m + n > batch.capacity) {
-      flush<CONTACT_ARMS>(m, runs);
+      if (THREE_D)
+        flush_3d<CONTACT_ARMS>(m, runs, vb);
+      else
+        flush<CONTACT_ARMS>(m, runs);
       m = runs = 0;
       if (n > batch.capacity) batch.reserve(n);
     }
@@ -521,7 +533,10 @@ template <bool CONTACT_ARMS> void FixBaseContact::compute(int vflag)
     batch.run_end[runs] = m;
     runs++;
   }
-  flush<CONTACT_ARMS>(m, runs);
+  if (THREE_D)
+    flush_3d<CONTACT_ARMS>(m, runs, vb);
+  else
+    flush<CONTACT_ARMS>(m, runs);
   forces_step = update->ntimestep;
   energy_step = -1;    // new forces: the energy is summed again when read
 }
@@ -548,6 +563,58 @@ template <bool CONTACT_ARMS> void FixBaseContact::flush(int contacts, int runs)
     }
     f[i][0] += fxi;
     f[i][1] += fyi;
+    torque[i][2] += tzi;
+    on_base[0] -= fxi;
+    on_base[1] -= fyi;
+    on_grain_x.emplace_back(i, fxi);
+  }
+}
+
+// The batch's grain-rod contacts in 3D, contact by contact: the separation in the xy plane
+// (n_z = 0), the grain's full velocity and spin against the rod's (0, v_base, 0) without spin,
+// each contact's limits checked as it is met, and each grain's sums added after its contacts.
+template <bool CONTACT_ARMS>
+void FixBaseContact::flush_3d(int contacts, int runs, double base_speed)
+{
+  if (contacts == 0) return;
+  const Sawtooth::ContactBatch &b = batch;
+  using Triple = double[3];
+  const Triple *v = (const Triple *) atom->v[0], *omega = (const Triple *) atom->omega[0];
+  Triple *f = (Triple *) atom->f[0], *torque = (Triple *) atom->torque[0];
+  const tagint *tag = atom->tag;
+  int c = 0;
+  for (int k = 0; k < runs; k++) {
+    const int i = b.run_atom[k];
+    const double dvx = v[i][0], dvy = v[i][1] - base_speed, dvz = v[i][2];
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0, txi = 0.0, tyi = 0.0, tzi = 0.0;
+    for (const int end = b.run_end[k]; c < end; c++) {
+      const double sigma = b.radius_i[c] + b.radius_j[c];
+      Sawtooth::check_contact_3d(error, CMD, tag[i], base_tags[b.j[c]], b.dx[c], b.dy[c], 0.0,
+                                 b.rsq[c], dvx, dvy, dvz, sigma, limits, update->ntimestep);
+      const Sawtooth::ContactState3 state{
+          b.dx[c],     b.dy[c],     0.0, b.rsq[c], dvx, dvy, dvz,          omega[i][0],
+          omega[i][1], omega[i][2], 0.0, 0.0,      0.0, b.radius_i[c], b.radius_j[c]};
+      const ContactCoeffs coeffs =
+          one_law ? *one_law : ContactCoeffs{b.eps[c], b.gamma_n[c], b.gamma_s[c], b.mu[c]};
+      const Sawtooth::ContactForce3 r =
+          Sawtooth::contact_force_3d<true, true, CONTACT_ARMS>(state, coeffs);
+      fxi += r.fx;
+      fyi += r.fy;
+      fzi += r.fz;
+      txi += r.tix;
+      tyi += r.tiy;
+      tzi += r.tiz;
+      if (vflag_global) {
+        double w[6] = {b.dx[c] * r.fx, b.dy[c] * r.fy, 0.0, b.dx[c] * r.fy, b.dx[c] * r.fz,
+                       b.dy[c] * r.fz};
+        v_tally(i, w);
+      }
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    f[i][2] += fzi;
+    torque[i][0] += txi;
+    torque[i][1] += tyi;
     torque[i][2] += tzi;
     on_base[0] -= fxi;
     on_base[1] -= fyi;

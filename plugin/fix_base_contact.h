@@ -2,7 +2,8 @@
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* fix base/contact: the contacts of a group of grains with a rigid vibrating base (the atoms of
    a fix vibrate), found from the base's rest positions and its one displacement instead of
-   through LAMMPS's neighbour lists, and computed with pair gran/lj's contact law and limits. */
+   through LAMMPS's neighbour lists, and computed with pair gran/lj's contact law and limits; in
+   3D each base disk is a rod along z (the contact in the xy plane, the 3D law). */
 
 #ifndef SAWTOOTH_FIX_BASE_CONTACT_H
 #define SAWTOOTH_FIX_BASE_CONTACT_H
@@ -118,8 +119,10 @@ class FixBaseContact : public Fix {
   void select_inner(Grain &g, double px, double py);
   void moved(int i, Grain &g, double displacement);
   void release(Grain &g);
-  template <bool CONTACT_ARMS> void compute(int vflag);
+  bool three_d = false;    // dimension 3: the disks are rods along z, the grains spheres
+  template <bool CONTACT_ARMS, bool THREE_D> void compute(int vflag);
   template <bool CONTACT_ARMS> void flush(int contacts, int runs);
+  template <bool CONTACT_ARMS> void flush_3d(int contacts, int runs, double base_speed);
 };
 
 }    // namespace LAMMPS_NS

@@ -3,7 +3,9 @@
 /* fix nve/disc: the arithmetic of 'fix nve/sphere disc' + 'fix gravity g vector 0 -1 0' +
    'fix enforce2d' for 2D disks, fused: the z components and x/y spins are never touched (they
    stay zero), and gravity is added to the force in final_integrate (and at setup) instead of in a
-   pass of its own, so the trajectory is the stock one to the last bit. */
+   pass of its own, so the trajectory is the stock one to the last bit. In 3D it integrates a
+   slab: disks at z = 0 moving in the plane only (docs/model.md, "The cell in 3D"), checked at
+   setup. */
 
 #include "fix_nve_disc.h"
 
@@ -15,6 +17,8 @@
 #include "force.h"
 #include "group.h"
 #include "update.h"
+
+#include "fmt/format.h"
 
 #include <string>
 
@@ -35,7 +39,6 @@ FixNVEDisc::FixNVEDisc(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg),
       error->all(FLERR, "{}: unknown keyword {}; allowed: gravity", CMD, arg[3]);
     g = Sawtooth::real_arg(error, CMD, "gravity", arg[4], Sawtooth::non_negative());
   }
-  if (domain->dimension != 2) error->all(FLERR, "{} is for 2D systems ('dimension 2')", CMD);
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "{} needs per-atom radius, rmass, omega and torque: use 'atom_style sphere'",
                CMD);
@@ -66,7 +69,25 @@ void FixNVEDisc::init()
 // the first half kick of a run uses the setup force: it needs gravity as well
 void FixNVEDisc::setup(int)
 {
+  if (domain->dimension == 3) check_slab();
   add_gravity();
+}
+
+// In 3D the fix moves its disks in the plane z = 0 only: an atom off it, moving or spinning out
+// of it, would be left there (the fix never touches z, v_z, omega_x, omega_y).
+void FixNVEDisc::check_slab()
+{
+  static const char *const NAMES[] = {"z", "v_z", "omega_x", "omega_y"};
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double got[] = {atom->x[i][2], atom->v[i][2], atom->omega[i][0], atom->omega[i][1]};
+    for (int k = 0; k < 4; k++)
+      if (got[k] != 0.0)
+        Sawtooth::stop_one(error, FLERR,
+                           fmt::format("{}: in 3D it integrates a slab of disks in the plane z = "
+                                       "0, moving in it: atom {} has {} = {}, not 0",
+                                       CMD, atom->tag[i], NAMES[k], got[k]));
+  }
 }
 
 void FixNVEDisc::add_gravity()

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Copyright (C) 2026 the sawtooth authors; see LICENSE
 /* fix nve/disc: velocity-Verlet integration of 2D disks (x, y, omega_z; inertia m r^2 / 2) with
-   optional uniform gravity along -y, in two passes over the atoms per step. */
+   optional uniform gravity along -y, in two passes over the atoms per step; in 3D, of a slab of
+   such disks in the plane z = 0. */
 
 #ifndef SAWTOOTH_FIX_NVE_DISC_H
 #define SAWTOOTH_FIX_NVE_DISC_H
@@ -25,6 +26,7 @@ class FixNVEDisc : public Fix {
   double g;           // gravitational acceleration along -y (0: none)
   double dtv, dtf;    // dt and dt/2 (force-to-velocity units)
   void add_gravity();
+  void check_slab();
   int group_end() const;
 
  public:

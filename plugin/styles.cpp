@@ -14,6 +14,7 @@
 #include "fix_flow_strata.h"
 #include "fix_nve_disc.h"
 #include "fix_vibrate.h"
+#include "fix_wall_cell.h"
 #include "pair_gran_lj.h"
 #include "sawtooth_provenance.h"
 
@@ -66,8 +67,12 @@ static const Style STYLES[] = {
      "Contacts of grains with a rigid fix vibrate base, from its rest positions "
      "(sawtooth " SAWTOOTH_VERSION ")",
      nullptr, (lammpsplugin_factory2 *) &fix_creator<FixBaseContact>},
+    {"fix", "wall/cell",
+     "Front and back walls of a 3D cell moving with a fix vibrate base, gran/lj's law "
+     "(sawtooth " SAWTOOTH_VERSION ")",
+     nullptr, (lammpsplugin_factory2 *) &fix_creator<FixWallCell>},
     {"fix", "nve/disc",
-     "Velocity Verlet for 2D disks with optional gravity, in two passes "
+     "Velocity Verlet for 2D disks (or a slab of them in 3D) with optional gravity "
      "(sawtooth " SAWTOOTH_VERSION ")",
      nullptr, (lammpsplugin_factory2 *) &fix_creator<FixNVEDisc>},
     {"command", "check_variable",

@@ -10,9 +10,9 @@ import pytest
 from analysis import engines
 from tests.support import hosts
 
-# pair gran/lj; fix flow/strata, flow/field, vibrate, base/contact, nve/disc; check_variable,
-# default_log
-STYLES = 8
+# pair gran/lj; fix flow/strata, flow/field, vibrate, base/contact, wall/cell, nve/disc;
+# check_variable, default_log
+STYLES = 9
 
 
 @pytest.mark.parametrize("engine", hosts.PLUGIN_MODES)
