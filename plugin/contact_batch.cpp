@@ -148,17 +148,15 @@ template bool ContactBatch::evaluate<false, false, true>(int, const ContactCoeff
                        who, a, b, step, rsq, dv));
 }
 
-void check_contact_3d(Error *error, const char *who, tagint a, tagint b, double dx, double dy,
-                      double dz, double rsq, double dvx, double dvy, double dvz, double sigma,
-                      const ContactLimits &limits, bigint step)
+void contact_stop_3d(Error *error, const char *who, tagint a, tagint b, double rsq, double vdot,
+                     double dvx, double dvy, double dvz, double sigma, const ContactLimits &limits,
+                     bigint step)
 {
-  const double vdot = dvx * dx + dvy * dy + dvz * dz;
   if (!std::isfinite(rsq) || !std::isfinite(vdot))
     non_finite_stop(error, who, a, b, rsq, fmt::format("{}, {}, {}", dvx, dvy, dvz), step);
   if (overlaps(rsq, sigma, limits.overlap_sq))
     overlap_stop(error, who, a, b, std::sqrt(rsq), sigma, limits, step);
-  if (too_fast_vdot(vdot, rsq, sigma, limits.step_sq))
-    step_stop(error, who, a, b, vdot / std::sqrt(rsq), sigma, limits, step);
+  step_stop(error, who, a, b, vdot / std::sqrt(rsq), sigma, limits, step);
 }
 
 void ContactBatch::limit_stop(Error *error, const char *who, int runs, const ContactLimits &limits,

@@ -53,12 +53,22 @@ struct ContactBatch {
 
 // The limits of one 3D contact of atom a with partner b (r_ab, v_ab), checked as it is met: the
 // stop of the first broken (a state that is not finite first), naming who found it, or nothing.
-// fix base/contact's rods and fix wall/cell's walls check theirs with it, as the pair style's 3D
-// pass does.
-void check_contact_3d(LAMMPS_NS::Error *error, const char *who, LAMMPS_NS::tagint a,
-                      LAMMPS_NS::tagint b, double dx, double dy, double dz, double rsq,
-                      double dvx, double dvy, double dvz, double sigma, const ContactLimits &limits,
-                      LAMMPS_NS::bigint step);
+// The pair style's 3D pass and fix base/contact's rods check theirs with it.
+[[noreturn]] void contact_stop_3d(LAMMPS_NS::Error *error, const char *who, LAMMPS_NS::tagint a,
+                                  LAMMPS_NS::tagint b, double rsq, double vdot, double dvx,
+                                  double dvy, double dvz, double sigma,
+                                  const ContactLimits &limits, LAMMPS_NS::bigint step);
+inline void check_contact_3d(LAMMPS_NS::Error *error, const char *who, LAMMPS_NS::tagint a,
+                             LAMMPS_NS::tagint b, double dx, double dy, double dz, double rsq,
+                             double dvx, double dvy, double dvz, double sigma,
+                             const ContactLimits &limits, LAMMPS_NS::bigint step)
+{
+  const double vdot = dvx * dx + dvy * dy + dvz * dz;
+  // written so that a NaN breaks it
+  if (!(rsq - rsq == 0.0 && vdot - vdot == 0.0) || overlaps(rsq, sigma, limits.overlap_sq) ||
+      too_fast_vdot(vdot, rsq, sigma, limits.step_sq))
+    contact_stop_3d(error, who, a, b, rsq, vdot, dvx, dvy, dvz, sigma, limits, step);
+}
 
 // Which terms of the law run: chosen once per run from the coefficients of every type pair.
 struct LawVariant {
