@@ -115,6 +115,93 @@ template bool ContactBatch::evaluate<false, true, false>(int, const ContactCoeff
 template bool ContactBatch::evaluate<false, false, true>(int, const ContactCoeffs *,
                                                          const ContactLimits &);
 
+void ContactBatch3::reserve(int contacts)
+{
+  capacity = contacts;
+  i.resize(contacts);
+  j.resize(contacts);
+  run_atom.resize(contacts);
+  run_end.resize(contacts);
+  for (std::vector<double> *a :
+       {&dx,       &dy,       &dz,  &rsq,     &dvx,     &dvy, &dvz, &wix, &wiy, &wiz,
+        &wjx,      &wjy,      &wjz, &radius_i, &radius_j, &eps, &gamma_n, &gamma_s, &mu, &fx,
+        &fy,       &fz,       &tix, &tiy,     &tiz,     &tjx, &tjy, &tjz})
+    a->resize(contacts);
+}
+
+// The loop of the walls' and the rods' contacts.
+template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+SAWTOOTH_HOT __attribute__((flatten)) bool ContactBatch3::evaluate(int contacts, const ContactCoeffs *law,
+                                          const ContactLimits &limits)
+{
+  const double overlap_sq = limits.overlap_sq, step_sq = limits.step_sq;
+  const double *dx = this->dx.data(), *dy = this->dy.data(), *dz = this->dz.data();
+  const double *rsq = this->rsq.data(), *dvx = this->dvx.data(), *dvy = this->dvy.data();
+  const double *dvz = this->dvz.data(), *wix = this->wix.data(), *wiy = this->wiy.data();
+  const double *wiz = this->wiz.data(), *wjx = this->wjx.data(), *wjy = this->wjy.data();
+  const double *wjz = this->wjz.data();
+  const double *radius_i = this->radius_i.data(), *radius_j = this->radius_j.data();
+  const double *eps = this->eps.data(), *gamma_n = this->gamma_n.data();
+  const double *gamma_s = this->gamma_s.data(), *mu = this->mu.data();
+  double *fx = this->fx.data(), *fy = this->fy.data(), *fz = this->fz.data();
+  double *tix = this->tix.data(), *tiy = this->tiy.data(), *tiz = this->tiz.data();
+  double *tjx = this->tjx.data(), *tjy = this->tjy.data(), *tjz = this->tjz.data();
+  int broken = 0;
+  const auto contact = [&](int c, const ContactCoeffs &coeffs) {
+    const ContactState3 state{dx[c],  dy[c],  dz[c],  rsq[c], dvx[c], dvy[c],      dvz[c],
+                              wix[c], wiy[c], wiz[c], wjx[c], wjy[c], wjz[c], radius_i[c],
+                              radius_j[c]};
+    const ContactForce3 f = contact_force_3d<DAMPING, TANGENTIAL, CONTACT_ARMS>(state, coeffs);
+    fx[c] = f.fx;
+    fy[c] = f.fy;
+    fz[c] = f.fz;
+    tix[c] = f.tix;
+    tiy[c] = f.tiy;
+    tiz[c] = f.tiz;
+    tjx[c] = f.tjx;
+    tjy[c] = f.tjy;
+    tjz[c] = f.tjz;
+    const double sigma = radius_i[c] + radius_j[c];
+    const double vdot = dvx[c] * dx[c] + dvy[c] * dy[c] + dvz[c] * dz[c];
+    broken |= overlaps(rsq[c], sigma, overlap_sq) | too_fast_vdot(vdot, rsq[c], sigma, step_sq) |
+        !(vdot - vdot == 0.0);
+  };
+  if (law) {
+    const ContactCoeffs coeffs = *law;
+#pragma GCC ivdep
+    for (int c = 0; c < contacts; c++) contact(c, coeffs);
+  } else {
+#pragma GCC ivdep
+    for (int c = 0; c < contacts; c++)
+      contact(c, ContactCoeffs{eps[c], gamma_n[c], gamma_s[c], mu[c]});
+  }
+  return broken != 0;
+}
+
+// The variants ListContacts::select picks; fix wall/cell and fix base/contact evaluate with the
+// full law, with either arms.
+template bool ContactBatch3::evaluate<true, true, true>(int, const ContactCoeffs *,
+                                                        const ContactLimits &);
+template bool ContactBatch3::evaluate<true, true, false>(int, const ContactCoeffs *,
+                                                         const ContactLimits &);
+template bool ContactBatch3::evaluate<true, false, true>(int, const ContactCoeffs *,
+                                                         const ContactLimits &);
+template bool ContactBatch3::evaluate<false, true, true>(int, const ContactCoeffs *,
+                                                         const ContactLimits &);
+template bool ContactBatch3::evaluate<false, true, false>(int, const ContactCoeffs *,
+                                                          const ContactLimits &);
+template bool ContactBatch3::evaluate<false, false, true>(int, const ContactCoeffs *,
+                                                          const ContactLimits &);
+
+int ContactBatch3::first_broken(int contacts, const ContactLimits &limits) const
+{
+  for (int c = 0; c < contacts; c++) {
+    const double vdot = dvx[c] * dx[c] + dvy[c] * dy[c] + dvz[c] * dz[c];
+    if (contact_breaks_3d(rsq[c], vdot, radius_i[c] + radius_j[c], limits)) return c;
+  }
+  return -1;
+}
+
 [[noreturn]] static void overlap_stop(Error *error, const char *who, tagint a, tagint b, double r,
                                       double sigma, const ContactLimits &limits, bigint step)
 {
@@ -228,74 +315,134 @@ void ListContacts::compute(const HalfList &pairs, const ContactLaws &coefficient
   (this->*passes[tally ? 1 : 0][force->newton_pair ? 1 : 0])();
 }
 
-// The 3D pass, pair by pair: each contact inside its cutoff through the law, its limits checked
-// as it is met (a state that is not finite first), its forces and torques added at once.
+// The 3D pass: each atom's partners inside their cutoff into a batch (branch-free, as in 2D);
+// each batch's velocities, spins and coefficients gathered, the law and its limits evaluated in
+// one vectorised loop (the first contact to break a limit, in list order, stops the run), and
+// the forces and torques added as a pair-by-pair loop adds them.
 template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
 void ListContacts::run_3d()
 {
   using Triple = double[3];
   const Triple *x = (const Triple *) atom->x[0];
+  const double *radius = atom->radius;
+  ContactBatch3 &b = batch3;
+  if (b.capacity == 0) b.reserve(BATCH_CONTACTS);
+  int m = 0, runs = 0;
+  for (int ii = 0; ii < list.inum; ii++) {
+    const int i = list.ilist[ii];
+    const int *jlist = list.firstneigh[i];
+    const int jnum = list.numneigh[i];
+    if (m + jnum > b.capacity) {
+      flush_3d<EVFLAG, NEWTON, DAMPING, TANGENTIAL, CONTACT_ARMS>(m, runs);
+      m = runs = 0;
+      if (jnum > b.capacity) b.reserve(jnum);
+    }
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], radi = radius[i];
+    int *cj = b.j.data();
+    double *cdx = b.dx.data(), *cdy = b.dy.data(), *cdz = b.dz.data(), *crsq = b.rsq.data();
+    double *cradius = b.radius_j.data();
+    const int first = m;
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      const double radj = radius[j];
+      const double sigma = radi + radj;
+      cj[m] = j;
+      cradius[m] = radj;
+      cdx[m] = dx;
+      cdy[m] = dy;
+      cdz[m] = dz;
+      crsq[m] = rsq;
+      // written as 'not outside' so that a NaN distance is kept, and the limits stop it
+      m += !(rsq >= CUTOFF_SQ_FACTOR * (sigma * sigma));
+    }
+    if (m > first) {
+      b.run_atom[runs] = i;
+      b.run_end[runs] = m;
+      runs++;
+    }
+  }
+  flush_3d<EVFLAG, NEWTON, DAMPING, TANGENTIAL, CONTACT_ARMS>(m, runs);
+}
+
+template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+__attribute__((noinline)) void ListContacts::flush_3d(int contacts, int runs)
+{
+  if (contacts == 0) return;
+  using Triple = double[3];
   const Triple *v = (const Triple *) atom->v[0];
   const Triple *omega = (const Triple *) atom->omega[0];
   Triple *f = (Triple *) atom->f[0];
   Triple *torque = (Triple *) atom->torque[0];
   const double *radius = atom->radius;
   const int *type = atom->type;
-  const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal;
-  for (int ii = 0; ii < list.inum; ii++) {
-    const int i = list.ilist[ii];
-    const int *jlist = list.firstneigh[i];
-    const int jnum = list.numneigh[i];
+  ContactBatch3 &b = batch3;
+  int c = 0;
+  for (int k = 0; k < runs; k++) {
+    const int i = b.run_atom[k];
     const ContactCoeffs *coeffs_i = laws.one ? nullptr : &laws.table[type[i] * laws.stride];
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], radi = radius[i];
+    for (const int end = b.run_end[k]; c < end; c++) {
+      const int j = b.j[c];
+      b.i[c] = i;
+      b.dvx[c] = v[i][0] - v[j][0];
+      b.dvy[c] = v[i][1] - v[j][1];
+      b.dvz[c] = v[i][2] - v[j][2];
+      b.wix[c] = TANGENTIAL ? omega[i][0] : 0.0;
+      b.wiy[c] = TANGENTIAL ? omega[i][1] : 0.0;
+      b.wiz[c] = TANGENTIAL ? omega[i][2] : 0.0;
+      b.wjx[c] = TANGENTIAL ? omega[j][0] : 0.0;
+      b.wjy[c] = TANGENTIAL ? omega[j][1] : 0.0;
+      b.wjz[c] = TANGENTIAL ? omega[j][2] : 0.0;
+      b.radius_i[c] = radius[i];
+      if (!laws.one) {
+        const ContactCoeffs &coeffs = coeffs_i[type[j]];
+        b.eps[c] = coeffs.eps;
+        b.gamma_n[c] = coeffs.gamma_n;
+        b.gamma_s[c] = coeffs.gamma_s;
+        b.mu[c] = coeffs.mu;
+      }
+    }
+  }
+  if (b.evaluate<DAMPING, TANGENTIAL, CONTACT_ARMS>(contacts, laws.one, limits)) {
+    const int k = b.first_broken(contacts, limits);
+    const int at = k < 0 ? 0 : k;
+    const double vdot = b.dvx[at] * b.dx[at] + b.dvy[at] * b.dy[at] + b.dvz[at] * b.dz[at];
+    contact_stop_3d(error, who, atom->tag[b.i[at]], atom->tag[b.j[at]], b.rsq[at], vdot,
+                    b.dvx[at], b.dvy[at], b.dvz[at], b.radius_i[at] + b.radius_j[at], limits,
+                    update->ntimestep);
+  }
+  c = 0;
+  for (int k = 0; k < runs; k++) {
+    const int i = b.run_atom[k];
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, txi = 0.0, tyi = 0.0, tzi = 0.0;
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      const double sigma = radi + radius[j];
-      if (rsq >= CUTOFF_SQ_FACTOR * sigma * sigma) continue;
-      const ContactState3 state{dx,
-                                dy,
-                                dz,
-                                rsq,
-                                v[i][0] - v[j][0],
-                                v[i][1] - v[j][1],
-                                v[i][2] - v[j][2],
-                                TANGENTIAL ? omega[i][0] : 0.0,
-                                TANGENTIAL ? omega[i][1] : 0.0,
-                                TANGENTIAL ? omega[i][2] : 0.0,
-                                TANGENTIAL ? omega[j][0] : 0.0,
-                                TANGENTIAL ? omega[j][1] : 0.0,
-                                TANGENTIAL ? omega[j][2] : 0.0,
-                                radi,
-                                radius[j]};
-      check_contact_3d(error, who, tag[i], tag[j], dx, dy, dz, rsq, state.dvx, state.dvy,
-                       state.dvz, sigma, limits, update->ntimestep);
-      const ContactCoeffs &coeffs = laws.one ? *laws.one : coeffs_i[type[j]];
-      const ContactForce3 c = contact_force_3d<DAMPING, TANGENTIAL, CONTACT_ARMS>(state, coeffs);
-      fxi += c.fx;
-      fyi += c.fy;
-      fzi += c.fz;
+    for (const int end = b.run_end[k]; c < end; c++) {
+      const int j = b.j[c];
+      fxi += b.fx[c];
+      fyi += b.fy[c];
+      fzi += b.fz[c];
       if (TANGENTIAL) {
-        txi += c.tix;
-        tyi += c.tiy;
-        tzi += c.tiz;
+        txi += b.tix[c];
+        tyi += b.tiy[c];
+        tzi += b.tiz[c];
       }
       if (NEWTON || j < nlocal) {
-        f[j][0] -= c.fx;
-        f[j][1] -= c.fy;
-        f[j][2] -= c.fz;
+        f[j][0] -= b.fx[c];
+        f[j][1] -= b.fy[c];
+        f[j][2] -= b.fz[c];
         if (TANGENTIAL) {
-          torque[j][0] += c.tjx;
-          torque[j][1] += c.tjy;
-          torque[j][2] += c.tjz;
+          torque[j][0] += b.tjx[c];
+          torque[j][1] += b.tjy[c];
+          torque[j][2] += b.tjz[c];
         }
       }
       if (EVFLAG) {
-        const double evdwl = tally->energy ? lj_energy(sigma * sigma, rsq, coeffs.eps) : 0.0;
-        tally->add(tally->owner, i, j, nlocal, NEWTON, evdwl, c.fx, c.fy, c.fz, dx, dy, dz);
+        const double sigma = b.radius_i[c] + b.radius_j[c];
+        const double eps = laws.one ? laws.one->eps : b.eps[c];
+        const double evdwl = tally->energy ? lj_energy(sigma * sigma, b.rsq[c], eps) : 0.0;
+        tally->add(tally->owner, i, j, nlocal, NEWTON, evdwl, b.fx[c], b.fy[c], b.fz[c], b.dx[c],
+                   b.dy[c], b.dz[c]);
       }
     }
     f[i][0] += fxi;

@@ -51,6 +51,26 @@ struct ContactBatch {
                   LAMMPS_NS::bigint step) const;
 };
 
+// The contacts of one batch of spheres in 3D, as ContactBatch's of disks: the atom i of each
+// contact, its partner's index j (the caller's), the relative state and the coefficients in, the
+// forces and torques out.
+struct ContactBatch3 {
+  std::vector<int> i, j;
+  std::vector<double> dx, dy, dz, rsq, dvx, dvy, dvz, wix, wiy, wiz, wjx, wjy, wjz;
+  std::vector<double> radius_i, radius_j, eps, gamma_n, gamma_s, mu;
+  std::vector<double> fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
+  std::vector<int> run_atom, run_end;    // as ContactBatch's, where the caller sums per atom
+  int capacity = 0;
+  void reserve(int contacts);
+
+  // The 3D law over the first `contacts` (their coefficients per contact, or law for all) in one
+  // vectorised loop; true if a contact breaks a limit (contact_breaks_3d names the first).
+  template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+  bool evaluate(int contacts, const ContactCoeffs *law, const ContactLimits &limits);
+  // The first contact, in order, that is not finite or breaks a limit (-1: none).
+  int first_broken(int contacts, const ContactLimits &limits) const;
+};
+
 // The limits of one 3D contact of atom a with partner b (r_ab, v_ab), checked as it is met: the
 // stop of the first broken (a state that is not finite first), naming who found it, or nothing.
 // The pair style's 3D pass and fix base/contact's rods check theirs with it.
@@ -58,15 +78,19 @@ struct ContactBatch {
                                   LAMMPS_NS::tagint b, double rsq, double vdot, double dvx,
                                   double dvy, double dvz, double sigma,
                                   const ContactLimits &limits, LAMMPS_NS::bigint step);
+inline bool contact_breaks_3d(double rsq, double vdot, double sigma, const ContactLimits &limits)
+{
+  // written so that a NaN breaks it
+  return !(rsq - rsq == 0.0 && vdot - vdot == 0.0) || overlaps(rsq, sigma, limits.overlap_sq) ||
+      too_fast_vdot(vdot, rsq, sigma, limits.step_sq);
+}
 inline void check_contact_3d(LAMMPS_NS::Error *error, const char *who, LAMMPS_NS::tagint a,
                              LAMMPS_NS::tagint b, double dx, double dy, double dz, double rsq,
                              double dvx, double dvy, double dvz, double sigma,
                              const ContactLimits &limits, LAMMPS_NS::bigint step)
 {
   const double vdot = dvx * dx + dvy * dy + dvz * dz;
-  // written so that a NaN breaks it
-  if (!(rsq - rsq == 0.0 && vdot - vdot == 0.0) || overlaps(rsq, sigma, limits.overlap_sq) ||
-      too_fast_vdot(vdot, rsq, sigma, limits.step_sq))
+  if (contact_breaks_3d(rsq, vdot, sigma, limits))
     contact_stop_3d(error, who, a, b, rsq, vdot, dvx, dvy, dvz, sigma, limits, step);
 }
 
@@ -104,8 +128,8 @@ struct ContactTally {
 // and scatter the forces into atom->f and atom->torque. Every contact does the IEEE operations
 // of a pair-by-pair loop, and the scatter adds them in its order, so the forces are that loop's
 // bit for bit.
-// For spheres in 3D the contacts are evaluated pair by pair, with the 3D law of contact_law.h:
-// the 2D passes are left as they are.
+// For spheres in 3D the same passes run over a batch of 3D contacts (ContactBatch3), with the
+// 3D law of contact_law.h: the 2D passes are left as they are.
 class ListContacts : protected LAMMPS_NS::Pointers {
  public:
   ListContacts(LAMMPS_NS::LAMMPS *lmp, const char *who);
@@ -131,6 +155,9 @@ class ListContacts : protected LAMMPS_NS::Pointers {
   template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
   void flush(int contacts, int runs);
   template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS> void run_3d();
+  template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
+  void flush_3d(int contacts, int runs);
+  ContactBatch3 batch3;
   template <bool TANGENTIAL> void gather(int runs);
   template <int EVFLAG, int NEWTON, bool TANGENTIAL> void scatter(int runs);
 };

@@ -166,7 +166,9 @@ inline ContactForce3 contact_force_3d(const ContactState3 &s, const ContactCoeff
     const double slip = std::sqrt(vtx * vtx + vty * vty + vtz * vtz);
     // -min(mu |f_normal|, gamma_s |v_t|) along v_t / |v_t|
     const double ft = capped_tangential(slip, f_normal, c.gamma_s, c.mu);
-    const double scale = slip > 0.0 ? ft / slip : 0.0;    // f_t = scale v_t
+    // f_t = scale v_t; ft is 0 where the slip is (a division by 1 then, so that a batch of
+    // contacts divides in one vector operation)
+    const double scale = ft / (slip > 0.0 ? slip : 1.0);
     const double ftx = scale * vtx, fty = scale * vty, ftz = scale * vtz;
     out.slip = slip;
     out.f_tangential = -ft;

@@ -570,43 +570,70 @@ template <bool CONTACT_ARMS> void FixBaseContact::flush(int contacts, int runs)
   }
 }
 
-// The batch's grain-rod contacts in 3D, contact by contact: the separation in the xy plane
-// (n_z = 0), the grain's full velocity and spin against the rod's (0, v_base, 0) without spin,
-// each contact's limits checked as it is met, and each grain's sums added after its contacts.
+// The batch's grain-rod contacts in 3D: the separation in the xy plane (n_z = 0), the grain's
+// full velocity and spin against the rod's (0, v_base, 0) without spin, through the 3D law's
+// vectorised loop; the first contact to break a limit stops the run, and each grain's sums are
+// added after its contacts.
 template <bool CONTACT_ARMS>
 void FixBaseContact::flush_3d(int contacts, int runs, double base_speed)
 {
   if (contacts == 0) return;
   const Sawtooth::ContactBatch &b = batch;
+  Sawtooth::ContactBatch3 &r = batch3;
+  if (r.capacity < b.capacity) r.reserve(b.capacity);
   using Triple = double[3];
   const Triple *v = (const Triple *) atom->v[0], *omega = (const Triple *) atom->omega[0];
   Triple *f = (Triple *) atom->f[0], *torque = (Triple *) atom->torque[0];
-  const tagint *tag = atom->tag;
   int c = 0;
   for (int k = 0; k < runs; k++) {
     const int i = b.run_atom[k];
     const double dvx = v[i][0], dvy = v[i][1] - base_speed, dvz = v[i][2];
+    for (const int end = b.run_end[k]; c < end; c++) {
+      r.i[c] = i;
+      r.j[c] = b.j[c];
+      r.dx[c] = b.dx[c];
+      r.dy[c] = b.dy[c];
+      r.dz[c] = 0.0;
+      r.rsq[c] = b.rsq[c];
+      r.dvx[c] = dvx;
+      r.dvy[c] = dvy;
+      r.dvz[c] = dvz;
+      r.wix[c] = omega[i][0];
+      r.wiy[c] = omega[i][1];
+      r.wiz[c] = omega[i][2];
+      r.wjx[c] = r.wjy[c] = r.wjz[c] = 0.0;
+      r.radius_i[c] = b.radius_i[c];
+      r.radius_j[c] = b.radius_j[c];
+      if (!one_law) {
+        r.eps[c] = b.eps[c];
+        r.gamma_n[c] = b.gamma_n[c];
+        r.gamma_s[c] = b.gamma_s[c];
+        r.mu[c] = b.mu[c];
+      }
+    }
+  }
+  if (r.evaluate<true, true, CONTACT_ARMS>(contacts, one_law, limits)) {
+    const int k = r.first_broken(contacts, limits);
+    const int at = k < 0 ? 0 : k;
+    Sawtooth::contact_stop_3d(error, CMD, atom->tag[r.i[at]], base_tags[r.j[at]], r.rsq[at],
+                              r.dvx[at] * r.dx[at] + r.dvy[at] * r.dy[at], r.dvx[at], r.dvy[at],
+                              r.dvz[at], r.radius_i[at] + r.radius_j[at], limits,
+                              update->ntimestep);
+  }
+  c = 0;
+  for (int k = 0; k < runs; k++) {
+    const int i = b.run_atom[k];
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, txi = 0.0, tyi = 0.0, tzi = 0.0;
     for (const int end = b.run_end[k]; c < end; c++) {
-      const double sigma = b.radius_i[c] + b.radius_j[c];
-      Sawtooth::check_contact_3d(error, CMD, tag[i], base_tags[b.j[c]], b.dx[c], b.dy[c], 0.0,
-                                 b.rsq[c], dvx, dvy, dvz, sigma, limits, update->ntimestep);
-      const Sawtooth::ContactState3 state{
-          b.dx[c],     b.dy[c],     0.0, b.rsq[c], dvx, dvy, dvz,          omega[i][0],
-          omega[i][1], omega[i][2], 0.0, 0.0,      0.0, b.radius_i[c], b.radius_j[c]};
-      const ContactCoeffs coeffs =
-          one_law ? *one_law : ContactCoeffs{b.eps[c], b.gamma_n[c], b.gamma_s[c], b.mu[c]};
-      const Sawtooth::ContactForce3 r =
-          Sawtooth::contact_force_3d<true, true, CONTACT_ARMS>(state, coeffs);
-      fxi += r.fx;
-      fyi += r.fy;
-      fzi += r.fz;
-      txi += r.tix;
-      tyi += r.tiy;
-      tzi += r.tiz;
+      fxi += r.fx[c];
+      fyi += r.fy[c];
+      fzi += r.fz[c];
+      txi += r.tix[c];
+      tyi += r.tiy[c];
+      tzi += r.tiz[c];
       if (vflag_global) {
-        double w[6] = {b.dx[c] * r.fx, b.dy[c] * r.fy, 0.0, b.dx[c] * r.fy, b.dx[c] * r.fz,
-                       b.dy[c] * r.fz};
+        double w[6] = {r.dx[c] * r.fx[c], r.dy[c] * r.fy[c], 0.0, r.dx[c] * r.fy[c],
+                       r.dx[c] * r.fz[c], r.dy[c] * r.fz[c]};
         v_tally(i, w);
       }
     }

@@ -102,6 +102,7 @@ class FixBaseContact : public Fix {
   std::vector<Sawtooth::ContactCoeffs> law;            // [grain type][base type], (ntypes+1)^2
   const Sawtooth::ContactCoeffs *one_law = nullptr;    // &law[...] if every pair has it
   Sawtooth::ContactBatch batch;
+  Sawtooth::ContactBatch3 batch3;    // in 3D: the rods' contacts of batch, for the 3D law
   bool contact_arms = true;
   Sawtooth::ContactLimits limits;
   double energy = 0.0;

@@ -144,7 +144,8 @@ void FixWallCell::post_force(int vflag)
     compute<false>(vflag);
 }
 
-// The stops of a wall contact, tagged as the pair style's, naming the atom and the wall.
+// The stop of a wall contact that broke a limit (ContactBatch3::first_broken found it), tagged
+// as the pair style's, naming the atom and the wall.
 [[noreturn]] static void wall_stop(Error *error, const char *tag, tagint atom, double z,
                                    double z_wall, const std::string &what)
 {
@@ -153,30 +154,33 @@ void FixWallCell::post_force(int vflag)
                                  CMD, atom, z, z_wall, what));
 }
 
-static void check_wall_contact(Error *error, tagint atom, double z, double z_wall, double dz,
-                               double dvz, double sigma, const Sawtooth::ContactLimits &limits,
-                               bigint step)
+[[noreturn]] static void wall_limit_stop(Error *error, tagint atom, double z, double z_wall,
+                                         const Sawtooth::ContactBatch3 &b, int c,
+                                         const Sawtooth::ContactLimits &limits, bigint step)
 {
-  if (!std::isfinite(dz) || !std::isfinite(dvz))
-    wall_stop(error, "non_finite", atom, z, z_wall,
-              fmt::format("velocity across the wall {} on step {}: the state is not finite (the "
-                          "run is unstable)",
-                          dvz, step));
-  if (Sawtooth::overlaps(dz * dz, sigma, limits.overlap_sq))
+  const double dz = b.dz[c], sigma = b.radius_i[c];
+  const double vn = b.dvz[c] * (dz > 0.0 ? 1.0 : -1.0);    // along n, the wall's normal
+  if (Sawtooth::overlaps(b.rsq[c], sigma, limits.overlap_sq) && std::isfinite(b.rsq[c]))
     wall_stop(error, "overlap_limit", atom, z, z_wall,
               fmt::format("distance {:.4g} sigma_iw (sigma_iw = {:.6g}) on step {}: closer than "
                           "overlap_limit {} sigma_iw; the time step is too large for this impact",
                           std::fabs(dz) / sigma, sigma, step, limits.overlap_limit));
-  if (Sawtooth::too_fast_vdot(dvz * dz, dz * dz, sigma, limits.step_sq))
+  if (std::isfinite(vn) && std::isfinite(b.dvx[c]) && std::isfinite(b.dvy[c]))
     wall_stop(error, "step_limit", atom, z, z_wall,
               fmt::format("normal speed {:.6g} on step {}: one step (dt = {}) moves it by {:.3g} "
                           "sigma_iw, more than step_limit {}; the contact is not resolved: reduce "
                           "dt",
-                          std::fabs(dvz), step, limits.dt, std::fabs(dvz) * limits.dt / sigma,
+                          std::fabs(vn), step, limits.dt, std::fabs(vn) * limits.dt / sigma,
                           limits.step_limit));
+  wall_stop(error, "non_finite", atom, z, z_wall,
+            fmt::format("velocity against the wall ({}, {}, {}) on step {}: the state is not "
+                        "finite (the run is unstable)",
+                        b.dvx[c], b.dvy[c], b.dvz[c], step));
 }
 
-// Each grain within a wall's cutoff, 2^(1/6) sigma_i / 2, meets it through the 3D law.
+// Each grain within a wall's cutoff, 2^(1/6) sigma_i / 2, meets it through the 3D law: the
+// contacts gathered into a batch, evaluated in one vectorised loop, and added to their grains in
+// order (a grain's lower wall first).
 template <bool CONTACT_ARMS> void FixWallCell::compute(int vflag)
 {
   v_init(vflag);
@@ -184,49 +188,87 @@ template <bool CONTACT_ARMS> void FixWallCell::compute(int vflag)
   on_wall_step = -1;
   double d, vb;
   vibrate->motion_now(d, vb);
+  if (batch.capacity == 0) batch.reserve(Sawtooth::BATCH_CONTACTS);
   using Triple = double[3];
   const Triple *x = (const Triple *) atom->x[0], *v = (const Triple *) atom->v[0];
   const Triple *omega = (const Triple *) atom->omega[0];
-  Triple *f = (Triple *) atom->f[0], *torque = (Triple *) atom->torque[0];
   const double *radius = atom->radius;
   const int *type = atom->type, *mask = atom->mask;
   const tagint *tag = atom->tag;
   const bigint step = update->ntimestep;
+  int m = 0;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double z = x[i][2], ri = radius[i], reach_sq = Sawtooth::CUTOFF_SQ_FACTOR * (ri * ri);
+    const double z = x[i][2], ri = radius[i];
+    const double reach_sq = Sawtooth::CUTOFF_SQ_FACTOR * (ri * ri);
+    const double below = z - wall[0], above = z - wall[1];    // n = +z, -z
+    if (!(below > 0.0 && above < 0.0)) {
+      const int k = below > 0.0 ? 1 : 0;
+      if (!std::isfinite(z))
+        wall_stop(error, "non_finite", tag[i], z, wall[k],
+                  fmt::format("the state is not finite on step {} (the run is unstable)", step));
+      wall_stop(error, "lost_grains", tag[i], z, wall[k],
+                fmt::format("it is on the wall or beyond it on step {}: it went through", step));
+    }
     for (int k = 0; k < 2; k++) {
-      const double dz = z - wall[k];    // n = +z from the lower wall, -z from the upper
-      if (k == 0 ? !(dz > 0.0) : !(dz < 0.0)) {
-        if (!std::isfinite(z))
-          wall_stop(error, "non_finite", tag[i], z, wall[k],
-                    fmt::format("the state is not finite on step {} (the run is unstable)", step));
-        wall_stop(error, "lost_grains", tag[i], z, wall[k],
-                  fmt::format("it is on the wall or beyond it on step {}: it went through", step));
-      }
+      const double dz = k ? above : below;
       if (dz * dz >= reach_sq) continue;
-      const double dvx = v[i][0], dvy = v[i][1] - vb, dvz = v[i][2];
-      check_wall_contact(error, tag[i], z, wall[k], dz, dvz, ri, limits, step);
-      const Sawtooth::ContactState3 state{0.0,         0.0,         dz,  dz * dz, dvx,
-                                          dvy,         dvz,         omega[i][0], omega[i][1],
-                                          omega[i][2], 0.0,         0.0, 0.0,     ri,
-                                          0.0};
-      const Sawtooth::ContactForce3 c =
-          Sawtooth::contact_force_3d<true, true, CONTACT_ARMS>(state, law[type[i]]);
-      f[i][0] += c.fx;
-      f[i][1] += c.fy;
-      f[i][2] += c.fz;
-      torque[i][0] += c.tix;
-      torque[i][1] += c.tiy;
-      torque[i][2] += c.tiz;
-      on_wall[k] -= c.fz;
-      if (vflag_global) {
-        double w[6] = {0.0, 0.0, dz * c.fz, 0.0, 0.0, 0.0};
-        v_tally(i, w);
+      if (m == batch.capacity) {
+        flush<CONTACT_ARMS>(m);
+        m = 0;
       }
+      batch.i[m] = i;
+      batch.j[m] = k;
+      batch.dx[m] = 0.0;
+      batch.dy[m] = 0.0;
+      batch.dz[m] = dz;
+      batch.rsq[m] = dz * dz;
+      batch.dvx[m] = v[i][0];
+      batch.dvy[m] = v[i][1] - vb;
+      batch.dvz[m] = v[i][2];
+      batch.wix[m] = omega[i][0];
+      batch.wiy[m] = omega[i][1];
+      batch.wiz[m] = omega[i][2];
+      batch.wjx[m] = batch.wjy[m] = batch.wjz[m] = 0.0;
+      batch.radius_i[m] = ri;
+      batch.radius_j[m] = 0.0;
+      const ContactCoeffs &k_law = law[type[i]];
+      batch.eps[m] = k_law.eps;
+      batch.gamma_n[m] = k_law.gamma_n;
+      batch.gamma_s[m] = k_law.gamma_s;
+      batch.mu[m] = k_law.mu;
+      m++;
     }
   }
+  flush<CONTACT_ARMS>(m);
   forces_step = step;
+}
+
+template <bool CONTACT_ARMS> void FixWallCell::flush(int contacts)
+{
+  if (contacts == 0) return;
+  const Sawtooth::ContactBatch3 &b = batch;
+  if (batch.evaluate<true, true, CONTACT_ARMS>(contacts, nullptr, limits)) {
+    const int c = b.first_broken(contacts, limits);
+    const int i = b.i[c < 0 ? 0 : c];
+    wall_limit_stop(error, atom->tag[i], atom->x[i][2], wall[b.j[c < 0 ? 0 : c]], b,
+                    c < 0 ? 0 : c, limits, update->ntimestep);
+  }
+  double **f = atom->f, **torque = atom->torque;
+  for (int c = 0; c < contacts; c++) {
+    const int i = b.i[c];
+    f[i][0] += b.fx[c];
+    f[i][1] += b.fy[c];
+    f[i][2] += b.fz[c];
+    torque[i][0] += b.tix[c];
+    torque[i][1] += b.tiy[c];
+    torque[i][2] += b.tiz[c];
+    on_wall[b.j[c]] -= b.fz[c];
+    if (vflag_global) {
+      double w[6] = {0.0, 0.0, b.dz[c] * b.fz[c], 0.0, 0.0, 0.0};
+      v_tally(i, w);
+    }
+  }
 }
 
 // The walls' LJ energy at the positions of this step's forces (they do not change between the

@@ -38,8 +38,10 @@ class FixWallCell : public Fix {
   bigint forces_step = -1;
   double on_wall[2] = {0.0, 0.0}, on_wall_all[2] = {0.0, 0.0};    // z force of the grains on each
   bigint on_wall_step = -1;
+  Sawtooth::ContactBatch3 batch;
   void check_walls() const;
   template <bool CONTACT_ARMS> void compute(int vflag);
+  template <bool CONTACT_ARMS> void flush(int contacts);
 };
 
 }    // namespace LAMMPS_NS
