@@ -48,7 +48,9 @@ def main():
                     variables={"inputs": engines.INPUTS, "out": out, **common, **v},
                 ).check()
                 grains[name] = int(re.search(r"grains = (\d+)", res.stdout).group(1))
-                steps = int(re.findall(r"Loop time of [0-9.eE+-]+ on \d+ procs for (\d+)", res.stdout)[-1])
+                steps = int(
+                    re.findall(r"Loop time of [0-9.eE+-]+ on \d+ procs for (\d+)", res.stdout)[-1]
+                )
                 cpu = loop_time(res.stdout) * cpu_share(res.stdout)
                 times[name].append(cpu / (steps * grains[name]))
     ref = statistics.median(times["2D scene"])

@@ -123,16 +123,16 @@ void ContactBatch3::reserve(int contacts)
   run_atom.resize(contacts);
   run_end.resize(contacts);
   for (std::vector<double> *a :
-       {&dx,       &dy,       &dz,  &rsq,     &dvx,     &dvy, &dvz, &wix, &wiy, &wiz,
-        &wjx,      &wjy,      &wjz, &radius_i, &radius_j, &eps, &gamma_n, &gamma_s, &mu, &fx,
-        &fy,       &fz,       &tix, &tiy,     &tiz,     &tjx, &tjy, &tjz})
+       {&dx,  &dy,  &dz,  &rsq,      &dvx,      &dvy, &dvz,     &wix,     &wiy, &wiz,
+        &wjx, &wjy, &wjz, &radius_i, &radius_j, &eps, &gamma_n, &gamma_s, &mu,  &fx,
+        &fy,  &fz,  &tix, &tiy,      &tiz,      &tjx, &tjy,     &tjz})
     a->resize(contacts);
 }
 
 // The loop of the walls' and the rods' contacts.
 template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
-SAWTOOTH_HOT __attribute__((flatten)) bool ContactBatch3::evaluate(int contacts, const ContactCoeffs *law,
-                                          const ContactLimits &limits)
+SAWTOOTH_HOT __attribute__((flatten)) bool
+ContactBatch3::evaluate(int contacts, const ContactCoeffs *law, const ContactLimits &limits)
 {
   const double overlap_sq = limits.overlap_sq, step_sq = limits.step_sq;
   const double *dx = this->dx.data(), *dy = this->dy.data(), *dz = this->dz.data();
@@ -148,9 +148,9 @@ SAWTOOTH_HOT __attribute__((flatten)) bool ContactBatch3::evaluate(int contacts,
   double *tjx = this->tjx.data(), *tjy = this->tjy.data(), *tjz = this->tjz.data();
   int broken = 0;
   const auto contact = [&](int c, const ContactCoeffs &coeffs) {
-    const ContactState3 state{dx[c],  dy[c],  dz[c],  rsq[c], dvx[c], dvy[c],      dvz[c],
-                              wix[c], wiy[c], wiz[c], wjx[c], wjy[c], wjz[c], radius_i[c],
-                              radius_j[c]};
+    const ContactState3 state{dx[c],  dy[c],  dz[c],  rsq[c],      dvx[c],
+                              dvy[c], dvz[c], wix[c], wiy[c],      wiz[c],
+                              wjx[c], wjy[c], wjz[c], radius_i[c], radius_j[c]};
     const ContactForce3 f = contact_force_3d<DAMPING, TANGENTIAL, CONTACT_ARMS>(state, coeffs);
     fx[c] = f.fx;
     fy[c] = f.fy;
@@ -409,8 +409,8 @@ __attribute__((noinline)) void ListContacts::flush_3d(int contacts, int runs)
     const int k = b.first_broken(contacts, limits);
     const int at = k < 0 ? 0 : k;
     const double vdot = b.dvx[at] * b.dx[at] + b.dvy[at] * b.dy[at] + b.dvz[at] * b.dz[at];
-    contact_stop_3d(error, who, atom->tag[b.i[at]], atom->tag[b.j[at]], b.rsq[at], vdot,
-                    b.dvx[at], b.dvy[at], b.dvz[at], b.radius_i[at] + b.radius_j[at], limits,
+    contact_stop_3d(error, who, atom->tag[b.i[at]], atom->tag[b.j[at]], b.rsq[at], vdot, b.dvx[at],
+                    b.dvy[at], b.dvz[at], b.radius_i[at] + b.radius_j[at], limits,
                     update->ntimestep);
   }
   c = 0;

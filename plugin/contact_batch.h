@@ -76,8 +76,8 @@ struct ContactBatch3 {
 // The pair style's 3D pass and fix base/contact's rods check theirs with it.
 [[noreturn]] void contact_stop_3d(LAMMPS_NS::Error *error, const char *who, LAMMPS_NS::tagint a,
                                   LAMMPS_NS::tagint b, double rsq, double vdot, double dvx,
-                                  double dvy, double dvz, double sigma,
-                                  const ContactLimits &limits, LAMMPS_NS::bigint step);
+                                  double dvy, double dvz, double sigma, const ContactLimits &limits,
+                                  LAMMPS_NS::bigint step);
 inline bool contact_breaks_3d(double rsq, double vdot, double sigma, const ContactLimits &limits)
 {
   // written so that a NaN breaks it

@@ -632,8 +632,8 @@ void FixBaseContact::flush_3d(int contacts, int runs, double base_speed)
       tyi += r.tiy[c];
       tzi += r.tiz[c];
       if (vflag_global) {
-        double w[6] = {r.dx[c] * r.fx[c], r.dy[c] * r.fy[c], 0.0, r.dx[c] * r.fy[c],
-                       r.dx[c] * r.fz[c], r.dy[c] * r.fz[c]};
+        double w[6] = {r.dx[c] * r.fx[c], r.dy[c] * r.fy[c], 0.0,
+                       r.dx[c] * r.fy[c], r.dx[c] * r.fz[c], r.dy[c] * r.fz[c]};
         v_tally(i, w);
       }
     }

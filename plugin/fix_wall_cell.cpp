@@ -43,16 +43,14 @@ FixWallCell::FixWallCell(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
                "{}: the walls bound a 3D cell in z; this simulation has dimension {}: use "
                "'dimension 3'",
                CMD, domain->dimension);
-  if (narg != 13)
-    error->all(FLERR, "{}: expected {}, got {} arguments", CMD, USAGE, narg);
+  if (narg != 13) error->all(FLERR, "{}: expected {}, got {} arguments", CMD, USAGE, narg);
   bool seen[5] = {false, false, false, false, false};
   static const char *const KEYS[] = {"zlo", "zhi", "mu_w", "gamma_s_w", "vibrate"};
   for (int a = 3; a < narg; a += 2) {
     const std::string key = arg[a];
     int k = 0;
     while (k < 5 && key != KEYS[k]) k++;
-    if (k == 5)
-      error->all(FLERR, "{}: unknown keyword {}; expected {}", CMD, key, USAGE);
+    if (k == 5) error->all(FLERR, "{}: unknown keyword {}; expected {}", CMD, key, USAGE);
     if (seen[k]) error->all(FLERR, "{}: keyword {} given twice", CMD, key);
     seen[k] = true;
     if (k < 2)
@@ -251,8 +249,8 @@ template <bool CONTACT_ARMS> void FixWallCell::flush(int contacts)
   if (batch.evaluate<true, true, CONTACT_ARMS>(contacts, nullptr, limits)) {
     const int c = b.first_broken(contacts, limits);
     const int i = b.i[c < 0 ? 0 : c];
-    wall_limit_stop(error, atom->tag[i], atom->x[i][2], wall[b.j[c < 0 ? 0 : c]], b,
-                    c < 0 ? 0 : c, limits, update->ntimestep);
+    wall_limit_stop(error, atom->tag[i], atom->x[i][2], wall[b.j[c < 0 ? 0 : c]], b, c < 0 ? 0 : c,
+                    limits, update->ntimestep);
   }
   double **f = atom->f, **torque = atom->torque;
   for (int c = 0; c < contacts; c++) {

@@ -28,8 +28,8 @@ class FixWallCell : public Fix {
   double compute_vector(int) override;
 
  private:
-  double wall[2];             // zlo, zhi
-  double mu_w, gamma_s_w;     // the walls' Coulomb cap and tangential damping
+  double wall[2];            // zlo, zhi
+  double mu_w, gamma_s_w;    // the walls' Coulomb cap and tangential damping
   std::string vibrate_id;
   class FixVibrate *vibrate = nullptr;
   std::vector<Sawtooth::ContactCoeffs> law;    // per grain type: its eps and gamma_n, the walls'

@@ -32,9 +32,7 @@ def frames(path):
 
 def run_with_state(tmp_path, name, **variables):
     out = tmp_path / name
-    scene.run_scene(
-        out, deck=_deck(tmp_path), **{**SMALL, "dump_every": 0, **variables}
-    ).check()
+    scene.run_scene(out, deck=_deck(tmp_path), **{**SMALL, "dump_every": 0, **variables}).check()
     return frames(out / "state.dump"), out
 
 
@@ -147,7 +145,10 @@ def test_cell_runs_through_the_harness(tmp_path):
 
 def test_the_harness_knows_the_cell_variables():
     specs = parameters.SPECS
-    assert specs["dimension"].default == 2 and (specs["dimension"].low, specs["dimension"].high) == (
+    assert specs["dimension"].default == 2 and (
+        specs["dimension"].low,
+        specs["dimension"].high,
+    ) == (
         2,
         3,
     )

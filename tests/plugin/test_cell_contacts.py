@@ -105,7 +105,9 @@ def assert_close(f_got, t_got, f_exp, t_exp):
     assert rel_f.max() <= 1e-10, f"worst force error {rel_f.max():.3e} at atom {rel_f.argmax() + 1}"
     t_norm = np.linalg.norm(t_exp, axis=1)
     rel_t = np.linalg.norm(t_got - t_exp, axis=1) / (t_norm + 1e-16 * scale)
-    assert rel_t.max() <= 1e-10, f"worst torque error {rel_t.max():.3e} at atom {rel_t.argmax() + 1}"
+    assert (
+        rel_t.max() <= 1e-10
+    ), f"worst torque error {rel_t.max():.3e} at atom {rel_t.argmax() + 1}"
 
 
 def thermo_row(stdout, step):
@@ -131,7 +133,16 @@ def test_walls_match_the_model(tmp_path, engine, arms):
         x = np.array([*site(k), z_wall + r if lower else z_wall - r])
         atoms.append(atom(k + 1, 1, g["d"], x, g["v"], g["w"]))
         f, t = contact_model.wall3d(
-            x, g["v"], g["w"], g["d"], z_wall, (0.0, v_base, 0.0), *GRAINS[:2], gamma_s_w, mu_w, arms
+            x,
+            g["v"],
+            g["w"],
+            g["d"],
+            z_wall,
+            (0.0, v_base, 0.0),
+            *GRAINS[:2],
+            gamma_s_w,
+            mu_w,
+            arms,
         )
         expected.append((f, t))
         walls_energy += contact_model.energy(r, g["d"], 0.0, GRAINS[0])

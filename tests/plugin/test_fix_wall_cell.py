@@ -80,7 +80,9 @@ def test_a_fast_impact_on_a_wall_stops_the_run(lammps):
 
 def test_a_grain_through_a_wall_stops_the_run(lammps):
     res = lammps(
-        deck(z=-1.9, steps=0).replace("pair_style gran/lj\n", "pair_style gran/lj overlap_limit 0\n"),
+        deck(z=-1.9, steps=0).replace(
+            "pair_style gran/lj\n", "pair_style gran/lj overlap_limit 0\n"
+        ),
         variables={"newton": "on"},
     )
     assert res.returncode != 0
@@ -91,7 +93,7 @@ def test_the_walls_hold_a_grain_thrown_at_them(lammps):
     """A grain at 3 sigma/tau across the gap bounces between the walls and stays between them."""
     text = deck(z=0.0, vz=3.0, steps=2000).replace(
         "run 2000\n",
-        "run 2000\nprint \"FINAL z = $(z[1]:%.6f) vz = $(vz[1]:%.6f)\"\n",
+        'run 2000\nprint "FINAL z = $(z[1]:%.6f) vz = $(vz[1]:%.6f)"\n',
     )
     res = lammps(text, variables={"newton": "on"}).check()
     final = res.output.split("FINAL z = ")[1].split()
@@ -119,7 +121,9 @@ SLAB = (
     ids=["z", "v_z", "omega_x"],
 )
 def test_the_slab_refuses_grains_out_of_the_plane(lammps, values, message):
-    res = lammps(header(boundary="p f f", dimension=3) + SLAB.format(**values), variables={"newton": "on"})
+    res = lammps(
+        header(boundary="p f f", dimension=3) + SLAB.format(**values), variables={"newton": "on"}
+    )
     assert res.returncode != 0
     assert "fix nve/disc: in 3D it integrates a slab of disks in the plane z = 0" in res.output
     assert message in res.output, res.output[-1500:]
