@@ -64,35 +64,26 @@ struct ContactBatch3 {
   void reserve(int contacts);
 
   // The 3D law over the first `contacts` (their coefficients per contact, or law for all) in one
-  // vectorised loop; true if a contact breaks a limit (contact_breaks_3d names the first).
+  // vectorised loop; true if a contact breaks a limit (first_broken finds it).
   template <bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
   bool evaluate(int contacts, const ContactCoeffs *law, const ContactLimits &limits);
   // The first contact, in order, that is not finite or breaks a limit (-1: none).
   int first_broken(int contacts, const ContactLimits &limits) const;
 };
 
-// The limits of one 3D contact of atom a with partner b (r_ab, v_ab), checked as it is met: the
-// stop of the first broken (a state that is not finite first), naming who found it, or nothing.
-// The pair style's 3D pass and fix base/contact's rods check theirs with it.
-[[noreturn]] void contact_stop_3d(LAMMPS_NS::Error *error, const char *who, LAMMPS_NS::tagint a,
-                                  LAMMPS_NS::tagint b, double rsq, double vdot, double dvx,
-                                  double dvy, double dvz, double sigma, const ContactLimits &limits,
-                                  LAMMPS_NS::bigint step);
+// Whether a 3D contact (r^2, v_ij . r_ij) is not finite or breaks a limit, and the stop that
+// names it (the first broken, a state that is not finite first) and who found it: the pair
+// style's 3D pass and fix base/contact's rods stop with it.
 inline bool contact_breaks_3d(double rsq, double vdot, double sigma, const ContactLimits &limits)
 {
   // written so that a NaN breaks it
   return !(rsq - rsq == 0.0 && vdot - vdot == 0.0) || overlaps(rsq, sigma, limits.overlap_sq) ||
       too_fast_vdot(vdot, rsq, sigma, limits.step_sq);
 }
-inline void check_contact_3d(LAMMPS_NS::Error *error, const char *who, LAMMPS_NS::tagint a,
-                             LAMMPS_NS::tagint b, double dx, double dy, double dz, double rsq,
-                             double dvx, double dvy, double dvz, double sigma,
-                             const ContactLimits &limits, LAMMPS_NS::bigint step)
-{
-  const double vdot = dvx * dx + dvy * dy + dvz * dz;
-  if (contact_breaks_3d(rsq, vdot, sigma, limits))
-    contact_stop_3d(error, who, a, b, rsq, vdot, dvx, dvy, dvz, sigma, limits, step);
-}
+[[noreturn]] void contact_stop_3d(LAMMPS_NS::Error *error, const char *who, LAMMPS_NS::tagint a,
+                                  LAMMPS_NS::tagint b, double rsq, double vdot, double dvx,
+                                  double dvy, double dvz, double sigma, const ContactLimits &limits,
+                                  LAMMPS_NS::bigint step);
 
 // Which terms of the law run: chosen once per run from the coefficients of every type pair.
 struct LawVariant {
