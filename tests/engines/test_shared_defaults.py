@@ -22,7 +22,6 @@ KERNEL_ONLY = {
     "from_data": "start from a LAMMPS data file (LAMMPS: read_data in a deck of its own)",
     "write_data": "write the final state as a LAMMPS data file (LAMMPS: write_data)",
     "dump_forces": "write forces and torques (LAMMPS: write_dump ... fx fy tqz)",
-    "dimension": "3: the contacts of a 3D data file only (LAMMPS: dimension 3 in a deck of its own)",
     "trajectory": "a trajectory file of the kernel's own layout (the deck: dump_every)",
     "every": "steps between trajectory frames of --trajectory",
 }
@@ -35,6 +34,10 @@ DECK_ONLY = {
     "resume": "continue a LAMMPS run from a restart file; the kernel does not restart",
     "restart_file": "the restart file resume reads",
     "thermo_cycles": "LAMMPS progress lines; the kernel reports its progress at a fixed heartbeat",
+    "cell": "the 3D cell's kind (walls, periodic, slab); the kernel's 3D runs are of a data file",
+    "gap": "the 3D cell's depth",
+    "mu_w": "the 3D cell's walls' Coulomb cap",
+    "gamma_s_w": "the 3D cell's walls' tangential damping",
 }
 
 

@@ -70,11 +70,12 @@ def test_slab_is_the_2d_scene(tmp_path):
         ),
         (dict(field="yes"), "field = yes is not allowed (the flow field (field yes) is for"),
         (dict(image="yes"), "image = yes is not allowed (the Fig. 1 snapshot (image yes) is"),
-        (dict(dimension=4), "dimension = 4 is not allowed; it must be an integer in [2, 3]"),
+        (dict(dimension=4), "dimension = 4 is not allowed; it must be one of 2,3"),
         (dict(cell="box"), "cell = box is not allowed; it must be one of walls,periodic,slab"),
         (dict(mu_w=-1), "mu_w = -1 is not allowed; it must be a finite number in [0, inf)"),
+        (dict(gamma_s_w="mu"), "gamma_s_w = mu is not allowed; it must be a finite number in"),
     ],
-    ids=["gap_walls", "gap_periodic", "field", "image", "dimension", "cell", "mu_w"],
+    ids=["gap_walls", "gap_periodic", "field", "image", "dimension", "cell", "mu_w", "word"],
 )
 def test_bad_cell_input_stops_before_anything_is_built(tmp_path, variables, message):
     res = scene.run_scene(tmp_path, **{**SMALL, "dimension": 3, **variables})
@@ -137,21 +138,18 @@ def test_cell_on_two_ranks_as_on_one(tmp_path):
 
 
 def test_cell_runs_through_the_harness(tmp_path):
-    summ = api.run(tmp_path / "point", engine="launcher", **CELL)
+    """... and its walls take the grains' mu and gamma_s unless told otherwise."""
+    summ = api.run(tmp_path / "point", engine="launcher", **CELL, mu=0.4, gamma_s_w=2)
     assert summ.status == "finished" and summ.ended_by == "cycles"
-    assert summ.data["parameters"]["dimension"] == 3 and summ.data["parameters"]["cell"] == "walls"
+    p = summ.data["parameters"]
+    assert p["dimension"] == 3 and p["cell"] == "walls" and p["mu_w"] == 0.4 and p["gamma_s_w"] == 2
     assert np.isfinite(summ.data["overall"]["v"])
 
 
 def test_the_harness_knows_the_cell_variables():
     specs = parameters.SPECS
-    assert specs["dimension"].default == 2 and (
-        specs["dimension"].low,
-        specs["dimension"].high,
-    ) == (
-        2,
-        3,
-    )
+    assert specs["dimension"].default == "2" and specs["dimension"].choices == ("2", "3")
     assert specs["cell"].choices == ("walls", "periodic", "slab")
     assert specs["gap"].default == 1.05 and specs["gap"].low == 0 and specs["gap"].low_open
-    assert specs["mu_w"].text == "${mu}" and specs["gamma_s_w"].type == "real"
+    assert specs["mu_w"].default == "mu" and specs["gamma_s_w"].default == "gamma_s"
+    assert specs["mu_w"].type == "real" and specs["gamma_s_w"].low == 0

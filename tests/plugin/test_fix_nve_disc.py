@@ -79,14 +79,15 @@ def test_bad_arguments(lammps, args, message):
     assert message in res.output
 
 
-def test_needs_2d(lammps):
+def test_in_3d_only_a_slab(lammps):
+    """In 3D the fix integrates disks in the plane z = 0 (test_fix_wall_cell.py: the slab)."""
     res = lammps(
         "units lj\natom_style sphere\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
-        "fix i all nve/disc\n",
+        "create_atoms 1 single 0.5 0.5 0.5\nfix i all nve/disc\nrun 0\n",
         name="3d",
     )
     assert res.returncode != 0
-    assert "fix nve/disc is for 2D systems" in res.output
+    assert "fix nve/disc: in 3D it integrates a slab of disks in the plane z = 0" in res.output
 
 
 def test_plugin_mode_matches_launcher(lammps, tmp_path):
