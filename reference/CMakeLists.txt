@@ -23,7 +23,8 @@ function(sawtooth_ref_kernel library program)
     src/measurement.cpp
     src/flow_field.cpp
     src/data_file.cpp
-    src/contacts3d.cpp
+    src/cell3d.cpp
+    src/integrator3d.cpp
     src/output.cpp
     src/run.cpp)
   target_include_directories(${library} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -213,7 +213,11 @@ DataSpheres readDataSpheres(const std::string &path)
 
 Scene readDataFile(const std::string &path)
 {
-  const DataSpheres data = readDataSpheres(path);
+  return planeScene(readDataSpheres(path), path);
+}
+
+Scene planeScene(const DataSpheres &data, const std::string &path)
+{
   const double xlo = data.xlo, xhi = data.xhi;
   Scene scene;
   scene.box.xlo = xlo;

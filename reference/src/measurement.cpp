@@ -88,7 +88,7 @@ Measurement::Measurement(const Params &params, Seconds heartbeat)
 {
 }
 
-void Measurement::start(const Simulation &sim)
+template <class Sim> void Measurement::begin(const Sim &sim)
 {
   const Params &p = params_;
   info_.variant = sim.variantName();
@@ -107,13 +107,23 @@ void Measurement::start(const Simulation &sim)
   recorder_.emplace(p.levelCount(), sim.valleyY(), p.dz, sim.box().length, p.strata);
   stepping_ = std::chrono::steady_clock::now();
   lastBeat_ = stepping_;
+}
+
+void Measurement::startStrata()
+{
+  if (!params_.strata) return;
+  strataText_ = "# Chunk-averaged data for fix strata and group grains\n"
+                "# Timestep Number-of-chunks Total-count\n"
+                "# Chunk Coord1 Ncount vx density\n";
+  writeFileAtomically(inOut(params_, "strata.dat"), strataText_);
+}
+
+void Measurement::start(const Simulation &sim)
+{
+  const Params &p = params_;
+  begin(sim);
   if (!measuring_) return;
-  if (p.strata) {
-    strataText_ = "# Chunk-averaged data for fix strata and group grains\n"
-                  "# Timestep Number-of-chunks Total-count\n"
-                  "# Chunk Coord1 Ncount vx density\n";
-    writeFileAtomically(inOut(p, "strata.dat"), strataText_);
-  }
+  startStrata();
   if (p.field) {
     FieldGrid grid;
     grid.nx = p.fieldNx;
@@ -132,20 +142,36 @@ void Measurement::start(const Simulation &sim)
     field_->assignHeights(sim.grains());
     writeField(sim.stepIndex());
   }
+  startFiles();
+  recorder_->assignLevels(sim.grains().x);
+}
+
+void Measurement::start(const CellSimulation &sim)
+{
+  begin(sim);
+  info_.cell = sim.cell();
+  if (!measuring_) return;
+  startStrata();
+  startFiles();
+  recorder_->assignLevels(sim.grains().x);
+}
+
+void Measurement::startFiles()
+{
+  const Params &p = params_;
   writeSeries();
   writeSummary();
   std::printf("measuring: %ld cycles, first %ld discarded, %ld blocks of %ld cycles; ", p.cycles,
               p.equilibrate, p.blocks, p.blockCycles());
   if (p.strata)
     std::printf("%d levels of dz = %g above the valley line y0 = %g\n", p.levelCount(), p.dz,
-                sim.valleyY());
+                info_.valleyY);
   else
     std::printf("overall flow only (--strata no)\n");
   if (p.controlled())
     std::printf("control file: %s, read at every block end ('stop' ends the run there)\n",
                 p.control.c_str());
   std::fflush(stdout);
-  recorder_->assignLevels(sim.grains().x);
 }
 
 bool Measurement::opensCycle(long since) const
@@ -158,9 +184,22 @@ bool Measurement::endOfStep(long step, const Grains &grains, const StepForces &f
   const long since = step - info_.firstStep;
   if (measuring_ && since <= lastMeasured_) recorder_->accumulate(grains.v, since > firstMeasured_);
   if (field_) fieldEndOfStep(step, since, grains, forces);
+  return closeStep(step, since, grains.x);
+}
+
+bool Measurement::endOfStep(long step, const Spheres &grains)
+{
+  const long since = step - info_.firstStep;
+  if (measuring_ && since <= lastMeasured_) recorder_->accumulate(grains.v, since > firstMeasured_);
+  return closeStep(step, since, grains.x);
+}
+
+template <class Point>
+bool Measurement::closeStep(long step, long since, const std::vector<Point> &x)
+{
   bool stop = false;
   if (since % stepsPerCycle_ == 0) stop = endOfCycle(step, since);
-  if (measuring_ && opensCycle(since)) recorder_->assignLevels(grains.x);
+  if (measuring_ && opensCycle(since)) recorder_->assignLevels(x);
   return stop;
 }
 
@@ -386,6 +425,20 @@ void Measurement::writeSummary() const
                  {"ylo", jsonNumber(info.box.yLow)},
                  {"yhi", jsonNumber(info.box.yHigh)}};
   json["valley_y"] = jsonNumber(info.valleyY);
+  if (info.cell) {
+    const CellGeometry &cell = *info.cell;
+    const bool deep = !cell.planar();
+    json["dimension"] = "3";
+    json["box"]["zlo"] = deep ? jsonNumber(cell.zlo()) : Json(nullptr);
+    json["box"]["zhi"] = deep ? jsonNumber(cell.zhi()) : Json(nullptr);
+    json["cell"] = {{"kind", cell.name()},
+                    {"gap", deep ? jsonNumber(cell.gap) : Json(nullptr)},
+                    {"depths", cell.depths},
+                    {"walls", cell.walls()},
+                    {"periodic_z", cell.periodic()},
+                    {"mu_w", cell.walls() ? jsonNumber(p.wallMu()) : Json(nullptr)},
+                    {"gamma_s_w", cell.walls() ? jsonNumber(p.wallGammaS()) : Json(nullptr)}};
+  }
   json["blocks_done"] = blocks_.blocksDone();
   json["blocks"] = p.blocks;
   json["block_cycles"] = p.blockCycles();

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <algorithm>
 #include <functional>
 #include <limits>
 #include <map>
@@ -35,6 +36,12 @@ int Params::levelCount() const
   if (nlevels) return *nlevels;
   // The small tolerance keeps exact quotients such as 24/1.2 from rounding up a level.
   return static_cast<int>(std::ceil((toothHeight + 3.0 * layers + 10.0) / dz - 1e-9));
+}
+
+int Params::depths() const
+{
+  if (cell == CellKind::Slab) return 1;
+  return std::max(1, static_cast<int>(std::floor(gap + 1e-9)));
 }
 
 long Params::totalSteps() const
@@ -331,6 +338,14 @@ std::vector<Option> optionTable(Params &p)
            "a file read at every block end: 'stop' ends the run there; none: no such file"),
       text("from_data", p.fromData, "a LAMMPS data file (atom_style sphere)"),
       choice<int>("dimension", p.dimension, {{"2", 2}, {"3", 3}}),
+      choice<CellKind>("cell", p.cell,
+                       {{"walls", CellKind::Walls},
+                        {"periodic", CellKind::Periodic},
+                        {"slab", CellKind::Slab}}),
+      real("gap", p.gap, positive,
+           "the cell's depth; walls: gap >= dmax, periodic: gap > 2 2^(1/6) dmax"),
+      optionalReal("mu_w", p.muW, nonNegative),
+      optionalReal("gamma_s_w", p.gammaSW, nonNegative),
       text("write_data", p.writeData, "a file name"),
       text("dump_forces", p.dumpForces, "a file name"),
       text("trajectory", p.trajectory, "a file name"),
@@ -347,8 +362,53 @@ std::string canonicalName(std::string name)
   return name;
 }
 
+// The options of the 3D cell only, refused with --dimension 2.
+const char *const cellOptions[] = {"cell", "gap", "mu_w", "gamma_s_w"};
+
+// The value of an option as given, or its default as the summary writes it.
+std::string valueOf(const std::map<std::string, std::string> &given, const std::string &name,
+                    double fallback)
+{
+  const auto o = given.find(name);
+  return o != given.end() ? o->second : jsonText(jsonNumber(fallback));
+}
+
+// The cell's options against --dimension and the grains (docs/model.md "The cell in 3D").
+void checkCell(const Params &p, const std::map<std::string, std::string> &given)
+{
+  std::ostringstream msg;
+  if (p.dimension == 2) {
+    for (const char *name : cellOptions)
+      if (const auto o = given.find(name); o != given.end()) {
+        msg << "option --" << name << ": value '" << o->second
+            << "' is an option of the 3D cell; allowed: only with --dimension 3";
+        throw UsageError(msg.str());
+      }
+    return;
+  }
+  const char *twoD = p.field ? "field" : p.image ? "image" : !p.writeData.empty() ? "write_data"
+                                                                                   : nullptr;
+  if (twoD) {
+    msg << "option --" << twoD << ": value '" << given.at(twoD)
+        << "' is of the 2D scene only; allowed with --dimension 3: " << (p.field || p.image ? "no" : "none");
+    throw UsageError(msg.str());
+  }
+  const double cellCut = 2.0 * std::pow(2.0, 1.0 / 6.0) * p.dmax;
+  if (p.cell == CellKind::Walls && p.gap < p.dmax) {
+    msg << "option --gap: value '" << valueOf(given, "gap", p.gap) << "' is out of range with --cell walls; allowed: gap >= dmax = " << p.dmax
+        << " (the largest grain fits between the walls)";
+    throw UsageError(msg.str());
+  }
+  if (p.cell == CellKind::Periodic && p.gap <= cellCut) {
+    msg << "option --gap: value '" << valueOf(given, "gap", p.gap)
+        << "' is out of range with --cell periodic; allowed: gap > 2 x 2^(1/6) x dmax = "
+        << cellCut << " (a grain meets at most one image of another)";
+    throw UsageError(msg.str());
+  }
+}
+
 // Relations between options, checked once all are read.
-void checkConsistency(const Params &p)
+void checkConsistency(const Params &p, const std::map<std::string, std::string> &given)
 {
   std::ostringstream msg;
   if (p.dmin > p.dmax) {
@@ -404,26 +464,7 @@ void checkConsistency(const Params &p)
              "first step, which counts half, must be the end of a step";
     if (!msg.str().empty()) throw UsageError(msg.str());
   }
-  if (p.dimension == 3) {
-    // the kernel's scene is 2D: in 3D it evaluates the contacts of a data file, nothing more
-    const char *missing = p.fromData.empty()         ? "--from_data"
-                          : p.steps.value_or(1) != 0 ? "--steps 0"
-                          : p.dumpForces.empty()     ? "--dump_forces"
-                                                     : nullptr;
-    const char *twoD = !p.trajectory.empty()  ? "--trajectory"
-                       : !p.writeData.empty() ? "--write_data"
-                       : p.image              ? "--image"
-                       : p.field              ? "--field"
-                                              : nullptr;
-    if (missing)
-      msg << "option --dimension: value '3' needs " << missing
-          << ": the kernel's scene is 2D; in 3D it writes the contact forces and torques of a "
-             "data file (--from_data FILE --steps 0 --dump_forces FILE)";
-    else if (twoD)
-      msg << "option --dimension: value '3' does not take " << twoD
-          << ", an output of the 2D scene; in 3D the kernel writes only --dump_forces";
-    if (!msg.str().empty()) throw UsageError(msg.str());
-  }
+  checkCell(p, given);
   if (p.field && std::fmod(stepsPerCycle, static_cast<double>(p.fieldEvery)) != 0.0) {
     msg << "option --field_every: value '" << p.fieldEvery
         << "' does not divide the steps per cycle, " << stepsPerCycle
@@ -449,6 +490,7 @@ Params parseCommandLine(const std::vector<std::string> &args)
   // an option given more than once: the first value wins and a warning says so, as LAMMPS
   // does with -var
   std::vector<std::pair<std::string, std::string>> kept; // name, value, in the order given
+  std::map<std::string, std::string> given;              // name, the value kept
   std::map<std::string, int> times;
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string &arg = args[k];
@@ -479,13 +521,14 @@ Params parseCommandLine(const std::vector<std::string> &args)
     if (times[name]++ > 0) continue;
     option->set(value);
     kept.emplace_back(name, value);
+    given[name] = value;
   }
   for (const auto &[name, value] : kept)
     if (times[name] > 1)
       p.warnings.push_back("option --" + name + " is given " + std::to_string(times[name]) +
                            " times: the first value (" + value +
                            ") is kept, as LAMMPS keeps the first -var");
-  if (!p.help) checkConsistency(p);
+  if (!p.help) checkConsistency(p, given);
   return p;
 }
 

@@ -10,9 +10,10 @@
 #include <memory>
 #include <signal.h>
 #include <string>
+#include <type_traits>
 #include <vector>
 
-#include "sawtooth_ref/contacts3d.h"
+#include "sawtooth_ref/cell3d.h"
 #include "sawtooth_ref/data_file.h"
 #include "sawtooth_ref/files.h"
 #include "sawtooth_ref/integrator.h"
@@ -46,12 +47,42 @@ Simulation simulation(const Params &p)
                     IntegratorSettings{p.dtUsed(), p.skin, p.overlapLimit, p.stepLimit});
 }
 
-void printScene(const Params &p, const Simulation &sim)
+// The 3D cell: its scene built or read, its walls' law the grains' with mu_w and gamma_s,w.
+CellSimulation cellSimulation(const Params &p)
 {
-  std::printf("sawtooth-ref: %zu grains, %zu base disks, box x [%g, %g) y [%g, %g]%s\n",
-              sim.grains().size(), sim.base().size(), sim.box().xlo,
-              sim.box().xlo + sim.box().length, sim.box().yLow, sim.box().yHigh,
+  CellForceField forceField;
+  forceField.law = ContactCoeffs{p.eps, p.gammaN, p.gammaS, p.mu};
+  forceField.wallLaw = ContactCoeffs{p.eps, p.gammaN, p.wallGammaS(), p.wallMu()};
+  forceField.arms = p.arms;
+  forceField.gravity = p.gravity;
+  CellScene scene = p.fromData.empty() ? buildCellScene(p) : readCellData(p.fromData, p);
+  if (!p.fromData.empty() && p.yTop) scene.box.yHigh = *p.yTop;
+  return CellSimulation(std::move(scene), forceField,
+                        BaseMotion{p.amplitude, p.frequency, p.stepsPerCycle()},
+                        IntegratorSettings{p.dtUsed(), p.skin, p.overlapLimit, p.stepLimit});
+}
+
+void printCell(const Params &, const Simulation &) {}
+
+void printCell(const Params &p, const CellSimulation &sim)
+{
+  const CellGeometry &cell = sim.cell();
+  std::printf("3D cell: %s", cell.name());
+  if (cell.walls())
+    std::printf(", walls at z = %g and %g (mu_w %g, gamma_s_w %g)", cell.zlo(), cell.zhi(),
+                p.wallMu(), p.wallGammaS());
+  if (cell.periodic()) std::printf(", periodic in z with period %g", cell.gap);
+  if (cell.planar()) std::printf(": every grain at z = 0, moving in the plane only");
+  std::printf("; the base's disks are rods along z\n");
+}
+
+template <class Sim> void printScene(const Params &p, const Sim &sim)
+{
+  std::printf("sawtooth-ref: %zu grains, %zu base %s, box x [%g, %g) y [%g, %g]%s\n",
+              sim.grains().size(), sim.base().size(), p.dimension == 3 ? "rods" : "disks",
+              sim.box().xlo, sim.box().xlo + sim.box().length, sim.box().yLow, sim.box().yHigh,
               p.fromData.empty() ? "" : (" from " + p.fromData).c_str());
+  printCell(p, sim);
   std::printf("variant: %s\n", sim.variantName().c_str());
   std::printf(
       "steps per cycle N = round(1/(f dt)) = %ld for dt = %.17g; dt used = 1/(f N) = %.17g\n",
@@ -150,7 +181,7 @@ StepForces stepForces(const Simulation &sim)
   return {&sim.grainForces(), base.pair, base.fx, base.count};
 }
 
-void printCost(const Simulation &sim, long steps, double stepping, double inAll)
+template <class Sim> void printCost(const Sim &sim, long steps, double stepping, double inAll)
 {
   const double stepRate = stepping > 0.0 ? steps / stepping : 0.0;
   std::printf("ran %ld steps in %.3f s (%.3f s in all): %.0f steps/s, %.3g grain-steps/s; "
@@ -159,14 +190,10 @@ void printCost(const Simulation &sim, long steps, double stepping, double inAll)
               sim.grainListBuilds(), sim.baseListBuilds());
 }
 
-} // namespace
-
-int runSimulation(const Params &p)
+// The run of either scene: the 2D one, or the 3D cell (no field, snapshot or data file).
+template <class Sim> int drive(const Params &p, Sim sim, Clock::time_point start)
 {
-  if (p.dimension == 3) return writeContacts3d(p);
-  const Clock::time_point start = Clock::now();
-  // the scene first: every value is checked before a file is touched
-  Simulation sim = simulation(p);
+  constexpr bool plane = std::is_same_v<Sim, Simulation>;
   const StopSignals signals;
   const DirectoryLock lock(p.out);
   startClean(p);
@@ -178,22 +205,28 @@ int runSimulation(const Params &p)
     measurement.start(sim);
     sim.setup();
     if (!p.trajectory.empty()) {
-      trajectory = std::make_unique<TrajectoryFile>(p.trajectory);
+      trajectory = std::make_unique<TrajectoryFile>(p.trajectory, p.dimension);
       trajectory->write(sim);
     }
     if (!p.dumpForces.empty() && !p.steps) writeForceDump(p.dumpForces, sim);
     for (long s = 1; s <= steps; ++s) {
       stopOnSignal(signals, sim.stepIndex());
       sim.step();
-      const bool controlStop = measurement.endOfStep(
-          sim.stepIndex(), sim.grains(), p.fieldForces ? stepForces(sim) : StepForces{});
+      bool controlStop;
+      if constexpr (plane)
+        controlStop = measurement.endOfStep(sim.stepIndex(), sim.grains(),
+                                            p.fieldForces ? stepForces(sim) : StepForces{});
+      else
+        controlStop = measurement.endOfStep(sim.stepIndex(), sim.grains());
       if (trajectory && s % p.every == 0) trajectory->write(sim);
       if (controlStop) break;
     }
     if (trajectory) trajectory->close();
-    if (p.image) writeSnapshot((std::filesystem::path(p.out) / "snapshot.dump").string(), sim);
+    if constexpr (plane)
+      if (p.image) writeSnapshot((std::filesystem::path(p.out) / "snapshot.dump").string(), sim);
     if (!p.dumpForces.empty() && p.steps) writeForceDump(p.dumpForces, sim);
-    if (!p.writeData.empty()) writeDataFile(p.writeData, sim);
+    if constexpr (plane)
+      if (!p.writeData.empty()) writeDataFile(p.writeData, sim);
     measurement.postRun(sim.stepIndex());
     measurement.finish();
   } catch (const InstabilityError &e) {
@@ -210,5 +243,16 @@ int runSimulation(const Params &p)
             std::chrono::duration<double>(Clock::now() - start).count());
   return 0;
 }
+
+} // namespace
+
+int runSimulation(const Params &p)
+{
+  const Clock::time_point start = Clock::now();
+  // the scene first: every value is checked before a file is touched
+  if (p.dimension == 3) return drive(p, cellSimulation(p), start);
+  return drive(p, simulation(p), start);
+}
+
 
 } // namespace sawtooth_ref

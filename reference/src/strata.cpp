@@ -55,7 +55,7 @@ template <class Term> double sum4(std::size_t n, Term term)
 
 } // namespace
 
-void FlowRecorder::assignLevels(const std::vector<Eigen::Vector2d> &x)
+template <class Point> void FlowRecorder::assignLevelsOf(const std::vector<Point> &x)
 {
   if (!stratified_) return;
   // The grains grouped by level (counting sort, ascending index within a level): each step then
@@ -74,7 +74,8 @@ void FlowRecorder::assignLevels(const std::vector<Eigen::Vector2d> &x)
     byLevel_[cursor[level_[i]]++] = static_cast<int>(i);
 }
 
-void FlowRecorder::accumulate(const std::vector<Eigen::Vector2d> &v, bool inBlock)
+template <class Point>
+void FlowRecorder::accumulateOf(const std::vector<Point> &v, bool inBlock)
 {
   const long long grains = static_cast<long long>(v.size());
   cycleTotalCount_ += grains;
@@ -104,6 +105,26 @@ void FlowRecorder::accumulate(const std::vector<Eigen::Vector2d> &v, bool inBloc
   }
   cycleTotalSumVx_ += step;
   if (inBlock) totalSumVx_ += step;
+}
+
+void FlowRecorder::assignLevels(const std::vector<Eigen::Vector2d> &x)
+{
+  assignLevelsOf(x);
+}
+
+void FlowRecorder::assignLevels(const std::vector<Eigen::Vector3d> &x)
+{
+  assignLevelsOf(x);
+}
+
+void FlowRecorder::accumulate(const std::vector<Eigen::Vector2d> &v, bool inBlock)
+{
+  accumulateOf(v, inBlock);
+}
+
+void FlowRecorder::accumulate(const std::vector<Eigen::Vector3d> &v, bool inBlock)
+{
+  accumulateOf(v, inBlock);
 }
 
 std::vector<double> FlowRecorder::closeCycle()

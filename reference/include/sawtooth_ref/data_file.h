@@ -37,6 +37,8 @@ DataSpheres readDataSpheres(const std::string &path);
 // the LAMMPS 3D convention m = (4 pi/3)(d/2)^3 density.  Throws std::runtime_error with the
 // file name and line on anything it does not understand.
 Scene readDataFile(const std::string &path);
+// The same from the atoms of a data file already read from path (named in errors).
+Scene planeScene(const DataSpheres &data, const std::string &path);
 
 // The current state, so that LAMMPS can read_data it: box, Atoms # sphere, Velocities.
 void writeDataFile(const std::string &path, const Simulation &sim);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "sawtooth_ref/cell3d.h"
 #include "sawtooth_ref/files.h"
 #include "sawtooth_ref/flow_field.h"
 #include "sawtooth_ref/integrator.h"
@@ -41,6 +42,7 @@ struct RunInfo {
   std::string host;
   long pid = 0;
   std::string started; // UTC, ISO 8601
+  std::optional<CellGeometry> cell; // the 3D cell's, for its summary
 };
 
 // The protocol of docs/model.md: the first `equilibrate` cycles are discarded; then every
@@ -63,10 +65,13 @@ public:
   // Before the set-up forces: the run's description, the first summary ("running"), the
   // levels of the first cycle; the wall clock starts.
   void start(const Simulation &sim);
+  // The same for the 3D cell (no flow field).
+  void start(const CellSimulation &sim);
   // After each step: the sums, a cycle or block that ends, the levels for the cycle that
   // begins; forces are the step's, for the field's balance (--field_forces yes). True when the
   // control file ends the run at this block's end.
   bool endOfStep(long step, const Grains &grains, const StepForces &forces = {});
+  bool endOfStep(long step, const Spheres &grains);
   // The run stops at `step` (a tag of InstabilityError or RunStop, or "error"): the summary and
   // the series say so; a file that cannot be written then is reported, the stop kept.
   void stopped(long step, const std::string &tag, const std::string &message);
@@ -78,6 +83,13 @@ public:
   double wallTime() const { return info_.wallTime; }
 
 private:
+  // start's first part, for either scene: the run's description and the clock.
+  template <class Sim> void begin(const Sim &sim);
+  // start's files: strata.dat's header, then (after the field's) the series and the summary.
+  void startStrata();
+  void startFiles();
+  // endOfStep's last part: a cycle's end, the levels for the cycle that begins.
+  template <class Point> bool closeStep(long step, long since, const std::vector<Point> &x);
   // Levels are assigned at the base minimum that opens each cycle, before its first step: at
   // the end of the step `since` steps after the start.
   bool opensCycle(long since) const;

@@ -17,6 +17,9 @@ namespace sawtooth_ref {
 
 enum class BaseShape { Sawtooth, Flat, Symmetric };
 enum class ArmRule { Contact, Radius };
+// The 3D cell (docs/model.md "The cell in 3D"): walls a gap apart, periodic in depth with period
+// gap, or the z-locked slab of disks (the 2D limit).
+enum class CellKind { Walls, Periodic, Slab };
 
 struct Params {
   // Base geometry and motion.
@@ -73,9 +76,11 @@ struct Params {
   std::string out = "runs/scene";
   std::string control = "none"; // read at every block end: "stop" ends the run there
   std::string fromData;
-  // 3: the contacts of a 3D data file (--from_data, --steps 0, --dump_forces) through the 3D law;
-  // the scene itself is 2D
+  // 3: the cell of spheres in 3D (cell, gap, mu_w, gamma_s_w), built or read from a data file
   int dimension = 2;
+  CellKind cell = CellKind::Walls;
+  double gap = 1.05;
+  std::optional<double> muW, gammaSW; // the walls' mu and gamma_s; auto: the grains'
   std::string writeData;
   std::string dumpForces;
   std::string trajectory;
@@ -99,6 +104,10 @@ struct Params {
   long fieldBlockCount() const { return fieldBlocks.value_or(blocks); }
   long fieldBlockCycles() const { return (cycles - equilibrate) / fieldBlockCount(); }
   bool controlled() const { return control != "none"; }
+  double wallMu() const { return muW.value_or(mu); }
+  double wallGammaS() const { return gammaSW.value_or(gammaS); }
+  // Depths of the cell's initial grid, max(1, floor(gap)); one in the slab.
+  int depths() const;
   // Top of the box for the built scene, the deck's formula: valley + tooth_height + 2A + 3 h
   // + 2 (2 pi f A)^2/g + 20, the highest a grain thrown up by the base flies. Needs g > 0.
   double defaultTop() const;

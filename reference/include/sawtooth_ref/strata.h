@@ -56,14 +56,20 @@ class FlowRecorder {
 public:
   FlowRecorder(int nlevels, double y0, double dz, double width, bool stratified);
 
+  // The heights are y, the velocities' x component is summed: disks in 2D, spheres in 3D.
   void assignLevels(const std::vector<Eigen::Vector2d> &x);
+  void assignLevels(const std::vector<Eigen::Vector3d> &x);
   // One step's velocities; inBlock: the step is measured, its sums go to the block as well.
   void accumulate(const std::vector<Eigen::Vector2d> &v, bool inBlock);
+  void accumulate(const std::vector<Eigen::Vector3d> &v, bool inBlock);
   BlockRecord closeBlock(long endStep);
   // The cycle's row of the series (seriesColumns' order), and a new cycle.
   std::vector<double> closeCycle();
 
 private:
+  template <class Point> void assignLevelsOf(const std::vector<Point> &x);
+  template <class Point> void accumulateOf(const std::vector<Point> &v, bool inBlock);
+
   int nlevels_;
   double y0_, dz_, width_;
   bool stratified_;
