@@ -62,6 +62,7 @@ add_executable(reference_unit_tests
   tests/test_files.cpp
   tests/test_contact.cpp
   tests/test_contact3d.cpp
+  tests/test_cell3d.cpp
   tests/test_sawtooth_base.cpp
   tests/test_strata.cpp
   tests/test_integrator.cpp

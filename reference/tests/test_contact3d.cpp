@@ -70,7 +70,7 @@ TEST(ContactLaw3d, NormalForceIsTheLjAndDampingOfTheHandFormula)
   const double expected = handForce(r, sigma, 1.0) - 5.0 * un;
   EXPECT_NEAR(p.onI.dot(n), expected, 1e-12 * expected);
   EXPECT_NEAR(tangentialPart(p.onI, n).norm(), 0.0, 1e-14);
-  EXPECT_EQ(p.torqueI.norm(), 0.0);
+  EXPECT_NEAR(p.torqueI.norm(), 0.0, 1e-14); // the slip is round-off of the normal motion
 }
 
 TEST(ContactLaw3d, ViscousAndCoulombRegimesOfTheSlipOfTheContactPoints)

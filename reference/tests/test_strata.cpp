@@ -43,9 +43,9 @@ TEST(Statistics, BlocksOfAHandWorkedExample)
   BlockSeries series;
 
   // Block 1: levels 0, 1, above; two steps.
-  recorder.assignLevels({Vector2d(0, 0.5), Vector2d(0, 1.5), Vector2d(0, 7.0)});
-  recorder.accumulate({Vector2d(1, 0), Vector2d(2, 0), Vector2d(3, 0)}, true);
-  recorder.accumulate({Vector2d(3, 0), Vector2d(4, 0), Vector2d(5, 0)}, true);
+  recorder.assignLevels(std::vector<Vector2d>{Vector2d(0, 0.5), Vector2d(0, 1.5), Vector2d(0, 7.0)});
+  recorder.accumulate(std::vector<Vector2d>{Vector2d(1, 0), Vector2d(2, 0), Vector2d(3, 0)}, true);
+  recorder.accumulate(std::vector<Vector2d>{Vector2d(3, 0), Vector2d(4, 0), Vector2d(5, 0)}, true);
   BlockRecord b1 = recorder.closeBlock(200);
   EXPECT_EQ(b1.endStep, 200);
   EXPECT_EQ(b1.steps, 2);
@@ -58,8 +58,8 @@ TEST(Statistics, BlocksOfAHandWorkedExample)
   series.add(b1);
 
   // Block 2: everyone in level 0; one step; level 1 empty.
-  recorder.assignLevels({Vector2d(0, 0.5), Vector2d(0, 0.7), Vector2d(0, 0.2)});
-  recorder.accumulate({Vector2d(1, 0), Vector2d(1, 0), Vector2d(4, 0)}, true);
+  recorder.assignLevels(std::vector<Vector2d>{Vector2d(0, 0.5), Vector2d(0, 0.7), Vector2d(0, 0.2)});
+  recorder.accumulate(std::vector<Vector2d>{Vector2d(1, 0), Vector2d(1, 0), Vector2d(4, 0)}, true);
   BlockRecord b2 = recorder.closeBlock(300);
   EXPECT_EQ(b2.steps, 1);
   EXPECT_DOUBLE_EQ(*b2.velocity(0), 2.0);
@@ -91,8 +91,8 @@ TEST(Statistics, BlocksOfAHandWorkedExample)
 TEST(Statistics, UnstratifiedRecorderKeepsOnlyTheOverallFlow)
 {
   FlowRecorder recorder(20, 0.0, 1.2, 90.0, false);
-  recorder.assignLevels({Vector2d(0, 0.5), Vector2d(0, 50.0)});
-  recorder.accumulate({Vector2d(1, 0), Vector2d(-3, 0)}, true);
+  recorder.assignLevels(std::vector<Vector2d>{Vector2d(0, 0.5), Vector2d(0, 50.0)});
+  recorder.accumulate(std::vector<Vector2d>{Vector2d(1, 0), Vector2d(-3, 0)}, true);
   const BlockRecord b = recorder.closeBlock(10);
   EXPECT_EQ(b.levels(), 0);
   EXPECT_DOUBLE_EQ(b.overall, -1.0);
