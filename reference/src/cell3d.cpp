@@ -108,7 +108,6 @@ CellScene readCellData(const std::string &path, const Params &p)
     if (a.type != 1) continue;
     const Grains &g = plane.grains;
     std::ostringstream msg;
-    msg.precision(17);
     msg << path << ": atom " << a.id << " ";
     if (cell.planar()) {
       if (a.x.z() != 0.0 || a.v.z() != 0.0 || a.omega.x() != 0.0 || a.omega.y() != 0.0) {

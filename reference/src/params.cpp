@@ -370,7 +370,10 @@ std::string valueOf(const std::map<std::string, std::string> &given, const std::
                     double fallback)
 {
   const auto o = given.find(name);
-  return o != given.end() ? o->second : jsonText(jsonNumber(fallback));
+  if (o != given.end()) return o->second;
+  std::ostringstream text;
+  text << fallback;
+  return text.str();
 }
 
 // The cell's options against --dimension and the grains (docs/model.md "The cell in 3D").

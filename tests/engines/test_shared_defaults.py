@@ -22,7 +22,11 @@ KERNEL_ONLY = {
     "from_data": "start from a LAMMPS data file (LAMMPS: read_data in a deck of its own)",
     "write_data": "write the final state as a LAMMPS data file (LAMMPS: write_data)",
     "dump_forces": "write forces and torques (LAMMPS: write_dump ... fx fy tqz)",
-    "dimension": "3: the contacts of a 3D data file only (LAMMPS: dimension 3 in a deck of its own)",
+    "dimension": "3: the cell of spheres (docs/model.md 'The cell in 3D'); the deck's is to come",
+    "cell": "the 3D cell's depth: walls, periodic or the slab; the deck's is to come",
+    "gap": "the 3D cell's depth; the deck's is to come",
+    "mu_w": "the 3D cell's walls' mu; the deck's is to come",
+    "gamma_s_w": "the 3D cell's walls' gamma_s; the deck's is to come",
     "trajectory": "a trajectory file of the kernel's own layout (the deck: dump_every)",
     "every": "steps between trajectory frames of --trajectory",
 }

@@ -107,7 +107,9 @@ def pair_configurations_3d(seed=20011305, type_pairs=((1, 1), (1, 2)), diameters
     """36 pairs of spheres along random directions in space: overlaps from deep to grazing,
     grain-grain and grain-base (unequal radii), angular velocities about every axis, relative
     speeds from slow (the viscous branch: sticking) to fast (the Coulomb cap: sliding), and one
-    pair across x = 0. Type 2 stands for a base sphere: it neither moves nor spins."""
+    pair across x = 0. Type 2 stands for a base disk, which neither moves nor spins; a grain meets
+    it in the xy plane (n_z = 0), where a base sphere and the 3D cell's base rod (docs/model.md
+    "The cell in 3D") are the same partner."""
     rng = np.random.default_rng(seed)
     configs = []
     for k in range(36):
@@ -116,6 +118,8 @@ def pair_configurations_3d(seed=20011305, type_pairs=((1, 1), (1, 2)), diameters
         dj = rng.uniform(*diameters[types[1]])
         r = OVERLAPS[k % len(OVERLAPS)] * 0.5 * (di + dj)
         n = rng.normal(size=3)
+        if 2 in types:
+            n[2] = 0.0
         speed = 0.02 if k % 3 == 0 else (0.5 if k % 3 == 1 else 4.0)
         v = [rng.normal(0, speed, 3) if t != 2 else np.zeros(3) for t in types]
         w = [rng.normal(0, speed, 3) if t != 2 else np.zeros(3) for t in types]

@@ -53,11 +53,20 @@ def forces(engine, run_dir, data, law_of_types, arms="contact", newton="on", dim
     eps, gamma_n, gamma_s, mu = law
     params = dict(eps=eps, gamma_n=gamma_n, gamma_s=gamma_s, mu=mu, arms=arms, g=0.0, steps=0)
     files = {"from_data": Path(data).resolve(), "dump_forces": "forces.txt"}
-    if dimension == 3:
-        files["dimension"] = 3
+    if dimension == 3:  # the kernel's 3D is the cell: periodic in depth over the file's box
+        files |= dict(dimension=3, cell="periodic", gap=depth_of(data))
     engines.get("reference").run_scene(params, run_dir, extra=files).check()
     rename = {"tx": "tqx", "ty": "tqy", "tz": "tqz"}
     return read_kernel_table(run_dir / "forces.txt", rename=rename)
+
+
+def depth_of(data) -> float:
+    """zhi - zlo of a data file's box."""
+    for line in Path(data).read_text().splitlines():
+        if line.rstrip().endswith("zlo zhi"):
+            zlo, zhi = map(float, line.split()[:2])
+            return zhi - zlo
+    raise ValueError(f"{data}: no 'zlo zhi' line")
 
 
 def read_kernel_table(path, rename=None):
