@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include "sawtooth_ref/contact3d.h"
 #include "sawtooth_ref/dispatch.h"
@@ -18,6 +19,13 @@ namespace {
 // The grain-rod list's skin as a fraction of the grain-grain one, as in the 2D scene: the
 // rods are the 2D base's small, closely set disks.
 constexpr double baseSkinFactor = 0.5;
+// The grain-grain inner list's shell as a fraction of the skin, and what its test leaves of it
+// against round-off, as in the 2D scene: the force passes test the inner list's pairs while no
+// sphere has moved half that shell since the list was built (then the whole list's).
+constexpr double innerFactor = 0.5;
+// The same for the grain-rod list (relative to the rods' skin), as in the 2D scene.
+constexpr double baseInnerFactor = 1.0 / 3.0;
+constexpr double innerRoundOff = 1e-6;
 
 double largest(const std::vector<double> &values)
 {
@@ -54,6 +62,17 @@ CellSimulation::CellSimulation(CellScene scene, const CellForceField &forceField
   } else {
     stepFunction_ = &CellSimulation::stepWith<ArmRule::Radius>;
     forceFunction_ = &CellSimulation::computeForces<ArmRule::Radius>;
+  }
+  // every sphere with both walls, for ever: the walls do not move in z
+  if (cell_.walls()) {
+    wallPairs_.pairs.resize(2 * n);
+    wallPairs_.cutoffSq.resize(2 * n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int side = 0; side < 2; ++side) {
+        wallPairs_.pairs[2 * i + side] = PairIndex{static_cast<int>(i), side};
+        wallPairs_.cutoffSq[2 * i + side] = cutoffFactorSq * 0.25 * std::pow(grains_.diameter[i], 2);
+      }
+    wallPairs_.count = 2 * n;
   }
   if (base_.size() > 0) {
     double ylo = base_.rest[0].y(), yhi = ylo;
@@ -176,11 +195,11 @@ namespace {
 
 // What a sphere meets in a list, for CellSimulation::contactPass: where partner j is, the
 // velocity of sphere i relative to it, its spin and diameter, and whether it takes the reaction.
-struct SpherePartner {
+// PeriodicZ: the minimum image in z too (a compile-time choice: the select loop stays straight).
+template <bool PeriodicZ> struct SpherePartner {
   const Eigen::Vector3d *x, *v, *w;
   const double *d;
   double length, gap;
-  bool periodicZ;
   static constexpr bool reacts = true;
 
   void separation(const Eigen::Vector3d &xi, int j, double r[3]) const
@@ -188,7 +207,7 @@ struct SpherePartner {
     r[0] = minimumImage(xi.x() - x[j].x(), length);
     r[1] = xi.y() - x[j].y();
     r[2] = xi.z() - x[j].z();
-    if (periodicZ) r[2] = minimumImage(r[2], gap);
+    if constexpr (PeriodicZ) r[2] = minimumImage(r[2], gap);
   }
   void relativeVelocity(const Eigen::Vector3d &vi, int j, double out[3]) const
   {
@@ -223,6 +242,27 @@ struct RodPartner {
   double diameter(int b) const { return d[b]; }
 };
 
+// A wall: pair (i, side) is sphere i and the wall at z = zlo (side 0) or zhi (side 1), met at
+// the foot of i's perpendicular on it, moving with (0, velocity, 0), not spinning, of diameter 0.
+struct WallPartner {
+  double zlo, zhi, velocity;
+  static constexpr bool reacts = false;
+
+  void separation(const Eigen::Vector3d &xi, int side, double r[3]) const
+  {
+    r[0] = r[1] = 0.0;
+    r[2] = xi.z() - (side == 0 ? zlo : zhi);
+  }
+  void relativeVelocity(const Eigen::Vector3d &vi, int, double out[3]) const
+  {
+    out[0] = vi.x();
+    out[1] = vi.y() - velocity;
+    out[2] = vi.z();
+  }
+  double spin(int, int) const { return 0.0; }
+  double diameter(int) const { return 0.0; }
+};
+
 } // namespace
 
 void CellSimulation::ContactBuffer::reserve(std::size_t count)
@@ -241,7 +281,8 @@ void CellSimulation::ContactBuffer::reserve(std::size_t count)
 // cutoff, branch-free; gather their velocities, spins and diameters side by side; evaluate the
 // law and the stability tests in a loop without branches; scatter forces and torques.
 template <class V, class Partner>
-SAWTOOTH_REF_HOT void CellSimulation::contactPass(const NeighbourList &list, Partner partner)
+SAWTOOTH_REF_HOT void CellSimulation::contactPass(const NeighbourList &list, Partner partner,
+                                                  const ContactCoeffs &law)
 {
   ContactBuffer &cb = contacts_;
   cb.reserve(list.count);
@@ -268,7 +309,6 @@ SAWTOOTH_REF_HOT void CellSimulation::contactPass(const NeighbourList &list, Par
     cb.di[c] = g.diameter[i];
     cb.dj[c] = partner.diameter(j);
   }
-  const ContactCoeffs law = forceField_.law;
   const double overlapSq = settings_.overlapLimit * settings_.overlapLimit;
   const double stepSq = settings_.stepLimit > 0.0 ? std::pow(settings_.stepLimit / settings_.dt, 2)
                                                   : std::numeric_limits<double>::infinity();
@@ -318,9 +358,13 @@ SAWTOOTH_REF_HOT void CellSimulation::contactPass(const NeighbourList &list, Par
     const int i = cb.pair[c].i, j = cb.pair[c].j;
     const double rSq = rx[c] * rx[c] + ry[c] * ry[c] + rz[c] * rz[c];
     const double vdot = vx[c] * rx[c] + vy[c] * ry[c] + vz[c] * rz[c];
+    const bool wall = std::is_same_v<Partner, WallPartner>;
+    const char *kind = Partner::reacts ? "grain"
+                       : wall          ? (j == 0 ? "the wall at z = -gap/2" : "the wall at z = +gap/2")
+                                       : "rod";
     recordProblem(rSq < overlapSq * 0.25 * (di[c] + dj[c]) * (di[c] + dj[c]), rSq,
-                  0.5 * (di[c] + dj[c]), vdot, g.id[i], Partner::reacts ? "grain" : "rod",
-                  Partner::reacts ? g.id[j] : base_.id[j]);
+                  0.5 * (di[c] + dj[c]), vdot, g.id[i], kind,
+                  Partner::reacts ? g.id[j] : wall ? 0 : base_.id[j]);
   }
 }
 
@@ -334,34 +378,25 @@ template <ArmRule Arms> SAWTOOTH_REF_HOT void CellSimulation::computeForces()
   std::fill(torque_.begin(), torque_.end(), Eigen::Vector3d::Zero());
   problem_.tag.clear();
   const Spheres &g = grains_;
-  contactPass<V>(grainPairs_, SpherePartner{g.x.data(), g.v.data(), g.omega.data(),
-                                            g.diameter.data(), box_.length, cell_.gap,
-                                            cell_.periodic()});
-  contactPass<V>(basePairs_, RodPartner{base_.rest.data(), base_.diameter.data(), box_.length,
-                                        baseOffset_, baseVelocity_});
-
-  const Eigen::Vector3d vBase(0.0, baseVelocity_, 0.0);
-  if (cell_.walls()) {
-    const ContactCoeffs &wallLaw = forceField_.wallLaw;
-    const double zlo = cell_.zlo(), zhi = cell_.zhi();
-    for (std::size_t i = 0; i < n; ++i) {
-      const double reach = cutoffFactor() * 0.5 * g.diameter[i];
-      // the distance to each wall, and its normal towards the centre
-      const double gaps[2] = {g.x[i].z() - zlo, zhi - g.x[i].z()};
-      const double normals[2] = {1.0, -1.0};
-      for (int side = 0; side < 2; ++side) {
-        if (gaps[side] >= reach) continue;
-        const Eigen::Vector3d normal(0.0, 0.0, normals[side]);
-        const PairForce3 f =
-            wallForce3<V>(gaps[side], normal, g.v[i], vBase, g.omega[i], g.diameter[i], wallLaw);
-        force_[i] += f.onI;
-        torque_[i] += f.torqueI;
-        checkContact(gaps[side] * gaps[side], 0.5 * g.diameter[i],
-                     gaps[side] * normals[side] * g.v[i].z(), g.id[i],
-                     side == 0 ? "the wall at z = -gap/2" : "the wall at z = +gap/2", 0);
-      }
-    }
-  }
+  const ContactCoeffs &law = forceField_.law;
+  const NeighbourList &pairList = innerValid_ ? grainInner_ : grainPairs_;
+  if (cell_.periodic())
+    contactPass<V>(pairList,
+                   SpherePartner<true>{g.x.data(), g.v.data(), g.omega.data(), g.diameter.data(),
+                                       box_.length, cell_.gap},
+                   law);
+  else
+    contactPass<V>(pairList,
+                   SpherePartner<false>{g.x.data(), g.v.data(), g.omega.data(),
+                                        g.diameter.data(), box_.length, cell_.gap},
+                   law);
+  contactPass<V>(baseInnerValid_ ? baseInner_ : basePairs_,
+                 RodPartner{base_.rest.data(), base_.diameter.data(), box_.length, baseOffset_,
+                            baseVelocity_},
+                 law);
+  if (cell_.walls())
+    contactPass<V>(wallPairs_, WallPartner{cell_.zlo(), cell_.zhi(), baseVelocity_},
+                   forceField_.wallLaw);
 
   const double gravity = forceField_.gravity;
   for (std::size_t i = 0; i < n; ++i) {
@@ -374,17 +409,7 @@ template <ArmRule Arms> SAWTOOTH_REF_HOT void CellSimulation::computeForces()
   stopIfUnstable();
 }
 
-// normalSpeed is v_ij . r_ij; the tests are those of the 2D scene (docs/kernel.md).
-inline void CellSimulation::checkContact(double rSq, double sigma, double normalSpeed, long a,
-                                         const char *kind, long b)
-{
-  const double overlap = settings_.overlapLimit * sigma;
-  const double step = settings_.stepLimit * sigma / settings_.dt; // a speed along the normal
-  const bool close = rSq < overlap * overlap;
-  const bool fast = settings_.stepLimit > 0.0 && normalSpeed * normalSpeed > step * step * rSq;
-  if (close || fast) recordProblem(close, rSq, sigma, normalSpeed, a, kind, b);
-}
-
+// The first unstable contact of a force evaluation, for the stop's message.
 void CellSimulation::recordProblem(bool close, double rSq, double sigma, double normalSpeed,
                                    long a, const char *kind, long b)
 {
@@ -466,30 +491,50 @@ void CellSimulation::projectGrains()
     xy_[i] = Eigen::Vector2d(grains_.x[i].x(), grains_.x[i].y());
 }
 
-// A rebuild when a sphere has moved half the skin in xy (grain-grain) or the rods' skin
-// relative to the rigid base (grain-rod; a sphere higher above the base than its reach may move
-// by that excess instead), as in the 2D scene without its inner lists.
+// A rebuild when a sphere has moved half the skin (grain-grain) or the rods' skin relative to
+// the rigid base (grain-rod; a sphere higher above the base than its reach may move by that
+// excess instead), as in the 2D scene. Each list's inner list serves until a sphere has moved
+// half its shell (grain-grain: both spheres move) or its whole shell relative to the base
+// (grain-rod: only the sphere moves).
 void CellSimulation::updateListsIfNeeded()
 {
   const double length = box_.length;
   const double halfSkinSq = 0.25 * settings_.skin * settings_.skin;
+  const double halfShell = 0.5 * (innerFactor * settings_.skin - innerRoundOff);
+  const double halfShellSq = halfShell * halfShell;
   const std::size_t n = grains_.size();
-  int moved = 0;
+  int moved = 0, closed = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = minimumImage(grains_.x[i].x() - xyAtGrainBuild_[i].x(), length);
-    const double dy = grains_.x[i].y() - xyAtGrainBuild_[i].y();
-    moved |= dx * dx + dy * dy > halfSkinSq;
+    const double dx = minimumImage(grains_.x[i].x() - xAtGrainBuild_[i].x(), length);
+    const double dy = grains_.x[i].y() - xAtGrainBuild_[i].y();
+    double dz = grains_.x[i].z() - xAtGrainBuild_[i].z();
+    if (cell_.periodic()) dz = minimumImage(dz, cell_.gap);
+    const double dsq = dx * dx + dy * dy + dz * dz;
+    moved |= dsq > halfSkinSq;
+    closed |= dsq >= halfShellSq;
   }
-  if (moved) buildGrainList();
+  if (moved)
+    buildGrainList();
+  else if (closed)
+    innerValid_ = false;
   if (base_.size() == 0) return;
   const double baseMove = baseOffset_ - offsetAtBaseBuild_;
-  moved = 0;
+  const double rodSkin = baseSkinFactor * settings_.skin;
+  const double rodShell = baseInnerFactor * rodSkin - innerRoundOff;
+  const double rodShellSq = rodShell * rodShell, rodSkinSq = rodSkin * rodSkin;
+  moved = closed = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = minimumImage(grains_.x[i].x() - xyAtBaseBuild_[i].x(), length);
     const double dy = grains_.x[i].y() - xyAtBaseBuild_[i].y() - baseMove;
-    moved |= dx * dx + dy * dy > baseSlackSq_[i];
+    const double dsq = dx * dx + dy * dy;
+    moved |= dsq > baseSlackSq_[i];
+    // a sphere above the base's reach (more slack than the skin) meets no rod before a rebuild
+    closed |= (dsq >= rodShellSq) & (baseSlackSq_[i] <= rodSkinSq);
   }
-  if (moved) buildBaseList();
+  if (moved)
+    buildBaseList();
+  else if (closed)
+    baseInnerValid_ = false;
 }
 
 void CellSimulation::buildGrainList()
@@ -505,7 +550,31 @@ void CellSimulation::buildGrainList()
     grainGrid_.build(xy_, grains_.diameter, 0.0, box_.xlo, box_.length, ylo, yhi, range);
   }
   buildGrainPairs(grainGrid_, box_.length, settings_.skin, 0.0, grainPairs_, grainInner_);
-  xyAtGrainBuild_ = xy_;
+  // the pairs within their cutoff + skin in xy, less those that far apart in depth, and the
+  // inner list of those within cutoff + the inner shell, in the same order
+  const double skin = settings_.skin, shell = innerFactor * skin;
+  NeighbourList &inner = grainInner_;
+  if (inner.pairs.size() < grainPairs_.count) { // grown, never shrunk: no refill at each build
+    inner.pairs.resize(grainPairs_.count);
+    inner.cutoffSq.resize(grainPairs_.count);
+  }
+  std::size_t kept = 0, close = 0;
+  for (std::size_t k = 0; k < grainPairs_.count; ++k) {
+    const PairIndex p = grainPairs_.pairs[k];
+    const double cutoffSq = grainPairs_.cutoffSq[k];
+    const double cutoff = std::sqrt(cutoffSq);
+    const double rSq = separation(p.i, p.j).squaredNorm();
+    grainPairs_.pairs[kept] = p;
+    grainPairs_.cutoffSq[kept] = cutoffSq;
+    kept += rSq < (cutoff + skin) * (cutoff + skin);
+    inner.pairs[close] = p;
+    inner.cutoffSq[close] = cutoffSq;
+    close += rSq < (cutoff + shell) * (cutoff + shell);
+  }
+  grainPairs_.count = kept;
+  inner.count = close;
+  innerValid_ = true;
+  xAtGrainBuild_ = grains_.x;
   ++grainListBuilds_;
 }
 
@@ -514,10 +583,11 @@ void CellSimulation::buildBaseList()
   projectGrains();
   const double skin = baseSkinFactor * settings_.skin;
   if (base_.size() > 0)
-    buildGrainBasePairs(baseGrid_, xy_, grains_.diameter, baseOffset_, box_.length, skin, 0.0,
-                        basePairs_, baseInner_);
+    buildGrainBasePairs(baseGrid_, xy_, grains_.diameter, baseOffset_, box_.length, skin,
+                        baseInnerFactor * skin, basePairs_, baseInner_);
   else
     basePairs_.count = baseInner_.count = 0;
+  baseInnerValid_ = true;
   xyAtBaseBuild_ = xy_;
   offsetAtBaseBuild_ = baseOffset_;
   const double reachTop =

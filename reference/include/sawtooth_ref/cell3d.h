@@ -117,7 +117,8 @@ private:
   template <ArmRule Arms> void computeForces();
   // The pairs of a list in contact: selected, gathered, evaluated (a loop that vectorises) and
   // scattered, as the 2D scene's passes; Partner says what the spheres meet (a sphere or a rod).
-  template <class V, class Partner> void contactPass(const NeighbourList &list, Partner partner);
+  template <class V, class Partner>
+  void contactPass(const NeighbourList &list, Partner partner, const ContactCoeffs &law);
   template <ArmRule Arms> void stepWith();
   void moveBaseTo(long step);
   void updateListsIfNeeded();
@@ -126,11 +127,8 @@ private:
   void projectGrains();
   // The separation of spheres i and j, minimum image in x (and in z when periodic).
   Eigen::Vector3d separation(std::size_t i, std::size_t j) const;
-  // A contact closer than overlap_limit sigma or moving more than step_limit sigma in one step:
-  // the first of the evaluation, kept for the stop's message.
-  // b: the partner's id, or 0 for a wall (kind names it).
-  void checkContact(double rSq, double sigma, double normalSpeed, long a, const char *kind,
-                    long b);
+  // A contact closer than overlap_limit sigma or moving more than step_limit sigma in one step
+  // (b: the partner's id, or 0 for a wall, which kind names).
   void recordProblem(bool close, double rSq, double sigma, double normalSpeed, long a,
                      const char *kind, long b);
   void stopIfUnstable();
@@ -154,12 +152,17 @@ private:
   std::vector<Eigen::Vector3d> force_, torque_;
 
   // Neighbours: the 2D kernel's cell lists over the spheres' xy projections (every depth in a
-  // bin). A pair or a rod out of the lists is further than its cutoff + skin apart in xy, hence
-  // in 3D, until a sphere has moved the skin in xy, so depth never asks for a rebuild.
+  // bin), the grain-grain pairs then kept within cutoff + skin in 3D (rebuilt when a sphere has
+  // moved half the skin in 3D); a rod is met in the plane, so depth never asks for a rebuild of
+  // the grain-rod list.
   std::vector<Eigen::Vector2d> xy_;
   CellGrid grainGrid_, baseGrid_;
   NeighbourList grainPairs_, grainInner_, basePairs_, baseInner_;
-  std::vector<Eigen::Vector2d> xyAtGrainBuild_, xyAtBaseBuild_;
+  NeighbourList wallPairs_; // (sphere, side 0 or 1) with walls
+  bool innerValid_ = false;     // grainInner_ holds every contact
+  bool baseInnerValid_ = false; // baseInner_ holds every contact
+  std::vector<Eigen::Vector3d> xAtGrainBuild_;
+  std::vector<Eigen::Vector2d> xyAtBaseBuild_;
   double offsetAtBaseBuild_ = 0.0;
   double baseTop_ = 0.0;
   std::vector<double> baseSlackSq_;

@@ -90,7 +90,8 @@ inline PairForce3 pairForce3(const Eigen::Vector3d &rij, const Eigen::Vector3d &
 // grain of diameter 0 at the foot of the sphere's perpendicular on the wall, which moves with
 // vWall and does not rotate. r is the distance from the centre to the wall plane, n the wall's
 // unit normal towards the centre; v, w and d are the sphere's velocity, spin and diameter. The
-// contact arms are then a_i = r and a_w = 0 (radius arms: d/2 and 0).
+// contact arms are then a_i = r and a_w = 0 (radius arms: d/2 and 0). The cell evaluates the same
+// in its vectorised passes (contactForce3 with r n and a partner of diameter 0).
 template <class V>
 inline PairForce3 wallForce3(double r, const Eigen::Vector3d &n, const Eigen::Vector3d &v,
                              const Eigen::Vector3d &vWall, const Eigen::Vector3d &w, double d,
