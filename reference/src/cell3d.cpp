@@ -111,13 +111,12 @@ CellScene readCellData(const std::string &path, const Params &p)
     msg << path << ": atom " << a.id << " ";
     if (cell.planar()) {
       if (a.x.z() != 0.0 || a.v.z() != 0.0 || a.omega.x() != 0.0 || a.omega.y() != 0.0) {
-        msg << "is not in the slab's plane (z = " << a.x.z() << ", vz = " << a.v.z()
-            << ", spin " << a.omega.x() << " " << a.omega.y() << " " << a.omega.z()
+        msg << "is not in the slab's plane (z = " << a.x.z() << ", vz = " << a.v.z() << ", spin "
+            << a.omega.x() << " " << a.omega.y() << " " << a.omega.z()
             << "); --cell slab needs z = 0, vz = 0 and spins about z";
         throw std::runtime_error(msg.str());
       }
-      addDisk(scene.grains, a.id, g.x[i], g.v[i], g.omega[i], g.diameter[i], g.mass[i],
-              g.image[i]);
+      addDisk(scene.grains, a.id, g.x[i], g.v[i], g.omega[i], g.diameter[i], g.mass[i], g.image[i]);
     } else {
       double z = a.x.z();
       if (cell.walls() && !(z >= cell.zlo() && z <= cell.zhi())) {

@@ -70,7 +70,8 @@ CellSimulation::CellSimulation(CellScene scene, const CellForceField &forceField
     for (std::size_t i = 0; i < n; ++i)
       for (int side = 0; side < 2; ++side) {
         wallPairs_.pairs[2 * i + side] = PairIndex{static_cast<int>(i), side};
-        wallPairs_.cutoffSq[2 * i + side] = cutoffFactorSq * 0.25 * std::pow(grains_.diameter[i], 2);
+        wallPairs_.cutoffSq[2 * i + side] =
+            cutoffFactorSq * 0.25 * std::pow(grains_.diameter[i], 2);
       }
     wallPairs_.count = 2 * n;
   }
@@ -360,11 +361,13 @@ SAWTOOTH_REF_HOT void CellSimulation::contactPass(const NeighbourList &list, Par
     const double vdot = vx[c] * rx[c] + vy[c] * ry[c] + vz[c] * rz[c];
     const bool wall = std::is_same_v<Partner, WallPartner>;
     const char *kind = Partner::reacts ? "grain"
-                       : wall          ? (j == 0 ? "the wall at z = -gap/2" : "the wall at z = +gap/2")
-                                       : "rod";
+                       : wall ? (j == 0 ? "the wall at z = -gap/2" : "the wall at z = +gap/2")
+                              : "rod";
     recordProblem(rSq < overlapSq * 0.25 * (di[c] + dj[c]) * (di[c] + dj[c]), rSq,
                   0.5 * (di[c] + dj[c]), vdot, g.id[i], kind,
-                  Partner::reacts ? g.id[j] : wall ? 0 : base_.id[j]);
+                  Partner::reacts ? g.id[j]
+                  : wall          ? 0
+                                  : base_.id[j]);
   }
 }
 
@@ -387,13 +390,13 @@ template <ArmRule Arms> SAWTOOTH_REF_HOT void CellSimulation::computeForces()
                    law);
   else
     contactPass<V>(pairList,
-                   SpherePartner<false>{g.x.data(), g.v.data(), g.omega.data(),
-                                        g.diameter.data(), box_.length, cell_.gap},
+                   SpherePartner<false>{g.x.data(), g.v.data(), g.omega.data(), g.diameter.data(),
+                                        box_.length, cell_.gap},
                    law);
-  contactPass<V>(baseInnerValid_ ? baseInner_ : basePairs_,
-                 RodPartner{base_.rest.data(), base_.diameter.data(), box_.length, baseOffset_,
-                            baseVelocity_},
-                 law);
+  contactPass<V>(
+      baseInnerValid_ ? baseInner_ : basePairs_,
+      RodPartner{base_.rest.data(), base_.diameter.data(), box_.length, baseOffset_, baseVelocity_},
+      law);
   if (cell_.walls())
     contactPass<V>(wallPairs_, WallPartner{cell_.zlo(), cell_.zhi(), baseVelocity_},
                    forceField_.wallLaw);
@@ -410,8 +413,8 @@ template <ArmRule Arms> SAWTOOTH_REF_HOT void CellSimulation::computeForces()
 }
 
 // The first unstable contact of a force evaluation, for the stop's message.
-void CellSimulation::recordProblem(bool close, double rSq, double sigma, double normalSpeed,
-                                   long a, const char *kind, long b)
+void CellSimulation::recordProblem(bool close, double rSq, double sigma, double normalSpeed, long a,
+                                   const char *kind, long b)
 {
   if (!problem_.tag.empty()) return;
   const std::string partner = b > 0 ? std::string(kind) + " " + std::to_string(b) : kind;
@@ -453,8 +456,8 @@ void CellSimulation::stopNonFinite(std::size_t i) const
   const Spheres &g = grains_;
   std::ostringstream msg;
   msg.precision(10);
-  msg << "step " << step_ << ": grain " << g.id[i] << " has a non-finite state: x = "
-      << g.x[i].transpose() << ", v = " << g.v[i].transpose()
+  msg << "step " << step_ << ": grain " << g.id[i]
+      << " has a non-finite state: x = " << g.x[i].transpose() << ", v = " << g.v[i].transpose()
       << ", omega = " << g.omega[i].transpose() << ", f = " << force_[i].transpose();
   throw InstabilityError("non_finite", msg.str());
 }

@@ -338,10 +338,9 @@ std::vector<Option> optionTable(Params &p)
            "a file read at every block end: 'stop' ends the run there; none: no such file"),
       text("from_data", p.fromData, "a LAMMPS data file (atom_style sphere)"),
       choice<int>("dimension", p.dimension, {{"2", 2}, {"3", 3}}),
-      choice<CellKind>("cell", p.cell,
-                       {{"walls", CellKind::Walls},
-                        {"periodic", CellKind::Periodic},
-                        {"slab", CellKind::Slab}}),
+      choice<CellKind>(
+          "cell", p.cell,
+          {{"walls", CellKind::Walls}, {"periodic", CellKind::Periodic}, {"slab", CellKind::Slab}}),
       real("gap", p.gap, positive,
            "the cell's depth; walls: gap >= dmax, periodic: gap > 2 2^(1/6) dmax"),
       optionalReal("mu_w", p.muW, nonNegative),
@@ -389,23 +388,27 @@ void checkCell(const Params &p, const std::map<std::string, std::string> &given)
       }
     return;
   }
-  const char *twoD = p.field ? "field" : p.image ? "image" : !p.writeData.empty() ? "write_data"
-                                                                                   : nullptr;
+  const char *twoD = p.field                ? "field"
+                     : p.image              ? "image"
+                     : !p.writeData.empty() ? "write_data"
+                                            : nullptr;
   if (twoD) {
     msg << "option --" << twoD << ": value '" << given.at(twoD)
-        << "' is of the 2D scene only; allowed with --dimension 3: " << (p.field || p.image ? "no" : "none");
+        << "' is of the 2D scene only; allowed with --dimension 3: "
+        << (p.field || p.image ? "no" : "none");
     throw UsageError(msg.str());
   }
   const double cellCut = 2.0 * std::pow(2.0, 1.0 / 6.0) * p.dmax;
   if (p.cell == CellKind::Walls && p.gap < p.dmax) {
-    msg << "option --gap: value '" << valueOf(given, "gap", p.gap) << "' is out of range with --cell walls; allowed: gap >= dmax = " << p.dmax
+    msg << "option --gap: value '" << valueOf(given, "gap", p.gap)
+        << "' is out of range with --cell walls; allowed: gap >= dmax = " << p.dmax
         << " (the largest grain fits between the walls)";
     throw UsageError(msg.str());
   }
   if (p.cell == CellKind::Periodic && p.gap <= cellCut) {
     msg << "option --gap: value '" << valueOf(given, "gap", p.gap)
-        << "' is out of range with --cell periodic; allowed: gap > 2 x 2^(1/6) x dmax = "
-        << cellCut << " (a grain meets at most one image of another)";
+        << "' is out of range with --cell periodic; allowed: gap > 2 x 2^(1/6) x dmax = " << cellCut
+        << " (a grain meets at most one image of another)";
     throw UsageError(msg.str());
   }
 }

@@ -254,5 +254,4 @@ int runSimulation(const Params &p)
   return drive(p, simulation(p), start);
 }
 
-
 } // namespace sawtooth_ref

@@ -74,8 +74,7 @@ template <class Point> void FlowRecorder::assignLevelsOf(const std::vector<Point
     byLevel_[cursor[level_[i]]++] = static_cast<int>(i);
 }
 
-template <class Point>
-void FlowRecorder::accumulateOf(const std::vector<Point> &v, bool inBlock)
+template <class Point> void FlowRecorder::accumulateOf(const std::vector<Point> &v, bool inBlock)
 {
   const long long grains = static_cast<long long>(v.size());
   cycleTotalCount_ += grains;

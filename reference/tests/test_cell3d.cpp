@@ -56,16 +56,14 @@ TEST(CellWalls, ASpherePressedOnAWallFeelsTheLjForceOfHalfItsDiameterAlongTheNor
     for (const double overlap : {0.9, 0.97, 1.05, 1.12}) {
       const double r = overlap * 0.5 * d;
       const Vector3d normal(0.0, 0.0, -side); // from the wall towards the centre
-      const PairForce3 f =
-          wallForce3<Full>(r, normal, Vector3d::Zero(), Vector3d::Zero(), Vector3d::Zero(), d,
-                           paperLaw);
+      const PairForce3 f = wallForce3<Full>(r, normal, Vector3d::Zero(), Vector3d::Zero(),
+                                            Vector3d::Zero(), d, paperLaw);
       EXPECT_NEAR((f.onI - lj(r, 0.5 * d) * normal).norm(), 0.0, 1e-12 * (1.0 + lj(r, 0.5 * d)));
       // the same through the cell: a sphere that far from that wall, at rest
       const CellGeometry cell{CellKind::Walls, 4.0, 1};
-      CellSimulation sim =
-          cellOf(oneSphere(Vector3d(3.0, 10.0, side * (2.0 - r)), Vector3d::Zero(),
-                           Vector3d::Zero(), d),
-                 cell);
+      CellSimulation sim = cellOf(
+          oneSphere(Vector3d(3.0, 10.0, side * (2.0 - r)), Vector3d::Zero(), Vector3d::Zero(), d),
+          cell);
       sim.setup();
       EXPECT_NEAR((sim.grainForces()[0] - lj(r, 0.5 * d) * normal).norm(), 0.0,
                   1e-12 * (1.0 + lj(r, 0.5 * d)));
@@ -75,10 +73,9 @@ TEST(CellWalls, ASpherePressedOnAWallFeelsTheLjForceOfHalfItsDiameterAlongTheNor
 TEST(CellWalls, NoForceBeyondTheCutoffOfHalfTheDiameter)
 {
   const double d = 1.0, r = 1.0001 * std::pow(2.0, 1.0 / 6.0) * 0.5 * d;
-  CellSimulation sim =
-      cellOf(oneSphere(Vector3d(3.0, 10.0, -2.0 + r), Vector3d(0.3, 0.0, -0.1),
-                       Vector3d(1.0, 2.0, 3.0), d),
-             CellGeometry{CellKind::Walls, 4.0, 1});
+  CellSimulation sim = cellOf(oneSphere(Vector3d(3.0, 10.0, -2.0 + r), Vector3d(0.3, 0.0, -0.1),
+                                        Vector3d(1.0, 2.0, 3.0), d),
+                              CellGeometry{CellKind::Walls, 4.0, 1});
   sim.setup();
   EXPECT_EQ(sim.grainForces()[0].norm(), 0.0);
   EXPECT_EQ(sim.grainTorques()[0].norm(), 0.0);

@@ -43,7 +43,8 @@ TEST(Statistics, BlocksOfAHandWorkedExample)
   BlockSeries series;
 
   // Block 1: levels 0, 1, above; two steps.
-  recorder.assignLevels(std::vector<Vector2d>{Vector2d(0, 0.5), Vector2d(0, 1.5), Vector2d(0, 7.0)});
+  recorder.assignLevels(
+      std::vector<Vector2d>{Vector2d(0, 0.5), Vector2d(0, 1.5), Vector2d(0, 7.0)});
   recorder.accumulate(std::vector<Vector2d>{Vector2d(1, 0), Vector2d(2, 0), Vector2d(3, 0)}, true);
   recorder.accumulate(std::vector<Vector2d>{Vector2d(3, 0), Vector2d(4, 0), Vector2d(5, 0)}, true);
   BlockRecord b1 = recorder.closeBlock(200);
@@ -58,7 +59,8 @@ TEST(Statistics, BlocksOfAHandWorkedExample)
   series.add(b1);
 
   // Block 2: everyone in level 0; one step; level 1 empty.
-  recorder.assignLevels(std::vector<Vector2d>{Vector2d(0, 0.5), Vector2d(0, 0.7), Vector2d(0, 0.2)});
+  recorder.assignLevels(
+      std::vector<Vector2d>{Vector2d(0, 0.5), Vector2d(0, 0.7), Vector2d(0, 0.2)});
   recorder.accumulate(std::vector<Vector2d>{Vector2d(1, 0), Vector2d(1, 0), Vector2d(4, 0)}, true);
   BlockRecord b2 = recorder.closeBlock(300);
   EXPECT_EQ(b2.steps, 1);

@@ -48,7 +48,10 @@ def refused(tmp_path, **options):
         (dict(dimension=3, cell="box"), "allowed: walls | periodic | slab"),
         (dict(dimension=3, field="yes"), "option --field: value 'yes' is of the 2D scene only"),
         (dict(dimension=3, image="yes"), "option --image: value 'yes' is of the 2D scene only"),
-        (dict(dimension=3, write_data="w.data"), "option --write_data: value 'w.data' is of the 2D"),
+        (
+            dict(dimension=3, write_data="w.data"),
+            "option --write_data: value 'w.data' is of the 2D",
+        ),
         (dict(gap=2), "option --gap: value '2' is an option of the 3D cell; allowed: only with"),
         (dict(cell="walls"), "option --cell: value 'walls' is an option of the 3D cell"),
         (dict(mu_w=0), "option --mu_w: value '0' is an option of the 3D cell"),
@@ -83,9 +86,15 @@ def test_a_sphere_outside_the_walls_is_an_error_naming_it(tmp_path):
     atoms = [dict(id=1, type=1, d=1.0, m=1.0, x=4.0, y=3.0, z=0.6)]
     write_sphere_data(tmp_path / "s.data", (0, 8, -5, 20), atoms, zbox=(-1, 1))
     res = kernel.run(
-        tmp_path / "out", timeout=20, cwd=tmp_path, dimension=3, gap=1.05,
-        from_data="s.data", steps=0, dump_forces="f.txt",
-    )  # fmt: skip
+        tmp_path / "out",
+        timeout=20,
+        cwd=tmp_path,
+        dimension=3,
+        gap=1.05,
+        from_data="s.data",
+        steps=0,
+        dump_forces="f.txt",
+    )
     assert res.returncode == 1, res.stderr
     assert "s.data: atom 1 at z = 0.6 is outside the walls at z = -0.525 and 0.525" in res.stderr
     assert not (tmp_path / "f.txt").exists()
@@ -95,9 +104,15 @@ def test_the_slab_refuses_a_sphere_out_of_its_plane(tmp_path):
     atoms = [dict(id=1, type=1, d=1.0, x=4.0, y=3.0, vz=0.1)]
     write_sphere_data(tmp_path / "s.data", (0, 8, -5, 20), atoms)
     res = kernel.run(
-        tmp_path / "out", timeout=20, cwd=tmp_path, dimension=3, cell="slab",
-        from_data="s.data", steps=0, dump_forces="f.txt",
-    )  # fmt: skip
+        tmp_path / "out",
+        timeout=20,
+        cwd=tmp_path,
+        dimension=3,
+        cell="slab",
+        from_data="s.data",
+        steps=0,
+        dump_forces="f.txt",
+    )
     assert res.returncode == 1 and "atom 1 is not in the slab's plane" in res.stderr, res.stderr
 
 
@@ -140,8 +155,17 @@ def cell_state(rng):
             side = -1 if k % 4 == 0 else 1
             z = side * (0.5 * GAP - overlap * 0.5 * d)
             v = rng.normal(0, speed, 3)
-            a = add(type=1, d=d, x=centre[0], y=centre[1], z=z, vx=v[0], vy=v[1], vz=v[2],
-                    omega=spin(speed))  # fmt: skip
+            a = add(
+                type=1,
+                d=d,
+                x=centre[0],
+                y=centre[1],
+                z=z,
+                vx=v[0],
+                vy=v[1],
+                vz=v[2],
+                omega=spin(speed),
+            )
             sites.append(("wall", [a, side * 0.5 * GAP]))
         else:  # a rod, the sphere beside it at some depth
             d = rng.uniform(0.9, 1.0)
@@ -149,8 +173,17 @@ def cell_state(rng):
             r = overlap * 0.5 * (d + ROD_D)
             v = rng.normal(0, speed, 3)
             rod = add(type=2, d=ROD_D, m=ROD_D**2, x=centre[0], y=centre[1])
-            a = add(type=1, d=d, x=centre[0] + r * np.cos(angle), y=centre[1] + r * np.sin(angle),
-                    z=rng.uniform(-1.0, 1.0), vx=v[0], vy=v[1], vz=v[2], omega=spin(speed))  # fmt: skip
+            a = add(
+                type=1,
+                d=d,
+                x=centre[0] + r * np.cos(angle),
+                y=centre[1] + r * np.sin(angle),
+                z=rng.uniform(-1.0, 1.0),
+                vx=v[0],
+                vy=v[1],
+                vz=v[2],
+                omega=spin(speed),
+            )
             sites.append(("rod", [a, rod]))
     return atoms, sites
 
@@ -175,9 +208,17 @@ def expected_forces(atoms, sites, law, wall_law, arms):
             b = members[1]
             j = b["id"] - 1
             fi, ti, tj = contact_model.contact3d(
-                position(a), position(b), velocity(a), velocity(b), a["omega"], b["omega"],
-                a["d"], b["d"], *law, arms,
-            )  # fmt: skip
+                position(a),
+                position(b),
+                velocity(a),
+                velocity(b),
+                a["omega"],
+                b["omega"],
+                a["d"],
+                b["d"],
+                *law,
+                arms,
+            )
             f[i], f[j], t[i], t[j] = fi, -fi, ti, tj
             n, mu = position(a) - position(b), law[3]
         elif kind == "wall":
@@ -191,9 +232,16 @@ def expected_forces(atoms, sites, law, wall_law, arms):
             rod = members[1]
             j = rod["id"] - 1
             fi, ti = contact_model.rod3d(
-                position(a), velocity(a), a["omega"], a["d"], (rod["x"], rod["y"]), np.zeros(3),
-                rod["d"], *law, arms,
-            )  # fmt: skip
+                position(a),
+                velocity(a),
+                a["omega"],
+                a["d"],
+                (rod["x"], rod["y"]),
+                np.zeros(3),
+                rod["d"],
+                *law,
+                arms,
+            )
             f[i], t[i], f[j] = fi, ti, -fi
             n, mu = np.r_[position(a)[:2] - (rod["x"], rod["y"]), 0.0], law[3]
         n = n / np.linalg.norm(n)
@@ -211,10 +259,24 @@ def kernel_forces(tmp_path, atoms, law, wall_law, arms):
     )
     eps, gamma_n, gamma_s, mu = law
     res = kernel.run(
-        tmp_path / "out", timeout=60, cwd=tmp_path, dimension=3, cell="walls", gap=GAP,
-        from_data="cell.data", steps=0, dump_forces="forces.txt", g=0, eps=eps, gamma_n=gamma_n,
-        gamma_s=gamma_s, mu=mu, mu_w=wall_law[3], gamma_s_w=wall_law[2], arms=arms,
-    )  # fmt: skip
+        tmp_path / "out",
+        timeout=60,
+        cwd=tmp_path,
+        dimension=3,
+        cell="walls",
+        gap=GAP,
+        from_data="cell.data",
+        steps=0,
+        dump_forces="forces.txt",
+        g=0,
+        eps=eps,
+        gamma_n=gamma_n,
+        gamma_s=gamma_s,
+        mu=mu,
+        mu_w=wall_law[3],
+        gamma_s_w=wall_law[2],
+        arms=arms,
+    )
     assert res.returncode == 0, res.stderr[-2000:]
     table = runs.read_kernel_table(tmp_path / "forces.txt")
     assert np.array_equal(table["id"], np.arange(1, len(atoms) + 1))
@@ -286,9 +348,19 @@ def lattice(rng, speed=1.0):
                 d = rng.uniform(0.9, 1.0)
                 v, w = rng.normal(0, speed, 3), rng.normal(0, speed, 3)
                 atoms.append(
-                    dict(id=len(atoms) + 1, type=1, d=d, m=d**3, x=ix + 0.5, y=10.0 + iy,
-                         z=-DEPTH / 2 + (iz + 0.5) * DEPTH / 3, vx=v[0], vy=v[1], vz=v[2],
-                         omega=tuple(w))  # fmt: skip
+                    dict(
+                        id=len(atoms) + 1,
+                        type=1,
+                        d=d,
+                        m=d**3,
+                        x=ix + 0.5,
+                        y=10.0 + iy,
+                        z=-DEPTH / 2 + (iz + 0.5) * DEPTH / 3,
+                        vx=v[0],
+                        vy=v[1],
+                        vz=v[2],
+                        omega=tuple(w),
+                    )
                 )
     return atoms
 
@@ -297,9 +369,19 @@ def run_lattice(tmp_path, atoms, steps, every, **law):
     tmp_path.mkdir(exist_ok=True)
     write_sphere_data(tmp_path / "lattice.data", (0, WIDTH, -20, 40), atoms, zbox=(-1.75, 1.75))
     res = kernel.run(
-        tmp_path / "out", timeout=120, cwd=tmp_path, dimension=3, cell="periodic", gap=DEPTH,
-        from_data="lattice.data", g=0, steps=steps, trajectory="traj.txt", every=every, **law,
-    )  # fmt: skip
+        tmp_path / "out",
+        timeout=120,
+        cwd=tmp_path,
+        dimension=3,
+        cell="periodic",
+        gap=DEPTH,
+        from_data="lattice.data",
+        g=0,
+        steps=steps,
+        trajectory="traj.txt",
+        every=every,
+        **law,
+    )
     assert res.returncode == 0, res.stderr[-2000:]
     rows = np.loadtxt(tmp_path / "traj.txt")
     return [rows[rows[:, 0] == s] for s in np.unique(rows[:, 0])]
@@ -369,9 +451,18 @@ def test_a_sphere_comes_to_rest_on_two_rods_where_their_repulsion_carries_its_we
     ]
     write_sphere_data(tmp_path / "rest.data", (0, WIDTH, -5, 20), atoms, zbox=(-1.75, 1.75))
     res = kernel.run(
-        tmp_path / "out", timeout=60, cwd=tmp_path, dimension=3, cell="periodic", gap=DEPTH,
-        from_data="rest.data", A=0, g=g, steps=4000, dump_forces="f.txt",
-    )  # fmt: skip
+        tmp_path / "out",
+        timeout=60,
+        cwd=tmp_path,
+        dimension=3,
+        cell="periodic",
+        gap=DEPTH,
+        from_data="rest.data",
+        A=0,
+        g=g,
+        steps=4000,
+        dump_forces="f.txt",
+    )
     assert res.returncode == 0, res.stderr[-2000:]
     t = runs.read_kernel_table(tmp_path / "f.txt")
     y = resting_height(a, sigma, d**3 * g)
@@ -383,9 +474,14 @@ def test_a_sphere_comes_to_rest_on_two_rods_where_their_repulsion_carries_its_we
 
 def test_summary_of_a_cell_run_is_json_that_reads_back(tmp_path):
     res = kernel.run(
-        tmp_path / "out", timeout=60, dimension=3, gap=1.5, mu_w=0, gamma_s_w=0,
+        tmp_path / "out",
+        timeout=60,
+        dimension=3,
+        gap=1.5,
+        mu_w=0,
+        gamma_s_w=0,
         **dict(kernel.SMALL, cycles=2, equilibrate=0, blocks=1),
-    )  # fmt: skip
+    )
     assert res.returncode == 0, res.stderr[-1000:]
     s = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert s["cell"] | {} == dict(

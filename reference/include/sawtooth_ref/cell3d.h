@@ -158,7 +158,7 @@ private:
   std::vector<Eigen::Vector2d> xy_;
   CellGrid grainGrid_, baseGrid_;
   NeighbourList grainPairs_, grainInner_, basePairs_, baseInner_;
-  NeighbourList wallPairs_; // (sphere, side 0 or 1) with walls
+  NeighbourList wallPairs_;     // (sphere, side 0 or 1) with walls
   bool innerValid_ = false;     // grainInner_ holds every contact
   bool baseInnerValid_ = false; // baseInner_ holds every contact
   std::vector<Eigen::Vector3d> xAtGrainBuild_;
@@ -173,8 +173,8 @@ private:
   struct ContactBuffer {
     std::vector<PairIndex> pair;
     std::vector<double> r[3], v[3], wi[3], wj[3], di, dj; // inputs
-    std::vector<double> f[3], ti[3], tj[3];              // force on i, torques on i and j
-    std::vector<int> unstable;                           // close or fast: a stop
+    std::vector<double> f[3], ti[3], tj[3];               // force on i, torques on i and j
+    std::vector<int> unstable;                            // close or fast: a stop
     void reserve(std::size_t count);
   } contacts_;
 

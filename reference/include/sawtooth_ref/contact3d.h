@@ -42,8 +42,7 @@ inline void contactForce3(const double r[3], const double v[3], const double wi[
   if constexpr (V::tangential) {
     double ai, aj;
     contactArms<V::arms>(distance, di, dj, ai, aj);
-    const double c[3] = {ai * wi[0] + aj * wj[0], ai * wi[1] + aj * wj[1],
-                         ai * wi[2] + aj * wj[2]};
+    const double c[3] = {ai * wi[0] + aj * wj[0], ai * wi[1] + aj * wj[1], ai * wi[2] + aj * wj[2]};
     const double u[3] = {v[0] - (c[1] * n[2] - c[2] * n[1]), v[1] - (c[2] * n[0] - c[0] * n[2]),
                          v[2] - (c[0] * n[1] - c[1] * n[0])};
     const double un = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
@@ -108,8 +107,8 @@ inline PairForce3 rodForce3(double dx, double dy, const Eigen::Vector3d &v,
                             const Eigen::Vector3d &vRod, const Eigen::Vector3d &w, double d,
                             double dRod, const ContactCoeffs &law)
 {
-  return pairForce3<V>(Eigen::Vector3d(dx, dy, 0.0), v - vRod, w, Eigen::Vector3d::Zero(), d,
-                       dRod, law);
+  return pairForce3<V>(Eigen::Vector3d(dx, dy, 0.0), v - vRod, w, Eigen::Vector3d::Zero(), d, dRod,
+                       law);
 }
 
 } // namespace sawtooth_ref

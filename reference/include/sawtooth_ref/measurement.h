@@ -41,7 +41,7 @@ struct RunInfo {
   // the process, so that a reader tells a live run from a dead one
   std::string host;
   long pid = 0;
-  std::string started; // UTC, ISO 8601
+  std::string started;              // UTC, ISO 8601
   std::optional<CellGeometry> cell; // the 3D cell's, for its summary
 };
 
