@@ -2,7 +2,7 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The kernel's 3D cell (docs/model.md "The cell in 3D"): its options and what they refuse, the
 forces and torques of a state through pairs, walls and rods against the independent model
-(tests/support/contact_model.py), the z-locked slab against the kernel's own 2D scene, and
+(tests/support/contact_model.py), also with the walls and rods moving with the base, the z-locked slab against the kernel's own 2D scene, and
 physics with expectations of its own: energy conserved (to O(dt^2)) in a conservative periodic
 cell, momentum conserved without walls, base or gravity, a sphere at rest on two rods where
 gravity balances their repulsion."""
@@ -488,3 +488,52 @@ def test_summary_of_a_cell_run_is_json_that_reads_back(tmp_path):
         kind="walls", gap=1.5, depths=1, walls=True, periodic_z=False, mu_w=0, gamma_s_w=0
     )
     assert s["parameters"]["mu_w"] == 0 and s["parameters"]["cell"] == "walls"
+
+
+def test_walls_and_rods_move_with_the_base(tmp_path):
+    """After 50 steps of a base vibrated at A = 1 (v_base = 2 pi f A sin(2 pi 50/400) = 2.2), the
+    forces on a sphere touching a wall and on one beside a rod are the model's with the wall and
+    the rod moving at (0, v_base, 0): the forces of a step use the half-step velocities, read
+    back from the dump as v - dt/2 f/m (and omega - dt/2 tau/I)."""
+    dt, steps, amplitude = 0.005, 50, 1.0
+    v_base = 2 * np.pi * 0.5 * amplitude * np.sin(2 * np.pi * steps / 400)
+    atoms = [
+        dict(id=1, type=1, d=0.95, m=0.95**3, x=4.0, y=10.0, z=-2.0 + 0.59, vy=0.3, vz=-0.25),
+        dict(id=2, type=1, d=0.9, m=0.9**3, x=12.0, y=0.7, z=0.4, vx=-0.2, omega=(0, 0, 1.0)),
+        dict(id=3, type=2, d=ROD_D, m=ROD_D**2, x=12.0, y=0.0),
+    ]
+    write_sphere_data(tmp_path / "moving.data", (0, 20, -5, 30), atoms, zbox=(-2, 2))
+    res = kernel.run(
+        tmp_path / "out",
+        timeout=60,
+        cwd=tmp_path,
+        dimension=3,
+        gap=GAP,
+        from_data="moving.data",
+        g=0,
+        A=amplitude,
+        steps=steps,
+        dump_forces="f.txt",
+    )
+    assert res.returncode == 0, res.stderr[-2000:]
+    t = runs.read_kernel_table(tmp_path / "f.txt")
+    moving = np.array([0.0, v_base, 0.0])
+    for k, a in enumerate(atoms[:2]):
+        x = np.array([t[c][k] for c in ("x", "y", "z")])
+        f = np.array([t[c][k] for c in ("fx", "fy", "fz")])
+        tau = np.array([t[c][k] for c in ("tx", "ty", "tz")])
+        v = np.array([t[c][k] for c in ("vx", "vy", "vz")]) - 0.5 * dt * f / a["m"]
+        w = np.array([t[c][k] for c in ("wx", "wy", "wz")]) - 0.5 * dt * tau / (
+            a["m"] * a["d"] ** 2 / 10
+        )
+        if k == 0:
+            f_exp, t_exp = contact_model.wall3d(x, v, w, a["d"], -2.0, moving, *LAW)
+            n = np.array([0.0, 0.0, 1.0])
+        else:
+            rod = (t["x"][2], t["y"][2])
+            assert rod[1] == pytest.approx(amplitude * (1 - np.cos(2 * np.pi * steps / 400)))
+            f_exp, t_exp = contact_model.rod3d(x, v, w, a["d"], rod, moving, ROD_D, *LAW)
+            n = np.r_[x[:2] - rod, 0.0] / np.hypot(*(x[:2] - rod))
+        assert np.linalg.norm(f_exp - (f_exp @ n) * n) > 0.05, (k, f_exp)  # friction too
+        np.testing.assert_allclose(f, f_exp, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(tau, t_exp, rtol=1e-10, atol=1e-12)
