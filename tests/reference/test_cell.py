@@ -2,10 +2,10 @@
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
 """The kernel's 3D cell (docs/model.md "The cell in 3D"): its options and what they refuse, the
 forces and torques of a state through pairs, walls and rods against the independent model
-(tests/support/contact_model.py), also with the walls and rods moving with the base, the z-locked slab against the kernel's own 2D scene, and
-physics with expectations of its own: energy conserved (to O(dt^2)) in a conservative periodic
-cell, momentum conserved without walls, base or gravity, a sphere at rest on two rods where
-gravity balances their repulsion."""
+(tests/support/contact_model.py), also with the walls and rods moving with the base, the z-locked
+slab against the kernel's own 2D scene, and physics with expectations of its own: energy
+conserved (to O(dt^2)) in a conservative periodic cell, momentum conserved without walls, base or
+gravity, a sphere at rest on two rods where gravity balances their repulsion."""
 
 import json
 
