@@ -34,10 +34,6 @@ DECK_ONLY = {
     "resume": "continue a LAMMPS run from a restart file; the kernel does not restart",
     "restart_file": "the restart file resume reads",
     "thermo_cycles": "LAMMPS progress lines; the kernel reports its progress at a fixed heartbeat",
-    "cell": "the 3D cell's kind (walls, periodic, slab); the kernel's 3D runs are of a data file",
-    "gap": "the 3D cell's depth",
-    "mu_w": "the 3D cell's walls' Coulomb cap",
-    "gamma_s_w": "the 3D cell's walls' tangential damping",
 }
 
 
