@@ -4,7 +4,9 @@
    same or adjacent cells met once (a cell meets the rest of itself, its right neighbour and the
    three cells above), and every candidate written whether it is kept or not, the output
    advancing only when it is: the tests are unpredictable, and a branch per candidate is what
-   made LAMMPS's generic builder slow here. */
+   made LAMMPS's generic builder slow here. Where the processor has AVX-512 the candidates are
+   tested eight at a time and the kept ones compressed into the output in their order: the same
+   IEEE operations, the same list. */
 
 #include "pair_list.h"
 
@@ -12,9 +14,92 @@
 #include <cmath>
 #include <limits>
 
+// GCC does not vectorise appending what passes a test; the AVX-512 loop is written with
+// intrinsics and runs where the processor has AVX-512 (with VL); the twin built without the
+// dispatch (SAWTOOTH_NO_DISPATCH) has only the scalar loop, which gives the same list.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__gnu_linux__) && \
+    !defined(SAWTOOTH_NO_DISPATCH)
+#include <immintrin.h>
+#define SAWTOOTH_LIST_AVX512 __attribute__((target("avx512f,avx512vl,popcnt")))
+#endif
+
 using namespace Sawtooth;
 
 namespace {
+
+#ifdef SAWTOOTH_LIST_AVX512
+bool has_avx512()
+{
+  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+  return yes;
+}
+
+// The listed atoms by cell, as the candidate tests read them.
+struct Cells {
+  const double *x, *y;
+  const int *type, *atom;
+};
+
+// Centre p against the candidates [lo, hi), eight at a time, appended at n (returned advanced):
+// the scalar loop's tests with the same IEEE operations, the kept candidates compressed in
+// their order. A local centre keeps every local and each ghost above it, as its own pairs; a
+// ghost centre keeps each local below it, as the local's. ONE_TYPE: every listed atom has the
+// type whose reach is reach_one (no gather).
+template <bool LOCAL_CENTRE, bool ONE_TYPE>
+SAWTOOTH_LIST_AVX512 size_t append8(const Cells &c, int p, int lo, int hi, const double *reach_row,
+                                    double reach_one, int nlocal, size_t n, int *owner,
+                                    int *partner)
+{
+  const __m512d xa = _mm512_set1_pd(c.x[p]), ya = _mm512_set1_pd(c.y[p]);
+  const __m512d one = _mm512_set1_pd(reach_one);
+  const __m256i self = _mm256_set1_epi32(c.atom[p]), locals = _mm256_set1_epi32(nlocal);
+  for (int q = lo; q < hi; q += 8) {
+    const __mmask8 in = hi - q >= 8 ? (__mmask8) 0xff : (__mmask8) ((1u << (hi - q)) - 1u);
+    const __m512d bx = _mm512_maskz_loadu_pd(in, c.x + q);
+    const __m512d by = _mm512_maskz_loadu_pd(in, c.y + q);
+    const __m256i atom = _mm256_maskz_loadu_epi32(in, c.atom + q);
+    const __m512d reach = ONE_TYPE
+        ? one
+        : _mm512_mask_i32gather_pd(_mm512_setzero_pd(), in,
+                                   _mm256_maskz_loadu_epi32(in, c.type + q), reach_row, 8);
+    const __m512d dx = _mm512_sub_pd(xa, bx), dy = _mm512_sub_pd(ya, by);
+    const __m512d rsq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+    const __mmask8 near = _mm512_mask_cmp_pd_mask(in, rsq, reach, _CMP_LT_OQ);
+    const __mmask8 local = _mm256_cmplt_epi32_mask(atom, locals);
+    __mmask8 keep;
+    if (LOCAL_CENTRE) {
+      const __mmask8 above = _mm512_cmp_pd_mask(by, ya, _CMP_GT_OQ) |
+          (_mm512_cmp_pd_mask(by, ya, _CMP_EQ_OQ) & _mm512_cmp_pd_mask(bx, xa, _CMP_GT_OQ));
+      keep = near & (local | above);
+      _mm256_mask_compressstoreu_epi32(partner + n, keep, atom);
+      _mm256_storeu_si256((__m256i *) (owner + n), self);
+    } else {
+      const __mmask8 above = _mm512_cmp_pd_mask(ya, by, _CMP_GT_OQ) |
+          (_mm512_cmp_pd_mask(ya, by, _CMP_EQ_OQ) & _mm512_cmp_pd_mask(xa, bx, _CMP_GT_OQ));
+      keep = near & local & above;
+      _mm256_mask_compressstoreu_epi32(owner + n, keep, atom);
+      _mm256_storeu_si256((__m256i *) (partner + n), self);
+    }
+    n += (size_t) __builtin_popcount(keep);
+  }
+  return n;
+}
+
+// Centre p against both of its candidate ranges.
+template <bool ONE_TYPE>
+SAWTOOTH_LIST_AVX512 size_t append_avx512(const Cells &c, int p, const int (&ranges)[2][2],
+                                          const double *reach_row, double reach_one, int nlocal,
+                                          size_t n, int *owner, int *partner)
+{
+  const bool local_centre = c.atom[p] < nlocal;
+  for (const auto &r : ranges)
+    n = local_centre ? append8<true, ONE_TYPE>(c, p, r[0], r[1], reach_row, reach_one, nlocal, n,
+                                               owner, partner)
+                     : append8<false, ONE_TYPE>(c, p, r[0], r[1], reach_row, reach_one, nlocal,
+                                                n, owner, partner);
+  return n;
+}
+#endif
 
 // Cells per dimension for an extent, at least `width` wide, at least one.
 double cells_across(double extent, double width)
@@ -111,6 +196,12 @@ int PairList::build(const ListAtoms &a, const ListRule &rule)
   const double *bx = bx_.data(), *by = by_.data();
   const int *bt = bt_.data(), *bi = bi_.data(), *start = cell_start_.data();
   const int nlocal = a.nlocal;
+#ifdef SAWTOOTH_LIST_AVX512
+  const bool avx512 = has_avx512();
+  const Cells cells{bx, by, bt, bi};
+  const bool one_type = std::all_of(bt_.begin(), bt_.end(), [&](int t) { return t == bt[0]; });
+  const double reach_one = rule.reach_sq[bt[0] * stride + bt[0]];
+#endif
   size_t n = 0;
   for (int cy = 0; cy < ny; cy++)
     for (int cx = 0; cx < nx; cx++) {
@@ -123,7 +214,8 @@ int PairList::build(const ListAtoms &a, const ListRule &rule)
         above_hi = start[(cy + 1) * nx + std::min(cx + 1, nx - 1) + 1];
       }
       for (int p = start[c]; p < start[c + 1]; p++) {
-        const size_t room = n + (size_t) (own_end - p - 1) + (size_t) (above_hi - above_lo);
+        // (and the 8 entries the AVX-512 loop writes past its last kept candidate)
+        const size_t room = n + (size_t) (own_end - p - 1) + (size_t) (above_hi - above_lo) + 8;
         if (room > owner_.size()) {
           owner_.resize(2 * room);
           partner_.resize(2 * room);
@@ -133,6 +225,15 @@ int PairList::build(const ListAtoms &a, const ListRule &rule)
         const double *reach_sq = rule.reach_sq + bt[p] * stride;
         const int ia = bi[p];
         const int ranges[2][2] = {{p + 1, own_end}, {above_lo, above_hi}};
+#ifdef SAWTOOTH_LIST_AVX512
+        if (avx512) {
+          n = one_type ? append_avx512<true>(cells, p, ranges, reach_sq, reach_one, nlocal, n,
+                                             owner, partner)
+                       : append_avx512<false>(cells, p, ranges, reach_sq, reach_one, nlocal, n,
+                                              owner, partner);
+          continue;
+        }
+#endif
         if (ia < nlocal) {
           // a local centre: every local partner, a ghost only if it lies above
           for (const auto &r : ranges)
