@@ -307,7 +307,9 @@ void ListContacts::run_3d()
   }
 }
 
-// The first pass, over the list: each atom's partners inside their cutoff, into the batch.
+// The first pass, over the list: each atom's partners inside their cutoff, into the batch as
+// indices only (the gather computes their distances again: one store per listed pair instead of
+// five made this pass, about half the listed pairs being no contact, the slowest of the four).
 template <int EVFLAG, int NEWTON, bool DAMPING, bool TANGENTIAL, bool CONTACT_ARMS>
 void ListContacts::run()
 {
@@ -322,8 +324,6 @@ void ListContacts::run()
 
   if (batch.capacity == 0) batch.reserve(BATCH_CONTACTS);
   int *cj = batch.j.data(), *run_atom = batch.run_atom.data(), *run_end = batch.run_end.data();
-  double *cdx = batch.dx.data(), *cdy = batch.dy.data(), *crsq = batch.rsq.data();
-  double *cradius = batch.radius_j.data();
   int m = 0, runs = 0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -335,8 +335,6 @@ void ListContacts::run()
       if (jnum > batch.capacity) {
         batch.reserve(jnum);
         cj = batch.j.data(), run_atom = batch.run_atom.data(), run_end = batch.run_end.data();
-        cdx = batch.dx.data(), cdy = batch.dy.data(), crsq = batch.rsq.data();
-        cradius = batch.radius_j.data();
       }
     }
     const double xi = x[i][0], yi = x[i][1], radi = radius[i];
@@ -350,10 +348,6 @@ void ListContacts::run()
       const double sigma = radi + radj;
       const double sigma_sq = sigma * sigma;
       cj[m] = j;
-      cradius[m] = radj;
-      cdx[m] = dx;
-      cdy[m] = dy;
-      crsq[m] = rsq;
       // written as 'not outside' so that a NaN distance is kept, and the overlap check stops it
       m += !(rsq >= CUTOFF_SQ_FACTOR * sigma_sq);
     }
@@ -378,8 +372,8 @@ __attribute__((noinline)) void ListContacts::flush(int contacts, int runs)
   scatter<EVFLAG, NEWTON, TANGENTIAL>(runs);
 }
 
-// Velocities, spins and atom i's radius for each selected contact (the first pass wrote j's
-// radius, which it had loaded), and its coefficients unless every type pair has the same.
+// Distances, velocities, spins and radii for each selected contact (the distances by the first
+// pass's IEEE operations), and its coefficients unless every type pair has the same.
 template <bool TANGENTIAL> void ListContacts::gather(int runs)
 {
   using Triple = double[3];
@@ -396,14 +390,24 @@ template <bool TANGENTIAL> void ListContacts::gather(int runs)
   double *radius_i = batch.radius_i.data();
   double *eps = batch.eps.data(), *gamma_n = batch.gamma_n.data();
   double *gamma_s = batch.gamma_s.data(), *mu = batch.mu.data();
+  const Triple *x = (const Triple *) atom->x[0];
+  double *cdx = batch.dx.data(), *cdy = batch.dy.data(), *crsq = batch.rsq.data();
+  double *radius_j = batch.radius_j.data();
   int c = 0;
   for (int k = 0; k < runs; k++) {
     const int i = run_atom[k];
     const ContactCoeffs *coeffs_i = &laws.table[type[i] * stride];
     const double vxi = v[i][0], vyi = v[i][1], radi = radius[i];
+    const double xi = x[i][0], yi = x[i][1];
     const double omegai = TANGENTIAL ? omega[i][2] : 0.0;
     for (const int end = run_end[k]; c < end; c++) {
       const int j = cj[c];
+      const double dx = xi - x[j][0];
+      const double dy = yi - x[j][1];
+      cdx[c] = dx;
+      cdy[c] = dy;
+      crsq[c] = dx * dx + dy * dy;
+      radius_j[c] = radius[j];
       dvx[c] = vxi - v[j][0];
       dvy[c] = vyi - v[j][1];
       omega_i[c] = omegai;
