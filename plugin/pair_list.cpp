@@ -93,10 +93,10 @@ SAWTOOTH_LIST_AVX512 size_t append_avx512(const Cells &c, int p, const int (&ran
 {
   const bool local_centre = c.atom[p] < nlocal;
   for (const auto &r : ranges)
-    n = local_centre ? append8<true, ONE_TYPE>(c, p, r[0], r[1], reach_row, reach_one, nlocal, n,
-                                               owner, partner)
-                     : append8<false, ONE_TYPE>(c, p, r[0], r[1], reach_row, reach_one, nlocal,
-                                                n, owner, partner);
+    n = local_centre
+        ? append8<true, ONE_TYPE>(c, p, r[0], r[1], reach_row, reach_one, nlocal, n, owner, partner)
+        : append8<false, ONE_TYPE>(c, p, r[0], r[1], reach_row, reach_one, nlocal, n, owner,
+                                   partner);
   return n;
 }
 #endif
@@ -199,7 +199,9 @@ int PairList::build(const ListAtoms &a, const ListRule &rule)
 #ifdef SAWTOOTH_LIST_AVX512
   const bool avx512 = has_avx512();
   const Cells cells{bx, by, bt, bi};
-  const bool one_type = std::all_of(bt_.begin(), bt_.end(), [&](int t) { return t == bt[0]; });
+  const bool one_type = std::all_of(bt_.begin(), bt_.end(), [&](int t) {
+    return t == bt[0];
+  });
   const double reach_one = rule.reach_sq[bt[0] * stride + bt[0]];
 #endif
   size_t n = 0;
