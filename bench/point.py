@@ -1,14 +1,14 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Copyright (C) 2026 the sawtooth authors; see LICENSE
-"""Benchmark: one sweep point end to end, process start to finished summary, on each engine.
-The point is the paper's protocol at the deck's defaults (s = 20, f = 0.5, 1000 cycles, strata
-on) at each layer thickness h, run the way a sweep runs it (the harness's command, screen off, no
+"""Benchmark: one sweep point end to end, process start to finished summary, on each engine. The
+point is the paper's protocol at the deck's defaults (s = 20, f = 0.5, 1000 cycles, strata on)
+at each layer thickness h, run the way a sweep runs it (the harness's command, screen off, no
 restart files where the decks can be asked). The engines run one after another, one core each,
 interleaved over --rounds rounds (the order reversed every other round) so that the ratios are
-measured side by side on a shared machine. Printed per engine and h: the wall time and the CPU
-time of the process (its children included: mpirun, the plugin's loader), and both as ratios to
-the kernel, median [min, max] over rounds."""
+measured side by side on a shared machine; --baseline adds another build of the launcher.
+Printed per engine and h: the wall time and the CPU time of the process (its children included:
+mpirun, the plugin's loader), and both as ratios to the kernel, median [min, max] over rounds."""
 
 import argparse
 import resource
@@ -49,11 +49,22 @@ def main():
     )
     ap.add_argument("--cycles", type=int, default=1000, help="run length in base cycles")
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument(
+        "--baseline",
+        metavar="LAUNCHER",
+        help="another build of lmp_sawtooth (e.g. main's), run in the same rounds as 'baseline'",
+    )
     args = ap.parse_args()
     if args.rounds < 1 or args.cycles < 1:
         ap.error("--rounds and --cycles must be at least 1")
-    names = list(dict.fromkeys(args.engines + ["reference"]))
-    chosen = {n: engines.get(n) for n in names}
+    if args.baseline and not Path(args.baseline).is_file():
+        ap.error(f"--baseline {args.baseline}: no such file")
+    names = list(
+        dict.fromkeys(args.engines + ["reference"] + (["baseline"] if args.baseline else []))
+    )
+    chosen = {n: engines.get(n) for n in names if n != "baseline"}
+    if args.baseline:
+        chosen["baseline"] = engines.Launcher(args.baseline)
     missing = {n: e.missing() for n, e in chosen.items() if e.missing()}
     if missing:
         sys.exit(

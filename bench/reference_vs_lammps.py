@@ -6,11 +6,11 @@ regime a study spends its time in. For each layer thickness h (s = 20, f = 0.5, 
 LAMMPS run settles the scene for --settle cycles and saves it (restart file and data file); then
 every engine measures --cycles cycles from that same state, one core each, interleaved over
 --rounds rounds (the order reversed every other round), so that the ratios are measured side by
-side on a shared machine. Printed per engine: steps/s, grain-steps/s, the time ratio to the
-kernel (median [min, max] over rounds: the noise) in wall time and in CPU time (the time each
-process had a core: steadier on a shared machine), LAMMPS's own section breakdown and its
-neighbour-list build count, the kernel's rebuild counts. Writes a plot of the cost per
-grain-step against the number of grains."""
+side on a shared machine (--baseline adds another build of the launcher to the rounds). Printed
+per engine: steps/s, grain-steps/s, the time ratio to the kernel (median [min, max] over rounds:
+the noise) in wall time and in CPU time (the time each process had a core: steadier on a shared
+machine), LAMMPS's own section breakdown and its neighbour-list build count, the kernel's
+rebuild counts. Writes a plot of the cost per grain-step against the number of grains."""
 
 import argparse
 import re
@@ -115,12 +115,22 @@ def main():
     ap.add_argument("--cycles", type=int, default=20, help="measured cycles (at least 20)")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--plot", default="runs/bench/cost_per_grain_step.png")
+    ap.add_argument(
+        "--baseline",
+        metavar="LAUNCHER",
+        help="another build of lmp_sawtooth (e.g. main's), timed in the same rounds as 'baseline'",
+    )
     a = ap.parse_args()
     if a.cycles < 20:
         ap.error(f"--cycles {a.cycles}: a steady-state rate needs at least 20 measured cycles")
+    if a.baseline and not Path(a.baseline).is_file():
+        ap.error(f"--baseline {a.baseline}: no such file")
     lammps_engines = ["launcher"] + ([] if engines.get("plugin").missing() else ["plugin"])
+    lammps_engines += ["baseline"] if a.baseline else []
     engine_order = ["reference"] + lammps_engines
-    chosen = {e: engines.get(e) for e in engine_order}
+    chosen = {e: engines.get(e) for e in engine_order if e != "baseline"}
+    if a.baseline:
+        chosen["baseline"] = engines.Launcher(a.baseline)
     steps = cost.steps({**DEFAULTS, "cycles": a.cycles})
     print(
         f"s = {SCENE['s']}, f = {SCENE['f']}, width {SCENE['width']:g}; settled {a.settle} "
