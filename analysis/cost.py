@@ -8,7 +8,7 @@ import math
 import statistics
 
 from analysis import engines
-from analysis.parameters import steps_per_cycle
+from analysis.parameters import SPECS, steps_per_cycle
 
 # Steady-state grain-steps per second on one core (docs/performance.md, What a step costs: the
 # kernel 3.3e7 to 4.1e7, LAMMPS 2.1e7 to 2.5e7 for h = 4 to 32), rounded down so that estimates
@@ -16,6 +16,9 @@ from analysis.parameters import steps_per_cycle
 # What a point costs). Keyed by engine family: every plugin:YEAR host runs the same styles at
 # the plugin's rate.
 RATE = {"reference": 3.0e7, "launcher": 1.8e7, "plugin": 1.8e7}
+# A grain-step of the 3D cell (spheres, walls, the base's rods) costs at most this many 2D
+# grain-steps on either engine (docs/cell.md measures 2.1-3.0): rates are of 2D grain-steps.
+CELL_COST = 3.0
 # Seconds to start an engine and build the scene (LAMMPS parses the decks and loads the styles).
 STARTUP = {"reference": 0.5, "launcher": 2.0, "plugin": 2.0}
 # A point's run is timed at steady state when its integration took at least this long (seconds
@@ -26,9 +29,18 @@ SLACK = 3.0
 MARGIN = 60.0
 
 
+def cell(values: dict) -> bool:
+    """Whether the scene is the 3D cell of spheres (dimension 3, walls or periodic in depth; the
+    slab is the 2D scene in the plane)."""
+    return int(values.get("dimension", 2)) == 3 and values.get("cell", "walls") != "slab"
+
+
 def grains(values: dict) -> int:
-    """Grains of the scene: h rows of the unit grid across floor(width) (inputs/grains.lmp)."""
-    return int(values["h"]) * int(math.floor(float(values["width"])))
+    """Grains of the scene: h rows of the unit grid across floor(width) (inputs/grains.lmp),
+    and in the cell at max(1, floor(gap)) depths (docs/model.md, The cell in 3D)."""
+    gap = float(values.get("gap", SPECS["gap"].default))
+    depths = max(1, int(math.floor(gap))) if cell(values) else 1
+    return int(values["h"]) * int(math.floor(float(values["width"]))) * depths
 
 
 def steps(values: dict) -> int:
@@ -40,11 +52,17 @@ def grain_steps(values: dict) -> float:
     return float(grains(values)) * steps(values)
 
 
+def work(values: dict) -> float:
+    """The point's grain-steps in 2D grain-steps: the cell's at CELL_COST each."""
+    return grain_steps(values) * (CELL_COST if cell(values) else 1.0)
+
+
 def seconds(values: dict, engine: engines.Engine, ranks: int = 1, rate: float = None) -> float:
-    """Estimated wall time of one point on ranks MPI ranks: start-up plus grain-steps at `rate`
-    per rank (the engine's steady-state rate unless a measured one is given)."""
+    """Estimated wall time of one point on ranks MPI ranks: start-up plus its work (2D
+    grain-steps) at `rate` per rank (the engine's steady-state rate unless a measured one is
+    given)."""
     family = engine.family
-    return STARTUP[family] + grain_steps(values) / ((rate or RATE[family]) * ranks)
+    return STARTUP[family] + work(values) / ((rate or RATE[family]) * ranks)
 
 
 def timeout(estimate: float) -> float:
@@ -54,12 +72,12 @@ def timeout(estimate: float) -> float:
 
 
 def measured_rate(finished, engine: engines.Engine) -> float:
-    """Grain-steps per second per rank at steady state, from finished points [(values, ranks,
+    """2D grain-steps per second per rank at steady state, from finished points [(values, ranks,
     wall_time)] on the engine: the median over the points whose integration, the wall time less
     the engine's start-up, took at least STEADY seconds (None if there is none)."""
     startup = STARTUP[engine.family]
     rates = [
-        grain_steps(v) / (ranks * (wall - startup))
+        work(v) / (ranks * (wall - startup))
         for v, ranks, wall in finished
         if wall and wall - startup >= STEADY
     ]

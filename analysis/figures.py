@@ -67,6 +67,8 @@ UNITS = {
     "transfer": "m/tau^2",
     "transfer_err": "m/tau^2",
     "base_above": "m/tau^2",
+    "gap": "sigma",
+    "mu_w": "dimensionless",
 }
 LABELS = {
     "f": "f (1/τ)",
@@ -78,10 +80,11 @@ LABELS = {
     "v": "v, level flow (σ/τ)",
     "x": "x (σ)",
     "y": "y (σ)",
+    "gap": "gap D of the cell: wall to wall, or the period in depth (σ)",
 }
 TEXT_COLUMNS = {"status", "flag", "retry", "label", "base", "mirror", "engine", "message"}
 TEXT_COLUMNS |= {"error_from", "converged", "stopped_by", "reason", "point", "estimate"}
-TEXT_COLUMNS |= {"height", "title"}
+TEXT_COLUMNS |= {"height", "title", "part"}
 # The markers of points that are not plain good ones, the same in every figure.
 FAILED = dict(marker="X", color="tab:red", ls="none", ms=7)
 FLAGGED = dict(marker="o", mfc="none", mec="k", ls="none", ms=7)

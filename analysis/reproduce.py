@@ -26,10 +26,18 @@ dt_used, retry) and the picture marks. Rerunning resumes.
     no_rotation  fig2 with gamma_s = 0 (no tangential force: the paper's variant)
     controls     mirrored, symmetric and flat bases against the sawtooth (s = 10, h = 4)
     gamma        the flow against Gamma = A (2 pi f)^2 / g, across the take-off threshold
+
+Beyond the 2D model, run by `figure NAME` only (docs/cell.md: the quasi-2D cell of spheres):
+
+    cell_row       Fig. 2's row f = 0.5 in a cell of gap 1.05 with frictionless walls, and in 2D
+    cell_gap       the flow at s = 10 and 30 (h = 4) against the gap, walls with and without
+                   friction, a cell periodic in depth and the 2D layer
+    cell_profiles  v(z) at h = 8, s = 40 against the gap and the wall friction
 """
 
 import argparse
 import itertools
+import re
 import sys
 import time
 from dataclasses import dataclass, field
@@ -37,7 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis import cost, engines, figures, model, parameters, paths, plots
+from analysis import cell_figures, cost, engines, figures, model, parameters, paths, plots
 from analysis.results import Summary
 from analysis.sweep import cli, core, local, slurm, store
 from analysis.sweep.grid import EXIT_BAD_INPUT, UsageError, parse_values
@@ -58,19 +66,47 @@ PROFILE_PROTOCOLS = {
 PROFILE_MIN_COUNT = 2.0
 
 
+@dataclass(frozen=True)
+class Part:
+    """One of the sweeps a figure draws together: its label in the figure (and the name of its
+    sweep's directory), its grids per fidelity and the values it fixes over the figure's."""
+
+    label: str
+    grids: dict  # fidelity -> {variable: spec}
+    fixed: dict = field(default_factory=dict)
+
+    @property
+    def directory(self) -> str:
+        """Its sweep's directory name: the label in lower case, words joined by '_'."""
+        return re.sub(r"[^a-z0-9.]+", "_", self.label.lower()).strip("_")
+
+
 @dataclass
 class Figure:
     name: str
     title: str
-    grids: dict  # fidelity -> {variable: spec}
+    grids: dict  # fidelity -> {variable: spec}; {} for a figure of parts
     fixed: dict  # common values
-    style: str  # contour | profiles | snapshot | controls | gamma
+    style: str  # contour | profiles | snapshot | controls | gamma | curves | gap | gap_profiles
     axes: tuple = ()
     profile: bool = False  # needs per-level bookkeeping and the longer protocol
     extra: dict = field(default_factory=dict)
+    parts: tuple = ()  # Part, ...: several sweeps drawn together (their rows say which: part)
+    paper: bool = True  # reproduce runs it (the others: figure NAME)
 
     def protocol(self, fidelity):
         return (PROFILE_PROTOCOLS if self.profile else PROTOCOLS)[fidelity]
+
+    def sweeps(self):
+        """(part, grids, fixed) of each sweep the figure draws: its parts, or its own grid (part
+        None)."""
+        if not self.parts:
+            return [("", self.grids, self.fixed)]
+        return [(p, p.grids, {**self.fixed, **p.fixed}) for p in self.parts]
+
+    def keys(self) -> list:
+        """The grid variables of its sweeps, each once, in order."""
+        return list(dict.fromkeys(k for _, g, _ in self.sweeps() for k in g["reduced"]))
 
 
 FS_GRID = {
@@ -83,6 +119,27 @@ PROFILE_FS = {
     "tiny": {"f": "0.5", "s": "10,40"},
     "reduced": {"f": "0.5", "s": "10,20,30,40"},
     "full": {"f": "0.4,0.5,0.6", "s": "10,15,20,25,30,40"},
+}
+
+# The quasi-2D cell (docs/cell.md): the reversals of the paper against the gap D and the walls'
+# friction, a cell periodic in depth (period 4) and the 2D layer beside them
+CELL_FRICTIONLESS = dict(dimension=3, cell="walls", gap=1.05, mu_w=0, gamma_s_w=0)
+CELL_ROW_S = {
+    "tiny": {"s": "10"},
+    "reduced": {"s": "5,10,20,30,40"},
+    "full": {"s": "5:45:5"},
+}
+CELL_REVERSAL_S = {"tiny": {"s": "10"}, "reduced": {"s": "10,30"}, "full": {"s": "10,30"}}
+CELL_GAPS = {
+    "tiny": {"s": "10", "gap": "1.05,2", "mu_w": "0"},
+    "reduced": {"s": "10,30", "gap": "1.05,2,4", "mu_w": "0,0.5"},
+    "full": {"s": "10,30", "gap": "1.05,1.5,2,4", "mu_w": "0,0.5"},
+}
+CELL_PERIODIC_S = {k: {**g, "gap": "4"} for k, g in CELL_REVERSAL_S.items()}
+CELL_ONE = {k: {"s": "40"} for k in PROTOCOLS}
+CELL_PERIODIC_ONE = {k: {"s": "40", "gap": "4"} for k in PROTOCOLS}
+CELL_PROFILE_GAPS = {
+    k: {"s": "40", **{n: v for n, v in g.items() if n != "s"}} for k, g in CELL_GAPS.items()
 }
 
 FIGURES = {
@@ -170,22 +227,86 @@ FIGURES = {
             dict(h=4, strata="no"),
             "gamma",
         ),
+        Figure(
+            "cell_row",
+            "Fig. 2's row f = 0.5 (h = 4) in a cell of gap 1.05 with frictionless walls",
+            {},
+            dict(h=4, f=0.5, strata="no"),
+            "curves",
+            axes=("s",),
+            parts=(
+                Part("2D layer", CELL_ROW_S),
+                Part("cell, gap 1.05, frictionless walls", CELL_ROW_S, CELL_FRICTIONLESS),
+            ),
+            paper=False,
+        ),
+        Figure(
+            "cell_gap",
+            "The reversal at h = 4, f = 0.5 against the cell's gap and wall friction",
+            {},
+            dict(h=4, f=0.5, strata="no"),
+            "gap",
+            parts=(
+                Part("walls", CELL_GAPS, dict(dimension=3, cell="walls")),
+                Part("periodic in depth", CELL_PERIODIC_S, dict(dimension=3, cell="periodic")),
+                Part("2D layer", CELL_REVERSAL_S),
+            ),
+            paper=False,
+        ),
+        Figure(
+            "cell_profiles",
+            "The counterflow at h = 8, f = 0.5, s = 40 against the cell's gap and wall friction",
+            {},
+            dict(h=8, f=0.5),
+            "gap_profiles",
+            profile=True,
+            parts=(
+                Part("walls", CELL_PROFILE_GAPS, dict(dimension=3, cell="walls")),
+                Part("periodic in depth", CELL_PERIODIC_ONE, dict(dimension=3, cell="periodic")),
+                Part("2D layer", CELL_ONE),
+            ),
+            paper=False,
+        ),
     ]
 }
+# what reproduce runs: the paper's figures and the ones beyond it in the 2D model
+PAPER = [name for name, fig in FIGURES.items() if fig.paper]
 
 
 def run_sweep(
     fig: Figure, fidelity, out: Path, engine: engines.Engine, workers, retry=True, plan=None
 ):
-    """Runs (or resumes) the figure's sweep into out on this machine, as the sweep command does
-    (retry: a point that stops with [step_limit] runs again at a smaller dt; plan: its replicas
-    and target, replicas.Plan): its exit status,
-    the rows of its results table (store.result_row: the parameters as canonical strings, the
-    numbers as numbers) and the steady-state rate measured on its points (None if none ran long
-    enough)."""
-    fixed = {**fig.fixed, **fig.protocol(fidelity)}
+    """Runs (or resumes) the figure's sweeps into out (a figure of parts: out/DIRECTORY each) on
+    this machine, as the sweep command does (retry: a point that stops with [step_limit] runs
+    again at a smaller dt; plan: its replicas and target, replicas.Plan): its exit status, the
+    rows of its results tables (store.result_row: the parameters as canonical strings, the
+    numbers as numbers; with part, the label of their part, and sweep_dir) and the steady-state
+    rate measured on its points (None if none ran long enough)."""
+    status, rows, rates = 0, [], []
+    for part, grids, fixed in fig.sweeps():
+        where = out / part.directory if part else out
+        rc, part_rows, rate = _run_one(
+            where,
+            engine,
+            grids[fidelity],
+            {**fixed, **fig.protocol(fidelity)},
+            workers,
+            retry,
+            plan,
+        )
+        if rc == EXIT_BAD_INPUT or rc > 128:
+            return rc, [], None
+        status = status or rc
+        label = part.label if part else ""
+        rows += [{**r, "part": label, "sweep_dir": where} for r in part_rows]
+        rates += [rate] if rate is not None else []
+    return status, rows, (min(rates) if rates else None)
+
+
+def _run_one(out, engine, grid, fixed, workers, retry, plan):
+    """One sweep of a figure: its exit status, its results table's rows and its measured rate."""
     try:
-        sweep = core.build_sweep(out, engine, fig.grids[fidelity].items(), fixed.items(), plan=plan)
+        sweep = core.build_sweep(out, engine, grid.items(), fixed.items(), plan=plan)
         with core.opened(sweep, retry_step_limit=retry) as (table, pending):
             slurm.refuse_live(sweep.out)
             status = local.run(sweep, table, pending, workers, retry_step_limit=retry)
@@ -226,20 +347,24 @@ def figure_values(fig: Figure, **grid_values) -> dict:
 
 
 def plotted_rows(fig: Figure, sweep_dir: Path, table_rows):
-    """The rows a figure plots from its sweep's results table (and, for profiles and the
+    """The rows a figure plots from its sweeps' results tables (and, for profiles and the
     snapshot, its points' records and the snapshot's summary), and its columns, as its CSV holds
-    them; the snapshot's grains too (None for the other styles)."""
-    keys = list(fig.grids["reduced"])
-    if fig.style in ("contour", "gamma", "controls"):
+    them (a figure of parts: each row's part first); the snapshot's grains too (None for the
+    other styles)."""
+    keys = fig.keys()
+    part = ["part"] if fig.parts else []
+    if fig.style in ("contour", "gamma", "controls", "curves", "gap"):
         rows = []
         for r in table_rows:
-            row = {k: r[k] for k in keys + ["flow", "err"]}
+            row = {k: r.get(k) for k in part + keys + ["flow", "err"]}
             row.update(point_fields(r))
             rows.append(row)
-        if fig.style == "contour":
+        if fig.style in ("contour", "curves", "gap"):
+            numeric = fig.axes if fig.style == "contour" else keys
             for row in rows:
-                row.update({k: float(row[k]) for k in fig.axes})
-            return rows, list(fig.axes) + ["flow", "err"] + POINT_COLUMNS, None
+                row.update({k: float(row[k]) for k in numeric if row.get(k) not in (None, "")})
+            shown = list(fig.axes) if fig.style == "contour" else part + keys
+            return rows, shown + ["flow", "err"] + POINT_COLUMNS, None
         if fig.style == "gamma":
             defaults = figure_values(fig)
             for row in rows:
@@ -249,15 +374,16 @@ def plotted_rows(fig: Figure, sweep_dir: Path, table_rows):
         for row in rows:
             row["label"] = row["base"] + (" mirrored" if row["mirror"] == "yes" else "")
         return rows, ["label", "base", "mirror", "flow", "err"] + POINT_COLUMNS, None
-    min_count = PROFILE_MIN_COUNT if fig.style == "profiles" else plots.SNAPSHOT_MIN_COUNT
+    min_count = plots.SNAPSHOT_MIN_COUNT if fig.style == "snapshot" else PROFILE_MIN_COUNT
     rows, grains = [], None
     for r in table_rows:
-        where = {k: float(r[k]) for k in keys}
+        where = {k: float(r[k]) for k in keys if r.get(k) not in (None, "")}
+        where.update({k: r[k] for k in part})
         run = point_fields(r)
         if r["status"] != "ok":
             rows.append({**where, **run})
             continue
-        pdir = sweep_dir / "points" / r["dir"]
+        pdir = Path(r.get("sweep_dir", sweep_dir)) / "points" / r["dir"]
         levels = plots.level_rows(store.read_json(pdir / "done.json"), min_count, **where)
         rows += [{**run, **level} for level in levels]
         if fig.style == "snapshot" and grains is None:
@@ -268,7 +394,8 @@ def plotted_rows(fig: Figure, sweep_dir: Path, table_rows):
                 {"x": x, "y": y, "radius": rad, "base_phase": phase}
                 for x, y, rad in zip(grains["x"], grains["y"], grains["radius"])
             ]
-    return rows, keys + plots.LEVEL_COLUMNS + POINT_COLUMNS[1:], grains  # blocks: a level's
+    columns = part + keys + plots.LEVEL_COLUMNS + POINT_COLUMNS[1:]  # blocks: a level's
+    return rows, columns, grains
 
 
 GRAIN_COLUMNS = ["x", "y", "radius", "base_phase"]
@@ -305,6 +432,12 @@ def picture(fig: Figure, rows, grains=None):
         return figures.controls_figure(rows, fig.title)
     if fig.style == "profiles":
         return figures.profiles_figure(rows, fig.title)
+    if fig.style == "curves":
+        return cell_figures.curves_figure(rows, fig.axes[0], fig.title)
+    if fig.style == "gap":
+        return cell_figures.gap_figure(rows, fig.title)
+    if fig.style == "gap_profiles":
+        return cell_figures.gap_profiles_figure(rows, fig.title)
     ok = [r for r in rows if r.get("status", "ok") == "ok" and r.get("z") is not None]
     values = figure_values(fig, **({k: ok[0][k] for k in fig.grids["reduced"]} if ok else {}))
     values = {k: (f"{v:.12g}" if isinstance(v, float) else v) for k, v in values.items()}
@@ -332,20 +465,23 @@ def redraw(fig: Figure, directory: Path) -> Path:
 
 
 def full_cost_estimate(fig: Figure, engine: engines.Engine, rate=None):
-    """Seconds of one core for the --full sweep of a figure: the cost model's estimate of every
+    """Seconds of one core for the --full sweeps of a figure: the cost model's estimate of every
     point at a steady-state rate (a measured one where given, else the engine's in cost.py)."""
-    grid = {k: parse_values(parameters.SPECS[k], v) for k, v in fig.grids["full"].items()}
-    base = {**parameters.defaults(), **fig.fixed, **fig.protocol("full")}
-    return sum(
-        cost.seconds({**base, **dict(zip(grid, combo))}, engine, rate=rate)
-        for combo in itertools.product(*grid.values())
-    )
+    seconds = 0.0
+    for _, grids, fixed in fig.sweeps():
+        grid = {k: parse_values(parameters.SPECS[k], v) for k, v in grids["full"].items()}
+        base = {**parameters.defaults(), **fixed, **fig.protocol("full")}
+        seconds += sum(
+            cost.seconds({**base, **dict(zip(grid, combo))}, engine, rate=rate)
+            for combo in itertools.product(*grid.values())
+        )
+    return seconds
 
 
 def add_parser(sub):
     for name, helptext in (
         ("reproduce", "all the paper's figures (and beyond)"),
-        ("figure", "one figure: fig1 ... fig6, no_rotation, controls, gamma"),
+        ("figure", "one figure: fig1 ... fig6, no_rotation, controls, gamma, cell_..."),
     ):
         p = sub.add_parser(
             name,
@@ -405,7 +541,7 @@ def run_redraw(names, directory: Path) -> int:
 
 def run(args):
     fidelity = "full" if args.full else ("tiny" if args.tiny else "reduced")
-    names = getattr(args, "names", None) or list(FIGURES)
+    names = getattr(args, "names", None) or PAPER
     if args.redraw:
         if not args.redraw.is_dir():
             print(f"--redraw {args.redraw}: no such directory", file=sys.stderr)

@@ -16,7 +16,7 @@ import pytest
 
 from analysis import engines, figures, parameters, reproduce
 from analysis.results import Summary
-from analysis.reproduce import FIGURES
+from analysis.reproduce import FIGURES, PAPER
 from tests.support import commands
 
 REPO = Path(__file__).resolve().parents[2]
@@ -64,7 +64,7 @@ def tiny(reproduced):
     return reproduced("launcher")
 
 
-@pytest.mark.parametrize("name", sorted(FIGURES))
+@pytest.mark.parametrize("name", sorted(PAPER))
 def test_every_figure_on_every_engine(every_figure, name):
     engine, tiny_dir = every_figure
     png = tiny_dir / "figures" / f"{name}.png"
@@ -147,7 +147,7 @@ def test_the_picture_is_what_its_csv_redraws(tiny, tmp_path):
         png.unlink()
     proc = commands.analysis("reproduce", "--redraw", copy, timeout=300)
     assert proc.returncode == 0, proc.stderr
-    for name in FIGURES:
+    for name in PAPER:
         assert (copy / f"{name}.png").read_bytes() == (
             tiny / "figures" / f"{name}.png"
         ).read_bytes()
@@ -175,7 +175,8 @@ def test_full_estimates_come_from_steady_state_rates(tiny):
     stdout = (tiny / "stdout.txt").read_text()
     assert "steady-state rate in analysis/cost.py: no point here ran long enough" in stdout
     launcher = engines.get("launcher")
-    for name, fig in FIGURES.items():
+    for name in PAPER:
+        fig = FIGURES[name]
         (line,) = [l for l in stdout.splitlines() if l.startswith(f"{name} ")]
         printed = float(line.split()[-1])
         assert printed == pytest.approx(
@@ -219,3 +220,53 @@ def test_help_points_at_the_timing_table():
 
 def test_figures_header_helpers():
     assert figures.header("flow") == "flow (sigma/tau)" and figures.header("status") == "status"
+
+
+# ---------------------------------------------------------------------------------------------
+# the quasi-2D cell's figures: several sweeps (parts) drawn together, run by `figure` only
+
+CELL_FIGURES = sorted(set(FIGURES) - set(PAPER))
+
+
+@pytest.fixture(scope="module", params=ENGINES)
+def cell_tiny(request, tmp_path_factory):
+    """engine, the tiny output directory of the cell's figures run on it."""
+    engine = request.param
+    if engines.get(engine).missing():
+        pytest.skip(engines.get(engine).missing())
+    out = tmp_path_factory.mktemp(f"cell-{engine}")
+    proc = commands.analysis("figure", *CELL_FIGURES, "--tiny", "--engine", engine, "--out", out)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    return engine, out / "tiny"
+
+
+def test_reproduce_runs_the_papers_figures_and_not_the_cells():
+    assert CELL_FIGURES == ["cell_gap", "cell_profiles", "cell_row"]
+    assert all(FIGURES[n].parts and not FIGURES[n].paper for n in CELL_FIGURES)
+    assert all(not FIGURES[n].parts for n in PAPER)
+
+
+def test_every_part_of_a_cell_figure_is_its_own_sweep_and_plotted(cell_tiny):
+    """Each part's sweep (sweeps/NAME/PART) ran its points on the engine, in the part's
+    dimension; the figure's CSV holds every part's points under its label, the flows those of the
+    part's results table (the profiles: the levels of the part's points)."""
+    engine, tiny = cell_tiny
+    for name in CELL_FIGURES:
+        fig = FIGURES[name]
+        plotted = rows(tiny / "figures" / f"{name}.csv")
+        assert (tiny / "figures" / f"{name}.png").stat().st_size > 10000
+        assert {p["part"] for p in plotted} == {part.label for part in fig.parts}
+        for part in fig.parts:
+            sweep = tiny / "sweeps" / name / part.directory
+            table = rows(sweep / "results.csv")
+            assert table and all(r["status"] == "ok" for r in table)
+            mine = [p for p in plotted if p["part"] == part.label]
+            for r in table:
+                summary = Summary.load(sweep / "points" / r["dir"]).data
+                assert summary["engine"] == ("reference" if engine == "reference" else "lammps")
+                dimension = {**fig.fixed, **part.fixed}.get("dimension", 2)
+                assert int(summary["parameters"]["dimension"]) == dimension
+                match = [p for p in mine if all(p[k] == r[k] for k in part.grids["tiny"])]
+                assert match, (name, part.label, r["dir"])
+                if not fig.profile:
+                    assert float(match[0]["flow"]) == pytest.approx(float(r["flow"]), rel=1e-12)

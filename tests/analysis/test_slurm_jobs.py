@@ -33,6 +33,28 @@ def kernel_built():
         {"h": 2, "width": 20, "f": 1.0, "dt": 0.005, "cycles": 4},
         {"h": 3, "width": 17.6, "f": 0.7, "dt": 0.004, "cycles": 6},  # round(1/(f dt)) = 357
         {"h": 1, "width": 33, "f": 0.9, "dt": 0.009, "cycles": 8},  # 123.5 -> 123 steps
+        {"h": 2, "width": 12, "f": 1.0, "dt": 0.005, "cycles": 4, "dimension": 3, "gap": 2.5},
+        {"h": 1, "width": 10.5, "f": 1.0, "dt": 0.005, "cycles": 4, "dimension": 3},  # gap 1.05
+        {
+            "h": 2,
+            "width": 12,
+            "f": 1.0,
+            "dt": 0.005,
+            "cycles": 4,
+            "dimension": 3,
+            "cell": "periodic",
+            "gap": 3.3,
+        },
+        {
+            "h": 2,
+            "width": 12,
+            "f": 1.0,
+            "dt": 0.005,
+            "cycles": 4,
+            "dimension": 3,
+            "cell": "slab",
+            "gap": 4,
+        },
     ],
 )
 def test_cost_counts_what_the_engine_runs(tmp_path, values):
