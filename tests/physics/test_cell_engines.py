@@ -1,0 +1,42 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Copyright (C) 2026 the sawtooth authors; see LICENSE
+"""The quasi-2D cell on both engines: LAMMPS (the deck, fix wall/cell, fix base/contact's rods)
+and the kernel (its own 3D scene, sharing no code with plugin/) run the same cell points to an
+honest error (replicas, docs/errors.md), and their flows agree within 2.58 combined errors
+(two-sided 99 %; the engines' seeds are independent draws of the packing). Three points of the
+study of docs/cell.md: a rough-walled cell of gap 2, a frictionless cell of gap 1.05 and a cell
+periodic in depth; `long` (minutes)."""
+
+import math
+
+import pytest
+
+from analysis import api, engines
+
+TARGET = 0.005
+POINTS = {
+    "walls-gap2-rough": dict(s=10, cell="walls", gap=2, mu_w=0.5),
+    "walls-gap1.05-frictionless": dict(s=30, cell="walls", gap=1.05, mu_w=0, gamma_s_w=0),
+    "periodic-gap4": dict(s=10, cell="periodic", gap=4),
+}
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("name", sorted(POINTS))
+def test_the_engines_agree_on_the_cell(tmp_path, name):
+    for engine in ("reference", "launcher"):
+        if engines.get(engine).missing():
+            pytest.skip(engines.get(engine).missing())
+    values = dict(POINTS[name], h=4, f=0.5, dimension=3, strata="no")
+    kernel = api.point(tmp_path / "kernel", engine="reference", target_error=TARGET, **values)
+    lammps = api.point(tmp_path / "lammps", engine="launcher", target_error=TARGET, **values)
+    z = (kernel["flow"] - lammps["flow"]) / math.hypot(kernel["err"], lammps["err"])
+    print(
+        f"{name}: kernel {kernel['flow']:+.5f} +- {kernel['err']:.5f} ({kernel['replicas']} "
+        f"replicas, {kernel['cycles_used']} cycles), LAMMPS {lammps['flow']:+.5f} +- "
+        f"{lammps['err']:.5f} ({lammps['replicas']} replicas, {lammps['cycles_used']} cycles): "
+        f"z = {z:+.2f}"
+    )
+    for rec in (kernel, lammps):
+        assert rec["stopped_by"] == "target" and rec["err"] <= TARGET, rec
+    assert abs(z) <= 2.576, (name, kernel["flow"], lammps["flow"], z)
