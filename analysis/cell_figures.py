@@ -86,10 +86,10 @@ def gap_figure(rows, title):
         _band(ax, [r for r in mine if r["part"] == PLANE], "2D layer (disks)", "0.35")
         ax.axhline(0.0, color="k", lw=0.6)
         ax.set_xlabel(LABELS["gap"])
+        ax.set_ylabel(LABELS["flow"])
         ax.set_title(f"s = {s:g} teeth", fontsize=9)
         last = ax is axes[0][-1]
         _legend(ax, ax.get_legend_handles_labels()[0] + (_special_handles(rows) if last else []))
-    axes[0][0].set_ylabel(LABELS["flow"])
     fig.suptitle(f"{title}\n{error_note(rows)}", fontsize=10)
     return fig
 

@@ -87,7 +87,7 @@ class Figure:
     title: str
     grids: dict  # fidelity -> {variable: spec}; {} for a figure of parts
     fixed: dict  # common values
-    style: str  # contour | profiles | snapshot | controls | gamma | curves | gap | gap_profiles
+    style: str  # contour | profiles | snapshot | controls | gamma | flow_curves | gap | gap_profiles
     axes: tuple = ()
     profile: bool = False  # needs per-level bookkeeping and the longer protocol
     extra: dict = field(default_factory=dict)
@@ -232,7 +232,7 @@ FIGURES = {
             "Fig. 2's row f = 0.5 (h = 4) in a cell of gap 1.05 with frictionless walls",
             {},
             dict(h=4, f=0.5, strata="no"),
-            "curves",
+            "flow_curves",
             axes=("s",),
             parts=(
                 Part("2D layer", CELL_ROW_S),
@@ -353,13 +353,13 @@ def plotted_rows(fig: Figure, sweep_dir: Path, table_rows):
     other styles)."""
     keys = fig.keys()
     part = ["part"] if fig.parts else []
-    if fig.style in ("contour", "gamma", "controls", "curves", "gap"):
+    if fig.style in ("contour", "gamma", "controls", "flow_curves", "gap"):
         rows = []
         for r in table_rows:
             row = {k: r.get(k) for k in part + keys + ["flow", "err"]}
             row.update(point_fields(r))
             rows.append(row)
-        if fig.style in ("contour", "curves", "gap"):
+        if fig.style in ("contour", "flow_curves", "gap"):
             numeric = fig.axes if fig.style == "contour" else keys
             for row in rows:
                 row.update({k: float(row[k]) for k in numeric if row.get(k) not in (None, "")})
@@ -432,7 +432,7 @@ def picture(fig: Figure, rows, grains=None):
         return figures.controls_figure(rows, fig.title)
     if fig.style == "profiles":
         return figures.profiles_figure(rows, fig.title)
-    if fig.style == "curves":
+    if fig.style == "flow_curves":
         return cell_figures.curves_figure(rows, fig.axes[0], fig.title)
     if fig.style == "gap":
         return cell_figures.gap_figure(rows, fig.title)

@@ -131,7 +131,7 @@ def check_readable(fig, style=None):
         assert len(bars) == 1, "a map without its colour bar"
         assert UNIT.search(bars[0].get_ylabel() or bars[0].get_xlabel())
         assert contour_labels(fig.axes[0]), "contours without labels"
-    if style in ("profiles", "gamma", "controls"):
+    if style in ("profiles", "gamma", "controls", "flow_curves", "gap", "gap_profiles"):
         assert "error bars: ±1 standard error of" in said
     if style in ("snapshot", "movie"):
         assert re.search(r"key: [\d.]+ σ/τ", said), "arrows without a scale key"
