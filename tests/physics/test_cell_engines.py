@@ -5,7 +5,8 @@ and the kernel (its own 3D scene, sharing no code with plugin/) run the same cel
 honest error (replicas, docs/errors.md), and their flows agree within 2.58 combined errors
 (two-sided 99 %; the engines' seeds are independent draws of the packing). Three points of the
 study of docs/cell.md: a rough-walled cell of gap 2, a frictionless cell of gap 1.05 and a cell
-periodic in depth; `long` (minutes)."""
+periodic in depth; `long` (minutes). By default, both engines build those cells alike: the same
+grains at the same depths."""
 
 import math
 
@@ -21,12 +22,31 @@ POINTS = {
 }
 
 
-@pytest.mark.long
-@pytest.mark.parametrize("name", sorted(POINTS))
-def test_the_engines_agree_on_the_cell(tmp_path, name):
+def both_engines():
     for engine in ("reference", "launcher"):
         if engines.get(engine).missing():
             pytest.skip(engines.get(engine).missing())
+
+
+@pytest.mark.parametrize("name", sorted(POINTS))
+def test_both_engines_build_the_cell_alike(tmp_path, name):
+    """A few cycles of each cell on a narrow base: both engines end finished, with the same
+    number of grains (h rows x floor(width) columns x max(1, floor(gap)) depths) and the grid's
+    depths inside the cell."""
+    both_engines()
+    values = dict(POINTS[name], h=2, f=0.5, width=20, dimension=3, strata="no")
+    values.update(cycles=4, equilibrate=2, blocks=1)
+    depths = max(1, math.floor(values["gap"]))
+    for engine in ("reference", "launcher"):
+        summary = engines.get(engine).run_scene(values, tmp_path / engine).check().summary()
+        assert summary.grains == 2 * 20 * depths, (engine, summary.grains)
+        assert int(summary.data["parameters"]["dimension"]) == 3
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("name", sorted(POINTS))
+def test_the_engines_agree_on_the_cell(tmp_path, name):
+    both_engines()
     values = dict(POINTS[name], h=4, f=0.5, dimension=3, strata="no")
     kernel = api.point(tmp_path / "kernel", engine="reference", target_error=TARGET, **values)
     lammps = api.point(tmp_path / "lammps", engine="launcher", target_error=TARGET, **values)
