@@ -237,3 +237,26 @@ def test_resume_with_other_protocol_stops(tmp_path):
         **dict(SMALL, equilibrate=1, blocks=3, resume="yes", restart_file=first / "restart.1200"),
     )
     assert "equilibrate = 2 in the restart, 1 now" in res.output, res.output[-1500:]
+
+
+@pytest.mark.parametrize(
+    "name, value, reason",
+    [
+        ("nlevels", "-1", "the number of levels, or auto for ceil((tooth_height + 3 h + 10)/dz)"),
+        ("nlevels", "2.5", "the number of levels, or auto for ceil((tooth_height + 3 h + 10)/dz)"),
+        ("field_blocks", "-1", "the number of blocks of the flow field, or auto for blocks"),
+        ("field_blocks", "2.5", "the number of blocks of the flow field, or auto for blocks"),
+    ],
+)
+def test_a_number_or_auto_that_is_no_word_gets_the_named_error(tmp_path, name, value, reason):
+    """A value LAMMPS's if cannot read as a word (a sign, a point) is checked as the others are,
+    not stopped by the if's "Invalid Boolean syntax"."""
+    res = scene.run_scene(tmp_path, **{**SMALL, name: value})
+    assert res.returncode != 0
+    assert "Invalid Boolean" not in res.output, res.output[-1500:]
+    assert (
+        f"{name} = {value} is not allowed ({reason}); it must be an integer in [1, 100000]"
+        in res.output
+    ), res.output[-1500:]
+    assert "Created orthogonal box" not in res.output
+    assert {p.name for p in tmp_path.iterdir()} <= {"log.lammps"}
