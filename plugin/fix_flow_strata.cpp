@@ -9,6 +9,7 @@
 #include "fix_flow_strata.h"
 
 #include "citation.h"
+#include "fix_wall_cell.h"
 #include "run_files.h"
 #include "sawtooth_provenance.h"
 #include "strata_stats.h"
@@ -21,6 +22,7 @@
 #include "error.h"
 #include "group.h"
 #include "input.h"
+#include "modify.h"
 #include "neighbor.h"
 #include "output.h"
 #include "timer.h"
@@ -792,6 +794,37 @@ static Json meta_value(const std::string &text)
   return text;
 }
 
+// The 3D cell as sawtooth-ref's summary describes it (docs/fix_flow_strata.md): its kind (walls:
+// a fix wall/cell bounds it; periodic: the box is periodic in z; slab: neither), the depth of
+// walls or period (none for the slab, one diameter deep), the grid's max(1, floor(gap)) depths
+// (docs/model.md), the walls' friction; and the box, z as the cell's depth.
+static void describe_cell(Json &j, Domain *domain, Modify *modify)
+{
+  FixWallCell *walls = nullptr;
+  for (int k = 0; k < modify->nfix && !walls; k++)
+    walls = dynamic_cast<FixWallCell *>(modify->fix[k]);
+  const bool periodic = domain->zperiodic, deep = walls || periodic;
+  const double zlo = walls ? walls->plane(0) : domain->boxlo[2];
+  const double zhi = walls ? walls->plane(1) : domain->boxhi[2];
+  const double gap = zhi - zlo;
+  const auto deep_number = [&](double v) { return deep ? json_number(v) : Json(nullptr); };
+  const auto wall_number = [&](double v) { return walls ? json_number(v) : Json(nullptr); };
+  j["dimension"] = "3";
+  j["box"] = {{"xlo", json_number(domain->boxlo[0])},
+              {"xhi", json_number(domain->boxhi[0])},
+              {"ylo", json_number(domain->boxlo[1])},
+              {"yhi", json_number(domain->boxhi[1])},
+              {"zlo", deep_number(zlo)},
+              {"zhi", deep_number(zhi)}};
+  j["cell"] = {{"kind", walls ? "walls" : periodic ? "periodic" : "slab"},
+               {"gap", deep_number(gap)},
+               {"depths", deep ? std::max(1, (int) std::floor(gap)) : 1},
+               {"walls", walls != nullptr},
+               {"periodic_z", periodic},
+               {"mu_w", wall_number(walls ? walls->wall_mu() : 0.0)},
+               {"gamma_s_w", wall_number(walls ? walls->wall_gamma_s() : 0.0)}};
+}
+
 // The summary, written by rank 0 (or by the rank that stops the run); "" or the io_error.
 std::string FixFlowStrata::write_summary() const
 {
@@ -825,6 +858,7 @@ std::string FixFlowStrata::write_summary() const
   j["dt_used"] = json_number(update->dt);
   j["grains"] = ngrains;
   j["base_disks"] = atom->natoms - ngrains;
+  if (domain->dimension == 3) describe_cell(j, domain, modify);
   j["blocks_done"] = block_overall.size();
   j["blocks"] = blocks;
   j["block_cycles"] = block_cycles;

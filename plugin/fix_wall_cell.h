@@ -26,6 +26,10 @@ class FixWallCell : public Fix {
   void post_force(int) override;
   double compute_scalar() override;
   double compute_vector(int) override;
+  // what the run's summary reports of the cell (fix flow/strata)
+  double plane(int side) const { return wall[side]; }
+  double wall_mu() const { return mu_w; }
+  double wall_gamma_s() const { return gamma_s_w; }
 
  private:
   double wall[2];            // zlo, zhi

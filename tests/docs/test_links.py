@@ -21,6 +21,7 @@ STYLE_PAGES = {
     "fix_vibrate.md": "FixVibrate",
     "fix_base_contact.md": "FixBaseContact",
     "fix_nve_disc.md": "FixNVEDisc",
+    "fix_wall_cell.md": "FixWallCell",
     "check_variable.md": "CheckVariable",
 }
 
@@ -92,11 +93,14 @@ def test_every_page_is_on_the_map():
 
 def cpp_keywords(source: str) -> set:
     """The words a parser compares a keyword argument with: key == "x", kind != "x",
-    std::string(arg[k]) != "x", strcmp(arg[k], "x")."""
+    std::string(arg[k]) != "x", strcmp(arg[k], "x"), or the words of a KEYS[] = {...} table it
+    looks a keyword up in."""
     compared = re.findall(
         r'(?:\bkey|\bkind|std::string\(arg\[[^\]]*\]\))\s*[!=]=\s*"(\w+)"', source
     )
     compared += re.findall(r'strcmp\(\s*arg\[[^\]]*\]\s*,\s*"(\w+)"\s*\)', source)
+    for table in re.findall(r"\bKEYS\[\]\s*=\s*\{([^}]*)\}", source):
+        compared += re.findall(r'"(\w+)"', table)
     return set(compared)
 
 

@@ -61,3 +61,56 @@ def test_both_engines_write_the_same_summary_keys(tmp_path):
         assert summary["grain_steps_per_second"] == pytest.approx(
             summary["steps_done"] * summary["grains"] / summary["wall_time"], rel=1e-12
         )
+
+
+# the cells of the 3D test: walls (their friction set apart from the grains'), a period, the
+# slab; the depths are the grid's max(1, floor(gap)) of docs/model.md, the slab's one
+CELLS = [
+    (dict(cell="walls", gap=2, mu_w=0.3, gamma_s_w=2), dict(gap=2, depths=2, walls=True)),
+    (dict(cell="periodic", gap=3), dict(gap=3, depths=3, walls=False)),
+    (dict(cell="slab"), dict(gap=None, depths=1, walls=False)),
+]
+
+
+@pytest.mark.parametrize("cell, expected", CELLS, ids=[c["cell"] for c, _ in CELLS])
+def test_both_engines_describe_the_cell_alike(tmp_path, cell, expected):
+    """In 3D both summaries carry "dimension": "3", the box with the cell's depth and the cell
+    object, with the same keys and the values the run was given (the box's x and y too: both
+    engines build the scene independently)."""
+    s = {}
+    for engine in ("launcher", "reference"):
+        variables = dict(TINY, cycles=2, equilibrate=0, blocks=1, dimension=3, **cell)
+        scene.run_on(engine, tmp_path / engine, **variables).check()
+        s[engine] = scene.summary(tmp_path / engine / "summary.json")
+    lmp, ref = s["launcher"], s["reference"]
+    assert set(lmp) == set(ref) - (KERNEL_ONLY - {"box"})
+    assert lmp["dimension"] == ref["dimension"] == "3"
+    assert lmp["cell"] == ref["cell"]
+    gap = expected["gap"]
+    walls = expected["walls"]
+    assert lmp["cell"] == {
+        "kind": cell["cell"],
+        "gap": gap,
+        "depths": expected["depths"],
+        "walls": walls,
+        "periodic_z": cell["cell"] == "periodic",
+        "mu_w": cell.get("mu_w") if walls else None,
+        "gamma_s_w": cell.get("gamma_s_w") if walls else None,
+    }
+    assert set(lmp["box"]) == set(ref["box"]) == {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"}
+    for key in ("xlo", "xhi", "ylo", "yhi"):
+        assert lmp["box"][key] == pytest.approx(ref["box"][key], rel=1e-12, abs=1e-12), key
+    half = gap / 2 if gap is not None else None
+    assert lmp["box"]["zlo"] == ref["box"]["zlo"] == (-half if half is not None else None)
+    assert lmp["box"]["zhi"] == ref["box"]["zhi"] == half
+    assert lmp["grains"] == ref["grains"] == TINY["width"] * TINY["h"] * expected["depths"]
+
+
+def test_a_2d_summary_says_nothing_of_a_cell(tmp_path):
+    """The 3D keys are the cell's: a 2D run's summary has neither of them on either engine, nor
+    LAMMPS's a box."""
+    for engine in ("launcher", "reference"):
+        scene.run_on(engine, tmp_path / engine, **dict(TINY, cycles=2, equilibrate=0, blocks=1))
+        s = scene.summary(tmp_path / engine / "summary.json")
+        assert "dimension" not in s and "cell" not in s, engine
+        assert ("box" in s) == (engine == "reference"), engine
