@@ -7,8 +7,9 @@ loudly on its step_limit check) finishes the five others with tables identical t
 path's and records the failure with its output tail; --resubmit runs only that point; a task
 cancelled (scancel) mid-run loses nothing, and its resubmission duplicates nothing; one LAMMPS
 point on 2 ranks through srun gives the local path's summary.json; a target-error point runs its
-replicas as separate array tasks, stopped through their control files. If the daemons cannot start
-here the tests are skipped with the reason, never passed."""
+replicas as separate array tasks, stopped through their control files; a sweep of the 3D cell on
+either engine ends with every point ok, as on the local path, its summaries saying dimension 3. If
+the daemons cannot start here the tests are skipped with the reason, never passed."""
 
 import json
 import os
@@ -339,3 +340,28 @@ def test_a_target_points_replicas_run_as_separate_array_tasks(cluster, tmp_path)
         s = results.Summary.load(replicas.replica_dir(pdir, k))
         # stopped by the rule, before its cap (how far past the rule's look depends on the load)
         assert s.ended_by == "control" and s.cycles_done < 3000, k
+
+
+@pytest.mark.parametrize("engine", ["launcher", "reference"])
+def test_a_cell_sweep_through_slurm(cluster, tmp_path, engine):
+    """The quasi-2D cell (dimension 3, walls two gaps apart) as an array sweep on either engine:
+    every point ok, its summary that of the local path and saying dimension 3 with its gap."""
+    args = ["--engine", engine, "--grid", "gap=1.5,2", "--set", "dimension=3", *TINY]
+    local = tmp_path / "local"
+    run_sweep(*args, "--workers", "2", "--out", local, "--quiet", check=0)
+    out = tmp_path / "slurm"
+    run_sweep(*args, "--out", out, "--slurm", "--submit", check=0)
+    jid = job_id(out, 1)
+    wait_gone(jid)
+    assert set(task_states(jid).values()) == {"COMPLETED"}
+    assert "2 done, 0 failed" in run_sweep(*args, "--out", out, "--status", check=0).stdout
+    assert "2 ok, 0 failed, 0 pending" in run_sweep(*args, "--out", out, "--collect", check=0).stdout
+    assert_same_tables(out, local)
+    gaps = []
+    for row in read_csv(out / "results.csv"):
+        s = results.Summary.load(out / "points" / row["dir"]).data
+        assert row["status"] == "ok" and s["finished"], row["dir"]
+        assert s["dimension"] == "3" and s["parameters"]["dimension"] in (3, "3")
+        assert s["cell"]["kind"] == "walls" and s["cell"]["depths"] == int(s["cell"]["gap"])
+        gaps.append(s["cell"]["gap"])
+    assert sorted(gaps) == [1.5, 2]

@@ -3,7 +3,8 @@
 """The multi-partition path (inputs/in.partitions, uloop): a sweep run locally with
 `mpirun -np 2 ... -partition 2x1` and the printed cluster command both give every point a
 summary.json identical, byte for byte, to the normal path's (serial points, same seed; one
-partition runs two points, the second after `clear`); failures and timeouts are recorded."""
+partition runs two points, the second after `clear`), cells of spheres (dimension 3) beside 2D
+points too; failures and timeouts are recorded."""
 
 import json
 import re
@@ -205,3 +206,25 @@ def test_error_ends_the_job_and_only_lost_points_run_again(tmp_path, engine):
     rec = json.loads((out / "points" / rows["0.5"]["dir"] / "failed.json").read_text())
     assert f"LAMMPS error in multi-partition job {blamed_in}" in rec["reason"]
     assert "ERROR" in rec["error"] and "Pair gran/lj" in rec["error"]
+
+
+def test_cell_points_in_partitions(tmp_path):
+    """The cell's points (dimension 3, two gaps) run in the partitions as 2D points do, beside
+    2D points of the same grid (a partition runs a 2D point and a cell after one another, the
+    variables of one reset before the other): every summary as the normal path's, the cell's
+    saying dimension 3."""
+    grid = ["--grid", "dimension=3,2", "gap=1.5,2.5"]
+    tiny = [*TINY, "h=2"]
+    normal = tmp_path / "normal"
+    run_sweep(*grid, "--set", *tiny, "--workers", "2", "--out", normal, "--quiet", check=0)
+    out = tmp_path / "sweep"
+    proc = run_sweep(*grid, "--set", *tiny, "--partitions", "2", "--out", out, "--quiet", check=0)
+    assert "4 ok, 0 failed, 0 pending" in proc.stdout
+    assert_same_as_normal(out, normal)
+    for d in point_dirs(out):
+        s = results.Summary.load(d).data
+        if s["parameters"]["dimension"] == 3:
+            assert s["dimension"] == "3" and s["cell"]["gap"] == s["parameters"]["gap"], d.name
+            assert s["grains"] == 20 * 2 * int(s["parameters"]["gap"]), d.name
+        else:
+            assert "cell" not in s and s["grains"] == 20 * 2, d.name

@@ -110,7 +110,9 @@ def test_a_2d_summary_says_nothing_of_a_cell(tmp_path):
     """The 3D keys are the cell's: a 2D run's summary has neither of them on either engine, nor
     LAMMPS's a box."""
     for engine in ("launcher", "reference"):
-        scene.run_on(engine, tmp_path / engine, **dict(TINY, cycles=2, equilibrate=0, blocks=1))
+        scene.run_on(
+            engine, tmp_path / engine, **dict(TINY, cycles=2, equilibrate=0, blocks=1)
+        ).check()
         s = scene.summary(tmp_path / engine / "summary.json")
         assert "dimension" not in s and "cell" not in s, engine
         assert ("box" in s) == (engine == "reference"), engine
