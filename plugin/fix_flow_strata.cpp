@@ -807,8 +807,12 @@ static void describe_cell(Json &j, Domain *domain, Modify *modify)
   const double zlo = walls ? walls->plane(0) : domain->boxlo[2];
   const double zhi = walls ? walls->plane(1) : domain->boxhi[2];
   const double gap = zhi - zlo;
-  const auto deep_number = [&](double v) { return deep ? json_number(v) : Json(nullptr); };
-  const auto wall_number = [&](double v) { return walls ? json_number(v) : Json(nullptr); };
+  const auto deep_number = [&](double v) {
+    return deep ? json_number(v) : Json(nullptr);
+  };
+  const auto wall_number = [&](double v) {
+    return walls ? json_number(v) : Json(nullptr);
+  };
   j["dimension"] = "3";
   j["box"] = {{"xlo", json_number(domain->boxlo[0])},
               {"xhi", json_number(domain->boxhi[0])},
@@ -816,7 +820,8 @@ static void describe_cell(Json &j, Domain *domain, Modify *modify)
               {"yhi", json_number(domain->boxhi[1])},
               {"zlo", deep_number(zlo)},
               {"zhi", deep_number(zhi)}};
-  j["cell"] = {{"kind", walls ? "walls" : periodic ? "periodic" : "slab"},
+  const char *kind = walls ? "walls" : (periodic ? "periodic" : "slab");
+  j["cell"] = {{"kind", kind},
                {"gap", deep_number(gap)},
                {"depths", deep ? std::max(1, (int) std::floor(gap)) : 1},
                {"walls", walls != nullptr},

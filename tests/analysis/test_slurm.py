@@ -355,7 +355,9 @@ def test_a_cell_sweep_through_slurm(cluster, tmp_path, engine):
     wait_gone(jid)
     assert set(task_states(jid).values()) == {"COMPLETED"}
     assert "2 done, 0 failed" in run_sweep(*args, "--out", out, "--status", check=0).stdout
-    assert "2 ok, 0 failed, 0 pending" in run_sweep(*args, "--out", out, "--collect", check=0).stdout
+    assert (
+        "2 ok, 0 failed, 0 pending" in run_sweep(*args, "--out", out, "--collect", check=0).stdout
+    )
     assert_same_tables(out, local)
     gaps = []
     for row in read_csv(out / "results.csv"):
