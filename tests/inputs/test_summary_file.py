@@ -75,8 +75,8 @@ CELLS = [
 @pytest.mark.parametrize("cell, expected", CELLS, ids=[c["cell"] for c, _ in CELLS])
 def test_both_engines_describe_the_cell_alike(tmp_path, cell, expected):
     """In 3D both summaries carry "dimension": "3", the box with the cell's depth and the cell
-    object, with the same keys and the values the run was given (the box's x and y too: both
-    engines build the scene independently)."""
+    object, with the same keys and the values the run was given (the box's x and its top too:
+    both engines build the scene independently)."""
     s = {}
     for engine in ("launcher", "reference"):
         variables = dict(TINY, cycles=2, equilibrate=0, blocks=1, dimension=3, **cell)
@@ -98,8 +98,11 @@ def test_both_engines_describe_the_cell_alike(tmp_path, cell, expected):
         "gamma_s_w": cell.get("gamma_s_w") if walls else None,
     }
     assert set(lmp["box"]) == set(ref["box"]) == {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"}
-    for key in ("xlo", "xhi", "ylo", "yhi"):
+    # the bottom of the box is each engine's own (docs/kernel.md: 5 below the valley line in the
+    # kernel, base_d + 0.5 in the deck; no grain goes below the base)
+    for key in ("xlo", "xhi", "yhi"):
         assert lmp["box"][key] == pytest.approx(ref["box"][key], rel=1e-12, abs=1e-12), key
+    assert lmp["box"]["ylo"] < lmp["box"]["yhi"] and ref["box"]["ylo"] < ref["box"]["yhi"]
     half = gap / 2 if gap is not None else None
     assert lmp["box"]["zlo"] == ref["box"]["zlo"] == (-half if half is not None else None)
     assert lmp["box"]["zhi"] == ref["box"]["zhi"] == half
