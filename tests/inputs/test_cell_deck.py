@@ -122,7 +122,9 @@ CELL = dict(SMALL, dimension=3, gap=2, h=2, cycles=1, thermo_cycles=0)
 
 def test_cell_on_two_ranks_as_on_one(tmp_path):
     """The first steps' thermo of the cell with walls (gap 2, h 2) is the same on 2 ranks as on
-    1 to round-off: the forces are summed in other orders, nothing else differs."""
+    1 to round-off: the forces are summed in other orders, nothing else differs. A wall that
+    acted on rank 0's grains only lets the others through (LAMMPS's "Lost atoms"); walls without
+    their tangential damping on rank 1 leave the temperature of step 20 off by 30 %."""
     one = tmp_path / "one"
     two = tmp_path / "two"
     v = dict(CELL, thermo_cycles=0, cycles=1)
