@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <type_traits>
 
 #include "sawtooth_ref/contact3d.h"
 #include "sawtooth_ref/dispatch.h"
@@ -65,15 +64,10 @@ CellSimulation::CellSimulation(CellScene scene, const CellForceField &forceField
   }
   // every sphere with both walls, for ever: the walls do not move in z
   if (cell_.walls()) {
-    wallPairs_.pairs.resize(2 * n);
-    wallPairs_.cutoffSq.resize(2 * n);
+    wallCutoffSq_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
-      for (int side = 0; side < 2; ++side) {
-        wallPairs_.pairs[2 * i + side] = PairIndex{static_cast<int>(i), side};
-        wallPairs_.cutoffSq[2 * i + side] =
-            cutoffFactorSq * 0.25 * std::pow(grains_.diameter[i], 2);
-      }
-    wallPairs_.count = 2 * n;
+      wallCutoffSq_[i] = cutoffFactorSq * 0.25 * std::pow(grains_.diameter[i], 2);
+    walls_.reserve(2 * n);
   }
   if (base_.size() > 0) {
     double ylo = base_.rest[0].y(), yhi = ylo;
@@ -243,27 +237,6 @@ struct RodPartner {
   double diameter(int b) const { return d[b]; }
 };
 
-// A wall: pair (i, side) is sphere i and the wall at z = zlo (side 0) or zhi (side 1), met at
-// the foot of i's perpendicular on it, moving with (0, velocity, 0), not spinning, of diameter 0.
-struct WallPartner {
-  double zlo, zhi, velocity;
-  static constexpr bool reacts = false;
-
-  void separation(const Eigen::Vector3d &xi, int side, double r[3]) const
-  {
-    r[0] = r[1] = 0.0;
-    r[2] = xi.z() - (side == 0 ? zlo : zhi);
-  }
-  void relativeVelocity(const Eigen::Vector3d &vi, int, double out[3]) const
-  {
-    out[0] = vi.x();
-    out[1] = vi.y() - velocity;
-    out[2] = vi.z();
-  }
-  double spin(int, int) const { return 0.0; }
-  double diameter(int) const { return 0.0; }
-};
-
 } // namespace
 
 void CellSimulation::ContactBuffer::reserve(std::size_t count)
@@ -276,6 +249,15 @@ void CellSimulation::ContactBuffer::reserve(std::size_t count)
       a->resize(count);
   di.resize(count);
   dj.resize(count);
+}
+
+void CellSimulation::WallBuffer::reserve(std::size_t count)
+{
+  for (std::vector<int> *a : {&sphere, &side, &unstable})
+    a->resize(count);
+  for (std::vector<double> *a :
+       {&dz, &v[0], &v[1], &v[2], &w[0], &w[1], &d, &f[0], &f[1], &f[2], &t[0], &t[1]})
+    a->resize(count);
 }
 
 // The four passes of the 2D scene (integrator.cpp): select the listed pairs inside their
@@ -359,15 +341,106 @@ SAWTOOTH_REF_HOT void CellSimulation::contactPass(const NeighbourList &list, Par
     const int i = cb.pair[c].i, j = cb.pair[c].j;
     const double rSq = rx[c] * rx[c] + ry[c] * ry[c] + rz[c] * rz[c];
     const double vdot = vx[c] * rx[c] + vy[c] * ry[c] + vz[c] * rz[c];
-    const bool wall = std::is_same_v<Partner, WallPartner>;
-    const char *kind = Partner::reacts ? "grain"
-                       : wall ? (j == 0 ? "the wall at z = -gap/2" : "the wall at z = +gap/2")
-                              : "rod";
     recordProblem(rSq < overlapSq * 0.25 * (di[c] + dj[c]) * (di[c] + dj[c]), rSq,
-                  0.5 * (di[c] + dj[c]), vdot, g.id[i], kind,
-                  Partner::reacts ? g.id[j]
-                  : wall          ? 0
-                                  : base_.id[j]);
+                  0.5 * (di[c] + dj[c]), vdot, g.id[i], Partner::reacts ? "grain" : "rod",
+                  Partner::reacts ? g.id[j] : base_.id[j]);
+  }
+}
+
+// contactPass over the pairs (sphere i, side) of every sphere with both walls, in that order,
+// with contactForce3's operations for r = (0, 0, dz) and a partner of diameter 0 that does not
+// spin, less those that only add, subtract or multiply by its zero components: the same forces
+// and torques to the last bit (a sum may differ only in the sign of a zero), at a fraction of
+// the cost. A sphere meets a wall closer than its cutoff 2^(1/6) d/2; the torque about z is 0.
+template <class V> SAWTOOTH_REF_HOT void CellSimulation::wallPass()
+{
+  WallBuffer &wb = walls_;
+  const std::size_t n = grains_.size();
+  const Eigen::Vector3d *x = grains_.x.data(), *v = grains_.v.data(), *w = grains_.omega.data();
+  const double *d = grains_.diameter.data(), *cutoffSq = wallCutoffSq_.data();
+  const double wallZ[2] = {cell_.zlo(), cell_.zhi()};
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int side = 0; side < 2; ++side) {
+      const double dz = x[i].z() - wallZ[side];
+      wb.sphere[m] = static_cast<int>(i);
+      wb.side[m] = side;
+      wb.dz[m] = dz;
+      m += dz * dz < cutoffSq[i];
+    }
+  const double velocity = baseVelocity_;
+  for (std::size_t c = 0; c < m; ++c) {
+    const int i = wb.sphere[c];
+    wb.v[0][c] = v[i].x();
+    wb.v[1][c] = v[i].y() - velocity;
+    wb.v[2][c] = v[i].z();
+    wb.w[0][c] = w[i].x(); // the spin about z does not move the contact point along the wall
+    wb.w[1][c] = w[i].y();
+    wb.d[c] = d[i];
+  }
+  const ContactCoeffs &law = forceField_.wallLaw;
+  const double overlapSq = settings_.overlapLimit * settings_.overlapLimit;
+  const double stepSq = settings_.stepLimit > 0.0 ? std::pow(settings_.stepLimit / settings_.dt, 2)
+                                                  : std::numeric_limits<double>::infinity();
+  const double *dzs = wb.dz.data(), *di = wb.d.data();
+  const double *vx = wb.v[0].data(), *vy = wb.v[1].data(), *vz = wb.v[2].data();
+  const double *wx = wb.w[0].data(), *wy = wb.w[1].data();
+  double *fx = wb.f[0].data(), *fy = wb.f[1].data(), *fz = wb.f[2].data();
+  double *tx = wb.t[0].data(), *ty = wb.t[1].data();
+  int *unstable = wb.unstable.data();
+  int any = 0;
+#pragma GCC ivdep
+  for (std::size_t c = 0; c < m; ++c) {
+    const double dz = dzs[c];
+    const double sigma = 0.5 * di[c];
+    const double distance = std::sqrt(dz * dz);
+    const double rInv = 1.0 / distance;
+    const double nz = dz * rInv; // n = (0, 0, nz)
+    double normalForce = ljForce(sigma * sigma, rInv, law.eps);
+    if constexpr (V::damping) normalForce -= law.gammaN * (vz[c] * nz);
+    double force[3] = {0.0, 0.0, normalForce * nz};
+    double tau[2] = {0.0, 0.0};
+    if constexpr (V::tangential) {
+      double ai, aw;
+      contactArms<V::arms>(distance, di[c], 0.0, ai, aw);
+      // c = a_i w (a_w times the wall's zero spin adds nothing); u = v - c x n
+      const double u[3] = {vx[c] - (ai * wy[c]) * nz, vy[c] + (ai * wx[c]) * nz, vz[c]};
+      const double un = u[2] * nz;
+      const double slip[3] = {u[0], u[1], u[2] - un * nz};
+      const double speed = std::sqrt(slip[0] * slip[0] + slip[1] * slip[1] + slip[2] * slip[2]);
+      const double magnitude = std::min(law.mu * std::abs(normalForce), law.gammaS * speed);
+      const double scale = speed > 0.0 ? magnitude / speed : 0.0;
+      const double ft[3] = {-scale * slip[0], -scale * slip[1], -scale * slip[2]};
+      force[0] = ft[0];
+      force[1] = ft[1];
+      force[2] += ft[2];
+      tau[0] = -ai * -(nz * ft[1]); // -a_i n x f_t
+      tau[1] = -ai * (nz * ft[0]);
+    }
+    fx[c] = force[0];
+    fy[c] = force[1];
+    fz[c] = force[2];
+    tx[c] = tau[0];
+    ty[c] = tau[1];
+    const double sigmaSq = 0.25 * di[c] * di[c];
+    const double rSq = dz * dz;
+    const double vdot = vz[c] * dz;
+    const int bad = (rSq < overlapSq * sigmaSq) | (vdot * vdot > stepSq * sigmaSq * rSq);
+    unstable[c] = bad;
+    any |= bad;
+  }
+  for (std::size_t c = 0; c < m; ++c) {
+    const int i = wb.sphere[c];
+    force_[i] += Eigen::Vector3d(fx[c], fy[c], fz[c]);
+    torque_[i].x() += tx[c];
+    torque_[i].y() += ty[c];
+  }
+  for (std::size_t c = 0; any && c < m; ++c) {
+    if (!unstable[c]) continue;
+    const double dz = dzs[c];
+    recordProblem(dz * dz < overlapSq * 0.25 * di[c] * di[c], dz * dz, 0.5 * di[c], vz[c] * dz,
+                  grains_.id[wb.sphere[c]],
+                  wb.side[c] == 0 ? "the wall at z = -gap/2" : "the wall at z = +gap/2", 0);
   }
 }
 
@@ -382,7 +455,7 @@ template <ArmRule Arms> SAWTOOTH_REF_HOT void CellSimulation::computeForces()
   problem_.tag.clear();
   const Spheres &g = grains_;
   const ContactCoeffs &law = forceField_.law;
-  const NeighbourList &pairList = innerValid_ ? grainInner_ : grainPairs_;
+  const NeighbourList &pairList = grainInner_;
   if (cell_.periodic())
     contactPass<V>(pairList,
                    SpherePartner<true>{g.x.data(), g.v.data(), g.omega.data(), g.diameter.data(),
@@ -394,12 +467,10 @@ template <ArmRule Arms> SAWTOOTH_REF_HOT void CellSimulation::computeForces()
                                         box_.length, cell_.gap},
                    law);
   contactPass<V>(
-      baseInnerValid_ ? baseInner_ : basePairs_,
+      baseInner_,
       RodPartner{base_.rest.data(), base_.diameter.data(), box_.length, baseOffset_, baseVelocity_},
       law);
-  if (cell_.walls())
-    contactPass<V>(wallPairs_, WallPartner{cell_.zlo(), cell_.zhi(), baseVelocity_},
-                   forceField_.wallLaw);
+  if (cell_.walls()) wallPass<V>();
 
   const double gravity = forceField_.gravity;
   for (std::size_t i = 0; i < n; ++i) {
@@ -496,48 +567,111 @@ void CellSimulation::projectGrains()
 
 // A rebuild when a sphere has moved half the skin (grain-grain) or the rods' skin relative to
 // the rigid base (grain-rod; a sphere higher above the base than its reach may move by that
-// excess instead), as in the 2D scene. Each list's inner list serves until a sphere has moved
-// half its shell (grain-grain: both spheres move) or its whole shell relative to the base
-// (grain-rod: only the sphere moves).
-void CellSimulation::updateListsIfNeeded()
+// excess instead), as in the 2D scene. Each list's inner list holds every contact until a
+// sphere has moved half its shell (grain-grain: both spheres move) or its whole shell relative
+// to the base (grain-rod: only the sphere moves) since it was filled; then it is refilled from
+// its list.
+SAWTOOTH_REF_HOT void CellSimulation::updateListsIfNeeded()
 {
-  const double length = box_.length;
+  const double length = box_.length, gap = cell_.gap;
+  const bool periodic = cell_.periodic();
   const double halfSkinSq = 0.25 * settings_.skin * settings_.skin;
   const double halfShell = 0.5 * (innerFactor * settings_.skin - innerRoundOff);
   const double halfShellSq = halfShell * halfShell;
   const std::size_t n = grains_.size();
+  const Eigen::Vector3d *x = grains_.x.data(), *x0 = xAtGrainBuild_.data();
+  const Eigen::Vector3d *xi = xAtGrainInner_.data();
   int moved = 0, closed = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = minimumImage(grains_.x[i].x() - xAtGrainBuild_[i].x(), length);
-    const double dy = grains_.x[i].y() - xAtGrainBuild_[i].y();
-    double dz = grains_.x[i].z() - xAtGrainBuild_[i].z();
-    if (cell_.periodic()) dz = minimumImage(dz, cell_.gap);
-    const double dsq = dx * dx + dy * dy + dz * dz;
-    moved |= dsq > halfSkinSq;
-    closed |= dsq >= halfShellSq;
+    const double dx = minimumImage(x[i].x() - x0[i].x(), length);
+    const double dy = x[i].y() - x0[i].y();
+    double dz = x[i].z() - x0[i].z();
+    if (periodic) dz = minimumImage(dz, gap);
+    moved |= dx * dx + dy * dy + dz * dz > halfSkinSq;
+    const double ex = minimumImage(x[i].x() - xi[i].x(), length);
+    const double ey = x[i].y() - xi[i].y();
+    double ez = x[i].z() - xi[i].z();
+    if (periodic) ez = minimumImage(ez, gap);
+    closed |= ex * ex + ey * ey + ez * ez >= halfShellSq;
   }
   if (moved)
     buildGrainList();
   else if (closed)
-    innerValid_ = false;
+    refreshGrainInner();
   if (base_.size() == 0) return;
   const double baseMove = baseOffset_ - offsetAtBaseBuild_;
+  const double innerMove = baseOffset_ - offsetAtBaseInner_;
   const double rodSkin = baseSkinFactor * settings_.skin;
   const double rodShell = baseInnerFactor * rodSkin - innerRoundOff;
   const double rodShellSq = rodShell * rodShell, rodSkinSq = rodSkin * rodSkin;
+  const Eigen::Vector2d *xb = xyAtBaseBuild_.data(), *xbi = xyAtBaseInner_.data();
+  const double *slackSq = baseSlackSq_.data();
   moved = closed = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = minimumImage(grains_.x[i].x() - xyAtBaseBuild_[i].x(), length);
-    const double dy = grains_.x[i].y() - xyAtBaseBuild_[i].y() - baseMove;
-    const double dsq = dx * dx + dy * dy;
-    moved |= dsq > baseSlackSq_[i];
+    const double dx = minimumImage(x[i].x() - xb[i].x(), length);
+    const double dy = x[i].y() - xb[i].y() - baseMove;
+    moved |= dx * dx + dy * dy > slackSq[i];
+    const double ex = minimumImage(x[i].x() - xbi[i].x(), length);
+    const double ey = x[i].y() - xbi[i].y() - innerMove;
     // a sphere above the base's reach (more slack than the skin) meets no rod before a rebuild
-    closed |= (dsq >= rodShellSq) & (baseSlackSq_[i] <= rodSkinSq);
+    closed |= (ex * ex + ey * ey >= rodShellSq) & (slackSq[i] <= rodSkinSq);
   }
   if (moved)
     buildBaseList();
   else if (closed)
-    baseInnerValid_ = false;
+    refreshBaseInner();
+}
+
+void CellSimulation::refreshGrainInner()
+{
+  const NeighbourList &list = grainPairs_;
+  NeighbourList &inner = grainInner_;
+  std::size_t m = 0;
+  if (cell_.periodic()) {
+    const SpherePartner<true> s{grains_.x.data(), nullptr, nullptr, nullptr, box_.length,
+                                cell_.gap};
+    for (std::size_t k = 0; k < list.count; ++k) {
+      const PairIndex p = list.pairs[k];
+      double r[3];
+      s.separation(grains_.x[p.i], p.j, r);
+      inner.pairs[m] = p;
+      inner.cutoffSq[m] = list.cutoffSq[k];
+      m += r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < list.innerSq[k];
+    }
+  } else {
+    const SpherePartner<false> s{grains_.x.data(), nullptr, nullptr, nullptr, box_.length,
+                                 cell_.gap};
+    for (std::size_t k = 0; k < list.count; ++k) {
+      const PairIndex p = list.pairs[k];
+      double r[3];
+      s.separation(grains_.x[p.i], p.j, r);
+      inner.pairs[m] = p;
+      inner.cutoffSq[m] = list.cutoffSq[k];
+      m += r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < list.innerSq[k];
+    }
+  }
+  inner.count = m;
+  xAtGrainInner_ = grains_.x;
+}
+
+void CellSimulation::refreshBaseInner()
+{
+  const NeighbourList &list = basePairs_;
+  NeighbourList &inner = baseInner_;
+  const RodPartner rod{base_.rest.data(), nullptr, box_.length, baseOffset_, 0.0};
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < list.count; ++k) {
+    const PairIndex p = list.pairs[k];
+    double r[3];
+    rod.separation(grains_.x[p.i], p.j, r);
+    inner.pairs[m] = p;
+    inner.cutoffSq[m] = list.cutoffSq[k];
+    m += r[0] * r[0] + r[1] * r[1] < list.innerSq[k];
+  }
+  inner.count = m;
+  projectGrains();
+  xyAtBaseInner_ = xy_;
+  offsetAtBaseInner_ = baseOffset_;
 }
 
 void CellSimulation::buildGrainList()
@@ -553,8 +687,8 @@ void CellSimulation::buildGrainList()
     grainGrid_.build(xy_, grains_.diameter, 0.0, box_.xlo, box_.length, ylo, yhi, range);
   }
   buildGrainPairs(grainGrid_, box_.length, settings_.skin, 0.0, grainPairs_, grainInner_);
-  // the pairs within their cutoff + skin in xy, less those that far apart in depth, and the
-  // inner list of those within cutoff + the inner shell, in the same order
+  // the pairs within their cutoff + skin in xy, less those that far apart in depth, with their
+  // (cutoff + the inner shell)^2, and the inner list of those within it, in the same order
   const double skin = settings_.skin, shell = innerFactor * skin;
   NeighbourList &inner = grainInner_;
   if (inner.pairs.size() < grainPairs_.count) { // grown, never shrunk: no refill at each build
@@ -567,17 +701,19 @@ void CellSimulation::buildGrainList()
     const double cutoffSq = grainPairs_.cutoffSq[k];
     const double cutoff = std::sqrt(cutoffSq);
     const double rSq = separation(p.i, p.j).squaredNorm();
+    const double innerSq = (cutoff + shell) * (cutoff + shell);
     grainPairs_.pairs[kept] = p;
     grainPairs_.cutoffSq[kept] = cutoffSq;
+    grainPairs_.innerSq[kept] = innerSq;
     kept += rSq < (cutoff + skin) * (cutoff + skin);
     inner.pairs[close] = p;
     inner.cutoffSq[close] = cutoffSq;
-    close += rSq < (cutoff + shell) * (cutoff + shell);
+    close += rSq < innerSq;
   }
   grainPairs_.count = kept;
   inner.count = close;
-  innerValid_ = true;
   xAtGrainBuild_ = grains_.x;
+  xAtGrainInner_ = grains_.x;
   ++grainListBuilds_;
 }
 
@@ -590,9 +726,12 @@ void CellSimulation::buildBaseList()
                         baseInnerFactor * skin, basePairs_, baseInner_);
   else
     basePairs_.count = baseInner_.count = 0;
-  baseInnerValid_ = true;
-  xyAtBaseBuild_ = xy_;
-  offsetAtBaseBuild_ = baseOffset_;
+  if (baseInner_.pairs.size() < basePairs_.count) { // room for a refill
+    baseInner_.pairs.resize(basePairs_.count);
+    baseInner_.cutoffSq.resize(basePairs_.count);
+  }
+  xyAtBaseBuild_ = xyAtBaseInner_ = xy_;
+  offsetAtBaseBuild_ = offsetAtBaseInner_ = baseOffset_;
   const double reachTop =
       baseTop_ + cutoffFactor() * 0.5 * (largest(grains_.diameter) + largest(base_.diameter));
   baseSlackSq_.resize(grains_.size());

@@ -119,11 +119,18 @@ private:
   // scattered, as the 2D scene's passes; Partner says what the spheres meet (a sphere or a rod).
   template <class V, class Partner>
   void contactPass(const NeighbourList &list, Partner partner, const ContactCoeffs &law);
+  // The walls' contacts: each sphere against both walls, selected, evaluated (the law with a
+  // partner of diameter 0 at the foot of the perpendicular, written for that geometry: the same
+  // operations as contactPass's, less those on its zero components) and added to the sphere.
+  template <class V> void wallPass();
   template <ArmRule Arms> void stepWith();
   void moveBaseTo(long step);
   void updateListsIfNeeded();
   void buildGrainList();
   void buildBaseList();
+  // The inner lists refilled from their lists with the current positions, in the same order.
+  void refreshGrainInner();
+  void refreshBaseInner();
   void projectGrains();
   // The separation of spheres i and j, minimum image in x (and in z when periodic).
   Eigen::Vector3d separation(std::size_t i, std::size_t j) const;
@@ -154,16 +161,15 @@ private:
   // Neighbours: the 2D kernel's cell lists over the spheres' xy projections (every depth in a
   // bin), the grain-grain pairs then kept within cutoff + skin in 3D (rebuilt when a sphere has
   // moved half the skin in 3D); a rod is met in the plane, so depth never asks for a rebuild of
-  // the grain-rod list.
+  // the grain-rod list. Each list's inner list is refilled from it when a sphere has closed its
+  // shell since the last fill, so the force passes always test the inner lists.
   std::vector<Eigen::Vector2d> xy_;
   CellGrid grainGrid_, baseGrid_;
   NeighbourList grainPairs_, grainInner_, basePairs_, baseInner_;
-  NeighbourList wallPairs_;     // (sphere, side 0 or 1) with walls
-  bool innerValid_ = false;     // grainInner_ holds every contact
-  bool baseInnerValid_ = false; // baseInner_ holds every contact
-  std::vector<Eigen::Vector3d> xAtGrainBuild_;
-  std::vector<Eigen::Vector2d> xyAtBaseBuild_;
-  double offsetAtBaseBuild_ = 0.0;
+  std::vector<double> wallCutoffSq_; // 2^(1/3) (d/2)^2 of each sphere, with walls
+  std::vector<Eigen::Vector3d> xAtGrainBuild_, xAtGrainInner_;
+  std::vector<Eigen::Vector2d> xyAtBaseBuild_, xyAtBaseInner_;
+  double offsetAtBaseBuild_ = 0.0, offsetAtBaseInner_ = 0.0;
   double baseTop_ = 0.0;
   std::vector<double> baseSlackSq_;
   long grainListBuilds_ = 0;
@@ -177,6 +183,16 @@ private:
     std::vector<int> unstable;                            // close or fast: a stop
     void reserve(std::size_t count);
   } contacts_;
+  // Scratch for the walls' contacts: the sphere, the side (0: z = -gap/2), its distance to
+  // that wall in z, then the sphere's velocity relative to the wall, spin about x and y and
+  // diameter.
+  struct WallBuffer {
+    std::vector<int> sphere, side;
+    std::vector<double> dz, v[3], w[2], d;
+    std::vector<double> f[3], t[2]; // the torque about z is 0
+    std::vector<int> unstable;
+    void reserve(std::size_t count);
+  } walls_;
 
   // The first unstable contact of the evaluation (tag empty: none).
   struct Problem {
