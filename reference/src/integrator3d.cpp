@@ -628,8 +628,8 @@ void CellSimulation::refreshGrainInner()
   NeighbourList &inner = grainInner_;
   std::size_t m = 0;
   if (cell_.periodic()) {
-    const SpherePartner<true> s{grains_.x.data(), nullptr, nullptr, nullptr, box_.length,
-                                cell_.gap};
+    const SpherePartner<true> s{grains_.x.data(), nullptr,     nullptr,
+                                nullptr,          box_.length, cell_.gap};
     for (std::size_t k = 0; k < list.count; ++k) {
       const PairIndex p = list.pairs[k];
       double r[3];
@@ -639,8 +639,8 @@ void CellSimulation::refreshGrainInner()
       m += r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < list.innerSq[k];
     }
   } else {
-    const SpherePartner<false> s{grains_.x.data(), nullptr, nullptr, nullptr, box_.length,
-                                 cell_.gap};
+    const SpherePartner<false> s{grains_.x.data(), nullptr,     nullptr,
+                                 nullptr,          box_.length, cell_.gap};
     for (std::size_t k = 0; k < list.count; ++k) {
       const PairIndex p = list.pairs[k];
       double r[3];
