@@ -117,14 +117,6 @@ void CellSimulation::step()
   (this->*stepFunction_)();
 }
 
-Eigen::Vector3d CellSimulation::separation(std::size_t i, std::size_t j) const
-{
-  Eigen::Vector3d r = grains_.x[i] - grains_.x[j];
-  r.x() = minimumImage(r.x(), box_.length);
-  if (cell_.periodic()) r.z() = minimumImage(r.z(), cell_.gap);
-  return r;
-}
-
 template <ArmRule Arms> SAWTOOTH_REF_HOT void CellSimulation::stepWith()
 {
   const std::size_t n = grains_.size();
@@ -133,16 +125,25 @@ template <ArmRule Arms> SAWTOOTH_REF_HOT void CellSimulation::stepWith()
   Eigen::Vector3d *x = grains_.x.data(), *v = grains_.v.data(), *w = grains_.omega.data();
   const double *kick = halfDtOverMass_.data(), *spin = halfDtOverInertia_.data();
   const double huge = std::numeric_limits<double>::max();
-  const double zlo = cell_.zlo(), zhi = cell_.zhi();
+  const double zlo = cell_.zlo(), zhi = cell_.zhi(), ylo = box_.yLow, yhi = box_.yHigh;
+  const bool walls = cell_.walls(), periodic = cell_.periodic();
+  // Plain doubles (x[3 i + k]: sphere i's component k), for the aliasing reason of the 2D
+  // scene's step: through Eigen's vectors every store would reload every pointer and bound.
+  double *xs = x->data(), *vs = v->data(), *ws = w->data();
+  const double *f = force_.data()->data(), *t = torque_.data()->data();
   int lost = 0, outside = 0;
+#pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
-    v[i] += kick[i] * force_[i];
-    w[i] += spin[i] * torque_[i];
-    x[i] += dt * v[i];
-    lost |= !(x[i].y() >= box_.yLow) | !(x[i].y() <= box_.yHigh) | !(std::abs(x[i].x()) <= huge);
-    if (cell_.walls()) lost |= !(x[i].z() >= zlo) | !(x[i].z() <= zhi);
-    outside |= !(x[i].x() >= xlo) | !(x[i].x() < xlo + length);
-    if (cell_.periodic()) outside |= !(x[i].z() >= zlo) | !(x[i].z() < zhi);
+    for (int k = 0; k < 3; ++k) {
+      vs[3 * i + k] += kick[i] * f[3 * i + k];
+      ws[3 * i + k] += spin[i] * t[3 * i + k];
+      xs[3 * i + k] += dt * vs[3 * i + k];
+    }
+    const double xi = xs[3 * i], yi = xs[3 * i + 1], zi = xs[3 * i + 2];
+    lost |= !(yi >= ylo) | !(yi <= yhi) | !(std::abs(xi) <= huge);
+    if (walls) lost |= !(zi >= zlo) | !(zi <= zhi);
+    outside |= !(xi >= xlo) | !(xi < xlo + length);
+    if (periodic) outside |= !(zi >= zlo) | !(zi < zhi);
   }
   if (lost) {
     stopIfNotFinite();
@@ -178,10 +179,14 @@ template <ArmRule Arms> SAWTOOTH_REF_HOT void CellSimulation::stepWith()
   computeForces<Arms>();
 
   int finite = 1;
+#pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
-    v[i] += kick[i] * force_[i];
-    w[i] += spin[i] * torque_[i];
-    finite &= std::abs(v[i].sum() + w[i].sum()) <= huge;
+    for (int k = 0; k < 3; ++k) {
+      vs[3 * i + k] += kick[i] * f[3 * i + k];
+      ws[3 * i + k] += spin[i] * t[3 * i + k];
+    }
+    finite &= std::abs(vs[3 * i] + vs[3 * i + 1] + vs[3 * i + 2] +
+                       (ws[3 * i] + ws[3 * i + 1] + ws[3 * i + 2])) <= huge;
   }
   if (!finite) stopIfNotFinite();
 }
@@ -236,6 +241,38 @@ struct RodPartner {
   double spin(int, int) const { return 0.0; }
   double diameter(int b) const { return d[b]; }
 };
+
+// The pairs of list within cutoff + skin in 3D, kept in place with their (cutoff + shell)^2,
+// and those within that in inner, in the same order. Over raw pointers: through the vectors
+// every store would reload every data pointer.
+template <class Partner>
+SAWTOOTH_REF_HOT void keepNearInDepth(Partner partner, const Eigen::Vector3d *x, double skin,
+                                      double shell, NeighbourList &list, NeighbourList &inner)
+{
+  PairIndex *pairs = list.pairs.data(), *innerPairs = inner.pairs.data();
+  double *cutoffSqs = list.cutoffSq.data(), *innerSqs = list.innerSq.data();
+  double *innerCutoffSqs = inner.cutoffSq.data();
+  const std::size_t count = list.count;
+  std::size_t kept = 0, close = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const PairIndex p = pairs[k];
+    const double cutoffSq = cutoffSqs[k];
+    const double cutoff = std::sqrt(cutoffSq);
+    double r[3];
+    partner.separation(x[p.i], p.j, r);
+    const double rSq = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    const double innerSq = (cutoff + shell) * (cutoff + shell);
+    pairs[kept] = p;
+    cutoffSqs[kept] = cutoffSq;
+    innerSqs[kept] = innerSq;
+    kept += rSq < (cutoff + skin) * (cutoff + skin);
+    innerPairs[close] = p;
+    innerCutoffSqs[close] = cutoffSq;
+    close += rSq < innerSq;
+  }
+  list.count = kept;
+  inner.count = close;
+}
 
 } // namespace
 
@@ -695,23 +732,14 @@ void CellSimulation::buildGrainList()
     inner.pairs.resize(grainPairs_.count);
     inner.cutoffSq.resize(grainPairs_.count);
   }
-  std::size_t kept = 0, close = 0;
-  for (std::size_t k = 0; k < grainPairs_.count; ++k) {
-    const PairIndex p = grainPairs_.pairs[k];
-    const double cutoffSq = grainPairs_.cutoffSq[k];
-    const double cutoff = std::sqrt(cutoffSq);
-    const double rSq = separation(p.i, p.j).squaredNorm();
-    const double innerSq = (cutoff + shell) * (cutoff + shell);
-    grainPairs_.pairs[kept] = p;
-    grainPairs_.cutoffSq[kept] = cutoffSq;
-    grainPairs_.innerSq[kept] = innerSq;
-    kept += rSq < (cutoff + skin) * (cutoff + skin);
-    inner.pairs[close] = p;
-    inner.cutoffSq[close] = cutoffSq;
-    close += rSq < innerSq;
-  }
-  grainPairs_.count = kept;
-  inner.count = close;
+  if (cell_.periodic())
+    keepNearInDepth(
+        SpherePartner<true>{grains_.x.data(), nullptr, nullptr, nullptr, box_.length, cell_.gap},
+        grains_.x.data(), skin, shell, grainPairs_, inner);
+  else
+    keepNearInDepth(
+        SpherePartner<false>{grains_.x.data(), nullptr, nullptr, nullptr, box_.length, cell_.gap},
+        grains_.x.data(), skin, shell, grainPairs_, inner);
   xAtGrainBuild_ = grains_.x;
   xAtGrainInner_ = grains_.x;
   ++grainListBuilds_;

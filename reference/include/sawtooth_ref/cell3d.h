@@ -132,8 +132,6 @@ private:
   void refreshGrainInner();
   void refreshBaseInner();
   void projectGrains();
-  // The separation of spheres i and j, minimum image in x (and in z when periodic).
-  Eigen::Vector3d separation(std::size_t i, std::size_t j) const;
   // A contact closer than overlap_limit sigma or moving more than step_limit sigma in one step
   // (b: the partner's id, or 0 for a wall, which kind names).
   void recordProblem(bool close, double rSq, double sigma, double normalSpeed, long a,
