@@ -125,25 +125,16 @@ template <ArmRule Arms> SAWTOOTH_REF_HOT void CellSimulation::stepWith()
   Eigen::Vector3d *x = grains_.x.data(), *v = grains_.v.data(), *w = grains_.omega.data();
   const double *kick = halfDtOverMass_.data(), *spin = halfDtOverInertia_.data();
   const double huge = std::numeric_limits<double>::max();
-  const double zlo = cell_.zlo(), zhi = cell_.zhi(), ylo = box_.yLow, yhi = box_.yHigh;
-  const bool walls = cell_.walls(), periodic = cell_.periodic();
-  // Plain doubles (x[3 i + k]: sphere i's component k), for the aliasing reason of the 2D
-  // scene's step: through Eigen's vectors every store would reload every pointer and bound.
-  double *xs = x->data(), *vs = v->data(), *ws = w->data();
-  const double *f = force_.data()->data(), *t = torque_.data()->data();
+  const double zlo = cell_.zlo(), zhi = cell_.zhi();
   int lost = 0, outside = 0;
-#pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      vs[3 * i + k] += kick[i] * f[3 * i + k];
-      ws[3 * i + k] += spin[i] * t[3 * i + k];
-      xs[3 * i + k] += dt * vs[3 * i + k];
-    }
-    const double xi = xs[3 * i], yi = xs[3 * i + 1], zi = xs[3 * i + 2];
-    lost |= !(yi >= ylo) | !(yi <= yhi) | !(std::abs(xi) <= huge);
-    if (walls) lost |= !(zi >= zlo) | !(zi <= zhi);
-    outside |= !(xi >= xlo) | !(xi < xlo + length);
-    if (periodic) outside |= !(zi >= zlo) | !(zi < zhi);
+    v[i] += kick[i] * force_[i];
+    w[i] += spin[i] * torque_[i];
+    x[i] += dt * v[i];
+    lost |= !(x[i].y() >= box_.yLow) | !(x[i].y() <= box_.yHigh) | !(std::abs(x[i].x()) <= huge);
+    if (cell_.walls()) lost |= !(x[i].z() >= zlo) | !(x[i].z() <= zhi);
+    outside |= !(x[i].x() >= xlo) | !(x[i].x() < xlo + length);
+    if (cell_.periodic()) outside |= !(x[i].z() >= zlo) | !(x[i].z() < zhi);
   }
   if (lost) {
     stopIfNotFinite();
@@ -179,14 +170,10 @@ template <ArmRule Arms> SAWTOOTH_REF_HOT void CellSimulation::stepWith()
   computeForces<Arms>();
 
   int finite = 1;
-#pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      vs[3 * i + k] += kick[i] * f[3 * i + k];
-      ws[3 * i + k] += spin[i] * t[3 * i + k];
-    }
-    finite &= std::abs(vs[3 * i] + vs[3 * i + 1] + vs[3 * i + 2] +
-                       (ws[3 * i] + ws[3 * i + 1] + ws[3 * i + 2])) <= huge;
+    v[i] += kick[i] * force_[i];
+    w[i] += spin[i] * torque_[i];
+    finite &= std::abs(v[i].sum() + w[i].sum()) <= huge;
   }
   if (!finite) stopIfNotFinite();
 }
