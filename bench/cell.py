@@ -73,12 +73,13 @@ def main():
         for name, v in VARIANTS.items():
             runs[name] = ("", launcher_run, None, {**common, **v})
         if a.baseline:
-            runs["2D scene, baseline"] = ("baseline", launcher_run, a.baseline, common)
+            baseline = Path(a.baseline).resolve()  # the runs' cwd is their output directory
+            runs["2D scene, baseline"] = ("baseline", launcher_run, baseline, common)
     else:
         common.update(s=20, f=0.5)
         builds = {"": Path(engines.paths()["reference"])}
         if a.baseline:
-            builds["baseline"] = Path(a.baseline)
+            builds["baseline"] = Path(a.baseline).resolve()
         for build, exe in builds.items():
             if not os.access(exe, os.X_OK):
                 ap.error(f"{exe}: not an executable")
