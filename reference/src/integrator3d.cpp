@@ -650,10 +650,8 @@ void CellSimulation::refreshGrainInner()
 {
   const NeighbourList &list = grainPairs_;
   NeighbourList &inner = grainInner_;
-  std::size_t m = 0;
-  if (cell_.periodic()) {
-    const SpherePartner<true> s{grains_.x.data(), nullptr,     nullptr,
-                                nullptr,          box_.length, cell_.gap};
+  const auto refill = [&](auto s) {
+    std::size_t m = 0;
     for (std::size_t k = 0; k < list.count; ++k) {
       const PairIndex p = list.pairs[k];
       double r[3];
@@ -662,19 +660,13 @@ void CellSimulation::refreshGrainInner()
       inner.cutoffSq[m] = list.cutoffSq[k];
       m += r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < list.innerSq[k];
     }
-  } else {
-    const SpherePartner<false> s{grains_.x.data(), nullptr,     nullptr,
-                                 nullptr,          box_.length, cell_.gap};
-    for (std::size_t k = 0; k < list.count; ++k) {
-      const PairIndex p = list.pairs[k];
-      double r[3];
-      s.separation(grains_.x[p.i], p.j, r);
-      inner.pairs[m] = p;
-      inner.cutoffSq[m] = list.cutoffSq[k];
-      m += r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < list.innerSq[k];
-    }
-  }
-  inner.count = m;
+    inner.count = m;
+  };
+  const Eigen::Vector3d *x = grains_.x.data();
+  if (cell_.periodic())
+    refill(SpherePartner<true>{x, nullptr, nullptr, nullptr, box_.length, cell_.gap});
+  else
+    refill(SpherePartner<false>{x, nullptr, nullptr, nullptr, box_.length, cell_.gap});
   xAtGrainInner_ = grains_.x;
 }
 
