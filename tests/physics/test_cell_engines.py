@@ -60,3 +60,27 @@ def test_the_engines_agree_on_the_cell(tmp_path, name):
     for rec in (kernel, lammps):
         assert rec["stopped_by"] == "target" and rec["err"] <= TARGET, rec
     assert abs(z) <= 2.576, (name, kernel["flow"], lammps["flow"], z)
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("engine", ["reference", "launcher"])
+def test_the_slabs_flow_is_the_2d_scenes(tmp_path, engine):
+    """The z-locked slab (spheres at one depth, disk mass and inertia, moving in the plane) and
+    the 2D scene, each to an honest error on the same engine (h = 4, f = 0.5, s = 10, the
+    figures' target): their flows agree within 2.58 combined errors. Their trajectories part
+    after a few tau (the dynamics is chaotic: the slab sums the same forces in another order),
+    so this is the statistical half of the 2D limit; the trajectory half is
+    tests/inputs/test_cell_deck.py and tests/reference/test_cell.py."""
+    if engines.get(engine).missing():
+        pytest.skip(engines.get(engine).missing())
+    values = dict(h=4, f=0.5, s=10, strata="no")
+    plane = api.point(tmp_path / "2d", engine=engine, target_error=0.0065, **values)
+    slab = api.point(
+        tmp_path / "slab", engine=engine, target_error=0.0065, dimension=3, cell="slab", **values
+    )
+    z = (slab["flow"] - plane["flow"]) / math.hypot(slab["err"], plane["err"])
+    print(
+        f"{engine}: 2D {plane['flow']:+.5f} +- {plane['err']:.5f}, slab {slab['flow']:+.5f} +- "
+        f"{slab['err']:.5f}: z = {z:+.2f}"
+    )
+    assert abs(z) <= 2.576, (engine, plane["flow"], slab["flow"], z)
