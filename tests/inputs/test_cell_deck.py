@@ -14,15 +14,17 @@ from tests.support import scene
 # a small scene: 1000 steps of it take a second or two
 SMALL = dict(s=4, h=4, width=20, cycles=3, equilibrate=0, blocks=1, restarts="none")
 STATE = (
-    "dump cell_state grains custom 1000 ${out}/state.dump id x y z vx vy vz omegax omegay omegaz "
+    "dump cell_state grains custom 100 ${out}/state.dump id x y z vx vy vz omegax omegay omegaz "
     "radius mass\n"
     "dump_modify cell_state sort id format float %.17g\n"
 )
-# the largest difference between the slab and the 2D scene after 1000 steps, in positions
-# (sigma), velocities (sigma/tau) and spins (1/tau): the two compute the same law in different
-# orders of operations, and the layer's collisions amplify the round-off (measured here: 1.9e-9,
-# and up to 1.1e-8 over three seeds at h = 4 and 8; docs/cell.md)
-SLAB_BOUND = 1e-8
+# the largest difference between the slab and the 2D scene, in positions (sigma), velocities
+# (sigma/tau) and spins (1/tau): the two compute the same law in different orders of operations,
+# and the layer's collisions amplify the round-off about tenfold every 200 steps (measured over
+# four seeds at h = 4 and 8: at most 1.2e-12 up to step 400 and 3.2e-9 at step 1000). A wrong
+# force shows at once; the bounds leave the round-off room to grow and nothing else.
+SLAB_BOUND_EARLY = 1e-11  # steps 100-400
+SLAB_BOUND = 1e-7  # step 1000
 
 
 def frames(path):
@@ -50,10 +52,14 @@ def test_slab_is_the_2d_scene(tmp_path):
         assert np.array_equal(plane[0][k], slab[0][k]), k
     for k in ("z", "vz", "omegax", "omegay"):
         assert not slab[1000][k].any(), k  # nothing leaves the plane
-    worst = max(
-        np.abs(plane[1000][k] - slab[1000][k]).max() for k in ("x", "y", "vx", "vy", "omegaz")
-    )
-    assert worst <= SLAB_BOUND, worst
+
+    def worst(step):
+        return max(
+            np.abs(plane[step][k] - slab[step][k]).max() for k in ("x", "y", "vx", "vy", "omegaz")
+        )
+
+    assert max(worst(step) for step in (100, 200, 300, 400)) <= SLAB_BOUND_EARLY
+    assert worst(1000) <= SLAB_BOUND, worst(1000)
     moved = np.abs(plane[1000]["x"] - plane[0]["x"]).max()
     assert moved > 0.1  # the grains have moved and collided
     summ = scene.summary(slab_out)
