@@ -7,10 +7,10 @@ import argparse
 import os
 import sys
 
-from analysis import demo, error_vs_runtime, movie, point, reproduce, stability
+from analysis import compare, demo, error_vs_runtime, movie, point, reproduce, stability
 from analysis.sweep import cli as sweep
 
-COMMANDS = [demo, point, sweep, reproduce, stability, error_vs_runtime, movie]
+COMMANDS = [demo, point, sweep, reproduce, compare, stability, error_vs_runtime, movie]
 
 
 def main(argv=None):
