@@ -564,6 +564,8 @@ Json parametersJson(const Params &params)
   for (const Option &o : optionTable(copy)) {
     if (o.name == "nlevels")
       json[o.name] = params.levelCount();
+    else if (o.name == "dimension") // a number, as the deck's variable is
+      json[o.name] = params.dimension;
     else if (o.name == "gentle" && params.base == BaseShape::Symmetric)
       json[o.name] = jsonNumber(0.5);
     else

@@ -363,7 +363,7 @@ def test_a_cell_sweep_through_slurm(cluster, tmp_path, engine):
     for row in read_csv(out / "results.csv"):
         s = results.Summary.load(out / "points" / row["dir"]).data
         assert row["status"] == "ok" and s["finished"], row["dir"]
-        assert s["dimension"] == "3" and s["parameters"]["dimension"] in (3, "3")
+        assert s["dimension"] == "3" and s["parameters"]["dimension"] == 3
         assert s["cell"]["kind"] == "walls" and s["cell"]["depths"] == int(s["cell"]["gap"])
         gaps.append(s["cell"]["gap"])
     assert sorted(gaps) == [1.5, 2]

@@ -71,7 +71,7 @@ def test_a_cell_run_says_what_cell_it_ran(tmp_path):
         res = kernel.run(out, timeout=60, cell=cell, gap=gap, **small)
         assert res.returncode == 0, res.stderr[-1000:]
         s = kernel.summary(out)
-        assert s["finished"] and s["dimension"] == "3" and s["parameters"]["dimension"] == "3"
+        assert s["finished"] and s["dimension"] == "3" and s["parameters"]["dimension"] == 3
         assert s["cell"]["kind"] == cell and s["cell"]["depths"] == depths
         assert s["grains"] == 20 * 2 * depths and s["base_disks"] > 0
         assert s["cell"]["walls"] == (cell == "walls")

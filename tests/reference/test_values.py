@@ -59,6 +59,7 @@ def test_integers_are_recorded_as_json_numbers(tmp_path):
     kernel.run(tmp_path, **dict(TINY_RUN, s="+10", seed="0042")).check_returncode()
     parameters = kernel.summary(tmp_path)["parameters"]
     assert parameters["s"] == 10 and parameters["seed"] == 42
+    assert parameters["dimension"] == 2  # a choice of two numbers: a number, as the deck's
 
 
 @pytest.mark.parametrize(
