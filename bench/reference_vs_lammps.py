@@ -9,8 +9,10 @@ every engine measures --cycles cycles from that same state, one core each, inter
 side on a shared machine (--baseline adds another build of the launcher to the rounds). Printed
 per engine: steps/s, grain-steps/s, the time ratio to the kernel (median [min, max] over rounds:
 the noise) in wall time and in CPU time (the time each process had a core: steadier on a shared
-machine), LAMMPS's own section breakdown and its neighbour-list build count, the kernel's
-rebuild counts. Writes a plot of the cost per grain-step against the number of grains."""
+machine), each engine's steps alone (LAMMPS's loop; the kernel's process less its fixed cost,
+see kernel()), LAMMPS's own section breakdown and its neighbour-list build count, the kernel's
+rebuild counts and fixed cost. Writes a plot of the cost per grain-step against the number of
+grains."""
 
 import argparse
 import re
@@ -69,16 +71,28 @@ def child_cpu():
     return r.ru_utime + r.ru_stime
 
 
-def kernel(engine: engines.Engine, h, cycles, data, cwd):
+def kernel_run(engine: engines.Engine, h, cycles, data, cwd):
+    """(the finished run, its process's CPU time) of the kernel from the state in data."""
     before = child_cpu()
     res = engine.run_scene(
         dict(SCENE, h=h, cycles=cycles, equilibrate=0, blocks=1, from_data=data), cwd
     ).check()
-    cpu = child_cpu() - before  # the whole process: reading the state costs milliseconds
+    return res, child_cpu() - before
+
+
+def kernel(engine: engines.Engine, h, cycles, data, cwd):
+    """The kernel's steps, timed as LAMMPS's loop is: its wall time is the summary's (the steps
+    alone); its CPU time is its process's less what does not grow with the run (the process's
+    start, reading the state, the first lists and forces, the summary: 15-25 ms, a quarter of
+    20 cycles at h = 4), which a run of one cycle from the same state measures:
+    cpu(N) = F + N c and cpu(1) = F + c give N c = (cpu(N) - cpu(1)) N / (N - 1)."""
+    res, cpu = kernel_run(engine, h, cycles, data, cwd)
+    _, cpu_one = kernel_run(engine, h, 1, data, Path(cwd) / "one-cycle")
     rebuilt = re.search(r"rebuilt (\d+) \(grain-grain\) and (\d+) \(grain-base\)", res.stdout)
     return dict(
         time=res.summary().data["wall_time"],
-        cpu=cpu,
+        cpu=(cpu - cpu_one) * cycles / (cycles - 1),
+        fixed=cpu_one - (cpu - cpu_one) / (cycles - 1),
         builds=f"{rebuilt.group(1)} grain-grain, {rebuilt.group(2)} grain-base",
     )
 
@@ -178,7 +192,8 @@ def main():
                 )
                 last = runs[e][-1]
                 detail = (
-                    f"rebuilds {last['builds']}"
+                    f"rebuilds {last['builds']}, fixed cost "
+                    f"{1e3 * statistics.median(x['fixed'] for x in runs[e]):.0f} ms of CPU"
                     if e == "reference"
                     else f"% {format_breakdown(last['sections'])}, builds {last['builds']}"
                 )
