@@ -48,6 +48,42 @@ ContactLimits contact_limits(double overlap_limit, double step_limit, double dt)
   return limits;
 }
 
+// contact(c, coeffs) for each of the first `contacts` of a batch: with *law for all, or with the
+// contact's own coefficients (law nullptr). The batch's arrays are distinct; saying so lets GCC
+// vectorise (too many to check at run time). Inlined into each instruction-set version.
+template <class Contact>
+static inline __attribute__((always_inline)) void
+each_contact(int contacts, const ContactCoeffs *law, const double *eps, const double *gamma_n,
+             const double *gamma_s, const double *mu, const Contact &contact)
+{
+  if (law) {
+    const ContactCoeffs coeffs = *law;
+#pragma GCC ivdep
+    for (int c = 0; c < contacts; c++) contact(c, coeffs);
+  } else {
+#pragma GCC ivdep
+    for (int c = 0; c < contacts; c++)
+      contact(c, ContactCoeffs{eps[c], gamma_n[c], gamma_s[c], mu[c]});
+  }
+}
+
+// The law's variants ListContacts::select picks, for a batch type: fix base/contact and fix
+// wall/cell evaluate with the full law (zero coefficients give the same forces as the variants
+// without their terms), with either arms.
+#define SAWTOOTH_LAW_VARIANTS(BATCH)                                            \
+  template bool BATCH::evaluate<true, true, true>(int, const ContactCoeffs *,   \
+                                                  const ContactLimits &);       \
+  template bool BATCH::evaluate<true, true, false>(int, const ContactCoeffs *,  \
+                                                   const ContactLimits &);      \
+  template bool BATCH::evaluate<true, false, true>(int, const ContactCoeffs *,  \
+                                                   const ContactLimits &);      \
+  template bool BATCH::evaluate<false, true, true>(int, const ContactCoeffs *,  \
+                                                   const ContactLimits &);      \
+  template bool BATCH::evaluate<false, true, false>(int, const ContactCoeffs *, \
+                                                    const ContactLimits &);     \
+  template bool BATCH::evaluate<false, false, true>(int, const ContactCoeffs *, \
+                                                    const ContactLimits &);
+
 void ContactBatch::reserve(int contacts)
 {
   capacity = contacts;
@@ -87,33 +123,11 @@ SAWTOOTH_HOT bool ContactBatch::evaluate(int contacts, const ContactCoeffs *law,
     broken |= overlaps(rsq[c], sigma, overlap_sq) |
         too_fast(dx[c], dy[c], rsq[c], dvx[c], dvy[c], sigma, step_sq);
   };
-  // The arrays are distinct; saying so lets GCC vectorise (too many to check at run time).
-  if (law) {
-    const ContactCoeffs coeffs = *law;
-#pragma GCC ivdep
-    for (int c = 0; c < contacts; c++) contact(c, coeffs);
-  } else {
-#pragma GCC ivdep
-    for (int c = 0; c < contacts; c++)
-      contact(c, ContactCoeffs{eps[c], gamma_n[c], gamma_s[c], mu[c]});
-  }
+  each_contact(contacts, law, eps, gamma_n, gamma_s, mu, contact);
   return broken != 0;
 }
 
-// The variants ListContacts::select picks; fix base/contact evaluates with the full law (zero
-// coefficients give the same forces as the variants without their terms), with either arms.
-template bool ContactBatch::evaluate<true, true, true>(int, const ContactCoeffs *,
-                                                       const ContactLimits &);
-template bool ContactBatch::evaluate<true, true, false>(int, const ContactCoeffs *,
-                                                        const ContactLimits &);
-template bool ContactBatch::evaluate<true, false, true>(int, const ContactCoeffs *,
-                                                        const ContactLimits &);
-template bool ContactBatch::evaluate<false, true, true>(int, const ContactCoeffs *,
-                                                        const ContactLimits &);
-template bool ContactBatch::evaluate<false, true, false>(int, const ContactCoeffs *,
-                                                         const ContactLimits &);
-template bool ContactBatch::evaluate<false, false, true>(int, const ContactCoeffs *,
-                                                         const ContactLimits &);
+SAWTOOTH_LAW_VARIANTS(ContactBatch)
 
 void ContactBatch3::reserve(int contacts)
 {
@@ -166,32 +180,12 @@ ContactBatch3::evaluate(int contacts, const ContactCoeffs *law, const ContactLim
     broken |= overlaps(rsq[c], sigma, overlap_sq) | too_fast_vdot(vdot, rsq[c], sigma, step_sq) |
         !(vdot - vdot == 0.0);
   };
-  if (law) {
-    const ContactCoeffs coeffs = *law;
-#pragma GCC ivdep
-    for (int c = 0; c < contacts; c++) contact(c, coeffs);
-  } else {
-#pragma GCC ivdep
-    for (int c = 0; c < contacts; c++)
-      contact(c, ContactCoeffs{eps[c], gamma_n[c], gamma_s[c], mu[c]});
-  }
+  each_contact(contacts, law, eps, gamma_n, gamma_s, mu, contact);
   return broken != 0;
 }
 
-// The variants ListContacts::select picks; fix wall/cell and fix base/contact evaluate with the
-// full law, with either arms.
-template bool ContactBatch3::evaluate<true, true, true>(int, const ContactCoeffs *,
-                                                        const ContactLimits &);
-template bool ContactBatch3::evaluate<true, true, false>(int, const ContactCoeffs *,
-                                                         const ContactLimits &);
-template bool ContactBatch3::evaluate<true, false, true>(int, const ContactCoeffs *,
-                                                         const ContactLimits &);
-template bool ContactBatch3::evaluate<false, true, true>(int, const ContactCoeffs *,
-                                                         const ContactLimits &);
-template bool ContactBatch3::evaluate<false, true, false>(int, const ContactCoeffs *,
-                                                          const ContactLimits &);
-template bool ContactBatch3::evaluate<false, false, true>(int, const ContactCoeffs *,
-                                                          const ContactLimits &);
+SAWTOOTH_LAW_VARIANTS(ContactBatch3)
+#undef SAWTOOTH_LAW_VARIANTS
 
 int ContactBatch3::first_broken(int contacts, const ContactLimits &limits) const
 {
