@@ -110,6 +110,7 @@ FixFlowStrata::FixFlowStrata(LAMMPS *lmp, int narg, char **arg) :
   host = Sawtooth::host_name();
   started = Sawtooth::utc_now();
   first_step = update->ntimestep;
+  if (domain->dimension == 3) depths = count_depths();
   claim_directory();
   keep_levels();
   signals = std::make_unique<Sawtooth::StopSignals>();
@@ -422,6 +423,25 @@ void FixFlowStrata::setup(int)
     if (io_failure.empty()) io_failure = failed;
   }
   stop_on_io_failure(false);
+}
+
+// The number of distinct depths (z) of the group's atoms on all ranks.
+int FixFlowStrata::count_depths() const
+{
+  std::vector<double> mine;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) mine.push_back(atom->x[i][2]);
+  std::sort(mine.begin(), mine.end());
+  mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+  int n = (int) mine.size(), nprocs = comm->nprocs;
+  std::vector<int> counts(nprocs), offsets(nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
+  std::vector<double> all(offsets[nprocs - 1] + counts[nprocs - 1]);
+  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+                 world);
+  std::sort(all.begin(), all.end());
+  return (int) (std::unique(all.begin(), all.end()) - all.begin());
 }
 
 void FixFlowStrata::assign_levels()
@@ -796,9 +816,9 @@ static Json meta_value(const std::string &text)
 
 // The 3D cell as sawtooth-ref's summary describes it (docs/fix_flow_strata.md): its kind (walls:
 // a fix wall/cell bounds it; periodic: the box is periodic in z; slab: neither), the depth of
-// walls or period (none for the slab, one diameter deep), the grid's max(1, floor(gap)) depths
-// (docs/model.md), the walls' friction; and the box, z as the cell's depth.
-static void describe_cell(Json &j, Domain *domain, Modify *modify)
+// walls or period (none for the slab, one diameter deep), the depths the grains were built at,
+// the walls' friction; and the box, z as the cell's depth.
+static void describe_cell(Json &j, Domain *domain, Modify *modify, int depths)
 {
   FixWallCell *walls = nullptr;
   for (int k = 0; k < modify->nfix && !walls; k++)
@@ -823,7 +843,7 @@ static void describe_cell(Json &j, Domain *domain, Modify *modify)
   const char *kind = walls ? "walls" : (periodic ? "periodic" : "slab");
   j["cell"] = {{"kind", kind},
                {"gap", deep_number(gap)},
-               {"depths", deep ? std::max(1, (int) std::floor(gap)) : 1},
+               {"depths", depths},
                {"walls", walls != nullptr},
                {"periodic_z", periodic},
                {"mu_w", wall_number(walls ? walls->wall_mu() : 0.0)},
@@ -863,7 +883,7 @@ std::string FixFlowStrata::write_summary() const
   j["dt_used"] = json_number(update->dt);
   j["grains"] = ngrains;
   j["base_disks"] = atom->natoms - ngrains;
-  if (domain->dimension == 3) describe_cell(j, domain, modify);
+  if (domain->dimension == 3) describe_cell(j, domain, modify, depths);
   j["blocks_done"] = block_overall.size();
   j["blocks"] = blocks;
   j["block_cycles"] = block_cycles;
@@ -922,14 +942,14 @@ std::string FixFlowStrata::write_summary() const
 /* ----------------------------------------------------------------------
    restart: protocol and parameters (checked on reading), the run id, the series, the finished
    blocks and the sums of the partial block and cycle. Written and read in one order with one
-   running index: the format mark, the protocol, the step, the totals, the sums, the series, the
+   running index: the format mark, the protocol, the step, the depths, the totals, the sums, the series, the
    blocks, then the byte length of a text of NUL-separated words (run id, then meta key and value
    pairs) and the text.
 ------------------------------------------------------------------------- */
 
 // Format 1 (before the run's parameters were recorded) started with N >= 1; a layout change
 // takes the next negative number, so no file is ever read with another layout than its own.
-static constexpr double RESTART_FORMAT = -3.0;
+static constexpr double RESTART_FORMAT = -4.0;
 
 // The measurement protocol a continued run must keep (cycles and blocks: the block length), in
 // restart order.
@@ -952,6 +972,7 @@ void FixFlowStrata::write_restart(FILE *fp)
   std::vector<double> list = {RESTART_FORMAT};
   for (const auto &p : protocol()) list.push_back(p.second);
   list.push_back((double) update->ntimestep);
+  list.push_back((double) depths);
   list.push_back((double) block_overall.size());
   list.push_back(finished_sum);
   list.push_back(finished_count);
@@ -1018,6 +1039,7 @@ void FixFlowStrata::restart(char *buf)
   const bool strata_then = recorded("strata") != 0.0;
   const int acc_then = acc_size(strata_then, levels_then);
   const bigint step_then = (bigint) list[n++];
+  const int depths_then = (int) list[n++];
   const int done = (int) list[n++];
   const double sum = list[n++];
   const double count = list[n++];
@@ -1045,6 +1067,7 @@ void FixFlowStrata::restart(char *buf)
   check_restart_meta(std::string((const char *) (list + n), text_size));
   check_restart_protocol(then, step_then);
 
+  depths = depths_then;
   finished_sum = sum;
   finished_count = count;
   finished_above = above;

@@ -62,6 +62,9 @@ class FixFlowStrata : public FixAtomLevels {
   double finished_sum, finished_count, finished_above;    // totals of the finished blocks
   double running_flow;    // mean vx over the measured steps up to the last cycle end
   bigint ngrains;
+  // in 3D: the grains' distinct depths (z) when the fix was made, the layers of the grid a new
+  // scene builds; a continued run keeps the value its restart file records
+  int depths = 1;
 
   // the run's identity, its process, and how it ends (written into the summary)
   std::string run_id, resumed_from;    // resumed_from: run_id of the run that wrote the restart
@@ -92,6 +95,7 @@ class FixFlowStrata : public FixAtomLevels {
   void claim_directory();
   void start_clean();
   void assign_levels();
+  int count_depths() const;
   template <bool STRATA> void accumulate();
   void end_of_cycle(bigint cycle);
   void finish_block();

@@ -109,6 +109,39 @@ def test_both_engines_describe_the_cell_alike(tmp_path, cell, expected):
     assert lmp["grains"] == ref["grains"] == TINY["width"] * TINY["h"] * expected["depths"]
 
 
+# the deck's cell with walls at gap 2 (two depths, z = -0.5 and 0.5), the back one deleted
+# before the measurement starts: one depth built where the grid's rule says two; then the run
+# continued from a restart file written after the grains have moved off their depth
+ONE_DEPTH = (
+    engines.DECK_HEAD + "include ${inputs}/scene.lmp\n"
+    "region back block INF INF INF INF 0.25 INF units box\ndelete_atoms region back\n"
+    "include ${inputs}/dynamics.lmp\ninclude ${inputs}/measure.lmp\n"
+    "run $(v_steps_per_cycle)\nwrite_restart ${out}/state.restart\n"
+)
+CONTINUED = (
+    engines.DECK_HEAD + "read_restart ${restart_file}\n"
+    "include ${inputs}/dynamics.lmp\ninclude ${inputs}/measure.lmp\nrun ${nsteps} upto\n"
+)
+
+
+def test_the_3d_summary_counts_the_depths_built(tmp_path):
+    """fix flow/strata reports the depths its grains were built at, not what the grid's rule
+    would give for the gap, and a continued run the depths its restart file records (its grains
+    by then at as many depths as there are grains)."""
+    cell = dict(TINY, cycles=2, equilibrate=0, blocks=2, dimension=3, cell="walls", gap=2)
+    first = tmp_path / "first"
+    engines.run_lammps(ONE_DEPTH, first, variables=dict(cell, out=first)).check()
+    s = scene.summary(first / "summary.json")
+    assert s["grains"] == TINY["width"] * TINY["h"]
+    assert s["cell"]["depths"] == 1 and s["cell"]["gap"] == 2
+    then = tmp_path / "continued"
+    variables = dict(cell, out=then, resume="yes", restart_file=first / "state.restart")
+    engines.run_lammps(CONTINUED, then, variables=variables).check()
+    s = scene.summary(then / "summary.json")
+    assert s["finished"] and s["first_step"] > 0
+    assert s["cell"]["depths"] == 1
+
+
 def test_a_2d_summary_says_nothing_of_a_cell(tmp_path):
     """The 3D keys are the cell's: a 2D run's summary has neither of them on either engine, nor
     LAMMPS's a box."""

@@ -416,7 +416,7 @@ FLOW_FIXES = (
 RESUME = (
     LOAD_STYLES + "read_restart ../a/state.restart\ncomm_modify vel yes\n" + FLOW_FIXES + "run 20\n"
 )
-FORMAT_MARK = -3.0  # the first double of the fix's restart data (format 3)
+FORMAT_MARK = -4.0  # the first double of the fix's restart data (format 4)
 
 
 @pytest.fixture
@@ -446,7 +446,8 @@ def test_flow_strata_restart_continues_the_run(lammps, tmp_path, flow_restart, e
 @pytest.mark.parametrize(
     "mark, words",
     [
-        (-4.0, "format 4, but this version"),
+        (-5.0, "format 5, but this version"),
+        (-3.0, "format 3, but this version"),
         (-2.0, "format 2, but this version"),
         (10.0, "older fix flow/strata"),
     ],
@@ -454,8 +455,8 @@ def test_flow_strata_restart_continues_the_run(lammps, tmp_path, flow_restart, e
 def test_flow_strata_restart_of_another_layout_is_refused(
     lammps, tmp_path, flow_restart, engine, mark, words
 ):
-    """A file of another layout (a later format, format 2 of the version before the series, or
-    format 1 that began with N = 10) stops the continued run with an error that says so, before
+    """A file of another layout (a later format, format 3 of the version before the depths,
+    format 2 of the version before the series, or format 1 that began with N = 10) stops the continued run with an error that says so, before
     it writes anything."""
     data = flow_restart.read_bytes()
     written = struct.pack("<dd", FORMAT_MARK, 10.0)
