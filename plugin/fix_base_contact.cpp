@@ -21,6 +21,7 @@
 
 #include "fix_vibrate.h"
 #include "pair_gran_lj.h"
+#include "rank_gather.h"
 #include "style_args.h"
 
 #include "atom.h"
@@ -180,13 +181,7 @@ void FixBaseContact::gather_base()
           {atom->x[i][0], rest[i], atom->radius[i], (double) atom->tag[i], (double) atom->type[i]});
       misplaced = std::max(misplaced, std::fabs(atom->x[i][1] - (rest[i] + d)));
     }
-  int n = (int) mine.size(), nprocs = comm->nprocs;
-  std::vector<int> counts(nprocs), offsets(nprocs, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  for (int p = 1; p < nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
-  std::vector<double> all(offsets[nprocs - 1] + counts[nprocs - 1]);
-  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
-                 world);
+  std::vector<double> all = Sawtooth::gather_on_all(mine, world);
   double misplaced_all = 0.0;
   MPI_Allreduce(&misplaced, &misplaced_all, 1, MPI_DOUBLE, MPI_MAX, world);
   if (misplaced_all > 1e-12 && comm->me == 0)

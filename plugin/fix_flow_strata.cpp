@@ -10,6 +10,7 @@
 
 #include "citation.h"
 #include "fix_wall_cell.h"
+#include "rank_gather.h"
 #include "run_files.h"
 #include "sawtooth_provenance.h"
 #include "strata_stats.h"
@@ -433,13 +434,7 @@ int FixFlowStrata::count_depths() const
     if (atom->mask[i] & groupbit) mine.push_back(atom->x[i][2]);
   std::sort(mine.begin(), mine.end());
   mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
-  int n = (int) mine.size(), nprocs = comm->nprocs;
-  std::vector<int> counts(nprocs), offsets(nprocs, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  for (int p = 1; p < nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
-  std::vector<double> all(offsets[nprocs - 1] + counts[nprocs - 1]);
-  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
-                 world);
+  std::vector<double> all = Sawtooth::gather_on_all(mine, world);
   std::sort(all.begin(), all.end());
   return (int) (std::unique(all.begin(), all.end()) - all.begin());
 }
