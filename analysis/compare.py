@@ -4,7 +4,6 @@
 point by point (the same figures on two engines, or from other seeds)."""
 
 import argparse
-import csv
 import functools
 import math
 import sys
@@ -12,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis import paths, uncertainty
+from analysis import api, paths, uncertainty
 from analysis.sweep.grid import EXIT_BAD_INPUT, UsageError
 from analysis.sweep.store import RESULT_FIELDS
 
@@ -66,10 +65,8 @@ def sweeps(path: Path, argument: str) -> dict:
 
 def read_points(directory: Path) -> dict:
     """The finished points of a sweep, keyed by their parameters: flow, err, converged, flag."""
-    with open(directory / "results.csv", newline="") as fh:
-        rows = list(csv.DictReader(fh))
     points = {}
-    for r in rows:
+    for r in api.load_sweep(directory, as_rows=True):
         if r["status"] != "ok":
             continue
         key = tuple(
@@ -79,7 +76,7 @@ def read_points(directory: Path) -> dict:
             flow=float(r["flow"]),
             err=float(r["err"]),
             converged=r["converged"] == "True",
-            flag=r["flag"],
+            flag=r["flag"] or "",
             replicas=int(r["replicas"] or 1),
         )
     return points
