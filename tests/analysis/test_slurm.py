@@ -318,7 +318,7 @@ def test_a_target_points_replicas_run_as_separate_array_tasks(cluster, tmp_path)
     # node); the rule each task applies to all of them on disk stops them through their control
     # files, and a task whose siblings wait for the node ends its replica where the rule judges
     # (it would run to its cap unjudged) and runs the missing ones itself
-    args = [*KERNEL, "--set", "s=10", *TINY, "--target-error", "0.05", "--max-cycles", "3000"]
+    args = [*KERNEL, "--set", "s=10", *TINY, "--target-error", "0.05", "--max-cycles", "50000"]
     out = tmp_path / "slurm"
     run_sweep(*args, "--out", out, "--slurm", "--submit", check=0)
     tasks = batches(out, 1)
