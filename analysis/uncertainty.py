@@ -137,7 +137,9 @@ def plateau_block(rb: Reblocking, n: int, min_blocks=MIN_BLOCKS):
     levels with at least min_blocks blocks: the criterion of Lee, Drummond and Needs,
     B^3 > 2 n g_B^2 with g_B = (error_B / error_1)^2 the inefficiency the blocks see, and block
     means uncorrelated with their neighbours (|lag-1 autocorrelation| < 2 / sqrt(blocks)), which
-    a series of increments (a falling curve) needs as well. None if no level qualifies."""
+    a series of increments (a falling curve) needs as well, and block means that differ (equal
+    ones give g_B = 0, which passes the criterion but measures nothing). None if no level
+    qualifies."""
     if rb.errors.size == 0 or rb.errors[0] == 0.0:
         return None
     g = (rb.errors / rb.errors[0]) ** 2
@@ -145,6 +147,7 @@ def plateau_block(rb: Reblocking, n: int, min_blocks=MIN_BLOCKS):
         (rb.lengths.astype(float) ** 3 > 2.0 * n * g**2)
         & (rb.blocks >= min_blocks)
         & (np.abs(rb.lag1) < 2.0 / np.sqrt(rb.blocks))
+        & (rb.errors > 0.0)
     )
     return int(rb.lengths[np.argmax(ok)]) if ok.any() else None
 
@@ -186,6 +189,16 @@ def mean_error(x, tol=TOL, min_blocks=MIN_BLOCKS, c=WINDOW_C) -> Estimate:
     else:
         level = list(rb.lengths).index(plateau)
     error = float(rb.errors[level])
+    if error == 0.0:
+        # samples that differ but block means that do not: a few nonzero samples cancelling
+        # within a block (a level a grain visited in a few cycles). The blocks measure nothing;
+        # the naive error stands in, marked.
+        reasons.append(
+            f"the block means at blocks of {rb.lengths[level]} are all equal though the samples "
+            "differ (too few nonzero samples): the naive error is given"
+        )
+        level = 0
+        error = float(rb.errors[0])
     tau = (error / rb.errors[0]) ** 2
     tau_window = integrated_time(x, c)
     if n < tol * tau_window:

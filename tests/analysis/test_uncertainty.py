@@ -5,6 +5,7 @@ autocorrelation time and variance of the mean, white noise, steps and drifts, ra
 against a Monte-Carlo truth, replica sets drawn with known scatter (all seeded)."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -109,6 +110,23 @@ def test_white_noise():
 def test_constant_series_has_no_error():
     e = u.mean_error(np.full(50, 0.25))
     assert (e.mean, e.error, e.converged) == (0.25, 0.0, True)
+
+
+@pytest.mark.parametrize("at", [400, 401])
+def test_a_level_visited_in_two_cycles_has_no_zero_error(at):
+    # one grain in a high level for two cycles of 900: z = s - v c is +a, -a there and 0
+    # elsewhere, so block means that hold both cycles are all 0. An error of 0 would call the
+    # level's flow exact; it is the least known of all.
+    sums, counts = np.zeros(900), np.zeros(900)
+    sums[at : at + 2] = [-729.2, -1285.7]
+    counts[at : at + 2] = 400.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        e = u.ratio_error(sums, counts)
+    assert e.mean == pytest.approx((-729.2 - 1285.7) / 800.0)
+    assert e.error > 0.0 and math.isfinite(e.n_eff)
+    assert not e.converged and e.reason
+    assert e.error_error > 0.0
 
 
 def test_reblocking_levels_and_plateau():
