@@ -33,6 +33,7 @@
 
 #include "fmt/format.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -43,6 +44,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -407,6 +409,7 @@ void FixFlowStrata::setup(int)
 {
   run_start = last_summary = seconds();
   in_run = true;
+  order_valid = false;
   const bigint since = update->ntimestep - origin;
   if (since >= 0 && since % steps_per_cycle == 0) assign_levels();
   if (status == Status::STOPPED && stop_tag == "incomplete") {
@@ -446,6 +449,7 @@ void FixFlowStrata::assign_levels()
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++)
     level[i] = (mask[i] & groupbit) ? Sawtooth::level_of(x[i][1], y0, dz, nlevels) : -1;
+  order_valid = false;
 }
 
 // Every step from the first base minimum on: the sums of the cycle (equilibration included, for
@@ -483,44 +487,108 @@ void FixFlowStrata::end_of_step()
   if (flags[0]) stop_on_signal(flags[0]);
 }
 
-template <bool STRATA> void FixFlowStrata::accumulate()
+// The local atoms a step sums over: with 'atom_modify first' on the group its atoms come first
+// (as LAMMPS's integrators use it).
+int FixFlowStrata::scanned_atoms() const
 {
-  double **v = atom->v;
+  return igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
+}
+
+// Whether the order of the sums still holds: the same atoms in the same places (their levels go
+// with them), seen in a loop over their IDs after LAMMPS reneighboured.
+bool FixFlowStrata::order_holds()
+{
+  if (!order_valid || group->dynamic[igroup]) return false;
+  if (order_build == neighbor->lastcall) return true;
+  const int n = scanned_atoms();
+  if ((int) order_tags.size() != n || !std::equal(order_tags.begin(), order_tags.end(), atom->tag))
+    return false;
+  order_build = neighbor->lastcall;
+  return true;
+}
+
+// The order of the sums, from the atoms' places and levels now.
+void FixFlowStrata::order_sums(bool with_levels)
+{
   const int *mask = atom->mask;
-  // with 'atom_modify first' on the group its atoms come first (as LAMMPS's integrators use it)
-  const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
-  // the sums over all grains in locals (the same additions in the same order), stored back
-  // after the loop: through references into acc each one waited on the last store. Without
-  // strata acc holds the two totals only.
-  double total_sum = acc[0];
-  double total_count = acc[1];
-  double above = STRATA ? acc[2 + 2 * nlevels] : 0.0;
-  double *per_level = acc.data() + 2;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const double vx = v[i][0];
-    if (!std::isfinite(vx) || !std::isfinite(v[i][1]))
-      Sawtooth::stop_one(
-          error, FLERR,
-          fmt::format("[non_finite] {}: atom {} has velocity ({}, {}) on step {}: the run is "
-                      "unstable (time step too large for these coefficients?)",
-                      CMD, atom->tag[i], vx, v[i][1], update->ntimestep));
-    total_sum += vx;
-    total_count += 1.0;
-    if (STRATA) {
+  const int n = scanned_atoms();
+  members.clear();
+  for (int i = 0; i < n; i++)
+    if (mask[i] & groupbit) members.push_back(i);
+  order_tags.assign(atom->tag, atom->tag + n);
+  by_level.clear();
+  level_runs.clear();
+  nabove = 0;
+  if (with_levels) {
+    // a counting sort: ascending index within each level
+    level_fill.assign(nlevels + 1, 0);
+    for (const int i : members) {
       const int l = (int) level[i];
-      if (l < 0) continue;
-      if (l == nlevels) {
-        above += 1.0;
-      } else {
-        per_level[2 * l] += vx;
-        per_level[2 * l + 1] += 1.0;
-      }
+      if (l >= 0 && l < nlevels) level_fill[l + 1]++;
+      nabove += l == nlevels;
+    }
+    for (int l = 0; l < nlevels; l++) {
+      if (level_fill[l + 1] > 0)
+        level_runs.push_back(LevelRun{l, level_fill[l] + level_fill[l + 1]});
+      level_fill[l + 1] += level_fill[l];
+    }
+    by_level.resize(level_fill[nlevels]);
+    for (const int i : members) {
+      const int l = (int) level[i];
+      if (l >= 0 && l < nlevels) by_level[level_fill[l]++] = i;
     }
   }
-  acc[0] = total_sum;
-  acc[1] = total_count;
-  if (STRATA) acc[2 + 2 * nlevels] = above;
+  order_build = neighbor->lastcall;
+  order_valid = true;
+}
+
+// The step's sums, each one's additions in the order of a loop over the local atoms: the total in
+// index order and each level's in index order within the level, side by side in one loop, so
+// that their chains of dependent additions run at once and no level's sum waits on a store. The
+// counts are whole numbers, added at once (exactly: far below 2^53). A velocity that is not
+// finite makes its sum not finite (vy's sum is kept for that alone): then the atoms are looked
+// at one by one. Without strata acc holds the two totals only.
+template <bool STRATA> void FixFlowStrata::accumulate()
+{
+  if (!order_holds()) order_sums(STRATA);
+  using Triple = double[3];    // contiguous per-atom array, indexed flat
+  const Triple *v = (const Triple *) atom->v[0];
+  const int *member = members.data(), *ranked = by_level.data();
+  const int n = (int) members.size();
+  double total = acc[0], total_y = 0.0;
+  double *per_level = acc.data() + 2;
+  int k = 0;
+  if (STRATA)
+    for (const LevelRun &run : level_runs) {
+      double sum = per_level[2 * run.level];
+      const int first = k;
+      for (; k < run.end; k++) {
+        const int i = member[k];
+        total += v[i][0];
+        total_y += v[i][1];
+        sum += v[ranked[k]][0];
+      }
+      per_level[2 * run.level] = sum;
+      per_level[2 * run.level + 1] += (double) (k - first);
+    }
+  for (; k < n; k++) {
+    const int i = member[k];
+    total += v[i][0];
+    total_y += v[i][1];
+  }
+  if (!std::isfinite(total) || !std::isfinite(total_y))
+    for (k = 0; k < n; k++) {
+      const int i = member[k];
+      if (!std::isfinite(v[i][0]) || !std::isfinite(v[i][1]))
+        Sawtooth::stop_one(
+            error, FLERR,
+            fmt::format("[non_finite] {}: atom {} has velocity ({}, {}) on step {}: the run is "
+                        "unstable (time step too large for these coefficients?)",
+                        CMD, atom->tag[i], v[i][0], v[i][1], update->ntimestep));
+    }
+  acc[0] = total;
+  acc[1] += (double) n;
+  if (STRATA) acc[2 + 2 * nlevels] += (double) nabove;
 }
 
 // A cycle's sums over all ranks: its row of the series and, once measured, part of its block.

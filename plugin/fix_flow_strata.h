@@ -55,6 +55,21 @@ class FixFlowStrata : public FixAtomLevels {
   // and count, then the count above the top level. acc: this rank's, of the current cycle;
   // block_acc: the current block's finished cycles, over all ranks (identical on every rank).
   std::vector<double> acc, block_acc;
+  // The order of a step's sums (accumulate): the group's local atoms in index order (members),
+  // and those in a level below nlevels by level, in index order within a level (by_level, each
+  // level's positions ending at its run's end), with the count above the top. Made again when
+  // levels are assigned, after LAMMPS reneighbours (the only time local atoms move or come and
+  // go) if the IDs of the scanned atoms (order_tags) changed, and at every step for a dynamic
+  // group.
+  struct LevelRun {
+    int level, end;
+  };
+  std::vector<int> members, by_level, level_fill;
+  std::vector<tagint> order_tags;
+  std::vector<LevelRun> level_runs;
+  int nabove = 0;
+  bigint order_build = -1;
+  bool order_valid = false;
   std::vector<double> series;    // a row per finished cycle from step origin on (every rank)
   // finished blocks (identical on all ranks)
   std::vector<std::vector<double>> block_v, block_ncount;
@@ -96,6 +111,9 @@ class FixFlowStrata : public FixAtomLevels {
   void start_clean();
   void assign_levels();
   int count_depths() const;
+  int scanned_atoms() const;
+  bool order_holds();
+  void order_sums(bool with_levels);
   template <bool STRATA> void accumulate();
   void end_of_cycle(bigint cycle);
   void finish_block();
