@@ -20,6 +20,9 @@
 
 #include "fmt/format.h"
 
+#include <cstdint>
+#include <cstring>
+#include <initializer_list>
 #include <string>
 
 using namespace LAMMPS_NS;
@@ -54,7 +57,7 @@ void FixNVEDisc::init()
 {
   dtv = update->dt;
   dtf = 0.5 * update->dt * force->ftm2v;
-  factors.clear();    // dt may have changed
+  factors = Factors{};    // dt may have changed
   int bad_local = 0, bad = 0;
   for (int i = 0; i < atom->nlocal; i++)
     if ((atom->mask[i] & groupbit) && !(atom->radius[i] > 0.0 && atom->rmass[i] > 0.0)) bad_local++;
@@ -102,24 +105,43 @@ void FixNVEDisc::add_gravity()
     if (mask[i] & groupbit) f[i][1] += rmass[i] * yacc;
 }
 
-// The factors of atom i: the divisions dtf/m and dtf/(I r^2 m) of the stock fix, in the same
-// order (so the same bits), done once per mass and radius instead of twice per step. Takes the
-// arrays, not the fix: members would be reloaded after every store to a double.
-static inline const FixNVEDisc::Factors &factors_of(FixNVEDisc::Factors *factors,
-                                                    const double *rmass, const double *radius,
-                                                    double dtf, int i)
+// A double's bits: compared as integers, a pass over many doubles vectorises.
+static inline std::uint64_t bits_of(double value)
 {
-  FixNVEDisc::Factors &k = factors[i];
-  const double m = rmass[i], r = radius[i];
-  if (!(k.mass == m && k.radius == r)) k = {m, r, dtf / m, dtf / INERTIA / (r * r * m)};
-  return k;
+  std::uint64_t b;
+  std::memcpy(&b, &value, sizeof b);
+  return b;
 }
 
-// The factors for every local atom slot (a slot never filled has mass 0: it is divided out).
-FixNVEDisc::Factors *FixNVEDisc::factor_table()
+// The factors of the first n slots brought up to date: the divisions dtf/m and dtf/(I r^2 m) of
+// the stock fix, in the same order (so the same bits), done once per mass and radius instead of
+// twice per step. First one pass that compares the bits of the masses and radii with those the
+// factors came from (GCC vectorises it; equal bits give the same factors, a NaN's too); where
+// any differ, the slots one by one as doubles. A slot never filled has mass 0: it is divided out
+// when an atom fills it.
+void FixNVEDisc::update_factors(int n)
 {
-  if ((int) factors.size() < atom->nmax) factors.resize(atom->nmax, Factors{0.0, 0.0, 0.0, 0.0});
-  return factors.data();
+  const size_t nmax = atom->nmax;
+  if (factors.mass.size() < nmax)
+    for (std::vector<double> *a :
+         {&factors.mass, &factors.radius, &factors.translate, &factors.rotate})
+      a->resize(nmax, 0.0);
+  const double *rmass = atom->rmass, *radius = atom->radius;
+  double *mass_of = factors.mass.data(), *radius_of = factors.radius.data();
+  std::uint64_t stale = 0;
+  for (int i = 0; i < n; i++)
+    stale |=
+        (bits_of(mass_of[i]) ^ bits_of(rmass[i])) | (bits_of(radius_of[i]) ^ bits_of(radius[i]));
+  if (!stale) return;
+  const double half = dtf;
+  for (int i = 0; i < n; i++) {
+    const double m = rmass[i], r = radius[i];
+    if (mass_of[i] == m && radius_of[i] == r) continue;
+    mass_of[i] = m;
+    radius_of[i] = r;
+    factors.translate[i] = half / m;
+    factors.rotate[i] = half / INERTIA / (r * r * m);
+  }
 }
 
 // One past the last local atom of the group: with 'atom_modify first' on the fix's group its
@@ -138,22 +160,20 @@ void FixNVEDisc::initial_integrate(int)
   Triple *x = (Triple *) atom->x[0], *v = (Triple *) atom->v[0];
   const Triple *f = (const Triple *) atom->f[0], *torque = (const Triple *) atom->torque[0];
   Triple *omega = (Triple *) atom->omega[0];
-  const double *rmass = atom->rmass, *radius = atom->radius;
   const int *mask = atom->mask;
   const double dt = dtv;    // locals: members are reloaded after every store
   const int bit = groupbit, nlocal = group_end();
-  Factors *table = factor_table();
-  const double half = dtf;
+  update_factors(nlocal);
+  const double *translate = factors.translate.data(), *rotate = factors.rotate.data();
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & bit) {
-      const Factors &k = factors_of(table, rmass, radius, half, i);
-      const double vx = v[i][0] + k.translate * f[i][0];
-      const double vy = v[i][1] + k.translate * f[i][1];
+      const double vx = v[i][0] + translate[i] * f[i][0];
+      const double vy = v[i][1] + translate[i] * f[i][1];
       v[i][0] = vx;
       v[i][1] = vy;
       x[i][0] += dt * vx;
       x[i][1] += dt * vy;
-      omega[i][2] += k.rotate * torque[i][2];
+      omega[i][2] += rotate[i] * torque[i][2];
     }
 }
 
@@ -162,20 +182,19 @@ void FixNVEDisc::final_integrate()
   Triple *v = (Triple *) atom->v[0], *f = (Triple *) atom->f[0];
   const Triple *torque = (const Triple *) atom->torque[0];
   Triple *omega = (Triple *) atom->omega[0];
-  const double *rmass = atom->rmass, *radius = atom->radius;
+  const double *rmass = atom->rmass;
   const int *mask = atom->mask;
   const double yacc = -g;
   const bool gravity = g != 0.0;
   const int bit = groupbit, nlocal = group_end();
-  Factors *table = factor_table();
-  const double half = dtf;
+  update_factors(nlocal);
+  const double *translate = factors.translate.data(), *rotate = factors.rotate.data();
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & bit) {
       double fy = f[i][1];
       if (gravity) f[i][1] = fy = fy + rmass[i] * yacc;
-      const Factors &k = factors_of(table, rmass, radius, half, i);
-      v[i][0] += k.translate * f[i][0];
-      v[i][1] += k.translate * fy;
-      omega[i][2] += k.rotate * torque[i][2];
+      v[i][0] += translate[i] * f[i][0];
+      v[i][1] += translate[i] * fy;
+      omega[i][2] += rotate[i] * torque[i][2];
     }
 }

@@ -29,17 +29,15 @@ class FixNVEDisc : public Fix {
   void check_slab();
   int group_end() const;
 
- public:
-  // Each atom's half-step factors dt/(2m) and dt/(2I) (I = m r^2/2), kept with the mass and
-  // radius they were computed from: an atom whose mass and radius are those, in any slot after
-  // sorting or migration, has them, so a factor is divided out again only when they differ.
-  struct Factors {
-    double mass, radius, translate, rotate;
-  };
-
  private:
-  std::vector<Factors> factors;
-  Factors *factor_table();
+  // Each atom slot's half-step factors dt/(2m) and dt/(2I) (I = m r^2/2), in arrays side by side,
+  // with the mass and radius they were computed from: a slot whose atom has that mass and radius
+  // (any atom, after sorting or migration) keeps them, so a factor is divided out again only when
+  // they differ.
+  struct Factors {
+    std::vector<double> mass, radius, translate, rotate;
+  } factors;
+  void update_factors(int n);
 };
 
 }    // namespace LAMMPS_NS
