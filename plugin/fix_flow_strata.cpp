@@ -495,11 +495,13 @@ int FixFlowStrata::scanned_atoms() const
 }
 
 // Whether the order of the sums still holds: the same atoms in the same places (their levels go
-// with them), seen in a loop over their IDs after LAMMPS reneighboured.
+// with them), seen in a loop over their IDs after LAMMPS reneighboured (without IDs it is made
+// again then).
 bool FixFlowStrata::order_holds()
 {
   if (!order_valid || group->dynamic[igroup]) return false;
   if (order_build == neighbor->lastcall) return true;
+  if (!atom->tag_enable) return false;
   const int n = scanned_atoms();
   if ((int) order_tags.size() != n || !std::equal(order_tags.begin(), order_tags.end(), atom->tag))
     return false;
