@@ -134,11 +134,18 @@ def test_bad_targets_stop_before_anything_starts(tmp_path, words, message):
     assert not out.exists()
 
 
+# The tiny point at f = 0.7: at f = 1.0 one grain in about 5 replicas of 5000 cycles flies above
+# the box and the run stops on lost grains (replica 2 of the default seed at cycle 1336), so a
+# replica that ran past the look on a busy machine failed the point. At f = 0.7 the default
+# seed's first 8 replicas all run their 5000-cycle caps.
+CALM = [t for t in TINY if not t.startswith("f=")] + ["f=0.7"]
+
+
 @needs_kernel
 def test_a_target_out_of_reach_ends_at_once_with_its_reason(tmp_path):
     out = tmp_path / "sweep"
     t0 = time.time()
-    run_sweep(*KERNEL, "--set", *TINY, "--target-error", "1e-6", "--out", out, "--quiet", check=0)
+    run_sweep(*KERNEL, "--set", *CALM, "--target-error", "1e-6", "--out", out, "--quiet", check=0)
     assert time.time() - t0 < 120  # the first look says it: the 5000-cycle caps are not run
     (r,) = read_csv(out / "results.csv")
     assert r["stopped_by"] == "cap" and "cap reached" in r["flag"]
