@@ -9,6 +9,7 @@
 #include "fix_flow_field.h"
 
 #include "fix_base_contact.h"
+#include "group_end.h"
 #include "run_files.h"
 #include "strata_stats.h"
 #include "style_args.h"
@@ -286,7 +287,7 @@ void FixFlowField::accumulate_forces(bigint k, double weight)
                update->ntimestep);
   double **f = atom->f;
   const int *mask = atom->mask;
-  const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
+  const int nlocal = Sawtooth::group_end(atom, igroup);
   const int phase = (int) ((k % steps_per_cycle) * nphase / steps_per_cycle);
   const int levels = nz + 1;
   double *all = force_acc.data() + (size_t) phase * levels;
@@ -308,7 +309,7 @@ void FixFlowField::accumulate(bigint k)
   const double *rmass = atom->rmass;
   const double *mass = atom->mass;
   const int *type = atom->type;
-  const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
+  const int nlocal = Sawtooth::group_end(atom, igroup);
   const bigint in_cycle = k % steps_per_cycle;
   const int phase = (int) (in_cycle * nphase / steps_per_cycle);
   // the valley line now: the base is at A (1 - cos 2 pi t/T) above its lowest position

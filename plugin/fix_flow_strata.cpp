@@ -10,6 +10,7 @@
 
 #include "citation.h"
 #include "fix_wall_cell.h"
+#include "group_end.h"
 #include "rank_gather.h"
 #include "run_files.h"
 #include "sawtooth_provenance.h"
@@ -487,13 +488,6 @@ void FixFlowStrata::end_of_step()
   if (flags[0]) stop_on_signal(flags[0]);
 }
 
-// The local atoms a step sums over: with 'atom_modify first' on the group its atoms come first
-// (as LAMMPS's integrators use it).
-int FixFlowStrata::scanned_atoms() const
-{
-  return igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
-}
-
 // Whether the order of the sums still holds: the same atoms in the same places (their levels go
 // with them), seen in a loop over their IDs after LAMMPS reneighboured (without IDs it is made
 // again then).
@@ -502,7 +496,7 @@ bool FixFlowStrata::order_holds()
   if (!order_valid || group->dynamic[igroup]) return false;
   if (order_build == neighbor->lastcall) return true;
   if (!atom->tag_enable) return false;
-  const int n = scanned_atoms();
+  const int n = Sawtooth::group_end(atom, igroup);
   if ((int) order_tags.size() != n || !std::equal(order_tags.begin(), order_tags.end(), atom->tag))
     return false;
   order_build = neighbor->lastcall;
@@ -513,7 +507,7 @@ bool FixFlowStrata::order_holds()
 void FixFlowStrata::order_sums(bool with_levels)
 {
   const int *mask = atom->mask;
-  const int n = scanned_atoms();
+  const int n = Sawtooth::group_end(atom, igroup);
   members.clear();
   for (int i = 0; i < n; i++)
     if (mask[i] & groupbit) members.push_back(i);

@@ -111,7 +111,6 @@ class FixFlowStrata : public FixAtomLevels {
   void start_clean();
   void assign_levels();
   int count_depths() const;
-  int scanned_atoms() const;
   bool order_holds();
   void order_sums(bool with_levels);
   template <bool STRATA> void accumulate();

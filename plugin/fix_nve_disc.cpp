@@ -9,6 +9,7 @@
 
 #include "fix_nve_disc.h"
 
+#include "group_end.h"
 #include "style_args.h"
 
 #include "atom.h"
@@ -100,7 +101,7 @@ void FixNVEDisc::add_gravity()
   const double *rmass = atom->rmass;
   const int *mask = atom->mask;
   const double yacc = -g;
-  const int nlocal = group_end();
+  const int nlocal = Sawtooth::group_end(atom, igroup);
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & groupbit) f[i][1] += rmass[i] * yacc;
 }
@@ -144,13 +145,6 @@ void FixNVEDisc::update_factors(int n)
   }
 }
 
-// One past the last local atom of the group: with 'atom_modify first' on the fix's group its
-// atoms come first (LAMMPS's own integrators stop there too).
-int FixNVEDisc::group_end() const
-{
-  return igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
-}
-
 // Per-atom arrays as flat triples (they are contiguous), and each new velocity kept in a local:
 // with double** rows the compiler must assume x and v alias and reloads v after storing it.
 using Triple = double[3];
@@ -162,7 +156,7 @@ void FixNVEDisc::initial_integrate(int)
   Triple *omega = (Triple *) atom->omega[0];
   const int *mask = atom->mask;
   const double dt = dtv;    // locals: members are reloaded after every store
-  const int bit = groupbit, nlocal = group_end();
+  const int bit = groupbit, nlocal = Sawtooth::group_end(atom, igroup);
   update_factors(nlocal);
   const double *translate = factors.translate.data(), *rotate = factors.rotate.data();
   for (int i = 0; i < nlocal; i++)
@@ -186,7 +180,7 @@ void FixNVEDisc::final_integrate()
   const int *mask = atom->mask;
   const double yacc = -g;
   const bool gravity = g != 0.0;
-  const int bit = groupbit, nlocal = group_end();
+  const int bit = groupbit, nlocal = Sawtooth::group_end(atom, igroup);
   update_factors(nlocal);
   const double *translate = factors.translate.data(), *rotate = factors.rotate.data();
   for (int i = 0; i < nlocal; i++)

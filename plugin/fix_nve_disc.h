@@ -27,7 +27,6 @@ class FixNVEDisc : public Fix {
   double dtv, dtf;    // dt and dt/2 (force-to-velocity units)
   void add_gravity();
   void check_slab();
-  int group_end() const;
 
  private:
   // Each atom slot's half-step factors dt/(2m) and dt/(2I) (I = m r^2/2), in arrays side by side,
